@@ -10,6 +10,7 @@
 
 pub mod info;
 pub mod plot;
+pub mod study;
 
 pub use chain;
 pub use flexlink;

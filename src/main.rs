@@ -12,6 +12,8 @@ use std::io::{IsTerminal, Write as _};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod cli;
+
 /// Model, simulate and linearize robots with flexible links.
 #[derive(Parser, Debug)]
 #[command(name = "flexrobot", version, about, long_about = None)]
@@ -184,6 +186,13 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Tolerance and worst-case study: vary parameters (mounting roll, tilt, payload, section, length,
+    /// material) over intervals, simulate a maneuver for each sample in parallel, and report the worst
+    /// case of each metric with the parameters that cause it.
+    Sweep(cli::sweep::SweepArgs),
+    /// Dimension selection: the smallest rectangular section of a flexible link that meets a required
+    /// end-point accuracy (or frequency) for a maneuver.
+    Size(cli::sweep::SizeArgs),
 }
 
 fn main() -> ExitCode {
@@ -261,6 +270,8 @@ fn run() -> ExitCode {
     };
     let result = match cli.command {
         Command::Check { robot } => check(&robot),
+        Command::Sweep(a) => cli::sweep::sweep(&a),
+        Command::Size(a) => cli::sweep::size(&a),
         Command::Info { robot, json } => info(&robot, json),
         Command::Simulate {
             robot,

@@ -99,6 +99,8 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
 ];
+/// Radius (px) of a scatter plot's dots.
+const MARKER_RADIUS: i32 = 3;
 const GRID: RGBColor = RGBColor(225, 225, 225);
 
 /// Size in pixels, (width, height), of a [`plot_panels`] figure with `n` panels.
@@ -250,6 +252,29 @@ pub fn plot_xy(
     y_label: &str,
     series: &[(String, Vec<f64>, Vec<f64>)],
 ) -> Result<(), PlotError> {
+    xy_figure(path, title, x_label, y_label, series, false)
+}
+
+/// Like [`plot_xy`], with each point drawn as a dot and no joining line: samples of a study, whose order
+/// means nothing.
+pub fn plot_scatter(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[(String, Vec<f64>, Vec<f64>)],
+) -> Result<(), PlotError> {
+    xy_figure(path, title, x_label, y_label, series, true)
+}
+
+fn xy_figure(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[(String, Vec<f64>, Vec<f64>)],
+    markers: bool,
+) -> Result<(), PlotError> {
     let format = Format::of(path)?;
     if series.is_empty() {
         return Err(empty("the list of series"));
@@ -268,9 +293,15 @@ pub fn plot_xy(
         }
         check_finite(&format!("{name} (x)"), x)?;
         check_finite(name, y)?;
-        curves.push(Curve { name, x, y });
+        curves.push(Curve {
+            name,
+            x,
+            y,
+            markers,
+        });
     }
-    let x_range = padded_range(curves.iter().flat_map(|c| c.x.iter().copied()), false);
+    // Dots at the ends of a scatter would sit on the frame: give its x axis the y axis's margin.
+    let x_range = padded_range(curves.iter().flat_map(|c| c.x.iter().copied()), markers);
     let y_range = padded_range(curves.iter().flat_map(|c| c.y.iter().copied()), true);
     let figure = Figure {
         title,
@@ -327,7 +358,12 @@ fn time_curves<'a>(
                 });
             }
             check_finite(name, y)?;
-            Ok(Curve { name, x: t, y })
+            Ok(Curve {
+                name,
+                x: t,
+                y,
+                markers: false,
+            })
         })
         .collect()
 }
@@ -409,6 +445,8 @@ struct Curve<'a> {
     name: &'a str,
     x: &'a [f64],
     y: &'a [f64],
+    /// Draw the points as dots (a scatter plot) instead of joining them.
+    markers: bool,
 }
 
 struct PanelSpec<'a> {
@@ -579,13 +617,26 @@ fn draw_panel<DB: DrawingBackend>(
     mesh.draw().map_err(backend_error)?;
 
     for (k, curve) in panel.curves.iter().enumerate() {
-        let style = Color::stroke_width(&PALETTE[k % PALETTE.len()], LINE_WIDTH);
-        chart
-            .draw_series(LineSeries::new(
-                curve.x.iter().copied().zip(curve.y.iter().copied()),
-                style,
-            ))
-            .map_err(backend_error)?;
+        let color = &PALETTE[k % PALETTE.len()];
+        if curve.markers {
+            chart
+                .draw_series(
+                    curve
+                        .x
+                        .iter()
+                        .zip(curve.y.iter())
+                        .map(|(&x, &y)| Circle::new((x, y), MARKER_RADIUS, color.filled())),
+                )
+                .map_err(backend_error)?;
+        } else {
+            let style = Color::stroke_width(color, LINE_WIDTH);
+            chart
+                .draw_series(LineSeries::new(
+                    curve.x.iter().copied().zip(curve.y.iter().copied()),
+                    style,
+                ))
+                .map_err(backend_error)?;
+        }
     }
     Ok(())
 }
@@ -892,9 +943,10 @@ fn write_figure(path: &Path, format: Format, figure: &Figure<'_>) -> Result<(), 
     write_atomically(path, &bytes)
 }
 
-/// Writes `bytes` to a temporary file next to `path`, then renames it over `path`. On failure the
-/// temporary file is removed and `path` is untouched.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
+/// Writes `bytes` to a temporary file next to `path`, then renames it over `path`: the file is written
+/// whole or not at all. On failure the temporary file is removed and `path` is untouched. Used for every
+/// output file of the CLI, not only plots.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let io_error = |source| PlotError::Io {
         path: path.to_owned(),

@@ -15,6 +15,14 @@ impl fmt::Display for Suggestion {
     }
 }
 
+impl Suggestion {
+    /// The candidate closest to `name` (normalised Damerau-Levenshtein similarity ≥ 0.5), if any: the
+    /// same rule as the loader's messages, for callers outside this crate.
+    pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Self {
+        nearest(name, candidates)
+    }
+}
+
 /// The candidate closest to `name` by normalised Damerau-Levenshtein similarity, if it is reasonably close.
 pub(crate) fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Suggestion {
     let best = candidates

@@ -1,0 +1,3 @@
+//! The commands that live in their own files (the older ones are still in `main.rs`).
+
+pub mod sweep;

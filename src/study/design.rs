@@ -1,0 +1,530 @@
+//! [`Design`]: a robot file, the parameters to vary, a maneuver and the metrics; evaluates one sample or
+//! a whole sweep in parallel.
+
+use crate::study::error::StudyError;
+use crate::study::metric::{self, EndPoint, Metric, ResolvedEndPoint};
+use crate::study::parameter::{self, BoundParameter, Parameter, ParameterKind};
+use crate::study::sampling::Sampling;
+use chain::{
+    ChainModel, Drive, LoadError, Method, OutputTimes, Profile, RobotDescription, Signal,
+    Simulation, SimulationOptions, Suggestion,
+};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// How one joint is driven during the maneuver.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ManeuverDrive {
+    /// Prescribed motion (rad or m).
+    Prescribed(Profile),
+    /// Joint torque or force (N·m or N).
+    Torque(Profile),
+    /// Motor voltage (V), for a joint with a `dc_motor` actuator.
+    Voltage(Profile),
+}
+
+/// The motion every sample performs, and the run's settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Maneuver {
+    /// Drives by joint name; other joints are free.
+    pub drives: Vec<(String, ManeuverDrive)>,
+    /// End time (s).
+    pub t_end: f64,
+    /// Residual metrics look at t ≥ this time (s); default: half the run.
+    pub residual_from: Option<f64>,
+    /// Gravity in the root frame (m/s²).
+    pub gravity: [f64; 3],
+    /// DOP853 relative tolerance (default 1e-8, as `flexrobot simulate`).
+    pub rtol: f64,
+    /// DOP853 absolute tolerance (default 1e-10).
+    pub atol: f64,
+    /// Output samples over the run (the metrics' time resolution; default 1000).
+    pub samples: usize,
+}
+
+impl Maneuver {
+    /// A maneuver of `t_end` seconds with the given drives, gravity along −z, and default tolerances.
+    pub fn new(t_end: f64, drives: Vec<(String, ManeuverDrive)>) -> Self {
+        Self {
+            drives,
+            t_end,
+            residual_from: None,
+            gravity: [0.0, 0.0, -9.81],
+            rtol: 1e-8,
+            atol: 1e-10,
+            samples: 1000,
+        }
+    }
+
+    fn residual_start(&self) -> f64 {
+        self.residual_from.unwrap_or(0.5 * self.t_end)
+    }
+
+    fn validate(&self) -> Result<(), StudyError> {
+        let bad = |option, value, reason| {
+            Err(StudyError::InvalidOption {
+                option,
+                value,
+                reason,
+            })
+        };
+        if !(self.t_end.is_finite() && self.t_end > 0.0) {
+            return bad("t_end", self.t_end, "must be positive and finite (s)");
+        }
+        let r = self.residual_start();
+        if !(r.is_finite() && (0.0..=self.t_end).contains(&r)) {
+            return bad("residual_from", r, "must lie in [0, t_end] (s)");
+        }
+        if self.samples == 0 {
+            return bad("samples", 0.0, "must be at least 1");
+        }
+        Ok(())
+    }
+}
+
+/// One evaluated sample: the parameter values and the metrics, or why it failed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// Parameter values, in the design's parameter order (SI units).
+    pub values: Vec<f64>,
+    /// Metric values in the design's metric order, or the error's message (the error names the sample).
+    pub outcome: Result<Vec<f64>, String>,
+}
+
+/// All samples of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepResult {
+    /// Parameter labels as given (`zeta_L`, `thickness@beam`).
+    pub parameters: Vec<String>,
+    /// Parameter units.
+    pub parameter_units: Vec<&'static str>,
+    /// The metrics.
+    pub metrics: Vec<Metric>,
+    /// The samples, in sampling order.
+    pub samples: Vec<Sample>,
+}
+
+impl SweepResult {
+    /// The worst successful sample for metric `m` (largest error, or lowest frequency), if any.
+    pub fn worst(&self, m: usize) -> Option<&Sample> {
+        let larger = self.metrics[m].larger_is_worse();
+        self.samples
+            .iter()
+            .filter_map(|s| s.outcome.as_ref().ok().map(|v| (s, v[m])))
+            .max_by(|a, b| {
+                if larger {
+                    a.1.total_cmp(&b.1)
+                } else {
+                    b.1.total_cmp(&a.1)
+                }
+            })
+            .map(|(s, _)| s)
+    }
+
+    /// Number of failed samples.
+    pub fn failures(&self) -> usize {
+        self.samples.iter().filter(|s| s.outcome.is_err()).count()
+    }
+
+    /// CSV: one row per sample, the parameters, then the metrics (empty for a failed sample) and an
+    /// `error` column.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::new();
+        let mut header: Vec<String> = self
+            .parameters
+            .iter()
+            .zip(&self.parameter_units)
+            .map(|(p, u)| format!("{p} ({u})"))
+            .collect();
+        header.extend(self.metrics.iter().map(|m| format!("{m} ({})", m.unit())));
+        header.push("error".into());
+        s.push_str(&header.join(","));
+        s.push('\n');
+        for sample in &self.samples {
+            let mut row: Vec<String> = sample.values.iter().map(|v| format!("{v:e}")).collect();
+            match &sample.outcome {
+                Ok(m) => {
+                    row.extend(m.iter().map(|v| format!("{v:e}")));
+                    row.push(String::new());
+                }
+                Err(e) => {
+                    row.extend(self.metrics.iter().map(|_| String::new()));
+                    row.push(format!("\"{}\"", e.replace('"', "'")));
+                }
+            }
+            s.push_str(&row.join(","));
+            s.push('\n');
+        }
+        s
+    }
+
+    /// JSON: `{parameters: [{name, unit}], metrics: [{name, unit}], samples: [{values, metrics | error}],
+    /// worst: [{metric, values, value}]}`.
+    pub fn to_json(&self) -> serde_json::Value {
+        use serde_json::json;
+        let samples: Vec<_> = self
+            .samples
+            .iter()
+            .map(|s| match &s.outcome {
+                Ok(m) => json!({"values": s.values, "metrics": m}),
+                Err(e) => json!({"values": s.values, "error": e}),
+            })
+            .collect();
+        let worst: Vec<_> = (0..self.metrics.len())
+            .filter_map(|m| {
+                self.worst(m).map(|s| {
+                    json!({
+                        "metric": self.metrics[m].to_string(),
+                        "values": s.values,
+                        "value": s.outcome.as_ref().map(|v| v[m]).unwrap_or(f64::NAN),
+                    })
+                })
+            })
+            .collect();
+        json!({
+            "parameters": self.parameters.iter().zip(&self.parameter_units)
+                .map(|(p, u)| json!({"name": p, "unit": u})).collect::<Vec<_>>(),
+            "metrics": self.metrics.iter().map(|m| json!({"name": m.to_string(), "unit": m.unit()}))
+                .collect::<Vec<_>>(),
+            "samples": samples,
+            "worst": worst,
+        })
+    }
+}
+
+/// A design study: the robot file, the parameters, the maneuver and the metrics, checked once.
+#[derive(Debug, Clone)]
+pub struct Design {
+    source: String,
+    source_name: String,
+    params: Vec<BoundParameter>,
+    maneuver: Maneuver,
+    metrics: Vec<Metric>,
+    end_point: EndPoint,
+    nominal: RobotDescription,
+}
+
+impl Design {
+    /// Checks the study on the robot file `source` (extended URDF text; `source_name` names it in
+    /// messages): the file loads, each parameter's target exists (or is the only candidate), the
+    /// maneuver's joints exist, and the end point resolves.
+    ///
+    /// # Errors
+    /// [`StudyError::Load`] for the nominal file, [`StudyError::Target`], [`StudyError::Range`],
+    /// [`StudyError::InvalidOption`], [`StudyError::Maneuver`] for an unknown maneuver joint.
+    pub fn new(
+        source: &str,
+        source_name: &str,
+        parameters: &[Parameter],
+        maneuver: Maneuver,
+        metrics: &[Metric],
+        end_point: EndPoint,
+    ) -> Result<Self, StudyError> {
+        let nominal = chain::from_str(source).map_err(|e| StudyError::Load {
+            sample: format!("nominal ({source_name})"),
+            source: Box::new(e),
+        })?;
+        maneuver.validate()?;
+        if metrics.is_empty() {
+            return Err(StudyError::InvalidOption {
+                option: "metrics",
+                value: 0.0,
+                reason: "at least one metric is needed",
+            });
+        }
+        let mut params = Vec::with_capacity(parameters.len());
+        for p in parameters {
+            p.validate()?;
+            let target = resolve_target(&nominal, p)?;
+            params.push(BoundParameter {
+                kind: p.kind,
+                target,
+                range: p.range.clone(),
+                label: p.to_string(),
+            });
+        }
+        let design = Self {
+            source: source.to_string(),
+            source_name: source_name.to_string(),
+            params,
+            maneuver,
+            metrics: metrics.to_vec(),
+            end_point,
+            nominal,
+        };
+        // The nominal robot with the maneuver: catches unknown joints and end points before a long sweep.
+        let model = ChainModel::new(&design.nominal, design.maneuver.gravity).map_err(|e| {
+            StudyError::Load {
+                sample: "nominal".into(),
+                source: Box::new(e),
+            }
+        })?;
+        design
+            .simulation(&design.nominal, &model, "nominal")
+            .map_err(|e| match e {
+                StudyError::Simulation { source, .. } => StudyError::Maneuver { source },
+                e => e,
+            })?;
+        design
+            .end_point
+            .resolve(&model)
+            .map_err(|reason| StudyError::Target {
+                parameter: "end point".into(),
+                reason,
+            })?;
+        Ok(design)
+    }
+
+    /// The nominal robot.
+    pub fn nominal(&self) -> &RobotDescription {
+        &self.nominal
+    }
+
+    /// The parameters' labels.
+    pub fn parameter_labels(&self) -> Vec<String> {
+        self.params.iter().map(|p| p.label.clone()).collect()
+    }
+
+    /// The metrics.
+    pub fn metrics(&self) -> &[Metric] {
+        &self.metrics
+    }
+
+    fn label(&self, values: &[f64]) -> String {
+        self.params
+            .iter()
+            .zip(values)
+            .map(|(p, v)| format!("{} = {v:e}", p.label))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The robot file with `values` (one per parameter, SI units) written in.
+    ///
+    /// # Errors
+    /// [`StudyError::Source`], [`StudyError::Target`] or [`StudyError::Conflict`].
+    pub fn source_with(&self, values: &[f64]) -> Result<String, StudyError> {
+        parameter::apply(&self.source, &self.params, values)
+    }
+
+    fn simulation<'m>(
+        &self,
+        robot: &RobotDescription,
+        model: &'m ChainModel,
+        sample: &str,
+    ) -> Result<Simulation<'m>, StudyError> {
+        let wrap = |e| StudyError::Simulation {
+            sample: sample.to_string(),
+            source: Box::new(e),
+        };
+        let mut sim = Simulation::new(robot, model).map_err(wrap)?;
+        for (joint, drive) in &self.maneuver.drives {
+            let d = match drive {
+                ManeuverDrive::Prescribed(p) => Drive::Prescribed(p.clone()),
+                ManeuverDrive::Torque(p) => Drive::Torque(Signal::from(p.clone())),
+                ManeuverDrive::Voltage(p) => Drive::Voltage(Signal::from(p.clone())),
+            };
+            sim.drive(joint, d).map_err(wrap)?;
+        }
+        Ok(sim)
+    }
+
+    /// Evaluates every metric for one sample (`values` in parameter order, SI units).
+    ///
+    /// # Errors
+    /// [`StudyError::Load`] if the edited robot does not load (naming the sample), [`StudyError::Simulation`]
+    /// if its run fails, [`StudyError::Modes`] for a singular structure.
+    pub fn evaluate(&self, values: &[f64]) -> Result<Vec<f64>, StudyError> {
+        let sample = self.label(values);
+        let text = self.source_with(values)?;
+        let robot = chain::from_str(&text).map_err(|source| StudyError::Load {
+            sample: sample.clone(),
+            source: Box::new(source),
+        })?;
+        let load = |source: LoadError| StudyError::Load {
+            sample: sample.clone(),
+            source: Box::new(source),
+        };
+        let mut out = vec![f64::NAN; self.metrics.len()];
+        if self.metrics.iter().any(|m| m.needs_simulation()) {
+            let model = ChainModel::new(&robot, self.maneuver.gravity).map_err(load)?;
+            let end: ResolvedEndPoint =
+                self.end_point
+                    .resolve(&model)
+                    .map_err(|reason| StudyError::Target {
+                        parameter: "end point".into(),
+                        reason,
+                    })?;
+            let mut sim = self.simulation(&robot, &model, &sample)?;
+            let options = SimulationOptions::new(self.maneuver.t_end)
+                .method(Method::dop853(self.maneuver.rtol, self.maneuver.atol))
+                .output(OutputTimes::Even(
+                    self.maneuver.t_end / self.maneuver.samples as f64,
+                ));
+            let run = sim.run(&options).map_err(|source| StudyError::Simulation {
+                sample: sample.clone(),
+                source: Box::new(source),
+            })?;
+            let errors = metric::end_point_errors(&model, &run, end);
+            for (o, m) in out.iter_mut().zip(&self.metrics) {
+                if m.needs_simulation() {
+                    *o = metric::from_run(*m, &run, &errors, self.maneuver.residual_start());
+                }
+            }
+        }
+        if let Some(k_max) = self
+            .metrics
+            .iter()
+            .filter_map(|m| match m {
+                Metric::NaturalFrequency(k) => Some(*k),
+                _ => None,
+            })
+            .max()
+        {
+            let model = ChainModel::new(&robot, [0.0; 3]).map_err(load)?;
+            let held: Vec<usize> = self
+                .maneuver
+                .drives
+                .iter()
+                .filter(|(_, d)| matches!(d, ManeuverDrive::Prescribed(_)))
+                .filter_map(|(j, _)| model.bodies.iter().find(|b| &b.joint == j))
+                .filter_map(|b| b.coordinate)
+                .collect();
+            let f =
+                metric::natural_frequencies(&model, &held).map_err(|reason| StudyError::Modes {
+                    sample: sample.clone(),
+                    reason,
+                })?;
+            if f.len() < k_max {
+                return Err(StudyError::Modes {
+                    sample,
+                    reason: format!(
+                        "the structure has {} vibration modes, f{k_max} was asked",
+                        f.len()
+                    ),
+                });
+            }
+            for (o, m) in out.iter_mut().zip(&self.metrics) {
+                if let Metric::NaturalFrequency(k) = m {
+                    *o = f[k - 1];
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// Evaluates the design at every sample of `sampling`, in parallel (rayon), calling `progress` with
+    /// the number of finished samples and the total after each one. Failed samples are kept with their
+    /// error; the sweep itself fails only for an unusable sampling.
+    ///
+    /// # Errors
+    /// [`StudyError::InvalidOption`] from the sampling.
+    pub fn sweep(
+        &self,
+        sampling: &Sampling,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<SweepResult, StudyError> {
+        let degenerate: Vec<bool> = self
+            .params
+            .iter()
+            .map(|p| p.range.start == p.range.end)
+            .collect();
+        let points = sampling.unit_points(&degenerate)?;
+        let total = points.len();
+        let done = AtomicUsize::new(0);
+        let samples = points
+            .par_iter()
+            .map(|u| {
+                let values: Vec<f64> = self
+                    .params
+                    .iter()
+                    .zip(u)
+                    .map(|(p, &x)| p.range.start + x * (p.range.end - p.range.start))
+                    .collect();
+                let outcome = self.evaluate(&values).map_err(|e| e.to_string());
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                Sample { values, outcome }
+            })
+            .collect();
+        Ok(SweepResult {
+            parameters: self.parameter_labels(),
+            parameter_units: self.params.iter().map(|p| p.kind.unit()).collect(),
+            metrics: self.metrics.clone(),
+            samples,
+        })
+    }
+
+    /// The file's name as given.
+    pub fn source_name(&self) -> &str {
+        &self.source_name
+    }
+}
+
+/// The joint or link a parameter applies to: the one named, or the only candidate.
+fn resolve_target(robot: &RobotDescription, p: &Parameter) -> Result<String, StudyError> {
+    let flexible: Vec<&str> = robot
+        .links
+        .iter()
+        .filter(|l| l.beam.is_some())
+        .map(|l| l.name.as_str())
+        .collect();
+    let target_error = |reason: String| StudyError::Target {
+        parameter: p.to_string(),
+        reason,
+    };
+    if p.kind.on_joint() {
+        // ζ_L: the joint carrying a flexible link (its clamp); ζ_A: a moving joint.
+        let candidates: Vec<&str> = robot
+            .joints
+            .iter()
+            .filter(|j| match p.kind {
+                ParameterKind::Roll => flexible.contains(&j.child.as_str()),
+                _ => j.kind.is_actuated(),
+            })
+            .map(|j| j.name.as_str())
+            .collect();
+        match &p.target {
+            Some(t) => {
+                if robot.joint(t).is_none() {
+                    return Err(target_error(format!(
+                        "no joint `{t}`{}",
+                        Suggestion::nearest(t, robot.joints.iter().map(|j| j.name.as_str()))
+                    )));
+                }
+                Ok(t.clone())
+            }
+            None => match candidates.as_slice() {
+                [one] => Ok((*one).to_string()),
+                [] => Err(target_error(
+                    "no joint qualifies; name one with NAME@JOINT".into(),
+                )),
+                many => Err(target_error(format!(
+                    "several joints qualify ({}); name one with {}@JOINT",
+                    many.join(", "),
+                    p.kind.name()
+                ))),
+            },
+        }
+    } else {
+        match &p.target {
+            Some(t) => {
+                if !flexible.contains(&t.as_str()) {
+                    return Err(target_error(format!(
+                        "`{t}` is not a flexible link{}",
+                        Suggestion::nearest(t, flexible.iter().copied())
+                    )));
+                }
+                Ok(t.clone())
+            }
+            None => match flexible.as_slice() {
+                [one] => Ok((*one).to_string()),
+                [] => Err(target_error("the robot has no flexible link".into())),
+                many => Err(target_error(format!(
+                    "several flexible links ({}); name one with {}@LINK",
+                    many.join(", "),
+                    p.kind.name()
+                ))),
+            },
+        }
+    }
+}

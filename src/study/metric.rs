@@ -1,0 +1,318 @@
+//! What a study measures on each sample: end-point accuracy, out-of-plane deflection, settling, and the
+//! natural frequencies.
+
+use crate::study::error::StudyError;
+use chain::flexlink::{tip_deflection, tip_foreshortening};
+use chain::{
+    ChainModel, ChainWorkspace, Suggestion, Trajectory, forward_kinematics, inverse_dynamics,
+    mass_matrix,
+};
+use nalgebra::{DMatrix, Vector3};
+use num_dual::Dual64;
+use std::fmt;
+
+/// A scalar figure of one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum Metric {
+    /// max over time of |p(t) − p_rigid(t)| (m): the end point against where it would be on the
+    /// undeformed robot at the same joint coordinates.
+    PeakEndPointError,
+    /// The same maximum over t ≥ the maneuver's `residual_from` (m): what is left after the motion.
+    ResidualEndPointError,
+    /// max over time and flexible links of |v(L)|, the tip deflection along the link's z axis (m): for
+    /// the paper's rig, the out-of-plane vibration that a roll misalignment ζ_L excites.
+    PeakOutOfPlane,
+    /// The earliest time after which the end-point error stays within `band` metres (s); the run's end
+    /// time if it never settles.
+    SettlingTime {
+        /// The band (m).
+        band: f64,
+    },
+    /// The k-th (1-based) natural frequency (Hz) of the structure linearised about the undeformed rest
+    /// state, gravity off, with the maneuver's prescribed joints held.
+    NaturalFrequency(usize),
+}
+
+impl Metric {
+    /// Parses `peak_error`, `residual_error`, `peak_out_of_plane`, `settling_time[:BAND]` or `fK`
+    /// (K = 1, 2, …).
+    ///
+    /// # Errors
+    /// [`StudyError::UnknownMetric`] or [`StudyError::Syntax`].
+    pub fn parse(spec: &str) -> Result<Self, StudyError> {
+        let s = spec.trim();
+        let syntax = |reason: &str| StudyError::Syntax {
+            spec: spec.to_string(),
+            reason: reason.to_string(),
+        };
+        let (name, arg) = match s.split_once(':') {
+            Some((n, a)) => (n, Some(a)),
+            None => (s, None),
+        };
+        if let Some(Ok(k)) = name.strip_prefix('f').map(str::parse::<usize>) {
+            if k == 0 {
+                return Err(syntax("natural frequencies are numbered from f1"));
+            }
+            return Ok(Metric::NaturalFrequency(k));
+        }
+        let m = match name {
+            "peak_error" | "peak_end_point_error" => Metric::PeakEndPointError,
+            "residual_error" | "residual_end_point_error" => Metric::ResidualEndPointError,
+            "peak_out_of_plane" => Metric::PeakOutOfPlane,
+            "settling_time" => {
+                let band = match arg {
+                    Some(a) => a
+                        .parse::<f64>()
+                        .map_err(|_| syntax("the band after `settling_time:` is a number (m)"))?,
+                    None => 1e-3,
+                };
+                if !(band.is_finite() && band > 0.0) {
+                    return Err(syntax("the settling band must be positive (m)"));
+                }
+                return Ok(Metric::SettlingTime { band });
+            }
+            _ => {
+                return Err(StudyError::UnknownMetric {
+                    name: name.to_string(),
+                    suggestion: Suggestion::nearest(
+                        name,
+                        [
+                            "peak_error",
+                            "residual_error",
+                            "peak_out_of_plane",
+                            "settling_time",
+                            "f1",
+                            "f2",
+                        ],
+                    ),
+                });
+            }
+        };
+        if arg.is_some() {
+            return Err(syntax("this metric takes no argument"));
+        }
+        Ok(m)
+    }
+
+    /// The SI unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Metric::SettlingTime { .. } => "s",
+            Metric::NaturalFrequency(_) => "Hz",
+            _ => "m",
+        }
+    }
+
+    /// `true` if a larger value is worse (errors, deflections, times); a natural frequency is worse when
+    /// lower.
+    pub fn larger_is_worse(self) -> bool {
+        !matches!(self, Metric::NaturalFrequency(_))
+    }
+
+    /// `true` if the metric needs a simulation (frequencies need only the model).
+    pub(crate) fn needs_simulation(self) -> bool {
+        !matches!(self, Metric::NaturalFrequency(_))
+    }
+}
+
+impl fmt::Display for Metric {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Metric::PeakEndPointError => f.write_str("peak_error"),
+            Metric::ResidualEndPointError => f.write_str("residual_error"),
+            Metric::PeakOutOfPlane => f.write_str("peak_out_of_plane"),
+            Metric::SettlingTime { band } => write!(f, "settling_time:{band}"),
+            Metric::NaturalFrequency(k) => write!(f, "f{k}"),
+        }
+    }
+}
+
+/// The point whose accuracy is measured.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum EndPoint {
+    /// The last body in the model's order: its beam tip if it is flexible, else its origin.
+    Auto,
+    /// The tip (x = L, deflected) of a flexible link.
+    Tip(String),
+    /// The origin of a link.
+    Origin(String),
+}
+
+/// The end point resolved on a model: body index, and whether it is the beam tip.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ResolvedEndPoint {
+    pub body: usize,
+    pub tip: bool,
+}
+
+impl EndPoint {
+    pub(crate) fn resolve(&self, model: &ChainModel) -> Result<ResolvedEndPoint, String> {
+        let find = |name: &str| {
+            model
+                .bodies
+                .iter()
+                .position(|b| b.name == name)
+                .ok_or_else(|| {
+                    format!(
+                        "no link `{name}`{}",
+                        Suggestion::nearest(name, model.bodies.iter().map(|b| b.name.as_str()))
+                    )
+                })
+        };
+        match self {
+            EndPoint::Auto => {
+                let body = model.bodies.len() - 1;
+                Ok(ResolvedEndPoint {
+                    body,
+                    tip: model.bodies[body].flexible.is_some(),
+                })
+            }
+            EndPoint::Tip(name) => {
+                let body = find(name)?;
+                if model.bodies[body].flexible.is_none() {
+                    return Err(format!("link `{name}` is rigid: it has no beam tip"));
+                }
+                Ok(ResolvedEndPoint { body, tip: true })
+            }
+            EndPoint::Origin(name) => Ok(ResolvedEndPoint {
+                body: find(name)?,
+                tip: false,
+            }),
+        }
+    }
+}
+
+/// The end point's position in the root frame (m) for coordinates `q`.
+pub(crate) fn end_point_position(
+    model: &ChainModel,
+    ws: &mut ChainWorkspace<f64>,
+    end: ResolvedEndPoint,
+    q: &[f64],
+    zeros: &[f64],
+) -> Vector3<f64> {
+    forward_kinematics(model, ws, q, zeros, zeros);
+    let st = &ws.bodies[end.body];
+    let body = &model.bodies[end.body];
+    match (&body.flexible, end.tip) {
+        (Some(link), true) => {
+            let o = body.modal_offset;
+            let qp = &q[o..o + link.modes_w() + link.modes_v()];
+            let [w, v] = tip_deflection(link, qp);
+            let u = tip_foreshortening(link, qp);
+            let local = Vector3::new(link.params().length + u, w, v);
+            st.position_world + st.rotation_world * local
+        }
+        _ => st.position_world,
+    }
+}
+
+/// The end-point error |p(q) − p(q with every modal coordinate zero)| (m) at each output time.
+pub(crate) fn end_point_errors(
+    model: &ChainModel,
+    run: &Trajectory,
+    end: ResolvedEndPoint,
+) -> Vec<f64> {
+    let nq = model.nq();
+    let mut ws = ChainWorkspace::<f64>::new(model);
+    let zeros = vec![0.0; nq];
+    let modal: Vec<bool> = (0..nq)
+        .map(|c| !run.joint_coordinates.contains(&c))
+        .collect();
+    let mut rigid = vec![0.0; nq];
+    run.q
+        .iter()
+        .map(|q| {
+            let p = end_point_position(model, &mut ws, end, q, &zeros);
+            for c in 0..nq {
+                rigid[c] = if modal[c] { 0.0 } else { q[c] };
+            }
+            let p0 = end_point_position(model, &mut ws, end, &rigid, &zeros);
+            (p - p0).norm()
+        })
+        .collect()
+}
+
+/// Evaluates a simulation metric on a run (`errors` from [`end_point_errors`]).
+pub(crate) fn from_run(
+    metric: Metric,
+    run: &Trajectory,
+    errors: &[f64],
+    residual_from: f64,
+) -> f64 {
+    let t = &run.times;
+    match metric {
+        Metric::PeakEndPointError => errors.iter().fold(0.0, |m: f64, &e| m.max(e)),
+        Metric::ResidualEndPointError => errors
+            .iter()
+            .zip(t)
+            .filter(|(_, t)| **t >= residual_from)
+            .fold(0.0, |m: f64, (&e, _)| m.max(e)),
+        Metric::PeakOutOfPlane => run
+            .tip_deflections
+            .iter()
+            .flat_map(|row| row.iter().map(|d| d[1].abs()))
+            .fold(0.0, f64::max),
+        Metric::SettlingTime { band } => {
+            // The first sample after the last one outside the band.
+            match errors.iter().rposition(|&e| e > band) {
+                None => t.first().copied().unwrap_or(0.0),
+                Some(k) if k + 1 < t.len() => t[k + 1],
+                Some(_) => t.last().copied().unwrap_or(0.0),
+            }
+        }
+        Metric::NaturalFrequency(_) => f64::NAN,
+    }
+}
+
+/// Natural frequencies (Hz, ascending) of the model linearised about q = 0 at rest, gravity off, with the
+/// coordinates in `held` fixed: K φ = ω² M φ with K = ∂τ/∂q from inverse dynamics on dual numbers (exact)
+/// and M the mass matrix; modes with ω² ≤ 1e-9 ω²_max (free rigid-body motion) are left out. `model` must
+/// have zero gravity.
+pub(crate) fn natural_frequencies(model: &ChainModel, held: &[usize]) -> Result<Vec<f64>, String> {
+    let nq = model.nq();
+    let free: Vec<usize> = (0..nq).filter(|c| !held.contains(c)).collect();
+    let nf = free.len();
+    if nf == 0 {
+        return Ok(Vec::new());
+    }
+    let zeros = vec![0.0; nq];
+    let mut ws = ChainWorkspace::<f64>::new(model);
+    let m_full = mass_matrix(model, &mut ws, &zeros).clone();
+    let mut dws = ChainWorkspace::<Dual64>::new(model);
+    let dz = vec![Dual64::from(0.0); nq];
+    let mut k_full = DMatrix::<f64>::zeros(nq, nq);
+    for j in 0..nq {
+        let mut q = dz.clone();
+        q[j] = Dual64::from(0.0).derivative();
+        let tau = inverse_dynamics(model, &mut dws, &q, &dz, &dz);
+        for i in 0..nq {
+            k_full[(i, j)] = tau[i].eps;
+        }
+    }
+    let m = DMatrix::from_fn(nf, nf, |a, b| m_full[(free[a], free[b])]);
+    let k = DMatrix::from_fn(nf, nf, |a, b| {
+        0.5 * (k_full[(free[a], free[b])] + k_full[(free[b], free[a])])
+    });
+    if m.iter().chain(k.iter()).any(|v| !v.is_finite()) {
+        return Err("the mass or stiffness matrix at rest is not finite".into());
+    }
+    let l = m
+        .cholesky()
+        .ok_or("the mass matrix at rest is not positive definite")?
+        .l();
+    let li = l
+        .clone()
+        .try_inverse()
+        .ok_or("the mass matrix at rest is singular")?;
+    let c = &li * k * li.transpose();
+    let c = (&c + c.transpose()) * 0.5;
+    let mut w2: Vec<f64> = c.symmetric_eigenvalues().iter().copied().collect();
+    w2.sort_by(f64::total_cmp);
+    let max = w2.last().copied().unwrap_or(0.0).max(0.0);
+    Ok(w2
+        .into_iter()
+        .filter(|&x| x > 1e-9 * max)
+        .map(|x| x.sqrt() / (2.0 * std::f64::consts::PI))
+        .collect())
+}

@@ -1,0 +1,25 @@
+//! Design studies: tolerance and worst-case sweeps, and dimension selection.
+//!
+//! The paper's engineering promise is that "inaccuracies in the mechanical construction can be simulated,
+//! and worst case situations studied in advance". A [`Design`] is a robot file, the [`Parameter`]s to vary
+//! (mounting roll ζ_L, actuator tilt ζ_A, payload, section, length, material), a [`Maneuver`] and the
+//! [`Metric`]s; [`Design::sweep`] evaluates a grid or a seeded Latin-hypercube/Monte-Carlo [`Sampling`] in
+//! parallel and [`SweepResult::worst`] names the worst case with its parameters. [`smallest_section`]
+//! picks the smallest section that meets a required end-point accuracy.
+//!
+//! Each sample writes its values into the robot *file* and loads it again, so it passes the same
+//! validation as a user's file (see [`parameter`]).
+
+mod design;
+mod error;
+mod metric;
+pub mod parameter;
+mod sampling;
+mod sizing;
+
+pub use design::{Design, Maneuver, ManeuverDrive, Sample, SweepResult};
+pub use error::StudyError;
+pub use metric::{EndPoint, Metric};
+pub use parameter::{Parameter, ParameterKind};
+pub use sampling::Sampling;
+pub use sizing::{SectionScale, SizingResult, smallest_section};

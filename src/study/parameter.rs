@@ -1,0 +1,513 @@
+//! Design parameters of a study and how a value is written into a robot description.
+//!
+//! A study changes the *file*, not the model: each sample is the original extended-URDF text with the
+//! swept attributes replaced, loaded again by [`chain::from_str`]. So every sample passes exactly the
+//! validation a user's file does, and a non-physical combination (a negative thickness, a gauge beyond the
+//! new length) comes back as the loader's typed error naming the element, attribute and line.
+
+use crate::study::error::StudyError;
+use chain::Suggestion;
+use std::fmt;
+use std::ops::Range;
+
+/// What a parameter changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum ParameterKind {
+    /// ζ_L: roll of a joint's origin (rad), the misalignment between the actuator axis and the link's
+    /// cross-section axes (model-notes §1); for the rig, the `clamp` joint's first rpy angle.
+    Roll,
+    /// ζ_A: pitch of a joint's origin (rad), the tilt of the actuator axis from the vertical.
+    Tilt,
+    /// Tip payload mass (kg) of a flexible link.
+    PayloadMass,
+    /// Side of a rectangular section along the link's z axis (m); the rig's 40 mm.
+    Width,
+    /// Side of a rectangular section along the link's y axis (m), in the plane of w; the rig's 2 mm.
+    Thickness,
+    /// Beam length L (m). Joints mounted at the old tip station move to the new tip.
+    Length,
+    /// Young's modulus E (Pa).
+    YoungsModulus,
+    /// Density ρ (kg/m³).
+    Density,
+}
+
+impl ParameterKind {
+    /// Every kind, with its CLI names (the first is canonical).
+    pub const ALL: [(ParameterKind, &'static [&'static str]); 8] = [
+        (ParameterKind::Roll, &["zeta_L", "roll"]),
+        (ParameterKind::Tilt, &["zeta_A", "tilt"]),
+        (
+            ParameterKind::PayloadMass,
+            &["payload", "payload_mass", "m_p"],
+        ),
+        (ParameterKind::Width, &["width"]),
+        (ParameterKind::Thickness, &["thickness"]),
+        (ParameterKind::Length, &["length"]),
+        (ParameterKind::YoungsModulus, &["E", "youngs_modulus"]),
+        (ParameterKind::Density, &["density", "rho"]),
+    ];
+
+    /// The canonical name (`zeta_L`, `width`, …).
+    pub fn name(self) -> &'static str {
+        Self::ALL
+            .iter()
+            .find(|(k, _)| *k == self)
+            .map_or("?", |(_, n)| n[0])
+    }
+
+    /// The SI unit of the value.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Self::Roll | Self::Tilt => "rad",
+            Self::PayloadMass => "kg",
+            Self::Width | Self::Thickness | Self::Length => "m",
+            Self::YoungsModulus => "Pa",
+            Self::Density => "kg/m³",
+        }
+    }
+
+    /// `true` if the parameter belongs to a joint (else to a flexible link).
+    pub fn on_joint(self) -> bool {
+        matches!(self, Self::Roll | Self::Tilt)
+    }
+
+    fn parse(name: &str) -> Result<Self, StudyError> {
+        Self::ALL
+            .iter()
+            .find(|(_, names)| names.iter().any(|n| n.eq_ignore_ascii_case(name)))
+            .map(|(k, _)| *k)
+            .ok_or_else(|| StudyError::UnknownParameter {
+                name: name.to_string(),
+                suggestion: Suggestion::nearest(
+                    name,
+                    Self::ALL.iter().flat_map(|(_, n)| n.iter().copied()),
+                ),
+            })
+    }
+}
+
+/// A swept parameter: what it changes, on which joint or link, over which interval.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameter {
+    /// What it changes.
+    pub kind: ParameterKind,
+    /// The joint (for ζ_L, ζ_A) or flexible link it applies to; `None` picks the only candidate.
+    pub target: Option<String>,
+    /// The closed interval of values (SI units); `start == end` holds the parameter at one value.
+    pub range: Range<f64>,
+}
+
+impl Parameter {
+    /// Parses `NAME[@TARGET]=FROM:TO` (or `NAME[@TARGET]=VALUE`), e.g. `zeta_L=-0.26:0.26`,
+    /// `thickness@beam=0.0015:0.003`, `payload=0.1`.
+    ///
+    /// # Errors
+    /// [`StudyError::Syntax`], [`StudyError::UnknownParameter`] (with a suggestion) or
+    /// [`StudyError::Range`].
+    pub fn parse(spec: &str) -> Result<Self, StudyError> {
+        let syntax = |reason: &str| StudyError::Syntax {
+            spec: spec.to_string(),
+            reason: reason.to_string(),
+        };
+        let (lhs, rhs) = spec
+            .split_once('=')
+            .ok_or_else(|| syntax("expected NAME[@TARGET]=FROM:TO, e.g. zeta_L=-0.26:0.26"))?;
+        let (name, target) = match lhs.split_once('@') {
+            Some((n, t)) if !t.trim().is_empty() => (n.trim(), Some(t.trim().to_string())),
+            Some(_) => return Err(syntax("empty target after `@`")),
+            None => (lhs.trim(), None),
+        };
+        let kind = ParameterKind::parse(name)?;
+        let number = |s: &str| {
+            s.trim()
+                .parse::<f64>()
+                .map_err(|_| syntax(&format!("`{}` is not a number", s.trim())))
+        };
+        let (from, to) = match rhs.split_once(':') {
+            Some((a, b)) => (number(a)?, number(b)?),
+            None => {
+                let v = number(rhs)?;
+                (v, v)
+            }
+        };
+        let p = Self {
+            kind,
+            target,
+            range: from..to,
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Checks the interval: finite, ordered, and inside the parameter's physical domain (lengths, masses,
+    /// moduli and densities positive; a payload may be zero).
+    ///
+    /// # Errors
+    /// [`StudyError::Range`].
+    pub fn validate(&self) -> Result<(), StudyError> {
+        let Range { start, end } = self.range;
+        let bad = |reason: &str| StudyError::Range {
+            parameter: self.to_string(),
+            from: start,
+            to: end,
+            reason: reason.to_string(),
+        };
+        if !(start.is_finite() && end.is_finite()) {
+            return Err(bad("the bounds must be finite"));
+        }
+        if start > end {
+            return Err(bad("FROM must not exceed TO"));
+        }
+        match self.kind {
+            ParameterKind::Roll | ParameterKind::Tilt => {
+                if start < -std::f64::consts::PI || end > std::f64::consts::PI {
+                    return Err(bad("angles are in radians, within [-π, π]"));
+                }
+            }
+            ParameterKind::PayloadMass => {
+                if start < 0.0 {
+                    return Err(bad("a mass cannot be negative"));
+                }
+            }
+            _ => {
+                if start <= 0.0 {
+                    return Err(bad("must be positive"));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The value at fraction `u` ∈ [0, 1] of the interval.
+    pub fn at(&self, u: f64) -> f64 {
+        self.range.start + u * (self.range.end - self.range.start)
+    }
+}
+
+impl fmt::Display for Parameter {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.target {
+            Some(t) => write!(f, "{}@{t}", self.kind.name()),
+            None => f.write_str(self.kind.name()),
+        }
+    }
+}
+
+/// A parameter bound to its place in one robot file (the target resolved). Built by
+/// [`crate::study::Design::new`].
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct BoundParameter {
+    pub kind: ParameterKind,
+    /// The joint or link name.
+    pub target: String,
+    pub range: Range<f64>,
+    /// The parameter as the user wrote it (for messages and column names).
+    pub label: String,
+}
+
+/// The extended-URDF source with edits applied by byte ranges (found with roxmltree).
+pub(crate) fn apply(
+    source: &str,
+    params: &[BoundParameter],
+    values: &[f64],
+) -> Result<String, StudyError> {
+    let doc = roxmltree::Document::parse(source).map_err(|e| StudyError::Source {
+        reason: e.to_string(),
+    })?;
+    let mut edits: Vec<Edit> = Vec::new();
+    let mut appended = String::new();
+    for (p, &v) in params.iter().zip(values) {
+        edit_for(&doc, source, p, v, &mut edits, &mut appended)?;
+    }
+    // Later edits first, so earlier byte ranges stay valid; two edits of one attribute are a conflict.
+    edits.sort_by_key(|e| std::cmp::Reverse(e.range.start));
+    for pair in edits.windows(2) {
+        if pair[1].range.end > pair[0].range.start {
+            return Err(StudyError::Conflict {
+                first: pair[1].by.clone(),
+                second: pair[0].by.clone(),
+            });
+        }
+    }
+    let mut out = source.to_string();
+    for e in &edits {
+        out.replace_range(e.range.clone(), &e.text);
+    }
+    if !appended.is_empty() {
+        let root_end = out.rfind("</robot>").ok_or_else(|| StudyError::Source {
+            reason: "no closing </robot> tag".into(),
+        })?;
+        out.insert_str(root_end, &appended);
+    }
+    Ok(out)
+}
+
+#[derive(Debug)]
+struct Edit {
+    range: Range<usize>,
+    text: String,
+    by: String,
+}
+
+fn fmt_value(v: f64) -> String {
+    // `{:?}` of an f64 round-trips exactly.
+    format!("{v:?}")
+}
+
+fn find_joint<'a, 'i>(
+    doc: &'a roxmltree::Document<'i>,
+    name: &str,
+) -> Option<roxmltree::Node<'a, 'i>> {
+    doc.root_element()
+        .children()
+        .find(|n| n.has_tag_name("joint") && n.attribute("name") == Some(name))
+}
+
+fn find_link<'a, 'i>(
+    doc: &'a roxmltree::Document<'i>,
+    name: &str,
+) -> Option<roxmltree::Node<'a, 'i>> {
+    doc.root_element()
+        .children()
+        .find(|n| n.has_tag_name("link") && n.attribute("name") == Some(name))
+}
+
+fn flex_child<'a, 'i>(node: roxmltree::Node<'a, 'i>, tag: &str) -> Option<roxmltree::Node<'a, 'i>> {
+    node.children()
+        .find(|n| n.has_tag_name((chain::NAMESPACE, tag)))
+}
+
+fn plain_child<'a, 'i>(
+    node: roxmltree::Node<'a, 'i>,
+    tag: &str,
+) -> Option<roxmltree::Node<'a, 'i>> {
+    node.children().find(|n| {
+        n.is_element() && n.tag_name().name() == tag && n.tag_name().namespace().is_none()
+    })
+}
+
+fn attribute_range(node: roxmltree::Node<'_, '_>, name: &str) -> Option<Range<usize>> {
+    node.attributes()
+        .find(|a| a.name() == name && a.namespace().is_none())
+        .map(|a| a.range_value())
+}
+
+/// Byte offset just after the element's start-tag name (where a new attribute can go).
+fn after_tag_name(source: &str, node: roxmltree::Node<'_, '_>) -> usize {
+    let start = node.range().start;
+    let rest = &source[start + 1..];
+    let len = rest
+        .find(|c: char| c.is_whitespace() || c == '/' || c == '>')
+        .unwrap_or(0);
+    start + 1 + len
+}
+
+/// Byte offset just after the element's start tag `<…>` (where a new child can go), and whether the
+/// element is self-closing.
+fn after_start_tag(source: &str, node: roxmltree::Node<'_, '_>) -> (usize, bool) {
+    let from = node
+        .attributes()
+        .map(|a| a.range().end)
+        .max()
+        .unwrap_or_else(|| after_tag_name(source, node));
+    let close = source[from..].find('>').map_or(from, |i| from + i);
+    let self_closing = source[..close].ends_with('/');
+    (close + 1, self_closing)
+}
+
+fn edit_for(
+    doc: &roxmltree::Document<'_>,
+    source: &str,
+    p: &BoundParameter,
+    v: f64,
+    edits: &mut Vec<Edit>,
+    appended: &mut String,
+) -> Result<(), StudyError> {
+    let missing = |what: String| StudyError::Target {
+        parameter: p.label.clone(),
+        reason: what,
+    };
+    let by = p.label.clone();
+    match p.kind {
+        ParameterKind::Roll | ParameterKind::Tilt => {
+            let joint = find_joint(doc, &p.target)
+                .ok_or_else(|| missing(format!("no joint `{}`", p.target)))?;
+            let component = usize::from(p.kind == ParameterKind::Tilt);
+            match plain_child(joint, "origin") {
+                Some(origin) => match attribute_range(origin, "rpy") {
+                    Some(r) => {
+                        let mut rpy = [0.0; 3];
+                        let text = &source[r.clone()];
+                        for (k, t) in text.split_whitespace().enumerate().take(3) {
+                            rpy[k] = t.parse().map_err(|_| StudyError::Source {
+                                reason: format!(
+                                    "joint `{}`: origin rpy `{text}` is not three numbers",
+                                    p.target
+                                ),
+                            })?;
+                        }
+                        rpy[component] = v;
+                        edits.push(Edit {
+                            range: r,
+                            text: rpy.map(fmt_value).join(" "),
+                            by,
+                        });
+                    }
+                    None => {
+                        let mut rpy = [0.0; 3];
+                        rpy[component] = v;
+                        let at = after_tag_name(source, origin);
+                        edits.push(Edit {
+                            range: at..at,
+                            text: format!(" rpy=\"{}\"", rpy.map(fmt_value).join(" ")),
+                            by,
+                        });
+                    }
+                },
+                None => {
+                    let mut rpy = [0.0; 3];
+                    rpy[component] = v;
+                    let (at, self_closing) = after_start_tag(source, joint);
+                    if self_closing {
+                        return Err(missing(format!("joint `{}` has no content", p.target)));
+                    }
+                    edits.push(Edit {
+                        range: at..at,
+                        text: format!(
+                            "<origin xyz=\"0 0 0\" rpy=\"{}\"/>",
+                            rpy.map(fmt_value).join(" ")
+                        ),
+                        by,
+                    });
+                }
+            }
+        }
+        ParameterKind::Width | ParameterKind::Thickness => {
+            let beam = beam_of(doc, &p.target)
+                .ok_or_else(|| missing(format!("link `{}` has no flex:beam", p.target)))?;
+            let rect = flex_child(beam, "rectangle").ok_or_else(|| {
+                missing(format!(
+                    "the beam of `{}` has no flex:rectangle section (width and thickness need one)",
+                    p.target
+                ))
+            })?;
+            let attr = if p.kind == ParameterKind::Width {
+                "along_z"
+            } else {
+                "along_y"
+            };
+            let r = attribute_range(rect, attr)
+                .ok_or_else(|| missing(format!("flex:rectangle has no `{attr}`")))?;
+            edits.push(Edit {
+                range: r,
+                text: fmt_value(v),
+                by,
+            });
+        }
+        ParameterKind::YoungsModulus | ParameterKind::Density => {
+            let beam = beam_of(doc, &p.target)
+                .ok_or_else(|| missing(format!("link `{}` has no flex:beam", p.target)))?;
+            let material = flex_child(beam, "material").ok_or_else(|| {
+                missing(format!("the beam of `{}` has no flex:material", p.target))
+            })?;
+            let attr = if p.kind == ParameterKind::YoungsModulus {
+                "youngs_modulus"
+            } else {
+                "density"
+            };
+            let r = attribute_range(material, attr)
+                .ok_or_else(|| missing(format!("flex:material has no `{attr}`")))?;
+            edits.push(Edit {
+                range: r,
+                text: fmt_value(v),
+                by,
+            });
+        }
+        ParameterKind::Length => {
+            let beam = beam_of(doc, &p.target)
+                .ok_or_else(|| missing(format!("link `{}` has no flex:beam", p.target)))?;
+            let r = attribute_range(beam, "length")
+                .ok_or_else(|| missing("flex:beam has no `length`".into()))?;
+            let old: f64 = source[r.clone()]
+                .trim()
+                .parse()
+                .map_err(|_| StudyError::Source {
+                    reason: format!("flex:beam length of `{}` is not a number", p.target),
+                })?;
+            edits.push(Edit {
+                range: r,
+                text: fmt_value(v),
+                by: by.clone(),
+            });
+            // Children mounted at the old tip follow it.
+            for joint in doc
+                .root_element()
+                .children()
+                .filter(|n| n.has_tag_name("joint"))
+            {
+                let parent = plain_child(joint, "parent").and_then(|n| n.attribute("link"));
+                if parent != Some(p.target.as_str()) {
+                    continue;
+                }
+                let Some(origin) = plain_child(joint, "origin") else {
+                    continue;
+                };
+                let Some(r) = attribute_range(origin, "xyz") else {
+                    continue;
+                };
+                let text = &source[r.clone()];
+                let xyz: Vec<f64> = text
+                    .split_whitespace()
+                    .filter_map(|t| t.parse().ok())
+                    .collect();
+                if xyz.len() == 3 && (xyz[0] - old).abs() <= 1e-9 * old.abs() {
+                    edits.push(Edit {
+                        range: r,
+                        text: format!(
+                            "{} {} {}",
+                            fmt_value(v),
+                            fmt_value(xyz[1]),
+                            fmt_value(xyz[2])
+                        ),
+                        by: by.clone(),
+                    });
+                }
+            }
+        }
+        ParameterKind::PayloadMass => {
+            let beam = beam_of(doc, &p.target)
+                .ok_or_else(|| missing(format!("link `{}` has no flex:beam", p.target)))?;
+            if v == 0.0 {
+                return Ok(());
+            }
+            let length = beam.attribute("length").unwrap_or("0");
+            // A solid sphere of radius PAYLOAD_RADIUS: rotary inertia 2/5 m r² (URDF needs a rigid body
+            // with positive-definite inertia; a point mass is the limit r → 0).
+            let j = 0.4 * v * PAYLOAD_RADIUS * PAYLOAD_RADIUS;
+            let name = format!("{}_study_payload", p.target);
+            appended.push_str(&format!(
+                "\n  <link name=\"{name}\"><inertial><mass value=\"{m}\"/>\
+                 <inertia ixx=\"{j}\" ixy=\"0\" ixz=\"0\" iyy=\"{j}\" iyz=\"0\" izz=\"{j}\"/>\
+                 </inertial></link>\n  <joint name=\"{name}_mount\" type=\"fixed\"><parent link=\"{t}\"/>\
+                 <child link=\"{name}\"/><origin xyz=\"{length} 0 0\" rpy=\"0 0 0\"/></joint>\n",
+                m = fmt_value(v),
+                j = fmt_value(j),
+                t = p.target,
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Radius (m) of the solid sphere a swept payload is modelled as: 2 cm (its rotary inertia, 2/5 m r²,
+/// is small against the beam's; a real payload's inertia belongs in the file).
+pub const PAYLOAD_RADIUS: f64 = 0.02;
+
+fn beam_of<'a, 'i>(
+    doc: &'a roxmltree::Document<'i>,
+    link: &str,
+) -> Option<roxmltree::Node<'a, 'i>> {
+    find_link(doc, link).and_then(|l| flex_child(l, "beam"))
+}

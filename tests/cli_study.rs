@@ -1,0 +1,160 @@
+//! `flexrobot sweep` and `flexrobot size`: exit codes, output files whole and parseable, plots non-empty,
+//! and bad input named with exit 2.
+
+use assert_cmd::Command;
+use std::path::{Path, PathBuf};
+
+fn rig() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/paper_rig_roll0.urdf")
+}
+
+fn flexrobot() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_flexrobot"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("flexrobot-cli-study-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+#[test]
+fn sweep_writes_csv_json_and_plot_and_names_the_worst_case() {
+    let (csv, json, png) = (tmp("s.csv"), tmp("s.json"), tmp("s.png"));
+    let out = flexrobot()
+        .args(["sweep", rig().to_str().unwrap()])
+        .args(["--param", "zeta_L=-0.26:0.26", "--grid", "3"])
+        .args([
+            "--maneuver",
+            "motor=cycloidal:0.3,1",
+            "--t-end",
+            "1.5",
+            "--gravity",
+            "off",
+        ])
+        .args(["--metric", "peak_out_of_plane", "--metric", "f1", "-q"])
+        .args([
+            "--out",
+            csv.to_str().unwrap(),
+            "--json",
+            json.to_str().unwrap(),
+        ])
+        .args(["--plot", png.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("worst peak_out_of_plane"), "{stdout}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4);
+    assert!(lines[0].starts_with("zeta_L (rad),peak_out_of_plane (m),f1 (Hz)"));
+    for row in &lines[1..] {
+        let cells: Vec<&str> = row.split(',').collect();
+        assert!(cells[..3].iter().all(|c| c.parse::<f64>().is_ok()), "{row}");
+    }
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(j["samples"].as_array().unwrap().len(), 3);
+    assert_eq!(j["worst"][0]["metric"], "peak_out_of_plane");
+    assert_eq!(j["worst"][0]["values"][0].as_f64().unwrap().abs(), 0.26);
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(bytes.len() > 1000 && bytes.starts_with(b"\x89PNG"));
+}
+
+#[test]
+fn size_finds_a_section() {
+    let json = tmp("size.json");
+    let out = flexrobot()
+        .args([
+            "size",
+            rig().to_str().unwrap(),
+            "--scale",
+            "thickness",
+            "--bounds",
+            "0.5:4",
+        ])
+        .args([
+            "--maneuver",
+            "motor=cycloidal:0.3,1",
+            "--t-end",
+            "1.5",
+            "--gravity",
+            "off",
+        ])
+        .args([
+            "--metric",
+            "peak_error",
+            "--require",
+            "0.05",
+            "--tolerance",
+            "1e-2",
+        ])
+        .args(["--json", json.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(j["value"].as_f64().unwrap() <= 0.05);
+    assert!(j["section_m"][0].as_f64().unwrap() > 0.002);
+    // Unreachable: exit 1 with the reason.
+    let out = flexrobot()
+        .args(["size", rig().to_str().unwrap(), "--bounds", "0.5:0.6"])
+        .args([
+            "--maneuver",
+            "motor=cycloidal:0.3,1",
+            "--t-end",
+            "1",
+            "--gravity",
+            "off",
+        ])
+        .args(["--metric", "peak_error", "--require", "1e-6"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no section"));
+}
+
+#[test]
+fn bad_input_exits_2_with_the_place() {
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &["--param", "thicknes=0.001:0.002"],
+            "did you mean `thickness`",
+        ),
+        (&["--param", "zeta_L@clmp=0:0.1"], "clamp"),
+        (&["--param", "width=0.05:0.01"], "FROM must not exceed TO"),
+        (
+            &["--param", "zeta_L=0:0.1", "--metric", "peak_eror"],
+            "peak_error",
+        ),
+        (
+            &["--param", "zeta_L=0:0.1", "--maneuver", "motr=step:1"],
+            "motor",
+        ),
+    ];
+    for (args, expect) in cases {
+        let mut cmd = flexrobot();
+        cmd.args(["sweep", rig().to_str().unwrap(), "--t-end", "1", "-q"])
+            .args(args);
+        if !args.contains(&"--metric") {
+            cmd.args(["--metric", "peak_error"]);
+        }
+        if !args.contains(&"--maneuver") {
+            cmd.args(["--maneuver", "motor=cycloidal:0.3,1"]);
+        }
+        let out = cmd.output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(expect), "{args:?}: {err}");
+    }
+}

@@ -1,0 +1,406 @@
+//! Design studies (issue 7): parameters written into the file, sampling, metrics with their physical
+//! references, worst cases found again by a finer search, and dimension selection.
+
+use flexrobot::chain::{self, Profile, SectionSpec};
+use flexrobot::study::{
+    Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, ParameterKind, Sampling,
+    SectionScale, StudyError, smallest_section,
+};
+
+fn robot(file: &str) -> String {
+    std::fs::read_to_string(format!("{}/robots/{file}", env!("CARGO_MANIFEST_DIR")))
+        .expect("shipped robot")
+}
+
+/// The paper's maneuver scale: a cycloidal 0.3 rad move of the motor in 1 s, gravity off (so the
+/// out-of-plane plane sees only what the roll misalignment couples in, model-notes §5).
+fn cycloidal(t_end: f64) -> Maneuver {
+    let mut m = Maneuver::new(
+        t_end,
+        vec![(
+            "motor".into(),
+            ManeuverDrive::Prescribed(Profile::cycloidal(0.3, 1.0).unwrap()),
+        )],
+    );
+    m.gravity = [0.0; 3];
+    m.samples = 400;
+    m
+}
+
+fn param(spec: &str) -> Parameter {
+    Parameter::parse(spec).unwrap()
+}
+
+#[test]
+fn parameters_parse_with_targets_and_reject_bad_input() {
+    let p = param("thickness@beam=0.0015:0.003");
+    assert_eq!(p.kind, ParameterKind::Thickness);
+    assert_eq!(p.target.as_deref(), Some("beam"));
+    assert_eq!(p.range, 0.0015..0.003);
+    assert_eq!(param("payload=0.1").range, 0.1..0.1);
+    match Parameter::parse("zeta_l=0:0.1") {
+        Ok(p) => assert_eq!(p.kind, ParameterKind::Roll),
+        Err(e) => panic!("names are case-insensitive: {e}"),
+    }
+    match Parameter::parse("thicknes=0.001:0.002") {
+        Err(StudyError::UnknownParameter { suggestion, .. }) => {
+            assert_eq!(suggestion.0.as_deref(), Some("thickness"))
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        Parameter::parse("width=0.04:0.02"),
+        Err(StudyError::Range { .. })
+    ));
+    assert!(matches!(
+        Parameter::parse("length=-1:2"),
+        Err(StudyError::Range { .. })
+    ));
+    assert!(matches!(
+        Parameter::parse("zeta_L=0:7"),
+        Err(StudyError::Range { .. })
+    ));
+    assert!(matches!(
+        Parameter::parse("zeta_L"),
+        Err(StudyError::Syntax { .. })
+    ));
+}
+
+/// Every parameter lands in the attribute it names, checked on the description the loader builds from
+/// the edited file.
+#[test]
+fn values_are_written_into_the_file_and_validated_by_the_loader() {
+    let src = robot("paper_rig_roll0.urdf");
+    let params = [
+        param("zeta_L=0:0.2"),
+        param("zeta_A=0:0.1"),
+        param("thickness=0.001:0.003"),
+        param("width=0.03:0.05"),
+        param("E=6e10:8e10"),
+        param("density=2600:2800"),
+        param("payload=0:0.5"),
+    ];
+    let d = Design::new(
+        &src,
+        "rig",
+        &params,
+        cycloidal(0.5),
+        &[Metric::PeakEndPointError],
+        EndPoint::Auto,
+    )
+    .unwrap();
+    let values = [0.1, 0.05, 0.0025, 0.045, 7.1e10, 2650.0, 0.3];
+    let r = chain::from_str(&d.source_with(&values).unwrap()).unwrap();
+    assert_eq!(r.joint("clamp").unwrap().origin.rpy, [0.1, 0.0, 0.0]);
+    assert_eq!(r.joint("motor").unwrap().origin.rpy, [0.0, 0.05, 0.0]);
+    let beam = r.link("beam").unwrap().beam.as_ref().unwrap();
+    assert_eq!(
+        beam.section,
+        SectionSpec::Rectangle {
+            along_y: 0.0025,
+            along_z: 0.045
+        }
+    );
+    assert_eq!(beam.youngs_modulus, 7.1e10);
+    assert_eq!(beam.density, 2650.0);
+    // The payload is a 0.3 kg body at the tip: the robot's mass grows by exactly that, beam mass updated.
+    let nominal = chain::from_str(&src).unwrap();
+    let beam_mass = |r: &chain::RobotDescription| {
+        let b = r.link("beam").unwrap().beam.as_ref().unwrap();
+        b.density * b.section().area * b.length
+    };
+    let grown = r.mass() - nominal.mass() - (beam_mass(&r) - beam_mass(&nominal));
+    assert!((grown - 0.3).abs() < 1e-12, "{grown}");
+    let mount = r.joint("beam_study_payload_mount").unwrap();
+    assert_eq!(mount.origin.xyz, [1.2, 0.0, 0.0]);
+}
+
+/// A length change moves the joints mounted at the old tip with it (the elbow rides on the upper arm's
+/// tip), and leaves interior stations alone.
+#[test]
+fn length_moves_tip_mounted_children() {
+    let src = robot("elbow_roll_arm.urdf");
+    let mut m = Maneuver::new(
+        0.2,
+        vec![(
+            "shoulder_pitch".into(),
+            ManeuverDrive::Prescribed(Profile::cycloidal(0.1, 0.2).unwrap()),
+        )],
+    );
+    m.samples = 10;
+    let d = Design::new(
+        &src,
+        "elbow",
+        &[param("length@upper_arm=0.4:0.6")],
+        m,
+        &[Metric::PeakEndPointError],
+        EndPoint::Auto,
+    )
+    .unwrap();
+    let r = chain::from_str(&d.source_with(&[0.55]).unwrap()).unwrap();
+    assert_eq!(
+        r.link("upper_arm").unwrap().beam.as_ref().unwrap().length,
+        0.55
+    );
+    assert_eq!(r.joint("elbow_pitch").unwrap().origin.xyz[0], 0.55);
+    assert_eq!(r.joint("upper_clamp").unwrap().origin.xyz[0], 0.04);
+    // Ambiguous targets are named.
+    match Design::new(
+        &src,
+        "elbow",
+        &[param("thickness=0.001:0.002")],
+        cycloidal(0.1),
+        &[Metric::PeakEndPointError],
+        EndPoint::Auto,
+    ) {
+        Err(StudyError::Target { reason, .. }) => {
+            assert!(
+                reason.contains("upper_arm") && reason.contains("forearm"),
+                "{reason}"
+            )
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Model-notes §5: at ζ_L = 0 the out-of-plane deflection is identically zero; it is odd in ζ_L (the
+/// roll mirrors p) so its peak is even; and the coupling is through sin ζ_L, so the peak at 2ζ over
+/// the peak at ζ is sin 2ζ / sin ζ to the size of the neglected θ̇²-terms. The in-plane error is even
+/// in ζ_L. The 15° value is close to the notes' illustration (max|p1| = 3.4e-5 m for this maneuver).
+#[test]
+fn roll_sweep_reproduces_the_out_of_plane_coupling() {
+    let d = Design::new(
+        &robot("paper_rig_roll0.urdf"),
+        "rig",
+        &[param("zeta_L=-0.26:0.26")],
+        cycloidal(2.0),
+        &[Metric::PeakOutOfPlane, Metric::PeakEndPointError],
+        EndPoint::Auto,
+    )
+    .unwrap();
+    let r = d
+        .sweep(&Sampling::Grid { per_axis: 5 }, &|_, _| {})
+        .unwrap();
+    assert_eq!(r.failures(), 0);
+    let v: Vec<[f64; 2]> = r
+        .samples
+        .iter()
+        .map(|s| {
+            let m = s.outcome.as_ref().unwrap();
+            [m[0], m[1]]
+        })
+        .collect();
+    assert!(v[2][0] <= 1e-12, "p at zeta_L = 0: {}", v[2][0]);
+    for k in 0..2 {
+        let (a, b) = (v[k], v[4 - k]);
+        assert!((a[0] - b[0]).abs() <= 1e-9 * a[0], "{a:?} {b:?}");
+        assert!((a[1] - b[1]).abs() <= 1e-9 * a[1], "{a:?} {b:?}");
+    }
+    let ratio = v[4][0] / v[3][0];
+    let expected = 0.26f64.sin() / 0.13f64.sin();
+    assert!(
+        (ratio / expected - 1.0).abs() < 1e-2,
+        "{ratio} vs {expected}"
+    );
+    assert!((v[4][0] - 3.4e-5).abs() < 0.1 * 3.4e-5, "{}", v[4][0]);
+    // The worst out-of-plane case is at the largest |ζ_L|.
+    let w = r.worst(0).unwrap();
+    assert_eq!(w.values[0].abs(), 0.26);
+}
+
+/// The residual vibration after a cycloidal move of duration T vanishes where f1·T is an integer ≥ 2 and
+/// peaks between (the spectrum of the one-cosine acceleration pulse; f1 ∝ thickness, 1.142 Hz at the
+/// nominal 2 mm, so f1·T = 2 and 3 at t = 3.501 and 5.252 mm). Over 3.6–5.2 mm the worst residual is
+/// therefore interior; a 7-point grid's worst case must be found again, within one coarse step, by a
+/// 25-point search over the whole interval.
+#[test]
+fn worst_case_is_found_again_by_a_finer_search() {
+    let mut m = cycloidal(2.0);
+    m.residual_from = Some(1.0);
+    let (lo, hi) = (0.0036, 0.0052);
+    let d = Design::new(
+        &robot("paper_rig_roll0.urdf"),
+        "rig",
+        &[param(&format!("thickness={lo}:{hi}"))],
+        m,
+        &[Metric::ResidualEndPointError, Metric::NaturalFrequency(1)],
+        EndPoint::Auto,
+    )
+    .unwrap();
+    let coarse = d
+        .sweep(&Sampling::Grid { per_axis: 7 }, &|_, _| {})
+        .unwrap();
+    let fine = d
+        .sweep(&Sampling::Grid { per_axis: 25 }, &|_, _| {})
+        .unwrap();
+    let (wc, wf) = (coarse.worst(0).unwrap(), fine.worst(0).unwrap());
+    let step = (hi - lo) / 6.0;
+    assert!(
+        (wc.values[0] - wf.values[0]).abs() <= step,
+        "coarse worst at {} m, fine worst at {} m",
+        wc.values[0],
+        wf.values[0]
+    );
+    let vc = wc.outcome.as_ref().unwrap()[0];
+    let vf = wf.outcome.as_ref().unwrap()[0];
+    assert!(
+        vf >= vc,
+        "the finer grid contains the coarse points: {vf} < {vc}"
+    );
+    assert!(
+        wf.values[0] > lo + step && wf.values[0] < hi - step,
+        "{}",
+        wf.values[0]
+    );
+    // f1 ∝ thickness (EI ∝ t³, ρA ∝ t), and the clamped-free 1.142 Hz at 2 mm (model-notes §5).
+    for s in &fine.samples {
+        let (t, f1) = (s.values[0], s.outcome.as_ref().unwrap()[1]);
+        assert!((f1 * 0.002 / t - 1.142391).abs() < 1e-5, "{t} {f1}");
+    }
+    // Near the zeros f1·T = 2 and 3 the residual is a small fraction of the interior peak.
+    for t in [0.002 * 2.0 / 1.142391, 0.002 * 3.0 / 1.142391] {
+        let r = d.evaluate(&[t]).unwrap()[0];
+        assert!(r < 0.2 * vf, "residual {r} at {t} m vs peak {vf}");
+    }
+}
+
+/// Dimension selection returns a feasible section, and one 1 % thinner is not feasible.
+#[test]
+fn smallest_section_is_feasible_and_tight() {
+    let src = robot("paper_rig_roll0.urdf");
+    let required = 0.05;
+    let r = smallest_section(
+        &src,
+        "rig",
+        None,
+        SectionScale::Thickness,
+        (0.5, 4.0),
+        required,
+        Metric::PeakEndPointError,
+        cycloidal(1.5),
+        EndPoint::Auto,
+        1e-3,
+    )
+    .unwrap();
+    assert!(r.monotone);
+    assert!(r.value <= required, "{}", r.value);
+    assert_eq!(r.section[1], 0.04);
+    assert!((r.section[0] - 0.002 * r.scale).abs() < 1e-15);
+    let d = Design::new(
+        &src,
+        "rig",
+        &[param("thickness=0.001:0.01")],
+        cycloidal(1.5),
+        &[Metric::PeakEndPointError],
+        EndPoint::Auto,
+    )
+    .unwrap();
+    let thinner = d.evaluate(&[r.section[0] * 0.99]).unwrap()[0];
+    assert!(thinner > required, "{thinner}");
+    // A requirement no section in the bounds meets is an error, not a guess.
+    let e = smallest_section(
+        &src,
+        "rig",
+        None,
+        SectionScale::Thickness,
+        (0.5, 1.0),
+        1e-6,
+        Metric::PeakEndPointError,
+        cycloidal(1.5),
+        EndPoint::Auto,
+        1e-3,
+    );
+    assert!(matches!(e, Err(StudyError::Infeasible { .. })), "{e:?}");
+}
+
+/// A sample whose file does not load (a beam shorter than its strain-gauge stations) is reported with
+/// the loader's error naming the sample; the other samples still run.
+#[test]
+fn failing_samples_are_kept_with_their_error() {
+    let d = Design::new(
+        &robot("paper_rig_roll0.urdf"),
+        "rig",
+        &[param("length=0.5:1.2")],
+        cycloidal(0.3),
+        &[Metric::PeakEndPointError],
+        EndPoint::Auto,
+    )
+    .unwrap();
+    let r = d
+        .sweep(&Sampling::Grid { per_axis: 2 }, &|_, _| {})
+        .unwrap();
+    assert_eq!(r.failures(), 1);
+    let e = r.samples[0].outcome.as_ref().unwrap_err();
+    assert!(e.contains("length = 5e-1") && e.contains("station"), "{e}");
+    assert!(r.samples[1].outcome.is_ok());
+    let csv = r.to_csv();
+    assert_eq!(csv.lines().count(), 3);
+    let json = r.to_json();
+    assert_eq!(json["samples"].as_array().unwrap().len(), 2);
+    assert!(json["samples"][0]["error"].is_string());
+}
+
+#[test]
+fn set_up_errors_name_the_place() {
+    let src = robot("paper_rig_roll0.urdf");
+    let mut m = cycloidal(1.0);
+    m.drives[0].0 = "motr".into();
+    match Design::new(
+        &src,
+        "rig",
+        &[],
+        m,
+        &[Metric::PeakEndPointError],
+        EndPoint::Auto,
+    ) {
+        Err(StudyError::Maneuver { source }) => {
+            assert!(source.to_string().contains("motor"), "{source}")
+        }
+        other => panic!("{other:?}"),
+    }
+    match Design::new(
+        &src,
+        "rig",
+        &[param("zeta_L@clmp=0:0.1")],
+        cycloidal(1.0),
+        &[Metric::PeakEndPointError],
+        EndPoint::Auto,
+    ) {
+        Err(StudyError::Target { reason, .. }) => assert!(reason.contains("clamp"), "{reason}"),
+        other => panic!("{other:?}"),
+    }
+    match Design::new(
+        &src,
+        "rig",
+        &[param("zeta_L=0:0.1"), param("zeta_L@clamp=0:0.2")],
+        cycloidal(1.0),
+        &[Metric::PeakEndPointError],
+        EndPoint::Auto,
+    ) {
+        Ok(d) => assert!(matches!(
+            d.source_with(&[0.0, 0.1]),
+            Err(StudyError::Conflict { .. })
+        )),
+        Err(e) => panic!("{e}"),
+    }
+    assert!(matches!(
+        Design::new(
+            &src,
+            "rig",
+            &[],
+            cycloidal(1.0),
+            &[Metric::PeakEndPointError],
+            EndPoint::Tip("hub".into())
+        ),
+        Err(StudyError::Target { .. })
+    ));
+    assert!(matches!(
+        Metric::parse("peak_eror"),
+        Err(StudyError::UnknownMetric { .. })
+    ));
+    assert_eq!(Metric::parse("f2").unwrap(), Metric::NaturalFrequency(2));
+    assert_eq!(
+        Metric::parse("settling_time:0.002").unwrap(),
+        Metric::SettlingTime { band: 0.002 }
+    );
+}
