@@ -37,7 +37,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &metrics,
         EndPoint::Auto,
     )?;
-    let result = design.sweep(&Sampling::LatinHypercube { samples: 24, seed: 1 }, &|_, _| {})?;
+    let result = design.sweep(
+        &Sampling::LatinHypercube {
+            samples: 24,
+            seed: 1,
+        },
+        &|_, _| {},
+    )?;
     for (m, metric) in metrics.iter().enumerate() {
         if let Some(w) = result.worst(m) {
             let v = w.outcome.as_ref().map(|v| v[m]).unwrap_or(f64::NAN);

@@ -20,6 +20,39 @@ mod cli;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// No progress bars and no "wrote FILE" notes (results and errors still print).
+    #[arg(long, short, global = true)]
+    quiet: bool,
+}
+
+/// `--quiet`, set once from the command line.
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// `true` under `--quiet`.
+fn quiet() -> bool {
+    QUIET.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// Prints a "wrote FILE" note unless `--quiet`.
+fn note(text: &str) {
+    if !quiet() {
+        emit(text);
+    }
+}
+
+/// A progress bar on stderr when it is a terminal and not `--quiet`; `None` otherwise. `unit` names
+/// what is counted (the template shows position/length).
+fn progress_bar(template: &str) -> Option<indicatif::ProgressBar> {
+    if quiet() || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(template)
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    Some(bar)
 }
 
 /// Gravity along −z of the robot's root frame (9.81 m/s²), or none.
@@ -268,6 +301,7 @@ fn run() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
     let result = match cli.command {
         Command::Check { robot } => check(&robot),
         Command::Sweep(a) => cli::sweep::sweep(&a),
@@ -507,24 +541,24 @@ fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
     };
     options.q0 = values("q0", &a.q0, names)?;
     options.qd0 = values("qd0", &a.qd0, names)?;
-    // Progress on a terminal only.
-    if std::io::stderr().is_terminal() {
-        sim.on_progress(|f| {
-            eprint!("\rsimulating: {:5.1} %", 100.0 * f);
-            if f >= 1.0 {
-                eprintln!();
-            }
-            let _ = std::io::stderr().flush();
-        });
+    // Progress on a terminal only, in per mille of the simulated time.
+    let bar = progress_bar("simulating [{bar:40}] {percent:>3} % of t_end, {elapsed} (eta {eta})");
+    if let Some(b) = bar.clone() {
+        b.set_length(1000);
+        sim.on_progress(move |f| b.set_position((f * 1000.0).round() as u64));
     }
     let started = std::time::Instant::now();
-    let run = sim.run(&options).map_err(simulation_failure)?;
+    let run = sim.run(&options).map_err(simulation_failure);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let run = run?;
     let elapsed = started.elapsed().as_secs_f64();
     drop(sim);
     emit(&summary(&run, elapsed));
     if let Some(path) = &a.out {
         run.write_csv(path).map_err(|e| failed(e.to_string()))?;
-        emit(&format!(
+        note(&format!(
             "wrote {} ({} rows, {} columns)\n",
             path.display(),
             run.len(),
@@ -563,7 +597,7 @@ fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
         );
         flexrobot::plot::plot_time_series(path, &title, &series, &run.times, label)
             .map_err(|e| failed(format!("--plot: {e}")))?;
-        emit(&format!("wrote {}\n", path.display()));
+        note(&format!("wrote {}\n", path.display()));
     }
     Ok(())
 }

@@ -1,12 +1,11 @@
 //! `flexrobot sweep` (tolerance and worst-case studies) and `flexrobot size` (dimension selection).
 
-use crate::{Failure, bad, emit, failed};
+use crate::{Failure, bad, emit, failed, note, progress_bar};
 use chain::Profile;
 use flexrobot::study::{
     Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, Sampling, SectionScale,
     StudyError, SweepResult, smallest_section,
 };
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 pub const SWEEP_EXAMPLES: &str = "\
@@ -157,9 +156,6 @@ pub struct SweepArgs {
     /// Plot the first metric against each parameter (.png or .svg).
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
-    /// No progress bar.
-    #[arg(long, short)]
-    quiet: bool,
 }
 
 fn study_failure(e: StudyError) -> Failure {
@@ -186,22 +182,6 @@ fn check_plot_path(p: &Option<PathBuf>) -> Result<(), Failure> {
 
 fn read(path: &Path) -> Result<String, Failure> {
     std::fs::read_to_string(path).map_err(|e| bad(format!("{}: {e}", path.display())))
-}
-
-fn progress_bar(total_hint: &str, quiet: bool) -> Option<indicatif::ProgressBar> {
-    if quiet || !std::io::stderr().is_terminal() {
-        return None;
-    }
-    let bar = indicatif::ProgressBar::new(0);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{prefix} [{bar:40}] {pos}/{len} samples, {elapsed} (eta {eta})",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    bar.set_prefix(total_hint.to_string());
-    Some(bar)
 }
 
 pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
@@ -238,7 +218,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
         a.maneuver.end_point()?,
     )
     .map_err(study_failure)?;
-    let bar = progress_bar("sweep", a.quiet);
+    let bar = progress_bar("sweep [{bar:40}] {pos}/{len} samples, {elapsed} (eta {eta})");
     let report = |done: usize, total: usize| {
         if let Some(b) = &bar {
             b.set_length(total as u64);
@@ -263,17 +243,17 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
     }
     if let Some(path) = &a.out {
         write_whole(path, result.to_csv().as_bytes())?;
-        emit(&format!("wrote {}\n", path.display()));
+        note(&format!("wrote {}\n", path.display()));
     }
     if let Some(path) = &a.json {
         let text = serde_json::to_string_pretty(&result.to_json())
             .map_err(|e| failed(format!("--json: {e}")))?;
         write_whole(path, text.as_bytes())?;
-        emit(&format!("wrote {}\n", path.display()));
+        note(&format!("wrote {}\n", path.display()));
     }
     if let Some(path) = &a.plot {
         plot(path, &result, &design)?;
-        emit(&format!("wrote {}\n", path.display()));
+        note(&format!("wrote {}\n", path.display()));
     }
     Ok(())
 }
@@ -481,7 +461,7 @@ pub fn size(a: &SizeArgs) -> Result<(), Failure> {
         });
         let text = serde_json::to_string_pretty(&v).map_err(|e| failed(e.to_string()))?;
         write_whole(path, text.as_bytes())?;
-        emit(&format!("wrote {}\n", path.display()));
+        note(&format!("wrote {}\n", path.display()));
     }
     Ok(())
 }
