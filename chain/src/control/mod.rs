@@ -12,6 +12,7 @@
 //! | [`lqr`], [`dlqr`] | the state feedback u = −Kx minimising the quadratic cost |
 //! | [`dkalman`] | the steady-state Kalman filter of x_{k+1} = Ax_k + Bu_k + w_k, y_k = Cx_k + Du_k + v_k |
 //! | [`expm`], [`zoh`] | e^A, and the zero-order-hold discretisation (Φ, Γ) of (A, B) |
+//! | [`lqg_servo`] | a discrete LQG servo with integral action ([`DiscreteController`]: `step(r, y) -> u`) |
 //!
 //! The Riccati solvers use the structure-preserving doubling algorithm (SDA; Chu, Fan, Lin, Wang 2004 for
 //! the discrete equation, Chu, Fan, Lin 2005 for the continuous one after a Cayley transform), then refine
@@ -38,11 +39,13 @@
 
 mod discretize;
 mod kalman;
+mod lqg;
 mod lqr;
 mod riccati;
 
 pub use discretize::{expm, zoh};
 pub use kalman::{KalmanFilter, dkalman, dkalman_with};
+pub use lqg::{DiscreteController, LqgError, LqgWeights, lqg_servo, lqg_servo_with};
 pub use lqr::{Lqr, dlqr, dlqr_with, lqr, lqr_with};
 pub use riccati::{
     RiccatiOptions, RiccatiSolution, solve_care, solve_care_with, solve_dare, solve_dare_with,
