@@ -180,8 +180,8 @@ pub struct DiscreteController {
 /// };
 /// let mut ctl = lqg_servo(&phi, &gamma, &dmatrix![1.0, 0.0], &dmatrix![1.0], ts, &weights).unwrap();
 /// let mut x = nalgebra::dvector![0.0, 0.0];
-/// for _ in 0..2000 {
-///     let u = ctl.step(&[1.0], &[x[0]]).unwrap()[0];
+/// for _ in 0..3000 {
+///     let u = ctl.step(&[1.0], &[x[0]]).unwrap()[0] + 0.5; // a constant input disturbance
 ///     x = &phi * &x + &gamma * u;
 /// }
 /// assert!((x[0] - 1.0).abs() < 1e-9); // integral action: no steady-state error
@@ -361,14 +361,14 @@ impl DiscreteController {
             for i in 0..n {
                 v -= self.k_x[(a, i)] * self.dx[i];
             }
-            for j in 0..ni {
-                v += self.n_u[(a, j)] * r[j] - self.k_i[(a, j)] * self.x_i[j];
+            for (j, rj) in r.iter().enumerate() {
+                v += self.n_u[(a, j)] * rj - self.k_i[(a, j)] * self.x_i[j];
             }
             self.u[a] = v;
         }
         // Innovation y − C x̂.
-        for k in 0..p {
-            let mut v = y[k];
+        for (k, yk) in y.iter().enumerate() {
+            let mut v = *yk;
             for i in 0..n {
                 v -= self.c[(k, i)] * self.x_hat[i];
             }
@@ -391,12 +391,12 @@ impl DiscreteController {
         }
         std::mem::swap(&mut self.x_hat, &mut self.next);
         // x_I ← x_I + T_s (r − H y).
-        for j in 0..ni {
+        for (j, rj) in r.iter().enumerate() {
             let mut z = 0.0;
-            for k in 0..p {
-                z += self.h[(j, k)] * y[k];
+            for (k, yk) in y.iter().enumerate() {
+                z += self.h[(j, k)] * yk;
             }
-            self.x_i[j] += self.sample_time * (r[j] - z);
+            self.x_i[j] += self.sample_time * (rj - z);
         }
         Ok(self.u.as_slice())
     }
