@@ -9,6 +9,7 @@
 #![warn(missing_docs)]
 
 pub mod info;
+pub mod paper;
 pub mod plot;
 
 pub use chain;

@@ -12,6 +12,10 @@ use std::io::{IsTerminal, Write as _};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod cli {
+    pub mod paper;
+}
+
 /// Model, simulate and linearize robots with flexible links.
 #[derive(Parser, Debug)]
 #[command(name = "flexrobot", version, about, long_about = None)]
@@ -184,6 +188,22 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Reproduce the paper's Experiments 1 and 2 (LQG with an integral state, 0.3 rad step, ζ_L = 0 and
+    /// 15°): print the report, write CSV files and figures like the paper's Figs. 4-7 into DIR.
+    #[command(after_long_help = cli::paper::PAPER_HELP)]
+    Paper {
+        /// The output directory (created if absent).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Simulated time (s).
+        #[arg(
+            long,
+            value_name = "T",
+            default_value_t = 4.0,
+            allow_negative_numbers = true
+        )]
+        t_end: f64,
+    },
 }
 
 fn main() -> ExitCode {
@@ -306,6 +326,7 @@ fn run() -> ExitCode {
             gravity,
             json,
         } => dynamics(&robot, &q, &qd, &qdd, &tau, gravity, json),
+        Command::Paper { out, t_end } => cli::paper::paper(&out, t_end),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

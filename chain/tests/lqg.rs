@@ -15,7 +15,9 @@
 //! * the Riccati residuals, recomputed here from X and P independently of the solver;
 //! * `step` allocates nothing (a thread-local counting allocator).
 
-use chain::control::{DiscreteController, LqgError, LqgWeights, lqg_servo, zoh};
+use chain::control::{
+    DiscreteController, LqgError, LqgWeights, SampledPlant, ServoReference, lqg_servo, zoh,
+};
 use nalgebra::{Complex, DMatrix, DVector, dmatrix};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -61,6 +63,7 @@ unsafe impl GlobalAlloc for CountingAllocator {
 static GLOBAL: CountingAllocator = CountingAllocator;
 
 const TS: f64 = 0.01;
+const EQ: ServoReference = ServoReference::Equilibrium;
 
 /// The two-inertia plant (A, B), continuous: J₁ = 0.1, J₂ = 0.05 kg·m², k = 20 N·m/rad,
 /// c = 0.01 N·m·s/rad (flexible mode near 3.9 Hz, ζ ≈ 0.1 %).
@@ -95,11 +98,26 @@ fn weights() -> LqgWeights {
     }
 }
 
-fn design() -> (DMatrix<f64>, DMatrix<f64>, DiscreteController) {
+fn design_with(reference: ServoReference) -> (DMatrix<f64>, DMatrix<f64>, DiscreteController) {
     let (a, b) = two_inertia();
     let (phi, gamma) = zoh(&a, &b, TS).unwrap();
-    let ctl = lqg_servo(&phi, &gamma, &measurements(), &integrated(), TS, &weights()).unwrap();
+    let ctl = lqg_servo(
+        SampledPlant {
+            phi: &phi,
+            gamma: &gamma,
+            c: &measurements(),
+            sample_time: TS,
+        },
+        &integrated(),
+        &weights(),
+        reference,
+    )
+    .unwrap();
     (phi, gamma, ctl)
+}
+
+fn design() -> (DMatrix<f64>, DMatrix<f64>, DiscreteController) {
+    design_with(ServoReference::Equilibrium)
 }
 
 /// The loop matrix in the state [x; x_I; x̂] (plant, integrators, predictor), assembled from the gains:
@@ -236,7 +254,13 @@ fn run_loop(ctl: &mut DiscreteController, r: f64, d: f64, samples: usize) -> DVe
 
 #[test]
 fn a_step_settles_with_zero_steady_state_error() {
-    let (_, _, mut ctl) = design();
+    for reference in [ServoReference::Equilibrium, ServoReference::IntegratorOnly] {
+        step_settles(reference);
+    }
+}
+
+fn step_settles(reference: ServoReference) {
+    let (_, _, mut ctl) = design_with(reference);
     // Without disturbance, the reference feed-forward already holds the load at r; with a disturbance the
     // integrator alone removes the offset. Slowest loop eigenvalue |z| sets the horizon.
     let rho = ctl
@@ -257,6 +281,13 @@ fn a_step_settles_with_zero_steady_state_error() {
     }
     // Without the integrator's action the disturbance would leave an offset: the estimate is biased.
     assert!((ctl.estimate()[1] - 0.3).abs() > 1e-6);
+    // The equilibrium reference: N_x r is the plant at rest at θ₁ = θ₂ = r, N_u = 0 (no static input).
+    let (nx, nu) = ctl.reference_gains();
+    if reference == ServoReference::Equilibrium {
+        assert!((nx - dmatrix![1.0; 1.0; 0.0; 0.0]).norm() <= 1e-12 && nu.norm() <= 1e-12);
+    } else {
+        assert!(nx.norm() == 0.0 && nu.norm() == 0.0);
+    }
 }
 
 #[test]
@@ -303,10 +334,32 @@ fn errors_name_the_matrix() {
         LqgError::DimensionMismatch { what, .. } => what,
         other => panic!("not a dimension error: {other}"),
     };
-    let err = lqg_servo(&phi, &dmatrix![1.0; 0.0], &c, &h, TS, &w).unwrap_err();
+    let err = lqg_servo(
+        SampledPlant {
+            phi: &phi,
+            gamma: &dmatrix![1.0; 0.0],
+            c: &c,
+            sample_time: TS,
+        },
+        &h,
+        &w,
+        EQ,
+    )
+    .unwrap_err();
     assert_eq!(dim(err), "Γ");
     assert_eq!(
-        dim(lqg_servo(&phi, &gamma, &c, &dmatrix![1.0, 0.0, 0.0], TS, &w).unwrap_err()),
+        dim(lqg_servo(
+            SampledPlant {
+                phi: &phi,
+                gamma: &gamma,
+                c: &c,
+                sample_time: TS
+            },
+            &dmatrix![1.0, 0.0, 0.0],
+            &w,
+            EQ
+        )
+        .unwrap_err()),
         "H"
     );
     let bad_q = LqgWeights {
@@ -314,7 +367,18 @@ fn errors_name_the_matrix() {
         ..w.clone()
     };
     assert_eq!(
-        dim(lqg_servo(&phi, &gamma, &c, &h, TS, &bad_q).unwrap_err()),
+        dim(lqg_servo(
+            SampledPlant {
+                phi: &phi,
+                gamma: &gamma,
+                c: &c,
+                sample_time: TS
+            },
+            &h,
+            &bad_q,
+            EQ
+        )
+        .unwrap_err()),
         "Q"
     );
     let bad_rn = LqgWeights {
@@ -322,44 +386,100 @@ fn errors_name_the_matrix() {
         ..w.clone()
     };
     assert_eq!(
-        dim(lqg_servo(&phi, &gamma, &c, &h, TS, &bad_rn).unwrap_err()),
+        dim(lqg_servo(
+            SampledPlant {
+                phi: &phi,
+                gamma: &gamma,
+                c: &c,
+                sample_time: TS
+            },
+            &h,
+            &bad_rn,
+            EQ
+        )
+        .unwrap_err()),
         "Rn"
     );
     assert!(matches!(
-        lqg_servo(&phi, &gamma, &c, &h, 0.0, &w),
+        lqg_servo(
+            SampledPlant {
+                phi: &phi,
+                gamma: &gamma,
+                c: &c,
+                sample_time: 0.0
+            },
+            &h,
+            &w,
+            EQ
+        ),
         Err(LqgError::SampleTime(_))
     ));
     let mut nan = phi.clone();
     nan[(0, 0)] = f64::NAN;
     assert!(matches!(
-        lqg_servo(&nan, &gamma, &c, &h, TS, &w),
+        lqg_servo(
+            SampledPlant {
+                phi: &nan,
+                gamma: &gamma,
+                c: &c,
+                sample_time: TS
+            },
+            &h,
+            &w,
+            EQ
+        ),
         Err(LqgError::NonFinite { what: "Φ" })
     ));
     // No input: the rigid mode and the integrator (z = 1) are unreachable.
-    let e = lqg_servo(&phi, &DMatrix::zeros(4, 1), &c, &h, TS, &w).unwrap_err();
+    let e = lqg_servo(
+        SampledPlant {
+            phi: &phi,
+            gamma: &DMatrix::zeros(4, 1),
+            c: &c,
+            sample_time: TS,
+        },
+        &h,
+        &w,
+        EQ,
+    )
+    .unwrap_err();
     assert!(
         matches!(e, LqgError::NotStabilizable { eigenvalue } if (eigenvalue.re - 1.0).abs() < 1e-6)
     );
     assert!(e.to_string().contains("(Φ_a, Γ_a)"));
     // The deflection integrated: ∫(θ₁ − θ₂) = (J₂θ̇₂ − c(θ₁ − θ₂))/k + const is fixed by the other
     // states (the deflection's transfer function has a zero at z = 1), so the integrator is unreachable.
-    let e = lqg_servo(&phi, &gamma, &c, &dmatrix![0.0, 1.0], TS, &w).unwrap_err();
+    let e = lqg_servo(
+        SampledPlant {
+            phi: &phi,
+            gamma: &gamma,
+            c: &c,
+            sample_time: TS,
+        },
+        &dmatrix![0.0, 1.0],
+        &w,
+        EQ,
+    )
+    .unwrap_err();
     assert!(
         matches!(e, LqgError::NotStabilizable { eigenvalue } if (eigenvalue.re - 1.0).abs() < 1e-6)
     );
     // An unstable mode (z = 1.1) the measurement does not see: x₁⁺ = x₁ + u measured, x₂⁺ = 1.1x₂ + u not.
     let e = lqg_servo(
-        &dmatrix![1.0, 0.0; 0.0, 1.1],
-        &dmatrix![1.0; 1.0],
-        &dmatrix![1.0, 0.0],
+        SampledPlant {
+            phi: &dmatrix![1.0, 0.0; 0.0, 1.1],
+            gamma: &dmatrix![1.0; 1.0],
+            c: &dmatrix![1.0, 0.0],
+            sample_time: TS,
+        },
         &dmatrix![1.0],
-        TS,
         &LqgWeights {
             q: DMatrix::identity(3, 3),
             r: dmatrix![1.0],
             qn: DMatrix::identity(2, 2),
             rn: dmatrix![1.0],
         },
+        EQ,
     )
     .unwrap_err();
     assert!(
@@ -367,6 +487,29 @@ fn errors_name_the_matrix() {
         "{e}"
     );
     assert!(e.to_string().contains("(C, Φ)"));
+    // Two integrated outputs, one input: no equilibrium reference (checked before the Riccati solves).
+    let two = LqgWeights {
+        q: DMatrix::identity(6, 6),
+        ..w.clone()
+    };
+    let h2 = dmatrix![1.0, 0.0; 1.0, -1.0];
+    assert!(matches!(
+        lqg_servo(
+            SampledPlant {
+                phi: &phi,
+                gamma: &gamma,
+                c: &c,
+                sample_time: TS
+            },
+            &h2,
+            &two,
+            EQ
+        ),
+        Err(LqgError::NoEquilibrium {
+            inputs: 1,
+            integrated: 2
+        })
+    ));
     // Wrong run-time input.
     let (_, _, mut ctl) = design();
     assert_eq!(dim(ctl.step(&[0.3], &[0.0]).unwrap_err()), "y");

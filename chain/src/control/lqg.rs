@@ -27,16 +27,17 @@
 //! noise covariance Qn and measurement-noise covariance Rn, in the one-step-predictor form
 //! x̂[k+1] = Φ x̂[k] + Γ u[k] + L (y[k] − C x̂[k]) (x̂[k] = x̂[k|k−1]: the estimate before y[k] arrives).
 //!
-//! **Reference input.** The equilibrium (x*, u*) of the plant at which C_e x* = r solves
-//! [[Φ − I, Γ], [C_e, 0]] [N_x; N_u] = [0; I] (square when m = n_I); the control law is
+//! **Reference input** ([`ServoReference`]). The equilibrium (x*, u*) of the plant at which C_e x* = r
+//! solves [[Φ − I, Γ], [C_e, 0]] [N_x; N_u] = [0; I] (square when m = n_I); the control law is
 //!
 //! ```text
 //! u[k] = −K_x (x̂[k] − N_x r[k]) − K_I x_I[k] + N_u r[k]
 //! ```
 //!
-//! so a reference step moves the set point at once instead of waiting for the integrator (Franklin,
-//! Powell & Workman, *Digital Control of Dynamic Systems*, 3rd ed., §8.4). The reference enters from
-//! outside the loop, so it changes no eigenvalue.
+//! with (N_x, N_u) from that equilibrium ([`ServoReference::Equilibrium`]: a step moves the set point at
+//! once; Franklin, Powell & Workman, *Digital Control of Dynamic Systems*, 3rd ed., §8.4) or zero
+//! ([`ServoReference::IntegratorOnly`]: r enters only through the integrators). The reference enters
+//! from outside the loop, so it changes no eigenvalue.
 //!
 //! **Separation principle.** With e = x − x̂, the loop (plant, integrator, estimator) has the state
 //! [x_a; e] and the block-triangular matrix [[Φ_a − Γ_a K_a, Γ K_x ⊕ 0], [0, Φ − LC]], so its
@@ -110,6 +111,35 @@ pub enum LqgError {
     },
 }
 
+/// A sampled plant x[k+1] = Φx[k] + Γu[k], y[k] = Cx[k] (n states, m inputs, p measurements), for
+/// instance from [`crate::control::zoh`] at `sample_time`.
+#[derive(Debug, Clone, Copy)]
+pub struct SampledPlant<'a> {
+    /// Φ, n × n.
+    pub phi: &'a DMatrix<f64>,
+    /// Γ, n × m.
+    pub gamma: &'a DMatrix<f64>,
+    /// C, p × n.
+    pub c: &'a DMatrix<f64>,
+    /// T_s (s), the sample time Φ and Γ were computed with.
+    pub sample_time: f64,
+}
+
+/// How the reference r enters the control law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ServoReference {
+    /// Only through the integrators: u = −K_x x̂ − K_I x_I, x_I⁺ = x_I + T_s(r − Hy). The classical
+    /// integral servo: the loop's response to r has no zero from a feed-forward, and at the new
+    /// equilibrium x_I = −K_I⁺K_x N_x r, so the error's integral over a step response is not forced to
+    /// vanish (no overshoot is needed to unwind the integrator).
+    IntegratorOnly,
+    /// Also through the plant equilibrium: u = −K_x(x̂ − N_x r) − K_I x_I + N_u r (m = n_I). A step moves
+    /// the set point at once; the integrator ends where it started, so ∫(r − Hy) dt = 0 over a step
+    /// response: the rise is fast but must be paid back by an overshoot of equal area.
+    Equilibrium,
+}
+
 /// The weights and covariances of an LQG servo design, with shapes in terms of n (states), m (inputs),
 /// p (measurements) and n_I (integrated outputs).
 #[derive(Debug, Clone, PartialEq)]
@@ -154,19 +184,20 @@ pub struct DiscreteController {
 /// Designs the LQG servo of the sampled plant (Φ, Γ, C) with integrators on the measured outputs H y
 /// (module documentation), with the default Riccati options.
 ///
-/// * `phi`: Φ, n × n; `gamma`: Γ, n × m; `c`: C, p × n; `h`: H, n_I × p;
-/// * `sample_time`: T_s (s), the sample time Φ and Γ were computed with;
-/// * `weights`: Q, R, Qn, Rn.
+/// * `plant`: Φ, Γ, C and T_s;
+/// * `h`: H, n_I × p;
+/// * `weights`: Q, R, Qn, Rn;
+/// * `reference`: how r enters the control law.
 ///
 /// # Errors
 /// [`LqgError::DimensionMismatch`] or [`LqgError::NonFinite`] naming the argument,
 /// [`LqgError::SampleTime`], [`LqgError::NotStabilizable`] (of (Φ_a, Γ_a)),
 /// [`LqgError::NotDetectable`] (of (C, Φ)), [`LqgError::Regulator`] or [`LqgError::Estimator`] for
 /// other Riccati failures (not symmetric, not positive definite, no stabilizing solution),
-/// [`LqgError::NoEquilibrium`].
+/// [`LqgError::NoEquilibrium`] (with [`ServoReference::Equilibrium`] only).
 ///
 /// ```
-/// use chain::control::{LqgWeights, lqg_servo, zoh};
+/// use chain::control::{LqgWeights, SampledPlant, ServoReference, lqg_servo, zoh};
 /// use nalgebra::{DMatrix, dmatrix};
 ///
 /// // A double integrator x'' = u, position measured and integrated, sampled at 10 ms.
@@ -178,7 +209,11 @@ pub struct DiscreteController {
 ///     qn: dmatrix![1e-8, 0.0; 0.0, 1e-6],
 ///     rn: dmatrix![1e-6],
 /// };
-/// let mut ctl = lqg_servo(&phi, &gamma, &dmatrix![1.0, 0.0], &dmatrix![1.0], ts, &weights).unwrap();
+/// let h = dmatrix![1.0]; // integrate the measured position
+/// let reference = ServoReference::Equilibrium;
+/// let c = dmatrix![1.0, 0.0];
+/// let plant = SampledPlant { phi: &phi, gamma: &gamma, c: &c, sample_time: ts };
+/// let mut ctl = lqg_servo(plant, &h, &weights, reference).unwrap();
 /// let mut x = nalgebra::dvector![0.0, 0.0];
 /// for _ in 0..3000 {
 ///     let u = ctl.step(&[1.0], &[x[0]]).unwrap()[0] + 0.5; // a constant input disturbance
@@ -187,22 +222,12 @@ pub struct DiscreteController {
 /// assert!((x[0] - 1.0).abs() < 1e-9); // integral action: no steady-state error
 /// ```
 pub fn lqg_servo(
-    phi: &DMatrix<f64>,
-    gamma: &DMatrix<f64>,
-    c: &DMatrix<f64>,
+    plant: SampledPlant<'_>,
     h: &DMatrix<f64>,
-    sample_time: f64,
     weights: &LqgWeights,
+    reference: ServoReference,
 ) -> Result<DiscreteController, LqgError> {
-    lqg_servo_with(
-        phi,
-        gamma,
-        c,
-        h,
-        sample_time,
-        weights,
-        &RiccatiOptions::default(),
-    )
+    lqg_servo_with(plant, h, weights, reference, &RiccatiOptions::default())
 }
 
 /// Maps a shape or finiteness failure of [`check_matrix`] to the LQG error.
@@ -223,14 +248,18 @@ fn checked(what: &'static str, m: &DMatrix<f64>, expected: (usize, usize)) -> Re
 
 /// [`lqg_servo`] with explicit Riccati options (for both equations).
 pub fn lqg_servo_with(
-    phi: &DMatrix<f64>,
-    gamma: &DMatrix<f64>,
-    c: &DMatrix<f64>,
+    plant: SampledPlant<'_>,
     h: &DMatrix<f64>,
-    sample_time: f64,
     weights: &LqgWeights,
+    reference: ServoReference,
     options: &RiccatiOptions,
 ) -> Result<DiscreteController, LqgError> {
+    let SampledPlant {
+        phi,
+        gamma,
+        c,
+        sample_time,
+    } = plant;
     let n = phi.nrows();
     let m = gamma.ncols();
     let p = c.nrows();
@@ -245,6 +274,12 @@ pub fn lqg_servo_with(
     checked("Rn", &weights.rn, (p, p))?;
     if !(sample_time.is_finite() && sample_time > 0.0) {
         return Err(LqgError::SampleTime(sample_time));
+    }
+    if reference == ServoReference::Equilibrium && m != ni {
+        return Err(LqgError::NoEquilibrium {
+            inputs: m,
+            integrated: ni,
+        });
     }
     let c_e = h * c;
     let (phi_a, gamma_a) = augmented_plant(phi, gamma, &c_e, sample_time);
@@ -261,29 +296,10 @@ pub fn lqg_servo_with(
             ControlError::NotDetectable { eigenvalue } => LqgError::NotDetectable { eigenvalue },
             other => LqgError::Estimator(other),
         })?;
-    // The reference equilibrium [[Φ − I, Γ], [C_e, 0]] [N_x; N_u] = [0; I].
-    if m != ni {
-        return Err(LqgError::NoEquilibrium {
-            inputs: m,
-            integrated: ni,
-        });
-    }
-    let mut e = DMatrix::<f64>::zeros(n + ni, n + m);
-    e.view_mut((0, 0), (n, n))
-        .copy_from(&(phi - DMatrix::identity(n, n)));
-    e.view_mut((0, n), (n, m)).copy_from(gamma);
-    e.view_mut((n, 0), (ni, n)).copy_from(&c_e);
-    let mut rhs = DMatrix::<f64>::zeros(n + ni, ni);
-    rhs.view_mut((n, 0), (ni, ni))
-        .copy_from(&DMatrix::identity(ni, ni));
-    let lu = e.lu();
-    let solution = lu
-        .solve(&rhs)
-        .filter(|s| s.iter().all(|v| v.is_finite()))
-        .ok_or(LqgError::NoEquilibrium {
-            inputs: m,
-            integrated: ni,
-        })?;
+    let (n_x, n_u) = match reference {
+        ServoReference::IntegratorOnly => (DMatrix::zeros(n, ni), DMatrix::zeros(m, ni)),
+        ServoReference::Equilibrium => reference_equilibrium(phi, gamma, &c_e)?,
+    };
     let k_x = regulator.k.columns(0, n).clone_owned();
     let k_i = regulator.k.columns(n, ni).clone_owned();
     Ok(DiscreteController {
@@ -294,8 +310,8 @@ pub fn lqg_servo_with(
         h: h.clone(),
         k_x,
         k_i,
-        n_x: solution.rows(0, n).clone_owned(),
-        n_u: solution.rows(n, m).clone_owned(),
+        n_x,
+        n_u,
         regulator,
         filter,
         x_hat: DVector::zeros(n),
@@ -305,6 +321,39 @@ pub fn lqg_servo_with(
         next: DVector::zeros(n),
         u: DVector::zeros(m),
     })
+}
+
+/// (N_x, N_u) from [[Φ − I, Γ], [C_e, 0]] [N_x; N_u] = [0; I].
+fn reference_equilibrium(
+    phi: &DMatrix<f64>,
+    gamma: &DMatrix<f64>,
+    c_e: &DMatrix<f64>,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), LqgError> {
+    let (n, m, ni) = (phi.nrows(), gamma.ncols(), c_e.nrows());
+    let none = LqgError::NoEquilibrium {
+        inputs: m,
+        integrated: ni,
+    };
+    if m != ni {
+        return Err(none);
+    }
+    let mut e = DMatrix::<f64>::zeros(n + ni, n + m);
+    e.view_mut((0, 0), (n, n))
+        .copy_from(&(phi - DMatrix::identity(n, n)));
+    e.view_mut((0, n), (n, m)).copy_from(gamma);
+    e.view_mut((n, 0), (ni, n)).copy_from(c_e);
+    let mut rhs = DMatrix::<f64>::zeros(n + ni, ni);
+    rhs.view_mut((n, 0), (ni, ni))
+        .copy_from(&DMatrix::identity(ni, ni));
+    let solution = e
+        .lu()
+        .solve(&rhs)
+        .filter(|s| s.iter().all(|v| v.is_finite()))
+        .ok_or(none)?;
+    Ok((
+        solution.rows(0, n).clone_owned(),
+        solution.rows(n, m).clone_owned(),
+    ))
 }
 
 /// The plant augmented with the integrators, (Φ_a, Γ_a) = ([[Φ, 0], [−T_s C_e, I]], [Γ; 0]).
@@ -437,7 +486,8 @@ impl DiscreteController {
         &self.filter.predictor_gain
     }
 
-    /// (N_x, N_u), n × n_I and m × n_I: the reference equilibrium per unit of r.
+    /// (N_x, N_u), n × n_I and m × n_I: the reference equilibrium per unit of r (zero for
+    /// [`ServoReference::IntegratorOnly`]).
     pub fn reference_gains(&self) -> (&DMatrix<f64>, &DMatrix<f64>) {
         (&self.n_x, &self.n_u)
     }

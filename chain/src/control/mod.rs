@@ -45,7 +45,10 @@ mod riccati;
 
 pub use discretize::{expm, zoh};
 pub use kalman::{KalmanFilter, dkalman, dkalman_with};
-pub use lqg::{DiscreteController, LqgError, LqgWeights, lqg_servo, lqg_servo_with};
+pub use lqg::{
+    DiscreteController, LqgError, LqgWeights, SampledPlant, ServoReference, lqg_servo,
+    lqg_servo_with,
+};
 pub use lqr::{Lqr, dlqr, dlqr_with, lqr, lqr_with};
 pub use riccati::{
     RiccatiOptions, RiccatiSolution, solve_care, solve_care_with, solve_dare, solve_dare_with,
