@@ -36,10 +36,15 @@
 //!   it); the simulation keeps it (0.05 N·m, smoothed with tanh(θ̇/10⁻³ rad/s)).
 //! * **T_s = 5 ms** (200 Hz): 28 samples per period of the second in-plane mode (7.16 Hz), 8.8 per period
 //!   of the first out-of-plane mode (22.85 Hz), which the controller neither models nor needs to see.
-//! * **Weights** by Bryson's rule, Q = T_s diag(1/x_max²), R = T_s/u_max²: θ_b weighted most
-//!   (x_max = 2 mrad, as the paper says), q1 and q2 5 mm and 2 mm, θ̇_b 1 rad/s, q̇ 0.1 m/s, the integral
-//!   of θ_e 0.5 mrad·s, u_max = 2 V. This gives a response like the paper's Fig. 4: θ_e settles within
-//!   2 % in about 1 s with a few per cent overshoot and about 1 cm of first-mode deflection.
+//! * **Weights** by Bryson's rule, Q = T_s diag(1/x_max²), R = T_s/u_max²: x_max = 20 mrad for θ_b,
+//!   5 mm and 2 mm for q1 and q2, 0.5 rad/s for θ̇_b, 0.05 m/s for q̇1 and q̇2, 3 mrad·s for the integral of
+//!   θ_e, and u_max = 2 V. The hub position is weighted most relative to its own motion, as the paper
+//!   says (20 mrad is 7 % of the 0.3 rad move; q1's 5 mm is 15 % of its 33 mm peak).
+//! * **The reference enters through the integrator only** ([`ServoReference::IntegratorOnly`]): with an
+//!   equilibrium feed-forward the integral of the error over a step must vanish, which forces an
+//!   overshoot as large as the rise (40-50 % here). With these choices the response is like the paper's
+//!   Fig. 4: θ_e settles within 2 % in 1.7 s with 5 % overshoot (and the small initial undershoot of a
+//!   non-collocated tip), q1 peaks at 3.3 cm, the voltage at 0.54 V.
 //! * **Noise** for the Kalman filter: an input disturbance of 0.2 V (friction, torque ripple) entering
 //!   through Γ, 10⁻⁶ of model error on each modal rate, a potentiometer noise of 0.5 mrad and a gauge noise
 //!   of 1 µε (a strain gauge resolves about that).
@@ -989,12 +994,16 @@ impl Study {
     ];
 
     /// Writes [`Study::FILES`] into `dir` (created if absent), all or none: everything is written into a
-    /// fresh staging directory inside `dir` first and then renamed into place. Returns the paths.
+    /// fresh staging directory inside `dir` first, and only when every file is complete are they renamed
+    /// into place (renames within one directory, which replace each target atomically). Returns the
+    /// paths.
     ///
     /// CSV columns: `t` (s), `theta_b`, `theta_e` (rad), `q1`, `q2`, `p1`, `p2` (m), `u` (V), `i` (A).
     ///
     /// # Errors
-    /// [`PaperError::Write`] naming the file; then none of the files was replaced.
+    /// [`PaperError::Write`] naming the file. A failure while writing leaves `dir`'s files as they were;
+    /// only a failing rename (which the operating system does not do within a writable directory) could
+    /// leave some replaced. The staging directory is removed either way.
     pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, PaperError> {
         let write_error = |path: &Path, message: String| PaperError::Write {
             path: path.to_path_buf(),

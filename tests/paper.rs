@@ -186,6 +186,48 @@ fn the_step_settles_with_integral_action() {
     }
 }
 
+#[test]
+fn the_nonlinear_loop_follows_the_linear_design_loop_at_zero_roll() {
+    // The design model with the controller, iterated as the discrete linear loop x⁺ = Φx + Γu, against
+    // the full nonlinear simulation at ζ_L = 0 at the sample instants. What the design leaves out bounds
+    // the difference: the Coulomb friction, 0.05 N·m against hub torques of k_u·u ≈ 2.7 N·m (2 %); the
+    // centrifugal softening of q, θ̇_b²/ω_w1² ≤ 0.6² / 51 (0.7 %); the motor's inductance, a lag of
+    // L/R = 0.27 ms against T_s = 5 ms (a few ‰). Together ≤ 3 % of the step.
+    use flexrobot::chain::control::zoh;
+    let s = study();
+    let ts = s.parameters.sample_time;
+    let (phi, gamma) = zoh(&s.design.a, &s.design.b, ts).unwrap();
+    let c = s.sensors.measurement_matrix();
+    let c_e = s.controller.integrated_output();
+    let mut ctl = s.controller.clone();
+    ctl.reset();
+    let mut x = nalgebra::DVector::<f64>::zeros(6);
+    let per_sample = (ts / s.parameters.output_interval).round() as usize;
+    let mut worst = 0.0_f64;
+    for k in 0..(T_END / ts) as usize {
+        let nonlinear = s.exp1.theta_e[k * per_sample];
+        worst = worst.max((nonlinear - (&c_e * &x)[0]).abs());
+        let y = &c * &x;
+        let u = ctl.step(&[0.3], y.as_slice()).unwrap()[0];
+        x = &phi * &x + &gamma * u;
+    }
+    println!("max |θ_e nonlinear − θ_e linear| = {worst:e} rad");
+    assert!(
+        worst <= 0.03 * 0.3,
+        "max |θ_e nonlinear − θ_e linear| = {worst:e} rad"
+    );
+    // The peak hub rate behind the centrifugal estimate.
+    let rate = s
+        .exp1
+        .trajectory
+        .qd
+        .iter()
+        .map(|qd| qd[s.exp1.coordinates[0]].abs())
+        .fold(0.0, f64::max);
+    println!("peak θ̇_b = {rate} rad/s");
+    assert!(rate <= 0.6, "θ̇_b peaks at {rate} rad/s");
+}
+
 fn flexrobot() -> Command {
     Command::new(env!("CARGO_BIN_EXE_flexrobot"))
 }
