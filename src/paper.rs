@@ -73,7 +73,7 @@ pub const RIG_ROLL15_URDF: &str = include_str!("../robots/paper_rig_roll15.urdf"
 
 /// The printed eq. (25) orders the state [θ_b, θ̇_b, q1, q2, q̇1, q̇2]; this crate uses
 /// x = [θ_b, q1, q2, θ̇_b, q̇1, q̇2] (positions, then rates). Printed state i is our state
-/// `PRINTED_ORDER[i]`: x_printed = P x with P[i][PRINTED_ORDER[i]] = 1.
+/// `PRINTED_ORDER[i]`: x_printed = P x with P_ij = 1 for j = `PRINTED_ORDER[i]`.
 pub const PRINTED_ORDER: [usize; 6] = [0, 3, 1, 2, 4, 5];
 
 /// Why the study failed. Each variant names the rig, the sensor, the coordinate or the file.
@@ -307,7 +307,7 @@ pub struct Sensors {
     pub coordinates: [usize; 3],
     /// The potentiometer's gain (signal per rad).
     pub angle_gain: f64,
-    /// Strain per unit q_j of each in-plane gauge: G[k][j] = ∓(offset) φ_j''(x_k) (face +y: ε = −y w'').
+    /// Strain per unit q_j of each in-plane gauge: G_kj = ∓(offset) φ_j''(x_k) (face +y: ε = −y w'').
     pub gauge_rows: [[f64; 2]; 2],
     /// The tip slopes φ_1'(L), φ_2'(L) (1/m).
     pub tip_slopes: [f64; 2],

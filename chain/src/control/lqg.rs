@@ -111,7 +111,7 @@ pub enum LqgError {
     },
 }
 
-/// A sampled plant x[k+1] = Φx[k] + Γu[k], y[k] = Cx[k] (n states, m inputs, p measurements), for
+/// A sampled plant x\[k+1\] = Φx\[k\] + Γu\[k\], y\[k\] = Cx\[k\] (n states, m inputs, p measurements), for
 /// instance from [`crate::control::zoh`] at `sample_time`.
 #[derive(Debug, Clone, Copy)]
 pub struct SampledPlant<'a> {
@@ -148,10 +148,10 @@ pub struct LqgWeights {
     pub q: DMatrix<f64>,
     /// R, m × m, symmetric positive definite: the input weight.
     pub r: DMatrix<f64>,
-    /// Qn, n × n, symmetric positive semidefinite: the process-noise covariance E[wwᵀ] of the sampled
-    /// plant x[k+1] = Φx[k] + Γu[k] + w[k].
+    /// Qn, n × n, symmetric positive semidefinite: the process-noise covariance E\[wwᵀ\] of the sampled
+    /// plant x\[k+1\] = Φx\[k\] + Γu\[k\] + w\[k\].
     pub qn: DMatrix<f64>,
-    /// Rn, p × p, symmetric positive definite: the measurement-noise covariance E[vvᵀ] of y = Cx + v.
+    /// Rn, p × p, symmetric positive definite: the measurement-noise covariance E\[vvᵀ\] of y = Cx + v.
     pub rn: DMatrix<f64>,
 }
 
@@ -376,7 +376,7 @@ fn augmented_plant(
 
 impl DiscreteController {
     /// One sample: with the reference `r` (length n_I, the units of H y) and the measurements `y`
-    /// (length p) at t_k, returns u[k] (length m) = −K_x(x̂ − N_x r) − K_I x_I + N_u r, then advances
+    /// (length p) at t_k, returns u\[k\] (length m) = −K_x(x̂ − N_x r) − K_I x_I + N_u r, then advances
     /// x̂ ← Φx̂ + Γu + L(y − Cx̂) and x_I ← x_I + T_s(r − Hy). No heap allocation.
     ///
     /// # Errors
