@@ -717,22 +717,31 @@ pub fn hub_drive(
     Ok((fq, fp))
 }
 
-/// The natural frequency (Hz) of the first out-of-plane mode of `robot` at rest with the hub free
-/// (undamped, no controller): the root nearest f_v1 of det(K − ω²M) = 0 on all the chain's coordinates,
-/// M = M(0), K = ∂h/∂q at rest (exact, dual numbers), gravity off. Through the mass coupling −a c of
-/// model-notes §4 the free hub raises it above the clamped f_v1 by a factor ≈ 1/√(1 − a²cᵀM_qq⁻¹c/J)
-/// (model-notes §7.15: between clamped-free and pinned-free); with the hub held it is f_v1. `None` if the
-/// rig has no flexible link with a v mode.
-pub fn free_hub_frequency(robot: &RobotDescription) -> Option<f64> {
+/// The first out-of-plane mode of `robot` linearized at rest (gravity off), as (damped frequency in Hz,
+/// damping ratio): the eigenvalue nearest ω_v1 of [[0, I], [−M⁻¹K, −M⁻¹D]] on all the chain's coordinates,
+/// M = M(0), K = ∂h/∂q and D = ∂h/∂q̇ at rest (exact, dual numbers).
+///
+/// * `hub_damping: None`: the hub free and nothing damped (D = 0). Through the mass coupling −a c of
+///   model-notes §4 the free hub raises the frequency above the clamped f_v1 by a factor
+///   ≈ 1/√(1 − a²cᵀM_qq⁻¹c/J) (model-notes §7.15: between clamped-free and pinned-free); with the hub held
+///   it is f_v1.
+/// * `hub_damping: Some(c)`: D as modelled (modal damping, joint viscous friction) plus c (N·m·s/rad) on the
+///   hub, for instance the motor's back-EMF damping (N k_t)²/R when its voltage is held, as the ZOH holds it
+///   between samples.
+///
+/// `None` if the rig has no flexible link with a v mode or M is singular.
+pub fn out_of_plane_mode(robot: &RobotDescription, hub_damping: Option<f64>) -> Option<(f64, f64)> {
     let model = ChainModel::new(robot, [0.0; 3]).ok()?;
     let link = model.bodies.iter().find_map(|b| b.flexible.as_ref())?;
-    let f_v1 = *link.basis_frequencies(flexlink::Plane::V).first()?;
+    let omega_v1 = *link.basis_frequencies(flexlink::Plane::V).first()?;
+    let (theta, _, _) = motor(robot, &model)?;
     let nq = model.nq();
     let mut ws = ChainWorkspace::<f64>::new(&model);
     let m = mass_matrix(&model, &mut ws, &vec![0.0; nq]).clone();
     let mut dws = ChainWorkspace::<Dual64>::new(&model);
     let dzero = vec![Dual64::from(0.0); nq];
     let mut k = DMatrix::<f64>::zeros(nq, nq);
+    let mut d = DMatrix::<f64>::zeros(nq, nq);
     for j in 0..nq {
         let mut dq = dzero.clone();
         dq[j] = Dual64::new(0.0, 1.0);
@@ -740,13 +749,64 @@ pub fn free_hub_frequency(robot: &RobotDescription) -> Option<f64> {
         for i in 0..nq {
             k[(i, j)] = h[i].eps;
         }
+        let h = bias_forces(&model, &mut dws, &dzero, &dq);
+        for i in 0..nq {
+            d[(i, j)] = h[i].eps;
+        }
     }
-    let omega2 = (m.try_inverse()? * k).complex_eigenvalues();
-    omega2
+    match hub_damping {
+        None => d.fill(0.0),
+        Some(c) => d[(theta, theta)] += c,
+    }
+    let m_inv = m.try_inverse()?;
+    let mut a = DMatrix::<f64>::zeros(2 * nq, 2 * nq);
+    a.view_mut((0, nq), (nq, nq))
+        .copy_from(&DMatrix::identity(nq, nq));
+    a.view_mut((nq, 0), (nq, nq)).copy_from(&(-(&m_inv * &k)));
+    a.view_mut((nq, nq), (nq, nq)).copy_from(&(-(&m_inv * &d)));
+    a.complex_eigenvalues()
         .iter()
-        .map(|z| z.re.max(0.0).sqrt())
-        .min_by(|a, b| (a - f_v1).abs().total_cmp(&(b - f_v1).abs()))
-        .map(|w| w / std::f64::consts::TAU)
+        .filter(|z| z.im > 0.0)
+        .min_by(|x, y| {
+            (x.norm() - omega_v1)
+                .abs()
+                .total_cmp(&(y.norm() - omega_v1).abs())
+        })
+        .map(|z| (z.im / std::f64::consts::TAU, -z.re / z.norm()))
+}
+
+/// The damping ratio of an oscillation of frequency `f` (Hz) in `x` over [t0, t1]: the least-squares
+/// slope −σ of ln|x| at its extrema between zero crossings, ζ = σ/√(σ² + (2πf)²). `None` with fewer than
+/// three extrema.
+pub fn decay_damping_ratio(t: &[f64], x: &[f64], t0: f64, t1: f64, f: f64) -> Option<f64> {
+    let mut peaks: Vec<(f64, f64)> = Vec::new();
+    let mut current: Option<(f64, f64)> = None;
+    for k in 0..t.len().min(x.len()) {
+        if t[k] < t0 || t[k] > t1 {
+            continue;
+        }
+        if k > 0 && x[k - 1] * x[k] < 0.0 {
+            peaks.extend(current.take());
+        }
+        if current.is_none_or(|(_, a)| x[k].abs() > a) {
+            current = Some((t[k], x[k].abs()));
+        }
+    }
+    // The last half cycle may be cut by the window: left out.
+    if peaks.len() < 3 {
+        return None;
+    }
+    let n = peaks.len() as f64;
+    let (st, sl) = peaks
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (t, v)| (a + t, b + v.ln()));
+    let (mt, ml) = (st / n, sl / n);
+    let (num, den) = peaks.iter().fold((0.0, 0.0), |(a, b), (t, v)| {
+        (a + (t - mt) * (v.ln() - ml), b + (t - mt) * (t - mt))
+    });
+    let sigma = -num / den;
+    let w = std::f64::consts::TAU * f;
+    Some(sigma / (sigma * sigma + w * w).sqrt())
 }
 
 /// The centred moving average of `x` over `width` samples (fewer at the ends).
@@ -797,9 +857,16 @@ pub struct Report {
     pub exp2: ExperimentFigures,
     /// The first out-of-plane basis frequency f_v1 of the rig (Hz).
     pub f_v1: f64,
-    /// The first out-of-plane frequency of the ζ_L = 15° rig with the hub free ([`free_hub_frequency`],
-    /// Hz): the upper end of where p1 can oscillate (the held hub gives f_v1).
+    /// The first out-of-plane frequency of the ζ_L = 15° rig with the hub free and undamped
+    /// ([`out_of_plane_mode`], Hz): the upper end of where p1 can oscillate (the held hub gives f_v1).
     pub f_v1_free_hub: f64,
+    /// The first out-of-plane mode of the ζ_L = 15° rig with the motor's voltage held (the back-EMF
+    /// damping on the hub, [`out_of_plane_mode`]): (damped frequency in Hz, damping ratio). The
+    /// controller's feedback at 23 Hz comes on top.
+    pub p1_mode_voltage_held: (f64, f64),
+    /// The damping ratio of p1 in Experiment 2 measured from the decay of the band-passed ṗ1 in
+    /// [`p1_window`] ([`decay_damping_ratio`]).
+    pub p1_damping: Option<f64>,
     /// The frequency of p1 in Experiment 2, from the zero crossings of ṗ1 after [`band_pass`], in
     /// [`p1_window`] (Hz). ṗ1 rather than p1: differentiation weakens the slow quasi-static part
     /// −aα_1θ̈_b/ω_v1² (θ̈_b at ~1 Hz) 20-fold against the free oscillation near 23 Hz.
@@ -857,6 +924,14 @@ impl fmt::Display for Report {
             )?,
             None => writeln!(f, "p1 frequency, Exp. 2: too few zero crossings")?,
         }
+        writeln!(
+            f,
+            "p1 damping ratio, Exp. 2: {} (mode with the motor voltage held: {:.3} Hz, ζ = {:.4})",
+            self.p1_damping
+                .map_or("-".to_string(), |z| format!("{z:.4}")),
+            self.p1_mode_voltage_held.0,
+            self.p1_mode_voltage_held.1
+        )?;
         writeln!(
             f,
             "p1/q1 hub-drive ratio, Exp. 2: {:.6} (−tan 15° = {:.6})",
@@ -951,7 +1026,11 @@ impl Study {
         let filtered = band_pass(&exp2.p1_rate, dt, p.sample_time, f_v1);
         let window = p1_window(&exp2.t, &filtered, f_v1);
         let p1_frequency = zero_crossing_frequency(&exp2.t, &filtered, window.0, window.1);
-        let f_v1_free_hub = free_hub_frequency(rig15).unwrap_or(f64::NAN);
+        let f_v1_free_hub = out_of_plane_mode(rig15, None).map_or(f64::NAN, |m| m.0);
+        let p1_mode_voltage_held =
+            out_of_plane_mode(rig15, Some(design.back_emf_damping)).unwrap_or((f64::NAN, f64::NAN));
+        let p1_damping = p1_frequency
+            .and_then(|f| decay_damping_ratio(&exp2.t, &filtered, window.0, window.1, f));
         let (fq, fp) = hub_drive(rig15, &exp2)?;
         let num: f64 = fq.iter().zip(&fp).map(|(a, b)| a * b).sum();
         let den: f64 = fq.iter().map(|a| a * a).sum();
@@ -965,6 +1044,8 @@ impl Study {
             exp2: f2,
             f_v1,
             f_v1_free_hub,
+            p1_mode_voltage_held,
+            p1_damping,
             p1_frequency,
             p1_window: window,
             drive_ratio: num / den,
@@ -1290,5 +1371,15 @@ mod tests {
             .collect();
         assert!((zero_crossing_frequency(&t, &s, 0.0, 1.0).unwrap() - 10.0).abs() <= 1e-3);
         assert!(zero_crossing_frequency(&t, &vec![1.0; 1000], 0.0, 1.0).is_none());
+        // A damped sine e^{−ζωt} sin(ω_d t), ζ = 0.05 at 23 Hz: the decay of its extrema gives ζ back (the
+        // extrema on 1 ms samples are off the true peaks by up to half a sample: 1 % on ζ).
+        let (zeta, w) = (0.05_f64, std::f64::consts::TAU * 23.0);
+        let wd = w * (1.0 - zeta * zeta).sqrt();
+        let d: Vec<f64> = t
+            .iter()
+            .map(|&t| (-zeta * w * t).exp() * (wd * t).sin())
+            .collect();
+        let z = decay_damping_ratio(&t, &d, 0.0, 0.5, wd / std::f64::consts::TAU).unwrap();
+        assert!((z / zeta - 1.0).abs() <= 0.01, "{z}");
     }
 }

@@ -12,7 +12,7 @@
 //! One study (2.5 s simulated per experiment) is shared by the tests.
 
 use assert_cmd::Command;
-use flexrobot::paper::{RIG_ROLL15_URDF, Study, StudyParameters, free_hub_frequency, hub_drive};
+use flexrobot::paper::{RIG_ROLL15_URDF, Study, StudyParameters, hub_drive, out_of_plane_mode};
 use std::sync::OnceLock;
 
 /// Simulated time: the step settles in about 1.7 s; p1's oscillation is measured in the first 0.25 s.
@@ -113,13 +113,12 @@ fn p1_is_present_at_15_degrees_with_its_quasi_static_size() {
 #[test]
 fn p1_oscillates_between_the_clamped_and_the_free_hub_frequency() {
     // The p1 mode couples to the hub through −a c: with the hub held it is the clamped f_v1 = 22.85 Hz,
-    // with the hub free the mass coupling raises it (free_hub_frequency, 25.4 Hz here); the motor's
-    // back-EMF damping and the controller hold the hub in between, so the measured frequency must lie in
-    // [f_v1, f_free]. Tolerance 1 % each side: 5-7 half periods of 21 ms measured on 1 ms samples with
-    // linear interpolation, filtered by centred (phase-free) boxcars.
+    // with the hub free and undamped the mass coupling raises it (25.4 Hz here); any hub damping puts it
+    // in between. So the measured frequency must lie in [f_v1, f_free]; tolerance 1 % each side for the
+    // measurement (5-7 half periods of 21 ms on 1 ms samples, linear interpolation, phase-free filters).
     let r = &study().report;
     let rig15 = flexrobot::chain::from_str(RIG_ROLL15_URDF).unwrap();
-    let f_free = free_hub_frequency(&rig15).unwrap();
+    let f_free = out_of_plane_mode(&rig15, None).unwrap().0;
     assert!((r.f_v1 - 22.85).abs() < 0.01, "f_v1 = {}", r.f_v1);
     assert!(f_free > r.f_v1 && (f_free - r.f_v1_free_hub).abs() < 1e-12);
     let f = r.p1_frequency.expect("p1 oscillates");
@@ -132,6 +131,21 @@ fn p1_oscillates_between_the_clamped_and_the_free_hub_frequency() {
         r.p1_window.1 - r.p1_window.0 >= 2.0 / r.f_v1,
         "window {:?}",
         r.p1_window
+    );
+    // Between samples the ZOH holds the voltage, so the hub carries the back-EMF damping (N k_t)²/R: the
+    // linearized 15° rig then has its p1 mode at (f_held, ζ_held). The controller's own feedback at 23 Hz
+    // comes on top; it is weak there (its model has no mode near 23 Hz, and half a sample of delay is 21°
+    // of phase), so f within 2 % of f_held, and ζ within a factor 2 (damping added through the hub is not
+    // monotonic: tripling the hub damping lowers ζ_held from 6 % to 3 %).
+    let (f_held, zeta_held) = r.p1_mode_voltage_held;
+    assert!(
+        (f / f_held - 1.0).abs() <= 0.02,
+        "p1 at {f} Hz vs {f_held} Hz"
+    );
+    let zeta = r.p1_damping.expect("a decaying oscillation");
+    assert!(
+        (0.5 * zeta_held..=2.0 * zeta_held).contains(&zeta),
+        "ζ = {zeta} vs {zeta_held}"
     );
 }
 
