@@ -1143,7 +1143,10 @@ impl Study {
                 e1,
                 vec![crate::plot::Panel {
                     y_label: "p1 (m)".into(),
-                    series: vec![("p1, Exp. 1".into(), e1.p[0].clone())],
+                    series: vec![
+                        ("p1, Exp. 1 (ζ_L = 0)".into(), e1.p[0].clone()),
+                        ("p1, Exp. 2, for scale".into(), e2.p[0].clone()),
+                    ],
                 }],
             ),
             (

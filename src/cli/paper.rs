@@ -15,7 +15,7 @@ or none:
 
   DIR/exp1.csv, DIR/exp2.csv   t (s), theta_b, theta_e (rad), q1, q2, p1, p2 (m), u (V), i (A)
   DIR/fig4_theta_e.png         θ_e of both experiments (paper Fig. 4)
-  DIR/fig5_p1_exp1.png         p1, Experiment 1 (Fig. 5: zero)
+  DIR/fig5_p1_exp1.png         p1, Experiment 1 (Fig. 5: zero; Experiment 2 drawn for scale)
   DIR/fig6_q1.png              q1 of both experiments (Fig. 6)
   DIR/fig7_p1_exp2.png         p1, Experiment 2 (Fig. 7)
 
