@@ -43,10 +43,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         study.controller.regulator().relative_residual,
         study.controller.filter().relative_residual
     );
+    let row = |m: &nalgebra::DMatrix<f64>| {
+        m.iter()
+            .map(|v| format!("{v:.4}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     println!(
-        "  gains: K_x = {:.4}, K_I = {:.4}",
-        study.controller.state_gain(),
-        study.controller.integral_gain()
+        "  gains (V per state unit): K_x = [{}], K_I = [{}]",
+        row(study.controller.state_gain()),
+        row(study.controller.integral_gain())
     );
     println!();
     print!("{}", study.report);
