@@ -1,3 +1,4 @@
 //! The commands that live in their own files (the older ones are still in `main.rs`).
 
+pub mod paper;
 pub mod sweep;
