@@ -3,7 +3,7 @@
 //!
 //! # Equations
 //!
-//! The model's equations are M(q)q̈ + h(q, q̇) = τ ([`mass_matrix`], [`bias_forces`]; h holds Coriolis,
+//! The model's equations are M(q)q̈ + h(q, q̇) = τ ([`mass_matrix`](crate::mass_matrix), [`bias_forces`]; h holds Coriolis,
 //! centrifugal, gravity, elastic, modal-damping and viscous-friction terms, M the reflected rotor inertias).
 //! The simulator adds, per joint,
 //!
@@ -54,7 +54,7 @@
 //! ```
 
 use crate::algorithm::kinematics::forward_kinematics;
-use crate::algorithm::mass_matrix::{bias_forces, mass_matrix};
+use crate::algorithm::mass_matrix::{bias_forces, composite_mass_matrix};
 use crate::description::{Actuator, RobotDescription};
 use crate::model::ChainModel;
 use crate::profile::Profile;
@@ -1271,8 +1271,9 @@ impl Rhs<'_, '_> {
             values,
             ..
         } = s;
-        mass_matrix(model, ws, q);
+        // One Newton-Euler pass for h; M by the composite-inertia recursion on that pass's poses.
         bias_forces(model, ws, q, qd);
+        composite_mass_matrix(model, ws, q);
         let (m, h) = (&ws.mass, &ws.bias);
         for c in 0..model.nq() {
             if !h[c].is_finite() {

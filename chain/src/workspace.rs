@@ -1,5 +1,6 @@
 //! [`ChainWorkspace`]: per-evaluation scratch of a [`ChainModel`], sized from it once and reused.
 
+use crate::algorithm::mass_matrix::SpatialInertia;
 use crate::model::{ChainModel, Mount};
 use flexlink::{ModalWorkspace, Scalar};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
@@ -58,10 +59,16 @@ pub struct ChainWorkspace<S> {
     pub(crate) cholesky: DMatrix<S>,
     /// Zero vector, length nq.
     pub(crate) zeros: DVector<S>,
-    /// Unit-vector / scratch vector, length nq.
-    pub(crate) scratch: DVector<S>,
-    /// τ(q, 0, 0) without gravity while the mass matrix is built, length nq.
-    pub(crate) static_forces: DVector<S>,
+    /// Composite inertia of each body's subtree (the mass matrix's recursion), per body.
+    pub(crate) composite: Vec<SpatialInertia<S>>,
+    /// Unit generalised force of each modal coordinate at its body: force part (N), length nq.
+    pub(crate) column_force: Vec<Vector3<S>>,
+    /// Unit generalised force of each modal coordinate at its body: moment part (N·m), length nq.
+    pub(crate) column_moment: Vec<Vector3<S>>,
+    /// A beam mount's partial twists Ψ_j at the parent's origin, linear part, length max modes.
+    pub(crate) partial_linear: Vec<Vector3<S>>,
+    /// A beam mount's partial twists Ψ_j, angular part, length max modes.
+    pub(crate) partial_angular: Vec<Vector3<S>>,
 }
 
 impl<S: Scalar> ChainWorkspace<S> {
@@ -101,6 +108,13 @@ impl<S: Scalar> ChainWorkspace<S> {
             .iter()
             .map(|b| b.flexible.as_ref().map(ModalWorkspace::new))
             .collect();
+        let max_modes = model
+            .bodies
+            .iter()
+            .filter_map(|b| b.flexible.as_ref())
+            .map(|f| f.modes_w() + f.modes_v())
+            .max()
+            .unwrap_or(0);
         let z = || DVector::from_element(nq, S::zero());
         let zm = || DMatrix::from_element(nq, nq, S::zero());
         Self {
@@ -112,8 +126,11 @@ impl<S: Scalar> ChainWorkspace<S> {
             acceleration: z(),
             cholesky: zm(),
             zeros: z(),
-            scratch: z(),
-            static_forces: z(),
+            composite: vec![SpatialInertia::zero(); model.bodies.len()],
+            column_force: vec![Vector3::zeros(); nq],
+            column_moment: vec![Vector3::zeros(); nq],
+            partial_linear: vec![Vector3::zeros(); max_modes],
+            partial_angular: vec![Vector3::zeros(); max_modes],
         }
     }
 }

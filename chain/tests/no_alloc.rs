@@ -3,12 +3,14 @@
 //!
 //! A counting `#[global_allocator]` wraps [`System`] and counts allocations made on this thread while
 //! counting is on (a thread-local flag). One `#[test]` in this binary. Every robot in `robots/`, f64 and
-//! `DualSVec64<3>`, after one warm-up call. (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.)
+//! `DualSVec64<3>`, after one warm-up call; the composite-inertia mass matrix and the forward dynamics that
+//! reuses the Newton-Euler pass's kinematics are included. (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.)
 
 use chain::{
     ChainModel, ChainWorkspace, bias_forces, forward_dynamics, forward_kinematics, from_file,
     inverse_dynamics, kinetic_energy, mass_matrix, potential_energy,
 };
+use chain::algorithm::kinematics::position_kinematics;
 use flexlink::Scalar;
 use num_dual::DualSVec64;
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -73,6 +75,7 @@ fn check<S: Scalar>(file: &str, model: &ChainModel) {
     let mut ws = ChainWorkspace::<S>::new(model);
     let run = |ws: &mut ChainWorkspace<S>| {
         forward_kinematics(model, ws, &q, &qd, &qd);
+        position_kinematics(model, ws, &q);
         let _ = inverse_dynamics(model, ws, &q, &qd, &qd);
         let _ = mass_matrix(model, ws, &q);
         let _ = bias_forces(model, ws, &q, &qd);

@@ -1,6 +1,8 @@
-//! Forward dynamics of a chain: q̈ = M(q)⁻¹(τ − h(q, q̇)) by a Cholesky factorisation of M.
+//! Forward dynamics of a chain: q̈ = M(q)⁻¹(τ − h(q, q̇)) by a Cholesky factorisation of M. The bias h is
+//! one Newton-Euler pass at q̈ = 0; M is the composite-inertia recursion of
+//! [`crate::algorithm::mass_matrix`], which reuses that pass's position kinematics.
 
-use crate::algorithm::mass_matrix::{bias_forces, mass_matrix};
+use crate::algorithm::mass_matrix::{bias_forces, composite_mass_matrix};
 use crate::model::ChainModel;
 use crate::workspace::ChainWorkspace;
 use flexlink::Scalar;
@@ -23,7 +25,8 @@ pub fn forward_dynamics<'w, S: Scalar>(
     for i in 0..nq {
         ws.acceleration[i] = tau[i].clone() - &ws.bias[i];
     }
-    mass_matrix(model, ws, q);
+    // The Newton-Euler pass left the poses and mount partials of q in ws.bodies.
+    composite_mass_matrix(model, ws, q);
     // Cholesky M = L Lᵀ (lower triangle of ws.cholesky).
     for j in 0..nq {
         let mut d = ws.mass[(j, j)].clone();

@@ -71,12 +71,8 @@ pub(crate) fn rnea<S: Scalar>(
                 &k.centrifugal_stiffness,
                 &k.mass_translational,
             );
-            // R_m and its rates.
-            let rm = Vector3::new(
-                -(quad(km, qw, qw) + quad(km, qv, qv)) * 0.5 + k.first_moment,
-                dot_c(e, qw),
-                dot_c(e, qv),
-            );
+            // R_m, I_O and their rates.
+            let (rm, io) = beam_inertia(k, qw, qv);
             let rmd = Vector3::new(
                 -(quad(km, qw, dw) + quad(km, qv, dv)),
                 dot_c(e, dw),
@@ -92,19 +88,7 @@ pub(crate) fn rnea<S: Scalar>(
                 + w.cross(&w.cross(&rm))
                 + w.cross(&rmd) * S::from(2.0)
                 + rmdd;
-            // I_O, İ_O, h_rel, ḣ_rel.
-            let (mqq, mpp, mqp) = (quad(mt, qw, qw), quad(mt, qv, qv), quad(mt, qw, qv));
-            let kcc = quad(kc, qw, qw) + quad(kc, qv, qv);
-            let (cq, cp) = (dot_c(c, qw), dot_c(c, qv));
-            let j0 = S::from(k.j0);
-            let io = sym3(
-                mqq.clone() + &mpp,
-                -cq.clone(),
-                -cp.clone(),
-                j0.clone() - &kcc + &mpp,
-                -mqp.clone(),
-                j0 - kcc + mqq,
-            );
+            // İ_O, h_rel, ḣ_rel.
             let (mqqd, mppd) = (quad(mt, qw, dw) * 2.0, quad(mt, qv, dv) * 2.0);
             let kccd = (quad(kc, qw, dw) + quad(kc, qv, dv)) * 2.0;
             let mqpd = quad(mt, dw, qv) + quad(mt, qw, dv);
@@ -198,6 +182,42 @@ pub(crate) fn rnea<S: Scalar>(
         par.force += f_par;
         par.moment += m_about_parent;
     }
+}
+
+/// The beam's first moment R_m = ∫m r and inertia I_O = ∫m(|r|²𝟙 − rrᵀ) about its frame's origin, to second
+/// order in the modal coordinates `qw`, `qv` (module docs; kg·m, kg·m²).
+pub(crate) fn beam_inertia<S: Scalar>(
+    k: &flexlink::ModalConstants,
+    qw: &[S],
+    qv: &[S],
+) -> (Vector3<S>, Matrix3<S>) {
+    let (e, c) = (
+        k.gravity_coupling.as_slice(),
+        k.hub_coupling_translational.as_slice(),
+    );
+    let (km, kc, mt) = (
+        &k.axial_gravity_stiffness,
+        &k.centrifugal_stiffness,
+        &k.mass_translational,
+    );
+    let rm = Vector3::new(
+        -(quad(km, qw, qw) + quad(km, qv, qv)) * 0.5 + k.first_moment,
+        dot_c(e, qw),
+        dot_c(e, qv),
+    );
+    let (mqq, mpp, mqp) = (quad(mt, qw, qw), quad(mt, qv, qv), quad(mt, qw, qv));
+    let kcc = quad(kc, qw, qw) + quad(kc, qv, qv);
+    let (cq, cp) = (dot_c(c, qw), dot_c(c, qv));
+    let j0 = S::from(k.j0);
+    let io = sym3(
+        mqq.clone() + &mpp,
+        -cq,
+        -cp,
+        j0.clone() - &kcc + &mpp,
+        -mqp,
+        j0 - kcc + mqq,
+    );
+    (rm, io)
 }
 
 fn sym3<S: Scalar>(xx: S, xy: S, xz: S, yy: S, yz: S, zz: S) -> Matrix3<S> {

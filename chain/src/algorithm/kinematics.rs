@@ -2,8 +2,8 @@
 //! deformed beam (model-notes §6, with the exact mount map of [`crate::model`]).
 
 use crate::algorithm::kernels::{cscale, dot_c, lift, quad};
-use crate::model::{ChainModel, Motion, Mount};
-use crate::workspace::ChainWorkspace;
+use crate::model::{ChainModel, Motion, Mount, Station};
+use crate::workspace::{BodyState, ChainWorkspace};
 use flexlink::Scalar;
 use nalgebra::{Matrix3, Vector3};
 
@@ -17,6 +17,146 @@ fn axis_rotation<S: Scalar>(a: &Vector3<f64>, theta: &S) -> Matrix3<S> {
         let id = if r == col { 1.0 } else { 0.0 };
         s.clone() * k[(r, col)] + one_minus_c.clone() * k2[(r, col)] + id
     })
+}
+
+/// The deformed beam's mount frame at a station, at position level (model-notes §6, [`crate::model`]).
+pub(crate) struct BeamMount<S> {
+    /// Position of the mount frame's origin in the parent frame, r(s) + R_ψ d (m).
+    pub position: Vector3<S>,
+    /// R_ψ = R_z(α) R_y(β), α = w'(s), β = −v'(s).
+    pub rotation: Matrix3<S>,
+    /// R_z(α) e_y, the axis of the β rotation.
+    pub e2: Vector3<S>,
+    /// R_ψ d, the joint origin's offset from the deformed axis (parent frame, m).
+    pub offset: Vector3<S>,
+}
+
+/// Pose of the mount frame on the beam at station `sta` for the parent's modal coordinates `eta` = [q; p]
+/// (`nw` w modes first), and the partial velocities ∂v_A/∂η̇_j, ∂ω_A/∂η̇_j of its origin, written to
+/// `st.mount_velocity_partials` and `st.mount_angular_partials` (parent frame).
+pub(crate) fn beam_mount<S: Scalar>(
+    sta: &Station,
+    nw: usize,
+    eta: &[S],
+    st: &mut BodyState<S>,
+) -> BeamMount<S> {
+    let (qw, qv) = eta.split_at(nw);
+    let nv = qv.len();
+    let phi = sta.phi.as_slice();
+    let dphi = sta.dphi.as_slice();
+    let s_int = &sta.slope_integral;
+    // Deflection and slopes at the station; foreshortening u(s) = −½(qᵀS_s q + pᵀS_s p).
+    let (w, v) = (dot_c(phi, qw), dot_c(phi, qv));
+    let (al, be) = (dot_c(dphi, qw), -dot_c(dphi, qv));
+    let u = -(quad(s_int, qw, qw) + quad(s_int, qv, qv)) * 0.5;
+    let (sa, ca) = al.sin_cos();
+    let (sb, cb) = be.sin_cos();
+    let z0 = S::zero();
+    let o1 = S::one();
+    let rz = Matrix3::new(
+        ca.clone(),
+        -sa.clone(),
+        z0.clone(),
+        sa.clone(),
+        ca.clone(),
+        z0.clone(),
+        z0.clone(),
+        z0.clone(),
+        o1.clone(),
+    );
+    let ry = Matrix3::new(
+        cb.clone(),
+        z0.clone(),
+        sb.clone(),
+        z0.clone(),
+        o1,
+        z0.clone(),
+        -sb,
+        z0.clone(),
+        cb,
+    );
+    let rotation = rz * ry;
+    let e2 = Vector3::new(-sa, ca, z0);
+    let offset = &rotation * sta.offset.map(S::from);
+    let position = Vector3::new(u + sta.x, w, v) + &offset;
+    for j in 0..nw {
+        let dwj = cscale(&Vector3::z(), &S::from(dphi[j]));
+        let mut sq = S::zero();
+        for (k, qk) in qw.iter().enumerate() {
+            sq.add_scaled(qk, s_int[(j, k)]);
+        }
+        st.mount_velocity_partials[j] =
+            Vector3::new(-sq, S::from(phi[j]), S::zero()) + dwj.cross(&offset);
+        st.mount_angular_partials[j] = dwj;
+    }
+    for j in 0..nv {
+        let dwj = &e2 * S::from(-dphi[j]);
+        let mut sp = S::zero();
+        for (k, pk) in qv.iter().enumerate() {
+            sp.add_scaled(pk, s_int[(j, k)]);
+        }
+        st.mount_velocity_partials[nw + j] =
+            Vector3::new(-sp, S::zero(), S::from(phi[j])) + dwj.cross(&offset);
+        st.mount_angular_partials[nw + j] = dwj;
+    }
+    BeamMount {
+        position,
+        rotation,
+        e2,
+        offset,
+    }
+}
+
+/// Position kinematics only: every body's pose (`rotation_parent`, `position_parent`, `mount_parent`,
+/// `rotation_world`, `position_world`) and the partial velocities of beam mounts, for coordinates `q`
+/// (length nq). What the mass matrix needs; velocities and accelerations in `ws.bodies` are left as
+/// they were. Performs no heap allocation.
+pub fn position_kinematics<S: Scalar>(model: &ChainModel, ws: &mut ChainWorkspace<S>, q: &[S]) {
+    let nq = model.nq();
+    assert!(q.len() == nq, "q must have length nq = {nq}");
+    for (bi, body) in model.bodies.iter().enumerate() {
+        let Some(pi) = body.parent else {
+            let st = &mut ws.bodies[bi];
+            st.rotation_world = Matrix3::identity();
+            st.position_world = Vector3::zeros();
+            continue;
+        };
+        let (head, tail) = ws.bodies.split_at_mut(bi);
+        let par = &head[pi];
+        let st = &mut tail[0];
+        let (p_rel, r_a) = match &body.mount {
+            Mount::Rigid { translation } => {
+                (translation.map(S::from), lift::<S>(&body.mount_rotation))
+            }
+            Mount::Beam(sta) => {
+                let pf = model.bodies[pi]
+                    .flexible
+                    .as_ref()
+                    .expect("a beam mount has a flexible parent");
+                let (nw, nv) = (pf.modes_w(), pf.modes_v());
+                let o = model.bodies[pi].modal_offset;
+                let g = beam_mount(sta, nw, &q[o..o + nw + nv], st);
+                (g.position, g.rotation * lift::<S>(&body.mount_rotation))
+            }
+        };
+        let th = match body.coordinate {
+            Some(i) => q[i].clone(),
+            None => S::zero(),
+        };
+        st.mount_parent = p_rel.clone();
+        match body.motion {
+            Motion::Revolute => {
+                st.rotation_parent = r_a * axis_rotation(&body.axis, &th);
+                st.position_parent = p_rel;
+            }
+            Motion::Prismatic | Motion::Fixed => {
+                st.position_parent = p_rel + &r_a * cscale(&body.axis, &th);
+                st.rotation_parent = r_a;
+            }
+        }
+        st.position_world = &par.position_world + &par.rotation_world * &st.position_parent;
+        st.rotation_world = &par.rotation_world * &st.rotation_parent;
+    }
 }
 
 /// Computes every body's pose, velocity and acceleration for coordinates `q`, rates `qd` and accelerations
@@ -68,88 +208,33 @@ pub fn forward_kinematics<S: Scalar>(
                     .expect("a beam mount has a flexible parent");
                 let (nw, nv) = (pf.modes_w(), pf.modes_v());
                 let o = model.bodies[pi].modal_offset;
-                let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
+                let g = beam_mount(sta, nw, &q[o..o + nw + nv], st);
                 let (dw, dv) = (&qd[o..o + nw], &qd[o + nw..o + nw + nv]);
                 let (aw, av) = (&qdd[o..o + nw], &qdd[o + nw..o + nw + nv]);
+                let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
                 let phi = sta.phi.as_slice();
                 let dphi = sta.dphi.as_slice();
                 let s_int = &sta.slope_integral;
-                // Deflection and slopes at the station, and their rates.
-                let (w, v) = (dot_c(phi, qw), dot_c(phi, qv));
+                // Rates of the deflection, slopes and foreshortening u(s) = −½(qᵀS_s q + pᵀS_s p).
                 let (wd, vd) = (dot_c(phi, dw), dot_c(phi, dv));
                 let (wdd, vdd) = (dot_c(phi, aw), dot_c(phi, av));
-                let (al, be) = (dot_c(dphi, qw), -dot_c(dphi, qv));
                 let (ald, bed) = (dot_c(dphi, dw), -dot_c(dphi, dv));
                 let (aldd, bedd) = (dot_c(dphi, aw), -dot_c(dphi, av));
-                // Foreshortening u(s) = −½(qᵀS_s q + pᵀS_s p) and its rates.
-                let u = -(quad(s_int, qw, qw) + quad(s_int, qv, qv)) * 0.5;
                 let ud = -(quad(s_int, qw, dw) + quad(s_int, qv, dv));
                 let udd = -(quad(s_int, qw, aw)
                     + quad(s_int, dw, dw)
                     + quad(s_int, qv, av)
                     + quad(s_int, dv, dv));
-                // R_ψ = R_z(α) R_y(β), ω_ψ = α̇ e_z + β̇ R_z(α)e_y.
-                let (sa, ca) = al.sin_cos();
-                let (sb, cb) = be.sin_cos();
-                let z0 = S::zero();
-                let o1 = S::one();
-                let rz = Matrix3::new(
-                    ca.clone(),
-                    -sa.clone(),
-                    z0.clone(),
-                    sa.clone(),
-                    ca.clone(),
-                    z0.clone(),
-                    z0.clone(),
-                    z0.clone(),
-                    o1.clone(),
-                );
-                let ry = Matrix3::new(
-                    cb.clone(),
-                    z0.clone(),
-                    sb.clone(),
-                    z0.clone(),
-                    o1.clone(),
-                    z0.clone(),
-                    -sb,
-                    z0.clone(),
-                    cb,
-                );
-                let r_psi = rz * ry;
-                let e2 = Vector3::new(-sa.clone(), ca.clone(), z0.clone());
-                let e2d = Vector3::new(-ca, -sa, z0.clone());
-                let ez = Vector3::new(z0.clone(), z0.clone(), o1);
-                let w_psi = &ez * ald.clone() + &e2 * bed.clone();
-                let wd_psi = &ez * aldd + &e2 * bedd + e2d * (bed * &ald);
-                let dd = &r_psi * sta.offset.map(S::from);
-                let p_rel = Vector3::new(u + sta.x, w, v) + &dd;
-                let w_x_dd = w_psi.cross(&dd);
+                // ω_ψ = α̇ e_z + β̇ R_z(α)e_y, and its rate.
+                let e2d = Vector3::new(-g.e2[1].clone(), g.e2[0].clone(), S::zero());
+                let w_psi = cscale(&Vector3::z(), &ald) + &g.e2 * bed.clone();
+                let wd_psi = cscale(&Vector3::z(), &aldd) + &g.e2 * bedd + e2d * (bed * &ald);
+                let w_x_dd = w_psi.cross(&g.offset);
                 let pd_rel = Vector3::new(ud, wd, vd) + &w_x_dd;
                 let pdd_rel =
-                    Vector3::new(udd, wdd, vdd) + wd_psi.cross(&dd) + w_psi.cross(&w_x_dd);
-                // Partial velocities of the mount frame with respect to the parent's modal rates.
-                for j in 0..nw {
-                    let dwj = &ez * S::from(dphi[j]);
-                    let mut sq = S::zero();
-                    for (k, qk) in qw.iter().enumerate() {
-                        sq.add_scaled(qk, s_int[(j, k)]);
-                    }
-                    st.mount_velocity_partials[j] =
-                        Vector3::new(-sq, S::from(phi[j]), S::zero()) + dwj.cross(&dd);
-                    st.mount_angular_partials[j] = dwj;
-                }
-                for j in 0..nv {
-                    let dwj = &e2 * S::from(-dphi[j]);
-                    let mut sp = S::zero();
-                    for (k, pk) in qv.iter().enumerate() {
-                        sp.add_scaled(pk, s_int[(j, k)]);
-                    }
-                    st.mount_velocity_partials[nw + j] =
-                        Vector3::new(-sp, S::zero(), S::from(phi[j])) + dwj.cross(&dd);
-                    st.mount_angular_partials[nw + j] = dwj;
-                }
-                let r_a = r_psi * lift::<S>(&body.mount_rotation);
-                (p_rel, r_a, pd_rel, pdd_rel, w_psi, wd_psi)
+                    Vector3::new(udd, wdd, vdd) + wd_psi.cross(&g.offset) + w_psi.cross(&w_x_dd);
+                let r_a = g.rotation * lift::<S>(&body.mount_rotation);
+                (g.position, r_a, pd_rel, pdd_rel, w_psi, wd_psi)
             }
         };
         // Absolute motion of the mount frame, parent frame.

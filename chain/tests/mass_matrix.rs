@@ -1,0 +1,144 @@
+//! The composite-inertia mass matrix against its definition.
+//!
+//! Reference: M(q) is the Hessian of the kinetic energy in q̇, so its column i is the inertial part of the
+//! Lagrange equations for q̈ = e_i at q̇ = 0: M e_i = τ(q, 0, e_i) − τ(q, 0, 0), with τ the (independent)
+//! recursive Newton-Euler inverse dynamics (gravity, elastic and damping terms cancel in the difference).
+//! The recursion of `chain::mass_matrix` (Featherstone's CRBA, extended to beams) must equal these columns
+//! to round-off, on every shipped robot at random states, in f64 and in `DualSVec64` (value and the
+//! derivative parts ∂M/∂q·d, which the linearisation uses).
+
+use chain::{ChainModel, ChainWorkspace, from_file, inverse_dynamics, mass_matrix};
+use flexlink::Scalar;
+use nalgebra::{Const, DMatrix};
+use num_dual::{Derivative, DualSVec64};
+use proptest::prelude::*;
+
+const ROBOTS: [&str; 5] = [
+    "paper_rig_roll0.urdf",
+    "paper_rig_roll15.urdf",
+    "rotating_beam.urdf",
+    "elbow_roll_arm.urdf",
+    "ur5.urdf",
+];
+/// Directions of the dual derivative.
+const ND: usize = 3;
+type D = DualSVec64<ND>;
+
+fn model(file: &str) -> ChainModel {
+    let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+    ChainModel::new(&from_file(&path).unwrap(), [0.0, 0.0, -9.81]).unwrap()
+}
+
+fn is_modal(name: &str) -> bool {
+    name.contains(".w") || name.contains(".v")
+}
+
+/// The oracle: columns τ(q, 0, e_i) − τ(q, 0, 0) of public inverse dynamics.
+fn columns<S: Scalar>(m: &ChainModel, ws: &mut ChainWorkspace<S>, q: &[S]) -> DMatrix<S> {
+    let n = m.nq();
+    let zero = vec![S::zero(); n];
+    let tau0 = inverse_dynamics(m, ws, q, &zero, &zero).clone();
+    let mut out = DMatrix::from_element(n, n, S::zero());
+    for i in 0..n {
+        let mut e = zero.clone();
+        e[i] = S::one();
+        let tau = inverse_dynamics(m, ws, q, &zero, &e);
+        for r in 0..n {
+            out[(r, i)] = tau[r].clone() - &tau0[r];
+        }
+    }
+    out
+}
+
+/// max |A − B| / max |B| over the entries, for the parts picked by `part`.
+fn rel_err<S>(a: &DMatrix<S>, b: &DMatrix<S>, part: impl Fn(&S) -> f64) -> f64 {
+    let scale = b.iter().map(|x| part(x).abs()).fold(0.0, f64::max);
+    let diff = a
+        .iter()
+        .zip(b.iter())
+        .map(|(x, y)| (part(x) - part(y)).abs())
+        .fold(0.0, f64::max);
+    diff / scale
+}
+
+/// Coordinates from unit-interval samples `u`: joints O(1) rad or m, modal coordinates ≤ 2 mm.
+fn coordinates(m: &ChainModel, u: &[f64]) -> Vec<f64> {
+    m.coordinate_names
+        .iter()
+        .zip(u)
+        .map(|(n, x)| (2.0 * x - 1.0) * if is_modal(n) { 2e-3 } else { 1.5 })
+        .collect()
+}
+
+fn check(file: &str, m: &ChainModel, u: &[f64]) -> (f64, f64, f64) {
+    let q = coordinates(m, u);
+    let mut ws = ChainWorkspace::<f64>::new(m);
+    let fast = mass_matrix(m, &mut ws, &q).clone();
+    let e = rel_err(&fast, &columns(m, &mut ws, &q), |x| *x);
+    // Duals: derivative directions on every coordinate (modal ones scaled to their range).
+    let qd: Vec<D> = q
+        .iter()
+        .enumerate()
+        .map(|(i, x)| {
+            let d = nalgebra::SVector::<f64, ND>::from_fn(|k, _| {
+                let s = ((i * 7 + k * 3) % 5) as f64 - 2.0;
+                if is_modal(&m.coordinate_names[i]) { s * 1e-3 } else { s }
+            });
+            D::new(*x, Derivative::some(d))
+        })
+        .collect();
+    let mut wd = ChainWorkspace::<D>::new(m);
+    let fast_d = mass_matrix(m, &mut wd, &qd).clone();
+    let oracle_d = columns(m, &mut wd, &qd);
+    let ev = rel_err(&fast_d, &oracle_d, |x| x.re);
+    let mut ed = 0.0f64;
+    for k in 0..ND {
+        let eps = |x: &D| x.eps.unwrap_generic(Const::<ND>, Const::<1>)[k];
+        ed = ed.max(rel_err(&fast_d, &oracle_d, eps));
+    }
+    assert!(e <= 1e-12, "{file}: f64 M differs from the columns by {e:e}");
+    assert!(ev <= 1e-12, "{file}: dual M value differs by {ev:e}");
+    assert!(ed <= 1e-12, "{file}: dual ∂M/∂q differs by {ed:e}");
+    (e, ev, ed)
+}
+
+#[test]
+fn composite_inertia_equals_newton_euler_columns_on_every_robot() {
+    for file in ROBOTS {
+        let m = model(file);
+        let mut seed = 0x9e3779b97f4a7c15u64;
+        let mut worst = (0.0f64, 0.0f64, 0.0f64);
+        for _ in 0..20 {
+            let u: Vec<f64> = (0..m.nq())
+                .map(|_| {
+                    seed ^= seed << 13;
+                    seed ^= seed >> 7;
+                    seed ^= seed << 17;
+                    (seed >> 11) as f64 / (1u64 << 53) as f64
+                })
+                .collect();
+            let (a, b, c) = check(file, &m, &u);
+            worst = (worst.0.max(a), worst.1.max(b), worst.2.max(c));
+        }
+        eprintln!(
+            "{file}: max relative |M − columns|: f64 {:.1e}, dual value {:.1e}, dual ∂M/∂q {:.1e}",
+            worst.0, worst.1, worst.2
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 24,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+    #[test]
+    fn composite_inertia_equals_columns_for_any_elbow_arm_state(
+        u in proptest::collection::vec(0.0f64..1.0, 13),
+    ) {
+        let m = model("elbow_roll_arm.urdf");
+        prop_assume!(m.nq() == u.len());
+        check("elbow_roll_arm.urdf", &m, &u);
+    }
+}
