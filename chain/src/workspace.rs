@@ -57,25 +57,34 @@ pub struct ChainWorkspace<S> {
     pub acceleration: DVector<S>,
     /// Cholesky factor of the mass matrix (lower triangle), nq × nq.
     pub(crate) cholesky: DMatrix<S>,
+    /// Reciprocal pivots 1/L_jj of the Cholesky factor, length nq.
+    pub(crate) inverse_pivots: DVector<S>,
     /// Zero vector, length nq.
     pub(crate) zeros: DVector<S>,
-    /// Composite inertia of each body's subtree (the mass matrix's recursion), per body.
+    /// Composite inertia of each body's subtree in root coordinates (the mass matrix's recursion).
     pub(crate) composite: Vec<SpatialInertia<S>>,
-    /// Unit generalised force of each modal coordinate at its body: force part (N), length nq.
+    /// Unit generalised force of each modal coordinate, root coordinates: force part (N), length nq.
     pub(crate) column_force: Vec<Vector3<S>>,
-    /// Unit generalised force of each modal coordinate at its body: moment part (N·m), length nq.
+    /// Unit generalised force of each modal coordinate, root coordinates: moment about the root origin
+    /// (N·m), length nq.
     pub(crate) column_moment: Vec<Vector3<S>>,
-    /// A beam mount's partial twists Ψ_j at the parent's origin, linear part, length max modes.
-    pub(crate) partial_linear: Vec<Vector3<S>>,
-    /// A beam mount's partial twists Ψ_j, angular part, length max modes.
-    pub(crate) partial_angular: Vec<Vector3<S>>,
+    /// Each joint coordinate's motion subspace in root coordinates (Plücker, at the root origin): linear
+    /// part, length nq.
+    pub(crate) subspace_linear: Vec<Vector3<S>>,
+    /// Angular part of `subspace_linear`, length nq.
+    pub(crate) subspace_angular: Vec<Vector3<S>>,
+    /// A beam-mounted body's partial twists Ψ_j of its mount, root coordinates: linear part, one per
+    /// parent mode (empty for other bodies).
+    pub(crate) mount_twist_linear: Vec<Vec<Vector3<S>>>,
+    /// Angular part of `mount_twist_linear`.
+    pub(crate) mount_twist_angular: Vec<Vec<Vector3<S>>>,
 }
 
 impl<S: Scalar> ChainWorkspace<S> {
     /// Allocates the workspace for `model`.
     pub fn new(model: &ChainModel) -> Self {
         let nq = model.nq();
-        let bodies = model
+        let bodies: Vec<BodyState<S>> = model
             .bodies
             .iter()
             .map(|b| {
@@ -108,13 +117,10 @@ impl<S: Scalar> ChainWorkspace<S> {
             .iter()
             .map(|b| b.flexible.as_ref().map(ModalWorkspace::new))
             .collect();
-        let max_modes = model
-            .bodies
+        let mount_twists: Vec<Vec<Vector3<S>>> = bodies
             .iter()
-            .filter_map(|b| b.flexible.as_ref())
-            .map(|f| f.modes_w() + f.modes_v())
-            .max()
-            .unwrap_or(0);
+            .map(|b| vec![Vector3::zeros(); b.mount_velocity_partials.len()])
+            .collect();
         let z = || DVector::from_element(nq, S::zero());
         let zm = || DMatrix::from_element(nq, nq, S::zero());
         Self {
@@ -125,12 +131,15 @@ impl<S: Scalar> ChainWorkspace<S> {
             bias: z(),
             acceleration: z(),
             cholesky: zm(),
+            inverse_pivots: z(),
             zeros: z(),
             composite: vec![SpatialInertia::zero(); model.bodies.len()],
             column_force: vec![Vector3::zeros(); nq],
             column_moment: vec![Vector3::zeros(); nq],
-            partial_linear: vec![Vector3::zeros(); max_modes],
-            partial_angular: vec![Vector3::zeros(); max_modes],
+            subspace_linear: vec![Vector3::zeros(); nq],
+            subspace_angular: vec![Vector3::zeros(); nq],
+            mount_twist_linear: mount_twists.clone(),
+            mount_twist_angular: mount_twists,
         }
     }
 }

@@ -5,7 +5,9 @@
 //! recursive Newton-Euler inverse dynamics (gravity, elastic and damping terms cancel in the difference).
 //! The recursion of `chain::mass_matrix` (Featherstone's CRBA, extended to beams) must equal these columns
 //! to round-off, on every shipped robot at random states, in f64 and in `DualSVec64` (value and the
-//! derivative parts ∂M/∂q·d, which the linearisation uses).
+//! derivative parts ∂M/∂q·d, which the linearisation uses): within 1e-12 of max |M| (the derivative parts
+//! with O(1) joint and O(1 mm) modal directions; the recursion works in root coordinates, so a derivative
+//! that is exactly zero, such as ∂M/∂θ of the rig's hub, comes out at round-off of |M|, not bit-exact).
 
 use chain::{ChainModel, ChainWorkspace, from_file, inverse_dynamics, mass_matrix};
 use flexlink::Scalar;
@@ -50,15 +52,17 @@ fn columns<S: Scalar>(m: &ChainModel, ws: &mut ChainWorkspace<S>, q: &[S]) -> DM
     out
 }
 
-/// max |A − B| / max |B| over the entries, for the parts picked by `part`.
-fn rel_err<S>(a: &DMatrix<S>, b: &DMatrix<S>, part: impl Fn(&S) -> f64) -> f64 {
-    let scale = b.iter().map(|x| part(x).abs()).fold(0.0, f64::max);
-    let diff = a
-        .iter()
+/// max |A − B| over the entries, for the parts picked by `part`.
+fn max_diff<S>(a: &DMatrix<S>, b: &DMatrix<S>, part: impl Fn(&S) -> f64) -> f64 {
+    a.iter()
         .zip(b.iter())
         .map(|(x, y)| (part(x) - part(y)).abs())
-        .fold(0.0, f64::max);
-    diff / scale
+        .fold(0.0, f64::max)
+}
+
+/// max |B| over the entries, for the parts picked by `part`.
+fn max_abs<S>(b: &DMatrix<S>, part: impl Fn(&S) -> f64) -> f64 {
+    b.iter().map(|x| part(x).abs()).fold(0.0, f64::max)
 }
 
 /// Coordinates from unit-interval samples `u`: joints O(1) rad or m, modal coordinates ≤ 2 mm.
@@ -70,11 +74,15 @@ fn coordinates(m: &ChainModel, u: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-fn check(file: &str, m: &ChainModel, u: &[f64]) -> (f64, f64, f64) {
+/// Relative differences (f64 M, dual value, dual derivative parts, all over max |M|; and the derivative
+/// parts over max |∂M/∂q·d|, for the record).
+fn check(file: &str, m: &ChainModel, u: &[f64]) -> [f64; 4] {
     let q = coordinates(m, u);
     let mut ws = ChainWorkspace::<f64>::new(m);
     let fast = mass_matrix(m, &mut ws, &q).clone();
-    let e = rel_err(&fast, &columns(m, &mut ws, &q), |x| *x);
+    let oracle = columns(m, &mut ws, &q);
+    let scale = max_abs(&oracle, |x| *x);
+    let e = max_diff(&fast, &oracle, |x| *x) / scale;
     // Duals: derivative directions on every coordinate (modal ones scaled to their range).
     let qd: Vec<D> = q
         .iter()
@@ -90,16 +98,18 @@ fn check(file: &str, m: &ChainModel, u: &[f64]) -> (f64, f64, f64) {
     let mut wd = ChainWorkspace::<D>::new(m);
     let fast_d = mass_matrix(m, &mut wd, &qd).clone();
     let oracle_d = columns(m, &mut wd, &qd);
-    let ev = rel_err(&fast_d, &oracle_d, |x| x.re);
-    let mut ed = 0.0f64;
+    let ev = max_diff(&fast_d, &oracle_d, |x| x.re) / scale;
+    let (mut ed, mut ed_own) = (0.0f64, 0.0f64);
     for k in 0..ND {
         let eps = |x: &D| x.eps.unwrap_generic(Const::<ND>, Const::<1>)[k];
-        ed = ed.max(rel_err(&fast_d, &oracle_d, eps));
+        let diff = max_diff(&fast_d, &oracle_d, eps);
+        ed = ed.max(diff / scale);
+        ed_own = ed_own.max(diff / max_abs(&oracle_d, eps));
     }
     assert!(e <= 1e-12, "{file}: f64 M differs from the columns by {e:e}");
     assert!(ev <= 1e-12, "{file}: dual M value differs by {ev:e}");
-    assert!(ed <= 1e-12, "{file}: dual ∂M/∂q differs by {ed:e}");
-    (e, ev, ed)
+    assert!(ed <= 1e-12, "{file}: dual ∂M/∂q differs by {ed:e} of max |M|");
+    [e, ev, ed, ed_own]
 }
 
 #[test]
@@ -107,7 +117,7 @@ fn composite_inertia_equals_newton_euler_columns_on_every_robot() {
     for file in ROBOTS {
         let m = model(file);
         let mut seed = 0x9e3779b97f4a7c15u64;
-        let mut worst = (0.0f64, 0.0f64, 0.0f64);
+        let mut worst = [0.0f64; 4];
         for _ in 0..20 {
             let u: Vec<f64> = (0..m.nq())
                 .map(|_| {
@@ -117,12 +127,14 @@ fn composite_inertia_equals_newton_euler_columns_on_every_robot() {
                     (seed >> 11) as f64 / (1u64 << 53) as f64
                 })
                 .collect();
-            let (a, b, c) = check(file, &m, &u);
-            worst = (worst.0.max(a), worst.1.max(b), worst.2.max(c));
+            for (w, e) in worst.iter_mut().zip(check(file, &m, &u)) {
+                *w = w.max(e);
+            }
         }
         eprintln!(
-            "{file}: max relative |M − columns|: f64 {:.1e}, dual value {:.1e}, dual ∂M/∂q {:.1e}",
-            worst.0, worst.1, worst.2
+            "{file}: max |M − columns| / max |M|: f64 {:.1e}, dual value {:.1e}, dual ∂M/∂q·d {:.1e} \
+             ({:.1e} of max |∂M/∂q·d|)",
+            worst[0], worst[1], worst[2], worst[3]
         );
     }
 }

@@ -27,37 +27,46 @@ pub fn forward_dynamics<'w, S: Scalar>(
     }
     // The Newton-Euler pass left the poses and mount partials of q in ws.bodies.
     composite_mass_matrix(model, ws, q);
-    // Cholesky M = L Lᵀ (lower triangle of ws.cholesky).
-    for j in 0..nq {
-        let mut d = ws.mass[(j, j)].clone();
+    // Cholesky M = L Lᵀ (lower triangle of ws.cholesky), column by column so that every inner loop runs
+    // over contiguous column-major storage; the reciprocal pivots are kept for the solves.
+    let n = nq;
+    let l = ws.cholesky.as_mut_slice();
+    let m = ws.mass.as_slice();
+    let inv = ws.inverse_pivots.as_mut_slice();
+    for j in 0..n {
+        let (done, rest) = l.split_at_mut(j * n);
+        let col = &mut rest[j..n];
+        col.clone_from_slice(&m[j * n + j..j * n + n]);
         for k in 0..j {
-            let l = ws.cholesky[(j, k)].clone();
-            d -= l.clone() * l;
-        }
-        let ljj = d.sqrt();
-        for i in j + 1..nq {
-            let mut s = ws.mass[(i, j)].clone();
-            for k in 0..j {
-                s -= ws.cholesky[(i, k)].clone() * &ws.cholesky[(j, k)];
+            let lk = &done[k * n + j..k * n + n];
+            let ljk = lk[0].clone();
+            for (c, x) in col.iter_mut().zip(lk) {
+                *c -= x.clone() * &ljk;
             }
-            ws.cholesky[(i, j)] = s / &ljj;
         }
-        ws.cholesky[(j, j)] = ljj;
+        let ljj = col[0].sqrt();
+        let r = S::one() / &ljj;
+        col[0] = ljj;
+        for c in &mut col[1..] {
+            *c *= r.clone();
+        }
+        inv[j] = r;
     }
     // Solve L y = r, then Lᵀ x = y, in place.
-    for i in 0..nq {
-        let mut s = ws.acceleration[i].clone();
-        for k in 0..i {
-            s -= ws.cholesky[(i, k)].clone() * &ws.acceleration[k];
+    let x = ws.acceleration.as_mut_slice();
+    for j in 0..n {
+        let y = x[j].clone() * &inv[j];
+        for (xi, lij) in x[j + 1..].iter_mut().zip(&l[j * n + j + 1..j * n + n]) {
+            *xi -= lij.clone() * &y;
         }
-        ws.acceleration[i] = s / &ws.cholesky[(i, i)];
+        x[j] = y;
     }
-    for i in (0..nq).rev() {
-        let mut s = ws.acceleration[i].clone();
-        for k in i + 1..nq {
-            s -= ws.cholesky[(k, i)].clone() * &ws.acceleration[k];
+    for i in (0..n).rev() {
+        let mut s = x[i].clone();
+        for (lki, xk) in l[i * n + i + 1..i * n + n].iter().zip(&x[i + 1..]) {
+            s -= lki.clone() * xk;
         }
-        ws.acceleration[i] = s / &ws.cholesky[(i, i)];
+        x[i] = s * &inv[i];
     }
     &ws.acceleration
 }

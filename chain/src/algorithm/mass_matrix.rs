@@ -44,14 +44,21 @@
 //! The wrench is then carried to the root (F ← X_bᵀF, f_p = R f, n_p = R n + r×f_p), reading off M_ij
 //! against every ancestor coordinate on the way: a joint l of body a, M_li = S_lᵀF_a; a mode m of a
 //! flexible ancestor a whose child on the path is b, M_mi = Ψ_{b,m}ᵀ(X_bᵀF_b). Pairs of coordinates on
-//! different branches are zero, and M is filled by symmetry. The cost is O(n_b) spatial transforms for the
-//! composites plus O(nq·depth) wrench transports, against nq + 1 full Newton-Euler passes before.
+//! different branches are zero, and M is filled by symmetry.
+//!
+//! **In root coordinates.** The code does all of this in the root frame at the root origin (spatial algebra
+//! is coordinate-free, so any one frame serves: Featherstone 2008, ch. 2): every I_b, [E_j; H_j], S_i and Ψ_{c,j} is
+//! transformed once to the root (body → root: R = R_world, r = the body's origin in the root frame), so the
+//! composites simply add, Ic_p = I_p + Σ_c Ic_c, a unit force needs no transport, and each M_ij is one
+//! 6-vector product. The cost is one spatial transform per body and per mount partial plus O(nq·depth) dot
+//! products, against nq + 1 full Newton-Euler passes for the columns τ(q, 0, e_i) − τ(q, 0, 0) before.
+//! (An exact zero such as the rig's ∂M/∂θ_hub is then reproduced to round-off of |M|, not bit-exactly.)
 
 use crate::algorithm::inverse_dynamics::{beam_inertia, rnea};
 use crate::algorithm::kernels::{cscale, lift};
 use crate::algorithm::kinematics::position_kinematics;
 use crate::model::{Body, ChainModel, Motion, Mount};
-use crate::workspace::{BodyState, ChainWorkspace};
+use crate::workspace::ChainWorkspace;
 use flexlink::Scalar;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
@@ -85,7 +92,7 @@ impl<S: Scalar> SpatialInertia<S> {
 
     /// Xᵀ I X: this inertia expressed at the parent's origin in the parent's frame, for a body at position
     /// `r` with rotation `rot` (body → parent).
-    fn to_parent(&self, rot: &Matrix3<S>, r: &Vector3<S>) -> Self {
+    fn to_outer_frame(&self, rot: &Matrix3<S>, r: &Vector3<S>) -> Self {
         let h = rot * &self.first_moment;
         let i_rot = rot * &self.inertia * rot.transpose();
         let rh2 = r.dot(&h) * 2.0;
@@ -113,13 +120,30 @@ impl<S: Scalar> SpatialInertia<S> {
     }
 }
 
-/// The joint's motion subspace S = [linear; angular] in the body frame.
-fn motion_subspace<S: Scalar>(body: &Body) -> (Vector3<S>, Vector3<S>) {
-    let axis = cscale(&body.axis, &S::one());
+/// The joint's motion subspace S = [linear; angular] in root coordinates (Plücker, at the root origin) for
+/// a body with pose (`rot`, `pos`) in the root frame: [p × n; n] (revolute), [n; 0] (prismatic).
+fn motion_subspace<S: Scalar>(
+    body: &Body,
+    rot: &Matrix3<S>,
+    pos: &Vector3<S>,
+) -> (Vector3<S>, Vector3<S>) {
+    let axis = rot * cscale(&body.axis, &S::one());
     match body.motion {
-        Motion::Revolute => (Vector3::zeros(), axis),
+        Motion::Revolute => (pos.cross(&axis), axis),
         Motion::Prismatic | Motion::Fixed => (axis, Vector3::zeros()),
     }
+}
+
+/// A wrench (f, n) at a body's origin in its frame, in root coordinates: (R f, R n + p × R f).
+fn wrench_to_root<S: Scalar>(
+    rot: &Matrix3<S>,
+    pos: &Vector3<S>,
+    f: &Vector3<S>,
+    n: &Vector3<S>,
+) -> (Vector3<S>, Vector3<S>) {
+    let fr = rot * f;
+    let nr = rot * n + pos.cross(&fr);
+    (fr, nr)
 }
 
 /// Sets M_ij = M_ji = `value`.
@@ -128,48 +152,9 @@ fn set_pair<S: Scalar>(mass: &mut DMatrix<S>, i: usize, j: usize, value: S) {
     mass[(i, j)] = value;
 }
 
-/// Carries the unit generalised force (f, n) of coordinate `col`, a wrench at body `b`'s origin in its
-/// frame, to the root, writing M against every ancestor coordinate (module docs).
-fn carry_to_root<S: Scalar>(
-    model: &ChainModel,
-    bodies: &[BodyState<S>],
-    mass: &mut DMatrix<S>,
-    mut b: usize,
-    col: usize,
-    mut f: Vector3<S>,
-    mut n: Vector3<S>,
-) {
-    while let Some(p) = model.bodies[b].parent {
-        let st = &bodies[b];
-        let fp = &st.rotation_parent * &f;
-        let np = &st.rotation_parent * &n + st.position_parent.cross(&fp);
-        if let Mount::Beam(_) = model.bodies[b].mount {
-            // Ψ_mᵀ[f; n] = ∂v_A/∂η̇_m · f + ∂ω_A/∂η̇_m · (n − r_A × f).
-            let n_a = &np - st.mount_parent.cross(&fp);
-            let o = model.bodies[p].modal_offset;
-            for (m, (pv, pw)) in st
-                .mount_velocity_partials
-                .iter()
-                .zip(&st.mount_angular_partials)
-                .enumerate()
-            {
-                set_pair(mass, o + m, col, pv.dot(&fp) + pw.dot(&n_a));
-            }
-        }
-        let parent = &model.bodies[p];
-        if let Some(l) = parent.coordinate {
-            let (sv, sw) = motion_subspace::<S>(parent);
-            set_pair(mass, l, col, sv.dot(&fp) + sw.dot(&np));
-        }
-        b = p;
-        f = fp;
-        n = np;
-    }
-}
-
 /// M(q) from the poses and mount partials already in `ws.bodies` for these `q` (by
 /// [`position_kinematics`] or [`crate::forward_kinematics`]): the composite-inertia recursion of the
-/// module docs. The result is left in `ws.mass`. No heap allocation.
+/// module docs, in root coordinates. The result is left in `ws.mass`. No heap allocation.
 pub(crate) fn composite_mass_matrix<S: Scalar>(
     model: &ChainModel,
     ws: &mut ChainWorkspace<S>,
@@ -181,108 +166,159 @@ pub(crate) fn composite_mass_matrix<S: Scalar>(
         composite,
         column_force,
         column_moment,
-        partial_linear,
-        partial_angular,
+        subspace_linear,
+        subspace_angular,
+        mount_twist_linear,
+        mount_twist_angular,
         ..
     } = ws;
     mass.fill(S::zero());
-    // Own inertias I_b, the columns [E_j; H_j] and the blocks M_ηη.
+    // Own inertias I_b, the columns [E_j; H_j] and the blocks M_ηη; motion subspaces and mount twists;
+    // all in root coordinates.
     for (bi, body) in model.bodies.iter().enumerate() {
-        let ic = &mut composite[bi];
-        ic.mass = S::from(body.mass);
-        ic.first_moment = body.first_moment.map(S::from);
-        ic.inertia = lift(&body.inertia);
-        let Some(fl) = &body.flexible else { continue };
-        let k = fl.constants();
-        let (nw, nv) = (fl.modes_w(), fl.modes_v());
-        let o = body.modal_offset;
-        let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
-        let (rm, io) = beam_inertia(k, qw, qv);
-        ic.mass += S::from(k.mass);
-        ic.first_moment += rm;
-        ic.inertia += io;
-        let (e, c) = (
-            k.gravity_coupling.as_slice(),
-            k.hub_coupling_translational.as_slice(),
-        );
-        let (km, mt, mq) = (
-            &k.axial_gravity_stiffness,
-            &k.mass_translational,
-            &k.modal_mass,
-        );
-        let z = S::zero;
-        for j in 0..nw {
-            let (mut kq, mut mp) = (S::zero(), S::zero());
-            for (i, x) in qw.iter().enumerate() {
-                kq.add_scaled(x, km[(i, j)]);
-            }
-            for (i, x) in qv.iter().enumerate() {
-                mp.add_scaled(x, mt[(j, i)]);
-            }
-            column_force[o + j] = Vector3::new(-kq, S::from(e[j]), z());
-            column_moment[o + j] = Vector3::new(-mp, z(), S::from(c[j]));
-            for i in 0..nw {
-                mass[(o + i, o + j)] = S::from(mq[(i, j)]);
+        let st = &bodies[bi];
+        let (rot, pos) = (&st.rotation_world, &st.position_world);
+        if let Some(i) = body.coordinate {
+            (subspace_linear[i], subspace_angular[i]) = motion_subspace(body, rot, pos);
+        }
+        if let (Mount::Beam(_), Some(pi)) = (&body.mount, body.parent) {
+            // Ψ_j = [R_p ∂v_A/∂η̇_j + p_A × ω_j; ω_j], ω_j = R_p ∂ω_A/∂η̇_j, p_A the mount point.
+            let par = &bodies[pi];
+            let p_a = &par.position_world + &par.rotation_world * &st.mount_parent;
+            for (j, (pv, pw)) in st
+                .mount_velocity_partials
+                .iter()
+                .zip(&st.mount_angular_partials)
+                .enumerate()
+            {
+                let w = &par.rotation_world * pw;
+                mount_twist_linear[bi][j] = &par.rotation_world * pv + p_a.cross(&w);
+                mount_twist_angular[bi][j] = w;
             }
         }
-        for j in 0..nv {
-            let (mut kp, mut mqw) = (S::zero(), S::zero());
-            for (i, x) in qv.iter().enumerate() {
-                kp.add_scaled(x, km[(i, j)]);
+        let mut own = SpatialInertia {
+            mass: S::from(body.mass),
+            first_moment: body.first_moment.map(S::from),
+            inertia: lift(&body.inertia),
+        };
+        if let Some(fl) = &body.flexible {
+            let k = fl.constants();
+            let (nw, nv) = (fl.modes_w(), fl.modes_v());
+            let o = body.modal_offset;
+            let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
+            let (rm, io) = beam_inertia(k, qw, qv);
+            own.mass += S::from(k.mass);
+            own.first_moment += rm;
+            own.inertia += io;
+            let (e, c) = (
+                k.gravity_coupling.as_slice(),
+                k.hub_coupling_translational.as_slice(),
+            );
+            let (km, mt, mq) = (
+                &k.axial_gravity_stiffness,
+                &k.mass_translational,
+                &k.modal_mass,
+            );
+            let z = S::zero;
+            for j in 0..nw {
+                let (mut kq, mut mp) = (S::zero(), S::zero());
+                for (i, x) in qw.iter().enumerate() {
+                    kq.add_scaled(x, km[(i, j)]);
+                }
+                for (i, x) in qv.iter().enumerate() {
+                    mp.add_scaled(x, mt[(j, i)]);
+                }
+                let f = Vector3::new(-kq, S::from(e[j]), z());
+                let n = Vector3::new(-mp, z(), S::from(c[j]));
+                (column_force[o + j], column_moment[o + j]) = wrench_to_root(rot, pos, &f, &n);
+                for i in 0..nw {
+                    mass[(o + i, o + j)] = S::from(mq[(i, j)]);
+                }
             }
-            for (i, x) in qw.iter().enumerate() {
-                mqw.add_scaled(x, mt[(i, j)]);
-            }
-            column_force[o + nw + j] = Vector3::new(-kp, z(), S::from(e[j]));
-            column_moment[o + nw + j] = Vector3::new(mqw, S::from(-c[j]), z());
-            for i in 0..nv {
-                mass[(o + nw + i, o + nw + j)] = S::from(mq[(i, j)]);
+            for j in 0..nv {
+                let (mut kp, mut mqw) = (S::zero(), S::zero());
+                for (i, x) in qv.iter().enumerate() {
+                    kp.add_scaled(x, km[(i, j)]);
+                }
+                for (i, x) in qw.iter().enumerate() {
+                    mqw.add_scaled(x, mt[(i, j)]);
+                }
+                let f = Vector3::new(-kp, z(), S::from(e[j]));
+                let n = Vector3::new(mqw, S::from(-c[j]), z());
+                (column_force[o + nw + j], column_moment[o + nw + j]) =
+                    wrench_to_root(rot, pos, &f, &n);
+                for i in 0..nv {
+                    mass[(o + nw + i, o + nw + j)] = S::from(mq[(i, j)]);
+                }
             }
         }
+        composite[bi] = own.to_outer_frame(rot, pos);
     }
-    // Composite inertias, leaf to root; a child on a beam adds X_cᵀIc_cX_cΨ_{c,j} to its parent's modal
-    // columns and Ψ_{c,m}ᵀX_cᵀIc_cX_cΨ_{c,j} to the parent's modal block.
+    // Composite inertias, leaf to root (in root coordinates they simply add); a child on a beam adds
+    // Ic_cΨ_{c,j} to its parent's modal columns and Ψ_{c,m}ᵀIc_cΨ_{c,j} to the parent's modal block.
     for bi in (1..model.bodies.len()).rev() {
         let body = &model.bodies[bi];
         let Some(pi) = body.parent else { continue };
-        let st = &bodies[bi];
-        let icp = composite[bi].to_parent(&st.rotation_parent, &st.position_parent);
+        let (head, tail) = composite.split_at_mut(bi);
+        let ic = &tail[0];
         if let Mount::Beam(_) = body.mount {
             let o = model.bodies[pi].modal_offset;
-            let n = st.mount_velocity_partials.len();
-            for j in 0..n {
-                let pw = &st.mount_angular_partials[j];
-                partial_linear[j] = &st.mount_velocity_partials[j] - pw.cross(&st.mount_parent);
-                partial_angular[j] = pw.clone();
-            }
-            for j in 0..n {
-                let (f, m) = icp.apply(&partial_linear[j], &partial_angular[j]);
-                for i in 0..n {
-                    mass[(o + i, o + j)] += partial_linear[i].dot(&f) + partial_angular[i].dot(&m);
+            let (tl, ta) = (&mount_twist_linear[bi], &mount_twist_angular[bi]);
+            for j in 0..tl.len() {
+                let (f, m) = ic.apply(&tl[j], &ta[j]);
+                for i in 0..tl.len() {
+                    mass[(o + i, o + j)] += tl[i].dot(&f) + ta[i].dot(&m);
                 }
                 column_force[o + j] += f;
                 column_moment[o + j] += m;
             }
         }
-        composite[pi].add(&icp);
+        head[pi].add(ic);
     }
-    // Columns, carried to the root.
+    // Columns: each unit generalised force against every ancestor coordinate, one 6-vector dot each.
     for (k, body) in model.bodies.iter().enumerate() {
-        if let Some(i) = body.coordinate {
-            let (sv, sw) = motion_subspace::<S>(body);
-            let (f, n) = composite[k].apply(&sv, &sw);
-            mass[(i, i)] = sv.dot(&f) + sw.dot(&n) + S::from(body.rotor_inertia);
-            carry_to_root(model, bodies, mass, k, i, f, n);
-        }
-        if let Some(fl) = &body.flexible {
-            let o = body.modal_offset;
-            let own = body.coordinate.map(|l| (l, motion_subspace::<S>(body)));
-            for j in o..o + fl.modes_w() + fl.modes_v() {
-                let (f, n) = (column_force[j].clone(), column_moment[j].clone());
-                if let Some((l, (sv, sw))) = &own {
-                    set_pair(mass, *l, j, sv.dot(&f) + sw.dot(&n));
+        let modes = body
+            .flexible
+            .as_ref()
+            .map_or(0..0, |fl| body.modal_offset..body.modal_offset + fl.modes_w() + fl.modes_v());
+        let joint = body.coordinate;
+        let columns = joint.into_iter().chain(modes.clone());
+        for col in columns {
+            let (f, n) = if Some(col) == joint {
+                let (f, n) = composite[k].apply(&subspace_linear[col], &subspace_angular[col]);
+                mass[(col, col)] = subspace_linear[col].dot(&f)
+                    + subspace_angular[col].dot(&n)
+                    + S::from(body.rotor_inertia);
+                (f, n)
+            } else {
+                (column_force[col].clone(), column_moment[col].clone())
+            };
+            if let (Some(l), true) = (joint, modes.contains(&col)) {
+                set_pair(
+                    mass,
+                    l,
+                    col,
+                    subspace_linear[l].dot(&f) + subspace_angular[l].dot(&n),
+                );
+            }
+            let mut b = k;
+            while let Some(p) = model.bodies[b].parent {
+                if let Mount::Beam(_) = model.bodies[b].mount {
+                    let o = model.bodies[p].modal_offset;
+                    let (tl, ta) = (&mount_twist_linear[b], &mount_twist_angular[b]);
+                    for m in 0..tl.len() {
+                        set_pair(mass, o + m, col, tl[m].dot(&f) + ta[m].dot(&n));
+                    }
                 }
-                carry_to_root(model, bodies, mass, k, j, f, n);
+                if let Some(l) = model.bodies[p].coordinate {
+                    set_pair(
+                        mass,
+                        l,
+                        col,
+                        subspace_linear[l].dot(&f) + subspace_angular[l].dot(&n),
+                    );
+                }
+                b = p;
             }
         }
     }
