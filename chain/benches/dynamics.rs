@@ -1,10 +1,12 @@
 //! Chain dynamics benchmarks: inverse dynamics, mass matrix and forward dynamics for the rig, the
-//! elbow-roll arm and the rigid UR5 (issue 4, item 7), in f64.
+//! elbow-roll arm and the rigid UR5 (issue 4, item 7), in f64; and the rig's forward dynamics in
+//! `DualSVec64<11>` (2·nq + 1 directions: the linearisation's one-pass Jacobian).
 
 use chain::{
     ChainModel, ChainWorkspace, forward_dynamics, from_file, inverse_dynamics, mass_matrix,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
+use num_dual::{Derivative, DualSVec64};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -50,6 +52,27 @@ fn bench(c: &mut Criterion) {
         g.bench_function("forward_dynamics", |b| {
             b.iter(|| black_box(forward_dynamics(&m, &mut ws, black_box(&q), &qd, &qdd)[0]))
         });
+        if name == "rig" {
+            // Seeds e_j on q, q̇ and the motor torque: 2·nq + 1 = 11 directions.
+            const ND: usize = 11;
+            assert_eq!(2 * n + 1, ND, "the rig has nq = 5");
+            let seed = |x: f64, j: usize| {
+                DualSVec64::<ND>::new(x, Derivative::some(nalgebra::SVector::ith(j, 1.0)))
+            };
+            let qx: Vec<_> = (0..n).map(|i| seed(q[i], i)).collect();
+            let qdx: Vec<_> = (0..n).map(|i| seed(qd[i], n + i)).collect();
+            let mut taux: Vec<_> = (0..n).map(|i| DualSVec64::<ND>::from(qdd[i])).collect();
+            taux[0] = seed(qdd[0], 2 * n);
+            let mut wsx = ChainWorkspace::<DualSVec64<ND>>::new(&m);
+            g.bench_function("forward_dynamics_dual11", |b| {
+                b.iter(|| {
+                    black_box(
+                        forward_dynamics(&m, &mut wsx, black_box(&qx), &qdx, &taux)[0]
+                            .re,
+                    )
+                })
+            });
+        }
         g.finish();
     }
 }
