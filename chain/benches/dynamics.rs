@@ -66,10 +66,7 @@ fn bench(c: &mut Criterion) {
             let mut wsx = ChainWorkspace::<DualSVec64<ND>>::new(&m);
             g.bench_function("forward_dynamics_dual11", |b| {
                 b.iter(|| {
-                    black_box(
-                        forward_dynamics(&m, &mut wsx, black_box(&qx), &qdx, &taux)[0]
-                            .re,
-                    )
+                    black_box(forward_dynamics(&m, &mut wsx, black_box(&qx), &qdx, &taux)[0].re)
                 })
             });
         }

@@ -37,7 +37,8 @@ fn drive(name: &str) -> Drive {
 
 fn run(robot: &RobotDescription, model: &ChainModel, name: &str) -> chain::Trajectory {
     let mut sim = Simulation::new(robot, model).expect("simulation sets up");
-    sim.drive("motor", drive(name)).expect("the rig has a motor");
+    sim.drive("motor", drive(name))
+        .expect("the rig has a motor");
     // Default method and tolerances; 101 output samples (the default), as a user would run it.
     sim.run(&SimulationOptions::new(T_END).output(OutputTimes::Even(0.1)))
         .expect("the run finishes")
@@ -55,7 +56,11 @@ fn bench(c: &mut Criterion) {
         eprintln!(
             "rig {name}: {} accepted steps, {} rejected, {} RHS evaluations; tip deflection at {T_END} s: \
              w = {:.9e} m, v = {:.9e} m (rtol 1e-8, atol 1e-10)",
-            tr.stats.accepted_steps, tr.stats.rejected_steps, tr.stats.evaluations, last[0], last[1]
+            tr.stats.accepted_steps,
+            tr.stats.rejected_steps,
+            tr.stats.evaluations,
+            last[0],
+            last[1]
         );
         g.bench_function(name, |b| {
             b.iter(|| black_box(run(&robot, &model, black_box(name)).stats.evaluations))

@@ -90,7 +90,11 @@ fn check(file: &str, m: &ChainModel, u: &[f64]) -> [f64; 4] {
         .map(|(i, x)| {
             let d = nalgebra::SVector::<f64, ND>::from_fn(|k, _| {
                 let s = ((i * 7 + k * 3) % 5) as f64 - 2.0;
-                if is_modal(&m.coordinate_names[i]) { s * 1e-3 } else { s }
+                if is_modal(&m.coordinate_names[i]) {
+                    s * 1e-3
+                } else {
+                    s
+                }
             });
             D::new(*x, Derivative::some(d))
         })
@@ -106,9 +110,15 @@ fn check(file: &str, m: &ChainModel, u: &[f64]) -> [f64; 4] {
         ed = ed.max(diff / scale);
         ed_own = ed_own.max(diff / max_abs(&oracle_d, eps));
     }
-    assert!(e <= 1e-12, "{file}: f64 M differs from the columns by {e:e}");
+    assert!(
+        e <= 1e-12,
+        "{file}: f64 M differs from the columns by {e:e}"
+    );
     assert!(ev <= 1e-12, "{file}: dual M value differs by {ev:e}");
-    assert!(ed <= 1e-12, "{file}: dual ∂M/∂q differs by {ed:e} of max |M|");
+    assert!(
+        ed <= 1e-12,
+        "{file}: dual ∂M/∂q differs by {ed:e} of max |M|"
+    );
     [e, ev, ed, ed_own]
 }
 
@@ -153,4 +163,20 @@ proptest! {
         prop_assume!(m.nq() == u.len());
         check("elbow_roll_arm.urdf", &m, &u);
     }
+}
+
+#[test]
+fn mass_matrix_leaves_the_bias_and_torques_alone() {
+    // Reference: the documented contract of `mass_matrix` (position kinematics only; `ws.bias` and `ws.tau`
+    // keep the last bias and inverse dynamics), which the simulator and the CLI rely on.
+    let m = model("elbow_roll_arm.urdf");
+    let n = m.nq();
+    let q = coordinates(&m, &vec![0.3; n]);
+    let qd = vec![0.2; n];
+    let mut ws = ChainWorkspace::<f64>::new(&m);
+    let bias = chain::bias_forces(&m, &mut ws, &q, &qd).clone();
+    let tau = ws.tau.clone();
+    mass_matrix(&m, &mut ws, &q);
+    assert_eq!(ws.bias, bias);
+    assert_eq!(ws.tau, tau);
 }

@@ -6,11 +6,11 @@
 //! `DualSVec64<3>`, after one warm-up call; the composite-inertia mass matrix and the forward dynamics that
 //! reuses the Newton-Euler pass's kinematics are included. (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.)
 
+use chain::algorithm::kinematics::position_kinematics;
 use chain::{
     ChainModel, ChainWorkspace, bias_forces, forward_dynamics, forward_kinematics, from_file,
     inverse_dynamics, kinetic_energy, mass_matrix, potential_energy,
 };
-use chain::algorithm::kinematics::position_kinematics;
 use flexlink::Scalar;
 use num_dual::DualSVec64;
 use std::alloc::{GlobalAlloc, Layout, System};

@@ -94,18 +94,28 @@ impl<S: Scalar> SpatialInertia<S> {
     /// `r` with rotation `rot` (body → parent).
     fn to_outer_frame(&self, rot: &Matrix3<S>, r: &Vector3<S>) -> Self {
         let h = rot * &self.first_moment;
-        let i_rot = rot * &self.inertia * rot.transpose();
+        // R I Rᵀ, symmetric: A = R I, then the upper triangle of A Rᵀ.
+        let a = rot * &self.inertia;
         let rh2 = r.dot(&h) * 2.0;
         let mr = r * self.mass.clone();
         let mrr = r.dot(&mr);
-        let inertia = Matrix3::from_fn(|a, b| {
-            let mut x = i_rot[(a, b)].clone() - h[a].clone() * &r[b] - r[a].clone() * &h[b]
-                + -(mr[a].clone() * &r[b]);
-            if a == b {
-                x += rh2.clone() + &mrr;
+        let mut inertia = Matrix3::zeros();
+        for i in 0..3 {
+            for j in i..3 {
+                let mut x = a[(i, 0)].clone() * &rot[(j, 0)]
+                    + a[(i, 1)].clone() * &rot[(j, 1)]
+                    + a[(i, 2)].clone() * &rot[(j, 2)]
+                    - h[i].clone() * &r[j]
+                    - r[i].clone() * &h[j]
+                    - mr[i].clone() * &r[j];
+                if i == j {
+                    x += rh2.clone() + &mrr;
+                } else {
+                    inertia[(j, i)] = x.clone();
+                }
+                inertia[(i, j)] = x;
             }
-            x
-        });
+        }
         Self {
             mass: self.mass.clone(),
             first_moment: h + mr,
@@ -172,7 +182,7 @@ pub(crate) fn composite_mass_matrix<S: Scalar>(
         mount_twist_angular,
         ..
     } = ws;
-    mass.fill(S::zero());
+    mass.as_mut_slice().fill(S::zero());
     // Own inertias I_b, the columns [E_j; H_j] and the blocks M_ηη; motion subspaces and mount twists;
     // all in root coordinates.
     for (bi, body) in model.bodies.iter().enumerate() {
@@ -277,10 +287,9 @@ pub(crate) fn composite_mass_matrix<S: Scalar>(
     }
     // Columns: each unit generalised force against every ancestor coordinate, one 6-vector dot each.
     for (k, body) in model.bodies.iter().enumerate() {
-        let modes = body
-            .flexible
-            .as_ref()
-            .map_or(0..0, |fl| body.modal_offset..body.modal_offset + fl.modes_w() + fl.modes_v());
+        let modes = body.flexible.as_ref().map_or(0..0, |fl| {
+            body.modal_offset..body.modal_offset + fl.modes_w() + fl.modes_v()
+        });
         let joint = body.coordinate;
         let columns = joint.into_iter().chain(modes.clone());
         for col in columns {
