@@ -1,5 +1,6 @@
 //! [`ChainWorkspace`]: per-evaluation scratch of a [`ChainModel`], sized from it once and reused.
 
+use crate::algorithm::mass_matrix::SpatialInertia;
 use crate::model::{ChainModel, Mount};
 use flexlink::{ModalWorkspace, Scalar};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
@@ -56,19 +57,34 @@ pub struct ChainWorkspace<S> {
     pub acceleration: DVector<S>,
     /// Cholesky factor of the mass matrix (lower triangle), nq × nq.
     pub(crate) cholesky: DMatrix<S>,
+    /// Reciprocal pivots 1/L_jj of the Cholesky factor, length nq.
+    pub(crate) inverse_pivots: DVector<S>,
     /// Zero vector, length nq.
     pub(crate) zeros: DVector<S>,
-    /// Unit-vector / scratch vector, length nq.
-    pub(crate) scratch: DVector<S>,
-    /// τ(q, 0, 0) without gravity while the mass matrix is built, length nq.
-    pub(crate) static_forces: DVector<S>,
+    /// Composite inertia of each body's subtree in root coordinates (the mass matrix's recursion).
+    pub(crate) composite: Vec<SpatialInertia<S>>,
+    /// Unit generalised force of each modal coordinate, root coordinates: force part (N), length nq.
+    pub(crate) column_force: Vec<Vector3<S>>,
+    /// Unit generalised force of each modal coordinate, root coordinates: moment about the root origin
+    /// (N·m), length nq.
+    pub(crate) column_moment: Vec<Vector3<S>>,
+    /// Each joint coordinate's motion subspace in root coordinates (Plücker, at the root origin): linear
+    /// part, length nq.
+    pub(crate) subspace_linear: Vec<Vector3<S>>,
+    /// Angular part of `subspace_linear`, length nq.
+    pub(crate) subspace_angular: Vec<Vector3<S>>,
+    /// A beam-mounted body's partial twists Ψ_j of its mount, root coordinates: linear part, one per
+    /// parent mode (empty for other bodies).
+    pub(crate) mount_twist_linear: Vec<Vec<Vector3<S>>>,
+    /// Angular part of `mount_twist_linear`.
+    pub(crate) mount_twist_angular: Vec<Vec<Vector3<S>>>,
 }
 
 impl<S: Scalar> ChainWorkspace<S> {
     /// Allocates the workspace for `model`.
     pub fn new(model: &ChainModel) -> Self {
         let nq = model.nq();
-        let bodies = model
+        let bodies: Vec<BodyState<S>> = model
             .bodies
             .iter()
             .map(|b| {
@@ -101,6 +117,10 @@ impl<S: Scalar> ChainWorkspace<S> {
             .iter()
             .map(|b| b.flexible.as_ref().map(ModalWorkspace::new))
             .collect();
+        let mount_twists: Vec<Vec<Vector3<S>>> = bodies
+            .iter()
+            .map(|b| vec![Vector3::zeros(); b.mount_velocity_partials.len()])
+            .collect();
         let z = || DVector::from_element(nq, S::zero());
         let zm = || DMatrix::from_element(nq, nq, S::zero());
         Self {
@@ -111,9 +131,15 @@ impl<S: Scalar> ChainWorkspace<S> {
             bias: z(),
             acceleration: z(),
             cholesky: zm(),
+            inverse_pivots: z(),
             zeros: z(),
-            scratch: z(),
-            static_forces: z(),
+            composite: vec![SpatialInertia::zero(); model.bodies.len()],
+            column_force: vec![Vector3::zeros(); nq],
+            column_moment: vec![Vector3::zeros(); nq],
+            subspace_linear: vec![Vector3::zeros(); nq],
+            subspace_angular: vec![Vector3::zeros(); nq],
+            mount_twist_linear: mount_twists.clone(),
+            mount_twist_angular: mount_twists,
         }
     }
 }
