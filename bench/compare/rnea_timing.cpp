@@ -1,4 +1,4 @@
-// Time Pinocchio's rnea / crba / aba in C++ on robots/ur5.urdf (fixed base, g = [0, 0, -9.81]).
+// Time Pinocchio's rnea / crba / aba / computeABADerivatives in C++ on robots/ur5.urdf (fixed base, g = [0, 0, -9.81]).
 //
 // Built against the headers and libraries shipped by the PyPI wheels (pin==4.1.0 brings libpinocchio,
 // cmeel-boost, cmeel-urdfdom; Eigen comes from cmeel-eigen==3.4.1). Build and run with
@@ -19,7 +19,7 @@
 // Method: 64 random states (q ~ U[-pi, pi], v, a ~ U[-2, 2], tau ~ U[-20, 20]) are cycled; after
 // 20000 warm-up calls, `calls` calls are timed in batches of `batch` back-to-back calls with
 // std::chrono::steady_clock; per-call time of a batch = its duration / batch; the median, quartiles
-// and minimum over the batches are printed in ns. A check line prints rnea/crba/aba at a fixed
+// and minimum over the batches are printed in ns (`abad` is computeABADerivatives). A check line prints rnea/crba/aba at a fixed
 // state so the result can be compared with the Python bindings (bench/README.md).
 
 #include <algorithm>
@@ -43,6 +43,7 @@
 #include "pinocchio/algorithm/rnea.hpp"
 #include "pinocchio/algorithm/crba.hpp"
 #include "pinocchio/algorithm/aba.hpp"
+#include "pinocchio/algorithm/aba-derivatives.hpp"
 
 #ifndef VARIANT
 #define VARIANT "unnamed"
@@ -142,6 +143,12 @@ int main(int argc, char **argv) {
     pinocchio::aba(model, data, Q[k & (N - 1)], V[k & (N - 1)], T[k & (N - 1)]);
     g_sink = g_sink + data.ddq[0];
   }, calls, batch);
+  // Analytical derivatives of ABA (Carpentier & Mansard 2018): ddq/dq, ddq/dv and M^-1 = ddq/dtau, i.e. the
+  // blocks of the linearization [A B] of x' = (v, aba(q, v, tau)); the reference for chain::linearize.
+  const Stats d = time_it([&](long k) {
+    pinocchio::computeABADerivatives(model, data, Q[k & (N - 1)], V[k & (N - 1)], T[k & (N - 1)]);
+    g_sink = g_sink + data.ddq_dq(0, 0) + data.Minv(0, 0);
+  }, calls, batch);
   const Stats z = time_it([&](long) {
     const auto t0 = std::chrono::steady_clock::now();
     g_sink = g_sink + static_cast<double>(t0.time_since_epoch().count() & 1);
@@ -152,6 +159,7 @@ int main(int argc, char **argv) {
   std::printf("rnea  %8.1f [%8.1f, %8.1f] %8.1f\n", r.median, r.q25, r.q75, r.min);
   std::printf("crba  %8.1f [%8.1f, %8.1f] %8.1f\n", c.median, c.q25, c.q75, c.min);
   std::printf("aba   %8.1f [%8.1f, %8.1f] %8.1f\n", f.median, f.q25, f.q75, f.min);
+  std::printf("abad  %8.1f [%8.1f, %8.1f] %8.1f\n", d.median, d.q25, d.q75, d.min);
   std::printf("(one steady_clock::now() call, for scale: %.1f ns)\n", z.median);
   return 0;
 }
