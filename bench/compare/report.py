@@ -109,14 +109,44 @@ def fmt_e(x):
     return f"{x:.1e}" if isinstance(x, (int, float)) else "slot"
 
 
+TOLERANCES = (3e-3, 1e-3, 3e-4, 1e-4)
+
+
+def matched_ratios(spin):
+    """For each tolerance: the cheapest run of each library (median total time) within it of its own finest run
+    (the finest itself excluded), and the ratio Exudyn / flexrobot with the range over the repeats."""
+    out = []
+    for tol in TOLERANCES:
+        pick = {}
+        for lib in ("flexrobot", "exudyn"):
+            ok = [r for r in spin["runs"][lib][:-1] if r["error_vs_own_finest"] <= tol]
+            pick[lib] = min(ok, key=lambda r: r["total_s"]) if ok else None
+        e, o = pick["exudyn"], pick["flexrobot"]
+        ratio_ = None
+        if e and o:
+            ratio_ = {"total": e["total_s"] / o["total_s"], "total_low": e["total_min_s"] / o["total_max_s"],
+                      "total_high": e["total_max_s"] / o["total_min_s"], "solve": e["wall_s"] / o["wall_s"],
+                      "solve_low": e["wall_min_s"] / o["wall_max_s"], "solve_high": e["wall_max_s"] / o["wall_min_s"]}
+        out.append({"tolerance": tol, "flexrobot": o["key"] if o else None, "exudyn": e["key"] if e else None,
+                    "ratio": ratio_})
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--results", default=str(Path(__file__).resolve().parent / "results"))
     ap.add_argument("--criterion", default="target/criterion")
     ap.add_argument("--since", type=float, default=0.0)
     ap.add_argument("--write")
+    ap.add_argument("--snapshot", action="store_true",
+                    help="only record the machine (CPU, cores, load, compilers) in results/machine.json and exit; "
+                         "run.sh does this at the start of a run")
     args = ap.parse_args()
     res = Path(args.results)
+    if args.snapshot:
+        res.mkdir(parents=True, exist_ok=True)
+        (res / "machine.json").write_text(json.dumps(machine(), indent=1) + "\n")
+        return
     crit = criterion_estimates(Path(args.criterion), args.since)
     if crit:  # keep the criterion numbers of this run beside the peers' (reference values)
         (res / "criterion.json").write_text(json.dumps(crit, indent=1) + "\n")
@@ -125,7 +155,11 @@ def main():
     cpp, cpp_header = pinocchio_cpp(res / "pinocchio_cpp.txt")
     rigid = json.loads((res / "rigid.json").read_text()) if (res / "rigid.json").exists() else None
     spins = [json.loads(p.read_text()) for p in sorted(res.glob("spinup_omega*.json"))]
-    mach = machine()
+    # the machine as recorded at the start of the run (a later regeneration of the tables keeps it)
+    mach = json.loads((res / "machine.json").read_text()) if (res / "machine.json").exists() else machine()
+    if args.since > 0:
+        mach["load_average_end"] = machine()["load_average"]
+        (res / "machine.json").write_text(json.dumps(mach, indent=1) + "\n")
     lin_ids = [k for k in crit if "linearize" in k and "ur5" in k]
     ours_ids = dict(OURS_UR5, **{"[A B]": lin_ids[0] if lin_ids else None})
 
@@ -133,8 +167,10 @@ def main():
     versions = dict(rigid["versions"]) if rigid else {}
     if spins:
         versions["exudyn"] = spins[0]["versions"]["exudyn"]
+    end = f", {' '.join(mach['load_average_end'])} at its end" if "load_average_end" in mach else ""
     lines += [f"Machine: {mach['cpu']}, {mach['nproc']} cores, load average {' '.join(mach['load_average'])} at "
-              f"the end of the run (shared with other jobs; see the spreads). {mach['rustc']}, g++ {mach['gxx']}, "
+              f"the start of the run{end} (shared with other jobs; see the spreads). {mach['rustc']}, "
+              f"g++ {mach['gxx']}, "
               f"Python {mach['python']}; " + ", ".join(f"{k} {v}" for k, v in versions.items() if k != "python")
               + ".", ""]
 
@@ -195,21 +231,52 @@ def main():
                              f"| {fmt_e(r.get('error_vs_exudyn_finest', r['error_vs_own_finest']))} |")
         for f in s["runs"].get("exudyn_failed", []):
             lines.append(f"| {f['key']} | failed ({f['error']}) | | | | |")
-        ratio_ = s["wall_ratio_exudyn_over_flexrobot_at_match"]
+        matched = matched_ratios(s)
         lines += ["", f"Errors are max_t |w − w_ref| / max |w_ref| of the tip deflection in the hub frame. The finest "
                       f"runs of the two differ by {s['converged_gap_flexrobot_vs_exudyn']:.1e} (the model difference). "
                       f"After the spin-up (t ≥ 17 s) max |w(L)| is {s['max_abs_w_after_17s']['flexrobot']:.1e} m "
-                      f"(flexrobot) and {s['max_abs_w_after_17s']['exudyn']:.1e} m (Exudyn). At matched accuracy "
-                      f"(the cheapest run within {s['match_tolerance']:g} of its own finest: "
-                      f"{s['matched']['flexrobot']} / {s['matched']['exudyn']}) Exudyn takes "
-                      + (f"**{ratio_['total']:.1f}×** [{ratio_['total_low']:.1f}, {ratio_['total_high']:.1f}] "
-                         f"flexrobot's total wall time ({ratio_['solve']:.1f}× [{ratio_['solve_low']:.1f}, "
-                         f"{ratio_['solve_high']:.1f}] in the solve alone)." if ratio_ else
-                         "– (no run met the tolerance).")]
-        summary["spinup"].append({k: s[k] for k in ("benchmark", "matched", "wall_ratio_exudyn_over_flexrobot_at_match",
-                                                     "converged_gap_flexrobot_vs_exudyn")})
+                      f"(flexrobot) and {s['max_abs_w_after_17s']['exudyn']:.1e} m (Exudyn). Matched accuracy: for "
+                      f"each tolerance, the cheapest run of each library (by median total time) whose error against "
+                      f"its own finest run is within it; the ratio is Exudyn's time over flexrobot's, total "
+                      f"[range over the repeats] and solve alone.", "",
+                  "| tolerance | flexrobot run | Exudyn run | Exudyn / flexrobot, total | solve alone |",
+                  "| --- | --- | --- | --- | --- |"]
+        for m in matched:
+            if m["ratio"]:
+                r = m["ratio"]
+                lines.append(f"| {m['tolerance']:g} | {m['flexrobot']} | {m['exudyn']} | **{r['total']:.1f}×** "
+                             f"[{r['total_low']:.1f}, {r['total_high']:.1f}] | {r['solve']:.1f}× "
+                             f"[{r['solve_low']:.1f}, {r['solve_high']:.1f}] |")
+            else:
+                lines.append(f"| {m['tolerance']:g} | {m['flexrobot'] or '– (none but the finest)'} "
+                             f"| {m['exudyn'] or '– (none but the finest)'} | – | – |")
+        summary["spinup"].append(dict({k: s[k] for k in ("benchmark", "converged_gap_flexrobot_vs_exudyn")},
+                                      matched=matched))
 
+    head = []
+    r_ = summary["rigid_ur5"]
+    rat = [f"{q} {r_[q]['ratio_ours_over_pinocchio_cpp']['ratio']:.2g}×" for q in r_
+           if r_[q]["ratio_ours_over_pinocchio_cpp"]]
+    if rat:
+        head.append("flexrobot / Pinocchio C++ time on the UR5: " + ", ".join(rat) + " (below 1: flexrobot faster)")
+    diffs = [r_[q][k] for q in r_ for k in ("diff_ours_vs_pinocchio", "diff_ours_vs_drake")
+             if isinstance(r_[q][k], float)]
+    if diffs:
+        head.append(f"rigid-limit differences of flexrobot from Pinocchio and Drake: at most {max(diffs):.1e} "
+                    f"(τ, M, q̈)")
+    for s in spins:
+        rr = [m for m in matched_ratios(s) if m["ratio"]]
+        if rr:
+            head.append(f"spin-up at ω_s = {s['benchmark']['omega_s']:g} rad/s: Exudyn / flexrobot wall time at "
+                        f"matched accuracy " + ", ".join(f"{m['ratio']['total']:.1f}× (≤ {m['tolerance']:g})" for m in rr)
+                        + f"; the converged tip histories differ by {s['converged_gap_flexrobot_vs_exudyn']:.1e} of "
+                        f"the peak")
+    if head:
+        lines[2:2] = ["Headlines of this run:", ""] + [f"* {h}" for h in head] + [""]
     lines += ["", "### Criterion suite (flexrobot, f64 and duals), µs per call, median [95 % CI]", "",
+              "`rig`, `elbow_roll_arm`, `ur5`: chain's `dynamics` bench (whole robots); `mass_matrix`, `bias_forces`, "
+              "`forward_dynamics` / `f64` or `dual` / N: flexlink's `hub_dynamics` (one hub and link, N modes per "
+              "plane; `dual` carries the 2·nq + 1 derivatives of a full Jacobian).", "",
               "| benchmark | median [95 % CI] |", "| --- | --- |"]
     lines += [f"| {k} | {spread(v, 'ci95_low_ns', 'ci95_high_ns')} |" for k, v in crit.items()]
     lines += ["", END]

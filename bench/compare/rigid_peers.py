@@ -107,8 +107,8 @@ class Ours:
         # p[i] = our index of the peers' coordinate i (they share Pinocchio's order `names`)
         self.p = [zero["coordinates"].index(n) for n in names]
 
-    def _run(self, extra):
-        args = [self.exe, "dynamics", str(URDF)] + extra
+    def _run(self, extra, command="dynamics"):
+        args = [self.exe, command, str(URDF)] + extra
         return json.loads(subprocess.run(args, check=True, capture_output=True, text=True).stdout)
 
     def call(self, q, v, flag, x):
@@ -121,6 +121,24 @@ class Ours:
         p = self.p
         return {"tau": np.array(out["tau"])[p], "qdd": np.array(out["qdd"])[p],
                 "M": np.array(out["mass_matrix"])[np.ix_(p, p)]}
+
+    def linearization(self, q, v, tau):
+        """SLOT for chain::linearize: [A B] at (q, v, tau) in the peers' order, x = (q, v), or None.
+
+        Not on this branch yet. Assumed interface, to adapt when it lands: a `flexrobot linearize ROBOT --q --qd
+        --tau --json` command printing "A" (2n x 2n) and "B" (2n x n) in flexrobot's coordinate order. Any
+        failure (no such command) gives None, and the report keeps the slot."""
+        def ours(vec):
+            o = np.zeros(len(self.p))
+            o[self.p] = vec
+            return ",".join(repr(float(e)) for e in o)
+        try:
+            out = self._run(["--q", ours(q), "--qd", ours(v), "--tau", ours(tau), "--json"], command="linearize")
+            n, p = len(self.p), self.p
+            x = p + [n + i for i in p]
+            return np.array(out["A"])[np.ix_(x, x)], np.array(out["B"])[np.ix_(x, p)]
+        except (subprocess.CalledProcessError, KeyError, ValueError):
+            return None
 
 
 class Drake:
@@ -224,6 +242,10 @@ def main():
         drake.set_tau(tau_in)
         d_tau, d_m, d_qdd = drake.inverse_dynamics(a), drake.mass_matrix(), drake.forward_dynamics()
         d_a, d_b = drake.linearize()
+        o_ab = ours.linearization(q, v, tau_in)
+        if o_ab is not None:
+            for key, ref_ab in (("ours_vs_pinocchio_AB", (p_a, p_b)), ("ours_vs_drake_AB", (d_a, d_b))):
+                worst[key] = max(worst.get(key, 0.0), rel_diff(o_ab[0], ref_ab[0]), rel_diff(o_ab[1], ref_ab[1]))
         for key, x, y in (("ours_vs_pinocchio_tau", o_tau, p_tau), ("ours_vs_pinocchio_M", o_m, p_m),
                           ("ours_vs_pinocchio_qdd", o_qdd, p_qdd), ("ours_vs_drake_tau", o_tau, d_tau),
                           ("ours_vs_drake_M", o_m, d_m), ("ours_vs_drake_qdd", o_qdd, d_qdd),
@@ -231,8 +253,9 @@ def main():
                           ("drake_vs_pinocchio_qdd", d_qdd, p_qdd), ("drake_vs_pinocchio_A", d_a, p_a),
                           ("drake_vs_pinocchio_B", d_b, p_b)):
             worst[key] = max(worst[key], rel_diff(x, y))
-    accuracy = dict(worst, ours_vs_pinocchio_AB=None, ours_vs_drake_AB=None,
-                    AB_note="slot: flexrobot's chain::linearize is not on this branch yet; fill when it lands",
+    accuracy = dict({"ours_vs_pinocchio_AB": None, "ours_vs_drake_AB": None}, **worst,
+                    AB_note="slot: flexrobot's [A B] (Ours.linearization) is filled once chain::linearize and a "
+                            "command for it exist; null until then",
                     states=len(states), metric="max |x - y| / max(1, max |y|) over entries and states")
 
     # timings at the first state (Python bindings)

@@ -1,4 +1,5 @@
-// Time Pinocchio's rnea / crba / aba / computeABADerivatives in C++ on robots/ur5.urdf (fixed base, g = [0, 0, -9.81]).
+// Time Pinocchio's rnea / crba / aba / computeABADerivatives in C++ on robots/ur5.urdf
+// (fixed base, g = [0, 0, -9.81]).
 //
 // Built against the headers and libraries shipped by the PyPI wheels (pin==4.1.0 brings libpinocchio,
 // cmeel-boost, cmeel-urdfdom; Eigen comes from cmeel-eigen==3.4.1). Build and run with
@@ -19,8 +20,8 @@
 // Method: 64 random states (q ~ U[-pi, pi], v, a ~ U[-2, 2], tau ~ U[-20, 20]) are cycled; after
 // 20000 warm-up calls, `calls` calls are timed in batches of `batch` back-to-back calls with
 // std::chrono::steady_clock; per-call time of a batch = its duration / batch; the median, quartiles
-// and minimum over the batches are printed in ns (`abad` is computeABADerivatives). A check line prints rnea/crba/aba at a fixed
-// state so the result can be compared with the Python bindings (bench/README.md).
+// and minimum over the batches are printed in ns (`abad` is computeABADerivatives). A check line prints
+// rnea/crba/aba at a fixed state so the result can be compared with the Python bindings (bench/README.md).
 
 #include <algorithm>
 #include <chrono>

@@ -2,7 +2,7 @@
 # Side-by-side comparison of flexrobot with Pinocchio, Drake and Exudyn (issue 8): one command, one run, one
 # machine. From the repository root (or anywhere):
 #
-#   bash bench/compare/run.sh                 # everything (~10-15 min on 2 cores): writes bench/compare/results/*.json
+#   bash bench/compare/run.sh                 # everything (~10-20 min on 2 cores): writes bench/compare/results/*.json
 #                                             # and prints the tables of BENCHMARKS.md
 #   bash bench/compare/run.sh --write         # ... and rewrites the generated section of BENCHMARKS.md
 #   SMOKE=1 bash bench/compare/run.sh         # a quick check that every side runs (~1 min after the installs;
@@ -22,6 +22,7 @@
 # Environment: VENV, PYTHON (the interpreter that makes the venv, default python3.12, else python3), OMEGAS (spin-up rates,
 # default "4 6"), REPEAT (default 3), SMOKE, CRITERION=0 to reuse the last criterion results.
 set -euo pipefail
+export PYTHONDONTWRITEBYTECODE=1   # no __pycache__ in bench/compare
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 REPO="$(cd "$HERE/../.." && pwd)"
 cd "$REPO"
@@ -44,8 +45,10 @@ SINCE="$STARTED"   # the report takes the criterion results written after this t
 
 echo "== 1. peers venv ($VENV)"
 [[ -x "$VENV/bin/python" ]] || "$PYTHON" -m venv "$VENV"
-"$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r "$HERE/requirements.txt"
+"$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --no-warn-script-location \
+  -r "$HERE/requirements.txt"
 PY="$VENV/bin/python"
+"$PY" "$HERE/report.py" --results "$RESULTS" --snapshot   # machine, compilers, load at the start
 
 echo "== 2. cargo build --release (flexrobot)"
 cargo build --release --quiet -p flexrobot --bin flexrobot
