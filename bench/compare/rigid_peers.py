@@ -137,7 +137,7 @@ class Ours:
             n, p = len(self.p), self.p
             x = p + [n + i for i in p]
             return np.array(out["A"])[np.ix_(x, x)], np.array(out["B"])[np.ix_(x, p)]
-        except (subprocess.CalledProcessError, KeyError, ValueError):
+        except (subprocess.CalledProcessError, KeyError, ValueError, IndexError):
             return None
 
 

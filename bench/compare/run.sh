@@ -11,8 +11,8 @@
 # What it does, in order:
 #   1. a venv at ${VENV:-target/peers-venv-py3.12} with the pinned peers of requirements.txt (pip; nothing system-wide);
 #   2. cargo build --release of the `flexrobot` command;
-#   3. our criterion benches: chain `dynamics` (rig, elbow-roll arm, UR5: ID, M, FD), flexlink `hub_dynamics`, and
-#      chain `linearize` when that bench exists; the report picks up every target/criterion/**/new/estimates.json
+#   3. our criterion benches: flexlink `hub_dynamics`, chain `linearize` when that bench exists, chain `dynamics`
+#      (rig, elbow-roll arm, UR5: ID, M, FD); the report picks up every target/criterion/**/new/estimates.json
 #      written in this run, so a new bench appears without editing this script;
 #   4. Pinocchio in C++ (rnea_timing.cpp against the wheel's libpinocchio; rnea, crba, aba, computeABADerivatives);
 #   5. rigid_peers.py: accuracy of ours vs Pinocchio vs Drake at the ten reference states, [A B] of Pinocchio vs
@@ -58,11 +58,12 @@ EXE="$TARGET_DIR/release/flexrobot"
 [[ "${CRITERION:-1}" == 0 ]] && SINCE=0
 if [[ -z "$SMOKE" && "${CRITERION:-1}" != 0 ]]; then
   echo "== 3. criterion benches"
-  cargo bench --quiet -p flexrobot-chain --bench dynamics 2>&1 | grep -E '^[a-z_0-9]+/|time:' || true
+  # chain's dynamics (and linearize) last, right before the Pinocchio C++ driver they are compared with
   cargo bench --quiet -p flexlink --bench hub_dynamics 2>&1 | grep -E '^[a-z_0-9]+/|time:' || true
   if [[ -f chain/benches/linearize.rs ]]; then
     cargo bench --quiet -p flexrobot-chain --bench linearize 2>&1 | grep -E '^[a-z_0-9]+/|time:' || true
   fi
+  cargo bench --quiet -p flexrobot-chain --bench dynamics 2>&1 | grep -E '^[a-z_0-9]+/|time:' || true
 fi
 
 CPP_OUT="${OUT:-/tmp/flexrobot-pinocchio-bench}"
