@@ -1,0 +1,131 @@
+//! Kept parameters: the interpolated equations against the f64 model of a robot file edited to another
+//! parameter value (an independent path: the loader reads the edited text), and the refusals.
+
+mod common;
+
+use chain::{ChainModel, ChainWorkspace};
+use common::*;
+use symbolic::{Basis, Parameter, SplitMix, SymbolicError, SymbolicRobot, Tape, random_state};
+
+fn rig_text() -> String {
+    std::fs::read_to_string(robot("paper_rig_roll15")).unwrap()
+}
+
+/// M and h of the symbolic robot at (q, q̇, params) against the f64 model of `text`.
+fn compare(sym: &SymbolicRobot, text: &str, values: &[f64], rng: &mut SplitMix) -> f64 {
+    let r = chain::from_str(text).unwrap();
+    let model = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
+    let nq = sym.nq();
+    let mut inputs = sym.q.clone();
+    inputs.extend(&sym.qd);
+    inputs.extend(sym.parameter_symbols());
+    let roots: Vec<_> = sym.mass.iter().chain(&sym.bias).copied().collect();
+    let tape = Tape::new(&roots, &inputs).unwrap();
+    let mut worst = 0.0f64;
+    for _ in 0..3 {
+        let (q, qd) = random_state(rng, &sym.is_joint);
+        let mut ws = ChainWorkspace::<f64>::new(&model);
+        let m = chain::mass_matrix(&model, &mut ws, &q).clone();
+        let h = chain::bias_forces(&model, &mut ws, &q, &qd).clone();
+        let mut x = q.clone();
+        x.extend(&qd);
+        x.extend(values);
+        let got = tape.eval(&x);
+        worst = worst.max(rel_err(&got[..nq * nq], m.transpose().as_slice()));
+        worst = worst.max(rel_err(&got[nq * nq..], h.as_slice()));
+    }
+    worst
+}
+
+/// Reference: the rig file with E, the clamp's roll ζ_L and the hub offset h edited, loaded by the URDF
+/// loader. The interpolation solves small Vandermonde systems (condition numbers up to ~10³ each, three
+/// in a tensor product), so round-off of 1e-16 may grow to ~1e-10; 1e-9 bounds it.
+#[test]
+fn kept_e_roll_and_hub_offset_equal_the_edited_robot_file() {
+    let robot = chain::from_str(&rig_text()).unwrap();
+    let keep: Vec<String> = ["E", "zeta_L", "h"].map(String::from).to_vec();
+    let sym = SymbolicRobot::with_parameters(&robot, [0.0, 0.0, -9.81], &keep).unwrap();
+    assert_eq!(sym.parameters.len(), 3);
+    assert_eq!(sym.parameters[0].nominal, 70e9);
+    let (e, roll, h) = (55e9, 0.4, 0.08);
+    let text = rig_text()
+        .replace(
+            r#"youngs_modulus="70e9""#,
+            &format!(r#"youngs_modulus="{e}""#),
+        )
+        .replace(
+            r#"<origin xyz="0.05 0 0" rpy="0.2617993877991494 0 0"/>"#,
+            &format!(r#"<origin xyz="{h} 0 0" rpy="{roll} 0 0"/>"#),
+        );
+    assert_ne!(text, rig_text());
+    let err = compare(&sym, &text, &[e, roll, h], &mut SplitMix(3));
+    assert!(err < 1e-9, "{err:e}");
+    // And the nominal file at the nominal values.
+    let err0 = compare(
+        &sym,
+        &rig_text(),
+        &[70e9, 0.2617993877991494, 0.05],
+        &mut SplitMix(4),
+    );
+    assert!(err0 < 1e-9, "{err0:e}");
+}
+
+/// Reference: the elbow-roll arm's file with the payload's mass edited (it hangs on the wrist, a rigid link
+/// named explicitly).
+#[test]
+fn kept_payload_mass_equals_the_edited_robot_file() {
+    let text = std::fs::read_to_string(robot("elbow_roll_arm")).unwrap();
+    let robot = chain::from_str(&text).unwrap();
+    let sym =
+        SymbolicRobot::with_parameters(&robot, [0.0, 0.0, -9.81], &["m_p:payload".into()]).unwrap();
+    let edited = text.replace(
+        "<mass value=\"0.5\"/>\n      <inertia ixx=\"3e-4\"",
+        "<mass value=\"1.25\"/>\n      <inertia ixx=\"3e-4\"",
+    );
+    assert_ne!(edited, text);
+    let err = compare(&sym, &edited, &[1.25], &mut SplitMix(5));
+    assert!(err < 1e-9, "{err:e}");
+}
+
+/// Reference: h enters quadratically (T is quadratic in positions), so an affine basis must be refused by
+/// the structural check, never returned silently wrong.
+#[test]
+fn a_wrong_basis_is_refused() {
+    let robot = chain::from_str(&rig_text()).unwrap();
+    let mut p = Parameter::parse("h", &robot).unwrap();
+    p.basis = Basis::Affine;
+    match SymbolicRobot::from_parameters(&robot, [0.0, 0.0, -9.81], vec![p]) {
+        Err(SymbolicError::NotPolynomial { parameter, .. }) => assert_eq!(parameter, "h"),
+        other => panic!("expected NotPolynomial, got {other:?}"),
+    }
+}
+
+#[test]
+fn unknown_ambiguous_and_wrong_targets_are_named() {
+    let rig = chain::from_str(&rig_text()).unwrap();
+    let arm = chain::from_file(robot("elbow_roll_arm")).unwrap();
+    let g = [0.0, 0.0, -9.81];
+    let err = |r, k: &str| SymbolicRobot::with_parameters(r, g, &[k.to_string()]).unwrap_err();
+    assert!(matches!(
+        err(&rig, "L"),
+        SymbolicError::UnknownParameter { .. }
+    ));
+    match err(&arm, "EI_z") {
+        SymbolicError::AmbiguousTarget { candidates, .. } => {
+            assert_eq!(candidates, "upper_arm, forearm")
+        }
+        e => panic!("{e:?}"),
+    }
+    match err(&rig, "zeta_L:motor") {
+        SymbolicError::BadTarget { candidates, .. } => assert_eq!(candidates, "clamp"),
+        e => panic!("{e:?}"),
+    }
+    assert!(matches!(
+        err(&rig, "m_p"),
+        SymbolicError::AmbiguousTarget { .. }
+    ));
+    assert!(matches!(
+        SymbolicRobot::with_parameters(&rig, g, &["h".into(), "h:clamp".into()]).unwrap_err(),
+        SymbolicError::Duplicate { .. }
+    ));
+}

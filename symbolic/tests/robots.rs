@@ -1,0 +1,138 @@
+//! The symbolic equations of every shipped robot against the generic f64 path.
+//!
+//! References: `chain`'s f64 forward dynamics, mass matrix and bias (themselves checked against Pinocchio,
+//! an independent Lagrangian model and flexlink's hub link), at random states: M and h to 1e-12 of their
+//! scale; q̈ by its backward error (1e-12) and within cond(M)·10³ε of the f64 solve. num-dual's exact
+//! derivatives of the same f64 code for the symbolic derivatives.
+
+mod common;
+
+use common::*;
+use num_dual::{Derivative, DualDVec64};
+use symbolic::{SplitMix, SymbolicRobot, Tape, derivatives, random_state, robot_sizes};
+
+#[test]
+fn symbolic_equations_equal_the_f64_path_on_every_robot() {
+    let mut rng = SplitMix(7);
+    for path in robot_files() {
+        let model = model(&path);
+        let sym = SymbolicRobot::new(&model);
+        let nq = sym.nq();
+        let mut inputs = sym.q.clone();
+        inputs.extend(&sym.qd);
+        inputs.extend(&sym.tau);
+        let roots: Vec<_> = sym
+            .mass
+            .iter()
+            .chain(&sym.bias)
+            .chain(&sym.acceleration)
+            .copied()
+            .collect();
+        let tape = Tape::new(&roots, &inputs).unwrap();
+        for _ in 0..3 {
+            let (q, qd) = random_state(&mut rng, &sym.is_joint);
+            let tau: Vec<f64> = (0..nq).map(|_| rng.symmetric(1.0)).collect();
+            let (m, h, a) = reference(&model, &q, &qd, &tau);
+            let mut x = q.clone();
+            x.extend(&qd);
+            x.extend(&tau);
+            let v = tape.eval(&x);
+            let (vm, rest) = v.split_at(nq * nq);
+            let (vh, va) = rest.split_at(nq);
+            let name = path.file_name().unwrap().to_string_lossy();
+            assert!(rel_err(vm, &m) < 1e-12, "{name}: M {:e}", rel_err(vm, &m));
+            assert!(rel_err(vh, &h) < 1e-12, "{name}: h {:e}", rel_err(vh, &h));
+            check_accelerations(&name, &m, &h, &tau, va, &a);
+        }
+        let [sm, sh, sa] = robot_sizes(&sym);
+        println!(
+            "{:<24} nq = {nq:2}: operations before/after CSE: M {:.3e}/{}, h {:.3e}/{}, forward dynamics {:.3e}/{}",
+            path.file_stem().unwrap().to_string_lossy(),
+            sm.tree_operations,
+            sm.dag_operations,
+            sh.tree_operations,
+            sh.dag_operations,
+            sa.tree_operations,
+            sa.dag_operations
+        );
+    }
+}
+
+/// Reference: num-dual's derivatives of chain's f64 code (exact derivatives of the same arithmetic). M and h
+/// agree to 1e-11 of each column's scale (different operation order only). For q̈ = M⁻¹(τ − h) the two
+/// results solve with M in different orders, so they may differ by the linear-system bound cond(M)·δ with
+/// δ the relative round-off of the data; δ = 10³ε allows for the ~10² operations behind each entry.
+#[test]
+fn symbolic_derivatives_equal_dual_number_derivatives() {
+    let mut rng = SplitMix(11);
+    for stem in ["paper_rig_roll15", "elbow_roll_arm"] {
+        let model = model(&robot(stem));
+        let sym = SymbolicRobot::new(&model);
+        let nq = sym.nq();
+        let (q, qd) = random_state(&mut rng, &sym.is_joint);
+        let tau: Vec<f64> = (0..nq).map(|_| rng.symmetric(1.0)).collect();
+        // Dual numbers: all 2·nq directions (q, then q̇) in one pass of the generic code.
+        let seed = |x: &[f64], offset: usize| -> Vec<DualDVec64> {
+            x.iter()
+                .enumerate()
+                .map(|(i, v)| {
+                    let mut e = nalgebra::DVector::zeros(2 * nq);
+                    e[offset + i] = 1.0;
+                    DualDVec64::new(*v, Derivative::some(e))
+                })
+                .collect()
+        };
+        let (qs, qds) = (seed(&q, 0), seed(&qd, nq));
+        let taus: Vec<DualDVec64> = tau.iter().map(|t| DualDVec64::from(*t)).collect();
+        let mut ws = chain::ChainWorkspace::<DualDVec64>::new(&model);
+        let acc = chain::forward_dynamics(&model, &mut ws, &qs, &qds, &taus).clone();
+        let (m_dual, h_dual) = (ws.mass.clone(), ws.bias.clone());
+        let m_f64 = m_dual.map(|d| d.re);
+        let ev = m_f64.symmetric_eigenvalues();
+        let cond = ev.max() / ev.min();
+        let tol_acc = cond * 1e3 * f64::EPSILON;
+        let mut inputs = sym.q.clone();
+        inputs.extend(&sym.qd);
+        inputs.extend(&sym.tau);
+        let mut x = q.clone();
+        x.extend(&qd);
+        x.extend(&tau);
+        let eps = |d: &DualDVec64, k: usize| {
+            d.eps
+                .clone()
+                .unwrap_generic(nalgebra::Dyn(2 * nq), nalgebra::U1)[k]
+        };
+        let (mut worst_mh, mut worst_acc) = (0.0f64, 0.0f64);
+        for (k, var) in sym.q.iter().chain(&sym.qd).enumerate() {
+            let roots: Vec<_> = sym
+                .mass
+                .iter()
+                .chain(&sym.bias)
+                .chain(&sym.acceleration)
+                .copied()
+                .collect();
+            let d = derivatives(&roots, *var);
+            let got = Tape::new(&d, &inputs).unwrap().eval(&x);
+            let want_m: Vec<f64> = (0..nq * nq)
+                .map(|i| eps(&m_dual[(i / nq, i % nq)], k))
+                .collect();
+            let want_h: Vec<f64> = h_dual.iter().map(|h| eps(h, k)).collect();
+            let want_a: Vec<f64> = acc.iter().map(|a| eps(a, k)).collect();
+            let (gm, rest) = got.split_at(nq * nq);
+            let (gh, ga) = rest.split_at(nq);
+            if want_m.iter().any(|v| *v != 0.0) {
+                worst_mh = worst_mh.max(rel_err(gm, &want_m));
+            }
+            worst_mh = worst_mh.max(rel_err(gh, &want_h));
+            worst_acc = worst_acc.max(rel_err(ga, &want_a));
+        }
+        println!(
+            "{stem}: cond(M) = {cond:.2e}; worst dM, dh {worst_mh:.1e}; worst dqdd {worst_acc:.1e} (bound {tol_acc:.1e})"
+        );
+        assert!(worst_mh < 1e-11, "{stem}: dM, dh {worst_mh:e}");
+        assert!(
+            worst_acc < tol_acc,
+            "{stem}: dqdd {worst_acc:e} > {tol_acc:e}"
+        );
+    }
+}
