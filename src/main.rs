@@ -12,6 +12,12 @@ use std::io::{IsTerminal, Write as _};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+/// The commands that live in their own files.
+mod cli {
+    pub mod codegen;
+    pub mod equations;
+}
+
 /// Model, simulate and linearize robots with flexible links.
 #[derive(Parser, Debug)]
 #[command(name = "flexrobot", version, about, long_about = None)]
@@ -184,6 +190,40 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Print the equations of motion M(q) qdd + h(q, qd) = tau symbolically, as text or LaTeX, with chosen
+    /// parameters kept as symbols (--keep) and the rest folded to numbers.
+    #[command(after_long_help = cli::equations::EXAMPLES)]
+    Equations {
+        /// The robot file.
+        robot: PathBuf,
+        /// Print LaTeX (an align environment) instead of text.
+        #[arg(long)]
+        latex: bool,
+        /// Keep a parameter as a symbol: NAME or NAME:TARGET (repeatable; see below).
+        #[arg(long, value_name = "PARAM")]
+        keep: Vec<String>,
+        /// Gravity on or off.
+        #[arg(long, value_enum, default_value_t = OnOff::On)]
+        gravity: OnOff,
+    },
+    /// Generate allocation-free Rust or C for the mass matrix, bias and forward dynamics of a robot.
+    #[command(after_long_help = cli::codegen::EXAMPLES)]
+    Codegen {
+        /// The robot file.
+        robot: PathBuf,
+        /// Target language.
+        #[arg(long, value_enum)]
+        lang: cli::codegen::CodegenLang,
+        /// Output directory (written whole or not at all).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Keep a parameter as a symbol (an input `params` of every function): NAME or NAME:TARGET.
+        #[arg(long, value_name = "PARAM")]
+        keep: Vec<String>,
+        /// Gravity on or off.
+        #[arg(long, value_enum, default_value_t = OnOff::On)]
+        gravity: OnOff,
+    },
 }
 
 fn main() -> ExitCode {
@@ -306,6 +346,19 @@ fn run() -> ExitCode {
             gravity,
             json,
         } => dynamics(&robot, &q, &qd, &qdd, &tau, gravity, json),
+        Command::Equations {
+            robot,
+            latex,
+            keep,
+            gravity,
+        } => cli::equations::run(&robot, latex, &keep, gravity),
+        Command::Codegen {
+            robot,
+            lang,
+            out,
+            keep,
+            gravity,
+        } => cli::codegen::run(&robot, lang, &out, &keep, gravity),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
