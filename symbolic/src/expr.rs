@@ -10,7 +10,8 @@
 //! * constant folding (`2·3 → 6`, `sin(0) → 0`), the identities `x + 0`, `x·1`, `x·0 → 0`, `x/1`, `x^0`, `x^1`;
 //! * constants go first and are pulled out of products (`x·(2y) → 2(xy)`), so that like terms collect:
 //!   `x + x → 2x`, `2x − 3x → −x`, `x·x → x²`, `x²·x → x³`;
-//! * one level into a sum: `(x + y) − y → x`;
+//! * one level into a sum: `(x + y) − y → x`, and a constant factor over a sum with a constant term:
+//!   `2(1 + x) → 2 + 2x`;
 //! * `x − y` is `x + (−1)y`, `−x` is `(−1)x`.
 //!
 //! `0·x → 0` and `x − x → 0` are applied even though in IEEE arithmetic they fail for infinite or NaN `x`;
@@ -236,6 +237,14 @@ impl Arena {
             let (cb, y) = self.split_coefficient(b);
             if cb != 1.0 {
                 return self.scale(ca * cb, y);
+            }
+            // c·(d + y) = cd + c·y: keeps "constant + rest" canonical, so that 1 − (1 − cos x) → cos x.
+            if let Node::Add(d, y) = self.nodes[b as usize]
+                && let Some(d) = self.as_const(d)
+            {
+                let k = self.konst(ca * d);
+                let t = self.scale(ca, y);
+                return self.add(k, t);
             }
             return self.intern(Node::Mul(a, b));
         }
@@ -770,6 +779,7 @@ mod tests {
         assert_eq!(x().value(), None);
         assert_eq!((x() + 1.0) + 2.0, x() + 3.0);
         assert_eq!((x() + y() * 3.0) - y() * 3.0, x());
+        assert_eq!(-(-x().cos() + 1.0) + 1.0, x().cos());
         assert_eq!((y().sin() + x()) + x(), y().sin() + x() * 2.0);
     }
 

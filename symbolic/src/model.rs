@@ -23,7 +23,7 @@
 //! | `EI_z[:LINK]`, `EI_y[:LINK]` | bending stiffness of the w (v) plane (N·m²) | 1, √EI, EI | as E, one plane |
 //! | `m_p[:LINK]` | mass of a rigid link, e.g. a payload fixed at a tip (kg) | 1, m | T and the gravity potential are linear in a rigid body's mass (its centre and central inertia held) |
 //! | `h[:JOINT]` | hub offset: x of a clamp joint's origin (m) | 1, h, h² | positions are affine in h, T quadratic in them |
-//! | `zeta_L[:JOINT]` | roll misalignment: the clamp's origin roll (rad) | 1, cos ζ, sin ζ, cos 2ζ, sin 2ζ | rotations are affine in (cos ζ, sin ζ), T quadratic in them |
+//! | `zeta_L[:JOINT]` | roll misalignment: the clamp's origin roll (rad) | 1, cos ζ, sin ζ, cos² ζ, sin ζ cos ζ | rotations are affine in (cos ζ, sin ζ), T quadratic in them (with sin² = 1 − cos²) |
 //!
 //! Limits: parameters that change the mode shapes (a payload with the `clamped-tip-mass` basis, the beam
 //! length, density or area) are not polynomial in any fixed basis and fail the check; a joint mounted *on*
@@ -174,7 +174,8 @@ pub enum Basis {
     Affine,
     /// 1, p, p².
     Quadratic,
-    /// 1, cos p, sin p, cos 2p, sin 2p.
+    /// 1, cos p, sin p, cos² p, sin p cos p (the trigonometric polynomials of degree 2, written in the
+    /// b = cos ζ_L, a = sin ζ_L of the corrected eqs. (23)-(24)).
     Trigonometric2,
 }
 
@@ -184,7 +185,7 @@ impl Basis {
             Self::SqrtQuadratic => "(1, √p, p)",
             Self::Affine => "(1, p)",
             Self::Quadratic => "(1, p, p²)",
-            Self::Trigonometric2 => "(1, cos p, sin p, cos 2p, sin 2p)",
+            Self::Trigonometric2 => "(1, cos p, sin p, cos² p, sin p cos p)",
         }
     }
     /// The basis functions at a value.
@@ -194,8 +195,8 @@ impl Basis {
             Self::Affine => vec![S::one(), p.clone()],
             Self::Quadratic => vec![S::one(), p.clone(), p.clone() * p.clone()],
             Self::Trigonometric2 => {
-                let p2 = p.clone() * 2.0;
-                vec![S::one(), p.cos(), p.sin(), p2.cos(), p2.sin()]
+                let (s, c) = p.sin_cos();
+                vec![S::one(), c.clone(), s.clone(), c.clone() * c.clone(), s * c]
             }
         }
     }

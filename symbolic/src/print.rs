@@ -103,9 +103,16 @@ impl Printer<'_> {
                     let (sb, pb) = self.print(b);
                     return (format!("-{}", self.wrap(sb, pb, PRODUCT + 1)), SUM);
                 }
+                let sep = if latex { " " } else { "*" };
+                if let Some(c) = self.konst(a)
+                    && c < 0.0
+                {
+                    let (sb, pb) = self.print(b);
+                    let m = number(-c, self.style);
+                    return (format!("-{m}{sep}{}", self.wrap(sb, pb, PRODUCT)), SUM);
+                }
                 let (sa, pa) = self.print(a);
                 let (sb, pb) = self.print(b);
-                let sep = if latex { " " } else { "*" };
                 (
                     format!(
                         "{}{sep}{}",
@@ -235,12 +242,22 @@ pub fn cse_listing(roots: &[Expr], style: Style) -> (Vec<(String, String)>, Vec<
         *uses.entry(r.id()).or_default() += 1;
     }
     let mut sub: BTreeMap<u32, Expr> = BTreeMap::new();
+    // Nesting depth of each inline expression: deeper than MAX_DEPTH gets a name too, so that printing
+    // (recursive) stays shallow.
+    const MAX_DEPTH: u32 = 32;
+    let mut depth: BTreeMap<u32, u32> = BTreeMap::new();
     let mut temps = Vec::new();
     for &i in &order {
         let s = |x: u32| sub[&x];
+        let d = 1 + match nodes[i as usize] {
+            Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => depth[&a].max(depth[&b]),
+            Node::Powi(a, _) | Node::Call(_, a) => depth[&a],
+            Node::Const(_) | Node::Sym(_) => 0,
+        };
         let rebuilt = match nodes[i as usize] {
             Node::Const(_) | Node::Sym(_) => {
                 sub.insert(i, Expr::from_node_id(i));
+                depth.insert(i, 0);
                 continue;
             }
             Node::Add(a, b) => s(a) + s(b),
@@ -255,13 +272,15 @@ pub fn cse_listing(roots: &[Expr], style: Style) -> (Vec<(String, String)>, Vec<
                 Func::Tanh => s(a).tanh(),
             },
         };
-        if uses.get(&i).copied().unwrap_or(0) > 1 {
+        if uses.get(&i).copied().unwrap_or(0) > 1 || d > MAX_DEPTH {
             let k = temps.len();
             let t = Expr::symbol(&format!("t{k}"), &format!("t_{{{k}}}"));
             temps.push((print(t, style), print(rebuilt, style)));
             sub.insert(i, t);
+            depth.insert(i, 0);
         } else {
             sub.insert(i, rebuilt);
+            depth.insert(i, d);
         }
     }
     let rows = roots.iter().map(|r| print(sub[&r.id()], style)).collect();
@@ -460,11 +479,24 @@ mod tests {
             r"2 x - \left(x + \theta\right) \sin\left(\theta\right)"
         );
         assert_eq!(text(x.powi(2) / (y + 1.0)), "x^2/(1.0 + y)");
+        assert_eq!(text(x * -0.5 + y), "y - 0.5*x");
+        assert_eq!(text(y * (x * -0.5)), "-0.5*x*y");
         assert_eq!(latex(x / y), r"\frac{x}{\theta}");
         assert_eq!(
             number(-1.23456e-7, Style::Latex { digits: 3 }),
             r"-1.23 \cdot 10^{-7}"
         );
+    }
+
+    #[test]
+    fn shared_subexpressions_are_named_once() {
+        // Reference: s = x + y is used twice in s² + sin s, so it is the one temporary.
+        let x = Expr::symbol("x", "x");
+        let y = Expr::symbol("y", "y");
+        let s = x + y;
+        let (temps, rows) = cse_listing(&[s.powi(2) + s.sin()], Style::Text);
+        assert_eq!(temps, vec![("t0".to_string(), "x + y".to_string())]);
+        assert_eq!(rows, vec!["t0^2 + sin(t0)".to_string()]);
     }
 
     #[test]

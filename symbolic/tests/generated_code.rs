@@ -1,4 +1,4 @@
-//! Generated Rust and C compile (rustc and the system C compiler, no network, no dependencies) and compute
+//! Generated Rust and C of every shipped robot compile (rustc and the system C compiler, no network, no dependencies) and compute
 //! what the generic f64 path computes.
 //!
 //! Reference: `chain`'s f64 mass matrix, bias and forward dynamics at random states: M and h to 1e-12 of
@@ -11,9 +11,6 @@ use common::*;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use symbolic::{Lang, SplitMix, SymbolicRobot, random_state, robot_module};
-
-/// The robots compiled here: the rig (both experiments' structure), the elbow-roll arm and the rigid UR5.
-const ROBOTS: [&str; 3] = ["paper_rig_roll15", "elbow_roll_arm", "ur5"];
 
 const RUST_MAIN: &str = r#"
 #[allow(clippy::all, unused_parens)]
@@ -98,9 +95,10 @@ fn compile(cmd: &mut Command) {
 /// Compiles the generated code of each robot with `build` (which returns the executable) and checks it.
 fn check(lang: Lang, build: impl Fn(&Path, &SymbolicRobot, &str) -> std::path::PathBuf) {
     let mut rng = SplitMix(23);
-    for stem in ROBOTS {
+    for path in robot_files() {
+        let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
         let dir = tempfile::tempdir().unwrap();
-        let model = model(&robot(stem));
+        let model = model(&path);
         let sym = SymbolicRobot::new(&model);
         let nq = sym.nq();
         let module = robot_module(&sym, lang, "robot");
