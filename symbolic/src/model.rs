@@ -771,12 +771,29 @@ fn interpolate(
     };
     let (points, _) = p.basis.samples(p.nominal);
     let k = points.len();
-    let v = DMatrix::from_fn(k, k, |j, b| p.basis.eval(&points[j])[b]);
-    let vinv = v.try_inverse().ok_or_else(|| SymbolicError::Rebuild {
-        parameter: p.name(),
-        value: p.nominal,
-        reason: "singular interpolation system".into(),
-    })?;
+    // The interpolation system V_jb = b_b(p_j), with its columns scaled by b_b(p0) (E is ~10¹¹ Pa, so the
+    // unscaled columns 1, √E, E differ by 22 orders of magnitude); the inverse is unscaled after.
+    let scale: Vec<f64> = p
+        .basis
+        .eval(&p.nominal)
+        .into_iter()
+        .map(|s| {
+            if s.is_finite() && s.abs() > 1e-3 {
+                s
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let v = DMatrix::from_fn(k, k, |j, b| p.basis.eval(&points[j])[b] / scale[b]);
+    let vinv = v
+        .try_inverse()
+        .ok_or_else(|| SymbolicError::Rebuild {
+            parameter: p.name(),
+            value: p.nominal,
+            reason: "singular interpolation system".into(),
+        })?
+        .map_with_location(|b, _, x| x / scale[b]);
     let mut samples = Vec::with_capacity(k);
     for &value in &points {
         let mut r = robot.clone();

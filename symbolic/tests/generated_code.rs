@@ -168,3 +168,78 @@ fn generated_c_compiles_and_matches_the_generic_path() {
         exe
     });
 }
+
+const RUST_MAIN_PARAMS: &str = r#"
+#[allow(clippy::all, unused_parens)]
+mod robot {
+    include!("robot.rs");
+}
+use robot::{NP, NQ};
+fn main() {
+    let text = std::io::read_to_string(std::io::stdin()).unwrap();
+    let v: Vec<f64> = text.split_whitespace().map(|s| s.parse().unwrap()).collect();
+    let q: [f64; NQ] = v[..NQ].try_into().unwrap();
+    let qd: [f64; NQ] = v[NQ..2 * NQ].try_into().unwrap();
+    let tau: [f64; NQ] = v[2 * NQ..3 * NQ].try_into().unwrap();
+    let p: [f64; NP] = v[3 * NQ..].try_into().unwrap();
+    let mut m = [0.0; NQ * NQ];
+    let mut h = [0.0; NQ];
+    let mut a = [0.0; NQ];
+    robot::mass_matrix(&q, &p, &mut m);
+    robot::bias(&q, &qd, &p, &mut h);
+    robot::forward_dynamics(&q, &qd, &tau, &p, &mut a);
+    for x in m.iter().chain(&h).chain(&a) {
+        println!("{x:?}");
+    }
+}
+"#;
+
+/// Kept parameters as inputs of the generated code. Reference: the f64 path of the rig file edited to
+/// E = 55 GPa and h = 0.08 m (the loader reads the edited text): M and h to 1e-12 of their scale, q̈ by its
+/// backward error (as in `tests/parameters.rs`).
+#[test]
+fn generated_rust_with_kept_parameters_matches_the_edited_robot() {
+    let text = std::fs::read_to_string(robot("paper_rig_roll15")).unwrap();
+    let r = chain::from_str(&text).unwrap();
+    let keep = ["E".to_string(), "h".to_string()];
+    let sym = SymbolicRobot::with_parameters(&r, [0.0, 0.0, -9.81], &keep).unwrap();
+    let nq = sym.nq();
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("robot.rs"),
+        robot_module(&sym, Lang::Rust, "robot").source,
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("main.rs"), RUST_MAIN_PARAMS).unwrap();
+    let exe = dir.path().join("main");
+    compile(
+        Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into()))
+            .args(["--edition", "2024", "-C", "opt-level=1", "-o"])
+            .arg(&exe)
+            .arg(dir.path().join("main.rs")),
+    );
+    let edited = text
+        .replace(r#"youngs_modulus="70e9""#, r#"youngs_modulus="55e9""#)
+        .replace(
+            r#"<origin xyz="0.05 0 0" rpy="0.2617"#,
+            r#"<origin xyz="0.08 0 0" rpy="0.2617"#,
+        );
+    assert_ne!(edited, text);
+    let model =
+        chain::ChainModel::new(&chain::from_str(&edited).unwrap(), [0.0, 0.0, -9.81]).unwrap();
+    let mut rng = SplitMix(31);
+    let (q, qd) = random_state(&mut rng, &sym.is_joint);
+    let tau: Vec<f64> = (0..nq).map(|_| rng.symmetric(1.0)).collect();
+    let mut input = String::new();
+    for x in q.iter().chain(&qd).chain(&tau).chain(&[55e9, 0.08]) {
+        input.push_str(&format!("{x:?}\n"));
+    }
+    let got = run(&exe, &input);
+    let (m, h, _) = reference(&model, &q, &qd, &tau);
+    let (gm, rest) = got.split_at(nq * nq);
+    let (gh, ga) = rest.split_at(nq);
+    assert!(rel_err(gm, &m) < 1e-12, "M {:e}", rel_err(gm, &m));
+    assert!(rel_err(gh, &h) < 1e-12, "h {:e}", rel_err(gh, &h));
+    let r: Vec<f64> = tau.iter().zip(&h).map(|(t, h)| t - h).collect();
+    assert!(backward_error(&m, ga, &r) < 1e-12);
+}

@@ -38,8 +38,8 @@ fn compare(sym: &SymbolicRobot, text: &str, values: &[f64], rng: &mut SplitMix) 
 }
 
 /// Reference: the rig file with E, the clamp's roll ζ_L and the hub offset h edited, loaded by the URDF
-/// loader. The interpolation solves small Vandermonde systems (condition numbers up to ~10³ each, three
-/// in a tensor product), so round-off of 1e-16 may grow to ~1e-10; 1e-9 bounds it.
+/// loader; to 1e-12 of the scale, as the states-only path (the interpolation systems are column-scaled and
+/// small, so they add little round-off).
 #[test]
 fn kept_e_roll_and_hub_offset_equal_the_edited_robot_file() {
     let robot = chain::from_str(&rig_text()).unwrap();
@@ -59,7 +59,8 @@ fn kept_e_roll_and_hub_offset_equal_the_edited_robot_file() {
         );
     assert_ne!(text, rig_text());
     let err = compare(&sym, &text, &[e, roll, h], &mut SplitMix(3));
-    assert!(err < 1e-9, "{err:e}");
+    println!("E, zeta_L, h kept: relative error {err:.1e}");
+    assert!(err < 1e-12, "{err:e}");
     // And the nominal file at the nominal values.
     let err0 = compare(
         &sym,
@@ -67,7 +68,7 @@ fn kept_e_roll_and_hub_offset_equal_the_edited_robot_file() {
         &[70e9, 0.2617993877991494, 0.05],
         &mut SplitMix(4),
     );
-    assert!(err0 < 1e-9, "{err0:e}");
+    assert!(err0 < 1e-12, "{err0:e}");
 }
 
 /// Reference: the elbow-roll arm's file with the payload's mass edited (it hangs on the wrist, a rigid link
@@ -84,7 +85,8 @@ fn kept_payload_mass_equals_the_edited_robot_file() {
     );
     assert_ne!(edited, text);
     let err = compare(&sym, &edited, &[1.25], &mut SplitMix(5));
-    assert!(err < 1e-9, "{err:e}");
+    println!("m_p kept: relative error {err:.1e}");
+    assert!(err < 1e-12, "{err:e}");
 }
 
 /// Reference: h enters quadratically (T is quadratic in positions), so an affine basis must be refused by
