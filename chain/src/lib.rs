@@ -10,6 +10,9 @@
 //!   component (inverse dynamics, mass matrix, bias forces, forward dynamics, energies).
 //! * [`Profile`] (module [`profile`]): prescribed-motion and input profiles θ(t) with exact derivatives, and
 //!   their CLI syntax.
+//! * [`Linearization`] (module [`linearize`]): exact A, B, C, D about any operating point, with named states,
+//!   inputs and outputs, the second-order form and ZOH; [`modes`]: natural frequencies, damping ratios and
+//!   mode shapes with their kinetic-energy distribution over links and planes.
 //! * [`Simulation`] (module [`simulate`]): time simulation with torque, prescribed-motion and DC-motor drives,
 //!   a sampled controller, and the [`Trajectory`] with its CSV writer.
 #![warn(missing_docs)]
@@ -20,9 +23,12 @@
 pub mod algorithm;
 pub mod control;
 mod description;
+mod drives;
 mod error;
 mod graph;
+pub mod linearize;
 mod model;
+pub mod modes;
 pub mod profile;
 pub mod simulate;
 mod suggest;
@@ -41,7 +47,14 @@ pub use description::{
 pub use error::{LoadError, Owner};
 pub use flexlink;
 pub use graph::{Coordinate, CoordinateKind, KinematicGraph};
+pub use linearize::{
+    CoordinateRole, DiscreteSystem, Input, JointDrive, LinearSystem, Linearization, LinearizeError,
+    OperatingPoint, Output, SecondOrderForm,
+};
 pub use model::{Body, ChainModel, Motion, Mount, Station, rpy_matrix};
+pub use modes::{
+    ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions, ModesError, modal_analysis, modes_with,
+};
 pub use profile::{Profile, ProfileError, ProfileSample};
 pub use simulate::{
     Controller, Drive, IntegrandInput, Method, OutputTimes, Signal, Simulation, SimulationError,

@@ -55,7 +55,8 @@
 
 use crate::algorithm::kinematics::forward_kinematics;
 use crate::algorithm::mass_matrix::{bias_forces, mass_matrix};
-use crate::description::{Actuator, RobotDescription};
+use crate::description::RobotDescription;
+use crate::drives::{Motor, moving_joints};
 use crate::model::ChainModel;
 use crate::profile::Profile;
 use crate::suggest::{Suggestion, nearest};
@@ -645,15 +646,6 @@ impl Trajectory {
     }
 }
 
-/// DC motor data of a joint.
-#[derive(Debug, Clone, Copy)]
-struct Motor {
-    torque_constant: f64,
-    resistance: f64,
-    inductance: f64,
-    gear_ratio: f64,
-}
-
 #[derive(Debug, Clone)]
 struct JointSlot {
     name: String,
@@ -693,38 +685,17 @@ impl<'m> Simulation<'m> {
     /// # Errors
     /// [`SimulationError::ModelMismatch`] if `robot` lacks a joint of `model`.
     pub fn new(robot: &RobotDescription, model: &'m ChainModel) -> Result<Self, SimulationError> {
-        let mut joints = Vec::new();
-        for b in &model.bodies {
-            let Some(c) = b.coordinate else { continue };
-            let jd = robot
-                .joint(&b.joint)
-                .ok_or_else(|| SimulationError::ModelMismatch {
-                    joint: b.joint.clone(),
-                })?;
-            let motor = match jd.actuator {
-                Some(Actuator::DcMotor {
-                    torque_constant,
-                    resistance,
-                    inductance,
-                    gear_ratio,
-                    ..
-                }) => Some(Motor {
-                    torque_constant,
-                    resistance,
-                    inductance,
-                    gear_ratio,
-                }),
-                _ => None,
-            };
-            joints.push(JointSlot {
-                name: b.joint.clone(),
-                coordinate: c,
-                coulomb: jd.coulomb_friction,
-                motor,
+        let joints = moving_joints(robot, model)
+            .map_err(|joint| SimulationError::ModelMismatch { joint })?
+            .into_iter()
+            .map(|j| JointSlot {
+                name: j.name,
+                coordinate: j.coordinate,
+                coulomb: j.coulomb,
+                motor: j.motor,
                 drive: Drive::Free,
-            });
-        }
-        joints.sort_by_key(|j| j.coordinate);
+            })
+            .collect();
         Ok(Self {
             model,
             joints,
