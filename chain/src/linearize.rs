@@ -1465,7 +1465,6 @@ impl<'m> Linearization<'m> {
                     .get_or_insert_with(|| DualScratch::new(model, ny));
                 dual_pass(
                     &self.joints,
-                    self.coulomb_velocity,
                     plan,
                     op,
                     values,
@@ -1485,7 +1484,6 @@ impl<'m> Linearization<'m> {
                     .get_or_insert_with(|| DualScratch::new(model, ny));
                 dual_pass(
                     &self.joints,
-                    self.coulomb_velocity,
                     plan,
                     op,
                     values,
@@ -1505,7 +1503,6 @@ impl<'m> Linearization<'m> {
                     .get_or_insert_with(|| DualScratch::new(model, ny));
                 dual_pass(
                     &self.joints,
-                    self.coulomb_velocity,
                     plan,
                     op,
                     values,
@@ -1522,6 +1519,15 @@ impl<'m> Linearization<'m> {
             }
             if start >= width {
                 break;
+            }
+        }
+        // The smooth Coulomb law's slope: ∂R/∂q̇ = +(T_c/ω_c)(1 − tanh²(q̇/ω_c)).
+        if let Some(w) = self.coulomb_velocity {
+            for j in &self.joints {
+                if let (true, Some(s)) = (j.coulomb > 0.0, plan.state_of[j.coordinate]) {
+                    let t = (op.qd[j.coordinate] / w).tanh();
+                    jr[(j.coordinate, ns + s)] += j.coulomb / w * (1.0 - t * t);
+                }
             }
         }
         for (k, v) in y0.iter().enumerate() {
@@ -1865,7 +1871,6 @@ fn drive_torques<S: Scalar>(
 #[allow(clippy::too_many_arguments)]
 fn dual_pass<const N: usize>(
     joints: &[JointData],
-    coulomb_velocity: Option<f64>,
     plan: &Plan,
     op: &OperatingPoint,
     values: &OpValues,
@@ -1902,10 +1907,11 @@ fn dual_pass<const N: usize>(
         }
         d.qdd[c] = DualSVec64::from(qdd0[c]);
     }
-    // τ(q, q̇) in duals.
+    // τ(q, q̇) in duals; the Coulomb law's slope is added in closed form by the caller (num-dual's tanh
+    // overflows to NaN for |θ̇/ω_c| ≳ 700).
     drive_torques(
         joints,
-        coulomb_velocity,
+        None,
         plan,
         values,
         &d.qd,
