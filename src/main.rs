@@ -12,6 +12,8 @@ use std::io::{IsTerminal, Write as _};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod cli;
+
 /// Model, simulate and linearize robots with flexible links.
 #[derive(Parser, Debug)]
 #[command(name = "flexrobot", version, about, long_about = None)]
@@ -184,6 +186,62 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Linearize a robot about an operating point: A, B, C, D with named states, inputs and outputs.
+    ///
+    /// States are q then q̇ of the free coordinates, then the currents of voltage-driven motors with
+    /// inductance (`q:motor`, `qd:beam.w1`, `i:motor`). Default inputs: each joint's motor voltage
+    /// (u:JOINT) if it has a DC motor, else its torque (tau:JOINT); default outputs: joint angles and tip
+    /// deflections.
+    #[command(after_long_help = cli::linearize::EXAMPLES)]
+    Linearize {
+        /// The robot file.
+        robot: PathBuf,
+        /// Operating point: {"q": {COORD: v}, "qd": {COORD: v}, "inputs": {INPUT: v}, "currents": {JOINT: A}}
+        /// (default: rest).
+        #[arg(long, value_name = "STATE.json")]
+        at: Option<PathBuf>,
+        /// Inputs, comma-separated: tau:JOINT, u:JOINT, f_x|f_y|f_z:LINK, a_base:x|y|z, qdd:JOINT.
+        #[arg(long, value_name = "NAMES")]
+        inputs: Vec<String>,
+        /// Outputs, comma-separated: q:JOINT, qd:JOINT, tip_w|tip_v:LINK, theta_e:LINK, SENSOR,
+        /// ee_x|ee_y|ee_z:LINK.
+        #[arg(long, value_name = "NAMES")]
+        outputs: Vec<String>,
+        /// Hold a joint at its operating motion (prescribed; repeatable).
+        #[arg(long, value_name = "JOINT")]
+        prescribe: Vec<String>,
+        /// Also discretize with a zero-order hold of this sample time (s).
+        #[arg(long, value_name = "DT")]
+        dt: Option<f64>,
+        /// Gravity on or off.
+        #[arg(long, value_enum, default_value_t = OnOff::On)]
+        gravity: OnOff,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Natural frequencies (Hz), damping ratios and mode shapes about rest or a steady spin, and in which
+    /// link and plane each mode lives (kinetic-energy fractions). Joints are held unless --free.
+    #[command(after_long_help = cli::modes::EXAMPLES)]
+    Modes {
+        /// The robot file.
+        robot: PathBuf,
+        /// Spin a joint steadily: JOINT=RAD_PER_S (repeatable).
+        #[arg(long, value_name = "JOINT=RAD_PER_S")]
+        spin: Vec<String>,
+        /// Leave a joint free (repeatable).
+        #[arg(long, value_name = "JOINT")]
+        free: Vec<String>,
+        /// Eigenproblem: auto, symmetric (undamped K φ = ω² M φ) or general (first-order A).
+        #[arg(long, default_value = "auto")]
+        method: String,
+        /// Gravity on or off.
+        #[arg(long, value_enum, default_value_t = OnOff::On)]
+        gravity: OnOff,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -306,6 +364,40 @@ fn run() -> ExitCode {
             gravity,
             json,
         } => dynamics(&robot, &q, &qd, &qdd, &tau, gravity, json),
+        Command::Linearize {
+            robot,
+            at,
+            inputs,
+            outputs,
+            prescribe,
+            dt,
+            gravity,
+            json,
+        } => cli::linearize::run(&cli::linearize::Args {
+            robot,
+            at,
+            inputs,
+            outputs,
+            prescribe,
+            dt,
+            gravity,
+            json,
+        }),
+        Command::Modes {
+            robot,
+            spin,
+            free,
+            method,
+            gravity,
+            json,
+        } => cli::modes::run(&cli::modes::Args {
+            robot,
+            spin,
+            free,
+            method,
+            gravity,
+            json,
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -469,6 +469,14 @@ impl OperatingPoint {
         Ok(self)
     }
 
+    /// The index of coordinate `name` in q and q̇.
+    ///
+    /// # Errors
+    /// [`LinearizeError::UnknownCoordinate`] (with a suggestion).
+    pub fn coordinate(model: &ChainModel, name: &str) -> Result<usize, LinearizeError> {
+        coordinate_index(model, name)
+    }
+
     /// Sets the value of an input channel (replacing an earlier value).
     pub fn with_input(mut self, input: Input, value: f64) -> Self {
         self.inputs.retain(|(i, _)| *i != input);
@@ -1909,15 +1917,7 @@ fn dual_pass<const N: usize>(
     }
     // τ(q, q̇) in duals; the Coulomb law's slope is added in closed form by the caller (num-dual's tanh
     // overflows to NaN for |θ̇/ω_c| ≳ 700).
-    drive_torques(
-        joints,
-        None,
-        plan,
-        values,
-        &d.qd,
-        currents,
-        &mut d.tau,
-    );
+    drive_torques(joints, None, plan, values, &d.qd, currents, &mut d.tau);
     for (t, &b) in plan.tip_bodies.iter().enumerate() {
         let f0 = values.tip[t];
         if f0 == Vector3::zeros() {

@@ -312,7 +312,7 @@ fn mode_from(
         damping_ratio: if rigid || mag == 0.0 {
             0.0
         } else {
-            -lambda.re / mag
+            -lambda.re / mag + 0.0 // + 0.0 turns −0 into 0
         },
         rigid_body: rigid,
         energy: energy(sys, &shape),
