@@ -3,11 +3,37 @@
 //! non-equilibrium state, with the scratch and dual workspaces reused (built on the first call).
 //! Goals: elbow-roll arm ≤ 100 µs; UR5 ≥ 20× faster than Drake's Linearize (0.5-0.8 ms) and within 3× of
 //! Pinocchio's analytical ABA derivatives (≈ 5.5 µs).
+//!
+//! The group `inverse_dynamics` times one inverse-dynamics evaluation in f64, on [`Jet<16>`] and on
+//! num-dual's `DualSVec64<16>` (16 derivative directions), side by side: the reason for the hand-written
+//! jet type (see `chain/src/linearize/jet.rs`).
 
-use chain::{ChainModel, Input, Linearization, OperatingPoint, from_file};
+use chain::{
+    ChainModel, ChainWorkspace, Input, Jet, Linearization, OperatingPoint, from_file,
+    inverse_dynamics,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::SVector;
+use num_dual::{Derivative, DualSVec64};
 use std::hint::black_box;
 use std::time::Duration;
+
+fn setup(file: &str) -> (chain::RobotDescription, ChainModel) {
+    let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+    let robot = from_file(&path).expect("shipped robot loads");
+    let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
+    (robot, model)
+}
+
+fn state(model: &ChainModel) -> OperatingPoint {
+    let mut op = OperatingPoint::rest(model);
+    for i in 0..model.nq() {
+        let modal = model.coordinate_names[i].contains('.');
+        op.q[i] = (0.3 + 0.01 * i as f64) * if modal { 1e-3 } else { 1.0 };
+        op.qd[i] = 0.2 - 0.03 * i as f64;
+    }
+    op
+}
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("linearize");
@@ -17,9 +43,7 @@ fn bench(c: &mut Criterion) {
         ("elbow_roll_arm", "elbow_roll_arm.urdf"),
         ("ur5", "ur5.urdf"),
     ] {
-        let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
-        let robot = from_file(&path).expect("shipped robot loads");
-        let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
+        let (robot, model) = setup(file);
         let mut lin = Linearization::new(&robot, &model).expect("set-up");
         let inputs: Vec<Input> = lin
             .joint_names()
@@ -27,15 +51,44 @@ fn bench(c: &mut Criterion) {
             .map(|j| Input::JointTorque(j.to_string()))
             .collect();
         lin.inputs(&inputs).expect("inputs");
-        let n = model.nq();
-        let mut op = OperatingPoint::rest(&model);
-        for i in 0..n {
-            let modal = model.coordinate_names[i].contains('.');
-            op.q[i] = (0.3 + 0.01 * i as f64) * if modal { 1e-3 } else { 1.0 };
-            op.qd[i] = 0.2 - 0.03 * i as f64;
-        }
+        let op = state(&model);
         g.bench_function(format!("{name}/AB"), |b| {
             b.iter(|| black_box(lin.linearize(black_box(&op)).expect("linearizes").a[(0, 0)]))
+        });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("inverse_dynamics");
+    g.warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2));
+    for (name, file) in [
+        ("elbow_roll_arm", "elbow_roll_arm.urdf"),
+        ("ur5", "ur5.urdf"),
+    ] {
+        let (_, m) = setup(file);
+        let op = state(&m);
+        let n = m.nq();
+        let mut ws = ChainWorkspace::<f64>::new(&m);
+        g.bench_function(format!("{name}/f64"), |b| {
+            b.iter(|| black_box(inverse_dynamics(&m, &mut ws, black_box(&op.q), &op.qd, &op.qd)[0]))
+        });
+        let qj: Vec<Jet<16>> = (0..n).map(|i| Jet::seeded(op.q[i], i)).collect();
+        let qdj: Vec<Jet<16>> = (0..n).map(|i| Jet::seeded(op.qd[i], n + i)).collect();
+        let mut wj = ChainWorkspace::<Jet<16>>::new(&m);
+        g.bench_function(format!("{name}/jet16"), |b| {
+            b.iter(|| black_box(inverse_dynamics(&m, &mut wj, black_box(&qj), &qdj, &qdj)[0].re))
+        });
+        let seed = |v: f64, k: usize| {
+            let mut e = SVector::<f64, 16>::zeros();
+            if k < 16 {
+                e[k] = 1.0;
+            }
+            DualSVec64::<16>::new(v, Derivative::some(e))
+        };
+        let qd_: Vec<DualSVec64<16>> = (0..n).map(|i| seed(op.q[i], i)).collect();
+        let qdd_: Vec<DualSVec64<16>> = (0..n).map(|i| seed(op.qd[i], n + i)).collect();
+        let mut wd = ChainWorkspace::<DualSVec64<16>>::new(&m);
+        g.bench_function(format!("{name}/dualsvec16"), |b| {
+            b.iter(|| black_box(inverse_dynamics(&m, &mut wd, black_box(&qd_), &qdd_, &qdd_)[0].re))
         });
     }
     g.finish();

@@ -48,8 +48,8 @@ pub use error::{LoadError, Owner};
 pub use flexlink;
 pub use graph::{Coordinate, CoordinateKind, KinematicGraph};
 pub use linearize::{
-    CoordinateRole, DiscreteSystem, Input, JointDrive, LinearSystem, Linearization, LinearizeError,
-    OperatingPoint, Output, SecondOrderForm,
+    CoordinateRole, DiscreteSystem, Input, Jet, JointDrive, LinearSystem, Linearization,
+    LinearizeError, OperatingPoint, Output, SecondOrderForm,
 };
 pub use model::{Body, ChainModel, Motion, Mount, Station, rpy_matrix};
 pub use modes::{

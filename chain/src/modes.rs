@@ -269,7 +269,7 @@ fn energy(sys: &LinearSystem, phi: &[Complex<f64>]) -> Vec<(ModeGroup, f64)> {
         e[i] = (phi[i].conj() * mp).re;
         total += e[i];
     }
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return vec![(ModeGroup::Electrical, 1.0)];
     }
     let mut out: Vec<(ModeGroup, f64)> = Vec::new();

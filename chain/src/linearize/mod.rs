@@ -30,12 +30,14 @@
 //! # How the Jacobians are computed
 //!
 //! By the implicit-function theorem on R_F = 0: ∂q̈_F/∂z = −M_FF⁻¹ ∂R_F/∂z with ∂R_F/∂q̈ = M (the inverse
-//! dynamics is linear in q̈). The operating accelerations q̈_F0 come from an `f64` forward-dynamics solve;
-//! then ∂R_F/∂(q_s, q̇_s) and the outputs' ∂y/∂(q_s, q̇_s) come from the inverse dynamics evaluated on
-//! [`DualSVec64`] duals, a chunk of 8, 16 or 32 directions per pass (one pass for up to 16 coordinate
-//! states), on a dual workspace built once per [`Linearization`]; no pass allocates. The terms that are
-//! linear in the inputs and currents (∂τ/∂u, ∂τ/∂i, the motor equation, J_Pᵀ, the gravity map) are exact
-//! closed forms in `f64`.
+//! dynamics is linear in q̈). The operating accelerations q̈_F0 come from an `f64` forward-dynamics solve
+//! (M(q₀) by [`crate::mass_matrix`], Cholesky); then ∂R_F/∂(q_s, q̇_s) and the outputs' ∂y/∂(q_s, q̇_s) come
+//! from the inverse dynamics evaluated once on vectorized forward-mode duals ([`Jet`], all 2·n_s directions
+//! in one pass up to 32, in chunks of 32 beyond, the narrowest of 4, 8, …, 32 that fits), on dual
+//! workspaces built once per [`Linearization`]; no pass allocates. The terms that are linear in the
+//! inputs and currents (∂τ/∂u, ∂τ/∂i, the motor equation, J_Pᵀ, the gravity map) and the Coulomb law's
+//! slope are exact closed forms in `f64`. [`Jet`] replaces num-dual's `DualSVec64` here for speed (its
+//! module documentation gives the measurements); the two agree to round-off.
 
 // Index loops over several coordinate-indexed arrays read like the equations.
 #![allow(clippy::needless_range_loop)]
@@ -51,11 +53,13 @@ use crate::model::{ChainModel, Motion, Mount};
 use crate::suggest::{Suggestion, nearest};
 use crate::workspace::ChainWorkspace;
 use flexlink::{Plane, Scalar};
-use nalgebra::{DMatrix, Matrix3, SVector, Vector3};
-use num_dual::{Derivative, DualSVec64};
+use nalgebra::{DMatrix, Matrix3, Vector3};
 use std::borrow::Cow;
 use std::fmt;
 use thiserror::Error;
+
+mod jet;
+pub use jet::Jet;
 
 /// Why a linearization could not be set up or computed. Each variant names the joint, link, sensor,
 /// input, output, coordinate or state at fault.
@@ -783,20 +787,20 @@ struct Plan {
 
 /// Per-pass dual scratch, built once per [`Linearization`] and width.
 struct DualScratch<const N: usize> {
-    ws: ChainWorkspace<DualSVec64<N>>,
-    q: Vec<DualSVec64<N>>,
-    qd: Vec<DualSVec64<N>>,
-    qdd: Vec<DualSVec64<N>>,
-    tau: Vec<DualSVec64<N>>,
-    unit: Vec<DualSVec64<N>>,
-    zeros: Vec<DualSVec64<N>>,
-    y: Vec<DualSVec64<N>>,
+    ws: ChainWorkspace<Jet<N>>,
+    q: Vec<Jet<N>>,
+    qd: Vec<Jet<N>>,
+    qdd: Vec<Jet<N>>,
+    tau: Vec<Jet<N>>,
+    unit: Vec<Jet<N>>,
+    zeros: Vec<Jet<N>>,
+    y: Vec<Jet<N>>,
 }
 
 impl<const N: usize> DualScratch<N> {
     fn new(model: &ChainModel, outputs: usize) -> Self {
         let nq = model.nq();
-        let z = |n| vec![DualSVec64::<N>::from(0.0); n];
+        let z = |n| vec![Jet::<N>::from(0.0); n];
         Self {
             ws: ChainWorkspace::new(model),
             q: z(nq),
@@ -808,6 +812,19 @@ impl<const N: usize> DualScratch<N> {
             y: z(outputs),
         }
     }
+}
+
+/// The dual scratch of each jet width, built on first use.
+#[derive(Default)]
+struct Duals {
+    w4: Option<DualScratch<4>>,
+    w8: Option<DualScratch<8>>,
+    w12: Option<DualScratch<12>>,
+    w16: Option<DualScratch<16>>,
+    w20: Option<DualScratch<20>>,
+    w24: Option<DualScratch<24>>,
+    w28: Option<DualScratch<28>>,
+    w32: Option<DualScratch<32>>,
 }
 
 /// The `f64` scratch.
@@ -845,9 +862,7 @@ pub struct Linearization<'m> {
     outputs: Vec<Output>,
     coulomb_velocity: Option<f64>,
     scratch: Option<Scratch>,
-    dual8: Option<DualScratch<8>>,
-    dual16: Option<DualScratch<16>>,
-    dual32: Option<DualScratch<32>>,
+    duals: Duals,
 }
 
 impl fmt::Debug for Linearization<'_> {
@@ -880,9 +895,7 @@ impl<'m> Linearization<'m> {
             outputs: Vec::new(),
             coulomb_velocity: None,
             scratch: None,
-            dual8: None,
-            dual16: None,
-            dual32: None,
+            duals: Duals::default(),
         })
     }
 
@@ -1465,65 +1478,42 @@ impl<'m> Linearization<'m> {
         let mut jy = DMatrix::<f64>::zeros(ny, width);
         let mut y0 = vec![0.0; ny];
         let mut start = 0;
+        // At least one pass: it also evaluates the outputs.
         loop {
-            let left = width.saturating_sub(start);
-            if left > 16 {
-                let d = self
-                    .dual32
-                    .get_or_insert_with(|| DualScratch::new(model, ny));
-                dual_pass(
-                    &self.joints,
-                    plan,
-                    op,
-                    values,
-                    model,
-                    currents,
-                    &qdd0,
-                    d,
-                    start,
-                    &mut jr,
-                    &mut jy,
-                    &mut y0,
-                );
-                start += 32;
-            } else if left > 8 {
-                let d = self
-                    .dual16
-                    .get_or_insert_with(|| DualScratch::new(model, ny));
-                dual_pass(
-                    &self.joints,
-                    plan,
-                    op,
-                    values,
-                    model,
-                    currents,
-                    &qdd0,
-                    d,
-                    start,
-                    &mut jr,
-                    &mut jy,
-                    &mut y0,
-                );
-                start += 16;
-            } else {
-                let d = self
-                    .dual8
-                    .get_or_insert_with(|| DualScratch::new(model, ny));
-                dual_pass(
-                    &self.joints,
-                    plan,
-                    op,
-                    values,
-                    model,
-                    currents,
-                    &qdd0,
-                    d,
-                    start,
-                    &mut jr,
-                    &mut jy,
-                    &mut y0,
-                );
-                start += 8;
+            let left = width - start;
+            // The narrowest jet that holds the remaining directions (passes of 32 beyond).
+            macro_rules! pass {
+                ($field:ident, $n:literal) => {{
+                    let d = self
+                        .duals
+                        .$field
+                        .get_or_insert_with(|| DualScratch::new(model, ny));
+                    dual_pass(
+                        &self.joints,
+                        plan,
+                        op,
+                        values,
+                        model,
+                        currents,
+                        &qdd0,
+                        d,
+                        start,
+                        &mut jr,
+                        &mut jy,
+                        &mut y0,
+                    );
+                    start += $n;
+                }};
+            }
+            match left {
+                0..=4 => pass!(w4, 4),
+                5..=8 => pass!(w8, 8),
+                9..=12 => pass!(w12, 12),
+                13..=16 => pass!(w16, 16),
+                17..=20 => pass!(w20, 20),
+                21..=24 => pass!(w24, 24),
+                25..=28 => pass!(w28, 28),
+                _ => pass!(w32, 32),
             }
             if start >= width {
                 break;
@@ -1893,13 +1883,11 @@ fn dual_pass<const N: usize>(
 ) {
     let nq = model.nq();
     let ns = plan.states.len();
-    let seed = |value: f64, direction: usize| -> DualSVec64<N> {
+    let seed = |value: f64, direction: usize| -> Jet<N> {
         if direction >= start && direction < start + N {
-            let mut e = SVector::<f64, N>::zeros();
-            e[direction - start] = 1.0;
-            DualSVec64::new(value, Derivative::some(e))
+            Jet::seeded(value, direction - start)
         } else {
-            DualSVec64::from(value)
+            Jet::from(value)
         }
     };
     for c in 0..nq {
@@ -1909,11 +1897,11 @@ fn dual_pass<const N: usize>(
                 d.qd[c] = seed(op.qd[c], ns + s);
             }
             None => {
-                d.q[c] = DualSVec64::from(op.q[c]);
-                d.qd[c] = DualSVec64::from(op.qd[c]);
+                d.q[c] = Jet::from(op.q[c]);
+                d.qd[c] = Jet::from(op.qd[c]);
             }
         }
-        d.qdd[c] = DualSVec64::from(qdd0[c]);
+        d.qdd[c] = Jet::from(qdd0[c]);
     }
     // τ(q, q̇) in duals; the Coulomb law's slope is added in closed form by the caller (num-dual's tanh
     // overflows to NaN for |θ̇/ω_c| ≳ 700).
@@ -1923,7 +1911,7 @@ fn dual_pass<const N: usize>(
         if f0 == Vector3::zeros() {
             continue; // no state dependence at zero force (its B column is in f64)
         }
-        let f = f0.map(DualSVec64::<N>::from);
+        let f = f0.map(Jet::<N>::from);
         add_tip_force(
             model,
             &mut d.ws,
@@ -1939,21 +1927,17 @@ fn dual_pass<const N: usize>(
     let width = 2 * ns;
     let cols = N.min(width - start);
     for c in 0..nq {
-        let r = d.ws.tau[c].clone() - &d.tau[c];
-        if let Some(e) = r.eps.0.as_ref() {
-            for k in 0..cols {
-                jr[(c, start + k)] = e[k];
-            }
+        let r = d.ws.tau[c] - d.tau[c];
+        for k in 0..cols {
+            jr[(c, start + k)] = r.eps[k];
         }
     }
     // Outputs, from the kinematics the inverse dynamics left in the workspace.
     for (o, kind) in plan.outputs.iter().enumerate() {
         d.y[o] = output_value(model, &d.ws, &d.q, &d.qd, kind);
         y0[o] = d.y[o].re;
-        if let Some(e) = d.y[o].eps.0.as_ref() {
-            for k in 0..cols {
-                jy[(o, start + k)] = e[k];
-            }
+        for k in 0..cols {
+            jy[(o, start + k)] = d.y[o].eps[k];
         }
     }
 }
