@@ -138,17 +138,32 @@ fn elbow_roll_arm_with_torques_friction_and_base_motion_matches_finite_differenc
     let m = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
     let mut lin = Linearization::new(&r, &m).unwrap();
     let joints: Vec<String> = lin.joint_names().iter().map(|s| s.to_string()).collect();
-    let mut inputs: Vec<Input> = joints.iter().map(|j| Input::JointTorque(j.clone())).collect();
+    let mut inputs: Vec<Input> = joints
+        .iter()
+        .map(|j| Input::JointTorque(j.clone()))
+        .collect();
     inputs.extend([
         Input::BaseAcceleration(0),
         Input::BaseAcceleration(2),
-        Input::TipForce { link: "forearm".into(), axis: 2 },
+        Input::TipForce {
+            link: "forearm".into(),
+            axis: 2,
+        },
     ]);
     lin.inputs(&inputs).unwrap();
     lin.outputs(&[
-        Output::EndEffector { link: "payload".into(), axis: 0 },
-        Output::EndEffector { link: "forearm".into(), axis: 2 },
-        Output::TipDeflection { link: "upper_arm".into(), plane: Plane::W },
+        Output::EndEffector {
+            link: "payload".into(),
+            axis: 0,
+        },
+        Output::EndEffector {
+            link: "forearm".into(),
+            axis: 2,
+        },
+        Output::TipDeflection {
+            link: "upper_arm".into(),
+            plane: Plane::W,
+        },
         Output::EndPointAngle("forearm".into()),
         Output::JointRate("elbow_roll".into()),
     ])
@@ -157,10 +172,22 @@ fn elbow_roll_arm_with_torques_friction_and_base_motion_matches_finite_differenc
     // A general, non-equilibrium state with deflections, rates, torques and a base acceleration.
     let mut op = OperatingPoint::rest(&m);
     for (k, v) in op.q.iter_mut().enumerate() {
-        *v = 0.3 * ((k as f64) * 1.7).sin() * if m.coordinate_names[k].contains('.') { 0.01 } else { 1.0 };
+        *v = 0.3
+            * ((k as f64) * 1.7).sin()
+            * if m.coordinate_names[k].contains('.') {
+                0.01
+            } else {
+                1.0
+            };
     }
     for (k, v) in op.qd.iter_mut().enumerate() {
-        *v = 0.5 * ((k as f64) * 0.9).cos() * if m.coordinate_names[k].contains('.') { 0.1 } else { 1.0 };
+        *v = 0.5
+            * ((k as f64) * 0.9).cos()
+            * if m.coordinate_names[k].contains('.') {
+                0.1
+            } else {
+                1.0
+            };
     }
     let op = op
         .with_input(Input::JointTorque("shoulder_pitch".into()), 3.0)
@@ -179,8 +206,13 @@ fn steady_spin_with_a_prescribed_acceleration_input_matches_finite_differences()
     let m = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
     let mut lin = Linearization::new(&r, &m).unwrap();
     lin.drive("hub_joint", JointDrive::Prescribed).unwrap();
-    lin.inputs(&[Input::PrescribedAcceleration("hub_joint".into())]).unwrap();
-    lin.outputs(&[Output::TipDeflection { link: "beam".into(), plane: Plane::W }]).unwrap();
+    lin.inputs(&[Input::PrescribedAcceleration("hub_joint".into())])
+        .unwrap();
+    lin.outputs(&[Output::TipDeflection {
+        link: "beam".into(),
+        plane: Plane::W,
+    }])
+    .unwrap();
     let op = OperatingPoint::rest(&m)
         .with_coordinate(&m, "hub_joint", 0.4, 2.0)
         .unwrap()
@@ -206,7 +238,8 @@ fn the_drift_equals_the_simulators_accelerations() {
     let q0 = vec![0.2, 0.003, -0.001, 0.002, 0.0005];
     let qd0 = vec![0.8, 0.05, 0.01, -0.02, 0.0];
     let mut sim = Simulation::new(&r, &m).unwrap();
-    sim.drive("motor", Drive::Voltage(Signal::Constant(1.5))).unwrap();
+    sim.drive("motor", Drive::Voltage(Signal::Constant(1.5)))
+        .unwrap();
     let run = sim
         .run(
             &SimulationOptions::new(1e-3)
@@ -216,7 +249,8 @@ fn the_drift_equals_the_simulators_accelerations() {
         .unwrap();
     let mut lin = Linearization::new(&r, &m).unwrap();
     lin.drive("motor", JointDrive::Voltage).unwrap();
-    lin.coulomb_friction(Some(chain::simulate::DEFAULT_COULOMB_VELOCITY)).unwrap();
+    lin.coulomb_friction(Some(chain::simulate::DEFAULT_COULOMB_VELOCITY))
+        .unwrap();
     let op = OperatingPoint {
         q: q0,
         qd: qd0,
@@ -227,7 +261,11 @@ fn the_drift_equals_the_simulators_accelerations() {
     let ns = 5;
     for k in 0..ns {
         let (a, b) = (sys.state_derivative0[ns + k], run.qdd[0][k]);
-        assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{}: {a} vs {b}", sys.state_names[ns + k]);
+        assert!(
+            (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+            "{}: {a} vs {b}",
+            sys.state_names[ns + k]
+        );
     }
 }
 
@@ -238,14 +276,21 @@ fn torque_columns_are_the_inverse_mass_matrix() {
     let m = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
     let mut lin = Linearization::new(&r, &m).unwrap();
     let joints: Vec<String> = lin.joint_names().iter().map(|s| s.to_string()).collect();
-    let inputs: Vec<Input> = joints.iter().map(|j| Input::JointTorque(j.clone())).collect();
+    let inputs: Vec<Input> = joints
+        .iter()
+        .map(|j| Input::JointTorque(j.clone()))
+        .collect();
     lin.inputs(&inputs).unwrap();
     let mut op = OperatingPoint::rest(&m);
     op.q = vec![0.1, -1.0, 1.2, -0.4, 0.9, 0.3];
     op.qd = vec![0.5, -0.2, 0.3, 1.0, -0.7, 0.2];
     let sys = lin.linearize(&op).unwrap();
     let mut ws = chain::ChainWorkspace::<f64>::new(&m);
-    let minv = chain::mass_matrix(&m, &mut ws, &op.q).clone().lu().try_inverse().unwrap();
+    let minv = chain::mass_matrix(&m, &mut ws, &op.q)
+        .clone()
+        .lu()
+        .try_inverse()
+        .unwrap();
     let b = sys.b.rows(6, 6).into_owned();
     assert!(rel(&minv, &b) < 1e-12, "{:e}", rel(&minv, &b));
     let e = check_fd(&mut lin, &op, "UR5", 1e-6);
@@ -269,10 +314,20 @@ fn truncation_keeps_the_named_states_and_their_blocks() {
     ])
     .unwrap();
     let full = lin.linearize(&OperatingPoint::rest(&m)).unwrap();
-    let design = full.keep_coordinates(&["motor", "beam.w1", "beam.w2"]).unwrap();
+    let design = full
+        .keep_coordinates(&["motor", "beam.w1", "beam.w2"])
+        .unwrap();
     assert_eq!(
         design.state_names,
-        ["q:motor", "q:beam.w1", "q:beam.w2", "qd:motor", "qd:beam.w1", "qd:beam.w2", "i:motor"]
+        [
+            "q:motor",
+            "q:beam.w1",
+            "q:beam.w2",
+            "qd:motor",
+            "qd:beam.w1",
+            "qd:beam.w2",
+            "i:motor"
+        ]
     );
     for (i, ni) in design.state_names.iter().enumerate() {
         let fi = full.state(ni).unwrap();
@@ -294,7 +349,10 @@ fn truncation_keeps_the_named_states_and_their_blocks() {
     let at = &design.a * t;
     let n = (0..7).map(|i| at.row(i).abs().sum()).fold(0.0, f64::max);
     let taylor = DMatrix::identity(7, 7) + &at + &at * &at * 0.5;
-    assert!((d.phi - taylor).amax() <= n.powi(3) * n.exp() / 6.0, "‖AT‖ = {n}");
+    assert!(
+        (d.phi - taylor).amax() <= n.powi(3) * n.exp() / 6.0,
+        "‖AT‖ = {n}"
+    );
     assert!(design.select_states(&["q:motr"]).is_err());
 }
 
@@ -306,18 +364,42 @@ fn errors_name_the_place() {
     let e = lin.drive("motr", JointDrive::Voltage).unwrap_err();
     assert!(e.to_string().contains("did you mean `motor`"), "{e}");
     let e = lin.inputs(&[Input::Voltage("motor".into())]).unwrap_err();
-    assert!(matches!(e, LinearizeError::DriveMismatch { ref joint, .. } if joint == "motor"), "{e}");
+    assert!(
+        matches!(e, LinearizeError::DriveMismatch { ref joint, .. } if joint == "motor"),
+        "{e}"
+    );
     let e = lin.outputs(&[Output::Sensor("sg_w3".into())]).unwrap_err();
-    assert!(e.to_string().contains("did you mean `sg_w1`") || e.to_string().contains("did you mean `sg_w2`"), "{e}");
-    let e = lin.outputs(&[Output::TipDeflection { link: "hub".into(), plane: Plane::W }]).unwrap_err();
-    assert!(matches!(e, LinearizeError::NotFlexible { ref link, .. } if link == "hub"), "{e}");
+    assert!(
+        e.to_string().contains("did you mean `sg_w1`")
+            || e.to_string().contains("did you mean `sg_w2`"),
+        "{e}"
+    );
+    let e = lin
+        .outputs(&[Output::TipDeflection {
+            link: "hub".into(),
+            plane: Plane::W,
+        }])
+        .unwrap_err();
+    assert!(
+        matches!(e, LinearizeError::NotFlexible { ref link, .. } if link == "hub"),
+        "{e}"
+    );
     assert!(Input::parse("volt:motor").is_err());
-    assert_eq!(Input::parse("u:motor").unwrap(), Input::Voltage("motor".into()));
-    assert_eq!(Output::parse("sg_w1").unwrap(), Output::Sensor("sg_w1".into()));
+    assert_eq!(
+        Input::parse("u:motor").unwrap(),
+        Input::Voltage("motor".into())
+    );
+    assert_eq!(
+        Output::parse("sg_w1").unwrap(),
+        Output::Sensor("sg_w1".into())
+    );
     let mut op = OperatingPoint::rest(&m);
     op.q[1] = f64::NAN;
     let e = lin.linearize(&op).unwrap_err();
-    assert!(matches!(e, LinearizeError::NonFinite { ref name, .. } if name == "beam.w1"), "{e}");
+    assert!(
+        matches!(e, LinearizeError::NonFinite { ref name, .. } if name == "beam.w1"),
+        "{e}"
+    );
     // A free joint without inertia: M is singular, and the error names the state.
     let r = chain::from_str(
         r#"<robot name="bare"><link name="a"/><link name="b"/>
@@ -325,6 +407,12 @@ fn errors_name_the_place() {
     )
     .unwrap();
     let m = ChainModel::new(&r, [0.0; 3]).unwrap();
-    let e = Linearization::new(&r, &m).unwrap().linearize(&OperatingPoint::rest(&m)).unwrap_err();
-    assert!(matches!(e, LinearizeError::NotPositiveDefinite { ref state, .. } if state == "qd:j"), "{e}");
+    let e = Linearization::new(&r, &m)
+        .unwrap()
+        .linearize(&OperatingPoint::rest(&m))
+        .unwrap_err();
+    assert!(
+        matches!(e, LinearizeError::NotPositiveDefinite { ref state, .. } if state == "qd:j"),
+        "{e}"
+    );
 }
