@@ -224,9 +224,26 @@ fn steady_spin_with_a_prescribed_acceleration_input_matches_finite_differences()
     assert_eq!(sys.nx(), 2 * 9);
     let e = check_fd(&mut lin, &op, "rotating beam", 1e-6);
     assert!(e.iter().all(|&x| x < 1e-6), "{e:?}");
-    // Without the input the hub has no state.
+    // Without the input the hub has no state; more outputs after a first linearization resize the scratch.
     lin.inputs(&[]).unwrap();
-    assert_eq!(lin.linearize(&op).unwrap().nx(), 2 * 8);
+    lin.outputs(&[
+        Output::TipDeflection {
+            link: "beam".into(),
+            plane: Plane::W,
+        },
+        Output::TipDeflection {
+            link: "beam".into(),
+            plane: Plane::V,
+        },
+        Output::JointAngle("hub_joint".into()),
+    ])
+    .unwrap();
+    let sys = lin.linearize(&op).unwrap();
+    assert_eq!((sys.nx(), sys.c.nrows()), (2 * 8, 3));
+    assert!(
+        sys.c.row(2).amax() == 0.0,
+        "a held joint's angle does not deviate"
+    );
 }
 
 #[test]

@@ -998,6 +998,7 @@ impl<'m> Linearization<'m> {
         }
         self.outputs = outputs.to_vec();
         self.scratch = None;
+        self.duals = Duals::default(); // sized by the output count
         Ok(self)
     }
 
