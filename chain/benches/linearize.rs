@@ -7,6 +7,10 @@
 //! The group `inverse_dynamics` times one inverse-dynamics evaluation in f64, on [`Jet<16>`] and on
 //! num-dual's `DualSVec64<16>` (16 derivative directions), side by side: the reason for the hand-written
 //! jet type (see `chain/src/linearize/jet.rs`).
+//!
+//! Medians measured on the shared 2-core development machine (2026-12-12, two runs back to back; noisy):
+//! elbow-roll arm [A B] 121 / 152 µs, UR5 [A B] 33 / 40 µs; one inverse dynamics, elbow-roll arm: f64 1.8 µs,
+//! Jet<16> 45 µs, DualSVec64<16> 90 µs; UR5: f64 0.59 µs, Jet<16> 36 µs, DualSVec64<16> 78 µs.
 
 use chain::{
     ChainModel, ChainWorkspace, Input, Jet, Linearization, OperatingPoint, from_file,
