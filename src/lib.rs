@@ -9,7 +9,9 @@
 #![warn(missing_docs)]
 
 pub mod info;
+pub mod paper;
 pub mod plot;
+pub mod study;
 
 pub use chain;
 pub use flexlink;
@@ -19,3 +21,8 @@ pub use symbolic;
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 pub struct ReadmeDoctests;
+
+/// The guide's code is compiled as a doctest too.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/guide.md")]
+pub struct GuideDoctests;

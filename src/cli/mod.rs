@@ -1,7 +1,9 @@
-//! Command implementations kept out of `main.rs`: `linearize` and `modes`.
+//! The commands that live in their own files (the older ones are still in `main.rs`).
 
 pub mod linearize;
 pub mod modes;
+pub mod paper;
+pub mod sweep;
 
 use crate::{Failure, bad, failed};
 use chain::{LinearizeError, ModesError};
@@ -14,7 +16,6 @@ pub fn linearize_failure(e: LinearizeError) -> Failure {
             *quantity,
             "position" | "velocity" | "input value" | "current"
         ),
-        LinearizeError::Discretize(_) => false,
         _ => false,
     };
     if computation {
