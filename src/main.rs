@@ -233,6 +233,16 @@ enum Command {
         /// (default: rest).
         #[arg(long, value_name = "STATE.json")]
         at: Option<PathBuf>,
+        /// Coordinates of the operating point, one per coordinate in `flexrobot info` order (instead of
+        /// --at's "q").
+        #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
+        q: Vec<String>,
+        /// Rates of the operating point, one per coordinate.
+        #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
+        qd: Vec<String>,
+        /// Joint torques of the operating point, one per coordinate (zero on modal coordinates).
+        #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
+        tau: Vec<String>,
         /// Inputs, comma-separated: tau:JOINT, u:JOINT, f_x|f_y|f_z:LINK, a_base:x|y|z, qdd:JOINT.
         #[arg(long, value_name = "NAMES")]
         inputs: Vec<String>,
@@ -426,6 +436,9 @@ fn run() -> ExitCode {
         Command::Linearize {
             robot,
             at,
+            q,
+            qd,
+            tau,
             inputs,
             outputs,
             prescribe,
@@ -435,6 +448,9 @@ fn run() -> ExitCode {
         } => cli::linearize::run(&cli::linearize::Args {
             robot,
             at,
+            q,
+            qd,
+            tau,
             inputs,
             outputs,
             prescribe,

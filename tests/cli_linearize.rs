@@ -116,6 +116,47 @@ fn linearize_every_shipped_robot_by_default_and_at_a_state_file() {
 }
 
 #[test]
+fn linearize_at_value_lists_matches_the_library() {
+    // The peer-comparison interface (bench/compare/rigid_peers.py): --q --qd --tau, A and B in coordinate
+    // order; B of the torques equals M⁻¹ (chain::mass_matrix, nalgebra's inverse).
+    let ur5 = robot("ur5.urdf");
+    let v = json(&run(&[
+        "linearize",
+        ur5.to_str().unwrap(),
+        "--q",
+        "0.1,-1.0,1.2,-0.4,0.9,0.3",
+        "--qd",
+        "0.5,-0.2,0.3,1.0,-0.7,0.2",
+        "--tau",
+        "1,-20,5,0,0.5,0",
+        "--json",
+    ]));
+    assert_eq!(dims(&v["A"]), (12, 12));
+    assert_eq!(dims(&v["B"]), (12, 6));
+    let r = chain::from_file(&ur5).unwrap();
+    let m = chain::ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
+    let mut ws = chain::ChainWorkspace::<f64>::new(&m);
+    let q = [0.1, -1.0, 1.2, -0.4, 0.9, 0.3];
+    let minv = chain::mass_matrix(&m, &mut ws, &q)
+        .clone()
+        .try_inverse()
+        .unwrap();
+    for i in 0..6 {
+        for j in 0..6 {
+            let b = v["B"][6 + i][j].as_f64().unwrap();
+            assert!((b - minv[(i, j)]).abs() < 1e-12 * minv.amax());
+        }
+    }
+    let out = run(&[
+        "linearize",
+        robot("paper_rig_roll0.urdf").to_str().unwrap(),
+        "--tau",
+        "0,1,0,0,0",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
 fn bad_names_exit_2_with_a_suggestion() {
     let rig = robot("paper_rig_roll15.urdf");
     for (args, hint) in [

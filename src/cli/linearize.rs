@@ -1,7 +1,7 @@
 //! `flexrobot linearize`: A, B, C, D (and Φ, Γ with --dt) about an operating point, with names.
 
 use super::{linearize_failure, rows};
-use crate::{Failure, OnOff, bad, emit, failed, load};
+use crate::{Failure, OnOff, bad, emit, failed, load, values};
 use chain::{ChainModel, Input, JointDrive, LinearSystem, Linearization, OperatingPoint, Output};
 use std::path::{Path, PathBuf};
 
@@ -11,6 +11,12 @@ pub struct Args {
     pub robot: PathBuf,
     /// STATE.json.
     pub at: Option<PathBuf>,
+    /// --q value lists.
+    pub q: Vec<String>,
+    /// --qd value lists.
+    pub qd: Vec<String>,
+    /// --tau value lists.
+    pub tau: Vec<String>,
     /// Input names, comma-separated, repeatable.
     pub inputs: Vec<String>,
     /// Output names.
@@ -164,10 +170,31 @@ pub fn run(a: &Args) -> Result<(), Failure> {
             .map_err(linearize_failure)?
     };
     lin.outputs(&outputs).map_err(linearize_failure)?;
-    let op = match &a.at {
+    let mut op = match &a.at {
         Some(p) => operating_point(p, &model)?,
         None => OperatingPoint::rest(&model),
     };
+    let names = &model.coordinate_names;
+    if let Some(q) = values("q", &a.q, names)? {
+        op.q = q;
+    }
+    if let Some(qd) = values("qd", &a.qd, names)? {
+        op.qd = qd;
+    }
+    if let Some(tau) = values("tau", &a.tau, names)? {
+        for (c, t) in tau.iter().enumerate() {
+            match model.bodies.iter().find(|b| b.coordinate == Some(c)) {
+                Some(b) => op = op.with_input(Input::JointTorque(b.joint.clone()), *t),
+                None if *t != 0.0 => {
+                    return Err(bad(format!(
+                        "--tau: `{}` is a modal coordinate; its generalised force must be 0",
+                        names[c]
+                    )));
+                }
+                None => {}
+            }
+        }
+    }
     let sys = lin.linearize(&op).map_err(linearize_failure)?;
     let discrete = match a.dt {
         Some(dt) => Some(sys.discretize(dt).map_err(|e| bad(format!("--dt: {e}")))?),
@@ -268,4 +295,5 @@ Examples:
   flexrobot linearize robots/paper_rig_roll0.urdf --outputs q:motor,qd:motor,theta_e:beam,sg_w1,sg_w2
   flexrobot linearize robots/elbow_roll_arm.urdf --inputs tau:shoulder_pitch,a_base:z --json
   flexrobot linearize robots/rotating_beam.urdf --prescribe hub_joint --at spin.json --dt 0.01
+  flexrobot linearize robots/ur5.urdf --q 0,-1,1,0,1,0 --qd 0.5,0,0,0,0,0 --tau 0,20,5,0,0,0 --json
 where spin.json is {\"qd\": {\"hub_joint\": 4.0}}.";
