@@ -8,9 +8,9 @@
 //! num-dual's `DualSVec64<16>` (16 derivative directions), side by side: the reason for the hand-written
 //! jet type (see `chain/src/linearize/jet.rs`).
 //!
-//! Medians measured on the shared 2-core development machine (2026-12-12, two runs back to back; noisy):
-//! elbow-roll arm [A B] 121 / 152 µs, UR5 [A B] 33 / 40 µs; one inverse dynamics, elbow-roll arm: f64 1.8 µs,
-//! Jet<16> 45 µs, DualSVec64<16> 90 µs; UR5: f64 0.59 µs, Jet<16> 36 µs, DualSVec64<16> 78 µs.
+//! Medians measured on the shared 2-core development machine (2026-12-12, after main's composite mass matrix;
+//! noisy): elbow-roll arm [A B] 110 µs, UR5 [A B] 35 µs; one inverse dynamics, elbow-roll arm: f64 1.8 µs,
+//! Jet<16> 40 µs, DualSVec64<16> 126 µs; UR5: f64 0.59 µs, Jet<16> 31 µs, DualSVec64<16> 96 µs.
 
 use chain::{
     ChainModel, ChainWorkspace, Input, Jet, Linearization, OperatingPoint, from_file,

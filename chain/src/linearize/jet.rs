@@ -2,11 +2,10 @@
 //! operation an inlined fixed-length loop.
 //!
 //! Written by hand because num-dual's `DualSVec64<N>` (an `Option` of an nalgebra vector, operations
-//! through nalgebra's generic kernels) measured about 200× an `f64` evaluation of the chain's inverse
-//! dynamics at N = 16 (UR5: 300 µs against 1.5 µs), which misses the linearization's speed goals by an
-//! order of magnitude; this type computes the same derivatives (checked against `DualSVec64` in the
-//! tests) at a cost close to N `f64` evaluations. It implements [`flexlink::Scalar`], so the model code
-//! runs on it unchanged.
+//! through nalgebra's generic kernels) measured about 160× an `f64` evaluation of the chain's inverse
+//! dynamics at N = 16 (UR5: 96 µs against 0.59 µs, `benches/linearize.rs`); this type computes the same
+//! derivatives (checked against `DualSVec64` in the tests) about 3× faster (31 µs). It implements
+//! [`flexlink::Scalar`], so the model code runs on it unchanged.
 
 use flexlink::Scalar;
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
