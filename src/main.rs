@@ -284,6 +284,15 @@ enum Command {
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
+        /// Campbell diagram: the frequencies at steady spin speeds JOINT=FROM:TO:STEP (rad/s).
+        #[arg(long, value_name = "JOINT=FROM:TO:STEP", allow_hyphen_values = true)]
+        sweep_spin: Option<String>,
+        /// With --sweep-spin: plot the Campbell diagram (.png or .svg).
+        #[arg(long, value_name = "FILE", requires = "sweep_spin")]
+        plot: Option<PathBuf>,
+        /// With --sweep-spin: write the diagram as CSV (speed, then one column per mode).
+        #[arg(long, value_name = "FILE", requires = "sweep_spin")]
+        out: Option<PathBuf>,
     },
     /// Tolerance and worst-case study: vary parameters (mounting roll, tilt, payload, section, length,
     /// material) over intervals, simulate a maneuver for each sample in parallel, and report the worst
@@ -499,6 +508,9 @@ fn run() -> ExitCode {
             method,
             gravity,
             json,
+            sweep_spin,
+            plot,
+            out,
         } => cli::modes::run(&cli::modes::Args {
             robot,
             spin,
@@ -506,6 +518,9 @@ fn run() -> ExitCode {
             method,
             gravity,
             json,
+            sweep_spin,
+            plot,
+            out,
         }),
         Command::Paper { out, t_end } => cli::paper::paper(&out, t_end),
         Command::Equations {

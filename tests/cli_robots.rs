@@ -1,5 +1,7 @@
-//! Every CLI command on every shipped robot (issue 7): exit code 0, output files present, parseable and
-//! consistent with the library's model (dimensions, names), plots non-empty PNGs.
+//! Every CLI command on every shipped robot (issue 7): check, info, dynamics, simulate, linearize, modes,
+//! equations, codegen and sweep exit 0 with output files present, parseable and consistent with the
+//! library's model (dimensions, names), plots non-empty PNGs. (`paper` is the rig's own study:
+//! tests/paper.rs.)
 
 use assert_cmd::Command;
 use flexrobot::chain::{self, ChainModel};
@@ -112,6 +114,42 @@ fn every_command_runs_on_every_shipped_robot() {
         );
         png(&plot);
 
+        // Linearization about rest (default inputs: each joint's motor voltage or torque): A is 2nq (+ motor
+        // currents) square, B has one column per input.
+        let lin: serde_json::Value =
+            serde_json::from_str(&ok(&["linearize", f, "--json", "--gravity", "off"])).unwrap();
+        let a = lin["A"].as_array().unwrap();
+        let nx = lin["states"].as_array().unwrap().len();
+        assert!(nx >= 2 * nq && a.len() == nx, "{f}");
+        assert_eq!(lin["B"].as_array().unwrap().len(), nx);
+        // Modes with every joint held, then with the first joint free.
+        let held: serde_json::Value = serde_json::from_str(&ok(&["modes", f, "--json"])).unwrap();
+        let free: serde_json::Value =
+            serde_json::from_str(&ok(&["modes", f, "--free", &joint, "--json"])).unwrap();
+        let flexible = model.bodies.iter().filter(|b| b.flexible.is_some()).count();
+        assert_eq!(
+            held["modes"].as_array().unwrap().is_empty(),
+            flexible == 0,
+            "{f}"
+        );
+        assert!(free["modes"].as_array().unwrap().len() > held["modes"].as_array().unwrap().len());
+        // Symbolic equations and generated C.
+        let eq = ok(&["equations", f]);
+        assert!(eq.lines().count() >= nq, "{f}");
+        let generated = tmp(&file, "gen");
+        let _ = std::fs::remove_dir_all(&generated);
+        ok(&[
+            "codegen",
+            f,
+            "--lang",
+            "c",
+            "--out",
+            generated.to_str().unwrap(),
+            "-q",
+        ]);
+        let sources = std::fs::read_dir(&generated).unwrap().count();
+        assert!(sources >= 2, "{f}: {sources} files");
+
         // A two-sample tilt tolerance of the same joint: every robot has one.
         let (scsv, splot) = (tmp(&file, "sweep.csv"), tmp(&file, "sweep.png"));
         let param = format!("zeta_A@{joint}=0:0.05");
@@ -138,4 +176,45 @@ fn every_command_runs_on_every_shipped_robot() {
         assert_eq!(std::fs::read_to_string(&scsv).unwrap().lines().count(), 3);
         png(&splot);
     }
+}
+
+/// `flexrobot modes --sweep-spin` (the Campbell diagram) writes a CSV with one row per speed and a plot.
+#[test]
+fn campbell_diagram_from_the_command_line() {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/rotating_beam.urdf");
+    let (csv, plot) = (tmp(&file, "campbell.csv"), tmp(&file, "campbell.png"));
+    let out = ok(&[
+        "modes",
+        file.to_str().unwrap(),
+        "--sweep-spin",
+        "hub_joint=0:6:1.5",
+        "--gravity",
+        "off",
+        "--out",
+        csv.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert!(out.contains("Campbell diagram"), "{out}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 5);
+    assert!(rows.iter().all(|r| r.len() == 9));
+    assert_eq!(rows[4][0], 6.0);
+    png(&plot);
+    // A bad range is bad input.
+    let bad = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
+        .args([
+            "modes",
+            file.to_str().unwrap(),
+            "--sweep-spin",
+            "hub_joint=5:1:1",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
 }

@@ -53,7 +53,8 @@ pub use linearize::{
 };
 pub use model::{Body, ChainModel, Motion, Mount, Station, rpy_matrix};
 pub use modes::{
-    ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions, ModesError, modal_analysis, modes_with,
+    CampbellDiagram, ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions, ModesError,
+    campbell_diagram, modal_analysis, modes_with,
 };
 pub use profile::{Profile, ProfileError, ProfileSample};
 pub use simulate::{

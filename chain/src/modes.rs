@@ -213,6 +213,20 @@ pub fn modes_with(sys: &LinearSystem, method: ModeMethod) -> Result<ModalAnalysi
     let k_sym = (&so.stiffness - so.stiffness.transpose()).amax() <= 1e-9 * so.stiffness.amax();
     let d_zero =
         so.damping.amax() <= 1e-12 * (so.stiffness.amax() * so.mass.amax()).sqrt().max(1e-300);
+    // Every joint held and no flexible link (a rigid robot): no state, so no mode. nalgebra's
+    // decompositions panic on an empty matrix, so this is answered here.
+    if sys.nx() == 0 {
+        return Ok(ModalAnalysis {
+            robot: sys.robot.clone(),
+            coordinates: so.coordinates.clone(),
+            method: if method == ModeMethod::General {
+                ModeMethod::General
+            } else {
+                ModeMethod::Symmetric
+            },
+            modes: Vec::new(),
+        });
+    }
     let (used, modes) = match method {
         ModeMethod::Symmetric => {
             if ni > 0 {
@@ -493,4 +507,58 @@ fn inverse_iteration(
         }
     }
     None
+}
+
+/// A Campbell diagram: the natural frequencies of the structure at a series of steady spin speeds of one
+/// joint (rotor-dynamics practice: resonances where a frequency curve crosses an excitation line n·Ω/2π).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampbellDiagram {
+    /// The spinning joint.
+    pub joint: String,
+    /// The spin speeds Ω (rad/s).
+    pub speeds: Vec<f64>,
+    /// The natural frequencies (Hz) of the non-rigid modes at each speed, ascending; `frequencies[k][m]` is
+    /// mode m at `speeds[k]`. Modes are ordered by frequency at each speed (curves may swap at crossings).
+    pub frequencies: Vec<Vec<f64>>,
+    /// The group (link and plane, or joint) holding most of each mode's kinetic energy, as in
+    /// `frequencies`.
+    pub dominant: Vec<Vec<String>>,
+}
+
+impl CampbellDiagram {
+    /// Number of modes present at every speed.
+    pub fn modes(&self) -> usize {
+        self.frequencies.iter().map(Vec::len).min().unwrap_or(0)
+    }
+}
+
+/// The Campbell diagram of `joint` spun steadily at each of `speeds` (rad/s), the other joints as in
+/// `options` (held, or free if named there); one [`modal_analysis`] per speed.
+///
+/// # Errors
+/// As [`modal_analysis`]; [`ModesError::SpinAndFree`] if `options` frees `joint`.
+pub fn campbell_diagram(
+    robot: &RobotDescription,
+    model: &ChainModel,
+    joint: &str,
+    speeds: &[f64],
+    options: &ModeOptions,
+) -> Result<CampbellDiagram, ModesError> {
+    let mut frequencies = Vec::with_capacity(speeds.len());
+    let mut dominant = Vec::with_capacity(speeds.len());
+    for &omega in speeds {
+        let mut o = options.clone();
+        o.spin.retain(|(j, _)| j != joint);
+        o.spin.push((joint.to_string(), omega));
+        let analysis = modal_analysis(robot, model, &o)?;
+        let elastic: Vec<&Mode> = analysis.modes.iter().filter(|m| !m.rigid_body).collect();
+        frequencies.push(elastic.iter().map(|m| m.frequency_hz).collect());
+        dominant.push(elastic.iter().map(|m| m.dominant().0.to_string()).collect());
+    }
+    Ok(CampbellDiagram {
+        joint: joint.to_string(),
+        speeds: speeds.to_vec(),
+        frequencies,
+        dominant,
+    })
 }

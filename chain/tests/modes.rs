@@ -3,7 +3,10 @@
 //! table, in-plane² = out-of-plane² − Ω²), modal damping recovered by the general (complex) path, and the
 //! kinetic-energy attribution to link and plane.
 
-use chain::{ChainModel, ModeGroup, ModeMethod, ModeOptions, RobotDescription, modal_analysis};
+use chain::{
+    ChainModel, ModeGroup, ModeMethod, ModeOptions, RobotDescription, campbell_diagram,
+    modal_analysis,
+};
 use flexlink::Plane;
 
 /// A uniform beam on a hub turning about z: E I = 1 (both planes), ρA = 1, L = 1, so that ω is in units
@@ -282,6 +285,69 @@ fn rig_modal_damping_and_frequencies_come_back_from_the_complex_path() {
         );
         assert!(
             matches!(md.dominant().0, ModeGroup::Link { plane: p, link } if *p == plane && link == "beam")
+        );
+    }
+}
+
+/// A Campbell diagram of the shipped Kane-Ryan-Banerjee beam (4 modes per plane, equal bending stiffness in
+/// both planes): at every spin speed, each lead-lag (w) frequency and its flap (v) partner obey
+/// f_v² − f_w² = (Ω/2π)² (model-notes §7: in-plane² = out-of-plane² − Ω²), the flap frequencies rise
+/// with Ω (centrifugal stiffening), and at Ω = 0 they are the clamped-free values (βL = 1.8751, 4.6941).
+#[test]
+fn campbell_diagram_obeys_the_lead_lag_law_at_every_speed() {
+    let robot = chain::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../robots/rotating_beam.urdf"
+    ))
+    .unwrap();
+    let model = no_gravity(&robot);
+    let speeds: Vec<f64> = (0..=8).map(|k| 1.5 * k as f64).collect();
+    let d = campbell_diagram(
+        &robot,
+        &model,
+        "hub_joint",
+        &speeds,
+        &ModeOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(d.modes(), 8);
+    let mut previous_flap = 0.0;
+    for (k, &omega) in speeds.iter().enumerate() {
+        let pick = |plane: &str| -> Vec<f64> {
+            let mut f: Vec<f64> = d.frequencies[k]
+                .iter()
+                .zip(&d.dominant[k])
+                .filter(|(_, g)| g.contains(plane))
+                .map(|(f, _)| *f)
+                .collect();
+            f.sort_by(f64::total_cmp);
+            f
+        };
+        let (w, v) = (pick("w (along y)"), pick("v (along z)"));
+        assert_eq!(
+            (w.len(), v.len()),
+            (4, 4),
+            "Ω = {omega}: {:?}",
+            d.dominant[k]
+        );
+        let spin_hz2 = (omega / std::f64::consts::TAU).powi(2);
+        for m in 0..4 {
+            let residual = v[m] * v[m] - w[m] * w[m] - spin_hz2;
+            assert!(
+                residual.abs() <= 1e-9 * v[m] * v[m],
+                "Ω = {omega}, mode {m}: {residual:e}"
+            );
+        }
+        assert!(v[0] >= previous_flap, "flap frequency falls at Ω = {omega}");
+        previous_flap = v[0];
+    }
+    // Ω = 0: clamped-free, f = (βL)²/(2π) √(EI/ρAL⁴) with L = 10 m, EI = 1.4e4 N·m², ρA = 1.2 kg/m.
+    let scale = (1.4e4f64 / (1.2 * 1e4)).sqrt() / std::f64::consts::TAU;
+    for (m, beta) in [(0, 1.875104068711961f64), (2, 4.694091132974175)] {
+        let f = d.frequencies[0][m];
+        assert!(
+            (f / (beta * beta * scale) - 1.0).abs() < 1e-6,
+            "mode {m}: {f}"
         );
     }
 }

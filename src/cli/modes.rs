@@ -1,9 +1,12 @@
 //! `flexrobot modes`: natural frequencies (Hz), damping ratios and where each mode lives.
 
 use super::modes_failure;
-use crate::{Failure, OnOff, bad, emit, failed, load};
+use crate::{Failure, OnOff, bad, emit, failed, load, note};
 use chain::flexlink::Plane;
-use chain::{ChainModel, ModeGroup, ModeMethod, ModeOptions, modal_analysis};
+use chain::{
+    CampbellDiagram, ChainModel, ModeGroup, ModeMethod, ModeOptions, campbell_diagram,
+    modal_analysis,
+};
 use std::path::PathBuf;
 
 /// The `modes` command's arguments.
@@ -20,6 +23,12 @@ pub struct Args {
     pub gravity: OnOff,
     /// JSON output.
     pub json: bool,
+    /// Campbell diagram: JOINT=FROM:TO:STEP.
+    pub sweep_spin: Option<String>,
+    /// Campbell plot file.
+    pub plot: Option<PathBuf>,
+    /// Campbell CSV file.
+    pub out: Option<PathBuf>,
 }
 
 fn group_json(g: &ModeGroup, fraction: f64) -> serde_json::Value {
@@ -70,6 +79,9 @@ pub fn run(a: &Args) -> Result<(), Failure> {
         free: a.free.clone(),
         method,
     };
+    if let Some(spec) = &a.sweep_spin {
+        return campbell(a, &robot, &model, spec, &options);
+    }
     let modes = modal_analysis(&robot, &model, &options).map_err(modes_failure)?;
     if a.json {
         let list: Vec<serde_json::Value> = modes
@@ -137,4 +149,137 @@ pub const EXAMPLES: &str = "\
 Examples:
   flexrobot modes robots/paper_rig_roll15.urdf                 # hub held: the beam's clamped modes
   flexrobot modes robots/paper_rig_roll15.urdf --free motor    # hub free (with its motor's inertia)
-  flexrobot modes robots/rotating_beam.urdf --spin hub_joint=4 --gravity off --json";
+  flexrobot modes robots/rotating_beam.urdf --spin hub_joint=4 --gravity off --json
+  flexrobot modes robots/rotating_beam.urdf --sweep-spin hub_joint=0:10:0.5 --gravity off \\
+      --plot campbell.png --out campbell.csv   # Campbell diagram";
+
+/// `--sweep-spin JOINT=FROM:TO:STEP`: the Campbell diagram, printed, and written as CSV and a plot.
+fn campbell(
+    a: &Args,
+    robot: &chain::RobotDescription,
+    model: &ChainModel,
+    spec: &str,
+    options: &ModeOptions,
+) -> Result<(), Failure> {
+    let usage = || {
+        bad(format!(
+            "--sweep-spin `{spec}`: expected JOINT=FROM:TO:STEP (rad/s), e.g. hub_joint=0:10:0.5"
+        ))
+    };
+    let (joint, range) = spec.split_once('=').ok_or_else(usage)?;
+    let parts: Vec<f64> = range
+        .split(':')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| usage())?;
+    let [from, to, step] = parts[..] else {
+        return Err(usage());
+    };
+    if !(from.is_finite() && to.is_finite() && step.is_finite() && step > 0.0 && to >= from) {
+        return Err(bad(format!(
+            "--sweep-spin `{spec}`: need FROM <= TO and STEP > 0, all finite"
+        )));
+    }
+    let n = ((to - from) / step + 1e-9).floor() as usize + 1;
+    if n > 10_000 {
+        return Err(bad(format!(
+            "--sweep-spin `{spec}`: {n} speeds; at most 10000"
+        )));
+    }
+    if let Some(p) = &a.plot {
+        let ext = p
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        if !matches!(ext.as_deref(), Some("png" | "svg")) {
+            return Err(bad(format!(
+                "--plot {}: the extension must be .png or .svg",
+                p.display()
+            )));
+        }
+    }
+    let speeds: Vec<f64> = (0..n).map(|k| from + k as f64 * step).collect();
+    let d =
+        campbell_diagram(robot, model, joint.trim(), &speeds, options).map_err(modes_failure)?;
+    let m = d.modes();
+    if m == 0 {
+        return Err(failed("the structure has no vibration modes to plot"));
+    }
+    let mut csv = String::from("omega (rad/s)");
+    for k in 0..m {
+        csv.push_str(&format!(",f{} (Hz)", k + 1));
+    }
+    csv.push('\n');
+    for (w, f) in d.speeds.iter().zip(&d.frequencies) {
+        csv.push_str(&format!("{w:e}"));
+        for x in &f[..m] {
+            csv.push_str(&format!(",{x:e}"));
+        }
+        csv.push('\n');
+    }
+    if a.json {
+        let v = serde_json::json!({
+            "robot": robot.name, "joint": d.joint, "speeds_rad_s": d.speeds,
+            "frequencies_hz": d.frequencies, "dominant": d.dominant,
+        });
+        let s = serde_json::to_string_pretty(&v)
+            .map_err(|e| failed(format!("cannot write JSON: {e}")))?;
+        emit(&format!("{s}\n"));
+    } else {
+        emit(&summary(robot, &d, m));
+    }
+    if let Some(path) = &a.out {
+        flexrobot::plot::write_atomically(path, csv.as_bytes())
+            .map_err(|e| failed(e.to_string()))?;
+        note(&format!("wrote {}\n", path.display()));
+    }
+    if let Some(path) = &a.plot {
+        let shown = m.min(8);
+        let mut series: Vec<(String, Vec<f64>, Vec<f64>)> = (0..shown)
+            .map(|k| {
+                (
+                    format!("mode {} ({})", k + 1, d.dominant[d.dominant.len() - 1][k]),
+                    d.speeds.clone(),
+                    d.frequencies.iter().map(|f| f[k]).collect(),
+                )
+            })
+            .collect();
+        // The once-per-revolution excitation line f = Ω/2π.
+        series.push((
+            "1 × spin, Ω/2π".into(),
+            d.speeds.clone(),
+            d.speeds.iter().map(|w| w / std::f64::consts::TAU).collect(),
+        ));
+        flexrobot::plot::plot_xy(
+            path,
+            &format!("{}: Campbell diagram, spin of `{}`", robot.name, d.joint),
+            "spin speed Ω (rad/s)",
+            "natural frequency (Hz)",
+            &series,
+        )
+        .map_err(|e| failed(format!("--plot: {e}")))?;
+        note(&format!("wrote {}\n", path.display()));
+    }
+    Ok(())
+}
+
+fn summary(robot: &chain::RobotDescription, d: &CampbellDiagram, m: usize) -> String {
+    let shown = m.min(6);
+    let mut s = format!(
+        "{}: Campbell diagram of `{}`, {} speeds, {m} modes (first {shown} shown, Hz)\n  Ω (rad/s)",
+        robot.name,
+        d.joint,
+        d.speeds.len()
+    );
+    for k in 0..shown {
+        s.push_str(&format!("  {:>10}", format!("f{}", k + 1)));
+    }
+    s.push('\n');
+    for (w, f) in d.speeds.iter().zip(&d.frequencies) {
+        s.push_str(&format!("{w:>11.4}"));
+        for x in &f[..shown] {
+            s.push_str(&format!("  {x:>10.5}"));
+        }
+        s.push('\n');
+    }
+    s
+}
