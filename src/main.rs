@@ -802,7 +802,7 @@ fn summary(run: &Trajectory, elapsed: f64) -> String {
     let t_end = run.times[n - 1];
     let _ = writeln!(
         s,
-        "simulated `{}` to t = {t_end} s in {elapsed:.2} s: {n} samples, {} steps ({} rejected), {} evaluations",
+        "simulated `{}` to t = {t_end} s in {elapsed:.6} s: {n} samples, {} steps ({} rejected), {} evaluations",
         run.robot, run.stats.accepted_steps, run.stats.rejected_steps, run.stats.evaluations
     );
     let _ = writeln!(s, "final state:");
