@@ -847,7 +847,10 @@ fn interpolate(
 /// x = M⁻¹r for a row-major n × n symmetric M, by Cholesky without pivoting: the algorithm of
 /// `chain::forward_dynamics`, written once against [`Scalar`].
 pub fn cholesky_solve<S: Scalar>(n: usize, m: &[S], r: &[S]) -> Vec<S> {
+    // The pivots' reciprocals are formed once (n divisions instead of n(n+3)/2), which in generated code
+    // turns the divisions of the factorisation and of both triangular solves into multiplications.
     let mut l = vec![S::zero(); n * n];
+    let mut inv = vec![S::zero(); n];
     for j in 0..n {
         let mut d = m[j * n + j].clone();
         for k in 0..j {
@@ -855,12 +858,13 @@ pub fn cholesky_solve<S: Scalar>(n: usize, m: &[S], r: &[S]) -> Vec<S> {
             d -= ljk.clone() * ljk;
         }
         let ljj = d.sqrt();
+        inv[j] = ljj.recip();
         for i in j + 1..n {
             let mut s = m[i * n + j].clone();
             for k in 0..j {
                 s -= l[i * n + k].clone() * &l[j * n + k];
             }
-            l[i * n + j] = s / &ljj;
+            l[i * n + j] = s * &inv[j];
         }
         l[j * n + j] = ljj;
     }
@@ -870,14 +874,14 @@ pub fn cholesky_solve<S: Scalar>(n: usize, m: &[S], r: &[S]) -> Vec<S> {
         for k in 0..i {
             s -= l[i * n + k].clone() * &x[k];
         }
-        x[i] = s / &l[i * n + i];
+        x[i] = s * &inv[i];
     }
     for i in (0..n).rev() {
         let mut s = x[i].clone();
         for k in i + 1..n {
             s -= l[k * n + i].clone() * &x[k];
         }
-        x[i] = s / &l[i * n + i];
+        x[i] = s * &inv[i];
     }
     x
 }
