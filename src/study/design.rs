@@ -6,8 +6,8 @@ use crate::study::metric::{self, EndPoint, Metric, ResolvedEndPoint};
 use crate::study::parameter::{self, BoundParameter, Parameter, ParameterKind};
 use crate::study::sampling::Sampling;
 use chain::{
-    ChainModel, Drive, LoadError, Method, OutputTimes, Profile, RobotDescription, Signal,
-    Simulation, SimulationOptions, Suggestion,
+    ChainModel, Drive, LoadError, Method, ModeMethod, ModeOptions, OutputTimes, Profile,
+    RobotDescription, Signal, Simulation, SimulationOptions, Suggestion, modal_analysis,
 };
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -381,20 +381,36 @@ impl Design {
             })
             .max()
         {
+            // `flexrobot modes` at rest, gravity off: the maneuver's prescribed joints held, the others free;
+            // the undamped problem K φ = ω² M φ (rigid-body modes of free joints left out).
             let model = ChainModel::new(&robot, [0.0; 3]).map_err(load)?;
-            let held: Vec<usize> = self
+            let held: Vec<&str> = self
                 .maneuver
                 .drives
                 .iter()
                 .filter(|(_, d)| matches!(d, ManeuverDrive::Prescribed(_)))
-                .filter_map(|(j, _)| model.bodies.iter().find(|b| &b.joint == j))
-                .filter_map(|b| b.coordinate)
+                .map(|(j, _)| j.as_str())
                 .collect();
-            let f =
-                metric::natural_frequencies(&model, &held).map_err(|reason| StudyError::Modes {
+            let options = ModeOptions {
+                spin: Vec::new(),
+                free: robot
+                    .joints
+                    .iter()
+                    .filter(|j| j.kind.is_actuated() && !held.contains(&j.name.as_str()))
+                    .map(|j| j.name.clone())
+                    .collect(),
+                method: ModeMethod::Symmetric,
+            };
+            let f: Vec<f64> = modal_analysis(&robot, &model, &options)
+                .map_err(|e| StudyError::Modes {
                     sample: sample.clone(),
-                    reason,
-                })?;
+                    reason: e.to_string(),
+                })?
+                .modes
+                .iter()
+                .filter(|m| !m.rigid_body)
+                .map(|m| m.frequency_hz)
+                .collect();
             if f.len() < k_max {
                 return Err(StudyError::Modes {
                     sample,

@@ -3,12 +3,8 @@
 
 use crate::study::error::StudyError;
 use chain::flexlink::{tip_deflection, tip_foreshortening};
-use chain::{
-    ChainModel, ChainWorkspace, Suggestion, Trajectory, forward_kinematics, inverse_dynamics,
-    mass_matrix,
-};
-use nalgebra::{DMatrix, Vector3};
-use num_dual::Dual64;
+use chain::{ChainModel, ChainWorkspace, Suggestion, Trajectory, forward_kinematics};
+use nalgebra::Vector3;
 use std::fmt;
 
 /// A scalar figure of one sample.
@@ -30,7 +26,9 @@ pub enum Metric {
         band: f64,
     },
     /// The k-th (1-based) natural frequency (Hz) of the structure linearised about the undeformed rest
-    /// state, gravity off, with the maneuver's prescribed joints held.
+    /// state, gravity off, with the maneuver's prescribed joints held and the others free: the undamped
+    /// K φ = ω² M φ of `chain::modal_analysis` (as `flexrobot modes --method symmetric`), rigid-body modes
+    /// left out.
     NaturalFrequency(usize),
 }
 
@@ -263,56 +261,4 @@ pub(crate) fn from_run(
         }
         Metric::NaturalFrequency(_) => f64::NAN,
     }
-}
-
-/// Natural frequencies (Hz, ascending) of the model linearised about q = 0 at rest, gravity off, with the
-/// coordinates in `held` fixed: K φ = ω² M φ with K = ∂τ/∂q from inverse dynamics on dual numbers (exact)
-/// and M the mass matrix; modes with ω² ≤ 1e-9 ω²_max (free rigid-body motion) are left out. `model` must
-/// have zero gravity.
-pub(crate) fn natural_frequencies(model: &ChainModel, held: &[usize]) -> Result<Vec<f64>, String> {
-    let nq = model.nq();
-    let free: Vec<usize> = (0..nq).filter(|c| !held.contains(c)).collect();
-    let nf = free.len();
-    if nf == 0 {
-        return Ok(Vec::new());
-    }
-    let zeros = vec![0.0; nq];
-    let mut ws = ChainWorkspace::<f64>::new(model);
-    let m_full = mass_matrix(model, &mut ws, &zeros).clone();
-    let mut dws = ChainWorkspace::<Dual64>::new(model);
-    let dz = vec![Dual64::from(0.0); nq];
-    let mut k_full = DMatrix::<f64>::zeros(nq, nq);
-    for j in 0..nq {
-        let mut q = dz.clone();
-        q[j] = Dual64::from(0.0).derivative();
-        let tau = inverse_dynamics(model, &mut dws, &q, &dz, &dz);
-        for i in 0..nq {
-            k_full[(i, j)] = tau[i].eps;
-        }
-    }
-    let m = DMatrix::from_fn(nf, nf, |a, b| m_full[(free[a], free[b])]);
-    let k = DMatrix::from_fn(nf, nf, |a, b| {
-        0.5 * (k_full[(free[a], free[b])] + k_full[(free[b], free[a])])
-    });
-    if m.iter().chain(k.iter()).any(|v| !v.is_finite()) {
-        return Err("the mass or stiffness matrix at rest is not finite".into());
-    }
-    let l = m
-        .cholesky()
-        .ok_or("the mass matrix at rest is not positive definite")?
-        .l();
-    let li = l
-        .clone()
-        .try_inverse()
-        .ok_or("the mass matrix at rest is singular")?;
-    let c = &li * k * li.transpose();
-    let c = (&c + c.transpose()) * 0.5;
-    let mut w2: Vec<f64> = c.symmetric_eigenvalues().iter().copied().collect();
-    w2.sort_by(f64::total_cmp);
-    let max = w2.last().copied().unwrap_or(0.0).max(0.0);
-    Ok(w2
-        .into_iter()
-        .filter(|&x| x > 1e-9 * max)
-        .map(|x| x.sqrt() / (2.0 * std::f64::consts::PI))
-        .collect())
 }
