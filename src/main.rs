@@ -33,6 +33,26 @@ fn quiet() -> bool {
     QUIET.load(std::sync::atomic::Ordering::Relaxed)
 }
 
+/// `--plot FILE` must end in `.png` or `.svg`; checked before any long computation.
+fn check_plot_path(p: Option<&Path>) -> Result<(), Failure> {
+    match p {
+        Some(p)
+            if !matches!(
+                p.extension()
+                    .map(|e| e.to_string_lossy().to_ascii_lowercase())
+                    .as_deref(),
+                Some("png" | "svg")
+            ) =>
+        {
+            Err(bad(format!(
+                "--plot {}: the extension must be .png or .svg",
+                p.display()
+            )))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// Prints a "wrote FILE" note unless `--quiet`.
 fn note(text: &str) {
     if !quiet() {
@@ -661,17 +681,7 @@ fn simulation_failure(e: SimulationError) -> Failure {
 
 fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
     // Check what can be checked before the (possibly long) run.
-    if let Some(p) = &a.plot {
-        let ext = p
-            .extension()
-            .map(|e| e.to_string_lossy().to_ascii_lowercase());
-        if !matches!(ext.as_deref(), Some("png" | "svg")) {
-            return Err(bad(format!(
-                "--plot {}: the extension must be .png or .svg",
-                p.display()
-            )));
-        }
-    }
+    check_plot_path(a.plot.as_deref())?;
     let robot = load(&a.robot)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;

@@ -1,7 +1,7 @@
 //! `flexrobot modes`: natural frequencies (Hz), damping ratios and where each mode lives.
 
 use super::modes_failure;
-use crate::{Failure, OnOff, bad, emit, failed, load, note};
+use crate::{Failure, OnOff, bad, check_plot_path, emit, failed, load, note};
 use chain::flexlink::Plane;
 use chain::{
     CampbellDiagram, ChainModel, ModeGroup, ModeMethod, ModeOptions, campbell_diagram,
@@ -186,17 +186,7 @@ fn campbell(
             "--sweep-spin `{spec}`: {n} speeds; at most 10000"
         )));
     }
-    if let Some(p) = &a.plot {
-        let ext = p
-            .extension()
-            .map(|e| e.to_string_lossy().to_ascii_lowercase());
-        if !matches!(ext.as_deref(), Some("png" | "svg")) {
-            return Err(bad(format!(
-                "--plot {}: the extension must be .png or .svg",
-                p.display()
-            )));
-        }
-    }
+    check_plot_path(a.plot.as_deref())?;
     let speeds: Vec<f64> = (0..n).map(|k| from + k as f64 * step).collect();
     let d =
         campbell_diagram(robot, model, joint.trim(), &speeds, options).map_err(modes_failure)?;

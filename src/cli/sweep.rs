@@ -1,6 +1,6 @@
 //! `flexrobot sweep` (tolerance and worst-case studies) and `flexrobot size` (dimension selection).
 
-use crate::{Failure, bad, emit, failed, note, progress_bar};
+use crate::{Failure, bad, check_plot_path, emit, failed, note, progress_bar};
 use chain::Profile;
 use flexrobot::study::{
     Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, Sampling, SectionScale,
@@ -165,27 +165,12 @@ fn study_failure(e: StudyError) -> Failure {
     }
 }
 
-fn check_plot_path(p: &Option<PathBuf>) -> Result<(), Failure> {
-    if let Some(p) = p {
-        let ext = p
-            .extension()
-            .map(|e| e.to_string_lossy().to_ascii_lowercase());
-        if !matches!(ext.as_deref(), Some("png" | "svg")) {
-            return Err(bad(format!(
-                "--plot {}: the extension must be .png or .svg",
-                p.display()
-            )));
-        }
-    }
-    Ok(())
-}
-
 fn read(path: &Path) -> Result<String, Failure> {
     std::fs::read_to_string(path).map_err(|e| bad(format!("{}: {e}", path.display())))
 }
 
 pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
-    check_plot_path(&a.plot)?;
+    check_plot_path(a.plot.as_deref())?;
     let params = a
         .params
         .iter()
