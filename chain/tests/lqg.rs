@@ -19,48 +19,9 @@ use chain::control::{
     DiscreteController, LqgError, LqgWeights, SampledPlant, ServoReference, lqg_servo, zoh,
 };
 use nalgebra::{Complex, DMatrix, DVector, dmatrix};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-/// Counts allocations made on threads whose counting flag is set.
-struct CountingAllocator;
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<usize> = const { Cell::new(0) };
-}
-
-fn note_allocation() {
-    if COUNTING.try_with(Cell::get).unwrap_or(false) {
-        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-    }
-}
-
-// SAFETY: every call is forwarded unchanged to `System`; the counter does not affect the memory.
-unsafe impl GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note_allocation();
-        // SAFETY: forwarded with the caller's layout.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        note_allocation();
-        // SAFETY: as for `alloc`.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note_allocation();
-        // SAFETY: `ptr` came from `System` with `layout`.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System` with `layout`.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: CountingAllocator = CountingAllocator;
+#[path = "../../flexlink/tests/counting_alloc/mod.rs"]
+mod counting_alloc;
 
 const TS: f64 = 0.01;
 const EQ: ServoReference = ServoReference::Equilibrium;
@@ -314,15 +275,14 @@ fn step_does_not_allocate() {
     let (_, _, mut ctl) = design();
     let y = [0.01, 0.002];
     let _ = ctl.step(&[0.3], &y).unwrap();
-    COUNTING.with(|c| c.set(true));
-    COUNT.with(|c| c.set(0));
     let mut acc = 0.0;
-    for _ in 0..100 {
-        acc += ctl.step(&[0.3], &y).unwrap()[0];
-    }
-    COUNTING.with(|c| c.set(false));
+    let allocations = counting_alloc::count(|| {
+        for _ in 0..100 {
+            acc += ctl.step(&[0.3], &y).unwrap()[0];
+        }
+    });
     assert!(acc.is_finite());
-    assert_eq!(COUNT.with(Cell::get), 0, "allocations in step");
+    assert_eq!(allocations, 0, "allocations in step");
 }
 
 #[test]

@@ -1,8 +1,8 @@
 //! Proof that the chain's dynamics hot path performs no heap allocation once the workspace is built
 //! (issue 4: "no heap allocation in the dynamics hot path (a counting-allocator test)").
 //!
-//! A counting `#[global_allocator]` wraps [`System`] and counts allocations made on this thread while
-//! counting is on (a thread-local flag). One `#[test]` in this binary. Every robot in `robots/`, f64 and
+//! A counting `#[global_allocator]` (`counting_alloc`) wraps `System` and counts allocations made on this
+//! thread while counting is on. One `#[test]` in this binary. Every robot in `robots/`, f64 and
 //! `DualSVec64<3>`, after one warm-up call; the composite-inertia mass matrix and the forward dynamics that
 //! reuses the Newton-Euler pass's kinematics are included. (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.)
 
@@ -13,60 +13,10 @@ use chain::{
 };
 use flexlink::Scalar;
 use num_dual::DualSVec64;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Counts allocations made on threads whose `COUNTING` flag is set.
-struct CountingAllocator;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn note_allocation() {
-    // `try_with`: the flag may already be destroyed while a thread shuts down.
-    if COUNTING.try_with(Cell::get).unwrap_or(false) {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-// SAFETY: every call is forwarded unchanged to `System`; the counter has no effect on the memory returned.
-unsafe impl GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note_allocation();
-        // SAFETY: forwarded with the caller's layout, which satisfies `GlobalAlloc::alloc`'s contract.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        note_allocation();
-        // SAFETY: as for `alloc`.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note_allocation();
-        // SAFETY: `ptr` was allocated by this allocator (hence by `System`) with `layout`.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` was allocated by this allocator (hence by `System`) with `layout`.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: CountingAllocator = CountingAllocator;
-
-fn count<R>(f: impl FnOnce() -> R) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
-    black_box(f());
-    COUNTING.with(|c| c.set(false));
-    ALLOCATIONS.load(Ordering::SeqCst) - before
-}
+#[path = "../../flexlink/tests/counting_alloc/mod.rs"]
+mod counting_alloc;
+use counting_alloc::count;
 
 fn check<S: Scalar>(file: &str, model: &ChainModel) {
     let n = model.nq();

@@ -1,6 +1,6 @@
 //! Proof that the hot path performs no heap allocation once the workspace is built.
 //!
-//! A counting `#[global_allocator]` wraps [`System`] and counts `alloc`, `alloc_zeroed` and `realloc` calls
+//! A counting `#[global_allocator]` (`counting_alloc`) wraps `System` and counts `alloc`, `alloc_zeroed` and `realloc` calls
 //! made on the current thread while counting is switched on (a thread-local flag, so the test harness's
 //! other threads cannot add to the count). This binary holds a single `#[test]` so that nothing else runs
 //! in it. Every model function documented "performs no heap allocation" is evaluated, for `f64` and for
@@ -16,63 +16,10 @@ use flexlink::{
 };
 use nalgebra::Vector3;
 use num_dual::{DualDVec64, DualSVec64};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Counts allocations made on threads whose `COUNTING` flag is set.
-struct CountingAllocator;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn note_allocation() {
-    // `try_with`: the flag may already be destroyed while a thread shuts down.
-    if COUNTING.try_with(Cell::get).unwrap_or(false) {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-// SAFETY: every call is forwarded unchanged to `System`; the counter has no effect on the memory returned.
-unsafe impl GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note_allocation();
-        // SAFETY: forwarded with the caller's layout, which satisfies `GlobalAlloc::alloc`'s contract.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        note_allocation();
-        // SAFETY: as for `alloc`.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note_allocation();
-        // SAFETY: `ptr` was allocated by this allocator (hence by `System`) with `layout`.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` was allocated by this allocator (hence by `System`) with `layout`.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: CountingAllocator = CountingAllocator;
-
-/// The number of heap allocations `f` makes on this thread (its result is dropped after counting stops).
-fn allocations<R>(f: impl FnOnce() -> R) -> usize {
-    ALLOCATIONS.store(0, Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
-    let r = black_box(f());
-    COUNTING.with(|c| c.set(false));
-    let n = ALLOCATIONS.load(Ordering::SeqCst);
-    drop(r);
-    n
-}
+mod counting_alloc;
+use counting_alloc::count as allocations;
 
 /// The rig with every term switched on: payload, hub offset, roll, tilt, damping, friction, gravity.
 fn rig() -> HubLink {
