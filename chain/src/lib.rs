@@ -30,6 +30,7 @@ pub mod linearize;
 mod model;
 pub mod modes;
 pub mod profile;
+pub mod rodas;
 pub mod simulate;
 mod suggest;
 mod urdf;

@@ -28,7 +28,10 @@
 //! # Integration
 //!
 //! [`Method::Adaptive`] is the error-controlled DOP853 of the `differential-equations` crate with its
-//! 7th-order dense output at the requested times ([`OutputTimes`]); [`Method::FixedRk4`] is the classical
+//! 7th-order dense output at the requested times ([`OutputTimes`]); [`Method::Rodas`] is the L-stable
+//! Rosenbrock method RODAS4 ([`crate::rodas`]), for stiff runs (a motor current with a small inductance, a
+//! steep Coulomb law): its step is set by accuracy alone, but at its order 4 it needs more steps than DOP853
+//! wherever the lightly damped modes ring above the tolerance, as on the rig; [`Method::FixedRk4`] is the classical
 //! fixed-step Runge-Kutta method (for comparison with sampled control loops; output by cubic Hermite
 //! interpolation). With a controller the run is split at the sample times and the integrator restarts at
 //! each (the input jumps there). The state is [q_F, q̇_F, motor currents, integrals]: prescribed joints
@@ -59,6 +62,7 @@ use crate::description::RobotDescription;
 use crate::drives::{Motor, moving_joints};
 use crate::model::ChainModel;
 use crate::profile::Profile;
+use crate::rodas::Rodas4;
 use crate::suggest::{Suggestion, nearest};
 use crate::workspace::ChainWorkspace;
 use differential_equations::error::Error as OdeError;
@@ -66,7 +70,6 @@ use differential_equations::interpolate::Interpolation;
 use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Fixed, Ordinary};
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::status::Status;
-use nalgebra::DMatrix;
 use std::cell::RefCell;
 use std::fmt;
 use std::io::Write;
@@ -361,6 +364,17 @@ pub enum Method {
         /// Step budget (accepted and rejected), per integration segment.
         max_steps: usize,
     },
+    /// Error-controlled RODAS4 ([`crate::rodas`]: a stiffly accurate, L-stable Rosenbrock method of order 4,
+    /// dense output of order 3), for stiff runs: its step is limited by accuracy only, not by the fastest
+    /// mode. The error per step is kept below atol + rtol·|y| componentwise.
+    Rodas {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance (rad, m, A …).
+        atol: f64,
+        /// Step budget (accepted and rejected), per integration segment.
+        max_steps: usize,
+    },
     /// Classical fixed-step RK4 with step `step` (s); with a controller, each sample interval is split
     /// into equal steps no longer than `step`.
     FixedRk4 {
@@ -374,6 +388,15 @@ impl Method {
     /// or one controller sample interval).
     pub fn dop853(rtol: f64, atol: f64) -> Self {
         Method::Adaptive {
+            rtol,
+            atol,
+            max_steps: 10_000_000,
+        }
+    }
+
+    /// RODAS4 with the given tolerances and a budget of 10⁷ steps per integration segment.
+    pub fn rodas(rtol: f64, atol: f64) -> Self {
+        Method::Rodas {
             rtol,
             atol,
             max_steps: 10_000_000,
@@ -888,6 +911,15 @@ impl<'m> Simulation<'m> {
                         .max_steps(*max_steps);
                     driver.segment(&mut m, ta, tb, &y, true)?
                 }
+                Method::Rodas {
+                    rtol,
+                    atol,
+                    max_steps,
+                } => {
+                    let mut m = Rodas4::new(*rtol, *atol);
+                    m.max_steps = *max_steps;
+                    driver.segment(&mut m, ta, tb, &y, true)?
+                }
                 Method::FixedRk4 { step } => {
                     let n = ((tb - ta) / step - 1e-9).ceil().max(1.0);
                     let mut m: Rk4 = ExplicitRungeKutta::rk4((tb - ta) / n);
@@ -964,6 +996,11 @@ fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationError> {
     }
     match o.method {
         Method::Adaptive {
+            rtol,
+            atol,
+            max_steps,
+        }
+        | Method::Rodas {
             rtol,
             atol,
             max_steps,
@@ -1095,8 +1132,8 @@ struct Scratch {
     current: Vec<f64>,
     /// dy/dt of the current states, indexed like the state.
     current_rate: Vec<f64>,
-    /// Cholesky factor of M_FF (lower).
-    chol: DMatrix<f64>,
+    /// Cholesky factor of M_FF (lower, row-major, nf × nf).
+    chol: Vec<f64>,
     /// Right-hand side / solution of the free rows.
     rhs: Vec<f64>,
     /// Integrand values.
@@ -1116,7 +1153,7 @@ impl Scratch {
             friction: vec![0.0; nq],
             current: vec![0.0; slots],
             current_rate: vec![0.0; plan.len],
-            chol: DMatrix::zeros(nf, nf),
+            chol: vec![0.0; nf * nf],
             rhs: vec![0.0; nf],
             values: vec![0.0; plan.len - plan.integrals],
         }
@@ -1246,13 +1283,14 @@ impl Rhs<'_, '_> {
         bias_forces(model, ws, q, qd);
         composite_mass_matrix(model, ws, q);
         let (m, h) = (&ws.mass, &ws.bias);
-        for c in 0..model.nq() {
-            if !h[c].is_finite() {
-                return Err(Fault::Dynamics(non_finite(t, &names[c], "bias force")));
-            }
-            if m.row(c).iter().any(|v| !v.is_finite()) {
-                return Err(Fault::Dynamics(non_finite(t, &names[c], "mass matrix")));
-            }
+        // Finite checks over contiguous storage; the coordinate is looked up only on a failure.
+        if let Some(c) = h.iter().position(|v| !v.is_finite()) {
+            return Err(Fault::Dynamics(non_finite(t, &names[c], "bias force")));
+        }
+        if let Some(k) = m.as_slice().iter().position(|v| !v.is_finite()) {
+            // Column-major storage: entry k lies in row k mod nq.
+            let c = k % model.nq();
+            return Err(Fault::Dynamics(non_finite(t, &names[c], "mass matrix")));
         }
         // r_F = τ_F − h_F − M_FP q̈_P, then M_FF q̈_F = r_F by Cholesky.
         let free = &plan.free;
@@ -1263,11 +1301,14 @@ impl Rhs<'_, '_> {
             }
             rhs[a] = r;
         }
+        // M_FF = L Lᵀ, L row-major in `chol` (L_ik at i·nf + k), so that each dot product runs over two
+        // contiguous row prefixes; the operations and their order are the textbook row-by-row ones.
         let nf = free.len();
         for j in 0..nf {
+            let row_j = j * nf;
             let mut d = m[(free[j], free[j])];
-            for k in 0..j {
-                d -= chol[(j, k)] * chol[(j, k)];
+            for x in &chol[row_j..row_j + j] {
+                d -= x * x;
             }
             if d.is_nan() || d <= 0.0 {
                 return Err(Fault::Dynamics(SimulationError::NotPositiveDefinite {
@@ -1275,28 +1316,31 @@ impl Rhs<'_, '_> {
                 }));
             }
             let l = d.sqrt();
-            chol[(j, j)] = l;
+            chol[row_j + j] = l;
             for i in j + 1..nf {
+                let row_i = i * nf;
                 let mut v = m[(free[i], free[j])];
-                for k in 0..j {
-                    v -= chol[(i, k)] * chol[(j, k)];
+                for (a, b) in chol[row_i..row_i + j].iter().zip(&chol[row_j..row_j + j]) {
+                    v -= a * b;
                 }
-                chol[(i, j)] = v / l;
+                chol[row_i + j] = v / l;
             }
         }
+        // L y = r (rows of L), then Lᵀ x = y (columns of L), in place.
         for i in 0..nf {
+            let row_i = i * nf;
             let mut v = rhs[i];
-            for k in 0..i {
-                v -= chol[(i, k)] * rhs[k];
+            for (a, b) in chol[row_i..row_i + i].iter().zip(&rhs[..i]) {
+                v -= a * b;
             }
-            rhs[i] = v / chol[(i, i)];
+            rhs[i] = v / chol[row_i + i];
         }
         for i in (0..nf).rev() {
             let mut v = rhs[i];
             for k in i + 1..nf {
-                v -= chol[(k, i)] * rhs[k];
+                v -= chol[k * nf + i] * rhs[k];
             }
-            rhs[i] = v / chol[(i, i)];
+            rhs[i] = v / chol[i * nf + i];
         }
         for (a, &fa) in free.iter().enumerate() {
             if !rhs[a].is_finite() {

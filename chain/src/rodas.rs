@@ -1,0 +1,472 @@
+//! RODAS4: the L-stable, stiffly accurate Rosenbrock method of order 4 (embedded order 3, 6 stages) of
+//! Hairer & Wanner, *Solving Ordinary Differential Equations II* (2nd ed., Springer 1996), §IV.7, Table 7.2
+//! and their code `rodas.f` (METH = 1), with its step-size control and its dense output of order 3.
+//!
+//! Written by hand because the `differential-equations` crate (0.7), whose DOP853 the simulator uses, has
+//! no Rosenbrock method; its Radau5 did not converge with the tolerance on the rig. [`Rodas4`] implements
+//! that crate's [`OrdinaryNumericalMethod`] and [`Interpolation`] traits, so it runs any of its
+//! [`ODE`]s and plugs into the simulator's driver unchanged.
+//!
+//! # The method
+//!
+//! With W = I/(γh) − J, J = ∂f/∂y at (t₀, y₀) and f_t = ∂f/∂t there, each stage i = 1…6 solves
+//!
+//! W kᵢ = f(t₀ + αᵢh, y₀ + Σ_{j<i} a_ij k_j) + Σ_{j<i} (c_ij/h) k_j + h dᵢ f_t,
+//!
+//! and y₁ = y₀ + Σ a_6j k_j + k₆ (stiffly accurate: the last stage is the solution); the error estimate is k₆
+//! (the difference to the embedded third-order solution). The coefficients are those of `rodas.f` (the
+//! transformed a_ij = α_ijΓ⁻¹, c_ij = diag(γ⁻¹) − Γ⁻¹ of Hairer-Wanner (7.25)). The Jacobian is the system's
+//! own ([`ODE::jacobian`]; the crate's default is forward differences), formed once per step and kept
+//! after a rejected step (the point (t₀, y₀) is the same); f_t is a central difference in t.
+//!
+//! Step control: err = ‖k₆‖ in the weighted RMS norm with weights atol + rtol·max(|y₀|, |y₁|); the step is
+//! accepted if err ≤ 1, and the next step is h·min(6, max(0.2, 0.9·err^(−1/4))) (no growth right after a
+//! rejection), as in `rodas.f`.
+
+use differential_equations::error::Error;
+use differential_equations::interpolate::Interpolation;
+use differential_equations::linalg::Matrix;
+use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
+use differential_equations::stats::Evals;
+use differential_equations::status::Status;
+
+/// γ (the diagonal of Γ).
+const GAMMA: f64 = 0.25;
+/// Stage times αᵢ (α₅ = α₆ = 1).
+const ALPHA: [f64; 4] = [0.0, 0.386, 0.21, 0.63];
+/// γᵢ = Σ_j γ_ij, the coefficients of h·f_t (zero for stages 5 and 6).
+const D: [f64; 4] = [0.25, -0.1043, 0.1035, -0.3620000000000023e-01];
+/// a_ij, row i (stages 2…5; stage 6 adds k₅ with a_65 = 1 to stage 5's argument).
+const A: [&[f64]; 5] = [
+    &[],
+    &[1.544],
+    &[0.9466785280815826, 0.2557011698983284],
+    &[3.314825187068521, 2.896124015972201, 0.9986419139977817],
+    &[
+        1.221224509226641,
+        6.019134481288629,
+        12.53708332932087,
+        -0.687886036105895,
+    ],
+];
+/// c_ij, row i (stages 2…6).
+const C: [&[f64]; 6] = [
+    &[],
+    &[-5.6688],
+    &[-2.430093356833875, -0.2063599157091915],
+    &[-0.1073529058151375, -9.594562251023355, -20.47028614809616],
+    &[
+        7.496443313967647,
+        -10.24680431464352,
+        -33.99990352819905,
+        11.7089089320616,
+    ],
+    &[
+        8.083246795921522,
+        -7.981132988064893,
+        -31.52159432874371,
+        16.31930543123136,
+        -6.058818238834054,
+    ],
+];
+/// Dense output: the coefficients of the two correction terms (`rodas.f`, D21…D35).
+const DENSE: [[f64; 5]; 2] = [
+    [
+        10.12623508344586,
+        -7.487995877610167,
+        -34.80091861555747,
+        -7.992771707568823,
+        1.025137723295662,
+    ],
+    [
+        -0.6762803392801253,
+        6.087714651680015,
+        16.43084320892478,
+        24.76722511418386,
+        -6.594389125716872,
+    ],
+];
+
+/// The RODAS4 integrator state (see the module docs). Build with [`Rodas4::new`].
+#[derive(Debug, Clone)]
+pub struct Rodas4 {
+    rtol: f64,
+    atol: f64,
+    /// Step budget (accepted and rejected).
+    pub max_steps: usize,
+    /// Largest step (s); default unlimited.
+    pub h_max: f64,
+    /// Right-hand-side evaluations one [`ODE::jacobian`] call costs, for the statistics (`None`: n + 1,
+    /// the crate's forward differences).
+    pub jacobian_cost: Option<usize>,
+    n: usize,
+    t: f64,
+    y: Vec<f64>,
+    /// f(t, y).
+    dy: Vec<f64>,
+    t_prev: f64,
+    y_prev: Vec<f64>,
+    h: f64,
+    status: Status<f64, Vec<f64>>,
+    steps: usize,
+    /// Whether J and f_t belong to the current (t, y) (after a rejection).
+    jacobian_current: bool,
+    /// Whether the previous attempt was rejected.
+    rejected: bool,
+    jac: Matrix<f64>,
+    ft: Vec<f64>,
+    /// LU factors of W (row-major) and the row permutation.
+    lu: Vec<f64>,
+    perm: Vec<usize>,
+    k: [Vec<f64>; 6],
+    /// The current stage's argument y₀ + Σ a_ij k_j.
+    arg: Vec<f64>,
+    fval: Vec<f64>,
+    tmp: Vec<f64>,
+    /// Dense output: the two correction vectors.
+    cont: [Vec<f64>; 2],
+}
+
+impl Rodas4 {
+    /// RODAS4 with relative and absolute tolerances and a budget of 10⁷ steps.
+    pub fn new(rtol: f64, atol: f64) -> Self {
+        Self {
+            rtol,
+            atol,
+            max_steps: 10_000_000,
+            h_max: f64::INFINITY,
+            jacobian_cost: None,
+            n: 0,
+            t: 0.0,
+            y: Vec::new(),
+            dy: Vec::new(),
+            t_prev: 0.0,
+            y_prev: Vec::new(),
+            h: 0.0,
+            status: Status::Uninitialized,
+            steps: 0,
+            jacobian_current: false,
+            rejected: false,
+            jac: Matrix::zeros(0, 0),
+            ft: Vec::new(),
+            lu: Vec::new(),
+            perm: Vec::new(),
+            k: Default::default(),
+            arg: Vec::new(),
+            fval: Vec::new(),
+            tmp: Vec::new(),
+            cont: Default::default(),
+        }
+    }
+
+    /// Weight of component i: atol + rtol·max(|a_i|, |b_i|).
+    fn weight(&self, a: f64, b: f64) -> f64 {
+        self.atol + self.rtol * a.abs().max(b.abs())
+    }
+
+    /// J = ∂f/∂y (from the system) and f_t by a forward difference; returns the evaluations used.
+    fn jacobian<F: ODE<f64, Vec<f64>> + ?Sized>(&mut self, ode: &F) -> usize {
+        ode.jacobian(self.t, &self.y, &mut self.jac);
+        // Central difference (error O(δ²), δ = ε^(1/3)·max(|t|, 1)): a forward one's O(δ) error set a
+        // visible floor on the global error (`tests/rodas.rs`, Prothero-Robinson).
+        let dt = f64::EPSILON.cbrt() * self.t.abs().max(1.0);
+        ode.diff(self.t + dt, &self.y, &mut self.fval);
+        ode.diff(self.t - dt, &self.y, &mut self.tmp);
+        for ((ft, f1), f0) in self.ft.iter_mut().zip(&self.fval).zip(&self.tmp) {
+            *ft = (f1 - f0) / (2.0 * dt);
+        }
+        self.jacobian_cost.unwrap_or(self.n + 1) + 2
+    }
+
+    /// LU factorisation of W = I/(γh) − J with partial pivoting; `false` if W is singular.
+    fn factor(&mut self) -> bool {
+        let n = self.n;
+        let fac = 1.0 / (GAMMA * self.h);
+        for i in 0..n {
+            for j in 0..n {
+                self.lu[i * n + j] = -self.jac[(i, j)];
+            }
+            self.lu[i * n + i] += fac;
+            self.perm[i] = i;
+        }
+        let lu = &mut self.lu;
+        for c in 0..n {
+            let p = (c..n)
+                .max_by(|&a, &b| lu[a * n + c].abs().total_cmp(&lu[b * n + c].abs()))
+                .unwrap_or(c);
+            let pivot = lu[p * n + c];
+            if pivot == 0.0 || !pivot.is_finite() {
+                return false;
+            }
+            if p != c {
+                for j in 0..n {
+                    lu.swap(p * n + j, c * n + j);
+                }
+                self.perm.swap(p, c);
+            }
+            for r in c + 1..n {
+                let l = lu[r * n + c] / pivot;
+                lu[r * n + c] = l;
+                for j in c + 1..n {
+                    lu[r * n + j] -= l * lu[c * n + j];
+                }
+            }
+        }
+        true
+    }
+
+    /// Solves W x = b in place (b in `k[i]`).
+    fn solve(&mut self, i: usize) {
+        let n = self.n;
+        let lu = &self.lu;
+        let b = &mut self.tmp;
+        for (r, &p) in self.perm.iter().enumerate() {
+            b[r] = self.k[i][p];
+        }
+        for r in 0..n {
+            let mut v = b[r];
+            for j in 0..r {
+                v -= lu[r * n + j] * b[j];
+            }
+            b[r] = v;
+        }
+        for r in (0..n).rev() {
+            let mut v = b[r];
+            for j in r + 1..n {
+                v -= lu[r * n + j] * b[j];
+            }
+            b[r] = v / lu[r * n + r];
+        }
+        self.k[i].copy_from_slice(b);
+    }
+
+    fn error_with_state(
+        &self,
+        e: fn(f64, Vec<f64>) -> Error<f64, Vec<f64>>,
+    ) -> Error<f64, Vec<f64>> {
+        e(self.t, self.y.clone())
+    }
+}
+
+impl OrdinaryNumericalMethod<f64, Vec<f64>> for Rodas4 {
+    fn init<F>(
+        &mut self,
+        ode: &F,
+        t0: f64,
+        tf: f64,
+        y0: &Vec<f64>,
+    ) -> Result<Evals, Error<f64, Vec<f64>>>
+    where
+        F: ODE<f64, Vec<f64>> + ?Sized,
+    {
+        if !(self.rtol > 0.0 && self.atol > 0.0) || tf <= t0 {
+            return Err(Error::BadInput {
+                msg: "RODAS4 needs positive tolerances and tf > t0".into(),
+            });
+        }
+        let n = y0.len();
+        self.n = n;
+        self.t = t0;
+        self.t_prev = t0;
+        self.y = y0.clone();
+        self.y_prev = y0.clone();
+        self.dy = vec![0.0; n];
+        self.jac = Matrix::zeros(n, n);
+        self.ft = vec![0.0; n];
+        self.lu = vec![0.0; n * n];
+        self.perm = vec![0; n];
+        self.k = std::array::from_fn(|_| vec![0.0; n]);
+        self.arg = vec![0.0; n];
+        self.fval = vec![0.0; n];
+        self.tmp = vec![0.0; n];
+        self.cont = std::array::from_fn(|_| vec![0.0; n]);
+        self.steps = 0;
+        self.jacobian_current = false;
+        self.rejected = false;
+        ode.diff(t0, &self.y, &mut self.dy);
+        // Initial step (Hairer-Wanner I, §II.4): h₀ = 0.01·‖y₀‖/‖f₀‖, at most (tf − t0), at least 1e-6 of it.
+        let (mut ny, mut nf) = (0.0, 0.0);
+        for (y, f) in self.y.iter().zip(&self.dy) {
+            let w = self.weight(*y, *y);
+            ny += (y / w).powi(2);
+            nf += (f / w).powi(2);
+        }
+        let (ny, nf) = ((ny / n.max(1) as f64).sqrt(), (nf / n.max(1) as f64).sqrt());
+        let h0 = if ny < 1e-5 || nf < 1e-5 {
+            1e-6
+        } else {
+            0.01 * ny / nf
+        };
+        self.h = h0.min(tf - t0).min(self.h_max).max(1e-6 * (tf - t0));
+        self.status = Status::Initialized;
+        Ok(Evals {
+            function: 1,
+            ..Default::default()
+        })
+    }
+
+    fn step<F>(&mut self, ode: &F) -> Result<Evals, Error<f64, Vec<f64>>>
+    where
+        F: ODE<f64, Vec<f64>> + ?Sized,
+    {
+        let mut evals = Evals::default();
+        if self.steps >= self.max_steps {
+            return Err(self.error_with_state(|t, y| Error::MaxSteps { t, y }));
+        }
+        self.steps += 1;
+        let h = self.h;
+        if h.abs() < 10.0 * f64::EPSILON * self.t.abs().max(1.0) {
+            return Err(self.error_with_state(|t, y| Error::StepSize { t, y }));
+        }
+        if !self.jacobian_current {
+            evals.function += self.jacobian(ode);
+            evals.jacobian += 1;
+            self.jacobian_current = true;
+        }
+        let n = self.n;
+        if !self.factor() {
+            // W singular: retry with half the step.
+            self.h *= 0.5;
+            self.rejected = true;
+            self.status = Status::RejectedStep;
+            return Ok(evals);
+        }
+        evals.decompositions += 1;
+        // Stages 1…6; stage i's argument is y₀ + Σ a_ij k_j at t₀ + αᵢh (stage 6: stage 5's + k₅).
+        for i in 0..6 {
+            if i == 0 {
+                self.k[0].copy_from_slice(&self.dy);
+            } else {
+                if i < 5 {
+                    let a = A[i];
+                    for r in 0..n {
+                        let mut v = self.y[r];
+                        for (j, aij) in a.iter().enumerate() {
+                            v += aij * self.k[j][r];
+                        }
+                        self.arg[r] = v;
+                    }
+                } else {
+                    for r in 0..n {
+                        self.arg[r] += self.k[4][r];
+                    }
+                }
+                let ti = self.t + if i < 4 { ALPHA[i] * h } else { h };
+                ode.diff(ti, &self.arg, &mut self.fval);
+                evals.function += 1;
+                let c = C[i];
+                for r in 0..n {
+                    let mut v = self.fval[r];
+                    for (j, cij) in c.iter().enumerate() {
+                        v += cij / h * self.k[j][r];
+                    }
+                    self.k[i][r] = v;
+                }
+            }
+            if i < 4 {
+                for r in 0..n {
+                    self.k[i][r] += h * D[i] * self.ft[r];
+                }
+            }
+            self.solve(i);
+        }
+        // y₁ = stage-6 argument + k₆; error estimate k₆.
+        let mut err = 0.0;
+        for r in 0..n {
+            let y1 = self.arg[r] + self.k[5][r];
+            self.fval[r] = y1;
+            err += (self.k[5][r] / self.weight(self.y[r], y1)).powi(2);
+        }
+        let err = (err / n.max(1) as f64).sqrt();
+        evals.solves += 6;
+        if !err.is_finite() {
+            self.h *= 0.2;
+            self.rejected = true;
+            self.status = Status::RejectedStep;
+            return Ok(evals);
+        }
+        let fac = (err.powf(0.25) / 0.9).clamp(1.0 / 6.0, 5.0);
+        let h_new = (h / fac).min(self.h_max);
+        if err <= 1.0 {
+            // Dense output before y₀ is overwritten: y(s) = (1−s)y₀ + s(y₁ + (1−s)(d₂ + s d₃)).
+            for (m, d) in DENSE.iter().enumerate() {
+                for r in 0..n {
+                    let mut v = 0.0;
+                    for (j, dj) in d.iter().enumerate() {
+                        v += dj * self.k[j][r];
+                    }
+                    self.cont[m][r] = v;
+                }
+            }
+            std::mem::swap(&mut self.y_prev, &mut self.y);
+            self.y.copy_from_slice(&self.fval);
+            self.t_prev = self.t;
+            self.t += h;
+            ode.diff(self.t, &self.y, &mut self.dy);
+            evals.function += 1;
+            self.jacobian_current = false;
+            self.h = if self.rejected { h_new.min(h) } else { h_new };
+            self.rejected = false;
+            self.status = Status::Solving;
+        } else {
+            self.h = h_new;
+            self.rejected = true;
+            self.status = Status::RejectedStep;
+        }
+        Ok(evals)
+    }
+
+    fn t(&self) -> f64 {
+        self.t
+    }
+
+    fn y(&self) -> &Vec<f64> {
+        &self.y
+    }
+
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+
+    fn y_prev(&self) -> &Vec<f64> {
+        &self.y_prev
+    }
+
+    fn h(&self) -> f64 {
+        self.h
+    }
+
+    fn set_h(&mut self, h: f64) {
+        self.h = h;
+    }
+
+    fn status(&self) -> &Status<f64, Vec<f64>> {
+        &self.status
+    }
+
+    fn set_status(&mut self, status: Status<f64, Vec<f64>>) {
+        self.status = status;
+    }
+}
+
+impl Interpolation<f64, Vec<f64>> for Rodas4 {
+    /// The dense output of the last accepted step, of order 3: y(s) = (1−s)y₀ + s(y₁ + (1−s)(d₂ + s d₃)),
+    /// s = (t − t₀)/h (`rodas.f`, CONTRO).
+    fn interpolate(&mut self, t_interp: f64) -> Result<Vec<f64>, Error<f64, Vec<f64>>> {
+        let h = self.t - self.t_prev;
+        if !(t_interp >= self.t_prev && t_interp <= self.t) || h <= 0.0 {
+            return Err(Error::OutOfBounds {
+                t_interp,
+                t_prev: self.t_prev,
+                t_curr: self.t,
+            });
+        }
+        let s = (t_interp - self.t_prev) / h;
+        Ok((0..self.n)
+            .map(|r| {
+                let (y0, y1) = (self.y_prev[r], self.y[r]);
+                (1.0 - s) * y0 + s * (y1 + (1.0 - s) * (self.cont[0][r] + s * self.cont[1][r]))
+            })
+            .collect())
+    }
+}
