@@ -9,8 +9,15 @@
 //!
 //! The real-time factor is 10 s over the median wall time. Before timing, each run prints its step and
 //! right-hand-side evaluation counts and the final tip deflection (the accuracy reference for comparisons).
+//!
+//! The group `rig_10s_methods` times the same manoeuvres with the other methods, for comparison only (the
+//! goal is at the default): RODAS4 at rtol 1e-6, atol 1e-8 (`Method::rodas`), and fixed-step RK4 at
+//! h = 3 ms, just inside its stability limit h·ω_max ≈ 2.8 for the 143.2 Hz mode. Their accuracy is in
+//! `examples/rig_accuracy.rs` (the largest tip-deflection error against DOP853 at rtol 1e-12).
 
-use chain::{ChainModel, Drive, OutputTimes, Profile, RobotDescription, Signal, Simulation};
+use chain::{
+    ChainModel, Drive, Method, OutputTimes, Profile, RobotDescription, Signal, Simulation,
+};
 use chain::{SimulationOptions, from_file};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -36,12 +43,23 @@ fn drive(name: &str) -> Drive {
 }
 
 fn run(robot: &RobotDescription, model: &ChainModel, name: &str) -> chain::Trajectory {
+    // Default method and tolerances; 101 output samples (the default), as a user would run it.
+    run_with(robot, model, name, SimulationOptions::new(T_END).method)
+}
+
+fn run_with(
+    robot: &RobotDescription,
+    model: &ChainModel,
+    name: &str,
+    method: Method,
+) -> chain::Trajectory {
     let mut sim = Simulation::new(robot, model).expect("simulation sets up");
     sim.drive("motor", drive(name))
         .expect("the rig has a motor");
-    // Default method and tolerances; 101 output samples (the default), as a user would run it.
-    sim.run(&SimulationOptions::new(T_END).output(OutputTimes::Even(0.1)))
-        .expect("the run finishes")
+    let options = SimulationOptions::new(T_END)
+        .output(OutputTimes::Even(0.1))
+        .method(method);
+    sim.run(&options).expect("the run finishes")
 }
 
 fn bench(c: &mut Criterion) {
@@ -65,6 +83,32 @@ fn bench(c: &mut Criterion) {
         g.bench_function(name, |b| {
             b.iter(|| black_box(run(&robot, &model, black_box(name)).stats.evaluations))
         });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("rig_10s_methods");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(4));
+    for name in ["spin_up", "torque_step"] {
+        for (label, method) in [
+            ("rodas4_rtol1e-6", Method::rodas(1e-6, 1e-8)),
+            ("rk4_h3ms", Method::rk4(3e-3)),
+        ] {
+            let stats = run_with(&robot, &model, name, method.clone()).stats;
+            eprintln!(
+                "rig {name} {label}: {} accepted steps, {} rejected, {} RHS evaluations",
+                stats.accepted_steps, stats.rejected_steps, stats.evaluations
+            );
+            g.bench_function(format!("{name}/{label}"), |b| {
+                b.iter(|| {
+                    black_box(
+                        run_with(&robot, &model, black_box(name), method.clone())
+                            .stats
+                            .evaluations,
+                    )
+                })
+            });
+        }
     }
     g.finish();
 }

@@ -1,8 +1,11 @@
-//! Accuracy against cost on the simulation benchmark's two manoeuvres (issue 4, `benches/simulate.rs`): for
-//! each method and tolerance, the steps, right-hand-side evaluations, median wall time of 5 runs and the largest
-//! tip-deflection error over the 101 output samples against a DOP853 run at rtol 1e-12, atol 1e-14.
+//! Accuracy against cost on the simulation benchmark's manoeuvres (issue 4, `benches/simulate.rs`): for
+//! each method and tolerance, the steps, right-hand-side evaluations, median wall time of 5 runs and the
+//! largest tip-deflection error over the 101 output samples against DOP853 at rtol 1e-12, atol 1e-14.
 //!
-//! `cargo run --release -p flexrobot-chain --example rig_accuracy`
+//! `cargo run --release -p flexrobot-chain --example rig_accuracy [-- ARGS]`, ARGS any of the methods
+//! `DOP853`, `RODAS4`, `RK4`, the manoeuvres `spin_up`, `torque_step` (the benchmark's) and `voltage_step`
+//! (the DC motor fed 1 V for 1 s, its current a state), default all; and `equilibrium` to start from the
+//! static equilibrium under gravity instead of the benchmark's undeflected beam.
 
 use chain::{
     ChainModel, Drive, Method, OutputTimes, Profile, RobotDescription, Signal, Simulation,
@@ -22,7 +25,13 @@ fn rig() -> (RobotDescription, ChainModel) {
     (robot, model)
 }
 
-fn run(robot: &RobotDescription, model: &ChainModel, name: &str, method: Method) -> Trajectory {
+fn run_from(
+    robot: &RobotDescription,
+    model: &ChainModel,
+    name: &str,
+    method: Method,
+    q0: Option<&[f64]>,
+) -> Trajectory {
     let mut sim = Simulation::new(robot, model).expect("simulation sets up");
     let drive = match name {
         "spin_up" => Drive::Prescribed(Profile::spin_up(1.0, 2.0).expect("valid profile")),
@@ -31,9 +40,12 @@ fn run(robot: &RobotDescription, model: &ChainModel, name: &str, method: Method)
         _ => Drive::Voltage(Signal::function(|t| if t < 1.0 { 1.0 } else { 0.0 })),
     };
     sim.drive("motor", drive).expect("the rig has a motor");
-    let o = SimulationOptions::new(T_END)
+    let mut o = SimulationOptions::new(T_END)
         .output(OutputTimes::Even(0.1))
         .method(method);
+    if let Some(q0) = q0 {
+        o = o.initial_state(q0.to_vec(), vec![0.0; q0.len()]);
+    }
     sim.run(&o).expect("the run finishes")
 }
 
@@ -62,6 +74,16 @@ fn main() {
     };
     let methods = ["DOP853", "RODAS4", "RK4"];
     let manoeuvres = ["spin_up", "torque_step", "voltage_step"];
+    // "equilibrium": not the benchmark: the same manoeuvres started from the static equilibrium under
+    // gravity instead of the undeflected beam, so that the release does not set every mode ringing.
+    let q0 = filter
+        .iter()
+        .any(|f| f == "equilibrium")
+        .then(|| static_equilibrium(&model));
+    if let Some(q0) = &q0 {
+        println!("from the static equilibrium q0 = {q0:?}");
+    }
+    let q0 = q0.as_deref();
     println!(
         "manoeuvre    method  rtol    steps  rejected  RHS evals  wall (ms)  x real time  max tip error (m)"
     );
@@ -69,7 +91,7 @@ fn main() {
         if !wanted(name, &manoeuvres) {
             continue;
         }
-        let reference = run(&robot, &model, name, Method::dop853(1e-12, 1e-14));
+        let reference = run_from(&robot, &model, name, Method::dop853(1e-12, 1e-14), q0);
         for (label, make) in [
             ("DOP853", Method::dop853 as fn(f64, f64) -> Method),
             ("RODAS4", Method::rodas as fn(f64, f64) -> Method),
@@ -82,7 +104,7 @@ fn main() {
                 row(
                     &robot,
                     &model,
-                    name,
+                    (name, q0),
                     label,
                     &format!("{rtol:.0e}"),
                     method,
@@ -96,7 +118,7 @@ fn main() {
                 row(
                     &robot,
                     &model,
-                    name,
+                    (name, q0),
                     "RK4   ",
                     &format!("h={h}"),
                     Method::rk4(h),
@@ -111,7 +133,7 @@ fn main() {
 fn row(
     robot: &RobotDescription,
     model: &ChainModel,
-    name: &str,
+    (name, q0): (&str, Option<&[f64]>),
     label: &str,
     setting: &str,
     method: Method,
@@ -121,7 +143,7 @@ fn row(
     let mut tr = None;
     for _ in 0..5 {
         let start = Instant::now();
-        let r = run(robot, model, name, method.clone());
+        let r = run_from(robot, model, name, method.clone(), q0);
         times.push(start.elapsed().as_secs_f64());
         tr = Some(r);
     }
@@ -137,4 +159,44 @@ fn row(
         T_END / median,
         max_error(&tr, reference)
     );
+}
+
+/// The modal coordinates at rest under gravity (hub at 0): the modal rows of h(q, 0) = 0, by Newton's
+/// method with a forward-difference Jacobian.
+fn static_equilibrium(model: &ChainModel) -> Vec<f64> {
+    let nq = model.nq();
+    let joints: Vec<usize> = model.bodies.iter().filter_map(|b| b.coordinate).collect();
+    let modal: Vec<usize> = (0..nq).filter(|c| !joints.contains(c)).collect();
+    let mut ws = chain::ChainWorkspace::new(model);
+    let zero = vec![0.0; nq];
+    let mut q = vec![0.0; nq];
+    let residual = |ws: &mut chain::ChainWorkspace<f64>, q: &[f64]| -> Vec<f64> {
+        let h = chain::bias_forces(model, ws, q, &zero);
+        modal.iter().map(|&c| h[c]).collect()
+    };
+    for _ in 0..20 {
+        let r = residual(&mut ws, &q);
+        let m = modal.len();
+        let mut jac = nalgebra::DMatrix::zeros(m, m);
+        for (j, &c) in modal.iter().enumerate() {
+            let mut qp = q.clone();
+            let d = 1e-7;
+            qp[c] += d;
+            let rp = residual(&mut ws, &qp);
+            for i in 0..m {
+                jac[(i, j)] = (rp[i] - r[i]) / d;
+            }
+        }
+        let step = jac
+            .lu()
+            .solve(&nalgebra::DVector::from_vec(r))
+            .expect("regular stiffness");
+        for (j, &c) in modal.iter().enumerate() {
+            q[c] -= step[j];
+        }
+        if step.amax() < 1e-14 {
+            break;
+        }
+    }
+    q
 }
