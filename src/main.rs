@@ -84,6 +84,16 @@ enum OnOff {
     Off,
 }
 
+/// The adaptive integrator of `simulate`.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+enum Integrator {
+    /// DOP853: explicit, order 8; the fastest for non-stiff runs at tight tolerances.
+    Dop853,
+    /// RODAS4: a Rosenbrock method, order 4, L-stable; for stiff runs (a motor current with inductance,
+    /// stiff modes not excited) at loose tolerances.
+    Rodas,
+}
+
 impl OnOff {
     fn vector(self) -> [f64; 3] {
         match self {
@@ -187,8 +197,16 @@ enum Command {
             allow_negative_numbers = true
         )]
         atol: f64,
+        /// The adaptive integrator.
+        #[arg(long, value_enum, default_value_t = Integrator::Dop853)]
+        method: Integrator,
         /// Use fixed-step RK4 with this step (s) instead of the adaptive integrator.
-        #[arg(long, value_name = "DT", allow_negative_numbers = true)]
+        #[arg(
+            long,
+            value_name = "DT",
+            allow_negative_numbers = true,
+            conflicts_with = "method"
+        )]
         fixed_step: Option<f64>,
         /// Output interval (s) [default: t_end/500].
         #[arg(long, value_name = "DT", allow_negative_numbers = true)]
@@ -461,6 +479,7 @@ fn run() -> ExitCode {
             gravity,
             rtol,
             atol,
+            method,
             fixed_step,
             dt_out,
             q0,
@@ -478,6 +497,7 @@ fn run() -> ExitCode {
             gravity,
             rtol,
             atol,
+            method,
             fixed_step,
             dt_out,
             q0,
@@ -635,6 +655,7 @@ struct SimulateArgs {
     gravity: OnOff,
     rtol: f64,
     atol: f64,
+    method: Integrator,
     fixed_step: Option<f64>,
     dt_out: Option<f64>,
     q0: Vec<String>,
@@ -723,7 +744,10 @@ fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
     let mut options = SimulationOptions::new(a.t_end)
         .method(match a.fixed_step {
             Some(h) => Method::rk4(h),
-            None => Method::dop853(a.rtol, a.atol),
+            None => match a.method {
+                Integrator::Dop853 => Method::dop853(a.rtol, a.atol),
+                Integrator::Rodas => Method::rodas(a.rtol, a.atol),
+            },
         })
         .output(OutputTimes::Even(a.dt_out.unwrap_or(a.t_end / 500.0)));
     options.deflection_limit = match a.deflection_limit.trim() {

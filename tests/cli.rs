@@ -429,6 +429,66 @@ fn simulate_writes_the_documented_csv() {
 }
 
 #[test]
+fn simulate_with_rodas_agrees_with_the_default_integrator() {
+    // Two different integrators (DOP853, order 8; RODAS4, order 4) at rtol 1e-8 must give the same
+    // trajectory to well within the tolerance-driven error (chain/tests/rodas.rs measures RODAS4 at
+    // 1.5e-11 m on the rig at this tolerance): a check that `--method rodas` reaches the Rosenbrock path.
+    let dir = TempDir::new("simulate-rodas");
+    let csv = |method: &str| {
+        let path = dir.0.join(format!("{method}.csv"));
+        let out = run(&[
+            "simulate".as_ref(),
+            rig().as_os_str(),
+            "--t-end".as_ref(),
+            "0.5".as_ref(),
+            "--prescribe".as_ref(),
+            "motor=cycloidal:1,0.4".as_ref(),
+            "--dt-out".as_ref(),
+            "0.05".as_ref(),
+            "--method".as_ref(),
+            method.as_ref(),
+            "--out".as_ref(),
+            path.as_os_str(),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        let rows: Vec<Vec<f64>> = std::fs::read_to_string(&path)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|f| f.parse::<f64>().expect(f)).collect())
+            .collect();
+        rows
+    };
+    let (dop, rodas) = (csv("dop853"), csv("rodas"));
+    assert_eq!(dop.len(), 11);
+    assert_eq!(dop.len(), rodas.len());
+    let mut worst = 0.0_f64;
+    for (a, b) in dop.iter().zip(&rodas) {
+        for (x, y) in a.iter().zip(b) {
+            worst = worst.max((x - y).abs() / x.abs().max(1.0));
+        }
+    }
+    assert!(worst < 1e-6, "DOP853 and RODAS4 differ by {worst:e}");
+    // --method and --fixed-step exclude each other.
+    let out = run(&[
+        "simulate".as_ref(),
+        rig().as_os_str(),
+        "--t-end".as_ref(),
+        "0.1".as_ref(),
+        "--method".as_ref(),
+        "rodas".as_ref(),
+        "--fixed-step".as_ref(),
+        "0.001".as_ref(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("--method"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
 fn simulate_plots_when_asked() {
     let dir = TempDir::new("plot");
     let png = dir.0.join("tip.png");
