@@ -115,18 +115,35 @@ fn body(f: &Function, lang: Lang) -> (Vec<String>, usize) {
         };
         let s = match n {
             Node::Add(a, b) => {
-                let sa = operand(a, &mut code);
-                // a + (−1)·x → a - x.
-                if let Node::Mul(c, x) = nodes[b as usize]
-                    && matches!(nodes[c as usize], Node::Const(bits) if f64::from_bits(bits) == -1.0)
-                    && uses[&b] == 1
-                    && !is_temp(&depth, b)
-                {
-                    let sx = operand(x, &mut code);
-                    format!("{sa} - {sx}")
-                } else {
-                    let sb = operand(b, &mut code);
-                    format!("{sa} + {sb}")
+                // a + (−1)·x → a - x, and (−1)·x + b → b - x.
+                let negated = |y: u32| -> Option<u32> {
+                    match nodes[y as usize] {
+                        Node::Mul(c, x)
+                            if matches!(nodes[c as usize], Node::Const(bits) if f64::from_bits(bits) == -1.0)
+                                && uses[&y] == 1
+                                && !is_temp(&depth, y) =>
+                        {
+                            Some(x)
+                        }
+                        _ => None,
+                    }
+                };
+                match (negated(a), negated(b)) {
+                    (_, Some(x)) => {
+                        let sa = operand(a, &mut code);
+                        let sx = operand(x, &mut code);
+                        format!("{sa} - {sx}")
+                    }
+                    (Some(x), None) => {
+                        let sb = operand(b, &mut code);
+                        let sx = operand(x, &mut code);
+                        format!("{sb} - {sx}")
+                    }
+                    (None, None) => {
+                        let sa = operand(a, &mut code);
+                        let sb = operand(b, &mut code);
+                        format!("{sa} + {sb}")
+                    }
                 }
             }
             Node::Mul(a, b) => {

@@ -12,7 +12,13 @@
 //!   `x + x → 2x`, `2x − 3x → −x`, `x·x → x²`, `x²·x → x³`;
 //! * one level into a sum: `(x + y) − y → x`, and a constant factor over a sum with a constant term:
 //!   `2(1 + x) → 2 + 2x`;
+//! * cancellation across two sums of up to 16 terms each, looked at flat: `(c + x) − (c + x) → 0`,
+//!   `(x + y) − (y + z) → x − z` (the cancelled term is removed, the rest of each sum kept as it was
+//!   built, so that shared parts stay shared);
 //! * `x − y` is `x + (−1)y`, `−x` is `(−1)x`.
+//!
+//! [`collect_linear`] is a further pass over a finished DAG, for generated code: every sum collected as
+//! one linear combination through its single-use parts, terms of equal coefficient sharing a product.
 //!
 //! `0·x → 0` and `x − x → 0` are applied even though in IEEE arithmetic they fail for infinite or NaN `x`;
 //! the model's expressions are finite for finite states.
@@ -101,7 +107,15 @@ struct Arena {
     index: FastMap<Node, u32>,
     symbols: Vec<SymbolInfo>,
     symbol_index: HashMap<(String, String), u32>,
+    /// Scratch term lists of [`Arena::add`] (kept to avoid an allocation per addition).
+    scratch_a: Vec<(f64, u32)>,
+    scratch_b: Vec<(f64, u32)>,
 }
+
+/// The base of a flat sum's constant term (no node has this index).
+const CONSTANT_TERM: u32 = u32::MAX;
+/// Sums with more terms than this are not flattened by [`Arena::add`].
+const MAX_FLAT_TERMS: usize = 16;
 
 thread_local! {
     static ARENA: RefCell<Arena> = RefCell::new(Arena::default());
@@ -174,6 +188,26 @@ impl Arena {
         let k = self.konst(c);
         self.mul(k, x)
     }
+    /// Appends the terms (coefficient, base) of `c·a` written as a flat sum (the constant term with base
+    /// [`CONSTANT_TERM`]), looking through sums and constant multiples of sums. False when the sum has more
+    /// than [`MAX_FLAT_TERMS`] terms (the caller then leaves it as it is).
+    fn flatten(&self, c: f64, a: u32, out: &mut Vec<(f64, u32)>) -> bool {
+        match self.nodes[a as usize] {
+            Node::Add(x, y) => self.flatten(c, x, out) && self.flatten(c, y, out),
+            Node::Const(b) => {
+                out.push((c * f64::from_bits(b), CONSTANT_TERM));
+                out.len() <= MAX_FLAT_TERMS
+            }
+            _ => {
+                let (k, x) = self.split_coefficient(a);
+                if k != 1.0 && matches!(self.nodes[x as usize], Node::Add(..)) {
+                    return self.flatten(c * k, x, out);
+                }
+                out.push((c * k, x));
+                out.len() <= MAX_FLAT_TERMS
+            }
+        }
+    }
     fn add(&mut self, a: u32, b: u32) -> u32 {
         match (self.as_const(a), self.as_const(b)) {
             (Some(x), Some(y)) => return self.konst(x + y),
@@ -181,20 +215,46 @@ impl Arena {
             (None, Some(0.0)) => return a,
             _ => {}
         }
+        // Cancellation across both sums, flattened: when a term of one cancels a term of the other
+        // ((c + x) − (c + x) → 0, (x + y) − (y + z) → x − z), the sum is rebuilt from the surviving terms.
+        // Otherwise it is left as built, so that its shared parts stay shared.
+        let mut ta = std::mem::take(&mut self.scratch_a);
+        let mut tb = std::mem::take(&mut self.scratch_b);
+        ta.clear();
+        tb.clear();
+        let mut cancel = None;
+        if self.flatten(1.0, a, &mut ta) && self.flatten(1.0, b, &mut tb) {
+            // A base that occurs once on each side with opposite coefficients.
+            cancel = tb.iter().find_map(|&(cb, xb)| {
+                let mut on_a = ta.iter().filter(|t| t.1 == xb);
+                match (on_a.next(), on_a.next()) {
+                    (Some(&(ca, _)), None)
+                        if ca + cb == 0.0 && tb.iter().filter(|t| t.1 == xb).count() == 1 =>
+                    {
+                        Some(xb)
+                    }
+                    _ => None,
+                }
+            });
+        }
+        let merged = cancel.map(|x| {
+            let ra = self.remove_term(a, x);
+            let rb = self.remove_term(b, x);
+            (ra, rb)
+        });
+        self.scratch_a = ta;
+        self.scratch_b = tb;
+        if let Some((ra, rb)) = merged {
+            return self.add(ra, rb);
+        }
         // A constant first; a constant plus (constant + y) folds.
         let (a, b) = if self.as_const(b).is_some() || (self.as_const(a).is_none() && b < a) {
             (b, a)
         } else {
             (a, b)
         };
-        if let Some(ca) = self.as_const(a) {
-            if let Node::Add(c, y) = self.nodes[b as usize]
-                && let Some(cb) = self.as_const(c)
-            {
-                let k = self.konst(ca + cb);
-                return self.add(k, y);
-            }
-            return self.intern(Node::Add(a, b));
+        if self.as_const(a).is_some() {
+            return self.raw_add(a, b);
         }
         // Like terms: c₁x + c₂x = (c₁ + c₂)x.
         let (ca, xa) = self.split_coefficient(a);
@@ -216,6 +276,65 @@ impl Arena {
                     return self.add(x, t);
                 }
             }
+        }
+        self.intern(Node::Add(a, b))
+    }
+    /// `a` with its term in `base` removed (the sum structure around it kept), for a base that occurs
+    /// in `a`'s flat sum exactly once.
+    fn remove_term(&mut self, a: u32, base: u32) -> u32 {
+        match self.nodes[a as usize] {
+            Node::Add(x, y) => {
+                if self.has_term(x, base) {
+                    let rx = self.remove_term(x, base);
+                    self.add(rx, y)
+                } else {
+                    let ry = self.remove_term(y, base);
+                    self.add(x, ry)
+                }
+            }
+            Node::Const(_) => self.konst(0.0),
+            _ => {
+                let (k, x) = self.split_coefficient(a);
+                if x == base {
+                    return self.konst(0.0);
+                }
+                // A constant multiple of a sum that holds the term.
+                let r = self.remove_term(x, base);
+                self.scale(k, r)
+            }
+        }
+    }
+    /// Whether `base` is a term of `a`'s flat sum (the constant term for [`CONSTANT_TERM`]).
+    fn has_term(&self, a: u32, base: u32) -> bool {
+        match self.nodes[a as usize] {
+            Node::Add(x, y) => self.has_term(x, base) || self.has_term(y, base),
+            Node::Const(_) => base == CONSTANT_TERM,
+            _ => {
+                let (k, x) = self.split_coefficient(a);
+                x == base
+                    || (k != 1.0
+                        && matches!(self.nodes[x as usize], Node::Add(..))
+                        && self.has_term(x, base))
+            }
+        }
+    }
+    /// a + b without collection: a constant first (a constant plus (constant + y) folds), otherwise the
+    /// smaller index first.
+    fn raw_add(&mut self, a: u32, b: u32) -> u32 {
+        let (a, b) = if self.as_const(b).is_some() || (self.as_const(a).is_none() && b < a) {
+            (b, a)
+        } else {
+            (a, b)
+        };
+        if let Some(ca) = self.as_const(a)
+            && let Node::Add(c, y) = self.nodes[b as usize]
+            && let Some(cb) = self.as_const(c)
+        {
+            if ca + cb == 0.0 {
+                return y;
+            }
+            let k = self.konst(ca + cb);
+            return self.raw_add(k, y);
         }
         self.intern(Node::Add(a, b))
     }
@@ -616,6 +735,141 @@ pub fn derivatives(roots: &[Expr], var: Expr) -> Vec<Expr> {
     roots.iter().map(|r| d[&r.id]).collect()
 }
 
+/// The same values as `roots`, with every sum rewritten as a collected linear combination: the sum is
+/// flattened through its single-use parts (sums and constant multiples of sums that nothing else uses,
+/// so that expanding them costs nothing), like terms are collected (cancelling terms dropped), and terms
+/// with the same coefficient up to sign share one multiplication, c·x + c·y − c·z → c·(x + y − z).
+/// Shared parts stay shared (they are one term of each sum that uses them). This is the generated code's
+/// last pass: it changes the order of additions, so results agree with the unoptimised DAG to round-off.
+pub fn collect_linear(roots: &[Expr]) -> Vec<Expr> {
+    let nodes = nodes_snapshot();
+    let order = reachable(&nodes, roots);
+    let mut uses: FastMap<u32, u32> = FastMap::default();
+    for &i in &order {
+        match nodes[i as usize] {
+            Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
+                *uses.entry(a).or_default() += 1;
+                *uses.entry(b).or_default() += 1;
+            }
+            Node::Powi(a, _) | Node::Call(_, a) => *uses.entry(a).or_default() += 1,
+            Node::Const(_) | Node::Sym(_) => {}
+        }
+    }
+    for r in roots {
+        *uses.entry(r.id).or_default() += 1;
+    }
+    let constant = |i: u32| match nodes[i as usize] {
+        Node::Const(b) => Some(f64::from_bits(b)),
+        _ => None,
+    };
+    // A sum, or a constant multiple of a sum: (c, the sum).
+    let scaled_sum = |i: u32| -> Option<(f64, u32)> {
+        match nodes[i as usize] {
+            Node::Add(..) => Some((1.0, i)),
+            Node::Mul(c, x) if matches!(nodes[x as usize], Node::Add(..)) => {
+                constant(c).map(|c| (c, x))
+            }
+            _ => None,
+        }
+    };
+    let mut new: FastMap<u32, Expr> = FastMap::default();
+    let mut terms: Vec<(f64, u32)> = Vec::new();
+    let mut stack: Vec<(f64, u32)> = Vec::new();
+    for &i in &order {
+        let n = |x: u32| new[&x];
+        let v = match nodes[i as usize] {
+            Node::Const(_) | Node::Sym(_) => e(i),
+            Node::Add(..) | Node::Mul(..) if scaled_sum(i).is_some() => {
+                // Flatten through single-use sums; atoms are the other nodes (already rewritten).
+                terms.clear();
+                let mut k0 = 0.0;
+                stack.clear();
+                stack.push((1.0, i));
+                while let Some((c, j)) = stack.pop() {
+                    let expand = j == i || uses[&j] == 1;
+                    match (expand, nodes[j as usize], scaled_sum(j)) {
+                        (true, Node::Add(x, y), _) => {
+                            stack.push((c, y));
+                            stack.push((c, x));
+                        }
+                        (true, _, Some((k, x))) if j == i || uses[&x] == 1 => {
+                            stack.push((c * k, x))
+                        }
+                        _ => match (constant(j), nodes[j as usize]) {
+                            (Some(k), _) => k0 += c * k,
+                            (None, Node::Mul(k, x)) if expand && constant(k).is_some() => {
+                                terms.push((c * constant(k).unwrap_or(1.0), x));
+                            }
+                            _ => terms.push((c, j)),
+                        },
+                    }
+                }
+                // Like terms (in order of first appearance).
+                let mut collected: Vec<(f64, Expr)> = Vec::with_capacity(terms.len());
+                for &(c, j) in &terms {
+                    let x = n(j);
+                    match collected.iter_mut().find(|t| t.1 == x) {
+                        Some(t) => t.0 += c,
+                        None => collected.push((c, x)),
+                    }
+                }
+                collected.retain(|t| t.0 != 0.0);
+                // Groups of equal |c|: c·(Σ x⁺ − Σ x⁻). Sums are balanced trees, so that the generated
+                // code's dependency chains are logarithmic in the number of terms, not linear.
+                let mut done = vec![false; collected.len()];
+                let (mut pos_groups, mut neg_groups) = (Vec::new(), Vec::new());
+                let (mut pos, mut neg) = (Vec::new(), Vec::new());
+                for g in 0..collected.len() {
+                    if done[g] {
+                        continue;
+                    }
+                    let mag = collected[g].0.abs();
+                    pos.clear();
+                    neg.clear();
+                    for (t, d) in collected.iter().zip(done.iter_mut()).skip(g) {
+                        if !*d && t.0.abs() == mag {
+                            *d = true;
+                            if t.0 > 0.0 { &mut pos } else { &mut neg }.push(t.1);
+                        }
+                    }
+                    match (balanced_sum(&pos), balanced_sum(&neg)) {
+                        (Some(p), Some(m)) => pos_groups.push((p - m) * mag),
+                        (Some(p), None) => pos_groups.push(p * mag),
+                        // Subtracted, so that the code reads a − b rather than −b + a.
+                        (None, Some(m)) => neg_groups.push(m * mag),
+                        (None, None) => {}
+                    }
+                }
+                match (balanced_sum(&pos_groups), balanced_sum(&neg_groups)) {
+                    (Some(p), Some(m)) => p - m + k0,
+                    (Some(p), None) => p + k0,
+                    (None, Some(m)) => Expr::constant(k0) - m,
+                    (None, None) => Expr::constant(k0),
+                }
+            }
+            Node::Add(a, b) => n(a) + n(b),
+            Node::Mul(a, b) => n(a) * n(b),
+            Node::Div(a, b) => n(a) / n(b),
+            Node::Powi(a, p) => n(a).powi(p),
+            Node::Call(f, a) => e(with(|ar| ar.call(f, n(a).id))),
+        };
+        new.insert(i, v);
+    }
+    roots.iter().map(|r| new[&r.id]).collect()
+}
+
+/// x₁ + … + xₙ as a balanced tree (None when empty).
+fn balanced_sum(terms: &[Expr]) -> Option<Expr> {
+    match terms.len() {
+        0 => None,
+        1 => Some(terms[0]),
+        n => {
+            let (a, b) = terms.split_at(n / 2);
+            Some(balanced_sum(a)? + balanced_sum(b)?)
+        }
+    }
+}
+
 /// Sizes of a set of expressions: operations written out as trees, and distinct operations in the DAG.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ExprSize {
@@ -781,6 +1035,42 @@ mod tests {
         assert_eq!((x() + y() * 3.0) - y() * 3.0, x());
         assert_eq!(-(-x().cos() + 1.0) + 1.0, x().cos());
         assert_eq!((y().sin() + x()) + x(), y().sin() + x() * 2.0);
+    }
+
+    #[test]
+    fn sums_cancel_across_both_sides() {
+        // Reference: the identities listed in the module docs; the mass-matrix columns τ(e_j) − τ(0) of
+        // `model.rs` rely on them to drop the elastic terms K q, which both sides carry inside their sums.
+        let z = Expr::symbol("z", "z");
+        let c = x().cos() * 0.5 + 0.45;
+        assert!((c - (x().cos() * 0.5 + 0.45)).is_zero());
+        assert_eq!((x() + y().sin()) - (y().sin() + z), x() - z);
+        assert_eq!(
+            ((x() + y()) * 3.0 + z) - (y() * 3.0 + 1.0),
+            (x() * 3.0 + z) - 1.0
+        );
+    }
+
+    #[test]
+    fn collect_linear_shares_coefficients_and_keeps_values() {
+        // Reference: c·x + c·y − c·z = c·(x + y − z) (3 operations for the products and sums instead of 5),
+        // and (2x + 3y) + (x − 3y) = 3x; values checked against the tape of the unoptimised expressions.
+        let z = Expr::symbol("z", "z");
+        let (sx, sy, sz) = (x().sin(), y().sin(), z.sin());
+        let a = sx * 0.3 + sy * 0.3 - sz * 0.3;
+        let b = (sx * 2.0 + sy * 3.0) * x() + (sx - sy * 3.0) * y();
+        let s = sx * 2.0 + sy * 3.0 + (sx - sy * 3.0);
+        let opt = collect_linear(&[a, b, s]);
+        assert_eq!(opt[0], (sx + sy - sz) * 0.3);
+        assert_eq!(opt[2], sx * 3.0);
+        assert!(size(&opt).dag_operations < size(&[a, b, s]).dag_operations);
+        let inputs = [x(), y(), z];
+        let v = [0.3, -1.1, 2.0];
+        let want = Tape::new(&[a, b, s], &inputs).unwrap().eval(&v);
+        let got = Tape::new(&opt, &inputs).unwrap().eval(&v);
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g - w).abs() < 1e-15 * w.abs().max(1.0), "{g} vs {w}");
+        }
     }
 
     #[test]

@@ -35,10 +35,12 @@ pub mod print;
 
 pub use chain;
 pub use codegen::{Function, Lang, Module};
-pub use expr::{Expr, ExprSize, Func, Node, Tape, UnboundSymbol, derivatives, size};
+pub use expr::{
+    Expr, ExprSize, Func, Node, Tape, UnboundSymbol, collect_linear, derivatives, size,
+};
 pub use model::{
     Basis, Parameter, ParameterKind, SymbolicError, SymbolicRobot, cholesky_solve,
-    mass_matrix_by_columns,
+    lump_fixed_bodies, mass_matrix_by_columns,
 };
 pub use print::{Polynomial, Style};
 

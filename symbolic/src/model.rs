@@ -11,6 +11,12 @@
 //! simplifier does not know the Pythagorean identity, so the printed rows would carry spurious trigonometric
 //! terms. The Newton-Euler columns work in body frames and give the rows of eq. (23) directly.
 //!
+//! Two steps keep the expressions small without changing what they compute: the model the algorithms run
+//! on has each rigid body that is fixed to a rigid parent merged into it ([`lump_fixed_bodies`]: one
+//! body's work less per Newton-Euler pass), and M, h and q̈ get one pass of [`collect_linear`] (sums
+//! collected, equal coefficients shared). On the elbow-roll arm the forward dynamics goes from 6802 to
+//! 5657 distinct operations (`tests/robots.rs` prints every robot's sizes).
+//!
 //! **Kept parameters.** Parameters are `f64` by design (the model is built and validated in `f64`; mode
 //! shapes, modal integrals and the inverted modal mass are computed from them), so a parameter cannot be
 //! made symbolic by passing a symbol through the model code. What is exact instead: the equations depend on
@@ -35,10 +41,10 @@
 //! a beam (where h moves the station along the mode shapes) fails for `h` the same way. Each kept parameter
 //! multiplies the number of model builds by the size of its basis.
 
-use crate::expr::{Expr, Tape};
-use chain::{ChainModel, ChainWorkspace, JointKind, RobotDescription};
+use crate::expr::{Expr, Tape, collect_linear};
+use chain::{ChainModel, ChainWorkspace, JointKind, Motion, Mount, RobotDescription};
 use flexlink::{FlexibleLink, Scalar};
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Matrix3};
 use num_traits::Zero;
 
 /// Errors of the symbolic model builder.
@@ -561,14 +567,16 @@ impl SymbolicRobot {
     pub fn new(model: &ChainModel) -> Self {
         let (q, qd, qdd, tau) = Self::symbols(model);
         let nq = model.nq();
-        let mut ws = ChainWorkspace::<Expr>::new(model);
+        let lumped = lump_fixed_bodies(model);
+        let mut ws = ChainWorkspace::<Expr>::new(&lumped);
         // The unchanged generic code on expressions: bias, mass matrix by Newton-Euler columns, Cholesky.
-        let bias = chain::bias_forces(model, &mut ws, &q, &qd)
+        let bias = chain::bias_forces(&lumped, &mut ws, &q, &qd)
             .as_slice()
             .to_vec();
-        let mass = mass_matrix_by_columns(model, &q);
+        let mass = mass_matrix_by_columns(&lumped, &q);
         let rhs: Vec<Expr> = (0..nq).map(|i| tau[i] - bias[i]).collect();
         let acceleration = cholesky_solve(nq, &mass, &rhs);
+        let (mass, bias, acceleration) = collect_all(nq, &mass, &bias, &acceleration);
         Self {
             name: model.name.clone(),
             coordinates: model.coordinate_names.clone(),
@@ -633,6 +641,7 @@ impl SymbolicRobot {
         let nq = model.nq();
         let rhs: Vec<Expr> = (0..nq).map(|i| tau[i] - bias[i]).collect();
         let acceleration = cholesky_solve(nq, &mass, &rhs);
+        let (mass, bias, acceleration) = collect_all(nq, &mass, &bias, &acceleration);
         let out = Self {
             name: model.name.clone(),
             coordinates: model.coordinate_names.clone(),
@@ -758,6 +767,72 @@ pub fn mass_matrix_by_columns<S: Scalar>(model: &ChainModel, q: &[S]) -> Vec<S> 
     full
 }
 
+/// M, h and q̈ with their sums collected ([`collect_linear`], one pass over all three so that what they
+/// share stays shared).
+fn collect_all(
+    nq: usize,
+    mass: &[Expr],
+    bias: &[Expr],
+    acc: &[Expr],
+) -> (Vec<Expr>, Vec<Expr>, Vec<Expr>) {
+    let all: Vec<Expr> = mass.iter().chain(bias).chain(acc).copied().collect();
+    let mut out = collect_linear(&all);
+    let acc = out.split_off(nq * nq + nq);
+    let bias = out.split_off(nq * nq);
+    (out, bias, acc)
+}
+
+/// The same chain with every rigid body that hangs by a fixed joint from a rigid parent merged into that
+/// parent (its mass, first moment and inertia moved to the parent's frame, its children re-mounted on
+/// the parent): the two move as one body, so M and h are unchanged (to round-off), and the generic
+/// algorithms below do one body's work less per Newton-Euler pass (the elbow-roll arm's payload, fixed to
+/// the wrist housing, saves it in each of the 13 mass-matrix columns). A body on a beam, or carrying a
+/// beam, is kept as it is.
+pub fn lump_fixed_bodies(model: &ChainModel) -> ChainModel {
+    let mut out = model.clone();
+    let rigid_fixed = |m: &ChainModel, b: usize| {
+        let body = &m.bodies[b];
+        body.motion == Motion::Fixed
+            && body.flexible.is_none()
+            && matches!(body.mount, Mount::Rigid { .. })
+            && body.parent.is_some_and(|p| m.bodies[p].flexible.is_none())
+    };
+    while let Some(b) = (1..out.bodies.len()).find(|&b| rigid_fixed(&out, b)) {
+        let body = out.bodies.remove(b);
+        let (Some(p), Mount::Rigid { translation: r }) = (body.parent, body.mount) else {
+            unreachable!("checked by rigid_fixed")
+        };
+        let rot = body.mount_rotation;
+        // Xᵀ I X of the module chain::algorithm::mass_matrix: (m, Rh + m r, R I Rᵀ + 2(r·Rh)𝟙 − Rh rᵀ −
+        // r (Rh)ᵀ + m(|r|²𝟙 − r rᵀ)).
+        let h = rot * body.first_moment;
+        let m = body.mass;
+        let inertia = rot * body.inertia * rot.transpose()
+            + Matrix3::identity() * (2.0 * r.dot(&h) + m * r.dot(&r))
+            - h * r.transpose()
+            - r * h.transpose()
+            - r * r.transpose() * m;
+        let parent = &mut out.bodies[p];
+        parent.mass += m;
+        parent.first_moment += h + r * m;
+        parent.inertia += inertia;
+        for c in out.bodies.iter_mut() {
+            match c.parent {
+                Some(x) if x == b => {
+                    c.parent = Some(p);
+                    if let Mount::Rigid { translation } = &mut c.mount {
+                        *translation = r + rot * *translation;
+                    }
+                    c.mount_rotation = rot * c.mount_rotation;
+                }
+                Some(x) if x > b => c.parent = Some(x - 1),
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
 fn is_joint(model: &ChainModel) -> Vec<bool> {
     let mut v = vec![false; model.nq()];
     for b in &model.bodies {
@@ -786,6 +861,7 @@ fn interpolate(
             value: f64::NAN,
             reason: e.to_string(),
         })?;
+        let model = lump_fixed_bodies(&model);
         let mut ws = ChainWorkspace::<Expr>::new(&model);
         let mass = mass_matrix_by_columns(&model, q);
         let bias = chain::bias_forces(&model, &mut ws, q, qd)

@@ -9,7 +9,9 @@ mod common;
 
 use common::*;
 use num_dual::{Derivative, DualDVec64};
-use symbolic::{SplitMix, SymbolicRobot, Tape, derivatives, random_state, robot_sizes};
+use symbolic::{
+    SplitMix, SymbolicRobot, Tape, derivatives, lump_fixed_bodies, random_state, robot_sizes,
+};
 
 #[test]
 fn symbolic_equations_equal_the_f64_path_on_every_robot() {
@@ -138,5 +140,36 @@ fn symbolic_derivatives_equal_dual_number_derivatives() {
             worst_acc < tol_acc,
             "{stem}: dqdd {worst_acc:e} > {tol_acc:e}"
         );
+    }
+}
+
+/// Reference: the f64 path of the robot as loaded. Merging a rigid body fixed to a rigid parent leaves the
+/// chain's kinetic and potential energy, so M and h, unchanged; at random states they agree to 1e-12 of
+/// their scale on every robot, and the elbow-roll arm's payload (fixed to the wrist housing) is merged.
+#[test]
+fn lumping_fixed_rigid_bodies_keeps_the_dynamics() {
+    let mut rng = SplitMix(23);
+    for path in robot_files() {
+        let model = model(&path);
+        let lumped = lump_fixed_bodies(&model);
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        let is_joint: Vec<bool> = (0..model.nq())
+            .map(|i| model.bodies.iter().any(|b| b.coordinate == Some(i)))
+            .collect();
+        let mut ws = chain::ChainWorkspace::<f64>::new(&model);
+        let mut wl = chain::ChainWorkspace::<f64>::new(&lumped);
+        for _ in 0..3 {
+            let (q, qd) = random_state(&mut rng, &is_joint);
+            let m = chain::mass_matrix(&model, &mut ws, &q).clone();
+            let ml = chain::mass_matrix(&lumped, &mut wl, &q).clone();
+            let h = chain::bias_forces(&model, &mut ws, &q, &qd).clone();
+            let hl = chain::bias_forces(&lumped, &mut wl, &q, &qd).clone();
+            assert!(rel_err(ml.as_slice(), m.as_slice()) < 1e-12, "{name}: M");
+            assert!(rel_err(hl.as_slice(), h.as_slice()) < 1e-12, "{name}: h");
+        }
+        if name == "elbow_roll_arm" {
+            assert_eq!(lumped.bodies.len(), model.bodies.len() - 1);
+            assert!(lumped.bodies.iter().all(|b| b.name != "payload"));
+        }
     }
 }
