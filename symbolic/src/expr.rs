@@ -298,6 +298,10 @@ impl Arena {
                 if x == base {
                     return self.konst(0.0);
                 }
+                if x == a {
+                    // Not a term of `a` (callers only ask for terms that are there).
+                    return a;
+                }
                 // A constant multiple of a sum that holds the term.
                 let r = self.remove_term(x, base);
                 self.scale(k, r)

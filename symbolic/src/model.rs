@@ -41,7 +41,7 @@
 //! a beam (where h moves the station along the mode shapes) fails for `h` the same way. Each kept parameter
 //! multiplies the number of model builds by the size of its basis.
 
-use crate::expr::{Expr, Tape, collect_linear};
+use crate::expr::{Expr, Tape, collect_linear, size};
 use chain::{ChainModel, ChainWorkspace, JointKind, Motion, Mount, RobotDescription};
 use flexlink::{FlexibleLink, Scalar};
 use nalgebra::{DMatrix, Matrix3};
@@ -768,7 +768,7 @@ pub fn mass_matrix_by_columns<S: Scalar>(model: &ChainModel, q: &[S]) -> Vec<S> 
 }
 
 /// M, h and q̈ with their sums collected ([`collect_linear`], one pass over all three so that what they
-/// share stays shared).
+/// share stays shared), unless that does not make them smaller.
 fn collect_all(
     nq: usize,
     mass: &[Expr],
@@ -776,7 +776,12 @@ fn collect_all(
     acc: &[Expr],
 ) -> (Vec<Expr>, Vec<Expr>, Vec<Expr>) {
     let all: Vec<Expr> = mass.iter().chain(bias).chain(acc).copied().collect();
-    let mut out = collect_linear(&all);
+    let collected = collect_linear(&all);
+    let mut out = if size(&collected).dag_operations < size(&all).dag_operations {
+        collected
+    } else {
+        all
+    };
     let acc = out.split_off(nq * nq + nq);
     let bias = out.split_off(nq * nq);
     (out, bias, acc)
