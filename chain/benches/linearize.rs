@@ -13,10 +13,11 @@
 //! Jet<16> 40 µs, DualSVec64<16> 126 µs; UR5: f64 0.59 µs, Jet<16> 31 µs, DualSVec64<16> 96 µs.
 
 use chain::{
-    ChainModel, ChainWorkspace, Input, Jet, Linearization, OperatingPoint, from_file,
-    inverse_dynamics,
+    ChainModel, ChainWorkspace, Input, Jet, Linearization, OperatingPoint,
+    RneaDerivativesWorkspace, from_file, inverse_dynamics, inverse_dynamics_derivatives,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::DMatrix;
 use nalgebra::SVector;
 use num_dual::{Derivative, DualSVec64};
 use std::hint::black_box;
@@ -58,6 +59,41 @@ fn bench(c: &mut Criterion) {
         let op = state(&model);
         g.bench_function(format!("{name}/AB"), |b| {
             b.iter(|| black_box(lin.linearize(black_box(&op)).expect("linearizes").a[(0, 0)]))
+        });
+        if name == "ur5" {
+            // The same [A B] by the dual pass that flexible models take, side by side.
+            lin.analytical_rigid_derivatives(false);
+            g.bench_function(format!("{name}/AB_dual"), |b| {
+                b.iter(|| black_box(lin.linearize(black_box(&op)).expect("linearizes").a[(0, 0)]))
+            });
+            lin.analytical_rigid_derivatives(true);
+        }
+    }
+    g.finish();
+    // The analytical ∂τ/∂q, ∂τ/∂q̇ alone (all-rigid models: the UR5).
+    let mut g = c.benchmark_group("rnea_derivatives");
+    g.warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2));
+    {
+        let (_, m) = setup("ur5.urdf");
+        let op = state(&m);
+        let n = m.nq();
+        let mut ws = RneaDerivativesWorkspace::new(&m).expect("the UR5 is rigid");
+        let (mut dq, mut dqd) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+        g.bench_function("ur5/f64", |b| {
+            b.iter(|| {
+                inverse_dynamics_derivatives(
+                    &m,
+                    &mut ws,
+                    black_box(&op.q),
+                    &op.qd,
+                    &op.qd,
+                    &mut dq,
+                    &mut dqd,
+                )
+                .expect("sizes match");
+                black_box(dq[(0, 0)] + dqd[(0, 0)])
+            })
         });
     }
     g.finish();

@@ -40,6 +40,9 @@ pub use algorithm::forward_dynamics::forward_dynamics;
 pub use algorithm::inverse_dynamics::inverse_dynamics;
 pub use algorithm::kinematics::forward_kinematics;
 pub use algorithm::mass_matrix::{bias_forces, mass_matrix};
+pub use algorithm::rnea_derivatives::{
+    RneaDerivativesError, RneaDerivativesWorkspace, inverse_dynamics_derivatives,
+};
 pub use description::{
     Actuator, BeamDescription, Face, Inertial, JointDescription, JointKind, LinkDescription,
     Origin, RobotDescription, SectionSpec, Sensor,

@@ -10,3 +10,4 @@ pub mod inverse_dynamics;
 pub(crate) mod kernels;
 pub mod kinematics;
 pub mod mass_matrix;
+pub mod rnea_derivatives;

@@ -59,6 +59,7 @@ use std::fmt;
 use thiserror::Error;
 
 mod jet;
+mod rigid;
 pub use jet::Jet;
 
 /// Why a linearization could not be set up or computed. Each variant names the joint, link, sensor,
@@ -863,6 +864,9 @@ pub struct Linearization<'m> {
     coulomb_velocity: Option<f64>,
     scratch: Option<Scratch>,
     duals: Duals,
+    /// The analytical state Jacobians of all-rigid models ([`rigid`]): on unless switched off.
+    analytical: bool,
+    rigid: Option<rigid::RigidScratch>,
 }
 
 impl fmt::Debug for Linearization<'_> {
@@ -896,7 +900,17 @@ impl<'m> Linearization<'m> {
             coulomb_velocity: None,
             scratch: None,
             duals: Duals::default(),
+            analytical: true,
+            rigid: None,
         })
+    }
+
+    /// Whether the state Jacobians of an all-rigid model come from the analytical inverse-dynamics
+    /// derivatives ([`crate::inverse_dynamics_derivatives`], the default) or from the dual-number pass
+    /// used for flexible models (the two agree to round-off; `chain/tests/rnea_derivatives.rs`).
+    pub fn analytical_rigid_derivatives(&mut self, enabled: bool) -> &mut Self {
+        self.analytical = enabled;
+        self
     }
 
     /// The moving joints, in coordinate order.
@@ -1478,9 +1492,23 @@ impl<'m> Linearization<'m> {
         let mut jr = DMatrix::<f64>::zeros(nq, width); // rows: every coordinate of R (free used)
         let mut jy = DMatrix::<f64>::zeros(ny, width);
         let mut y0 = vec![0.0; ny];
+        // All-rigid models: the analytical derivatives instead of the dual passes.
+        let analytical = self.analytical
+            && rigid::state_jacobians(
+                &mut self.rigid,
+                &self.joints,
+                plan,
+                &op.q,
+                &op.qd,
+                model,
+                &qdd0,
+                &mut jr,
+                &mut jy,
+                &mut y0,
+            );
         let mut start = 0;
         // At least one pass: it also evaluates the outputs.
-        loop {
+        while !analytical {
             let left = width - start;
             // The narrowest jet that holds the remaining directions (passes of 32 beyond).
             macro_rules! pass {

@@ -1,0 +1,151 @@
+//! The analytical state Jacobians of an all-rigid model: what one dual pass gives,
+//! ∂R/∂(q_s, q̇_s) of the residual R = ID − τ_drive for every coordinate row and the outputs' y₀ and
+//! ∂y/∂(q_s, q̇_s), from [`inverse_dynamics_derivatives`] (Carpentier & Mansard's O(n·depth) spatial-algebra
+//! derivatives) and closed forms, in `f64` and without allocation after the first call.
+//!
+//! Covered: every drive (torque, voltage with or without a current state, prescribed), every input (their
+//! B columns are closed forms in the caller anyway), and the outputs of rigid models (joint angles and
+//! rates, angle and rate sensors, link positions). Anything else (a flexible link, a tip force) returns
+//! `false` and the caller takes the dual path.
+
+use super::{OutputKind, Plan};
+use crate::algorithm::rnea_derivatives::{RneaDerivativesWorkspace, inverse_dynamics_derivatives};
+use crate::drives::JointData;
+use crate::linearize::JointDrive;
+use crate::model::{ChainModel, Motion};
+use nalgebra::DMatrix;
+
+/// Scratch of the analytical path, built on first use.
+pub(super) struct RigidScratch {
+    ws: RneaDerivativesWorkspace,
+    dtau_dq: DMatrix<f64>,
+    dtau_dqd: DMatrix<f64>,
+}
+
+/// Whether the analytical path covers this model and plan (no flexible link, no tip force, only rigid
+/// outputs).
+fn covered(model: &ChainModel, plan: &Plan) -> bool {
+    model.bodies.iter().all(|b| b.flexible.is_none())
+        && plan.tip_bodies.is_empty()
+        && plan.outputs.iter().all(|o| {
+            matches!(
+                o,
+                OutputKind::Angle { .. } | OutputKind::Rate { .. } | OutputKind::Position { .. }
+            )
+        })
+}
+
+/// Fills `jr` (nq × 2n_s: ∂(ID − τ)/∂(q_s, q̇_s), every coordinate row), `jy` and `y0` as the dual pass
+/// would, at the operating accelerations `qdd0`; returns `false` (touching nothing) when the model or plan
+/// is not covered.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn state_jacobians(
+    scratch: &mut Option<RigidScratch>,
+    joints: &[JointData],
+    plan: &Plan,
+    q: &[f64],
+    qd: &[f64],
+    model: &ChainModel,
+    qdd0: &[f64],
+    jr: &mut DMatrix<f64>,
+    jy: &mut DMatrix<f64>,
+    y0: &mut [f64],
+) -> bool {
+    if !covered(model, plan) {
+        return false;
+    }
+    let nq = model.nq();
+    if scratch.as_ref().is_none_or(|s| s.dtau_dq.nrows() != nq) {
+        let Ok(ws) = RneaDerivativesWorkspace::new(model) else {
+            return false;
+        };
+        *scratch = Some(RigidScratch {
+            ws,
+            dtau_dq: DMatrix::zeros(nq, nq),
+            dtau_dqd: DMatrix::zeros(nq, nq),
+        });
+    }
+    let Some(sc) = scratch.as_mut() else {
+        return false;
+    };
+    if inverse_dynamics_derivatives(
+        model,
+        &mut sc.ws,
+        q,
+        qd,
+        qdd0,
+        &mut sc.dtau_dq,
+        &mut sc.dtau_dqd,
+    )
+    .is_err()
+    {
+        return false;
+    }
+    let ns = plan.states.len();
+    for (s, &c) in plan.states.iter().enumerate() {
+        for r in 0..nq {
+            jr[(r, s)] = sc.dtau_dq[(r, c)];
+            jr[(r, ns + s)] = sc.dtau_dqd[(r, c)];
+        }
+    }
+    // The drive torque's state dependence: the back-EMF of a voltage-driven motor with an algebraic
+    // current, τ = N k_t (u − k_t N q̇)/R, so ∂R/∂q̇ = +(N k_t)²/R.
+    for (slot, j) in joints.iter().enumerate() {
+        if let (JointDrive::Voltage, Some(m), None, Some(s)) = (
+            plan.drives[slot],
+            j.motor,
+            plan.current_of[slot],
+            plan.state_of[j.coordinate],
+        ) {
+            let nk = m.gear_ratio * m.torque_constant;
+            jr[(j.coordinate, ns + s)] += nk * nk / m.resistance;
+        }
+    }
+    // Outputs: joint angles and rates, and link origins p with ∂p/∂q_c = S_lin + S_ang × p over the
+    // moving ancestors c (S the joint's subspace at the root origin), from the poses of the derivatives' pass.
+    let bodies = &sc.ws.poses().bodies;
+    for (o, kind) in plan.outputs.iter().enumerate() {
+        for k in 0..2 * ns {
+            jy[(o, k)] = 0.0;
+        }
+        match kind {
+            OutputKind::Angle { coordinate, gain } => {
+                y0[o] = q[*coordinate] * gain;
+                if let Some(s) = plan.state_of[*coordinate] {
+                    jy[(o, s)] = *gain;
+                }
+            }
+            OutputKind::Rate { coordinate, gain } => {
+                y0[o] = qd[*coordinate] * gain;
+                if let Some(s) = plan.state_of[*coordinate] {
+                    jy[(o, ns + s)] = *gain;
+                }
+            }
+            OutputKind::Position { body, axis } => {
+                let p = bodies[*body].position_world;
+                y0[o] = p[*axis];
+                let mut b = *body;
+                loop {
+                    let bd = &model.bodies[b];
+                    if let (Some(c), Some(_)) = (bd.coordinate, bd.parent) {
+                        let st = &bodies[b];
+                        let n = st.rotation_world * bd.axis;
+                        let dp = match bd.motion {
+                            Motion::Revolute => n.cross(&(p - st.position_world)),
+                            _ => n,
+                        };
+                        if let Some(s) = plan.state_of[c] {
+                            jy[(o, s)] = dp[*axis];
+                        }
+                    }
+                    match bd.parent {
+                        Some(par) => b = par,
+                        None => break,
+                    }
+                }
+            }
+            _ => return false,
+        }
+    }
+    true
+}
