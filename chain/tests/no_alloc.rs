@@ -4,14 +4,17 @@
 //! A counting `#[global_allocator]` (`counting_alloc`) wraps `System` and counts allocations made on this
 //! thread while counting is on. One `#[test]` in this binary. Every robot in `robots/`, f64 and
 //! `DualSVec64<3>`, after one warm-up call; the composite-inertia mass matrix and the forward dynamics that
-//! reuses the Newton-Euler pass's kinematics are included. (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.)
+//! reuses the Newton-Euler pass's kinematics are included, and the analytical inverse-dynamics derivatives of
+//! the all-rigid robots (the UR5). (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.)
 
 use chain::algorithm::kinematics::position_kinematics;
 use chain::{
-    ChainModel, ChainWorkspace, bias_forces, forward_dynamics, forward_kinematics, from_file,
-    inverse_dynamics, kinetic_energy, mass_matrix, potential_energy,
+    ChainModel, ChainWorkspace, RneaDerivativesWorkspace, bias_forces, forward_dynamics,
+    forward_kinematics, from_file, inverse_dynamics, inverse_dynamics_derivatives, kinetic_energy,
+    mass_matrix, potential_energy,
 };
 use flexlink::Scalar;
+use nalgebra::DMatrix;
 use num_dual::DualSVec64;
 
 #[path = "../../flexlink/tests/counting_alloc/mod.rs"]
@@ -45,6 +48,7 @@ fn check<S: Scalar>(file: &str, model: &ChainModel) {
 fn chain_dynamics_performs_no_heap_allocation() {
     // The counter works: a Vec allocates once.
     assert_eq!(count(|| vec![1u8; 16]), 1);
+    let mut rigid = 0;
     for file in [
         "paper_rig_roll15.urdf",
         "rotating_beam.urdf",
@@ -55,5 +59,25 @@ fn chain_dynamics_performs_no_heap_allocation() {
         let model = ChainModel::new(&from_file(&path).unwrap(), [0.0, 0.0, -9.81]).unwrap();
         check::<f64>(file, &model);
         check::<DualSVec64<3>>(file, &model);
+        if let Ok(ws) = RneaDerivativesWorkspace::new(&model) {
+            check_derivatives(file, &model, ws);
+            rigid += 1;
+        }
     }
+    assert_eq!(rigid, 1, "the UR5 is the all-rigid robot");
+}
+
+/// The analytical derivatives of all-rigid models (`chain::inverse_dynamics_derivatives`, f64).
+fn check_derivatives(file: &str, model: &ChainModel, mut ws: RneaDerivativesWorkspace) {
+    let n = model.nq();
+    let q: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64 + 1.0)).collect();
+    let qd: Vec<f64> = (0..n).map(|i| 0.1 - 0.05 * i as f64).collect();
+    let (mut dq, mut dqd) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+    let mut run = || inverse_dynamics_derivatives(model, &mut ws, &q, &qd, &qd, &mut dq, &mut dqd);
+    run().unwrap(); // warm-up
+    let allocations = count(|| run().unwrap());
+    assert_eq!(
+        allocations, 0,
+        "{file}: {allocations} heap allocations in the inverse-dynamics derivatives"
+    );
 }

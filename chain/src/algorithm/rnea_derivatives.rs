@@ -43,6 +43,13 @@
 //! and k = j for j ≻ i, plus b on the diagonal. (The same sums with ∂a/∂q̈_j = S_j give M_ij = S_iᵀI^C_k S_j,
 //! the composite-rigid-body algorithm.)
 //!
+//! **The structure of B.** Written in blocks (I = [[m𝟙, −[h]×], [[h]×, Ī]], v = [v; ω]), with the body's
+//! momentum I v = [p; n] (p = m v + ω×h, n = h×v + Īω),
+//!
+//! B = [[0, 2[p]×], [0, K]],  K = h vᵀ + v hᵀ − 2(h·v)𝟙 + Ī[ω]× − [ω]×Ī + [n]×:
+//!
+//! B ignores the linear part of its argument (a body's momentum is unchanged by a uniform translation),
+//! so a composite B^C is a 3-vector P^C = Σp and a 3×3 K^C = ΣK, and a composite inertia is (m, h, Ī).
 //! Per coordinate the code forms u_i = B^C_iᵀ S_i and w_i = I^C_i S_i, and per joint the wrenches
 //! S_j ×* F_j + B^C_j ψ_j + I^C_j ζ_j and −B^C_j S_j − 2 I^C_j ψ_j, so each entry is one or two 6-vector
 //! dot products. Verified against the dual-number derivatives of [`crate::inverse_dynamics`] and central
@@ -51,7 +58,7 @@
 use crate::algorithm::kinematics::position_kinematics;
 use crate::model::{ChainModel, Motion};
 use crate::workspace::ChainWorkspace;
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use thiserror::Error;
 
 /// Why the analytical derivatives cannot be evaluated.
@@ -79,6 +86,105 @@ pub enum RneaDerivativesError {
     },
 }
 
+/// A spatial vector in root coordinates at the root origin: a twist [v_O; ω] or a wrench [f; n].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Spatial {
+    lin: Vector3<f64>,
+    ang: Vector3<f64>,
+}
+
+impl Spatial {
+    const ZERO: Self = Self {
+        lin: Vector3::new(0.0, 0.0, 0.0),
+        ang: Vector3::new(0.0, 0.0, 0.0),
+    };
+
+    #[inline]
+    fn dot(&self, o: &Self) -> f64 {
+        self.lin.dot(&o.lin) + self.ang.dot(&o.ang)
+    }
+
+    /// self × x, self a twist and x a twist: [ω×x_v + v×x_ω; ω×x_ω].
+    #[inline]
+    fn cross_motion(&self, x: &Self) -> Self {
+        Self {
+            lin: self.ang.cross(&x.lin) + self.lin.cross(&x.ang),
+            ang: self.ang.cross(&x.ang),
+        }
+    }
+
+    /// self ×* f, self a twist and f a wrench: [ω×f; ω×n + v×f].
+    #[inline]
+    fn cross_force(&self, f: &Self) -> Self {
+        Self {
+            lin: self.ang.cross(&f.lin),
+            ang: self.ang.cross(&f.ang) + self.lin.cross(&f.lin),
+        }
+    }
+
+    #[inline]
+    fn axpy(&self, k: f64, x: &Self) -> Self {
+        Self {
+            lin: self.lin + x.lin * k,
+            ang: self.ang + x.ang * k,
+        }
+    }
+
+    #[inline]
+    fn sub(&self, x: &Self) -> Self {
+        Self {
+            lin: self.lin - x.lin,
+            ang: self.ang - x.ang,
+        }
+    }
+}
+
+/// A spatial inertia at the root origin: mass, first moment h and inertia Ī about the root origin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Inertia {
+    mass: f64,
+    h: Vector3<f64>,
+    inertia: Matrix3<f64>,
+}
+
+impl Inertia {
+    /// I x = [m x_v + x_ω×h; h×x_v + Ī x_ω].
+    #[inline]
+    fn apply(&self, x: &Spatial) -> Spatial {
+        Spatial {
+            lin: x.lin * self.mass + x.ang.cross(&self.h),
+            ang: self.h.cross(&x.lin) + self.inertia * x.ang,
+        }
+    }
+}
+
+/// The velocity-sensitivity map B = [[0, 2[p]×], [0, K]] (module docs) of a body or a subtree.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Sensitivity {
+    p: Vector3<f64>,
+    k: Matrix3<f64>,
+}
+
+impl Sensitivity {
+    /// B x.
+    #[inline]
+    fn apply(&self, x: &Spatial) -> Spatial {
+        Spatial {
+            lin: self.p.cross(&x.ang) * 2.0,
+            ang: self.k * x.ang,
+        }
+    }
+
+    /// Bᵀ x = [0; 2 x_v×p + Kᵀ x_ω].
+    #[inline]
+    fn apply_transpose(&self, x: &Spatial) -> Spatial {
+        Spatial {
+            lin: Vector3::zeros(),
+            ang: x.lin.cross(&self.p) * 2.0 + self.k.tr_mul(&x.ang),
+        }
+    }
+}
+
 /// Scratch of [`inverse_dynamics_derivatives`], sized from an all-rigid model once; no allocation
 /// afterwards.
 #[derive(Debug, Clone)]
@@ -86,25 +192,28 @@ pub struct RneaDerivativesWorkspace {
     /// Poses (by [`position_kinematics`]).
     kinematics: ChainWorkspace<f64>,
     /// Per body: its joint's subspace S (zero for a fixed joint or the root).
-    subspace: Vec<Vector6<f64>>,
+    subspace: Vec<Spatial>,
     /// Per body: twist v.
-    velocity: Vec<Vector6<f64>>,
+    velocity: Vec<Spatial>,
     /// Per body: spatial acceleration a (gravity included as a₀ = [−g; 0]).
-    acceleration: Vec<Vector6<f64>>,
-    /// Per body: composite inertia I^C (own inertia before the backward pass).
-    composite_inertia: Vec<Matrix6<f64>>,
+    acceleration: Vec<Spatial>,
+    /// Per body: composite inertia I^C (the body's own before the backward pass).
+    composite_inertia: Vec<Inertia>,
     /// Per body: composite velocity sensitivity B^C.
-    composite_coriolis: Vec<Matrix6<f64>>,
+    composite_sensitivity: Vec<Sensitivity>,
     /// Per body: composite wrench F.
-    composite_force: Vec<Vector6<f64>>,
+    composite_force: Vec<Spatial>,
+    /// Per body: whether it has inertia and a moving joint between it and the root (the others add nothing
+    /// to any τ or derivative).
+    dynamic: Vec<bool>,
     /// Per coordinate: its body.
     body_of: Vec<usize>,
     /// Per coordinate: the coordinates of the moving ancestors, nearest first, excluding itself.
     ancestors: Vec<Vec<usize>>,
     /// Per coordinate: ψ_j = S_j × v_λ(j).
-    psi: Vec<Vector6<f64>>,
+    psi: Vec<Spatial>,
     /// Per coordinate: ζ_j = ψ_j × v_λ(j) − S_j × a_λ(j).
-    zeta: Vec<Vector6<f64>>,
+    zeta: Vec<Spatial>,
     /// The generalised forces τ of the last call, length nq (N·m, N).
     pub tau: DVector<f64>,
 }
@@ -142,19 +251,34 @@ impl RneaDerivativesWorkspace {
                 list
             })
             .collect();
-        let z6 = vec![Vector6::zeros(); nb];
+        let mut dynamic = vec![false; nb];
+        let mut moves = vec![false; nb];
+        for (bi, b) in model.bodies.iter().enumerate() {
+            moves[bi] = b.parent.is_some_and(|p| moves[p] || b.coordinate.is_some());
+            dynamic[bi] = moves[bi] && (b.mass != 0.0 || b.inertia != Matrix3::zeros());
+        }
+        let zero_inertia = Inertia {
+            mass: 0.0,
+            h: Vector3::zeros(),
+            inertia: Matrix3::zeros(),
+        };
+        let zero_sensitivity = Sensitivity {
+            p: Vector3::zeros(),
+            k: Matrix3::zeros(),
+        };
         Ok(Self {
             kinematics: ChainWorkspace::new(model),
-            subspace: z6.clone(),
-            velocity: z6.clone(),
-            acceleration: z6.clone(),
-            composite_inertia: vec![Matrix6::zeros(); nb],
-            composite_coriolis: vec![Matrix6::zeros(); nb],
-            composite_force: z6,
+            subspace: vec![Spatial::ZERO; nb],
+            velocity: vec![Spatial::ZERO; nb],
+            acceleration: vec![Spatial::ZERO; nb],
+            composite_inertia: vec![zero_inertia; nb],
+            composite_sensitivity: vec![zero_sensitivity; nb],
+            composite_force: vec![Spatial::ZERO; nb],
+            dynamic,
             body_of,
             ancestors,
-            psi: vec![Vector6::zeros(); nq],
-            zeta: vec![Vector6::zeros(); nq],
+            psi: vec![Spatial::ZERO; nq],
+            zeta: vec![Spatial::ZERO; nq],
             tau: DVector::zeros(nq),
         })
     }
@@ -165,72 +289,45 @@ impl RneaDerivativesWorkspace {
     }
 }
 
-/// m × m' for twists [v; ω].
+/// A body's spatial inertia at the root origin, from its mass `m`, first moment `h` and inertia `io` about
+/// its origin in its frame, and its pose (`rot` body → root, origin `p`).
 #[inline]
-fn cross_motion(m: &Vector6<f64>, x: &Vector6<f64>) -> Vector6<f64> {
-    let (v, w) = (m.fixed_rows::<3>(0), m.fixed_rows::<3>(3));
-    let (xv, xw) = (x.fixed_rows::<3>(0), x.fixed_rows::<3>(3));
-    let lin = w.cross(&xv) + v.cross(&xw);
-    let ang = w.cross(&xw);
-    Vector6::new(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2])
-}
-
-/// m ×* f for a twist [v; ω] and a wrench [f; n].
-#[inline]
-fn cross_force(m: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
-    let (v, w) = (m.fixed_rows::<3>(0), m.fixed_rows::<3>(3));
-    let (ff, fn_) = (f.fixed_rows::<3>(0), f.fixed_rows::<3>(3));
-    let lin = w.cross(&ff);
-    let ang = w.cross(&fn_) + v.cross(&ff);
-    Vector6::new(lin[0], lin[1], lin[2], ang[0], ang[1], ang[2])
-}
-
-/// The matrix of x ↦ m × x.
-#[inline]
-fn cross_motion_matrix(m: &Vector6<f64>) -> Matrix6<f64> {
-    let v = Vector3::new(m[0], m[1], m[2]).cross_matrix();
-    let w = Vector3::new(m[3], m[4], m[5]).cross_matrix();
-    let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&v);
-    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
-    out
-}
-
-/// The matrix of x ↦ −x ×* f for a wrench f = [f; n]: [[0, [f]×], [[f]×, [n]×]].
-#[inline]
-fn cross_force_bar_matrix(f: &Vector6<f64>) -> Matrix6<f64> {
-    let ff = Vector3::new(f[0], f[1], f[2]).cross_matrix();
-    let nn = Vector3::new(f[3], f[4], f[5]).cross_matrix();
-    let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&ff);
-    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&ff);
-    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&nn);
-    out
-}
-
-/// A body's spatial inertia in root coordinates at the root origin, from its mass `m`, first moment `h` and
-/// inertia `io` about its origin in its frame, and its pose (`rot` body → root, origin `p`).
 fn world_inertia(
     m: f64,
     h: &Vector3<f64>,
     io: &Matrix3<f64>,
     rot: &Matrix3<f64>,
     p: &Vector3<f64>,
-) -> Matrix6<f64> {
+) -> Inertia {
     let rh = rot * h;
-    let hw = rh + p * m;
-    // Ī = R I Rᵀ − [p]×[Rh]× − [Rh]×[p]× − m[p]×[p]× (parallel axes from the body origin to the root's).
-    let (px, rhx) = (p.cross_matrix(), rh.cross_matrix());
-    let ib = rot * io * rot.transpose() - px * rhx - rhx * px - px * px * m;
-    let hx = hw.cross_matrix();
-    let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(Matrix3::identity() * m));
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-hx));
-    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&hx);
-    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&ib);
-    out
+    // Ī = R I Rᵀ + 2(p·Rh)𝟙 − Rh pᵀ − p (Rh)ᵀ + m(|p|²𝟙 − p pᵀ) (parallel axes from the body origin to the
+    // root's: −[p]×[Rh]× − [Rh]×[p]× − m[p]×[p]×).
+    let mp = p * m;
+    let mut inertia =
+        rot * io * rot.transpose() - rh * p.transpose() - p * rh.transpose() - mp * p.transpose();
+    let d = 2.0 * p.dot(&rh) + mp.dot(p);
+    for k in 0..3 {
+        inertia[(k, k)] += d;
+    }
+    Inertia {
+        mass: m,
+        h: rh + mp,
+        inertia,
+    }
+}
+
+/// A body's B from its inertia `i`, twist `v` and momentum `iv` = I v (module docs).
+#[inline]
+fn sensitivity(i: &Inertia, v: &Spatial, iv: &Spatial) -> Sensitivity {
+    let (h, vl, w) = (&i.h, &v.lin, &v.ang);
+    // Ī[ω]× − [ω]×Ī = G + Gᵀ with G = Ī[ω]× (Ī symmetric).
+    let g = i.inertia * w.cross_matrix();
+    let mut k = h * vl.transpose() + vl * h.transpose() + g + g.transpose() + iv.ang.cross_matrix();
+    let d = 2.0 * h.dot(vl);
+    for c in 0..3 {
+        k[(c, c)] -= d;
+    }
+    Sensitivity { p: iv.lin, k }
 }
 
 /// The derivatives ∂τ/∂q (into `dtau_dq`) and ∂τ/∂q̇ (into `dtau_dqd`), nq × nq, row i = τ_i, of the
@@ -268,10 +365,10 @@ pub fn inverse_dynamics_derivatives(
     dim("q", nq, q.len())?;
     dim("qd", nq, qd.len())?;
     dim("qdd", nq, qdd.len())?;
-    dim("dtau_dq", nq * nq, dtau_dq.nrows() * dtau_dq.ncols())?;
-    dim("dtau_dqd", nq * nq, dtau_dqd.nrows() * dtau_dqd.ncols())?;
     dim("dtau_dq", nq, dtau_dq.nrows())?;
+    dim("dtau_dq", nq, dtau_dq.ncols())?;
     dim("dtau_dqd", nq, dtau_dqd.nrows())?;
+    dim("dtau_dqd", nq, dtau_dqd.ncols())?;
     position_kinematics(model, &mut ws.kinematics, q);
     let g = model.gravity;
     // Forward pass: subspaces, twists, accelerations, own inertias, B_l and wrenches f_l.
@@ -281,41 +378,63 @@ pub fn inverse_dynamics_derivatives(
         let (v_par, a_par) = match body.parent {
             Some(p) => (ws.velocity[p], ws.acceleration[p]),
             None => (
-                Vector6::zeros(),
-                Vector6::new(-g[0], -g[1], -g[2], 0.0, 0.0, 0.0),
+                Spatial::ZERO,
+                Spatial {
+                    lin: -g,
+                    ang: Vector3::zeros(),
+                },
             ),
         };
         let (v, a) = match (body.coordinate, body.motion, body.parent) {
             (Some(c), Motion::Revolute | Motion::Prismatic, Some(_)) => {
                 let n = rot * body.axis;
                 let s = match body.motion {
-                    Motion::Revolute => {
-                        let l = pos.cross(&n);
-                        Vector6::new(l[0], l[1], l[2], n[0], n[1], n[2])
-                    }
-                    _ => Vector6::new(n[0], n[1], n[2], 0.0, 0.0, 0.0),
+                    Motion::Revolute => Spatial {
+                        lin: pos.cross(&n),
+                        ang: n,
+                    },
+                    _ => Spatial {
+                        lin: n,
+                        ang: Vector3::zeros(),
+                    },
                 };
                 ws.subspace[bi] = s;
-                let psi = cross_motion(&s, &v_par);
-                ws.zeta[c] = cross_motion(&psi, &v_par) - cross_motion(&s, &a_par);
+                let psi = s.cross_motion(&v_par);
+                ws.zeta[c] = psi.cross_motion(&v_par).sub(&s.cross_motion(&a_par));
                 ws.psi[c] = psi;
-                let v = v_par + s * qd[c];
-                let a = a_par + s * qdd[c] + cross_motion(&v, &s) * qd[c];
+                let v = v_par.axpy(qd[c], &s);
+                let a = a_par.axpy(qdd[c], &s).axpy(qd[c], &v.cross_motion(&s));
                 (v, a)
             }
             _ => {
-                ws.subspace[bi] = Vector6::zeros();
+                ws.subspace[bi] = Spatial::ZERO;
                 (v_par, a_par)
             }
         };
         ws.velocity[bi] = v;
         ws.acceleration[bi] = a;
+        if !ws.dynamic[bi] {
+            ws.composite_force[bi] = Spatial::ZERO;
+            ws.composite_sensitivity[bi] = Sensitivity {
+                p: Vector3::zeros(),
+                k: Matrix3::zeros(),
+            };
+            ws.composite_inertia[bi] = Inertia {
+                mass: 0.0,
+                h: Vector3::zeros(),
+                inertia: Matrix3::zeros(),
+            };
+            continue;
+        }
         let inertia = world_inertia(body.mass, &body.first_moment, &body.inertia, rot, pos);
-        let iv = inertia * v;
-        ws.composite_force[bi] = inertia * a + cross_force(&v, &iv);
-        // B = I (v×) − (v×*) I + (Iv)×̄ = A + Aᵀ + (Iv)×̄ with A = I (v×), since v×* = −(v×)ᵀ and I = Iᵀ.
-        let a_mat = inertia * cross_motion_matrix(&v);
-        ws.composite_coriolis[bi] = a_mat + a_mat.transpose() + cross_force_bar_matrix(&iv);
+        let iv = inertia.apply(&v);
+        let ia = inertia.apply(&a);
+        let vf = v.cross_force(&iv);
+        ws.composite_force[bi] = Spatial {
+            lin: ia.lin + vf.lin,
+            ang: ia.ang + vf.ang,
+        };
+        ws.composite_sensitivity[bi] = sensitivity(&inertia, &v, &iv);
         ws.composite_inertia[bi] = inertia;
     }
     // Backward pass: composites (in root coordinates they add).
@@ -323,12 +442,21 @@ pub fn inverse_dynamics_derivatives(
         let Some(p) = model.bodies[bi].parent else {
             continue;
         };
-        let (head, tail) = ws.composite_inertia.split_at_mut(bi);
-        head[p] += tail[0];
-        let (head, tail) = ws.composite_coriolis.split_at_mut(bi);
-        head[p] += tail[0];
-        let (head, tail) = ws.composite_force.split_at_mut(bi);
-        head[p] += tail[0];
+        let (ic, bc, fc) = (
+            ws.composite_inertia[bi],
+            ws.composite_sensitivity[bi],
+            ws.composite_force[bi],
+        );
+        let ip = &mut ws.composite_inertia[p];
+        ip.mass += ic.mass;
+        ip.h += ic.h;
+        ip.inertia += ic.inertia;
+        let bp = &mut ws.composite_sensitivity[p];
+        bp.p += bc.p;
+        bp.k += bc.k;
+        let fp = &mut ws.composite_force[p];
+        fp.lin += fc.lin;
+        fp.ang += fc.ang;
     }
     // Entries: one or two 6-vector products per related pair.
     dtau_dq.fill(0.0);
@@ -339,25 +467,29 @@ pub fn inverse_dynamics_derivatives(
         let s_i = ws.subspace[bi];
         let (ic, bc, fc) = (
             &ws.composite_inertia[bi],
-            &ws.composite_coriolis[bi],
+            &ws.composite_sensitivity[bi],
             &ws.composite_force[bi],
         );
         ws.tau[i] = s_i.dot(fc) + body.rotor_inertia * qdd[i] + body.viscous_friction * qd[i];
-        let u_i = bc.tr_mul(&s_i); // B^C_iᵀ S_i
-        let w_i = ic * s_i; // I^C_i S_i
-        // Wrenches of the j ≻ i case, with j = i, against each ancestor row.
-        let gq = cross_force(&s_i, fc) + bc * ws.psi[i] + ic * ws.zeta[i];
-        let gv = -(bc * s_i) - ic * ws.psi[i] * 2.0;
-        dtau_dq[(i, i)] = u_i.dot(&ws.psi[i]) + w_i.dot(&ws.zeta[i]);
-        dtau_dqd[(i, i)] = -u_i.dot(&s_i) - w_i.dot(&ws.psi[i]) * 2.0 + body.viscous_friction;
+        let u_i = bc.apply_transpose(&s_i); // B^C_iᵀ S_i
+        let w_i = ic.apply(&s_i); // I^C_i S_i
+        let (psi_i, zeta_i) = (ws.psi[i], ws.zeta[i]);
+        // The wrenches of the j ≻ i case (with j = i) against each ancestor row.
+        let gq = s_i
+            .cross_force(fc)
+            .axpy(1.0, &bc.apply(&psi_i))
+            .axpy(1.0, &ic.apply(&zeta_i));
+        let gv = bc.apply(&s_i).axpy(2.0, &ic.apply(&psi_i));
+        dtau_dq[(i, i)] = u_i.dot(&psi_i) + w_i.dot(&zeta_i);
+        dtau_dqd[(i, i)] = -u_i.dot(&s_i) - 2.0 * w_i.dot(&psi_i) + body.viscous_friction;
         for &j in &ws.ancestors[i] {
             let s_j = &ws.subspace[ws.body_of[j]];
             // Row i, ancestor column j (j ⪯ i).
             dtau_dq[(i, j)] = u_i.dot(&ws.psi[j]) + w_i.dot(&ws.zeta[j]);
-            dtau_dqd[(i, j)] = -u_i.dot(s_j) - w_i.dot(&ws.psi[j]) * 2.0;
+            dtau_dqd[(i, j)] = -u_i.dot(s_j) - 2.0 * w_i.dot(&ws.psi[j]);
             // Row j, descendant column i (i ≻ j).
             dtau_dq[(j, i)] = s_j.dot(&gq);
-            dtau_dqd[(j, i)] = s_j.dot(&gv);
+            dtau_dqd[(j, i)] = -s_j.dot(&gv);
         }
     }
     Ok(())

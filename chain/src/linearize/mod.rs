@@ -1507,8 +1507,11 @@ impl<'m> Linearization<'m> {
                 &mut y0,
             );
         let mut start = 0;
-        // At least one pass: it also evaluates the outputs.
-        while !analytical {
+        // At least one pass (it also evaluates the outputs), unless the analytical path did it all.
+        loop {
+            if analytical {
+                break;
+            }
             let left = width - start;
             // The narrowest jet that holds the remaining directions (passes of 32 beyond).
             macro_rules! pass {
