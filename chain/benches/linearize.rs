@@ -4,6 +4,10 @@
 //! Goals: elbow-roll arm ≤ 100 µs; UR5 ≥ 20× faster than Drake's Linearize (0.5-0.8 ms) and within 3× of
 //! Pinocchio's analytical ABA derivatives (≈ 5.5 µs).
 //!
+//! For the UR5 (all rigid) `ur5/AB` takes the analytical inverse-dynamics derivatives
+//! (`chain::inverse_dynamics_derivatives`, the default), `ur5/AB_dual` the dual pass that flexible models take;
+//! the group `rnea_derivatives` times the analytical ∂τ/∂q, ∂τ/∂q̇ alone.
+//!
 //! The group `inverse_dynamics` times one inverse-dynamics evaluation in f64, on [`Jet<16>`] and on
 //! num-dual's `DualSVec64<16>` (16 derivative directions), side by side: the reason for the hand-written
 //! jet type (see `chain/src/linearize/jet.rs`).

@@ -149,3 +149,55 @@ pub(super) fn state_jacobians(
     }
     true
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linearize::{Input, Linearization, OperatingPoint, Output};
+
+    /// The path is taken for the rigid UR5 with end-effector outputs and refused for a flexible arm (so the
+    /// integration test comparing it with the dual path compares two different computations).
+    #[test]
+    fn covers_the_rigid_arm_and_refuses_a_flexible_one() {
+        for (file, rigid) in [("ur5.urdf", true), ("elbow_roll_arm.urdf", false)] {
+            let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+            let robot = crate::from_file(&path).unwrap();
+            let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
+            let mut lin = Linearization::new(&robot, &model).unwrap();
+            let first = lin.joint_names()[0].to_string();
+            let last = model.bodies.last().unwrap().name.clone();
+            lin.inputs(&[Input::JointTorque(first.clone())]).unwrap();
+            lin.outputs(&[
+                Output::JointAngle(first),
+                Output::EndEffector {
+                    link: last,
+                    axis: 2,
+                },
+            ])
+            .unwrap();
+            let op = OperatingPoint::rest(&model);
+            let plan = lin.plan(&op).unwrap();
+            let (nq, ns) = (model.nq(), plan.states.len());
+            let mut jr = DMatrix::from_element(nq, 2 * ns, f64::NAN);
+            let mut jy = DMatrix::from_element(2, 2 * ns, f64::NAN);
+            let mut y0 = [f64::NAN; 2];
+            let mut scratch = None;
+            let done = state_jacobians(
+                &mut scratch,
+                &lin.joints,
+                &plan,
+                &op.q,
+                &op.qd,
+                &model,
+                &vec![0.0; nq],
+                &mut jr,
+                &mut jy,
+                &mut y0,
+            );
+            assert_eq!(done, rigid, "{file}");
+            // Every entry written when taken, none when refused.
+            assert_eq!(jr.iter().all(|x| x.is_finite()), rigid, "{file}");
+            assert_eq!(jy.iter().all(|x| x.is_finite()), rigid, "{file}");
+        }
+    }
+}
