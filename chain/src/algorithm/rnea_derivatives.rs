@@ -11,7 +11,7 @@
 //! [`crate::algorithm::mass_matrix`]: a twist m = [v_O; ω] (v_O the velocity of the body point at the root
 //! origin), a wrench f = [f; n] (n about the root origin). Cross products: m × m' = [ω×v' + v×ω'; ω×ω'],
 //! m ×* f = [ω×f; ω×n + v×f] = −(m×)ᵀ f, so (m×a)·f = −a·(m×*f). A body's spatial inertia
-//! I = [[m𝟙, −[h]×], [[h]×, Ī]] (h its first moment, Ī its inertia, both about the root origin).
+//! I = [[m𝟙, −\[h\]×], [\[h\]×, Ī]] (h its first moment, Ī its inertia, both about the root origin).
 //!
 //! # The recursion
 //!
@@ -43,13 +43,13 @@
 //! and k = j for j ≻ i, plus b on the diagonal. (The same sums with ∂a/∂q̈_j = S_j give M_ij = S_iᵀI^C_k S_j,
 //! the composite-rigid-body algorithm.)
 //!
-//! **The structure of B.** Written in blocks (I = [[m𝟙, −[h]×], [[h]×, Ī]], v = [v; ω]), with the body's
+//! **The structure of B.** Written in blocks (I = [[m𝟙, −\[h\]×], [\[h\]×, Ī]], v = [v; ω]), with the body's
 //! momentum I v = [p; n] (p = m v + ω×h, n = h×v + Īω),
 //!
-//! B = [[0, 2[p]×], [0, K]],  K = h vᵀ + v hᵀ − 2(h·v)𝟙 + Ī[ω]× − [ω]×Ī + [n]×:
+//! B = [[0, 2\[p\]×], [0, K]],  K = h vᵀ + v hᵀ − 2(h·v)𝟙 + Ī\[ω\]× − \[ω\]×Ī + \[n\]×:
 //!
-//! B ignores the linear part of its argument (a body's momentum is unchanged by a uniform translation),
-//! so a composite B^C is a 3-vector P^C = Σp and a 3×3 K^C = ΣK, and a composite inertia is (m, h, Ī).
+//! B ignores the linear part of its argument (its three terms in x_v cancel by the Jacobi identity), so a
+//! composite B^C is a 3-vector P^C = Σp and a 3×3 K^C = ΣK, and a composite inertia is (m, h, Ī).
 //! Per coordinate the code forms u_i = B^C_iᵀ S_i and w_i = I^C_i S_i, and per joint the wrenches
 //! S_j ×* F_j + B^C_j ψ_j + I^C_j ζ_j and −B^C_j S_j − 2 I^C_j ψ_j, so each entry is one or two 6-vector
 //! dot products. Verified against the dual-number derivatives of [`crate::inverse_dynamics`] and central
