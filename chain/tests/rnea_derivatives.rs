@@ -193,7 +193,12 @@ fn state(m: &ChainModel, u: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(5), ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(5),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
 
     /// Analytical = dual derivatives to 1e-12 of the largest entry (both exact; only round-off differs).
     #[test]
