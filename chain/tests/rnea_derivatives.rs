@@ -513,4 +513,31 @@ fn linearization_analytical_path_equals_the_dual_path() {
     let e = paths_agree(&mut lin, &op);
     println!("rigid tree: analytical vs dual linearization {e:.1e}");
     assert!(e < 1e-12, "rigid tree: {e:e}");
+
+    // The same with motor inductance: the current is a state, the back-EMF enters through its own row.
+    let r = chain::from_str(&RIGID_TREE.replace(
+        r#"resistance="1.2""#,
+        r#"resistance="1.2" inductance="0.004""#,
+    ))
+    .unwrap();
+    let m = model(&r);
+    let mut lin = Linearization::new(&r, &m).unwrap();
+    lin.drive("j1", JointDrive::Voltage).unwrap();
+    lin.inputs(&[Input::Voltage("j1".into()), Input::JointTorque("j5".into())])
+        .unwrap();
+    lin.outputs(&[Output::EndEffector {
+        link: "l6".into(),
+        axis: 1,
+    }])
+    .unwrap();
+    let mut op = op.clone();
+    op.inputs.clear();
+    op.currents = vec![("j1".into(), 0.7)];
+    let e = paths_agree(&mut lin, &op);
+    assert_eq!(
+        lin.linearize(&op).unwrap().state_names.last().unwrap(),
+        "i:j1"
+    );
+    println!("rigid tree with inductance: analytical vs dual linearization {e:.1e}");
+    assert!(e < 1e-12, "rigid tree with inductance: {e:e}");
 }
