@@ -19,7 +19,7 @@
 //! Because every term derives from the same T and the partial velocities are the exact derivatives of the
 //! same kinematic map, the mass matrix is symmetric and energy is conserved exactly (up to round-off).
 
-use crate::algorithm::kernels::{cmul, dot_c, quad};
+use crate::algorithm::kernels::{cmul, cross, dot_c, mul_mv, mul_tv, quad};
 use crate::algorithm::kinematics::forward_kinematics;
 use crate::model::{ChainModel, Motion, Mount};
 use crate::workspace::ChainWorkspace;
@@ -47,14 +47,15 @@ pub(crate) fn rnea<S: Scalar>(
     // Own wrenches and modal rows.
     for (bi, body) in model.bodies.iter().enumerate() {
         let st = &mut ws.bodies[bi];
-        let g = st.rotation_world.transpose() * g_world.map(S::from);
+        let g = mul_tv(&st.rotation_world, &g_world.map(S::from));
         let (w, wd) = (&st.angular_velocity, &st.angular_acceleration);
         let a_g = &st.acceleration - &g;
         // Rigid part.
         let mc = body.first_moment.map(S::from);
-        let mut force = a_g.clone() * S::from(body.mass) + wd.cross(&mc) + w.cross(&w.cross(&mc));
+        let mut force =
+            a_g.clone() * S::from(body.mass) + cross(wd, &mc) + cross(w, &cross(w, &mc));
         let iw = cmul(&body.inertia, w);
-        let mut moment = mc.cross(&a_g) + cmul(&body.inertia, wd) + w.cross(&iw);
+        let mut moment = cross(&mc, &a_g) + cmul(&body.inertia, wd) + cross(w, &iw);
         if let Some(f) = &body.flexible {
             let k = f.constants();
             let (nw, nv) = (f.modes_w(), f.modes_v());
@@ -84,9 +85,9 @@ pub(crate) fn rnea<S: Scalar>(
                 dot_c(e, av),
             );
             force += a_g.clone() * S::from(k.mass)
-                + wd.cross(&rm)
-                + w.cross(&w.cross(&rm))
-                + w.cross(&rmd) * S::from(2.0)
+                + cross(wd, &rm)
+                + cross(w, &cross(w, &rm))
+                + cross(w, &rmd) * S::from(2.0)
                 + rmdd;
             // İ_O, h_rel, ḣ_rel.
             let (mqqd, mppd) = (quad(mt, qw, dw) * 2.0, quad(mt, qv, dv) * 2.0);
@@ -107,9 +108,13 @@ pub(crate) fn rnea<S: Scalar>(
                 -dot_c(c, av),
                 dot_c(c, aw),
             );
-            let iow = &io * w;
-            moment +=
-                rm.cross(&a_g) + &io * wd + w.cross(&iow) + &iod * w + hd_rel + w.cross(&h_rel);
+            let iow = mul_mv(&io, w);
+            moment += cross(&rm, &a_g)
+                + mul_mv(&io, wd)
+                + cross(w, &iow)
+                + mul_mv(&iod, w)
+                + hd_rel
+                + cross(w, &h_rel);
             // Modal rows: M_qq η̈ + h(ω, ω̇, g − a), the body's own base motion.
             let mws = ws.modal[bi]
                 .as_mut()
@@ -162,8 +167,8 @@ pub(crate) fn rnea<S: Scalar>(
             t.add_scaled(&qd[i], body.viscous_friction);
             ws.tau[i] = t;
         }
-        let f_par = &st.rotation_parent * &st.force;
-        let m_par_origin = &st.rotation_parent * &st.moment;
+        let f_par = mul_mv(&st.rotation_parent, &st.force);
+        let m_par_origin = mul_mv(&st.rotation_parent, &st.moment);
         if let Mount::Beam(_) = body.mount {
             let pf = model.bodies[pi]
                 .flexible
@@ -171,13 +176,13 @@ pub(crate) fn rnea<S: Scalar>(
                 .expect("a beam mount has a flexible parent");
             let o = model.bodies[pi].modal_offset;
             // Moment about the mount frame's origin A (a prismatic joint's offset is a lever arm).
-            let m_a = &m_par_origin + (&st.position_parent - &st.mount_parent).cross(&f_par);
+            let m_a = &m_par_origin + cross(&(&st.position_parent - &st.mount_parent), &f_par);
             for j in 0..pf.modes_w() + pf.modes_v() {
                 ws.tau[o + j] += f_par.dot(&st.mount_velocity_partials[j])
                     + m_a.dot(&st.mount_angular_partials[j]);
             }
         }
-        let m_about_parent = m_par_origin + st.position_parent.cross(&f_par);
+        let m_about_parent = m_par_origin + cross(&st.position_parent, &f_par);
         let par = &mut head[pi];
         par.force += f_par;
         par.moment += m_about_parent;

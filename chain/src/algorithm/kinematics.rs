@@ -1,7 +1,7 @@
 //! Forward kinematics: poses, velocities and accelerations of every body, including bodies mounted on a
 //! deformed beam (model-notes §6, with the exact mount map of [`crate::model`]).
 
-use crate::algorithm::kernels::{cscale, dot_c, lift, quad};
+use crate::algorithm::kernels::{cross, cscale, dot_c, lift, mul_mm, mul_mv, mul_tv, quad};
 use crate::model::{ChainModel, Motion, Mount, Station};
 use crate::workspace::{BodyState, ChainWorkspace};
 use flexlink::Scalar;
@@ -75,9 +75,9 @@ pub(crate) fn beam_mount<S: Scalar>(
         z0.clone(),
         cb,
     );
-    let rotation = rz * ry;
+    let rotation = mul_mm(&rz, &ry);
     let e2 = Vector3::new(-sa, ca, z0);
-    let offset = &rotation * sta.offset.map(S::from);
+    let offset = mul_mv(&rotation, &sta.offset.map(S::from));
     let position = Vector3::new(u + sta.x, w, v) + &offset;
     for j in 0..nw {
         let dwj = cscale(&Vector3::z(), &S::from(dphi[j]));
@@ -86,7 +86,7 @@ pub(crate) fn beam_mount<S: Scalar>(
             sq.add_scaled(qk, s_int[(j, k)]);
         }
         st.mount_velocity_partials[j] =
-            Vector3::new(-sq, S::from(phi[j]), S::zero()) + dwj.cross(&offset);
+            Vector3::new(-sq, S::from(phi[j]), S::zero()) + cross(&dwj, &offset);
         st.mount_angular_partials[j] = dwj;
     }
     for j in 0..nv {
@@ -96,7 +96,7 @@ pub(crate) fn beam_mount<S: Scalar>(
             sp.add_scaled(pk, s_int[(j, k)]);
         }
         st.mount_velocity_partials[nw + j] =
-            Vector3::new(-sp, S::zero(), S::from(phi[j])) + dwj.cross(&offset);
+            Vector3::new(-sp, S::zero(), S::from(phi[j])) + cross(&dwj, &offset);
         st.mount_angular_partials[nw + j] = dwj;
     }
     BeamMount {
@@ -136,7 +136,10 @@ pub fn position_kinematics<S: Scalar>(model: &ChainModel, ws: &mut ChainWorkspac
                 let (nw, nv) = (pf.modes_w(), pf.modes_v());
                 let o = model.bodies[pi].modal_offset;
                 let g = beam_mount(sta, nw, &q[o..o + nw + nv], st);
-                (g.position, g.rotation * lift::<S>(&body.mount_rotation))
+                (
+                    g.position,
+                    mul_mm(&g.rotation, &lift::<S>(&body.mount_rotation)),
+                )
             }
         };
         let th = match body.coordinate {
@@ -146,16 +149,16 @@ pub fn position_kinematics<S: Scalar>(model: &ChainModel, ws: &mut ChainWorkspac
         st.mount_parent = p_rel.clone();
         match body.motion {
             Motion::Revolute => {
-                st.rotation_parent = r_a * axis_rotation(&body.axis, &th);
+                st.rotation_parent = mul_mm(&r_a, &axis_rotation(&body.axis, &th));
                 st.position_parent = p_rel;
             }
             Motion::Prismatic | Motion::Fixed => {
-                st.position_parent = p_rel + &r_a * cscale(&body.axis, &th);
+                st.position_parent = p_rel + mul_mv(&r_a, &cscale(&body.axis, &th));
                 st.rotation_parent = r_a;
             }
         }
-        st.position_world = &par.position_world + &par.rotation_world * &st.position_parent;
-        st.rotation_world = &par.rotation_world * &st.rotation_parent;
+        st.position_world = &par.position_world + mul_mv(&par.rotation_world, &st.position_parent);
+        st.rotation_world = mul_mm(&par.rotation_world, &st.rotation_parent);
     }
 }
 
@@ -229,11 +232,12 @@ pub fn forward_kinematics<S: Scalar>(
                 let e2d = Vector3::new(-g.e2[1].clone(), g.e2[0].clone(), S::zero());
                 let w_psi = cscale(&Vector3::z(), &ald) + &g.e2 * bed.clone();
                 let wd_psi = cscale(&Vector3::z(), &aldd) + &g.e2 * bedd + e2d * (bed * &ald);
-                let w_x_dd = w_psi.cross(&g.offset);
+                let w_x_dd = cross(&w_psi, &g.offset);
                 let pd_rel = Vector3::new(ud, wd, vd) + &w_x_dd;
-                let pdd_rel =
-                    Vector3::new(udd, wdd, vdd) + wd_psi.cross(&g.offset) + w_psi.cross(&w_x_dd);
-                let r_a = g.rotation * lift::<S>(&body.mount_rotation);
+                let pdd_rel = Vector3::new(udd, wdd, vdd)
+                    + cross(&wd_psi, &g.offset)
+                    + cross(&w_psi, &w_x_dd);
+                let r_a = mul_mm(&g.rotation, &lift::<S>(&body.mount_rotation));
                 (g.position, r_a, pd_rel, pdd_rel, w_psi, wd_psi)
             }
         };
@@ -244,12 +248,15 @@ pub fn forward_kinematics<S: Scalar>(
             &par.acceleration,
             &par.angular_acceleration,
         );
-        let wp_x_p = wp.cross(&p_rel);
+        let wp_x_p = cross(wp, &p_rel);
         let v_a = vp + &wp_x_p + &pd_rel;
         let w_a = wp + &w_rel;
-        let a_a =
-            ap + wdp.cross(&p_rel) + wp.cross(&wp_x_p) + wp.cross(&pd_rel) * S::from(2.0) + pdd_rel;
-        let wd_a = wdp + wd_rel + wp.cross(&w_rel);
+        let a_a = ap
+            + cross(wdp, &p_rel)
+            + cross(wp, &wp_x_p)
+            + cross(wp, &pd_rel) * S::from(2.0)
+            + pdd_rel;
+        let wd_a = wdp + wd_rel + cross(wp, &w_rel);
         // The joint.
         let coord = body.coordinate;
         let (th, thd, thdd) = match coord {
@@ -260,37 +267,36 @@ pub fn forward_kinematics<S: Scalar>(
         st.mount_parent = p_rel.clone();
         match body.motion {
             Motion::Revolute => {
-                let r_pc = r_a * axis_rotation(axis, &th);
-                let rt = r_pc.transpose();
-                let w_in = &rt * w_a;
+                let r_pc = mul_mm(&r_a, &axis_rotation(axis, &th));
+                let w_in = mul_tv(&r_pc, &w_a);
                 let ax_thd = cscale(axis, &thd);
-                st.angular_acceleration = &rt * wd_a + cscale(axis, &thdd) + w_in.cross(&ax_thd);
+                st.angular_acceleration =
+                    mul_tv(&r_pc, &wd_a) + cscale(axis, &thdd) + cross(&w_in, &ax_thd);
                 st.angular_velocity = w_in + ax_thd;
-                st.velocity = &rt * v_a;
-                st.acceleration = &rt * a_a;
+                st.velocity = mul_tv(&r_pc, &v_a);
+                st.acceleration = mul_tv(&r_pc, &a_a);
                 st.position_parent = p_rel;
                 st.rotation_parent = r_pc;
             }
             Motion::Prismatic | Motion::Fixed => {
-                let rt = r_a.transpose();
-                let w_c = &rt * w_a;
-                let wd_c = &rt * wd_a;
+                let w_c = mul_tv(&r_a, &w_a);
+                let wd_c = mul_tv(&r_a, &wd_a);
                 let off = cscale(axis, &th);
                 let offd = cscale(axis, &thd);
-                let w_x_off = w_c.cross(&off);
-                st.velocity = &rt * v_a + &w_x_off + &offd;
-                st.acceleration = &rt * a_a
-                    + wd_c.cross(&off)
-                    + w_c.cross(&w_x_off)
-                    + w_c.cross(&offd) * S::from(2.0)
+                let w_x_off = cross(&w_c, &off);
+                st.velocity = mul_tv(&r_a, &v_a) + &w_x_off + &offd;
+                st.acceleration = mul_tv(&r_a, &a_a)
+                    + cross(&wd_c, &off)
+                    + cross(&w_c, &w_x_off)
+                    + cross(&w_c, &offd) * S::from(2.0)
                     + cscale(axis, &thdd);
                 st.angular_velocity = w_c;
                 st.angular_acceleration = wd_c;
-                st.position_parent = p_rel + &r_a * off;
+                st.position_parent = p_rel + mul_mv(&r_a, &off);
                 st.rotation_parent = r_a;
             }
         }
-        st.position_world = &par.position_world + &par.rotation_world * &st.position_parent;
-        st.rotation_world = &par.rotation_world * &st.rotation_parent;
+        st.position_world = &par.position_world + mul_mv(&par.rotation_world, &st.position_parent);
+        st.rotation_world = mul_mm(&par.rotation_world, &st.rotation_parent);
     }
 }
