@@ -2,7 +2,7 @@
 //! algorithms (the chain's counterpart of flexlink's kernels).
 
 use flexlink::Scalar;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{ArrayStorage, Matrix3, Vector3};
 
 /// `m·v` for a constant matrix and a generic vector.
 #[inline]
@@ -70,38 +70,42 @@ pub(crate) fn cross<S: Scalar>(a: &Vector3<S>, b: &Vector3<S>) -> Vector3<S> {
     )
 }
 
+/// Σ_k a(·, k) b_k over the three rows at once, in nalgebra's gemv order: column by column, each column's
+/// three terms before the next (the new term first), so that symbolic expressions get the same nodes.
+#[inline]
+fn gemv3<S: Scalar>(a: impl Fn(usize, usize) -> S, b: impl Fn(usize) -> S) -> Vector3<S> {
+    let (b0, b1, b2) = (b(0), b(1), b(2));
+    let y0 = a(0, 0) * &b0;
+    let y1 = a(1, 0) * &b0;
+    let y2 = a(2, 0) * &b0;
+    let y0 = a(0, 1) * &b1 + y0;
+    let y1 = a(1, 1) * &b1 + y1;
+    let y2 = a(2, 1) * &b1 + y2;
+    let y0 = a(0, 2) * &b2 + y0;
+    let y1 = a(1, 2) * &b2 + y1;
+    let y2 = a(2, 2) * &b2 + y2;
+    Vector3::new(y0, y1, y2)
+}
+
 /// `m v`.
 #[inline]
 pub(crate) fn mul_mv<S: Scalar>(m: &Matrix3<S>, v: &Vector3<S>) -> Vector3<S> {
-    Vector3::from_fn(|r, _| {
-        let mut acc = m[(r, 0)].clone() * &v[0];
-        for c in 1..3 {
-            acc = m[(r, c)].clone() * &v[c] + acc;
-        }
-        acc
-    })
+    gemv3(|r, c| m[(r, c)].clone(), |k| v[k].clone())
 }
 
 /// `mᵀ v` (without forming the transpose).
 #[inline]
 pub(crate) fn mul_tv<S: Scalar>(m: &Matrix3<S>, v: &Vector3<S>) -> Vector3<S> {
-    Vector3::from_fn(|r, _| {
-        let mut acc = m[(0, r)].clone() * &v[0];
-        for c in 1..3 {
-            acc = m[(c, r)].clone() * &v[c] + acc;
-        }
-        acc
-    })
+    gemv3(|r, c| m[(c, r)].clone(), |k| v[k].clone())
 }
 
-/// `a b`.
+/// `a b`, column by column.
 #[inline]
 pub(crate) fn mul_mm<S: Scalar>(a: &Matrix3<S>, b: &Matrix3<S>) -> Matrix3<S> {
-    Matrix3::from_fn(|r, col| {
-        let mut acc = a[(r, 0)].clone() * &b[(0, col)];
-        for k in 1..3 {
-            acc = a[(r, k)].clone() * &b[(k, col)] + acc;
-        }
-        acc
-    })
+    let col = |c: usize| {
+        let ArrayStorage([column]) = gemv3(|r, k| a[(r, k)].clone(), |k| b[(k, c)].clone()).data;
+        column
+    };
+    let (c0, c1, c2) = (col(0), col(1), col(2));
+    Matrix3::from_data(ArrayStorage([c0, c1, c2]))
 }

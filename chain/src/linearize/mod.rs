@@ -1375,36 +1375,47 @@ impl<'m> Linearization<'m> {
         result
     }
 
-    /// The operating values of the drive channels, resolved once per linearization.
+    /// The operating values of the drive channels, resolved once per linearization (one pass over the
+    /// given channels; the first value of a channel listed twice counts, as in [`OperatingPoint::input`]).
     fn operating_values(&self, plan: &Plan, op: &OperatingPoint) -> OpValues {
-        let j = &self.joints;
-        OpValues {
-            torque: j
-                .iter()
-                .map(|j| op.input(&Input::JointTorque(j.name.clone())))
-                .collect(),
-            voltage: j
-                .iter()
-                .map(|j| op.input(&Input::Voltage(j.name.clone())))
-                .collect(),
-            acceleration: j
-                .iter()
-                .map(|j| op.input(&Input::PrescribedAcceleration(j.name.clone())))
-                .collect(),
-            tip: plan
-                .tip_bodies
-                .iter()
-                .map(|&b| {
-                    let link = &self.model.bodies[b].name;
-                    Vector3::from_fn(|k, _| {
-                        op.input(&Input::TipForce {
-                            link: link.clone(),
-                            axis: k,
-                        })
-                    })
-                })
-                .collect(),
+        let nj = self.joints.len();
+        let mut v = OpValues {
+            torque: vec![0.0; nj],
+            voltage: vec![0.0; nj],
+            acceleration: vec![0.0; nj],
+            tip: vec![Vector3::zeros(); plan.tip_bodies.len()],
+        };
+        let slot = |name: &str| self.joints.iter().position(|j| j.name == name);
+        for (input, value) in op.inputs.iter().rev() {
+            match input {
+                Input::JointTorque(j) => {
+                    if let Some(s) = slot(j) {
+                        v.torque[s] = *value;
+                    }
+                }
+                Input::Voltage(j) => {
+                    if let Some(s) = slot(j) {
+                        v.voltage[s] = *value;
+                    }
+                }
+                Input::PrescribedAcceleration(j) => {
+                    if let Some(s) = slot(j) {
+                        v.acceleration[s] = *value;
+                    }
+                }
+                Input::TipForce { link, axis } => {
+                    let t = plan
+                        .tip_bodies
+                        .iter()
+                        .position(|&b| self.model.bodies[b].name == *link);
+                    if let (Some(t), true) = (t, *axis < 3) {
+                        v.tip[t][*axis] = *value;
+                    }
+                }
+                Input::BaseAcceleration(_) => {}
+            }
         }
+        v
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -1613,9 +1624,9 @@ impl<'m> Linearization<'m> {
         }
         // 4. Assemble.
         let jr_f = DMatrix::from_fn(nf, width, |i, j| jr[(plan.free[i], j)]);
-        let acc_x = chol_solve_matrix(&chol, &(-&jr_f)); // ∂q̈_F/∂(q_s, q̇_s)
-        let acc_i = chol_solve_matrix(&chol, &(-&r_i));
-        let acc_u = chol_solve_matrix(&chol, &(-&ru));
+        let acc_x = chol_solve_negated(&chol, jr_f.clone()); // ∂q̈_F/∂(q_s, q̇_s)
+        let acc_i = chol_solve_negated(&chol, r_i.clone());
+        let acc_u = chol_solve_negated(&chol, ru.clone());
         let mut a = DMatrix::<f64>::zeros(nx, nx);
         let mut b = DMatrix::<f64>::zeros(nx, nu);
         for k in 0..ns {
@@ -2088,34 +2099,41 @@ fn cholesky(m: &DMatrix<f64>) -> Result<DMatrix<f64>, (usize, f64)> {
     Ok(l)
 }
 
-fn chol_solve(l: &DMatrix<f64>, r: &[f64]) -> Vec<f64> {
-    let n = l.nrows();
-    let mut x = r.to_vec();
+/// Solves L Lᵀ x = r in place (`x` holds r on entry); `l` is column-major n × n.
+fn chol_solve_in_place(l: &[f64], n: usize, x: &mut [f64]) {
     for i in 0..n {
         let mut s = x[i];
         for k in 0..i {
-            s -= l[(i, k)] * x[k];
+            s -= l[i + k * n] * x[k];
         }
-        x[i] = s / l[(i, i)];
+        x[i] = s / l[i + i * n];
     }
     for i in (0..n).rev() {
         let mut s = x[i];
+        let col = &l[i * n..(i + 1) * n];
         for k in i + 1..n {
-            s -= l[(k, i)] * x[k];
+            s -= col[k] * x[k];
         }
-        x[i] = s / l[(i, i)];
+        x[i] = s / col[i];
     }
+}
+
+fn chol_solve(l: &DMatrix<f64>, r: &[f64]) -> Vec<f64> {
+    let mut x = r.to_vec();
+    chol_solve_in_place(l.as_slice(), l.nrows(), &mut x);
     x
 }
 
-fn chol_solve_matrix(l: &DMatrix<f64>, r: &DMatrix<f64>) -> DMatrix<f64> {
-    let mut out = r.clone();
-    for j in 0..r.ncols() {
-        let col: Vec<f64> = r.column(j).iter().copied().collect();
-        let x = chol_solve(l, &col);
-        for i in 0..x.len() {
-            out[(i, j)] = x[i];
+/// −(L Lᵀ)⁻¹ r, column by column, in place of `r`.
+fn chol_solve_negated(l: &DMatrix<f64>, mut r: DMatrix<f64>) -> DMatrix<f64> {
+    let n = l.nrows();
+    if n > 0 {
+        for col in r.as_mut_slice().chunks_exact_mut(n) {
+            for v in col.iter_mut() {
+                *v = -*v;
+            }
+            chol_solve_in_place(l.as_slice(), n, col);
         }
     }
-    out
+    r
 }
