@@ -863,6 +863,18 @@ pub struct Linearization<'m> {
     coulomb_velocity: Option<f64>,
     scratch: Option<Scratch>,
     duals: Duals,
+    names: Option<Names>,
+}
+
+/// The names of a result, kept from the last linearization with the same states and currents (the
+/// setters of inputs, outputs and drives clear them).
+struct Names {
+    states: Vec<usize>,
+    currents: Vec<usize>,
+    state: Vec<String>,
+    input: Vec<String>,
+    output: Vec<String>,
+    coordinates: Vec<CoordinateRole>,
 }
 
 impl fmt::Debug for Linearization<'_> {
@@ -896,6 +908,7 @@ impl<'m> Linearization<'m> {
             coulomb_velocity: None,
             scratch: None,
             duals: Duals::default(),
+            names: None,
         })
     }
 
@@ -955,6 +968,7 @@ impl<'m> Linearization<'m> {
             });
         }
         self.drives[s] = drive;
+        self.names = None;
         self.scratch = None;
         Ok(self)
     }
@@ -976,6 +990,7 @@ impl<'m> Linearization<'m> {
             self.resolve_input(i, &self.drives)?;
         }
         self.inputs = inputs.to_vec();
+        self.names = None;
         self.scratch = None;
         Ok(self)
     }
@@ -997,6 +1012,7 @@ impl<'m> Linearization<'m> {
             self.resolve_output(o)?;
         }
         self.outputs = outputs.to_vec();
+        self.names = None;
         self.scratch = None;
         self.duals = Duals::default(); // sized by the output count
         Ok(self)
@@ -1720,23 +1736,33 @@ impl<'m> Linearization<'m> {
             state0[ns + k] = op.qd[cc];
         }
         state0[2 * ns..].copy_from_slice(currents);
-        let coordinates = plan
-            .states
-            .iter()
-            .map(|&cc| self.role(cc))
-            .collect::<Vec<_>>();
+        if !self
+            .names
+            .as_ref()
+            .is_some_and(|n| n.states == plan.states && n.currents == plan.currents)
+        {
+            self.names = Some(Names {
+                states: plan.states.clone(),
+                currents: plan.currents.clone(),
+                state: (0..nx)
+                    .map(|k| state_name(names, plan, &self.joints, k))
+                    .collect(),
+                input: self.inputs.iter().map(Input::name).collect(),
+                output: self.outputs.iter().map(Output::name).collect(),
+                coordinates: plan.states.iter().map(|&cc| self.role(cc)).collect(),
+            });
+        }
+        let cached = self.names.as_ref().expect("names set above");
         Ok(LinearSystem {
             robot: model.name.clone(),
             a,
             b,
             c,
             d: DMatrix::zeros(ny, nu),
-            state_names: (0..nx)
-                .map(|k| state_name(names, plan, &self.joints, k))
-                .collect(),
-            input_names: self.inputs.iter().map(Input::name).collect(),
-            output_names: self.outputs.iter().map(Output::name).collect(),
-            coordinates,
+            state_names: cached.state.clone(),
+            input_names: cached.input.clone(),
+            output_names: cached.output.clone(),
+            coordinates: cached.coordinates.clone(),
             state0,
             input0: self.inputs.iter().map(|i| op.input(i)).collect(),
             output0: y0,
