@@ -19,7 +19,9 @@
 //! Because every term derives from the same T and the partial velocities are the exact derivatives of the
 //! same kinematic map, the mass matrix is symmetric and energy is conserved exactly (up to round-off).
 
-use crate::algorithm::kernels::{cmul, cross, dot_c, mul_mv, mul_tv, quad};
+use crate::algorithm::kernels::{
+    cmul, cross, cross_cv, cross_vc, dot_c, mul_mv, mul_tvc, quad, scale_c,
+};
 use crate::algorithm::kinematics::forward_kinematics;
 use crate::model::{ChainModel, Motion, Mount};
 use crate::workspace::ChainWorkspace;
@@ -47,15 +49,14 @@ pub(crate) fn rnea<S: Scalar>(
     // Own wrenches and modal rows.
     for (bi, body) in model.bodies.iter().enumerate() {
         let st = &mut ws.bodies[bi];
-        let g = mul_tv(&st.rotation_world, &g_world.map(S::from));
+        let g = mul_tvc(&st.rotation_world, &g_world);
         let (w, wd) = (&st.angular_velocity, &st.angular_acceleration);
         let a_g = &st.acceleration - &g;
         // Rigid part.
-        let mc = body.first_moment.map(S::from);
-        let mut force =
-            a_g.clone() * S::from(body.mass) + cross(wd, &mc) + cross(w, &cross(w, &mc));
+        let mc = &body.first_moment;
+        let mut force = scale_c(&a_g, body.mass) + cross_vc(wd, mc) + cross(w, &cross_vc(w, mc));
         let iw = cmul(&body.inertia, w);
-        let mut moment = cross(&mc, &a_g) + cmul(&body.inertia, wd) + cross(w, &iw);
+        let mut moment = cross_cv(mc, &a_g) + cmul(&body.inertia, wd) + cross(w, &iw);
         if let Some(f) = &body.flexible {
             let k = f.constants();
             let (nw, nv) = (f.modes_w(), f.modes_v());
@@ -84,10 +85,10 @@ pub(crate) fn rnea<S: Scalar>(
                 dot_c(e, aw),
                 dot_c(e, av),
             );
-            force += a_g.clone() * S::from(k.mass)
+            force += scale_c(&a_g, k.mass)
                 + cross(wd, &rm)
                 + cross(w, &cross(w, &rm))
-                + cross(w, &rmd) * S::from(2.0)
+                + scale_c(&cross(w, &rmd), 2.0)
                 + rmdd;
             // İ_O, h_rel, ḣ_rel.
             let (mqqd, mppd) = (quad(mt, qw, dw) * 2.0, quad(mt, qv, dv) * 2.0);

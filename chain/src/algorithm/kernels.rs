@@ -109,3 +109,86 @@ pub(crate) fn mul_mm<S: Scalar>(a: &Matrix3<S>, b: &Matrix3<S>) -> Matrix3<S> {
     let (c0, c1, c2) = (col(0), col(1), col(2));
     Matrix3::from_data(ArrayStorage([c0, c1, c2]))
 }
+
+// The same products with one constant (`f64`) factor, for the parameters of a rigid mount and of a
+// body's mass distribution: a dual×f64 product per term instead of dual×dual, same order of sums.
+
+/// `a × c` for a constant `c`.
+#[inline]
+pub(crate) fn cross_vc<S: Scalar>(a: &Vector3<S>, c: &Vector3<f64>) -> Vector3<S> {
+    Vector3::new(
+        a[1].clone() * c[2] - a[2].clone() * c[1],
+        a[2].clone() * c[0] - a[0].clone() * c[2],
+        a[0].clone() * c[1] - a[1].clone() * c[0],
+    )
+}
+
+/// Σ_k a(·, k) b_k for a constant `a`, in [`gemv3`]'s order.
+#[inline(always)]
+fn gemv3_c<S: Scalar>(a: impl Fn(usize, usize) -> f64, b: impl Fn(usize) -> S) -> Vector3<S> {
+    let (b0, b1, b2) = (b(0), b(1), b(2));
+    let y0 = b0.clone() * a(0, 0);
+    let y1 = b0.clone() * a(1, 0);
+    let y2 = b0 * a(2, 0);
+    let y0 = b1.clone() * a(0, 1) + y0;
+    let y1 = b1.clone() * a(1, 1) + y1;
+    let y2 = b1 * a(2, 1) + y2;
+    let y0 = b2.clone() * a(0, 2) + y0;
+    let y1 = b2.clone() * a(1, 2) + y1;
+    let y2 = b2 * a(2, 2) + y2;
+    Vector3::new(y0, y1, y2)
+}
+
+/// `c v` for a constant `c`.
+#[inline]
+pub(crate) fn mul_cv<S: Scalar>(c: &Matrix3<f64>, v: &Vector3<S>) -> Vector3<S> {
+    gemv3_c(|r, k| c[(r, k)], |k| v[k].clone())
+}
+
+/// `cᵀ v` for a constant `c`.
+#[inline]
+pub(crate) fn mul_ctv<S: Scalar>(c: &Matrix3<f64>, v: &Vector3<S>) -> Vector3<S> {
+    gemv3_c(|r, k| c[(k, r)], |k| v[k].clone())
+}
+
+/// `mᵀ c` for a constant vector `c`.
+#[inline]
+pub(crate) fn mul_tvc<S: Scalar>(m: &Matrix3<S>, c: &Vector3<f64>) -> Vector3<S> {
+    let y0 = m[(0, 0)].clone() * c[0];
+    let y1 = m[(0, 1)].clone() * c[0];
+    let y2 = m[(0, 2)].clone() * c[0];
+    let y0 = m[(1, 0)].clone() * c[1] + y0;
+    let y1 = m[(1, 1)].clone() * c[1] + y1;
+    let y2 = m[(1, 2)].clone() * c[1] + y2;
+    let y0 = m[(2, 0)].clone() * c[2] + y0;
+    let y1 = m[(2, 1)].clone() * c[2] + y1;
+    let y2 = m[(2, 2)].clone() * c[2] + y2;
+    Vector3::new(y0, y1, y2)
+}
+
+/// `c m` for a constant `c`, column by column.
+#[inline]
+pub(crate) fn mul_cm<S: Scalar>(c: &Matrix3<f64>, m: &Matrix3<S>) -> Matrix3<S> {
+    let col = |j: usize| {
+        let ArrayStorage([column]) = gemv3_c(|r, k| c[(r, k)], |k| m[(k, j)].clone()).data;
+        column
+    };
+    let (c0, c1, c2) = (col(0), col(1), col(2));
+    Matrix3::from_data(ArrayStorage([c0, c1, c2]))
+}
+
+/// `c × b` for a constant `c`.
+#[inline]
+pub(crate) fn cross_cv<S: Scalar>(c: &Vector3<f64>, b: &Vector3<S>) -> Vector3<S> {
+    Vector3::new(
+        b[2].clone() * c[1] - b[1].clone() * c[2],
+        b[0].clone() * c[2] - b[2].clone() * c[0],
+        b[1].clone() * c[0] - b[0].clone() * c[1],
+    )
+}
+
+/// `v c` for a constant scalar `c`.
+#[inline]
+pub(crate) fn scale_c<S: Scalar>(v: &Vector3<S>, c: f64) -> Vector3<S> {
+    Vector3::new(v[0].clone() * c, v[1].clone() * c, v[2].clone() * c)
+}

@@ -1,7 +1,9 @@
 //! Forward kinematics: poses, velocities and accelerations of every body, including bodies mounted on a
 //! deformed beam (model-notes §6, with the exact mount map of [`crate::model`]).
 
-use crate::algorithm::kernels::{cross, cscale, dot_c, lift, mul_mm, mul_mv, mul_tv, quad};
+use crate::algorithm::kernels::{
+    cross, cross_vc, cscale, dot_c, lift, mul_cm, mul_ctv, mul_cv, mul_mm, mul_mv, mul_tv, quad,
+};
 use crate::model::{ChainModel, Motion, Mount, Station};
 use crate::workspace::{BodyState, ChainWorkspace};
 use flexlink::Scalar;
@@ -162,6 +164,43 @@ pub fn position_kinematics<S: Scalar>(model: &ChainModel, ws: &mut ChainWorkspac
     }
 }
 
+/// The rotation R_A of a mount frame: a rigid mount's constant (products with it are dual×f64), or a beam
+/// mount's, which depends on the deflection.
+enum MountRotation<'a, S> {
+    Constant(&'a Matrix3<f64>),
+    Varying(Matrix3<S>),
+}
+
+impl<S: Scalar> MountRotation<'_, S> {
+    /// R_A m.
+    fn times(&self, m: &Matrix3<S>) -> Matrix3<S> {
+        match self {
+            Self::Constant(c) => mul_cm(c, m),
+            Self::Varying(r) => mul_mm(r, m),
+        }
+    }
+    /// R_A v.
+    fn times_vector(&self, v: &Vector3<S>) -> Vector3<S> {
+        match self {
+            Self::Constant(c) => mul_cv(c, v),
+            Self::Varying(r) => mul_mv(r, v),
+        }
+    }
+    /// R_Aᵀ v.
+    fn transpose_times(&self, v: &Vector3<S>) -> Vector3<S> {
+        match self {
+            Self::Constant(c) => mul_ctv(c, v),
+            Self::Varying(r) => mul_tv(r, v),
+        }
+    }
+    fn into_matrix(self) -> Matrix3<S> {
+        match self {
+            Self::Constant(c) => lift(c),
+            Self::Varying(r) => r,
+        }
+    }
+}
+
 /// Computes every body's pose, velocity and acceleration for coordinates `q`, rates `qd` and accelerations
 /// `qdd` (length nq each; rad or m, modal coordinates m). Results in `ws.bodies`. Performs no heap
 /// allocation.
@@ -191,17 +230,27 @@ pub fn forward_kinematics<S: Scalar>(
         let (head, tail) = ws.bodies.split_at_mut(bi);
         let par = &head[pi];
         let st = &mut tail[0];
-        // Mount frame A relative to the parent: position, rotation, and relative motion (parent frame).
-        let (p_rel, r_a, pd_rel, pdd_rel, w_rel, wd_rel) = match &body.mount {
+        // Mount frame A relative to the parent: position, rotation, and the absolute motion of the mount
+        // frame (parent frame). A rigid mount's translation and rotation are constants, and it has no
+        // relative motion.
+        let (vp, wp, ap, wdp) = (
+            &par.velocity,
+            &par.angular_velocity,
+            &par.acceleration,
+            &par.angular_acceleration,
+        );
+        let (p_rel, r_a, v_a, w_a, a_a, wd_a) = match &body.mount {
             Mount::Rigid { translation } => {
-                let z = Vector3::<S>::zeros();
+                let wp_x_p = cross_vc(wp, translation);
+                let v_a = vp + &wp_x_p;
+                let a_a = ap + cross_vc(wdp, translation) + cross(wp, &wp_x_p);
                 (
                     translation.map(S::from),
-                    lift::<S>(&body.mount_rotation),
-                    z.clone(),
-                    z.clone(),
-                    z.clone(),
-                    z,
+                    MountRotation::Constant(&body.mount_rotation),
+                    v_a,
+                    wp.clone(),
+                    a_a,
+                    wdp.clone(),
                 )
             }
             Mount::Beam(sta) => {
@@ -238,25 +287,19 @@ pub fn forward_kinematics<S: Scalar>(
                     + cross(&wd_psi, &g.offset)
                     + cross(&w_psi, &w_x_dd);
                 let r_a = mul_mm(&g.rotation, &lift::<S>(&body.mount_rotation));
-                (g.position, r_a, pd_rel, pdd_rel, w_psi, wd_psi)
+                let (p_rel, w_rel, wd_rel) = (g.position, w_psi, wd_psi);
+                let wp_x_p = cross(wp, &p_rel);
+                let v_a = vp + &wp_x_p + &pd_rel;
+                let w_a = wp + &w_rel;
+                let a_a = ap
+                    + cross(wdp, &p_rel)
+                    + cross(wp, &wp_x_p)
+                    + cross(wp, &pd_rel) * S::from(2.0)
+                    + pdd_rel;
+                let wd_a = wdp + wd_rel + cross(wp, &w_rel);
+                (p_rel, MountRotation::Varying(r_a), v_a, w_a, a_a, wd_a)
             }
         };
-        // Absolute motion of the mount frame, parent frame.
-        let (vp, wp, ap, wdp) = (
-            &par.velocity,
-            &par.angular_velocity,
-            &par.acceleration,
-            &par.angular_acceleration,
-        );
-        let wp_x_p = cross(wp, &p_rel);
-        let v_a = vp + &wp_x_p + &pd_rel;
-        let w_a = wp + &w_rel;
-        let a_a = ap
-            + cross(wdp, &p_rel)
-            + cross(wp, &wp_x_p)
-            + cross(wp, &pd_rel) * S::from(2.0)
-            + pdd_rel;
-        let wd_a = wdp + wd_rel + cross(wp, &w_rel);
         // The joint.
         let coord = body.coordinate;
         let (th, thd, thdd) = match coord {
@@ -267,7 +310,7 @@ pub fn forward_kinematics<S: Scalar>(
         st.mount_parent = p_rel.clone();
         match body.motion {
             Motion::Revolute => {
-                let r_pc = mul_mm(&r_a, &axis_rotation(axis, &th));
+                let r_pc = r_a.times(&axis_rotation(axis, &th));
                 let w_in = mul_tv(&r_pc, &w_a);
                 let ax_thd = cscale(axis, &thd);
                 st.angular_acceleration =
@@ -279,21 +322,21 @@ pub fn forward_kinematics<S: Scalar>(
                 st.rotation_parent = r_pc;
             }
             Motion::Prismatic | Motion::Fixed => {
-                let w_c = mul_tv(&r_a, &w_a);
-                let wd_c = mul_tv(&r_a, &wd_a);
+                let w_c = r_a.transpose_times(&w_a);
+                let wd_c = r_a.transpose_times(&wd_a);
                 let off = cscale(axis, &th);
                 let offd = cscale(axis, &thd);
                 let w_x_off = cross(&w_c, &off);
-                st.velocity = mul_tv(&r_a, &v_a) + &w_x_off + &offd;
-                st.acceleration = mul_tv(&r_a, &a_a)
+                st.velocity = r_a.transpose_times(&v_a) + &w_x_off + &offd;
+                st.acceleration = r_a.transpose_times(&a_a)
                     + cross(&wd_c, &off)
                     + cross(&w_c, &w_x_off)
                     + cross(&w_c, &offd) * S::from(2.0)
                     + cscale(axis, &thdd);
                 st.angular_velocity = w_c;
                 st.angular_acceleration = wd_c;
-                st.position_parent = p_rel + mul_mv(&r_a, &off);
-                st.rotation_parent = r_a;
+                st.position_parent = p_rel + r_a.times_vector(&off);
+                st.rotation_parent = r_a.into_matrix();
             }
         }
         st.position_world = &par.position_world + mul_mv(&par.rotation_world, &st.position_parent);
