@@ -33,7 +33,8 @@
 //! dynamics is linear in q̈). The operating accelerations q̈_F0 come from an `f64` forward-dynamics solve
 //! (M(q₀) by [`crate::mass_matrix`], Cholesky); then ∂R_F/∂(q_s, q̇_s) and the outputs' ∂y/∂(q_s, q̇_s) come
 //! from the inverse dynamics evaluated once on vectorized forward-mode duals ([`Jet`], all 2·n_s directions
-//! in one pass up to 32, in chunks of 32 beyond, the narrowest of 4, 8, …, 32 that fits), on dual
+//! in one pass up to 32, in chunks of 32 beyond, the narrowest of 4, 8, …, 24, 26, 28, 32 that fits: 26 is the
+//! elbow-roll arm's 2·13), on dual
 //! workspaces built once per [`Linearization`]; no pass allocates. The terms that are linear in the
 //! inputs and currents (∂τ/∂u, ∂τ/∂i, the motor equation, J_Pᵀ, the gravity map) and the Coulomb law's
 //! slope are exact closed forms in `f64`. [`Jet`] replaces num-dual's `DualSVec64` here for speed (its
@@ -823,6 +824,7 @@ struct Duals {
     w16: Option<DualScratch<16>>,
     w20: Option<DualScratch<20>>,
     w24: Option<DualScratch<24>>,
+    w26: Option<DualScratch<26>>,
     w28: Option<DualScratch<28>>,
     w32: Option<DualScratch<32>>,
 }
@@ -1540,7 +1542,8 @@ impl<'m> Linearization<'m> {
                 13..=16 => pass!(w16, 16),
                 17..=20 => pass!(w20, 20),
                 21..=24 => pass!(w24, 24),
-                25..=28 => pass!(w28, 28),
+                25..=26 => pass!(w26, 26),
+                27..=28 => pass!(w28, 28),
                 _ => pass!(w32, 32),
             }
             if start >= width {
@@ -1640,9 +1643,9 @@ impl<'m> Linearization<'m> {
         }
         // 4. Assemble.
         let jr_f = DMatrix::from_fn(nf, width, |i, j| jr[(plan.free[i], j)]);
-        let acc_x = chol_solve_negated(&chol, jr_f.clone()); // ∂q̈_F/∂(q_s, q̇_s)
-        let acc_i = chol_solve_negated(&chol, r_i.clone());
-        let acc_u = chol_solve_negated(&chol, ru.clone());
+        let acc_x = chol_solve_negated(&chol, &jr_f); // ∂q̈_F/∂(q_s, q̇_s)
+        let acc_i = chol_solve_negated(&chol, &r_i);
+        let acc_u = chol_solve_negated(&chol, &ru);
         let mut a = DMatrix::<f64>::zeros(nx, nx);
         let mut b = DMatrix::<f64>::zeros(nx, nu);
         for k in 0..ns {
@@ -2150,16 +2153,45 @@ fn chol_solve(l: &DMatrix<f64>, r: &[f64]) -> Vec<f64> {
     x
 }
 
-/// −(L Lᵀ)⁻¹ r, column by column, in place of `r`.
-fn chol_solve_negated(l: &DMatrix<f64>, mut r: DMatrix<f64>) -> DMatrix<f64> {
-    let n = l.nrows();
-    if n > 0 {
-        for col in r.as_mut_slice().chunks_exact_mut(n) {
-            for v in col.iter_mut() {
-                *v = -*v;
-            }
-            chol_solve_in_place(l.as_slice(), n, col);
+/// −(L Lᵀ)⁻¹ r for every column of `r` at once: the substitutions of [`chol_solve_in_place`], each
+/// column's operations in the same order (so the same results), run across the columns (rows of the
+/// transposed right-hand side), which vectorises.
+fn chol_solve_negated(l: &DMatrix<f64>, r: &DMatrix<f64>) -> DMatrix<f64> {
+    let (n, m) = r.shape();
+    if n == 0 || m == 0 {
+        return -r;
+    }
+    let mut xt = -r.transpose(); // m × n: column i is row i of −r
+    let x = xt.as_mut_slice();
+    let step = |x: &mut [f64], i: usize, k: usize, lik: f64| {
+        let (lo, hi) = (i.min(k), i.max(k));
+        let (head, tail) = x.split_at_mut(hi * m);
+        let (xi, xk) = if i < k {
+            (&mut head[lo * m..(lo + 1) * m], &tail[..m])
+        } else {
+            (&mut tail[..m], &head[lo * m..(lo + 1) * m])
+        };
+        for (a, b) in xi.iter_mut().zip(xk) {
+            *a -= lik * b;
+        }
+    };
+    for i in 0..n {
+        for k in 0..i {
+            step(x, i, k, l[(i, k)]);
+        }
+        let d = l[(i, i)];
+        for a in &mut x[i * m..(i + 1) * m] {
+            *a /= d;
         }
     }
-    r
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            step(x, i, k, l[(k, i)]);
+        }
+        let d = l[(i, i)];
+        for a in &mut x[i * m..(i + 1) * m] {
+            *a /= d;
+        }
+    }
+    xt.transpose()
 }
