@@ -8,9 +8,11 @@
 //! num-dual's `DualSVec64<16>` (16 derivative directions), side by side: the reason for the hand-written
 //! jet type (see `chain/src/linearize/jet.rs`).
 //!
-//! Medians measured on the shared 2-core development machine (2026-12-12, after main's composite mass matrix;
-//! noisy): elbow-roll arm [A B] 110 µs, UR5 [A B] 35 µs; one inverse dynamics, elbow-roll arm: f64 1.8 µs,
-//! Jet<16> 40 µs, DualSVec64<16> 126 µs; UR5: f64 0.59 µs, Jet<16> 31 µs, DualSVec64<16> 96 µs.
+//! Medians measured on the shared 2-core development machine (2026-12-13, after the hand-written 3×3 kernels
+//! of `algorithm/kernels.rs`, constant rigid mounts as dual×f64, width 26; noisy): elbow-roll arm [A B]
+//! 54-62 µs (was 101-114 µs in the same session), UR5 [A B] 15-16 µs (was 29-35 µs); one inverse dynamics,
+//! elbow-roll arm: f64 2.1 µs, Jet<16> 25 µs, DualSVec64<16> 108 µs; UR5: f64 0.61 µs, Jet<16> 13 µs,
+//! DualSVec64<16> 50 µs.
 
 use chain::{
     ChainModel, ChainWorkspace, Input, Jet, Linearization, OperatingPoint, from_file,
