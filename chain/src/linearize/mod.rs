@@ -33,7 +33,8 @@
 //! dynamics is linear in q̈). The operating accelerations q̈_F0 come from an `f64` forward-dynamics solve
 //! (M(q₀) by [`crate::mass_matrix`], Cholesky); then ∂R_F/∂(q_s, q̇_s) and the outputs' ∂y/∂(q_s, q̇_s) come
 //! from the inverse dynamics evaluated once on vectorized forward-mode duals ([`Jet`], all 2·n_s directions
-//! in one pass up to 32, in chunks of 32 beyond, the narrowest of 4, 8, …, 32 that fits), on dual
+//! in one pass up to 32, in chunks of 32 beyond, the narrowest of 4, 8, …, 24, 26, 28, 32 that fits: 26 is the
+//! elbow-roll arm's 2·13), on dual
 //! workspaces built once per [`Linearization`]; no pass allocates. The terms that are linear in the
 //! inputs and currents (∂τ/∂u, ∂τ/∂i, the motor equation, J_Pᵀ, the gravity map) and the Coulomb law's
 //! slope are exact closed forms in `f64`. [`Jet`] replaces num-dual's `DualSVec64` here for speed (its
@@ -824,6 +825,7 @@ struct Duals {
     w16: Option<DualScratch<16>>,
     w20: Option<DualScratch<20>>,
     w24: Option<DualScratch<24>>,
+    w26: Option<DualScratch<26>>,
     w28: Option<DualScratch<28>>,
     w32: Option<DualScratch<32>>,
 }
@@ -867,6 +869,18 @@ pub struct Linearization<'m> {
     /// The analytical state Jacobians of all-rigid models ([`rigid`]): on unless switched off.
     analytical: bool,
     rigid: Option<rigid::RigidScratch>,
+    names: Option<Names>,
+}
+
+/// The names of a result, kept from the last linearization with the same states and currents (the
+/// setters of inputs, outputs and drives clear them).
+struct Names {
+    states: Vec<usize>,
+    currents: Vec<usize>,
+    state: Vec<String>,
+    input: Vec<String>,
+    output: Vec<String>,
+    coordinates: Vec<CoordinateRole>,
 }
 
 impl fmt::Debug for Linearization<'_> {
@@ -902,6 +916,7 @@ impl<'m> Linearization<'m> {
             duals: Duals::default(),
             analytical: true,
             rigid: None,
+            names: None,
         })
     }
 
@@ -969,6 +984,7 @@ impl<'m> Linearization<'m> {
             });
         }
         self.drives[s] = drive;
+        self.names = None;
         self.scratch = None;
         Ok(self)
     }
@@ -990,6 +1006,7 @@ impl<'m> Linearization<'m> {
             self.resolve_input(i, &self.drives)?;
         }
         self.inputs = inputs.to_vec();
+        self.names = None;
         self.scratch = None;
         Ok(self)
     }
@@ -1011,6 +1028,7 @@ impl<'m> Linearization<'m> {
             self.resolve_output(o)?;
         }
         self.outputs = outputs.to_vec();
+        self.names = None;
         self.scratch = None;
         self.duals = Duals::default(); // sized by the output count
         Ok(self)
@@ -1389,36 +1407,47 @@ impl<'m> Linearization<'m> {
         result
     }
 
-    /// The operating values of the drive channels, resolved once per linearization.
+    /// The operating values of the drive channels, resolved once per linearization (one pass over the
+    /// given channels; the first value of a channel listed twice counts, as in [`OperatingPoint::input`]).
     fn operating_values(&self, plan: &Plan, op: &OperatingPoint) -> OpValues {
-        let j = &self.joints;
-        OpValues {
-            torque: j
-                .iter()
-                .map(|j| op.input(&Input::JointTorque(j.name.clone())))
-                .collect(),
-            voltage: j
-                .iter()
-                .map(|j| op.input(&Input::Voltage(j.name.clone())))
-                .collect(),
-            acceleration: j
-                .iter()
-                .map(|j| op.input(&Input::PrescribedAcceleration(j.name.clone())))
-                .collect(),
-            tip: plan
-                .tip_bodies
-                .iter()
-                .map(|&b| {
-                    let link = &self.model.bodies[b].name;
-                    Vector3::from_fn(|k, _| {
-                        op.input(&Input::TipForce {
-                            link: link.clone(),
-                            axis: k,
-                        })
-                    })
-                })
-                .collect(),
+        let nj = self.joints.len();
+        let mut v = OpValues {
+            torque: vec![0.0; nj],
+            voltage: vec![0.0; nj],
+            acceleration: vec![0.0; nj],
+            tip: vec![Vector3::zeros(); plan.tip_bodies.len()],
+        };
+        let slot = |name: &str| self.joints.iter().position(|j| j.name == name);
+        for (input, value) in op.inputs.iter().rev() {
+            match input {
+                Input::JointTorque(j) => {
+                    if let Some(s) = slot(j) {
+                        v.torque[s] = *value;
+                    }
+                }
+                Input::Voltage(j) => {
+                    if let Some(s) = slot(j) {
+                        v.voltage[s] = *value;
+                    }
+                }
+                Input::PrescribedAcceleration(j) => {
+                    if let Some(s) = slot(j) {
+                        v.acceleration[s] = *value;
+                    }
+                }
+                Input::TipForce { link, axis } => {
+                    let t = plan
+                        .tip_bodies
+                        .iter()
+                        .position(|&b| self.model.bodies[b].name == *link);
+                    if let (Some(t), true) = (t, *axis < 3) {
+                        v.tip[t][*axis] = *value;
+                    }
+                }
+                Input::BaseAcceleration(_) => {}
+            }
         }
+        v
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -1544,7 +1573,8 @@ impl<'m> Linearization<'m> {
                 13..=16 => pass!(w16, 16),
                 17..=20 => pass!(w20, 20),
                 21..=24 => pass!(w24, 24),
-                25..=28 => pass!(w28, 28),
+                25..=26 => pass!(w26, 26),
+                27..=28 => pass!(w28, 28),
                 _ => pass!(w32, 32),
             }
             if start >= width {
@@ -1644,9 +1674,9 @@ impl<'m> Linearization<'m> {
         }
         // 4. Assemble.
         let jr_f = DMatrix::from_fn(nf, width, |i, j| jr[(plan.free[i], j)]);
-        let acc_x = chol_solve_matrix(&chol, &(-&jr_f)); // ∂q̈_F/∂(q_s, q̇_s)
-        let acc_i = chol_solve_matrix(&chol, &(-&r_i));
-        let acc_u = chol_solve_matrix(&chol, &(-&ru));
+        let acc_x = chol_solve_negated(&chol, &jr_f); // ∂q̈_F/∂(q_s, q̇_s)
+        let acc_i = chol_solve_negated(&chol, &r_i);
+        let acc_u = chol_solve_negated(&chol, &ru);
         let mut a = DMatrix::<f64>::zeros(nx, nx);
         let mut b = DMatrix::<f64>::zeros(nx, nu);
         for k in 0..ns {
@@ -1740,23 +1770,33 @@ impl<'m> Linearization<'m> {
             state0[ns + k] = op.qd[cc];
         }
         state0[2 * ns..].copy_from_slice(currents);
-        let coordinates = plan
-            .states
-            .iter()
-            .map(|&cc| self.role(cc))
-            .collect::<Vec<_>>();
+        if !self
+            .names
+            .as_ref()
+            .is_some_and(|n| n.states == plan.states && n.currents == plan.currents)
+        {
+            self.names = Some(Names {
+                states: plan.states.clone(),
+                currents: plan.currents.clone(),
+                state: (0..nx)
+                    .map(|k| state_name(names, plan, &self.joints, k))
+                    .collect(),
+                input: self.inputs.iter().map(Input::name).collect(),
+                output: self.outputs.iter().map(Output::name).collect(),
+                coordinates: plan.states.iter().map(|&cc| self.role(cc)).collect(),
+            });
+        }
+        let cached = self.names.as_ref().expect("names set above");
         Ok(LinearSystem {
             robot: model.name.clone(),
             a,
             b,
             c,
             d: DMatrix::zeros(ny, nu),
-            state_names: (0..nx)
-                .map(|k| state_name(names, plan, &self.joints, k))
-                .collect(),
-            input_names: self.inputs.iter().map(Input::name).collect(),
-            output_names: self.outputs.iter().map(Output::name).collect(),
-            coordinates,
+            state_names: cached.state.clone(),
+            input_names: cached.input.clone(),
+            output_names: cached.output.clone(),
+            coordinates: cached.coordinates.clone(),
             state0,
             input0: self.inputs.iter().map(|i| op.input(i)).collect(),
             output0: y0,
@@ -2119,34 +2159,70 @@ fn cholesky(m: &DMatrix<f64>) -> Result<DMatrix<f64>, (usize, f64)> {
     Ok(l)
 }
 
-fn chol_solve(l: &DMatrix<f64>, r: &[f64]) -> Vec<f64> {
-    let n = l.nrows();
-    let mut x = r.to_vec();
+/// Solves L Lᵀ x = r in place (`x` holds r on entry); `l` is column-major n × n.
+fn chol_solve_in_place(l: &[f64], n: usize, x: &mut [f64]) {
     for i in 0..n {
         let mut s = x[i];
         for k in 0..i {
-            s -= l[(i, k)] * x[k];
+            s -= l[i + k * n] * x[k];
         }
-        x[i] = s / l[(i, i)];
+        x[i] = s / l[i + i * n];
     }
     for i in (0..n).rev() {
         let mut s = x[i];
+        let col = &l[i * n..(i + 1) * n];
         for k in i + 1..n {
-            s -= l[(k, i)] * x[k];
+            s -= col[k] * x[k];
         }
-        x[i] = s / l[(i, i)];
+        x[i] = s / col[i];
     }
+}
+
+fn chol_solve(l: &DMatrix<f64>, r: &[f64]) -> Vec<f64> {
+    let mut x = r.to_vec();
+    chol_solve_in_place(l.as_slice(), l.nrows(), &mut x);
     x
 }
 
-fn chol_solve_matrix(l: &DMatrix<f64>, r: &DMatrix<f64>) -> DMatrix<f64> {
-    let mut out = r.clone();
-    for j in 0..r.ncols() {
-        let col: Vec<f64> = r.column(j).iter().copied().collect();
-        let x = chol_solve(l, &col);
-        for i in 0..x.len() {
-            out[(i, j)] = x[i];
+/// −(L Lᵀ)⁻¹ r for every column of `r` at once: the substitutions of [`chol_solve_in_place`], each
+/// column's operations in the same order (so the same results), run across the columns (rows of the
+/// transposed right-hand side), which vectorises.
+fn chol_solve_negated(l: &DMatrix<f64>, r: &DMatrix<f64>) -> DMatrix<f64> {
+    let (n, m) = r.shape();
+    if n == 0 || m == 0 {
+        return -r;
+    }
+    let mut xt = -r.transpose(); // m × n: column i is row i of −r
+    let x = xt.as_mut_slice();
+    let step = |x: &mut [f64], i: usize, k: usize, lik: f64| {
+        let (lo, hi) = (i.min(k), i.max(k));
+        let (head, tail) = x.split_at_mut(hi * m);
+        let (xi, xk) = if i < k {
+            (&mut head[lo * m..(lo + 1) * m], &tail[..m])
+        } else {
+            (&mut tail[..m], &head[lo * m..(lo + 1) * m])
+        };
+        for (a, b) in xi.iter_mut().zip(xk) {
+            *a -= lik * b;
+        }
+    };
+    for i in 0..n {
+        for k in 0..i {
+            step(x, i, k, l[(i, k)]);
+        }
+        let d = l[(i, i)];
+        for a in &mut x[i * m..(i + 1) * m] {
+            *a /= d;
         }
     }
-    out
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            step(x, i, k, l[(k, i)]);
+        }
+        let d = l[(i, i)];
+        for a in &mut x[i * m..(i + 1) * m] {
+            *a /= d;
+        }
+    }
+    xt.transpose()
 }
