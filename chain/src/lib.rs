@@ -36,6 +36,7 @@ mod suggest;
 mod urdf;
 mod workspace;
 
+pub use algorithm::body_frame_mass_matrix::mass_matrix_body_frames;
 pub use algorithm::energy::{kinetic_energy, potential_energy};
 pub use algorithm::forward_dynamics::forward_dynamics;
 pub use algorithm::inverse_dynamics::inverse_dynamics;

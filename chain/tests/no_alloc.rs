@@ -3,13 +3,13 @@
 //!
 //! A counting `#[global_allocator]` (`counting_alloc`) wraps `System` and counts allocations made on this
 //! thread while counting is on. One `#[test]` in this binary. Every robot in `robots/`, f64 and
-//! `DualSVec64<3>`, after one warm-up call; the composite-inertia mass matrix and the forward dynamics that
+//! `DualSVec64<3>`, after one warm-up call; the composite-inertia mass matrix (root and body frames) and the forward dynamics that
 //! reuses the Newton-Euler pass's kinematics are included. (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.)
 
 use chain::algorithm::kinematics::position_kinematics;
 use chain::{
     ChainModel, ChainWorkspace, bias_forces, forward_dynamics, forward_kinematics, from_file,
-    inverse_dynamics, kinetic_energy, mass_matrix, potential_energy,
+    inverse_dynamics, kinetic_energy, mass_matrix, mass_matrix_body_frames, potential_energy,
 };
 use flexlink::Scalar;
 use num_dual::DualSVec64;
@@ -28,6 +28,7 @@ fn check<S: Scalar>(file: &str, model: &ChainModel) {
         position_kinematics(model, ws, &q);
         let _ = inverse_dynamics(model, ws, &q, &qd, &qd);
         let _ = mass_matrix(model, ws, &q);
+        let _ = mass_matrix_body_frames(model, ws, &q);
         let _ = bias_forces(model, ws, &q, &qd);
         let _ = forward_dynamics(model, ws, &q, &qd, &qd);
         let _ = kinetic_energy(model, ws, &q, &qd);

@@ -83,7 +83,7 @@ impl<S: Scalar> SpatialInertia<S> {
     }
 
     /// The wrench I·[v; ω] = [m v + ω×h; h×v + I ω].
-    fn apply(&self, v: &Vector3<S>, w: &Vector3<S>) -> (Vector3<S>, Vector3<S>) {
+    pub(crate) fn apply(&self, v: &Vector3<S>, w: &Vector3<S>) -> (Vector3<S>, Vector3<S>) {
         (
             v * self.mass.clone() + w.cross(&self.first_moment),
             self.first_moment.cross(v) + &self.inertia * w,
@@ -92,7 +92,7 @@ impl<S: Scalar> SpatialInertia<S> {
 
     /// Xᵀ I X: this inertia expressed at the parent's origin in the parent's frame, for a body at position
     /// `r` with rotation `rot` (body → parent).
-    fn to_outer_frame(&self, rot: &Matrix3<S>, r: &Vector3<S>) -> Self {
+    pub(crate) fn to_outer_frame(&self, rot: &Matrix3<S>, r: &Vector3<S>) -> Self {
         let h = rot * &self.first_moment;
         // R I Rᵀ, symmetric: A = R I, then the upper triangle of A Rᵀ.
         let a = rot * &self.inertia;
@@ -123,7 +123,7 @@ impl<S: Scalar> SpatialInertia<S> {
         }
     }
 
-    fn add(&mut self, other: &Self) {
+    pub(crate) fn add(&mut self, other: &Self) {
         self.mass += other.mass.clone();
         self.first_moment += &other.first_moment;
         self.inertia += &other.inertia;

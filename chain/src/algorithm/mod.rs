@@ -4,6 +4,7 @@
 // Index loops over several coordinate-indexed arrays read like the equations.
 #![allow(clippy::needless_range_loop)]
 
+pub mod body_frame_mass_matrix;
 pub mod energy;
 pub mod forward_dynamics;
 pub mod inverse_dynamics;
