@@ -40,7 +40,7 @@ pub use expr::{
 };
 pub use model::{
     Basis, Parameter, ParameterKind, SymbolicError, SymbolicRobot, cholesky_solve,
-    lump_fixed_bodies, mass_matrix_by_columns,
+    lump_fixed_bodies, mass_matrix_rows,
 };
 pub use print::{Polynomial, Style};
 

@@ -2,20 +2,23 @@
 //! running chain's unchanged generic algorithms on [`Expr`], with chosen parameters kept as symbols.
 //!
 //! **States.** q, q̇, τ are symbols; every parameter is folded to its number from the robot file. The bias
-//! is `chain::bias_forces` on `Expr`; the mass matrix is built from chain's `inverse_dynamics` on `Expr`,
-//! column j = τ(q, 0, e_j) − τ(q, 0, 0) without gravity ([`mass_matrix_by_columns`]), and q̈ is the
-//! Cholesky solve ([`cholesky_solve`]). So the expressions are the chain's generic model code, operation
-//! for operation (up to the reassociation of constants done by the simplifier). Why not
-//! `chain::mass_matrix`: its composite-inertia recursion works in root coordinates, where an entry such as
-//! the hub-mode coupling b c₁ comes out as b c₁(cos²θ + sin²θ); the values are equal, but a hash-consing
-//! simplifier does not know the Pythagorean identity, so the printed rows would carry spurious trigonometric
-//! terms. The Newton-Euler columns work in body frames and give the rows of eq. (23) directly.
+//! is `chain::bias_forces` on `Expr`; the mass matrix is `chain::mass_matrix_body_frames` on `Expr`
+//! ([`mass_matrix_rows`]), and q̈ is the Cholesky solve ([`cholesky_solve`]). So the expressions are the
+//! chain's generic model code, operation for operation (up to the reassociation of constants done by the
+//! simplifier). Why that form of M: `chain::mass_matrix` runs the same composite-inertia recursion in root
+//! coordinates, where an entry such as the hub-mode coupling b c₁ comes out as b c₁(cos²θ + sin²θ); the
+//! values are equal, but a hash-consing simplifier does not know the Pythagorean identity, so the printed
+//! rows would carry spurious trigonometric terms, and rotating every inertia to the root costs operations.
+//! In body frames the rigid inertias are constants and the rows of eq. (23) come out directly. Against
+//! Newton-Euler columns τ(q, 0, e_j) − τ(q, 0, 0) (what this path used before), the bodies beyond a joint
+//! are composed once instead of once per upstream column: the elbow-roll arm's M goes from 3096 to 1829
+//! distinct operations.
 //!
 //! Two steps keep the expressions small without changing what they compute: the model the algorithms run
 //! on has each rigid body that is fixed to a rigid parent merged into it ([`lump_fixed_bodies`]: one
-//! body's work less per Newton-Euler pass), and M, h and q̈ get one pass of [`collect_linear`] (sums
-//! collected, equal coefficients shared). On the elbow-roll arm the forward dynamics goes from 6802 to
-//! 5657 distinct operations (`tests/robots.rs` prints every robot's sizes).
+//! body's work less per pass), and M, h and q̈ get one pass of [`collect_linear`] (sums collected, equal
+//! coefficients shared). On the elbow-roll arm the forward dynamics has 4422 distinct operations
+//! (`tests/robots.rs` prints every robot's sizes).
 //!
 //! **Kept parameters.** Parameters are `f64` by design (the model is built and validated in `f64`; mode
 //! shapes, modal integrals and the inverted modal mass are computed from them), so a parameter cannot be
@@ -569,11 +572,11 @@ impl SymbolicRobot {
         let nq = model.nq();
         let lumped = lump_fixed_bodies(model);
         let mut ws = ChainWorkspace::<Expr>::new(&lumped);
-        // The unchanged generic code on expressions: bias, mass matrix by Newton-Euler columns, Cholesky.
+        // The unchanged generic code on expressions: bias, mass matrix by composite inertias in body frames, Cholesky.
         let bias = chain::bias_forces(&lumped, &mut ws, &q, &qd)
             .as_slice()
             .to_vec();
-        let mass = mass_matrix_by_columns(&lumped, &q);
+        let mass = mass_matrix_rows(&lumped, &q);
         let rhs: Vec<Expr> = (0..nq).map(|i| tau[i] - bias[i]).collect();
         let acceleration = cholesky_solve(nq, &mass, &rhs);
         let (mass, bias, acceleration) = collect_all(nq, &mass, &bias, &acceleration);
@@ -735,34 +738,22 @@ impl SymbolicRobot {
     }
 }
 
-/// M row-major from its lower triangle: M is symmetric (the chain is Lagrangian, `chain/tests/dynamics.rs`),
-/// so the upper triangle is the lower's mirror (the generic path's upper triangle equals it to round-off) and
-/// generated code computes each entry once.
-/// The mass matrix (row-major, lower triangle mirrored): column j is τ(q, 0, e_j) − τ(q, 0, 0) from
-/// `chain::inverse_dynamics` on a copy of `model` without gravity (the elastic and damping terms cancel, as
-/// do the base-motion terms at zero rate). Generic, so that the symbolic path's derivatives can be checked
-/// against dual numbers running the same code; see the module docs for why the symbolic path does not use
-/// `chain::mass_matrix`.
-pub fn mass_matrix_by_columns<S: Scalar>(model: &ChainModel, q: &[S]) -> Vec<S> {
+/// The mass matrix, row-major, by `chain::mass_matrix_body_frames`: the composite-inertia recursion in
+/// body frames, where rigid inertias, motion subspaces and rigid mounts are constants and only the joint
+/// rotations and the beam mounts' poses depend on q (see the module docs for why this form). M is
+/// symmetric (the chain is Lagrangian, `chain/tests/dynamics.rs`), so the upper triangle is the lower's
+/// mirror and generated code computes each entry once. Generic, so that the symbolic path's derivatives
+/// can be checked against dual numbers running the same code.
+pub fn mass_matrix_rows<S: Scalar>(model: &ChainModel, q: &[S]) -> Vec<S> {
     let nq = model.nq();
-    let mut free = model.clone();
-    free.gravity = nalgebra::Vector3::zeros();
-    let mut ws = ChainWorkspace::<S>::new(&free);
-    let zeros = vec![S::zero(); nq];
-    let rest = chain::inverse_dynamics(&free, &mut ws, q, &zeros, &zeros)
-        .as_slice()
-        .to_vec();
+    let mut ws = ChainWorkspace::<S>::new(model);
+    let m = chain::mass_matrix_body_frames(model, &mut ws, q);
     let mut full = vec![S::zero(); nq * nq];
-    let mut unit = zeros.clone();
     for j in 0..nq {
-        unit[j] = S::one();
-        let tau = chain::inverse_dynamics(&free, &mut ws, q, &zeros, &unit);
         for i in j..nq {
-            let m_ij = tau[i].clone() - &rest[i];
-            full[j * nq + i] = m_ij.clone();
-            full[i * nq + j] = m_ij;
+            full[j * nq + i] = m[(i, j)].clone();
+            full[i * nq + j] = m[(i, j)].clone();
         }
-        unit[j] = S::zero();
     }
     full
 }
@@ -868,7 +859,7 @@ fn interpolate(
         })?;
         let model = lump_fixed_bodies(&model);
         let mut ws = ChainWorkspace::<Expr>::new(&model);
-        let mass = mass_matrix_by_columns(&model, q);
+        let mass = mass_matrix_rows(&model, q);
         let bias = chain::bias_forces(&model, &mut ws, q, qd)
             .as_slice()
             .to_vec();

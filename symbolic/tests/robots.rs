@@ -86,9 +86,9 @@ fn symbolic_derivatives_equal_dual_number_derivatives() {
         };
         let (qs, qds) = (seed(&q, 0), seed(&qd, nq));
         let taus: Vec<DualDVec64> = tau.iter().map(|t| DualDVec64::from(*t)).collect();
-        // The same generic code as the symbolic path: Newton-Euler columns, bias, Cholesky solve.
+        // The same generic code as the symbolic path: body-frame composite inertias, bias, Cholesky solve.
         let mut ws = chain::ChainWorkspace::<DualDVec64>::new(&model);
-        let m_cols = symbolic::mass_matrix_by_columns(&model, &qs);
+        let m_cols = symbolic::mass_matrix_rows(&model, &qs);
         let h_dual = chain::bias_forces(&model, &mut ws, &qs, &qds).clone();
         let rhs: Vec<DualDVec64> = (0..nq).map(|i| taus[i].clone() - &h_dual[i]).collect();
         let acc = symbolic::cholesky_solve(nq, &m_cols, &rhs);
