@@ -10,9 +10,9 @@
 //! rigid mount's pose are then constants of the model, and only the joint rotations and the beam mounts'
 //! deformed poses vary with q.
 //!
-//! Why a second form: for f64 the root-coordinate form is cheaper (each composite transform is done once
-//! to the root, the composites simply add). For a symbolic scalar the body-frame form is the smaller
-//! expression: constants fold into the generated code, and an entry such as the hub-mode coupling b c₁ comes
+//! Why a second form: the numeric paths (simulation, linearisation) keep the root-coordinate form, where
+//! the composites simply add and a unit force needs no transport. For a symbolic scalar the body-frame
+//! form is the smaller expression: constants fold into the generated code, and an entry such as the hub-mode coupling b c₁ comes
 //! out as it reads in eq. (23), without the cos²θ + sin²θ factors that a transform to the root and back
 //! leaves behind (which a hash-consing simplifier cannot cancel). Against the mass matrix built from
 //! Newton-Euler columns τ(q, 0, e_j) − τ(q, 0, 0), it does not re-run the bodies beyond a joint once per
