@@ -17,7 +17,7 @@
 //! Two steps keep the expressions small without changing what they compute: the model the algorithms run
 //! on has each rigid body that is fixed to a rigid parent merged into it ([`lump_fixed_bodies`]: one
 //! body's work less per pass), and M, h and q̈ get one pass of [`collect_linear`] (sums collected, equal
-//! coefficients shared). On the elbow-roll arm the forward dynamics has 4422 distinct operations
+//! coefficients shared). On the elbow-roll arm the forward dynamics has 4396 distinct operations
 //! (`tests/robots.rs` prints every robot's sizes).
 //!
 //! **Kept parameters.** Parameters are `f64` by design (the model is built and validated in `f64`; mode
@@ -916,44 +916,50 @@ fn interpolate(
     Ok((combine(&|s| &s.0), combine(&|s| &s.1)))
 }
 
-/// x = M⁻¹r for a row-major n × n symmetric M, by Cholesky without pivoting: the algorithm of
-/// `chain::forward_dynamics`, written once against [`Scalar`].
+/// x = M⁻¹r for a row-major n × n symmetric positive definite M, by the square-root-free Cholesky
+/// factorisation M = L D Lᵀ (L unit lower triangular, D diagonal) without pivoting, the same elimination as
+/// the L Lᵀ of `chain::forward_dynamics` with the pivots' square roots left out (Golub & Van Loan, Matrix
+/// Computations, §4.1), written once against [`Scalar`].
 pub fn cholesky_solve<S: Scalar>(n: usize, m: &[S], r: &[S]) -> Vec<S> {
-    // The pivots' reciprocals are formed once (n divisions instead of n(n+3)/2), which in generated code
-    // turns the divisions of the factorisation and of both triangular solves into multiplications.
+    // s_ij = l_ij d_j is kept beside l_ij, so that d_j = m_jj − Σ_k s_jk l_jk and s_ij = m_ij − Σ_k s_ik l_jk
+    // need no more products than L Lᵀ; the pivots' reciprocals are formed once (n divisions, no square
+    // roots), which in generated code shortens the chain of dependent operations through the pivots.
     let mut l = vec![S::zero(); n * n];
+    let mut s = vec![S::zero(); n * n];
     let mut inv = vec![S::zero(); n];
     for j in 0..n {
         let mut d = m[j * n + j].clone();
         for k in 0..j {
-            let ljk = l[j * n + k].clone();
-            d -= ljk.clone() * ljk;
+            d -= s[j * n + k].clone() * &l[j * n + k];
         }
-        let ljj = d.sqrt();
-        inv[j] = ljj.recip();
+        inv[j] = d.recip();
         for i in j + 1..n {
-            let mut s = m[i * n + j].clone();
+            let mut x = m[i * n + j].clone();
             for k in 0..j {
-                s -= l[i * n + k].clone() * &l[j * n + k];
+                x -= s[i * n + k].clone() * &l[j * n + k];
             }
-            l[i * n + j] = s * &inv[j];
+            l[i * n + j] = x.clone() * &inv[j];
+            s[i * n + j] = x;
         }
-        l[j * n + j] = ljj;
     }
+    // L y = r, z = D⁻¹y, Lᵀx = z.
     let mut x = r.to_vec();
     for i in 0..n {
-        let mut s = x[i].clone();
+        let mut acc = x[i].clone();
         for k in 0..i {
-            s -= l[i * n + k].clone() * &x[k];
+            acc -= l[i * n + k].clone() * &x[k];
         }
-        x[i] = s * &inv[i];
+        x[i] = acc;
+    }
+    for i in 0..n {
+        x[i] = x[i].clone() * &inv[i];
     }
     for i in (0..n).rev() {
-        let mut s = x[i].clone();
+        let mut acc = x[i].clone();
         for k in i + 1..n {
-            s -= l[k * n + i].clone() * &x[k];
+            acc -= l[k * n + i].clone() * &x[k];
         }
-        x[i] = s * &inv[i];
+        x[i] = acc;
     }
     x
 }
