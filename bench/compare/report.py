@@ -268,7 +268,7 @@ def main():
     if rat:
         head.append("flexrobot / Pinocchio C++ time on the UR5: " + ", ".join(rat) + " (below 1: flexrobot faster)")
     diffs = [r_[q][k] for q in r_ for k in ("diff_ours_vs_pinocchio", "diff_ours_vs_drake")
-             if isinstance(r_[q][k], float)]
+             if isinstance(r_[q].get(k), float)]
     if diffs:
         head.append(f"rigid-limit differences of flexrobot from Pinocchio and Drake: at most {max(diffs):.1e} "
                     f"(τ, M, q̈)")
