@@ -18,13 +18,12 @@
 //! Newton-Euler columns τ(q, 0, e_j) − τ(q, 0, 0), it does not re-run the bodies beyond a joint once per
 //! upstream column: the subtree's inertia is composed once.
 
-use crate::algorithm::inverse_dynamics::beam_inertia;
 use crate::algorithm::kinematics::position_kinematics;
-use crate::algorithm::mass_matrix::SpatialInertia;
+use crate::algorithm::mass_matrix::{SpatialInertia, own_inertia, set_pair, wrench_to_outer};
 use crate::model::{Body, ChainModel, Motion, Mount};
 use crate::workspace::ChainWorkspace;
 use flexlink::Scalar;
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{DMatrix, Vector3};
 
 /// c·x for a constant vector c and a generic vector x (entries of c that are zero add nothing).
 fn dot_const<S: Scalar>(c: &Vector3<f64>, x: &Vector3<S>) -> S {
@@ -52,25 +51,6 @@ fn joint_wrench<S: Scalar>(ic: &SpatialInertia<S>, body: &Body) -> (Vector3<S>, 
         Motion::Revolute => ic.apply(&Vector3::zeros(), &axis),
         Motion::Prismatic | Motion::Fixed => ic.apply(&axis, &Vector3::zeros()),
     }
-}
-
-/// A wrench (f, n) at a body's origin in its frame, expressed at its parent's origin in the parent's frame:
-/// (R f, R n + r × R f) for the body's pose (R, r) in the parent.
-fn wrench_to_parent<S: Scalar>(
-    rot: &Matrix3<S>,
-    r: &Vector3<S>,
-    f: &Vector3<S>,
-    n: &Vector3<S>,
-) -> (Vector3<S>, Vector3<S>) {
-    let fp = rot * f;
-    let np = rot * n + r.cross(&fp);
-    (fp, np)
-}
-
-/// Sets M_ij = M_ji = `value`.
-fn set_pair<S: Scalar>(mass: &mut DMatrix<S>, i: usize, j: usize, value: S) {
-    mass[(j, i)] = value.clone();
-    mass[(i, j)] = value;
 }
 
 /// The mass matrix M(q), nq × nq, equal to [`crate::mass_matrix`] (including the reflected rotor
@@ -109,60 +89,9 @@ pub fn mass_matrix_body_frames<'w, S: Scalar>(
                 mount_twist_angular[bi][j] = pw.clone();
             }
         }
-        let mut own = SpatialInertia {
-            mass: S::from(body.mass),
-            first_moment: body.first_moment.map(S::from),
-            inertia: body.inertia.map(S::from),
-        };
-        if let Some(fl) = &body.flexible {
-            let k = fl.constants();
-            let (nw, nv) = (fl.modes_w(), fl.modes_v());
-            let o = body.modal_offset;
-            let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
-            let (rm, io) = beam_inertia(k, qw, qv);
-            own.mass += S::from(k.mass);
-            own.first_moment += rm;
-            own.inertia += io;
-            let (e, c) = (
-                k.gravity_coupling.as_slice(),
-                k.hub_coupling_translational.as_slice(),
-            );
-            let (km, mt, mq) = (
-                &k.axial_gravity_stiffness,
-                &k.mass_translational,
-                &k.modal_mass,
-            );
-            let z = S::zero;
-            for j in 0..nw {
-                let (mut kq, mut mp) = (S::zero(), S::zero());
-                for (i, x) in qw.iter().enumerate() {
-                    kq.add_scaled(x, km[(i, j)]);
-                }
-                for (i, x) in qv.iter().enumerate() {
-                    mp.add_scaled(x, mt[(j, i)]);
-                }
-                column_force[o + j] = Vector3::new(-kq, S::from(e[j]), z());
-                column_moment[o + j] = Vector3::new(-mp, z(), S::from(c[j]));
-                for i in 0..nw {
-                    mass[(o + i, o + j)] = S::from(mq[(i, j)]);
-                }
-            }
-            for j in 0..nv {
-                let (mut kp, mut mqw) = (S::zero(), S::zero());
-                for (i, x) in qv.iter().enumerate() {
-                    kp.add_scaled(x, km[(i, j)]);
-                }
-                for (i, x) in qw.iter().enumerate() {
-                    mqw.add_scaled(x, mt[(i, j)]);
-                }
-                column_force[o + nw + j] = Vector3::new(-kp, z(), S::from(e[j]));
-                column_moment[o + nw + j] = Vector3::new(mqw, S::from(-c[j]), z());
-                for i in 0..nv {
-                    mass[(o + nw + i, o + nw + j)] = S::from(mq[(i, j)]);
-                }
-            }
-        }
-        composite[bi] = own;
+        composite[bi] = own_inertia(body, q, mass, |j, f, n| {
+            (column_force[j], column_moment[j]) = (f, n);
+        });
     }
     // Composite inertias, leaf to root: Ic_p += X_cᵀ Ic_c X_c; a child on a beam adds (X_cᵀIc_cX_c)Ψ_{c,j}
     // to its parent's modal columns and Ψ_{c,m}ᵀ(X_cᵀIc_cX_c)Ψ_{c,j} to the parent's modal block.
@@ -206,7 +135,7 @@ pub fn mass_matrix_body_frames<'w, S: Scalar>(
             let mut b = k;
             while let Some(p) = model.bodies[b].parent {
                 let st = &bodies[b];
-                (f, n) = wrench_to_parent(&st.rotation_parent, &st.position_parent, &f, &n);
+                (f, n) = wrench_to_outer(&st.rotation_parent, &st.position_parent, &f, &n);
                 if let Mount::Beam(_) = model.bodies[b].mount {
                     let o = model.bodies[p].modal_offset;
                     let (tl, ta) = (&mount_twist_linear[b], &mount_twist_angular[b]);

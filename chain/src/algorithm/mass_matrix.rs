@@ -144,8 +144,10 @@ fn motion_subspace<S: Scalar>(
     }
 }
 
-/// A wrench (f, n) at a body's origin in its frame, in root coordinates: (R f, R n + p × R f).
-fn wrench_to_root<S: Scalar>(
+/// A wrench (f, n) at a body's origin in its frame, expressed at an outer frame's origin in that frame
+/// (root coordinates here, the parent's frame in [`crate::mass_matrix_body_frames`]): (R f, R n + p × R f)
+/// for the body's pose (R, p) in the outer frame.
+pub(crate) fn wrench_to_outer<S: Scalar>(
     rot: &Matrix3<S>,
     pos: &Vector3<S>,
     f: &Vector3<S>,
@@ -157,9 +159,85 @@ fn wrench_to_root<S: Scalar>(
 }
 
 /// Sets M_ij = M_ji = `value`.
-fn set_pair<S: Scalar>(mass: &mut DMatrix<S>, i: usize, j: usize, value: S) {
+pub(crate) fn set_pair<S: Scalar>(mass: &mut DMatrix<S>, i: usize, j: usize, value: S) {
     mass[(j, i)] = value.clone();
     mass[(i, j)] = value;
+}
+
+/// A body's own spatial inertia about its origin, in its frame, at `q`: the rigid part plus, for a beam,
+/// its mass and the beam_inertia terms. A beam also writes its modal mass block M_ηη into `mass` and hands
+/// each modal coordinate j's unit-acceleration wrench [E_j; H_j] (its frame, at its origin) to
+/// `column(j, f, n)`, with j the coordinate index. Shared by both composite-inertia recursions, so the
+/// root-frame and body-frame mass matrices start from the same body blocks. Always inlined: as a call it
+/// made the rig's mass matrix about 20 % slower (criterion, side by side).
+#[inline(always)]
+pub(crate) fn own_inertia<S: Scalar>(
+    body: &Body,
+    q: &[S],
+    mass: &mut DMatrix<S>,
+    mut column: impl FnMut(usize, Vector3<S>, Vector3<S>),
+) -> SpatialInertia<S> {
+    let mut own = SpatialInertia {
+        mass: S::from(body.mass),
+        first_moment: body.first_moment.map(S::from),
+        inertia: lift(&body.inertia),
+    };
+    let Some(fl) = &body.flexible else {
+        return own;
+    };
+    let k = fl.constants();
+    let (nw, nv) = (fl.modes_w(), fl.modes_v());
+    let o = body.modal_offset;
+    let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
+    let (rm, io) = beam_inertia(k, qw, qv);
+    own.mass += S::from(k.mass);
+    own.first_moment += rm;
+    own.inertia += io;
+    let (e, c) = (
+        k.gravity_coupling.as_slice(),
+        k.hub_coupling_translational.as_slice(),
+    );
+    let (km, mt, mq) = (
+        &k.axial_gravity_stiffness,
+        &k.mass_translational,
+        &k.modal_mass,
+    );
+    let z = S::zero;
+    for j in 0..nw {
+        let (mut kq, mut mp) = (S::zero(), S::zero());
+        for (i, x) in qw.iter().enumerate() {
+            kq.add_scaled(x, km[(i, j)]);
+        }
+        for (i, x) in qv.iter().enumerate() {
+            mp.add_scaled(x, mt[(j, i)]);
+        }
+        column(
+            o + j,
+            Vector3::new(-kq, S::from(e[j]), z()),
+            Vector3::new(-mp, z(), S::from(c[j])),
+        );
+        for i in 0..nw {
+            mass[(o + i, o + j)] = S::from(mq[(i, j)]);
+        }
+    }
+    for j in 0..nv {
+        let (mut kp, mut mqw) = (S::zero(), S::zero());
+        for (i, x) in qv.iter().enumerate() {
+            kp.add_scaled(x, km[(i, j)]);
+        }
+        for (i, x) in qw.iter().enumerate() {
+            mqw.add_scaled(x, mt[(i, j)]);
+        }
+        column(
+            o + nw + j,
+            Vector3::new(-kp, z(), S::from(e[j])),
+            Vector3::new(mqw, S::from(-c[j]), z()),
+        );
+        for i in 0..nv {
+            mass[(o + nw + i, o + nw + j)] = S::from(mq[(i, j)]);
+        }
+    }
+    own
 }
 
 /// M(q) from the poses and mount partials already in `ws.bodies` for these `q` (by
@@ -206,62 +284,9 @@ pub(crate) fn composite_mass_matrix<S: Scalar>(
                 mount_twist_angular[bi][j] = w;
             }
         }
-        let mut own = SpatialInertia {
-            mass: S::from(body.mass),
-            first_moment: body.first_moment.map(S::from),
-            inertia: lift(&body.inertia),
-        };
-        if let Some(fl) = &body.flexible {
-            let k = fl.constants();
-            let (nw, nv) = (fl.modes_w(), fl.modes_v());
-            let o = body.modal_offset;
-            let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
-            let (rm, io) = beam_inertia(k, qw, qv);
-            own.mass += S::from(k.mass);
-            own.first_moment += rm;
-            own.inertia += io;
-            let (e, c) = (
-                k.gravity_coupling.as_slice(),
-                k.hub_coupling_translational.as_slice(),
-            );
-            let (km, mt, mq) = (
-                &k.axial_gravity_stiffness,
-                &k.mass_translational,
-                &k.modal_mass,
-            );
-            let z = S::zero;
-            for j in 0..nw {
-                let (mut kq, mut mp) = (S::zero(), S::zero());
-                for (i, x) in qw.iter().enumerate() {
-                    kq.add_scaled(x, km[(i, j)]);
-                }
-                for (i, x) in qv.iter().enumerate() {
-                    mp.add_scaled(x, mt[(j, i)]);
-                }
-                let f = Vector3::new(-kq, S::from(e[j]), z());
-                let n = Vector3::new(-mp, z(), S::from(c[j]));
-                (column_force[o + j], column_moment[o + j]) = wrench_to_root(rot, pos, &f, &n);
-                for i in 0..nw {
-                    mass[(o + i, o + j)] = S::from(mq[(i, j)]);
-                }
-            }
-            for j in 0..nv {
-                let (mut kp, mut mqw) = (S::zero(), S::zero());
-                for (i, x) in qv.iter().enumerate() {
-                    kp.add_scaled(x, km[(i, j)]);
-                }
-                for (i, x) in qw.iter().enumerate() {
-                    mqw.add_scaled(x, mt[(i, j)]);
-                }
-                let f = Vector3::new(-kp, z(), S::from(e[j]));
-                let n = Vector3::new(mqw, S::from(-c[j]), z());
-                (column_force[o + nw + j], column_moment[o + nw + j]) =
-                    wrench_to_root(rot, pos, &f, &n);
-                for i in 0..nv {
-                    mass[(o + nw + i, o + nw + j)] = S::from(mq[(i, j)]);
-                }
-            }
-        }
+        let own = own_inertia(body, q, mass, |j, f, n| {
+            (column_force[j], column_moment[j]) = wrench_to_outer(rot, pos, &f, &n);
+        });
         composite[bi] = own.to_outer_frame(rot, pos);
     }
     // Composite inertias, leaf to root (in root coordinates they simply add); a child on a beam adds
