@@ -1,5 +1,8 @@
-//! Small allocation-free products of constant `f64` data with generic-scalar vectors, shared by the
-//! algorithms (the chain's counterpart of flexlink's kernels).
+//! Small allocation-free products shared by the algorithms (the chain's counterpart of flexlink's kernels):
+//! constant `f64` data times generic-scalar vectors, and 3×3 products and cross products of generic
+//! scalars written out term by term. nalgebra's generic kernels compute each entry as `1·a·x + 1·y`, three
+//! dual products instead of one, and are not inlined; these sum in nalgebra's order, so f64 results and
+//! symbolic expressions are the same.
 
 use flexlink::Scalar;
 use nalgebra::{ArrayStorage, Matrix3, Vector3};
