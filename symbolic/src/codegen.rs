@@ -64,24 +64,12 @@ fn body(f: &Function, lang: Lang) -> (Vec<String>, usize) {
             leaf.insert(s.id(), format!("{array}[{k}]"));
         }
     }
-    let mut uses: HashMap<u32, u32> = HashMap::new();
+    let uses = crate::expr::use_counts(&nodes, &order, roots);
     let mut pow_base: HashMap<u32, bool> = HashMap::new();
     for &i in &order {
-        match nodes[i as usize] {
-            Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                *uses.entry(a).or_default() += 1;
-                *uses.entry(b).or_default() += 1;
-            }
-            Node::Powi(a, _) => {
-                *uses.entry(a).or_default() += 1;
-                pow_base.insert(a, true);
-            }
-            Node::Call(_, a) => *uses.entry(a).or_default() += 1,
-            _ => {}
+        if let Node::Powi(a, _) = nodes[i as usize] {
+            pow_base.insert(a, true);
         }
-    }
-    for r in roots {
-        *uses.entry(r.id()).or_default() += 1;
     }
     let mut code: HashMap<u32, String> = HashMap::new();
     let mut depth: HashMap<u32, u32> = HashMap::new();

@@ -99,7 +99,7 @@ pub struct SymbolInfo {
     pub latex: String,
 }
 
-type FastMap<K, V> = HashMap<K, V, foldhash::fast::FixedState>;
+pub(crate) type FastMap<K, V> = HashMap<K, V, foldhash::fast::FixedState>;
 
 #[derive(Default)]
 struct Arena {
@@ -673,6 +673,26 @@ impl Scalar for Expr {
     }
 }
 
+/// How often each node of `order` (the nodes reachable from `roots`) is an operand, plus one per root
+/// that is it: a node used more than once is a shared subexpression (CSE, printing and codegen name it).
+pub(crate) fn use_counts(nodes: &[Node], order: &[u32], roots: &[Expr]) -> FastMap<u32, u32> {
+    let mut uses: FastMap<u32, u32> = FastMap::default();
+    for &i in order {
+        match nodes[i as usize] {
+            Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
+                *uses.entry(a).or_default() += 1;
+                *uses.entry(b).or_default() += 1;
+            }
+            Node::Powi(a, _) | Node::Call(_, a) => *uses.entry(a).or_default() += 1,
+            Node::Const(_) | Node::Sym(_) => {}
+        }
+    }
+    for r in roots {
+        *uses.entry(r.id).or_default() += 1;
+    }
+    uses
+}
+
 /// The nodes reachable from `roots`, in increasing index (topological) order.
 pub(crate) fn reachable(nodes: &[Node], roots: &[Expr]) -> Vec<u32> {
     let mut mark = vec![false; nodes.len()];
@@ -748,20 +768,7 @@ pub fn derivatives(roots: &[Expr], var: Expr) -> Vec<Expr> {
 pub fn collect_linear(roots: &[Expr]) -> Vec<Expr> {
     let nodes = nodes_snapshot();
     let order = reachable(&nodes, roots);
-    let mut uses: FastMap<u32, u32> = FastMap::default();
-    for &i in &order {
-        match nodes[i as usize] {
-            Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                *uses.entry(a).or_default() += 1;
-                *uses.entry(b).or_default() += 1;
-            }
-            Node::Powi(a, _) | Node::Call(_, a) => *uses.entry(a).or_default() += 1,
-            Node::Const(_) | Node::Sym(_) => {}
-        }
-    }
-    for r in roots {
-        *uses.entry(r.id).or_default() += 1;
-    }
+    let uses = use_counts(&nodes, &order, roots);
     let constant = |i: u32| match nodes[i as usize] {
         Node::Const(b) => Some(f64::from_bits(b)),
         _ => None,

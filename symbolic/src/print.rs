@@ -227,20 +227,7 @@ pub fn cse_listing(roots: &[Expr], style: Style) -> (Vec<(String, String)>, Vec<
     use flexlink::Scalar;
     let nodes = nodes_snapshot();
     let order = crate::expr::reachable(&nodes, roots);
-    let mut uses: BTreeMap<u32, u32> = BTreeMap::new();
-    for &i in &order {
-        match nodes[i as usize] {
-            Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                *uses.entry(a).or_default() += 1;
-                *uses.entry(b).or_default() += 1;
-            }
-            Node::Powi(a, _) | Node::Call(_, a) => *uses.entry(a).or_default() += 1,
-            Node::Const(_) | Node::Sym(_) => {}
-        }
-    }
-    for r in roots {
-        *uses.entry(r.id()).or_default() += 1;
-    }
+    let uses = crate::expr::use_counts(&nodes, &order, roots);
     let mut sub: BTreeMap<u32, Expr> = BTreeMap::new();
     // Nesting depth of each inline expression: deeper than MAX_DEPTH gets a name too, so that printing
     // (recursive) stays shallow.
