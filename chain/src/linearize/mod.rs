@@ -933,6 +933,13 @@ impl<'m> Linearization<'m> {
         self.joints.iter().map(|j| j.name.as_str()).collect()
     }
 
+    /// Drops what was sized and named for the previous drives, inputs and outputs (the scratch buffers and
+    /// the cached result names); the next linearization rebuilds them.
+    fn forget_plan(&mut self) {
+        self.names = None;
+        self.scratch = None;
+    }
+
     fn slot(&self, joint: &str) -> Result<usize, LinearizeError> {
         self.joints
             .iter()
@@ -984,8 +991,7 @@ impl<'m> Linearization<'m> {
             });
         }
         self.drives[s] = drive;
-        self.names = None;
-        self.scratch = None;
+        self.forget_plan();
         Ok(self)
     }
 
@@ -1006,8 +1012,7 @@ impl<'m> Linearization<'m> {
             self.resolve_input(i, &self.drives)?;
         }
         self.inputs = inputs.to_vec();
-        self.names = None;
-        self.scratch = None;
+        self.forget_plan();
         Ok(self)
     }
 
@@ -1028,8 +1033,7 @@ impl<'m> Linearization<'m> {
             self.resolve_output(o)?;
         }
         self.outputs = outputs.to_vec();
-        self.names = None;
-        self.scratch = None;
+        self.forget_plan();
         self.duals = Duals::default(); // sized by the output count
         Ok(self)
     }
