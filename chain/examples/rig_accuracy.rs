@@ -3,7 +3,7 @@
 //! largest tip-deflection error over the 101 output samples against DOP853 at rtol 1e-12, atol 1e-14.
 //!
 //! `cargo run --release -p flexrobot-chain --example rig_accuracy [-- ARGS]`, ARGS any of the methods
-//! `DOP853`, `RODAS4`, `RK4`, the manoeuvres `spin_up`, `torque_step` (the benchmark's) and `voltage_step`
+//! `DOP853`, `RODAS4`, `EXPRB43`, `RK4`, the manoeuvres `spin_up`, `torque_step` (the benchmark's) and `voltage_step`
 //! (the DC motor fed 1 V for 1 s, its current a state), default all; and `equilibrium` to start from the
 //! static equilibrium under gravity instead of the benchmark's undeflected beam.
 
@@ -72,7 +72,7 @@ fn main() {
             .collect();
         named.is_empty() || named.iter().any(|f| *f == s)
     };
-    let methods = ["DOP853", "RODAS4", "RK4"];
+    let methods = ["DOP853", "RODAS4", "EXPRB43", "RK4"];
     let manoeuvres = ["spin_up", "torque_step", "voltage_step"];
     // "equilibrium": not the benchmark: the same manoeuvres started from the static equilibrium under
     // gravity instead of the undeflected beam, so that the release does not set every mode ringing.
@@ -95,6 +95,7 @@ fn main() {
         for (label, make) in [
             ("DOP853", Method::dop853 as fn(f64, f64) -> Method),
             ("RODAS4", Method::rodas as fn(f64, f64) -> Method),
+            ("EXPRB43", Method::exponential as fn(f64, f64) -> Method),
         ] {
             if !wanted(label, &methods) {
                 continue;

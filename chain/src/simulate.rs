@@ -31,7 +31,9 @@
 //! 7th-order dense output at the requested times ([`OutputTimes`]); [`Method::Rodas`] is the L-stable
 //! Rosenbrock method RODAS4 ([`crate::rodas`]), for stiff runs (a motor current with a small inductance, a
 //! steep Coulomb law): its step is set by accuracy alone, but at its order 4 it needs more steps than DOP853
-//! wherever the lightly damped modes ring above the tolerance, as on the rig; [`Method::FixedRk4`] is the classical
+//! wherever the lightly damped modes ring above the tolerance, as on the rig; [`Method::Exponential`] is
+//! the exponential Rosenbrock method EXPRB43 ([`crate::exprb`]), which integrates each step's
+//! linearisation exactly, ringing included, and so takes steps set by the nonlinearity alone; [`Method::FixedRk4`] is the classical
 //! fixed-step Runge-Kutta method (for comparison with sampled control loops; output by cubic Hermite
 //! interpolation). With a controller the run is split at the sample times and the integrator restarts at
 //! each (the input jumps there). The state is [q_F, q̇_F, motor currents, integrals]: prescribed joints
@@ -60,6 +62,7 @@ use crate::algorithm::kinematics::forward_kinematics;
 use crate::algorithm::mass_matrix::{bias_forces, composite_mass_matrix};
 use crate::description::RobotDescription;
 use crate::drives::{Motor, moving_joints};
+use crate::exprb::Exprb43;
 use crate::model::ChainModel;
 use crate::profile::Profile;
 use crate::rodas::Rodas4;
@@ -375,6 +378,18 @@ pub enum Method {
         /// Step budget (accepted and rejected), per integration segment.
         max_steps: usize,
     },
+    /// Error-controlled EXPRB43 ([`crate::exprb`]: an exponential Rosenbrock method of order 4, dense
+    /// output of order 4), for long runs of lightly damped flexible structures: the linearisation at each
+    /// step is integrated exactly, so ringing modes, fast or slow, do not limit the step; only the change
+    /// of the nonlinear remainder does. The error per step is kept below atol + rtol·|y| componentwise.
+    Exponential {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance (rad, m, A …).
+        atol: f64,
+        /// Step budget (accepted and rejected), per integration segment.
+        max_steps: usize,
+    },
     /// Classical fixed-step RK4 with step `step` (s); with a controller, each sample interval is split
     /// into equal steps no longer than `step`.
     FixedRk4 {
@@ -397,6 +412,15 @@ impl Method {
     /// RODAS4 with the given tolerances and a budget of 10⁷ steps per integration segment.
     pub fn rodas(rtol: f64, atol: f64) -> Self {
         Method::Rodas {
+            rtol,
+            atol,
+            max_steps: 10_000_000,
+        }
+    }
+
+    /// EXPRB43 with the given tolerances and a budget of 10⁷ steps per integration segment.
+    pub fn exponential(rtol: f64, atol: f64) -> Self {
+        Method::Exponential {
             rtol,
             atol,
             max_steps: 10_000_000,
@@ -920,6 +944,15 @@ impl<'m> Simulation<'m> {
                     m.max_steps = *max_steps;
                     driver.segment(&mut m, ta, tb, &y, true)?
                 }
+                Method::Exponential {
+                    rtol,
+                    atol,
+                    max_steps,
+                } => {
+                    let mut m = Exprb43::new(*rtol, *atol);
+                    m.max_steps = *max_steps;
+                    driver.segment(&mut m, ta, tb, &y, true)?
+                }
                 Method::FixedRk4 { step } => {
                     let n = ((tb - ta) / step - 1e-9).ceil().max(1.0);
                     let mut m: Rk4 = ExplicitRungeKutta::rk4((tb - ta) / n);
@@ -1001,6 +1034,11 @@ fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationError> {
             max_steps,
         }
         | Method::Rodas {
+            rtol,
+            atol,
+            max_steps,
+        }
+        | Method::Exponential {
             rtol,
             atol,
             max_steps,

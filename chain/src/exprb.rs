@@ -1,0 +1,431 @@
+//! EXPRB43: the exponential Rosenbrock method of order 4 with an embedded method of order 3 of Hochbruck,
+//! Ostermann & Schweitzer ("Exponential Rosenbrock-type methods", SIAM J. Numer. Anal. 47, 2009; Hochbruck &
+//! Ostermann, "Exponential integrators", Acta Numerica 19, 2010, §2.4), for lightly damped flexible
+//! structures.
+//!
+//! # Why
+//!
+//! A flexible link's modal coordinates ring at their natural frequencies for as long as the run lasts, and
+//! the highest one is stiff. An explicit method's step is bounded by the fastest mode's stability limit;
+//! an implicit one (RODAS4) must resolve every period of the ringing to its tolerance. An exponential
+//! method integrates the linearisation at the start of each step exactly, oscillation included, so its
+//! step is limited only by how fast the *nonlinear remainder* f(t, u) − J u − v t changes: for the paper
+//! rig (a 22.85 Hz and a 143 Hz mode ringing under gravity) that is tenths of a second, not
+//! milliseconds.
+//!
+//! # The method
+//!
+//! For u' = f(t, u), with F = f(tₙ, uₙ), J = ∂f/∂u and v = ∂f/∂t at (tₙ, uₙ), Z = hJ and the φ-functions of
+//! [`crate::phi`], the non-autonomous form of Hochbruck & Ostermann (2010, eq. 2.37) with c₂ = ½, c₃ = 1:
+//!
+//! * U₂ = uₙ + (h/2) φ₁(Z/2) F + (h/2)² φ₂(Z/2) v,
+//! * U₃ = uₙ + h φ₁(Z) F + h² φ₂(Z) v + h φ₁(Z) D₂,
+//! * uₙ₊₁ = uₙ + h φ₁(Z) F + h² φ₂(Z) v + h φ₃(Z)(16 D₂ − 2 D₃) + h φ₄(Z)(−48 D₂ + 12 D₃),
+//!
+//! where Dᵢ = f(tₙ + cᵢh, Uᵢ) − F − J(Uᵢ − uₙ) − cᵢh v is the change of the nonlinear remainder. The
+//! coefficients solve the stiff order conditions Σ bᵢ cᵢ² = 2φ₃, Σ bᵢ cᵢ³ = 6φ₄; dropping the φ₄ term gives
+//! the embedded third-order solution, so the error estimate is h φ₄(Z)(−48 D₂ + 12 D₃). The method is
+//! exact for every affine system u' = Ju + b + v t, whatever the step.
+//!
+//! Dense output (order 4 in the same expansion): at tₙ + θh, the same formula with θh for h in the φ
+//! arguments and factors,
+//!
+//! u(θ) = uₙ + θh φ₁(θZ) F + θ²h² φ₂(θZ) v + θ³h φ₃(θZ)(16 D₂ − 2 D₃) + θ⁴h φ₄(θZ)(−48 D₂ + 12 D₃),
+//!
+//! which is uₙ₊₁ at θ = 1. It follows from D₂ ≈ (h²/8) r̈ + (h³/48) r⃛ and D₃ ≈ (h²/2) r̈ + (h³/6) r⃛ for the
+//! remainder r along the solution, matched against the variation-of-constants formula at θh.
+//!
+//! J comes from the system ([`ODE::jacobian`]; the simulator's is forward differences, n + 1 evaluations),
+//! v from a central difference in t, both once per step and kept after a rejection. Step control as in
+//! [`crate::rodas`]: err = ‖h φ₄(Z)(−48 D₂ + 12 D₃)‖ in the weighted RMS norm with weights
+//! atol + rtol·max(|uₙ|, |uₙ₊₁|), accepted if err ≤ 1, next step h·min(5, max(1/6, 0.9·err^(−1/4))).
+
+use crate::phi::PhiFunctions;
+use differential_equations::error::Error;
+use differential_equations::interpolate::Interpolation;
+use differential_equations::linalg::Matrix;
+use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
+use differential_equations::stats::Evals;
+use differential_equations::status::Status;
+
+/// The EXPRB43 integrator state (see the module docs). Build with [`Exprb43::new`].
+#[derive(Debug, Clone)]
+pub struct Exprb43 {
+    rtol: f64,
+    atol: f64,
+    /// Step budget (accepted and rejected).
+    pub max_steps: usize,
+    /// Largest step (s); default unlimited.
+    pub h_max: f64,
+    /// Right-hand-side evaluations one [`ODE::jacobian`] call costs, for the statistics (`None`: n + 1,
+    /// the crate's forward differences).
+    pub jacobian_cost: Option<usize>,
+    n: usize,
+    t: f64,
+    y: Vec<f64>,
+    /// F = f(t, y).
+    dy: Vec<f64>,
+    t_prev: f64,
+    y_prev: Vec<f64>,
+    h: f64,
+    status: Status<f64, Vec<f64>>,
+    steps: usize,
+    /// Whether J and v belong to the current (t, y) (after a rejection).
+    jacobian_current: bool,
+    rejected: bool,
+    jac: Matrix<f64>,
+    /// v = ∂f/∂t.
+    ft: Vec<f64>,
+    /// Z = hJ, row-major.
+    z: Vec<f64>,
+    phi: PhiFunctions,
+    /// The last accepted step's data for the dense output: J (row-major), F, v, 16D₂ − 2D₃, −48D₂ + 12D₃.
+    dense_jac: Vec<f64>,
+    dense_f: Vec<f64>,
+    dense_v: Vec<f64>,
+    dense_d3: Vec<f64>,
+    dense_d4: Vec<f64>,
+    /// φ-functions for the dense output (a second set, so the step's own are kept).
+    dense_phi: PhiFunctions,
+    stage: Vec<f64>,
+    fval: Vec<f64>,
+    d2: Vec<f64>,
+    d3: Vec<f64>,
+    w3: Vec<f64>,
+    w4: Vec<f64>,
+    tmp: Vec<f64>,
+}
+
+impl Exprb43 {
+    /// EXPRB43 with relative and absolute tolerances and a budget of 10⁷ steps.
+    pub fn new(rtol: f64, atol: f64) -> Self {
+        Self {
+            rtol,
+            atol,
+            max_steps: 10_000_000,
+            h_max: f64::INFINITY,
+            jacobian_cost: None,
+            n: 0,
+            t: 0.0,
+            y: Vec::new(),
+            dy: Vec::new(),
+            t_prev: 0.0,
+            y_prev: Vec::new(),
+            h: 0.0,
+            status: Status::Uninitialized,
+            steps: 0,
+            jacobian_current: false,
+            rejected: false,
+            jac: Matrix::zeros(0, 0),
+            ft: Vec::new(),
+            z: Vec::new(),
+            phi: PhiFunctions::new(0),
+            dense_jac: Vec::new(),
+            dense_f: Vec::new(),
+            dense_v: Vec::new(),
+            dense_d3: Vec::new(),
+            dense_d4: Vec::new(),
+            dense_phi: PhiFunctions::new(0),
+            stage: Vec::new(),
+            fval: Vec::new(),
+            d2: Vec::new(),
+            d3: Vec::new(),
+            w3: Vec::new(),
+            w4: Vec::new(),
+            tmp: Vec::new(),
+        }
+    }
+
+    /// Weight of component i: atol + rtol·max(|a_i|, |b_i|).
+    fn weight(&self, a: f64, b: f64) -> f64 {
+        self.atol + self.rtol * a.abs().max(b.abs())
+    }
+
+    /// J from the system and v by a central difference in t; returns the evaluations used.
+    fn jacobian<F: ODE<f64, Vec<f64>> + ?Sized>(&mut self, ode: &F) -> usize {
+        ode.jacobian(self.t, &self.y, &mut self.jac);
+        // Central difference, as in RODAS4 (`crate::rodas`): a forward one's O(δ) error sets a floor.
+        let dt = f64::EPSILON.cbrt() * self.t.abs().max(1.0);
+        ode.diff(self.t + dt, &self.y, &mut self.fval);
+        ode.diff(self.t - dt, &self.y, &mut self.tmp);
+        for ((ft, f1), f0) in self.ft.iter_mut().zip(&self.fval).zip(&self.tmp) {
+            *ft = (f1 - f0) / (2.0 * dt);
+        }
+        self.jacobian_cost.unwrap_or(self.n + 1) + 2
+    }
+
+    /// D = f(t + ch, U) − F − J(U − uₙ) − ch v, with f(t + ch, U) in `fval` and U in `stage`.
+    fn remainder_change(&self, ch: f64, out: &mut [f64]) {
+        let n = self.n;
+        for (r, o) in out.iter_mut().enumerate() {
+            let mut ju = 0.0;
+            for c in 0..n {
+                ju += self.jac[(r, c)] * (self.stage[c] - self.y[c]);
+            }
+            *o = self.fval[r] - self.dy[r] - ju - ch * self.ft[r];
+        }
+    }
+
+    fn error_with_state(
+        &self,
+        e: fn(f64, Vec<f64>) -> Error<f64, Vec<f64>>,
+    ) -> Error<f64, Vec<f64>> {
+        e(self.t, self.y.clone())
+    }
+}
+
+/// out += c · M x, M n×n row-major.
+fn mul_add(m: &[f64], x: &[f64], c: f64, out: &mut [f64]) {
+    let n = x.len();
+    for (r, o) in out.iter_mut().enumerate() {
+        let row = &m[r * n..(r + 1) * n];
+        let mut v = 0.0;
+        for (a, b) in row.iter().zip(x) {
+            v += a * b;
+        }
+        *o += c * v;
+    }
+}
+
+impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
+    fn init<F>(
+        &mut self,
+        ode: &F,
+        t0: f64,
+        tf: f64,
+        y0: &Vec<f64>,
+    ) -> Result<Evals, Error<f64, Vec<f64>>>
+    where
+        F: ODE<f64, Vec<f64>> + ?Sized,
+    {
+        if !(self.rtol > 0.0 && self.atol > 0.0) || tf <= t0 {
+            return Err(Error::BadInput {
+                msg: "EXPRB43 needs positive tolerances and tf > t0".into(),
+            });
+        }
+        let n = y0.len();
+        let v = || vec![0.0; n];
+        self.n = n;
+        self.t = t0;
+        self.t_prev = t0;
+        self.y = y0.clone();
+        self.y_prev = y0.clone();
+        self.dy = v();
+        self.jac = Matrix::zeros(n, n);
+        self.ft = v();
+        self.z = vec![0.0; n * n];
+        if self.phi.dim() != n {
+            self.phi = PhiFunctions::new(n);
+            self.dense_phi = PhiFunctions::new(n);
+        }
+        self.dense_jac = vec![0.0; n * n];
+        self.dense_f = v();
+        self.dense_v = v();
+        self.dense_d3 = v();
+        self.dense_d4 = v();
+        self.stage = v();
+        self.fval = v();
+        self.d2 = v();
+        self.d3 = v();
+        self.w3 = v();
+        self.w4 = v();
+        self.tmp = v();
+        self.steps = 0;
+        self.jacobian_current = false;
+        self.rejected = false;
+        ode.diff(t0, &self.y, &mut self.dy);
+        // Initial step as in RODAS4 (Hairer-Wanner I, §II.4): h₀ = 0.01·‖y₀‖/‖f₀‖.
+        let (mut ny, mut nf) = (0.0, 0.0);
+        for (y, f) in self.y.iter().zip(&self.dy) {
+            let w = self.weight(*y, *y);
+            ny += (y / w).powi(2);
+            nf += (f / w).powi(2);
+        }
+        let (ny, nf) = ((ny / n.max(1) as f64).sqrt(), (nf / n.max(1) as f64).sqrt());
+        let h0 = if ny < 1e-5 || nf < 1e-5 {
+            1e-6
+        } else {
+            0.01 * ny / nf
+        };
+        self.h = h0.min(tf - t0).min(self.h_max).max(1e-6 * (tf - t0));
+        self.status = Status::Initialized;
+        Ok(Evals {
+            function: 1,
+            ..Default::default()
+        })
+    }
+
+    fn step<F>(&mut self, ode: &F) -> Result<Evals, Error<f64, Vec<f64>>>
+    where
+        F: ODE<f64, Vec<f64>> + ?Sized,
+    {
+        let mut evals = Evals::default();
+        if self.steps >= self.max_steps {
+            return Err(self.error_with_state(|t, y| Error::MaxSteps { t, y }));
+        }
+        self.steps += 1;
+        let h = self.h;
+        if h.abs() < 10.0 * f64::EPSILON * self.t.abs().max(1.0) {
+            return Err(self.error_with_state(|t, y| Error::StepSize { t, y }));
+        }
+        if !self.jacobian_current {
+            evals.function += self.jacobian(ode);
+            evals.jacobian += 1;
+            self.jacobian_current = true;
+        }
+        let n = self.n;
+        for r in 0..n {
+            for c in 0..n {
+                self.z[r * n + c] = h * self.jac[(r, c)];
+            }
+        }
+        if !self.phi.compute(&self.z) {
+            self.h *= 0.2;
+            self.rejected = true;
+            self.status = Status::RejectedStep;
+            return Ok(evals);
+        }
+        evals.decompositions += 1;
+        // Stage 2 at t + h/2.
+        self.stage.copy_from_slice(&self.y);
+        mul_add(self.phi.half(1), &self.dy, 0.5 * h, &mut self.stage);
+        mul_add(self.phi.half(2), &self.ft, 0.25 * h * h, &mut self.stage);
+        ode.diff(self.t + 0.5 * h, &self.stage, &mut self.fval);
+        evals.function += 1;
+        let mut d2 = std::mem::take(&mut self.d2);
+        self.remainder_change(0.5 * h, &mut d2);
+        self.d2 = d2;
+        // The exponential Rosenbrock-Euler part uₙ + hφ₁F + h²φ₂v, kept in `tmp`.
+        self.tmp.copy_from_slice(&self.y);
+        mul_add(self.phi.full(1), &self.dy, h, &mut self.tmp);
+        mul_add(self.phi.full(2), &self.ft, h * h, &mut self.tmp);
+        // Stage 3 at t + h.
+        self.stage.copy_from_slice(&self.tmp);
+        mul_add(self.phi.full(1), &self.d2, h, &mut self.stage);
+        ode.diff(self.t + h, &self.stage, &mut self.fval);
+        evals.function += 1;
+        let mut d3 = std::mem::take(&mut self.d3);
+        self.remainder_change(h, &mut d3);
+        self.d3 = d3;
+        for r in 0..n {
+            self.w3[r] = 16.0 * self.d2[r] - 2.0 * self.d3[r];
+            self.w4[r] = -48.0 * self.d2[r] + 12.0 * self.d3[r];
+        }
+        // uₙ₊₁ (into `stage`) and the error estimate hφ₄ w₄ (into `fval`).
+        self.stage.copy_from_slice(&self.tmp);
+        mul_add(self.phi.full(3), &self.w3, h, &mut self.stage);
+        self.fval.fill(0.0);
+        mul_add(self.phi.full(4), &self.w4, h, &mut self.fval);
+        let mut err = 0.0;
+        for r in 0..n {
+            let y1 = self.stage[r] + self.fval[r];
+            err += (self.fval[r] / self.weight(self.y[r], y1)).powi(2);
+            self.stage[r] = y1;
+        }
+        let err = (err / n.max(1) as f64).sqrt();
+        if !err.is_finite() {
+            self.h *= 0.2;
+            self.rejected = true;
+            self.status = Status::RejectedStep;
+            return Ok(evals);
+        }
+        let fac = (err.powf(0.25) / 0.9).clamp(1.0 / 5.0, 6.0);
+        let h_new = (h / fac).min(self.h_max);
+        if err <= 1.0 {
+            // Dense-output data of this step, before uₙ is overwritten.
+            self.dense_jac.copy_from_slice(&self.z);
+            self.dense_jac.iter_mut().for_each(|x| *x /= h);
+            self.dense_f.copy_from_slice(&self.dy);
+            self.dense_v.copy_from_slice(&self.ft);
+            self.dense_d3.copy_from_slice(&self.w3);
+            self.dense_d4.copy_from_slice(&self.w4);
+            std::mem::swap(&mut self.y_prev, &mut self.y);
+            self.y.copy_from_slice(&self.stage);
+            self.t_prev = self.t;
+            self.t += h;
+            ode.diff(self.t, &self.y, &mut self.dy);
+            evals.function += 1;
+            self.jacobian_current = false;
+            self.h = if self.rejected { h_new.min(h) } else { h_new };
+            self.rejected = false;
+            self.status = Status::Solving;
+        } else {
+            self.h = h_new;
+            self.rejected = true;
+            self.status = Status::RejectedStep;
+        }
+        Ok(evals)
+    }
+
+    fn t(&self) -> f64 {
+        self.t
+    }
+
+    fn y(&self) -> &Vec<f64> {
+        &self.y
+    }
+
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+
+    fn y_prev(&self) -> &Vec<f64> {
+        &self.y_prev
+    }
+
+    fn h(&self) -> f64 {
+        self.h
+    }
+
+    fn set_h(&mut self, h: f64) {
+        self.h = h;
+    }
+
+    fn status(&self) -> &Status<f64, Vec<f64>> {
+        &self.status
+    }
+
+    fn set_status(&mut self, status: Status<f64, Vec<f64>>) {
+        self.status = status;
+    }
+}
+
+impl Interpolation<f64, Vec<f64>> for Exprb43 {
+    /// The dense output of the last accepted step (see the module docs): the step's formula at θh,
+    /// θ = (t − tₙ)/h, with the φ-functions of θhJ.
+    fn interpolate(&mut self, t_interp: f64) -> Result<Vec<f64>, Error<f64, Vec<f64>>> {
+        let h = self.t - self.t_prev;
+        if !(t_interp >= self.t_prev && t_interp <= self.t) || h <= 0.0 {
+            return Err(Error::OutOfBounds {
+                t_interp,
+                t_prev: self.t_prev,
+                t_curr: self.t,
+            });
+        }
+        let th = t_interp - self.t_prev;
+        if th == 0.0 {
+            return Ok(self.y_prev.clone());
+        }
+        if t_interp == self.t {
+            return Ok(self.y.clone());
+        }
+        let theta = th / h;
+        let n = self.n;
+        for (z, j) in self.z.iter_mut().zip(&self.dense_jac) {
+            *z = th * j;
+        }
+        if !self.dense_phi.compute(&self.z) {
+            return Err(Error::BadInput {
+                msg: "EXPRB43 dense output: non-finite Jacobian".into(),
+            });
+        }
+        let mut u = self.y_prev.clone();
+        let p = &self.dense_phi;
+        mul_add(p.full(1), &self.dense_f, th, &mut u);
+        mul_add(p.full(2), &self.dense_v, th * th, &mut u);
+        mul_add(p.full(3), &self.dense_d3, theta.powi(3) * h, &mut u);
+        mul_add(p.full(4), &self.dense_d4, theta.powi(4) * h, &mut u);
+        debug_assert_eq!(u.len(), n);
+        Ok(u)
+    }
+}

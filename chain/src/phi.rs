@@ -1,0 +1,233 @@
+//! The matrix φ-functions of exponential integrators, φ₀(Z) = e^Z and
+//! φ_k(Z) = ∫₀¹ e^{(1−θ)Z} θ^{k−1}/(k−1)! dθ (k ≥ 1), for k = 0…4, of a small dense matrix.
+//!
+//! Computed by *scaling and modified squaring* (Skaflestad & Wright, "The scaling and modified squaring
+//! method for matrix functions related to the exponential", Appl. Numer. Math. 59, 2009):
+//!
+//! 1. balance Z by a diagonal similarity of powers of two, B = D⁻¹ZD (Parlett & Reinsch 1969, as in
+//!    LAPACK's `dgebal` without permutations), so that φ_k(Z) = D φ_k(B) D⁻¹. A mechanical state matrix
+//!    [[0, I], [−M⁻¹K, −M⁻¹C]] has ‖·‖₁ ≈ ω_max², its balanced form about ω_max, which saves about
+//!    log₂ ω_max squarings;
+//! 2. scale A = B/2ˢ with ‖A‖₁ ≤ 1 (s ≥ 1, so that φ_k(Z/2) is always one of the levels);
+//! 3. φ₄(A) by its Taylor series Σ_j A^j/(j+4)! to 17 terms (truncation below 1/21! ≈ 2e-20 relative to
+//!    φ₄'s leading term 1/24 for ‖A‖₁ ≤ 1), then φ₃ … φ₀ by φ_k(A) = A φ_{k+1}(A) + I/k!;
+//! 4. s doublings φ_k(2A) = 2^{−k} [φ₀(A) φ_k(A) + Σ_{j=1}^{k} φ_j(A)/(k−j)!], which follows from
+//!    φ_k's integral form split at θ = ½.
+//!
+//! Written by hand: nalgebra has the exponential (`Matrix::exp`) but not φ₁…φ₄, and no Rust crate has
+//! them. Row-major storage, reused buffers: nothing is allocated after [`PhiFunctions::new`].
+
+/// The highest φ-function computed.
+pub const ORDER: usize = 4;
+/// Taylor terms for φ₄ (see the module docs).
+const TAYLOR_TERMS: usize = 17;
+
+/// φ₀…φ₄ of an n×n matrix Z and of Z/2, row-major. Build once per dimension, call [`Self::compute`].
+#[derive(Debug, Clone)]
+pub struct PhiFunctions {
+    n: usize,
+    /// φ_k(Z), k = 0…4, row-major.
+    full: [Vec<f64>; ORDER + 1],
+    /// φ_k(Z/2), k = 0…4, row-major.
+    half: [Vec<f64>; ORDER + 1],
+    /// The balancing scales D (powers of two).
+    scale: Vec<f64>,
+    a: Vec<f64>,
+    next: [Vec<f64>; ORDER + 1],
+    tmp: Vec<f64>,
+}
+
+/// 1/k!, k = 0…TAYLOR_TERMS + ORDER.
+fn inverse_factorial(k: usize) -> f64 {
+    (1..=k).fold(1.0, |acc, j| acc / j as f64)
+}
+
+impl PhiFunctions {
+    /// Buffers for n×n matrices.
+    pub fn new(n: usize) -> Self {
+        let m = || vec![0.0; n * n];
+        Self {
+            n,
+            full: std::array::from_fn(|_| m()),
+            half: std::array::from_fn(|_| m()),
+            scale: vec![1.0; n],
+            a: m(),
+            next: std::array::from_fn(|_| m()),
+            tmp: m(),
+        }
+    }
+
+    /// The dimension n.
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// φ_k(Z) (row-major), after [`Self::compute`].
+    pub fn full(&self, k: usize) -> &[f64] {
+        &self.full[k]
+    }
+
+    /// φ_k(Z/2) (row-major), after [`Self::compute`].
+    pub fn half(&self, k: usize) -> &[f64] {
+        &self.half[k]
+    }
+
+    /// Computes φ₀…φ₄ of `z` (n×n, row-major) and of `z`/2. Returns `false`, leaving the results
+    /// unspecified, if `z` has a non-finite entry.
+    pub fn compute(&mut self, z: &[f64]) -> bool {
+        let n = self.n;
+        debug_assert_eq!(z.len(), n * n);
+        if z.iter().any(|v| !v.is_finite()) {
+            return false;
+        }
+        self.a.copy_from_slice(z);
+        balance(&mut self.a, &mut self.scale, n);
+        // ‖B‖₁ and the number of doublings s ≥ 1 with ‖B/2ˢ‖₁ ≤ 1.
+        let norm = (0..n)
+            .map(|j| (0..n).map(|i| self.a[i * n + j].abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        let mut s = 1u32;
+        let mut scaled = norm / 2.0;
+        while scaled > 1.0 {
+            scaled /= 2.0;
+            s += 1;
+        }
+        let f = 0.5f64.powi(s as i32);
+        self.a.iter_mut().for_each(|v| *v *= f);
+        self.taylor();
+        for level in 0..s {
+            if level + 1 == s {
+                for k in 0..=ORDER {
+                    self.half[k].copy_from_slice(&self.full[k]);
+                }
+            }
+            self.double();
+        }
+        // Undo the balancing: φ(Z) = D φ(B) D⁻¹, entry (i, j) times d_i/d_j.
+        for buf in self.full.iter_mut().chain(self.half.iter_mut()) {
+            for i in 0..n {
+                for j in 0..n {
+                    buf[i * n + j] *= self.scale[i] / self.scale[j];
+                }
+            }
+        }
+        true
+    }
+
+    /// φ₀…φ₄ of A (in `a`) into `full`: φ₄ by Horner's rule on its Taylor series, then the recurrence
+    /// φ_k = A φ_{k+1} + I/k!.
+    fn taylor(&mut self) {
+        let n = self.n;
+        let [p0, p1, p2, p3, p4] = &mut self.full;
+        // P = I/(m+4)!; P ← A P + I/(j+4)! for j = m−1 … 0.
+        set_identity(p4, n, inverse_factorial(TAYLOR_TERMS - 1 + ORDER));
+        for j in (0..TAYLOR_TERMS - 1).rev() {
+            mul(&self.a, p4, &mut self.tmp, n);
+            p4.copy_from_slice(&self.tmp);
+            add_identity(p4, n, inverse_factorial(j + ORDER));
+        }
+        mul(&self.a, p4, p3, n);
+        add_identity(p3, n, inverse_factorial(3));
+        mul(&self.a, p3, p2, n);
+        add_identity(p2, n, inverse_factorial(2));
+        mul(&self.a, p2, p1, n);
+        add_identity(p1, n, 1.0);
+        mul(&self.a, p1, p0, n);
+        add_identity(p0, n, 1.0);
+    }
+
+    /// One doubling step φ_k(A) → φ_k(2A) on `full`.
+    fn double(&mut self) {
+        let n = self.n;
+        for k in 0..=ORDER {
+            mul(&self.full[0], &self.full[k], &mut self.next[k], n);
+            for j in 1..=k {
+                let c = inverse_factorial(k - j);
+                for (x, y) in self.next[k].iter_mut().zip(&self.full[j]) {
+                    *x += c * y;
+                }
+            }
+            let c = 0.5f64.powi(k as i32);
+            self.next[k].iter_mut().for_each(|x| *x *= c);
+        }
+        std::mem::swap(&mut self.full, &mut self.next);
+    }
+}
+
+/// c = a·b for n×n row-major matrices.
+fn mul(a: &[f64], b: &[f64], c: &mut [f64], n: usize) {
+    c.fill(0.0);
+    for i in 0..n {
+        let row = &mut c[i * n..(i + 1) * n];
+        for k in 0..n {
+            let aik = a[i * n + k];
+            if aik == 0.0 {
+                continue;
+            }
+            for (x, y) in row.iter_mut().zip(&b[k * n..(k + 1) * n]) {
+                *x += aik * y;
+            }
+        }
+    }
+}
+
+fn set_identity(m: &mut [f64], n: usize, c: f64) {
+    m.fill(0.0);
+    add_identity(m, n, c);
+}
+
+fn add_identity(m: &mut [f64], n: usize, c: f64) {
+    for i in 0..n {
+        m[i * n + i] += c;
+    }
+}
+
+/// Balances `a` in place by a diagonal similarity D⁻¹AD with powers of two (Parlett & Reinsch; LAPACK
+/// `dgebal`, job 'S'); D's diagonal is left in `scale`.
+fn balance(a: &mut [f64], scale: &mut [f64], n: usize) {
+    scale.fill(1.0);
+    const RADIX: f64 = 2.0;
+    let mut converged = false;
+    // At most a fixed number of sweeps: each changes a scale by a power of two, and the norm reduction
+    // condition (0.95) ends it long before.
+    for _ in 0..64 {
+        if converged {
+            break;
+        }
+        converged = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    c += a[j * n + i].abs();
+                    r += a[i * n + j].abs();
+                }
+            }
+            if c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let total = c + r;
+            let mut f = 1.0;
+            let (mut cc, mut rr) = (c, r);
+            while cc < rr / RADIX {
+                cc *= RADIX;
+                rr /= RADIX;
+                f *= RADIX;
+            }
+            while cc >= rr * RADIX {
+                cc /= RADIX;
+                rr *= RADIX;
+                f /= RADIX;
+            }
+            if cc + rr < 0.95 * total {
+                converged = false;
+                scale[i] *= f;
+                // Column i times f, row i divided by f.
+                for j in 0..n {
+                    a[j * n + i] *= f;
+                    a[i * n + j] /= f;
+                }
+            }
+        }
+    }
+}
