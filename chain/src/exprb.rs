@@ -16,7 +16,7 @@
 //! # The method
 //!
 //! For u' = f(t, u), with F = f(tₙ, uₙ), J = ∂f/∂u and v = ∂f/∂t at (tₙ, uₙ), Z = hJ and the φ-functions of
-//! [`crate::phi`], the non-autonomous form of Hochbruck & Ostermann (2010, eq. 2.37) with c₂ = ½, c₃ = 1:
+//! [`crate::phi`], the non-autonomous form of Hochbruck & Ostermann (2010, §2.4) with c₂ = ½, c₃ = 1:
 //!
 //! * U₂ = uₙ + (h/2) φ₁(Z/2) F + (h/2)² φ₂(Z/2) v,
 //! * U₃ = uₙ + h φ₁(Z) F + h² φ₂(Z) v + h φ₁(Z) D₂,
@@ -26,6 +26,11 @@
 //! coefficients solve the stiff order conditions Σ bᵢ cᵢ² = 2φ₃, Σ bᵢ cᵢ³ = 6φ₄; dropping the φ₄ term gives
 //! the embedded third-order solution, so the error estimate is h φ₄(Z)(−48 D₂ + 12 D₃). The method is
 //! exact for every affine system u' = Ju + b + v t, whatever the step.
+//!
+//! It is not the method for stiff *forcing*: in Prothero-Robinson's y' = λ(y − g(t)) + g'(t) with
+//! λ = −10⁶ the remainder −λg(t) is itself stiff and the error estimate behaves as h³ (thousands of
+//! steps where RODAS4 takes two dozen). It needs J to be exact: with forward differences the Dᵢ pick
+//! up δJ·(Uᵢ − uₙ), which the error estimate sees.
 //!
 //! Dense output (order 4 in the same expansion): at tₙ + θh, the same formula with θh for h in the φ
 //! arguments and factors,

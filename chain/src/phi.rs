@@ -8,9 +8,11 @@
 //!    LAPACK's `dgebal` without permutations), so that φ_k(Z) = D φ_k(B) D⁻¹. A mechanical state matrix
 //!    [[0, I], [−M⁻¹K, −M⁻¹C]] has ‖·‖₁ ≈ ω_max², its balanced form about ω_max, which saves about
 //!    log₂ ω_max squarings;
-//! 2. scale A = B/2ˢ with ‖A‖₁ ≤ 1 (s ≥ 1, so that φ_k(Z/2) is always one of the levels);
-//! 3. φ₄(A) by its Taylor series Σ_j A^j/(j+4)! to 17 terms (truncation below 1/21! ≈ 2e-20 relative to
-//!    φ₄'s leading term 1/24 for ‖A‖₁ ≤ 1), then φ₃ … φ₀ by φ_k(A) = A φ_{k+1}(A) + I/k!;
+//! 2. scale A = B/2ˢ with ‖A‖₁ ≤ 2 (s ≥ 1, so that φ_k(Z/2) is always one of the levels);
+//! 3. φ₄(A) by its Taylor series Σ_j A^j/(j+4)! to 20 terms (the first omitted term is below
+//!    2²⁰/24! ≈ 2e-18, 4e-17 relative to φ₄'s leading term 1/24, for ‖A‖₁ ≤ 2), evaluated by Paterson &
+//!    Stockmeyer's scheme (SIAM J. Comput. 2, 1973) in blocks of five, 7 matrix products instead of
+//!    Horner's 19; then φ₃ … φ₀ by φ_k(A) = A φ_{k+1}(A) + I/k!;
 //! 4. s doublings φ_k(2A) = 2^{−k} [φ₀(A) φ_k(A) + Σ_{j=1}^{k} φ_j(A)/(k−j)!], which follows from
 //!    φ_k's integral form split at θ = ½.
 //!
@@ -19,8 +21,12 @@
 
 /// The highest φ-function computed.
 pub const ORDER: usize = 4;
-/// Taylor terms for φ₄ (see the module docs).
-const TAYLOR_TERMS: usize = 17;
+/// Taylor terms for φ₄ (see the module docs): Paterson-Stockmeyer blocks of `BLOCK` terms.
+const TAYLOR_TERMS: usize = 20;
+/// Paterson-Stockmeyer block size (powers A¹ … A⁵ are formed).
+const BLOCK: usize = 5;
+/// The scaled norm bound ‖A‖₁ ≤ `THETA`.
+const THETA: f64 = 2.0;
 
 /// φ₀…φ₄ of an n×n matrix Z and of Z/2, row-major. Build once per dimension, call [`Self::compute`].
 #[derive(Debug, Clone)]
@@ -32,12 +38,19 @@ pub struct PhiFunctions {
     half: [Vec<f64>; ORDER + 1],
     /// The balancing scales D (powers of two).
     scale: Vec<f64>,
+    /// Doublings s of the last [`Self::compute`].
+    doublings: u32,
     a: Vec<f64>,
+    /// A², …, A^BLOCK (index j holds A^(j+2)).
+    powers: [Vec<f64>; BLOCK - 1],
     next: [Vec<f64>; ORDER + 1],
     tmp: Vec<f64>,
 }
 
-/// 1/k!, k = 0…TAYLOR_TERMS + ORDER.
+/// 1/k!, k = 0…4.
+const INVERSE_FACTORIALS: [f64; ORDER + 1] = [1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0];
+
+/// 1/k!.
 fn inverse_factorial(k: usize) -> f64 {
     (1..=k).fold(1.0, |acc, j| acc / j as f64)
 }
@@ -51,7 +64,9 @@ impl PhiFunctions {
             full: std::array::from_fn(|_| m()),
             half: std::array::from_fn(|_| m()),
             scale: vec![1.0; n],
+            doublings: 0,
             a: m(),
+            powers: std::array::from_fn(|_| m()),
             next: std::array::from_fn(|_| m()),
             tmp: m(),
         }
@@ -60,6 +75,11 @@ impl PhiFunctions {
     /// The dimension n.
     pub fn dim(&self) -> usize {
         self.n
+    }
+
+    /// The doublings s the last [`Self::compute`] took (‖D⁻¹ZD‖₁ ≤ 2^(s+1)).
+    pub fn doublings(&self) -> u32 {
+        self.doublings
     }
 
     /// φ_k(Z) (row-major), after [`Self::compute`].
@@ -82,16 +102,17 @@ impl PhiFunctions {
         }
         self.a.copy_from_slice(z);
         balance(&mut self.a, &mut self.scale, n);
-        // ‖B‖₁ and the number of doublings s ≥ 1 with ‖B/2ˢ‖₁ ≤ 1.
+        // ‖B‖₁ and the number of doublings s ≥ 1 with ‖B/2ˢ‖₁ ≤ θ.
         let norm = (0..n)
             .map(|j| (0..n).map(|i| self.a[i * n + j].abs()).sum::<f64>())
             .fold(0.0, f64::max);
         let mut s = 1u32;
         let mut scaled = norm / 2.0;
-        while scaled > 1.0 {
+        while scaled > THETA {
             scaled /= 2.0;
             s += 1;
         }
+        self.doublings = s;
         let f = 0.5f64.powi(s as i32);
         self.a.iter_mut().for_each(|v| *v *= f);
         self.taylor();
@@ -104,27 +125,52 @@ impl PhiFunctions {
             self.double();
         }
         // Undo the balancing: φ(Z) = D φ(B) D⁻¹, entry (i, j) times d_i/d_j.
+        for i in 0..n {
+            for j in 0..n {
+                self.tmp[i * n + j] = self.scale[i] / self.scale[j];
+            }
+        }
         for buf in self.full.iter_mut().chain(self.half.iter_mut()) {
-            for i in 0..n {
-                for j in 0..n {
-                    buf[i * n + j] *= self.scale[i] / self.scale[j];
-                }
+            for (x, r) in buf.iter_mut().zip(&self.tmp) {
+                *x *= r;
             }
         }
         true
     }
 
-    /// φ₀…φ₄ of A (in `a`) into `full`: φ₄ by Horner's rule on its Taylor series, then the recurrence
-    /// φ_k = A φ_{k+1} + I/k!.
+    /// φ₀…φ₄ of A (in `a`) into `full`: φ₄ by Paterson-Stockmeyer on its Taylor series, then the
+    /// recurrence φ_k = A φ_{k+1} + I/k!.
     fn taylor(&mut self) {
         let n = self.n;
+        // Powers A², …, A⁵.
+        mul(&self.a, &self.a, &mut self.powers[0], n);
+        for j in 1..BLOCK - 1 {
+            let (done, rest) = self.powers.split_at_mut(j);
+            mul(&self.a, &done[j - 1], &mut rest[0], n);
+        }
         let [p0, p1, p2, p3, p4] = &mut self.full;
-        // P = I/(m+4)!; P ← A P + I/(j+4)! for j = m−1 … 0.
-        set_identity(p4, n, inverse_factorial(TAYLOR_TERMS - 1 + ORDER));
-        for j in (0..TAYLOR_TERMS - 1).rev() {
-            mul(&self.a, p4, &mut self.tmp, n);
-            p4.copy_from_slice(&self.tmp);
-            add_identity(p4, n, inverse_factorial(j + ORDER));
+        // φ₄ = Σ_i (A⁵)^i B_i, B_i = Σ_{r<5} c_{5i+r} A^r, c_j = 1/(j+4)!, by Horner's rule in A⁵.
+        let blocks = TAYLOR_TERMS / BLOCK;
+        let block = |i: usize, out: &mut [f64], a: &[f64], powers: &[Vec<f64>]| {
+            let c: [f64; BLOCK] = std::array::from_fn(|r| inverse_factorial(BLOCK * i + r + ORDER));
+            out.fill(0.0);
+            add_identity(out, n, c[0]);
+            for (x, y) in out.iter_mut().zip(a) {
+                *x += c[1] * y;
+            }
+            for (p, cr) in powers[..BLOCK - 2].iter().zip(&c[2..]) {
+                for (x, y) in out.iter_mut().zip(p) {
+                    *x += cr * y;
+                }
+            }
+        };
+        block(blocks - 1, p4, &self.a, &self.powers);
+        for i in (0..blocks - 1).rev() {
+            mul(&self.powers[BLOCK - 2], p4, &mut self.tmp, n);
+            block(i, p4, &self.a, &self.powers);
+            for (x, y) in p4.iter_mut().zip(&self.tmp) {
+                *x += y;
+            }
         }
         mul(&self.a, p4, p3, n);
         add_identity(p3, n, inverse_factorial(3));
@@ -142,7 +188,7 @@ impl PhiFunctions {
         for k in 0..=ORDER {
             mul(&self.full[0], &self.full[k], &mut self.next[k], n);
             for j in 1..=k {
-                let c = inverse_factorial(k - j);
+                let c = INVERSE_FACTORIALS[k - j];
                 for (x, y) in self.next[k].iter_mut().zip(&self.full[j]) {
                     *x += c * y;
                 }
@@ -154,17 +200,16 @@ impl PhiFunctions {
     }
 }
 
-/// c = a·b for n×n row-major matrices.
+/// c = a·b for n×n row-major matrices (row by row, as axpys of b's rows: contiguous and bounds-check
+/// free; zero entries of a, common in the early powers of a state matrix, are skipped).
 fn mul(a: &[f64], b: &[f64], c: &mut [f64], n: usize) {
-    c.fill(0.0);
-    for i in 0..n {
-        let row = &mut c[i * n..(i + 1) * n];
-        for k in 0..n {
-            let aik = a[i * n + k];
+    for (crow, arow) in c.chunks_exact_mut(n).zip(a.chunks_exact(n)) {
+        crow.fill(0.0);
+        for (&aik, brow) in arow.iter().zip(b.chunks_exact(n)) {
             if aik == 0.0 {
                 continue;
             }
-            for (x, y) in row.iter_mut().zip(&b[k * n..(k + 1) * n]) {
+            for (x, y) in crow.iter_mut().zip(brow) {
                 *x += aik * y;
             }
         }
