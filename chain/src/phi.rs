@@ -216,11 +216,6 @@ fn mul(a: &[f64], b: &[f64], c: &mut [f64], n: usize) {
     }
 }
 
-fn set_identity(m: &mut [f64], n: usize, c: f64) {
-    m.fill(0.0);
-    add_identity(m, n, c);
-}
-
 fn add_identity(m: &mut [f64], n: usize, c: f64) {
     for i in 0..n {
         m[i * n + i] += c;
