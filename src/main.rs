@@ -92,6 +92,11 @@ enum Integrator {
     /// RODAS4: a Rosenbrock method, order 4, L-stable; for stiff runs (a motor current with inductance,
     /// stiff modes not excited) at loose tolerances.
     Rodas,
+    /// EXPRB43: an exponential Rosenbrock method, order 4; integrates each step's linearisation exactly,
+    /// so lightly damped modes ringing for the whole run do not limit its step (long runs of flexible
+    /// links, prescribed or slowly varying hub motion).
+    #[value(alias = "exprb43")]
+    Exponential,
 }
 
 impl OnOff {
@@ -747,6 +752,7 @@ fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
             None => match a.method {
                 Integrator::Dop853 => Method::dop853(a.rtol, a.atol),
                 Integrator::Rodas => Method::rodas(a.rtol, a.atol),
+                Integrator::Exponential => Method::exponential(a.rtol, a.atol),
             },
         })
         .output(OutputTimes::Even(a.dt_out.unwrap_or(a.t_end / 500.0)));

@@ -429,10 +429,11 @@ fn simulate_writes_the_documented_csv() {
 }
 
 #[test]
-fn simulate_with_rodas_agrees_with_the_default_integrator() {
-    // Two different integrators (DOP853, order 8; RODAS4, order 4) at rtol 1e-8 must give the same
-    // trajectory to well within the tolerance-driven error (chain/tests/rodas.rs measures RODAS4 at
-    // 1.5e-11 m on the rig at this tolerance): a check that `--method rodas` reaches the Rosenbrock path.
+fn simulate_with_rodas_and_exponential_agrees_with_the_default_integrator() {
+    // Three different integrators (DOP853, order 8; RODAS4 and EXPRB43, order 4) at rtol 1e-8 must give
+    // the same trajectory to well within the tolerance-driven error (chain/tests/rodas.rs and exprb.rs
+    // measure 1.5e-11 m and 6e-10 m on the rig at this tolerance): a check that `--method rodas` and
+    // `--method exponential` reach their paths.
     let dir = TempDir::new("simulate-rodas");
     let csv = |method: &str| {
         let path = dir.0.join(format!("{method}.csv"));
@@ -459,16 +460,19 @@ fn simulate_with_rodas_agrees_with_the_default_integrator() {
             .collect();
         rows
     };
-    let (dop, rodas) = (csv("dop853"), csv("rodas"));
+    let dop = csv("dop853");
     assert_eq!(dop.len(), 11);
-    assert_eq!(dop.len(), rodas.len());
-    let mut worst = 0.0_f64;
-    for (a, b) in dop.iter().zip(&rodas) {
-        for (x, y) in a.iter().zip(b) {
-            worst = worst.max((x - y).abs() / x.abs().max(1.0));
+    for method in ["rodas", "exponential"] {
+        let other = csv(method);
+        assert_eq!(dop.len(), other.len());
+        let mut worst = 0.0_f64;
+        for (a, b) in dop.iter().zip(&other) {
+            for (x, y) in a.iter().zip(b) {
+                worst = worst.max((x - y).abs() / x.abs().max(1.0));
+            }
         }
+        assert!(worst < 1e-6, "DOP853 and {method} differ by {worst:e}");
     }
-    assert!(worst < 1e-6, "DOP853 and RODAS4 differ by {worst:e}");
     // --method and --fixed-step exclude each other.
     let out = run(&[
         "simulate".as_ref(),
