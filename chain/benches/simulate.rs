@@ -10,10 +10,12 @@
 //! The real-time factor is 10 s over the median wall time. Before timing, each run prints its step and
 //! right-hand-side evaluation counts and the final tip deflection (the accuracy reference for comparisons).
 //!
-//! The group `rig_10s_methods` times the same manoeuvres with the other methods, for comparison only (the
-//! goal is at the default): RODAS4 at rtol 1e-6, atol 1e-8 (`Method::rodas`), and fixed-step RK4 at
+//! The group `rig_10s_methods` times the same manoeuvres with the other methods: EXPRB43, the exponential
+//! Rosenbrock method for long runs of lightly damped links (`Method::exponential`), at rtol 1e-6 and
+//! 1e-8 (atol 100× smaller); RODAS4 at rtol 1e-6, atol 1e-8 (`Method::rodas`); and fixed-step RK4 at
 //! h = 3 ms, just inside its stability limit h·ω_max ≈ 2.8 for the 143.2 Hz mode. Their accuracy is in
-//! `examples/rig_accuracy.rs` (the largest tip-deflection error against DOP853 at rtol 1e-12).
+//! `examples/rig_accuracy.rs` (the largest tip-deflection error against DOP853 at rtol 1e-12) and
+//! `tests/exprb.rs`.
 
 use chain::{
     ChainModel, Drive, Method, OutputTimes, Profile, RobotDescription, Signal, Simulation,
@@ -91,6 +93,8 @@ fn bench(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(4));
     for name in ["spin_up", "torque_step"] {
         for (label, method) in [
+            ("exprb43_rtol1e-6", Method::exponential(1e-6, 1e-8)),
+            ("exprb43_rtol1e-8", Method::exponential(1e-8, 1e-10)),
             ("rodas4_rtol1e-6", Method::rodas(1e-6, 1e-8)),
             ("rk4_h3ms", Method::rk4(3e-3)),
         ] {
