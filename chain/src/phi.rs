@@ -8,11 +8,14 @@
 //!    LAPACK's `dgebal` without permutations), so that φ_k(Z) = D φ_k(B) D⁻¹. A mechanical state matrix
 //!    [[0, I], [−M⁻¹K, −M⁻¹C]] has ‖·‖₁ ≈ ω_max², its balanced form about ω_max, which saves about
 //!    log₂ ω_max squarings;
-//! 2. scale A = B/2ˢ with ‖A‖₁ ≤ 2 (s ≥ 1, so that φ_k(Z/2) is always one of the levels);
-//! 3. φ₄(A) by its Taylor series Σ_j A^j/(j+4)! to 20 terms (the first omitted term is below
-//!    2²⁰/24! ≈ 2e-18, 4e-17 relative to φ₄'s leading term 1/24, for ‖A‖₁ ≤ 2), evaluated by Paterson &
-//!    Stockmeyer's scheme (SIAM J. Comput. 2, 1973) in blocks of five, 7 matrix products instead of
-//!    Horner's 19; then φ₃ … φ₀ by φ_k(A) = A φ_{k+1}(A) + I/k!;
+//! 2. scale A = B/2ˢ with ‖A‖₁ ≤ 4 (s ≥ 1, so that φ_k(Z/2) is always one of the levels);
+//! 3. φ₄(A) by its Taylor series Σ_j A^j/(j+4)! to 28 terms (the first omitted term is below
+//!    4²⁸/32! ≈ 3e-19, 7e-18 relative to φ₄'s leading term 1/24, for ‖A‖₁ ≤ 4; the terms 4^j/(j+4)!
+//!    decrease from the first, so there is no cancellation), evaluated by Paterson & Stockmeyer's scheme
+//!    (SIAM J. Comput. 2, 1973) in blocks of seven, 9 matrix products instead of Horner's 27; then
+//!    φ₃ … φ₀ by φ_k(A) = A φ_{k+1}(A) + I/k!. Each doubling costs five products, each extra Taylor
+//!    block one: ‖A‖₁ ≤ 4 rather than ≤ 1 saves two doublings for two blocks (12 % fewer instructions
+//!    than ≤ 2 on the rig's 10-state matrices, by callgrind);
 //! 4. s doublings φ_k(2A) = 2^{−k} [φ₀(A) φ_k(A) + Σ_{j=1}^{k} φ_j(A)/(k−j)!], which follows from
 //!    φ_k's integral form split at θ = ½.
 //!
@@ -22,11 +25,11 @@
 /// The highest φ-function computed.
 pub const ORDER: usize = 4;
 /// Taylor terms for φ₄ (see the module docs): Paterson-Stockmeyer blocks of `BLOCK` terms.
-const TAYLOR_TERMS: usize = 20;
-/// Paterson-Stockmeyer block size (powers A¹ … A⁵ are formed).
-const BLOCK: usize = 5;
+const TAYLOR_TERMS: usize = 28;
+/// Paterson-Stockmeyer block size (powers A¹ … A⁷ are formed).
+const BLOCK: usize = 7;
 /// The scaled norm bound ‖A‖₁ ≤ `THETA`.
-const THETA: f64 = 2.0;
+const THETA: f64 = 4.0;
 
 /// φ₀…φ₄ of an n×n matrix Z and of Z/2, row-major. Build once per dimension, call [`Self::compute`].
 #[derive(Debug, Clone)]
@@ -142,14 +145,14 @@ impl PhiFunctions {
     /// recurrence φ_k = A φ_{k+1} + I/k!.
     fn taylor(&mut self) {
         let n = self.n;
-        // Powers A², …, A⁵.
+        // Powers A², …, A⁷.
         mul(&self.a, &self.a, &mut self.powers[0], n);
         for j in 1..BLOCK - 1 {
             let (done, rest) = self.powers.split_at_mut(j);
             mul(&self.a, &done[j - 1], &mut rest[0], n);
         }
         let [p0, p1, p2, p3, p4] = &mut self.full;
-        // φ₄ = Σ_i (A⁵)^i B_i, B_i = Σ_{r<5} c_{5i+r} A^r, c_j = 1/(j+4)!, by Horner's rule in A⁵.
+        // φ₄ = Σ_i (A⁷)^i B_i, B_i = Σ_{r<7} c_{7i+r} A^r, c_j = 1/(j+4)!, by Horner's rule in A⁷.
         let blocks = TAYLOR_TERMS / BLOCK;
         let block = |i: usize, out: &mut [f64], a: &[f64], powers: &[Vec<f64>]| {
             let c: [f64; BLOCK] = std::array::from_fn(|r| inverse_factorial(BLOCK * i + r + ORDER));
