@@ -14,12 +14,20 @@
 //! goal is at the default): RODAS4 at rtol 1e-6, atol 1e-8 (`Method::rodas`), and fixed-step RK4 at
 //! h = 3 ms, just inside its stability limit h·ω_max ≈ 2.8 for the 143.2 Hz mode. Their accuracy is in
 //! `examples/rig_accuracy.rs` (the largest tip-deflection error against DOP853 at rtol 1e-12).
+//!
+//! The group `rig_state_jacobian` times, at one state of each manoeuvre (t = 1.5 s, a deflected, moving
+//! beam), one evaluation of the state equations (`derivative`), the exact state Jacobian (`jacobian`: one
+//! such evaluation plus the jet pass of the inverse dynamics and the solves) and, for comparison, the
+//! forward-difference Jacobian the integrators used before (`forward_differences`: n + 1 evaluations).
+//! (jacobian − derivative)/derivative is the cost RODAS4 and EXPRB43 count for a Jacobian, in evaluations
+//! (`Simulation::run`).
 
 use chain::{
     ChainModel, Drive, Method, OutputTimes, Profile, RobotDescription, Signal, Simulation,
 };
 use chain::{SimulationOptions, from_file};
 use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::DMatrix;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -109,6 +117,55 @@ fn bench(c: &mut Criterion) {
                 })
             });
         }
+    }
+    g.finish();
+    let mut g = c.benchmark_group("rig_state_jacobian");
+    g.sample_size(20)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2));
+    for name in ["spin_up", "torque_step"] {
+        let mut sim = Simulation::new(&robot, &model).expect("simulation sets up");
+        sim.drive("motor", drive(name))
+            .expect("the rig has a motor");
+        let f = sim
+            .state_function(&SimulationOptions::new(T_END))
+            .expect("valid options");
+        let n = f.state_names().len();
+        // A deflected, moving state: modal coordinates of a few mm, rates of a few cm/s.
+        let y: Vec<f64> = (0..n)
+            .map(|k| 2e-3 * (1.0 + k as f64).sin() + if k == 0 { 0.7 } else { 0.0 })
+            .collect();
+        let t = 1.5;
+        let mut dy = vec![0.0; n];
+        g.bench_function(format!("{name}/derivative"), |b| {
+            b.iter(|| {
+                f.derivative(t, black_box(&y), &mut dy).expect("evaluates");
+                black_box(dy[n - 1])
+            })
+        });
+        let mut j = DMatrix::zeros(n, n);
+        g.bench_function(format!("{name}/jacobian"), |b| {
+            b.iter(|| {
+                f.jacobian(t, black_box(&y), &mut j).expect("evaluates");
+                black_box(j[(n - 1, 0)])
+            })
+        });
+        let (mut yp, mut f0, mut fp) = (y.clone(), vec![0.0; n], vec![0.0; n]);
+        g.bench_function(format!("{name}/forward_differences"), |b| {
+            b.iter(|| {
+                f.derivative(t, black_box(&y), &mut f0).expect("evaluates");
+                for c in 0..n {
+                    let h = f64::EPSILON.sqrt() * y[c].abs().max(1.0);
+                    yp[c] = y[c] + h;
+                    f.derivative(t, &yp, &mut fp).expect("evaluates");
+                    yp[c] = y[c];
+                    for r in 0..n {
+                        j[(r, c)] = (fp[r] - f0[r]) / h;
+                    }
+                }
+                black_box(j[(n - 1, 0)])
+            })
+        });
     }
     g.finish();
 }

@@ -35,7 +35,7 @@
 //! which is uₙ₊₁ at θ = 1. It follows from D₂ ≈ (h²/8) r̈ + (h³/48) r⃛ and D₃ ≈ (h²/2) r̈ + (h³/6) r⃛ for the
 //! remainder r along the solution, matched against the variation-of-constants formula at θh.
 //!
-//! J comes from the system ([`ODE::jacobian`]; the simulator's is forward differences, n + 1 evaluations),
+//! J comes from the system ([`ODE::jacobian`]; the simulator's is exact, [`crate::StateFunction::jacobian`]),
 //! v from a central difference in t, both once per step and kept after a rejection. Step control as in
 //! [`crate::rodas`]: err = ‖h φ₄(Z)(−48 D₂ + 12 D₃)‖ in the weighted RMS norm with weights
 //! atol + rtol·max(|uₙ|, |uₙ₊₁|), accepted if err ≤ 1, next step h·min(5, max(1/6, 0.9·err^(−1/4))).

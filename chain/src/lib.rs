@@ -66,7 +66,7 @@ pub use modes::{
 pub use profile::{Profile, ProfileError, ProfileSample};
 pub use simulate::{
     Controller, Drive, IntegrandInput, Method, OutputTimes, Signal, Simulation, SimulationError,
-    SimulationOptions, Trajectory,
+    SimulationOptions, StateFunction, Trajectory,
 };
 pub use suggest::Suggestion;
 pub use urdf::{NAMESPACE, from_file, from_str};

@@ -37,7 +37,8 @@
 //! fixed-step Runge-Kutta method (for comparison with sampled control loops; output by cubic Hermite
 //! interpolation). With a controller the run is split at the sample times and the integrator restarts at
 //! each (the input jumps there). The state is [q_F, q̇_F, motor currents, integrals]: prescribed joints
-//! have no state.
+//! have no state. RODAS4 and EXPRB43 use the exact state Jacobian ∂f/∂y ([`StateFunction`], also public
+//! for stability analysis), counted in [`RunStats::jacobians`].
 //!
 //! Every accepted step's state is checked for non-finite values, and so is every input (signals, profiles,
 //! controller outputs) and every evaluation of the dynamics; a failure is a [`SimulationError`] naming the
@@ -58,11 +59,13 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+use crate::algorithm::inverse_dynamics::inverse_dynamics;
 use crate::algorithm::kinematics::forward_kinematics;
 use crate::algorithm::mass_matrix::{bias_forces, composite_mass_matrix};
 use crate::description::RobotDescription;
 use crate::drives::{Motor, moving_joints};
 use crate::exprb::Exprb43;
+use crate::linearize::Jet;
 use crate::model::ChainModel;
 use crate::profile::Profile;
 use crate::rodas::Rodas4;
@@ -70,12 +73,15 @@ use crate::suggest::{Suggestion, nearest};
 use crate::workspace::ChainWorkspace;
 use differential_equations::error::Error as OdeError;
 use differential_equations::interpolate::Interpolation;
+use differential_equations::linalg::Matrix;
 use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Fixed, Ordinary};
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::status::Status;
+use nalgebra::DMatrix;
 use std::cell::RefCell;
 use std::fmt;
 use std::io::Write;
+use std::ops::IndexMut;
 use std::path::Path;
 use std::sync::Arc;
 use thiserror::Error;
@@ -98,7 +104,7 @@ pub enum SimulationError {
         coordinate: String,
         /// What is non-finite: `position`, `velocity`, `current`, `torque input`, `voltage input`,
         /// `prescribed motion`, `controller output`, `bias force`, `mass matrix`, `acceleration`,
-        /// `integrand`, `integral`.
+        /// `integrand`, `integral`, `state Jacobian`.
         quantity: &'static str,
     },
     /// The mass-matrix block of the free coordinates is not positive definite: the deflections are outside
@@ -212,6 +218,18 @@ pub enum SimulationError {
     Controller {
         /// What is wrong.
         reason: String,
+    },
+    /// A state vector or Jacobian of the wrong size for a [`StateFunction`].
+    #[error(
+        "{what} has {given} entries, expected {expected} (the state length, see StateFunction::state_names)"
+    )]
+    StateDimension {
+        /// `y`, `dydt`, `Jacobian rows` or `Jacobian columns`.
+        what: &'static str,
+        /// The state length.
+        expected: usize,
+        /// The size given.
+        given: usize,
     },
     /// The trajectory file could not be written.
     #[error("cannot write {path}: {message}")]
@@ -519,8 +537,15 @@ pub struct RunStats {
     pub accepted_steps: usize,
     /// Rejected steps.
     pub rejected_steps: usize,
-    /// Right-hand-side evaluations.
+    /// Right-hand-side evaluations f(t, y), including the one inside each state Jacobian (and, with
+    /// integrands, the Jacobian's central differences of the integral rows).
     pub evaluations: usize,
+    /// State Jacobians ∂f/∂y ([`Method::Rodas`], [`Method::Exponential`]: one per step, kept after a
+    /// rejection), exact ([`StateFunction::jacobian`]). Beyond its evaluation each costs a jet pass of the
+    /// inverse dynamics over 2·n_F directions: on the rig about 2.7 evaluations with the hub prescribed
+    /// (8 states) and 4.9 with it free (10 states), against n = 8 and 10 for the forward differences used
+    /// before (`benches/simulate.rs`, group `rig_state_jacobian`).
+    pub jacobians: usize,
 }
 
 /// The result of a run, sampled at the output times. Per-time rows are indexed `[k][…]` with k the output
@@ -690,6 +715,110 @@ impl Trajectory {
             let _ = std::fs::remove_file(&tmp);
             err(e.to_string())
         })
+    }
+}
+
+/// The state equations ẏ = f(t, y) of a [`Simulation`] set-up and their exact Jacobian ∂f/∂y, for the
+/// stability analysis of a run (the eigenvalues of J along it) or another integrator. Built by
+/// [`Simulation::state_function`]; its scratch is built once, and [`StateFunction::derivative`] and
+/// [`StateFunction::jacobian`] perform no heap allocation.
+///
+/// The state is y = [q_F, q̇_F, i, ∫g]: the free coordinates (all but the prescribed joints', in coordinate
+/// order; rad, m), their rates, the currents of the voltage-driven motors with inductance (A, in joint
+/// order) and the integrals of [`Simulation::integrand`]; [`StateFunction::state_names`] names them. A
+/// controller's outputs are zero here (in a run they are constants held over each sample interval, so they
+/// do not enter ∂f/∂y).
+///
+/// ```
+/// use chain::{ChainModel, Drive, Profile, Simulation, SimulationOptions};
+/// let robot = chain::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/paper_rig_roll15.urdf"))?;
+/// let model = ChainModel::new(&robot, [0.0, 0.0, -9.81])?;
+/// let mut sim = Simulation::new(&robot, &model)?;
+/// sim.drive("motor", Drive::Prescribed(Profile::spin_up(1.0, 2.0)?))?;
+/// let f = sim.state_function(&SimulationOptions::new(1.0))?;
+/// let n = f.state_names().len(); // the beam's four modal coordinates and their rates
+/// assert_eq!(n, 8);
+/// let mut j = nalgebra::DMatrix::zeros(n, n);
+/// f.jacobian(0.5, &vec![0.0; n], &mut j)?;
+/// assert_eq!(j[(0, 4)], 1.0); // d(q_F)/dt = q̇_F
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub struct StateFunction<'a, 'm> {
+    rhs: Rhs<'a, 'm>,
+}
+
+impl fmt::Debug for StateFunction<'_, '_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("StateFunction")
+            .field("robot", &self.rhs.model.name)
+            .field("states", &self.rhs.plan.len)
+            .finish_non_exhaustive()
+    }
+}
+
+impl StateFunction<'_, '_> {
+    /// The states' names, in order: `q:<coordinate>`, `qd:<coordinate>`, `i:<joint>`, `integral:<k>`.
+    pub fn state_names(&self) -> Vec<String> {
+        let plan = &self.rhs.plan;
+        let nf = plan.free.len();
+        (0..plan.len)
+            .map(|k| {
+                let prefix = if k < nf {
+                    "q:"
+                } else if k < 2 * nf {
+                    "qd:"
+                } else if k < plan.integrals {
+                    "i:"
+                } else {
+                    return format!("integral:{}", k - plan.integrals);
+                };
+                format!("{prefix}{}", self.rhs.state_owner(k))
+            })
+            .collect()
+    }
+
+    fn check_len(&self, what: &'static str, given: usize) -> Result<(), SimulationError> {
+        let expected = self.rhs.plan.len;
+        if given == expected {
+            Ok(())
+        } else {
+            Err(SimulationError::StateDimension {
+                what,
+                expected,
+                given,
+            })
+        }
+    }
+
+    /// f(t, y) into `dydt` (t in s).
+    ///
+    /// # Errors
+    /// [`SimulationError::StateDimension`] for slices of the wrong length; the evaluation's errors
+    /// ([`SimulationError::NonFinite`], [`SimulationError::NotPositiveDefinite`]).
+    pub fn derivative(&self, t: f64, y: &[f64], dydt: &mut [f64]) -> Result<(), SimulationError> {
+        self.check_len("y", y.len())?;
+        self.check_len("dydt", dydt.len())?;
+        let mut s = self.rhs.scratch.borrow_mut();
+        self.rhs
+            .derivative(t, y, &mut s, dydt)
+            .map_err(Fault::error)
+    }
+
+    /// The Jacobian ∂f/∂y at (t, y) into `j` (n × n): exact (dual numbers and closed forms) except the
+    /// integrals' rows, which are central differences of the integrands (the simulator's integrators use
+    /// the same J).
+    ///
+    /// # Errors
+    /// As [`StateFunction::derivative`]; [`SimulationError::NonFinite`] (`state Jacobian`) for a
+    /// non-finite entry.
+    pub fn jacobian(&self, t: f64, y: &[f64], j: &mut DMatrix<f64>) -> Result<(), SimulationError> {
+        self.check_len("y", y.len())?;
+        self.check_len("Jacobian rows", j.nrows())?;
+        self.check_len("Jacobian columns", j.ncols())?;
+        let mut s = self.rhs.scratch.borrow_mut();
+        self.rhs
+            .state_jacobian(t, y, &mut s, j)
+            .map_err(Fault::error)
     }
 }
 
@@ -876,15 +1005,9 @@ impl<'m> Simulation<'m> {
             }
         }
         let plan = Plan::new(model, &self.joints, self.integrands.len(), options);
-        let rhs = Rhs {
-            model,
-            joints: &self.joints,
-            plan: &plan,
-            integrands: &self.integrands,
-            held: RefCell::new(vec![0.0; self.joints.len()]),
-            scratch: RefCell::new(Scratch::new(model, &plan, self.joints.len())),
-            fault: RefCell::new(None),
-        };
+        let mut trajectory = self.empty_trajectory(&plan);
+        let rhs = Rhs::new(model, &self.joints, &self.integrands, plan);
+        let plan = &rhs.plan;
         // Initial state y = [q_F, q̇_F, currents, integrals].
         let nf = plan.free.len();
         let mut y = vec![0.0; plan.len];
@@ -892,7 +1015,6 @@ impl<'m> Simulation<'m> {
             y[k] = q0[c];
             y[nf + k] = qd0[c];
         }
-        let mut trajectory = self.empty_trajectory(&plan);
         let mut driver = Driver {
             rhs: &rhs,
             outputs: &outputs,
@@ -914,6 +1036,14 @@ impl<'m> Simulation<'m> {
             }
             None => vec![0.0, options.t_end],
         };
+        // The evaluations one exact Jacobian makes (`Rhs::state_jacobian`): one of f, and two per column of
+        // (q_F, q̇_F, i) for the integral rows if there are integrands. Its jet pass is counted apart, in
+        // `RunStats::jacobians`.
+        let jacobian_cost = Some(if plan.len > plan.integrals {
+            1 + 2 * plan.integrals
+        } else {
+            1
+        });
         let mut controller = self.controller.as_mut();
         for seg in bounds.windows(2) {
             let (ta, tb) = (seg[0], seg[1]);
@@ -942,6 +1072,7 @@ impl<'m> Simulation<'m> {
                 } => {
                     let mut m = Rodas4::new(*rtol, *atol);
                     m.max_steps = *max_steps;
+                    m.jacobian_cost = jacobian_cost;
                     driver.segment(&mut m, ta, tb, &y, true)?
                 }
                 Method::Exponential {
@@ -951,6 +1082,7 @@ impl<'m> Simulation<'m> {
                 } => {
                     let mut m = Exprb43::new(*rtol, *atol);
                     m.max_steps = *max_steps;
+                    m.jacobian_cost = jacobian_cost;
                     driver.segment(&mut m, ta, tb, &y, true)?
                 }
                 Method::FixedRk4 { step } => {
@@ -966,6 +1098,23 @@ impl<'m> Simulation<'m> {
         }
         trajectory.stats = driver.stats;
         Ok(trajectory)
+    }
+
+    /// The state equations ẏ = f(t, y) this set-up integrates with `options` (its Coulomb velocity and
+    /// integrands), with their exact Jacobian: see [`StateFunction`]. A controller's outputs are taken as
+    /// zero.
+    ///
+    /// # Errors
+    /// [`SimulationError::InvalidOption`] as for [`Simulation::run`].
+    pub fn state_function(
+        &self,
+        options: &SimulationOptions,
+    ) -> Result<StateFunction<'_, 'm>, SimulationError> {
+        validate(options)?;
+        let plan = Plan::new(self.model, &self.joints, self.integrands.len(), options);
+        Ok(StateFunction {
+            rhs: Rhs::new(self.model, &self.joints, &self.integrands, plan),
+        })
     }
 
     fn empty_trajectory(&self, plan: &Plan) -> Trajectory {
@@ -1095,6 +1244,8 @@ fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationError> {
 struct Plan {
     /// Free coordinates (not prescribed), in coordinate order.
     free: Vec<usize>,
+    /// Per coordinate: its index among the free ones (`None` if prescribed).
+    free_index: Vec<Option<usize>>,
     /// (slot, coordinate, profile) of each prescribed joint.
     prescribed: Vec<(usize, usize, Profile)>,
     /// Voltage-driven slots.
@@ -1129,6 +1280,10 @@ impl Plan {
             }
         }
         let free: Vec<usize> = (0..model.nq()).filter(|&c| !is_prescribed[c]).collect();
+        let mut free_index = vec![None; model.nq()];
+        for (a, &c) in free.iter().enumerate() {
+            free_index[c] = Some(a);
+        }
         let mut next = 2 * free.len();
         let mut motors = Vec::new();
         let mut current_state = vec![None; joints.len()];
@@ -1146,6 +1301,7 @@ impl Plan {
             .collect();
         Self {
             free,
+            free_index,
             prescribed,
             motors,
             current_state,
@@ -1176,6 +1332,8 @@ struct Scratch {
     rhs: Vec<f64>,
     /// Integrand values.
     values: Vec<f64>,
+    /// The state Jacobian's scratch.
+    jac: JacobianScratch,
 }
 
 impl Scratch {
@@ -1194,7 +1352,156 @@ impl Scratch {
             chol: vec![0.0; nf * nf],
             rhs: vec![0.0; nf],
             values: vec![0.0; plan.len - plan.integrals],
+            jac: JacobianScratch::new(model, plan),
         }
+    }
+}
+
+/// The scratch of one jet pass of the inverse dynamics over N of the directions (q_F, q̇_F).
+struct JetPass<const N: usize> {
+    ws: ChainWorkspace<Jet<N>>,
+    q: Vec<Jet<N>>,
+    qd: Vec<Jet<N>>,
+    qdd: Vec<Jet<N>>,
+}
+
+impl<const N: usize> JetPass<N> {
+    fn new(model: &ChainModel) -> Self {
+        let z = vec![Jet::<N>::from(0.0); model.nq()];
+        Self {
+            ws: ChainWorkspace::new(model),
+            q: z.clone(),
+            qd: z.clone(),
+            qdd: z,
+        }
+    }
+}
+
+/// The state Jacobian's scratch: a jet pass for each width the plan's 2·n_F directions need (passes of 32,
+/// then the narrowest of the widths below that holds the rest), built once per run.
+struct JacobianScratch {
+    w4: Option<JetPass<4>>,
+    w8: Option<JetPass<8>>,
+    w12: Option<JetPass<12>>,
+    w16: Option<JetPass<16>>,
+    w20: Option<JetPass<20>>,
+    w24: Option<JetPass<24>>,
+    w26: Option<JetPass<26>>,
+    w28: Option<JetPass<28>>,
+    w32: Option<JetPass<32>>,
+    /// ∂ID_F/∂(q_F, q̇_F), column-major (n_F × 2n_F).
+    id_x: Vec<f64>,
+    /// ∂(τ_drive + friction)_c/∂q̇_c of each free coordinate (the drives' only dependence on (q_F, q̇_F)).
+    drive_qd: Vec<f64>,
+    /// A perturbed state and the integrands at y + h e_k (central differences of the integral rows).
+    y: Vec<f64>,
+    values: Vec<f64>,
+}
+
+/// The jet width of the pass that starts with `left` directions to go.
+fn jet_width(left: usize) -> usize {
+    [4, 8, 12, 16, 20, 24, 26, 28]
+        .into_iter()
+        .find(|&w| left <= w)
+        .unwrap_or(32)
+}
+
+impl JacobianScratch {
+    fn new(model: &ChainModel, plan: &Plan) -> Self {
+        let nf = plan.free.len();
+        let mut s = Self {
+            w4: None,
+            w8: None,
+            w12: None,
+            w16: None,
+            w20: None,
+            w24: None,
+            w26: None,
+            w28: None,
+            w32: None,
+            id_x: vec![0.0; 2 * nf * nf],
+            drive_qd: vec![0.0; nf],
+            y: vec![0.0; plan.len],
+            values: vec![0.0; plan.len - plan.integrals],
+        };
+        let mut start = 0;
+        while start < 2 * nf {
+            let w = jet_width(2 * nf - start);
+            match w {
+                4 => s.w4 = Some(JetPass::new(model)),
+                8 => s.w8 = Some(JetPass::new(model)),
+                12 => s.w12 = Some(JetPass::new(model)),
+                16 => s.w16 = Some(JetPass::new(model)),
+                20 => s.w20 = Some(JetPass::new(model)),
+                24 => s.w24 = Some(JetPass::new(model)),
+                26 => s.w26 = Some(JetPass::new(model)),
+                28 => s.w28 = Some(JetPass::new(model)),
+                _ => s.w32 = Some(JetPass::new(model)),
+            }
+            start += w;
+        }
+        s
+    }
+}
+
+/// One jet pass of the inverse dynamics ID(q, q̇, q̈) = M q̈ + h ([`inverse_dynamics`]) at the full q̈ held
+/// fixed, seeded along the directions `start .. start + N` of x = (q_F, q̇_F) (direction a < n_F is q_F[a],
+/// n_F + a is q̇_F[a]): the columns of ∂ID_F/∂x into `id_x` (column-major, n_F rows). No allocation.
+fn inverse_dynamics_state_derivatives<const N: usize>(
+    model: &ChainModel,
+    plan: &Plan,
+    d: &mut JetPass<N>,
+    (q, qd, qdd): (&[f64], &[f64], &[f64]),
+    start: usize,
+    id_x: &mut [f64],
+) {
+    let nf = plan.free.len();
+    let seed = |value: f64, direction: usize| -> Jet<N> {
+        if (start..start + N).contains(&direction) {
+            Jet::seeded(value, direction - start)
+        } else {
+            Jet::from(value)
+        }
+    };
+    for c in 0..model.nq() {
+        match plan.free_index[c] {
+            Some(a) => {
+                d.q[c] = seed(q[c], a);
+                d.qd[c] = seed(qd[c], nf + a);
+            }
+            None => {
+                d.q[c] = Jet::from(q[c]);
+                d.qd[c] = Jet::from(qd[c]);
+            }
+        }
+        d.qdd[c] = Jet::from(qdd[c]);
+    }
+    let tau = inverse_dynamics(model, &mut d.ws, &d.q, &d.qd, &d.qdd);
+    let cols = N.min(2 * nf - start);
+    for (a, &c) in plan.free.iter().enumerate() {
+        for k in 0..cols {
+            id_x[(start + k) * nf + a] = tau[c].eps[k];
+        }
+    }
+}
+
+/// Solves L Lᵀ x = r in place, L the row-major lower Cholesky factor (L_ik at i·n + k): L z = r by rows,
+/// then Lᵀ x = z by columns.
+fn cholesky_solve(l: &[f64], n: usize, x: &mut [f64]) {
+    for i in 0..n {
+        let row_i = i * n;
+        let mut v = x[i];
+        for (a, b) in l[row_i..row_i + i].iter().zip(&x[..i]) {
+            v -= a * b;
+        }
+        x[i] = v / l[row_i + i];
+    }
+    for i in (0..n).rev() {
+        let mut v = x[i];
+        for k in i + 1..n {
+            v -= l[k * n + i] * x[k];
+        }
+        x[i] = v / l[i * n + i];
     }
 }
 
@@ -1226,7 +1533,7 @@ fn non_finite(time: f64, coordinate: &str, quantity: &'static str) -> Simulation
 struct Rhs<'a, 'm> {
     model: &'m ChainModel,
     joints: &'a [JointSlot],
-    plan: &'a Plan,
+    plan: Plan,
     integrands: &'a [Integrand<'m>],
     /// Held controller outputs, per slot.
     held: RefCell<Vec<f64>>,
@@ -1234,7 +1541,25 @@ struct Rhs<'a, 'm> {
     fault: RefCell<Option<Fault>>,
 }
 
-impl Rhs<'_, '_> {
+impl<'a, 'm> Rhs<'a, 'm> {
+    /// The right-hand side of `plan`, its scratch built once here, controller outputs held at zero.
+    fn new(
+        model: &'m ChainModel,
+        joints: &'a [JointSlot],
+        integrands: &'a [Integrand<'m>],
+        plan: Plan,
+    ) -> Self {
+        Self {
+            model,
+            joints,
+            integrands,
+            held: RefCell::new(vec![0.0; joints.len()]),
+            scratch: RefCell::new(Scratch::new(model, &plan, joints.len())),
+            fault: RefCell::new(None),
+            plan,
+        }
+    }
+
     /// Full q and q̇ (and q̈ of the prescribed joints) at time `t` from the state `y`.
     fn fill_state(&self, t: f64, y: &[f64], s: &mut Scratch) -> Result<(), Fault> {
         let nf = self.plan.free.len();
@@ -1263,7 +1588,7 @@ impl Rhs<'_, '_> {
         self.fill_state(t, y, s)?;
         let model = self.model;
         let names = &model.coordinate_names;
-        let plan = self.plan;
+        let plan = &self.plan;
         let held = self.held.borrow();
         let omega_c = plan.coulomb_velocity;
         s.drive.fill(0.0);
@@ -1364,22 +1689,7 @@ impl Rhs<'_, '_> {
                 chol[row_i + j] = v / l;
             }
         }
-        // L y = r (rows of L), then Lᵀ x = y (columns of L), in place.
-        for i in 0..nf {
-            let row_i = i * nf;
-            let mut v = rhs[i];
-            for (a, b) in chol[row_i..row_i + i].iter().zip(&rhs[..i]) {
-                v -= a * b;
-            }
-            rhs[i] = v / chol[row_i + i];
-        }
-        for i in (0..nf).rev() {
-            let mut v = rhs[i];
-            for k in i + 1..nf {
-                v -= chol[k * nf + i] * rhs[k];
-            }
-            rhs[i] = v / chol[i * nf + i];
-        }
+        cholesky_solve(chol, nf, rhs);
         for (a, &fa) in free.iter().enumerate() {
             if !rhs[a].is_finite() {
                 return Err(Fault::Dynamics(non_finite(t, &names[fa], "acceleration")));
@@ -1448,30 +1758,233 @@ impl Rhs<'_, '_> {
     }
 }
 
+impl Rhs<'_, '_> {
+    /// The integrator cannot take an error from an evaluation: record the first failure (the caller poisons
+    /// the result with NaN so that the step is rejected; the driver reports it).
+    fn record_fault(&self, f: Fault) {
+        let mut fault = self.fault.borrow_mut();
+        if fault.is_none() {
+            *fault = Some(f);
+        }
+    }
+
+    /// The coordinate, joint or integral state `k` belongs to (for messages).
+    fn state_owner(&self, k: usize) -> String {
+        let plan = &self.plan;
+        let nf = plan.free.len();
+        let names = &self.model.coordinate_names;
+        if k < 2 * nf {
+            names[plan.free[k % nf]].clone()
+        } else if k < plan.integrals {
+            let slot = plan
+                .current_state
+                .iter()
+                .position(|s| *s == Some(k))
+                .unwrap_or(0);
+            self.joints[slot].name.clone()
+        } else {
+            format!("integral {}", k - plan.integrals)
+        }
+    }
+
+    /// f(t, y) = [q̇_F, q̈_F, di/dt, g] into `dydt`.
+    fn derivative(
+        &self,
+        t: f64,
+        y: &[f64],
+        s: &mut Scratch,
+        dydt: &mut [f64],
+    ) -> Result<(), Fault> {
+        self.evaluate(t, y, s)?;
+        let plan = &self.plan;
+        let nf = plan.free.len();
+        for (k, &c) in plan.free.iter().enumerate() {
+            dydt[k] = s.qd[c];
+            dydt[nf + k] = s.qdd[c];
+        }
+        let currents = 2 * nf..plan.integrals;
+        dydt[currents.clone()].copy_from_slice(&s.current_rate[currents]);
+        dydt[plan.integrals..].copy_from_slice(&s.values);
+        Ok(())
+    }
+
+    /// The state Jacobian J = ∂f/∂y at (t, y) into `j` (n × n, every entry written). No allocation.
+    ///
+    /// * ∂q̇_F/∂y: the identity on the q̇_F columns.
+    /// * ∂q̈_F/∂y: with R(x) = ID(q, q̇, q̈) − τ_drive − friction (ID = M q̈ + h, [`inverse_dynamics`],
+    ///   at the current full q̈ held fixed; x = (q_F, q̇_F), prescribed joints exact in time) the free rows
+    ///   R_F vanish along every solution, so M_FF ∂q̈_F/∂x = ∂(τ_drive + friction)_F/∂x − ∂ID_F/∂x (the
+    ///   identity ∂FD = −M⁻¹∂ID of Carpentier & Mansard, RSS 2018, with the drives added),
+    ///   solved with the evaluation's Cholesky factor of M_FF. ∂ID_F/∂x by one jet pass over the 2·n_F
+    ///   directions (passes of 32 beyond that); the drives' part in closed form: the Coulomb law
+    ///   −T_c·tanh(q̇/ω_c) has slope −(T_c/ω_c)(1 − tanh²); a motor without a current state,
+    ///   T = N k_t (u − k_t N q̇)/R, has slope −(N k_t)²/R; with one, T = N k_t i gives the current
+    ///   column M_FF⁻¹ e N k_t. Torque signals and controller outputs do not depend on the state.
+    /// * di/dt = (u − R i − k_t N q̇)/L: −R/L on i, −k_t N/L on q̇.
+    /// * Integrals (user integrands): a central difference per column of (q_F, q̇_F, i), step
+    ///   ε^(1/3)·max(|y_k|, 1) (error ≈ 1e-10 relative; a forward difference's O(√ε·g''/g') reached 1e-5 on
+    ///   an integrand q̈², `tests/simulate_jacobian.rs`), only if there are integrands: 2·(2n_F + n_i)
+    ///   evaluations; the integrands do not see the integrals, whose columns are zero.
+    fn state_jacobian<J: IndexMut<(usize, usize), Output = f64>>(
+        &self,
+        t: f64,
+        y: &[f64],
+        s: &mut Scratch,
+        j: &mut J,
+    ) -> Result<(), Fault> {
+        self.evaluate(t, y, s)?;
+        let model = self.model;
+        let plan = &self.plan;
+        let nf = plan.free.len();
+        let n = plan.len;
+        for r in 0..n {
+            for c in 0..n {
+                j[(r, c)] = 0.0;
+            }
+        }
+        for a in 0..nf {
+            j[(a, nf + a)] = 1.0;
+        }
+        let Scratch {
+            q,
+            qd,
+            qdd,
+            chol,
+            rhs,
+            jac,
+            ..
+        } = s;
+        // ∂ID_F/∂x, in passes of the narrowest jet that holds the remaining directions.
+        let mut start = 0;
+        while start < 2 * nf {
+            let w = jet_width(2 * nf - start);
+            macro_rules! pass {
+                ($field:ident) => {{
+                    let d = jac.$field.get_or_insert_with(|| JetPass::new(model));
+                    inverse_dynamics_state_derivatives(
+                        model,
+                        plan,
+                        d,
+                        (q, qd, qdd),
+                        start,
+                        &mut jac.id_x,
+                    );
+                }};
+            }
+            match w {
+                4 => pass!(w4),
+                8 => pass!(w8),
+                12 => pass!(w12),
+                16 => pass!(w16),
+                20 => pass!(w20),
+                24 => pass!(w24),
+                26 => pass!(w26),
+                28 => pass!(w28),
+                _ => pass!(w32),
+            }
+            start += w;
+        }
+        // The drives' and friction's slopes on q̇_F, the current rows and the current columns.
+        jac.drive_qd.fill(0.0);
+        let omega_c = plan.coulomb_velocity;
+        for (slot, joint) in self.joints.iter().enumerate() {
+            let c = joint.coordinate;
+            let Some(a) = plan.free_index[c] else {
+                continue; // prescribed: no state
+            };
+            if joint.coulomb > 0.0 {
+                let th = (qd[c] / omega_c).tanh();
+                jac.drive_qd[a] -= joint.coulomb / omega_c * (1.0 - th * th);
+            }
+            let (Drive::Voltage(_), Some(m)) = (&joint.drive, joint.motor) else {
+                continue;
+            };
+            let nk = m.gear_ratio * m.torque_constant;
+            match plan.current_state[slot] {
+                Some(k) => {
+                    j[(k, k)] = -m.resistance / m.inductance;
+                    j[(k, nf + a)] = -nk / m.inductance;
+                    rhs.fill(0.0);
+                    rhs[a] = nk;
+                    cholesky_solve(chol, nf, rhs);
+                    for (b, v) in rhs.iter().enumerate() {
+                        j[(nf + b, k)] = *v;
+                    }
+                }
+                None => jac.drive_qd[a] -= nk * nk / m.resistance,
+            }
+        }
+        // ∂q̈_F/∂x = M_FF⁻¹ (∂(τ_drive + friction)_F/∂x − ∂ID_F/∂x), column by column.
+        for d in 0..2 * nf {
+            for (r, v) in rhs.iter_mut().zip(&jac.id_x[d * nf..(d + 1) * nf]) {
+                *r = -v;
+            }
+            if d >= nf {
+                rhs[d - nf] += jac.drive_qd[d - nf];
+            }
+            cholesky_solve(chol, nf, rhs);
+            for (b, v) in rhs.iter().enumerate() {
+                j[(nf + b, d)] = *v;
+            }
+        }
+        // The integral rows by central differences (user closures), only if there are integrands.
+        let o = plan.integrals;
+        if n > o {
+            let mut yp = std::mem::take(&mut s.jac.y);
+            let mut g_plus = std::mem::take(&mut s.jac.values);
+            yp.copy_from_slice(y);
+            let mut result = Ok(());
+            for col in 0..o {
+                let h = f64::EPSILON.cbrt() * y[col].abs().max(1.0);
+                yp[col] = y[col] + h;
+                result = self.evaluate(t, &yp, s);
+                if result.is_ok() {
+                    g_plus.copy_from_slice(&s.values);
+                    yp[col] = y[col] - h;
+                    result = self.evaluate(t, &yp, s);
+                }
+                yp[col] = y[col];
+                if result.is_err() {
+                    break;
+                }
+                for (k, (gm, gp)) in s.values.iter().zip(&g_plus).enumerate() {
+                    j[(o + k, col)] = (gp - gm) / (2.0 * h);
+                }
+            }
+            s.jac.y = yp;
+            s.jac.values = g_plus;
+            result?;
+        }
+        for r in 0..n {
+            for c in 0..n {
+                if !j[(r, c)].is_finite() {
+                    return Err(Fault::Dynamics(non_finite(
+                        t,
+                        &self.state_owner(r),
+                        "state Jacobian",
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 impl ODE<f64, Vec<f64>> for Rhs<'_, '_> {
     fn diff(&self, t: f64, y: &Vec<f64>, dydt: &mut Vec<f64>) {
         let mut s = self.scratch.borrow_mut();
-        match self.evaluate(t, y, &mut s) {
-            Ok(()) => {
-                let nf = self.plan.free.len();
-                for (k, &c) in self.plan.free.iter().enumerate() {
-                    dydt[k] = s.qd[c];
-                    dydt[nf + k] = s.qdd[c];
-                }
-                let currents = 2 * nf..self.plan.integrals;
-                dydt[currents.clone()].copy_from_slice(&s.current_rate[currents]);
-                let o = self.plan.integrals;
-                dydt[o..].copy_from_slice(&s.values);
-            }
-            Err(f) => {
-                // The integrator cannot take an error here: record the first and poison the stage so the
-                // step is rejected; the driver reports it.
-                let mut fault = self.fault.borrow_mut();
-                if fault.is_none() {
-                    *fault = Some(f);
-                }
-                dydt.fill(f64::NAN);
-            }
+        if let Err(f) = self.derivative(t, y, &mut s, dydt) {
+            self.record_fault(f);
+            dydt.fill(f64::NAN);
+        }
+    }
+
+    /// The exact Jacobian ([`Rhs::state_jacobian`]) instead of the crate's forward differences.
+    fn jacobian(&self, t: f64, y: &Vec<f64>, j: &mut Matrix<f64>) {
+        let mut s = self.scratch.borrow_mut();
+        if let Err(f) = self.state_jacobian(t, y, &mut s, j) {
+            self.record_fault(f);
+            j.fill(f64::NAN);
         }
     }
 }
@@ -1536,7 +2049,9 @@ impl Driver<'_, '_, '_> {
         if let Some(f) = self.take_fault() {
             return Err(f.error());
         }
-        self.stats.evaluations += init.map_err(integrator_error)?.function;
+        let init = init.map_err(integrator_error)?;
+        self.stats.evaluations += init.function;
+        self.stats.jacobians += init.jacobian;
         let tiny = 10.0 * f64::EPSILON * tb.abs().max(1.0);
         let mut rejections = 0usize;
         let mut faulty = 0usize;
@@ -1551,6 +2066,7 @@ impl Driver<'_, '_, '_> {
                 None => integrator_error(e),
             })?;
             self.stats.evaluations += evals.function;
+            self.stats.jacobians += evals.jacobian;
             let rejected = matches!(m.status(), Status::RejectedStep);
             if let Some(f) = fault {
                 match f {
@@ -1603,28 +2119,23 @@ impl Driver<'_, '_, '_> {
         let Some(k) = y.iter().position(|v| !v.is_finite()) else {
             return Ok(());
         };
-        let plan = self.rhs.plan;
+        let plan = &self.rhs.plan;
         let nf = plan.free.len();
-        let names = &self.rhs.model.coordinate_names;
-        Err(if k < nf {
-            non_finite(t, &names[plan.free[k]], "position")
+        let quantity = if k < nf {
+            "position"
         } else if k < 2 * nf {
-            non_finite(t, &names[plan.free[k - nf]], "velocity")
+            "velocity"
         } else if k < plan.integrals {
-            let slot = plan
-                .current_state
-                .iter()
-                .position(|s| *s == Some(k))
-                .unwrap_or(0);
-            non_finite(t, &self.rhs.joints[slot].name, "current")
+            "current"
         } else {
-            non_finite(t, &format!("integral {}", k - plan.integrals), "integral")
-        })
+            "integral"
+        };
+        Err(non_finite(t, &self.rhs.state_owner(k), quantity))
     }
 
     /// Checks the tip deflections against the limit.
     fn check_deflection(&self, t: f64, y: &[f64]) -> Result<(), SimulationError> {
-        let plan = self.rhs.plan;
+        let plan = &self.rhs.plan;
         let Some(ratio) = plan.deflection_limit else {
             return Ok(());
         };
@@ -1685,7 +2196,7 @@ impl Driver<'_, '_, '_> {
         self.check_state(t, y)?;
         let rhs = self.rhs;
         let model = rhs.model;
-        let plan = rhs.plan;
+        let plan = &rhs.plan;
         let mut guard = rhs.scratch.borrow_mut();
         let s = &mut *guard;
         rhs.evaluate(t, y, s).map_err(Fault::error)?;

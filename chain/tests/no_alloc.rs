@@ -5,14 +5,16 @@
 //! thread while counting is on. One `#[test]` in this binary. Every robot in `robots/`, f64 and
 //! `DualSVec64<3>`, after one warm-up call; the composite-inertia mass matrix (root and body frames) and the
 //! forward dynamics that reuses the Newton-Euler pass's kinematics are included, and the analytical
-//! inverse-dynamics derivatives of the all-rigid robots (the UR5). (Drake's `LimitMalloc`, RBD.jl's
-//! `@ballocated`.)
+//! inverse-dynamics derivatives of the all-rigid robots (the UR5), and the simulator's state equations and
+//! exact state Jacobian (`StateFunction`, the jet pass included) for torque, voltage and prescribed
+//! drives. (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.)
 
 use chain::algorithm::kinematics::position_kinematics;
 use chain::{
-    ChainModel, ChainWorkspace, RneaDerivativesWorkspace, bias_forces, forward_dynamics,
-    forward_kinematics, from_file, inverse_dynamics, inverse_dynamics_derivatives, kinetic_energy,
-    mass_matrix, mass_matrix_body_frames, potential_energy,
+    ChainModel, ChainWorkspace, Drive, Profile, RneaDerivativesWorkspace, Signal, Simulation,
+    SimulationOptions, bias_forces, forward_dynamics, forward_kinematics, from_file,
+    inverse_dynamics, inverse_dynamics_derivatives, kinetic_energy, mass_matrix,
+    mass_matrix_body_frames, potential_energy,
 };
 use flexlink::Scalar;
 use nalgebra::DMatrix;
@@ -67,6 +69,45 @@ fn chain_dynamics_performs_no_heap_allocation() {
         }
     }
     assert_eq!(rigid, 1, "the UR5 is the all-rigid robot");
+    for (file, joint, drive) in [
+        (
+            "paper_rig_roll15.urdf",
+            "motor",
+            Drive::Torque(Signal::function(f64::sin)),
+        ),
+        ("paper_rig_roll15.urdf", "motor", Drive::Voltage(1.0.into())),
+        (
+            "paper_rig_roll15.urdf",
+            "motor",
+            Drive::Prescribed(Profile::spin_up(1.0, 2.0).unwrap()),
+        ),
+        ("elbow_roll_arm.urdf", "base_yaw", Drive::Torque(0.3.into())),
+    ] {
+        check_state_function(file, joint, drive);
+    }
+}
+
+/// The simulator's state equations and exact Jacobian (`chain::StateFunction`).
+fn check_state_function(file: &str, joint: &str, drive: Drive) {
+    let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+    let robot = from_file(&path).unwrap();
+    let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
+    let mut sim = Simulation::new(&robot, &model).unwrap();
+    sim.drive(joint, drive).unwrap();
+    let f = sim.state_function(&SimulationOptions::new(1.0)).unwrap();
+    let n = f.state_names().len();
+    let y: Vec<f64> = (0..n).map(|k| 1e-3 * (k as f64 + 1.0).sin()).collect();
+    let (mut dy, mut j) = (vec![0.0; n], DMatrix::zeros(n, n));
+    let mut run = || {
+        f.derivative(0.5, &y, &mut dy).unwrap();
+        f.jacobian(0.5, &y, &mut j).unwrap();
+    };
+    run(); // warm-up
+    let allocations = count(run);
+    assert_eq!(
+        allocations, 0,
+        "{file} ({joint}): {allocations} heap allocations in the state equations or their Jacobian"
+    );
 }
 
 /// The analytical derivatives of all-rigid models (`chain::inverse_dynamics_derivatives`, f64).
