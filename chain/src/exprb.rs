@@ -81,6 +81,8 @@ pub struct Exprb43 {
     jac: Matrix<f64>,
     /// v = ∂f/∂t.
     ft: Vec<f64>,
+    /// J, row-major (a copy of `jac`, for contiguous products).
+    jac_rm: Vec<f64>,
     /// Z = hJ, row-major.
     z: Vec<f64>,
     phi: PhiFunctions,
@@ -123,6 +125,7 @@ impl Exprb43 {
             rejected: false,
             jac: Matrix::zeros(0, 0),
             ft: Vec::new(),
+            jac_rm: Vec::new(),
             z: Vec::new(),
             phi: PhiFunctions::new(0),
             dense_jac: Vec::new(),
@@ -163,9 +166,10 @@ impl Exprb43 {
     fn remainder_change(&self, ch: f64, out: &mut [f64]) {
         let n = self.n;
         for (r, o) in out.iter_mut().enumerate() {
+            let row = &self.jac_rm[r * n..(r + 1) * n];
             let mut ju = 0.0;
-            for c in 0..n {
-                ju += self.jac[(r, c)] * (self.stage[c] - self.y[c]);
+            for ((j, u), y) in row.iter().zip(&self.stage).zip(&self.y) {
+                ju += j * (u - y);
             }
             *o = self.fval[r] - self.dy[r] - ju - ch * self.ft[r];
         }
@@ -219,6 +223,7 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
         self.jac = Matrix::zeros(n, n);
         self.ft = v();
         self.z = vec![0.0; n * n];
+        self.jac_rm = vec![0.0; n * n];
         if self.phi.dim() != n {
             self.phi = PhiFunctions::new(n);
             self.dense_phi = PhiFunctions::new(n);
@@ -279,10 +284,15 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
             self.jacobian_current = true;
         }
         let n = self.n;
-        for r in 0..n {
-            for c in 0..n {
-                self.z[r * n + c] = h * self.jac[(r, c)];
+        if evals.jacobian > 0 {
+            for r in 0..n {
+                for c in 0..n {
+                    self.jac_rm[r * n + c] = self.jac[(r, c)];
+                }
             }
+        }
+        for (z, j) in self.z.iter_mut().zip(&self.jac_rm) {
+            *z = h * j;
         }
         if !self.phi.compute(&self.z) {
             self.h *= 0.2;
@@ -338,8 +348,7 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
         let h_new = (h / fac).min(self.h_max);
         if err <= 1.0 {
             // Dense-output data of this step, before uₙ is overwritten.
-            self.dense_jac.copy_from_slice(&self.z);
-            self.dense_jac.iter_mut().for_each(|x| *x /= h);
+            self.dense_jac.copy_from_slice(&self.jac_rm);
             self.dense_f.copy_from_slice(&self.dy);
             self.dense_v.copy_from_slice(&self.ft);
             self.dense_d3.copy_from_slice(&self.w3);
