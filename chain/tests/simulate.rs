@@ -113,11 +113,24 @@ fn energy_balance_with_a_torque_input() {
         }
         p
     });
-    let run = sim.run(&tight(2.0, 0.02)).unwrap();
-    let mut ws = ChainWorkspace::<f64>::new(&model);
+    // DOP853, and EXPRB43 (whose Jacobian rows of the integrals are central differences) at a tolerance as
+    // tight.
+    for options in [
+        tight(2.0, 0.02),
+        tight(2.0, 0.02).method(Method::exponential(1e-11, 1e-13)),
+    ] {
+        energy_balance_holds(&model, &mut sim, &options);
+    }
+}
+
+/// ΔE = W − D along a run of `sim` (integrals 0 and 1 are the input work and the dissipation).
+fn energy_balance_holds(model: &ChainModel, sim: &mut Simulation<'_>, options: &SimulationOptions) {
+    let model = model;
+    let run = sim.run(options).unwrap();
+    let mut ws = ChainWorkspace::<f64>::new(model);
     let mut energy = |k: usize| {
-        kinetic_energy(&model, &mut ws, &run.q[k], &run.qd[k])
-            + potential_energy(&model, &mut ws, &run.q[k])
+        kinetic_energy(model, &mut ws, &run.q[k], &run.qd[k])
+            + potential_energy(model, &mut ws, &run.q[k])
     };
     let e0 = energy(0);
     let mut worst = 0.0f64;
@@ -130,8 +143,9 @@ fn energy_balance_with_a_torque_input() {
     }
     let last = &run.integrals[run.len() - 1];
     eprintln!(
-        "energy balance over 2 s: max |ΔE − (W − D)| = {worst:e} J, relative {:e}; W = {:.6} J, D = {:.6} J, \
-         hub at {:.3} rad; {} steps ({} rejected)",
+        "energy balance over 2 s ({:?}): max |ΔE − (W − D)| = {worst:e} J, relative {:e}; W = {:.6} J, \
+         D = {:.6} J, hub at {:.3} rad; {} steps ({} rejected)",
+        options.method,
         worst / scale,
         last[0],
         last[1],
@@ -384,7 +398,12 @@ fn non_finite_inputs_and_states_name_the_coordinate_and_time() {
         Drive::Torque(Signal::function(|t| if t < 0.3 { 0.2 } else { f64::NAN })),
     )
     .unwrap();
-    for method in [Method::dop853(1e-8, 1e-10), Method::rk4(1e-3)] {
+    for method in [
+        Method::dop853(1e-8, 1e-10),
+        Method::rodas(1e-6, 1e-8),
+        Method::exponential(1e-6, 1e-8),
+        Method::rk4(1e-3),
+    ] {
         let err = sim
             .run(&SimulationOptions::new(1.0).method(method.clone()))
             .unwrap_err();
