@@ -125,7 +125,6 @@ fn energy_balance_with_a_torque_input() {
 
 /// ΔE = W − D along a run of `sim` (integrals 0 and 1 are the input work and the dissipation).
 fn energy_balance_holds(model: &ChainModel, sim: &mut Simulation<'_>, options: &SimulationOptions) {
-    let model = model;
     let run = sim.run(options).unwrap();
     let mut ws = ChainWorkspace::<f64>::new(model);
     let mut energy = |k: usize| {
