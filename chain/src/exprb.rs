@@ -48,16 +48,17 @@
 use crate::phi::PhiFunctions;
 use differential_equations::error::Error;
 use differential_equations::interpolate::Interpolation;
-use differential_equations::linalg::Matrix;
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::stats::Evals;
 use differential_equations::status::Status;
 
+use crate::stepper::{Core, core_accessors};
+
 /// The EXPRB43 integrator state (see the module docs). Build with [`Exprb43::new`].
 #[derive(Debug, Clone)]
 pub struct Exprb43 {
-    rtol: f64,
-    atol: f64,
+    /// The integration state; `core.jac` is J and `core.ft` is v = ∂f/∂t at (t, y).
+    core: Core,
     /// Step budget (accepted and rejected).
     pub max_steps: usize,
     /// Largest step (s); default unlimited.
@@ -65,22 +66,6 @@ pub struct Exprb43 {
     /// Right-hand-side evaluations one [`ODE::jacobian`] call costs, for the statistics (`None`: n + 1,
     /// the crate's forward differences).
     pub jacobian_cost: Option<usize>,
-    n: usize,
-    t: f64,
-    y: Vec<f64>,
-    /// F = f(t, y).
-    dy: Vec<f64>,
-    t_prev: f64,
-    y_prev: Vec<f64>,
-    h: f64,
-    status: Status<f64, Vec<f64>>,
-    steps: usize,
-    /// Whether J and v belong to the current (t, y) (after a rejection).
-    jacobian_current: bool,
-    rejected: bool,
-    jac: Matrix<f64>,
-    /// v = ∂f/∂t.
-    ft: Vec<f64>,
     /// J, row-major (a copy of `jac`, for contiguous products).
     jac_rm: Vec<f64>,
     /// Z = hJ, row-major.
@@ -95,36 +80,22 @@ pub struct Exprb43 {
     /// φ-functions for the dense output (a second set, so the step's own are kept).
     dense_phi: PhiFunctions,
     stage: Vec<f64>,
-    fval: Vec<f64>,
+    /// The exponential Rosenbrock-Euler part uₙ + hφ₁F + h²φ₂v of the current attempt.
+    euler: Vec<f64>,
     d2: Vec<f64>,
     d3: Vec<f64>,
     w3: Vec<f64>,
     w4: Vec<f64>,
-    tmp: Vec<f64>,
 }
 
 impl Exprb43 {
     /// EXPRB43 with relative and absolute tolerances and a budget of 10⁷ steps.
     pub fn new(rtol: f64, atol: f64) -> Self {
         Self {
-            rtol,
-            atol,
+            core: Core::new(rtol, atol),
             max_steps: 10_000_000,
             h_max: f64::INFINITY,
             jacobian_cost: None,
-            n: 0,
-            t: 0.0,
-            y: Vec::new(),
-            dy: Vec::new(),
-            t_prev: 0.0,
-            y_prev: Vec::new(),
-            h: 0.0,
-            status: Status::Uninitialized,
-            steps: 0,
-            jacobian_current: false,
-            rejected: false,
-            jac: Matrix::zeros(0, 0),
-            ft: Vec::new(),
             jac_rm: Vec::new(),
             z: Vec::new(),
             phi: PhiFunctions::new(0),
@@ -135,51 +106,25 @@ impl Exprb43 {
             dense_d4: Vec::new(),
             dense_phi: PhiFunctions::new(0),
             stage: Vec::new(),
-            fval: Vec::new(),
+            euler: Vec::new(),
             d2: Vec::new(),
             d3: Vec::new(),
             w3: Vec::new(),
             w4: Vec::new(),
-            tmp: Vec::new(),
         }
-    }
-
-    /// Weight of component i: atol + rtol·max(|a_i|, |b_i|).
-    fn weight(&self, a: f64, b: f64) -> f64 {
-        self.atol + self.rtol * a.abs().max(b.abs())
-    }
-
-    /// J from the system and v by a central difference in t; returns the evaluations used.
-    fn jacobian<F: ODE<f64, Vec<f64>> + ?Sized>(&mut self, ode: &F) -> usize {
-        ode.jacobian(self.t, &self.y, &mut self.jac);
-        // Central difference, as in RODAS4 (`crate::rodas`): a forward one's O(δ) error sets a floor.
-        let dt = f64::EPSILON.cbrt() * self.t.abs().max(1.0);
-        ode.diff(self.t + dt, &self.y, &mut self.fval);
-        ode.diff(self.t - dt, &self.y, &mut self.tmp);
-        for ((ft, f1), f0) in self.ft.iter_mut().zip(&self.fval).zip(&self.tmp) {
-            *ft = (f1 - f0) / (2.0 * dt);
-        }
-        self.jacobian_cost.unwrap_or(self.n + 1) + 2
     }
 
     /// D = f(t + ch, U) − F − J(U − uₙ) − ch v, with f(t + ch, U) in `fval` and U in `stage`.
     fn remainder_change(&self, ch: f64, out: &mut [f64]) {
-        let n = self.n;
+        let n = self.core.n;
         for (r, o) in out.iter_mut().enumerate() {
             let row = &self.jac_rm[r * n..(r + 1) * n];
             let mut ju = 0.0;
-            for ((j, u), y) in row.iter().zip(&self.stage).zip(&self.y) {
+            for ((j, u), y) in row.iter().zip(&self.stage).zip(&self.core.y) {
                 ju += j * (u - y);
             }
-            *o = self.fval[r] - self.dy[r] - ju - ch * self.ft[r];
+            *o = self.core.fval[r] - self.core.dy[r] - ju - ch * self.core.ft[r];
         }
-    }
-
-    fn error_with_state(
-        &self,
-        e: fn(f64, Vec<f64>) -> Error<f64, Vec<f64>>,
-    ) -> Error<f64, Vec<f64>> {
-        e(self.t, self.y.clone())
     }
 }
 
@@ -207,21 +152,9 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
     where
         F: ODE<f64, Vec<f64>> + ?Sized,
     {
-        if !(self.rtol > 0.0 && self.atol > 0.0) || tf <= t0 {
-            return Err(Error::BadInput {
-                msg: "EXPRB43 needs positive tolerances and tf > t0".into(),
-            });
-        }
+        let evals = self.core.start(ode, (t0, tf), y0, self.h_max, "EXPRB43")?;
         let n = y0.len();
         let v = || vec![0.0; n];
-        self.n = n;
-        self.t = t0;
-        self.t_prev = t0;
-        self.y = y0.clone();
-        self.y_prev = y0.clone();
-        self.dy = v();
-        self.jac = Matrix::zeros(n, n);
-        self.ft = v();
         self.z = vec![0.0; n * n];
         self.jac_rm = vec![0.0; n * n];
         if self.phi.dim() != n {
@@ -234,35 +167,12 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
         self.dense_d3 = v();
         self.dense_d4 = v();
         self.stage = v();
-        self.fval = v();
+        self.euler = v();
         self.d2 = v();
         self.d3 = v();
         self.w3 = v();
         self.w4 = v();
-        self.tmp = v();
-        self.steps = 0;
-        self.jacobian_current = false;
-        self.rejected = false;
-        ode.diff(t0, &self.y, &mut self.dy);
-        // Initial step as in RODAS4 (Hairer-Wanner I, §II.4): h₀ = 0.01·‖y₀‖/‖f₀‖.
-        let (mut ny, mut nf) = (0.0, 0.0);
-        for (y, f) in self.y.iter().zip(&self.dy) {
-            let w = self.weight(*y, *y);
-            ny += (y / w).powi(2);
-            nf += (f / w).powi(2);
-        }
-        let (ny, nf) = ((ny / n.max(1) as f64).sqrt(), (nf / n.max(1) as f64).sqrt());
-        let h0 = if ny < 1e-5 || nf < 1e-5 {
-            1e-6
-        } else {
-            0.01 * ny / nf
-        };
-        self.h = h0.min(tf - t0).min(self.h_max).max(1e-6 * (tf - t0));
-        self.status = Status::Initialized;
-        Ok(Evals {
-            function: 1,
-            ..Default::default()
-        })
+        Ok(evals)
     }
 
     fn step<F>(&mut self, ode: &F) -> Result<Evals, Error<f64, Vec<f64>>>
@@ -270,24 +180,17 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
         F: ODE<f64, Vec<f64>> + ?Sized,
     {
         let mut evals = Evals::default();
-        if self.steps >= self.max_steps {
-            return Err(self.error_with_state(|t, y| Error::MaxSteps { t, y }));
-        }
-        self.steps += 1;
-        let h = self.h;
-        if h.abs() < 10.0 * f64::EPSILON * self.t.abs().max(1.0) {
-            return Err(self.error_with_state(|t, y| Error::StepSize { t, y }));
-        }
-        if !self.jacobian_current {
-            evals.function += self.jacobian(ode);
+        let h = self.core.begin_attempt(self.max_steps)?;
+        if !self.core.jacobian_current {
+            evals.function += self.core.jacobian(ode, self.jacobian_cost);
             evals.jacobian += 1;
-            self.jacobian_current = true;
+            self.core.jacobian_current = true;
         }
-        let n = self.n;
+        let n = self.core.n;
         if evals.jacobian > 0 {
             for r in 0..n {
                 for c in 0..n {
-                    self.jac_rm[r * n + c] = self.jac[(r, c)];
+                    self.jac_rm[r * n + c] = self.core.jac[(r, c)];
                 }
             }
         }
@@ -295,29 +198,32 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
             *z = h * j;
         }
         if !self.phi.compute(&self.z) {
-            self.h *= 0.2;
-            self.rejected = true;
-            self.status = Status::RejectedStep;
+            self.core.reject(0.2 * h);
             return Ok(evals);
         }
         evals.decompositions += 1;
         // Stage 2 at t + h/2.
-        self.stage.copy_from_slice(&self.y);
-        mul_add(self.phi.half(1), &self.dy, 0.5 * h, &mut self.stage);
-        mul_add(self.phi.half(2), &self.ft, 0.25 * h * h, &mut self.stage);
-        ode.diff(self.t + 0.5 * h, &self.stage, &mut self.fval);
+        self.stage.copy_from_slice(&self.core.y);
+        mul_add(self.phi.half(1), &self.core.dy, 0.5 * h, &mut self.stage);
+        mul_add(
+            self.phi.half(2),
+            &self.core.ft,
+            0.25 * h * h,
+            &mut self.stage,
+        );
+        ode.diff(self.core.t + 0.5 * h, &self.stage, &mut self.core.fval);
         evals.function += 1;
         let mut d2 = std::mem::take(&mut self.d2);
         self.remainder_change(0.5 * h, &mut d2);
         self.d2 = d2;
         // The exponential Rosenbrock-Euler part uₙ + hφ₁F + h²φ₂v, kept in `tmp`.
-        self.tmp.copy_from_slice(&self.y);
-        mul_add(self.phi.full(1), &self.dy, h, &mut self.tmp);
-        mul_add(self.phi.full(2), &self.ft, h * h, &mut self.tmp);
+        self.euler.copy_from_slice(&self.core.y);
+        mul_add(self.phi.full(1), &self.core.dy, h, &mut self.euler);
+        mul_add(self.phi.full(2), &self.core.ft, h * h, &mut self.euler);
         // Stage 3 at t + h.
-        self.stage.copy_from_slice(&self.tmp);
+        self.stage.copy_from_slice(&self.euler);
         mul_add(self.phi.full(1), &self.d2, h, &mut self.stage);
-        ode.diff(self.t + h, &self.stage, &mut self.fval);
+        ode.diff(self.core.t + h, &self.stage, &mut self.core.fval);
         evals.function += 1;
         let mut d3 = std::mem::take(&mut self.d3);
         self.remainder_change(h, &mut d3);
@@ -327,21 +233,19 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
             self.w4[r] = -48.0 * self.d2[r] + 12.0 * self.d3[r];
         }
         // uₙ₊₁ (into `stage`) and the error estimate hφ₄ w₄ (into `fval`).
-        self.stage.copy_from_slice(&self.tmp);
+        self.stage.copy_from_slice(&self.euler);
         mul_add(self.phi.full(3), &self.w3, h, &mut self.stage);
-        self.fval.fill(0.0);
-        mul_add(self.phi.full(4), &self.w4, h, &mut self.fval);
+        self.core.fval.fill(0.0);
+        mul_add(self.phi.full(4), &self.w4, h, &mut self.core.fval);
         let mut err = 0.0;
         for r in 0..n {
-            let y1 = self.stage[r] + self.fval[r];
-            err += (self.fval[r] / self.weight(self.y[r], y1)).powi(2);
+            let y1 = self.stage[r] + self.core.fval[r];
+            err += (self.core.fval[r] / self.core.weight(self.core.y[r], y1)).powi(2);
             self.stage[r] = y1;
         }
         let err = (err / n.max(1) as f64).sqrt();
         if !err.is_finite() {
-            self.h *= 0.2;
-            self.rejected = true;
-            self.status = Status::RejectedStep;
+            self.core.reject(0.2 * h);
             return Ok(evals);
         }
         let fac = (err.powf(0.25) / 0.9).clamp(1.0 / 5.0, 6.0);
@@ -349,82 +253,41 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
         if err <= 1.0 {
             // Dense-output data of this step, before uₙ is overwritten.
             self.dense_jac.copy_from_slice(&self.jac_rm);
-            self.dense_f.copy_from_slice(&self.dy);
-            self.dense_v.copy_from_slice(&self.ft);
+            self.dense_f.copy_from_slice(&self.core.dy);
+            self.dense_v.copy_from_slice(&self.core.ft);
             self.dense_d3.copy_from_slice(&self.w3);
             self.dense_d4.copy_from_slice(&self.w4);
-            std::mem::swap(&mut self.y_prev, &mut self.y);
-            self.y.copy_from_slice(&self.stage);
-            self.t_prev = self.t;
-            self.t += h;
-            ode.diff(self.t, &self.y, &mut self.dy);
-            evals.function += 1;
-            self.jacobian_current = false;
-            self.h = if self.rejected { h_new.min(h) } else { h_new };
-            self.rejected = false;
-            self.status = Status::Solving;
+            evals.function += self.core.accept(ode, &self.stage, h, h_new);
         } else {
-            self.h = h_new;
-            self.rejected = true;
-            self.status = Status::RejectedStep;
+            self.core.reject(h_new);
         }
         Ok(evals)
     }
 
-    fn t(&self) -> f64 {
-        self.t
-    }
-
-    fn y(&self) -> &Vec<f64> {
-        &self.y
-    }
-
-    fn t_prev(&self) -> f64 {
-        self.t_prev
-    }
-
-    fn y_prev(&self) -> &Vec<f64> {
-        &self.y_prev
-    }
-
-    fn h(&self) -> f64 {
-        self.h
-    }
-
-    fn set_h(&mut self, h: f64) {
-        self.h = h;
-    }
-
-    fn status(&self) -> &Status<f64, Vec<f64>> {
-        &self.status
-    }
-
-    fn set_status(&mut self, status: Status<f64, Vec<f64>>) {
-        self.status = status;
-    }
+    core_accessors!();
 }
 
 impl Interpolation<f64, Vec<f64>> for Exprb43 {
     /// The dense output of the last accepted step (see the module docs): the step's formula at θh,
     /// θ = (t − tₙ)/h, with the φ-functions of θhJ.
     fn interpolate(&mut self, t_interp: f64) -> Result<Vec<f64>, Error<f64, Vec<f64>>> {
-        let h = self.t - self.t_prev;
-        if !(t_interp >= self.t_prev && t_interp <= self.t) || h <= 0.0 {
+        let h = self.core.t - self.core.t_prev;
+        if !(t_interp >= self.core.t_prev && t_interp <= self.core.t) || h <= 0.0 {
             return Err(Error::OutOfBounds {
                 t_interp,
-                t_prev: self.t_prev,
-                t_curr: self.t,
+                t_prev: self.core.t_prev,
+                t_curr: self.core.t,
             });
         }
-        let th = t_interp - self.t_prev;
+        let th = t_interp - self.core.t_prev;
         if th == 0.0 {
-            return Ok(self.y_prev.clone());
+            return Ok(self.core.y_prev.clone());
         }
-        if t_interp == self.t {
-            return Ok(self.y.clone());
+        if t_interp == self.core.t {
+            return Ok(self.core.y.clone());
         }
         let theta = th / h;
-        let n = self.n;
+        let n = self.core.n;
         for (z, j) in self.z.iter_mut().zip(&self.dense_jac) {
             *z = th * j;
         }
@@ -433,7 +296,7 @@ impl Interpolation<f64, Vec<f64>> for Exprb43 {
                 msg: "EXPRB43 dense output: non-finite Jacobian".into(),
             });
         }
-        let mut u = self.y_prev.clone();
+        let mut u = self.core.y_prev.clone();
         let p = &self.dense_phi;
         mul_add(p.full(1), &self.dense_f, th, &mut u);
         mul_add(p.full(2), &self.dense_v, th * th, &mut u);

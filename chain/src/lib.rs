@@ -34,6 +34,7 @@ pub mod phi;
 pub mod profile;
 pub mod rodas;
 pub mod simulate;
+mod stepper;
 mod suggest;
 mod urdf;
 mod workspace;

@@ -32,10 +32,11 @@
 
 use differential_equations::error::Error;
 use differential_equations::interpolate::Interpolation;
-use differential_equations::linalg::Matrix;
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::stats::Evals;
 use differential_equations::status::Status;
+
+use crate::stepper::{Core, core_accessors};
 
 /// γ (the diagonal of Γ).
 const GAMMA: f64 = 0.25;
@@ -97,8 +98,7 @@ const DENSE: [[f64; 5]; 2] = [
 /// The RODAS4 integrator state (see the module docs). Build with [`Rodas4::new`].
 #[derive(Debug, Clone)]
 pub struct Rodas4 {
-    rtol: f64,
-    atol: f64,
+    core: Core,
     /// Step budget (accepted and rejected).
     pub max_steps: usize,
     /// Largest step (s); default unlimited.
@@ -106,30 +106,12 @@ pub struct Rodas4 {
     /// Right-hand-side evaluations one [`ODE::jacobian`] call costs, for the statistics (`None`: n + 1,
     /// the crate's forward differences).
     pub jacobian_cost: Option<usize>,
-    n: usize,
-    t: f64,
-    y: Vec<f64>,
-    /// f(t, y).
-    dy: Vec<f64>,
-    t_prev: f64,
-    y_prev: Vec<f64>,
-    h: f64,
-    status: Status<f64, Vec<f64>>,
-    steps: usize,
-    /// Whether J and f_t belong to the current (t, y) (after a rejection).
-    jacobian_current: bool,
-    /// Whether the previous attempt was rejected.
-    rejected: bool,
-    jac: Matrix<f64>,
-    ft: Vec<f64>,
     /// LU factors of W (row-major) and the row permutation.
     lu: Vec<f64>,
     perm: Vec<usize>,
     k: [Vec<f64>; 6],
     /// The current stage's argument y₀ + Σ a_ij k_j.
     arg: Vec<f64>,
-    fval: Vec<f64>,
-    tmp: Vec<f64>,
     /// Dense output: the two correction vectors.
     cont: [Vec<f64>; 2],
 }
@@ -138,60 +120,25 @@ impl Rodas4 {
     /// RODAS4 with relative and absolute tolerances and a budget of 10⁷ steps.
     pub fn new(rtol: f64, atol: f64) -> Self {
         Self {
-            rtol,
-            atol,
+            core: Core::new(rtol, atol),
             max_steps: 10_000_000,
             h_max: f64::INFINITY,
             jacobian_cost: None,
-            n: 0,
-            t: 0.0,
-            y: Vec::new(),
-            dy: Vec::new(),
-            t_prev: 0.0,
-            y_prev: Vec::new(),
-            h: 0.0,
-            status: Status::Uninitialized,
-            steps: 0,
-            jacobian_current: false,
-            rejected: false,
-            jac: Matrix::zeros(0, 0),
-            ft: Vec::new(),
             lu: Vec::new(),
             perm: Vec::new(),
             k: Default::default(),
             arg: Vec::new(),
-            fval: Vec::new(),
-            tmp: Vec::new(),
             cont: Default::default(),
         }
     }
 
-    /// Weight of component i: atol + rtol·max(|a_i|, |b_i|).
-    fn weight(&self, a: f64, b: f64) -> f64 {
-        self.atol + self.rtol * a.abs().max(b.abs())
-    }
-
-    /// J = ∂f/∂y (from the system) and f_t by a forward difference; returns the evaluations used.
-    fn jacobian<F: ODE<f64, Vec<f64>> + ?Sized>(&mut self, ode: &F) -> usize {
-        ode.jacobian(self.t, &self.y, &mut self.jac);
-        // Central difference (error O(δ²), δ = ε^(1/3)·max(|t|, 1)): a forward one's O(δ) error set a
-        // visible floor on the global error (`tests/rodas.rs`, Prothero-Robinson).
-        let dt = f64::EPSILON.cbrt() * self.t.abs().max(1.0);
-        ode.diff(self.t + dt, &self.y, &mut self.fval);
-        ode.diff(self.t - dt, &self.y, &mut self.tmp);
-        for ((ft, f1), f0) in self.ft.iter_mut().zip(&self.fval).zip(&self.tmp) {
-            *ft = (f1 - f0) / (2.0 * dt);
-        }
-        self.jacobian_cost.unwrap_or(self.n + 1) + 2
-    }
-
     /// LU factorisation of W = I/(γh) − J with partial pivoting; `false` if W is singular.
     fn factor(&mut self) -> bool {
-        let n = self.n;
-        let fac = 1.0 / (GAMMA * self.h);
+        let n = self.core.n;
+        let fac = 1.0 / (GAMMA * self.core.h);
         for i in 0..n {
             for j in 0..n {
-                self.lu[i * n + j] = -self.jac[(i, j)];
+                self.lu[i * n + j] = -self.core.jac[(i, j)];
             }
             self.lu[i * n + i] += fac;
             self.perm[i] = i;
@@ -224,9 +171,9 @@ impl Rodas4 {
 
     /// Solves W x = b in place (b in `k[i]`).
     fn solve(&mut self, i: usize) {
-        let n = self.n;
+        let n = self.core.n;
         let lu = &self.lu;
-        let b = &mut self.tmp;
+        let b = &mut self.core.tmp;
         for (r, &p) in self.perm.iter().enumerate() {
             b[r] = self.k[i][p];
         }
@@ -246,13 +193,6 @@ impl Rodas4 {
         }
         self.k[i].copy_from_slice(b);
     }
-
-    fn error_with_state(
-        &self,
-        e: fn(f64, Vec<f64>) -> Error<f64, Vec<f64>>,
-    ) -> Error<f64, Vec<f64>> {
-        e(self.t, self.y.clone())
-    }
 }
 
 impl OrdinaryNumericalMethod<f64, Vec<f64>> for Rodas4 {
@@ -266,50 +206,14 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Rodas4 {
     where
         F: ODE<f64, Vec<f64>> + ?Sized,
     {
-        if !(self.rtol > 0.0 && self.atol > 0.0) || tf <= t0 {
-            return Err(Error::BadInput {
-                msg: "RODAS4 needs positive tolerances and tf > t0".into(),
-            });
-        }
+        let evals = self.core.start(ode, (t0, tf), y0, self.h_max, "RODAS4")?;
         let n = y0.len();
-        self.n = n;
-        self.t = t0;
-        self.t_prev = t0;
-        self.y = y0.clone();
-        self.y_prev = y0.clone();
-        self.dy = vec![0.0; n];
-        self.jac = Matrix::zeros(n, n);
-        self.ft = vec![0.0; n];
         self.lu = vec![0.0; n * n];
         self.perm = vec![0; n];
         self.k = std::array::from_fn(|_| vec![0.0; n]);
         self.arg = vec![0.0; n];
-        self.fval = vec![0.0; n];
-        self.tmp = vec![0.0; n];
         self.cont = std::array::from_fn(|_| vec![0.0; n]);
-        self.steps = 0;
-        self.jacobian_current = false;
-        self.rejected = false;
-        ode.diff(t0, &self.y, &mut self.dy);
-        // Initial step (Hairer-Wanner I, §II.4): h₀ = 0.01·‖y₀‖/‖f₀‖, at most (tf − t0), at least 1e-6 of it.
-        let (mut ny, mut nf) = (0.0, 0.0);
-        for (y, f) in self.y.iter().zip(&self.dy) {
-            let w = self.weight(*y, *y);
-            ny += (y / w).powi(2);
-            nf += (f / w).powi(2);
-        }
-        let (ny, nf) = ((ny / n.max(1) as f64).sqrt(), (nf / n.max(1) as f64).sqrt());
-        let h0 = if ny < 1e-5 || nf < 1e-5 {
-            1e-6
-        } else {
-            0.01 * ny / nf
-        };
-        self.h = h0.min(tf - t0).min(self.h_max).max(1e-6 * (tf - t0));
-        self.status = Status::Initialized;
-        Ok(Evals {
-            function: 1,
-            ..Default::default()
-        })
+        Ok(evals)
     }
 
     fn step<F>(&mut self, ode: &F) -> Result<Evals, Error<f64, Vec<f64>>>
@@ -317,37 +221,28 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Rodas4 {
         F: ODE<f64, Vec<f64>> + ?Sized,
     {
         let mut evals = Evals::default();
-        if self.steps >= self.max_steps {
-            return Err(self.error_with_state(|t, y| Error::MaxSteps { t, y }));
-        }
-        self.steps += 1;
-        let h = self.h;
-        if h.abs() < 10.0 * f64::EPSILON * self.t.abs().max(1.0) {
-            return Err(self.error_with_state(|t, y| Error::StepSize { t, y }));
-        }
-        if !self.jacobian_current {
-            evals.function += self.jacobian(ode);
+        let h = self.core.begin_attempt(self.max_steps)?;
+        if !self.core.jacobian_current {
+            evals.function += self.core.jacobian(ode, self.jacobian_cost);
             evals.jacobian += 1;
-            self.jacobian_current = true;
+            self.core.jacobian_current = true;
         }
-        let n = self.n;
+        let n = self.core.n;
         if !self.factor() {
             // W singular: retry with half the step.
-            self.h *= 0.5;
-            self.rejected = true;
-            self.status = Status::RejectedStep;
+            self.core.reject(0.5 * h);
             return Ok(evals);
         }
         evals.decompositions += 1;
         // Stages 1…6; stage i's argument is y₀ + Σ a_ij k_j at t₀ + αᵢh (stage 6: stage 5's + k₅).
         for i in 0..6 {
             if i == 0 {
-                self.k[0].copy_from_slice(&self.dy);
+                self.k[0].copy_from_slice(&self.core.dy);
             } else {
                 if i < 5 {
                     let a = A[i];
                     for r in 0..n {
-                        let mut v = self.y[r];
+                        let mut v = self.core.y[r];
                         for (j, aij) in a.iter().enumerate() {
                             v += aij * self.k[j][r];
                         }
@@ -358,12 +253,12 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Rodas4 {
                         self.arg[r] += self.k[4][r];
                     }
                 }
-                let ti = self.t + if i < 4 { ALPHA[i] * h } else { h };
-                ode.diff(ti, &self.arg, &mut self.fval);
+                let ti = self.core.t + if i < 4 { ALPHA[i] * h } else { h };
+                ode.diff(ti, &self.arg, &mut self.core.fval);
                 evals.function += 1;
                 let c = C[i];
                 for r in 0..n {
-                    let mut v = self.fval[r];
+                    let mut v = self.core.fval[r];
                     for (j, cij) in c.iter().enumerate() {
                         v += cij / h * self.k[j][r];
                     }
@@ -372,24 +267,22 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Rodas4 {
             }
             if i < 4 {
                 for r in 0..n {
-                    self.k[i][r] += h * D[i] * self.ft[r];
+                    self.k[i][r] += h * D[i] * self.core.ft[r];
                 }
             }
             self.solve(i);
         }
-        // y₁ = stage-6 argument + k₆; error estimate k₆.
+        // y₁ = stage-6 argument + k₆ (into `arg`); error estimate k₆.
         let mut err = 0.0;
         for r in 0..n {
             let y1 = self.arg[r] + self.k[5][r];
-            self.fval[r] = y1;
-            err += (self.k[5][r] / self.weight(self.y[r], y1)).powi(2);
+            self.arg[r] = y1;
+            err += (self.k[5][r] / self.core.weight(self.core.y[r], y1)).powi(2);
         }
         let err = (err / n.max(1) as f64).sqrt();
         evals.solves += 6;
         if !err.is_finite() {
-            self.h *= 0.2;
-            self.rejected = true;
-            self.status = Status::RejectedStep;
+            self.core.reject(0.2 * h);
             return Ok(evals);
         }
         let fac = (err.powf(0.25) / 0.9).clamp(1.0 / 6.0, 5.0);
@@ -405,73 +298,32 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Rodas4 {
                     self.cont[m][r] = v;
                 }
             }
-            std::mem::swap(&mut self.y_prev, &mut self.y);
-            self.y.copy_from_slice(&self.fval);
-            self.t_prev = self.t;
-            self.t += h;
-            ode.diff(self.t, &self.y, &mut self.dy);
-            evals.function += 1;
-            self.jacobian_current = false;
-            self.h = if self.rejected { h_new.min(h) } else { h_new };
-            self.rejected = false;
-            self.status = Status::Solving;
+            evals.function += self.core.accept(ode, &self.arg, h, h_new);
         } else {
-            self.h = h_new;
-            self.rejected = true;
-            self.status = Status::RejectedStep;
+            self.core.reject(h_new);
         }
         Ok(evals)
     }
 
-    fn t(&self) -> f64 {
-        self.t
-    }
-
-    fn y(&self) -> &Vec<f64> {
-        &self.y
-    }
-
-    fn t_prev(&self) -> f64 {
-        self.t_prev
-    }
-
-    fn y_prev(&self) -> &Vec<f64> {
-        &self.y_prev
-    }
-
-    fn h(&self) -> f64 {
-        self.h
-    }
-
-    fn set_h(&mut self, h: f64) {
-        self.h = h;
-    }
-
-    fn status(&self) -> &Status<f64, Vec<f64>> {
-        &self.status
-    }
-
-    fn set_status(&mut self, status: Status<f64, Vec<f64>>) {
-        self.status = status;
-    }
+    core_accessors!();
 }
 
 impl Interpolation<f64, Vec<f64>> for Rodas4 {
     /// The dense output of the last accepted step, of order 3: y(s) = (1−s)y₀ + s(y₁ + (1−s)(d₂ + s d₃)),
     /// s = (t − t₀)/h (`rodas.f`, CONTRO).
     fn interpolate(&mut self, t_interp: f64) -> Result<Vec<f64>, Error<f64, Vec<f64>>> {
-        let h = self.t - self.t_prev;
-        if !(t_interp >= self.t_prev && t_interp <= self.t) || h <= 0.0 {
+        let h = self.core.t - self.core.t_prev;
+        if !(t_interp >= self.core.t_prev && t_interp <= self.core.t) || h <= 0.0 {
             return Err(Error::OutOfBounds {
                 t_interp,
-                t_prev: self.t_prev,
-                t_curr: self.t,
+                t_prev: self.core.t_prev,
+                t_curr: self.core.t,
             });
         }
-        let s = (t_interp - self.t_prev) / h;
-        Ok((0..self.n)
+        let s = (t_interp - self.core.t_prev) / h;
+        Ok((0..self.core.n)
             .map(|r| {
-                let (y0, y1) = (self.y_prev[r], self.y[r]);
+                let (y0, y1) = (self.core.y_prev[r], self.core.y[r]);
                 (1.0 - s) * y0 + s * (y1 + (1.0 - s) * (self.cont[0][r] + s * self.cont[1][r]))
             })
             .collect())
