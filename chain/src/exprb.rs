@@ -271,15 +271,7 @@ impl Interpolation<f64, Vec<f64>> for Exprb43 {
     /// The dense output of the last accepted step (see the module docs): the step's formula at θh,
     /// θ = (t − tₙ)/h, with the φ-functions of θhJ.
     fn interpolate(&mut self, t_interp: f64) -> Result<Vec<f64>, Error<f64, Vec<f64>>> {
-        let h = self.core.t - self.core.t_prev;
-        if !(t_interp >= self.core.t_prev && t_interp <= self.core.t) || h <= 0.0 {
-            return Err(Error::OutOfBounds {
-                t_interp,
-                t_prev: self.core.t_prev,
-                t_curr: self.core.t,
-            });
-        }
-        let th = t_interp - self.core.t_prev;
+        let (h, th) = self.core.within_last_step(t_interp)?;
         if th == 0.0 {
             return Ok(self.core.y_prev.clone());
         }

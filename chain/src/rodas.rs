@@ -312,15 +312,8 @@ impl Interpolation<f64, Vec<f64>> for Rodas4 {
     /// The dense output of the last accepted step, of order 3: y(s) = (1−s)y₀ + s(y₁ + (1−s)(d₂ + s d₃)),
     /// s = (t − t₀)/h (`rodas.f`, CONTRO).
     fn interpolate(&mut self, t_interp: f64) -> Result<Vec<f64>, Error<f64, Vec<f64>>> {
-        let h = self.core.t - self.core.t_prev;
-        if !(t_interp >= self.core.t_prev && t_interp <= self.core.t) || h <= 0.0 {
-            return Err(Error::OutOfBounds {
-                t_interp,
-                t_prev: self.core.t_prev,
-                t_curr: self.core.t,
-            });
-        }
-        let s = (t_interp - self.core.t_prev) / h;
+        let (h, th) = self.core.within_last_step(t_interp)?;
+        let s = th / h;
         Ok((0..self.core.n)
             .map(|r| {
                 let (y0, y1) = (self.core.y_prev[r], self.core.y[r]);

@@ -176,6 +176,23 @@ impl Core {
         self.status = Status::RejectedStep;
     }
 
+    /// For a dense output at `t_interp`: the last accepted step's length h and t_interp − t_prev, or
+    /// [`Error::OutOfBounds`] outside that step.
+    pub(crate) fn within_last_step(
+        &self,
+        t_interp: f64,
+    ) -> Result<(f64, f64), Error<f64, Vec<f64>>> {
+        let h = self.t - self.t_prev;
+        if !(t_interp >= self.t_prev && t_interp <= self.t) || h <= 0.0 {
+            return Err(Error::OutOfBounds {
+                t_interp,
+                t_prev: self.t_prev,
+                t_curr: self.t,
+            });
+        }
+        Ok((h, t_interp - self.t_prev))
+    }
+
     pub(crate) fn error_with_state(
         &self,
         e: fn(f64, Vec<f64>) -> Error<f64, Vec<f64>>,
