@@ -180,14 +180,11 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
         F: ODE<f64, Vec<f64>> + ?Sized,
     {
         let mut evals = Evals::default();
-        let h = self.core.begin_attempt(self.max_steps)?;
-        if !self.core.jacobian_current {
-            evals.function += self.core.jacobian(ode, self.jacobian_cost);
-            evals.jacobian += 1;
-            self.core.jacobian_current = true;
-        }
+        let (h, fresh) =
+            self.core
+                .begin_attempt(ode, self.max_steps, self.jacobian_cost, &mut evals)?;
         let n = self.core.n;
-        if evals.jacobian > 0 {
+        if fresh {
             for r in 0..n {
                 for c in 0..n {
                     self.jac_rm[r * n + c] = self.core.jac[(r, c)];

@@ -221,12 +221,9 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Rodas4 {
         F: ODE<f64, Vec<f64>> + ?Sized,
     {
         let mut evals = Evals::default();
-        let h = self.core.begin_attempt(self.max_steps)?;
-        if !self.core.jacobian_current {
-            evals.function += self.core.jacobian(ode, self.jacobian_cost);
-            evals.jacobian += 1;
-            self.core.jacobian_current = true;
-        }
+        let (h, _) =
+            self.core
+                .begin_attempt(ode, self.max_steps, self.jacobian_cost, &mut evals)?;
         let n = self.core.n;
         if !self.factor() {
             // W singular: retry with half the step.

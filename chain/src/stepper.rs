@@ -135,8 +135,16 @@ impl Core {
         cost.unwrap_or(self.n + 1) + 2
     }
 
-    /// Counts an attempt against `max_steps` and checks that the step has not underflowed; returns h.
-    pub(crate) fn begin_attempt(&mut self, max_steps: usize) -> Result<f64, Error<f64, Vec<f64>>> {
+    /// Starts an attempt: counts it against `max_steps`, checks that the step has not underflowed, and
+    /// forms J and f_t unless they belong to (t, y) already (after a rejection), adding the evaluations
+    /// to `evals` (`cost` as in [`Self::jacobian`]). Returns h and whether J is new.
+    pub(crate) fn begin_attempt<F: ODE<f64, Vec<f64>> + ?Sized>(
+        &mut self,
+        ode: &F,
+        max_steps: usize,
+        cost: Option<usize>,
+        evals: &mut Evals,
+    ) -> Result<(f64, bool), Error<f64, Vec<f64>>> {
         if self.steps >= max_steps {
             return Err(self.error_with_state(|t, y| Error::MaxSteps { t, y }));
         }
@@ -145,7 +153,13 @@ impl Core {
         if h.abs() < 10.0 * f64::EPSILON * self.t.abs().max(1.0) {
             return Err(self.error_with_state(|t, y| Error::StepSize { t, y }));
         }
-        Ok(h)
+        let fresh = !self.jacobian_current;
+        if fresh {
+            evals.function += self.jacobian(ode, cost);
+            evals.jacobian += 1;
+            self.jacobian_current = true;
+        }
+        Ok((h, fresh))
     }
 
     /// Accepts the attempt of length h: y ← y₁ at t + h, f evaluated there (one evaluation, returned);
