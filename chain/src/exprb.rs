@@ -10,8 +10,10 @@
 //! an implicit one (RODAS4) must resolve every period of the ringing to its tolerance. An exponential
 //! method integrates the linearisation at the start of each step exactly, oscillation included, so its
 //! step is limited only by how fast the *nonlinear remainder* f(t, u) − J u − v t changes: for the paper
-//! rig (a 22.85 Hz and a 143 Hz mode ringing under gravity) that is tenths of a second, not
-//! milliseconds.
+//! rig's spin-up (a 22.85 Hz and a 143 Hz mode ringing under gravity) steps of about 0.1 s, 111 of them
+//! for 10 s at rtol 1e-6, where DOP853 takes 3,184 (`benches/simulate.rs`). Where a nonlinearity is
+//! fast, the gain goes: with the rig's hub free and stopped by its smoothed Coulomb friction, the hub
+//! rate oscillates inside the law's narrow band |q̇| < ω_c, and the steps shrink to milliseconds.
 //!
 //! # The method
 //!
@@ -29,8 +31,9 @@
 //!
 //! It is not the method for stiff *forcing*: in Prothero-Robinson's y' = λ(y − g(t)) + g'(t) with
 //! λ = −10⁶ the remainder −λg(t) is itself stiff and the error estimate behaves as h³ (thousands of
-//! steps where RODAS4 takes two dozen). It needs J to be exact: with forward differences the Dᵢ pick
-//! up δJ·(Uᵢ − uₙ), which the error estimate sees.
+//! steps where RODAS4 takes two dozen). It wants J exact: with forward differences the Dᵢ pick up
+//! δJ·(Uᵢ − uₙ), which the error estimate sees (the affine test system of `tests/exprb.rs` then takes
+//! hundreds of steps instead of a dozen; on the rig the difference is small).
 //!
 //! Dense output (order 4 in the same expansion): at tₙ + θh, the same formula with θh for h in the φ
 //! arguments and factors,
