@@ -3,7 +3,7 @@
 //!
 //! * **Symmetric path** ([`ModeMethod::Symmetric`]): without damping or gyroscopic terms and with a
 //!   symmetric stiffness (rest, or steady spin about an axis that couples no velocities), the generalized
-//!   problem K φ = ω² M φ of the [`SecondOrderForm`] is reduced by the Cholesky factor M = L Lᵀ to the
+//!   problem K φ = ω² M φ of the [`SecondOrderForm`](crate::SecondOrderForm) is reduced by the Cholesky factor M = L Lᵀ to the
 //!   symmetric L⁻¹ K L⁻ᵀ, solved by nalgebra's `SymmetricEigen` (real shapes, ω² exact to round-off).
 //! * **General path** ([`ModeMethod::General`]): the eigenvalues λ of the first-order A from nalgebra's real
 //!   Schur form, and each eigenvector by inverse iteration on (A − σI) in complex arithmetic (σ next to λ;
