@@ -7,7 +7,8 @@
 //!   documented order of the generalised coordinates ([`Coordinate`]).
 //!
 //! * [`ChainModel`] and the algorithms in [`algorithm`]: multi-link dynamics built from [`flexlink`]'s link
-//!   component (inverse dynamics, mass matrix, bias forces, forward dynamics, energies).
+//!   component (inverse dynamics, mass matrix, bias forces, forward dynamics, energies, the static
+//!   equilibrium under gravity [`static_equilibrium`]).
 //! * [`Profile`] (module [`profile`]): prescribed-motion and input profiles θ(t) with exact derivatives, and
 //!   their CLI syntax.
 //! * [`Linearization`] (module [`linearize`]): exact A, B, C, D about any operating point, with named states,
@@ -47,6 +48,9 @@ pub use algorithm::kinematics::forward_kinematics;
 pub use algorithm::mass_matrix::{bias_forces, mass_matrix};
 pub use algorithm::rnea_derivatives::{
     RneaDerivativesError, RneaDerivativesWorkspace, inverse_dynamics_derivatives,
+};
+pub use algorithm::static_equilibrium::{
+    EquilibriumOptions, StaticEquilibrium, StaticEquilibriumError, static_equilibrium,
 };
 pub use description::{
     Actuator, BeamDescription, Face, Inertial, JointDescription, JointKind, LinkDescription,

@@ -62,6 +62,9 @@
 use crate::algorithm::inverse_dynamics::inverse_dynamics;
 use crate::algorithm::kinematics::forward_kinematics;
 use crate::algorithm::mass_matrix::{bias_forces, composite_mass_matrix};
+use crate::algorithm::static_equilibrium::{
+    EquilibriumOptions, StaticEquilibriumError, modal_coordinates, static_equilibrium,
+};
 use crate::description::RobotDescription;
 use crate::drives::{Motor, moving_joints};
 use crate::exprb::Exprb43;
@@ -230,6 +233,12 @@ pub enum SimulationError {
         expected: usize,
         /// The size given.
         given: usize,
+    },
+    /// No static equilibrium for the initial state ([`SimulationOptions::from_static_equilibrium`]).
+    #[error("initial static equilibrium: {source}")]
+    StaticEquilibrium {
+        /// Why the equilibrium was not found (names the coordinate).
+        source: StaticEquilibriumError,
     },
     /// The trajectory file could not be written.
     #[error("cannot write {path}: {message}")]
@@ -482,6 +491,13 @@ pub struct SimulationOptions {
     pub q0: Option<Vec<f64>>,
     /// Initial rates (length nq), default zero.
     pub qd0: Option<Vec<f64>>,
+    /// Start the flexible links from their static equilibrium under gravity (default false): the modal
+    /// coordinates of q0 are replaced by [`static_equilibrium`](crate::static_equilibrium)'s for the joint
+    /// coordinates at t = 0 (prescribed joints at their profile's θ(0), the others at q0), with q0's modal
+    /// entries as the Newton start. The equilibrium is a static one: it is a state of rest only with zero
+    /// rates, so leave q̇0 zero (the default) for the modal coordinates and the joints (q̇0 is used as given;
+    /// joint rates at t = 0 would add centrifugal loads the equilibrium does not hold).
+    pub from_static_equilibrium: bool,
 }
 
 impl SimulationOptions {
@@ -495,7 +511,15 @@ impl SimulationOptions {
             deflection_limit: Some(1.0),
             q0: None,
             qd0: None,
+            from_static_equilibrium: false,
         }
+    }
+
+    /// Starts the flexible links from their static equilibrium under gravity (see
+    /// [`SimulationOptions::from_static_equilibrium`](#structfield.from_static_equilibrium)).
+    pub fn from_static_equilibrium(mut self, enabled: bool) -> Self {
+        self.from_static_equilibrium = enabled;
+        self
     }
 
     /// Sets the method.
@@ -979,7 +1003,7 @@ impl<'m> Simulation<'m> {
         let model = self.model;
         let nq = model.nq();
         let names = || model.coordinate_names.join(", ");
-        let q0 = options.q0.clone().unwrap_or_else(|| vec![0.0; nq]);
+        let mut q0 = options.q0.clone().unwrap_or_else(|| vec![0.0; nq]);
         let qd0 = options.qd0.clone().unwrap_or_else(|| vec![0.0; nq]);
         for (what, v) in [("q0", &q0), ("qd0", &qd0)] {
             if v.len() != nq {
@@ -990,6 +1014,9 @@ impl<'m> Simulation<'m> {
                     names: names(),
                 });
             }
+        }
+        if options.from_static_equilibrium {
+            q0 = self.static_start(&q0)?;
         }
         // The controller's joints, as slots; prescribed joints cannot be controlled.
         let mut controlled = Vec::new();
@@ -1098,6 +1125,33 @@ impl<'m> Simulation<'m> {
         }
         trajectory.stats = driver.stats;
         Ok(trajectory)
+    }
+
+    /// q0 with its modal coordinates at the static equilibrium for the joint coordinates at t = 0
+    /// (prescribed joints at their profile's θ(0)).
+    fn static_start(&self, q0: &[f64]) -> Result<Vec<f64>, SimulationError> {
+        let mut q = q0.to_vec();
+        for j in &self.joints {
+            if let Drive::Prescribed(p) = &j.drive {
+                let theta = p.sample(0.0).position;
+                if !theta.is_finite() {
+                    return Err(SimulationError::NonFinite {
+                        time: 0.0,
+                        coordinate: j.name.clone(),
+                        quantity: "prescribed motion",
+                    });
+                }
+                q[j.coordinate] = theta;
+            }
+        }
+        let eq = static_equilibrium(self.model, &q, &EquilibriumOptions::default())
+            .map_err(|source| SimulationError::StaticEquilibrium { source })?;
+        // Only the modal coordinates change (prescribed joints take their profiles' values in the run).
+        let mut start = q0.to_vec();
+        for c in modal_coordinates(self.model) {
+            start[c] = eq.q[c];
+        }
+        Ok(start)
     }
 
     /// The state equations ẏ = f(t, y) this set-up integrates with `options` (its Coulomb velocity and

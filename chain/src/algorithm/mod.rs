@@ -12,3 +12,4 @@ pub(crate) mod kernels;
 pub mod kinematics;
 pub mod mass_matrix;
 pub mod rnea_derivatives;
+pub mod static_equilibrium;

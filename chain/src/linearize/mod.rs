@@ -2139,7 +2139,7 @@ fn add_tip_force<S: Scalar>(
 }
 
 /// Cholesky factor (lower) of a symmetric matrix; the failing pivot's index and value otherwise.
-fn cholesky(m: &DMatrix<f64>) -> Result<DMatrix<f64>, (usize, f64)> {
+pub(crate) fn cholesky(m: &DMatrix<f64>) -> Result<DMatrix<f64>, (usize, f64)> {
     let n = m.nrows();
     let mut l = DMatrix::<f64>::zeros(n, n);
     for j in 0..n {
