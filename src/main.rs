@@ -222,6 +222,10 @@ enum Command {
         /// Initial rates (nq values) [default: 0].
         #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
         qd0: Vec<String>,
+        /// Start the flexible links from their static equilibrium under gravity at the joints' t = 0
+        /// positions (the modal entries of --q0 are replaced; leave --qd0 zero).
+        #[arg(long)]
+        from_equilibrium: bool,
         /// The link whose origin is reported as ee_x, ee_y, ee_z [default: the last link in depth-first
         /// order].
         #[arg(long, value_name = "LINK")]
@@ -489,6 +493,7 @@ fn run() -> ExitCode {
             dt_out,
             q0,
             qd0,
+            from_equilibrium,
             end_effector,
             deflection_limit,
             out,
@@ -507,6 +512,7 @@ fn run() -> ExitCode {
             dt_out,
             q0,
             qd0,
+            from_equilibrium,
             end_effector,
             deflection_limit,
             out,
@@ -665,6 +671,7 @@ struct SimulateArgs {
     dt_out: Option<f64>,
     q0: Vec<String>,
     qd0: Vec<String>,
+    from_equilibrium: bool,
     end_effector: Option<String>,
     deflection_limit: String,
     out: Option<PathBuf>,
@@ -766,6 +773,7 @@ fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
     };
     options.q0 = values("q0", &a.q0, names)?;
     options.qd0 = values("qd0", &a.qd0, names)?;
+    options.from_static_equilibrium = a.from_equilibrium;
     // Progress on a terminal only, in per mille of the simulated time.
     let bar = progress_bar("simulating [{bar:40}] {percent:>3} % of t_end, {elapsed} (eta {eta})");
     if let Some(b) = bar.clone() {

@@ -787,3 +787,54 @@ fn help_documents_simulate_and_dynamics_with_examples() {
         );
     }
 }
+
+#[test]
+fn simulate_from_equilibrium_starts_and_stays_in_the_deflected_shape() {
+    // Reference: Euler-Bernoulli's cantilever under its weight, w(L) = −g sin ζ ρA L⁴/(8 E I_z) on the rig
+    // (ζ = 15°, ρA = 0.216 kg/m, L = 1.2 m, E I_z = 1.8667 N·m²): −7.6153e-2 m, which the rig's two modes
+    // meet within their truncation bound |δ₃ − δ₂| = 1.07e-3 relative (chain/tests/static_equilibrium.rs).
+    // An equilibrium is a fixed point, so the free rig stays there; without the flag it starts straight.
+    let dir = TempDir::new("simulate-equilibrium");
+    let robot = rig();
+    let csv = |flag: Option<&str>| {
+        let path = dir.0.join("run.csv");
+        let mut args: Vec<&std::ffi::OsStr> = vec![
+            "simulate".as_ref(),
+            robot.as_os_str(),
+            "--t-end".as_ref(),
+            "0.5".as_ref(),
+            "--dt-out".as_ref(),
+            "0.05".as_ref(),
+            "--method".as_ref(),
+            "exponential".as_ref(),
+            "--out".as_ref(),
+            path.as_os_str(),
+        ];
+        args.extend(flag.map(std::ffi::OsStr::new));
+        let out = run(&args);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        let rows: Vec<Vec<f64>> = std::fs::read_to_string(&path)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|f| f.parse::<f64>().expect(f)).collect())
+            .collect();
+        rows
+    };
+    let ei_z = 70e9 * 0.04 * 0.002_f64.powi(3) / 12.0;
+    let closed =
+        -9.81 * (std::f64::consts::PI / 12.0).sin() * 0.216 * 1.2_f64.powi(4) / (8.0 * ei_z);
+    let rows = csv(Some("--from-equilibrium"));
+    assert_eq!(rows.len(), 11);
+    let w0 = rows[0][3]; // tip_w:beam
+    assert!(
+        ((w0 - closed) / closed).abs() < 1.07e-3,
+        "w(L) = {w0:e}, closed form {closed:e}"
+    );
+    for r in &rows {
+        assert!((r[3] - w0).abs() <= 1e-12 * w0.abs(), "t = {}", r[0]);
+    }
+    let straight = csv(None);
+    assert_eq!(straight[0][3], 0.0);
+    assert!(straight.iter().any(|r| r[3].abs() > 0.5 * closed.abs()));
+}

@@ -76,10 +76,15 @@ fn main() {
     let manoeuvres = ["spin_up", "torque_step", "voltage_step"];
     // "equilibrium": not the benchmark: the same manoeuvres started from the static equilibrium under
     // gravity instead of the undeflected beam, so that the release does not set every mode ringing.
-    let q0 = filter
-        .iter()
-        .any(|f| f == "equilibrium")
-        .then(|| static_equilibrium(&model));
+    let q0 = filter.iter().any(|f| f == "equilibrium").then(|| {
+        chain::static_equilibrium(
+            &model,
+            &vec![0.0; model.nq()],
+            &chain::EquilibriumOptions::default(),
+        )
+        .expect("the rig hangs in a stable equilibrium")
+        .q
+    });
     if let Some(q0) = &q0 {
         println!("from the static equilibrium q0 = {q0:?}");
     }
@@ -160,44 +165,4 @@ fn row(
         T_END / median,
         max_error(&tr, reference)
     );
-}
-
-/// The modal coordinates at rest under gravity (hub at 0): the modal rows of h(q, 0) = 0, by Newton's
-/// method with a forward-difference Jacobian.
-fn static_equilibrium(model: &ChainModel) -> Vec<f64> {
-    let nq = model.nq();
-    let joints: Vec<usize> = model.bodies.iter().filter_map(|b| b.coordinate).collect();
-    let modal: Vec<usize> = (0..nq).filter(|c| !joints.contains(c)).collect();
-    let mut ws = chain::ChainWorkspace::new(model);
-    let zero = vec![0.0; nq];
-    let mut q = vec![0.0; nq];
-    let residual = |ws: &mut chain::ChainWorkspace<f64>, q: &[f64]| -> Vec<f64> {
-        let h = chain::bias_forces(model, ws, q, &zero);
-        modal.iter().map(|&c| h[c]).collect()
-    };
-    for _ in 0..20 {
-        let r = residual(&mut ws, &q);
-        let m = modal.len();
-        let mut jac = nalgebra::DMatrix::zeros(m, m);
-        for (j, &c) in modal.iter().enumerate() {
-            let mut qp = q.clone();
-            let d = 1e-7;
-            qp[c] += d;
-            let rp = residual(&mut ws, &qp);
-            for i in 0..m {
-                jac[(i, j)] = (rp[i] - r[i]) / d;
-            }
-        }
-        let step = jac
-            .lu()
-            .solve(&nalgebra::DVector::from_vec(r))
-            .expect("regular stiffness");
-        for (j, &c) in modal.iter().enumerate() {
-            q[c] -= step[j];
-        }
-        if step.amax() < 1e-14 {
-            break;
-        }
-    }
-    q
 }

@@ -40,6 +40,11 @@
 //! have no state. RODAS4 and EXPRB43 use the exact state Jacobian ∂f/∂y ([`StateFunction`], also public
 //! for stability analysis), counted in [`RunStats::jacobians`].
 //!
+//! A run starts at q0, q̇0 ([`SimulationOptions::initial_state`], default rest in the undeflected shape),
+//! or, with [`SimulationOptions::from_static_equilibrium`], with the flexible links in their static
+//! equilibrium under gravity ([`static_equilibrium`](crate::static_equilibrium)), so that the release does
+//! not set every mode ringing.
+//!
 //! Every accepted step's state is checked for non-finite values, and so is every input (signals, profiles,
 //! controller outputs) and every evaluation of the dynamics; a failure is a [`SimulationError`] naming the
 //! coordinate and the time. A tip deflection beyond a fraction of the link's length
