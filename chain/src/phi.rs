@@ -53,9 +53,21 @@ pub struct PhiFunctions {
 /// 1/k!, k = 0…4.
 const INVERSE_FACTORIALS: [f64; ORDER + 1] = [1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0];
 
+/// 1/k! for k = 0…`TAYLOR_TERMS` + `ORDER`, each 1/(k−1)! divided by k, so that the table holds the
+/// same values as dividing 1 by 1, 2, …, k in turn.
+const INVERSE_FACTORIAL_TABLE: [f64; TAYLOR_TERMS + ORDER + 1] = {
+    let mut t = [1.0; TAYLOR_TERMS + ORDER + 1];
+    let mut k = 1;
+    while k < t.len() {
+        t[k] = t[k - 1] / k as f64;
+        k += 1;
+    }
+    t
+};
+
 /// 1/k!.
 fn inverse_factorial(k: usize) -> f64 {
-    (1..=k).fold(1.0, |acc, j| acc / j as f64)
+    INVERSE_FACTORIAL_TABLE[k]
 }
 
 impl PhiFunctions {
@@ -141,6 +153,36 @@ impl PhiFunctions {
         true
     }
 
+    /// Advances the functions along their matrix: with φ_k(aW) in `self` (from [`Self::compute`] of aW,
+    /// or an earlier `advance`) and φ_k(bW) in `by` (from [`Self::compute`] of bW), replaces `self`'s
+    /// [`Self::full`] by φ_k((a + b)W), a, b > 0, by the addition formula
+    ///
+    /// (a + b)^k φ_k((a + b)W) = e^{bW} a^k φ_k(aW) + Σ_{i=1}^{k} a^{k−i}/(k−i)! · b^i φ_i(bW),
+    ///
+    /// φ_k's integral form split at a (the doubling step of [`Self::compute`] is a = b). Five products,
+    /// where [`Self::compute`] of (a + b)W takes 13 + 5s; for dense output at many times inside one long
+    /// step. Round-off adds up over repeated advances as over the doublings. [`Self::half`] is left
+    /// unspecified.
+    pub fn advance(&mut self, by: &PhiFunctions, a: f64, b: f64) {
+        let n = self.n;
+        debug_assert_eq!(by.n, n);
+        let t = a + b;
+        let (alpha, beta) = (a / t, b / t);
+        for k in 0..=ORDER {
+            mul(&by.full[0], &self.full[k], &mut self.next[k], n);
+            let ak = alpha.powi(k as i32);
+            self.next[k].iter_mut().for_each(|x| *x *= ak);
+            for i in 1..=k {
+                let c =
+                    alpha.powi((k - i) as i32) * beta.powi(i as i32) * INVERSE_FACTORIALS[k - i];
+                for (x, y) in self.next[k].iter_mut().zip(&by.full[i]) {
+                    *x += c * y;
+                }
+            }
+        }
+        std::mem::swap(&mut self.full, &mut self.next);
+    }
+
     /// φ₀…φ₄ of A (in `a`) into `full`: φ₄ by Paterson-Stockmeyer on its Taylor series, then the
     /// recurrence φ_k = A φ_{k+1} + I/k!.
     fn taylor(&mut self) {
@@ -204,8 +246,40 @@ impl PhiFunctions {
 }
 
 /// c = a·b for n×n row-major matrices (row by row, as axpys of b's rows: contiguous and bounds-check
-/// free; zero entries of a, common in the early powers of a state matrix, are skipped).
+/// free; zero entries of a, common in the early powers of a state matrix, are skipped). Dimensions up to
+/// 16 (a flexible robot's state with a few modes) go to a kernel compiled for that n, whose row axpys the
+/// compiler unrolls into whole vector instructions: the same operations in the same order, so the same
+/// results, in fewer instructions (the products are most of the φ-functions' cost).
 fn mul(a: &[f64], b: &[f64], c: &mut [f64], n: usize) {
+    macro_rules! fixed {
+        ($($n:literal)*) => {
+            match n {
+                $($n => mul_fixed::<$n>(a, b, c),)*
+                _ => mul_any(a, b, c, n),
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+}
+
+/// [`mul`] for a dimension known at compile time.
+fn mul_fixed<const N: usize>(a: &[f64], b: &[f64], c: &mut [f64]) {
+    for (crow, arow) in c.chunks_exact_mut(N).zip(a.chunks_exact(N)) {
+        let mut acc = [0.0; N];
+        for (&aik, brow) in arow.iter().zip(b.chunks_exact(N)) {
+            if aik == 0.0 {
+                continue;
+            }
+            for (x, y) in acc.iter_mut().zip(brow) {
+                *x += aik * y;
+            }
+        }
+        crow.copy_from_slice(&acc);
+    }
+}
+
+/// [`mul`] for any dimension.
+fn mul_any(a: &[f64], b: &[f64], c: &mut [f64], n: usize) {
     for (crow, arow) in c.chunks_exact_mut(n).zip(a.chunks_exact(n)) {
         crow.fill(0.0);
         for (&aik, brow) in arow.iter().zip(b.chunks_exact(n)) {

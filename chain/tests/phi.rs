@@ -188,8 +188,60 @@ fn non_finite_input_is_refused() {
     assert!(!p.compute(&[f64::INFINITY, 0.0, 0.0, 0.0]));
 }
 
+#[test]
+fn advancing_an_oscillator_forty_times_matches_the_closed_form() {
+    // Reference: the closed form of the undamped oscillator (as above) at hω = 900, reached by forty
+    // advances of δ = h/40 from φ_k(δZ₁) (Z₁ = [[0, 1], [−ω², 0]]), as the dense output of a 1 s step with
+    // 25 ms outputs does; the same tolerance as the direct computation at that hω (about hω·ε growth).
+    let (omega, h, m) = (900.0, 1.0, 40);
+    let delta = h / m as f64;
+    let w = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -omega * omega, 0.0]);
+    let (mut p, mut step) = (PhiFunctions::new(2), PhiFunctions::new(2));
+    assert!(p.compute(&row_major(&(&w * delta))));
+    assert!(step.compute(&row_major(&(&w * delta))));
+    for i in 1..m {
+        p.advance(&step, i as f64 * delta, delta);
+    }
+    let z = &w * h;
+    let (s, c) = (omega * h).sin_cos();
+    let exp = DMatrix::from_row_slice(2, 2, &[c, s / omega, -omega * s, c]);
+    let d = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, omega]));
+    let dinv = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, 1.0 / omega]));
+    for k in 0..=ORDER {
+        let want = closed_form(&z, &exp, k);
+        let err = max_abs(&(&d * (&as_matrix(p.full(k), 2) - &want) * &dinv));
+        let scale = max_abs(&(&d * &want * &dinv)).max(1.0 / factorial(k));
+        assert!(
+            err <= 1e-14 * omega * h * scale,
+            "φ_{k} after {m} advances: error {err:e} (scale {scale:e})"
+        );
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// For any matrix W and a, b > 0: φ_k(aW) advanced by φ_k(bW) equals φ_k((a + b)W) computed directly
+    /// (the addition formula of `PhiFunctions::advance`, from φ_k's integral form).
+    #[test]
+    fn advance_equals_the_direct_computation(
+        n in 1usize..7,
+        entries in proptest::collection::vec(-3.0f64..3.0, 49),
+        a in 0.05f64..1.0,
+        b in 0.05f64..1.0,
+    ) {
+        let w = DMatrix::from_fn(n, n, |i, j| entries[i * 7 + j]);
+        let (mut p, mut by, mut direct) = (PhiFunctions::new(n), PhiFunctions::new(n), PhiFunctions::new(n));
+        prop_assert!(p.compute(&row_major(&(&w * a))));
+        prop_assert!(by.compute(&row_major(&(&w * b))));
+        prop_assert!(direct.compute(&row_major(&(&w * (a + b)))));
+        p.advance(&by, a, b);
+        let scale = max_abs(&as_matrix(direct.full(0), n)).max(1.0);
+        for k in 0..=ORDER {
+            let diff = max_abs(&(as_matrix(p.full(k), n) - as_matrix(direct.full(k), n)));
+            prop_assert!(diff <= 1e-12 * scale, "φ_{}: advance off by {:e}", k, diff);
+        }
+    }
 
     /// For any matrix: φ₀ equals nalgebra's exp, φ_k(Z) = Z φ_{k+1}(Z) + I/k! (the defining recurrence;
     /// after the doublings it is no longer built in), φ₀(Z) = φ₀(Z/2)², and the half-step functions obey
