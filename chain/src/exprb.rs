@@ -11,9 +11,15 @@
 //! method integrates the linearisation at the start of each step exactly, oscillation included, so its
 //! step is limited only by how fast the *nonlinear remainder* f(t, u) − J u − v t changes: for the paper
 //! rig's spin-up (a 22.85 Hz and a 143 Hz mode ringing under gravity) steps of about 0.1 s, 111 of them
-//! for 10 s at rtol 1e-6, where DOP853 takes 3,184 (`benches/simulate.rs`). Where a nonlinearity is
-//! fast, the gain goes: with the rig's hub free and stopped by its smoothed Coulomb friction, the hub
-//! rate oscillates inside the law's narrow band |q̇| < ω_c, and the steps shrink to milliseconds.
+//! for 10 s at rtol 1e-6, where DOP853 takes 3,184 (`benches/simulate.rs`). Where the motion itself is
+//! nonlinear, the gain shrinks: in the benchmark's torque step (the hub free, slewing to 1.1 rad/s with the
+//! tip 0.1 m deflected, then stopped by friction) it takes 1,804 steps for 10 s at rtol 1e-6. Without the
+//! Coulomb friction the same step takes 1,079: steps of 3 ms while the torque acts, 20 ms at the end, set by
+//! the coupling of the large rotation with the beam's swing, the hub rate oscillating by ±0.2 rad/s at
+//! about 2 Hz (centrifugal and Coriolis terms, quadratic in the rates, are not in the step's linearisation
+//! beyond first order). The other 725 come from the smoothed Coulomb law, at the start from rest and after
+//! the hub stops, when its rate oscillates inside the narrow band |q̇| < ω_c (measured with
+//! `examples/rig_accuracy.rs` and runs cut at t = 1, 3, 5 s).
 //!
 //! # The method
 //!
@@ -80,8 +86,15 @@ pub struct Exprb43 {
     dense_v: Vec<f64>,
     dense_d3: Vec<f64>,
     dense_d4: Vec<f64>,
-    /// φ-functions for the dense output (a second set, so the step's own are kept).
+    /// φ-functions for the dense output (a second set, so the step's own are kept): φ_k(θh·J) at the
+    /// θh of `dense_at`.
     dense_phi: PhiFunctions,
+    /// The θh (s) of `dense_phi` in the last accepted step, and the advances since its direct computation.
+    dense_at: Option<(f64, usize)>,
+    /// φ_k(δ·J) for the spacing δ (s) of consecutive outputs in the last accepted step, to advance
+    /// `dense_phi` from one output to the next ([`PhiFunctions::advance`]).
+    spacing_phi: PhiFunctions,
+    spacing: Option<f64>,
     stage: Vec<f64>,
     /// The exponential Rosenbrock-Euler part uₙ + hφ₁F + h²φ₂v of the current attempt.
     euler: Vec<f64>,
@@ -108,6 +121,9 @@ impl Exprb43 {
             dense_d3: Vec::new(),
             dense_d4: Vec::new(),
             dense_phi: PhiFunctions::new(0),
+            dense_at: None,
+            spacing_phi: PhiFunctions::new(0),
+            spacing: None,
             stage: Vec::new(),
             euler: Vec::new(),
             d2: Vec::new(),
@@ -163,7 +179,9 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
         if self.phi.dim() != n {
             self.phi = PhiFunctions::new(n);
             self.dense_phi = PhiFunctions::new(n);
+            self.spacing_phi = PhiFunctions::new(n);
         }
+        (self.dense_at, self.spacing) = (None, None);
         self.dense_jac = vec![0.0; n * n];
         self.dense_f = v();
         self.dense_v = v();
@@ -257,6 +275,7 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
             self.dense_v.copy_from_slice(&self.core.ft);
             self.dense_d3.copy_from_slice(&self.w3);
             self.dense_d4.copy_from_slice(&self.w4);
+            (self.dense_at, self.spacing) = (None, None);
             evals.function += self.core.accept(ode, &self.stage, h, h_new);
         } else {
             self.core.reject(h_new);
@@ -265,6 +284,58 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
     }
 
     core_accessors!();
+}
+
+/// The most advances of the dense output's φ-functions before they are computed afresh (their round-off
+/// grows with each, as with each doubling; 32 advances cost what 32 doublings would).
+const MAX_ADVANCES: usize = 32;
+
+impl Exprb43 {
+    /// φ_k(θh·J) of the last accepted step into `dense_phi`, for θh = `th` (s), and the θh they hold.
+    ///
+    /// Outputs come in increasing time, evenly spaced as a rule, and a long step holds many of them (after
+    /// the rig's spin-up, steps of seconds hold dozens of 0.1 s outputs, each of which would take about
+    /// ten doublings). So the functions at the previous output are advanced by the spacing δ
+    /// ([`PhiFunctions::advance`], φ_k(δJ) computed once per step and spacing) instead of computed
+    /// afresh. A spacing that matches the cached one to within rounding (8ε of the time) reuses it: the
+    /// functions are then those of a θh that differs from `th` by at most that much, which is returned.
+    fn dense_functions(&mut self, th: f64, h: f64) -> Result<f64, Error<f64, Vec<f64>>> {
+        let non_finite = || Error::BadInput {
+            msg: "EXPRB43 dense output: non-finite Jacobian".into(),
+        };
+        let rounding = 8.0 * f64::EPSILON * (self.core.t.abs() + h);
+        if let Some((at, advances)) = self.dense_at
+            && th > at + rounding
+            && advances < MAX_ADVANCES
+        {
+            let delta = th - at;
+            let spacing = match self.spacing {
+                Some(d) if (d - delta).abs() <= rounding => d,
+                _ => {
+                    for (z, j) in self.z.iter_mut().zip(&self.dense_jac) {
+                        *z = delta * j;
+                    }
+                    if !self.spacing_phi.compute(&self.z) {
+                        return Err(non_finite());
+                    }
+                    self.spacing = Some(delta);
+                    delta
+                }
+            };
+            self.dense_phi.advance(&self.spacing_phi, at, spacing);
+            let reached = at + spacing;
+            self.dense_at = Some((reached, advances + 1));
+            return Ok(reached);
+        }
+        for (z, j) in self.z.iter_mut().zip(&self.dense_jac) {
+            *z = th * j;
+        }
+        if !self.dense_phi.compute(&self.z) {
+            return Err(non_finite());
+        }
+        self.dense_at = Some((th, 0));
+        Ok(th)
+    }
 }
 
 impl Interpolation<f64, Vec<f64>> for Exprb43 {
@@ -278,16 +349,9 @@ impl Interpolation<f64, Vec<f64>> for Exprb43 {
         if t_interp == self.core.t {
             return Ok(self.core.y.clone());
         }
+        let th = self.dense_functions(th, h)?;
         let theta = th / h;
         let n = self.core.n;
-        for (z, j) in self.z.iter_mut().zip(&self.dense_jac) {
-            *z = th * j;
-        }
-        if !self.dense_phi.compute(&self.z) {
-            return Err(Error::BadInput {
-                msg: "EXPRB43 dense output: non-finite Jacobian".into(),
-            });
-        }
         let mut u = self.core.y_prev.clone();
         let p = &self.dense_phi;
         mul_add(p.full(1), &self.dense_f, th, &mut u);

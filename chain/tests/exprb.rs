@@ -220,6 +220,39 @@ fn dense_output_is_of_the_methods_accuracy() {
     assert!(m.interpolate(m.t() + 0.01).is_err());
 }
 
+#[test]
+fn dense_output_inside_one_long_step_is_exact_on_an_affine_system() {
+    // Reference: the closed form. On the affine system the dense output is the exact flow at any θ (module
+    // docs), so one step of 1 s (hω = 900) sampled every 10 ms must meet the closed form to the round-off
+    // bound of `exact_on_an_affine_system_whatever_the_step`. Increasing, evenly spaced times take the
+    // φ-functions' advances (`PhiFunctions::advance`, afresh every 32), the reversed order their direct
+    // computation; both agree with the closed form, and an uneven time in between is served as well.
+    let mut m = fixed_steps(&ForcedMode, &[0.0, 0.0], 1.0, 1.0);
+    let scale = [A / (W * W), (C / (W * W)).abs().max(1e-3)];
+    let times: Vec<f64> = (1..100).map(|k| k as f64 * 0.01).collect();
+    let check = |t: f64, m: &mut Exprb43| {
+        let (y, e) = (
+            m.interpolate(t).expect("inside the step"),
+            forced_mode_exact(t),
+        );
+        for i in 0..2 {
+            assert!(
+                (y[i] - e[i]).abs() <= 1e-10 * scale[i] * W,
+                "t = {t}, component {i}: {} vs {}",
+                y[i],
+                e[i]
+            );
+        }
+    };
+    for &t in &times {
+        check(t, &mut m);
+    }
+    check(0.123_456, &mut m);
+    for &t in times.iter().rev() {
+        check(t, &mut m);
+    }
+}
+
 fn rig() -> (chain::RobotDescription, ChainModel) {
     let path = format!(
         "{}/../robots/paper_rig_roll15.urdf",
