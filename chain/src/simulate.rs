@@ -78,7 +78,7 @@ use crate::model::ChainModel;
 use crate::profile::Profile;
 use crate::rodas::Rodas4;
 use crate::suggest::{Suggestion, nearest};
-use crate::workspace::ChainWorkspace;
+use crate::workspace::{ChainWorkspace, JetPass};
 use differential_equations::error::Error as OdeError;
 use differential_equations::interpolate::Interpolation;
 use differential_equations::linalg::Matrix;
@@ -1412,26 +1412,6 @@ impl Scratch {
             rhs: vec![0.0; nf],
             values: vec![0.0; plan.len - plan.integrals],
             jac: JacobianScratch::new(model, plan),
-        }
-    }
-}
-
-/// The scratch of one jet pass of the inverse dynamics over N of the directions (q_F, q̇_F).
-struct JetPass<const N: usize> {
-    ws: ChainWorkspace<Jet<N>>,
-    q: Vec<Jet<N>>,
-    qd: Vec<Jet<N>>,
-    qdd: Vec<Jet<N>>,
-}
-
-impl<const N: usize> JetPass<N> {
-    fn new(model: &ChainModel) -> Self {
-        let z = vec![Jet::<N>::from(0.0); model.nq()];
-        Self {
-            ws: ChainWorkspace::new(model),
-            q: z.clone(),
-            qd: z.clone(),
-            qdd: z,
         }
     }
 }

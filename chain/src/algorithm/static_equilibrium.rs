@@ -30,7 +30,7 @@ use crate::algorithm::inverse_dynamics::inverse_dynamics;
 use crate::algorithm::mass_matrix::bias_forces;
 use crate::linearize::Jet;
 use crate::model::ChainModel;
-use crate::workspace::ChainWorkspace;
+use crate::workspace::{ChainWorkspace, JetPass};
 use nalgebra::{DMatrix, DVector};
 use thiserror::Error;
 
@@ -281,7 +281,7 @@ impl JetScratch {
             macro_rules! pass {
                 ($field:ident, $n:literal) => {{
                     let d = self.$field.get_or_insert_with(|| JetPass::new(model));
-                    d.run(model, q, modal, start, h, k);
+                    stiffness_columns(d, model, q, modal, start, (&mut *h, &mut *k));
                     start += $n;
                 }};
             }
@@ -296,48 +296,30 @@ impl JetScratch {
     }
 }
 
-/// One jet pass of the inverse dynamics at rest, seeded along N of the modal coordinates.
-struct JetPass<const N: usize> {
-    ws: ChainWorkspace<Jet<N>>,
-    q: Vec<Jet<N>>,
-    zeros: Vec<Jet<N>>,
-}
-
-impl<const N: usize> JetPass<N> {
-    fn new(model: &ChainModel) -> Self {
-        let z = vec![Jet::<N>::from(0.0); model.nq()];
-        Self {
-            ws: ChainWorkspace::new(model),
-            q: z.clone(),
-            zeros: z,
-        }
+/// One jet pass of the inverse dynamics at rest (`d`'s rates and accelerations stay zero), seeded along
+/// the modal coordinates `modal[start .. start + N]`: those columns of K, and h_η (the same in every pass).
+fn stiffness_columns<const N: usize>(
+    d: &mut JetPass<N>,
+    model: &ChainModel,
+    q: &[f64],
+    modal: &[usize],
+    start: usize,
+    (h, k): (&mut DVector<f64>, &mut DMatrix<f64>),
+) {
+    for (c, v) in q.iter().enumerate() {
+        d.q[c] = Jet::from(*v);
     }
-
-    /// Seeds η[start .. start + N] and writes those columns of K (and h_η, the same in every pass).
-    fn run(
-        &mut self,
-        model: &ChainModel,
-        q: &[f64],
-        modal: &[usize],
-        start: usize,
-        h: &mut DVector<f64>,
-        k: &mut DMatrix<f64>,
-    ) {
-        for (c, v) in q.iter().enumerate() {
-            self.q[c] = Jet::from(*v);
-        }
-        let cols = N.min(modal.len() - start);
+    let cols = N.min(modal.len() - start);
+    for j in 0..cols {
+        let c = modal[start + j];
+        d.q[c] = Jet::seeded(q[c], j);
+    }
+    // q̇ = q̈ = 0: τ = h(q, 0), gravity included.
+    let tau = inverse_dynamics(model, &mut d.ws, &d.q, &d.qd, &d.qdd);
+    for (i, &c) in modal.iter().enumerate() {
+        h[i] = tau[c].re;
         for j in 0..cols {
-            let c = modal[start + j];
-            self.q[c] = Jet::seeded(q[c], j);
-        }
-        // q̇ = q̈ = 0: τ = h(q, 0), gravity included.
-        let tau = inverse_dynamics(model, &mut self.ws, &self.q, &self.zeros, &self.zeros);
-        for (i, &c) in modal.iter().enumerate() {
-            h[i] = tau[c].re;
-            for j in 0..cols {
-                k[(i, start + j)] = tau[c].eps[j];
-            }
+            k[(i, start + j)] = tau[c].eps[j];
         }
     }
 }
