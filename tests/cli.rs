@@ -70,6 +70,16 @@ fn broken_rig(old: &str, new: &str) -> String {
     t.replacen(old, new, 1)
 }
 
+/// The data rows of a CSV file written by the CLI (the header skipped), as numbers.
+fn csv_rows(path: &std::path::Path) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|f| f.parse::<f64>().expect(f)).collect())
+        .collect()
+}
+
 fn line_of(text: &str, needle: &str) -> usize {
     1 + text[..text.find(needle).unwrap()].matches('\n').count()
 }
@@ -452,13 +462,7 @@ fn simulate_with_rodas_and_exponential_agrees_with_the_default_integrator() {
             path.as_os_str(),
         ]);
         assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
-        let rows: Vec<Vec<f64>> = std::fs::read_to_string(&path)
-            .unwrap()
-            .lines()
-            .skip(1)
-            .map(|l| l.split(',').map(|f| f.parse::<f64>().expect(f)).collect())
-            .collect();
-        rows
+        csv_rows(&path)
     };
     let dop = csv("dop853");
     assert_eq!(dop.len(), 11);
@@ -813,13 +817,7 @@ fn simulate_from_equilibrium_starts_and_stays_in_the_deflected_shape() {
         args.extend(flag.map(std::ffi::OsStr::new));
         let out = run(&args);
         assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
-        let rows: Vec<Vec<f64>> = std::fs::read_to_string(&path)
-            .unwrap()
-            .lines()
-            .skip(1)
-            .map(|l| l.split(',').map(|f| f.parse::<f64>().expect(f)).collect())
-            .collect();
-        rows
+        csv_rows(&path)
     };
     let ei_z = 70e9 * 0.04 * 0.002_f64.powi(3) / 12.0;
     let closed =
