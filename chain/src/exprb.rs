@@ -291,6 +291,13 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Exprb43 {
 const MAX_ADVANCES: usize = 32;
 
 impl Exprb43 {
+    /// Z = τ·J of the last accepted step into `z`.
+    fn scaled_dense_jacobian(&mut self, tau: f64) {
+        for (z, j) in self.z.iter_mut().zip(&self.dense_jac) {
+            *z = tau * j;
+        }
+    }
+
     /// φ_k(θh·J) of the last accepted step into `dense_phi`, for θh = `th` (s), and the θh they hold.
     ///
     /// Outputs come in increasing time, evenly spaced as a rule, and a long step holds many of them (after
@@ -312,9 +319,7 @@ impl Exprb43 {
             let spacing = match self.spacing {
                 Some(d) if (d - delta).abs() <= rounding => d,
                 _ => {
-                    for (z, j) in self.z.iter_mut().zip(&self.dense_jac) {
-                        *z = delta * j;
-                    }
+                    self.scaled_dense_jacobian(delta);
                     if !self.spacing_phi.compute(&self.z) {
                         return Err(non_finite());
                     }
@@ -327,9 +332,7 @@ impl Exprb43 {
             self.dense_at = Some((reached, advances + 1));
             return Ok(reached);
         }
-        for (z, j) in self.z.iter_mut().zip(&self.dense_jac) {
-            *z = th * j;
-        }
+        self.scaled_dense_jacobian(th);
         if !self.dense_phi.compute(&self.z) {
             return Err(non_finite());
         }

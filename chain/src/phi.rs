@@ -50,12 +50,9 @@ pub struct PhiFunctions {
     tmp: Vec<f64>,
 }
 
-/// 1/k!, k = 0…4.
-const INVERSE_FACTORIALS: [f64; ORDER + 1] = [1.0, 1.0, 0.5, 1.0 / 6.0, 1.0 / 24.0];
-
-/// 1/k! for k = 0…`TAYLOR_TERMS` + `ORDER`, each 1/(k−1)! divided by k, so that the table holds the
-/// same values as dividing 1 by 1, 2, …, k in turn.
-const INVERSE_FACTORIAL_TABLE: [f64; TAYLOR_TERMS + ORDER + 1] = {
+/// 1/k! for k = 0…`TAYLOR_TERMS` + `ORDER` (the Taylor coefficients and the doubling's weights), each
+/// 1/(k−1)! divided by k.
+const INVERSE_FACTORIALS: [f64; TAYLOR_TERMS + ORDER + 1] = {
     let mut t = [1.0; TAYLOR_TERMS + ORDER + 1];
     let mut k = 1;
     while k < t.len() {
@@ -64,11 +61,6 @@ const INVERSE_FACTORIAL_TABLE: [f64; TAYLOR_TERMS + ORDER + 1] = {
     }
     t
 };
-
-/// 1/k!.
-fn inverse_factorial(k: usize) -> f64 {
-    INVERSE_FACTORIAL_TABLE[k]
-}
 
 impl PhiFunctions {
     /// Buffers for n×n matrices.
@@ -197,7 +189,8 @@ impl PhiFunctions {
         // φ₄ = Σ_i (A⁷)^i B_i, B_i = Σ_{r<7} c_{7i+r} A^r, c_j = 1/(j+4)!, by Horner's rule in A⁷.
         let blocks = TAYLOR_TERMS / BLOCK;
         let block = |i: usize, out: &mut [f64], a: &[f64], powers: &[Vec<f64>]| {
-            let c: [f64; BLOCK] = std::array::from_fn(|r| inverse_factorial(BLOCK * i + r + ORDER));
+            let c: [f64; BLOCK] =
+                std::array::from_fn(|r| INVERSE_FACTORIALS[BLOCK * i + r + ORDER]);
             out.fill(0.0);
             add_identity(out, n, c[0]);
             for (x, y) in out.iter_mut().zip(a) {
@@ -218,9 +211,9 @@ impl PhiFunctions {
             }
         }
         mul(&self.a, p4, p3, n);
-        add_identity(p3, n, inverse_factorial(3));
+        add_identity(p3, n, INVERSE_FACTORIALS[3]);
         mul(&self.a, p3, p2, n);
-        add_identity(p2, n, inverse_factorial(2));
+        add_identity(p2, n, INVERSE_FACTORIALS[2]);
         mul(&self.a, p2, p1, n);
         add_identity(p1, n, 1.0);
         mul(&self.a, p1, p0, n);
