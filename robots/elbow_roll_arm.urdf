@@ -22,7 +22,7 @@
       payload_mount   fixed         -> payload          (rigid payload, standard <inertial>)
 
   Because elbow_roll turns the forearm about its own axis, the forearm's weak (w) and strong (v) bending
-  planes rotate relative to gravity and to the pitch motions, so both planes are excited (model-notes
+  planes rotate relative to gravity and to the pitch motions, so both planes are excited (docs/model.md
   section 6: this roll rate is the omega_1 spin about the link axis).
 
   Modelling choices (assumed):

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   The paper's 1-DOF flexible-link rig ("Modelling and Experimental Validation of Two-Dimensional Transverse
-  Vibrations in a Flexible Robot Link", Section 3; see /work/shared/docs/model-notes.md sections 1 and 5).
+  Vibrations in a Flexible Robot Link", Section 3; see docs/model.md sections 1 and 5).
 
   Two files describe the two experiments and differ ONLY in the robot name and in the rpy of the `clamp`
   joint (the roll misalignment zeta_L):
@@ -93,7 +93,7 @@
     modes = 2 in each plane (the paper's design model and gauges use two modes).
     Damping assumed (the paper gives none): zeta = 1% for every w mode, 0.5% for every v mode.
     Strain gauges: stations 0.159 m and 0.596 m are the interior zeros of phi_3'' for L = 1.2 m (blind to
-    mode 3, model-notes section 5; the paper gives no positions). sg_w* on face +y measure w (offset = half
+    mode 3, docs/model.md section 5.2; the paper gives no positions). sg_w* on face +y measure w (offset = half
     of along_y = 1 mm, the default), sg_v* on face +z measure v (offset = half of along_z = 20 mm, the
     default). gauge_factor 2.1 is assumed (typical constantan foil gauge).
   -->

@@ -5,14 +5,14 @@
     J. Guidance, Control, and Dynamics 10(2), 139-151, 1987.
   The benchmark prescribes the hub's angle theta(t) (spin-up to Omega_s in T_s = 15 s, e.g.
   Omega_s = 4 rad/s or 6 rad/s, no gravity) and compares tip deflections; a model that linearises away the
-  foreshortening terms diverges in this manoeuvre (model-notes section 6). The manoeuvre and g = 0 belong to
+  foreshortening terms diverges in this manoeuvre (docs/model.md section 6.9). The manoeuvre and g = 0 belong to
   the simulation set-up, not to this file.
 
   Beam data (KRB 1987, as reproduced in the rotating-beam literature):
     length L = 10 m, E = 7e10 Pa, A = 4e-4 m^2, I = 2e-7 m^4 (E*I = 1.4e4 N m^2, E*A = 2.8e7 N),
     mass per length rho*A = 1.2 kg/m, i.e. density rho = 1.2 / 4e-4 = 3000 kg/m^3.
-  NOTE on the brief this file was written from: it asked for L = 8 m and density 2.7667e3 kg/m^3 "so that
-  rho*A = 1.2 kg/m with A = 4e-4 m^2". Those numbers contradict each other (2766.7 * 4e-4 = 1.107 kg/m) and
+  NOTE on a variant of these data: L = 8 m with density 2.7667e3 kg/m^3 "so that rho*A = 1.2 kg/m with
+  A = 4e-4 m^2". Those numbers contradict each other (2766.7 * 4e-4 = 1.107 kg/m) and
   seem to mix in another rotating-beam benchmark (an 8 m beam of density 2766.67 kg/m^3 with a different
   section appears elsewhere in the flexible-multibody literature). This file keeps the KRB beam: rho*A = 1.2 kg/m exactly (density 3000) and L = 10 m.
   To get an 8 m beam instead, change only flex:beam length.

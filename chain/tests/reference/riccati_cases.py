@@ -44,7 +44,7 @@ def hub_two_modes(integral=True):
     """A hub with a flexible link, two mass-normalised bending modes, viscous hub friction.
 
     Coordinates (theta, q1, q2); M = [[J, c1, c2], [c1, 1, 0], [c2, 0, 1]] (the hub-link coupling c of
-    model-notes §4), K = diag(0, w1^2, w2^2), D = diag(b, 2 z1 w1, 2 z2 w2), torque on the hub row.
+    docs/model.md §4), K = diag(0, w1^2, w2^2), D = diag(b, 2 z1 w1, 2 z2 w2), torque on the hub row.
     State x = [theta, q1, q2, theta', q1', q2'] and, with `integral`, z' = y_tip = theta + 1.8 q1 - 0.9 q2.
     """
     J, c1, c2 = 0.1, 0.15, -0.05
