@@ -6,11 +6,11 @@
 //!
 //! Run with `cargo run --release --example linearize_lqr`.
 
-use flexrobot::chain::control::lqr;
 use flexrobot::chain::{
     self, ChainModel, Controller, Drive, Input, JointDrive, Linearization, OperatingPoint, Output,
     Simulation, SimulationOptions,
 };
+use flexrobot::control::lqr;
 use nalgebra::DMatrix;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

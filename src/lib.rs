@@ -5,6 +5,7 @@
 //!
 //! * [`flexlink`]: one flexible link on a rotating and translating hub (the paper's model, corrected);
 //! * [`chain`]: links along a kinematic graph from extended URDF;
+//! * [`control`]: controller-synthesis numerics (Riccati, LQR, Kalman, LQG, zero-order hold);
 //! * [`symbolic`]: the same model code on symbolic expressions.
 #![warn(missing_docs)]
 
@@ -14,6 +15,7 @@ pub mod plot;
 pub mod study;
 
 pub use chain;
+pub use control;
 pub use flexlink;
 pub use symbolic;
 

@@ -11,7 +11,7 @@
 //! * [`Sensors`]: the rig's measurements y = [θ_b (potentiometer), ε_w1, ε_w2 (the two in-plane strain
 //!   gauges)] and the dead-reckoned end-point angle θ_e = θ_b + φ_1'(L)q1 + φ_2'(L)q2 (eq. (26)), which is
 //!   integrated.
-//! * [`design_controller`]: ZOH at T_s, then [`chain::control::lqg_servo`] (LQR on [x; x_I], predictor
+//! * [`design_controller`]: ZOH at T_s, then [`control::lqg_servo`] (LQR on [x; x_I], predictor
 //!   Kalman filter).
 //! * [`run_experiment`]: the full nonlinear chain model (both planes, centrifugal and Coriolis terms, the
 //!   motor's current with its inductance, Coulomb friction) under the sampled controller, a 0.3 rad step
@@ -49,14 +49,14 @@
 //!   through Γ, 10⁻⁶ of model error on each modal rate, a potentiometer noise of 0.5 mrad and a gauge noise
 //!   of 1 µε (a strain gauge resolves about that).
 
-use chain::control::{
-    ControlError, DiscreteController, LqgError, LqgWeights, SampledPlant, ServoReference,
-    lqg_servo, zoh,
-};
 use chain::{
     Actuator, ChainModel, ChainWorkspace, Controller, Drive, Face, LoadError, Method, OutputTimes,
     RobotDescription, Sensor, Signal, Simulation, SimulationError, SimulationOptions, Trajectory,
     bias_forces, mass_matrix,
+};
+use control::{
+    ControlError, DiscreteController, LqgError, LqgWeights, SampledPlant, ServoReference,
+    lqg_servo, zoh,
 };
 use nalgebra::{DMatrix, DVector};
 use num_dual::Dual64;

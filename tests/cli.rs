@@ -441,7 +441,7 @@ fn simulate_writes_the_documented_csv() {
 #[test]
 fn simulate_with_rodas_and_exponential_agrees_with_the_default_integrator() {
     // Three different integrators (DOP853, order 8; RODAS4 and EXPRB43, order 4) at rtol 1e-8 must give
-    // the same trajectory to well within the tolerance-driven error (chain/tests/rodas.rs and exprb.rs
+    // the same trajectory to well within the tolerance-driven error (chain/tests/simulate_methods.rs
     // measure 1.5e-11 m and 6e-10 m on the rig at this tolerance): a check that `--method rodas` and
     // `--method exponential` reach their paths.
     let dir = TempDir::new("simulate-rodas");

@@ -207,7 +207,7 @@ fn the_nonlinear_loop_follows_the_linear_design_loop_at_zero_roll() {
     // the difference: the Coulomb friction, 0.05 N·m against hub torques of k_u·u ≈ 2.7 N·m (2 %); the
     // centrifugal softening of q, θ̇_b²/ω_w1² ≤ 0.6² / 51 (0.7 %); the motor's inductance, a lag of
     // L/R = 0.27 ms against T_s = 5 ms (a few ‰). Together ≤ 3 % of the step.
-    use flexrobot::chain::control::zoh;
+    use flexrobot::control::zoh;
     let s = study();
     let ts = s.parameters.sample_time;
     let (phi, gamma) = zoh(&s.design.a, &s.design.b, ts).unwrap();

@@ -15,7 +15,7 @@
 //! 1e-8 (atol 100× smaller); RODAS4 at rtol 1e-6, atol 1e-8 (`Method::rodas`); and fixed-step RK4 at
 //! h = 3 ms, just inside its stability limit h·ω_max ≈ 2.8 for the 143.2 Hz mode. Their accuracy is in
 //! `examples/rig_accuracy.rs` (the largest tip-deflection error against DOP853 at rtol 1e-12) and
-//! `tests/exprb.rs`.
+//! `chain/tests/simulate_methods.rs`.
 //!
 //! The group `rig_state_jacobian` times, at one state of each manoeuvre (t = 1.5 s, a deflected, moving
 //! beam), one evaluation of the state equations (`derivative`), the exact state Jacobian (`jacobian`: one

@@ -22,20 +22,15 @@
 #![allow(clippy::result_large_err)]
 
 pub mod algorithm;
-pub mod control;
 mod description;
 mod drives;
 mod error;
-pub mod exprb;
 mod graph;
 pub mod linearize;
 mod model;
 pub mod modes;
-pub mod phi;
 pub mod profile;
-pub mod rodas;
 pub mod simulate;
-mod stepper;
 mod suggest;
 mod urdf;
 mod workspace;

@@ -29,10 +29,10 @@
 //!
 //! [`Method::Adaptive`] is the error-controlled DOP853 of the `differential-equations` crate with its
 //! 7th-order dense output at the requested times ([`OutputTimes`]); [`Method::Rodas`] is the L-stable
-//! Rosenbrock method RODAS4 ([`crate::rodas`]), for stiff runs (a motor current with a small inductance, a
+//! Rosenbrock method RODAS4 ([`ode::rodas`]), for stiff runs (a motor current with a small inductance, a
 //! steep Coulomb law): its step is set by accuracy alone, but at its order 4 it needs more steps than DOP853
 //! wherever the lightly damped modes ring above the tolerance, as on the rig; [`Method::Exponential`] is
-//! the exponential Rosenbrock method EXPRB43 ([`crate::exprb`]), which integrates each step's
+//! the exponential Rosenbrock method EXPRB43 ([`ode::exprb`]), which integrates each step's
 //! linearisation exactly, ringing included, and so takes steps set by the nonlinearity alone; [`Method::FixedRk4`] is the classical
 //! fixed-step Runge-Kutta method (for comparison with sampled control loops; output by cubic Hermite
 //! interpolation). With a controller the run is split at the sample times and the integrator restarts at
@@ -72,11 +72,9 @@ use crate::algorithm::static_equilibrium::{
 };
 use crate::description::RobotDescription;
 use crate::drives::{Motor, moving_joints};
-use crate::exprb::Exprb43;
 use crate::linearize::Jet;
 use crate::model::ChainModel;
 use crate::profile::Profile;
-use crate::rodas::Rodas4;
 use crate::suggest::{Suggestion, nearest};
 use crate::workspace::{ChainWorkspace, JetPass};
 use differential_equations::error::Error as OdeError;
@@ -86,6 +84,8 @@ use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Fixed, 
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::status::Status;
 use nalgebra::DMatrix;
+use ode::exprb::Exprb43;
+use ode::rodas::Rodas4;
 use std::cell::RefCell;
 use std::fmt;
 use std::io::Write;
@@ -399,7 +399,7 @@ pub enum Method {
         /// Step budget (accepted and rejected), per integration segment.
         max_steps: usize,
     },
-    /// Error-controlled RODAS4 ([`crate::rodas`]: a stiffly accurate, L-stable Rosenbrock method of order 4,
+    /// Error-controlled RODAS4 ([`ode::rodas`]: a stiffly accurate, L-stable Rosenbrock method of order 4,
     /// dense output of order 3), for stiff runs: its step is limited by accuracy only, not by the fastest
     /// mode. The error per step is kept below atol + rtol·|y| componentwise.
     Rodas {
@@ -410,7 +410,7 @@ pub enum Method {
         /// Step budget (accepted and rejected), per integration segment.
         max_steps: usize,
     },
-    /// Error-controlled EXPRB43 ([`crate::exprb`]: an exponential Rosenbrock method of order 4, dense
+    /// Error-controlled EXPRB43 ([`ode::exprb`]: an exponential Rosenbrock method of order 4, dense
     /// output of order 4), for long runs of lightly damped flexible structures: the linearisation at each
     /// step is integrated exactly, so ringing modes, fast or slow, do not limit the step; only the change
     /// of the nonlinear remainder does. The error per step is kept below atol + rtol·|y| componentwise.

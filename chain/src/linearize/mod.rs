@@ -46,13 +46,13 @@
 use crate::algorithm::inverse_dynamics::rnea;
 use crate::algorithm::kinematics::forward_kinematics;
 use crate::algorithm::mass_matrix::mass_matrix;
-use crate::control::{ControlError, zoh};
 use crate::description::{Face, RobotDescription, Sensor};
 use crate::drives::{JointData, moving_joints};
 use crate::graph::CoordinateKind;
 use crate::model::{ChainModel, Motion, Mount};
 use crate::suggest::{Suggestion, nearest};
 use crate::workspace::ChainWorkspace;
+use control::{ControlError, zoh};
 use flexlink::{Plane, Scalar};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use std::borrow::Cow;
@@ -617,7 +617,7 @@ impl LinearSystem {
         self.state_names.iter().position(|n| n == name)
     }
 
-    /// Zero-order-hold discretization with sample time `dt` (s) ([`crate::control::zoh`]).
+    /// Zero-order-hold discretization with sample time `dt` (s) ([`control::zoh`]).
     ///
     /// # Errors
     /// [`LinearizeError::Discretize`] for a non-positive `dt` or a matrix exponential that overflows.

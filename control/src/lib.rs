@@ -1,4 +1,4 @@
-//! # Controller-synthesis numerics: Riccati equations, LQR, steady-state Kalman filter, ZOH
+//! # control: controller-synthesis numerics: Riccati equations, LQR, steady-state Kalman filter, ZOH
 //!
 //! Design-time numerics in `f64` on nalgebra's `DMatrix<f64>`: this is not the generic model path, so it
 //! pivots, factorises and branches on values freely. n is the number of states, m of inputs, p of
@@ -21,7 +21,7 @@
 //! [`ControlError`]s; no input makes these functions panic.
 //!
 //! ```
-//! use chain::control::{lqr, zoh, dlqr};
+//! use control::{lqr, zoh, dlqr};
 //! use nalgebra::{DMatrix, dmatrix};
 //!
 //! // Double integrator x'' = u with cost ∫ x² + u² dt: K = [1, √2].
@@ -36,6 +36,8 @@
 //! let discrete = dlqr(&phi, &gamma, &DMatrix::identity(2, 2), &dmatrix![1.0], None).unwrap();
 //! assert!(discrete.closed_loop_eigenvalues.iter().all(|z| z.norm() < 1.0));
 //! ```
+
+#![warn(missing_docs)]
 
 mod discretize;
 mod kalman;

@@ -11,7 +11,7 @@
 //! method integrates the linearisation at the start of each step exactly, oscillation included, so its
 //! step is limited only by how fast the *nonlinear remainder* f(t, u) − J u − v t changes: for the paper
 //! rig's spin-up (a 22.85 Hz and a 143 Hz mode ringing under gravity) steps of about 0.1 s, 111 of them
-//! for 10 s at rtol 1e-6, where DOP853 takes 3,184 (`benches/simulate.rs`). Where the motion itself is
+//! for 10 s at rtol 1e-6, where DOP853 takes 3,184 (`chain/benches/simulate.rs`). Where the motion itself is
 //! nonlinear, the gain shrinks: in the benchmark's torque step (the hub free, slewing to 1.1 rad/s with the
 //! tip 0.1 m deflected, then stopped by friction) it takes 1,804 steps for 10 s at rtol 1e-6. Without the
 //! Coulomb friction the same step takes 1,079: steps of 3 ms while the torque acts, 20 ms at the end, set by
@@ -19,7 +19,7 @@
 //! about 2 Hz (centrifugal and Coriolis terms, quadratic in the rates, are not in the step's linearisation
 //! beyond first order). The other 725 come from the smoothed Coulomb law, at the start from rest and after
 //! the hub stops, when its rate oscillates inside the narrow band |q̇| < ω_c (measured with
-//! `examples/rig_accuracy.rs` and runs cut at t = 1, 3, 5 s).
+//! `chain/examples/rig_accuracy.rs` and runs cut at t = 1, 3, 5 s).
 //!
 //! # The method
 //!
@@ -49,7 +49,7 @@
 //! which is uₙ₊₁ at θ = 1. It follows from D₂ ≈ (h²/8) r̈ + (h³/48) r⃛ and D₃ ≈ (h²/2) r̈ + (h³/6) r⃛ for the
 //! remainder r along the solution, matched against the variation-of-constants formula at θh.
 //!
-//! J comes from the system ([`ODE::jacobian`]; the simulator's is exact, [`crate::StateFunction::jacobian`]),
+//! J comes from the system ([`ODE::jacobian`]; the flexrobot simulator's is exact, `chain::StateFunction::jacobian`),
 //! v from a central difference in t, both once per step and kept after a rejection. Step control as in
 //! [`crate::rodas`]: err = ‖h φ₄(Z)(−48 D₂ + 12 D₃)‖ in the weighted RMS norm with weights
 //! atol + rtol·max(|uₙ|, |uₙ₊₁|), accepted if err ≤ 1, next step h·min(5, max(1/6, 0.9·err^(−1/4))).

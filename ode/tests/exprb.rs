@@ -1,14 +1,12 @@
-//! EXPRB43 (`chain::exprb`, Hochbruck-Ostermann-Schweitzer 2009): exact on affine systems at any step,
-//! its order on a nonlinear, non-autonomous closed form, its dense output, and on the rig
-//! the convergence of its accuracy with the tolerance against a tight DOP853 run, with the step counts
-//! that make it the method for lightly damped flexible links.
+//! EXPRB43 (`ode::exprb`, Hochbruck-Ostermann-Schweitzer 2009): exact on affine systems at any step,
+//! its order on a nonlinear, non-autonomous closed form, and its dense output. Its accuracy on the paper
+//! rig is tested where the simulator is (`chain/tests/simulate_methods.rs`).
 
-use chain::exprb::Exprb43;
-use chain::{ChainModel, Drive, Method, OutputTimes, Profile, Simulation, SimulationOptions};
 use differential_equations::interpolate::Interpolation;
 use differential_equations::linalg::Matrix;
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::status::Status;
+use ode::exprb::Exprb43;
 
 /// A forced, lightly damped 143.2 Hz oscillator x'' + 2ζωx' + ω²x = a + c·t (the rig's fastest mode):
 /// affine in (t, x, x'), so EXPRB43 is exact whatever the step.
@@ -251,66 +249,4 @@ fn dense_output_inside_one_long_step_is_exact_on_an_affine_system() {
     for &t in times.iter().rev() {
         check(t, &mut m);
     }
-}
-
-fn rig() -> (chain::RobotDescription, ChainModel) {
-    let path = format!(
-        "{}/../robots/paper_rig_roll15.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let robot = chain::from_file(&path).expect("shipped robot loads");
-    let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
-    (robot, model)
-}
-
-#[test]
-fn rig_spin_up_converges_with_the_tolerance_in_few_steps() {
-    // Reference: DOP853 at rtol 1e-12 (an order-8 method at a tolerance four decades tighter). The
-    // benchmark's spin-up (benches/simulate.rs): 10 s, the beam released undeflected under gravity, so its
-    // 22.85 Hz and 143 Hz modes ring throughout. The tip deflection error must fall with the tolerance,
-    // and the accepted steps stay in the hundreds where DOP853 takes thousands (its stability limit
-    // h·ω ≲ 3.6 alone asks for ≥ 2,500 steps).
-    let (robot, model) = rig();
-    let run = |method: Method| {
-        let mut sim = Simulation::new(&robot, &model).expect("simulation");
-        sim.drive(
-            "motor",
-            Drive::Prescribed(Profile::spin_up(1.0, 2.0).expect("profile")),
-        )
-        .expect("motor");
-        sim.run(
-            &SimulationOptions::new(10.0)
-                .output(OutputTimes::Even(0.1))
-                .method(method),
-        )
-        .expect("run")
-    };
-    let reference = run(Method::dop853(1e-12, 1e-14));
-    let error = |tr: &chain::Trajectory| {
-        tr.tip_deflections
-            .iter()
-            .zip(&reference.tip_deflections)
-            .map(|(a, b)| (a[0][0] - b[0][0]).abs().max((a[0][1] - b[0][1]).abs()))
-            .fold(0.0, f64::max)
-    };
-    let mut errors = Vec::new();
-    for rtol in [1e-4, 1e-6, 1e-8] {
-        let tr = run(Method::exponential(rtol, rtol * 1e-2));
-        let e = error(&tr);
-        // The global error over 228 periods of the 22.85 Hz mode, within 100·rtol of the deflection's
-        // millimetre scale (measured: 8e-7, 3e-9 to 1e-8, 4e-10 to 7e-10 m; the step sequence, and with
-        // it the error at one tolerance, shifts by a few times with round-off-level changes).
-        assert!(e < 100.0 * rtol * 1e-3, "rtol {rtol}: tip error {e:e} m");
-        assert!(
-            tr.stats.accepted_steps < 600,
-            "rtol {rtol}: {} steps",
-            tr.stats.accepted_steps
-        );
-        errors.push(e);
-    }
-    // Convergence: the error falls with each tightening, by over 100× across the four decades.
-    assert!(
-        errors[1] < errors[0] && errors[2] < errors[1] && errors[2] < errors[0] / 100.0,
-        "errors {errors:?}"
-    );
 }

@@ -1,10 +1,10 @@
-//! The matrix φ-functions (`chain::phi`) against closed forms: scalars (diagonal matrices), the undamped
+//! The matrix φ-functions (`ode::phi`) against closed forms: scalars (diagonal matrices), the undamped
 //! and the damped oscillator's state matrices at large h·ω (where the scaling and modified squaring does
 //! the work), a nilpotent Jordan block, and, for random matrices, nalgebra's independent `Matrix::exp`
 //! (Padé with scaling and squaring) and the identity φ_k(Z) = Z φ_{k+1}(Z) + I/k!.
 
-use chain::phi::{ORDER, PhiFunctions};
 use nalgebra::DMatrix;
+use ode::phi::{ORDER, PhiFunctions};
 use proptest::prelude::*;
 
 fn factorial(k: usize) -> f64 {

@@ -18,7 +18,7 @@
 //! P = A P Aᵀ − (A P Cᵀ + Nn)(C P Cᵀ + Rn)⁻¹(C P Aᵀ + Nnᵀ) + Qn,
 //! ```
 //!
-//! which is the regulator DARE of [`crate::control::solve_dare`] for (Aᵀ, Cᵀ, Qn, Rn, Nn); its gain is
+//! which is the regulator DARE of [`crate::solve_dare`] for (Aᵀ, Cᵀ, Qn, Rn, Nn); its gain is
 //! Lᵀ and its closed loop (A − LC)ᵀ.
 //!
 //! * **Predictor (one-step, the form returned first):**
@@ -50,7 +50,7 @@ pub struct KalmanFilter {
     pub z: DMatrix<f64>,
     /// The eigenvalues of A − LC (the predictor's error dynamics), length n.
     pub estimator_eigenvalues: DVector<Complex<f64>>,
-    /// The relative residual of P in the filter DARE (as in [`crate::control::solve_dare`]).
+    /// The relative residual of P in the filter DARE (as in [`crate::solve_dare`]).
     pub relative_residual: f64,
 }
 
@@ -61,13 +61,13 @@ pub struct KalmanFilter {
 /// * `qn`: Qn = E\[wwᵀ\], n × n symmetric; `rn`: Rn = E\[vvᵀ\], p × p symmetric positive definite;
 /// * `nn`: Nn = E\[wvᵀ\], n × p, or `None`.
 ///
-/// B and D do not enter the gains. Errors: as for [`crate::control::solve_dare`], with
+/// B and D do not enter the gains. Errors: as for [`crate::solve_dare`], with
 /// [`ControlError::NotDetectable`] in place of `NotStabilizable`, and
 /// [`ControlError::NoStabilizingSolution`] for a mode on the unit circle that the process noise does
 /// not excite.
 ///
 /// ```
-/// use chain::control::dkalman;
+/// use control::dkalman;
 /// use nalgebra::dmatrix;
 ///
 /// // A scalar random walk x⁺ = x + w observed as y = x + v: P² = q(P + r), L = M = P/(P + r).

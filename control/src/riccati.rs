@@ -117,7 +117,7 @@ pub struct RiccatiSolution {
 /// [`ControlError::NoConvergence`], [`ControlError::Singular`] for the problem.
 ///
 /// ```
-/// use chain::control::solve_care;
+/// use control::solve_care;
 /// use nalgebra::dmatrix;
 ///
 /// // x' = ax + bu, cost ∫ qx² + ru² dt: X = (a + √(a² + b²q/r)) r/b².
@@ -157,7 +157,7 @@ pub fn solve_care_with(
 /// structure-preserving doubling, then Hewer's Newton refinement (module documentation).
 ///
 /// ```
-/// use chain::control::solve_dare;
+/// use control::solve_dare;
 /// use nalgebra::dmatrix;
 ///
 /// // x⁺ = ax + bu: b²X² + (r − a²r − qb²)X − qr = 0.
@@ -794,7 +794,7 @@ fn schur_blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
 /// precision, [`ControlError::Singular`].
 ///
 /// ```
-/// use chain::control::solve_lyapunov;
+/// use control::solve_lyapunov;
 /// use nalgebra::dmatrix;
 ///
 /// let a = dmatrix![-1.0, 2.0; 0.0, -3.0];
@@ -848,7 +848,7 @@ pub fn solve_lyapunov(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<DMatrix<f64>
 /// otherwise, to working precision, [`ControlError::Singular`].
 ///
 /// ```
-/// use chain::control::solve_stein;
+/// use control::solve_stein;
 /// use nalgebra::dmatrix;
 ///
 /// let a = dmatrix![0.5, 1.0; 0.0, -0.8];

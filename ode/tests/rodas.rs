@@ -1,13 +1,12 @@
-//! RODAS4 (`chain::rodas`, Hairer & Wanner II §IV.7): its order on closed-form problems, a classic stiff
-//! problem against its published reference, its dense output, and on the rig the convergence of its
-//! accuracy with the tolerance against a tight DOP853 run.
+//! RODAS4 (`ode::rodas`, Hairer & Wanner II §IV.7): its order on closed-form problems, a classic stiff
+//! problem against its published reference, and its dense output. Its accuracy on the paper rig is tested
+//! where the simulator is (`chain/tests/simulate_methods.rs`).
 
-use chain::rodas::Rodas4;
-use chain::{ChainModel, Drive, Method, OutputTimes, Profile, Simulation, SimulationOptions};
 use differential_equations::interpolate::Interpolation;
 use differential_equations::linalg::Matrix;
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::status::Status;
+use ode::rodas::Rodas4;
 
 /// A damped oscillator y'' + 2ζω y' + ω² y = 0 as a first-order system (ω = 2π, ζ = 0.05).
 struct Oscillator;
@@ -196,50 +195,4 @@ fn dense_output_follows_the_closed_form_inside_the_steps() {
     }
     assert!(worst < 1e-6, "dense-output error {worst}");
     assert!(worst > 0.0);
-}
-
-fn rig_spin_up(method: Method) -> chain::Trajectory {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../robots/paper_rig_roll15.urdf"
-    );
-    let robot = chain::from_file(path).expect("shipped robot loads");
-    let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
-    let mut sim = Simulation::new(&robot, &model).expect("set-up");
-    sim.drive(
-        "motor",
-        Drive::Prescribed(Profile::spin_up(1.0, 2.0).expect("profile")),
-    )
-    .expect("the rig has a motor");
-    sim.run(
-        &SimulationOptions::new(1.0)
-            .output(OutputTimes::Even(0.05))
-            .method(method),
-    )
-    .expect("the run finishes")
-}
-
-#[test]
-fn rig_accuracy_converges_with_the_tolerance() {
-    // Reference: DOP853 at rtol 1e-12 (the simulator's default method, order 8). The benchmark's spin-up
-    // for 1 s, with gravity (the beam is released undeflected, so all four modes ring). RODAS4's largest
-    // tip-deflection error at the 21 dense-output samples must fall with the tolerance, at least 10× per
-    // 100× (fourth order: about 100× per 100×), and stay within rtol × 0.1 m (the deflections' scale).
-    let reference = rig_spin_up(Method::dop853(1e-12, 1e-14));
-    let mut previous = f64::INFINITY;
-    for rtol in [1e-4, 1e-6, 1e-8] {
-        let run = rig_spin_up(Method::rodas(rtol, rtol * 1e-2));
-        let err = run
-            .tip_deflections
-            .iter()
-            .zip(&reference.tip_deflections)
-            .flat_map(|(a, b)| [(a[0][0] - b[0][0]).abs(), (a[0][1] - b[0][1]).abs()])
-            .fold(0.0, f64::max);
-        assert!(err < 0.1 * rtol, "rtol {rtol}: error {err} m");
-        assert!(
-            err < previous / 10.0,
-            "rtol {rtol}: error {err} m, previous {previous} m"
-        );
-        previous = err;
-    }
 }

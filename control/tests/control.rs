@@ -1,4 +1,4 @@
-//! `chain::control` against independent references and closed forms.
+//! `control` against independent references and closed forms.
 //!
 //! * Stored cases (`tests/reference/riccati_cases.rs`, written by `riccati_cases.py`, versions in its
 //!   header): scipy.linalg.solve_continuous_are / solve_discrete_are / expm, and python-control's
@@ -12,7 +12,7 @@
 //!
 //! Run with `--nocapture` to see the per-case table of residuals and differences.
 
-use chain::control::{
+use control::{
     ControlError, RiccatiOptions, dkalman, dlqr, expm, lqr, solve_care, solve_care_with,
     solve_dare, solve_dare_with, zoh,
 };
@@ -347,7 +347,7 @@ fn unweighted_boundary_mode_has_no_stabilizing_solution() {
 /// continuous time, 1/λ̄ in discrete time) and leaves the stable ones (the minimum-energy stabilizing
 /// control; e.g. Anderson & Moore, *Optimal Control: Linear Quadratic Methods*, 1990, §3.2 and its
 /// discrete analogue). (Q, A) is not detectable, so the plain doubling converges to X = 0 and the
-/// solver must recover (step 5 of `chain::control::riccati`).
+/// solver must recover (step 5 of `control::riccati`).
 #[test]
 fn undetectable_unstable_modes_are_mirrored() {
     let sorted = |v: Vec<Complex<f64>>| {

@@ -13,7 +13,7 @@ pub struct Lqr {
     pub x: DMatrix<f64>,
     /// The eigenvalues of A − BK, length n, in no particular order.
     pub closed_loop_eigenvalues: DVector<Complex<f64>>,
-    /// The relative residual of X in its Riccati equation (see [`crate::control::solve_care`]).
+    /// The relative residual of X in its Riccati equation (see [`crate::solve_care`]).
     pub relative_residual: f64,
 }
 
@@ -32,7 +32,7 @@ impl From<RiccatiSolution> for Lqr {
 /// J = ∫₀^∞ (xᵀQx + uᵀRu + 2xᵀNu) dt.
 ///
 /// K = R⁻¹(BᵀX + Nᵀ) with X the stabilizing solution of
-/// AᵀX + XA − (XB + N)R⁻¹(BᵀX + Nᵀ) + Q = 0 ([`crate::control::solve_care`]: doubling after a Cayley
+/// AᵀX + XA − (XB + N)R⁻¹(BᵀX + Nᵀ) + Q = 0 ([`crate::solve_care`]: doubling after a Cayley
 /// transform, Newton–Kleinman refinement).
 ///
 /// * `a`: A, n × n; `b`: B, n × m (SI units of the model);
@@ -40,10 +40,10 @@ impl From<RiccatiSolution> for Lqr {
 /// * `n`: N, n × m, or `None`.
 ///
 /// The same conventions as MATLAB's and python-control's `lqr(A, B, Q, R, N)`. Errors as for
-/// [`crate::control::solve_care`].
+/// [`crate::solve_care`].
 ///
 /// ```
-/// use chain::control::lqr;
+/// use control::lqr;
 /// use nalgebra::dmatrix;
 ///
 /// // Double integrator, Q = diag(q₁, q₂), R = r: K = [√(q₁/r), √(q₂/r + 2√(q₁/r))].
@@ -82,12 +82,12 @@ pub fn lqr_with(
 /// J = Σ_{k≥0} (x_kᵀQx_k + u_kᵀRu_k + 2x_kᵀNu_k).
 ///
 /// K = (R + BᵀXB)⁻¹(BᵀXA + Nᵀ) with X the stabilizing solution of
-/// AᵀXA − X − (AᵀXB + N)(R + BᵀXB)⁻¹(BᵀXA + Nᵀ) + Q = 0 ([`crate::control::solve_dare`]: doubling,
+/// AᵀXA − X − (AᵀXB + N)(R + BᵀXB)⁻¹(BᵀXA + Nᵀ) + Q = 0 ([`crate::solve_dare`]: doubling,
 /// Hewer's Newton refinement). Arguments as for [`lqr`], with (A, B) the sampled model, for instance
-/// from [`crate::control::zoh`]. The conventions of MATLAB's and python-control's `dlqr`.
+/// from [`crate::zoh`]. The conventions of MATLAB's and python-control's `dlqr`.
 ///
 /// ```
-/// use chain::control::{dlqr, zoh};
+/// use control::{dlqr, zoh};
 /// use nalgebra::dmatrix;
 ///
 /// let (phi, gamma) = zoh(&dmatrix![0.0, 1.0; 0.0, 0.0], &dmatrix![0.0; 1.0], 1e-3).unwrap();

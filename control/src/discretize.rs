@@ -4,7 +4,7 @@
 //! `expm`: scaling and squaring with a Padé approximant of degree 3, 5, 7, 9 or 13 chosen from 1-norm
 //! bounds of powers of A (Higham 2005, *SIAM J. Matrix Anal. Appl.* 26, 1179–1193), with the refined
 //! backward-error test that prevents over-scaling (Al-Mohy & Higham 2009, *SIAM J. Matrix Anal. Appl.*
-//! 31, 970–989). `chain/tests/control.rs` checks it against scipy.linalg.expm and closed forms, so no
+//! 31, 970–989). `control/tests/control.rs` checks it against scipy.linalg.expm and closed forms, so no
 //! separate Padé(13) is written here. What the wrapper adds: nalgebra's routine returns NaN for
 //! non-finite input and, for ‖A‖₁ ≳ 10³⁰, overflows in the powers that choose the scaling (and could
 //! then choose ~2⁶⁴ squarings), so such input is a typed error; and the result is checked to be finite.
@@ -24,7 +24,7 @@ const MAX_NORM: f64 = 1e30;
 /// 2009; module documentation). [`ControlError::OutOfRange`] also when e^A overflows.
 ///
 /// ```
-/// use chain::control::expm;
+/// use control::expm;
 /// use nalgebra::dmatrix;
 ///
 /// // e^{[[0, ω], [−ω, 0]] t} is the rotation by −ωt.
@@ -67,7 +67,7 @@ pub fn expm(a: &DMatrix<f64>) -> Result<DMatrix<f64>, ControlError> {
 /// [`ControlError::OutOfRange`] for T ≤ 0, non-finite T, or an overflowing exponential.
 ///
 /// ```
-/// use chain::control::zoh;
+/// use control::zoh;
 /// use nalgebra::dmatrix;
 ///
 /// // Double integrator: Φ = [[1, T], [0, 1]], Γ = [T²/2, T]ᵀ.

@@ -1,4 +1,4 @@
-//! `chain::control::lqg_servo`: the discrete LQG servo with integral action.
+//! `control::lqg_servo`: the discrete LQG servo with integral action.
 //!
 //! The plant is the classical two-inertia flexible drive (a hub J₁ driven by u, a load J₂ on a spring k
 //! with a damper c; states [θ₁, θ₂, θ̇₁, θ̇₂]), the smallest model with a rigid mode (a double pole at
@@ -15,7 +15,7 @@
 //! * the Riccati residuals, recomputed here from X and P independently of the solver;
 //! * `step` allocates nothing (a thread-local counting allocator).
 
-use chain::control::{
+use control::{
     DiscreteController, LqgError, LqgWeights, SampledPlant, ServoReference, lqg_servo, zoh,
 };
 use nalgebra::{Complex, DMatrix, DVector, dmatrix};

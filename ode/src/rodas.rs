@@ -19,11 +19,11 @@
 //! own ([`ODE::jacobian`]; the crate's default is forward differences), formed once per step and kept
 //! after a rejected step (the point (t₀, y₀) is the same); f_t is a central difference in t.
 //!
-//! The simulator supplies its exact Jacobian ([`crate::StateFunction::jacobian`]: one jet pass of the
+//! The simulator supplies its exact Jacobian (`chain::StateFunction::jacobian`: one jet pass of the
 //! inverse dynamics over all the directions at once, closed forms for the drives), about half the cost of
 //! the forward differences it replaced on the rig (4.6 µs against 10.3 µs with the hub prescribed, 7.0 µs
-//! against 12.5 µs with it free, `benches/simulate.rs`, group `rig_state_jacobian`). The forward
-//! differences' error (~1e-8 relative) had not shown in the order of convergence either (`tests/rodas.rs`:
+//! against 12.5 µs with it free, `chain/benches/simulate.rs`, group `rig_state_jacobian`). The forward
+//! differences' error (~1e-8 relative) had not shown in the order of convergence either (`ode/tests/rodas.rs` and `chain/tests/simulate_methods.rs`:
 //! 4.0 on closed forms, and the rig's error falling 80× per 100× in rtol).
 //!
 //! Step control: err = ‖k₆‖ in the weighted RMS norm with weights atol + rtol·max(|y₀|, |y₁|); the step is

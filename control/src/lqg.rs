@@ -1,7 +1,7 @@
 //! A discrete LQG servo with integral action: LQR on the plant augmented with integrators, a steady-state
 //! Kalman filter in one-step-predictor form, and a reference input.
 //!
-//! Plant, sampled with a zero-order hold at T_s (for instance by [`crate::control::zoh`]), n states,
+//! Plant, sampled with a zero-order hold at T_s (for instance by [`crate::zoh`]), n states,
 //! m inputs, p measurements:
 //!
 //! ```text
@@ -15,7 +15,7 @@
 //! because the integrator sees the measured output (integrating the estimate C_e x̂ would not reject a
 //! disturbance the model lacks: the estimate is then biased).
 //!
-//! **Regulator.** The discrete LQR ([`crate::control::dlqr`]) of the augmented plant
+//! **Regulator.** The discrete LQR ([`crate::dlqr`]) of the augmented plant
 //!
 //! ```text
 //! Φ_a = [[Φ, 0], [−T_s C_e, I]]    Γ_a = [Γ; 0]    cost Σ x_aᵀ Q x_a + uᵀ R u,  x_a = [x; x_I]
@@ -23,7 +23,7 @@
 //!
 //! gives K_a = [K_x, K_I].
 //!
-//! **Estimator.** The steady-state Kalman filter ([`crate::control::dkalman`]) of (Φ, C) with process-
+//! **Estimator.** The steady-state Kalman filter ([`crate::dkalman`]) of (Φ, C) with process-
 //! noise covariance Qn and measurement-noise covariance Rn, in the one-step-predictor form
 //! x̂[k+1] = Φ x̂[k] + Γ u[k] + L (y[k] − C x̂[k]) (x̂[k] = x̂[k|k−1]: the estimate before y[k] arrives).
 //!
@@ -41,7 +41,7 @@
 //!
 //! **Separation principle.** With e = x − x̂, the loop (plant, integrator, estimator) has the state
 //! [x_a; e] and the block-triangular matrix [[Φ_a − Γ_a K_a, Γ K_x ⊕ 0], [0, Φ − LC]], so its
-//! eigenvalues are eig(Φ_a − Γ_a K_a) ∪ eig(Φ − LC) (`chain/tests/lqg.rs` checks this).
+//! eigenvalues are eig(Φ_a − Γ_a K_a) ∪ eig(Φ − LC) (`control/tests/lqg.rs` checks this).
 
 use super::kalman::{KalmanFilter, dkalman_with};
 use super::lqr::{Lqr, dlqr_with};
@@ -112,7 +112,7 @@ pub enum LqgError {
 }
 
 /// A sampled plant x\[k+1\] = Φx\[k\] + Γu\[k\], y\[k\] = Cx\[k\] (n states, m inputs, p measurements), for
-/// instance from [`crate::control::zoh`] at `sample_time`.
+/// instance from [`crate::zoh`] at `sample_time`.
 #[derive(Debug, Clone, Copy)]
 pub struct SampledPlant<'a> {
     /// Φ, n × n.
@@ -197,7 +197,7 @@ pub struct DiscreteController {
 /// [`LqgError::NoEquilibrium`] (with [`ServoReference::Equilibrium`] only).
 ///
 /// ```
-/// use chain::control::{LqgWeights, SampledPlant, ServoReference, lqg_servo, zoh};
+/// use control::{LqgWeights, SampledPlant, ServoReference, lqg_servo, zoh};
 /// use nalgebra::{DMatrix, dmatrix};
 ///
 /// // A double integrator x'' = u, position measured and integrated, sampled at 10 ms.
