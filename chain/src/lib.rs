@@ -22,15 +22,13 @@
 #![allow(clippy::result_large_err)]
 
 pub mod algorithm;
-mod description;
-mod drives;
-mod error;
-mod graph;
+mod autodiff;
 pub mod linearize;
 mod model;
 pub mod modes;
 pub mod profile;
 pub mod simulate;
+mod spatial;
 mod suggest;
 mod urdf;
 mod workspace;
@@ -47,17 +45,19 @@ pub use algorithm::rnea_derivatives::{
 pub use algorithm::static_equilibrium::{
     EquilibriumOptions, StaticEquilibrium, StaticEquilibriumError, static_equilibrium,
 };
-pub use description::{
-    Actuator, BeamDescription, Face, Inertial, JointDescription, JointKind, LinkDescription,
-    Origin, RobotDescription, SectionSpec, Sensor,
-};
-pub use error::{LoadError, Owner};
+pub use autodiff::Jet;
 pub use flexlink;
-pub use graph::{Coordinate, CoordinateKind, KinematicGraph};
 pub use linearize::{
-    CoordinateRole, DiscreteSystem, Input, Jet, JointDrive, LinearSystem, Linearization,
-    LinearizeError, OperatingPoint, Output, SecondOrderForm,
+    CoordinateRole, DiscreteSystem, Input, JointDrive, LinearSystem, Linearization, LinearizeError,
+    OperatingPoint, Output, SecondOrderForm,
 };
+pub use model::description::{
+    Actuator, BeamDescription, Face, Inertial, JointDescription, JointKind, LinkDescription,
+    Origin, SectionSpec, Sensor,
+};
+pub use model::error::{LoadError, Owner};
+pub use model::graph::{Coordinate, CoordinateKind, KinematicGraph};
+pub use model::robot::RobotDescription;
 pub use model::{Body, ChainModel, Motion, Mount, Station, rpy_matrix};
 pub use modes::{
     CampbellDiagram, ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions, ModesError,

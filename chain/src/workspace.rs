@@ -1,8 +1,8 @@
 //! [`ChainWorkspace`]: per-evaluation scratch of a [`ChainModel`], sized from it once and reused.
 
-use crate::algorithm::mass_matrix::SpatialInertia;
-use crate::linearize::Jet;
+use crate::autodiff::Jet;
 use crate::model::{ChainModel, Mount};
+use crate::spatial::SpatialInertia;
 use flexlink::{ModalWorkspace, Scalar};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 

@@ -19,8 +19,9 @@
 //! upstream column: the subtree's inertia is composed once.
 
 use crate::algorithm::kinematics::position_kinematics;
-use crate::algorithm::mass_matrix::{SpatialInertia, own_inertia, set_pair, wrench_to_outer};
+use crate::algorithm::mass_matrix::{own_inertia, set_pair};
 use crate::model::{Body, ChainModel, Motion, Mount};
+use crate::spatial::{SpatialInertia, wrench_to_outer};
 use crate::workspace::ChainWorkspace;
 use flexlink::Scalar;
 use nalgebra::{DMatrix, Vector3};

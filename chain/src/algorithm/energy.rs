@@ -1,9 +1,9 @@
 //! Kinetic and potential energy of a chain.
 
-use crate::algorithm::kernels::{dot_c, quad};
 use crate::algorithm::kinematics::forward_kinematics;
 use crate::algorithm::mass_matrix::mass_matrix;
 use crate::model::ChainModel;
+use crate::spatial::kernels::{dot_c, quad};
 use crate::workspace::ChainWorkspace;
 use flexlink::Scalar;
 use nalgebra::{DVector, Vector3};

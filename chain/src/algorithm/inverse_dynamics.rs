@@ -19,11 +19,11 @@
 //! Because every term derives from the same T and the partial velocities are the exact derivatives of the
 //! same kinematic map, the mass matrix is symmetric and energy is conserved exactly (up to round-off).
 
-use crate::algorithm::kernels::{
-    cmul, cross, cross_cv, cross_vc, dot_c, mul_mv, mul_tvc, quad, scale_c,
-};
 use crate::algorithm::kinematics::forward_kinematics;
 use crate::model::{ChainModel, Motion, Mount};
+use crate::spatial::kernels::{
+    cmul, cross, cross_cv, cross_vc, dot_c, mul_mv, mul_tvc, quad, scale_c,
+};
 use crate::workspace::ChainWorkspace;
 use flexlink::{BaseMotion, Scalar, TipLoad, modal_bias_forces};
 use nalgebra::{DVector, Matrix3, Vector3};

@@ -1,10 +1,10 @@
 //! Forward kinematics: poses, velocities and accelerations of every body, including bodies mounted on a
 //! deformed beam (model-notes §6, with the exact mount map of [`crate::Mount`]).
 
-use crate::algorithm::kernels::{
+use crate::model::{ChainModel, Motion, Mount, Station};
+use crate::spatial::kernels::{
     cross, cross_vc, cscale, dot_c, lift, mul_cm, mul_ctv, mul_cv, mul_mm, mul_mv, mul_tv, quad,
 };
-use crate::model::{ChainModel, Motion, Mount, Station};
 use crate::workspace::{BodyState, ChainWorkspace};
 use flexlink::Scalar;
 use nalgebra::{Matrix3, Vector3};

@@ -8,7 +8,6 @@ pub mod body_frame_mass_matrix;
 pub mod energy;
 pub mod forward_dynamics;
 pub mod inverse_dynamics;
-pub(crate) mod kernels;
 pub mod kinematics;
 pub mod mass_matrix;
 pub mod rnea_derivatives;

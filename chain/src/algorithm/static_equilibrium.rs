@@ -28,7 +28,7 @@
 
 use crate::algorithm::inverse_dynamics::inverse_dynamics;
 use crate::algorithm::mass_matrix::bias_forces;
-use crate::linearize::Jet;
+use crate::autodiff::Jet;
 use crate::model::ChainModel;
 use crate::workspace::{ChainWorkspace, JetPass};
 use nalgebra::{DMatrix, DVector};

@@ -46,9 +46,10 @@
 use crate::algorithm::inverse_dynamics::rnea;
 use crate::algorithm::kinematics::forward_kinematics;
 use crate::algorithm::mass_matrix::mass_matrix;
-use crate::description::{Face, RobotDescription, Sensor};
-use crate::drives::{JointData, moving_joints};
-use crate::graph::CoordinateKind;
+use crate::model::description::{Face, Sensor};
+use crate::model::drives::{JointData, moving_joints};
+use crate::model::graph::CoordinateKind;
+use crate::model::robot::RobotDescription;
 use crate::model::{ChainModel, Motion, Mount};
 use crate::suggest::{Suggestion, nearest};
 use crate::workspace::ChainWorkspace;
@@ -59,9 +60,8 @@ use std::borrow::Cow;
 use std::fmt;
 use thiserror::Error;
 
-mod jet;
 mod rigid;
-pub use jet::Jet;
+pub use crate::autodiff::Jet;
 
 /// Why a linearization could not be set up or computed. Each variant names the joint, link, sensor,
 /// input, output, coordinate or state at fault.

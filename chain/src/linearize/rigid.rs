@@ -10,8 +10,8 @@
 
 use super::{OutputKind, Plan};
 use crate::algorithm::rnea_derivatives::{RneaDerivativesWorkspace, inverse_dynamics_derivatives};
-use crate::drives::JointData;
 use crate::linearize::JointDrive;
+use crate::model::drives::JointData;
 use crate::model::{ChainModel, Motion};
 use nalgebra::DMatrix;
 

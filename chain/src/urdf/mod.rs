@@ -5,9 +5,10 @@
 //! elements, does not check link references and reports errors without positions, hence the second pass and
 //! the checks here. The loader never panics on any input.
 
-use crate::description::*;
-use crate::error::{LoadError, Owner};
-use crate::graph::KinematicGraph;
+use crate::model::description::*;
+use crate::model::error::{LoadError, Owner};
+use crate::model::graph::KinematicGraph;
+use crate::model::robot::RobotDescription;
 use crate::suggest::nearest;
 use flexlink::{BasisKind, FlexibleLink, MAX_MODES};
 use roxmltree::{Document, Node};

@@ -6,8 +6,8 @@
 //! joints have none), then, for a flexible link, its modal coordinates `LINK.w1 … LINK.wN`, `LINK.v1 …
 //! LINK.vM`.
 
-use crate::description::{JointDescription, LinkDescription};
-use crate::error::LoadError;
+use crate::model::description::{JointDescription, LinkDescription};
+use crate::model::error::LoadError;
 use flexlink::Plane;
 use petgraph::Direction;
 use petgraph::stable_graph::{NodeIndex, StableDiGraph};

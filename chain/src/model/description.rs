@@ -1,10 +1,9 @@
 //! The validated content of an extended-URDF file: links, joints, beams, actuators and sensors (f64, SI).
 //!
-//! A [`RobotDescription`] is what the loader ([`crate::from_str`], [`crate::from_file`]) returns after every
-//! check has passed; it is immutable. Positions in the file are kept (`line`) so that later stages can name
+//! A [`crate::RobotDescription`] holds them after every check of the loader ([`crate::from_str`],
+//! [`crate::from_file`]) has passed; it is immutable. Positions in the file are kept (`line`) so that later stages can name
 //! the place too.
 
-use crate::graph::KinematicGraph;
 use flexlink::{BasisKind, FlexibleLink};
 
 /// A rigid transform from a parent frame to a child frame: translation `xyz` (m) and URDF roll-pitch-yaw
@@ -277,35 +276,5 @@ impl LinkDescription {
                 .flexible
                 .as_ref()
                 .map_or(0.0, |f| f.mass_per_length() * f.params().length)
-    }
-}
-
-/// A loaded, validated robot.
-#[derive(Debug, Clone)]
-pub struct RobotDescription {
-    /// The robot's name.
-    pub name: String,
-    /// Links, in file order.
-    pub links: Vec<LinkDescription>,
-    /// Joints, in file order.
-    pub joints: Vec<JointDescription>,
-    /// Sensors, in file order.
-    pub sensors: Vec<Sensor>,
-    /// The kinematic graph (links as nodes, joints as edges).
-    pub graph: KinematicGraph,
-}
-
-impl RobotDescription {
-    /// The link called `name`.
-    pub fn link(&self, name: &str) -> Option<&LinkDescription> {
-        self.links.iter().find(|l| l.name == name)
-    }
-    /// The joint called `name`.
-    pub fn joint(&self, name: &str) -> Option<&JointDescription> {
-        self.joints.iter().find(|j| j.name == name)
-    }
-    /// Total mass (kg).
-    pub fn mass(&self) -> f64 {
-        self.links.iter().map(LinkDescription::mass).sum()
     }
 }

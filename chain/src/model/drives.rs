@@ -1,8 +1,9 @@
 //! The moving joints of a model with their drive data (Coulomb friction, DC motor), resolved once from the
 //! robot description; shared by [`crate::Simulation`] and [`crate::Linearization`].
 
-use crate::description::{Actuator, RobotDescription};
 use crate::model::ChainModel;
+use crate::model::description::Actuator;
+use crate::model::robot::RobotDescription;
 
 /// DC motor data of a joint (docs/urdf-extension.md): L di/dt = u − R i − k_t N θ̇, T = N k_t i.
 #[derive(Debug, Clone, Copy)]

@@ -12,9 +12,10 @@
 //!   torsion-free section (an exact map, so the recursion's velocities are its exact derivatives and the
 //!   equations stay Lagrangian: symmetric M, conserved energy).
 
-use crate::description::{Actuator, Inertial, JointKind, RobotDescription};
-use crate::error::LoadError;
-use crate::graph::CoordinateKind;
+use crate::model::description::{Actuator, Inertial, JointKind};
+use crate::model::error::LoadError;
+use crate::model::graph::CoordinateKind;
+use crate::model::robot::RobotDescription;
 use flexlink::{FlexibleLink, Plane};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 

@@ -70,10 +70,10 @@ use crate::algorithm::mass_matrix::{bias_forces, composite_mass_matrix};
 use crate::algorithm::static_equilibrium::{
     EquilibriumOptions, StaticEquilibriumError, modal_coordinates, static_equilibrium,
 };
-use crate::description::RobotDescription;
-use crate::drives::{Motor, moving_joints};
-use crate::linearize::Jet;
+use crate::autodiff::Jet;
 use crate::model::ChainModel;
+use crate::model::drives::{Motor, moving_joints};
+use crate::model::robot::RobotDescription;
 use crate::profile::Profile;
 use crate::suggest::{Suggestion, nearest};
 use crate::workspace::{ChainWorkspace, JetPass};

@@ -1,0 +1,5 @@
+//! Forward-mode automatic differentiation for the exact Jacobians: the [`Jet`] scalar.
+
+mod jet;
+
+pub use jet::Jet;

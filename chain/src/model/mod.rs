@@ -1,0 +1,12 @@
+//! The robot as data, built and validated once: the file's elements ([`description`]), the kinematic tree
+//! with the coordinate order ([`graph`]), the loaded robot ([`robot`]), the dynamics model
+//! ([`chain_model`]) and its drives ([`drives`]), and the errors of loading and building ([`error`]).
+
+pub(crate) mod chain_model;
+pub(crate) mod description;
+pub(crate) mod drives;
+pub(crate) mod error;
+pub(crate) mod graph;
+pub(crate) mod robot;
+
+pub use chain_model::{Body, ChainModel, Motion, Mount, Station, rpy_matrix};
