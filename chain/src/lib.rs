@@ -23,6 +23,7 @@
 
 pub mod algorithm;
 mod autodiff;
+mod linalg;
 pub mod linearize;
 mod model;
 pub mod modes;

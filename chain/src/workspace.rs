@@ -1,6 +1,5 @@
 //! [`ChainWorkspace`]: per-evaluation scratch of a [`ChainModel`], sized from it once and reused.
 
-use crate::autodiff::Jet;
 use crate::model::{ChainModel, Mount};
 use crate::spatial::SpatialInertia;
 use flexlink::{ModalWorkspace, Scalar};
@@ -141,28 +140,6 @@ impl<S: Scalar> ChainWorkspace<S> {
             subspace_angular: vec![Vector3::zeros(); nq],
             mount_twist_linear: mount_twists.clone(),
             mount_twist_angular: mount_twists,
-        }
-    }
-}
-
-/// The scratch of one forward-mode pass of the inverse dynamics on [`Jet<N>`]: a workspace and the
-/// coordinates, rates and accelerations (length nq, zero until seeded), for derivatives along N
-/// directions (the simulator's state Jacobian, the static equilibrium's stiffness).
-pub(crate) struct JetPass<const N: usize> {
-    pub(crate) ws: ChainWorkspace<Jet<N>>,
-    pub(crate) q: Vec<Jet<N>>,
-    pub(crate) qd: Vec<Jet<N>>,
-    pub(crate) qdd: Vec<Jet<N>>,
-}
-
-impl<const N: usize> JetPass<N> {
-    pub(crate) fn new(model: &ChainModel) -> Self {
-        let z = vec![Jet::<N>::from(0.0); model.nq()];
-        Self {
-            ws: ChainWorkspace::new(model),
-            q: z.clone(),
-            qd: z.clone(),
-            qdd: z,
         }
     }
 }

@@ -29,8 +29,11 @@
 use crate::algorithm::inverse_dynamics::inverse_dynamics;
 use crate::algorithm::mass_matrix::bias_forces;
 use crate::autodiff::Jet;
+use crate::autodiff::width::{ByWidth, Pass};
+use crate::autodiff::{JetPass, JetPasses};
+use crate::linalg::cholesky;
 use crate::model::ChainModel;
-use crate::workspace::{ChainWorkspace, JetPass};
+use crate::workspace::ChainWorkspace;
 use nalgebra::{DMatrix, DVector};
 use thiserror::Error;
 
@@ -203,9 +206,16 @@ pub fn static_equilibrium(
     }
     let mut h = DVector::<f64>::zeros(m);
     let mut k = DMatrix::<f64>::zeros(m, m);
-    let mut jets = JetScratch::default();
+    let mut jets = ByWidth::<JetPasses>::default();
     for iteration in 0..options.max_iterations {
-        jets.stiffness(model, &q, &modal, &mut h, &mut k);
+        let mut pass = Stiffness {
+            model,
+            q: &q,
+            modal: &modal,
+            h: &mut h,
+            k: &mut k,
+        };
+        jets.run(modal.len(), &mut pass);
         if let Some(i) = h.iter().position(|v| !v.is_finite()) {
             return Err(StaticEquilibriumError::NonFinite {
                 coordinate: name(modal[i]),
@@ -215,10 +225,11 @@ pub fn static_equilibrium(
         // A stable equilibrium has a positive definite stiffness (symmetric for this conservative balance;
         // its symmetric part is tested so that round-off asymmetry does not matter).
         let symmetric = (&k + k.transpose()) * 0.5;
-        if let Err((i, pivot)) = crate::linearize::cholesky(&symmetric) {
+        let mut factor = vec![0.0; m * m];
+        if let Err(e) = cholesky(m, |i, j| symmetric[(i, j)], &mut factor) {
             return Err(StaticEquilibriumError::NotPositiveDefinite {
-                coordinate: name(modal[i]),
-                pivot,
+                coordinate: name(modal[e.index]),
+                pivot: e.pivot,
                 iterations: iteration,
             });
         }
@@ -255,44 +266,29 @@ pub fn static_equilibrium(
     })
 }
 
-/// The jet workspaces of the stiffness passes, built on first use: passes of 32 directions, then the
-/// narrowest width that holds the rest.
-#[derive(Default)]
-struct JetScratch {
-    w4: Option<JetPass<4>>,
-    w8: Option<JetPass<8>>,
-    w16: Option<JetPass<16>>,
-    w24: Option<JetPass<24>>,
-    w32: Option<JetPass<32>>,
+/// The stiffness passes: h_η(q, 0) into `h` and K = ∂h_η/∂η into `k` (rows and columns in the order of
+/// `modal`), one pass per jet width of [`ByWidth`].
+struct Stiffness<'a> {
+    model: &'a ChainModel,
+    q: &'a [f64],
+    modal: &'a [usize],
+    h: &'a mut DVector<f64>,
+    k: &'a mut DMatrix<f64>,
 }
 
-impl JetScratch {
-    /// h_η(q, 0) into `h` and K = ∂h_η/∂η into `k` (rows and columns in the order of `modal`).
-    fn stiffness(
-        &mut self,
-        model: &ChainModel,
-        q: &[f64],
-        modal: &[usize],
-        h: &mut DVector<f64>,
-        k: &mut DMatrix<f64>,
-    ) {
-        let mut start = 0;
-        while start < modal.len() {
-            macro_rules! pass {
-                ($field:ident, $n:literal) => {{
-                    let d = self.$field.get_or_insert_with(|| JetPass::new(model));
-                    stiffness_columns(d, model, q, modal, start, (&mut *h, &mut *k));
-                    start += $n;
-                }};
-            }
-            match modal.len() - start {
-                0..=4 => pass!(w4, 4),
-                5..=8 => pass!(w8, 8),
-                9..=16 => pass!(w16, 16),
-                17..=24 => pass!(w24, 24),
-                _ => pass!(w32, 32),
-            }
-        }
+impl Pass<JetPasses> for Stiffness<'_> {
+    fn build<const N: usize>(&mut self) -> JetPass<N> {
+        JetPass::new(self.model)
+    }
+    fn run<const N: usize>(&mut self, d: &mut JetPass<N>, start: usize) {
+        stiffness_columns(
+            d,
+            self.model,
+            self.q,
+            self.modal,
+            start,
+            (&mut *self.h, &mut *self.k),
+        );
     }
 }
 

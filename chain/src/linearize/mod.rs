@@ -46,6 +46,8 @@
 use crate::algorithm::inverse_dynamics::rnea;
 use crate::algorithm::kinematics::forward_kinematics;
 use crate::algorithm::mass_matrix::mass_matrix;
+use crate::autodiff::width::{ByWidth, Family, Pass};
+use crate::linalg::{cholesky, cholesky_solve, cholesky_solve_rows};
 use crate::model::description::{Face, Sensor};
 use crate::model::drives::{JointData, moving_joints};
 use crate::model::graph::CoordinateKind;
@@ -816,18 +818,48 @@ impl<const N: usize> DualScratch<N> {
     }
 }
 
-/// The dual scratch of each jet width, built on first use.
-#[derive(Default)]
-struct Duals {
-    w4: Option<DualScratch<4>>,
-    w8: Option<DualScratch<8>>,
-    w12: Option<DualScratch<12>>,
-    w16: Option<DualScratch<16>>,
-    w20: Option<DualScratch<20>>,
-    w24: Option<DualScratch<24>>,
-    w26: Option<DualScratch<26>>,
-    w28: Option<DualScratch<28>>,
-    w32: Option<DualScratch<32>>,
+/// [`DualScratch`] at each width, for [`ByWidth`].
+struct DualScratches;
+
+impl Family for DualScratches {
+    type At<const N: usize> = DualScratch<N>;
+}
+
+/// The dual passes of one linearization: [`dual_pass`] at each width.
+struct DualPass<'a> {
+    joints: &'a [JointData],
+    plan: &'a Plan,
+    op: &'a OperatingPoint,
+    values: &'a OpValues,
+    model: &'a ChainModel,
+    currents: &'a [f64],
+    qdd0: &'a [f64],
+    outputs: usize,
+    jr: &'a mut DMatrix<f64>,
+    jy: &'a mut DMatrix<f64>,
+    y0: &'a mut [f64],
+}
+
+impl Pass<DualScratches> for DualPass<'_> {
+    fn build<const N: usize>(&mut self) -> DualScratch<N> {
+        DualScratch::new(self.model, self.outputs)
+    }
+    fn run<const N: usize>(&mut self, d: &mut DualScratch<N>, start: usize) {
+        dual_pass(
+            self.joints,
+            self.plan,
+            self.op,
+            self.values,
+            self.model,
+            self.currents,
+            self.qdd0,
+            d,
+            start,
+            self.jr,
+            self.jy,
+            self.y0,
+        );
+    }
 }
 
 /// The `f64` scratch.
@@ -865,7 +897,7 @@ pub struct Linearization<'m> {
     outputs: Vec<Output>,
     coulomb_velocity: Option<f64>,
     scratch: Option<Scratch>,
-    duals: Duals,
+    duals: ByWidth<DualScratches>,
     /// The analytical state Jacobians of all-rigid models ([`rigid`]): on unless switched off.
     analytical: bool,
     rigid: Option<rigid::RigidScratch>,
@@ -913,7 +945,7 @@ impl<'m> Linearization<'m> {
             outputs: Vec::new(),
             coulomb_velocity: None,
             scratch: None,
-            duals: Duals::default(),
+            duals: ByWidth::default(),
             analytical: true,
             rigid: None,
             names: None,
@@ -1034,7 +1066,7 @@ impl<'m> Linearization<'m> {
         }
         self.outputs = outputs.to_vec();
         self.forget_plan();
-        self.duals = Duals::default(); // sized by the output count
+        self.duals = ByWidth::default(); // sized by the output count
         Ok(self)
     }
 
@@ -1511,12 +1543,15 @@ impl<'m> Linearization<'m> {
                 });
             }
         }
-        let mff = DMatrix::from_fn(nf, nf, |i, j| m[(plan.free[i], plan.free[j])]);
-        let chol = cholesky(&mff).map_err(|(k, pivot)| LinearizeError::NotPositiveDefinite {
-            state: format!("qd:{}", names[plan.free[k]]),
-            pivot,
+        let mut chol = vec![0.0; nf * nf];
+        cholesky(nf, |i, j| m[(plan.free[i], plan.free[j])], &mut chol).map_err(|e| {
+            LinearizeError::NotPositiveDefinite {
+                state: format!("qd:{}", names[plan.free[e.index]]),
+                pivot: e.pivot,
+            }
         })?;
-        let acc_f = chol_solve(&chol, &r);
+        let mut acc_f = r;
+        cholesky_solve(&chol, nf, &mut acc_f);
         for (a, &c) in plan.free.iter().enumerate() {
             qdd0[c] = acc_f[a];
         }
@@ -1539,51 +1574,22 @@ impl<'m> Linearization<'m> {
                 &mut jy,
                 &mut y0,
             );
-        let mut start = 0;
         // At least one pass (it also evaluates the outputs), unless the analytical path did it all.
-        loop {
-            if analytical {
-                break;
-            }
-            let left = width - start;
-            // The narrowest jet that holds the remaining directions (passes of 32 beyond).
-            macro_rules! pass {
-                ($field:ident, $n:literal) => {{
-                    let d = self
-                        .duals
-                        .$field
-                        .get_or_insert_with(|| DualScratch::new(model, ny));
-                    dual_pass(
-                        &self.joints,
-                        plan,
-                        op,
-                        values,
-                        model,
-                        currents,
-                        &qdd0,
-                        d,
-                        start,
-                        &mut jr,
-                        &mut jy,
-                        &mut y0,
-                    );
-                    start += $n;
-                }};
-            }
-            match left {
-                0..=4 => pass!(w4, 4),
-                5..=8 => pass!(w8, 8),
-                9..=12 => pass!(w12, 12),
-                13..=16 => pass!(w16, 16),
-                17..=20 => pass!(w20, 20),
-                21..=24 => pass!(w24, 24),
-                25..=26 => pass!(w26, 26),
-                27..=28 => pass!(w28, 28),
-                _ => pass!(w32, 32),
-            }
-            if start >= width {
-                break;
-            }
+        if !analytical {
+            let mut pass = DualPass {
+                joints: &self.joints,
+                plan,
+                op,
+                values,
+                model,
+                currents,
+                qdd0: &qdd0,
+                outputs: ny,
+                jr: &mut jr,
+                jy: &mut jy,
+                y0: &mut y0,
+            };
+            self.duals.run(width.max(1), &mut pass);
         }
         // The smooth Coulomb law's slope: ∂R/∂q̇ = +(T_c/ω_c)(1 − tanh²(q̇/ω_c)).
         if let Some(w) = self.coulomb_velocity {
@@ -2138,95 +2144,14 @@ fn add_tip_force<S: Scalar>(
     }
 }
 
-/// Cholesky factor (lower) of a symmetric matrix; the failing pivot's index and value otherwise.
-pub(crate) fn cholesky(m: &DMatrix<f64>) -> Result<DMatrix<f64>, (usize, f64)> {
-    let n = m.nrows();
-    let mut l = DMatrix::<f64>::zeros(n, n);
-    for j in 0..n {
-        let mut d = m[(j, j)];
-        for k in 0..j {
-            d -= l[(j, k)] * l[(j, k)];
-        }
-        if !(d > 0.0 && d.is_finite()) {
-            return Err((j, d));
-        }
-        let ljj = d.sqrt();
-        l[(j, j)] = ljj;
-        for i in j + 1..n {
-            let mut s = m[(i, j)];
-            for k in 0..j {
-                s -= l[(i, k)] * l[(j, k)];
-            }
-            l[(i, j)] = s / ljj;
-        }
-    }
-    Ok(l)
-}
-
-/// Solves L Lᵀ x = r in place (`x` holds r on entry); `l` is column-major n × n.
-fn chol_solve_in_place(l: &[f64], n: usize, x: &mut [f64]) {
-    for i in 0..n {
-        let mut s = x[i];
-        for k in 0..i {
-            s -= l[i + k * n] * x[k];
-        }
-        x[i] = s / l[i + i * n];
-    }
-    for i in (0..n).rev() {
-        let mut s = x[i];
-        let col = &l[i * n..(i + 1) * n];
-        for k in i + 1..n {
-            s -= col[k] * x[k];
-        }
-        x[i] = s / col[i];
-    }
-}
-
-fn chol_solve(l: &DMatrix<f64>, r: &[f64]) -> Vec<f64> {
-    let mut x = r.to_vec();
-    chol_solve_in_place(l.as_slice(), l.nrows(), &mut x);
-    x
-}
-
-/// −(L Lᵀ)⁻¹ r for every column of `r` at once: the substitutions of [`chol_solve_in_place`], each
-/// column's operations in the same order (so the same results), run across the columns (rows of the
-/// transposed right-hand side), which vectorises.
-fn chol_solve_negated(l: &DMatrix<f64>, r: &DMatrix<f64>) -> DMatrix<f64> {
+/// −M_FF⁻¹ r for every column of `r` at once, by the row-major Cholesky factor `l` of M_FF
+/// ([`cholesky_solve_rows`]).
+fn chol_solve_negated(l: &[f64], r: &DMatrix<f64>) -> DMatrix<f64> {
     let (n, m) = r.shape();
     if n == 0 || m == 0 {
         return -r;
     }
-    let mut xt = -r.transpose(); // m × n: column i is row i of −r
-    let x = xt.as_mut_slice();
-    let step = |x: &mut [f64], i: usize, k: usize, lik: f64| {
-        let (lo, hi) = (i.min(k), i.max(k));
-        let (head, tail) = x.split_at_mut(hi * m);
-        let (xi, xk) = if i < k {
-            (&mut head[lo * m..(lo + 1) * m], &tail[..m])
-        } else {
-            (&mut tail[..m], &head[lo * m..(lo + 1) * m])
-        };
-        for (a, b) in xi.iter_mut().zip(xk) {
-            *a -= lik * b;
-        }
-    };
-    for i in 0..n {
-        for k in 0..i {
-            step(x, i, k, l[(i, k)]);
-        }
-        let d = l[(i, i)];
-        for a in &mut x[i * m..(i + 1) * m] {
-            *a /= d;
-        }
-    }
-    for i in (0..n).rev() {
-        for k in i + 1..n {
-            step(x, i, k, l[(k, i)]);
-        }
-        let d = l[(i, i)];
-        for a in &mut x[i * m..(i + 1) * m] {
-            *a /= d;
-        }
-    }
+    let mut xt = -r.transpose(); // m × n column-major: column i is row i of −r
+    cholesky_solve_rows(l, n, xt.as_mut_slice(), m);
     xt.transpose()
 }

@@ -71,12 +71,15 @@ use crate::algorithm::static_equilibrium::{
     EquilibriumOptions, StaticEquilibriumError, modal_coordinates, static_equilibrium,
 };
 use crate::autodiff::Jet;
+use crate::autodiff::width::{ByWidth, Pass};
+use crate::autodiff::{JetPass, JetPasses};
+use crate::linalg::{cholesky, cholesky_solve};
 use crate::model::ChainModel;
 use crate::model::drives::{Motor, moving_joints};
 use crate::model::robot::RobotDescription;
 use crate::profile::Profile;
 use crate::suggest::{Suggestion, nearest};
-use crate::workspace::{ChainWorkspace, JetPass};
+use crate::workspace::ChainWorkspace;
 use differential_equations::error::Error as OdeError;
 use differential_equations::interpolate::Interpolation;
 use differential_equations::linalg::Matrix;
@@ -1416,18 +1419,9 @@ impl Scratch {
     }
 }
 
-/// The state Jacobian's scratch: a jet pass for each width the plan's 2·n_F directions need (passes of 32,
-/// then the narrowest of the widths below that holds the rest), built once per run.
+/// Scratch of the state Jacobian: the jet passes of each width, built once per run.
 struct JacobianScratch {
-    w4: Option<JetPass<4>>,
-    w8: Option<JetPass<8>>,
-    w12: Option<JetPass<12>>,
-    w16: Option<JetPass<16>>,
-    w20: Option<JetPass<20>>,
-    w24: Option<JetPass<24>>,
-    w26: Option<JetPass<26>>,
-    w28: Option<JetPass<28>>,
-    w32: Option<JetPass<32>>,
+    passes: ByWidth<JetPasses>,
     /// ∂ID_F/∂(q_F, q̇_F), column-major (n_F × 2n_F).
     id_x: Vec<f64>,
     /// ∂(τ_drive + friction)_c/∂q̇_c of each free coordinate (the drives' only dependence on (q_F, q̇_F)).
@@ -1437,49 +1431,41 @@ struct JacobianScratch {
     values: Vec<f64>,
 }
 
-/// The jet width of the pass that starts with `left` directions to go.
-fn jet_width(left: usize) -> usize {
-    [4, 8, 12, 16, 20, 24, 26, 28]
-        .into_iter()
-        .find(|&w| left <= w)
-        .unwrap_or(32)
-}
-
 impl JacobianScratch {
     fn new(model: &ChainModel, plan: &Plan) -> Self {
         let nf = plan.free.len();
         let mut s = Self {
-            w4: None,
-            w8: None,
-            w12: None,
-            w16: None,
-            w20: None,
-            w24: None,
-            w26: None,
-            w28: None,
-            w32: None,
+            passes: ByWidth::default(),
             id_x: vec![0.0; 2 * nf * nf],
             drive_qd: vec![0.0; nf],
             y: vec![0.0; plan.len],
             values: vec![0.0; plan.len - plan.integrals],
         };
-        let mut start = 0;
-        while start < 2 * nf {
-            let w = jet_width(2 * nf - start);
-            match w {
-                4 => s.w4 = Some(JetPass::new(model)),
-                8 => s.w8 = Some(JetPass::new(model)),
-                12 => s.w12 = Some(JetPass::new(model)),
-                16 => s.w16 = Some(JetPass::new(model)),
-                20 => s.w20 = Some(JetPass::new(model)),
-                24 => s.w24 = Some(JetPass::new(model)),
-                26 => s.w26 = Some(JetPass::new(model)),
-                28 => s.w28 = Some(JetPass::new(model)),
-                _ => s.w32 = Some(JetPass::new(model)),
-            }
-            start += w;
-        }
+        let mut pass = StateDerivatives {
+            model,
+            plan,
+            state: (&[], &[], &[]),
+            id_x: &mut [],
+        };
+        s.passes.prepare(2 * nf, &mut pass);
         s
+    }
+}
+
+/// The jet passes of ∂ID_F/∂(q_F, q̇_F) at the state `state` = (q, q̇, q̈), into `id_x`.
+struct StateDerivatives<'a> {
+    model: &'a ChainModel,
+    plan: &'a Plan,
+    state: (&'a [f64], &'a [f64], &'a [f64]),
+    id_x: &'a mut [f64],
+}
+
+impl Pass<JetPasses> for StateDerivatives<'_> {
+    fn build<const N: usize>(&mut self) -> JetPass<N> {
+        JetPass::new(self.model)
+    }
+    fn run<const N: usize>(&mut self, d: &mut JetPass<N>, start: usize) {
+        inverse_dynamics_state_derivatives(self.model, self.plan, d, self.state, start, self.id_x);
     }
 }
 
@@ -1521,26 +1507,6 @@ fn inverse_dynamics_state_derivatives<const N: usize>(
         for k in 0..cols {
             id_x[(start + k) * nf + a] = tau[c].eps[k];
         }
-    }
-}
-
-/// Solves L Lᵀ x = r in place, L the row-major lower Cholesky factor (L_ik at i·n + k): L z = r by rows,
-/// then Lᵀ x = z by columns.
-fn cholesky_solve(l: &[f64], n: usize, x: &mut [f64]) {
-    for i in 0..n {
-        let row_i = i * n;
-        let mut v = x[i];
-        for (a, b) in l[row_i..row_i + i].iter().zip(&x[..i]) {
-            v -= a * b;
-        }
-        x[i] = v / l[row_i + i];
-    }
-    for i in (0..n).rev() {
-        let mut v = x[i];
-        for k in i + 1..n {
-            v -= l[k * n + i] * x[k];
-        }
-        x[i] = v / l[i * n + i];
     }
 }
 
@@ -1703,31 +1669,10 @@ impl<'a, 'm> Rhs<'a, 'm> {
             }
             rhs[a] = r;
         }
-        // M_FF = L Lᵀ, L row-major in `chol` (L_ik at i·nf + k), so that each dot product runs over two
-        // contiguous row prefixes; the operations and their order are the textbook row-by-row ones.
+        // M_FF = L Lᵀ, L row-major in `chol`.
         let nf = free.len();
-        for j in 0..nf {
-            let row_j = j * nf;
-            let mut d = m[(free[j], free[j])];
-            for x in &chol[row_j..row_j + j] {
-                d -= x * x;
-            }
-            if d.is_nan() || d <= 0.0 {
-                return Err(Fault::Dynamics(SimulationError::NotPositiveDefinite {
-                    time: t,
-                }));
-            }
-            let l = d.sqrt();
-            chol[row_j + j] = l;
-            for i in j + 1..nf {
-                let row_i = i * nf;
-                let mut v = m[(free[i], free[j])];
-                for (a, b) in chol[row_i..row_i + j].iter().zip(&chol[row_j..row_j + j]) {
-                    v -= a * b;
-                }
-                chol[row_i + j] = v / l;
-            }
-        }
+        cholesky(nf, |i, j| m[(free[i], free[j])], chol)
+            .map_err(|_| Fault::Dynamics(SimulationError::NotPositiveDefinite { time: t }))?;
         cholesky_solve(chol, nf, rhs);
         for (a, &fa) in free.iter().enumerate() {
             if !rhs[a].is_finite() {
@@ -1894,35 +1839,13 @@ impl Rhs<'_, '_> {
             ..
         } = s;
         // ∂ID_F/∂x, in passes of the narrowest jet that holds the remaining directions.
-        let mut start = 0;
-        while start < 2 * nf {
-            let w = jet_width(2 * nf - start);
-            macro_rules! pass {
-                ($field:ident) => {{
-                    let d = jac.$field.get_or_insert_with(|| JetPass::new(model));
-                    inverse_dynamics_state_derivatives(
-                        model,
-                        plan,
-                        d,
-                        (q, qd, qdd),
-                        start,
-                        &mut jac.id_x,
-                    );
-                }};
-            }
-            match w {
-                4 => pass!(w4),
-                8 => pass!(w8),
-                12 => pass!(w12),
-                16 => pass!(w16),
-                20 => pass!(w20),
-                24 => pass!(w24),
-                26 => pass!(w26),
-                28 => pass!(w28),
-                _ => pass!(w32),
-            }
-            start += w;
-        }
+        let mut pass = StateDerivatives {
+            model,
+            plan,
+            state: (q, qd, qdd),
+            id_x: &mut jac.id_x,
+        };
+        jac.passes.run(2 * nf, &mut pass);
         // The drives' and friction's slopes on q̇_F, the current rows and the current columns.
         jac.drive_qd.fill(0.0);
         let omega_c = plan.coulomb_velocity;
