@@ -19,7 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = ChainModel::new(&robot, [0.0; 3])?;
 
     // 1. Linearize about rest: x = [q; q̇] of all five coordinates, u = the hub torque, y = θ_e and w(L).
-    let mut lin = Linearization::new(&robot, &model)?;
+    let mut lin = Linearization::new(&model);
     lin.drive("motor", JointDrive::Torque)?;
     lin.inputs(&[Input::parse("tau:motor")?])?;
     lin.outputs(&[Output::parse("theta_e:beam")?, Output::parse("tip_w:beam")?])?;
@@ -60,7 +60,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let reference = 0.3;
     let k = design.k.clone();
     let hub = sys.state("q:motor").ok_or("q:motor")?;
-    let mut sim = Simulation::new(&robot, &model)?;
+    let mut sim = Simulation::new(&model);
     sim.drive("motor", Drive::Torque(0.0.into()))?;
     sim.controller(Controller::new(1e-3, &["motor"], move |_t, q, qd| {
         let mut u = 0.0;

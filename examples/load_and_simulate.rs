@@ -20,7 +20,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         model.coordinate_names.join(", ")
     );
 
-    let mut sim = Simulation::new(&robot, &model)?;
+    let mut sim = Simulation::new(&model);
     sim.drive(
         "shoulder_pitch",
         Drive::Prescribed(Profile::quintic(0.5, 0.8)?),

@@ -688,7 +688,6 @@ fn simulation_failure(e: SimulationError) -> Failure {
             | SimulationError::InvalidOption { .. }
             | SimulationError::InitialState { .. }
             | SimulationError::Controller { .. }
-            | SimulationError::ModelMismatch { .. }
     );
     let message = if let SimulationError::InvalidOption { option, .. } = &e {
         let flag = match *option {
@@ -718,7 +717,7 @@ fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
     let robot = load(&a.robot)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
-    let mut sim = Simulation::new(&robot, &model).map_err(simulation_failure)?;
+    let mut sim = Simulation::new(&model);
     let mut driven: Vec<(String, &str)> = Vec::new();
     for (option, specs) in [
         ("prescribe", &a.prescribe),

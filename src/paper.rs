@@ -50,7 +50,7 @@
 //!   of 1 µε (a strain gauge resolves about that).
 
 use chain::{
-    Actuator, ChainModel, ChainWorkspace, Controller, Drive, Face, LoadError, Method, OutputTimes,
+    ChainModel, ChainWorkspace, Controller, Drive, Face, LoadError, Method, OutputTimes,
     RobotDescription, Sensor, Signal, Simulation, SimulationError, SimulationOptions, Trajectory,
     bias_forces, mass_matrix,
 };
@@ -220,7 +220,7 @@ pub fn design_model(
         what: what.to_string(),
     };
     let (theta, k_u, back_emf) =
-        motor(robot, model).ok_or_else(|| rig_error("no joint with a dc_motor actuator"))?;
+        motor(model).ok_or_else(|| rig_error("no joint with a dc_motor actuator"))?;
     let beam = model
         .bodies
         .iter()
@@ -279,23 +279,10 @@ pub fn design_model(
 }
 
 /// The DC-motor joint's coordinate, k_u = N k_t/R (N·m/V) and the back-EMF damping (N k_t)²/R.
-fn motor(robot: &RobotDescription, model: &ChainModel) -> Option<(usize, f64, f64)> {
-    robot.joints.iter().find_map(|j| match j.actuator {
-        Some(Actuator::DcMotor {
-            torque_constant,
-            resistance,
-            gear_ratio,
-            ..
-        }) => {
-            let c = model
-                .bodies
-                .iter()
-                .find(|b| b.joint == j.name)?
-                .coordinate?;
-            let kn = gear_ratio * torque_constant;
-            Some((c, kn / resistance, kn * kn / resistance))
-        }
-        _ => None,
+fn motor(model: &ChainModel) -> Option<(usize, f64, f64)> {
+    model.moving_joints().iter().find_map(|j| {
+        let m = j.motor()?;
+        Some((j.coordinate(), m.voltage_gain(), m.back_emf_damping()))
     })
 }
 
@@ -575,7 +562,7 @@ pub fn run_experiment(
     let held = RefCell::new(Vec::<(f64, f64)>::new());
     let step = p.step;
     let run = {
-        let mut sim = Simulation::new(robot, &model).map_err(simulation_error)?;
+        let mut sim = Simulation::new(&model);
         sim.drive(&motor_joint, Drive::Voltage(Signal::Constant(0.0)))
             .map_err(simulation_error)?;
         let law = |t: f64, q: &[f64], _qd: &[f64]| {
@@ -734,7 +721,7 @@ pub fn out_of_plane_mode(robot: &RobotDescription, hub_damping: Option<f64>) -> 
     let model = ChainModel::new(robot, [0.0; 3]).ok()?;
     let link = model.bodies.iter().find_map(|b| b.flexible.as_ref())?;
     let omega_v1 = *link.basis_frequencies(flexlink::Plane::V).first()?;
-    let (theta, _, _) = motor(robot, &model)?;
+    let (theta, _, _) = motor(&model)?;
     let nq = model.nq();
     let mut ws = ChainWorkspace::<f64>::new(&model);
     let m = mass_matrix(&model, &mut ws, &vec![0.0; nq]).clone();

@@ -54,8 +54,8 @@ fn bench(c: &mut Criterion) {
         ("elbow_roll_arm", "elbow_roll_arm.urdf"),
         ("ur5", "ur5.urdf"),
     ] {
-        let (robot, model) = setup(file);
-        let mut lin = Linearization::new(&robot, &model).expect("set-up");
+        let (_, model) = setup(file);
+        let mut lin = Linearization::new(&model);
         let inputs: Vec<Input> = lin
             .joint_names()
             .iter()

@@ -24,9 +24,7 @@
 //! (jacobian − derivative)/derivative is one Jacobian's cost in evaluations (`RunStats::jacobians`
 //! counts them apart).
 
-use chain::{
-    ChainModel, Drive, Method, OutputTimes, Profile, RobotDescription, Signal, Simulation,
-};
+use chain::{ChainModel, Drive, Method, OutputTimes, Profile, Signal, Simulation};
 use chain::{SimulationOptions, from_file};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::DMatrix;
@@ -35,14 +33,14 @@ use std::time::Duration;
 
 const T_END: f64 = 10.0;
 
-fn rig() -> (RobotDescription, ChainModel) {
+fn rig() -> ChainModel {
     let path = format!(
         "{}/../robots/paper_rig_roll15.urdf",
         env!("CARGO_MANIFEST_DIR")
     );
     let robot = from_file(&path).expect("shipped robot loads");
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
-    (robot, model)
+    model
 }
 
 fn drive(name: &str) -> Drive {
@@ -52,18 +50,13 @@ fn drive(name: &str) -> Drive {
     }
 }
 
-fn run(robot: &RobotDescription, model: &ChainModel, name: &str) -> chain::Trajectory {
+fn run(model: &ChainModel, name: &str) -> chain::Trajectory {
     // Default method and tolerances; 101 output samples (the default), as a user would run it.
-    run_with(robot, model, name, SimulationOptions::new(T_END).method)
+    run_with(model, name, SimulationOptions::new(T_END).method)
 }
 
-fn run_with(
-    robot: &RobotDescription,
-    model: &ChainModel,
-    name: &str,
-    method: Method,
-) -> chain::Trajectory {
-    let mut sim = Simulation::new(robot, model).expect("simulation sets up");
+fn run_with(model: &ChainModel, name: &str, method: Method) -> chain::Trajectory {
+    let mut sim = Simulation::new(model);
     sim.drive("motor", drive(name))
         .expect("the rig has a motor");
     let options = SimulationOptions::new(T_END)
@@ -73,13 +66,13 @@ fn run_with(
 }
 
 fn bench(c: &mut Criterion) {
-    let (robot, model) = rig();
+    let model = rig();
     let mut g = c.benchmark_group("rig_10s");
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(4));
     for name in ["spin_up", "torque_step"] {
-        let tr = run(&robot, &model, name);
+        let tr = run(&model, name);
         let last = tr.tip_deflections.last().expect("samples")[0];
         eprintln!(
             "rig {name}: {} accepted steps, {} rejected, {} RHS evaluations; tip deflection at {T_END} s: \
@@ -91,7 +84,7 @@ fn bench(c: &mut Criterion) {
             last[1]
         );
         g.bench_function(name, |b| {
-            b.iter(|| black_box(run(&robot, &model, black_box(name)).stats.evaluations))
+            b.iter(|| black_box(run(&model, black_box(name)).stats.evaluations))
         });
     }
     g.finish();
@@ -106,7 +99,7 @@ fn bench(c: &mut Criterion) {
             ("rodas4_rtol1e-6", Method::rodas(1e-6, 1e-8)),
             ("rk4_h3ms", Method::rk4(3e-3)),
         ] {
-            let stats = run_with(&robot, &model, name, method.clone()).stats;
+            let stats = run_with(&model, name, method.clone()).stats;
             eprintln!(
                 "rig {name} {label}: {} accepted steps, {} rejected, {} RHS evaluations",
                 stats.accepted_steps, stats.rejected_steps, stats.evaluations
@@ -114,7 +107,7 @@ fn bench(c: &mut Criterion) {
             g.bench_function(format!("{name}/{label}"), |b| {
                 b.iter(|| {
                     black_box(
-                        run_with(&robot, &model, black_box(name), method.clone())
+                        run_with(&model, black_box(name), method.clone())
                             .stats
                             .evaluations,
                     )
@@ -128,7 +121,7 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_secs(2));
     for name in ["spin_up", "torque_step"] {
-        let mut sim = Simulation::new(&robot, &model).expect("simulation sets up");
+        let mut sim = Simulation::new(&model);
         sim.drive("motor", drive(name))
             .expect("the rig has a motor");
         let f = sim

@@ -7,32 +7,24 @@
 //! (the DC motor fed 1 V for 1 s, its current a state), default all; and `equilibrium` to start from the
 //! static equilibrium under gravity instead of the benchmark's undeflected beam.
 
-use chain::{
-    ChainModel, Drive, Method, OutputTimes, Profile, RobotDescription, Signal, Simulation,
-};
+use chain::{ChainModel, Drive, Method, OutputTimes, Profile, Signal, Simulation};
 use chain::{SimulationOptions, Trajectory, from_file};
 use std::time::Instant;
 
 const T_END: f64 = 10.0;
 
-fn rig() -> (RobotDescription, ChainModel) {
+fn rig() -> ChainModel {
     let path = format!(
         "{}/../robots/paper_rig_roll15.urdf",
         env!("CARGO_MANIFEST_DIR")
     );
     let robot = from_file(&path).expect("shipped robot loads");
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
-    (robot, model)
+    model
 }
 
-fn run_from(
-    robot: &RobotDescription,
-    model: &ChainModel,
-    name: &str,
-    method: Method,
-    q0: Option<&[f64]>,
-) -> Trajectory {
-    let mut sim = Simulation::new(robot, model).expect("simulation sets up");
+fn run_from(model: &ChainModel, name: &str, method: Method, q0: Option<&[f64]>) -> Trajectory {
+    let mut sim = Simulation::new(model);
     let drive = match name {
         "spin_up" => Drive::Prescribed(Profile::spin_up(1.0, 2.0).expect("valid profile")),
         "torque_step" => Drive::Torque(Signal::function(|t| if t < 1.0 { 0.2 } else { 0.0 })),
@@ -62,7 +54,7 @@ fn max_error(a: &Trajectory, b: &Trajectory) -> f64 {
 }
 
 fn main() {
-    let (robot, model) = rig();
+    let model = rig();
     // Arguments: methods and/or manoeuvres to run (default all).
     let filter: Vec<String> = std::env::args().skip(1).collect();
     let wanted = |s: &str, all: &[&str]| {
@@ -96,7 +88,7 @@ fn main() {
         if !wanted(name, &manoeuvres) {
             continue;
         }
-        let reference = run_from(&robot, &model, name, Method::dop853(1e-12, 1e-14), q0);
+        let reference = run_from(&model, name, Method::dop853(1e-12, 1e-14), q0);
         for (label, make) in [
             ("DOP853", Method::dop853 as fn(f64, f64) -> Method),
             ("RODAS4", Method::rodas as fn(f64, f64) -> Method),
@@ -108,7 +100,6 @@ fn main() {
             for rtol in [1e-4, 1e-6, 1e-8] {
                 let method = make(rtol, rtol * 1e-2);
                 row(
-                    &robot,
                     &model,
                     (name, q0),
                     label,
@@ -122,7 +113,6 @@ fn main() {
         if wanted("RK4", &methods) {
             for h in [1e-3, 2e-3, 3e-3] {
                 row(
-                    &robot,
                     &model,
                     (name, q0),
                     "RK4   ",
@@ -137,7 +127,6 @@ fn main() {
 
 /// Runs one configuration five times and prints its row (median wall time).
 fn row(
-    robot: &RobotDescription,
     model: &ChainModel,
     (name, q0): (&str, Option<&[f64]>),
     label: &str,
@@ -149,7 +138,7 @@ fn row(
     let mut tr = None;
     for _ in 0..5 {
         let start = Instant::now();
-        let r = run_from(robot, model, name, method.clone(), q0);
+        let r = run_from(model, name, method.clone(), q0);
         times.push(start.elapsed().as_secs_f64());
         tr = Some(r);
     }

@@ -49,8 +49,8 @@ pub use algorithm::static_equilibrium::{
 pub use autodiff::Jet;
 pub use flexlink;
 pub use linearize::{
-    CoordinateRole, DiscreteSystem, Input, JointDrive, LinearSystem, Linearization, LinearizeError,
-    OperatingPoint, Output, SecondOrderForm,
+    DiscreteSystem, Input, JointDrive, LinearSystem, Linearization, LinearizeError, OperatingPoint,
+    Output, SecondOrderForm,
 };
 pub use model::description::{
     Actuator, BeamDescription, Face, Inertial, JointDescription, JointKind, LinkDescription,
@@ -59,7 +59,10 @@ pub use model::description::{
 pub use model::error::{LoadError, Owner};
 pub use model::graph::{Coordinate, CoordinateKind, KinematicGraph};
 pub use model::robot::RobotDescription;
-pub use model::{Body, ChainModel, Motion, Mount, Station, rpy_matrix};
+pub use model::{
+    Body, ChainModel, CoordinateRole, CoulombFriction, DcMotor, Motion, Mount, MovingJoint,
+    Station, rpy_matrix,
+};
 pub use modes::{
     CampbellDiagram, ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions, ModesError,
     campbell_diagram, modal_analysis, modes_with,

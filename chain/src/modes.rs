@@ -19,7 +19,6 @@ use crate::linearize::{
     CoordinateRole, JointDrive, LinearSystem, Linearization, LinearizeError, OperatingPoint,
 };
 use crate::model::ChainModel;
-use crate::model::robot::RobotDescription;
 use flexlink::Plane;
 use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
 use std::f64::consts::TAU;
@@ -164,11 +163,10 @@ pub struct ModeOptions {
 /// [`ModesError::Linearize`] (unknown joints, a singular mass matrix …), [`ModesError::SpinAndFree`],
 /// [`ModesError::NoConvergence`].
 pub fn modal_analysis(
-    robot: &RobotDescription,
     model: &ChainModel,
     options: &ModeOptions,
 ) -> Result<ModalAnalysis, ModesError> {
-    let mut lin = Linearization::new(robot, model)?;
+    let mut lin = Linearization::new(model);
     for j in lin
         .joint_names()
         .iter()
@@ -538,7 +536,6 @@ impl CampbellDiagram {
 /// # Errors
 /// As [`modal_analysis`]; [`ModesError::SpinAndFree`] if `options` frees `joint`.
 pub fn campbell_diagram(
-    robot: &RobotDescription,
     model: &ChainModel,
     joint: &str,
     speeds: &[f64],
@@ -550,7 +547,7 @@ pub fn campbell_diagram(
         let mut o = options.clone();
         o.spin.retain(|(j, _)| j != joint);
         o.spin.push((joint.to_string(), omega));
-        let analysis = modal_analysis(robot, model, &o)?;
+        let analysis = modal_analysis(model, &o)?;
         let elastic: Vec<&Mode> = analysis.modes.iter().filter(|m| !m.rigid_body).collect();
         frequencies.push(elastic.iter().map(|m| m.frequency_hz).collect());
         dominant.push(elastic.iter().map(|m| m.dominant().0.to_string()).collect());

@@ -85,7 +85,7 @@ fn rig_with_motor_voltage_matches_finite_differences() {
     // with a voltage-driven motor (current state), tip forces, base acceleration and every output kind.
     let r = robot("paper_rig_roll15.urdf");
     let m = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
-    let mut lin = Linearization::new(&r, &m).unwrap();
+    let mut lin = Linearization::new(&m);
     lin.drive("motor", JointDrive::Voltage).unwrap();
     lin.inputs(&[
         Input::Voltage("motor".into()),
@@ -136,7 +136,7 @@ fn elbow_roll_arm_with_torques_friction_and_base_motion_matches_finite_differenc
     // Reference: central differences, at a non-equilibrium state with smooth Coulomb friction.
     let r = robot("elbow_roll_arm.urdf");
     let m = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
-    let mut lin = Linearization::new(&r, &m).unwrap();
+    let mut lin = Linearization::new(&m);
     let joints: Vec<String> = lin.joint_names().iter().map(|s| s.to_string()).collect();
     let mut inputs: Vec<Input> = joints
         .iter()
@@ -204,7 +204,7 @@ fn steady_spin_with_a_prescribed_acceleration_input_matches_finite_differences()
     // Reference: central differences; the hub's q and q̇ become states with q̈ = u.
     let r = robot("rotating_beam.urdf");
     let m = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
-    let mut lin = Linearization::new(&r, &m).unwrap();
+    let mut lin = Linearization::new(&m);
     lin.drive("hub_joint", JointDrive::Prescribed).unwrap();
     lin.inputs(&[Input::PrescribedAcceleration("hub_joint".into())])
         .unwrap();
@@ -254,7 +254,7 @@ fn the_drift_equals_the_simulators_accelerations() {
     let m = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
     let q0 = vec![0.2, 0.003, -0.001, 0.002, 0.0005];
     let qd0 = vec![0.8, 0.05, 0.01, -0.02, 0.0];
-    let mut sim = Simulation::new(&r, &m).unwrap();
+    let mut sim = Simulation::new(&m);
     sim.drive("motor", Drive::Voltage(Signal::Constant(1.5)))
         .unwrap();
     let run = sim
@@ -264,7 +264,7 @@ fn the_drift_equals_the_simulators_accelerations() {
                 .initial_state(q0.clone(), qd0.clone()),
         )
         .unwrap();
-    let mut lin = Linearization::new(&r, &m).unwrap();
+    let mut lin = Linearization::new(&m);
     lin.drive("motor", JointDrive::Voltage).unwrap();
     lin.coulomb_friction(Some(chain::simulate::DEFAULT_COULOMB_VELOCITY))
         .unwrap();
@@ -291,7 +291,7 @@ fn torque_columns_are_the_inverse_mass_matrix() {
     // Reference: ∂q̈/∂τ = M⁻¹ (independent: chain::mass_matrix and nalgebra's LU inverse).
     let r = robot("ur5.urdf");
     let m = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
-    let mut lin = Linearization::new(&r, &m).unwrap();
+    let mut lin = Linearization::new(&m);
     let joints: Vec<String> = lin.joint_names().iter().map(|s| s.to_string()).collect();
     let inputs: Vec<Input> = joints
         .iter()
@@ -319,7 +319,7 @@ fn truncation_keeps_the_named_states_and_their_blocks() {
     // The paper's design model: the ζ_L = 0 rig with voltage input, two in-plane modes only.
     let r = robot("paper_rig_roll0.urdf");
     let m = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
-    let mut lin = Linearization::new(&r, &m).unwrap();
+    let mut lin = Linearization::new(&m);
     lin.drive("motor", JointDrive::Voltage).unwrap();
     lin.inputs(&[Input::Voltage("motor".into())]).unwrap();
     lin.outputs(&[
@@ -377,7 +377,7 @@ fn truncation_keeps_the_named_states_and_their_blocks() {
 fn errors_name_the_place() {
     let r = robot("paper_rig_roll0.urdf");
     let m = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
-    let mut lin = Linearization::new(&r, &m).unwrap();
+    let mut lin = Linearization::new(&m);
     let e = lin.drive("motr", JointDrive::Voltage).unwrap_err();
     assert!(e.to_string().contains("did you mean `motor`"), "{e}");
     let e = lin.inputs(&[Input::Voltage("motor".into())]).unwrap_err();
@@ -424,8 +424,7 @@ fn errors_name_the_place() {
     )
     .unwrap();
     let m = ChainModel::new(&r, [0.0; 3]).unwrap();
-    let e = Linearization::new(&r, &m)
-        .unwrap()
+    let e = Linearization::new(&m)
         .linearize(&OperatingPoint::rest(&m))
         .unwrap_err();
     assert!(

@@ -46,7 +46,7 @@ fn no_gravity(r: &RobotDescription) -> ChainModel {
 /// Squared angular frequencies (rad²/s²) of the modes living mostly in `plane` of the beam.
 fn plane_omega_sq(r: &RobotDescription, options: &ModeOptions, plane: Plane) -> Vec<f64> {
     let m = no_gravity(r);
-    let a = modal_analysis(r, &m, options).unwrap();
+    let a = modal_analysis(&m, options).unwrap();
     a.modes
         .iter()
         .filter(|md| !md.rigid_body)
@@ -128,7 +128,7 @@ fn free_hub_tends_to_clamped_free_as_its_inertia_grows_and_to_pinned_free_as_it_
     for n in [1, 2, 4, 8] {
         let r = hub_beam(0.0, n);
         let m = no_gravity(&r);
-        let a = modal_analysis(&r, &m, &free).unwrap();
+        let a = modal_analysis(&m, &free).unwrap();
         // Exactly one rigid-body mode, the hub's rotation.
         let rigid: Vec<_> = a.modes.iter().filter(|md| md.rigid_body).collect();
         assert_eq!(rigid.len(), 1, "n = {n}");
@@ -238,10 +238,10 @@ fn general_path_agrees_with_the_symmetric_one_and_shapes_live_in_one_plane() {
     let r = hub_beam(1.0, 3);
     let m = no_gravity(&r);
     let mut o = spin(3.0);
-    let sym = modal_analysis(&r, &m, &o).unwrap();
+    let sym = modal_analysis(&m, &o).unwrap();
     assert_eq!(sym.method, ModeMethod::Symmetric);
     o.method = ModeMethod::General;
-    let gen_ = modal_analysis(&r, &m, &o).unwrap();
+    let gen_ = modal_analysis(&m, &o).unwrap();
     assert_eq!(gen_.modes.len(), sym.modes.len());
     for (a, b) in sym.modes.iter().zip(&gen_.modes) {
         assert!((a.frequency_hz - b.frequency_hz).abs() < 1e-9 * a.frequency_hz);
@@ -262,7 +262,7 @@ fn rig_modal_damping_and_frequencies_come_back_from_the_complex_path() {
     ))
     .unwrap();
     let m = no_gravity(&r);
-    let a = modal_analysis(&r, &m, &ModeOptions::default()).unwrap();
+    let a = modal_analysis(&m, &ModeOptions::default()).unwrap();
     assert_eq!(a.method, ModeMethod::General);
     let want: [(f64, f64, Plane); 4] = [
         (1.142, 0.01, Plane::W),
@@ -302,14 +302,7 @@ fn campbell_diagram_obeys_the_lead_lag_law_at_every_speed() {
     .unwrap();
     let model = no_gravity(&robot);
     let speeds: Vec<f64> = (0..=8).map(|k| 1.5 * k as f64).collect();
-    let d = campbell_diagram(
-        &robot,
-        &model,
-        "hub_joint",
-        &speeds,
-        &ModeOptions::default(),
-    )
-    .unwrap();
+    let d = campbell_diagram(&model, "hub_joint", &speeds, &ModeOptions::default()).unwrap();
     assert_eq!(d.modes(), 8);
     let mut previous_flap = 0.0;
     for (k, &omega) in speeds.iter().enumerate() {

@@ -92,7 +92,7 @@ fn check_state_function(file: &str, joint: &str, drive: Drive) {
     let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
     let robot = from_file(&path).unwrap();
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     sim.drive(joint, drive).unwrap();
     let f = sim.state_function(&SimulationOptions::new(1.0)).unwrap();
     let n = f.state_names().len();

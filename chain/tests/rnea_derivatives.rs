@@ -440,7 +440,7 @@ fn linearization_analytical_path_equals_the_dual_path() {
     // outputs, at a general non-equilibrium state.
     let r = ur5();
     let m = model(&r);
-    let mut lin = Linearization::new(&r, &m).unwrap();
+    let mut lin = Linearization::new(&m);
     let mut inputs: Vec<Input> = lin
         .joint_names()
         .iter()
@@ -474,7 +474,7 @@ fn linearization_analytical_path_equals_the_dual_path() {
     // Coulomb law, outputs on the fixed-mounted branch and a prismatic joint.
     let r = tree();
     let m = model(&r);
-    let mut lin = Linearization::new(&r, &m).unwrap();
+    let mut lin = Linearization::new(&m);
     lin.drive("j1", JointDrive::Voltage)
         .unwrap()
         .drive("j3", JointDrive::Prescribed)
@@ -521,7 +521,7 @@ fn linearization_analytical_path_equals_the_dual_path() {
     ))
     .unwrap();
     let m = model(&r);
-    let mut lin = Linearization::new(&r, &m).unwrap();
+    let mut lin = Linearization::new(&m);
     lin.drive("j1", JointDrive::Voltage).unwrap();
     lin.inputs(&[Input::Voltage("j1".into()), Input::JointTorque("j5".into())])
         .unwrap();

@@ -36,7 +36,7 @@ fn prescribed_driving_torque_equals_inverse_dynamics() {
     let robot = robot("paper_rig_roll15.urdf");
     let model = ChainModel::new(&robot, G).unwrap();
     let tc = robot.joint("motor").unwrap().coulomb_friction;
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     sim.drive(
         "motor",
         Drive::Prescribed(Profile::cycloidal(1.5, 1.0).unwrap()),
@@ -98,7 +98,7 @@ fn energy_balance_with_a_torque_input() {
     let o = beam.modal_offset;
     let (nw, nv) = (link.modes_w(), link.modes_v());
     let torque = |t: f64| 0.1 + 0.3 * (std::f64::consts::TAU * 0.8 * t).sin();
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     sim.drive("motor", Drive::Torque(Signal::function(torque)))
         .unwrap();
     sim.integrand(move |x| torque(x.t) * x.qd[0]);
@@ -201,7 +201,7 @@ fn prescribed_hub_reproduces_flexlinks_prescribed_hub_dynamics() {
     let model = ChainModel::new(&robot, G).unwrap();
     let hub = hub_link(&robot);
     let profile = Profile::quintic(1.2, 0.8).unwrap();
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     sim.drive("motor", Drive::Prescribed(profile.clone()))
         .unwrap();
     let run = sim.run(&tight(1.2, 0.01)).unwrap();
@@ -257,7 +257,7 @@ fn kane_ryan_banerjee_spin_up() {
     let robot = robot("rotating_beam.urdf");
     let model = ChainModel::new(&robot, [0.0; 3]).unwrap();
     let (omega, duration) = (6.0, 15.0);
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     sim.drive(
         "hub_joint",
         Drive::Prescribed(Profile::spin_up(omega, duration).unwrap()),
@@ -353,7 +353,7 @@ fn kane_ryan_banerjee_spin_up() {
     let params = beam.flexible.as_ref().unwrap().params().clone();
     beam.flexible = Some(FlexibleLink::new(params.without_foreshortening()).unwrap());
     let model = ChainModel::new(&linear, [0.0; 3]).unwrap();
-    let mut sim = Simulation::new(&linear, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     sim.drive(
         "hub_joint",
         Drive::Prescribed(Profile::spin_up(omega, duration).unwrap()),
@@ -391,7 +391,7 @@ fn non_finite_inputs_and_states_name_the_coordinate_and_time() {
     // coordinate and the time, never a panic or a silent NaN trajectory.
     let robot = robot("paper_rig_roll15.urdf");
     let model = ChainModel::new(&robot, G).unwrap();
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     sim.drive(
         "motor",
         Drive::Torque(Signal::function(|t| if t < 0.3 { 0.2 } else { f64::NAN })),
@@ -421,7 +421,7 @@ fn non_finite_inputs_and_states_name_the_coordinate_and_time() {
         }
     }
     // A NaN initial modal coordinate.
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     let mut q0 = vec![0.0; model.nq()];
     q0[2] = f64::NAN;
     let err = sim
@@ -440,7 +440,7 @@ fn non_finite_inputs_and_states_name_the_coordinate_and_time() {
         "non-finite position of `beam.w2` at t = 0 s"
     );
     // Set-up errors name the place.
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     let e = sim.drive("mtor", Drive::Free).unwrap_err().to_string();
     assert!(
         e.contains("`mtor`") && e.contains("did you mean `motor`"),
@@ -465,7 +465,7 @@ fn non_finite_inputs_and_states_name_the_coordinate_and_time() {
     ));
     let rb = self::robot("rotating_beam.urdf");
     let m2 = ChainModel::new(&rb, [0.0; 3]).unwrap();
-    let mut s2 = Simulation::new(&rb, &m2).unwrap();
+    let mut s2 = Simulation::new(&m2);
     assert!(matches!(
         s2.drive("hub_joint", Drive::Voltage(1.0.into())),
         Err(SimulationError::NoMotor { .. })
@@ -492,7 +492,7 @@ fn dc_motor_with_and_without_inductance() {
     let model = ChainModel::new(&robot, G).unwrap();
     let u = |t: f64| if t < 0.5 { 2.0 } else { -1.0 };
     let opts = SimulationOptions::new(1.0).output(OutputTimes::Even(0.01));
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     sim.drive("motor", Drive::Voltage(Signal::function(u)))
         .unwrap();
     let with_l = sim.run(&opts).unwrap();
@@ -501,7 +501,7 @@ fn dc_motor_with_and_without_inductance() {
     if let Some(chain::Actuator::DcMotor { inductance, .. }) = &mut robot.joints[ji].actuator {
         *inductance = 0.0;
     }
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     sim.drive("motor", Drive::Voltage(Signal::function(u)))
         .unwrap();
     let without = sim.run(&opts).unwrap();
@@ -541,7 +541,7 @@ fn sampled_pd_controller_with_zero_order_hold() {
     for method in [Method::dop853(1e-10, 1e-12), Method::rk4(2.5e-4)] {
         let calls = Cell::new(0usize);
         let last_t = Cell::new(-1.0);
-        let mut sim = Simulation::new(&robot, &model).unwrap();
+        let mut sim = Simulation::new(&model);
         sim.controller(Controller::new(ts, &["motor"], |t, q, qd| {
             assert!((t - calls.get() as f64 * ts).abs() < 1e-12, "sample at {t}");
             assert!(t > last_t.get());
@@ -581,7 +581,7 @@ fn sampled_pd_controller_with_zero_order_hold() {
 fn csv_file_has_the_documented_header_and_is_written_whole() {
     let robot = robot("paper_rig_roll15.urdf");
     let model = ChainModel::new(&robot, G).unwrap();
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     sim.drive(
         "motor",
         Drive::Prescribed(Profile::cycloidal(1.0, 0.2).unwrap()),

@@ -129,7 +129,7 @@ proptest! {
     fn rig_torque_drive(unit in units(10), t in 0.0f64..3.0) {
         let robot = robot("paper_rig_roll15.urdf");
         let model = ChainModel::new(&robot, G).unwrap();
-        let mut sim = Simulation::new(&robot, &model).unwrap();
+        let mut sim = Simulation::new(&model);
         sim.drive("motor", Drive::Torque(Signal::function(|t| 0.2 * t.sin()))).unwrap();
         check(&sim, &options(), t, &unit)?;
     }
@@ -140,7 +140,7 @@ proptest! {
     fn rig_prescribed_spin_up(unit in units(8), t in 0.0f64..3.0) {
         let robot = robot("paper_rig_roll15.urdf");
         let model = ChainModel::new(&robot, G).unwrap();
-        let mut sim = Simulation::new(&robot, &model).unwrap();
+        let mut sim = Simulation::new(&model);
         sim.drive("motor", Drive::Prescribed(Profile::spin_up(1.0, 2.0).unwrap())).unwrap();
         check(&sim, &options(), t, &unit)?;
     }
@@ -158,7 +158,7 @@ proptest! {
                 }
             }
             let model = ChainModel::new(&robot, G).unwrap();
-            let mut sim = Simulation::new(&robot, &model).unwrap();
+            let mut sim = Simulation::new(&model);
             sim.drive("motor", Drive::Voltage(Signal::function(|t| 2.0 * t.cos()))).unwrap();
             let f = sim.state_function(&options()).unwrap();
             prop_assert_eq!(f.state_names().len(), if inductance.is_none() { 11 } else { 10 });
@@ -174,14 +174,14 @@ proptest! {
     fn elbow_roll_arm(unit in units(42), t in 0.0f64..3.0) {
         let robot = robot("elbow_roll_arm.urdf");
         let model = ChainModel::new(&robot, G).unwrap();
-        let mut sim = Simulation::new(&robot, &model).unwrap();
+        let mut sim = Simulation::new(&model);
         sim.drive("base_yaw", Drive::Torque(Signal::Constant(0.3))).unwrap();
         check(&sim, &options(), t, &unit)?;
         sim.drive("elbow_pitch", Drive::Prescribed(Profile::cycloidal(0.8, 2.0).unwrap())).unwrap();
         check(&sim, &options(), t, &unit)?;
         let robot = with_modes("elbow_roll_arm.urdf", 4);
         let model = ChainModel::new(&robot, G).unwrap();
-        let sim = Simulation::new(&robot, &model).unwrap();
+        let sim = Simulation::new(&model);
         prop_assert_eq!(sim.state_function(&options()).unwrap().state_names().len(), 42);
         check(&sim, &options(), t, &unit)?;
     }
@@ -195,7 +195,7 @@ fn integrand_rows_by_central_differences() {
     // through the accelerations (a forward difference's error on it reached 8e-6).
     let robot = robot("paper_rig_roll15.urdf");
     let model = ChainModel::new(&robot, G).unwrap();
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     sim.drive("motor", Drive::Voltage(Signal::Constant(1.5)))
         .unwrap();
     sim.integrand(|i| (i.drive[0] + i.friction[0]) * i.qd[0]);
@@ -211,7 +211,7 @@ fn integrand_rows_by_central_differences() {
 fn state_function_checks_dimensions() {
     let robot = robot("paper_rig_roll15.urdf");
     let model = ChainModel::new(&robot, G).unwrap();
-    let sim = Simulation::new(&robot, &model).unwrap();
+    let sim = Simulation::new(&model);
     let f = sim.state_function(&options()).unwrap();
     assert_eq!(f.state_names()[0], "q:motor");
     let mut j = DMatrix::zeros(10, 9);

@@ -12,7 +12,7 @@ fn rig_spin_up(method: Method) -> chain::Trajectory {
     );
     let robot = chain::from_file(path).expect("shipped robot loads");
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
-    let mut sim = Simulation::new(&robot, &model).expect("set-up");
+    let mut sim = Simulation::new(&model);
     sim.drive(
         "motor",
         Drive::Prescribed(Profile::spin_up(1.0, 2.0).expect("profile")),
@@ -68,9 +68,9 @@ fn rig_spin_up_converges_with_the_tolerance_in_few_steps() {
     // 22.85 Hz and 143 Hz modes ring throughout. The tip deflection error must fall with the tolerance,
     // and the accepted steps stay in the hundreds where DOP853 takes thousands (its stability limit
     // h·ω ≲ 3.6 alone asks for ≥ 2,500 steps).
-    let (robot, model) = rig();
+    let (_, model) = rig();
     let run = |method: Method| {
-        let mut sim = Simulation::new(&robot, &model).expect("simulation");
+        let mut sim = Simulation::new(&model);
         sim.drive(
             "motor",
             Drive::Prescribed(Profile::spin_up(1.0, 2.0).expect("profile")),

@@ -226,7 +226,7 @@ fn a_run_started_from_equilibrium_stays_at_rest_and_one_from_the_straight_beam_r
     let options = SimulationOptions::new(1.0)
         .method(Method::dop853(1e-10, 1e-12))
         .output(OutputTimes::Even(0.01));
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     let still = sim
         .run(&options.clone().from_static_equilibrium(true))
         .unwrap();
@@ -273,7 +273,7 @@ fn a_run_from_equilibrium_uses_the_prescribed_joints_at_t_0() {
     // held, the arm stays at rest there.
     let robot = from_str(&text("elbow_roll_arm.urdf")).unwrap();
     let model = ChainModel::new(&robot, G).unwrap();
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     for j in [
         "base_yaw",
         "shoulder_pitch",
@@ -328,8 +328,7 @@ fn non_finite_coordinates_are_named() {
     );
     assert!(e.to_string().contains("`beam.v1`"), "{e}");
     // Through the simulator: the q0 of the run, wrapped.
-    let robot = from_str(&text("paper_rig_roll15.urdf")).unwrap();
-    let mut sim = Simulation::new(&robot, &model).unwrap();
+    let mut sim = Simulation::new(&model);
     let mut q0 = vec![0.0; model.nq()];
     q0[0] = f64::INFINITY;
     let e = sim

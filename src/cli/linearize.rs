@@ -103,7 +103,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     let robot = load(&a.robot)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
-    let mut lin = Linearization::new(&robot, &model).map_err(linearize_failure)?;
+    let mut lin = Linearization::new(&model);
     for j in &a.prescribe {
         lin.drive(j, JointDrive::Prescribed)
             .map_err(linearize_failure)?;

@@ -82,7 +82,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
     if let Some(spec) = &a.sweep_spin {
         return campbell(a, &robot, &model, spec, &options);
     }
-    let modes = modal_analysis(&robot, &model, &options).map_err(modes_failure)?;
+    let modes = modal_analysis(&model, &options).map_err(modes_failure)?;
     if a.json {
         let list: Vec<serde_json::Value> = modes
             .modes
@@ -188,8 +188,7 @@ fn campbell(
     }
     check_plot_path(a.plot.as_deref())?;
     let speeds: Vec<f64> = (0..n).map(|k| from + k as f64 * step).collect();
-    let d =
-        campbell_diagram(robot, model, joint.trim(), &speeds, options).map_err(modes_failure)?;
+    let d = campbell_diagram(model, joint.trim(), &speeds, options).map_err(modes_failure)?;
     let m = d.modes();
     if m == 0 {
         return Err(failed("the structure has no vibration modes to plot"));

@@ -259,12 +259,10 @@ impl Design {
                 source: Box::new(e),
             }
         })?;
-        design
-            .simulation(&design.nominal, &model, "nominal")
-            .map_err(|e| match e {
-                StudyError::Simulation { source, .. } => StudyError::Maneuver { source },
-                e => e,
-            })?;
+        design.simulation(&model, "nominal").map_err(|e| match e {
+            StudyError::Simulation { source, .. } => StudyError::Maneuver { source },
+            e => e,
+        })?;
         design
             .end_point
             .resolve(&model)
@@ -309,7 +307,6 @@ impl Design {
 
     fn simulation<'m>(
         &self,
-        robot: &RobotDescription,
         model: &'m ChainModel,
         sample: &str,
     ) -> Result<Simulation<'m>, StudyError> {
@@ -317,7 +314,7 @@ impl Design {
             sample: sample.to_string(),
             source: Box::new(e),
         };
-        let mut sim = Simulation::new(robot, model).map_err(wrap)?;
+        let mut sim = Simulation::new(model);
         for (joint, drive) in &self.maneuver.drives {
             let d = match drive {
                 ManeuverDrive::Prescribed(p) => Drive::Prescribed(p.clone()),
@@ -355,7 +352,7 @@ impl Design {
                         parameter: "end point".into(),
                         reason,
                     })?;
-            let mut sim = self.simulation(&robot, &model, &sample)?;
+            let mut sim = self.simulation(&model, &sample)?;
             let options = SimulationOptions::new(self.maneuver.t_end)
                 .method(Method::dop853(self.maneuver.rtol, self.maneuver.atol))
                 .output(OutputTimes::Even(
@@ -401,7 +398,7 @@ impl Design {
                     .collect(),
                 method: ModeMethod::Symmetric,
             };
-            let f: Vec<f64> = modal_analysis(&robot, &model, &options)
+            let f: Vec<f64> = modal_analysis(&model, &options)
                 .map_err(|e| StudyError::Modes {
                     sample: sample.clone(),
                     reason: e.to_string(),

@@ -48,11 +48,9 @@ use crate::algorithm::kinematics::forward_kinematics;
 use crate::algorithm::mass_matrix::mass_matrix;
 use crate::autodiff::width::{ByWidth, Family, Pass};
 use crate::linalg::{cholesky, cholesky_solve, cholesky_solve_rows};
+pub use crate::model::CoordinateRole;
 use crate::model::description::{Face, Sensor};
-use crate::model::drives::{JointData, moving_joints};
-use crate::model::graph::CoordinateKind;
-use crate::model::robot::RobotDescription;
-use crate::model::{ChainModel, Motion, Mount};
+use crate::model::{ChainModel, Motion, Mount, MovingJoint};
 use crate::suggest::{Suggestion, nearest};
 use crate::workspace::ChainWorkspace;
 use control::{ControlError, zoh};
@@ -192,14 +190,6 @@ pub enum LinearizeError {
         state: String,
         /// The pivot.
         pivot: f64,
-    },
-    /// The robot description does not contain a joint of the model.
-    #[error(
-        "the robot description has no joint `{joint}` of the model (built from another robot?)"
-    )]
-    ModelMismatch {
-        /// The joint.
-        joint: String,
     },
     /// No state has this name (state selection).
     #[error("no state `{name}`{suggestion}")]
@@ -513,25 +503,6 @@ fn coordinate_index(model: &ChainModel, name: &str) -> Result<usize, LinearizeEr
         })
 }
 
-/// What a coordinate state is, for reports (which link and plane a mode lives in).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum CoordinateRole {
-    /// A joint coordinate.
-    Joint {
-        /// The joint.
-        joint: String,
-    },
-    /// A modal coordinate of a flexible link.
-    Modal {
-        /// The link.
-        link: String,
-        /// The plane (w along y, v along z of the link frame).
-        plane: Plane,
-        /// 1-based mode number.
-        mode: usize,
-    },
-}
-
 /// The second-order form over the coordinate states s: M q̈_s + D q̇_s + K q_s = B u + G i (deviations from
 /// the operating point; for a prescribed joint with an acceleration input its row is q̈_P = u).
 #[derive(Debug, Clone, PartialEq)]
@@ -827,7 +798,7 @@ impl Family for DualScratches {
 
 /// The dual passes of one linearization: [`dual_pass`] at each width.
 struct DualPass<'a> {
-    joints: &'a [JointData],
+    joints: &'a [MovingJoint],
     plan: &'a Plan,
     op: &'a OperatingPoint,
     values: &'a OpValues,
@@ -878,7 +849,7 @@ struct Scratch {
 /// use chain::{ChainModel, Input, JointDrive, Linearization, OperatingPoint, Output};
 /// let robot = chain::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/paper_rig_roll0.urdf"))?;
 /// let model = ChainModel::new(&robot, [0.0, 0.0, -9.81])?;
-/// let mut lin = Linearization::new(&robot, &model)?;
+/// let mut lin = Linearization::new(&model);
 /// lin.drive("motor", JointDrive::Voltage)?
 ///     .inputs(&[Input::Voltage("motor".into())])?
 ///     .outputs(&[Output::JointAngle("motor".into()), Output::EndPointAngle("beam".into())])?;
@@ -889,9 +860,8 @@ struct Scratch {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub struct Linearization<'m> {
-    robot: &'m RobotDescription,
     model: &'m ChainModel,
-    joints: Vec<JointData>,
+    joints: &'m [MovingJoint],
     drives: Vec<JointDrive>,
     inputs: Vec<Input>,
     outputs: Vec<Output>,
@@ -928,16 +898,11 @@ impl fmt::Debug for Linearization<'_> {
 }
 
 impl<'m> Linearization<'m> {
-    /// A set-up of `model` (built from `robot`, which supplies the motors, friction and sensors) with every
-    /// joint torque-driven, no inputs and no outputs.
-    ///
-    /// # Errors
-    /// [`LinearizeError::ModelMismatch`] if `robot` lacks a joint of `model`.
-    pub fn new(robot: &'m RobotDescription, model: &'m ChainModel) -> Result<Self, LinearizeError> {
-        let joints =
-            moving_joints(robot, model).map_err(|joint| LinearizeError::ModelMismatch { joint })?;
-        Ok(Self {
-            robot,
+    /// A set-up of `model` (which holds the motors, friction and sensors) with every joint torque-driven,
+    /// no inputs and no outputs.
+    pub fn new(model: &'m ChainModel) -> Self {
+        let joints = model.moving_joints();
+        Self {
             model,
             drives: vec![JointDrive::Torque; joints.len()],
             joints,
@@ -949,7 +914,7 @@ impl<'m> Linearization<'m> {
             analytical: true,
             rigid: None,
             names: None,
-        })
+        }
     }
 
     /// Whether the state Jacobians of an all-rigid model come from the analytical inverse-dynamics
@@ -1185,13 +1150,13 @@ impl<'m> Linearization<'m> {
             }
             Output::Sensor(name) => {
                 let sensor = self
-                    .robot
-                    .sensors
+                    .model
+                    .sensors()
                     .iter()
                     .find(|s| s.name() == name)
                     .ok_or_else(|| LinearizeError::UnknownSensor {
                         name: name.clone(),
-                        suggestion: nearest(name, self.robot.sensors.iter().map(|s| s.name())),
+                        suggestion: nearest(name, self.model.sensors().iter().map(|s| s.name())),
                     })?;
                 match sensor {
                     Sensor::StrainGauge {
@@ -1290,7 +1255,7 @@ impl<'m> Linearization<'m> {
         for (s, j) in self.joints.iter().enumerate() {
             if self.drives[s] == JointDrive::Voltage
                 && let Some(m) = j.motor
-                && m.inductance > 0.0
+                && m.has_inductance()
             {
                 current_of[s] = Some(currents.len());
                 currents.push(s);
@@ -1385,9 +1350,7 @@ impl<'m> Linearization<'m> {
             let m = j.motor.expect("current states belong to motors");
             let given = op.currents.iter().find(|(n, _)| *n == j.name).map(|c| c.1);
             let u = op.input(&Input::Voltage(j.name.clone()));
-            let i = given.unwrap_or(
-                (u - m.torque_constant * m.gear_ratio * op.qd[j.coordinate]) / m.resistance,
-            );
+            let i = given.unwrap_or(m.algebraic_current(u, &op.qd[j.coordinate]));
             if !i.is_finite() {
                 return Err(LinearizeError::NonFinite {
                     name: format!("i:{}", j.name),
@@ -1593,10 +1556,9 @@ impl<'m> Linearization<'m> {
         }
         // The smooth Coulomb law's slope: ∂R/∂q̇ = +(T_c/ω_c)(1 − tanh²(q̇/ω_c)).
         if let Some(w) = self.coulomb_velocity {
-            for j in &self.joints {
-                if let (true, Some(s)) = (j.coulomb > 0.0, plan.state_of[j.coordinate]) {
-                    let t = (op.qd[j.coordinate] / w).tanh();
-                    jr[(j.coordinate, ns + s)] += j.coulomb / w * (1.0 - t * t);
+            for j in self.joints {
+                if let (Some(f), Some(s)) = (&j.coulomb, plan.state_of[j.coordinate]) {
+                    jr[(j.coordinate, ns + s)] += f.damping(op.qd[j.coordinate], w);
                 }
             }
         }
@@ -1624,10 +1586,10 @@ impl<'m> Linearization<'m> {
                     let j = &self.joints[*slot];
                     let mo = j.motor.expect("voltage inputs are checked to have a motor");
                     match plan.current_of[*slot] {
-                        Some(ci) => bi[(ci, k)] = 1.0 / mo.inductance,
+                        Some(ci) => bi[(ci, k)] = mo.current_rate_per_voltage(),
                         None => {
                             if let Some(a) = plan.free.iter().position(|c| *c == j.coordinate) {
-                                ru[(a, k)] = -mo.gear_ratio * mo.torque_constant / mo.resistance;
+                                ru[(a, k)] = -mo.voltage_gain();
                             }
                         }
                     }
@@ -1679,7 +1641,7 @@ impl<'m> Linearization<'m> {
             let j = &self.joints[s];
             let mo = j.motor.expect("current states belong to motors");
             if let Some(a) = plan.free.iter().position(|c| *c == j.coordinate) {
-                r_i[(a, ci)] = -mo.gear_ratio * mo.torque_constant;
+                r_i[(a, ci)] = -mo.gain();
             }
         }
         // 4. Assemble.
@@ -1720,18 +1682,15 @@ impl<'m> Linearization<'m> {
             let j = &self.joints[s];
             let mo = j.motor.expect("current states belong to motors");
             let row = 2 * ns + ci;
-            a[(row, row)] = -mo.resistance / mo.inductance;
+            a[(row, row)] = mo.current_rate_per_current();
             if let Some(st) = plan.state_of[j.coordinate] {
-                a[(row, ns + st)] = -mo.torque_constant * mo.gear_ratio / mo.inductance;
+                a[(row, ns + st)] = mo.current_rate_per_rate();
             }
             for k in 0..nu {
                 b[(row, k)] = bi[(ci, k)];
             }
             let u = op.input(&Input::Voltage(j.name.clone()));
-            xdot0[row] = (u
-                - mo.resistance * currents[ci]
-                - mo.torque_constant * mo.gear_ratio * op.qd[j.coordinate])
-                / mo.inductance;
+            xdot0[row] = mo.current_rate(u, currents[ci], op.qd[j.coordinate]);
         }
         if let Some(k) = a.iter().position(|v| !v.is_finite()) {
             return Err(LinearizeError::NonFinite {
@@ -1824,16 +1783,7 @@ impl<'m> Linearization<'m> {
     }
 
     fn role(&self, c: usize) -> CoordinateRole {
-        match self.robot.graph.coordinates()[c].kind {
-            CoordinateKind::Joint { joint } => CoordinateRole::Joint {
-                joint: self.robot.joints[joint].name.clone(),
-            },
-            CoordinateKind::Modal { link, plane, mode } => CoordinateRole::Modal {
-                link: self.robot.links[link].name.clone(),
-                plane,
-                mode: mode + 1,
-            },
-        }
+        self.model.role(c).clone()
     }
 
     /// The nonlinear state derivative ẋ = f(x, u) and outputs y = g(x, u) in `f64` for the current set-up,
@@ -1889,7 +1839,7 @@ impl<'m> Linearization<'m> {
     }
 }
 
-fn state_name(names: &[String], plan: &Plan, joints: &[JointData], k: usize) -> String {
+fn state_name(names: &[String], plan: &Plan, joints: &[MovingJoint], k: usize) -> String {
     let ns = plan.states.len();
     if k < ns {
         format!("q:{}", names[plan.states[k]])
@@ -1911,7 +1861,7 @@ struct OpValues {
 /// The joint, motor and friction torques τ(q̇, i, u₀) (tip forces apart), generic over the scalar.
 #[allow(clippy::too_many_arguments)]
 fn drive_torques<S: Scalar>(
-    joints: &[JointData],
+    joints: &[MovingJoint],
     coulomb_velocity: Option<f64>,
     plan: &Plan,
     values: &OpValues,
@@ -1930,17 +1880,12 @@ fn drive_torques<S: Scalar>(
         {
             let i = match plan.current_of[s] {
                 Some(k) => S::from(currents[k]),
-                None => {
-                    (qd[c].clone() * (-m.torque_constant * m.gear_ratio) + values.voltage[s])
-                        / m.resistance
-                }
+                None => m.algebraic_current(values.voltage[s], &qd[c]),
             };
-            t += i * (m.gear_ratio * m.torque_constant);
+            t += m.torque(i);
         }
-        if let Some(w) = coulomb_velocity
-            && j.coulomb > 0.0
-        {
-            t -= (qd[c].clone() / w).tanh() * j.coulomb;
+        if let (Some(w), Some(f)) = (coulomb_velocity, &j.coulomb) {
+            t += f.torque(&qd[c], w);
         }
         tau[c] = t;
     }
@@ -1950,7 +1895,7 @@ fn drive_torques<S: Scalar>(
 /// coordinate rows) into `jr` and of ∂y/∂z into `jy`; y₀ into `y0`. No allocation.
 #[allow(clippy::too_many_arguments)]
 fn dual_pass<const N: usize>(
-    joints: &[JointData],
+    joints: &[MovingJoint],
     plan: &Plan,
     op: &OperatingPoint,
     values: &OpValues,

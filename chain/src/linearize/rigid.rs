@@ -11,8 +11,7 @@
 use super::{OutputKind, Plan};
 use crate::algorithm::rnea_derivatives::{RneaDerivativesWorkspace, inverse_dynamics_derivatives};
 use crate::linearize::JointDrive;
-use crate::model::drives::JointData;
-use crate::model::{ChainModel, Motion};
+use crate::model::{ChainModel, Motion, MovingJoint};
 use nalgebra::DMatrix;
 
 /// Scratch of the analytical path, built on first use.
@@ -41,7 +40,7 @@ fn covered(model: &ChainModel, plan: &Plan) -> bool {
 #[allow(clippy::too_many_arguments)]
 pub(super) fn state_jacobians(
     scratch: &mut Option<RigidScratch>,
-    joints: &[JointData],
+    joints: &[MovingJoint],
     plan: &Plan,
     q: &[f64],
     qd: &[f64],
@@ -97,8 +96,7 @@ pub(super) fn state_jacobians(
             plan.current_of[slot],
             plan.state_of[j.coordinate],
         ) {
-            let nk = m.gear_ratio * m.torque_constant;
-            jr[(j.coordinate, ns + s)] += nk * nk / m.resistance;
+            jr[(j.coordinate, ns + s)] += m.back_emf_damping();
         }
     }
     // Outputs: joint angles and rates, and link origins p with ∂p/∂q_c = S_lin + S_ang × p over the
@@ -163,7 +161,7 @@ mod tests {
             let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
             let robot = crate::from_file(&path).unwrap();
             let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
-            let mut lin = Linearization::new(&robot, &model).unwrap();
+            let mut lin = Linearization::new(&model);
             let first = lin.joint_names()[0].to_string();
             let last = model.bodies.last().unwrap().name.clone();
             lin.inputs(&[Input::JointTorque(first.clone())]).unwrap();

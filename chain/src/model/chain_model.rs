@@ -12,7 +12,8 @@
 //!   torsion-free section (an exact map, so the recursion's velocities are its exact derivatives and the
 //!   equations stay Lagrangian: symmetric M, conserved energy).
 
-use crate::model::description::{Actuator, Inertial, JointKind};
+use crate::model::description::{Actuator, Inertial, JointKind, Sensor};
+use crate::model::drives::{MovingJoint, moving_joints};
 use crate::model::error::LoadError;
 use crate::model::graph::CoordinateKind;
 use crate::model::robot::RobotDescription;
@@ -35,6 +36,25 @@ pub fn rpy_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
         cp * sr,
         cp * cr,
     )
+}
+
+/// What a generalised coordinate is, by name, for reports (which link and plane a mode lives in).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum CoordinateRole {
+    /// A joint coordinate.
+    Joint {
+        /// The joint.
+        joint: String,
+    },
+    /// A modal coordinate of a flexible link.
+    Modal {
+        /// The link.
+        link: String,
+        /// The plane (w along y, v along z of the link frame).
+        plane: Plane,
+        /// 1-based mode number.
+        mode: usize,
+    },
 }
 
 /// How a joint moves its child.
@@ -121,6 +141,12 @@ pub struct ChainModel {
     pub coordinate_names: Vec<String>,
     /// Gravity in the root frame (m/s²).
     pub gravity: Vector3<f64>,
+    /// What each coordinate is (joint, or link, plane and mode), in coordinate order.
+    pub(crate) roles: Vec<CoordinateRole>,
+    /// The moving joints with their drive physics, in coordinate order.
+    pub(crate) joints: Vec<MovingJoint>,
+    /// The sensors of the robot file.
+    pub(crate) sensors: Vec<Sensor>,
 }
 
 impl ChainModel {
@@ -227,12 +253,47 @@ impl ChainModel {
             }
             bodies.push(body);
         }
+        let roles = g
+            .coordinates()
+            .iter()
+            .map(|c| match c.kind {
+                CoordinateKind::Joint { joint } => CoordinateRole::Joint {
+                    joint: robot.joints[joint].name.clone(),
+                },
+                CoordinateKind::Modal { link, plane, mode } => CoordinateRole::Modal {
+                    link: robot.links[link].name.clone(),
+                    plane,
+                    mode: mode + 1,
+                },
+            })
+            .collect();
         Ok(Self {
             name: robot.name.clone(),
+            joints: moving_joints(robot, &bodies),
             bodies,
             coordinate_names: g.coordinates().iter().map(|c| c.name.clone()).collect(),
             gravity: Vector3::from(gravity),
+            roles,
+            sensors: robot.sensors.clone(),
         })
+    }
+
+    /// What coordinate `c` is (joint, or link, plane and 1-based mode).
+    ///
+    /// # Panics
+    /// If `c` ≥ nq.
+    pub fn role(&self, c: usize) -> &CoordinateRole {
+        &self.roles[c]
+    }
+
+    /// The moving joints with their drive physics (Coulomb friction, DC motor), in coordinate order.
+    pub fn moving_joints(&self) -> &[MovingJoint] {
+        &self.joints
+    }
+
+    /// The sensors declared in the robot file.
+    pub fn sensors(&self) -> &[Sensor] {
+        &self.sensors
     }
 
     /// Number of generalised coordinates.

@@ -9,4 +9,5 @@ pub(crate) mod error;
 pub(crate) mod graph;
 pub(crate) mod robot;
 
-pub use chain_model::{Body, ChainModel, Motion, Mount, Station, rpy_matrix};
+pub use chain_model::{Body, ChainModel, CoordinateRole, Motion, Mount, Station, rpy_matrix};
+pub use drives::{CoulombFriction, DcMotor, MovingJoint};

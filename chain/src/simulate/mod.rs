@@ -56,7 +56,7 @@
 //! use chain::{ChainModel, Drive, OutputTimes, Profile, Simulation, SimulationOptions};
 //! let robot = chain::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/paper_rig_roll15.urdf"))?;
 //! let model = ChainModel::new(&robot, [0.0, 0.0, -9.81])?;
-//! let mut sim = Simulation::new(&robot, &model)?;
+//! let mut sim = Simulation::new(&model);
 //! sim.drive("motor", Drive::Prescribed(Profile::cycloidal(1.0, 0.5)?))?;
 //! let run = sim.run(&SimulationOptions::new(0.5).output(OutputTimes::Even(0.1)))?;
 //! assert_eq!(run.times.len(), 6);
@@ -75,8 +75,7 @@ use crate::autodiff::width::{ByWidth, Pass};
 use crate::autodiff::{JetPass, JetPasses};
 use crate::linalg::{cholesky, cholesky_solve};
 use crate::model::ChainModel;
-use crate::model::drives::{Motor, moving_joints};
-use crate::model::robot::RobotDescription;
+use crate::model::{CoulombFriction, DcMotor};
 use crate::profile::Profile;
 use crate::suggest::{Suggestion, nearest};
 use crate::workspace::ChainWorkspace;
@@ -191,14 +190,6 @@ pub enum SimulationError {
         "joint `{joint}` has no DC motor (`<flex:actuator type=\"dc_motor\">`), so it cannot be driven by a voltage"
     )]
     NoMotor {
-        /// The joint.
-        joint: String,
-    },
-    /// The robot description does not contain a joint of the model.
-    #[error(
-        "the robot description has no joint `{joint}` of the model (built from another robot?)"
-    )]
-    ModelMismatch {
         /// The joint.
         joint: String,
     },
@@ -765,7 +756,7 @@ impl Trajectory {
 /// use chain::{ChainModel, Drive, Profile, Simulation, SimulationOptions};
 /// let robot = chain::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/paper_rig_roll15.urdf"))?;
 /// let model = ChainModel::new(&robot, [0.0, 0.0, -9.81])?;
-/// let mut sim = Simulation::new(&robot, &model)?;
+/// let mut sim = Simulation::new(&model);
 /// sim.drive("motor", Drive::Prescribed(Profile::spin_up(1.0, 2.0)?))?;
 /// let f = sim.state_function(&SimulationOptions::new(1.0))?;
 /// let n = f.state_names().len(); // the beam's four modal coordinates and their rates
@@ -858,8 +849,8 @@ impl StateFunction<'_, '_> {
 struct JointSlot {
     name: String,
     coordinate: usize,
-    coulomb: f64,
-    motor: Option<Motor>,
+    coulomb: Option<CoulombFriction>,
+    motor: Option<DcMotor>,
     drive: Drive,
 }
 
@@ -887,31 +878,28 @@ impl fmt::Debug for Simulation<'_> {
 }
 
 impl<'m> Simulation<'m> {
-    /// A set-up of `model` (built from `robot`, which supplies the joints' Coulomb friction and motor
-    /// data) with every joint free and the end effector at the last body of the depth-first order.
-    ///
-    /// # Errors
-    /// [`SimulationError::ModelMismatch`] if `robot` lacks a joint of `model`.
-    pub fn new(robot: &RobotDescription, model: &'m ChainModel) -> Result<Self, SimulationError> {
-        let joints = moving_joints(robot, model)
-            .map_err(|joint| SimulationError::ModelMismatch { joint })?
-            .into_iter()
+    /// A set-up of `model` (which holds the joints' Coulomb friction and motor data) with every joint free
+    /// and the end effector at the last body of the depth-first order.
+    pub fn new(model: &'m ChainModel) -> Self {
+        let joints = model
+            .moving_joints()
+            .iter()
             .map(|j| JointSlot {
-                name: j.name,
+                name: j.name.clone(),
                 coordinate: j.coordinate,
                 coulomb: j.coulomb,
                 motor: j.motor,
                 drive: Drive::Free,
             })
             .collect();
-        Ok(Self {
+        Self {
             model,
             joints,
             controller: None,
             progress: None,
             integrands: Vec::new(),
             end_effector: model.bodies.len().saturating_sub(1),
-        })
+        }
     }
 
     fn slot(&self, joint: &str) -> Result<usize, SimulationError> {
@@ -1352,7 +1340,7 @@ impl Plan {
         for (s, j) in joints.iter().enumerate() {
             if let (Drive::Voltage(_), Some(m)) = (&j.drive, j.motor) {
                 motors.push(s);
-                if m.inductance > 0.0 {
+                if m.has_inductance() {
                     current_state[s] = Some(next);
                     next += 1;
                 }
@@ -1601,8 +1589,8 @@ impl<'a, 'm> Rhs<'a, 'm> {
         for (j, slot) in self.joints.iter().enumerate() {
             let c = slot.coordinate;
             let rate = s.qd[c];
-            if slot.coulomb > 0.0 {
-                s.friction[c] = -slot.coulomb * (rate / omega_c).tanh();
+            if let Some(f) = &slot.coulomb {
+                s.friction[c] = f.torque(&rate, omega_c);
             }
             match &slot.drive {
                 Drive::Free => s.drive[c] = held[j],
@@ -1620,17 +1608,16 @@ impl<'a, 'm> Rhs<'a, 'm> {
                     }
                     let u = v + held[j];
                     let Some(m) = slot.motor else { continue };
-                    let back_emf = m.torque_constant * m.gear_ratio * rate;
                     let i = match plan.current_state[j] {
                         Some(k) => {
                             let i = y[k];
-                            s.current_rate[k] = (u - m.resistance * i - back_emf) / m.inductance;
+                            s.current_rate[k] = m.current_rate(u, i, rate);
                             i
                         }
-                        None => (u - back_emf) / m.resistance,
+                        None => m.algebraic_current(u, &rate),
                     };
                     s.current[j] = i;
-                    s.drive[c] = m.gear_ratio * m.torque_constant * i;
+                    s.drive[c] = m.torque(i);
                 }
                 Drive::Prescribed(_) => {}
             }
@@ -1854,26 +1841,24 @@ impl Rhs<'_, '_> {
             let Some(a) = plan.free_index[c] else {
                 continue; // prescribed: no state
             };
-            if joint.coulomb > 0.0 {
-                let th = (qd[c] / omega_c).tanh();
-                jac.drive_qd[a] -= joint.coulomb / omega_c * (1.0 - th * th);
+            if let Some(f) = &joint.coulomb {
+                jac.drive_qd[a] -= f.damping(qd[c], omega_c);
             }
             let (Drive::Voltage(_), Some(m)) = (&joint.drive, joint.motor) else {
                 continue;
             };
-            let nk = m.gear_ratio * m.torque_constant;
             match plan.current_state[slot] {
                 Some(k) => {
-                    j[(k, k)] = -m.resistance / m.inductance;
-                    j[(k, nf + a)] = -nk / m.inductance;
+                    j[(k, k)] = m.current_rate_per_current();
+                    j[(k, nf + a)] = m.current_rate_per_rate();
                     rhs.fill(0.0);
-                    rhs[a] = nk;
+                    rhs[a] = m.gain();
                     cholesky_solve(chol, nf, rhs);
                     for (b, v) in rhs.iter().enumerate() {
                         j[(nf + b, k)] = *v;
                     }
                 }
-                None => jac.drive_qd[a] -= nk * nk / m.resistance,
+                None => jac.drive_qd[a] -= m.back_emf_damping(),
             }
         }
         // ∂q̈_F/∂x = M_FF⁻¹ (∂(τ_drive + friction)_F/∂x − ∂ID_F/∂x), column by column.
