@@ -60,7 +60,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("max |shoulder torque| = {max:.3} N·m");
     }
     if let Some(out) = std::env::args().nth(1) {
-        run.write_csv(&out)?;
+        flexrobot::output::write_atomically(out.as_ref(), |w| run.write_csv_to(w))?;
         println!("wrote {out}");
     }
     Ok(())

@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 pub mod info;
+pub mod output;
 pub mod paper;
 pub mod plot;
 pub mod study;

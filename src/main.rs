@@ -789,7 +789,8 @@ fn simulate(a: &SimulateArgs) -> Result<(), Failure> {
     drop(sim);
     emit(&summary(&run, elapsed));
     if let Some(path) = &a.out {
-        run.write_csv(path).map_err(|e| failed(e.to_string()))?;
+        flexrobot::output::write_atomically(path, |w| run.write_csv_to(w))
+            .map_err(|e| failed(e.to_string()))?;
         note(&format!(
             "wrote {} ({} rows, {} columns)\n",
             path.display(),

@@ -62,7 +62,6 @@ use nalgebra::{DMatrix, DVector};
 use num_dual::Dual64;
 use std::cell::RefCell;
 use std::fmt;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -1167,9 +1166,12 @@ impl Study {
 }
 
 /// Writes one run's CSV (the columns of [`Study::write`]).
-fn write_csv(run: &ExperimentRun, path: &Path) -> std::io::Result<()> {
-    let file = std::fs::File::create(path)?;
-    let mut w = std::io::BufWriter::new(file);
+fn write_csv(run: &ExperimentRun, path: &Path) -> Result<(), crate::output::WriteError> {
+    crate::output::write_atomically(path, |w| write_csv_to(run, w))
+}
+
+/// One run's CSV onto `w`.
+fn write_csv_to(run: &ExperimentRun, w: &mut dyn std::io::Write) -> std::io::Result<()> {
     writeln!(w, "t,theta_b,theta_e,q1,q2,p1,p2,u,i")?;
     for k in 0..run.t.len() {
         writeln!(
@@ -1186,8 +1188,7 @@ fn write_csv(run: &ExperimentRun, path: &Path) -> std::io::Result<()> {
             run.current[k]
         )?;
     }
-    let file = w.into_inner().map_err(|e| e.into_error())?;
-    file.sync_all()
+    Ok(())
 }
 
 #[cfg(test)]

@@ -37,12 +37,10 @@
 //! ```
 
 use std::ffi::OsStr;
-use std::fs;
-use std::io::{self, Write};
+use std::io;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont, point};
 use plotters::coord::Shift;
@@ -943,50 +941,12 @@ fn write_figure(path: &Path, format: Format, figure: &Figure<'_>) -> Result<(), 
     write_atomically(path, &bytes)
 }
 
-/// Writes `bytes` to a temporary file next to `path`, then renames it over `path`: the file is written
-/// whole or not at all. On failure the temporary file is removed and `path` is untouched. Used for every
+/// Writes `bytes` to `path` whole or not at all ([`crate::output::write_atomically`]). Used for every
 /// output file of the CLI, not only plots.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let io_error = |source| PlotError::Io {
-        path: path.to_owned(),
-        source,
-    };
-    let name = path
-        .file_name()
-        .ok_or_else(|| PlotError::UnsupportedExtension {
-            path: path.to_owned(),
-        })?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(
-        ".tmp-{}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let tmp = dir.join(tmp_name);
-
-    // `create_new`: never truncate a file that is not ours (and so never remove one either).
-    let mut file = fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&tmp)
-        .map_err(io_error)?;
-    let result = file
-        .write_all(bytes)
-        .and_then(|()| file.sync_all())
-        .and_then(|()| {
-            drop(file);
-            fs::rename(&tmp, path)
-        });
-    result.map_err(|e| {
-        // Best effort: the temporary file is ours; it is gone already if the rename half-happened.
-        let _ = fs::remove_file(&tmp);
-        io_error(e)
+    crate::output::write_atomically(path, |w| w.write_all(bytes)).map_err(|e| PlotError::Io {
+        path: e.path,
+        source: e.source,
     })
 }
 

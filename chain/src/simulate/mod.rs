@@ -92,7 +92,6 @@ use std::cell::RefCell;
 use std::fmt;
 use std::io::Write;
 use std::ops::IndexMut;
-use std::path::Path;
 use std::sync::Arc;
 use thiserror::Error;
 
@@ -238,14 +237,6 @@ pub enum SimulationError {
     StaticEquilibrium {
         /// Why the equilibrium was not found (names the coordinate).
         source: StaticEquilibriumError,
-    },
-    /// The trajectory file could not be written.
-    #[error("cannot write {path}: {message}")]
-    Write {
-        /// The path.
-        path: String,
-        /// The operating system's message.
-        message: String,
     },
 }
 
@@ -701,43 +692,6 @@ impl Trajectory {
             writeln!(w, "{}", row.join(","))?;
         }
         w.flush()
-    }
-
-    /// Writes the trajectory as a CSV file, whole or not at all: it is written to a temporary file in the
-    /// same directory and renamed over `path`.
-    ///
-    /// # Errors
-    /// [`SimulationError::Write`] naming the path (the temporary file is removed).
-    pub fn write_csv(&self, path: impl AsRef<Path>) -> Result<(), SimulationError> {
-        let path = path.as_ref();
-        let err = |message: String| SimulationError::Write {
-            path: path.display().to_string(),
-            message,
-        };
-        let name = path
-            .file_name()
-            .ok_or_else(|| err("not a file name".into()))?;
-        let dir = path
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let tmp = dir.join(format!(
-            ".{}.{}.tmp",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        let result = (|| -> std::io::Result<()> {
-            let file = std::fs::File::create(&tmp)?;
-            let mut w = std::io::BufWriter::new(file);
-            self.write_csv_to(&mut w)?;
-            let file = w.into_inner().map_err(|e| e.into_error())?;
-            file.sync_all()?;
-            std::fs::rename(&tmp, path)
-        })();
-        result.map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            err(e.to_string())
-        })
     }
 }
 
