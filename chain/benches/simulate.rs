@@ -39,8 +39,7 @@ fn rig() -> ChainModel {
         env!("CARGO_MANIFEST_DIR")
     );
     let robot = from_file(&path).expect("shipped robot loads");
-    let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
-    model
+    ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds")
 }
 
 fn drive(name: &str) -> Drive {

@@ -132,9 +132,9 @@ mod tests {
         let rhs = [1.0, -2.0, 0.5, 3.0];
         let mut x = rhs;
         cholesky_solve(&l, n, &mut x);
-        for i in 0..n {
+        for (i, r) in rhs.iter().enumerate() {
             let ax: f64 = (0..n).map(|j| a(i, j) * x[j]).sum();
-            assert!((ax - rhs[i]).abs() < 1e-13, "row {i}: {ax} vs {}", rhs[i]);
+            assert!((ax - r).abs() < 1e-13, "row {i}: {ax} vs {r}");
         }
         let mut xt: Vec<f64> = rhs.iter().flat_map(|r| [-r, -2.0 * r]).collect();
         cholesky_solve_rows(&l, n, &mut xt, 2);

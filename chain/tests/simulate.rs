@@ -501,6 +501,8 @@ fn dc_motor_with_and_without_inductance() {
     if let Some(chain::Actuator::DcMotor { inductance, .. }) = &mut robot.joints[ji].actuator {
         *inductance = 0.0;
     }
+    // The model owns the motor data: rebuild it without the inductance.
+    let model = ChainModel::new(&robot, G).unwrap();
     let mut sim = Simulation::new(&model);
     sim.drive("motor", Drive::Voltage(Signal::function(u)))
         .unwrap();

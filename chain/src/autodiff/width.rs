@@ -121,13 +121,20 @@ mod tests {
         }
     }
 
-    /// 61 directions: 32 + 28 + 4 (the narrowest width that holds what is left, each time).
+    /// Passes of 32 while more than 32 directions are left, then the narrowest width that holds the rest:
+    /// 57 = 32 + 26 (25 left), 61 = 32 + 32 (29 left), 70 = 32 + 32 + 8.
     #[test]
     fn passes_cover_the_directions() {
-        let mut widths = ByWidth::<Sizes>::default();
-        let mut r = Record(Vec::new());
-        widths.run(61, &mut r);
-        assert_eq!(r.0, vec![(32, 0), (28, 32), (4, 60)]);
+        for (directions, passes) in [
+            (57, vec![(32, 0), (26, 32)]),
+            (61, vec![(32, 0), (32, 32)]),
+            (70, vec![(32, 0), (32, 32), (8, 64)]),
+        ] {
+            let mut widths = ByWidth::<Sizes>::default();
+            let mut r = Record(Vec::new());
+            widths.run(directions, &mut r);
+            assert_eq!(r.0, passes, "{directions} directions");
+        }
         assert_eq!(width(0), 4);
         assert_eq!(width(25), 26);
     }
