@@ -1,0 +1,251 @@
+//! The integration driver: one segment at a time with any of the methods, fault handling, state and
+//! deflection checks, progress, and the outputs at the requested times.
+
+use super::error::{Fault, SimulationError, non_finite};
+use super::rhs::Rhs;
+use super::trajectory::{RunStats, Trajectory};
+use crate::algorithm::kinematics::forward_kinematics;
+use differential_equations::error::Error as OdeError;
+use differential_equations::interpolate::Interpolation;
+use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Fixed, Ordinary};
+use differential_equations::ode::OrdinaryNumericalMethod;
+use differential_equations::status::Status;
+
+pub(super) type Dop853 = ExplicitRungeKutta<Ordinary, DormandPrince, f64, Vec<f64>, 8, 12, 16>;
+pub(super) type Rk4 = ExplicitRungeKutta<Ordinary, Fixed, f64, Vec<f64>, 4, 4, 4>;
+
+/// Consecutive rejected steps with a failing evaluation before the failure is reported.
+const MAX_FAULTY_REJECTIONS: usize = 12;
+/// Consecutive rejected steps before the step size is declared collapsed.
+const MAX_REJECTIONS: usize = 200;
+
+pub(super) struct Driver<'d, 'a, 'm> {
+    pub(super) rhs: &'d Rhs<'a, 'm>,
+    pub(super) outputs: &'d [f64],
+    pub(super) next_output: usize,
+    pub(super) t_end: f64,
+    pub(super) progress: Option<&'d mut (dyn FnMut(f64) + 'm)>,
+    pub(super) last_progress: f64,
+    pub(super) stats: RunStats,
+    pub(super) trajectory: &'d mut Trajectory,
+    pub(super) end_effector: usize,
+}
+
+fn integrator_error(e: OdeError<f64, Vec<f64>>) -> SimulationError {
+    match e {
+        OdeError::StepSize { t, .. } => SimulationError::StepSizeCollapse { time: t },
+        OdeError::MaxSteps { t, .. } => SimulationError::MaxSteps { time: t },
+        OdeError::Stiffness { t, .. } => SimulationError::Integrator {
+            message: format!(
+                "the problem is stiff at t = {t} s for the explicit integrator (try a fixed step, or a smaller \
+                 Coulomb velocity scale or motor inductance)"
+            ),
+        },
+        OdeError::BadInput { msg } => SimulationError::Integrator { message: msg },
+        _ => SimulationError::Integrator {
+            message: "unexpected integrator error".into(),
+        },
+    }
+}
+
+impl Driver<'_, '_, '_> {
+    /// Takes a recorded evaluation failure, if any.
+    fn take_fault(&self) -> Option<Fault> {
+        self.rhs.fault.borrow_mut().take()
+    }
+
+    /// Integrates one segment [ta, tb] from `y` and returns the state at tb.
+    pub(super) fn segment<M>(
+        &mut self,
+        m: &mut M,
+        ta: f64,
+        tb: f64,
+        y: &[f64],
+        adaptive: bool,
+    ) -> Result<Vec<f64>, SimulationError>
+    where
+        M: OrdinaryNumericalMethod<f64, Vec<f64>> + Interpolation<f64, Vec<f64>>,
+    {
+        let y0 = y.to_vec();
+        let init = m.init(self.rhs, ta, tb, &y0);
+        if let Some(f) = self.take_fault() {
+            return Err(f.error());
+        }
+        let init = init.map_err(integrator_error)?;
+        self.stats.evaluations += init.function;
+        self.stats.jacobians += init.jacobian;
+        let tiny = 10.0 * f64::EPSILON * tb.abs().max(1.0);
+        let mut rejections = 0usize;
+        let mut faulty = 0usize;
+        while tb - m.t() > tiny {
+            if m.t() + m.h() > tb {
+                m.set_h(tb - m.t());
+            }
+            let step = m.step(self.rhs);
+            let fault = self.take_fault();
+            let evals = step.map_err(|e| match &fault {
+                Some(f) => f.clone().error(),
+                None => integrator_error(e),
+            })?;
+            self.stats.evaluations += evals.function;
+            self.stats.jacobians += evals.jacobian;
+            let rejected = matches!(m.status(), Status::RejectedStep);
+            if let Some(f) = fault {
+                match f {
+                    Fault::Input(e) => return Err(e),
+                    Fault::Dynamics(e) => {
+                        faulty += 1;
+                        if !adaptive || !rejected || faulty >= MAX_FAULTY_REJECTIONS {
+                            return Err(e);
+                        }
+                    }
+                }
+            }
+            if rejected {
+                self.stats.rejected_steps += 1;
+                rejections += 1;
+                if rejections >= MAX_REJECTIONS {
+                    return Err(SimulationError::StepSizeCollapse { time: m.t() });
+                }
+                continue;
+            }
+            rejections = 0;
+            faulty = 0;
+            self.stats.accepted_steps += 1;
+            let (t_prev, t) = (m.t_prev(), m.t());
+            self.check_state(t, m.y())?;
+            self.check_deflection(t, m.y())?;
+            if t - t_prev <= 4.0 * f64::EPSILON * t.abs().max(1.0) && tb - t > tiny {
+                return Err(SimulationError::StepSizeCollapse { time: t });
+            }
+            let y_now = m.y().clone();
+            // Outputs in (t_prev, t]; at the segment end, those up to tb.
+            let until = if tb - t <= tiny { tb } else { t };
+            self.emit_until(t_prev, t, until, &y_now, Some(m))?;
+            if let Some(p) = self.progress.as_mut() {
+                let frac = (t / self.t_end).clamp(0.0, 1.0);
+                if frac - self.last_progress >= 1e-3 {
+                    self.last_progress = frac;
+                    p(frac);
+                }
+            }
+        }
+        let y_end = m.y().clone();
+        let t_now = m.t();
+        self.emit_until(t_now, t_now, tb, &y_end, None::<&mut M>)?;
+        Ok(y_end)
+    }
+
+    /// Checks an accepted state for non-finite values, naming the coordinate.
+    fn check_state(&self, t: f64, y: &[f64]) -> Result<(), SimulationError> {
+        let Some(k) = y.iter().position(|v| !v.is_finite()) else {
+            return Ok(());
+        };
+        let plan = &self.rhs.plan;
+        let nf = plan.free.len();
+        let quantity = if k < nf {
+            "position"
+        } else if k < 2 * nf {
+            "velocity"
+        } else if k < plan.integrals {
+            "current"
+        } else {
+            "integral"
+        };
+        Err(non_finite(t, &self.rhs.state_owner(k), quantity))
+    }
+
+    /// Checks the tip deflections against the limit.
+    fn check_deflection(&self, t: f64, y: &[f64]) -> Result<(), SimulationError> {
+        let plan = &self.rhs.plan;
+        let Some(ratio) = plan.deflection_limit else {
+            return Ok(());
+        };
+        let model = self.rhs.model;
+        let mut s = self.rhs.scratch.borrow_mut();
+        self.rhs.fill_state(t, y, &mut s).map_err(Fault::error)?;
+        for &b in &plan.flexible {
+            let body = &model.bodies[b];
+            let f = body.flexible.as_ref().expect("flexible bodies have a beam");
+            let o = body.modal_offset;
+            let [w, v] = flexlink::tip_deflection(f, &s.q[o..o + f.modes_w() + f.modes_v()]);
+            let deflection = w.hypot(v);
+            let limit = ratio * f.params().length;
+            if deflection > limit {
+                return Err(SimulationError::DeflectionLimit {
+                    time: t,
+                    link: body.name.clone(),
+                    deflection,
+                    limit,
+                    ratio,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Records every pending output time ≤ `until`: inside the step [t_prev, t_now) of `m` by its dense
+    /// output, otherwise (from t_now on, or without `m`) at the state `y` at t_now.
+    pub(super) fn emit_until<M>(
+        &mut self,
+        t_prev: f64,
+        t_now: f64,
+        until: f64,
+        y: &[f64],
+        mut m: Option<&mut M>,
+    ) -> Result<(), SimulationError>
+    where
+        M: Interpolation<f64, Vec<f64>>,
+    {
+        while let Some(&t_out) = self.outputs.get(self.next_output) {
+            if t_out > until {
+                break;
+            }
+            let state = match m.as_deref_mut() {
+                Some(m) if t_out < t_now => {
+                    m.interpolate(t_out.max(t_prev)).map_err(integrator_error)?
+                }
+                _ => y.to_vec(),
+            };
+            self.record(t_out, &state)?;
+            self.next_output += 1;
+        }
+        Ok(())
+    }
+
+    /// Appends the outputs at time `t`, state `y`, to the trajectory.
+    fn record(&mut self, t: f64, y: &[f64]) -> Result<(), SimulationError> {
+        self.check_state(t, y)?;
+        let rhs = self.rhs;
+        let model = rhs.model;
+        let plan = &rhs.plan;
+        let mut guard = rhs.scratch.borrow_mut();
+        let s = &mut *guard;
+        rhs.evaluate(t, y, s).map_err(Fault::error)?;
+        forward_kinematics(model, &mut s.ws, &s.q, &s.qd, &s.qdd);
+        let tr = &mut *self.trajectory;
+        tr.times.push(t);
+        tr.q.push(s.q.clone());
+        tr.qd.push(s.qd.clone());
+        tr.qdd.push(s.qdd.clone());
+        tr.joint_torques
+            .push(rhs.joints.iter().map(|j| s.drive[j.coordinate]).collect());
+        tr.motor_currents
+            .push(plan.motors.iter().map(|&j| s.current[j]).collect());
+        tr.tip_deflections.push(
+            plan.flexible
+                .iter()
+                .map(|&b| {
+                    let body = &model.bodies[b];
+                    let f = body.flexible.as_ref().expect("flexible bodies have a beam");
+                    let o = body.modal_offset;
+                    flexlink::tip_deflection(f, &s.q[o..o + f.modes_w() + f.modes_v()])
+                })
+                .collect(),
+        );
+        let p = &s.ws.bodies[self.end_effector].position_world;
+        tr.end_effector_positions.push([p[0], p[1], p[2]]);
+        tr.integrals.push(y[plan.integrals..].to_vec());
+        Ok(())
+    }
+}

@@ -1,0 +1,173 @@
+//! Why a run could not be set up or did not finish ([`SimulationError`]), and the failures an evaluation
+//! records for the driver ([`Fault`]).
+
+use crate::algorithm::static_equilibrium::StaticEquilibriumError;
+use crate::suggest::Suggestion;
+use thiserror::Error;
+
+/// Why a simulation could not be set up or did not finish. Each variant names the joint, coordinate,
+/// option or time at fault.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum SimulationError {
+    /// A non-finite value: of the state at an accepted step, of an input (signal, profile, controller
+    /// output) or of the dynamics (bias force, acceleration) at an evaluation.
+    #[error("non-finite {quantity} of `{coordinate}` at t = {time} s")]
+    NonFinite {
+        /// Time (s).
+        time: f64,
+        /// The coordinate (or joint, for inputs and currents) it belongs to.
+        coordinate: String,
+        /// What is non-finite: `position`, `velocity`, `current`, `torque input`, `voltage input`,
+        /// `prescribed motion`, `controller output`, `bias force`, `mass matrix`, `acceleration`,
+        /// `integrand`, `integral`, `state Jacobian`.
+        quantity: &'static str,
+    },
+    /// The mass-matrix block of the free coordinates is not positive definite: the deflections are outside
+    /// the model's small-deflection range (or a free coordinate has no inertia).
+    #[error(
+        "the mass matrix of the free coordinates is not positive definite at t = {time} s (deflections outside \
+         the small-deflection range, or a free coordinate without inertia)"
+    )]
+    NotPositiveDefinite {
+        /// Time (s).
+        time: f64,
+    },
+    /// A flexible link's tip deflection exceeded the limit ([`SimulationOptions::deflection_limit`](super::SimulationOptions::deflection_limit) times
+    /// its length): the small-deflection model no longer applies (or the motion diverges).
+    #[error(
+        "the tip deflection of `{link}` reached {deflection:.4e} m at t = {time} s, over the limit {limit} m \
+         ({ratio} × its length): outside the small-deflection model, or diverging"
+    )]
+    DeflectionLimit {
+        /// Time (s).
+        time: f64,
+        /// The flexible link.
+        link: String,
+        /// |[w(L), v(L)]| (m).
+        deflection: f64,
+        /// The limit (m).
+        limit: f64,
+        /// The limit as a fraction of the link's length.
+        ratio: f64,
+    },
+    /// The adaptive step size collapsed (the integrator could not meet the tolerance).
+    #[error(
+        "the step size collapsed at t = {time} s (a stiff or discontinuous input, or tolerances too tight)"
+    )]
+    StepSizeCollapse {
+        /// Time (s).
+        time: f64,
+    },
+    /// The step budget was exhausted.
+    #[error(
+        "the maximum number of steps was reached at t = {time} s; raise max_steps or loosen rtol"
+    )]
+    MaxSteps {
+        /// Time (s).
+        time: f64,
+    },
+    /// Another error of the integrator.
+    #[error("integrator: {message}")]
+    Integrator {
+        /// The integrator's message.
+        message: String,
+    },
+    /// No joint with a coordinate has this name.
+    #[error("no moving joint `{name}`{suggestion}; the joints are {known}")]
+    UnknownJoint {
+        /// The name given.
+        name: String,
+        /// The nearest joint name, if any.
+        suggestion: Suggestion,
+        /// The joint names, comma-separated.
+        known: String,
+    },
+    /// No link has this name.
+    #[error("no link `{name}`{suggestion}")]
+    UnknownLink {
+        /// The name given.
+        name: String,
+        /// The nearest link name, if any.
+        suggestion: Suggestion,
+    },
+    /// A voltage drive on a joint without a DC motor.
+    #[error(
+        "joint `{joint}` has no DC motor (`<flex:actuator type=\"dc_motor\">`), so it cannot be driven by a voltage"
+    )]
+    NoMotor {
+        /// The joint.
+        joint: String,
+    },
+    /// An option out of range.
+    #[error("option `{option}` = {value} {reason}")]
+    InvalidOption {
+        /// The option (`t_end`, `rtol`, `dt`, …).
+        option: &'static str,
+        /// The value given.
+        value: String,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// An initial state of the wrong length.
+    #[error("initial `{what}` has {given} values, the model has {expected} coordinates ({names})")]
+    InitialState {
+        /// `q0` or `qd0`.
+        what: &'static str,
+        /// Values expected (nq).
+        expected: usize,
+        /// Values given.
+        given: usize,
+        /// The coordinate names, comma-separated.
+        names: String,
+    },
+    /// The controller is misconfigured or returned the wrong number of outputs.
+    #[error("controller: {reason}")]
+    Controller {
+        /// What is wrong.
+        reason: String,
+    },
+    /// A state vector or Jacobian of the wrong size for a [`StateFunction`](super::StateFunction).
+    #[error(
+        "{what} has {given} entries, expected {expected} (the state length, see StateFunction::state_names)"
+    )]
+    StateDimension {
+        /// `y`, `dydt`, `Jacobian rows` or `Jacobian columns`.
+        what: &'static str,
+        /// The state length.
+        expected: usize,
+        /// The size given.
+        given: usize,
+    },
+    /// No static equilibrium for the initial state ([`SimulationOptions::from_static_equilibrium`](super::SimulationOptions::from_static_equilibrium)).
+    #[error("initial static equilibrium: {source}")]
+    StaticEquilibrium {
+        /// Why the equilibrium was not found (names the coordinate).
+        source: StaticEquilibriumError,
+    },
+}
+
+/// A failure found inside an evaluation (which cannot return errors to the integrator).
+#[derive(Debug, Clone)]
+pub(super) enum Fault {
+    /// A non-finite input: deterministic, fatal at once.
+    Input(SimulationError),
+    /// A failure of the dynamics at a trial state: fatal if it persists.
+    Dynamics(SimulationError),
+}
+
+impl Fault {
+    pub(super) fn error(self) -> SimulationError {
+        match self {
+            Fault::Input(e) | Fault::Dynamics(e) => e,
+        }
+    }
+}
+
+pub(super) fn non_finite(time: f64, coordinate: &str, quantity: &'static str) -> SimulationError {
+    SimulationError::NonFinite {
+        time,
+        coordinate: coordinate.to_string(),
+        quantity,
+    }
+}

@@ -1,0 +1,368 @@
+//! [`Simulation`]: a set-up (drives, controller, integrands, end effector) and its run.
+
+use super::driver::{Dop853, Driver, Rk4};
+use super::error::SimulationError;
+use super::inputs::{Controller, Drive, Integrand, IntegrandInput, JointSlot};
+use super::jacobian::StateFunction;
+use super::options::{Method, SimulationOptions, validate};
+use super::rhs::{Plan, Rhs};
+use super::trajectory::{RunStats, Trajectory};
+use crate::algorithm::static_equilibrium::{
+    EquilibriumOptions, modal_coordinates, static_equilibrium,
+};
+use crate::model::ChainModel;
+use crate::suggest::nearest;
+use differential_equations::methods::ExplicitRungeKutta;
+use ode::exprb::Exprb43;
+use ode::rodas::Rodas4;
+use std::fmt;
+
+/// A simulation set-up: the model, one drive per joint, an optional controller, integrands, progress
+/// reporting and the end-effector link. Run it with [`Simulation::run`].
+pub struct Simulation<'m> {
+    model: &'m ChainModel,
+    joints: Vec<JointSlot>,
+    controller: Option<Controller<'m>>,
+    progress: Option<Box<dyn FnMut(f64) + 'm>>,
+    integrands: Vec<Integrand<'m>>,
+    end_effector: usize,
+}
+
+impl fmt::Debug for Simulation<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Simulation")
+            .field("robot", &self.model.name)
+            .field("joints", &self.joints)
+            .field("controller", &self.controller)
+            .field("integrands", &self.integrands.len())
+            .field("end_effector", &self.model.bodies[self.end_effector].name)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'m> Simulation<'m> {
+    /// A set-up of `model` (which holds the joints' Coulomb friction and motor data) with every joint free
+    /// and the end effector at the last body of the depth-first order.
+    pub fn new(model: &'m ChainModel) -> Self {
+        let joints = model
+            .moving_joints()
+            .iter()
+            .map(|j| JointSlot {
+                name: j.name.clone(),
+                coordinate: j.coordinate,
+                coulomb: j.coulomb,
+                motor: j.motor,
+                drive: Drive::Free,
+            })
+            .collect();
+        Self {
+            model,
+            joints,
+            controller: None,
+            progress: None,
+            integrands: Vec::new(),
+            end_effector: model.bodies.len().saturating_sub(1),
+        }
+    }
+
+    fn slot(&self, joint: &str) -> Result<usize, SimulationError> {
+        self.joints
+            .iter()
+            .position(|j| j.name == joint)
+            .ok_or_else(|| SimulationError::UnknownJoint {
+                name: joint.to_string(),
+                suggestion: nearest(joint, self.joints.iter().map(|j| j.name.as_str())),
+                known: self
+                    .joints
+                    .iter()
+                    .map(|j| format!("`{}`", j.name))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
+    }
+
+    /// The moving joints, in coordinate order.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.joints.iter().map(|j| j.name.as_str()).collect()
+    }
+
+    /// Sets the drive of `joint`.
+    ///
+    /// # Errors
+    /// [`SimulationError::UnknownJoint`] (with a suggestion) or [`SimulationError::NoMotor`] for a voltage
+    /// drive on a joint without a DC motor.
+    pub fn drive(&mut self, joint: &str, drive: Drive) -> Result<&mut Self, SimulationError> {
+        let i = self.slot(joint)?;
+        if matches!(drive, Drive::Voltage(_)) && self.joints[i].motor.is_none() {
+            return Err(SimulationError::NoMotor {
+                joint: joint.to_string(),
+            });
+        }
+        self.joints[i].drive = drive;
+        Ok(self)
+    }
+
+    /// Installs a controller (or observer), replacing any previous one.
+    ///
+    /// # Errors
+    /// [`SimulationError::UnknownJoint`] for a controlled joint that does not exist,
+    /// [`SimulationError::InvalidOption`] for a non-positive sample time.
+    pub fn controller(&mut self, controller: Controller<'m>) -> Result<&mut Self, SimulationError> {
+        if !(controller.sample_time.is_finite() && controller.sample_time > 0.0) {
+            return Err(SimulationError::InvalidOption {
+                option: "sample_time",
+                value: controller.sample_time.to_string(),
+                reason: "must be positive and finite",
+            });
+        }
+        for j in &controller.joints {
+            self.slot(j)?;
+        }
+        self.controller = Some(controller);
+        Ok(self)
+    }
+
+    /// Adds an integrand; its integral from 0 is reported in [`Trajectory::integrals`].
+    pub fn integrand(&mut self, g: impl Fn(&IntegrandInput<'_>) -> f64 + 'm) -> &mut Self {
+        self.integrands.push(Box::new(g));
+        self
+    }
+
+    /// Reports progress: `report(fraction)` with the fraction of [0, t_end] done, after accepted steps
+    /// (at most once per 0.1 %) and with 1.0 at the end.
+    pub fn on_progress(&mut self, report: impl FnMut(f64) + 'm) -> &mut Self {
+        self.progress = Some(Box::new(report));
+        self
+    }
+
+    /// Reports the origin of link `link` as the end effector.
+    ///
+    /// # Errors
+    /// [`SimulationError::UnknownLink`] (with a suggestion).
+    pub fn end_effector(&mut self, link: &str) -> Result<&mut Self, SimulationError> {
+        let bodies = &self.model.bodies;
+        self.end_effector = bodies.iter().position(|b| b.name == link).ok_or_else(|| {
+            SimulationError::UnknownLink {
+                name: link.to_string(),
+                suggestion: nearest(link, bodies.iter().map(|b| b.name.as_str())),
+            }
+        })?;
+        Ok(self)
+    }
+
+    /// Runs the simulation from t = 0 to `options.t_end`.
+    ///
+    /// # Errors
+    /// [`SimulationError::InvalidOption`], [`SimulationError::InitialState`] or
+    /// [`SimulationError::Controller`] for a bad set-up; [`SimulationError::NonFinite`],
+    /// [`SimulationError::NotPositiveDefinite`], [`SimulationError::StepSizeCollapse`],
+    /// [`SimulationError::MaxSteps`] or [`SimulationError::Integrator`] during the run.
+    pub fn run(&mut self, options: &SimulationOptions) -> Result<Trajectory, SimulationError> {
+        let outputs = validate(options)?;
+        let model = self.model;
+        let nq = model.nq();
+        let names = || model.coordinate_names.join(", ");
+        let mut q0 = options.q0.clone().unwrap_or_else(|| vec![0.0; nq]);
+        let qd0 = options.qd0.clone().unwrap_or_else(|| vec![0.0; nq]);
+        for (what, v) in [("q0", &q0), ("qd0", &qd0)] {
+            if v.len() != nq {
+                return Err(SimulationError::InitialState {
+                    what,
+                    expected: nq,
+                    given: v.len(),
+                    names: names(),
+                });
+            }
+        }
+        if options.from_static_equilibrium {
+            q0 = self.static_start(&q0)?;
+        }
+        // The controller's joints, as slots; prescribed joints cannot be controlled.
+        let mut controlled = Vec::new();
+        if let Some(c) = &self.controller {
+            for j in &c.joints {
+                let s = self.slot(j)?;
+                if matches!(self.joints[s].drive, Drive::Prescribed(_)) {
+                    return Err(SimulationError::Controller {
+                        reason: format!("joint `{j}` is prescribed and cannot be controlled"),
+                    });
+                }
+                controlled.push(s);
+            }
+        }
+        let plan = Plan::new(model, &self.joints, self.integrands.len(), options);
+        let mut trajectory = self.empty_trajectory(&plan);
+        let rhs = Rhs::new(model, &self.joints, &self.integrands, plan);
+        let plan = &rhs.plan;
+        // Initial state y = [q_F, q̇_F, currents, integrals].
+        let nf = plan.free.len();
+        let mut y = vec![0.0; plan.len];
+        for (k, &c) in plan.free.iter().enumerate() {
+            y[k] = q0[c];
+            y[nf + k] = qd0[c];
+        }
+        let mut driver = Driver {
+            rhs: &rhs,
+            outputs: &outputs,
+            next_output: 0,
+            t_end: options.t_end,
+            progress: self.progress.as_deref_mut(),
+            last_progress: -1.0,
+            stats: RunStats::default(),
+            trajectory: &mut trajectory,
+            end_effector: self.end_effector,
+        };
+        // The segments: the controller's sample intervals, or the whole run.
+        let bounds: Vec<f64> = match &self.controller {
+            Some(c) => {
+                let n = (options.t_end / c.sample_time - 1e-9).ceil().max(1.0) as usize;
+                (0..=n)
+                    .map(|k| (k as f64 * c.sample_time).min(options.t_end))
+                    .collect()
+            }
+            None => vec![0.0, options.t_end],
+        };
+        // The evaluations one exact Jacobian makes (`Rhs::state_jacobian`): one of f, and two per column of
+        // (q_F, q̇_F, i) for the integral rows if there are integrands. Its jet pass is counted apart, in
+        // `RunStats::jacobians`.
+        let jacobian_cost = Some(if plan.len > plan.integrals {
+            1 + 2 * plan.integrals
+        } else {
+            1
+        });
+        let mut controller = self.controller.as_mut();
+        for seg in bounds.windows(2) {
+            let (ta, tb) = (seg[0], seg[1]);
+            if let Some(c) = controller.as_deref_mut() {
+                rhs.sample_controller(c, &controlled, ta, &y)?;
+            }
+            if ta == 0.0 {
+                driver.emit_until(0.0, 0.0, 0.0, &y, None::<&mut Rk4>)?;
+            }
+            y = match &options.method {
+                Method::Adaptive {
+                    rtol,
+                    atol,
+                    max_steps,
+                } => {
+                    let mut m: Dop853 = ExplicitRungeKutta::dop853()
+                        .rtol(*rtol)
+                        .atol(*atol)
+                        .max_steps(*max_steps);
+                    driver.segment(&mut m, ta, tb, &y, true)?
+                }
+                Method::Rodas {
+                    rtol,
+                    atol,
+                    max_steps,
+                } => {
+                    let mut m = Rodas4::new(*rtol, *atol);
+                    m.max_steps = *max_steps;
+                    m.jacobian_cost = jacobian_cost;
+                    driver.segment(&mut m, ta, tb, &y, true)?
+                }
+                Method::Exponential {
+                    rtol,
+                    atol,
+                    max_steps,
+                } => {
+                    let mut m = Exprb43::new(*rtol, *atol);
+                    m.max_steps = *max_steps;
+                    m.jacobian_cost = jacobian_cost;
+                    driver.segment(&mut m, ta, tb, &y, true)?
+                }
+                Method::FixedRk4 { step } => {
+                    let n = ((tb - ta) / step - 1e-9).ceil().max(1.0);
+                    let mut m: Rk4 = ExplicitRungeKutta::rk4((tb - ta) / n);
+                    m.max_steps = usize::MAX;
+                    driver.segment(&mut m, ta, tb, &y, false)?
+                }
+            };
+        }
+        if let Some(p) = driver.progress.as_mut() {
+            p(1.0);
+        }
+        trajectory.stats = driver.stats;
+        Ok(trajectory)
+    }
+
+    /// q0 with its modal coordinates at the static equilibrium for the joint coordinates at t = 0
+    /// (prescribed joints at their profile's θ(0)).
+    fn static_start(&self, q0: &[f64]) -> Result<Vec<f64>, SimulationError> {
+        let mut q = q0.to_vec();
+        for j in &self.joints {
+            if let Drive::Prescribed(p) = &j.drive {
+                let theta = p.sample(0.0).position;
+                if !theta.is_finite() {
+                    return Err(SimulationError::NonFinite {
+                        time: 0.0,
+                        coordinate: j.name.clone(),
+                        quantity: "prescribed motion",
+                    });
+                }
+                q[j.coordinate] = theta;
+            }
+        }
+        let eq = static_equilibrium(self.model, &q, &EquilibriumOptions::default())
+            .map_err(|source| SimulationError::StaticEquilibrium { source })?;
+        // Only the modal coordinates change (prescribed joints take their profiles' values in the run).
+        let mut start = q0.to_vec();
+        for c in modal_coordinates(self.model) {
+            start[c] = eq.q[c];
+        }
+        Ok(start)
+    }
+
+    /// The state equations ẏ = f(t, y) this set-up integrates with `options` (its Coulomb velocity and
+    /// integrands), with their exact Jacobian: see [`StateFunction`]. A controller's outputs are taken as
+    /// zero.
+    ///
+    /// # Errors
+    /// [`SimulationError::InvalidOption`] as for [`Simulation::run`].
+    pub fn state_function(
+        &self,
+        options: &SimulationOptions,
+    ) -> Result<StateFunction<'_, 'm>, SimulationError> {
+        validate(options)?;
+        let plan = Plan::new(self.model, &self.joints, self.integrands.len(), options);
+        Ok(StateFunction {
+            rhs: Rhs::new(self.model, &self.joints, &self.integrands, plan),
+        })
+    }
+
+    fn empty_trajectory(&self, plan: &Plan) -> Trajectory {
+        let model = self.model;
+        Trajectory {
+            robot: model.name.clone(),
+            coordinate_names: model.coordinate_names.clone(),
+            joints: self.joints.iter().map(|j| j.name.clone()).collect(),
+            joint_coordinates: self.joints.iter().map(|j| j.coordinate).collect(),
+            prescribed: self
+                .joints
+                .iter()
+                .map(|j| matches!(j.drive, Drive::Prescribed(_)))
+                .collect(),
+            motors: plan
+                .motors
+                .iter()
+                .map(|&s| self.joints[s].name.clone())
+                .collect(),
+            flexible_links: plan
+                .flexible
+                .iter()
+                .map(|&b| model.bodies[b].name.clone())
+                .collect(),
+            end_effector: model.bodies[self.end_effector].name.clone(),
+            times: Vec::new(),
+            q: Vec::new(),
+            qd: Vec::new(),
+            qdd: Vec::new(),
+            joint_torques: Vec::new(),
+            motor_currents: Vec::new(),
+            tip_deflections: Vec::new(),
+            end_effector_positions: Vec::new(),
+            integrals: Vec::new(),
+            stats: RunStats::default(),
+        }
+    }
+}
