@@ -8,7 +8,7 @@
 //! rates, angle and rate sensors, link positions). Anything else (a flexible link, a tip force) returns
 //! `false` and the caller takes the dual path.
 
-use super::{OutputKind, Plan};
+use super::plan::{OutputKind, Plan};
 use crate::algorithm::rnea_derivatives::{RneaDerivativesWorkspace, inverse_dynamics_derivatives};
 use crate::linearize::JointDrive;
 use crate::model::{ChainModel, Motion, MovingJoint};
@@ -182,7 +182,7 @@ mod tests {
             let mut scratch = None;
             let done = state_jacobians(
                 &mut scratch,
-                &lin.joints,
+                lin.joints,
                 &plan,
                 &op.q,
                 &op.qd,

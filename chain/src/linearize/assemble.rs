@@ -1,0 +1,374 @@
+//! The stages of one linearization: the operating accelerations in `f64`, the state Jacobians (dual pass
+//! or the analytical rigid path), the input and current terms in closed form, and the assembly of A, B, C
+//! and the second-order form.
+
+use super::channels::{Input, JointDrive, Output};
+use super::dual::DualPass;
+use super::error::LinearizeError;
+use super::linearization::{Linearization, Names};
+use super::operating_point::{OpValues, OperatingPoint};
+use super::plan::{InputKind, Plan, state_name};
+use super::rigid;
+use super::system::{LinearSystem, SecondOrderForm};
+use super::terms::{add_tip_force, drive_torques};
+use crate::algorithm::inverse_dynamics::rnea;
+use crate::algorithm::mass_matrix::mass_matrix;
+use crate::linalg::{cholesky, cholesky_solve, cholesky_solve_rows};
+use crate::model::ChainModel;
+use crate::workspace::ChainWorkspace;
+use nalgebra::{DMatrix, Vector3};
+
+/// The `f64` scratch.
+pub(super) struct Scratch {
+    pub(super) ws: ChainWorkspace<f64>,
+    pub(super) unit: Vec<f64>,
+    pub(super) zeros: Vec<f64>,
+    pub(super) tau: Vec<f64>,
+}
+
+impl Linearization<'_> {
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn linearize_with(
+        &mut self,
+        model: &ChainModel,
+        plan: &Plan,
+        op: &OperatingPoint,
+        values: &OpValues,
+        currents: &[f64],
+        sc: &mut Scratch,
+        dims: (usize, usize, usize, usize, usize, usize, usize),
+    ) -> Result<LinearSystem, LinearizeError> {
+        let (nq, ns, nf, ni, nx, nu, ny) = dims;
+        let names = &model.coordinate_names;
+        // 1. f64: τ₀, M(q₀), h(q₀, q̇₀) and the operating accelerations q̈_F0.
+        let mut qdd0 = vec![0.0; nq];
+        for (s, j) in self.joints.iter().enumerate() {
+            if plan.drives[s] == JointDrive::Prescribed {
+                qdd0[j.coordinate] = values.acceleration[s];
+            }
+        }
+        drive_torques(
+            self.joints,
+            self.coulomb_velocity,
+            plan,
+            values,
+            &op.qd,
+            currents,
+            &mut sc.tau,
+        );
+        for (t, &b) in plan.tip_bodies.iter().enumerate() {
+            let f = values.tip[t];
+            if f != Vector3::zeros() {
+                add_tip_force(
+                    model,
+                    &mut sc.ws,
+                    &op.q,
+                    b,
+                    &f,
+                    &mut sc.unit,
+                    &sc.zeros,
+                    &mut sc.tau,
+                );
+            }
+        }
+        let m = mass_matrix(model, &mut sc.ws, &op.q).clone();
+        // r = τ − ID(q, q̇, q̈ with q̈_F = 0).
+        rnea(model, &mut sc.ws, &op.q, &op.qd, &qdd0, true);
+        let mut r = vec![0.0; nf];
+        for (a, &c) in plan.free.iter().enumerate() {
+            r[a] = sc.tau[c] - sc.ws.tau[c];
+            if !r[a].is_finite() {
+                return Err(LinearizeError::NonFinite {
+                    name: names[c].clone(),
+                    quantity: "generalised force",
+                });
+            }
+        }
+        let mut chol = vec![0.0; nf * nf];
+        cholesky(nf, |i, j| m[(plan.free[i], plan.free[j])], &mut chol).map_err(|e| {
+            LinearizeError::NotPositiveDefinite {
+                state: format!("qd:{}", names[plan.free[e.index]]),
+                pivot: e.pivot,
+            }
+        })?;
+        let mut acc_f = r;
+        cholesky_solve(&chol, nf, &mut acc_f);
+        for (a, &c) in plan.free.iter().enumerate() {
+            qdd0[c] = acc_f[a];
+        }
+        // 2. Duals: ∂R_F/∂(q_s, q̇_s) and ∂y/∂(q_s, q̇_s).
+        let width = 2 * ns;
+        let mut jr = DMatrix::<f64>::zeros(nq, width); // rows: every coordinate of R (free used)
+        let mut jy = DMatrix::<f64>::zeros(ny, width);
+        let mut y0 = vec![0.0; ny];
+        // All-rigid models: the analytical derivatives instead of the dual passes.
+        let analytical = self.analytical
+            && rigid::state_jacobians(
+                &mut self.rigid,
+                self.joints,
+                plan,
+                &op.q,
+                &op.qd,
+                model,
+                &qdd0,
+                &mut jr,
+                &mut jy,
+                &mut y0,
+            );
+        // At least one pass (it also evaluates the outputs), unless the analytical path did it all.
+        if !analytical {
+            let mut pass = DualPass {
+                joints: self.joints,
+                plan,
+                op,
+                values,
+                model,
+                currents,
+                qdd0: &qdd0,
+                outputs: ny,
+                jr: &mut jr,
+                jy: &mut jy,
+                y0: &mut y0,
+            };
+            self.duals.run(width.max(1), &mut pass);
+        }
+        // The smooth Coulomb law's slope: ∂R/∂q̇ = +(T_c/ω_c)(1 − tanh²(q̇/ω_c)).
+        if let Some(w) = self.coulomb_velocity {
+            for j in self.joints {
+                if let (Some(f), Some(s)) = (&j.coulomb, plan.state_of[j.coordinate]) {
+                    jr[(j.coordinate, ns + s)] += f.damping(op.qd[j.coordinate], w);
+                }
+            }
+        }
+        for (k, v) in y0.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(LinearizeError::NonFinite {
+                    name: self.outputs[k].name(),
+                    quantity: "output",
+                });
+            }
+        }
+        // 3. ∂R_F/∂u and ∂R_F/∂i in closed form (f64); the motor rows.
+        let mut ru = DMatrix::<f64>::zeros(nf, nu); // ∂R_F/∂u
+        let mut bi = DMatrix::<f64>::zeros(ni, nu); // ∂(di/dt)/∂u
+        let mut qdd_p_input = DMatrix::<f64>::zeros(ns, nu); // q̈_P = u rows
+        let mut mass_cols_p: Vec<(usize, usize)> = Vec::new(); // (input, coordinate) of prescribed inputs
+        for (k, inp) in plan.inputs.iter().enumerate() {
+            match inp {
+                InputKind::Torque { coordinate } => {
+                    if let Some(a) = plan.free.iter().position(|c| c == coordinate) {
+                        ru[(a, k)] = -1.0;
+                    }
+                }
+                InputKind::Voltage { slot } => {
+                    let j = &self.joints[*slot];
+                    let mo = j.motor.expect("voltage inputs are checked to have a motor");
+                    match plan.current_of[*slot] {
+                        Some(ci) => bi[(ci, k)] = mo.current_rate_per_voltage(),
+                        None => {
+                            if let Some(a) = plan.free.iter().position(|c| *c == j.coordinate) {
+                                ru[(a, k)] = -mo.voltage_gain();
+                            }
+                        }
+                    }
+                }
+                InputKind::TipForce { body, axis } => {
+                    let mut f = Vector3::zeros();
+                    f[*axis] = 1.0;
+                    sc.tau.iter_mut().for_each(|t| *t = 0.0);
+                    add_tip_force(
+                        model,
+                        &mut sc.ws,
+                        &op.q,
+                        *body,
+                        &f,
+                        &mut sc.unit,
+                        &sc.zeros,
+                        &mut sc.tau,
+                    );
+                    for (a, &c) in plan.free.iter().enumerate() {
+                        ru[(a, k)] = -sc.tau[c];
+                    }
+                }
+                InputKind::Base { axis } => {
+                    // ID is affine in the gravity: ∂ID/∂g_k = ID(g = e_k) − ID(g = 0) at (q₀, 0, 0), and
+                    // g_eff = g − a, so ∂R/∂a_k = −∂ID/∂g_k.
+                    let mut mk = model.clone();
+                    mk.gravity = Vector3::zeros();
+                    mk.gravity[*axis] = 1.0;
+                    rnea(&mk, &mut sc.ws, &op.q, &sc.zeros, &sc.zeros, false);
+                    let without: Vec<f64> = sc.ws.tau.iter().copied().collect();
+                    rnea(&mk, &mut sc.ws, &op.q, &sc.zeros, &sc.zeros, true);
+                    for (a, &c) in plan.free.iter().enumerate() {
+                        ru[(a, k)] = -(sc.ws.tau[c] - without[c]);
+                    }
+                }
+                InputKind::Prescribed { coordinate } => {
+                    for (a, &c) in plan.free.iter().enumerate() {
+                        ru[(a, k)] = m[(c, *coordinate)];
+                    }
+                    let s = plan.state_of[*coordinate].expect("prescribed inputs are states");
+                    qdd_p_input[(s, k)] = 1.0;
+                    mass_cols_p.push((k, *coordinate));
+                }
+            }
+        }
+        // ∂R_F/∂i = −N k_t on the motor's row.
+        let mut r_i = DMatrix::<f64>::zeros(nf, ni);
+        for (ci, &s) in plan.currents.iter().enumerate() {
+            let j = &self.joints[s];
+            let mo = j.motor.expect("current states belong to motors");
+            if let Some(a) = plan.free.iter().position(|c| *c == j.coordinate) {
+                r_i[(a, ci)] = -mo.gain();
+            }
+        }
+        // 4. Assemble.
+        let jr_f = DMatrix::from_fn(nf, width, |i, j| jr[(plan.free[i], j)]);
+        let acc_x = chol_solve_negated(&chol, &jr_f); // ∂q̈_F/∂(q_s, q̇_s)
+        let acc_i = chol_solve_negated(&chol, &r_i);
+        let acc_u = chol_solve_negated(&chol, &ru);
+        let mut a = DMatrix::<f64>::zeros(nx, nx);
+        let mut b = DMatrix::<f64>::zeros(nx, nu);
+        for k in 0..ns {
+            a[(k, ns + k)] = 1.0;
+        }
+        for (fa, &c) in plan.free.iter().enumerate() {
+            let row = ns + plan.state_of[c].expect("free coordinates are states");
+            for j in 0..width {
+                a[(row, j)] = acc_x[(fa, j)];
+            }
+            for ci in 0..ni {
+                a[(row, 2 * ns + ci)] = acc_i[(fa, ci)];
+            }
+            for k in 0..nu {
+                b[(row, k)] = acc_u[(fa, k)];
+            }
+        }
+        for s in 0..ns {
+            for k in 0..nu {
+                if qdd_p_input[(s, k)] != 0.0 {
+                    b[(ns + s, k)] = qdd_p_input[(s, k)];
+                }
+            }
+        }
+        let mut xdot0 = vec![0.0; nx];
+        for (k, &c) in plan.states.iter().enumerate() {
+            xdot0[k] = op.qd[c];
+            xdot0[ns + k] = qdd0[c];
+        }
+        for (ci, &s) in plan.currents.iter().enumerate() {
+            let j = &self.joints[s];
+            let mo = j.motor.expect("current states belong to motors");
+            let row = 2 * ns + ci;
+            a[(row, row)] = mo.current_rate_per_current();
+            if let Some(st) = plan.state_of[j.coordinate] {
+                a[(row, ns + st)] = mo.current_rate_per_rate();
+            }
+            for k in 0..nu {
+                b[(row, k)] = bi[(ci, k)];
+            }
+            let u = op.input(&Input::Voltage(j.name.clone()));
+            xdot0[row] = mo.current_rate(u, currents[ci], op.qd[j.coordinate]);
+        }
+        if let Some(k) = a.iter().position(|v| !v.is_finite()) {
+            return Err(LinearizeError::NonFinite {
+                name: state_name(names, plan, self.joints, k % nx),
+                quantity: "Jacobian entry",
+            });
+        }
+        let mut c = DMatrix::<f64>::zeros(ny, nx);
+        for o in 0..ny {
+            for j in 0..width {
+                c[(o, j)] = jy[(o, j)];
+            }
+        }
+        // Second-order form over s.
+        let mut so_m = DMatrix::<f64>::zeros(ns, ns);
+        let mut so_d = DMatrix::<f64>::zeros(ns, ns);
+        let mut so_k = DMatrix::<f64>::zeros(ns, ns);
+        let mut so_b = DMatrix::<f64>::zeros(ns, nu);
+        let mut so_g = DMatrix::<f64>::zeros(ns, ni);
+        for (fa, &cf) in plan.free.iter().enumerate() {
+            let row = plan.state_of[cf].expect("free coordinates are states");
+            for (s2, &c2) in plan.states.iter().enumerate() {
+                so_m[(row, s2)] = m[(cf, c2)];
+                so_k[(row, s2)] = jr_f[(fa, s2)];
+                so_d[(row, s2)] = jr_f[(fa, ns + s2)];
+            }
+            for k in 0..nu {
+                so_b[(row, k)] = -ru[(fa, k)];
+            }
+            for &(k, _) in &mass_cols_p {
+                so_b[(row, k)] = 0.0; // M_FP q̈_P sits in the mass columns
+            }
+            for ci in 0..ni {
+                so_g[(row, ci)] = -r_i[(fa, ci)];
+            }
+        }
+        for &(k, cp) in &mass_cols_p {
+            let s = plan.state_of[cp].expect("prescribed inputs are states");
+            so_m[(s, s)] = 1.0;
+            so_b[(s, k)] = 1.0;
+        }
+        let kinetic_mass = DMatrix::from_fn(ns, ns, |i, j| m[(plan.states[i], plan.states[j])]);
+        let mut state0 = vec![0.0; nx];
+        for (k, &cc) in plan.states.iter().enumerate() {
+            state0[k] = op.q[cc];
+            state0[ns + k] = op.qd[cc];
+        }
+        state0[2 * ns..].copy_from_slice(currents);
+        if !self
+            .names
+            .as_ref()
+            .is_some_and(|n| n.states == plan.states && n.currents == plan.currents)
+        {
+            self.names = Some(Names {
+                states: plan.states.clone(),
+                currents: plan.currents.clone(),
+                state: (0..nx)
+                    .map(|k| state_name(names, plan, self.joints, k))
+                    .collect(),
+                input: self.inputs.iter().map(Input::name).collect(),
+                output: self.outputs.iter().map(Output::name).collect(),
+                coordinates: plan.states.iter().map(|&cc| self.role(cc)).collect(),
+            });
+        }
+        let cached = self.names.as_ref().expect("names set above");
+        Ok(LinearSystem {
+            robot: model.name.clone(),
+            a,
+            b,
+            c,
+            d: DMatrix::zeros(ny, nu),
+            state_names: cached.state.clone(),
+            input_names: cached.input.clone(),
+            output_names: cached.output.clone(),
+            coordinates: cached.coordinates.clone(),
+            state0,
+            input0: self.inputs.iter().map(|i| op.input(i)).collect(),
+            output0: y0,
+            state_derivative0: xdot0,
+            second_order: SecondOrderForm {
+                coordinates: plan.states.iter().map(|&cc| names[cc].clone()).collect(),
+                mass: so_m,
+                damping: so_d,
+                stiffness: so_k,
+                input: so_b,
+                current: so_g,
+                kinetic_mass,
+            },
+        })
+    }
+}
+
+/// −M_FF⁻¹ r for every column of `r` at once, by the row-major Cholesky factor `l` of M_FF
+/// ([`cholesky_solve_rows`]).
+fn chol_solve_negated(l: &[f64], r: &DMatrix<f64>) -> DMatrix<f64> {
+    let (n, m) = r.shape();
+    if n == 0 || m == 0 {
+        return -r;
+    }
+    let mut xt = -r.transpose(); // m × n column-major: column i is row i of −r
+    cholesky_solve_rows(l, n, xt.as_mut_slice(), m);
+    xt.transpose()
+}
