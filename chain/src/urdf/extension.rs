@@ -1,0 +1,370 @@
+//! The `flex:` extension (`docs/urdf-extension.md`): where its elements may sit, and the beam, strain
+//! gauge and actuator elements.
+
+use super::NAMESPACE;
+use super::positions::{Elem, attribute_display, flex_children, line, unknown_element};
+use crate::model::description::*;
+use crate::model::error::{LoadError, Owner};
+use crate::suggest::nearest;
+use flexlink::{BasisKind, MAX_MODES};
+use roxmltree::{Document, Node};
+
+/// Every element of the flex namespace sits where the extension allows it; other versions of the namespace,
+/// or the `flex` prefix bound to another URI, are rejected; flex attributes on standard elements do not
+/// exist; standard elements inside flex elements and namespaced `<link>`/`<joint>` (which urdf-rs would read
+/// as URDF) are rejected.
+pub(super) fn check_namespaces(doc: &Document) -> Result<(), LoadError> {
+    let robot = doc.root_element();
+    for n in doc.descendants().filter(|n| n.is_element()) {
+        for decl in n.namespaces() {
+            let declared_here = n
+                .parent_element()
+                .is_none_or(|p| p.lookup_namespace_uri(decl.name()) != Some(decl.uri()));
+            let wrong_version = decl.uri() != NAMESPACE && decl.uri().starts_with("urn:flexrobot:");
+            let wrong_uri = decl.name() == Some("flex") && decl.uri() != NAMESPACE;
+            if declared_here && (wrong_version || wrong_uri) {
+                return Err(LoadError::InvalidValue {
+                    element: n.tag_name().name().into(),
+                    owner: Owner::default(),
+                    attribute: format!("xmlns:{}", decl.name().unwrap_or("")),
+                    value: decl.uri().into(),
+                    expected: format!("the namespace {NAMESPACE}"),
+                    line: line(doc, n),
+                });
+            }
+        }
+        let parent = n.parent_element();
+        let parent_is_flex = parent.is_some_and(|p| p.tag_name().namespace() == Some(NAMESPACE));
+        match n.tag_name().namespace() {
+            Some(NAMESPACE) => {
+                let (pname, pflex) = parent
+                    .map(|p| (p.tag_name().name(), parent_is_flex))
+                    .unwrap_or_default();
+                let name = n.tag_name().name();
+                let allowed: &[&str] = match (pname, pflex) {
+                    ("link", false) => &["beam", "strain_gauge"],
+                    ("joint", false) => &["actuator", "angle_sensor", "tachometer"],
+                    ("beam", true) => &["material", "rectangle", "section", "damping"],
+                    _ => &[],
+                };
+                if !allowed.contains(&name) {
+                    let shown = if pflex {
+                        format!("flex:{pname}")
+                    } else {
+                        pname.to_string()
+                    };
+                    return Err(unknown_element(doc, n, name, &shown, allowed));
+                }
+            }
+            Some(ns)
+                if matches!(n.tag_name().name(), "link" | "joint")
+                    && parent.is_some_and(|p| p == robot) =>
+            {
+                return Err(LoadError::ForeignElement {
+                    element: format!("{{{ns}}}{}", n.tag_name().name()),
+                    parent: "robot".into(),
+                    reason: "a namespaced link or joint is not URDF (urdf-rs would read it as one)",
+                    line: line(doc, n),
+                });
+            }
+            None if parent_is_flex => {
+                let pname = parent.map(|p| p.tag_name().name()).unwrap_or_default();
+                return Err(LoadError::ForeignElement {
+                    element: n.tag_name().name().into(),
+                    parent: format!("flex:{pname}"),
+                    reason: "flex elements contain only the flex elements listed in docs/urdf-extension.md",
+                    line: line(doc, n),
+                });
+            }
+            _ => {}
+        }
+        if n.tag_name().namespace().is_none()
+            && let Some(a) = n.attributes().find(|a| a.namespace() == Some(NAMESPACE))
+        {
+            return Err(LoadError::UnknownAttribute {
+                element: n.tag_name().name().into(),
+                attribute: format!("flex:{}", a.name()),
+                suggestion: Default::default(),
+                line: line(doc, n),
+            });
+        }
+    }
+    Ok(())
+}
+
+pub(super) fn parse_beam(
+    doc: &Document,
+    node: Node,
+    link: &str,
+) -> Result<BeamDescription, LoadError> {
+    let owner = Owner(Some(("link", link.to_string())));
+    let ln = line(doc, node);
+    // The beam element has children, so check its attributes directly.
+    const BEAM_ATTRS: &[&str] = &["length", "modes", "modes_w", "modes_v", "basis"];
+    for a in node.attributes() {
+        if a.namespace().is_some() || !BEAM_ATTRS.contains(&a.name()) {
+            return Err(LoadError::UnknownAttribute {
+                element: "flex:beam".into(),
+                attribute: attribute_display(&a),
+                suggestion: nearest(a.name(), BEAM_ATTRS.iter().copied()),
+                line: ln,
+            });
+        }
+    }
+    let e = Elem {
+        node,
+        owner: owner.clone(),
+        line: ln,
+    };
+    let length = e.required_positive("length")?;
+    let modes = e.optional_usize("modes")?.unwrap_or(2);
+    let modes_w = e.optional_usize("modes_w")?.unwrap_or(modes);
+    let modes_v = e.optional_usize("modes_v")?.unwrap_or(modes);
+    for (attr, n) in [("modes_w", modes_w), ("modes_v", modes_v)] {
+        if n > MAX_MODES {
+            return Err(e.invalid(attr, &n.to_string(), &format!("at most {MAX_MODES} modes")));
+        }
+    }
+    let basis = match node.attribute("basis").unwrap_or("clamped-free") {
+        "clamped-free" => BasisKind::ClampedFree,
+        "clamped-tip-mass" => BasisKind::ClampedTipMass,
+        other => return Err(e.invalid("basis", other, "`clamped-free` or `clamped-tip-mass`")),
+    };
+    let mut material = None;
+    let mut section = None;
+    let mut damping = None;
+    for child in flex_children(node) {
+        let cl = line(doc, child);
+        let dup = |seen: bool, name: &str| {
+            if seen {
+                Err(LoadError::Duplicate {
+                    what: "element",
+                    name: name.into(),
+                    line: cl,
+                })
+            } else {
+                Ok(())
+            }
+        };
+        match child.tag_name().name() {
+            "material" => {
+                dup(material.is_some(), "flex:material")?;
+                let m = Elem::new(doc, child, owner.clone(), &["youngs_modulus", "density"])?;
+                material = Some((
+                    m.required_positive("youngs_modulus")?,
+                    m.required_positive("density")?,
+                ));
+            }
+            "rectangle" => {
+                dup(section.is_some(), "flex:rectangle")?;
+                let r = Elem::new(doc, child, owner.clone(), &["along_y", "along_z"])?;
+                section = Some(SectionSpec::Rectangle {
+                    along_y: r.required_positive("along_y")?,
+                    along_z: r.required_positive("along_z")?,
+                });
+            }
+            "section" => {
+                dup(section.is_some(), "flex:section")?;
+                let s = Elem::new(
+                    doc,
+                    child,
+                    owner.clone(),
+                    &["area", "i_y", "i_z", "torsion"],
+                )?;
+                let torsion = s
+                    .optional_f64("torsion")?
+                    .map(|t| s.positive("torsion", t))
+                    .transpose()?;
+                section = Some(SectionSpec::General {
+                    area: s.required_positive("area")?,
+                    i_y: s.required_positive("i_y")?,
+                    i_z: s.required_positive("i_z")?,
+                    torsion,
+                });
+            }
+            "damping" => {
+                dup(damping.is_some(), "flex:damping")?;
+                let d = Elem::new(doc, child, owner.clone(), &["w", "v"])?;
+                let list = |attr: &'static str, modes: usize| -> Result<Vec<f64>, LoadError> {
+                    let Some(text) = child.attribute(attr) else {
+                        return Ok(vec![0.0; modes]);
+                    };
+                    let vals = text
+                        .split_whitespace()
+                        .map(|t| d.parse_f64(attr, t).and_then(|v| d.non_negative(attr, v)))
+                        .collect::<Result<Vec<f64>, _>>()?;
+                    match vals.len() {
+                        1 => Ok(vec![vals[0]; modes]),
+                        n if n == modes => Ok(vals),
+                        given => Err(LoadError::ModeListLength {
+                            link: link.to_string(),
+                            plane: attr,
+                            given,
+                            modes,
+                            line: cl,
+                        }),
+                    }
+                };
+                damping = Some((list("w", modes_w)?, list("v", modes_v)?));
+            }
+            other => {
+                return Err(unknown_element(
+                    doc,
+                    child,
+                    other,
+                    "flex:beam",
+                    &["material", "rectangle", "section", "damping"],
+                ));
+            }
+        }
+    }
+    let Some((youngs_modulus, density)) = material else {
+        return Err(LoadError::MissingElement {
+            element: "flex:beam".into(),
+            owner,
+            child: "flex:material".into(),
+            line: ln,
+        });
+    };
+    let Some(section) = section else {
+        return Err(LoadError::MissingElement {
+            element: "flex:beam".into(),
+            owner,
+            child: "flex:rectangle or flex:section".into(),
+            line: ln,
+        });
+    };
+    let (damping_w, damping_v) =
+        damping.unwrap_or_else(|| (vec![0.0; modes_w], vec![0.0; modes_v]));
+    Ok(BeamDescription {
+        length,
+        modes_w,
+        modes_v,
+        basis,
+        youngs_modulus,
+        density,
+        section,
+        damping_w,
+        damping_v,
+        line: ln,
+    })
+}
+
+pub(super) fn parse_strain_gauge(
+    doc: &Document,
+    node: Node,
+    link: &str,
+    beam: &BeamDescription,
+) -> Result<Sensor, LoadError> {
+    let e = Elem::new(
+        doc,
+        node,
+        Owner(Some(("link", link.to_string()))),
+        &["name", "station", "face", "offset", "gauge_factor"],
+    )?;
+    let name = e.required_str("name")?.to_string();
+    let station = e.required_f64("station")?;
+    e.check(
+        "station",
+        station,
+        station.is_finite()
+            && station >= -1e-9 * beam.length.max(1.0)
+            && station <= beam.length * (1.0 + 1e-9) + 1e-9,
+        &format!(
+            "the station must lie on the beam, 0 ≤ x ≤ {} m",
+            beam.length
+        ),
+    )?;
+    let face_text = e.required_str("face")?;
+    let face = match face_text {
+        "+y" => Face::PlusY,
+        "-y" => Face::MinusY,
+        "+z" => Face::PlusZ,
+        "-z" => Face::MinusZ,
+        other => return Err(e.invalid("face", other, "`+y`, `-y`, `+z` or `-z`")),
+    };
+    let offset = match (e.optional_f64("offset")?, beam.section) {
+        (Some(o), _) => e.positive("offset", o)?,
+        (None, SectionSpec::Rectangle { along_y, along_z }) => {
+            0.5 * if matches!(face, Face::PlusY | Face::MinusY) {
+                along_y
+            } else {
+                along_z
+            }
+        }
+        (None, SectionSpec::General { .. }) => {
+            return Err(LoadError::MissingAttribute {
+                element: e.name(),
+                owner: e.owner.clone(),
+                attribute: "offset".into(),
+                line: e.line,
+            });
+        }
+    };
+    let gauge_factor = e.optional_f64("gauge_factor")?.unwrap_or(2.0);
+    e.finite("gauge_factor", gauge_factor)?;
+    Ok(Sensor::StrainGauge {
+        name,
+        link: link.to_string(),
+        station,
+        face,
+        offset,
+        gauge_factor,
+    })
+}
+
+pub(super) fn parse_actuator(
+    doc: &Document,
+    node: Node,
+    owner: &Owner,
+) -> Result<(Actuator, f64, f64), LoadError> {
+    let e = Elem::new(
+        doc,
+        node,
+        owner.clone(),
+        &[
+            "type",
+            "torque_constant",
+            "resistance",
+            "inductance",
+            "rotor_inertia",
+            "gear_ratio",
+            "viscous_friction",
+            "coulomb_friction",
+        ],
+    )?;
+    let viscous = e.optional_non_negative("viscous_friction", 0.0)?;
+    let coulomb = e.optional_non_negative("coulomb_friction", 0.0)?;
+    let actuator = match e.required_str("type")? {
+        "torque" => {
+            for attr in [
+                "torque_constant",
+                "resistance",
+                "inductance",
+                "rotor_inertia",
+                "gear_ratio",
+            ] {
+                if node.attribute(attr).is_some() {
+                    return Err(e.invalid(
+                        attr,
+                        node.attribute(attr).unwrap_or(""),
+                        "no motor data on a `torque` actuator (use type=\"dc_motor\")",
+                    ));
+                }
+            }
+            Actuator::Torque
+        }
+        "dc_motor" => Actuator::DcMotor {
+            torque_constant: e.required_positive("torque_constant")?,
+            resistance: e.required_positive("resistance")?,
+            inductance: e.optional_non_negative("inductance", 0.0)?,
+            rotor_inertia: e.optional_non_negative("rotor_inertia", 0.0)?,
+            gear_ratio: {
+                let g = e.optional_f64("gear_ratio")?.unwrap_or(1.0);
+                e.positive("gear_ratio", g)?
+            },
+        },
+        other => return Err(e.invalid("type", other, "`torque` or `dc_motor`")),
+    };
+    Ok((actuator, viscous, coulomb))
+}
