@@ -26,8 +26,73 @@ pub(super) struct Scratch {
     pub(super) tau: Vec<f64>,
 }
 
+/// The sizes of one linearization.
+#[derive(Debug, Clone, Copy)]
+struct Dims {
+    /// Coordinates.
+    nq: usize,
+    /// Coordinate states s.
+    ns: usize,
+    /// Free coordinates (the dynamic rows).
+    nf: usize,
+    /// Current states.
+    ni: usize,
+    /// States, 2 n_s + n_i.
+    nx: usize,
+    /// Inputs.
+    nu: usize,
+    /// Outputs.
+    ny: usize,
+}
+
+/// What one linearization is about: the model (with the operating gravity), the plan, the operating point
+/// with its drive values and currents, and the sizes.
+struct Problem<'a> {
+    model: &'a ChainModel,
+    plan: &'a Plan,
+    op: &'a OperatingPoint,
+    values: &'a OpValues,
+    currents: &'a [f64],
+    dims: Dims,
+}
+
+/// The operating point in `f64`: M(q₀), the Cholesky factor of M_FF (row-major) and q̈₀.
+struct Operating {
+    mass: DMatrix<f64>,
+    chol: Vec<f64>,
+    qdd: Vec<f64>,
+}
+
+/// The state Jacobians: ∂R/∂(q_s, q̇_s) of every coordinate row, ∂y/∂(q_s, q̇_s), and y₀.
+struct StateJacobians {
+    jr: DMatrix<f64>,
+    jy: DMatrix<f64>,
+    y0: Vec<f64>,
+}
+
+/// The first-order form: A, B and ẋ₀ = f(x₀, u₀).
+struct FirstOrder {
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    xdot0: Vec<f64>,
+}
+
+/// The closed-form terms of the inputs and currents.
+struct InputTerms {
+    /// ∂R_F/∂u.
+    ru: DMatrix<f64>,
+    /// ∂(di/dt)/∂u.
+    bi: DMatrix<f64>,
+    /// The rows q̈_P = u of prescribed accelerations.
+    qdd_p_input: DMatrix<f64>,
+    /// (input, coordinate) of each prescribed acceleration input.
+    mass_cols_p: Vec<(usize, usize)>,
+    /// ∂R_F/∂i.
+    r_i: DMatrix<f64>,
+}
+
 impl Linearization<'_> {
-    #[allow(clippy::too_many_arguments)]
+    /// Linearizes `model` (the set-up's model with the operating gravity) about `op` with `plan`.
     pub(super) fn linearize_with(
         &mut self,
         model: &ChainModel,
@@ -36,11 +101,50 @@ impl Linearization<'_> {
         values: &OpValues,
         currents: &[f64],
         sc: &mut Scratch,
-        dims: (usize, usize, usize, usize, usize, usize, usize),
     ) -> Result<LinearSystem, LinearizeError> {
-        let (nq, ns, nf, ni, nx, nu, ny) = dims;
+        let ns = plan.states.len();
+        let ni = plan.currents.len();
+        let p = Problem {
+            model,
+            plan,
+            op,
+            values,
+            currents,
+            dims: Dims {
+                nq: model.nq(),
+                ns,
+                nf: plan.free.len(),
+                ni,
+                nx: 2 * ns + ni,
+                nu: plan.inputs.len(),
+                ny: plan.outputs.len(),
+            },
+        };
+        let operating = self.operating_accelerations(&p, sc)?;
+        let jacobians = self.state_jacobians(&p, &operating.qdd)?;
+        let terms = self.input_terms(&p, &operating.mass, sc);
+        let Dims { ns, nf, .. } = p.dims;
+        let jr_f = DMatrix::from_fn(nf, 2 * ns, |i, j| jacobians.jr[(plan.free[i], j)]);
+        let first = self.first_order(&p, &operating, &jr_f, &terms)?;
+        let second = second_order_form(&p, &operating.mass, &jr_f, &terms);
+        Ok(self.system(&p, first, jacobians, second))
+    }
+
+    /// Stage 1, in `f64`: τ₀, M(q₀), h(q₀, q̇₀) and the operating accelerations q̈_F0.
+    fn operating_accelerations(
+        &self,
+        p: &Problem,
+        sc: &mut Scratch,
+    ) -> Result<Operating, LinearizeError> {
+        let Problem {
+            model,
+            plan,
+            op,
+            values,
+            ..
+        } = *p;
+        let Dims { nq, nf, .. } = p.dims;
         let names = &model.coordinate_names;
-        // 1. f64: τ₀, M(q₀), h(q₀, q̇₀) and the operating accelerations q̈_F0.
         let mut qdd0 = vec![0.0; nq];
         for (s, j) in self.joints.iter().enumerate() {
             if plan.drives[s] == JointDrive::Prescribed {
@@ -53,7 +157,7 @@ impl Linearization<'_> {
             plan,
             values,
             &op.qd,
-            currents,
+            p.currents,
             &mut sc.tau,
         );
         for (t, &b) in plan.tip_bodies.iter().enumerate() {
@@ -96,7 +200,24 @@ impl Linearization<'_> {
         for (a, &c) in plan.free.iter().enumerate() {
             qdd0[c] = acc_f[a];
         }
-        // 2. Duals: ∂R_F/∂(q_s, q̇_s) and ∂y/∂(q_s, q̇_s).
+        Ok(Operating {
+            mass: m,
+            chol,
+            qdd: qdd0,
+        })
+    }
+
+    /// Stage 2: ∂R/∂(q_s, q̇_s) and ∂y/∂(q_s, q̇_s) by the dual passes (or the analytical derivatives of
+    /// an all-rigid model), the Coulomb law's slope in closed form, and y₀.
+    fn state_jacobians(
+        &mut self,
+        p: &Problem,
+        qdd0: &[f64],
+    ) -> Result<StateJacobians, LinearizeError> {
+        let Problem {
+            model, plan, op, ..
+        } = *p;
+        let Dims { nq, ns, ny, .. } = p.dims;
         let width = 2 * ns;
         let mut jr = DMatrix::<f64>::zeros(nq, width); // rows: every coordinate of R (free used)
         let mut jy = DMatrix::<f64>::zeros(ny, width);
@@ -110,7 +231,7 @@ impl Linearization<'_> {
                 &op.q,
                 &op.qd,
                 model,
-                &qdd0,
+                qdd0,
                 &mut jr,
                 &mut jy,
                 &mut y0,
@@ -121,10 +242,10 @@ impl Linearization<'_> {
                 joints: self.joints,
                 plan,
                 op,
-                values,
+                values: p.values,
                 model,
-                currents,
-                qdd0: &qdd0,
+                currents: p.currents,
+                qdd0,
                 outputs: ny,
                 jr: &mut jr,
                 jy: &mut jy,
@@ -148,7 +269,15 @@ impl Linearization<'_> {
                 });
             }
         }
-        // 3. ∂R_F/∂u and ∂R_F/∂i in closed form (f64); the motor rows.
+        Ok(StateJacobians { jr, jy, y0 })
+    }
+
+    /// Stage 3, closed forms in `f64`: ∂R_F/∂u, ∂R_F/∂i and the motor rows.
+    fn input_terms(&self, p: &Problem, m: &DMatrix<f64>, sc: &mut Scratch) -> InputTerms {
+        let Problem {
+            model, plan, op, ..
+        } = *p;
+        let Dims { ns, nf, ni, nu, .. } = p.dims;
         let mut ru = DMatrix::<f64>::zeros(nf, nu); // ∂R_F/∂u
         let mut bi = DMatrix::<f64>::zeros(ni, nu); // ∂(di/dt)/∂u
         let mut qdd_p_input = DMatrix::<f64>::zeros(ns, nu); // q̈_P = u rows
@@ -222,11 +351,30 @@ impl Linearization<'_> {
                 r_i[(a, ci)] = -mo.gain();
             }
         }
-        // 4. Assemble.
-        let jr_f = DMatrix::from_fn(nf, width, |i, j| jr[(plan.free[i], j)]);
-        let acc_x = chol_solve_negated(&chol, &jr_f); // ∂q̈_F/∂(q_s, q̇_s)
-        let acc_i = chol_solve_negated(&chol, &r_i);
-        let acc_u = chol_solve_negated(&chol, &ru);
+        InputTerms {
+            ru,
+            bi,
+            qdd_p_input,
+            mass_cols_p,
+            r_i,
+        }
+    }
+
+    /// Stage 4: A, B and ẋ₀ from the free rows' Jacobians `jr_f` = ∂R_F/∂(q_s, q̇_s) and the input terms,
+    /// by the implicit-function theorem (∂q̈_F/∂z = −M_FF⁻¹ ∂R_F/∂z), and the motor rows.
+    fn first_order(
+        &self,
+        p: &Problem,
+        operating: &Operating,
+        jr_f: &DMatrix<f64>,
+        terms: &InputTerms,
+    ) -> Result<FirstOrder, LinearizeError> {
+        let Problem { plan, op, .. } = *p;
+        let Dims { ns, ni, nx, nu, .. } = p.dims;
+        let chol = &operating.chol;
+        let acc_x = chol_solve_negated(chol, jr_f); // ∂q̈_F/∂(q_s, q̇_s)
+        let acc_i = chol_solve_negated(chol, &terms.r_i);
+        let acc_u = chol_solve_negated(chol, &terms.ru);
         let mut a = DMatrix::<f64>::zeros(nx, nx);
         let mut b = DMatrix::<f64>::zeros(nx, nu);
         for k in 0..ns {
@@ -234,7 +382,7 @@ impl Linearization<'_> {
         }
         for (fa, &c) in plan.free.iter().enumerate() {
             let row = ns + plan.state_of[c].expect("free coordinates are states");
-            for j in 0..width {
+            for j in 0..2 * ns {
                 a[(row, j)] = acc_x[(fa, j)];
             }
             for ci in 0..ni {
@@ -246,15 +394,15 @@ impl Linearization<'_> {
         }
         for s in 0..ns {
             for k in 0..nu {
-                if qdd_p_input[(s, k)] != 0.0 {
-                    b[(ns + s, k)] = qdd_p_input[(s, k)];
+                if terms.qdd_p_input[(s, k)] != 0.0 {
+                    b[(ns + s, k)] = terms.qdd_p_input[(s, k)];
                 }
             }
         }
         let mut xdot0 = vec![0.0; nx];
         for (k, &c) in plan.states.iter().enumerate() {
             xdot0[k] = op.qd[c];
-            xdot0[ns + k] = qdd0[c];
+            xdot0[ns + k] = operating.qdd[c];
         }
         for (ci, &s) in plan.currents.iter().enumerate() {
             let j = &self.joints[s];
@@ -265,58 +413,46 @@ impl Linearization<'_> {
                 a[(row, ns + st)] = mo.current_rate_per_rate();
             }
             for k in 0..nu {
-                b[(row, k)] = bi[(ci, k)];
+                b[(row, k)] = terms.bi[(ci, k)];
             }
             let u = op.input(&Input::Voltage(j.name.clone()));
-            xdot0[row] = mo.current_rate(u, currents[ci], op.qd[j.coordinate]);
+            xdot0[row] = mo.current_rate(u, p.currents[ci], op.qd[j.coordinate]);
         }
         if let Some(k) = a.iter().position(|v| !v.is_finite()) {
             return Err(LinearizeError::NonFinite {
-                name: state_name(names, plan, self.joints, k % nx),
+                name: state_name(&p.model.coordinate_names, plan, self.joints, k % nx),
                 quantity: "Jacobian entry",
             });
         }
+        Ok(FirstOrder { a, b, xdot0 })
+    }
+
+    /// The result: A, B, C = ∂y/∂x (D = 0) with the names (cached while the states and currents stay the
+    /// same), x₀, u₀, y₀, ẋ₀ and the second-order form.
+    fn system(
+        &mut self,
+        p: &Problem,
+        first: FirstOrder,
+        jacobians: StateJacobians,
+        second_order: SecondOrderForm,
+    ) -> LinearSystem {
+        let Problem {
+            model, plan, op, ..
+        } = *p;
+        let Dims { ns, nx, nu, ny, .. } = p.dims;
+        let names = &model.coordinate_names;
         let mut c = DMatrix::<f64>::zeros(ny, nx);
         for o in 0..ny {
-            for j in 0..width {
-                c[(o, j)] = jy[(o, j)];
+            for j in 0..2 * ns {
+                c[(o, j)] = jacobians.jy[(o, j)];
             }
         }
-        // Second-order form over s.
-        let mut so_m = DMatrix::<f64>::zeros(ns, ns);
-        let mut so_d = DMatrix::<f64>::zeros(ns, ns);
-        let mut so_k = DMatrix::<f64>::zeros(ns, ns);
-        let mut so_b = DMatrix::<f64>::zeros(ns, nu);
-        let mut so_g = DMatrix::<f64>::zeros(ns, ni);
-        for (fa, &cf) in plan.free.iter().enumerate() {
-            let row = plan.state_of[cf].expect("free coordinates are states");
-            for (s2, &c2) in plan.states.iter().enumerate() {
-                so_m[(row, s2)] = m[(cf, c2)];
-                so_k[(row, s2)] = jr_f[(fa, s2)];
-                so_d[(row, s2)] = jr_f[(fa, ns + s2)];
-            }
-            for k in 0..nu {
-                so_b[(row, k)] = -ru[(fa, k)];
-            }
-            for &(k, _) in &mass_cols_p {
-                so_b[(row, k)] = 0.0; // M_FP q̈_P sits in the mass columns
-            }
-            for ci in 0..ni {
-                so_g[(row, ci)] = -r_i[(fa, ci)];
-            }
-        }
-        for &(k, cp) in &mass_cols_p {
-            let s = plan.state_of[cp].expect("prescribed inputs are states");
-            so_m[(s, s)] = 1.0;
-            so_b[(s, k)] = 1.0;
-        }
-        let kinetic_mass = DMatrix::from_fn(ns, ns, |i, j| m[(plan.states[i], plan.states[j])]);
         let mut state0 = vec![0.0; nx];
         for (k, &cc) in plan.states.iter().enumerate() {
             state0[k] = op.q[cc];
             state0[ns + k] = op.qd[cc];
         }
-        state0[2 * ns..].copy_from_slice(currents);
+        state0[2 * ns..].copy_from_slice(p.currents);
         if !self
             .names
             .as_ref()
@@ -334,10 +470,10 @@ impl Linearization<'_> {
             });
         }
         let cached = self.names.as_ref().expect("names set above");
-        Ok(LinearSystem {
+        LinearSystem {
             robot: model.name.clone(),
-            a,
-            b,
+            a: first.a,
+            b: first.b,
             c,
             d: DMatrix::zeros(ny, nu),
             state_names: cached.state.clone(),
@@ -346,18 +482,63 @@ impl Linearization<'_> {
             coordinates: cached.coordinates.clone(),
             state0,
             input0: self.inputs.iter().map(|i| op.input(i)).collect(),
-            output0: y0,
-            state_derivative0: xdot0,
-            second_order: SecondOrderForm {
-                coordinates: plan.states.iter().map(|&cc| names[cc].clone()).collect(),
-                mass: so_m,
-                damping: so_d,
-                stiffness: so_k,
-                input: so_b,
-                current: so_g,
-                kinetic_mass,
-            },
-        })
+            output0: jacobians.y0,
+            state_derivative0: first.xdot0,
+            second_order,
+        }
+    }
+}
+
+/// The second-order form over the coordinate states s: the free rows of M, K = ∂R/∂q and D = ∂R/∂q̇,
+/// B = −∂R/∂u (the prescribed accelerations' columns in M instead) and G = −∂R/∂i; a prescribed
+/// acceleration input's row is q̈_P = u.
+fn second_order_form(
+    p: &Problem,
+    m: &DMatrix<f64>,
+    jr_f: &DMatrix<f64>,
+    terms: &InputTerms,
+) -> SecondOrderForm {
+    let plan = p.plan;
+    let Dims { ns, ni, nu, .. } = p.dims;
+    let mut so_m = DMatrix::<f64>::zeros(ns, ns);
+    let mut so_d = DMatrix::<f64>::zeros(ns, ns);
+    let mut so_k = DMatrix::<f64>::zeros(ns, ns);
+    let mut so_b = DMatrix::<f64>::zeros(ns, nu);
+    let mut so_g = DMatrix::<f64>::zeros(ns, ni);
+    for (fa, &cf) in plan.free.iter().enumerate() {
+        let row = plan.state_of[cf].expect("free coordinates are states");
+        for (s2, &c2) in plan.states.iter().enumerate() {
+            so_m[(row, s2)] = m[(cf, c2)];
+            so_k[(row, s2)] = jr_f[(fa, s2)];
+            so_d[(row, s2)] = jr_f[(fa, ns + s2)];
+        }
+        for k in 0..nu {
+            so_b[(row, k)] = -terms.ru[(fa, k)];
+        }
+        for &(k, _) in &terms.mass_cols_p {
+            so_b[(row, k)] = 0.0; // M_FP q̈_P sits in the mass columns
+        }
+        for ci in 0..ni {
+            so_g[(row, ci)] = -terms.r_i[(fa, ci)];
+        }
+    }
+    for &(k, cp) in &terms.mass_cols_p {
+        let s = plan.state_of[cp].expect("prescribed inputs are states");
+        so_m[(s, s)] = 1.0;
+        so_b[(s, k)] = 1.0;
+    }
+    SecondOrderForm {
+        coordinates: plan
+            .states
+            .iter()
+            .map(|&cc| p.model.coordinate_names[cc].clone())
+            .collect(),
+        mass: so_m,
+        damping: so_d,
+        stiffness: so_k,
+        input: so_b,
+        current: so_g,
+        kinetic_mass: DMatrix::from_fn(ns, ns, |i, j| m[(plan.states[i], plan.states[j])]),
     }
 }
 

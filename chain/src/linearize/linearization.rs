@@ -250,12 +250,6 @@ impl<'m> Linearization<'m> {
         };
         let model = model.as_ref();
         let nq = model.nq();
-        let ns = plan.states.len();
-        let nf = plan.free.len();
-        let ni = plan.currents.len();
-        let nx = 2 * ns + ni;
-        let nu = plan.inputs.len();
-        let ny = plan.outputs.len();
         let values = self.operating_values(&plan, op);
         let mut sc = self.scratch.take().unwrap_or_else(|| Scratch {
             ws: ChainWorkspace::new(model),
@@ -263,15 +257,7 @@ impl<'m> Linearization<'m> {
             zeros: vec![0.0; nq],
             tau: vec![0.0; nq],
         });
-        let result = self.linearize_with(
-            model,
-            &plan,
-            op,
-            &values,
-            &currents,
-            &mut sc,
-            (nq, ns, nf, ni, nx, nu, ny),
-        );
+        let result = self.linearize_with(model, &plan, op, &values, &currents, &mut sc);
         self.scratch = Some(sc);
         result
     }
