@@ -6,7 +6,7 @@ use super::positions::{Elem, attribute_display, flex_children, line, unknown_ele
 use crate::model::description::*;
 use crate::model::error::{LoadError, Owner};
 use crate::suggest::nearest;
-use flexlink::{BasisKind, MAX_MODES};
+use flexlink::{BasisKind, FlexibleLink, MAX_MODES};
 use roxmltree::{Document, Node};
 
 /// Every element of the flex namespace sits where the extension allows it; other versions of the namespace,
@@ -92,11 +92,7 @@ pub(super) fn check_namespaces(doc: &Document) -> Result<(), LoadError> {
     Ok(())
 }
 
-pub(super) fn parse_beam(
-    doc: &Document,
-    node: Node,
-    link: &str,
-) -> Result<BeamDescription, LoadError> {
+fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription, LoadError> {
     let owner = Owner(Some(("link", link.to_string())));
     let ln = line(doc, node);
     // The beam element has children, so check its attributes directly.
@@ -250,7 +246,7 @@ pub(super) fn parse_beam(
     })
 }
 
-pub(super) fn parse_strain_gauge(
+fn parse_strain_gauge(
     doc: &Document,
     node: Node,
     link: &str,
@@ -313,7 +309,7 @@ pub(super) fn parse_strain_gauge(
     })
 }
 
-pub(super) fn parse_actuator(
+fn parse_actuator(
     doc: &Document,
     node: Node,
     owner: &Owner,
@@ -367,4 +363,135 @@ pub(super) fn parse_actuator(
         other => return Err(e.invalid("type", other, "`torque` or `dc_motor`")),
     };
     Ok((actuator, viscous, coulomb))
+}
+
+/// A link's `flex:` children: its beam (at most one) with the flexible link built from it, and its strain
+/// gauges, appended to `sensors` with their lines.
+pub(super) fn link_extension(
+    doc: &Document,
+    node: Node,
+    link: &str,
+    sensors: &mut Vec<(Sensor, u32)>,
+) -> Result<(Option<BeamDescription>, Option<FlexibleLink>), LoadError> {
+    let owner = Owner(Some(("link", link.to_string())));
+    let mut beam = None;
+    for child in flex_children(node) {
+        match child.tag_name().name() {
+            "beam" => {
+                if beam.is_some() {
+                    return Err(LoadError::Duplicate {
+                        what: "element",
+                        name: "flex:beam".into(),
+                        line: line(doc, child),
+                    });
+                }
+                beam = Some(parse_beam(doc, child, link)?);
+            }
+            "strain_gauge" => {}
+            other => {
+                return Err(unknown_element(
+                    doc,
+                    child,
+                    other,
+                    "link",
+                    &["beam", "strain_gauge"],
+                ));
+            }
+        }
+    }
+    for child in flex_children(node).filter(|c| c.tag_name().name() == "strain_gauge") {
+        let Some(b) = &beam else {
+            return Err(LoadError::NonPhysical {
+                element: "flex:strain_gauge".into(),
+                owner,
+                attribute: "station".into(),
+                value: child.attribute("station").unwrap_or("").into(),
+                reason: "strain gauges need a flexible link (a <flex:beam>)".into(),
+                line: line(doc, child),
+            });
+        };
+        sensors.push((parse_strain_gauge(doc, child, link, b)?, line(doc, child)));
+    }
+    let flexible = match &beam {
+        Some(b) => Some(
+            FlexibleLink::new(b.link_params()).map_err(|source| LoadError::Model {
+                link: link.to_string(),
+                source,
+                line: b.line,
+            })?,
+        ),
+        None => None,
+    };
+    Ok((beam, flexible))
+}
+
+/// A joint's `flex:` children: its actuator (at most one, whose friction adds to the joint's) and its
+/// angle sensors and tachometers, appended to `sensors` with their lines.
+pub(super) fn joint_extension(
+    doc: &Document,
+    node: Node,
+    joint: &mut JointDescription,
+    sensors: &mut Vec<(Sensor, u32)>,
+) -> Result<(), LoadError> {
+    let owner = Owner(Some(("joint", joint.name.clone())));
+    let mut actuator = None;
+    for child in flex_children(node) {
+        let cl = line(doc, child);
+        match child.tag_name().name() {
+            "actuator" => {
+                if actuator.is_some() {
+                    return Err(LoadError::Duplicate {
+                        what: "element",
+                        name: "flex:actuator".into(),
+                        line: cl,
+                    });
+                }
+                if !joint.kind.is_actuated() {
+                    return Err(LoadError::NonPhysical {
+                        element: "flex:actuator".into(),
+                        owner,
+                        attribute: "type".into(),
+                        value: child.attribute("type").unwrap_or("").into(),
+                        reason: "a fixed joint cannot carry an actuator".into(),
+                        line: cl,
+                    });
+                }
+                let (a, v, c) = parse_actuator(doc, child, &owner)?;
+                joint.viscous_friction += v;
+                joint.coulomb_friction += c;
+                actuator = Some(a);
+            }
+            "angle_sensor" | "tachometer" => {
+                let e = Elem::new(doc, child, owner.clone(), &["name", "gain"])?;
+                let name = e.required_str("name")?.to_string();
+                let gain = e.optional_f64("gain")?.unwrap_or(1.0);
+                e.finite("gain", gain)?;
+                let sensor = if child.tag_name().name() == "angle_sensor" {
+                    Sensor::Angle {
+                        name,
+                        joint: joint.name.clone(),
+                        gain,
+                    }
+                } else {
+                    Sensor::Tachometer {
+                        name,
+                        joint: joint.name.clone(),
+                        gain,
+                    }
+                };
+                sensors.push((sensor, cl));
+            }
+            other => {
+                return Err(unknown_element(
+                    doc,
+                    child,
+                    other,
+                    "joint",
+                    &["actuator", "angle_sensor", "tachometer"],
+                ));
+            }
+        }
+    }
+    joint.actuator = actuator;
+    Ok(())
 }
