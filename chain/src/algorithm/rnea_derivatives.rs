@@ -282,11 +282,6 @@ impl RneaDerivativesWorkspace {
             tau: DVector::zeros(nq),
         })
     }
-
-    /// The poses of the last call (every body's `rotation_world`, `position_world`, …).
-    pub(crate) fn poses(&self) -> &ChainWorkspace<f64> {
-        &self.kinematics
-    }
 }
 
 /// A body's spatial inertia at the root origin, from its mass `m`, first moment `h` and inertia `io` about
@@ -347,6 +342,50 @@ pub fn inverse_dynamics_derivatives(
     dtau_dq: &mut DMatrix<f64>,
     dtau_dqd: &mut DMatrix<f64>,
 ) -> Result<(), RneaDerivativesError> {
+    check_dimensions(model, ws, q.len(), qd, qdd, dtau_dq, dtau_dqd)?;
+    position_kinematics(model, &mut ws.kinematics, q);
+    derivatives(model, ws, None, qd, qdd, dtau_dq, dtau_dqd);
+    Ok(())
+}
+
+/// [`inverse_dynamics_derivatives`] at the poses already in `poses` for the coordinates q (left there by
+/// [`position_kinematics`], [`crate::forward_kinematics`] or the inverse dynamics of the same q), without a
+/// kinematics pass of its own: the same operations on the same poses, so the same results.
+///
+/// # Errors
+/// As [`inverse_dynamics_derivatives`], and a `poses` workspace built for another model.
+pub(crate) fn inverse_dynamics_derivatives_at(
+    model: &ChainModel,
+    ws: &mut RneaDerivativesWorkspace,
+    poses: &ChainWorkspace<f64>,
+    qd: &[f64],
+    qdd: &[f64],
+    dtau_dq: &mut DMatrix<f64>,
+    dtau_dqd: &mut DMatrix<f64>,
+) -> Result<(), RneaDerivativesError> {
+    check_dimensions(model, ws, qd.len(), qd, qdd, dtau_dq, dtau_dqd)?;
+    let nb = model.bodies.len();
+    if poses.bodies.len() != nb {
+        return Err(RneaDerivativesError::Dimension {
+            what: "poses",
+            expected: nb,
+            given: poses.bodies.len(),
+        });
+    }
+    derivatives(model, ws, Some(poses), qd, qdd, dtau_dq, dtau_dqd);
+    Ok(())
+}
+
+/// The sizes of the arguments against the model (`nq_q` is the length of q).
+fn check_dimensions(
+    model: &ChainModel,
+    ws: &RneaDerivativesWorkspace,
+    nq_q: usize,
+    qd: &[f64],
+    qdd: &[f64],
+    dtau_dq: &DMatrix<f64>,
+    dtau_dqd: &DMatrix<f64>,
+) -> Result<(), RneaDerivativesError> {
     let nq = model.nq();
     let nb = model.bodies.len();
     let dim = |what, expected, given| {
@@ -362,18 +401,35 @@ pub fn inverse_dynamics_derivatives(
     };
     dim("workspace", nb, ws.subspace.len())?;
     dim("workspace", nq, ws.tau.len())?;
-    dim("q", nq, q.len())?;
+    dim("q", nq, nq_q)?;
     dim("qd", nq, qd.len())?;
     dim("qdd", nq, qdd.len())?;
     dim("dtau_dq", nq, dtau_dq.nrows())?;
     dim("dtau_dq", nq, dtau_dq.ncols())?;
     dim("dtau_dqd", nq, dtau_dqd.nrows())?;
-    dim("dtau_dqd", nq, dtau_dqd.ncols())?;
-    position_kinematics(model, &mut ws.kinematics, q);
+    dim("dtau_dqd", nq, dtau_dqd.ncols())
+}
+
+/// The recursion of the module docs at the poses in `poses` (or, for `None`, in `ws.kinematics`).
+fn derivatives(
+    model: &ChainModel,
+    ws: &mut RneaDerivativesWorkspace,
+    poses: Option<&ChainWorkspace<f64>>,
+    qd: &[f64],
+    qdd: &[f64],
+    dtau_dq: &mut DMatrix<f64>,
+    dtau_dqd: &mut DMatrix<f64>,
+) {
+    let nq = model.nq();
+    let nb = model.bodies.len();
+    let bodies = match poses {
+        Some(p) => &p.bodies,
+        None => &ws.kinematics.bodies,
+    };
     let g = model.gravity;
     // Forward pass: subspaces, twists, accelerations, own inertias, B_l and wrenches f_l.
     for (bi, body) in model.bodies.iter().enumerate() {
-        let st = &ws.kinematics.bodies[bi];
+        let st = &bodies[bi];
         let (rot, pos) = (&st.rotation_world, &st.position_world);
         let (v_par, a_par) = match body.parent {
             Some(p) => (ws.velocity[p], ws.acceleration[p]),
@@ -492,5 +548,4 @@ pub fn inverse_dynamics_derivatives(
             dtau_dqd[(j, i)] = -s_j.dot(&gv);
         }
     }
-    Ok(())
 }

@@ -12,7 +12,7 @@ use super::rigid;
 use super::system::{LinearSystem, SecondOrderForm};
 use super::terms::{add_tip_force, drive_torques};
 use crate::algorithm::inverse_dynamics::rnea;
-use crate::algorithm::mass_matrix::mass_matrix;
+use crate::algorithm::mass_matrix::composite_mass_matrix;
 use crate::linalg::{cholesky, cholesky_solve, cholesky_solve_rows};
 use crate::model::ChainModel;
 use crate::workspace::ChainWorkspace;
@@ -121,7 +121,7 @@ impl Linearization<'_> {
             },
         };
         let operating = self.operating_accelerations(&p, sc)?;
-        let jacobians = self.state_jacobians(&p, &operating.qdd)?;
+        let jacobians = self.state_jacobians(&p, &operating.qdd, &sc.ws)?;
         let terms = self.input_terms(&p, &operating.mass, sc);
         let Dims { ns, nf, .. } = p.dims;
         let jr_f = DMatrix::from_fn(nf, 2 * ns, |i, j| jacobians.jr[(plan.free[i], j)]);
@@ -175,9 +175,11 @@ impl Linearization<'_> {
                 );
             }
         }
-        let m = mass_matrix(model, &mut sc.ws, &op.q).clone();
-        // r = τ − ID(q, q̇, q̈ with q̈_F = 0).
+        // r = τ − ID(q, q̇, q̈ with q̈_F = 0); M by the composite-inertia recursion on that pass's poses, which
+        // stay in the workspace for the analytical rigid derivatives (one kinematics pass in all).
         rnea(model, &mut sc.ws, &op.q, &op.qd, &qdd0, true);
+        composite_mass_matrix(model, &mut sc.ws, &op.q);
+        let m = sc.ws.mass.clone();
         let mut r = vec![0.0; nf];
         for (a, &c) in plan.free.iter().enumerate() {
             r[a] = sc.tau[c] - sc.ws.tau[c];
@@ -208,11 +210,13 @@ impl Linearization<'_> {
     }
 
     /// Stage 2: ∂R/∂(q_s, q̇_s) and ∂y/∂(q_s, q̇_s) by the dual passes (or the analytical derivatives of
-    /// an all-rigid model), the Coulomb law's slope in closed form, and y₀.
+    /// an all-rigid model at the operating poses in `poses`), the Coulomb law's slope in closed form, and
+    /// y₀.
     fn state_jacobians(
         &mut self,
         p: &Problem,
         qdd0: &[f64],
+        poses: &ChainWorkspace<f64>,
     ) -> Result<StateJacobians, LinearizeError> {
         let Problem {
             model, plan, op, ..
@@ -228,6 +232,7 @@ impl Linearization<'_> {
                 &mut self.rigid,
                 self.joints,
                 plan,
+                poses,
                 &op.q,
                 &op.qd,
                 model,

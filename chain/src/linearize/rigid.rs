@@ -9,9 +9,12 @@
 //! `false` and the caller takes the dual path.
 
 use super::plan::{OutputKind, Plan};
-use crate::algorithm::rnea_derivatives::{RneaDerivativesWorkspace, inverse_dynamics_derivatives};
+use crate::algorithm::rnea_derivatives::{
+    RneaDerivativesWorkspace, inverse_dynamics_derivatives_at,
+};
 use crate::linearize::JointDrive;
 use crate::model::{ChainModel, Motion, MovingJoint};
+use crate::workspace::ChainWorkspace;
 use nalgebra::DMatrix;
 
 /// Scratch of the analytical path, built on first use.
@@ -35,13 +38,15 @@ fn covered(model: &ChainModel, plan: &Plan) -> bool {
 }
 
 /// Fills `jr` (nq × 2n_s: ∂(ID − τ)/∂(q_s, q̇_s), every coordinate row), `jy` and `y0` as the dual pass
-/// would, at the operating accelerations `qdd0`; returns `false` (touching nothing) when the model or plan
-/// is not covered.
+/// would, at the operating accelerations `qdd0` and the poses of q in `poses` (the operating point's
+/// inverse dynamics left them there: no kinematics pass of its own); returns `false` (touching nothing)
+/// when the model or plan is not covered.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn state_jacobians(
     scratch: &mut Option<RigidScratch>,
     joints: &[MovingJoint],
     plan: &Plan,
+    poses: &ChainWorkspace<f64>,
     q: &[f64],
     qd: &[f64],
     model: &ChainModel,
@@ -67,10 +72,10 @@ pub(super) fn state_jacobians(
     let Some(sc) = scratch.as_mut() else {
         return false;
     };
-    if inverse_dynamics_derivatives(
+    if inverse_dynamics_derivatives_at(
         model,
         &mut sc.ws,
-        q,
+        poses,
         qd,
         qdd0,
         &mut sc.dtau_dq,
@@ -100,8 +105,8 @@ pub(super) fn state_jacobians(
         }
     }
     // Outputs: joint angles and rates, and link origins p with ∂p/∂q_c = S_lin + S_ang × p over the
-    // moving ancestors c (S the joint's subspace at the root origin), from the poses of the derivatives' pass.
-    let bodies = &sc.ws.poses().bodies;
+    // moving ancestors c (S the joint's subspace at the root origin), from the poses.
+    let bodies = &poses.bodies;
     for (o, kind) in plan.outputs.iter().enumerate() {
         for k in 0..2 * ns {
             jy[(o, k)] = 0.0;
@@ -151,6 +156,7 @@ pub(super) fn state_jacobians(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::algorithm::kinematics::position_kinematics;
     use crate::linearize::{Input, Linearization, OperatingPoint, Output};
 
     /// The path is taken for the rigid UR5 with end-effector outputs and refused for a flexible arm (so the
@@ -180,10 +186,13 @@ mod tests {
             let mut jy = DMatrix::from_element(2, 2 * ns, f64::NAN);
             let mut y0 = [f64::NAN; 2];
             let mut scratch = None;
+            let mut poses = ChainWorkspace::new(&model);
+            position_kinematics(&model, &mut poses, &op.q);
             let done = state_jacobians(
                 &mut scratch,
                 lin.joints,
                 &plan,
+                &poses,
                 &op.q,
                 &op.qd,
                 &model,

@@ -4,7 +4,6 @@
 use super::error::{Fault, SimulationError, non_finite};
 use super::rhs::Rhs;
 use super::trajectory::{RunStats, Trajectory};
-use crate::algorithm::kinematics::forward_kinematics;
 use differential_equations::error::Error as OdeError;
 use differential_equations::interpolate::Interpolation;
 use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Fixed, Ordinary};
@@ -221,8 +220,8 @@ impl Driver<'_, '_, '_> {
         let plan = &rhs.plan;
         let mut guard = rhs.scratch.borrow_mut();
         let s = &mut *guard;
+        // The evaluation's Newton-Euler pass left the poses of q in the workspace (the end effector's).
         rhs.evaluate(t, y, s).map_err(Fault::error)?;
-        forward_kinematics(model, &mut s.ws, &s.q, &s.qd, &s.qdd);
         let tr = &mut *self.trajectory;
         tr.times.push(t);
         tr.q.push(s.q.clone());
