@@ -48,6 +48,7 @@ pub use algorithm::static_equilibrium::{
 };
 pub use autodiff::Jet;
 pub use flexlink;
+pub use linalg::ldlt_solve;
 pub use linearize::{
     DiscreteSystem, Input, JointDrive, LinearSystem, Linearization, LinearizeError, OperatingPoint,
     Output, SecondOrderForm,

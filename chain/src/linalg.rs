@@ -1,5 +1,7 @@
-//! The dense solves of the model path: one Cholesky factorisation M = L Lᵀ without pivoting and its
-//! substitutions, generic over the scalar.
+//! The dense factorisations of the model path, generic over the scalar: one Cholesky factorisation
+//! M = L Lᵀ without pivoting with its substitutions, for every numeric path (the simulator, the
+//! linearization, forward dynamics, the static equilibrium's stiffness test), and its square-root-free
+//! form M = L D Lᵀ ([`ldlt_solve`]) for expression graphs, whose generated code then has no square roots.
 //!
 //! The factor is row-major (L_ik at i·n + k, lower triangle), so that every dot product of the
 //! factorisation runs over two contiguous row prefixes. The operations and their order are the textbook
@@ -7,6 +9,10 @@
 //! d_j = m_jj − Σ_k L_jk², L_jj = √d_j, L_ij = (m_ij − Σ_k L_ik L_jk) / L_jj, every sum in ascending k. No
 //! branch depends on a scalar's value except the positive-definiteness guard, which reads
 //! [`Scalar::value`] and so never fires for a symbolic expression.
+//!
+//! Why two forms and not one: the numeric results depend on the order of the operations, bit for bit, and
+//! L D Lᵀ in `f64` moves every simulated and linearized output (an adaptive run's steps included); L Lᵀ on
+//! expressions would put a square root per pivot into the generated code.
 
 use flexlink::Scalar;
 
@@ -114,6 +120,55 @@ pub(crate) fn cholesky_solve_rows(l: &[f64], n: usize, xt: &mut [f64], m: usize)
     }
 }
 
+/// x = M⁻¹r for a row-major n × n symmetric positive definite `m`, by the square-root-free factorisation
+/// M = L D Lᵀ (L unit lower triangular, D diagonal) without pivoting: the elimination of [`cholesky`] with
+/// the pivots' square roots left out (Golub & Van Loan, Matrix Computations, 4th ed., §4.1.2). For
+/// expression graphs (no pivot is checked: an expression's value is not known); numeric paths use
+/// [`cholesky`]. Allocates the factor.
+pub fn ldlt_solve<S: Scalar>(n: usize, m: &[S], r: &[S]) -> Vec<S> {
+    // s_ij = l_ij d_j is kept beside l_ij, so that d_j = m_jj − Σ_k s_jk l_jk and s_ij = m_ij − Σ_k s_ik l_jk
+    // need no more products than L Lᵀ; the pivots' reciprocals are formed once (n divisions, no square
+    // roots), which in generated code shortens the chain of dependent operations through the pivots.
+    let mut l = vec![S::zero(); n * n];
+    let mut s = vec![S::zero(); n * n];
+    let mut inv = vec![S::zero(); n];
+    for j in 0..n {
+        let mut d = m[j * n + j].clone();
+        for k in 0..j {
+            d -= s[j * n + k].clone() * &l[j * n + k];
+        }
+        inv[j] = d.recip();
+        for i in j + 1..n {
+            let mut x = m[i * n + j].clone();
+            for k in 0..j {
+                x -= s[i * n + k].clone() * &l[j * n + k];
+            }
+            l[i * n + j] = x.clone() * &inv[j];
+            s[i * n + j] = x;
+        }
+    }
+    // L y = r, z = D⁻¹y, Lᵀx = z.
+    let mut x = r.to_vec();
+    for i in 0..n {
+        let mut acc = x[i].clone();
+        for k in 0..i {
+            acc -= l[i * n + k].clone() * &x[k];
+        }
+        x[i] = acc;
+    }
+    for i in 0..n {
+        x[i] = x[i].clone() * &inv[i];
+    }
+    for i in (0..n).rev() {
+        let mut acc = x[i].clone();
+        for k in i + 1..n {
+            acc -= l[k * n + i].clone() * &x[k];
+        }
+        x[i] = acc;
+    }
+    x
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -143,6 +198,35 @@ mod tests {
         for i in 0..n {
             assert_eq!(xt[2 * i], -x[i]);
             assert_eq!(xt[2 * i + 1], -x2[i]);
+        }
+    }
+
+    /// L D Lᵀ solves the same system as L Lᵀ (a different order of operations: equal to round-off, here
+    /// 1e-14 relative), and A x = b to round-off.
+    #[test]
+    fn ldlt_agrees_with_cholesky() {
+        let n = 5;
+        let b = |i: usize, j: usize| ((i * 5 + j * 7) % 9) as f64 - 4.0;
+        let a = |i: usize, j: usize| {
+            (0..n).map(|k| b(i, k) * b(j, k)).sum::<f64>() + if i == j { 2.0 } else { 0.0 }
+        };
+        let full: Vec<f64> = (0..n * n).map(|k| a(k / n, k % n)).collect();
+        let rhs = [0.5, -1.0, 2.0, 0.0, 3.5];
+        let x = ldlt_solve(n, &full, &rhs);
+        let mut l = vec![0.0; n * n];
+        cholesky(n, a, &mut l).expect("positive definite");
+        let mut y = rhs;
+        cholesky_solve(&l, n, &mut y);
+        let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for i in 0..n {
+            assert!(
+                (x[i] - y[i]).abs() <= 1e-14 * scale,
+                "{i}: {} vs {}",
+                x[i],
+                y[i]
+            );
+            let ax: f64 = (0..n).map(|j| a(i, j) * x[j]).sum();
+            assert!((ax - rhs[i]).abs() < 1e-12, "row {i}: {ax} vs {}", rhs[i]);
         }
     }
 

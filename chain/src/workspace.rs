@@ -55,10 +55,9 @@ pub struct ChainWorkspace<S> {
     pub bias: DVector<S>,
     /// Accelerations of the last forward dynamics, length nq.
     pub acceleration: DVector<S>,
-    /// Cholesky factor of the mass matrix (lower triangle), nq × nq.
-    pub(crate) cholesky: DMatrix<S>,
-    /// Reciprocal pivots 1/L_jj of the Cholesky factor, length nq.
-    pub(crate) inverse_pivots: DVector<S>,
+    /// Cholesky factor of the mass matrix ([`crate::linalg::cholesky`]: lower triangle, row-major),
+    /// length nq².
+    pub(crate) cholesky: Vec<S>,
     /// Zero vector, length nq.
     pub(crate) zeros: DVector<S>,
     /// Composite inertia of each body's subtree in root coordinates (the mass matrix's recursion).
@@ -130,8 +129,7 @@ impl<S: Scalar> ChainWorkspace<S> {
             mass: zm(),
             bias: z(),
             acceleration: z(),
-            cholesky: zm(),
-            inverse_pivots: z(),
+            cholesky: vec![S::zero(); nq * nq],
             zeros: z(),
             composite: vec![SpatialInertia::zero(); model.bodies.len()],
             column_force: vec![Vector3::zeros(); nq],

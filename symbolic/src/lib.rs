@@ -39,8 +39,8 @@ pub use expr::{
     Expr, ExprSize, Func, Node, Tape, UnboundSymbol, collect_linear, derivatives, size,
 };
 pub use model::{
-    Basis, Parameter, ParameterKind, SymbolicError, SymbolicRobot, cholesky_solve,
-    lump_fixed_bodies, mass_matrix_rows,
+    Basis, Parameter, ParameterKind, SymbolicError, SymbolicRobot, lump_fixed_bodies,
+    mass_matrix_rows,
 };
 pub use print::{Polynomial, Style};
 

@@ -3,10 +3,10 @@
 //!
 //! **States.** q, q̇, τ are symbols; every parameter is folded to its number from the robot file. The bias
 //! is `chain::bias_forces` on `Expr`; the mass matrix is `chain::mass_matrix_body_frames` on `Expr`
-//! ([`mass_matrix_rows`]), and q̈ is the Cholesky solve ([`cholesky_solve`]). So the expressions are the
-//! chain's generic model code, operation for operation (up to the reassociation of constants done by the
-//! simplifier). Why that form of M: `chain::mass_matrix` runs the same composite-inertia recursion in root
-//! coordinates, where an entry such as the hub-mode coupling b c₁ comes out as b c₁(cos²θ + sin²θ); the
+//! ([`mass_matrix_rows`]), and q̈ is the square-root-free Cholesky solve ([`chain::ldlt_solve`]). So the
+//! expressions are the chain's generic model code, operation for operation (up to the reassociation of
+//! constants done by the simplifier). Why that form of M: `chain::mass_matrix` runs the same
+//! composite-inertia recursion in root coordinates, where an entry such as the hub-mode coupling b c₁ comes out as b c₁(cos²θ + sin²θ); the
 //! values are equal, but a hash-consing simplifier does not know the Pythagorean identity, so the printed
 //! rows would carry spurious trigonometric terms, and rotating every inertia to the root costs operations.
 //! In body frames the rigid inertias are constants and the rows of eq. (23) come out directly. Against
@@ -578,7 +578,7 @@ impl SymbolicRobot {
             .to_vec();
         let mass = mass_matrix_rows(&lumped, &q);
         let rhs: Vec<Expr> = (0..nq).map(|i| tau[i] - bias[i]).collect();
-        let acceleration = cholesky_solve(nq, &mass, &rhs);
+        let acceleration = chain::ldlt_solve(nq, &mass, &rhs);
         let (mass, bias, acceleration) = collect_all(nq, &mass, &bias, &acceleration);
         Self {
             name: model.name.clone(),
@@ -643,7 +643,7 @@ impl SymbolicRobot {
         let (mass, bias) = interpolate(robot, gravity, &params, &q, &qd)?;
         let nq = model.nq();
         let rhs: Vec<Expr> = (0..nq).map(|i| tau[i] - bias[i]).collect();
-        let acceleration = cholesky_solve(nq, &mass, &rhs);
+        let acceleration = chain::ldlt_solve(nq, &mass, &rhs);
         let (mass, bias, acceleration) = collect_all(nq, &mass, &bias, &acceleration);
         let out = Self {
             name: model.name.clone(),
@@ -914,52 +914,4 @@ fn interpolate(
             .collect()
     };
     Ok((combine(&|s| &s.0), combine(&|s| &s.1)))
-}
-
-/// x = M⁻¹r for a row-major n × n symmetric positive definite M, by the square-root-free Cholesky
-/// factorisation M = L D Lᵀ (L unit lower triangular, D diagonal) without pivoting, the same elimination as
-/// the L Lᵀ of `chain::forward_dynamics` with the pivots' square roots left out (Golub & Van Loan, Matrix
-/// Computations, §4.1), written once against [`Scalar`].
-pub fn cholesky_solve<S: Scalar>(n: usize, m: &[S], r: &[S]) -> Vec<S> {
-    // s_ij = l_ij d_j is kept beside l_ij, so that d_j = m_jj − Σ_k s_jk l_jk and s_ij = m_ij − Σ_k s_ik l_jk
-    // need no more products than L Lᵀ; the pivots' reciprocals are formed once (n divisions, no square
-    // roots), which in generated code shortens the chain of dependent operations through the pivots.
-    let mut l = vec![S::zero(); n * n];
-    let mut s = vec![S::zero(); n * n];
-    let mut inv = vec![S::zero(); n];
-    for j in 0..n {
-        let mut d = m[j * n + j].clone();
-        for k in 0..j {
-            d -= s[j * n + k].clone() * &l[j * n + k];
-        }
-        inv[j] = d.recip();
-        for i in j + 1..n {
-            let mut x = m[i * n + j].clone();
-            for k in 0..j {
-                x -= s[i * n + k].clone() * &l[j * n + k];
-            }
-            l[i * n + j] = x.clone() * &inv[j];
-            s[i * n + j] = x;
-        }
-    }
-    // L y = r, z = D⁻¹y, Lᵀx = z.
-    let mut x = r.to_vec();
-    for i in 0..n {
-        let mut acc = x[i].clone();
-        for k in 0..i {
-            acc -= l[i * n + k].clone() * &x[k];
-        }
-        x[i] = acc;
-    }
-    for i in 0..n {
-        x[i] = x[i].clone() * &inv[i];
-    }
-    for i in (0..n).rev() {
-        let mut acc = x[i].clone();
-        for k in i + 1..n {
-            acc -= l[k * n + i].clone() * &x[k];
-        }
-        x[i] = acc;
-    }
-    x
 }

@@ -91,7 +91,7 @@ fn symbolic_derivatives_equal_dual_number_derivatives() {
         let m_cols = symbolic::mass_matrix_rows(&model, &qs);
         let h_dual = chain::bias_forces(&model, &mut ws, &qs, &qds).clone();
         let rhs: Vec<DualDVec64> = (0..nq).map(|i| taus[i].clone() - &h_dual[i]).collect();
-        let acc = symbolic::cholesky_solve(nq, &m_cols, &rhs);
+        let acc = chain::ldlt_solve(nq, &m_cols, &rhs);
         let m_dual = nalgebra::DMatrix::from_fn(nq, nq, |i, j| m_cols[i * nq + j].clone());
         let m_f64 = m_dual.map(|d| d.re);
         let ev = m_f64.symmetric_eigenvalues();
