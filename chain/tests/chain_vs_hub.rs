@@ -1,7 +1,7 @@
 //! A one-link chain equals flexlink's single-link model (issue 4: "a one-link chain equals flexlink's
 //! single-link model to 1e-12").
 //!
-//! Reference: flexlink's [`HubLink`], the Lagrangian of model-notes §4, built from the same data as the
+//! Reference: flexlink's [`HubLink`], the Lagrangian of docs/model.md §4, built from the same data as the
 //! shipped rig files: hub inertia = the hub link's I_zz plus the reflected rotor inertia N²J_r, hub offset =
 //! the clamp joint's x, roll ζ_L = the clamp's roll, the same beam, damping and gravity. The chain computes
 //! the same equations by a completely different route (recursive Newton-Euler with the beam's momentum).
@@ -110,11 +110,11 @@ fn rig_with_payload(roll: f64, mass: f64, jp: f64, jx: f64) -> String {
 #[test]
 fn locked_rigid_child_equals_the_link_with_that_payload() {
     // Reference: flexlink's HubLink with an axisymmetric tip payload (m_p, J_p, J_x) — the second-order
-    // Lagrangian T₂ of model-notes §4 with the payload terms of flexlink's base_motion docs. The chain moves
-    // the locked child with the exact mount map (its kinetic energy is not truncated), so the two agree to
-    // the order of T₂: the hub row (∂T/∂θ̇ exact to ε²) to O(ε³), the modal rows (∂T/∂q exact to ε¹) to
-    // O(ε²) — the orders chain_checks.py §6 states for its locked point-mass child. Halving the deflection
-    // ε must divide the hub-row difference by ≈ 8 and the modal-row difference by ≈ 4.
+    // Lagrangian T₂ of docs/model.md §4 with the payload terms of flexlink's base_motion docs. The chain
+    // moves the locked child with the exact mount map (its kinetic energy is not truncated), so the two
+    // agree to the order of T₂: the hub row (∂T/∂θ̇ exact to ε²) to O(ε³), the modal rows (∂T/∂q exact to
+    // ε¹) to O(ε²) — the orders of docs/model.md §8.13 for a locked point-mass child. Halving the
+    // deflection ε must divide the hub-row difference by ≈ 8 and the modal-row difference by ≈ 4.
     let (mass, jp, jx, roll) = (0.3, 2e-3, 1e-3, 0.3);
     let robot = chain::from_str(&rig_with_payload(roll, mass, jp, jx)).unwrap();
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();

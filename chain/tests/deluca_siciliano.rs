@@ -291,7 +291,7 @@ fn foreshortening_enters_m_at_first_order_and_the_chain_has_it_right() {
             let chain = worst(collinear, eps, |c| chain_dm(c).amax());
             let exact = worst(collinear, eps, |c| exact_dm(c).amax());
             // The chain's ΔM against the exact ΔM: the chain keeps the beams' own kinetic energy to second
-            // order in the deflection (model-notes §2), so its M differs from the exact foreshortening
+            // order in the deflection (docs/model.md §2), so its M differs from the exact foreshortening
             // model's by O(q²).
             let err = worst(collinear, eps, |c| {
                 (mass_matrix(&on, &mut ChainWorkspace::new(&on), &c.q).clone() - m_of(&c.m_fs))

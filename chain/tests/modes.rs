@@ -154,7 +154,7 @@ fn clamped_free_first() -> (f64, f64) {
 fn one_mode_per_plane_gives_the_southwell_coefficients_exactly() {
     // Reference: with one clamped-free mode and zero hub radius, ω² = ω₀² + K_S Ω² out of plane (flap, v)
     // and ω² = ω₀² + (K_S − 1)Ω² in plane (lead-lag, w), K_S = 5/4 − σλ/2 + (σλ)²/3 = 1.1933 (Southwell
-    // coefficient; model-notes §3, §7.4). Both must come out of the chain linearization at steady spin.
+    // coefficient; docs/model.md §3, §8.4). Both must come out of the chain linearization at steady spin.
     let (lam, sigma) = clamped_free_first();
     let sl = sigma * lam;
     let ks = 1.25 - sl / 2.0 + sl * sl / 3.0;
@@ -208,7 +208,7 @@ fn flap_frequency_converges_to_the_published_table() {
 #[test]
 fn in_plane_squared_is_out_of_plane_squared_minus_spin_squared() {
     // Reference: for equal bending stiffness the in-plane operator is the out-of-plane one minus Ω² times
-    // the mass (the in-plane centrifugal softening, model-notes §2, §7.4), for every mode and truncation.
+    // the mass (the in-plane centrifugal softening, docs/model.md §2, §8.4), for every mode and truncation.
     let mut worst: f64 = 0.0;
     for n in 1..=5 {
         let r = hub_beam(1.0, n);
@@ -291,7 +291,7 @@ fn rig_modal_damping_and_frequencies_come_back_from_the_complex_path() {
 
 /// A Campbell diagram of the shipped Kane-Ryan-Banerjee beam (4 modes per plane, equal bending stiffness in
 /// both planes): at every spin speed, each lead-lag (w) frequency and its flap (v) partner obey
-/// f_v² − f_w² = (Ω/2π)² (model-notes §7: in-plane² = out-of-plane² − Ω²), the flap frequencies rise
+/// f_v² − f_w² = (Ω/2π)² (docs/model.md §8.4: in-plane² = out-of-plane² − Ω²), the flap frequencies rise
 /// with Ω (centrifugal stiffening), and at Ω = 0 they are the clamped-free values (βL = 1.8751, 4.6941).
 #[test]
 fn campbell_diagram_obeys_the_lead_lag_law_at_every_speed() {

@@ -1,6 +1,6 @@
 //! The robot files in `robots/`: every one loads; every extension value round-trips into the description
 //! exactly as written; coordinates follow the documented order; the paper rig's beam has the frequencies
-//! of model-notes §5 and of flexlink's own `LinkParams::paper_rig()`.
+//! of docs/model.md §5 and of flexlink's own `LinkParams::paper_rig()`.
 
 use chain::flexlink::{FlexibleLink, LinkParams, Plane};
 use chain::{
@@ -652,7 +652,7 @@ fn rig_beam_frequencies_match_model_notes_and_flexlink() {
         let r = load(file);
         let flex = r.link("beam").unwrap().flexible.as_ref().unwrap();
         let (fw, fv) = (hz(flex, Plane::W), hz(flex, Plane::V));
-        // model-notes §5, to the digits printed there.
+        // docs/model.md §5, to the digits printed there.
         for (f, want) in fw
             .iter()
             .zip([1.142, 7.159])

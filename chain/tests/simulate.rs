@@ -196,7 +196,8 @@ fn hub_link(robot: &RobotDescription) -> HubLink {
 #[test]
 fn prescribed_hub_reproduces_flexlinks_prescribed_hub_dynamics() {
     // Reference: flexlink::prescribed_hub_dynamics (the paper's cascade: θ̈_b given, modal accelerations and
-    // hub torque out, from the single-link Lagrangian of model-notes §4), evaluated on the simulated states.
+    // hub torque out, from the single-link Lagrangian of docs/model.md §4), evaluated on the simulated
+    // states.
     let robot = robot("paper_rig_roll15.urdf");
     let model = ChainModel::new(&robot, G).unwrap();
     let hub = hub_link(&robot);

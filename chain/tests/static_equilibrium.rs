@@ -159,7 +159,7 @@ fn newton_converges_quadratically_to_a_round_off_residual() {
     // Reference: Newton's method with the exact Jacobian converges quadratically near a regular root,
     // ‖Δ_{k+1}‖ ≤ C‖Δ_k‖² (Dennis & Schnabel, Numerical Methods for Unconstrained Optimization and
     // Nonlinear Equations, thm. 5.2.1). The elbow arm's balance is nonlinear in η (the forearm hangs on the
-    // upper arm's deflected, rotated tip, model-notes §6); with E = 1 GPa its upper arm sags ~17 % of its
+    // upper arm's deflected, rotated tip, docs/model.md §6); with E = 1 GPa its upper arm sags ~17 % of its
     // length, so several steps are above round-off. Quadratic: C_k = ‖Δ_{k+1}‖/‖Δ_k‖² stays within a
     // factor 4 while the steps fall by orders of magnitude (linear convergence would make C_k grow like
     // 1/‖Δ_k‖). The residual at the solution is round-off: ≤ 1e-13 of the initial gravity load ‖h_η(θ, 0)‖.

@@ -4,7 +4,7 @@
 //! * Rigid body b: T_b = ½m|v + ω×c|² + ½ωᵀI_cω.
 //! * Flexible body b (beam from its frame origin along +x, modal coordinates η = [q; p]): T_b is the beam's
 //!   kinetic energy ½∫m|v + ω×r + ṙ|² truncated at second order in the deflection, r = [x + u, w, v]
-//!   (model-notes §2, §6). Its momentum P = ∂T/∂v = m v + ω×R_m + Ṙ_m and angular momentum about the origin
+//!   (docs/model.md §2, §6). Its momentum P = ∂T/∂v = m v + ω×R_m + Ṙ_m and angular momentum about the origin
 //!   H = ∂T/∂ω = R_m×v + I_O(η)ω + h_rel(η, η̇) use the same truncation:
 //!   R_m = ∫m r = [∫m x − ½(qᵀK_m q + pᵀK_m p), eᵀq, eᵀp],
 //!   I_O = ∫m(|r|²𝟙 − rrᵀ) = [[qᵀM_t q + pᵀM_t p, −cᵀq, −cᵀp], [·, J_0 − qᵀK_c q − pᵀK_c p + pᵀM_t p, −qᵀM_t p],

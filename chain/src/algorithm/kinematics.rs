@@ -1,5 +1,5 @@
 //! Forward kinematics: poses, velocities and accelerations of every body, including bodies mounted on a
-//! deformed beam (model-notes §6, with the exact mount map of [`crate::Mount`]).
+//! deformed beam (docs/model.md §6, with the exact mount map of [`crate::Mount`]).
 
 use crate::model::{ChainModel, Motion, Mount, Station};
 use crate::spatial::kernels::{
@@ -21,7 +21,7 @@ fn axis_rotation<S: Scalar>(a: &Vector3<f64>, theta: &S) -> Matrix3<S> {
     })
 }
 
-/// The deformed beam's mount frame at a station, at position level (model-notes §6, [`crate::model`]).
+/// The deformed beam's mount frame at a station, at position level (docs/model.md §6, [`crate::model`]).
 pub(crate) struct BeamMount<S> {
     /// Position of the mount frame's origin in the parent frame, r(s) + R_ψ d (m).
     pub position: Vector3<S>,

@@ -4,7 +4,7 @@
 //! # The composite-inertia algorithm for flexible trees
 //!
 //! This is Featherstone's composite-rigid-body algorithm (Rigid Body Dynamics Algorithms, 2008, ch. 6)
-//! extended to bodies with modal coordinates (model-notes §6). It is position-level only: it reads the
+//! extended to bodies with modal coordinates (docs/model.md §6). It is position-level only: it reads the
 //! poses and the beam-mount partial velocities of [`crate::algorithm::kinematics::position_kinematics`].
 //!
 //! **Body inertias.** Every body b's kinetic energy ([`crate::algorithm::inverse_dynamics`]) is a quadratic

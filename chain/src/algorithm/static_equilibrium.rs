@@ -9,10 +9,10 @@
 //!
 //! h(θ, η, 0)_η = 0,
 //!
-//! the Galerkin projection of the static generalised link equations of model-notes §6 (their time
+//! the Galerkin projection of the static generalised link equations of docs/model.md §6 (their time
 //! derivatives and ω dropped): EI_z w'''' − (N w')' = m g_y + F_y δ − M_z δ' and
 //! EI_y v'''' − (N v')' = m g_z + F_z δ + M_y δ', N(x) = F_x + ∫ₓᴸ m g_x ds, with the tip loads (F, M) those
-//! of the child bodies' weights carried through the exact mount map (model-notes §6, "Kinematic recursion"
+//! of the child bodies' weights carried through the exact mount map (docs/model.md §6, "Kinematic recursion"
 //! and "Reaction wrench"). So h_η holds the elastic forces Kη, gravity with its axial-gravity geometric
 //! stiffness, and the children's weights at the deflected tip; there are no centrifugal or damping terms
 //! (q̇ = 0). Units: η in metres (each mode has φ_j(L) = ±1), h_η in newtons, gravity the model's (m/s²).
@@ -145,7 +145,7 @@ pub(crate) fn modal_coordinates(model: &ChainModel) -> Vec<usize> {
 }
 
 /// The modal coordinates η at which the flexible links are at rest under gravity with the joint
-/// coordinates of `q` held: h(q, 0)_η = 0 (see the [module documentation](self), model-notes §6), by
+/// coordinates of `q` held: h(q, 0)_η = 0 (see the [module documentation](self), docs/model.md §6), by
 /// Newton's method with the exact stiffness, started from the modal entries of `q` (zero for the
 /// undeflected links). `q` is the full coordinate vector (rad, m; length [`ChainModel::nq`]). A model without
 /// flexible links returns `q` unchanged.

@@ -128,7 +128,7 @@ pub enum Output {
     },
     /// End-point angle θ_e = θ_b + n·ψ(L) (rad) of a flexible link: its hub joint's angle θ_b plus the tip
     /// section's rotation ψ = [0, −v'(L), w'(L)] about the hub axis n (in the link frame). For the paper's
-    /// rig, n = [0, sin ζ_L, cos ζ_L] and this is eq. (26) generalised to ζ_L ≠ 0 (model-notes §4):
+    /// rig, n = [0, sin ζ_L, cos ζ_L] and this is eq. (26) generalised to ζ_L ≠ 0 (docs/model.md §4):
     /// θ_e = θ_b + cos ζ_L w'(L) − sin ζ_L v'(L).
     EndPointAngle(String),
     /// A sensor of the robot file by name: a strain gauge's ΔR/R = gauge_factor·ε (ε = −y w''(x) on a ±y

@@ -15,7 +15,7 @@
 //! motor torques N k_t i with L di/dt = u − R i − k_t N θ̇ (the current is algebraic, i = (u − k_t N θ̇)/R,
 //! when L = 0), the generalised forces J_Pᵀ F of tip forces, and optionally the smooth Coulomb law
 //! −T_c tanh(θ̇/ω_c) (omitted by default: at θ̇ = 0 its slope T_c/ω_c is an artefact of the smoothing scale).
-//! A base translational acceleration a enters as the fictive gravity g − a (model-notes §6, paper eqs.
+//! A base translational acceleration a enters as the fictive gravity g − a (docs/model.md §6, paper eqs.
 //! (11)-(12)). A prescribed joint P follows its operating motion; its acceleration can be an input
 //! ([`Input::PrescribedAcceleration`]), and then q_P and q̇_P are states with q̈_P = u.
 //!

@@ -4,7 +4,7 @@
 //! rigid inertia (the URDF `<inertial>`) and, for a flexible link, its beam ([`FlexibleLink`], clamped at the
 //! link frame's origin, along +x). A body hangs from its parent by a joint whose frame sits on the parent:
 //! at a fixed pose for a rigid parent, or at a station s on a flexible parent's beam, where it moves with
-//! the deformed beam (model-notes §6):
+//! the deformed beam (docs/model.md §6):
 //!
 //! * position r(s) = [s + u(s), w(s), v(s)] + R_ψ d, with u(s) = −½(qᵀS_s q + pᵀS_s p),
 //!   S_s = ∫₀ˢ φ'φ'ᵀ dx, and d the joint origin's offset (y, z) from the axis;
