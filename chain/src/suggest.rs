@@ -32,6 +32,36 @@ pub(crate) fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a s
     Suggestion(best.filter(|(s, _)| *s >= 0.5).map(|(_, c)| c.to_string()))
 }
 
+/// A name that is not among the candidates, with what a message about it shows.
+pub(crate) struct Unknown {
+    /// The name given.
+    pub(crate) name: String,
+    /// The nearest candidate, if any.
+    pub(crate) suggestion: Suggestion,
+    /// The candidates, each in backticks, comma-separated.
+    pub(crate) known: String,
+}
+
+/// The position of `name` among `candidates`, or the [`Unknown`] for a message.
+pub(crate) fn position<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str> + Clone,
+) -> Result<usize, Unknown> {
+    candidates
+        .clone()
+        .into_iter()
+        .position(|c| c == name)
+        .ok_or_else(|| Unknown {
+            name: name.to_string(),
+            suggestion: nearest(name, candidates.clone()),
+            known: candidates
+                .into_iter()
+                .map(|c| format!("`{c}`"))
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

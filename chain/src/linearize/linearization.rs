@@ -9,7 +9,7 @@ use super::rigid;
 use super::system::LinearSystem;
 use crate::autodiff::width::ByWidth;
 use crate::model::{ChainModel, CoordinateRole, MovingJoint};
-use crate::suggest::nearest;
+use crate::suggest::{nearest, position};
 use crate::workspace::ChainWorkspace;
 use std::borrow::Cow;
 use std::fmt;
@@ -111,19 +111,13 @@ impl<'m> Linearization<'m> {
     }
 
     pub(super) fn slot(&self, joint: &str) -> Result<usize, LinearizeError> {
-        self.joints
-            .iter()
-            .position(|j| j.name == joint)
-            .ok_or_else(|| LinearizeError::UnknownJoint {
-                name: joint.to_string(),
-                suggestion: nearest(joint, self.joints.iter().map(|j| j.name.as_str())),
-                known: self
-                    .joints
-                    .iter()
-                    .map(|j| format!("`{}`", j.name))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            })
+        position(joint, self.joints.iter().map(|j| j.name.as_str())).map_err(|u| {
+            LinearizeError::UnknownJoint {
+                name: u.name,
+                suggestion: u.suggestion,
+                known: u.known,
+            }
+        })
     }
 
     pub(super) fn body(&self, link: &str) -> Result<usize, LinearizeError> {

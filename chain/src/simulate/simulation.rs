@@ -11,7 +11,7 @@ use crate::algorithm::static_equilibrium::{
     EquilibriumOptions, modal_coordinates, static_equilibrium,
 };
 use crate::model::ChainModel;
-use crate::suggest::nearest;
+use crate::suggest::{nearest, position};
 use differential_equations::methods::ExplicitRungeKutta;
 use ode::exprb::Exprb43;
 use ode::rodas::Rodas4;
@@ -66,19 +66,13 @@ impl<'m> Simulation<'m> {
     }
 
     fn slot(&self, joint: &str) -> Result<usize, SimulationError> {
-        self.joints
-            .iter()
-            .position(|j| j.name == joint)
-            .ok_or_else(|| SimulationError::UnknownJoint {
-                name: joint.to_string(),
-                suggestion: nearest(joint, self.joints.iter().map(|j| j.name.as_str())),
-                known: self
-                    .joints
-                    .iter()
-                    .map(|j| format!("`{}`", j.name))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            })
+        position(joint, self.joints.iter().map(|j| j.name.as_str())).map_err(|u| {
+            SimulationError::UnknownJoint {
+                name: u.name,
+                suggestion: u.suggestion,
+                known: u.known,
+            }
+        })
     }
 
     /// The moving joints, in coordinate order.
