@@ -181,27 +181,10 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
             "damping" => {
                 dup(damping.is_some(), "flex:damping")?;
                 let d = Elem::new(doc, child, owner.clone(), &["w", "v"])?;
-                let list = |attr: &'static str, modes: usize| -> Result<Vec<f64>, LoadError> {
-                    let Some(text) = child.attribute(attr) else {
-                        return Ok(vec![0.0; modes]);
-                    };
-                    let vals = text
-                        .split_whitespace()
-                        .map(|t| d.parse_f64(attr, t).and_then(|v| d.non_negative(attr, v)))
-                        .collect::<Result<Vec<f64>, _>>()?;
-                    match vals.len() {
-                        1 => Ok(vec![vals[0]; modes]),
-                        n if n == modes => Ok(vals),
-                        given => Err(LoadError::ModeListLength {
-                            link: link.to_string(),
-                            plane: attr,
-                            given,
-                            modes,
-                            line: cl,
-                        }),
-                    }
-                };
-                damping = Some((list("w", modes_w)?, list("v", modes_v)?));
+                damping = Some((
+                    damping_ratios(&d, link, "w", modes_w)?,
+                    damping_ratios(&d, link, "v", modes_v)?,
+                ));
             }
             other => {
                 return Err(unknown_element(
@@ -244,6 +227,34 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
         damping_v,
         line: ln,
     })
+}
+
+/// The modal damping ratios of one plane (`attr` = `w` or `v`) of a `<flex:damping>` element: one value for
+/// every mode, or one per mode; zero when the attribute is absent.
+fn damping_ratios(
+    d: &Elem,
+    link: &str,
+    attr: &'static str,
+    modes: usize,
+) -> Result<Vec<f64>, LoadError> {
+    let Some(text) = d.node.attribute(attr) else {
+        return Ok(vec![0.0; modes]);
+    };
+    let vals = text
+        .split_whitespace()
+        .map(|t| d.parse_f64(attr, t).and_then(|v| d.non_negative(attr, v)))
+        .collect::<Result<Vec<f64>, _>>()?;
+    match vals.len() {
+        1 => Ok(vec![vals[0]; modes]),
+        n if n == modes => Ok(vals),
+        given => Err(LoadError::ModeListLength {
+            link: link.to_string(),
+            plane: attr,
+            given,
+            modes,
+            line: d.line,
+        }),
+    }
 }
 
 fn parse_strain_gauge(
