@@ -1,5 +1,5 @@
 //! Chain dynamics benchmarks: inverse dynamics, mass matrix and forward dynamics for the rig, the
-//! elbow-roll arm and the rigid UR5 (issue 4, item 7), in f64; and the rig's forward dynamics in
+//! elbow-roll arm and the rigid UR5, in f64; and the rig's forward dynamics in
 //! `DualSVec64<11>` (2·nq + 1 directions: the linearisation's one-pass Jacobian).
 
 use chain::{

@@ -1,4 +1,4 @@
-//! Linearization benchmarks (issue 5, item 7): the full continuous [A B] with joint-torque inputs of the
+//! Linearization benchmarks: the full continuous [A B] with joint-torque inputs of the
 //! elbow-roll arm (13 coordinates, 26 states) and of the rigid UR5 (6 joints, 12 states), at a general
 //! non-equilibrium state, with the scratch and dual workspaces reused (built on the first call).
 //! Goals: elbow-roll arm ≤ 100 µs; UR5 ≥ 20× faster than Drake's Linearize (0.5-0.8 ms) and within 3× of
@@ -10,13 +10,7 @@
 //!
 //! The group `inverse_dynamics` times one inverse-dynamics evaluation in f64, on [`Jet<16>`] and on
 //! num-dual's `DualSVec64<16>` (16 derivative directions), side by side: the reason for the hand-written
-//! jet type (see `chain/src/linearize/jet.rs`).
-//!
-//! Medians measured on the shared 2-core development machine (2026-12-13, after the hand-written 3×3 kernels
-//! of `algorithm/kernels.rs`, constant rigid mounts as dual×f64, width 26; noisy): elbow-roll arm [A B]
-//! 54-62 µs (was 101-114 µs in the same session), UR5 [A B] 15-16 µs (was 29-35 µs); one inverse dynamics,
-//! elbow-roll arm: f64 2.1 µs, Jet<16> 25 µs, DualSVec64<16> 108 µs; UR5: f64 0.61 µs, Jet<16> 13 µs,
-//! DualSVec64<16> 50 µs.
+//! jet type (see `chain/src/autodiff/jet.rs`). Measured figures are in `BENCHMARKS.md`.
 
 use chain::{
     ChainModel, ChainWorkspace, Input, Jet, Linearization, OperatingPoint,

@@ -1,4 +1,4 @@
-//! Simulation benchmarks (issue 4, speed goal "10 s of the rig ≥ 1000× faster than real time"): 10 s of the
+//! Simulation benchmarks (speed goal "10 s of the rig ≥ 1000× faster than real time"): 10 s of the
 //! paper rig (`robots/paper_rig_roll15.urdf`) in two manoeuvres, with the default adaptive DOP853
 //! tolerances (rtol 1e-8, atol 1e-10):
 //!
@@ -20,7 +20,7 @@
 //! The group `rig_state_jacobian` times, at one state of each manoeuvre (t = 1.5 s, a deflected, moving
 //! beam), one evaluation of the state equations (`derivative`), the exact state Jacobian (`jacobian`: one
 //! such evaluation plus the jet pass of the inverse dynamics and the solves) and, for comparison, the
-//! forward-difference Jacobian the integrators used before (`forward_differences`: n + 1 evaluations).
+//! forward-difference Jacobian (`forward_differences`: n + 1 evaluations).
 //! (jacobian − derivative)/derivative is one Jacobian's cost in evaluations (`RunStats::jacobians`
 //! counts them apart).
 

@@ -1,4 +1,4 @@
-//! Accuracy against cost on the simulation benchmark's manoeuvres (issue 4, `benches/simulate.rs`): for
+//! Accuracy against cost on the simulation benchmark's manoeuvres (`benches/simulate.rs`): for
 //! each method and tolerance, the steps, right-hand-side evaluations, median wall time of 5 runs and the
 //! largest tip-deflection error over the 101 output samples against DOP853 at rtol 1e-12, atol 1e-14.
 //!

@@ -1,5 +1,4 @@
-//! A one-link chain equals flexlink's single-link model (issue 4: "a one-link chain equals flexlink's
-//! single-link model to 1e-12").
+//! A one-link chain equals flexlink's single-link model to 1e-12.
 //!
 //! Reference: flexlink's [`HubLink`], the Lagrangian of docs/model.md §4, built from the same data as the
 //! shipped rig files: hub inertia = the hub link's I_zz plus the reflected rotor inertia N²J_r, hub offset =

@@ -4,7 +4,8 @@
 //! Every case starts from one valid inline rig ([`RIG`]) and changes one thing; the expected line is computed
 //! from the mutated text (the line of a marker string), so the tests do not depend on hand-counted lines.
 //!
-//! The `issue_3_*` tests at the end are regressions: loader bugs found while writing these tests, now fixed.
+//! The tests at the end guard particular failure modes: inputs that could panic, or lose their place, in a
+//! loader that trusts urdf-rs.
 
 use chain::{LoadError, Owner, from_str};
 
@@ -1199,15 +1200,16 @@ fn plain_urdf_loads_as_a_rigid_robot() {
 // ---------------------------------------------------------------------------------------------------------
 
 #[test]
-/// Regression (issue 3): a robot with no links panics (index out of bounds in KinematicGraph::build, graph.rs:116) — fixed.
-fn issue_3_robot_without_links_is_an_error_not_a_panic() {
+/// A robot with no links is a typed error, not a panic (the graph has no root to index).
+fn robot_without_links_is_an_error_not_a_panic() {
     let e = load_err(r#"<robot name="empty"/>"#);
     assert!(!e.to_string().is_empty());
 }
 
 #[test]
-/// Regression (issue 3): a <link>/<joint> in a foreign namespace panics (urdf-rs ignores namespaces; urdf.rs:86 and :157 index the node maps) — fixed.
-fn issue_3_foreign_namespace_link_or_joint_is_an_error_not_a_panic() {
+/// A <link>/<joint> in a foreign namespace is a typed error, not a panic (urdf-rs ignores namespaces, so it
+/// would read an element the loader's node maps do not hold).
+fn foreign_namespace_link_or_joint_is_an_error_not_a_panic() {
     // urdf-rs (xmltree) sees `x:link` as a `link`; the loader's node map skips namespaced elements.
     let text = rig_with(
         END,
@@ -1227,8 +1229,9 @@ fn issue_3_foreign_namespace_link_or_joint_is_an_error_not_a_panic() {
 }
 
 #[test]
-/// Regression (issue 3): a literal tab or newline in a link/joint name panics (roxmltree normalises attribute whitespace, urdf-rs does not; urdf.rs:86/:157) — fixed.
-fn issue_3_whitespace_in_names_is_not_a_panic() {
+/// A literal tab or newline in a link/joint name loads without a panic (roxmltree normalises attribute
+/// whitespace, urdf-rs does not; the loader normalises urdf-rs's names the same way).
+fn whitespace_in_names_is_not_a_panic() {
     let text = rig_with(r#"<link name="base"/>"#, "<link name=\"ba\tse\"/>");
     let _ = from_str(&text);
     let text = rig_with(r#"<joint name="clamp""#, "<joint name=\"cl\namp\"");
@@ -1236,8 +1239,8 @@ fn issue_3_whitespace_in_names_is_not_a_panic() {
 }
 
 #[test]
-/// Regression (issue 3): errors found only by urdf-rs carry no place or line (LoadError::Urdf) — fixed.
-fn issue_3_missing_standard_attribute_names_its_line() {
+/// A missing standard attribute, which urdf-rs would report without a place, names its element and line.
+fn missing_standard_attribute_names_its_line() {
     // <mass/> without value: expected MissingAttribute { element: "mass", owner: link `hub`, attribute:
     // "value", line 6 }; was: `invalid URDF: custom: missing field `value``.
     let text = rig_with(r#"<mass value="0.8"/>"#, "<mass/>");
@@ -1251,8 +1254,8 @@ fn issue_3_missing_standard_attribute_names_its_line() {
 }
 
 #[test]
-/// Regression (issue 3): an unknown joint type carries no joint name or line (LoadError::Urdf) — fixed.
-fn issue_3_unknown_joint_type_names_the_joint_and_line() {
+/// An unknown joint type names the joint and the line.
+fn unknown_joint_type_names_the_joint_and_line() {
     // Expected InvalidValue { element: "joint", owner: joint `motor`, attribute: "type", value: "hinge" } on
     // the joint's line; was: `invalid URDF: custom: unknown variant `hinge`, expected one of ...`.
     let text = rig_with(r#"type="continuous""#, r#"type="hinge""#);
@@ -1263,8 +1266,8 @@ fn issue_3_unknown_joint_type_names_the_joint_and_line() {
 }
 
 #[test]
-/// Regression (issue 3): a flex:-prefixed attribute on a flex element is reported without its prefix and suggested as itself — fixed.
-fn issue_3_prefixed_attribute_on_flex_element_message() {
+/// A flex:-prefixed attribute on a flex element is reported with its prefix, and not suggested as itself.
+fn prefixed_attribute_on_flex_element_message() {
     // Was: "line 12: <flex:material>: unknown attribute `density` (did you mean `density`?)".
     let text = rig_with(r#"density="2700""#, r#"flex:density="2700""#);
     let e = load_err(&text);
@@ -1276,8 +1279,8 @@ fn issue_3_prefixed_attribute_on_flex_element_message() {
 }
 
 #[test]
-/// Regression (issue 3): a standard (unprefixed) child of a flex element is reported as <flex:NAME> — fixed.
-fn issue_3_plain_child_of_flex_element_is_named_as_written() {
+/// A standard (unprefixed) child of a flex element is named as written, not as <flex:NAME>.
+fn plain_child_of_flex_element_is_named_as_written() {
     // Was: "line 12: unknown element <flex:origin> inside <flex:material>" for a plain <origin/>.
     let text = rig_with(
         r#"<flex:material youngs_modulus="70e9" density="2700"/>"#,
@@ -1288,8 +1291,8 @@ fn issue_3_plain_child_of_flex_element_is_named_as_written() {
 }
 
 #[test]
-/// Regression (issue 3): with no root, the cycle error names the file's first joint even when it is not on the cycle — fixed.
-fn issue_3_cycle_error_names_a_joint_on_the_cycle() {
+/// With no root, the cycle error names a joint on the cycle (not merely the file's first joint).
+fn cycle_error_names_a_joint_on_the_cycle() {
     // `a` hangs off the loop b <-> c; was: "line 5: joint `j0` closes a cycle through link `a`".
     let text = r#"<robot name="x">
   <link name="a"/>
@@ -1308,8 +1311,8 @@ fn issue_3_cycle_error_names_a_joint_on_the_cycle() {
 }
 
 #[test]
-/// Regression (issue 3): a NaN quat_xyzw (URDF 1.1) is silently read as the identity rotation — fixed.
-fn issue_3_nan_quaternion_is_rejected() {
+/// A NaN quat_xyzw (URDF 1.1) is rejected, not read as the identity rotation.
+fn nan_quaternion_is_rejected() {
     let text = rig_with(r#"<robot name="rig""#, r#"<robot name="rig" version="1.1""#);
     let text = edit(
         &text,
@@ -1321,8 +1324,8 @@ fn issue_3_nan_quaternion_is_rejected() {
 }
 
 #[test]
-/// Regression (issue 3): a joint named like a modal coordinate (`beam.w1`) gives two coordinates with the same name — fixed.
-fn issue_3_coordinate_names_are_unique() {
+/// A joint named like a modal coordinate (`beam.w1`) is an error: coordinate names are unique.
+fn coordinate_names_are_unique() {
     // Today this loads, with coordinates ["beam.w1", "beam.w1", "beam.w2", "beam.v1", "beam.v2"]; expected a
     // Duplicate error naming `beam.w1` and the joint's line (or at least distinct names).
     let text = rig_with(r#"<joint name="motor""#, r#"<joint name="beam.w1""#);
@@ -1330,10 +1333,10 @@ fn issue_3_coordinate_names_are_unique() {
     assert_line(&e.to_string(), line_of(&text, r#"<joint name="beam.w1""#));
 }
 
-/// Regression (issue 3): the smaller gaps found with the tests above — limits, a missing robot name, the
+/// The smaller checks near those above — limits, a missing robot name, the
 /// `flex` prefix bound to a misspelt URI, a standard element inside `<flex:beam>` — are errors with a line.
 #[test]
-fn issue_3_limits_robot_name_prefix_and_plain_children_are_checked() {
+fn limits_robot_name_prefix_and_plain_children_are_checked() {
     // Reference: URDF's <limit> semantics (lower ≤ upper, effort and velocity ≥ 0) and the extension spec.
     let text = r#"<robot name="x">
   <link name="a"/>

@@ -1,5 +1,5 @@
-//! Proof that the chain's dynamics hot path performs no heap allocation once the workspace is built
-//! (issue 4: "no heap allocation in the dynamics hot path (a counting-allocator test)").
+//! Proof that the chain's dynamics hot path performs no heap allocation once the workspace is built (a
+//! counting allocator).
 //!
 //! A counting `#[global_allocator]` (`counting_alloc`) wraps `System` and counts allocations made on this
 //! thread while counting is on. One `#[test]` in this binary. Every robot in `robots/`, f64 and

@@ -1,5 +1,5 @@
 //! Rigid limit: the rigid UR5's inverse dynamics, mass matrix, bias, forward dynamics, kinetic energy and
-//! tool-frame placement equal Pinocchio's (issue 4, "rigid limit ... to 1e-9").
+//! tool-frame placement equal Pinocchio's to 1e-9.
 //!
 //! Reference: Pinocchio (PyPI `pin`, version in the JSON header) on the same `robots/ur5.urdf`, at ten seeded
 //! random states, produced by `bench/reference/pinocchio_ur5.py` and committed as

@@ -1,4 +1,4 @@
-//! Simulation (issue 4): prescribed motion against inverse dynamics and against flexlink's prescribed hub,
+//! Simulation: prescribed motion against inverse dynamics and against flexlink's prescribed hub,
 //! the work-energy balance with a torque input, the Kane-Ryan-Banerjee spin-up, DC motors, a sampled
 //! controller, non-finite inputs, and the CSV file. Each test names its reference.
 
@@ -388,7 +388,7 @@ fn kane_ryan_banerjee_spin_up() {
 
 #[test]
 fn non_finite_inputs_and_states_name_the_coordinate_and_time() {
-    // Reference: the simulator's contract (issue 4): a non-finite value is a typed error naming the
+    // Reference: the simulator's contract: a non-finite value is a typed error naming the
     // coordinate and the time, never a panic or a silent NaN trajectory.
     let robot = robot("paper_rig_roll15.urdf");
     let model = ChainModel::new(&robot, G).unwrap();

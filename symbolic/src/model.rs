@@ -10,7 +10,7 @@
 //! values are equal, but a hash-consing simplifier does not know the Pythagorean identity, so the printed
 //! rows would carry spurious trigonometric terms, and rotating every inertia to the root costs operations.
 //! In body frames the rigid inertias are constants and the rows of eq. (23) come out directly. Against
-//! Newton-Euler columns τ(q, 0, e_j) − τ(q, 0, 0) (what this path used before), the bodies beyond a joint
+//! Newton-Euler columns τ(q, 0, e_j) − τ(q, 0, 0) (the other way to form M), the bodies beyond a joint
 //! are composed once instead of once per upstream column: the elbow-roll arm's M goes from 3096 to 1829
 //! distinct operations.
 //!

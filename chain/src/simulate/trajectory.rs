@@ -15,8 +15,8 @@ pub struct RunStats {
     /// State Jacobians ∂f/∂y ([`Method::Rodas`](super::Method::Rodas), [`Method::Exponential`](super::Method::Exponential): one per step, kept after a
     /// rejection), exact ([`StateFunction::jacobian`](super::StateFunction::jacobian)). Beyond its evaluation each costs a jet pass of the
     /// inverse dynamics over 2·n_F directions: on the rig about 2.7 evaluations with the hub prescribed
-    /// (8 states) and 4.9 with it free (10 states), against n = 8 and 10 for the forward differences used
-    /// before (`benches/simulate.rs`, group `rig_state_jacobian`).
+    /// (8 states) and 4.9 with it free (10 states), against n = 8 and 10 for forward differences
+    /// (`benches/simulate.rs`, group `rig_state_jacobian`).
     pub jacobians: usize,
 }
 
