@@ -14,6 +14,10 @@
 #![warn(missing_docs)]
 
 pub mod exprb;
+pub mod galpha;
+mod lu;
 pub mod phi;
 pub mod rodas;
+pub mod rosw;
 mod stepper;
+pub mod tangent;

@@ -36,6 +36,7 @@ use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::stats::Evals;
 use differential_equations::status::Status;
 
+use crate::lu::Lu;
 use crate::stepper::{Core, core_accessors};
 
 /// γ (the diagonal of Γ).
@@ -106,9 +107,8 @@ pub struct Rodas4 {
     /// Right-hand-side evaluations one [`ODE::jacobian`] call costs, for the statistics (`None`: n + 1,
     /// the crate's forward differences).
     pub jacobian_cost: Option<usize>,
-    /// LU factors of W (row-major) and the row permutation.
-    lu: Vec<f64>,
-    perm: Vec<usize>,
+    /// LU factors of W.
+    lu: Lu,
     k: [Vec<f64>; 6],
     /// The current stage's argument y₀ + Σ a_ij k_j.
     arg: Vec<f64>,
@@ -124,74 +124,25 @@ impl Rodas4 {
             max_steps: 10_000_000,
             h_max: f64::INFINITY,
             jacobian_cost: None,
-            lu: Vec::new(),
-            perm: Vec::new(),
+            lu: Lu::default(),
             k: Default::default(),
             arg: Vec::new(),
             cont: Default::default(),
         }
     }
 
-    /// LU factorisation of W = I/(γh) − J with partial pivoting; `false` if W is singular.
+    /// Forms W = I/(γh) − J and factors it; `false` if W is singular.
     fn factor(&mut self) -> bool {
         let n = self.core.n;
         let fac = 1.0 / (GAMMA * self.core.h);
+        let w = self.lu.matrix_mut();
         for i in 0..n {
             for j in 0..n {
-                self.lu[i * n + j] = -self.core.jac[(i, j)];
+                w[i * n + j] = -self.core.jac[(i, j)];
             }
-            self.lu[i * n + i] += fac;
-            self.perm[i] = i;
+            w[i * n + i] += fac;
         }
-        let lu = &mut self.lu;
-        for c in 0..n {
-            let p = (c..n)
-                .max_by(|&a, &b| lu[a * n + c].abs().total_cmp(&lu[b * n + c].abs()))
-                .unwrap_or(c);
-            let pivot = lu[p * n + c];
-            if pivot == 0.0 || !pivot.is_finite() {
-                return false;
-            }
-            if p != c {
-                for j in 0..n {
-                    lu.swap(p * n + j, c * n + j);
-                }
-                self.perm.swap(p, c);
-            }
-            for r in c + 1..n {
-                let l = lu[r * n + c] / pivot;
-                lu[r * n + c] = l;
-                for j in c + 1..n {
-                    lu[r * n + j] -= l * lu[c * n + j];
-                }
-            }
-        }
-        true
-    }
-
-    /// Solves W x = b in place (b in `k[i]`).
-    fn solve(&mut self, i: usize) {
-        let n = self.core.n;
-        let lu = &self.lu;
-        let b = &mut self.core.tmp;
-        for (r, &p) in self.perm.iter().enumerate() {
-            b[r] = self.k[i][p];
-        }
-        for r in 0..n {
-            let mut v = b[r];
-            for j in 0..r {
-                v -= lu[r * n + j] * b[j];
-            }
-            b[r] = v;
-        }
-        for r in (0..n).rev() {
-            let mut v = b[r];
-            for j in r + 1..n {
-                v -= lu[r * n + j] * b[j];
-            }
-            b[r] = v / lu[r * n + r];
-        }
-        self.k[i].copy_from_slice(b);
+        self.lu.factor()
     }
 }
 
@@ -208,8 +159,7 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Rodas4 {
     {
         let evals = self.core.start(ode, (t0, tf), y0, self.h_max, "RODAS4")?;
         let n = y0.len();
-        self.lu = vec![0.0; n * n];
-        self.perm = vec![0; n];
+        self.lu = Lu::new(n);
         self.k = std::array::from_fn(|_| vec![0.0; n]);
         self.arg = vec![0.0; n];
         self.cont = std::array::from_fn(|_| vec![0.0; n]);
@@ -267,7 +217,7 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for Rodas4 {
                     self.k[i][r] += h * D[i] * self.core.ft[r];
                 }
             }
-            self.solve(i);
+            self.lu.solve(&mut self.k[i]);
         }
         // y₁ = stage-6 argument + k₆ (into `arg`); error estimate k₆.
         let mut err = 0.0;

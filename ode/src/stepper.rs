@@ -1,4 +1,5 @@
-//! What the hand-written one-step methods share ([`crate::rodas::Rodas4`], [`crate::exprb::Exprb43`]): the
+//! What the hand-written adaptive one-step methods share ([`crate::rodas::Rodas4`], [`crate::exprb::Exprb43`],
+//! [`crate::rosw::Ros34pw2`]): the
 //! integration state, the start with its initial step, the Jacobian and a central-difference ∂f/∂t at a
 //! step's start, the error weights, accepting or rejecting an attempt, and the accessors of
 //! `differential-equations`' [`OrdinaryNumericalMethod`](differential_equations::ode::OrdinaryNumericalMethod).
@@ -124,6 +125,12 @@ impl Core {
         cost: Option<usize>,
     ) -> usize {
         ode.jacobian(self.t, &self.y, &mut self.jac);
+        self.time_derivative(ode);
+        cost.unwrap_or(self.n + 1) + 2
+    }
+
+    /// f_t = ∂f/∂t at (t, y) into `ft` by a central difference in t (two evaluations).
+    pub(crate) fn time_derivative<F: ODE<f64, Vec<f64>> + ?Sized>(&mut self, ode: &F) {
         // Central difference (error O(δ²), δ = ε^(1/3)·max(|t|, 1)): a forward one's O(δ) error set a
         // visible floor on the global error (`tests/rodas.rs`, Prothero-Robinson).
         let dt = f64::EPSILON.cbrt() * self.t.abs().max(1.0);
@@ -132,7 +139,6 @@ impl Core {
         for ((ft, f1), f0) in self.ft.iter_mut().zip(&self.fval).zip(&self.tmp) {
             *ft = (f1 - f0) / (2.0 * dt);
         }
-        cost.unwrap_or(self.n + 1) + 2
     }
 
     /// Starts an attempt: counts it against `max_steps`, checks that the step has not underflowed, and
@@ -145,6 +151,18 @@ impl Core {
         cost: Option<usize>,
         evals: &mut Evals,
     ) -> Result<(f64, bool), Error<f64, Vec<f64>>> {
+        let h = self.count_attempt(max_steps)?;
+        let fresh = !self.jacobian_current;
+        if fresh {
+            evals.function += self.jacobian(ode, cost);
+            evals.jacobian += 1;
+            self.jacobian_current = true;
+        }
+        Ok((h, fresh))
+    }
+
+    /// Counts an attempt against `max_steps` and checks that the step has not underflowed; returns h.
+    pub(crate) fn count_attempt(&mut self, max_steps: usize) -> Result<f64, Error<f64, Vec<f64>>> {
         if self.steps >= max_steps {
             return Err(self.error_with_state(|t, y| Error::MaxSteps { t, y }));
         }
@@ -153,13 +171,7 @@ impl Core {
         if h.abs() < 10.0 * f64::EPSILON * self.t.abs().max(1.0) {
             return Err(self.error_with_state(|t, y| Error::StepSize { t, y }));
         }
-        let fresh = !self.jacobian_current;
-        if fresh {
-            evals.function += self.jacobian(ode, cost);
-            evals.jacobian += 1;
-            self.jacobian_current = true;
-        }
-        Ok((h, fresh))
+        Ok(h)
     }
 
     /// Accepts the attempt of length h: y ← y₁ at t + h, f evaluated there (one evaluation, returned);
