@@ -149,7 +149,9 @@ pub enum GeneralizedAlphaError {
     #[error("generalized-α: the step {0} s is not positive and finite")]
     Step(f64),
     /// A tolerance that is not positive and finite.
-    #[error("generalized-α: the tolerances rtol = {rtol}, atol = {atol} must be positive and finite")]
+    #[error(
+        "generalized-α: the tolerances rtol = {rtol}, atol = {atol} must be positive and finite"
+    )]
     Tolerance {
         /// Relative tolerance.
         rtol: f64,
@@ -510,9 +512,8 @@ impl GeneralizedAlpha {
                 / (1.0 - p.alpha_m);
             self.x[i] = x;
             self.v1[i] = self.v[i] + h * ((1.0 - p.gamma) * self.a[i] + p.gamma * a1);
-            self.q1[i] = self.q[i]
-                + h * self.v[i]
-                + h * h * ((0.5 - p.beta) * self.a[i] + p.beta * a1);
+            self.q1[i] =
+                self.q[i] + h * self.v[i] + h * h * ((0.5 - p.beta) * self.a[i] + p.beta * a1);
         }
     }
 
@@ -689,7 +690,11 @@ impl GeneralizedAlpha {
     }
 
     /// Runs `f` on the first-order face's system view of `ode`.
-    fn with_first_order<F, R>(&mut self, ode: &F, f: impl FnOnce(&mut Self, &FirstOrder<F>) -> R) -> R
+    fn with_first_order<F, R>(
+        &mut self,
+        ode: &F,
+        f: impl FnOnce(&mut Self, &FirstOrder<F>) -> R,
+    ) -> R
     where
         F: ODE<f64, Vec<f64>> + ?Sized,
     {
@@ -823,12 +828,11 @@ impl Interpolation<f64, Vec<f64>> for GeneralizedAlpha {
         let nq = self.n;
         let mut y = vec![0.0; 2 * nq];
         let (q, v) = y.split_at_mut(nq);
-        self.state_at(t_interp, q, v)
-            .ok_or(Error::OutOfBounds {
-                t_interp,
-                t_prev: self.t_prev,
-                t_curr: self.t,
-            })?;
+        self.state_at(t_interp, q, v).ok_or(Error::OutOfBounds {
+            t_interp,
+            t_prev: self.t_prev,
+            t_curr: self.t,
+        })?;
         Ok(y)
     }
 }

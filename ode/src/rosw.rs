@@ -80,14 +80,24 @@ const GAMMA: f64 = 0.435_866_521_508_459;
 const ALPHA: [[f64; 4]; 4] = [
     [0.0; 4],
     [0.871_733_043_016_918_01, 0.0, 0.0, 0.0],
-    [0.844_570_600_153_694_23, -0.112_990_642_364_841_85, 0.0, 0.0],
+    [
+        0.844_570_600_153_694_23,
+        -0.112_990_642_364_841_85,
+        0.0,
+        0.0,
+    ],
     [0.0, 0.0, 1.0, 0.0],
 ];
 /// γ_ij (row i, j < i; the diagonal is γ), Rang & Angermann (2005), ROS34PW2.
 const GAMMA_IJ: [[f64; 4]; 4] = [
     [0.0; 4],
     [-0.871_733_043_016_918_01, 0.0, 0.0, 0.0],
-    [-0.903_380_570_130_440_82, 0.054_180_672_388_095_326, 0.0, 0.0],
+    [
+        -0.903_380_570_130_440_82,
+        0.054_180_672_388_095_326,
+        0.0,
+        0.0,
+    ],
     [
         0.242_123_807_060_953_46,
         -1.223_250_583_904_514_7,
@@ -358,7 +368,9 @@ impl<S: JacobianSource> Ros34pw2<S> {
         match self.structure {
             Structure::SecondOrder { .. } => {
                 self.tangent.is_finite()
-                    && self.tangent.factor_combination(c * c, c, &mut self.lu, None)
+                    && self
+                        .tangent
+                        .factor_combination(c * c, c, &mut self.lu, None)
             }
             Structure::Dense => {
                 let n = self.core.n;
@@ -463,9 +475,7 @@ impl<S: JacobianSource> OrdinaryNumericalMethod<f64, Vec<f64>> for Ros34pw2<S> {
             }
             Structure::Dense => n,
         };
-        let evals = self
-            .core
-            .start(ode, (t0, tf), y0, self.h_max, "ROS34PW2")?;
+        let evals = self.core.start(ode, (t0, tf), y0, self.h_max, "ROS34PW2")?;
         let nq = match self.structure {
             Structure::SecondOrder { positions } => positions,
             Structure::Dense => 0,

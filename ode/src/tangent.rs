@@ -111,7 +111,10 @@ impl Tangent {
     pub(crate) fn mass_damping_product(&self, x: &[f64], w: &[f64], out: &mut [f64]) {
         let n = self.n;
         for (r, o) in out.iter_mut().enumerate() {
-            let (m, c) = (&self.mass[r * n..(r + 1) * n], &self.damping[r * n..(r + 1) * n]);
+            let (m, c) = (
+                &self.mass[r * n..(r + 1) * n],
+                &self.damping[r * n..(r + 1) * n],
+            );
             let mut v = 0.0;
             for j in 0..n {
                 v += m[j] * x[j] + c[j] * w[j];

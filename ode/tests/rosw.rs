@@ -166,7 +166,9 @@ fn nonlinear_errors<S: JacobianSource>(steps: &[f64], make: impl Fn() -> Ros34pw
         .iter()
         .map(|&h| {
             let y = fixed_steps(make(), &NonlinearMode, &[0.0, 1.0], h, 1.6);
-            (y[0] - 1.6f64.sin()).abs().max((y[1] - 1.6f64.cos()).abs() / OMEGA)
+            (y[0] - 1.6f64.sin())
+                .abs()
+                .max((y[1] - 1.6f64.cos()).abs() / OMEGA)
         })
         .collect()
 }
@@ -186,10 +188,15 @@ fn order_three_with_the_exact_jacobian_every_step() {
     });
     let pr: Vec<f64> = [0.4, 0.2, 0.1, 0.05]
         .iter()
-        .map(|&h| (fixed_steps(loose(), &ProtheroRobinson(-1.0), &[0.0], h, 2.0)[0] - 2f64.sin()).abs())
+        .map(|&h| {
+            (fixed_steps(loose(), &ProtheroRobinson(-1.0), &[0.0], h, 2.0)[0] - 2f64.sin()).abs()
+        })
         .collect();
     for p in observed_orders(&pr) {
-        assert!((2.8..3.5).contains(&p), "Prothero-Robinson (λ = −1): observed order {p}, errors {pr:?}");
+        assert!(
+            (2.8..3.5).contains(&p),
+            "Prothero-Robinson (λ = −1): observed order {p}, errors {pr:?}"
+        );
     }
     for p in observed_orders(&errors) {
         assert!(
@@ -485,8 +492,12 @@ fn system_jacobian_counts_its_cost() {
     // f_t.
     let mut m = Ros34pw2::with_source(1e-6, 1e-9, SystemJacobian { cost: Some(1) });
     m.max_jacobian_age = 1;
-    m.init(&NonlinearMode, 0.0, 1.0, &vec![0.0, 1.0]).expect("init");
+    m.init(&NonlinearMode, 0.0, 1.0, &vec![0.0, 1.0])
+        .expect("init");
     let e = m.step(&NonlinearMode).expect("step");
     assert_eq!(e.jacobian, 1);
-    assert_eq!(e.function, 1 + 2 + 3 + usize::from(!matches!(m.status(), Status::RejectedStep)));
+    assert_eq!(
+        e.function,
+        1 + 2 + 3 + usize::from(!matches!(m.status(), Status::RejectedStep))
+    );
 }
