@@ -104,7 +104,7 @@ impl Arm {
             0.0
         };
         f[0] += 3.0 * ramp * ramp - 5.0 * q[0].sin() - (q[0] + q[1]).sin();
-        f[1] += -1.0 * ramp * (2.0 * std::f64::consts::PI * t / T_END).cos() - (q[0] + q[1]).sin();
+        f[1] += -ramp * (2.0 * std::f64::consts::PI * t / T_END).cos() - (q[0] + q[1]).sin();
         for k in 0..NM {
             let w = self.omega[k];
             f[NR + k] -= w * w * q[NR + k] + 2.0 * self.zeta * w * v[NR + k];

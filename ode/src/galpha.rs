@@ -704,13 +704,14 @@ impl GeneralizedAlpha {
             dy: vec![0.0; n],
             jac: Matrix::zeros(n, n),
         });
-        let sys = FirstOrder {
-            ode,
-            nq: n / 2,
-            scratch: RefCell::new(&mut scratch),
-        };
-        let r = f(self, &sys);
-        drop(sys);
+        let r = f(
+            self,
+            &FirstOrder {
+                ode,
+                nq: n / 2,
+                scratch: RefCell::new(&mut scratch),
+            },
+        );
         self.first = Some(scratch);
         r
     }
@@ -734,7 +735,7 @@ impl OrdinaryNumericalMethod<f64, Vec<f64>> for GeneralizedAlpha {
         F: ODE<f64, Vec<f64>> + ?Sized,
     {
         let n = y0.len();
-        if n % 2 != 0 || n == 0 || tf <= t0 {
+        if !n.is_multiple_of(2) || n == 0 || tf <= t0 {
             return Err(Error::BadInput {
                 msg: format!(
                     "generalized-α needs a state (q, v) of even length and tf > t0 (length {n}, \

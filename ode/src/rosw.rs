@@ -77,6 +77,7 @@ use crate::tangent::Tangent;
 /// L-stable.
 const GAMMA: f64 = 0.435_866_521_508_459;
 /// α_ij (row i, j < i), Rang & Angermann (2005), ROS34PW2.
+#[allow(clippy::excessive_precision)] // the paper's digits, as published
 const ALPHA: [[f64; 4]; 4] = [
     [0.0; 4],
     [0.871_733_043_016_918_01, 0.0, 0.0, 0.0],
@@ -89,6 +90,7 @@ const ALPHA: [[f64; 4]; 4] = [
     [0.0, 0.0, 1.0, 0.0],
 ];
 /// γ_ij (row i, j < i; the diagonal is γ), Rang & Angermann (2005), ROS34PW2.
+#[allow(clippy::excessive_precision)] // the paper's digits, as published
 const GAMMA_IJ: [[f64; 4]; 4] = [
     [0.0; 4],
     [-0.871_733_043_016_918_01, 0.0, 0.0, 0.0],
@@ -106,6 +108,7 @@ const GAMMA_IJ: [[f64; 4]; 4] = [
     ],
 ];
 /// bᵢ (order 3; b = last row of α + Γ: stiffly accurate).
+#[allow(clippy::excessive_precision)] // the paper's digits, as published
 const B: [f64; 4] = [
     0.242_123_807_060_953_46,
     -1.223_250_583_904_514_7,
@@ -113,6 +116,7 @@ const B: [f64; 4] = [
     0.435_866_521_508_459,
 ];
 /// b̂ᵢ (the embedded method of order 2).
+#[allow(clippy::excessive_precision)] // the paper's digits, as published
 const B_HAT: [f64; 4] = [
     0.378_109_031_458_193_69,
     -0.096_042_292_212_423_178,
@@ -217,7 +221,8 @@ pub trait JacobianSource {
     fn structure(&self) -> Structure;
 
     /// Writes the approximation at (t, y), where f(t, y) = `dy`, into `out` (of the form
-    /// [`Self::structure`] gave).
+    /// [`Self::structure`] gave). `y` is a `Vec`, as [`ODE::jacobian`] wants it.
+    #[allow(clippy::ptr_arg)]
     fn refresh<F: ODE<f64, Vec<f64>> + ?Sized>(
         &mut self,
         ode: &F,
