@@ -36,7 +36,7 @@
 //! # The Jacobian strategy
 //!
 //! A comes from a [`JacobianSource`]: [`SystemJacobian`] takes the system's own
-//! [`ODE::jacobian`](differential_equations::ode::ODE::jacobian) (exact in flexrobot's simulator); a
+//! [`ODE::jacobian`] (exact in flexrobot's simulator); a
 //! model-specific source may write a cheaper structured approximation, either dense or as the tangent
 //! blocks of a second-order system ([`Structure::SecondOrder`], [`crate::tangent`]). In the second-order
 //! form, for y = (q, v, z) with q' = v and n_q coordinates, A = [[0, I, 0], [−M⁻¹K_t, −M⁻¹C_t, 0], [0, 0, 0]]
