@@ -1,7 +1,7 @@
 //! `flexrobot codegen`: allocation-free Rust or C for a robot's mass matrix, bias and forward dynamics.
 
-use crate::{Failure, OnOff, bad, emit, failed, load};
-use clap::ValueEnum;
+use super::args::Gravity;
+use super::common::{Failure, bad, emit, failed, load};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use symbolic::{Lang, SymbolicRobot, robot_module, robot_sizes};
@@ -19,7 +19,7 @@ Examples:
   flexrobot codegen robots/paper_rig_roll15.urdf --lang c --out gen_c --keep EI_z";
 
 /// The target language.
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CodegenLang {
     /// Rust (one file, no dependencies).
     Rust,
@@ -45,19 +45,33 @@ fn identifier(name: &str) -> String {
     s
 }
 
-/// Runs the command.
-pub fn run(
-    path: &Path,
+/// Generate allocation-free Rust or C for the mass matrix, bias and forward dynamics of a robot.
+#[derive(clap::Args, Debug)]
+#[command(after_long_help = EXAMPLES)]
+pub struct CodegenArgs {
+    /// The robot file.
+    robot: PathBuf,
+    /// Target language.
+    #[arg(long, value_enum)]
     lang: CodegenLang,
-    out: &Path,
-    keep: &[String],
-    gravity: OnOff,
-) -> Result<(), Failure> {
-    let robot = load(path)?;
-    let sym = SymbolicRobot::with_parameters(&robot, gravity.vector(), keep)
-        .map_err(|e| bad(format!("{}: --keep: {e}", path.display())))?;
+    /// Output directory (written whole or not at all).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Keep a parameter as a symbol (an input `params` of every function): NAME or NAME:TARGET.
+    #[arg(long, value_name = "PARAM")]
+    keep: Vec<String>,
+    #[command(flatten)]
+    gravity: Gravity,
+}
+
+/// Runs the command.
+pub fn run(a: &CodegenArgs) -> Result<(), Failure> {
+    let out = a.out.as_path();
+    let robot = load(&a.robot)?;
+    let sym = SymbolicRobot::with_parameters(&robot, a.gravity.vector(), &a.keep)
+        .map_err(|e| bad(format!("{}: --keep: {e}", a.robot.display())))?;
     let id = identifier(&sym.name);
-    let (lang, files) = match lang {
+    let (lang, files) = match a.lang {
         CodegenLang::Rust => {
             let m = robot_module(&sym, Lang::Rust, &id);
             (m, vec![(format!("{id}.rs"), None)])

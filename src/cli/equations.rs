@@ -1,8 +1,9 @@
 //! `flexrobot equations`: the equations of motion M(q)q̈ + h(q, q̇) = τ of a robot, symbolically.
 
-use crate::{Failure, OnOff, bad, emit, load};
+use super::args::Gravity;
+use super::common::{Failure, bad, emit, load};
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::PathBuf;
 use symbolic::{Style, SymbolicRobot};
 
 /// Examples and the `--keep` parameters, for `--help`.
@@ -23,11 +24,29 @@ Examples:
   flexrobot equations robots/paper_rig_roll15.urdf --latex --keep EI_z --keep zeta_L
   flexrobot equations robots/elbow_roll_arm.urdf --gravity off";
 
+/// Print the equations of motion M(q) qdd + h(q, qd) = tau symbolically, as text or LaTeX, with chosen
+/// parameters kept as symbols (--keep) and the rest folded to numbers.
+#[derive(clap::Args, Debug)]
+#[command(after_long_help = EXAMPLES)]
+pub struct EquationsArgs {
+    /// The robot file.
+    robot: PathBuf,
+    /// Print LaTeX (an align environment) instead of text.
+    #[arg(long)]
+    latex: bool,
+    /// Keep a parameter as a symbol: NAME or NAME:TARGET (repeatable; see below).
+    #[arg(long, value_name = "PARAM")]
+    keep: Vec<String>,
+    #[command(flatten)]
+    gravity: Gravity,
+}
+
 /// Runs the command.
-pub fn run(path: &Path, latex: bool, keep: &[String], gravity: OnOff) -> Result<(), Failure> {
-    let robot = load(path)?;
-    let sym = SymbolicRobot::with_parameters(&robot, gravity.vector(), keep)
-        .map_err(|e| bad(format!("{}: --keep: {e}", path.display())))?;
+pub fn run(a: &EquationsArgs) -> Result<(), Failure> {
+    let latex = a.latex;
+    let robot = load(&a.robot)?;
+    let sym = SymbolicRobot::with_parameters(&robot, a.gravity.vector(), &a.keep)
+        .map_err(|e| bad(format!("{}: --keep: {e}", a.robot.display())))?;
     let style = if latex {
         Style::Latex { digits: 5 }
     } else {
@@ -40,7 +59,7 @@ pub fn run(path: &Path, latex: bool, keep: &[String], gravity: OnOff) -> Result<
         s,
         "{comment} robot `{}`: M(q) qdd + h(q, qd) = tau, gravity {}, SI units",
         sym.name,
-        if gravity == OnOff::On { "on" } else { "off" }
+        a.gravity.gravity.word()
     );
     let kept = if sym.parameters.is_empty() {
         "none".to_string()

@@ -1,34 +1,53 @@
 //! `flexrobot linearize`: A, B, C, D (and Φ, Γ with --dt) about an operating point, with names.
 
-use super::{linearize_failure, rows};
-use crate::{Failure, OnOff, bad, emit, failed, load, values};
+use super::args::{Gravity, values};
+use super::common::{Failure, bad, emit, emit_json, linearize_failure, load, read_text, rows};
 use chain::{ChainModel, Input, JointDrive, LinearSystem, Linearization, OperatingPoint, Output};
 use std::path::{Path, PathBuf};
 
-/// The `linearize` command's arguments.
-pub struct Args {
+/// Linearize a robot about an operating point: A, B, C, D with named states, inputs and outputs.
+///
+/// States are q then q̇ of the free coordinates, then the currents of voltage-driven motors with
+/// inductance (`q:motor`, `qd:beam.w1`, `i:motor`). Default inputs: each joint's motor voltage
+/// (u:JOINT) if it has a DC motor, else its torque (tau:JOINT); default outputs: joint angles and tip
+/// deflections.
+#[derive(clap::Args, Debug)]
+#[command(after_long_help = EXAMPLES)]
+pub struct LinearizeArgs {
     /// The robot file.
-    pub robot: PathBuf,
-    /// STATE.json.
-    pub at: Option<PathBuf>,
-    /// --q value lists.
-    pub q: Vec<String>,
-    /// --qd value lists.
-    pub qd: Vec<String>,
-    /// --tau value lists.
-    pub tau: Vec<String>,
-    /// Input names, comma-separated, repeatable.
-    pub inputs: Vec<String>,
-    /// Output names.
-    pub outputs: Vec<String>,
-    /// Joints with prescribed motion.
-    pub prescribe: Vec<String>,
-    /// ZOH sample time (s).
-    pub dt: Option<f64>,
-    /// Gravity.
-    pub gravity: OnOff,
-    /// JSON output.
-    pub json: bool,
+    robot: PathBuf,
+    /// Operating point: {"q": {COORD: v}, "qd": {COORD: v}, "inputs": {INPUT: v}, "currents": {JOINT: A}}
+    /// (default: rest).
+    #[arg(long, value_name = "STATE.json")]
+    at: Option<PathBuf>,
+    /// Coordinates of the operating point, one per coordinate in `flexrobot info` order (instead of
+    /// --at's "q").
+    #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
+    q: Vec<String>,
+    /// Rates of the operating point, one per coordinate.
+    #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
+    qd: Vec<String>,
+    /// Joint torques of the operating point, one per coordinate (zero on modal coordinates).
+    #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
+    tau: Vec<String>,
+    /// Inputs, comma-separated: tau:JOINT, u:JOINT, f_x|f_y|f_z:LINK, a_base:x|y|z, qdd:JOINT.
+    #[arg(long, value_name = "NAMES")]
+    inputs: Vec<String>,
+    /// Outputs, comma-separated: q:JOINT, qd:JOINT, tip_w|tip_v:LINK, theta_e:LINK, SENSOR,
+    /// ee_x|ee_y|ee_z:LINK.
+    #[arg(long, value_name = "NAMES")]
+    outputs: Vec<String>,
+    /// Hold a joint at its operating motion (prescribed; repeatable).
+    #[arg(long, value_name = "JOINT")]
+    prescribe: Vec<String>,
+    /// Also discretize with a zero-order hold of this sample time (s).
+    #[arg(long, value_name = "DT")]
+    dt: Option<f64>,
+    #[command(flatten)]
+    gravity: Gravity,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 fn split(lists: &[String]) -> Vec<String> {
@@ -44,8 +63,7 @@ fn split(lists: &[String]) -> Vec<String> {
 /// Reads STATE.json: `{"q": {COORD: value}, "qd": {COORD: value}, "inputs": {INPUT: value},
 /// "currents": {JOINT: amperes}}`, every member optional.
 fn operating_point(path: &Path, model: &ChainModel) -> Result<OperatingPoint, Failure> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| bad(format!("{}: {e}", path.display())))?;
+    let text = read_text(path)?;
     let v: serde_json::Value = serde_json::from_str(&text)
         .map_err(|e| bad(format!("{}: not JSON: {e}", path.display())))?;
     let obj = v
@@ -99,7 +117,7 @@ fn operating_point(path: &Path, model: &ChainModel) -> Result<OperatingPoint, Fa
 }
 
 /// Runs the command.
-pub fn run(a: &Args) -> Result<(), Failure> {
+pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
     let robot = load(&a.robot)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
@@ -227,9 +245,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
             v["Phi"] = serde_json::json!(rows(&d.phi));
             v["Gamma"] = serde_json::json!(rows(&d.gamma));
         }
-        let s = serde_json::to_string_pretty(&v)
-            .map_err(|e| failed(format!("cannot write JSON: {e}")))?;
-        emit(&format!("{s}\n"));
+        emit_json(&v)?;
     } else {
         let mut t = text(&sys);
         if let Some(d) = &discrete {

@@ -1,7 +1,9 @@
 //! `flexrobot modes`: natural frequencies (Hz), damping ratios and where each mode lives.
 
-use super::modes_failure;
-use crate::{Failure, OnOff, bad, check_plot_path, emit, failed, load, note};
+use super::args::Gravity;
+use super::common::{
+    Failure, bad, check_plot_path, emit, emit_json, failed, load, modes_failure, note, write_whole,
+};
 use chain::flexlink::Plane;
 use chain::{
     CampbellDiagram, ChainModel, ModeGroup, ModeMethod, ModeOptions, campbell_diagram,
@@ -9,26 +11,36 @@ use chain::{
 };
 use std::path::PathBuf;
 
-/// The `modes` command's arguments.
-pub struct Args {
+/// Natural frequencies (Hz), damping ratios and mode shapes about rest or a steady spin, and in which
+/// link and plane each mode lives (kinetic-energy fractions). Joints are held unless --free.
+#[derive(clap::Args, Debug)]
+#[command(after_long_help = EXAMPLES)]
+pub struct ModesArgs {
     /// The robot file.
-    pub robot: PathBuf,
-    /// JOINT=RAD_PER_S.
-    pub spin: Vec<String>,
-    /// Free joints.
-    pub free: Vec<String>,
-    /// `auto`, `symmetric` or `general`.
-    pub method: String,
-    /// Gravity.
-    pub gravity: OnOff,
-    /// JSON output.
-    pub json: bool,
-    /// Campbell diagram: JOINT=FROM:TO:STEP.
-    pub sweep_spin: Option<String>,
-    /// Campbell plot file.
-    pub plot: Option<PathBuf>,
-    /// Campbell CSV file.
-    pub out: Option<PathBuf>,
+    robot: PathBuf,
+    /// Spin a joint steadily: JOINT=RAD_PER_S (repeatable).
+    #[arg(long, value_name = "JOINT=RAD_PER_S")]
+    spin: Vec<String>,
+    /// Leave a joint free (repeatable).
+    #[arg(long, value_name = "JOINT")]
+    free: Vec<String>,
+    /// Eigenproblem: auto, symmetric (undamped K φ = ω² M φ) or general (first-order A).
+    #[arg(long, default_value = "auto")]
+    method: String,
+    #[command(flatten)]
+    gravity: Gravity,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Campbell diagram: the frequencies at steady spin speeds JOINT=FROM:TO:STEP (rad/s).
+    #[arg(long, value_name = "JOINT=FROM:TO:STEP", allow_hyphen_values = true)]
+    sweep_spin: Option<String>,
+    /// With --sweep-spin: plot the Campbell diagram (.png or .svg).
+    #[arg(long, value_name = "FILE", requires = "sweep_spin")]
+    plot: Option<PathBuf>,
+    /// With --sweep-spin: write the diagram as CSV (speed, then one column per mode).
+    #[arg(long, value_name = "FILE", requires = "sweep_spin")]
+    out: Option<PathBuf>,
 }
 
 fn group_json(g: &ModeGroup, fraction: f64) -> serde_json::Value {
@@ -47,7 +59,7 @@ fn group_json(g: &ModeGroup, fraction: f64) -> serde_json::Value {
 }
 
 /// Runs the command.
-pub fn run(a: &Args) -> Result<(), Failure> {
+pub fn run(a: &ModesArgs) -> Result<(), Failure> {
     let robot = load(&a.robot)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
@@ -110,9 +122,7 @@ pub fn run(a: &Args) -> Result<(), Failure> {
             "coordinates": modes.coordinates,
             "modes": list,
         });
-        let s = serde_json::to_string_pretty(&v)
-            .map_err(|e| failed(format!("cannot write JSON: {e}")))?;
-        emit(&format!("{s}\n"));
+        emit_json(&v)?;
     } else {
         let mut s = format!(
             "{}: {} modes ({:?} eigenproblem; coordinates {})\n",
@@ -155,7 +165,7 @@ Examples:
 
 /// `--sweep-spin JOINT=FROM:TO:STEP`: the Campbell diagram, printed, and written as CSV and a plot.
 fn campbell(
-    a: &Args,
+    a: &ModesArgs,
     robot: &chain::RobotDescription,
     model: &ChainModel,
     spec: &str,
@@ -211,15 +221,12 @@ fn campbell(
             "robot": robot.name, "joint": d.joint, "speeds_rad_s": d.speeds,
             "frequencies_hz": d.frequencies, "dominant": d.dominant,
         });
-        let s = serde_json::to_string_pretty(&v)
-            .map_err(|e| failed(format!("cannot write JSON: {e}")))?;
-        emit(&format!("{s}\n"));
+        emit_json(&v)?;
     } else {
         emit(&summary(robot, &d, m));
     }
     if let Some(path) = &a.out {
-        flexrobot::plot::write_atomically(path, csv.as_bytes())
-            .map_err(|e| failed(e.to_string()))?;
+        write_whole(path, csv.as_bytes())?;
         note(&format!("wrote {}\n", path.display()));
     }
     if let Some(path) = &a.plot {

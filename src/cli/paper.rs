@@ -1,8 +1,8 @@
 //! `flexrobot paper --out DIR`: the paper's Experiments 1 and 2 reproduced ([`flexrobot::paper`]).
 
-use crate::{Failure, bad, emit, failed};
+use super::common::{Failure, bad, emit, failed};
 use flexrobot::paper::{PaperError, Study, StudyParameters};
-use std::path::Path;
+use std::path::PathBuf;
 
 /// The long help of the command.
 pub const PAPER_HELP: &str = "\
@@ -22,8 +22,27 @@ or none:
 Example:
   flexrobot paper --out paper-run";
 
-/// Runs the study and writes its files into `out`.
-pub fn paper(out: &Path, t_end: f64) -> Result<(), Failure> {
+/// Reproduce the paper's Experiments 1 and 2 (LQG with an integral state, 0.3 rad step, ζ_L = 0 and
+/// 15°): print the report, write CSV files and figures like the paper's Figs. 4-7 into DIR.
+#[derive(clap::Args, Debug)]
+#[command(after_long_help = PAPER_HELP)]
+pub struct PaperArgs {
+    /// The output directory (created if absent).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Simulated time (s).
+    #[arg(
+        long,
+        value_name = "T",
+        default_value_t = 4.0,
+        allow_negative_numbers = true
+    )]
+    t_end: f64,
+}
+
+/// Runs the study and writes its files into `--out`.
+pub fn run(a: &PaperArgs) -> Result<(), Failure> {
+    let (out, t_end) = (a.out.as_path(), a.t_end);
     if out.exists() && !out.is_dir() {
         return Err(bad(format!(
             "--out {}: exists and is not a directory",

@@ -1,14 +1,14 @@
-//! `flexrobot sweep` (tolerance and worst-case studies) and `flexrobot size` (dimension selection).
+//! `flexrobot sweep`: tolerance and worst-case studies over parameter intervals ([`flexrobot::study`]).
 
-use crate::{Failure, bad, check_plot_path, emit, failed, note, progress_bar};
-use chain::Profile;
-use flexrobot::study::{
-    Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, Sampling, SectionScale,
-    StudyError, SweepResult, smallest_section,
+use super::common::{
+    Failure, bad, check_plot_path, emit, failed, note, progress_bar, read_text, write_whole,
 };
+use super::maneuver::{ManeuverArgs, study_failure};
+use flexrobot::study::{Design, Metric, Parameter, Sampling, SweepResult};
 use std::path::{Path, PathBuf};
 
-pub const SWEEP_EXAMPLES: &str = "\
+/// The parameters, metrics and examples, for `--help`.
+pub const EXAMPLES: &str = "\
 PARAMETERS (NAME[@TARGET]=FROM:TO, SI units, angles in rad; TARGET is the joint or flexible link, needed
 only when the robot has several candidates):
   zeta_L  mounting roll of the joint carrying a flexible link    zeta_A  tilt (pitch) of a moving joint
@@ -26,99 +26,11 @@ Examples:
       --param thickness=0.0018:0.0022 --samples 64 --seed 1 --maneuver motor=cycloidal:0.3,1 --t-end 2 \\
       --metric residual_error --metric f1";
 
-pub const SIZE_EXAMPLES: &str = "\
-Finds the smallest scale s in --bounds of the nominal rectangular section (thickness, width or both) for
-which --metric meets --require (<= for errors and times, >= for frequencies), by a coarse scan of 9 scales
-then bisection.
-
-Example:
-  flexrobot size robots/paper_rig_roll0.urdf --scale thickness --bounds 0.5:4 \\
-      --maneuver motor=cycloidal:0.3,1 --t-end 2 --metric peak_error --require 0.02";
-
-/// The maneuver options shared by `sweep` and `size`.
+/// Tolerance and worst-case study: vary parameters (mounting roll, tilt, payload, section, length,
+/// material) over intervals, simulate a maneuver for each sample in parallel, and report the worst
+/// case of each metric with the parameters that cause it.
 #[derive(clap::Args, Debug)]
-pub struct ManeuverArgs {
-    /// Prescribe a joint's motion: JOINT=PROFILE (repeatable; profiles as in `simulate`).
-    #[arg(long, alias = "prescribe", value_name = "JOINT=PROFILE")]
-    maneuver: Vec<String>,
-    /// Drive a joint with a torque (N·m) or force (N): JOINT=PROFILE (repeatable).
-    #[arg(long, value_name = "JOINT=PROFILE")]
-    torque: Vec<String>,
-    /// Drive a DC-motor joint with a voltage (V): JOINT=PROFILE (repeatable).
-    #[arg(long, value_name = "JOINT=PROFILE")]
-    voltage: Vec<String>,
-    /// Duration of each run (s).
-    #[arg(long, value_name = "T")]
-    t_end: f64,
-    /// Residual metrics look at t >= this time (s); default half of --t-end.
-    #[arg(long, value_name = "T")]
-    residual_from: Option<f64>,
-    /// Gravity along −z (9.81 m/s²), or none.
-    #[arg(long, value_enum, default_value_t = crate::OnOff::On)]
-    gravity: crate::OnOff,
-    /// DOP853 relative tolerance.
-    #[arg(long, default_value_t = 1e-8)]
-    rtol: f64,
-    /// The point whose accuracy counts: tip:LINK (a flexible link's tip) or origin:LINK; default the last
-    /// link (its tip if flexible).
-    #[arg(long, value_name = "tip:LINK|origin:LINK")]
-    end_point: Option<String>,
-}
-
-impl ManeuverArgs {
-    fn maneuver(&self) -> Result<Maneuver, Failure> {
-        let mut drives = Vec::new();
-        for (option, specs) in [
-            ("maneuver", &self.maneuver),
-            ("torque", &self.torque),
-            ("voltage", &self.voltage),
-        ] {
-            for spec in specs {
-                let (joint, profile) = spec.split_once('=').ok_or_else(|| {
-                    bad(format!(
-                        "--{option} `{spec}`: expected JOINT=PROFILE, e.g. motor=cycloidal:0.3,1"
-                    ))
-                })?;
-                let p =
-                    Profile::parse(profile).map_err(|e| bad(format!("--{option} {spec}: {e}")))?;
-                let drive = match option {
-                    "maneuver" => ManeuverDrive::Prescribed(p),
-                    "torque" => ManeuverDrive::Torque(p),
-                    _ => ManeuverDrive::Voltage(p),
-                };
-                drives.push((joint.trim().to_string(), drive));
-            }
-        }
-        if drives.is_empty() {
-            return Err(bad(
-                "no maneuver: give --maneuver JOINT=PROFILE (or --torque / --voltage)",
-            ));
-        }
-        let mut m = Maneuver::new(self.t_end, drives);
-        m.residual_from = self.residual_from;
-        m.gravity = self.gravity.vector();
-        m.rtol = self.rtol;
-        m.atol = self.rtol * 1e-2;
-        Ok(m)
-    }
-
-    fn end_point(&self) -> Result<EndPoint, Failure> {
-        match self.end_point.as_deref() {
-            None => Ok(EndPoint::Auto),
-            Some(s) => match s.split_once(':') {
-                Some(("tip", l)) => Ok(EndPoint::Tip(l.to_string())),
-                Some(("origin", l)) => Ok(EndPoint::Origin(l.to_string())),
-                _ => Err(bad(format!(
-                    "--end-point `{s}`: expected tip:LINK or origin:LINK"
-                ))),
-            },
-        }
-    }
-}
-
-/// `flexrobot sweep`.
-#[derive(clap::Args, Debug)]
-#[command(after_long_help = SWEEP_EXAMPLES)]
+#[command(after_long_help = EXAMPLES)]
 pub struct SweepArgs {
     /// The robot file.
     robot: PathBuf,
@@ -158,18 +70,8 @@ pub struct SweepArgs {
     plot: Option<PathBuf>,
 }
 
-fn study_failure(e: StudyError) -> Failure {
-    match e {
-        StudyError::Simulation { .. } | StudyError::Modes { .. } => failed(e.to_string()),
-        _ => bad(e.to_string()),
-    }
-}
-
-fn read(path: &Path) -> Result<String, Failure> {
-    std::fs::read_to_string(path).map_err(|e| bad(format!("{}: {e}", path.display())))
-}
-
-pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
+/// Runs the command.
+pub fn run(a: &SweepArgs) -> Result<(), Failure> {
     check_plot_path(a.plot.as_deref())?;
     let params = a
         .params
@@ -192,7 +94,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), Failure> {
             seed: a.seed,
         },
     };
-    let source = read(&a.robot)?;
+    let source = read_text(&a.robot)?;
     let name = a.robot.display().to_string();
     let design = Design::new(
         &source,
@@ -337,116 +239,4 @@ fn plot(path: &Path, r: &SweepResult, design: &Design) -> Result<(), Failure> {
         &series,
     )
     .map_err(|e| failed(format!("--plot: {e}")))
-}
-
-/// Writes `bytes` to a temporary file beside `path`, then renames it: the file is whole or absent.
-fn write_whole(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
-    flexrobot::plot::write_atomically(path, bytes).map_err(|e| failed(e.to_string()))
-}
-
-/// `flexrobot size`.
-#[derive(clap::Args, Debug)]
-#[command(after_long_help = SIZE_EXAMPLES)]
-pub struct SizeArgs {
-    /// The robot file.
-    robot: PathBuf,
-    /// The flexible link to size (default: the only one).
-    #[arg(long)]
-    link: Option<String>,
-    /// Which sides scale: thickness (along y), width (along z) or both.
-    #[arg(long, value_enum, default_value_t = ScaleArg::Thickness)]
-    scale: ScaleArg,
-    /// Scale factors on the nominal section to search: LO:HI.
-    #[arg(long, default_value = "0.25:4")]
-    bounds: String,
-    #[command(flatten)]
-    maneuver: ManeuverArgs,
-    /// The requirement's metric (as in `sweep`).
-    #[arg(long, value_name = "METRIC")]
-    metric: String,
-    /// The required value: the metric must be at most this (errors, times) or at least this (frequencies).
-    #[arg(long, value_name = "VALUE")]
-    require: f64,
-    /// Relative width of the final bracket on the scale.
-    #[arg(long, default_value_t = 1e-3)]
-    tolerance: f64,
-    /// Write the result as JSON.
-    #[arg(long, value_name = "FILE")]
-    json: Option<PathBuf>,
-}
-
-#[derive(clap::ValueEnum, Debug, Clone, Copy)]
-pub enum ScaleArg {
-    Thickness,
-    Width,
-    Both,
-}
-
-pub fn size(a: &SizeArgs) -> Result<(), Failure> {
-    let (lo, hi) = a
-        .bounds
-        .split_once(':')
-        .and_then(|(l, h)| Some((l.trim().parse().ok()?, h.trim().parse().ok()?)))
-        .ok_or_else(|| {
-            bad(format!(
-                "--bounds `{}`: expected LO:HI, e.g. 0.5:4",
-                a.bounds
-            ))
-        })?;
-    let metric = Metric::parse(&a.metric).map_err(|e| bad(format!("--metric {e}")))?;
-    let source = read(&a.robot)?;
-    let scale = match a.scale {
-        ScaleArg::Thickness => SectionScale::Thickness,
-        ScaleArg::Width => SectionScale::Width,
-        ScaleArg::Both => SectionScale::Both,
-    };
-    let started = std::time::Instant::now();
-    let r = smallest_section(
-        &source,
-        &a.robot.display().to_string(),
-        a.link.as_deref(),
-        scale,
-        (lo, hi),
-        a.require,
-        metric,
-        a.maneuver.maneuver()?,
-        a.maneuver.end_point()?,
-        a.tolerance,
-    )
-    .map_err(|e| match e {
-        StudyError::Infeasible { .. } => failed(e.to_string()),
-        e => study_failure(e),
-    })?;
-    emit(&format!(
-        "smallest section of `{}` meeting {metric} {} {:e} {}: {:.4e} m (along y) x {:.4e} m (along z), scale {:.4} of nominal, beam mass {:.4} kg; {metric} = {:.6e} {} ({} runs in {:.1} s{})\n",
-        r.link,
-        if metric.larger_is_worse() { "<=" } else { ">=" },
-        a.require,
-        metric.unit(),
-        r.section[0],
-        r.section[1],
-        r.scale,
-        r.beam_mass,
-        r.value,
-        metric.unit(),
-        r.evaluations.len(),
-        started.elapsed().as_secs_f64(),
-        if r.monotone {
-            ""
-        } else {
-            "; WARNING: the metric is not monotone in the scale over the bounds"
-        }
-    ));
-    if let Some(path) = &a.json {
-        let v = serde_json::json!({
-            "link": r.link, "scale": r.scale, "section_m": r.section, "value": r.value,
-            "metric": metric.to_string(), "unit": metric.unit(), "required": a.require,
-            "beam_mass_kg": r.beam_mass, "monotone": r.monotone,
-            "evaluations": r.evaluations.iter().map(|(s, v)| serde_json::json!({"scale": s, "value": v})).collect::<Vec<_>>(),
-        });
-        let text = serde_json::to_string_pretty(&v).map_err(|e| failed(e.to_string()))?;
-        write_whole(path, text.as_bytes())?;
-        note(&format!("wrote {}\n", path.display()));
-    }
-    Ok(())
 }

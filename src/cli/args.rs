@@ -1,0 +1,131 @@
+//! Option values several commands share: gravity on or off, lists of coordinate values, `JOINT=PROFILE`
+//! drives, and the command-line rewrite that lets a value list start with a minus sign.
+
+use super::common::{Failure, bad};
+use chain::Profile;
+use std::ffi::OsString;
+
+/// Gravity along −z of the robot's root frame (9.81 m/s²), or none.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OnOff {
+    /// g = [0, 0, −9.81] m/s² in the root frame (z up).
+    On,
+    /// No gravity.
+    Off,
+}
+
+impl OnOff {
+    /// The gravity vector (m/s²) in the root frame.
+    pub fn vector(self) -> [f64; 3] {
+        match self {
+            OnOff::On => [0.0, 0.0, -9.81],
+            OnOff::Off => [0.0; 3],
+        }
+    }
+
+    /// `on` or `off`, as the reports print it.
+    pub fn word(self) -> &'static str {
+        match self {
+            OnOff::On => "on",
+            OnOff::Off => "off",
+        }
+    }
+}
+
+/// `--gravity on|off` of the commands that evaluate the model at one state (`dynamics`, `linearize`,
+/// `modes`, `equations`, `codegen`).
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct Gravity {
+    /// Gravity on or off.
+    #[arg(long, value_enum, default_value_t = OnOff::On)]
+    pub gravity: OnOff,
+}
+
+impl Gravity {
+    /// The gravity vector (m/s²) in the root frame.
+    pub fn vector(self) -> [f64; 3] {
+        self.gravity.vector()
+    }
+}
+
+/// Parses a value list (`--q 0.1,0 0.2` or `--q "0.1 0 0.2"`), checking the count against the coordinates.
+pub fn values(
+    option: &str,
+    given: &[String],
+    names: &[String],
+) -> Result<Option<Vec<f64>>, Failure> {
+    if given.is_empty() {
+        return Ok(None);
+    }
+    let mut v = Vec::new();
+    for field in given
+        .iter()
+        .flat_map(|s| s.split(|c: char| c == ',' || c.is_whitespace()))
+        .filter(|f| !f.is_empty())
+    {
+        let x: f64 = field
+            .parse()
+            .map_err(|_| bad(format!("--{option}: `{field}` is not a number")))?;
+        if !x.is_finite() {
+            return Err(bad(format!("--{option}: `{field}` is not finite")));
+        }
+        v.push(x);
+    }
+    if v.len() != names.len() {
+        return Err(bad(format!(
+            "--{option} has {} value(s), expected {} (one per coordinate: {})",
+            v.len(),
+            names.len(),
+            names.join(", ")
+        )));
+    }
+    Ok(Some(v))
+}
+
+/// Splits a drive `JOINT=PROFILE` given to `--option` into the trimmed joint name and the profile text;
+/// `example` completes the usage message.
+pub fn drive_spec<'a>(
+    option: &str,
+    spec: &'a str,
+    example: &str,
+) -> Result<(&'a str, &'a str), Failure> {
+    let (joint, profile) = spec.split_once('=').ok_or_else(|| {
+        bad(format!(
+            "--{option} `{spec}`: expected JOINT=PROFILE, e.g. {example}"
+        ))
+    })?;
+    Ok((joint.trim(), profile))
+}
+
+/// Parses the profile of the drive `spec` given to `--option`.
+pub fn drive_profile(option: &str, spec: &str, profile: &str) -> Result<Profile, Failure> {
+    Profile::parse(profile).map_err(|e| bad(format!("--{option} {spec}: {e}")))
+}
+
+/// The options that take a list of numbers.
+const VALUE_LISTS: [&str; 6] = ["--q", "--qd", "--qdd", "--tau", "--q0", "--qd0"];
+
+/// `--q -0.1,0` would look like a flag to clap (`allow_negative_numbers` only accepts a single number), so a
+/// value list that starts with a minus sign is attached to its option: `--q=-0.1,0`.
+pub fn attach_negative_lists(args: impl Iterator<Item = OsString>) -> Vec<OsString> {
+    let mut out: Vec<OsString> = Vec::new();
+    let mut args = args.peekable();
+    while let Some(a) = args.next() {
+        let is_list_option = a.to_str().is_some_and(|s| VALUE_LISTS.contains(&s));
+        let next_is_negative_list = args.peek().and_then(|n| n.to_str()).is_some_and(|n| {
+            let mut c = n.chars();
+            c.next() == Some('-')
+                && c.next().is_some_and(|d| d.is_ascii_digit() || d == '.')
+                && n.parse::<f64>().is_err()
+        });
+        if is_list_option && next_is_negative_list {
+            let mut joined = a.clone();
+            joined.push("=");
+            joined.push(args.next().unwrap_or_default());
+            out.push(joined);
+        } else {
+            out.push(a);
+        }
+    }
+    out
+}

@@ -1,0 +1,149 @@
+//! What every command shares: the exit-code failure, the `--quiet` flag, printing, progress bars, the
+//! robot file and the output files.
+
+use chain::{LinearizeError, ModesError};
+use std::io::{IsTerminal, Write as _};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// A failure of a command: the message (printed after `error: `) and its exit code.
+#[derive(Debug)]
+pub struct Failure {
+    /// 2 for bad input, 1 for any other failure.
+    pub code: u8,
+    /// What went wrong, naming the option, file or place.
+    pub message: String,
+}
+
+/// Bad input (exit 2): a robot file that does not load, a bad option value.
+pub fn bad(message: impl Into<String>) -> Failure {
+    Failure {
+        code: 2,
+        message: message.into(),
+    }
+}
+
+/// A failure of the computation or of writing (exit 1).
+pub fn failed(message: impl Into<String>) -> Failure {
+    Failure {
+        code: 1,
+        message: message.into(),
+    }
+}
+
+/// Set-up and input errors are bad input (exit 2); failures of the computation are exit 1.
+pub fn linearize_failure(e: LinearizeError) -> Failure {
+    let computation = match &e {
+        LinearizeError::NotPositiveDefinite { .. } => true,
+        LinearizeError::NonFinite { quantity, .. } => !matches!(
+            *quantity,
+            "position" | "velocity" | "input value" | "current"
+        ),
+        _ => false,
+    };
+    if computation {
+        failed(e.to_string())
+    } else {
+        bad(e.to_string())
+    }
+}
+
+/// As [`linearize_failure`] for a modal analysis.
+pub fn modes_failure(e: ModesError) -> Failure {
+    match e {
+        ModesError::Linearize(e) => linearize_failure(e),
+        ModesError::NoConvergence { .. } => failed(e.to_string()),
+        other => bad(other.to_string()),
+    }
+}
+
+/// `--quiet`, set once from the command line.
+static QUIET: AtomicBool = AtomicBool::new(false);
+
+/// Sets `--quiet` for the whole run.
+pub fn set_quiet(quiet: bool) {
+    QUIET.store(quiet, Ordering::Relaxed);
+}
+
+/// `true` under `--quiet`.
+fn quiet() -> bool {
+    QUIET.load(Ordering::Relaxed)
+}
+
+/// Prints to stdout; a closed pipe (`| head`) is not an error.
+pub fn emit(text: &str) {
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+}
+
+/// Prints a "wrote FILE" note unless `--quiet`.
+pub fn note(text: &str) {
+    if !quiet() {
+        emit(text);
+    }
+}
+
+/// Prints `value` as pretty JSON and a newline.
+pub fn emit_json(value: &impl serde::Serialize) -> Result<(), Failure> {
+    let s = serde_json::to_string_pretty(value)
+        .map_err(|e| failed(format!("cannot write JSON: {e}")))?;
+    emit(&format!("{s}\n"));
+    Ok(())
+}
+
+/// A matrix as rows of numbers (JSON).
+pub fn rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| m.row(i).iter().copied().collect())
+        .collect()
+}
+
+/// A progress bar on stderr when it is a terminal and not `--quiet`; `None` otherwise. The template shows
+/// what is counted (position/length).
+pub fn progress_bar(template: &str) -> Option<indicatif::ProgressBar> {
+    if quiet() || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(template)
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    Some(bar)
+}
+
+/// Loads and validates a robot file; its errors are bad input.
+pub fn load(path: &Path) -> Result<chain::RobotDescription, Failure> {
+    chain::from_file(path).map_err(|e| bad(format!("{}: {e}", path.display())))
+}
+
+/// Reads a text file named on the command line; a missing or unreadable file is bad input.
+pub fn read_text(path: &Path) -> Result<String, Failure> {
+    std::fs::read_to_string(path).map_err(|e| bad(format!("{}: {e}", path.display())))
+}
+
+/// `--plot FILE` must end in `.png` or `.svg`; checked before any long computation.
+pub fn check_plot_path(p: Option<&Path>) -> Result<(), Failure> {
+    match p {
+        Some(p)
+            if !matches!(
+                p.extension()
+                    .map(|e| e.to_string_lossy().to_ascii_lowercase())
+                    .as_deref(),
+                Some("png" | "svg")
+            ) =>
+        {
+            Err(bad(format!(
+                "--plot {}: the extension must be .png or .svg",
+                p.display()
+            )))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Writes `bytes` to a temporary file beside `path`, then renames it: the file is whole or absent.
+pub fn write_whole(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    flexrobot::plot::write_atomically(path, bytes).map_err(|e| failed(e.to_string()))
+}

@@ -1,0 +1,91 @@
+//! The maneuver options `sweep` and `size` share, and their study errors' exit codes.
+
+use super::args::{OnOff, drive_profile, drive_spec};
+use super::common::{Failure, bad, failed};
+use flexrobot::study::{EndPoint, Maneuver, ManeuverDrive, StudyError};
+
+/// The maneuver options shared by `sweep` and `size`.
+#[derive(clap::Args, Debug)]
+pub struct ManeuverArgs {
+    /// Prescribe a joint's motion: JOINT=PROFILE (repeatable; profiles as in `simulate`).
+    #[arg(long, alias = "prescribe", value_name = "JOINT=PROFILE")]
+    maneuver: Vec<String>,
+    /// Drive a joint with a torque (N·m) or force (N): JOINT=PROFILE (repeatable).
+    #[arg(long, value_name = "JOINT=PROFILE")]
+    torque: Vec<String>,
+    /// Drive a DC-motor joint with a voltage (V): JOINT=PROFILE (repeatable).
+    #[arg(long, value_name = "JOINT=PROFILE")]
+    voltage: Vec<String>,
+    /// Duration of each run (s).
+    #[arg(long, value_name = "T")]
+    t_end: f64,
+    /// Residual metrics look at t >= this time (s); default half of --t-end.
+    #[arg(long, value_name = "T")]
+    residual_from: Option<f64>,
+    /// Gravity along −z (9.81 m/s²), or none.
+    #[arg(long, value_enum, default_value_t = OnOff::On)]
+    gravity: OnOff,
+    /// DOP853 relative tolerance.
+    #[arg(long, default_value_t = 1e-8)]
+    rtol: f64,
+    /// The point whose accuracy counts: tip:LINK (a flexible link's tip) or origin:LINK; default the last
+    /// link (its tip if flexible).
+    #[arg(long, value_name = "tip:LINK|origin:LINK")]
+    end_point: Option<String>,
+}
+
+impl ManeuverArgs {
+    /// The maneuver, or bad input naming the option.
+    pub fn maneuver(&self) -> Result<Maneuver, Failure> {
+        let mut drives = Vec::new();
+        for (option, specs) in [
+            ("maneuver", &self.maneuver),
+            ("torque", &self.torque),
+            ("voltage", &self.voltage),
+        ] {
+            for spec in specs {
+                let (joint, profile) = drive_spec(option, spec, "motor=cycloidal:0.3,1")?;
+                let p = drive_profile(option, spec, profile)?;
+                let drive = match option {
+                    "maneuver" => ManeuverDrive::Prescribed(p),
+                    "torque" => ManeuverDrive::Torque(p),
+                    _ => ManeuverDrive::Voltage(p),
+                };
+                drives.push((joint.to_string(), drive));
+            }
+        }
+        if drives.is_empty() {
+            return Err(bad(
+                "no maneuver: give --maneuver JOINT=PROFILE (or --torque / --voltage)",
+            ));
+        }
+        let mut m = Maneuver::new(self.t_end, drives);
+        m.residual_from = self.residual_from;
+        m.gravity = self.gravity.vector();
+        m.rtol = self.rtol;
+        m.atol = self.rtol * 1e-2;
+        Ok(m)
+    }
+
+    /// `--end-point`, or the default.
+    pub fn end_point(&self) -> Result<EndPoint, Failure> {
+        match self.end_point.as_deref() {
+            None => Ok(EndPoint::Auto),
+            Some(s) => match s.split_once(':') {
+                Some(("tip", l)) => Ok(EndPoint::Tip(l.to_string())),
+                Some(("origin", l)) => Ok(EndPoint::Origin(l.to_string())),
+                _ => Err(bad(format!(
+                    "--end-point `{s}`: expected tip:LINK or origin:LINK"
+                ))),
+            },
+        }
+    }
+}
+
+/// A study's set-up errors are bad input (exit 2); failed runs and modal analyses are exit 1.
+pub fn study_failure(e: StudyError) -> Failure {
+    match e {
+        StudyError::Simulation { .. } | StudyError::Modes { .. } => failed(e.to_string()),
+        _ => bad(e.to_string()),
+    }
+}

@@ -1,0 +1,359 @@
+//! `flexrobot simulate`: a run from rest (or a given state) under prescribed motions, torques or voltages,
+//! written as CSV and plotted.
+
+use super::args::{OnOff, drive_profile, drive_spec, values};
+use super::common::{Failure, bad, check_plot_path, emit, failed, load, note, progress_bar};
+use chain::{
+    ChainModel, Drive, Method, OutputTimes, Signal, Simulation, SimulationError, SimulationOptions,
+    Trajectory,
+};
+use std::path::{Path, PathBuf};
+
+/// Profiles, CSV columns and examples, for `--help`.
+pub const EXAMPLES: &str = "\
+Profiles (PROFILE):
+  const:VALUE                 VALUE at all times
+  step:VALUE                  0 before t = 0, VALUE from t = 0
+  cycloidal:ANGLE,DURATION    rest-to-rest cycloid through ANGLE in DURATION s, then held
+  quintic:ANGLE,DURATION      rest-to-rest quintic 10τ³ − 15τ⁴ + 6τ⁵, then held
+  spinup:OMEGA,DURATION       rate rising smoothly from 0 to OMEGA rad/s in DURATION s (Kane, Ryan & Banerjee 1987)
+  csv:FILE                    natural cubic spline through the rows `t,value` of FILE
+A prescribed joint follows its profile exactly (the driving torque is reported); a torque profile is the
+joint torque (N·m, or N for a prismatic joint); a voltage profile feeds the joint's DC motor (V). Joints
+without a drive are free.
+
+CSV columns (--out): t, q:<joint>..., qd:<joint>..., tip_w:<link>, tip_v:<link> for each flexible link, the
+modal coordinates by name (beam.w1, ...), ee_x, ee_y, ee_z (the end-effector link's origin), then
+tau:<joint>... (drive torques; for prescribed joints the driving torque) and i:<joint> for voltage-driven
+motors.
+
+Examples:
+  flexrobot simulate robots/paper_rig_roll15.urdf --t-end 2 --prescribe motor=cycloidal:1.5708,1 --out run.csv
+  flexrobot simulate robots/rotating_beam.urdf --t-end 30 --prescribe hub_joint=spinup:6,15 --gravity off \\
+      --dt-out 0.05 --out krb.csv --plot krb.png
+  flexrobot simulate robots/paper_rig_roll0.urdf --t-end 1 --voltage motor=step:2 --fixed-step 1e-4";
+
+/// The adaptive integrator of `simulate`.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Integrator {
+    /// DOP853: explicit, order 8; the fastest for non-stiff runs at tight tolerances.
+    Dop853,
+    /// RODAS4: a Rosenbrock method, order 4, L-stable; for stiff runs (a motor current with inductance,
+    /// stiff modes not excited) at loose tolerances.
+    Rodas,
+    /// EXPRB43: an exponential Rosenbrock method, order 4; integrates each step's linearisation exactly,
+    /// so lightly damped modes ringing for the whole run do not limit its step (long runs of flexible
+    /// links, prescribed or slowly varying hub motion).
+    #[value(alias = "exprb43")]
+    Exponential,
+}
+
+/// Simulate a robot from rest (or --q0/--qd0) to --t-end, with prescribed motions, torques or motor
+/// voltages on its joints.
+///
+/// Integrates with the error-controlled DOP853 method (or fixed-step RK4 with --fixed-step) and writes
+/// the trajectory as CSV (--out) and a plot of the tip deflections (--plot). Prints a summary.
+#[derive(clap::Args, Debug)]
+#[command(after_long_help = EXAMPLES)]
+pub struct SimulateArgs {
+    /// The robot file.
+    robot: PathBuf,
+    /// End time (s); the run starts at t = 0.
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    t_end: f64,
+    /// Prescribe a joint's motion: JOINT=PROFILE (repeatable).
+    #[arg(long, value_name = "JOINT=PROFILE")]
+    prescribe: Vec<String>,
+    /// Drive a joint with a torque (N·m) or force (N): JOINT=PROFILE (repeatable).
+    #[arg(long, value_name = "JOINT=PROFILE")]
+    torque: Vec<String>,
+    /// Feed a joint's DC motor with a voltage (V): JOINT=PROFILE (repeatable).
+    #[arg(long, value_name = "JOINT=PROFILE")]
+    voltage: Vec<String>,
+    /// Gravity (−9.81 m/s² along the root's z) on or off.
+    #[arg(long, value_enum, default_value_t = OnOff::On)]
+    gravity: OnOff,
+    /// Relative tolerance of the adaptive integrator.
+    #[arg(
+        long,
+        value_name = "R",
+        default_value_t = 1e-8,
+        allow_negative_numbers = true
+    )]
+    rtol: f64,
+    /// Absolute tolerance of the adaptive integrator (rad, m, A).
+    #[arg(
+        long,
+        value_name = "A",
+        default_value_t = 1e-10,
+        allow_negative_numbers = true
+    )]
+    atol: f64,
+    /// The adaptive integrator.
+    #[arg(long, value_enum, default_value_t = Integrator::Dop853)]
+    method: Integrator,
+    /// Use fixed-step RK4 with this step (s) instead of the adaptive integrator.
+    #[arg(
+        long,
+        value_name = "DT",
+        allow_negative_numbers = true,
+        conflicts_with = "method"
+    )]
+    fixed_step: Option<f64>,
+    /// Output interval (s) [default: t_end/500].
+    #[arg(long, value_name = "DT", allow_negative_numbers = true)]
+    dt_out: Option<f64>,
+    /// Initial coordinates (comma- or space-separated, nq values) [default: 0].
+    #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
+    q0: Vec<String>,
+    /// Initial rates (nq values) [default: 0].
+    #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
+    qd0: Vec<String>,
+    /// Start the flexible links from their static equilibrium under gravity at the joints' t = 0
+    /// positions (the modal entries of --q0 are replaced; leave --qd0 zero).
+    #[arg(long)]
+    from_equilibrium: bool,
+    /// The link whose origin is reported as ee_x, ee_y, ee_z [default: the last link in depth-first
+    /// order].
+    #[arg(long, value_name = "LINK")]
+    end_effector: Option<String>,
+    /// Stop when a flexible link's tip deflection exceeds RATIO × its length (`off`: never).
+    #[arg(long, value_name = "RATIO", default_value = "1")]
+    deflection_limit: String,
+    /// Write the trajectory as CSV to this file (written whole or not at all).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Plot the tip deflections (or, without flexible links, the joint coordinates) to this .png or
+    /// .svg file.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+}
+
+/// Set-up errors are bad input (exit 2); failures of the run or of writing are exit 1.
+fn simulation_failure(e: SimulationError) -> Failure {
+    let input = matches!(
+        e,
+        SimulationError::UnknownJoint { .. }
+            | SimulationError::UnknownLink { .. }
+            | SimulationError::NoMotor { .. }
+            | SimulationError::InvalidOption { .. }
+            | SimulationError::InitialState { .. }
+            | SimulationError::Controller { .. }
+            | SimulationError::ModelMismatch { .. }
+    );
+    let message = if let SimulationError::InvalidOption { option, .. } = &e {
+        let flag = match *option {
+            "t_end" => "--t-end",
+            "dt" => "--dt-out",
+            "step" => "--fixed-step",
+            "rtol" => "--rtol",
+            "atol" => "--atol",
+            "deflection_limit" => "--deflection-limit",
+            other => other,
+        };
+        format!("{flag}: {e}")
+    } else if input {
+        e.to_string()
+    } else {
+        format!("simulation failed: {e}")
+    };
+    Failure {
+        code: if input { 2 } else { 1 },
+        message,
+    }
+}
+
+/// Runs the command.
+pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
+    // Check what can be checked before the (possibly long) run.
+    check_plot_path(a.plot.as_deref())?;
+    let robot = load(&a.robot)?;
+    let model = ChainModel::new(&robot, a.gravity.vector())
+        .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
+    let mut sim = Simulation::new(&robot, &model).map_err(simulation_failure)?;
+    drive(a, &mut sim)?;
+    if let Some(link) = &a.end_effector {
+        sim.end_effector(link)
+            .map_err(|e| bad(format!("--end-effector: {e}")))?;
+    }
+    let options = options(a, &model.coordinate_names)?;
+    // Progress on a terminal only, in per mille of the simulated time.
+    let bar = progress_bar("simulating [{bar:40}] {percent:>3} % of t_end, {elapsed} (eta {eta})");
+    if let Some(b) = bar.clone() {
+        b.set_length(1000);
+        sim.on_progress(move |f| b.set_position((f * 1000.0).round() as u64));
+    }
+    let started = std::time::Instant::now();
+    let run = sim.run(&options).map_err(simulation_failure);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let run = run?;
+    let elapsed = started.elapsed().as_secs_f64();
+    drop(sim);
+    emit(&summary(&run, elapsed));
+    if let Some(path) = &a.out {
+        run.write_csv(path).map_err(|e| failed(e.to_string()))?;
+        note(&format!(
+            "wrote {} ({} rows, {} columns)\n",
+            path.display(),
+            run.len(),
+            run.csv_header().len()
+        ));
+    }
+    if let Some(path) = &a.plot {
+        plot(path, &run)?;
+        note(&format!("wrote {}\n", path.display()));
+    }
+    Ok(())
+}
+
+/// Puts the drives of `--prescribe`, `--torque` and `--voltage` on their joints, at most one per joint.
+fn drive(a: &SimulateArgs, sim: &mut Simulation<'_>) -> Result<(), Failure> {
+    let mut driven: Vec<(String, &str)> = Vec::new();
+    for (option, specs) in [
+        ("prescribe", &a.prescribe),
+        ("torque", &a.torque),
+        ("voltage", &a.voltage),
+    ] {
+        for spec in specs {
+            let (joint, profile) = drive_spec(option, spec, "motor=cycloidal:1.57,1")?;
+            if let Some((_, prev)) = driven.iter().find(|(j, _)| j == joint) {
+                return Err(bad(format!(
+                    "--{option} {spec}: joint `{joint}` already has a drive (--{prev})"
+                )));
+            }
+            let p = drive_profile(option, spec, profile)?;
+            let drive = match option {
+                "prescribe" => Drive::Prescribed(p),
+                "torque" => Drive::Torque(Signal::from(p)),
+                _ => Drive::Voltage(Signal::from(p)),
+            };
+            sim.drive(joint, drive)
+                .map_err(|e| bad(format!("--{option} {spec}: {e}")))?;
+            driven.push((joint.to_string(), option));
+        }
+    }
+    Ok(())
+}
+
+/// The run's options: the integrator, the output times, the deflection limit and the initial state.
+fn options(a: &SimulateArgs, names: &[String]) -> Result<SimulationOptions, Failure> {
+    let mut options = SimulationOptions::new(a.t_end)
+        .method(match a.fixed_step {
+            Some(h) => Method::rk4(h),
+            None => match a.method {
+                Integrator::Dop853 => Method::dop853(a.rtol, a.atol),
+                Integrator::Rodas => Method::rodas(a.rtol, a.atol),
+                Integrator::Exponential => Method::exponential(a.rtol, a.atol),
+            },
+        })
+        .output(OutputTimes::Even(a.dt_out.unwrap_or(a.t_end / 500.0)));
+    options.deflection_limit = match a.deflection_limit.trim() {
+        "off" | "none" => None,
+        r => Some(r.parse::<f64>().map_err(|_| {
+            bad(format!(
+                "--deflection-limit: `{r}` is neither a number nor `off`"
+            ))
+        })?),
+    };
+    options.q0 = values("q0", &a.q0, names)?;
+    options.qd0 = values("qd0", &a.qd0, names)?;
+    options.from_static_equilibrium = a.from_equilibrium;
+    Ok(options)
+}
+
+/// `--plot`: the tip deflections, or the joint coordinates of a robot without flexible links.
+fn plot(path: &Path, run: &Trajectory) -> Result<(), Failure> {
+    let (series, label): (Vec<(String, Vec<f64>)>, &str) = if run.flexible_links.is_empty() {
+        (
+            run.joints
+                .iter()
+                .map(|j| (j.clone(), run.column(&format!("q:{j}")).unwrap_or_default()))
+                .collect(),
+            "joint coordinate (rad or m)",
+        )
+    } else {
+        (
+            run.flexible_links
+                .iter()
+                .flat_map(|l| {
+                    ["w", "v"].map(|p| {
+                        (
+                            format!("{p}(L) of {l}"),
+                            run.column(&format!("tip_{p}:{l}")).unwrap_or_default(),
+                        )
+                    })
+                })
+                .collect(),
+            "tip deflection (m)",
+        )
+    };
+    let title = format!(
+        "{}: {}",
+        run.robot,
+        label.split(" (").next().unwrap_or(label)
+    );
+    flexrobot::plot::plot_time_series(path, &title, &series, &run.times, label)
+        .map_err(|e| failed(format!("--plot: {e}")))
+}
+
+/// The index and value of the largest |x|.
+fn max_abs(x: impl Iterator<Item = f64>) -> (usize, f64) {
+    x.enumerate().fold(
+        (0, 0.0),
+        |m, (k, v)| if v.abs() > m.1.abs() { (k, v) } else { m },
+    )
+}
+
+/// The printed summary: the run's statistics, the final state, the peak tip deflections and the peak
+/// driving torques of prescribed joints.
+fn summary(run: &Trajectory, elapsed: f64) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let n = run.len();
+    let t_end = run.times[n - 1];
+    let _ = writeln!(
+        s,
+        "simulated `{}` to t = {t_end} s in {elapsed:.6} s: {n} samples, {} steps ({} rejected), {} evaluations",
+        run.robot, run.stats.accepted_steps, run.stats.rejected_steps, run.stats.evaluations
+    );
+    let _ = writeln!(s, "final state:");
+    let width = run
+        .coordinate_names
+        .iter()
+        .map(|c| c.len())
+        .max()
+        .unwrap_or(1);
+    for (c, name) in run.coordinate_names.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  {name:<width$}  q = {:>13.6e}  qd = {:>13.6e}",
+            run.q[n - 1][c],
+            run.qd[n - 1][c]
+        );
+    }
+    for (i, link) in run.flexible_links.iter().enumerate() {
+        for (p, plane) in ["w", "v"].iter().enumerate() {
+            let (k, v) = max_abs(run.tip_deflections.iter().map(|d| d[i][p]));
+            let _ = writeln!(
+                s,
+                "max |tip {plane}| of `{link}`: {:.4e} m at t = {:.6} s",
+                v.abs(),
+                run.times[k]
+            );
+        }
+    }
+    for (j, joint) in run.joints.iter().enumerate() {
+        if run.prescribed[j] {
+            let (k, v) = max_abs(run.joint_torques.iter().map(|r| r[j]));
+            let _ = writeln!(
+                s,
+                "max |driving torque| of `{joint}`: {:.4e} N·m (N if prismatic) at t = {:.6} s",
+                v.abs(),
+                run.times[k]
+            );
+        }
+    }
+    s
+}
