@@ -11,6 +11,7 @@
 //!
 //! One study (2.5 s simulated per experiment) is shared by the tests.
 
+#[cfg(feature = "cli")]
 use assert_cmd::Command;
 use flexrobot::paper::{RIG_ROLL15_URDF, Study, StudyParameters, hub_drive, out_of_plane_mode};
 use std::sync::OnceLock;
@@ -242,10 +243,12 @@ fn the_nonlinear_loop_follows_the_linear_design_loop_at_zero_roll() {
     assert!(rate <= 0.6, "θ̇_b peaks at {rate} rad/s");
 }
 
+#[cfg(feature = "cli")]
 fn flexrobot() -> Command {
     Command::new(env!("CARGO_BIN_EXE_flexrobot"))
 }
 
+#[cfg(feature = "cli")]
 #[test]
 fn the_command_writes_every_file() {
     let dir = std::env::temp_dir().join(format!("flexrobot-paper-test-{}", std::process::id()));
@@ -287,6 +290,7 @@ fn the_command_writes_every_file() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+#[cfg(feature = "cli")]
 #[test]
 fn the_command_refuses_bad_input_with_exit_2() {
     let file =
