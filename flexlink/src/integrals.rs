@@ -159,7 +159,7 @@ mod tests {
 
     #[test]
     fn closed_forms_equal_quadrature_to_1e12_for_30_modes() {
-        // Reference: model-notes §3 closed forms, checked there by model_checks.py against quadrature.
+        // Reference: docs/model.md §3 closed forms against the composite Gauss-Legendre route.
         for l in [1.2, 0.35, 3.0] {
             let b = ModeBasis::clamped_free(l, 30).unwrap();
             let cf = ModalIntegrals::closed_form(&b).unwrap();

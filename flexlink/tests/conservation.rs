@@ -1,8 +1,8 @@
 //! Conservation laws and the work-energy balance of the single-link model, by simulation.
 //!
-//! The equations of motion are the Lagrange equations of the reduced Lagrangian (model-notes §4), so the
+//! The equations of motion are the Lagrange equations of the reduced Lagrangian (docs/model.md §4), so the
 //! energy E = T + V and, when θ_b is cyclic, the hub angular momentum p_θ = ∂T/∂θ̇ are first integrals
-//! (model-notes §4 "Properties of M", §7 check 8). Any inconsistency between M, h and the energy functions
+//! (docs/model.md §4, properties of M). Any inconsistency between M, h and the energy functions
 //! (a wrong sign or factor in a Coriolis, centrifugal, foreshortening or gravity term) shows up as a drift
 //! far above the integrator's error. Integration: DOP853 of `differential-equations` 0.7 at
 //! rtol = atol = 1e-12.
@@ -19,7 +19,7 @@ use nalgebra::Vector3;
 
 #[allow(dead_code)]
 mod reference {
-    include!("reference/notes_model.rs");
+    include!("reference/lagrange_model.rs");
 }
 
 const RTOL: f64 = 1e-12;
@@ -77,9 +77,8 @@ fn simulate<F: Fn(f64) -> f64>(ode: &HubOde<'_, F>, y0: Vec<f64>, tf: f64) -> Ve
     sol.t.into_iter().zip(sol.y).collect()
 }
 
-/// The rig link (model-notes §5) with a tip payload with rotary inertia, hub offset h = 0.05 m and three
-/// modes per plane; the conservation rig of model_checks.py (`Link(mp=0.1, h=0.05, zetaL=15°, nm=3)`)
-/// plus an axisymmetric payload inertia J_p = 2e-4, J_x = 5e-5 kg·m² (which exercises the (J_x − J_p)s²
+/// The rig link (docs/model.md §5) with a 0.1 kg tip payload, hub offset h = 0.05 m and three modes per
+/// plane, the payload axisymmetric with J_p = 2e-4, J_x = 5e-5 kg·m² (which exercises the (J_x − J_p)s²
 /// spin term of J(q, p)).
 fn payload_rig(damping: f64) -> FlexibleLink {
     let d = ModalDamping::Uniform(damping);
@@ -93,9 +92,8 @@ fn payload_rig(damping: f64) -> FlexibleLink {
     .unwrap()
 }
 
-/// Initial state of model_checks.py's free-motion check (X0 there): spin 3 rad/s, deflections in both
-/// planes and some modal rates.
-fn x0_of_model_checks() -> Vec<f64> {
+/// Initial state of the free-motion checks: spin 3 rad/s, deflections in both planes and some modal rates.
+fn x0_spin_and_deflection() -> Vec<f64> {
     vec![
         0.0, 0.02, -0.003, 0.001, 0.002, 0.0, 0.0, // θ, q1..q3, p1..p3
         3.0, 0.0, 0.1, 0.0, 0.0, 0.05, 0.0, // θ̇, q̇1..q̇3, ṗ1..ṗ3
@@ -140,8 +138,8 @@ fn max_abs(f: &[f64]) -> f64 {
 
 #[test]
 fn free_motion_without_gravity_conserves_energy_and_hub_momentum() {
-    // Reference: model-notes §4 ("With T_ext = 0 and no damping, E = T + V is conserved; p_θ is
-    // conserved, θ_b is cyclic") and §7 check 8; model_checks.py reaches 1e-7 over 2 s with rtol 1e-11.
+    // Reference: docs/model.md §4 (with T_ext = 0 and no damping, E = T + V is conserved; p_θ is
+    // conserved, θ_b is cyclic).
     let model = HubLink::new(
         payload_rig(0.0),
         HubParams {
@@ -153,7 +151,7 @@ fn free_motion_without_gravity_conserves_energy_and_hub_momentum() {
     )
     .unwrap();
     let ode = HubOde::new(&model, |_| 0.0, false);
-    let traj = simulate(&ode, x0_of_model_checks(), 10.0);
+    let traj = simulate(&ode, x0_spin_and_deflection(), 10.0);
     let inv = invariants(&model, &traj);
     let e_drift = drift(&inv.energy, inv.energy[0].abs());
     let p_drift = drift(&inv.momentum, inv.momentum[0].abs());
@@ -174,8 +172,8 @@ fn free_motion_without_gravity_conserves_energy_and_hub_momentum() {
 
 #[test]
 fn free_motion_with_gravity_conserves_energy_and_along_a_vertical_axis_momentum() {
-    // Reference: model-notes §7 check 8 (E conserved for a fixed base; p_θ conserved only if ζ_A = 0 or no
-    // gravity), §4: ∂V/∂θ_b = −n·∫m r × g vanishes for ζ_A = 0 and a fixed base.
+    // Reference: docs/model.md §4 (E conserved for a fixed base; p_θ conserved only if ζ_A = 0 or no
+    // gravity: ∂V/∂θ_b = −n·∫m r × g vanishes for ζ_A = 0 and a fixed base).
     for tilt in [0.3, 0.0] {
         let model = HubLink::new(
             payload_rig(0.0),
@@ -189,7 +187,7 @@ fn free_motion_with_gravity_conserves_energy_and_along_a_vertical_axis_momentum(
         )
         .unwrap();
         let ode = HubOde::new(&model, |_| 0.0, false);
-        let traj = simulate(&ode, x0_of_model_checks(), 10.0);
+        let traj = simulate(&ode, x0_spin_and_deflection(), 10.0);
         let inv = invariants(&model, &traj);
         // V has an arbitrary origin; measure E against the kinetic energy, which is what is exchanged.
         let scale = inv.energy[0].abs().max(max_abs(&inv.kinetic));
@@ -214,7 +212,7 @@ fn free_motion_with_gravity_conserves_energy_and_along_a_vertical_axis_momentum(
 
 #[test]
 fn work_energy_balance_with_torque_damping_and_friction() {
-    // Reference: model-notes §7 check 8, dE/dt = T_ext θ̇ − (dissipation), with the dissipation
+    // Reference: docs/model.md §4, dE/dt = T_ext θ̇ − (dissipation), with the dissipation
     // q̇ᵀD_w q̇ + ṗᵀD_v ṗ + B_hθ̇² + T_c θ̇ tanh(θ̇/ω_c) of flexlink::dissipated_power; gravity with a tilted
     // axis and a fixed base is a time-independent potential, so it is inside E.
     let model = HubLink::new(
@@ -233,7 +231,7 @@ fn work_energy_balance_with_torque_damping_and_friction() {
     let torque = |t: f64| 0.4 * (std::f64::consts::TAU * 0.5 * t).sin() + 0.1 * (19.0 * t).cos();
     let ode = HubOde::new(&model, torque, true);
     let nq = model.nq();
-    let mut y0 = x0_of_model_checks();
+    let mut y0 = x0_spin_and_deflection();
     y0.push(0.0);
     let traj = simulate(&ode, y0, 10.0);
     let inv = invariants(&model, &traj);
@@ -261,8 +259,7 @@ fn work_energy_balance_with_torque_damping_and_friction() {
 
 // ------------------------------------------------------------------ prescribed hub motion (§5)
 
-/// Cycloidal rest-to-rest move of `AMP` rad in `TM` s: (θ, θ̇, θ̈) at t (model-notes §5 illustration,
-/// model_checks.py `cascade`).
+/// Cycloidal rest-to-rest move of `AMP` rad in `TM` s: (θ, θ̇, θ̈) at t (docs/model.md §5 illustration).
 const AMP: f64 = 0.3;
 const TM: f64 = 1.0;
 fn cycloidal(t: f64) -> (f64, f64, f64) {
@@ -363,15 +360,15 @@ fn max_abs_refined(ode: &PrescribedOde<'_>, traj: &[(f64, Vec<f64>)], k: usize) 
 }
 
 #[test]
-fn cycloidal_move_of_the_notes_illustration() {
-    // Reference: model-notes §5 "Illustration (script, prescribed cycloidal move of 0.3 rad in 1 s, no
-    // damping): max|q1| = 0.16 m, max|p1| = 0 at 0° and 3.4e−5 m at 15°", computed by model_checks.py's
-    // `cascade` (LINEAR, no θ̇² terms). notes_model.py reruns that cascade at rtol 1e-13 with event-located
-    // extrema (CYCLOIDAL_LINEAR) and also integrates the notes' full nonlinear modal rows (Link.M,
-    // Link.hvec) under the same prescribed hub motion (CYCLOIDAL_NONLINEAR).
+fn cycloidal_move_of_the_rig_illustration() {
+    // Reference: docs/model.md §5 illustration (prescribed cycloidal move of 0.3 rad in 1 s, no damping:
+    // max|q1| = 0.16 m, max|p1| = 0 at 0° and 3.4e−5 m at 15°), recomputed by lagrange_model.py from its
+    // own Lagrange equations: the modal rows with θ̇ passed as zero (CYCLOIDAL_LINEAR, the linear cascade)
+    // and in full (CYCLOIDAL_NONLINEAR), scipy DOP853 at rtol 1e-13, extrema by events where q̇1, ṗ1
+    // change sign.
     //
     // Tolerances. Both sides integrate to ~1e-12 relative and locate the extrema to ≤ 3e-10, so 1e-8 is
-    // an honest bound for the comparison with the Python numbers. The nonlinear model differs from the
+    // an honest bound for the comparison with the reference numbers. The nonlinear model differs from the
     // linear cascade by the θ̇² terms of the modal rows, −θ̇²[(I+G)(b²q − ab p) + Kq] in eq. (23):
     // * in-plane, the net stiffness change (K_S,1 − b²)θ̇² (K_S,1 = 1.19, Southwell) relative to ω_w1² is
     //   at most 0.26·θ̇²_max/ω_w1² = 0.26·0.36/51.5 = 0.18%; bounded here by θ̇²_max/ω_w1² = 0.70%;
@@ -381,7 +378,7 @@ fn cycloidal_move_of_the_notes_illustration() {
     // Observed (see --nocapture): −0.03% on q1 and +0.17% on p1 at 15°.
     let lin_ref = reference::CYCLOIDAL_LINEAR;
     let nl_ref = reference::CYCLOIDAL_NONLINEAR;
-    let w_w1 = 2.0 * std::f64::consts::PI * 1.1420; // rig ω_w1 (model-notes §5), rad/s
+    let w_w1 = 2.0 * std::f64::consts::PI * 1.1420; // rig ω_w1 (docs/model.md §5), rad/s
     let thd_max = 2.0 * AMP / TM;
     let thdd_max = AMP * std::f64::consts::TAU / (TM * TM);
     for (row, zeta_deg) in [0.0f64, 15.0].iter().enumerate() {
@@ -412,8 +409,8 @@ fn cycloidal_move_of_the_notes_illustration() {
             let r = if linear { lin_ref[row] } else { nl_ref[row] };
             let eq = (mq1 - r[1]).abs() / r[1];
             println!(
-                "ζ_L = {zeta_deg}°, {}: max|q1| = {mq1:.10e} m (Python {:.10e}, rel. {eq:.1e}), \
-                 max|p1| = {mp1:.10e} m (Python {:.10e})",
+                "ζ_L = {zeta_deg}°, {}: max|q1| = {mq1:.10e} m (reference {:.10e}, rel. {eq:.1e}), \
+                 max|p1| = {mp1:.10e} m (reference {:.10e})",
                 if linear {
                     "linear cascade"
                 } else {
@@ -422,22 +419,16 @@ fn cycloidal_move_of_the_notes_illustration() {
                 r[1],
                 r[2]
             );
-            assert!(
-                eq <= 1e-8,
-                "max|q1| differs from the Python reference by {eq:.1e}"
-            );
+            assert!(eq <= 1e-8, "max|q1| differs from the reference by {eq:.1e}");
             if r[2] == 0.0 {
-                // ζ_L = 0: p is not driven at all (a = 0 removes the θ̈ drive and the θ̇² coupling), §7.5.
+                // ζ_L = 0: p is not driven at all (a = 0 removes the θ̈ drive and the θ̇² coupling).
                 assert_eq!(mp1, 0.0, "p1 must stay exactly zero at ζ_L = 0");
             } else {
                 let ep = (mp1 - r[2]).abs() / r[2];
                 println!("    max|p1| rel. {ep:.1e}");
-                assert!(
-                    ep <= 1e-8,
-                    "max|p1| differs from the Python reference by {ep:.1e}"
-                );
+                assert!(ep <= 1e-8, "max|p1| differs from the reference by {ep:.1e}");
             }
-            // The notes' rounded figures.
+            // The rounded figures of docs/model.md §5.
             assert!((mq1 - 0.16).abs() < 0.005, "max|q1| = {mq1} vs 0.16 m");
             if row == 1 {
                 assert!(
