@@ -25,7 +25,8 @@ use flexlink::{
 };
 use nalgebra::Vector3;
 
-#[allow(dead_code)]
+// Generated data: angles such as 45° are written out as decimals.
+#[allow(dead_code, clippy::approx_constant)]
 mod reference {
     include!("reference/lagrange_model.rs");
 }
