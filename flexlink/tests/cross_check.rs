@@ -1,22 +1,23 @@
 //! Cross-check of the single-link model against Lagrange's equations derived independently from the
 //! energies.
 //!
-//! Reference: `tests/reference/lagrange_model.py`, which writes its numbers into
-//! `tests/reference/lagrange_model.rs` (committed; this test needs no Python). It starts from the kinetic
-//! energy ½∫m|v_P|² of the displaced point [h + x + u, w, v] (u = −½∫₀ˣ(w'² + v'²)) in the rotating,
-//! rolled and tilted frames, the tip payload's translational and rotary kinetic energy, the strain energy
-//! ½∫(EI_z w''² + EI_y v''²) and the gravity potential, truncates them to second order in the deflections
-//! (docs/model.md §2), and lets sympy form Lagrange's equations, with the base motion, modal damping, hub
-//! friction and the virtual work of the tip loads (§4). Its mode shapes come from its own boundary-value
-//! problem (clamped-free or clamped with the payload, §3), and every spatial integral from Gauss-Legendre
-//! quadrature of its own, so M(x), h(x, ẋ), Q(x), ẍ, E and p_θ below check flexlink's basis, its closed-form
-//! integrals (and its quadrature route for the tip-mass basis), its modal constants and its hand-derived
-//! equations of docs/model.md §4. The reference is evaluated in 40-digit arithmetic and rounded to f64.
+//! Reference: `tests/reference/lagrange_model.py` (derivation in `lagrange_derivation.py`), which writes
+//! its numbers into `tests/reference/lagrange_model.rs` (committed; this test needs no Python). It starts
+//! from the kinetic energy ½∫m|v_P|² of the displaced point [h + x + u, w, v], u = −½∫₀ˣ(w'² + v'²), in
+//! the rotating, rolled and tilted frames, the tip payload's translational and rotary kinetic energy, the
+//! strain energy ½∫(EI_z w''² + EI_y v''²) and the gravity potential; truncates them to second order in
+//! the deflections (docs/model.md §2); and lets sympy form Lagrange's equations, with the base motion,
+//! modal damping, hub friction and the virtual work of the tip loads (§4). Its mode shapes come from its
+//! own boundary-value problem (clamped-free, or clamped with the payload, §3) and every spatial integral
+//! from Gauss-Legendre quadrature of its own, so M(x), h(x, ẋ), Q(x), ẍ, E and p_θ below check flexlink's
+//! basis, its closed-form integrals (and its quadrature route for the tip-mass basis), its modal constants
+//! and its hand-derived equations of docs/model.md §4. The reference is evaluated in 40-digit arithmetic
+//! and rounded to f64.
 //!
-//! Cases: the rig and three other links (1 to 2.5 m, 2 to 5 modes per plane, unequal counts, ζ_L from −35°
-//! to 80°, hub offsets, payloads with and without rotary inertia), torque-driven without gravity, and with
-//! gravity about a vertical or tilted axis, base acceleration, tip force and moment, damping, friction,
-//! the tip-mass basis and the variant without foreshortening.
+//! Cases: the rig and four other links (0.6 to 2.5 m, 2 to 5 modes per plane, unequal counts, ζ_L from
+//! −35° to 80°, hub offsets, payloads with and without rotary inertia), torque-driven without gravity, and
+//! with gravity about a vertical or tilted axis, base acceleration, tip force and moment (M_y, M_z),
+//! damping, friction, the tip-mass basis and the variant without foreshortening.
 
 use flexlink::{
     BasisKind, FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace, LinkParams, ModalDamping,
@@ -176,8 +177,9 @@ fn mode_basis_matches_the_reference_boundary_value_problem() {
 
 #[test]
 fn mass_matrix_bias_forces_and_accelerations_match_the_lagrange_derivation() {
-    // Reference: M = ∂²L/∂ẋ∂ẋ (compared by `spd_err`), h = the rest of d/dt ∂L/∂ẋ − ∂L/∂x + ∂R/∂ẋ (+ Coulomb friction), Q from the
-    // virtual work of torque and tip loads, ẍ = M⁻¹(Q − h): lagrange_model.py via lagrange_model.rs.
+    // Reference: M = ∂²L/∂ẋ∂ẋ (compared by `spd_err`), h = the rest of d/dt ∂L/∂ẋ − ∂L/∂x + ∂R/∂ẋ
+    // (+ Coulomb friction), Q from the virtual work of torque and tip loads, ẍ = M⁻¹(Q − h):
+    // lagrange_model.py via lagrange_model.rs.
     let mut worst = Worst::new(["M", "h", "Q", "ẍ"]);
     for case in CASES {
         let model = build(case);

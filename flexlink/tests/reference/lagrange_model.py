@@ -4,12 +4,15 @@
 Writes `lagrange_model.rs` beside this file, Rust consts that flexlink/tests/cross_check.rs (the basis, M,
 h, Q, x'', E, p_theta) and conservation.rs (the cycloidal move) include. The derivation, from the energies
 and with its own mode shapes and quadrature, is in lagrange_derivation.py (its docstring says what and
-how). Rerun from the repository root:
+how). Rerun from the repository root, with a virtual environment VENV anywhere outside the repository:
 
-    python3 -m venv /tmp/refvenv
-    /tmp/refvenv/bin/pip install sympy==1.14.0 numpy==2.4.6 scipy==1.17.1 mpmath==1.3.0
-    /tmp/refvenv/bin/python flexlink/tests/reference/lagrange_model.py          # writes lagrange_model.rs
-    /tmp/refvenv/bin/python flexlink/tests/reference/lagrange_model.py --show   # prints L and h for 1 + 1 modes
+    python3 -m venv VENV
+    VENV/bin/pip install sympy==1.14.0 numpy==2.4.6 scipy==1.17.1 mpmath==1.3.0
+    VENV/bin/python flexlink/tests/reference/lagrange_model.py          # writes lagrange_model.rs
+    VENV/bin/python flexlink/tests/reference/lagrange_model.py --show   # prints L and h for 1 + 1 modes
+
+It takes about two minutes of one core (the sympy derivations for five mode counts, 40-digit quadrature,
+four DOP853 runs); the output is deterministic.
 
 The cases below: the four parameter sets of the cross-check before this reference (torque-driven, no
 gravity), then gravity about vertical and tilted axes, base acceleration, tip loads, damping, friction,

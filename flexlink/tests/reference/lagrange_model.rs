@@ -2,7 +2,7 @@
 // Python 3.11.7, numpy 2.4.6, scipy 1.17.1, sympy 1.14.0, mpmath 1.3.0.
 // Lagrange's equations of the hub link derived by sympy from the energies (docs/model.md §2-§5), spatial
 // integrals by Gauss-Legendre quadrature, evaluated in 40-digit arithmetic and rounded to f64. Matrices are
-// row-major; x = [theta_b, q1..q_nw, p1..p_nv]. See the script's docstring for what is derived and how.
+// row-major; x = [theta_b, q1..q_nw, p1..p_nv]. What is derived, and how: lagrange_derivation.py's docstring.
 
 /// Interpreter and library versions that produced these numbers.
 pub const GENERATOR_VERSIONS: &str = "Python 3.11.7, numpy 2.4.6, scipy 1.17.1, sympy 1.14.0, mpmath 1.3.0";
@@ -685,5 +685,5 @@ pub const CASES: &[RefCase] = &[
 /// h = 0, J_h = 0.05 kg·m², no damping or gravity, over 3 s. Rows [zeta_L (rad), max|q1| (m), max|p1| (m)].
 /// LINEAR: the modal rows with theta_b' passed as zero; NONLINEAR: the full modal rows. DOP853, rtol 1e-13;
 /// extrema at the sign changes of q1', p1' (events on the dense output).
-pub const CYCLOIDAL_LINEAR: [[f64; 3]; 2] = [[0.0, 0.16251776375161756, 0.0], [0.2617993877991494, 0.15698010523843234, 3.379505387208436e-05]];
-pub const CYCLOIDAL_NONLINEAR: [[f64; 3]; 2] = [[0.0, 0.16246615828963312, 0.0], [0.2617993877991494, 0.1569126416852653, 3.385292713271726e-05]];
+pub const CYCLOIDAL_LINEAR: [[f64; 3]; 2] = [[0.0, 0.16251776375161753, 0.0], [0.2617993877991494, 0.1569801052384325, 3.379505387208433e-05]];
+pub const CYCLOIDAL_NONLINEAR: [[f64; 3]; 2] = [[0.0, 0.1624661582896331, 0.0], [0.2617993877991494, 0.15691264168526542, 3.385292713271747e-05]];
