@@ -2,7 +2,7 @@
 //!
 //! The equations of motion are the Lagrange equations of the reduced Lagrangian (docs/model.md §4), so the
 //! energy E = T + V and, when θ_b is cyclic, the hub angular momentum p_θ = ∂T/∂θ̇ are first integrals
-//! (docs/model.md §4, properties of M). Any inconsistency between M, h and the energy functions
+//! (docs/model.md §4.7, §8.8). Any inconsistency between M, h and the energy functions
 //! (a wrong sign or factor in a Coriolis, centrifugal, foreshortening or gravity term) shows up as a drift
 //! far above the integrator's error. Integration: DOP853 of `differential-equations` 0.7 at
 //! rtol = atol = 1e-12.
@@ -139,7 +139,7 @@ fn max_abs(f: &[f64]) -> f64 {
 
 #[test]
 fn free_motion_without_gravity_conserves_energy_and_hub_momentum() {
-    // Reference: docs/model.md §4 (with T_ext = 0 and no damping, E = T + V is conserved; p_θ is
+    // Reference: docs/model.md §4.7, §8.8 (with T_ext = 0 and no damping, E = T + V is conserved; p_θ is
     // conserved, θ_b is cyclic).
     let model = HubLink::new(
         payload_rig(0.0),
@@ -173,7 +173,7 @@ fn free_motion_without_gravity_conserves_energy_and_hub_momentum() {
 
 #[test]
 fn free_motion_with_gravity_conserves_energy_and_along_a_vertical_axis_momentum() {
-    // Reference: docs/model.md §4 (E conserved for a fixed base; p_θ conserved only if ζ_A = 0 or no
+    // Reference: docs/model.md §4.7, §8.8 (E conserved for a fixed base; p_θ conserved only if ζ_A = 0 or no
     // gravity: ∂V/∂θ_b = −n·∫m r × g vanishes for ζ_A = 0 and a fixed base).
     for tilt in [0.3, 0.0] {
         let model = HubLink::new(
@@ -213,7 +213,7 @@ fn free_motion_with_gravity_conserves_energy_and_along_a_vertical_axis_momentum(
 
 #[test]
 fn work_energy_balance_with_torque_damping_and_friction() {
-    // Reference: docs/model.md §4, dE/dt = T_ext θ̇ − (dissipation), with the dissipation
+    // Reference: docs/model.md §8.8, dE/dt = T_ext θ̇ − (dissipation), with the dissipation
     // q̇ᵀD_w q̇ + ṗᵀD_v ṗ + B_hθ̇² + T_c θ̇ tanh(θ̇/ω_c) of flexlink::dissipated_power; gravity with a tilted
     // axis and a fixed base is a time-independent potential, so it is inside E.
     let model = HubLink::new(
@@ -260,7 +260,7 @@ fn work_energy_balance_with_torque_damping_and_friction() {
 
 // ------------------------------------------------------------------ prescribed hub motion (§5)
 
-/// Cycloidal rest-to-rest move of `AMP` rad in `TM` s: (θ, θ̇, θ̈) at t (docs/model.md §5 illustration).
+/// Cycloidal rest-to-rest move of `AMP` rad in `TM` s: (θ, θ̇, θ̈) at t (docs/model.md §5.6 illustration).
 const AMP: f64 = 0.3;
 const TM: f64 = 1.0;
 fn cycloidal(t: f64) -> (f64, f64, f64) {
@@ -362,7 +362,7 @@ fn max_abs_refined(ode: &PrescribedOde<'_>, traj: &[(f64, Vec<f64>)], k: usize) 
 
 #[test]
 fn cycloidal_move_of_the_rig_illustration() {
-    // Reference: docs/model.md §5 illustration (prescribed cycloidal move of 0.3 rad in 1 s, no damping:
+    // Reference: docs/model.md §5.6 illustration (prescribed cycloidal move of 0.3 rad in 1 s, no damping:
     // max|q1| = 0.16 m, max|p1| = 0 at 0° and 3.4e−5 m at 15°), recomputed by lagrange_model.py from its
     // own Lagrange equations: the modal rows with θ̇ passed as zero (CYCLOIDAL_LINEAR, the linear cascade)
     // and in full (CYCLOIDAL_NONLINEAR), scipy DOP853 at rtol 1e-13, extrema by events where q̇1, ṗ1
@@ -429,7 +429,7 @@ fn cycloidal_move_of_the_rig_illustration() {
                 println!("    max|p1| rel. {ep:.1e}");
                 assert!(ep <= 1e-8, "max|p1| differs from the reference by {ep:.1e}");
             }
-            // The rounded figures of docs/model.md §5.
+            // The rounded figures of docs/model.md §5.6.
             assert!((mq1 - 0.16).abs() < 0.005, "max|q1| = {mq1} vs 0.16 m");
             if row == 1 {
                 assert!(
