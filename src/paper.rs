@@ -353,7 +353,7 @@ impl Sensors {
             .flexible
             .as_ref()
             .ok_or_else(|| rig_error("no flexible link"))?;
-        let basis = link.basis();
+        let basis = link.basis(flexlink::Plane::W);
         let gauges: Vec<(String, [f64; 2])> = robot
             .sensors
             .iter()
@@ -382,7 +382,7 @@ impl Sensors {
             .collect();
         let [g1, g2] = <[(String, [f64; 2]); 2]>::try_from(gauges)
             .map_err(|_| rig_error("fewer than two in-plane strain gauges (faces ±y)"))?;
-        let slopes = &link.constants().tip_slope;
+        let slopes = &link.constants().w.tip_slope;
         Ok(Self {
             coordinates,
             angle_gain,

@@ -66,12 +66,18 @@ pub struct Station {
     pub x: f64,
     /// Offset d = [0, y, z] of the joint frame from the deformed axis, in the deformed section frame (m).
     pub offset: Vector3<f64>,
-    /// φ_j(s), j < n (the parent's basis size).
-    pub phi: DVector<f64>,
-    /// φ'_j(s) (1/m).
-    pub dphi: DVector<f64>,
-    /// S_s = ∫₀ˢ φ'φ'ᵀ dx (1/m), the foreshortening at s.
-    pub slope_integral: DMatrix<f64>,
+    /// φ_j(s) of the parent's w shapes, j < n_w.
+    pub phi_w: DVector<f64>,
+    /// φ_j(s) of the parent's v shapes, j < n_v.
+    pub phi_v: DVector<f64>,
+    /// φ'_j(s) of the w shapes (1/m).
+    pub dphi_w: DVector<f64>,
+    /// φ'_j(s) of the v shapes (1/m).
+    pub dphi_v: DVector<f64>,
+    /// S_w(s) = ∫₀ˢ φ_w'φ_w'ᵀ dx (1/m), the w plane's foreshortening at s.
+    pub slope_integral_w: DMatrix<f64>,
+    /// S_v(s) = ∫₀ˢ φ_v'φ_v'ᵀ dx (1/m).
+    pub slope_integral_v: DMatrix<f64>,
 }
 
 /// One body of the chain (a link).
@@ -256,24 +262,27 @@ fn rigid_inertia(inertial: Option<&Inertial>) -> (f64, Vector3<f64>, Matrix3<f64
 
 /// Mode data at the station x = xyz[0] of a flexible parent (the loader checked 0 ≤ x ≤ L).
 fn station(f: &FlexibleLink, xyz: Vector3<f64>) -> Station {
-    let basis = f.basis();
-    let n = basis.len();
-    let x = xyz[0].clamp(0.0, basis.length());
-    let slope_integral = if n == 0 || x == 0.0 || !f.params().foreshortening {
-        DMatrix::zeros(n, n)
-    } else {
-        // Enough panels of 24 Gauss points to resolve the highest mode (as flexlink's modal integrals).
-        let panels = 4 + (basis.lambda(n - 1) / 4.0).ceil() as usize;
-        let rule = flexlink::quadrature::CompositeRule::new(0.0, x, panels, 24);
-        DMatrix::from_fn(n, n, |i, j| {
-            rule.integrate(|t| basis.eval(i, t, 1) * basis.eval(j, t, 1))
-        })
+    let x = xyz[0].clamp(0.0, f.params().length);
+    let slope = |plane: Plane| {
+        if f.params().foreshortening {
+            f.slope_integral(plane, x)
+        } else {
+            let n = f.shapes(plane);
+            DMatrix::zeros(n, n)
+        }
+    };
+    let values = |plane: Plane, order: usize| {
+        let basis = f.basis(plane);
+        DVector::from_fn(basis.len(), |j, _| basis.eval(j, x, order))
     };
     Station {
         x,
         offset: Vector3::new(0.0, xyz[1], xyz[2]),
-        phi: DVector::from_fn(n, |j, _| basis.eval(j, x, 0)),
-        dphi: DVector::from_fn(n, |j, _| basis.eval(j, x, 1)),
-        slope_integral,
+        phi_w: values(Plane::W, 0),
+        phi_v: values(Plane::V, 0),
+        dphi_w: values(Plane::W, 1),
+        dphi_v: values(Plane::V, 1),
+        slope_integral_w: slope(Plane::W),
+        slope_integral_v: slope(Plane::V),
     }
 }

@@ -143,7 +143,8 @@ fn rebuilt_after(disc: f64, clear_stations: bool) -> ChainModel {
             b.flexible = Some(FlexibleLink::new(p).unwrap());
         }
         if clear_stations && let Mount::Beam(st) = &mut b.mount {
-            st.slope_integral.fill(0.0);
+            st.slope_integral_w.fill(0.0);
+            st.slope_integral_v.fill(0.0);
         }
     }
     m
@@ -178,7 +179,7 @@ fn the_chain_without_foreshortening_equals_de_luca_siciliano() {
     let model = without_foreshortening(0.505);
     for (name, tip, slope) in [("beam1", TIP1, SLOPE1), ("beam2", TIP2, SLOPE2)] {
         let b = model.bodies.iter().find(|b| b.name == name).unwrap();
-        let basis = b.flexible.as_ref().unwrap().basis();
+        let basis = b.flexible.as_ref().unwrap().basis(flexlink::Plane::W);
         for j in 0..2 {
             assert!((basis.tip_value(j) - tip[j]).abs() < 1e-13);
             assert!((basis.tip_slope(j) - slope[j]).abs() < 1e-12 * slope[j].abs());
@@ -252,7 +253,7 @@ fn the_mount_station_data_equal_the_scripts() {
     };
     for (i, row) in S1.iter().enumerate() {
         for (j, s) in row.iter().enumerate() {
-            assert!((st.slope_integral[(i, j)] - s).abs() < 1e-13 * S1[0][0]);
+            assert!((st.slope_integral_w[(i, j)] - s).abs() < 1e-13 * S1[0][0]);
         }
     }
 }

@@ -356,7 +356,7 @@ fn truncation_keeps_the_named_states_and_their_blocks() {
     assert_eq!(design.second_order.mass.shape(), (3, 3));
     // θ_e = θ_b + Σφ'_j(L) q_j at ζ_L = 0 (eq. (26)): C's θ_e row has 1 on q:motor and φ'(L) on the modes.
     let f = r.link("beam").unwrap().flexible.as_ref().unwrap();
-    let dphi = &f.constants().tip_slope;
+    let dphi = &f.constants().w.tip_slope;
     assert_eq!(design.c[(2, 0)], 1.0);
     assert!((design.c[(2, 1)] - dphi[0]).abs() < 1e-12 * dphi[0].abs());
     assert!((design.c[(2, 2)] - dphi[1]).abs() < 1e-12 * dphi[1].abs());

@@ -3,8 +3,9 @@
 //! acceleration a_O, the last passed in as the fictive gravity g − a_O. This is the component the chain's
 //! recursion calls; for ω = θ̇_b n, ω̇ = θ̈_b n it is exactly the modal rows of [`crate::HubLink`].
 //!
-//! Galerkin projection of the generalised PDEs (model-notes §6), with M_t = ∫mφφᵀ, c_t = ∫m(h+x)φ,
-//! e = ∫mφ, K_N = F_x S + (ω₂² + ω₃²)K_c + g_x K_m:
+//! Galerkin projection of the generalised PDEs (`docs/model.md` §6), with M_t = ∫mφφᵀ, c_t = ∫m(h+x)φ,
+//! e = ∫mφ, K_N = F_x S + (ω₂² + ω₃²)K_c + g_x K_m, each plane with its own shapes (M_t^wv = ∫mφ_wφ_vᵀ is
+//! n_w × n_v, M_t^vw its transpose; the other matrices and vectors are the row plane's own):
 //!
 //! ```text
 //! M_qq q̈ − 2ω₁M_t ṗ + D_w q̇ + [K_w + K_N − (ω₁² + ω₃²)M_t]q + (ω₂ω₃ − ω̇₁)M_t p
@@ -27,7 +28,8 @@
 //!
 //! whose Lagrange terms are added to the rows above (the J_p φ'(L) ω̇ terms are its first part).
 
-use crate::kernels::block_mul_into;
+use crate::constants::PlaneConstants;
+use crate::kernels::{block_mul_into, block_mul_transpose_into};
 use crate::link::FlexibleLink;
 use crate::scalar::Scalar;
 use nalgebra::{DVector, Vector3};
@@ -114,6 +116,7 @@ pub fn modal_bias_forces<'w, S: Scalar>(
         nw + nv
     );
     let k = link.constants();
+    let (kw, kv) = (&k.w, &k.v);
     let (q, p) = qp.split_at(nw);
     let (qd, pd) = qpd.split_at(nw);
     let [o1, o2, o3] = [
@@ -131,22 +134,25 @@ pub fn modal_bias_forces<'w, S: Scalar>(
     let (o1s, o2s, o3s) = (o1.clone() * o1, o2.clone() * o2, o3.clone() * o3);
     let spin_tension = o2s.clone() + &o3s; // ω₂² + ω₃², the centrifugal tension factor of N(x)
     let o23 = o2.clone() * o3;
-    let ct = k.hub_coupling_translational.as_slice();
-    let e = k.gravity_coupling.as_slice();
-    let phi = k.tip_value.as_slice();
-    let dphi = k.tip_slope.as_slice();
+    let (ct_w, ct_v) = (
+        kw.hub_coupling_translational.as_slice(),
+        kv.hub_coupling_translational.as_slice(),
+    );
+    let (e_w, e_v) = (kw.gravity_coupling.as_slice(), kv.gravity_coupling.as_slice());
+    let (phi_w, phi_v) = (kw.tip_value.as_slice(), kv.tip_value.as_slice());
+    let (dphi_w, dphi_v) = (kw.tip_slope.as_slice(), kv.tip_slope.as_slice());
     let jp = link.params().payload.inertia;
-    let mt = &k.mass_translational;
+    let mt_wv = &k.mass_translational_wv;
 
     // Payload rotary-inertia terms (module docs): tip slopes and their rates.
     let jx = link.params().payload.axial_inertia;
     let (ws_l, vs_l) = (
-        crate::kernels::dot_const(dphi, q),
-        crate::kernels::dot_const(dphi, p),
+        crate::kernels::dot_const(dphi_w, q),
+        crate::kernels::dot_const(dphi_v, p),
     );
     let (wsd_l, vsd_l) = (
-        crate::kernels::dot_const(dphi, qd),
-        crate::kernels::dot_const(dphi, pd),
+        crate::kernels::dot_const(dphi_w, qd),
+        crate::kernels::dot_const(dphi_v, pd),
     );
     let g1 = o1.clone() * (0.5 * (2.0 * jp - jx));
     let g1_dot = do1.clone() * (0.5 * (2.0 * jp - jx));
@@ -159,14 +165,14 @@ pub fn modal_bias_forces<'w, S: Scalar>(
 
     let (hw, hv) = ws.bias.as_mut_slice().split_at_mut(nw);
     // w rows.
-    block_mul_into(&k.stiffness_w, 0, 0, q, hw);
-    block_mul_into(mt, 0, 0, pd, &mut ws.tmp_w); // M_t^wv ṗ
+    block_mul_into(&kw.stiffness, 0, 0, q, hw);
+    block_mul_into(mt_wv, 0, 0, pd, &mut ws.tmp_w); // M_t^wv ṗ
     let c_gyro_w = o1.clone() * -2.0;
     for i in 0..nw {
         hw[i] += c_gyro_w.clone() * &ws.tmp_w[i] + qd[i].clone() * link.damping_w()[i];
     }
     axial_and_spin_terms(
-        link,
+        kw,
         q,
         hw,
         &mut ws.tmp_w,
@@ -175,26 +181,26 @@ pub fn modal_bias_forces<'w, S: Scalar>(
         gx,
         &(o1s.clone() + &o3s),
     );
-    block_mul_into(mt, 0, 0, p, &mut ws.tmp_w); // M_t^wv p
+    block_mul_into(mt_wv, 0, 0, p, &mut ws.tmp_w); // M_t^wv p
     let c_wp = o23.clone() - do1;
     let drive_w = do3.clone() + o1.clone() * o2;
     for i in 0..nw {
-        hw[i] += c_wp.clone() * &ws.tmp_w[i] - gy.clone() * e[i]
-            + drive_w.clone() * ct[i]
-            + do3.clone() * (jp * dphi[i])
-            - f[1].clone() * phi[i]
-            - m[2].clone() * dphi[i]
-            + tip_w.clone() * dphi[i];
+        hw[i] += c_wp.clone() * &ws.tmp_w[i] - gy.clone() * e_w[i]
+            + drive_w.clone() * ct_w[i]
+            + do3.clone() * (jp * dphi_w[i])
+            - f[1].clone() * phi_w[i]
+            - m[2].clone() * dphi_w[i]
+            + tip_w.clone() * dphi_w[i];
     }
     // v rows.
-    block_mul_into(&k.stiffness_v, 0, 0, p, hv);
-    block_mul_into(mt, 0, 0, qd, &mut ws.tmp_v); // M_t^vw q̇
+    block_mul_into(&kv.stiffness, 0, 0, p, hv);
+    block_mul_transpose_into(mt_wv, qd, &mut ws.tmp_v); // M_t^vw q̇
     let c_gyro_v = o1.clone() * 2.0;
     for i in 0..nv {
         hv[i] += c_gyro_v.clone() * &ws.tmp_v[i] + pd[i].clone() * link.damping_v()[i];
     }
     axial_and_spin_terms(
-        link,
+        kv,
         p,
         hv,
         &mut ws.tmp_v,
@@ -203,17 +209,17 @@ pub fn modal_bias_forces<'w, S: Scalar>(
         gx,
         &(o1s + &o2s),
     );
-    block_mul_into(mt, 0, 0, q, &mut ws.tmp_v); // M_t^vw q
+    block_mul_transpose_into(mt_wv, q, &mut ws.tmp_v); // M_t^vw q
     let c_vq = o23 + do1;
     let drive_v = do2.clone() - o1.clone() * o3;
     for i in 0..nv {
         hv[i] += c_vq.clone() * &ws.tmp_v[i]
-            - gz.clone() * e[i]
-            - drive_v.clone() * ct[i]
-            - do2.clone() * (jp * dphi[i])
-            - f[2].clone() * phi[i]
-            + m[1].clone() * dphi[i]
-            + tip_v.clone() * dphi[i];
+            - gz.clone() * e_v[i]
+            - drive_v.clone() * ct_v[i]
+            - do2.clone() * (jp * dphi_v[i])
+            - f[2].clone() * phi_v[i]
+            + m[1].clone() * dphi_v[i]
+            + tip_v.clone() * dphi_v[i];
     }
     &ws.bias
 }
@@ -221,7 +227,7 @@ pub fn modal_bias_forces<'w, S: Scalar>(
 /// h += [F_x S + (ω₂² + ω₃²)K_c + g_x K_m − softening·M_t] x for one plane.
 #[allow(clippy::too_many_arguments)]
 fn axial_and_spin_terms<S: Scalar>(
-    link: &FlexibleLink,
+    k: &PlaneConstants,
     x: &[S],
     h: &mut [S],
     tmp: &mut [S],
@@ -230,7 +236,6 @@ fn axial_and_spin_terms<S: Scalar>(
     gx: &S,
     softening: &S,
 ) {
-    let k = link.constants();
     let terms: [(&nalgebra::DMatrix<f64>, &S, f64); 4] = [
         (&k.slope, fx, 1.0),
         (&k.centrifugal_stiffness, tension, 1.0),

@@ -1,26 +1,29 @@
-//! Modal constants of one link: the paper's eqs. (22)-(24) as corrected in model-notes §3 and §4.
+//! Modal constants of one link: the paper's eqs. (22)-(24) as corrected in `docs/model.md` §3 and §4, per
+//! bending plane.
 //!
-//! The equations of motion use the *dimensional* constants below (the Lagrangian form of model-notes §4);
-//! the paper's normalised constants (rows divided by μ) are available as methods. All matrices are n×n
-//! with n = max(n_w, n_v); a plane with fewer modes uses the leading block. The mass density per unit
-//! length is m(x) = ρA + m_p δ(x − L); J_p is the payload's transverse rotary inertia.
+//! The equations of motion use the *dimensional* constants below (the Lagrangian form of `docs/model.md`
+//! §4); the paper's normalised constants (rows divided by μ) are available as methods of each plane. Each
+//! plane has its own shape set (`docs/model.md`, bases for what a link carries), so its blocks are
+//! n_w × n_w or n_v × n_v, and the one block that couples q and p, ∫m φ_w φ_vᵀ, is n_w × n_v. The mass
+//! density per unit length is m(x) = ρA + m_p δ(x − L); J_p is the payload's transverse rotary inertia.
 
 use crate::integrals::ModalIntegrals;
+use crate::link::Plane;
 use crate::params::LinkParams;
 use nalgebra::{DMatrix, DVector};
 
-/// The modal constants of a link; see the module docs. SI units.
+/// The modal constants of one bending plane (n = its number of shapes); SI units.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ModalConstants {
-    /// μ = ρA∫φ_i² = ρAL/4 (kg): the paper's modal mass (eq. 22), by which its rows are divided.
+pub struct PlaneConstants {
+    /// μ = ρAL/4 (kg): the modal mass (eq. 22), by which the paper's rows are divided.
     pub mu: f64,
     /// ∫m φφᵀ = ρA∫φφᵀ + m_p φ(L)φ(L)ᵀ (kg) = μ(I + G): the translational modal mass, also the
     /// centrifugal softening matrix.
     pub mass_translational: DMatrix<f64>,
-    /// M_qq = μ(I + G) + J_p φ'(L)φ'(L)ᵀ (kg): the modal mass matrix of each plane (model-notes §4, with the
+    /// M_qq = ∫m φφᵀ + J_p φ'(L)φ'(L)ᵀ (kg): the plane's modal mass matrix (`docs/model.md` §4, with the
     /// payload's rotary inertia added).
     pub modal_mass: DMatrix<f64>,
-    /// c = ∫m(h + x)φ + J_p φ'(L) = −μα + J_p φ'(L) (kg·m): the hub coupling (model-notes §4; α of eq. 22).
+    /// c = ∫m(h + x)φ + J_p φ'(L) = −μα + J_p φ'(L) (kg·m): the hub coupling (α of eq. 22).
     pub hub_coupling: DVector<f64>,
     /// The translational part ∫m(h + x)φ = −μα of [`Self::hub_coupling`] (kg·m).
     pub hub_coupling_translational: DVector<f64>,
@@ -30,20 +33,32 @@ pub struct ModalConstants {
     /// centrifugal stiffening per unit θ̇² (κ of eq. 22, with the payload tension m_p(h+L)S).
     pub centrifugal_stiffness: DMatrix<f64>,
     /// K_m = ∫n_m φ'φ'ᵀ = ρA P1 + m_p S (kg), n_m(x) = ρA(L − x) + m_p: the geometric stiffness per unit
-    /// axial gravity g_x (the term missing from eq. (15), model-notes §2).
+    /// axial gravity g_x (`docs/model.md` §2).
     pub axial_gravity_stiffness: DMatrix<f64>,
-    /// S = ∫φ'φ'ᵀ (1/m): the geometric stiffness per unit axial tip force F_x, and u_L = −½(qᵀSq + pᵀSp).
+    /// S = ∫φ'φ'ᵀ (1/m): the geometric stiffness per unit axial tip force F_x, and u_L = −½(qᵀS_w q + pᵀS_v p).
     pub slope: DMatrix<f64>,
-    /// K_w = EI_z ∫φ''φ''ᵀ (N/m): bending stiffness of the w plane (= μ W_w, eq. 23).
-    pub stiffness_w: DMatrix<f64>,
-    /// K_v = EI_y ∫φ''φ''ᵀ (N/m): bending stiffness of the v plane (= μ W_v, eq. 24).
-    pub stiffness_v: DMatrix<f64>,
+    /// K = EI∫φ''φ''ᵀ (N/m): bending stiffness, EI_z for w and EI_y for v (= μ W, eqs. 23-24).
+    pub stiffness: DMatrix<f64>,
     /// φ(L), the tip displacement per unit modal coordinate (μ d2 of eq. 23).
     pub tip_value: DVector<f64>,
     /// φ'(L) (1/m), the tip slope per unit modal coordinate (μ d3 of eq. 23).
     pub tip_slope: DVector<f64>,
+}
+
+/// The modal constants of a link; see the module docs. SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalConstants {
+    /// μ = ρA∫φ_i² = ρAL/4 (kg): the paper's modal mass (eq. 22).
+    pub mu: f64,
+    /// The w plane (deflection along y₃, EI_z).
+    pub w: PlaneConstants,
+    /// The v plane (deflection along z₃, EI_y).
+    pub v: PlaneConstants,
+    /// ∫m φ_w φ_vᵀ = ρA∫φ_wφ_vᵀ + m_p φ_w(L)φ_v(L)ᵀ (kg, n_w × n_v): the translational mass coupling the
+    /// planes (the M_t^wv of `base_motion` and of the beam's inertia I_yz).
+    pub mass_translational_wv: DMatrix<f64>,
     /// J_0 = ∫m(h + x)² + J_p = ρA[(h+L)³ − h³]/3 + m_p(h+L)² + J_p (kg·m²): the undeformed link's inertia
-    /// about the actuator axis (model-notes §4).
+    /// about the actuator axis (`docs/model.md` §4).
     pub j0: f64,
     /// ∫m(h + x) = ρA[(h+L)² − h²]/2 + m_p(h + L) (kg·m): first moment of mass about the axis.
     pub first_moment: f64,
@@ -51,14 +66,11 @@ pub struct ModalConstants {
     pub mass: f64,
 }
 
-impl ModalConstants {
-    /// Builds the constants from the modal integrals and the link's (validated) parameters.
-    pub(crate) fn new(ints: &ModalIntegrals, params: &LinkParams) -> Self {
+impl PlaneConstants {
+    fn new(ints: &ModalIntegrals, params: &LinkParams, ei: f64) -> Self {
         let rho_a = params.density * params.section.area;
         let (l, h) = (params.length, params.hub_offset);
         let (m_p, j_p) = (params.payload.mass, params.payload.inertia);
-        let ei_z = params.youngs_modulus * params.section.i_z;
-        let ei_y = params.youngs_modulus * params.section.i_y;
         // Without foreshortening the three matrices of u = −½∫(w'² + v'²) vanish together.
         let fs = if params.foreshortening { 1.0 } else { 0.0 };
         let phi_l = &ints.tip_value;
@@ -80,27 +92,23 @@ impl ModalConstants {
                 * fs,
             axial_gravity_stiffness: (&ints.p1 * rho_a + &ints.slope * m_p) * fs,
             slope: &ints.slope * fs,
-            stiffness_w: &ints.curvature * ei_z,
-            stiffness_v: &ints.curvature * ei_y,
+            stiffness: &ints.curvature * ei,
             tip_value: phi_l.clone(),
             tip_slope: dphi_l.clone(),
-            j0: rho_a * ((h + l).powi(3) - h.powi(3)) / 3.0 + m_p * (h + l).powi(2) + j_p,
-            first_moment: rho_a * ((h + l).powi(2) - h * h) / 2.0 + m_p * (h + l),
-            mass: rho_a * l + m_p,
         }
     }
 
-    /// Number of modes n the constants are computed for.
+    /// Number of shapes n of the plane.
     pub fn len(&self) -> usize {
         self.tip_value.len()
     }
 
-    /// `true` for a rigid link (no modes).
+    /// `true` for a plane rigid in bending (no shapes).
     pub fn is_empty(&self) -> bool {
         self.tip_value.is_empty()
     }
 
-    /// α = −(1/μ)∫m(h + x)φ (m), eq. (22): the paper's θ̈ forcing, (agrees with the paper).
+    /// α = −(1/μ)∫m(h + x)φ (m), eq. (22): the paper's θ̈ forcing (agrees with the paper).
     pub fn alpha(&self) -> DVector<f64> {
         -&self.hub_coupling_translational / self.mu
     }
@@ -121,14 +129,15 @@ impl ModalConstants {
     }
 
     /// G = M_qq/μ − I, so that the normalised mass matrix is (I + G) (eq. 23 corrected: the paper's
-    /// "+G q̈" on the right-hand side must be −G q̈). Without rotary inertia, G_ij = (m_p/μ)φ_i(L)φ_j(L).
+    /// "+G q̈" on the right-hand side must be −G q̈). Without rotary inertia, G_ij = (m_p/μ)φ_i(L)φ_j(L)
+    /// for the clamped-free basis.
     pub fn g(&self) -> DMatrix<f64> {
         let n = self.len();
         &self.modal_mass / self.mu - DMatrix::identity(n, n)
     }
 
-    /// H = (1/μ)∫mφφᵀ = I + (m_p/μ)φ(L)φ(L)ᵀ, the full centrifugal coupling matrix of eq. (23)
-    /// (the paper's diag(1 + Σ_j β_ij) is wrong, model-notes §3).
+    /// H = (1/μ)∫mφφᵀ, the full centrifugal coupling matrix of eq. (23) (the paper's diag(1 + Σ_j β_ij) is
+    /// wrong, `docs/model.md` §3).
     pub fn h(&self) -> DMatrix<f64> {
         &self.mass_translational / self.mu
     }
@@ -143,5 +152,45 @@ impl ModalConstants {
     /// normalised like eq. (23).
     pub fn k_g(&self, g_x: f64, f_x: f64) -> DMatrix<f64> {
         -(&self.axial_gravity_stiffness * g_x + &self.slope * f_x) / self.mu
+    }
+}
+
+impl ModalConstants {
+    /// Builds the constants from each plane's modal integrals, the cross-plane ∫φ_wφ_vᵀ and the link's
+    /// (validated) parameters.
+    pub(crate) fn new(
+        ints_w: &ModalIntegrals,
+        ints_v: &ModalIntegrals,
+        phi_phi_wv: &DMatrix<f64>,
+        params: &LinkParams,
+    ) -> Self {
+        let rho_a = params.density * params.section.area;
+        let (l, h) = (params.length, params.hub_offset);
+        let (m_p, j_p) = (params.payload.mass, params.payload.inertia);
+        let ei_z = params.youngs_modulus * params.section.i_z;
+        let ei_y = params.youngs_modulus * params.section.i_y;
+        Self {
+            mu: 0.25 * rho_a * l,
+            w: PlaneConstants::new(ints_w, params, ei_z),
+            v: PlaneConstants::new(ints_v, params, ei_y),
+            mass_translational_wv: phi_phi_wv * rho_a
+                + &ints_w.tip_value * ints_v.tip_value.transpose() * m_p,
+            j0: rho_a * ((h + l).powi(3) - h.powi(3)) / 3.0 + m_p * (h + l).powi(2) + j_p,
+            first_moment: rho_a * ((h + l).powi(2) - h * h) / 2.0 + m_p * (h + l),
+            mass: rho_a * l + m_p,
+        }
+    }
+
+    /// The constants of one plane.
+    pub fn plane(&self, plane: Plane) -> &PlaneConstants {
+        match plane {
+            Plane::W => &self.w,
+            Plane::V => &self.v,
+        }
+    }
+
+    /// `true` for a link rigid in both planes.
+    pub fn is_empty(&self) -> bool {
+        self.w.is_empty() && self.v.is_empty()
     }
 }

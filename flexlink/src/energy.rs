@@ -41,15 +41,14 @@ pub fn potential_energy<S: Scalar>(
     let nw = model.link().modes_w();
     let (q, p) = (&x[1..1 + nw], &x[1 + nw..]);
     let g = link_gravity(model, &x[0], base_acceleration);
-    block_mul_into(&k.stiffness_w, 0, 0, q, &mut ws.km_q);
-    block_mul_into(&k.stiffness_v, 0, 0, p, &mut ws.km_p);
+    block_mul_into(&k.w.stiffness, 0, 0, q, &mut ws.km_q);
+    block_mul_into(&k.v.stiffness, 0, 0, p, &mut ws.km_p);
     let elastic = (dot(q, &ws.km_q) + dot(p, &ws.km_p)) * 0.5;
-    block_mul_into(&k.axial_gravity_stiffness, 0, 0, q, &mut ws.km_q);
-    block_mul_into(&k.axial_gravity_stiffness, 0, 0, p, &mut ws.km_p);
+    block_mul_into(&k.w.axial_gravity_stiffness, 0, 0, q, &mut ws.km_q);
+    block_mul_into(&k.v.axial_gravity_stiffness, 0, 0, p, &mut ws.km_p);
     let r_x = -(dot(q, &ws.km_q) + dot(p, &ws.km_p)) * 0.5 + k.first_moment;
-    let e = k.gravity_coupling.as_slice();
-    let r_y = dot_const(e, q);
-    let r_z = dot_const(e, p);
+    let r_y = dot_const(k.w.gravity_coupling.as_slice(), q);
+    let r_z = dot_const(k.v.gravity_coupling.as_slice(), p);
     elastic - (r_x * &g[0] + r_y * &g[1] + r_z * &g[2])
 }
 

@@ -52,6 +52,19 @@ pub enum ParamError {
         /// How many modes the plane has.
         modes: usize,
     },
+    /// A per-shape list (damping ratios) of a plane with correction shapes has neither one value per normal
+    /// mode nor one per shape.
+    #[error("`{field}` lists {given} values for {modes} normal modes and {shapes} shapes")]
+    WrongShapeLength {
+        /// The parameter's name.
+        field: &'static str,
+        /// How many values were given.
+        given: usize,
+        /// How many normal modes the plane has.
+        modes: usize,
+        /// How many shapes (normal modes plus corrections) the plane has.
+        shapes: usize,
+    },
     /// The mode basis could not be computed (no eigenvalue bracketed, too many modes).
     #[error("mode basis: {0}")]
     Basis(#[from] BasisError),
@@ -84,12 +97,56 @@ pub enum BasisError {
         /// 1-based mode number.
         mode: usize,
     },
-    /// More modes were requested than the basis evaluates accurately.
-    #[error("{requested} modes requested; at most {max} are supported")]
-    TooManyModes {
-        /// Requested number of modes.
+    /// More shapes were requested than the basis supports.
+    #[error("`{field}`: {requested} requested, at most {max} supported ({reason})")]
+    TooManyShapes {
+        /// The count's name (`modes`, `corrections.stations`).
+        field: &'static str,
+        /// Requested number.
         requested: usize,
         /// Supported maximum.
         max: usize,
+        /// Why the cap is there.
+        reason: &'static str,
+    },
+    /// The tip body of the eigenproblem is not physical, or given where the basis has none.
+    #[error("`{field}` = {value}: {reason}")]
+    InvalidTipBody {
+        /// The tip body's field (`tip_body.mass`, `tip_body.first_moment`, `tip_body.inertia`; ratios to
+        /// the beam's ρAL, ρAL², ρAL³ when raised by [`crate::ModeBasis::new`]).
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// A correction station is outside the open interval (0, L), at the tip, or repeated.
+    #[error("`corrections.stations[{index}]` = {value} m (L = {length} m): {reason}")]
+    InvalidStation {
+        /// 0-based position in the station list.
+        index: usize,
+        /// The station (m).
+        value: f64,
+        /// The beam length (m).
+        length: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// A correction shape lies (numerically) in the span of the retained normal modes: its residual after
+    /// orthogonalisation would be rounding only. Drop it, or retain fewer modes.
+    #[error(
+        "correction shape {shape} is already represented by the normal modes (residual {residual:.1e} of its norm)"
+    )]
+    CorrectionCaptured {
+        /// 0-based index among the static shapes (tip force, tip moment, then force and moment per station).
+        shape: usize,
+        /// Its residual's mass norm relative to its own.
+        residual: f64,
+    },
+    /// The correction shapes depend on each other once the normal modes are removed (stations too close).
+    #[error("correction shapes: {reason}")]
+    DependentCorrections {
+        /// What was found.
+        reason: &'static str,
     },
 }

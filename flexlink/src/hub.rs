@@ -14,7 +14,7 @@
 //! value-dependent branch).
 
 use crate::error::ParamError;
-use crate::kernels::{block_mul_into, dot, dot_const};
+use crate::kernels::{block_mul_into, block_mul_transpose_into, dot, dot_const};
 use crate::link::FlexibleLink;
 use crate::params::HubParams;
 use crate::scalar::Scalar;
@@ -48,10 +48,13 @@ impl HubLink {
         hub.validate()?;
         let (a, b) = hub.roll.sin_cos();
         let (nw, nv) = (link.modes_w(), link.modes_v());
-        let c = &link.constants().hub_coupling;
+        let (cw, cv) = (
+            &link.constants().w.hub_coupling,
+            &link.constants().v.hub_coupling,
+        );
         let mut coupling = Vec::with_capacity(nw + nv);
-        coupling.extend((0..nw).map(|i| b * c[i]));
-        coupling.extend((0..nv).map(|i| -a * c[i]));
+        coupling.extend((0..nw).map(|i| b * cw[i]));
+        coupling.extend((0..nv).map(|i| -a * cv[i]));
         let zw = link.inv_mass_w() * DVector::from_column_slice(&coupling[..nw]);
         let zv = link.inv_mass_v() * DVector::from_column_slice(&coupling[nw..]);
         let schur_z: Vec<f64> = zw.iter().chain(zv.iter()).copied().collect();
@@ -154,9 +157,10 @@ impl<S: Scalar> HubInput<S> {
 /// Per-evaluation scratch of a [`HubLink`], sized from the model and reused; no allocation after [`Self::new`].
 #[derive(Debug, Clone)]
 pub struct HubWorkspace<S> {
-    /// (∫mφφᵀ)y = b M_t q − a M_t p (kg·m), length max(n_w, n_v); its first n_w entries are the w rows,
-    /// its first n_v the v rows (blocks of one symmetric matrix).
-    pub(crate) my: Vec<S>,
+    /// The w rows of (∫mφφᵀ)y = b M_t q − a M_t p (kg·m), length n_w: b M_t^ww q − a M_t^wv p.
+    pub(crate) my_w: Vec<S>,
+    /// Its v rows, length n_v: b M_t^vw q − a M_t^vv p.
+    pub(crate) my_v: Vec<S>,
     /// K_c q, length n_w; K_c p, length n_v (kg·m²).
     pub(crate) kc_q: Vec<S>,
     pub(crate) kc_p: Vec<S>,
@@ -195,7 +199,10 @@ impl<S: Scalar> HubWorkspace<S> {
         let nq = model.nq();
         let z = || vec![S::zero(); nw];
         let zv = || vec![S::zero(); nv];
-        let mm = &model.link.constants().modal_mass;
+        let (mw, mv) = (
+            &model.link.constants().w.modal_mass,
+            &model.link.constants().v.modal_mass,
+        );
         let mut mass = DMatrix::from_element(nq, nq, S::zero());
         for i in 0..nw + nv {
             mass[(0, 1 + i)] = S::from(model.coupling[i]);
@@ -203,16 +210,17 @@ impl<S: Scalar> HubWorkspace<S> {
         }
         for i in 0..nw {
             for k in 0..nw {
-                mass[(1 + i, 1 + k)] = S::from(mm[(i, k)]);
+                mass[(1 + i, 1 + k)] = S::from(mw[(i, k)]);
             }
         }
         for i in 0..nv {
             for k in 0..nv {
-                mass[(1 + nw + i, 1 + nw + k)] = S::from(mm[(i, k)]);
+                mass[(1 + nw + i, 1 + nw + k)] = S::from(mv[(i, k)]);
             }
         }
         Self {
-            my: vec![S::zero(); nw.max(nv)],
+            my_w: z(),
+            my_v: zv(),
             kc_q: z(),
             kc_p: zv(),
             km_q: z(),
@@ -235,7 +243,8 @@ impl<S: Scalar> HubWorkspace<S> {
     /// `true` if the workspace was made for a model of this size.
     pub fn is_compatible(&self, model: &HubLink) -> bool {
         self.bias.len() == model.nq()
-            && self.my.len() == model.link.modes_w().max(model.link.modes_v())
+            && self.my_w.len() == model.link.modes_w()
+            && self.my_v.len() == model.link.modes_v()
             && self.kc_q.len() == model.link.modes_w()
             && self.kc_p.len() == model.link.modes_v()
     }
@@ -274,25 +283,29 @@ pub(crate) fn update_mass<S: Scalar>(model: &HubLink, ws: &mut HubWorkspace<S>, 
         "workspace was made for another model"
     );
     let k = model.link.constants();
-    let nw = model.link.modes_w();
+    let (nw, nv) = (model.link.modes_w(), model.link.modes_v());
     let (a, b) = (model.a, model.b);
     let (q, p) = (&x[1..1 + nw], &x[1 + nw..]);
-    let mt = &k.mass_translational;
-    // my = b M_t q − a M_t p over all max(n_w, n_v) rows.
-    block_mul_into(mt, 0, 0, q, &mut ws.my);
-    block_mul_into(mt, 0, 0, p, &mut ws.tmp);
-    for (m, t) in ws.my.iter_mut().zip(&ws.tmp) {
+    // my = b M_t q − a M_t p, w rows then v rows.
+    block_mul_into(&k.w.mass_translational, 0, 0, q, &mut ws.my_w);
+    block_mul_into(&k.mass_translational_wv, 0, 0, p, &mut ws.tmp[..nw]);
+    for (m, t) in ws.my_w.iter_mut().zip(&ws.tmp) {
         *m *= b;
         m.add_scaled(t, -a);
     }
-    block_mul_into(&k.centrifugal_stiffness, 0, 0, q, &mut ws.kc_q);
-    block_mul_into(&k.centrifugal_stiffness, 0, 0, p, &mut ws.kc_p);
+    block_mul_transpose_into(&k.mass_translational_wv, q, &mut ws.my_v);
+    block_mul_into(&k.v.mass_translational, 0, 0, p, &mut ws.tmp[..nv]);
+    for (m, t) in ws.my_v.iter_mut().zip(&ws.tmp) {
+        *m *= b;
+        m.add_scaled(t, -a);
+    }
+    block_mul_into(&k.w.centrifugal_stiffness, 0, 0, q, &mut ws.kc_q);
+    block_mul_into(&k.v.centrifugal_stiffness, 0, 0, p, &mut ws.kc_p);
     // J(q,p) = J_h + J_0 + yᵀ(∫mφφᵀ)y − qᵀK_c q − pᵀK_c p (model-notes §4)
     //        + (J_x − J_p)s², s = a w'(L) + b v'(L): the tilted tip section spins an axisymmetric payload
     //          about its own axis at Ω_x = sθ̇ (zero for J_x = J_p).
-    let dphi = k.tip_slope.as_slice();
-    let s = dot_const(dphi, q) * a + dot_const(dphi, p) * b;
-    let y_my = dot(q, &ws.my) * b - dot(p, &ws.my) * a;
+    let s = dot_const(k.w.tip_slope.as_slice(), q) * a + dot_const(k.v.tip_slope.as_slice(), p) * b;
+    let y_my = dot(q, &ws.my_w) * b - dot(p, &ws.my_v) * a;
     let j = y_my - dot(q, &ws.kc_q) - dot(p, &ws.kc_p)
         + s.clone() * &s * model.axial_payload_excess()
         + (model.hub.inertia + k.j0);
@@ -321,29 +334,29 @@ pub(crate) fn evaluate<S: Scalar>(
     let (theta, q, p) = (&x[0], &x[1..1 + nw], &x[1 + nw..]);
     let (w, qd, pd) = (&xd[0], &xd[1..1 + nw], &xd[1 + nw..]);
 
-    block_mul_into(&k.axial_gravity_stiffness, 0, 0, q, &mut ws.km_q);
-    block_mul_into(&k.axial_gravity_stiffness, 0, 0, p, &mut ws.km_p);
-    block_mul_into(&k.slope, 0, 0, q, &mut ws.s_q);
-    block_mul_into(&k.slope, 0, 0, p, &mut ws.s_p);
+    block_mul_into(&k.w.axial_gravity_stiffness, 0, 0, q, &mut ws.km_q);
+    block_mul_into(&k.v.axial_gravity_stiffness, 0, 0, p, &mut ws.km_p);
+    block_mul_into(&k.w.slope, 0, 0, q, &mut ws.s_q);
+    block_mul_into(&k.v.slope, 0, 0, p, &mut ws.s_p);
 
     let g3 = link_gravity(model, theta, &input.base_acceleration);
     let (gx, gy, gz) = (&g3[0], &g3[1], &g3[2]);
-    let e = k.gravity_coupling.as_slice();
+    let (e_w, e_v) = (k.w.gravity_coupling.as_slice(), k.v.gravity_coupling.as_slice());
     let w2 = w.clone() * w;
 
     // h_θ = θ̇ J̇ + B_h θ̇ + T_c tanh(θ̇/ω_c) + ∂V/∂θ_b, with ½J̇ = ẏᵀ(∫mφφᵀ)y − q̇ᵀK_c q − ṗᵀK_c p.
-    let dphi = k.tip_slope.as_slice();
+    let (dphi_w, dphi_v) = (k.w.tip_slope.as_slice(), k.v.tip_slope.as_slice());
     let dj = model.axial_payload_excess();
-    let s_dot = dot_const(dphi, qd) * a + dot_const(dphi, pd) * b;
+    let s_dot = dot_const(dphi_w, qd) * a + dot_const(dphi_v, pd) * b;
     let half_jdot =
-        dot(qd, &ws.my) * b - dot(pd, &ws.my) * a - dot(qd, &ws.kc_q) - dot(pd, &ws.kc_p)
+        dot(qd, &ws.my_w) * b - dot(pd, &ws.my_v) * a - dot(qd, &ws.kc_q) - dot(pd, &ws.kc_p)
             + s_dot * &ws.axial_slope * dj;
     // −½θ̇² ∂[(J_x − J_p)s²]/∂(q, p) = −θ̇²(J_x − J_p) s (a, b) φ'(L).
     let spin = w2.clone() * &ws.axial_slope * dj;
     // ∂V/∂θ_b = −R_m·(g⁽³⁾ × n), R_m = ∫m r = [∫m(h+x) − ½qᵀK_m q − ½pᵀK_m p, eᵀq, eᵀp].
     let r_x = -(dot(q, &ws.km_q) + dot(p, &ws.km_p)) * 0.5 + k.first_moment;
-    let r_y = dot_const(e, q);
-    let r_z = dot_const(e, p);
+    let r_y = dot_const(e_w, q);
+    let r_z = dot_const(e_v, p);
     let g_cross_n = [
         gy.clone() * b - gz.clone() * a,
         -gx.clone() * b,
@@ -355,45 +368,44 @@ pub(crate) fn evaluate<S: Scalar>(
     ws.bias[0] = w.clone() * half_jdot * 2.0 + friction + dv_dtheta;
 
     // h_q = −θ̇²[b(∫mφφᵀy)_w − K_c q] + K_w q + D_w q̇ + g_x K_m q − g_y e   (corrected eq. 23 × μ).
-    let kw = &k.stiffness_w;
+    let kw = &k.w.stiffness;
     let dw = link.damping_w();
     for i in 0..nw {
         let mut el = S::zero();
         for (jj, qj) in q.iter().enumerate() {
             el.add_scaled(qj, kw[(i, jj)]);
         }
-        ws.bias[1 + i] = -(ws.my[i].clone() * b - &ws.kc_q[i]) * &w2
+        ws.bias[1 + i] = -(ws.my_w[i].clone() * b - &ws.kc_q[i]) * &w2
             + el
             + qd[i].clone() * dw[i]
             + gx.clone() * &ws.km_q[i]
-            - gy.clone() * e[i]
-            - spin.clone() * (a * dphi[i]);
+            - gy.clone() * e_w[i]
+            - spin.clone() * (a * dphi_w[i]);
     }
     // h_p = −θ̇²[−a(∫mφφᵀy)_v − K_c p] + K_v p + D_v ṗ + g_x K_m p − g_z e   (corrected eq. 24 × μ).
-    let kv = &k.stiffness_v;
+    let kv = &k.v.stiffness;
     let dv = link.damping_v();
     for i in 0..nv {
         let mut el = S::zero();
         for (jj, pj) in p.iter().enumerate() {
             el.add_scaled(pj, kv[(i, jj)]);
         }
-        ws.bias[1 + nw + i] = (ws.my[i].clone() * a + &ws.kc_p[i]) * &w2
+        ws.bias[1 + nw + i] = (ws.my_v[i].clone() * a + &ws.kc_p[i]) * &w2
             + el
             + pd[i].clone() * dv[i]
             + gx.clone() * &ws.km_p[i]
-            - gz.clone() * e[i]
-            - spin.clone() * (b * dphi[i]);
+            - gz.clone() * e_v[i]
+            - spin.clone() * (b * dphi_v[i]);
     }
 
     // Q: torque and tip loads by virtual work, δW = T δθ + F·δr_L + M_z δw'(L) − M_y δv'(L) (eq. 14 completed):
     // Q_θ = T + n·(r_L × F + M), r_L = [h + L + u_L, w_L, v_L], u_L = −½(qᵀSq + pᵀSp);
     // Q_q = F_y φ(L) + M_z φ'(L) − F_x S q;  Q_p = F_z φ(L) − M_y φ'(L) − F_x S p.
     let (f, m) = (&input.tip_force, &input.tip_moment);
-    let phi_l = k.tip_value.as_slice();
-    let dphi_l = k.tip_slope.as_slice();
+    let (phi_w, phi_v) = (k.w.tip_value.as_slice(), k.v.tip_value.as_slice());
     let u_l = -(dot(q, &ws.s_q) + dot(p, &ws.s_p)) * 0.5;
-    let w_l = dot_const(phi_l, q);
-    let v_l = dot_const(phi_l, p);
+    let w_l = dot_const(phi_w, q);
+    let v_l = dot_const(phi_v, p);
     let arm = u_l + (link.params().hub_offset + link.params().length);
     ws.forces[0] = input.torque.clone()
         + arm * (f[1].clone() * b - f[2].clone() * a)
@@ -402,11 +414,11 @@ pub(crate) fn evaluate<S: Scalar>(
         + m[2].clone() * b;
     for i in 0..nw {
         ws.forces[1 + i] =
-            f[1].clone() * phi_l[i] + m[2].clone() * dphi_l[i] - f[0].clone() * &ws.s_q[i];
+            f[1].clone() * phi_w[i] + m[2].clone() * dphi_w[i] - f[0].clone() * &ws.s_q[i];
     }
     for i in 0..nv {
         ws.forces[1 + nw + i] =
-            f[2].clone() * phi_l[i] - m[1].clone() * dphi_l[i] - f[0].clone() * &ws.s_p[i];
+            f[2].clone() * phi_v[i] - m[1].clone() * dphi_v[i] - f[0].clone() * &ws.s_p[i];
     }
     ws.gravity = g3;
 }

@@ -1,10 +1,11 @@
-//! Modal integrals of a [`ModeBasis`] over 0 ≤ x ≤ L (model-notes §3).
+//! Modal integrals of a [`ModeBasis`] over 0 ≤ x ≤ L (`docs/model.md` §3).
 //!
 //! Two independent routes, cross-checked in the tests to 1e-12:
-//! * [`ModalIntegrals::closed_form`], the closed forms of model-notes §3 (clamped-free basis);
-//! * [`ModalIntegrals::quadrature`], composite Gauss-Legendre quadrature (any basis).
+//! * [`ModalIntegrals::closed_form`], the closed forms of `docs/model.md` §3 (plain clamped-free basis);
+//! * [`ModalIntegrals::quadrature`], composite Gauss-Legendre quadrature (any basis), its panels split at
+//!   the kinks of correction shapes so that every piece is smooth.
 
-use crate::basis::{BasisKind, ModeBasis};
+use crate::basis::ModeBasis;
 use crate::quadrature::CompositeRule;
 use nalgebra::{DMatrix, DVector};
 
@@ -33,7 +34,7 @@ pub struct ModalIntegrals {
 }
 
 impl ModalIntegrals {
-    /// The closed forms of model-notes §3, for the clamped-free basis; `None` for other bases.
+    /// The closed forms of `docs/model.md` §3, for the plain clamped-free basis; `None` for other bases.
     ///
     /// With λ = γL, e_ij = (−1)^(i+j), D = γ_i⁴ − γ_j⁴, Δ = σ_iγ_i − σ_jγ_j, P = γ_i²γ_j²:
     /// ∫φ_iφ_j = (L/4)δ_ij, ∫φ''_iφ''_j = (γ_i⁴L/4)δ_ij, ∫φ_j = σ_j/γ_j, ∫xφ_j = 1/γ_j²,
@@ -41,7 +42,7 @@ impl ModalIntegrals {
     /// P1_ii = ¼(2 − σλ + ½(σλ)²), P1_ij = P[2(γ_i² − eγ_j²)² − LDΔ]/D²,
     /// P2_ii = (L/4)(5/2 − σλ + ⅔(σλ)²), P2_ij = −LP[LDΔ + 8eP]/D².
     pub fn closed_form(basis: &ModeBasis) -> Option<Self> {
-        if basis.kind() != BasisKind::ClampedFree {
+        if !basis.is_plain_clamped_free() {
             return None;
         }
         let n = basis.len();
@@ -92,13 +93,16 @@ impl ModalIntegrals {
     }
 
     /// Composite Gauss-Legendre quadrature with enough panels to resolve the highest mode (24 points per
-    /// panel and at least one panel per 4 rad of γ_n L); exact to ~1e-14 relative for any basis.
+    /// panel and at least one panel per 4 rad of γ_n L, split at the kinks); exact to ~1e-14 relative for
+    /// any basis.
     pub fn quadrature(basis: &ModeBasis) -> Self {
+        Self::quadrature_on(basis, &beam_rule(basis.length(), basis.lambda_max(), &basis.kinks()))
+    }
+
+    /// [`Self::quadrature`] on a given rule over [0, L].
+    pub(crate) fn quadrature_on(basis: &ModeBasis, rule: &CompositeRule) -> Self {
         let n = basis.len();
         let l = basis.length();
-        let lam_max = if n == 0 { 1.0 } else { basis.lambda(n - 1) };
-        let panels = 4 + (lam_max / 4.0).ceil() as usize;
-        let rule = CompositeRule::new(0.0, l, panels, 24);
         let nodes = rule.nodes.len();
         // Values and derivatives of all modes at all nodes.
         let table: Vec<Vec<[f64; 5]>> = (0..n)
@@ -144,6 +148,39 @@ impl ModalIntegrals {
     pub fn new(basis: &ModeBasis) -> Self {
         Self::closed_form(basis).unwrap_or_else(|| Self::quadrature(basis))
     }
+
+    /// Closed forms where the basis has them, quadrature on `rule` otherwise.
+    pub(crate) fn on(basis: &ModeBasis, rule: &CompositeRule) -> Self {
+        Self::closed_form(basis).unwrap_or_else(|| Self::quadrature_on(basis, rule))
+    }
+}
+
+/// ∫φ_a φ_bᵀ dx (n_a × n_b, m) of two bases on one beam: the cross-plane mass block. A leading block of the
+/// closed form (L/4)δ when both are plain clamped-free, quadrature on `rule` otherwise.
+pub(crate) fn cross_phi_phi(a: &ModeBasis, b: &ModeBasis, rule: &CompositeRule) -> DMatrix<f64> {
+    let (na, nb) = (a.len(), b.len());
+    if a.is_plain_clamped_free() && b.is_plain_clamped_free() {
+        let l = a.length();
+        return DMatrix::from_fn(na, nb, |i, j| if i == j { 0.25 * l } else { 0.0 });
+    }
+    let ta: Vec<Vec<f64>> = (0..na)
+        .map(|i| rule.nodes.iter().map(|&x| a.eval(i, x, 0)).collect())
+        .collect();
+    let tb: Vec<Vec<f64>> = (0..nb)
+        .map(|j| rule.nodes.iter().map(|&x| b.eval(j, x, 0)).collect())
+        .collect();
+    DMatrix::from_fn(na, nb, |i, j| {
+        (0..rule.nodes.len())
+            .map(|k| rule.weights[k] * 1.0 * ta[i][k] * tb[j][k])
+            .sum()
+    })
+}
+
+/// The composite rule on [0, `upto`] of a beam whose shapes oscillate up to λ = `lam_max` and have kinks at
+/// `kinks`: 4 + ⌈λ_max/4⌉ panels of 24 Gauss points over the whole length's share, split at the kinks.
+pub(crate) fn beam_rule(upto: f64, lam_max: f64, kinks: &[f64]) -> CompositeRule {
+    let panels = 4 + (lam_max / 4.0).ceil() as usize;
+    CompositeRule::split(0.0, upto, panels, 24, kinks)
 }
 
 #[cfg(test)]

@@ -24,6 +24,18 @@ pub(crate) fn block_mul_into<S: Scalar>(
     }
 }
 
+/// out[i] = Σ_j m[(j, i)] x[j], for i < out.len(), j < x.len(): the product with the transpose.
+#[inline]
+pub(crate) fn block_mul_transpose_into<S: Scalar>(m: &DMatrix<f64>, x: &[S], out: &mut [S]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        let mut acc = S::zero();
+        for (j, xj) in x.iter().enumerate() {
+            acc.add_scaled(xj, m[(j, i)]);
+        }
+        *o = acc;
+    }
+}
+
 /// Σ_i a[i] x[i] for a constant vector `a` (only the first x.len() entries of `a` are used).
 #[inline]
 pub(crate) fn dot_const<S: Scalar>(a: &[f64], x: &[S]) -> S {

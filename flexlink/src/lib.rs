@@ -7,8 +7,10 @@
 //! between the actuator axis and the section's principal axes, an actuator tilt ζ_A, a tip payload and tip
 //! loads, and base translational acceleration acting as a fictive gravity; reduced to ODEs by assumed modes.
 //!
-//! * [`LinkParams`] → [`FlexibleLink`] (validated once, immutable): [`ModeBasis`], [`ModalIntegrals`],
-//!   [`ModalConstants`] (eqs. (22)-(24), corrected).
+//! * [`LinkParams`] → [`FlexibleLink`] (validated once, immutable): per bending plane a [`ModeBasis`]
+//!   (clamped-free or clamped-tip-mass normal modes with a [`TipBody`], optionally with static
+//!   [`Corrections`]), its [`ModalIntegrals`] and [`PlaneConstants`], gathered in [`ModalConstants`]
+//!   (eqs. (22)-(24), corrected).
 //! * [`HubLink`]: the link on its hub joint, x = [θ_b, q, p]; free functions [`mass_matrix`],
 //!   [`bias_forces`], [`generalized_forces`], [`forward_dynamics`], [`prescribed_hub_dynamics`],
 //!   [`inverse_dynamics`], [`kinetic_energy`], [`potential_energy`], [`hub_angular_momentum`], over a
@@ -58,18 +60,18 @@ mod scalar;
 pub use base_motion::{
     BaseMotion, ModalWorkspace, TipLoad, modal_bias_forces, modal_forward_dynamics,
 };
-pub use basis::{BasisKind, MAX_MODES, ModeBasis};
+pub use basis::{BasisKind, Corrections, MAX_MODES, MAX_STATIONS, ModeBasis};
 pub use bias_forces::{bias_forces, generalized_forces};
-pub use constants::ModalConstants;
+pub use constants::{ModalConstants, PlaneConstants};
 pub use energy::{dissipated_power, hub_angular_momentum, kinetic_energy, potential_energy};
 pub use error::{BasisError, ParamError};
 pub use forward_dynamics::{forward_dynamics, prescribed_hub_dynamics};
 pub use hub::{HubInput, HubLink, HubWorkspace};
 pub use integrals::ModalIntegrals;
 pub use inverse_dynamics::inverse_dynamics;
-pub use link::{FlexibleLink, Plane};
+pub use link::{FlexibleLink, Plane, TipCompliance};
 pub use mass_matrix::mass_matrix;
 pub use outputs::{end_point_angle, strain, tip_deflection, tip_foreshortening, tip_slope};
 pub use paper_form::PaperModalForm;
-pub use params::{HubParams, LinkParams, ModalDamping, Payload, Section};
+pub use params::{HubParams, LinkParams, ModalDamping, Payload, Section, TipBody};
 pub use scalar::Scalar;

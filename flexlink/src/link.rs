@@ -1,82 +1,134 @@
-//! [`FlexibleLink`]: one validated, immutable flexible link (basis, integrals, modal constants).
+//! [`FlexibleLink`]: one validated, immutable flexible link (a shape set per plane, integrals, modal
+//! constants).
 
-use crate::basis::{BasisKind, ModeBasis};
+use crate::basis::ModeBasis;
 use crate::constants::ModalConstants;
 use crate::error::ParamError;
-use crate::integrals::ModalIntegrals;
+use crate::integrals::{ModalIntegrals, beam_rule, cross_phi_phi};
 use crate::params::LinkParams;
 use nalgebra::{DMatrix, DVector};
 
 /// One homogeneous flexible link, built once from [`LinkParams`] and immutable afterwards.
 ///
-/// Holds the mode basis (n = max(n_w, n_v) modes), its modal integrals and the [`ModalConstants`]; the
-/// w plane uses the first n_w modes, the v plane the first n_v.
+/// Each bending plane has its own shape set ([`ModeBasis`]: its normal modes, then its correction shapes),
+/// its modal integrals and its block of the [`ModalConstants`]. [`Self::modes_w`] and [`Self::modes_v`]
+/// count a plane's shapes: its generalised coordinates.
 #[derive(Debug, Clone)]
 pub struct FlexibleLink {
     params: LinkParams,
-    basis: ModeBasis,
-    integrals: ModalIntegrals,
+    basis_w: ModeBasis,
+    basis_v: ModeBasis,
+    integrals_w: ModalIntegrals,
+    integrals_v: ModalIntegrals,
     constants: ModalConstants,
     damping_w: DVector<f64>,
     damping_v: DVector<f64>,
     inv_mass_w: DMatrix<f64>,
     inv_mass_v: DMatrix<f64>,
+    /// The largest normal-mode λ of either plane (1 without modes) and the shapes' kinks: the quadrature
+    /// rule of the integrals and of [`Self::slope_integral`].
+    lambda_max: f64,
+    kinks: Vec<f64>,
+}
+
+/// The exact Euler-Bernoulli static compliance of the clamped beam's tip in one plane, and the fraction of
+/// it that the plane's shapes capture (fᵀK⁻¹f in shape space over the exact value, K = EI∫φ''φ''ᵀ): a
+/// Rayleigh-Ritz bound, ≤ 1, and = 1 when the tip correction shapes are in the basis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TipCompliance {
+    /// Deflection per unit tip force, L³/3EI (m/N).
+    pub force: f64,
+    /// Slope per unit tip force = deflection per unit tip moment, L²/2EI (1/N).
+    pub coupling: f64,
+    /// Slope per unit tip moment, L/EI (1/(N·m)).
+    pub moment: f64,
+    /// φ(L)ᵀK⁻¹φ(L) / (L³/3EI).
+    pub force_captured: f64,
+    /// φ(L)ᵀK⁻¹φ'(L) / (L²/2EI).
+    pub coupling_captured: f64,
+    /// φ'(L)ᵀK⁻¹φ'(L) / (L/EI).
+    pub moment_captured: f64,
 }
 
 impl FlexibleLink {
-    /// Validates the parameters and computes the basis and the modal constants.
+    /// Validates the parameters and computes the shape sets and the modal constants.
     ///
     /// # Errors
     /// [`ParamError`] naming the field for a non-positive, negative, NaN or infinite value, a damping list
-    /// of the wrong length, or a basis that cannot be computed.
+    /// of the wrong length, a non-physical tip body, or a basis that cannot be computed.
     pub fn new(params: LinkParams) -> Result<Self, ParamError> {
         params.validate()?;
-        let zw = params.damping_w.ratios("damping_w", params.modes_w)?;
-        let zv = params.damping_v.ratios("damping_v", params.modes_v)?;
-        let n = params.modes_w.max(params.modes_v);
         let rho_a = params.density * params.section.area;
         let l = params.length;
-        let basis = match params.basis {
-            BasisKind::ClampedFree => ModeBasis::clamped_free(l, n)?,
-            BasisKind::ClampedTipMass => ModeBasis::clamped_tip_mass(
-                l,
-                n,
-                params.payload.mass / (rho_a * l),
-                params.payload.inertia / (rho_a * l.powi(3)),
-            )?,
+        let tip = params.eigen_tip_body();
+        // The tip body in beam units, [m/(ρAL), s/(ρAL²), J/(ρAL³)] with the plane's J.
+        let ratios = |j: f64| match &tip {
+            None => [0.0; 3],
+            Some(t) => [
+                t.mass / (rho_a * l),
+                t.first_moment / (rho_a * l * l),
+                j / (rho_a * l.powi(3)),
+            ],
         };
-        let integrals = ModalIntegrals::new(&basis);
+        let (jw, jv) = tip.map_or((0.0, 0.0), |t| (t.inertia_w, t.inertia_v));
+        let corr = &params.corrections;
+        let basis_w = ModeBasis::new(params.basis, l, params.modes_w, ratios(jw), corr)?;
+        let basis_v = ModeBasis::new(params.basis, l, params.modes_v, ratios(jv), corr)?;
+        let zw = params
+            .damping_w
+            .ratios("damping_w", params.modes_w, basis_w.len())?;
+        let zv = params
+            .damping_v
+            .ratios("damping_v", params.modes_v, basis_v.len())?;
+        let lambda_max = [&basis_w, &basis_v]
+            .iter()
+            .filter(|b| b.normal_modes() > 0)
+            .map(|b| b.lambda_max())
+            .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))))
+            .unwrap_or(1.0);
+        let mut kinks = basis_w.kinks();
+        kinks.extend(basis_v.kinks());
+        let rule = beam_rule(l, lambda_max, &kinks);
+        let integrals_w = ModalIntegrals::on(&basis_w, &rule);
+        let integrals_v = ModalIntegrals::on(&basis_v, &rule);
+        let phi_phi_wv = cross_phi_phi(&basis_w, &basis_v, &rule);
         let ei_z = params.youngs_modulus * params.section.i_z;
         let ei_y = params.youngs_modulus * params.section.i_y;
-        let constants = ModalConstants::new(&integrals, &params);
-        // Viscous modal damping D = μ diag(2ζ_iω_i) (the paper's R = diag(2ζ_iω_i), eq. 23), ω_i = γ_i²√(EI/ρA).
+        let constants = ModalConstants::new(&integrals_w, &integrals_v, &phi_phi_wv, &params);
+        // Viscous modal damping D = μ diag(2ζ_iω_i) (the paper's R = diag(2ζ_iω_i), eq. 23), ω_i = γ_i²√(EI/ρA)
+        // (the Ritz frequency for a correction shape).
         let mu = constants.mu;
-        let damping = |z: &[f64], ei: f64| {
+        let damping = |z: &[f64], ei: f64, basis: &ModeBasis| {
             DVector::from_fn(z.len(), |i, _| {
                 2.0 * z[i] * basis.gamma(i).powi(2) * (ei / rho_a).sqrt() * mu
             })
         };
-        let damping_w = damping(&zw, ei_z);
-        let damping_v = damping(&zv, ei_y);
+        let damping_w = damping(&zw, ei_z, &basis_w);
+        let damping_v = damping(&zv, ei_y, &basis_v);
         // M_qq is symmetric positive definite (a Gram matrix of independent shapes plus PSD payload terms),
         // so its inverse exists; it is a parameter and is inverted once, here, in f64.
-        let invert = |k: usize| {
-            let m = constants.modal_mass.view((0, 0), (k, k)).into_owned();
-            m.cholesky()
+        let invert = |m: &DMatrix<f64>| {
+            let k = m.nrows();
+            m.clone()
+                .cholesky()
                 .map(|c| c.inverse())
                 .unwrap_or_else(|| DMatrix::zeros(k, k))
         };
-        let inv_mass_w = invert(params.modes_w);
-        let inv_mass_v = invert(params.modes_v);
+        let inv_mass_w = invert(&constants.w.modal_mass);
+        let inv_mass_v = invert(&constants.v.modal_mass);
         Ok(Self {
             params,
-            basis,
-            integrals,
+            basis_w,
+            basis_v,
+            integrals_w,
+            integrals_v,
             constants,
             damping_w,
             damping_v,
             inv_mass_w,
             inv_mass_v,
+            lambda_max,
+            kinks,
         })
     }
 
@@ -84,25 +136,39 @@ impl FlexibleLink {
     pub fn params(&self) -> &LinkParams {
         &self.params
     }
-    /// The mode basis.
-    pub fn basis(&self) -> &ModeBasis {
-        &self.basis
+    /// The shape set of one plane.
+    pub fn basis(&self, plane: Plane) -> &ModeBasis {
+        match plane {
+            Plane::W => &self.basis_w,
+            Plane::V => &self.basis_v,
+        }
     }
-    /// The modal integrals.
-    pub fn integrals(&self) -> &ModalIntegrals {
-        &self.integrals
+    /// The modal integrals of one plane.
+    pub fn integrals(&self, plane: Plane) -> &ModalIntegrals {
+        match plane {
+            Plane::W => &self.integrals_w,
+            Plane::V => &self.integrals_v,
+        }
     }
     /// The modal constants.
     pub fn constants(&self) -> &ModalConstants {
         &self.constants
     }
-    /// n_w, the number of w (y₃) modes.
+    /// n_w, the number of w (y₃) shapes: normal modes plus correction shapes, the w coordinates q.
     pub fn modes_w(&self) -> usize {
-        self.params.modes_w
+        self.basis_w.len()
     }
-    /// n_v, the number of v (z₃) modes.
+    /// n_v, the number of v (z₃) shapes: normal modes plus correction shapes, the v coordinates p.
     pub fn modes_v(&self) -> usize {
-        self.params.modes_v
+        self.basis_v.len()
+    }
+    /// The number of shapes (coordinates) of one plane.
+    pub fn shapes(&self, plane: Plane) -> usize {
+        self.basis(plane).len()
+    }
+    /// The number of normal modes of one plane (the leading shapes).
+    pub fn normal_modes(&self, plane: Plane) -> usize {
+        self.basis(plane).normal_modes()
     }
     /// ρA (kg/m).
     pub fn mass_per_length(&self) -> f64 {
@@ -115,6 +181,13 @@ impl FlexibleLink {
     /// EI_y (N·m²), the v-plane bending stiffness.
     pub fn bending_stiffness_v(&self) -> f64 {
         self.params.youngs_modulus * self.params.section.i_y
+    }
+    /// The bending stiffness of one plane (N·m²).
+    pub fn bending_stiffness(&self, plane: Plane) -> f64 {
+        match plane {
+            Plane::W => self.bending_stiffness_w(),
+            Plane::V => self.bending_stiffness_v(),
+        }
     }
     /// Viscous modal damping coefficients of the w plane, diag(D_w) (kg/s).
     pub fn damping_w(&self) -> &DVector<f64> {
@@ -133,16 +206,55 @@ impl FlexibleLink {
         &self.inv_mass_v
     }
 
-    /// The basis frequencies ω_i = γ_i²√(EI/ρA) (rad/s) of one plane: the natural frequencies of the
-    /// non-rotating clamped-free beam (clamped-free basis), or of the beam with its payload (tip-mass basis).
+    /// The basis frequencies ω_i = γ_i²√(EI/ρA) (rad/s) of one plane's shapes: the natural frequencies of the
+    /// non-rotating clamped-free beam (clamped-free basis) or of the beam with its tip body (tip-mass
+    /// basis) for the normal modes, then the Ritz frequencies of the correction shapes.
     pub fn basis_frequencies(&self, plane: Plane) -> Vec<f64> {
-        let (k, ei) = match plane {
-            Plane::W => (self.modes_w(), self.bending_stiffness_w()),
-            Plane::V => (self.modes_v(), self.bending_stiffness_v()),
-        };
-        (0..k)
-            .map(|i| self.basis.gamma(i).powi(2) * (ei / self.mass_per_length()).sqrt())
+        let basis = self.basis(plane);
+        let ei = self.bending_stiffness(plane);
+        (0..basis.len())
+            .map(|i| basis.gamma(i).powi(2) * (ei / self.mass_per_length()).sqrt())
             .collect()
+    }
+
+    /// The foreshortening matrix S(s) = ∫₀ˢ φ'φ'ᵀ dx (1/m) of one plane at station `s` (m, clamped to
+    /// [0, L]): u(s) = −½(qᵀS_w(s)q + pᵀS_v(s)p). By the quadrature rule of the modal integrals on [0, s]
+    /// (split at the correction stations); zero at s = 0.
+    pub fn slope_integral(&self, plane: Plane, s: f64) -> DMatrix<f64> {
+        let basis = self.basis(plane);
+        let n = basis.len();
+        let x = s.clamp(0.0, self.params.length);
+        if n == 0 || x == 0.0 {
+            return DMatrix::zeros(n, n);
+        }
+        let rule = beam_rule(x, self.lambda_max, &self.kinks);
+        DMatrix::from_fn(n, n, |i, j| {
+            rule.integrate(|t| basis.eval(i, t, 1) * basis.eval(j, t, 1))
+        })
+    }
+
+    /// The exact static tip compliance of one plane and the fraction of it the shapes capture.
+    pub fn tip_compliance(&self, plane: Plane) -> TipCompliance {
+        let l = self.params.length;
+        let ei = self.bending_stiffness(plane);
+        let c = self.constants.plane(plane);
+        let (force, coupling, moment) = (l.powi(3) / (3.0 * ei), l * l / (2.0 * ei), l / ei);
+        let (ff, fm, mm) = match c.stiffness.clone().cholesky() {
+            Some(ch) if !c.is_empty() => {
+                let x = ch.solve(&c.tip_value);
+                let y = ch.solve(&c.tip_slope);
+                (c.tip_value.dot(&x), c.tip_value.dot(&y), c.tip_slope.dot(&y))
+            }
+            _ => (0.0, 0.0, 0.0),
+        };
+        TipCompliance {
+            force,
+            coupling,
+            moment,
+            force_captured: ff / force,
+            coupling_captured: fm / coupling,
+            moment_captured: mm / moment,
+        }
     }
 }
 
@@ -180,7 +292,7 @@ mod tests {
         assert_relative_eq!(fw[1], 7.159, epsilon = 5e-4);
         assert_relative_eq!(fv[0], 22.85, epsilon = 5e-3);
         assert_relative_eq!(fv[1], 143.2, epsilon = 5e-2);
-        let c = link.constants();
+        let c = &link.constants().w;
         assert_relative_eq!(c.alpha()[0], -1.3652, epsilon = 5e-5);
         assert_relative_eq!(c.alpha()[1], -0.2178, epsilon = 5e-5);
         assert_relative_eq!(c.d1()[0], 1.566, epsilon = 5e-4);
@@ -302,17 +414,17 @@ mod foreshortening_tests {
         )
         .unwrap();
         assert!(
-            with.constants().centrifugal_stiffness.amax() > 0.0
-                && with.constants().slope.amax() > 0.0
+            with.constants().w.centrifugal_stiffness.amax() > 0.0
+                && with.constants().w.slope.amax() > 0.0
         );
-        assert_eq!(without.constants().centrifugal_stiffness.amax(), 0.0);
-        assert_eq!(without.constants().axial_gravity_stiffness.amax(), 0.0);
-        assert_eq!(without.constants().slope.amax(), 0.0);
+        assert_eq!(without.constants().w.centrifugal_stiffness.amax(), 0.0);
+        assert_eq!(without.constants().w.axial_gravity_stiffness.amax(), 0.0);
+        assert_eq!(without.constants().w.slope.amax(), 0.0);
         // Everything else is unchanged.
-        assert_eq!(with.constants().modal_mass, without.constants().modal_mass);
+        assert_eq!(with.constants().w.modal_mass, without.constants().w.modal_mass);
         assert_eq!(
-            with.constants().stiffness_w,
-            without.constants().stiffness_w
+            with.constants().w.stiffness,
+            without.constants().w.stiffness
         );
     }
 }

@@ -5,7 +5,7 @@
 
 use crate::hub::HubLink;
 use crate::kernels::dot_const;
-use crate::link::FlexibleLink;
+use crate::link::{FlexibleLink, Plane};
 use crate::scalar::Scalar;
 
 /// Deflections of one link state (modal coordinates q, p).
@@ -17,22 +17,28 @@ fn split<'a, S>(link: &FlexibleLink, x: &'a [S]) -> (&'a [S], &'a [S]) {
 /// Tip deflection [w(L), v(L)] = [φ(L)ᵀq, φ(L)ᵀp] (m) of a link with modal coordinates `qp` = [q; p].
 pub fn tip_deflection<S: Scalar>(link: &FlexibleLink, qp: &[S]) -> [S; 2] {
     let (q, p) = split(link, qp);
-    let phi = link.constants().tip_value.as_slice();
-    [dot_const(phi, q), dot_const(phi, p)]
+    let k = link.constants();
+    [
+        dot_const(k.w.tip_value.as_slice(), q),
+        dot_const(k.v.tip_value.as_slice(), p),
+    ]
 }
 
 /// Tip slope [w'(L), v'(L)] = [φ'(L)ᵀq, φ'(L)ᵀp] (rad); the tip section rotates by ψ = [0, −v'(L), w'(L)].
 pub fn tip_slope<S: Scalar>(link: &FlexibleLink, qp: &[S]) -> [S; 2] {
     let (q, p) = split(link, qp);
-    let dphi = link.constants().tip_slope.as_slice();
-    [dot_const(dphi, q), dot_const(dphi, p)]
+    let k = link.constants();
+    [
+        dot_const(k.w.tip_slope.as_slice(), q),
+        dot_const(k.v.tip_slope.as_slice(), p),
+    ]
 }
 
-/// Axial tip displacement by foreshortening, u(L) = −½(qᵀSq + pᵀSp) (m).
+/// Axial tip displacement by foreshortening, u(L) = −½(qᵀS_w q + pᵀS_v p) (m).
 pub fn tip_foreshortening<S: Scalar>(link: &FlexibleLink, qp: &[S]) -> S {
     let (q, p) = split(link, qp);
-    let s = &link.constants().slope;
-    let quad = |v: &[S]| {
+    let k = link.constants();
+    let quad = |v: &[S], s: &nalgebra::DMatrix<f64>| {
         let mut acc = S::zero();
         for i in 0..v.len() {
             for j in 0..v.len() {
@@ -41,20 +47,20 @@ pub fn tip_foreshortening<S: Scalar>(link: &FlexibleLink, qp: &[S]) -> S {
         }
         acc
     };
-    -(quad(q) + quad(p)) * 0.5
+    -(quad(q, &k.w.slope) + quad(p, &k.v.slope)) * 0.5
 }
 
 /// Bending strain ε = −y w''(x) − z v''(x) at station `x` (m from the clamp) and fibre (y, z) (m) of the
 /// section, positive in tension. For a rectangular section the faces are at y = ±t_y/2, z = ±t_z/2.
 pub fn strain<S: Scalar>(link: &FlexibleLink, qp: &[S], x: f64, y: f64, z: f64) -> S {
     let (q, p) = split(link, qp);
-    let basis = link.basis();
+    let (bw, bv) = (link.basis(Plane::W), link.basis(Plane::V));
     let mut acc = S::zero();
     for (j, qj) in q.iter().enumerate() {
-        acc += qj.clone() * (-y * basis.eval(j, x, 2));
+        acc += qj.clone() * (-y * bw.eval(j, x, 2));
     }
     for (j, pj) in p.iter().enumerate() {
-        acc += pj.clone() * (-z * basis.eval(j, x, 2));
+        acc += pj.clone() * (-z * bv.eval(j, x, 2));
     }
     acc
 }

@@ -57,7 +57,7 @@ impl PaperModalForm {
         let prm = link.params();
         let (l, h, mp) = (prm.length, prm.hub_offset, prm.payload.mass);
         let rho_a = link.mass_per_length();
-        let ints = link.integrals();
+        let ints = link.integrals(crate::link::Plane::W);
         let mu = link.constants().mu;
         let phi_l = &ints.tip_value;
         let dphi_l = &ints.tip_slope;
@@ -84,7 +84,7 @@ impl PaperModalForm {
         let (a, b) = roll.sin_cos();
         let w2 = |ei: f64| {
             (0..n)
-                .map(|i| ei / rho_a * link.basis().gamma(i).powi(4))
+                .map(|i| ei / rho_a * link.basis(crate::link::Plane::W).gamma(i).powi(4))
                 .collect::<Vec<_>>()
         };
         let r = |d: &DVector<f64>| d.iter().map(|di| di / mu).collect::<Vec<_>>();

@@ -5,7 +5,7 @@
 //! beam occupies h ≤ x₃ ≤ h + L (h = hub offset). Deflection w is along y₃ and bends with EI_z,
 //! I_z = ∫y² dA; deflection v is along z₃ and bends with EI_y, I_y = ∫z² dA.
 
-use crate::basis::BasisKind;
+use crate::basis::{BasisKind, Corrections};
 use crate::error::ParamError;
 
 /// The cross-section of a homogeneous beam.
@@ -68,7 +68,77 @@ pub struct Payload {
     pub axial_inertia: f64,
 }
 
+/// The rigid body at the tip that a [`BasisKind::ClampedTipMass`] eigenproblem includes (`docs/model.md`,
+/// bases for what a link carries): its mass, its first moment s = m·c_x (centre of mass at c_x beyond the
+/// tip along the beam axis x₃) and its rotary inertias about the **tip point**, J_zz for the w plane (the
+/// tip section turns by w'(L) about z₃) and J_yy for the v plane.
+///
+/// It shapes the basis only. The dynamics take the link's mass distribution from the beam and its
+/// [`Payload`]; in a chain the tip's bodies are the child links, and the beam's tip body describes them for
+/// the shapes alone. Physical when m ≥ 0, J ≥ 0 and J ≥ s²/m (J − s²/m is the inertia about its own
+/// centre of mass; s = 0 when m = 0).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TipBody {
+    /// Mass m (kg).
+    pub mass: f64,
+    /// First moment s = m·c_x (kg·m) about the tip point, along x₃.
+    pub first_moment: f64,
+    /// J_zz (kg·m²) about the tip point: the w plane's rotary inertia.
+    pub inertia_w: f64,
+    /// J_yy (kg·m²) about the tip point: the v plane's rotary inertia.
+    pub inertia_v: f64,
+}
+
+impl TipBody {
+    /// A body of mass `mass` (kg) with its centre of mass `offset` (m) beyond the tip on the axis and
+    /// inertias `inertia_w` = J_zz, `inertia_v` = J_yy (kg·m²) about its own centre of mass (parallel axes
+    /// give those about the tip point).
+    pub fn from_centre_of_mass(mass: f64, offset: f64, inertia_w: f64, inertia_v: f64) -> Self {
+        let shift = mass * offset * offset;
+        Self {
+            mass,
+            first_moment: mass * offset,
+            inertia_w: inertia_w + shift,
+            inertia_v: inertia_v + shift,
+        }
+    }
+
+    /// The payload as a tip body (centre of mass at the tip, J_p about both transverse axes).
+    pub fn from_payload(payload: &Payload) -> Self {
+        Self {
+            mass: payload.mass,
+            first_moment: 0.0,
+            inertia_w: payload.inertia,
+            inertia_v: payload.inertia,
+        }
+    }
+
+    pub(crate) fn validate(&self) -> Result<(), ParamError> {
+        non_negative("tip_body.mass", self.mass)?;
+        finite("tip_body.first_moment", self.first_moment)?;
+        non_negative("tip_body.inertia_w", self.inertia_w)?;
+        non_negative("tip_body.inertia_v", self.inertia_v)?;
+        for (field, j) in [
+            ("tip_body.inertia_w", self.inertia_w),
+            ("tip_body.inertia_v", self.inertia_v),
+        ] {
+            if j * self.mass < self.first_moment * self.first_moment * (1.0 - 1e-12) {
+                return Err(ParamError::Unphysical {
+                    field,
+                    value: j,
+                    reason: "below s²/m: negative inertia about the tip body's centre of mass",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Modal damping ratios of one bending plane.
+///
+/// With correction shapes, `PerMode` lists either one ratio per shape (normal modes first, then the
+/// correction shapes in Ritz order) or one per normal mode, and then every correction shape takes the
+/// ratio of the highest normal mode (the correction shapes lie above the retained modes in frequency).
 #[derive(Debug, Clone, PartialEq)]
 pub enum ModalDamping {
     /// The same ratio ζ for every mode.
@@ -84,18 +154,35 @@ impl Default for ModalDamping {
 }
 
 impl ModalDamping {
-    pub(crate) fn ratios(&self, field: &'static str, modes: usize) -> Result<Vec<f64>, ParamError> {
+    /// The ratios of a plane with `modes` normal modes and `shapes` ≥ `modes` shapes (type docs).
+    pub(crate) fn ratios(
+        &self,
+        field: &'static str,
+        modes: usize,
+        shapes: usize,
+    ) -> Result<Vec<f64>, ParamError> {
         let v = match self {
-            ModalDamping::Uniform(z) => vec![*z; modes],
+            ModalDamping::Uniform(z) => vec![*z; shapes],
+            ModalDamping::PerMode(v) if v.len() == shapes => v.clone(),
+            ModalDamping::PerMode(v) if v.len() == modes && modes > 0 => {
+                let mut all = v.clone();
+                all.resize(shapes, v[modes - 1]);
+                all
+            }
+            ModalDamping::PerMode(v) if modes == shapes => {
+                return Err(ParamError::WrongLength {
+                    field,
+                    given: v.len(),
+                    modes,
+                });
+            }
             ModalDamping::PerMode(v) => {
-                if v.len() != modes {
-                    return Err(ParamError::WrongLength {
-                        field,
-                        given: v.len(),
-                        modes,
-                    });
-                }
-                v.clone()
+                return Err(ParamError::WrongShapeLength {
+                    field,
+                    given: v.len(),
+                    modes,
+                    shapes,
+                });
             }
         };
         for z in &v {
@@ -122,16 +209,23 @@ pub struct LinkParams {
     pub section: Section,
     /// Tip payload.
     pub payload: Payload,
-    /// Number of assumed modes n_w for w (along y₃); 0 makes the link rigid in that plane.
+    /// Number of normal modes for w (along y₃); 0 makes the link rigid in that plane (no correction shapes
+    /// are added to it either).
     pub modes_w: usize,
-    /// Number of assumed modes n_v for v (along z₃); 0 makes the link rigid in that plane.
+    /// Number of normal modes for v (along z₃); 0 makes the link rigid in that plane.
     pub modes_v: usize,
     /// Modal damping ratios for w.
     pub damping_w: ModalDamping,
     /// Modal damping ratios for v.
     pub damping_v: ModalDamping,
-    /// Mode shapes.
+    /// The normal modes' tip condition.
     pub basis: BasisKind,
+    /// The tip body of a [`BasisKind::ClampedTipMass`] eigenproblem; `None` takes the [`Payload`]
+    /// ([`TipBody::from_payload`]). Must be `None` for [`BasisKind::ClampedFree`].
+    pub tip_body: Option<TipBody>,
+    /// Static correction shapes added to each plane that has normal modes ([`Corrections`]). The number of
+    /// shapes of a plane, its coordinates, is its normal modes plus [`Corrections::count`].
+    pub corrections: Corrections,
     /// Keep the foreshortening u = −½∫(w'² + v'²) (default `true`). Switching it off removes the
     /// centrifugal and axial geometric stiffening and the axial shortening of the tip together (the
     /// "conventional" linear-deformation model that Kane, Ryan & Banerjee (1987) showed to diverge in spin-up);
@@ -155,6 +249,8 @@ impl LinkParams {
             damping_w: ModalDamping::default(),
             damping_v: ModalDamping::default(),
             basis: BasisKind::ClampedFree,
+            tip_body: None,
+            corrections: Corrections::none(),
             foreshortening: true,
         }
     }
@@ -216,6 +312,25 @@ impl LinkParams {
         self.basis = basis;
         self
     }
+    /// Sets a clamped-tip-mass basis with this tip body in its eigenproblem.
+    pub fn with_tip_body(mut self, tip_body: TipBody) -> Self {
+        self.basis = BasisKind::ClampedTipMass;
+        self.tip_body = Some(tip_body);
+        self
+    }
+    /// Sets the static correction shapes.
+    pub fn with_corrections(mut self, corrections: Corrections) -> Self {
+        self.corrections = corrections;
+        self
+    }
+
+    /// The tip body of the eigenproblem: none for clamped-free, else `tip_body` or the payload.
+    pub fn eigen_tip_body(&self) -> Option<TipBody> {
+        match self.basis {
+            BasisKind::ClampedFree => None,
+            _ => Some(self.tip_body.unwrap_or_else(|| TipBody::from_payload(&self.payload))),
+        }
+    }
 
     pub(crate) fn validate(&self) -> Result<(), ParamError> {
         positive("length", self.length)?;
@@ -238,6 +353,16 @@ impl LinkParams {
                 value: self.payload.axial_inertia,
                 reason: "exceeds twice the transverse inertia (triangle inequality of a rigid body)",
             });
+        }
+        if let Some(tb) = &self.tip_body {
+            if self.basis == BasisKind::ClampedFree {
+                return Err(ParamError::Unphysical {
+                    field: "tip_body",
+                    value: tb.mass,
+                    reason: "clamped-free shapes have no tip body; use the clamped-tip-mass basis",
+                });
+            }
+            tb.validate()?;
         }
         Ok(())
     }

@@ -79,6 +79,30 @@ impl CompositeRule {
         Self { nodes, weights }
     }
 
+    /// The rule of [`Self::new`] with its panels also split at every point of `breaks` inside (a, b), so that
+    /// integrands with a kink there (a jump in a derivative) are integrated piece by piece at full order.
+    /// Each piece between breaks gets ⌈panels·(piece length)/(b − a)⌉ equal panels. Without a break inside
+    /// (a, b) the rule is exactly [`Self::new`]'s.
+    pub fn split(a: f64, b: f64, panels: usize, points: usize, breaks: &[f64]) -> Self {
+        let mut cuts: Vec<f64> = breaks.iter().copied().filter(|&x| x > a && x < b).collect();
+        if cuts.is_empty() {
+            return Self::new(a, b, panels, points);
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        let mut nodes = Vec::new();
+        let mut weights = Vec::new();
+        let mut lo = a;
+        for hi in cuts.into_iter().chain(std::iter::once(b)) {
+            let k = ((panels as f64) * (hi - lo) / (b - a)).ceil().max(1.0) as usize;
+            let piece = Self::new(lo, hi, k, points);
+            nodes.extend(piece.nodes);
+            weights.extend(piece.weights);
+            lo = hi;
+        }
+        Self { nodes, weights }
+    }
+
     /// ∫ f over the interval.
     pub fn integrate(&self, f: impl Fn(f64) -> f64) -> f64 {
         self.nodes

@@ -397,7 +397,7 @@ fn cycloidal_move_of_the_notes_illustration() {
             },
         )
         .unwrap();
-        let alpha1 = model.link().constants().alpha()[0];
+        let alpha1 = model.link().constants().w.alpha()[0];
         let mut maxima = vec![];
         for linear in [true, false] {
             let ode = PrescribedOde {

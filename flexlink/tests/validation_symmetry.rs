@@ -279,7 +279,7 @@ fn misalignment_drive_ratio_is_minus_tan_roll() {
     let roll = 15f64.to_radians();
     let model = rig(roll);
     let c = model.link().constants();
-    let alpha = c.alpha();
+    let alpha = c.w.alpha();
     let mu = c.mu;
     let mut ws = HubWorkspace::<f64>::new(&model);
     let z = vec![0.0; model.nq()];
@@ -326,7 +326,7 @@ fn quasi_static_p1(model: &HubLink, y: &[f64], torque: f64) -> f64 {
         v[4] = 0.0;
     }
     let r = inverse_dynamics(model, &mut ws, &x, &xd, &xdd, &HubInput::zero())[3];
-    -r / model.link().constants().stiffness_v[(0, 0)]
+    -r / model.link().constants().v.stiffness[(0, 0)]
 }
 
 #[test]
@@ -522,7 +522,7 @@ fn jacobi_integral_is_conserved_under_constant_3d_rotation() {
     assert!((&g + g.transpose()).amax() < 1e-15 * g.amax() && g.amax() > 0.1);
     assert!((&k - k.transpose()).amax() < 1e-14 * k.amax());
     let ks = (&k + k.transpose()) * 0.5;
-    let mq = &link.constants().modal_mass;
+    let mq = &link.constants().w.modal_mass;
     let mut m = DMatrix::zeros(n, n);
     m.view_mut((0, 0), (3, 3)).copy_from(&block(mq, 0, 3));
     m.view_mut((3, 3), (3, 3)).copy_from(&block(mq, 0, 3));
@@ -649,9 +649,9 @@ fn paper_form_with_payload_has_mass_matrix_i_minus_g() {
     let paper = PaperModalForm::new(&link, roll).unwrap();
     let c = link.constants();
     let n = 3;
-    let gm = block(&c.g(), 0, n);
+    let gm = block(&c.w.g(), 0, n);
     let ident = DMatrix::<f64>::identity(n, n);
-    let alpha = c.alpha().rows(0, n).into_owned();
+    let alpha = c.w.alpha().rows(0, n).into_owned();
     let (a, b) = roll.sin_cos();
     let theta_dd = 2.0;
     let z = vec![0.0; 2 * n];

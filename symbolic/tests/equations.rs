@@ -36,19 +36,19 @@ fn rig_rows_have_the_corrected_coefficients() {
     )
     .unwrap();
     let k = link.constants();
-    let c1 = k.hub_coupling_translational[0];
+    let c1 = k.w.hub_coupling_translational[0];
     let one = |x: Expr| [(x, 1)];
     let [th, q1, _, p1, _] = [0, 1, 2, 3, 4].map(|i| sym.q[i]);
     let [thdd, q1dd, _, p1dd, _] = [0, 1, 2, 3, 4].map(|i| sym.qdd[i]);
     let w1 = row(&sym, 1);
-    assert!(close(w1.coefficient(&one(q1dd)), k.modal_mass[(0, 0)]));
+    assert!(close(w1.coefficient(&one(q1dd)), k.w.modal_mass[(0, 0)]));
     assert!(close(w1.coefficient(&one(thdd)), b * c1));
-    assert!(close(w1.coefficient(&one(q1)), k.stiffness_w[(0, 0)]));
+    assert!(close(w1.coefficient(&one(q1)), k.w.stiffness[(0, 0)]));
     assert!(close(w1.coefficient(&one(sym.qd[1])), link.damping_w()[0]));
     assert_eq!(w1.coefficient(&one(p1dd)), 0.0);
     let v1 = row(&sym, 3);
     assert!(close(v1.coefficient(&one(thdd)), -a * c1));
-    assert!(close(v1.coefficient(&one(p1)), k.stiffness_v[(0, 0)]));
+    assert!(close(v1.coefficient(&one(p1)), k.v.stiffness[(0, 0)]));
     // Hub row: J(0) = J_hub + N²J_r + J_0, with J_0 in closed form (L = 1.2 m, ρA = 0.216 kg/m).
     let j0 = 0.216 * ((h + 1.2f64).powi(3) - h.powi(3)) / 3.0;
     let j = 1.44e-3 + 50.0 * 50.0 * 1.42e-5 + j0;

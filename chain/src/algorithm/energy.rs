@@ -45,15 +45,14 @@ pub fn potential_energy<S: Scalar>(model: &ChainModel, ws: &mut ChainWorkspace<S
             let (nw, nv) = (f.modes_w(), f.modes_v());
             let o = body.modal_offset;
             let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
-            v += (quad(&k.stiffness_w, qw, qw) + quad(&k.stiffness_v, qv, qv)) * 0.5;
-            let e = k.gravity_coupling.as_slice();
+            v += (quad(&k.w.stiffness, qw, qw) + quad(&k.v.stiffness, qv, qv)) * 0.5;
             let rm = Vector3::new(
-                -(quad(&k.axial_gravity_stiffness, qw, qw)
-                    + quad(&k.axial_gravity_stiffness, qv, qv))
+                -(quad(&k.w.axial_gravity_stiffness, qw, qw)
+                    + quad(&k.v.axial_gravity_stiffness, qv, qv))
                     * 0.5
                     + k.first_moment,
-                dot_c(e, qw),
-                dot_c(e, qv),
+                dot_c(k.w.gravity_coupling.as_slice(), qw),
+                dot_c(k.v.gravity_coupling.as_slice(), qv),
             );
             first_moment += &st.position_world * S::from(k.mass) + &st.rotation_world * rm;
         }

@@ -64,26 +64,35 @@ pub(crate) fn rnea<S: Scalar>(
             let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
             let (dw, dv) = (&qd[o..o + nw], &qd[o + nw..o + nw + nv]);
             let (aw, av) = (&qdd[o..o + nw], &qdd[o + nw..o + nw + nv]);
-            let (e, c) = (
-                k.gravity_coupling.as_slice(),
-                k.hub_coupling_translational.as_slice(),
+            let (e_w, e_v) = (
+                k.w.gravity_coupling.as_slice(),
+                k.v.gravity_coupling.as_slice(),
             );
-            let (km, kc, mt) = (
-                &k.axial_gravity_stiffness,
-                &k.centrifugal_stiffness,
-                &k.mass_translational,
+            let (c_w, c_v) = (
+                k.w.hub_coupling_translational.as_slice(),
+                k.v.hub_coupling_translational.as_slice(),
+            );
+            let (km_w, km_v) = (&k.w.axial_gravity_stiffness, &k.v.axial_gravity_stiffness);
+            let (kc_w, kc_v) = (&k.w.centrifugal_stiffness, &k.v.centrifugal_stiffness);
+            let (mt_w, mt_v, mt_wv) = (
+                &k.w.mass_translational,
+                &k.v.mass_translational,
+                &k.mass_translational_wv,
             );
             // R_m, I_O and their rates.
             let (rm, io) = beam_inertia(k, qw, qv);
             let rmd = Vector3::new(
-                -(quad(km, qw, dw) + quad(km, qv, dv)),
-                dot_c(e, dw),
-                dot_c(e, dv),
+                -(quad(km_w, qw, dw) + quad(km_v, qv, dv)),
+                dot_c(e_w, dw),
+                dot_c(e_v, dv),
             );
             let rmdd = Vector3::new(
-                -(quad(km, qw, aw) + quad(km, dw, dw) + quad(km, qv, av) + quad(km, dv, dv)),
-                dot_c(e, aw),
-                dot_c(e, av),
+                -(quad(km_w, qw, aw)
+                    + quad(km_w, dw, dw)
+                    + quad(km_v, qv, av)
+                    + quad(km_v, dv, dv)),
+                dot_c(e_w, aw),
+                dot_c(e_v, av),
             );
             force += scale_c(&a_g, k.mass)
                 + cross(wd, &rm)
@@ -91,10 +100,10 @@ pub(crate) fn rnea<S: Scalar>(
                 + scale_c(&cross(w, &rmd), 2.0)
                 + rmdd;
             // İ_O, h_rel, ḣ_rel.
-            let (mqqd, mppd) = (quad(mt, qw, dw) * 2.0, quad(mt, qv, dv) * 2.0);
-            let kccd = (quad(kc, qw, dw) + quad(kc, qv, dv)) * 2.0;
-            let mqpd = quad(mt, dw, qv) + quad(mt, qw, dv);
-            let (cqd, cpd) = (dot_c(c, dw), dot_c(c, dv));
+            let (mqqd, mppd) = (quad(mt_w, qw, dw) * 2.0, quad(mt_v, qv, dv) * 2.0);
+            let kccd = (quad(kc_w, qw, dw) + quad(kc_v, qv, dv)) * 2.0;
+            let mqpd = quad(mt_wv, dw, qv) + quad(mt_wv, qw, dv);
+            let (cqd, cpd) = (dot_c(c_w, dw), dot_c(c_v, dv));
             let iod = sym3(
                 mqqd.clone() + &mppd,
                 -cqd.clone(),
@@ -103,11 +112,11 @@ pub(crate) fn rnea<S: Scalar>(
                 -mqpd,
                 -kccd + mqqd,
             );
-            let h_rel = Vector3::new(quad(mt, qw, dv) - quad(mt, dw, qv), -cpd, cqd);
+            let h_rel = Vector3::new(quad(mt_wv, qw, dv) - quad(mt_wv, dw, qv), -cpd, cqd);
             let hd_rel = Vector3::new(
-                quad(mt, qw, av) - quad(mt, aw, qv),
-                -dot_c(c, av),
-                dot_c(c, aw),
+                quad(mt_wv, qw, av) - quad(mt_wv, aw, qv),
+                -dot_c(c_v, av),
+                dot_c(c_w, aw),
             );
             let iow = mul_mv(&io, w);
             moment += cross(&rm, &a_g)
@@ -133,18 +142,18 @@ pub(crate) fn rnea<S: Scalar>(
                 &qd[o..o + nw + nv],
                 &TipLoad::zero(),
             );
-            let mq = &k.modal_mass;
+            let (mq_w, mq_v) = (&k.w.modal_mass, &k.v.modal_mass);
             for i in 0..nw {
                 let mut r = h[i].clone();
                 for (j, a) in aw.iter().enumerate() {
-                    r.add_scaled(a, mq[(i, j)]);
+                    r.add_scaled(a, mq_w[(i, j)]);
                 }
                 ws.tau[o + i] = r;
             }
             for i in 0..nv {
                 let mut r = h[nw + i].clone();
                 for (j, a) in av.iter().enumerate() {
-                    r.add_scaled(a, mq[(i, j)]);
+                    r.add_scaled(a, mq_v[(i, j)]);
                 }
                 ws.tau[o + nw + i] = r;
             }
@@ -197,23 +206,24 @@ pub(crate) fn beam_inertia<S: Scalar>(
     qw: &[S],
     qv: &[S],
 ) -> (Vector3<S>, Matrix3<S>) {
-    let (e, c) = (
-        k.gravity_coupling.as_slice(),
-        k.hub_coupling_translational.as_slice(),
-    );
-    let (km, kc, mt) = (
-        &k.axial_gravity_stiffness,
-        &k.centrifugal_stiffness,
-        &k.mass_translational,
-    );
+    let (w, v) = (&k.w, &k.v);
     let rm = Vector3::new(
-        -(quad(km, qw, qw) + quad(km, qv, qv)) * 0.5 + k.first_moment,
-        dot_c(e, qw),
-        dot_c(e, qv),
+        -(quad(&w.axial_gravity_stiffness, qw, qw) + quad(&v.axial_gravity_stiffness, qv, qv))
+            * 0.5
+            + k.first_moment,
+        dot_c(w.gravity_coupling.as_slice(), qw),
+        dot_c(v.gravity_coupling.as_slice(), qv),
     );
-    let (mqq, mpp, mqp) = (quad(mt, qw, qw), quad(mt, qv, qv), quad(mt, qw, qv));
-    let kcc = quad(kc, qw, qw) + quad(kc, qv, qv);
-    let (cq, cp) = (dot_c(c, qw), dot_c(c, qv));
+    let (mqq, mpp, mqp) = (
+        quad(&w.mass_translational, qw, qw),
+        quad(&v.mass_translational, qv, qv),
+        quad(&k.mass_translational_wv, qw, qv),
+    );
+    let kcc = quad(&w.centrifugal_stiffness, qw, qw) + quad(&v.centrifugal_stiffness, qv, qv);
+    let (cq, cp) = (
+        dot_c(w.hub_coupling_translational.as_slice(), qw),
+        dot_c(v.hub_coupling_translational.as_slice(), qv),
+    );
     let j0 = S::from(k.j0);
     let io = sym3(
         mqq.clone() + &mpp,

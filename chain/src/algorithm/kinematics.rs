@@ -44,13 +44,13 @@ pub(crate) fn beam_mount<S: Scalar>(
 ) -> BeamMount<S> {
     let (qw, qv) = eta.split_at(nw);
     let nv = qv.len();
-    let phi = sta.phi.as_slice();
-    let dphi = sta.dphi.as_slice();
-    let s_int = &sta.slope_integral;
-    // Deflection and slopes at the station; foreshortening u(s) = −½(qᵀS_s q + pᵀS_s p).
-    let (w, v) = (dot_c(phi, qw), dot_c(phi, qv));
-    let (al, be) = (dot_c(dphi, qw), -dot_c(dphi, qv));
-    let u = -(quad(s_int, qw, qw) + quad(s_int, qv, qv)) * 0.5;
+    let (phi_w, phi_v) = (sta.phi_w.as_slice(), sta.phi_v.as_slice());
+    let (dphi_w, dphi_v) = (sta.dphi_w.as_slice(), sta.dphi_v.as_slice());
+    let (s_w, s_v) = (&sta.slope_integral_w, &sta.slope_integral_v);
+    // Deflection and slopes at the station; foreshortening u(s) = −½(qᵀS_w(s)q + pᵀS_v(s)p).
+    let (w, v) = (dot_c(phi_w, qw), dot_c(phi_v, qv));
+    let (al, be) = (dot_c(dphi_w, qw), -dot_c(dphi_v, qv));
+    let u = -(quad(s_w, qw, qw) + quad(s_v, qv, qv)) * 0.5;
     let (sa, ca) = al.sin_cos();
     let (sb, cb) = be.sin_cos();
     let z0 = S::zero();
@@ -82,23 +82,23 @@ pub(crate) fn beam_mount<S: Scalar>(
     let offset = mul_mv(&rotation, &sta.offset.map(S::from));
     let position = Vector3::new(u + sta.x, w, v) + &offset;
     for j in 0..nw {
-        let dwj = cscale(&Vector3::z(), &S::from(dphi[j]));
+        let dwj = cscale(&Vector3::z(), &S::from(dphi_w[j]));
         let mut sq = S::zero();
         for (k, qk) in qw.iter().enumerate() {
-            sq.add_scaled(qk, s_int[(j, k)]);
+            sq.add_scaled(qk, s_w[(j, k)]);
         }
         st.mount_velocity_partials[j] =
-            Vector3::new(-sq, S::from(phi[j]), S::zero()) + cross(&dwj, &offset);
+            Vector3::new(-sq, S::from(phi_w[j]), S::zero()) + cross(&dwj, &offset);
         st.mount_angular_partials[j] = dwj;
     }
     for j in 0..nv {
-        let dwj = &e2 * S::from(-dphi[j]);
+        let dwj = &e2 * S::from(-dphi_v[j]);
         let mut sp = S::zero();
         for (k, pk) in qv.iter().enumerate() {
-            sp.add_scaled(pk, s_int[(j, k)]);
+            sp.add_scaled(pk, s_v[(j, k)]);
         }
         st.mount_velocity_partials[nw + j] =
-            Vector3::new(-sp, S::zero(), S::from(phi[j])) + cross(&dwj, &offset);
+            Vector3::new(-sp, S::zero(), S::from(phi_v[j])) + cross(&dwj, &offset);
         st.mount_angular_partials[nw + j] = dwj;
     }
     BeamMount {
@@ -264,19 +264,19 @@ pub fn forward_kinematics<S: Scalar>(
                 let (dw, dv) = (&qd[o..o + nw], &qd[o + nw..o + nw + nv]);
                 let (aw, av) = (&qdd[o..o + nw], &qdd[o + nw..o + nw + nv]);
                 let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
-                let phi = sta.phi.as_slice();
-                let dphi = sta.dphi.as_slice();
-                let s_int = &sta.slope_integral;
-                // Rates of the deflection, slopes and foreshortening u(s) = −½(qᵀS_s q + pᵀS_s p).
-                let (wd, vd) = (dot_c(phi, dw), dot_c(phi, dv));
-                let (wdd, vdd) = (dot_c(phi, aw), dot_c(phi, av));
-                let (ald, bed) = (dot_c(dphi, dw), -dot_c(dphi, dv));
-                let (aldd, bedd) = (dot_c(dphi, aw), -dot_c(dphi, av));
-                let ud = -(quad(s_int, qw, dw) + quad(s_int, qv, dv));
-                let udd = -(quad(s_int, qw, aw)
-                    + quad(s_int, dw, dw)
-                    + quad(s_int, qv, av)
-                    + quad(s_int, dv, dv));
+                let (phi_w, phi_v) = (sta.phi_w.as_slice(), sta.phi_v.as_slice());
+                let (dphi_w, dphi_v) = (sta.dphi_w.as_slice(), sta.dphi_v.as_slice());
+                let (s_w, s_v) = (&sta.slope_integral_w, &sta.slope_integral_v);
+                // Rates of the deflection, slopes and foreshortening u(s) = −½(qᵀS_w q + pᵀS_v p).
+                let (wd, vd) = (dot_c(phi_w, dw), dot_c(phi_v, dv));
+                let (wdd, vdd) = (dot_c(phi_w, aw), dot_c(phi_v, av));
+                let (ald, bed) = (dot_c(dphi_w, dw), -dot_c(dphi_v, dv));
+                let (aldd, bedd) = (dot_c(dphi_w, aw), -dot_c(dphi_v, av));
+                let ud = -(quad(s_w, qw, dw) + quad(s_v, qv, dv));
+                let udd = -(quad(s_w, qw, aw)
+                    + quad(s_w, dw, dw)
+                    + quad(s_v, qv, av)
+                    + quad(s_v, dv, dv));
                 // ω_ψ = α̇ e_z + β̇ R_z(α)e_y, and its rate.
                 let e2d = Vector3::new(-g.e2[1].clone(), g.e2[0].clone(), S::zero());
                 let w_psi = cscale(&Vector3::z(), &ald) + &g.e2 * bed.clone();

@@ -193,48 +193,41 @@ pub(crate) fn own_inertia<S: Scalar>(
     own.mass += S::from(k.mass);
     own.first_moment += rm;
     own.inertia += io;
-    let (e, c) = (
-        k.gravity_coupling.as_slice(),
-        k.hub_coupling_translational.as_slice(),
-    );
-    let (km, mt, mq) = (
-        &k.axial_gravity_stiffness,
-        &k.mass_translational,
-        &k.modal_mass,
-    );
+    let (pw, pv) = (&k.w, &k.v);
+    let mt = &k.mass_translational_wv;
     let z = S::zero;
     for j in 0..nw {
         let (mut kq, mut mp) = (S::zero(), S::zero());
         for (i, x) in qw.iter().enumerate() {
-            kq.add_scaled(x, km[(i, j)]);
+            kq.add_scaled(x, pw.axial_gravity_stiffness[(i, j)]);
         }
         for (i, x) in qv.iter().enumerate() {
             mp.add_scaled(x, mt[(j, i)]);
         }
         column(
             o + j,
-            Vector3::new(-kq, S::from(e[j]), z()),
-            Vector3::new(-mp, z(), S::from(c[j])),
+            Vector3::new(-kq, S::from(pw.gravity_coupling[j]), z()),
+            Vector3::new(-mp, z(), S::from(pw.hub_coupling_translational[j])),
         );
         for i in 0..nw {
-            mass[(o + i, o + j)] = S::from(mq[(i, j)]);
+            mass[(o + i, o + j)] = S::from(pw.modal_mass[(i, j)]);
         }
     }
     for j in 0..nv {
         let (mut kp, mut mqw) = (S::zero(), S::zero());
         for (i, x) in qv.iter().enumerate() {
-            kp.add_scaled(x, km[(i, j)]);
+            kp.add_scaled(x, pv.axial_gravity_stiffness[(i, j)]);
         }
         for (i, x) in qw.iter().enumerate() {
             mqw.add_scaled(x, mt[(i, j)]);
         }
         column(
             o + nw + j,
-            Vector3::new(-kp, z(), S::from(e[j])),
-            Vector3::new(mqw, S::from(-c[j]), z()),
+            Vector3::new(-kp, z(), S::from(pv.gravity_coupling[j])),
+            Vector3::new(mqw, S::from(-pv.hub_coupling_translational[j]), z()),
         );
         for i in 0..nv {
-            mass[(o + nw + i, o + nw + j)] = S::from(mq[(i, j)]);
+            mass[(o + nw + i, o + nw + j)] = S::from(pv.modal_mass[(i, j)]);
         }
     }
     own

@@ -2120,15 +2120,16 @@ fn add_tip_force<S: Scalar>(
             let (nw, plane_w) = (fl.modes_w(), c - o < fl.modes_w());
             let (jj, off) = if plane_w { (j, 0) } else { (j - nw, nw) };
             let len = if plane_w { nw } else { fl.modes_v() };
+            let pk = if plane_w { &k.w } else { &k.v };
             let mut su = S::zero();
             for m in 0..len {
-                su.add_scaled(&qp[off + m], k.slope[(jj, m)]);
+                su.add_scaled(&qp[off + m], pk.slope[(jj, m)]);
             }
             vp[0] -= su;
             if plane_w {
-                vp[1] += k.tip_value[jj];
+                vp[1] += pk.tip_value[jj];
             } else {
-                vp[2] += k.tip_value[jj];
+                vp[2] += pk.tip_value[jj];
             }
         }
         tau[c] += vp.dot(f);

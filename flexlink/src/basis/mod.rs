@@ -1,53 +1,73 @@
-//! Assumed-mode shape functions of a clamped beam (model-notes §3, paper eq. (19)-(20)).
+//! Assumed-mode shape sets of one bending plane of a clamped beam (`docs/model.md` §3, paper eqs. (19)-(20);
+//! `docs/model.md`, bases for what a link carries).
 //!
-//! Both bases are Euler-Bernoulli eigenfunctions of a beam clamped at x = 0,
+//! A plane's shape set is its **normal modes**, Euler-Bernoulli eigenfunctions of the beam clamped at x = 0,
 //!
 //! φ_j(x) = C_j [cosh γ_j x − cos γ_j x − σ_j (sinh γ_j x − sin γ_j x)],   φ'''' = γ⁴ φ,
 //!
-//! and differ in the boundary condition at the tip x = L:
+//! optionally followed by **static correction shapes** ([`Corrections`]; see the `corrections` module). The
+//! two kinds of normal modes differ in the condition at the tip x = L:
 //!
 //! * [`BasisKind::ClampedFree`]: free end, φ''(L) = φ'''(L) = 0; λ_j = γ_j L are the roots of
 //!   1 + cos λ cosh λ = 0 (1.875104, 4.694091, 7.854757, …).
-//! * [`BasisKind::ClampedTipMass`]: the tip payload (mass m_p, rotary inertia J_p) inside the eigenproblem,
-//!   φ''(L) − (J_p γ⁴/ρA) φ'(L) = 0 and φ'''(L) + (m_p γ⁴/ρA) φ(L) = 0. With r = m_p/(ρAL) and
-//!   j = J_p/(ρAL³) the frequency equation is
+//! * [`BasisKind::ClampedTipMass`]: a rigid tip body (mass m, first moment s = m·c_x of its centre of mass
+//!   c_x beyond the tip, rotary inertia J about the tip point) in the eigenproblem,
+//!   EI φ'''(L) = −ω²(m φ(L) + s φ'(L)) and EI φ''(L) = ω²(s φ(L) + J φ'(L)), ω² = γ⁴EI/ρA. With
+//!   r = m/(ρAL), c = s/(ρAL²), j = J/(ρAL³) the frequency equation is
 //!   1 + cos λ cosh λ + rλ(cos λ sinh λ − sin λ cosh λ) − jλ³(sin λ cosh λ + cos λ sinh λ)
-//!   + rjλ⁴(1 − cos λ cosh λ) = 0.
+//!   + (rj − c²)λ⁴(1 − cos λ cosh λ) − 2cλ² sin λ sinh λ = 0 (derived in the `frequency` module).
 //!
-//! **Normalisation.** Each mode has generalised mass ∫ρAφ² + m_pφ(L)² + J_pφ'(L)² = ρAL/4 = μ and the sign
-//! of φ_j(L) is (−1)^(j+1). For the clamped-free basis this is exactly the paper's φ_j(L) = (−1)^(j+1)
+//! The eigenproblem treats each plane separately (J = J_zz for w, J_yy for v). A product of inertia I_yz
+//! would couple the two planes' tip conditions, and a centre of mass off the beam axis would couple bending
+//! with axial motion and torsion; neither is in the eigenproblem. Both stay in the dynamics, which are
+//! exact for any basis: the basis only has to span the right space, and the coupled terms act through the
+//! modal constants of the actual mass distribution.
+//!
+//! **Normalisation.** Every shape has generalised mass ∫ρAφ² + mφ(L)² + 2sφ(L)φ'(L) + Jφ'(L)² = ρAL/4 = μ
+//! (the tip body's part is zero for clamped-free) and the sign of φ_j(L) is (−1)^(j+1), counting all
+//! shapes of the plane. For the clamped-free basis this is exactly the paper's φ_j(L) = (−1)^(j+1)
 //! (eq. (20)), since there ∫φ² = Lφ(L)²/4.
 //!
 //! **No cancellation.** cosh y − σ sinh y is evaluated as ½[(1 − σ)eʸ + (1 + σ)e⁻ʸ], with the tiny
 //! 1 − σ ≈ 2(sin λ − cos λ)e^(−λ) carried as τ = (1 − σ)e^λ, computed without subtraction of large numbers
-//! (model-notes §3). The terms stay O(1) for every mode, so values and derivatives are accurate to ~1e-15
-//! relative up to mode 100 and beyond.
+//! (`docs/model.md` §3). The terms stay O(1) for every mode, so values and derivatives are accurate to
+//! ~1e-14 relative up to [`MAX_MODES`] with or without a tip body (tested at the cap).
+
+mod corrections;
+mod frequency;
+
+pub use corrections::{Corrections, MAX_STATIONS};
+pub(crate) use frequency::TipRatios;
 
 use crate::error::BasisError;
+use corrections::RitzShapes;
+use frequency::{frequency_roots, raw_derivatives, sigma_tau};
 
-/// Which tip boundary condition the mode shapes satisfy.
+/// Which tip boundary condition the normal modes satisfy.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum BasisKind {
-    /// Clamped-free eigenfunctions (the paper's choice). The payload enters through the modal constants.
+    /// Clamped-free eigenfunctions (the paper's choice). A payload enters through the modal constants.
     #[default]
     ClampedFree,
-    /// Clamped beam with the tip payload (mass and rotary inertia) in the eigenproblem. Converges faster
-    /// for heavy payloads: the mass matrix is then exactly μI.
+    /// Clamped beam with a rigid tip body (mass, first moment, rotary inertia) in the eigenproblem.
+    /// Converges much faster when the tip carries a heavy body: with the link's own payload as the tip
+    /// body the mass matrix is exactly μI.
     ClampedTipMass,
 }
 
-/// Largest supported number of modes per basis.
+/// Largest number of normal modes per plane: up to it the shapes evaluate to ~1e-14 relative (values and
+/// derivatives, bare beam and heavy tip bodies; tested at the cap), and the root scan brackets every root.
 pub const MAX_MODES: usize = 100;
 
-/// The first `n` mode shapes of a clamped beam of length `L` (metres); see the module docs.
+/// The shape set of one bending plane of a clamped beam of length `L` (metres): normal modes first, then
+/// the Ritz correction shapes by frequency; see the module docs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModeBasis {
     kind: BasisKind,
     length: f64,
-    mass_ratio: f64,
-    inertia_ratio: f64,
-    /// λ_j = γ_j L, dimensionless.
+    tip: TipRatios,
+    /// λ_j = γ_j L of the normal modes, dimensionless.
     lambda: Vec<f64>,
     /// σ_j.
     sigma: Vec<f64>,
@@ -55,43 +75,74 @@ pub struct ModeBasis {
     tau: Vec<f64>,
     /// C_j, the normalisation factor.
     scale: Vec<f64>,
+    ritz: RitzShapes,
 }
 
 impl ModeBasis {
     /// Clamped-free eigenfunctions of a beam of length `length` (m), `n` modes.
     pub fn clamped_free(length: f64, n: usize) -> Result<Self, BasisError> {
-        Self::build(BasisKind::ClampedFree, length, n, 0.0, 0.0)
+        Self::new(
+            BasisKind::ClampedFree,
+            length,
+            n,
+            [0.0; 3],
+            &Corrections::none(),
+        )
     }
 
-    /// Clamped-tip-mass eigenfunctions: `mass_ratio` r = m_p/(ρAL), `inertia_ratio` j = J_p/(ρAL³).
+    /// Clamped-tip-mass eigenfunctions: `mass_ratio` r = m/(ρAL), `inertia_ratio` j = J/(ρAL³), the tip
+    /// body's centre of mass at the tip.
     pub fn clamped_tip_mass(
         length: f64,
         n: usize,
         mass_ratio: f64,
         inertia_ratio: f64,
     ) -> Result<Self, BasisError> {
-        Self::build(
+        Self::new(
             BasisKind::ClampedTipMass,
             length,
             n,
-            mass_ratio,
-            inertia_ratio,
+            [mass_ratio, 0.0, inertia_ratio],
+            &Corrections::none(),
         )
     }
 
-    fn build(kind: BasisKind, length: f64, n: usize, r: f64, j: f64) -> Result<Self, BasisError> {
+    /// The general shape set: `n` normal modes of `kind` with the tip body `tip` = [r, c, j] =
+    /// [m/(ρAL), s/(ρAL²), J/(ρAL³)] (must be zero for clamped-free), followed by the `corrections`.
+    ///
+    /// # Errors
+    /// [`BasisError`] for more than [`MAX_MODES`] modes, a non-physical tip body (negative r or j,
+    /// rj < c²), a station outside (0, L) or repeated, correction shapes that the modes already contain or
+    /// that depend on each other, or a root not bracketed.
+    pub fn new(
+        kind: BasisKind,
+        length: f64,
+        n: usize,
+        tip: [f64; 3],
+        corrections: &Corrections,
+    ) -> Result<Self, BasisError> {
         if n > MAX_MODES {
-            return Err(BasisError::TooManyModes {
+            return Err(BasisError::TooManyShapes {
+                field: "modes",
                 requested: n,
                 max: MAX_MODES,
+                reason: "beyond it the root scan and the shapes' accuracy are not verified",
             });
         }
-        let lambda = frequency_roots(n, r, j)?;
+        let [r, c, j] = tip;
+        let tip = TipRatios {
+            mass: r,
+            moment: c,
+            inertia: j,
+        };
+        validate_tip(kind, tip)?;
+        corrections.validate(length)?;
+        let lambda = frequency_roots(n, tip)?;
         let mut sigma = Vec::with_capacity(n);
         let mut tau = Vec::with_capacity(n);
         let mut scale = Vec::with_capacity(n);
         for (idx, &lam) in lambda.iter().enumerate() {
-            let (s, t) = sigma_tau(lam, r);
+            let (s, t) = sigma_tau(lam, tip);
             sigma.push(s);
             tau.push(t);
             // Unnormalised shape Φ (C = 1) at the tip, in units where L = 1 (y = λ x / L).
@@ -102,63 +153,110 @@ impl ModeBasis {
             let (p0, p1, p2, p3) = (d[0], d[1] * lam, d[2] * lam * lam, d[3] * lam.powi(3));
             let int_sq =
                 (p2 * p2 - 2.0 * p1 * p3 + l4 * p0 * p0 + 3.0 * p0 * p3 - p1 * p2) / (4.0 * l4);
-            let gen_mass = int_sq + r * p0 * p0 + j * p1 * p1; // ∫ρAΦ² + m_pΦ(L)² + J_pΦ'(L)², over ρAL
+            // ∫ρAΦ² + mΦ(L)² + JΦ'(L)² + 2sΦ(L)Φ'(L), over ρAL.
+            let gen_mass = int_sq + r * p0 * p0 + j * p1 * p1 + 2.0 * c * p0 * p1;
             let sign = if idx.is_multiple_of(2) { 1.0 } else { -1.0 };
-            let c = (0.25 / gen_mass).sqrt() * sign * p0.signum();
-            scale.push(c);
+            scale.push((0.25 / gen_mass).sqrt() * sign * p0.signum());
         }
-        Ok(Self {
+        let mut basis = Self {
             kind,
             length,
-            mass_ratio: r,
-            inertia_ratio: j,
+            tip,
             lambda,
             sigma,
             tau,
             scale,
-        })
+            ritz: RitzShapes::default(),
+        };
+        if !corrections.is_empty() && n > 0 {
+            let lam_max = basis.lambda.last().copied().unwrap_or(1.0);
+            basis.ritz = RitzShapes::new(corrections, length, tip, n, lam_max, |i, x| {
+                basis.mode_derivatives(i, x)
+            })?;
+        }
+        Ok(basis)
     }
 
-    /// The boundary condition at the tip.
+    /// The boundary condition at the tip of the normal modes.
     pub fn kind(&self) -> BasisKind {
         self.kind
     }
-    /// Number of modes.
+    /// Number of shapes: normal modes plus correction shapes.
     pub fn len(&self) -> usize {
+        self.lambda.len() + self.ritz.len()
+    }
+    /// `true` if the basis has no shapes (a plane rigid in bending).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Number of normal modes (the leading shapes).
+    pub fn normal_modes(&self) -> usize {
         self.lambda.len()
     }
-    /// `true` if the basis has no modes (a rigid link).
-    pub fn is_empty(&self) -> bool {
-        self.lambda.is_empty()
+    /// Number of correction shapes (the trailing shapes).
+    pub fn corrections(&self) -> usize {
+        self.ritz.len()
+    }
+    /// `true` for the plain clamped-free eigenfunctions (no corrections): the shapes of the closed-form
+    /// modal integrals.
+    pub fn is_plain_clamped_free(&self) -> bool {
+        self.kind == BasisKind::ClampedFree && self.ritz.len() == 0
     }
     /// Beam length L (m).
     pub fn length(&self) -> f64 {
         self.length
     }
-    /// Payload mass ratio r = m_p/(ρAL) built into the eigenproblem (0 for clamped-free).
+    /// Tip-body mass ratio r = m/(ρAL) built into the eigenproblem (0 for clamped-free).
     pub fn mass_ratio(&self) -> f64 {
-        self.mass_ratio
+        self.tip.mass
     }
-    /// Payload rotary-inertia ratio j = J_p/(ρAL³) built into the eigenproblem (0 for clamped-free).
+    /// Tip-body first-moment ratio c = s/(ρAL²) built into the eigenproblem (0 for clamped-free).
+    pub fn moment_ratio(&self) -> f64 {
+        self.tip.moment
+    }
+    /// Tip-body rotary-inertia ratio j = J/(ρAL³) about the tip point, built into the eigenproblem (0 for
+    /// clamped-free).
     pub fn inertia_ratio(&self) -> f64 {
-        self.inertia_ratio
+        self.tip.inertia
     }
-    /// Frequency parameter λ_j = γ_j L of mode `j` (0-based index).
+    /// Frequency parameter λ_j = γ_j L of shape `j` (0-based): the eigenvalue of a normal mode, the Ritz
+    /// value of a correction shape.
     pub fn lambda(&self, j: usize) -> f64 {
-        self.lambda[j]
+        let n = self.lambda.len();
+        if j < n {
+            self.lambda[j]
+        } else {
+            self.ritz.lambda[j - n]
+        }
     }
-    /// Wavenumber γ_j (1/m) of mode `j` (0-based). The natural frequency is ω_j = γ_j²√(EI/ρA).
+    /// Wavenumber γ_j (1/m) of shape `j` (0-based). Its frequency is ω_j = γ_j²√(EI/ρA) (the Ritz
+    /// frequency for a correction shape).
     pub fn gamma(&self, j: usize) -> f64 {
-        self.lambda[j] / self.length
+        self.lambda(j) / self.length
     }
-    /// σ_j of mode `j` (0-based).
+    /// The largest λ of the normal modes (1 without modes): what a quadrature rule must resolve.
+    pub fn lambda_max(&self) -> f64 {
+        self.lambda.last().copied().unwrap_or(1.0)
+    }
+    /// σ_j of normal mode `j` (0-based, j < [`Self::normal_modes`]).
     pub fn sigma(&self, j: usize) -> f64 {
         self.sigma[j]
     }
 
     /// φ_j and its first four derivatives at `x` (m), 0 ≤ x ≤ L: `[φ, φ', φ'', φ''', φ'''']` in
-    /// m⁰, m⁻¹, …, m⁻⁴ (the shapes are dimensionless).
+    /// m⁰, m⁻¹, …, m⁻⁴ (the shapes are dimensionless). At a correction station the derivatives that jump
+    /// take their value on the clamp side (x ≤ a).
     pub fn derivatives(&self, j: usize, x: f64) -> [f64; 5] {
+        let n = self.lambda.len();
+        if j < n {
+            self.mode_derivatives(j, x)
+        } else {
+            self.ritz
+                .derivatives(j - n, x, |i, y| self.mode_derivatives(i, y))
+        }
+    }
+
+    fn mode_derivatives(&self, j: usize, x: f64) -> [f64; 5] {
         let lam = self.lambda[j];
         let g = lam / self.length;
         let d = raw_derivatives(lam, self.sigma[j], self.tau[j], g * x);
@@ -186,97 +284,62 @@ impl ModeBasis {
     pub fn tip_slope(&self, j: usize) -> f64 {
         self.eval(j, self.length, 1)
     }
+
+    /// The points inside (0, L) where the shapes have kinks (the correction stations): a quadrature rule
+    /// splits its panels there.
+    pub fn kinks(&self) -> Vec<f64> {
+        self.ritz
+            .kinks()
+            .filter(|&a| a > 0.0 && a < self.length)
+            .collect()
+    }
+
+    /// `true` if this basis's shapes are the leading shapes of `other` (same kind, length and tip body, no
+    /// corrections in either).
+    pub fn is_prefix_of(&self, other: &ModeBasis) -> bool {
+        self.kind == other.kind
+            && self.length == other.length
+            && self.tip == other.tip
+            && self.ritz.len() == 0
+            && other.ritz.len() == 0
+            && self.lambda.len() <= other.lambda.len()
+    }
 }
 
-/// Derivatives 0..=4 with respect to y of Φ(y) = cosh y − cos y − σ(sinh y − sin y), with τ = (1 − σ)e^λ.
-fn raw_derivatives(lam: f64, sigma: f64, tau: f64, y: f64) -> [f64; 5] {
-    let ep = 0.5 * tau * (y - lam).exp(); // ½(1 − σ)eʸ, O(1)
-    let em = 0.5 * (1.0 + sigma) * (-y).exp(); // ½(1 + σ)e⁻ʸ
-    let (s, c) = y.sin_cos();
-    let hyp_even = ep + em; // cosh y − σ sinh y
-    let hyp_odd = ep - em; // sinh y − σ cosh y
-    [
-        hyp_even - (c - sigma * s),
-        hyp_odd - (-s - sigma * c),
-        hyp_even - (-c + sigma * s),
-        hyp_odd - (s + sigma * c),
-        hyp_even - (c - sigma * s),
-    ]
-}
-
-/// σ and τ = (1 − σ)e^λ from the shear boundary condition at the tip (row 2 of the 2×2 boundary system,
-/// always non-degenerate), scaled by 2e^(−λ) so that no term overflows and 1 − σ is formed without
-/// cancellation. For r = 0 it reduces to σ = (sinh λ − sin λ)/(cosh λ + cos λ), which at a root of the
-/// clamped-free equation equals the textbook (cosh λ + cos λ)/(sinh λ + sin λ).
-fn sigma_tau(lam: f64, r: f64) -> (f64, f64) {
-    let e = (-lam).exp();
-    let e2 = e * e;
-    let (s, c) = lam.sin_cos();
-    let rho = r * lam;
-    // 2e^(−λ)·[(cosh + cos) + ρ(sinh − sin)] and 2e^(−λ)·[(sinh − sin) + ρ(cosh − cos)].
-    let m22 = (1.0 + e2) + 2.0 * c * e + rho * ((1.0 - e2) - 2.0 * s * e);
-    let m21 = (1.0 - e2) - 2.0 * s * e + rho * ((1.0 + e2) - 2.0 * c * e);
-    // (m22 − m21)·e^λ, expanded so that the O(1) parts cancel analytically.
-    let diff_scaled = 2.0 * e + 2.0 * (c + s) + rho * (-2.0 * e + 2.0 * (c - s));
-    (m21 / m22, diff_scaled / m22)
-}
-
-/// The frequency function scaled by 2e^(−λ) (bounded; same roots as the frequency equation).
-fn frequency_function(lam: f64, r: f64, j: f64) -> f64 {
-    let e = (-lam).exp();
-    let e2 = e * e;
-    let (s, c) = lam.sin_cos();
-    let rho = r * lam;
-    let k = j * lam.powi(3);
-    2.0 * e + c * (1.0 + e2) + rho * (c * (1.0 - e2) - s * (1.0 + e2))
-        - k * (c * (1.0 - e2) + s * (1.0 + e2))
-        + k * rho * (2.0 * e - c * (1.0 + e2))
-}
-
-/// The first `n` positive roots, bracketed by a scan and refined by bisection to the last bit.
-fn frequency_roots(n: usize, r: f64, j: f64) -> Result<Vec<f64>, BasisError> {
-    let mut roots = Vec::with_capacity(n);
-    let mut lo = 1e-6;
-    let mut f_lo = frequency_function(lo, r, j);
-    let lam_max = (n as f64 + 2.0) * std::f64::consts::PI;
-    while roots.len() < n {
-        // Geometric steps for tiny λ (heavy payloads push λ₁ towards 0), then π/64.
-        let hi = lo + (std::f64::consts::PI / 64.0).min(0.25 * lo);
-        if hi > lam_max {
-            return Err(BasisError::RootNotFound {
-                mode: roots.len() + 1,
+fn validate_tip(kind: BasisKind, tip: TipRatios) -> Result<(), BasisError> {
+    let fields = [
+        ("tip_body.mass", tip.mass),
+        ("tip_body.first_moment", tip.moment),
+        ("tip_body.inertia", tip.inertia),
+    ];
+    if kind == BasisKind::ClampedFree {
+        if let Some(&(field, value)) = fields.iter().find(|(_, v)| *v != 0.0) {
+            return Err(BasisError::InvalidTipBody {
+                field,
+                value,
+                reason: "clamped-free shapes have no tip body",
             });
         }
-        let f_hi = frequency_function(hi, r, j);
-        if f_lo == 0.0 {
-            roots.push(lo);
-        } else if f_lo.signum() != f_hi.signum() && f_hi != 0.0 {
-            roots.push(bisect(|x| frequency_function(x, r, j), lo, hi, f_lo));
-        }
-        lo = hi;
-        f_lo = f_hi;
+        return Ok(());
     }
-    Ok(roots)
-}
-
-fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64) -> f64 {
-    for _ in 0..200 {
-        let m = 0.5 * (a + b);
-        if m <= a || m >= b {
-            break;
-        }
-        let fm = f(m);
-        if fm == 0.0 {
-            return m;
-        }
-        if fm.signum() == fa.signum() {
-            a = m;
-            fa = fm;
-        } else {
-            b = m;
+    for (field, value) in fields {
+        if !value.is_finite() || (field != "tip_body.first_moment" && value < 0.0) {
+            return Err(BasisError::InvalidTipBody {
+                field,
+                value,
+                reason: "must be finite, and non-negative for a mass or an inertia",
+            });
         }
     }
-    0.5 * (a + b)
+    // J ≥ s²/m: the inertia about the body's own centre of mass, J − s²/m, is not negative.
+    if tip.inertia * tip.mass < tip.moment * tip.moment * (1.0 - 1e-12) {
+        return Err(BasisError::InvalidTipBody {
+            field: "tip_body.inertia",
+            value: tip.inertia,
+            reason: "below s²/m: negative inertia about the centre of mass",
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
