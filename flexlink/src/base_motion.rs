@@ -138,7 +138,10 @@ pub fn modal_bias_forces<'w, S: Scalar>(
         kw.hub_coupling_translational.as_slice(),
         kv.hub_coupling_translational.as_slice(),
     );
-    let (e_w, e_v) = (kw.gravity_coupling.as_slice(), kv.gravity_coupling.as_slice());
+    let (e_w, e_v) = (
+        kw.gravity_coupling.as_slice(),
+        kv.gravity_coupling.as_slice(),
+    );
     let (phi_w, phi_v) = (kw.tip_value.as_slice(), kv.tip_value.as_slice());
     let (dphi_w, dphi_v) = (kw.tip_slope.as_slice(), kv.tip_slope.as_slice());
     let jp = link.params().payload.inertia;

@@ -132,16 +132,18 @@ pub enum BasisError {
         /// Why it is rejected.
         reason: &'static str,
     },
-    /// A correction shape lies (numerically) in the span of the retained normal modes: its residual after
-    /// orthogonalisation would be rounding only. Drop it, or retain fewer modes.
+    /// A correction shape lies almost in the span of the retained normal modes: it would be a small
+    /// difference of large terms, its values accurate to worse than ~1e-6 (cancellation factor above 1e9,
+    /// see [`crate::ModeBasis::cancellation`]). Drop the correction, or retain fewer modes.
     #[error(
-        "correction shape {shape} is already represented by the normal modes (residual {residual:.1e} of its norm)"
+        "correction shape {shape} is already represented by the normal modes (its terms cancel by {cancellation:.1e}); drop it or retain fewer modes"
     )]
     CorrectionCaptured {
-        /// 0-based index among the static shapes (tip force, tip moment, then force and moment per station).
+        /// 0-based index: among the static shapes (tip force, tip moment, then force and moment per station)
+        /// when its residual is rounding only, else among the Ritz shapes.
         shape: usize,
-        /// Its residual's mass norm relative to its own.
-        residual: f64,
+        /// The cancellation factor.
+        cancellation: f64,
     },
     /// The correction shapes depend on each other once the normal modes are removed (stations too close).
     #[error("correction shapes: {reason}")]

@@ -341,7 +341,10 @@ pub(crate) fn evaluate<S: Scalar>(
 
     let g3 = link_gravity(model, theta, &input.base_acceleration);
     let (gx, gy, gz) = (&g3[0], &g3[1], &g3[2]);
-    let (e_w, e_v) = (k.w.gravity_coupling.as_slice(), k.v.gravity_coupling.as_slice());
+    let (e_w, e_v) = (
+        k.w.gravity_coupling.as_slice(),
+        k.v.gravity_coupling.as_slice(),
+    );
     let w2 = w.clone() * w;
 
     // h_θ = θ̇ J̇ + B_h θ̇ + T_c tanh(θ̇/ω_c) + ∂V/∂θ_b, with ½J̇ = ẏᵀ(∫mφφᵀ)y − q̇ᵀK_c q − ṗᵀK_c p.

@@ -96,7 +96,10 @@ impl ModalIntegrals {
     /// panel and at least one panel per 4 rad of γ_n L, split at the kinks); exact to ~1e-14 relative for
     /// any basis.
     pub fn quadrature(basis: &ModeBasis) -> Self {
-        Self::quadrature_on(basis, &beam_rule(basis.length(), basis.lambda_max(), &basis.kinks()))
+        Self::quadrature_on(
+            basis,
+            &beam_rule(basis.length(), basis.lambda_max(), &basis.kinks()),
+        )
     }
 
     /// [`Self::quadrature`] on a given rule over [0, L].
@@ -225,6 +228,73 @@ mod tests {
         // −κ_ii = (ρA/2μ) P2_ii with μ = ρAL/4 → K_S = 2 P2_ii / L.
         for (i, want) in [1.1933, 6.4782, 17.860].iter().enumerate() {
             assert_relative_eq!(2.0 * cf.p2[(i, i)], *want, max_relative = 5e-5);
+        }
+    }
+}
+
+#[cfg(test)]
+mod basis_tests {
+    use super::*;
+    use crate::basis::{BasisKind, Corrections};
+
+    #[test]
+    fn quadrature_is_converged_and_orthogonal_for_every_basis() {
+        // Reference: (1) the same integrals on a rule with three times the panels agree to 1e-13 of each
+        // block's size (the default rule is converged); (2) the bases are K-orthogonal, ∫φ''φ''ᵀ =
+        // diag(γ⁴)L/4, which holds exactly for eigenfunctions and Ritz vectors alike. A correction shape is
+        // a static shape minus its modal content, so its values carry the rounding of its terms,
+        // ≈ 1e-15 × [`ModeBasis::cancellation`]; the tolerances add 4e-15 × the largest factor.
+        let corr = Corrections::tip().with_stations([0.37]);
+        let l = 1.1;
+        for (kind, tip, corr) in [
+            (BasisKind::ClampedFree, [0.0; 3], Corrections::none()),
+            (BasisKind::ClampedFree, [0.0; 3], corr.clone()),
+            (
+                BasisKind::ClampedTipMass,
+                [0.8, 0.1, 0.05],
+                Corrections::none(),
+            ),
+            (BasisKind::ClampedTipMass, [0.8, 0.1, 0.05], corr.clone()),
+        ] {
+            let b = ModeBasis::new(kind, l, 6, tip, &corr).unwrap();
+            let cancellation = 4e-15 * (0..b.len()).map(|j| b.cancellation(j)).fold(0.0, f64::max);
+            let coarse = ModalIntegrals::quadrature(&b);
+            let panels = 3 * (4 + (b.lambda_max() / 4.0).ceil() as usize);
+            let fine = ModalIntegrals::quadrature_on(
+                &b,
+                &CompositeRule::split(0.0, l, panels, 24, &b.kinks()),
+            );
+            for (a, f, what) in [
+                (&coarse.phi_phi, &fine.phi_phi, "∫φφ"),
+                (&coarse.slope, &fine.slope, "S"),
+                (&coarse.p1, &fine.p1, "P1"),
+                (&coarse.p2, &fine.p2, "P2"),
+                (&coarse.curvature, &fine.curvature, "∫φ''φ''"),
+            ] {
+                let err = (a - f).amax() / f.amax();
+                let tol = 1e-13 + cancellation;
+                println!(
+                    "{kind:?} ({} shapes), {what}: {err:.1e} (tolerance {tol:.1e})",
+                    b.len()
+                );
+                assert!(
+                    err < tol,
+                    "{kind:?} ({} shapes), {what}: {err:.1e}",
+                    b.len()
+                );
+            }
+            let kmax = coarse.curvature.amax();
+            for i in 0..b.len() {
+                for j in 0..b.len() {
+                    let want = if i == j {
+                        0.25 * l * b.gamma(i).powi(4)
+                    } else {
+                        0.0
+                    };
+                    let err = (coarse.curvature[(i, j)] - want).abs() / kmax;
+                    assert!(err < 1e-12 + cancellation, "{kind:?}: K[{i},{j}] {err:.1e}");
+                }
+            }
         }
     }
 }

@@ -243,7 +243,11 @@ impl FlexibleLink {
             Some(ch) if !c.is_empty() => {
                 let x = ch.solve(&c.tip_value);
                 let y = ch.solve(&c.tip_slope);
-                (c.tip_value.dot(&x), c.tip_value.dot(&y), c.tip_slope.dot(&y))
+                (
+                    c.tip_value.dot(&x),
+                    c.tip_value.dot(&y),
+                    c.tip_slope.dot(&y),
+                )
             }
             _ => (0.0, 0.0, 0.0),
         };
@@ -421,7 +425,10 @@ mod foreshortening_tests {
         assert_eq!(without.constants().w.axial_gravity_stiffness.amax(), 0.0);
         assert_eq!(without.constants().w.slope.amax(), 0.0);
         // Everything else is unchanged.
-        assert_eq!(with.constants().w.modal_mass, without.constants().w.modal_mass);
+        assert_eq!(
+            with.constants().w.modal_mass,
+            without.constants().w.modal_mass
+        );
         assert_eq!(
             with.constants().w.stiffness,
             without.constants().w.stiffness

@@ -5,8 +5,8 @@
 //! beam occupies h ≤ x₃ ≤ h + L (h = hub offset). Deflection w is along y₃ and bends with EI_z,
 //! I_z = ∫y² dA; deflection v is along z₃ and bends with EI_y, I_y = ∫z² dA.
 
-use crate::basis::{BasisKind, Corrections};
-use crate::error::ParamError;
+use crate::basis::{BasisKind, Corrections, MAX_MODES};
+use crate::error::{BasisError, ParamError};
 
 /// The cross-section of a homogeneous beam.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -328,7 +328,10 @@ impl LinkParams {
     pub fn eigen_tip_body(&self) -> Option<TipBody> {
         match self.basis {
             BasisKind::ClampedFree => None,
-            _ => Some(self.tip_body.unwrap_or_else(|| TipBody::from_payload(&self.payload))),
+            _ => Some(
+                self.tip_body
+                    .unwrap_or_else(|| TipBody::from_payload(&self.payload)),
+            ),
         }
     }
 
@@ -353,6 +356,16 @@ impl LinkParams {
                 value: self.payload.axial_inertia,
                 reason: "exceeds twice the transverse inertia (triangle inequality of a rigid body)",
             });
+        }
+        for (field, n) in [("modes_w", self.modes_w), ("modes_v", self.modes_v)] {
+            if n > MAX_MODES {
+                return Err(ParamError::Basis(BasisError::TooManyShapes {
+                    field,
+                    requested: n,
+                    max: MAX_MODES,
+                    reason: "beyond it the root scan and the shapes' accuracy are not verified",
+                }));
+            }
         }
         if let Some(tb) = &self.tip_body {
             if self.basis == BasisKind::ClampedFree {

@@ -203,7 +203,8 @@ fn tip_mass_function(lam: f64, r: f64) -> f64 {
 fn first_lambda(link: &FlexibleLink) -> f64 {
     let c = link.constants();
     let n = link.modes_w();
-    let w2 = generalised_eigenvalues(&block(&c.w.stiffness, 0, n), &block(&c.w.modal_mass, 0, n))[0];
+    let w2 =
+        generalised_eigenvalues(&block(&c.w.stiffness, 0, n), &block(&c.w.modal_mass, 0, n))[0];
     link.params().length * (w2 * link.mass_per_length() / link.bending_stiffness_w()).powf(0.25)
 }
 

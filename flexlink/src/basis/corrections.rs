@@ -40,9 +40,10 @@ pub struct Corrections {
 /// about a percent of L make that block numerically singular anyway.
 pub const MAX_STATIONS: usize = 16;
 
-/// A correction shape's residual after orthogonalisation against the modes, relative to the shape, below
-/// which it carries rounding only (the retained modes already represent that static deflection).
-const CAPTURED_TOLERANCE: f64 = 1e-10;
+/// Largest cancellation factor of a correction shape (see [`crate::ModeBasis::cancellation`]): beyond it
+/// its values would be accurate to worse than ~1e-6 relative, because the retained modes already represent
+/// that static deflection almost entirely.
+const MAX_CANCELLATION: f64 = 1e9;
 
 /// Smallest eigenvalue of the correction residuals' normalised Gram matrix below which they are dependent.
 const DEPENDENCE_TOLERANCE: f64 = 1e-10;
@@ -153,6 +154,8 @@ pub(crate) struct RitzShapes {
     mode_coef: DMatrix<f64>,
     /// λ̂_k = γ̂_k L.
     pub(crate) lambda: Vec<f64>,
+    /// (Σ_a |A_ka|‖s_a‖ + Σ_j |B_kj|‖φ_j‖)/‖ψ_k‖ in the mass norm: how much the terms of ψ_k cancel.
+    pub(crate) cancellation: Vec<f64>,
 }
 
 /// Values of one shape at the nodes of a rule and at the tip.
@@ -253,10 +256,10 @@ impl RitzShapes {
         let mcc = DMatrix::from_fn(ns, ns, |a, b| ip.mass(&residuals[a], &residuals[b]));
         let kcc = DMatrix::from_fn(ns, ns, |a, b| ip.stiffness(&residuals[a], &residuals[b]));
         let diag: Vec<f64> = (0..ns).map(|a| mcc[(a, a)].max(0.0).sqrt()).collect();
-        if let Some(a) = diag.iter().position(|&d| d < CAPTURED_TOLERANCE) {
+        if let Some(a) = diag.iter().position(|&d| d < 1.0 / MAX_CANCELLATION) {
             return Err(BasisError::CorrectionCaptured {
                 shape: a,
-                residual: diag[a],
+                cancellation: 1.0 / diag[a],
             });
         }
         let normalised = DMatrix::from_fn(ns, ns, |a, b| mcc[(a, b)] / (diag[a] * diag[b]));
@@ -290,9 +293,10 @@ impl RitzShapes {
         let mut order: Vec<usize> = (0..ns).collect();
         order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         let y = l_inv.transpose() * &eig.eigenvectors;
-        let mut static_coef = DMatrix::zeros(ns, ns);
-        let mut mode_coef = DMatrix::zeros(ns, n_modes);
+        let mut static_coef = DMatrix::<f64>::zeros(ns, ns);
+        let mut mode_coef = DMatrix::<f64>::zeros(ns, n_modes);
         let mut lambda = Vec::with_capacity(ns);
+        let mut cancellation = Vec::with_capacity(ns);
         let unit = (0.25 * length).sqrt();
         for (k, &col) in order.iter().enumerate() {
             // ψ_k = Σ_a Y_ak r_a, r_a = s_a/n_a − Σ_j C_ja φ_j; tip value fixes the sign ((−1)^index).
@@ -307,12 +311,27 @@ impl RitzShapes {
                 }
             }
             lambda.push(eig.eigenvalues[col].max(0.0).powf(0.25) * length);
+            let terms: f64 = (0..ns)
+                .map(|a| static_coef[(k, a)].abs() * norms[a])
+                .sum::<f64>()
+                + (0..n_modes)
+                    .map(|j| mode_coef[(k, j)].abs() * unit)
+                    .sum::<f64>();
+            let factor = terms / unit;
+            if factor > MAX_CANCELLATION {
+                return Err(BasisError::CorrectionCaptured {
+                    shape: k,
+                    cancellation: factor,
+                });
+            }
+            cancellation.push(factor);
         }
         Ok(Self {
             loads,
             static_coef,
             mode_coef,
             lambda,
+            cancellation,
         })
     }
 
@@ -369,5 +388,84 @@ fn axpy_samples(r: &mut Samples, c: f64, m: &Samples) {
     }
     for (a, b) in r.tip.iter_mut().zip(&m.tip) {
         *a += c * b;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Piecewise polynomial coefficients [c0, c1, c2, c3] of a static shape on [0, a] and on [a, L].
+    fn pieces(load: Load, a: f64) -> [[f64; 4]; 2] {
+        match load {
+            Load::Force => [
+                [0.0, 0.0, 0.5 * a, -1.0 / 6.0],
+                [-a.powi(3) / 6.0, 0.5 * a * a, 0.0, 0.0],
+            ],
+            Load::Moment => [[0.0, 0.0, 0.5, 0.0], [-0.5 * a * a, a, 0.0, 0.0]],
+        }
+    }
+
+    /// ∫₀ᴸ u v dx of two static shapes, exactly: products of the polynomial pieces integrated term by term
+    /// between the sorted breakpoints.
+    fn exact_mass(u: (Load, f64), v: (Load, f64), length: f64) -> f64 {
+        let mut cuts = vec![0.0, u.1.min(v.1), u.1.max(v.1), length];
+        cuts.dedup();
+        let mut total = 0.0;
+        for w in cuts.windows(2) {
+            let mid = 0.5 * (w[0] + w[1]);
+            let pu = pieces(u.0, u.1)[usize::from(mid > u.1)];
+            let pv = pieces(v.0, v.1)[usize::from(mid > v.1)];
+            for (i, ci) in pu.iter().enumerate() {
+                for (j, cj) in pv.iter().enumerate() {
+                    let k = (i + j + 1) as i32;
+                    total += ci * cj * (w[1].powi(k) - w[0].powi(k)) / k as f64;
+                }
+            }
+        }
+        total
+    }
+
+    #[test]
+    fn static_blocks_by_quadrature_equal_their_closed_forms() {
+        // References: ∫s_i s_j by exact integration of the cubic pieces; ∫s_i''s_j'' (EI = 1) by
+        // Maxwell-Betti reciprocity: it is the work of load i on the deflection of load j, s_j(a_i) for a
+        // force, s_j'(a_i) for a moment (at a = b: a³/3, a²/2, a, the cantilever compliances).
+        let length = 1.3;
+        let corr = Corrections::tip().with_stations([0.31, 0.8]);
+        let loads = corr.loads(length);
+        let rule = CompositeRule::split(0.0, length, 5, 24, &corr.stations);
+        let ip = InnerProducts {
+            weights: &rule.weights,
+            tip: [0.0; 3],
+        };
+        let samples: Vec<Samples> = loads
+            .iter()
+            .map(|&(load, a)| Samples {
+                nodes: rule
+                    .nodes
+                    .iter()
+                    .map(|&x| static_derivatives(load, a, x))
+                    .collect(),
+                tip: [0.0; 2],
+            })
+            .collect();
+        for (i, &u) in loads.iter().enumerate() {
+            for (j, &v) in loads.iter().enumerate() {
+                let m = ip.mass(&samples[i], &samples[j]);
+                let want = exact_mass(u, v, length);
+                assert!(
+                    (m - want).abs() < 1e-14 * want.abs().max(1e-3),
+                    "M[{i},{j}]: {m} vs {want}"
+                );
+                let k = ip.stiffness(&samples[i], &samples[j]);
+                let d = static_derivatives(v.0, v.1, u.1);
+                let want = if u.0 == Load::Force { d[0] } else { d[1] };
+                assert!(
+                    (k - want).abs() < 1e-14 * want.abs().max(1e-3),
+                    "K[{i},{j}]: {k} vs {want}"
+                );
+            }
+        }
     }
 }

@@ -48,20 +48,27 @@ pub(crate) fn sigma_tau(lam: f64, tip: TipRatios) -> (f64, f64) {
     let kappa = tip.moment * lam * lam;
     let k = tip.inertia * lam.powi(3);
     // Shear row, scaled by 2e^(−λ): m21 = Dm + ρCm + κB, m22 = A + ρDm + κCm.
-    let m22 = (1.0 + e2) + 2.0 * c * e + rho * ((1.0 - e2) - 2.0 * s * e)
+    let m22 = (1.0 + e2)
+        + 2.0 * c * e
+        + rho * ((1.0 - e2) - 2.0 * s * e)
         + kappa * ((1.0 + e2) - 2.0 * c * e);
-    let m21 = (1.0 - e2) - 2.0 * s * e + rho * ((1.0 + e2) - 2.0 * c * e)
+    let m21 = (1.0 - e2) - 2.0 * s * e
+        + rho * ((1.0 + e2) - 2.0 * c * e)
         + kappa * ((1.0 - e2) + 2.0 * s * e);
     // (m22 − m21)·e^λ, expanded so that the O(1) parts cancel analytically: 2e^λ·2e^(−λ)·(A − Dm + …)/2.
-    let diff_scaled = 2.0 * e + 2.0 * (c + s) + rho * (-2.0 * e + 2.0 * (c - s))
+    let diff_scaled = 2.0 * e
+        + 2.0 * (c + s)
+        + rho * (-2.0 * e + 2.0 * (c - s))
         + kappa * (2.0 * e - 2.0 * (c + s));
     if tip.moment >= 0.0 {
         return (m21 / m22, diff_scaled / m22);
     }
     // Moment row: n1 = A − κCm − kB, n2 = B − κDm − kCm (scaled by 2e^(−λ)).
-    let n2 = (1.0 - e2) + 2.0 * s * e - kappa * ((1.0 - e2) - 2.0 * s * e)
+    let n2 = (1.0 - e2) + 2.0 * s * e
+        - kappa * ((1.0 - e2) - 2.0 * s * e)
         - k * ((1.0 + e2) - 2.0 * c * e);
-    let n1 = (1.0 + e2) + 2.0 * c * e - kappa * ((1.0 + e2) - 2.0 * c * e)
+    let n1 = (1.0 + e2) + 2.0 * c * e
+        - kappa * ((1.0 + e2) - 2.0 * c * e)
         - k * ((1.0 - e2) + 2.0 * s * e);
     let scale_shear = 1.0 + rho.abs() + kappa.abs();
     let scale_moment = 1.0 + kappa.abs() + k.abs();

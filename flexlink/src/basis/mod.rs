@@ -238,6 +238,20 @@ impl ModeBasis {
     pub fn lambda_max(&self) -> f64 {
         self.lambda.last().copied().unwrap_or(1.0)
     }
+    /// How much the terms of shape `j` cancel: 1 for a normal mode; for a correction shape, the sum of the
+    /// mass norms of its static and modal terms over its own norm. Its values are accurate to about
+    /// 1e-15 times this factor, relative (a few roundings of its largest terms and of its coefficients);
+    /// a correction shape whose factor would exceed 1e9 is refused ([`BasisError::CorrectionCaptured`]). A correction shape is a static shape minus its modal content,
+    /// so the factor grows as the retained modes capture more of that static shape (for the tip force on a
+    /// clamped-free beam ≈ (nπ)^3.5/4 after n modes) and as stations crowd together.
+    pub fn cancellation(&self, j: usize) -> f64 {
+        let n = self.lambda.len();
+        if j < n {
+            1.0
+        } else {
+            self.ritz.cancellation[j - n]
+        }
+    }
     /// σ_j of normal mode `j` (0-based, j < [`Self::normal_modes`]).
     pub fn sigma(&self, j: usize) -> f64 {
         self.sigma[j]
@@ -292,17 +306,6 @@ impl ModeBasis {
             .kinks()
             .filter(|&a| a > 0.0 && a < self.length)
             .collect()
-    }
-
-    /// `true` if this basis's shapes are the leading shapes of `other` (same kind, length and tip body, no
-    /// corrections in either).
-    pub fn is_prefix_of(&self, other: &ModeBasis) -> bool {
-        self.kind == other.kind
-            && self.length == other.length
-            && self.tip == other.tip
-            && self.ritz.len() == 0
-            && other.ritz.len() == 0
-            && self.lambda.len() <= other.lambda.len()
     }
 }
 
