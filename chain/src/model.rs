@@ -48,6 +48,8 @@ pub enum Motion {
 }
 
 /// Where a body's joint frame sits on its parent.
+// One per body, built once with the model: the beam variant's per-plane station data need no boxing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum Mount {
     /// On a rigid parent: fixed translation (m) and rotation, in the parent frame.

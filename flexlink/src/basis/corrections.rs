@@ -12,11 +12,21 @@
 //! (the tip shapes are a = L). The normal modes φ_j have zero shear and moment jumps inside the beam, so a
 //! finite set of them represents such a load's static deflection only approximately; adding the static
 //! shapes makes it exact. To keep the basis orthogonal they are (1) orthogonalised against the retained
-//! modes in the eigenproblem's mass inner product ⟨u, v⟩ = ∫ρA uv + m u_L v_L + s(u_L v'_L + u'_L v_L)
-//! + J u'_L v'_L (twice, in the discrete inner product of the quadrature rule), then (2) combined by the
-//! small generalised eigenproblem K_cc y = ω̂² M_cc y of the residuals (K = EI∫u''v''), so that the whole set
-//! is M- and K-orthogonal: the modes are exact eigenfunctions of the same operator, so K(φ_j, r) =
+//! modes in the eigenproblem's mass inner product
+//!
+//! ```text
+//! ⟨u, v⟩ = ∫ρA uv dx + m u_L v_L + s(u_L v'_L + u'_L v_L) + J u'_L v'_L
+//! ```
+//!
+//! (twice, in the discrete inner product of the quadrature rule), then (2) combined by the small
+//! generalised eigenproblem K_cc y = ω̂² M_cc y of the residuals (K = EI∫u''v''), so that the whole set is
+//! M- and K-orthogonal: the modes are exact eigenfunctions of the same operator, so K(φ_j, r) =
 //! γ_j⁴ M(φ_j, r) = 0 for every residual r. The Ritz values ω̂_k = γ̂_k²√(EI/ρA) are their frequencies.
+//!
+//! Integrals over shapes with kinks split the quadrature panels at every station (exact for the cubic
+//! pieces; the static-static blocks are checked against their closed forms in the tests). A correction
+//! shape is a small difference of its terms when the retained modes already hold most of its static
+//! shape; [`crate::ModeBasis::cancellation`] reports by how much, and a shape beyond 1e9 is refused.
 
 use super::frequency::TipRatios;
 use crate::error::BasisError;
