@@ -68,7 +68,7 @@ pub struct Payload {
     pub axial_inertia: f64,
 }
 
-/// The rigid body at the tip that a [`BasisKind::ClampedTipMass`] eigenproblem includes (`docs/model.md`,
+/// The rigid body at the tip that a [`BasisKind::ClampedTipMass`] eigenproblem includes (`docs/model.md` §3,
 /// bases for what a link carries): its mass, its first moment s = m·c_x (centre of mass at c_x beyond the
 /// tip along the beam axis x₃) and its rotary inertias about the **tip point**, J_zz for the w plane (the
 /// tip section turns by w'(L) about z₃) and J_yy for the v plane.

@@ -1,5 +1,5 @@
 //! Convergence of the tip deflection with the number of normal modes, for the four bases of
-//! `docs/model.md` (bases for what a link carries): clamped-free, clamped-free + tip corrections,
+//! `docs/model.md` §3 (bases for what a link carries): clamped-free, clamped-free + tip corrections,
 //! clamped-tip-mass, clamped-tip-mass + tip corrections.
 //!
 //! Case: one link on a prescribed hub, cycloidal 0.6 rad in 1.5 s then held, 3 s of motion, gravity off.

@@ -1,4 +1,4 @@
-//! The hub-link dynamics with the shape sets of `docs/model.md` (bases for what a link carries): random
+//! The hub-link dynamics with the shape sets of `docs/model.md` §3 (bases for what a link carries): random
 //! tip bodies and correction stations, and energy conservation by simulation.
 //!
 //! References: M ẍ + h = Q, so inverse dynamics undoes forward dynamics; M is symmetric positive definite

@@ -1,4 +1,4 @@
-//! The shape sets of `docs/model.md` (bases for what a link carries): the clamped beam with a general tip
+//! The shape sets of `docs/model.md` §3 (bases for what a link carries): the clamped beam with a general tip
 //! body, correction shapes as Ritz vectors, the shape-count cap and the typed errors.
 
 use flexlink::quadrature::CompositeRule;

@@ -1,5 +1,5 @@
 //! Static loads on a link with correction shapes: the static shapes make the represented static
-//! deflection exact for any number of normal modes (`docs/model.md`, bases for what a link carries).
+//! deflection exact for any number of normal modes (`docs/model.md` §3, bases for what a link carries).
 //!
 //! The solve is in shape space through the public API: K η = f with K the plane's bending stiffness
 //! EI∫φ''φ''ᵀ and f the generalised force of the load (φ(a) for a unit force at a, φ'(a) for a unit

@@ -1,4 +1,4 @@
-//! Static correction shapes (modal truncation augmentation) as Ritz vectors (`docs/model.md`, bases for
+//! Static correction shapes (modal truncation augmentation) as Ritz vectors (`docs/model.md` §3, bases for
 //! what a link carries).
 //!
 //! A concentrated force or moment at a station a of the clamped beam deflects it, statically, in a

@@ -1,5 +1,5 @@
 //! Assumed-mode shape sets of one bending plane of a clamped beam (`docs/model.md` §3, paper eqs. (19)-(20);
-//! `docs/model.md`, bases for what a link carries).
+//! `docs/model.md` §3, bases for what a link carries).
 //!
 //! A plane's shape set is its **normal modes**, Euler-Bernoulli eigenfunctions of the beam clamped at x = 0,
 //!
@@ -241,9 +241,11 @@ impl ModeBasis {
     /// How much the terms of shape `j` cancel: 1 for a normal mode; for a correction shape, the sum of the
     /// mass norms of its static and modal terms over its own norm. Its values are accurate to about
     /// 1e-15 times this factor, relative (a few roundings of its largest terms and of its coefficients);
-    /// a correction shape whose factor would exceed 1e9 is refused ([`BasisError::CorrectionCaptured`]). A correction shape is a static shape minus its modal content,
-    /// so the factor grows as the retained modes capture more of that static shape (for the tip force on a
-    /// clamped-free beam ≈ (nπ)^3.5/4 after n modes) and as stations crowd together.
+    /// a correction shape whose factor would exceed 1e9 is refused ([`BasisError::CorrectionCaptured`]).
+    /// A correction shape is a static shape minus its modal content, so the factor grows as the retained
+    /// modes capture more of that static shape (for the tip force on a clamped-free beam ≈ (nπ)^3.5 after
+    /// n modes, 6e8 at 100; faster with a tip body, whose modes already carry tip loads: ≈ 7e8 at 8 modes
+    /// for r = 1.8, j = 0.4) and as stations crowd together.
     pub fn cancellation(&self, j: usize) -> f64 {
         let n = self.lambda.len();
         if j < n {
