@@ -21,7 +21,7 @@
 
 use flexlink::{
     BasisKind, FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace, LinkParams, ModalDamping,
-    Section, bias_forces, forward_dynamics, generalized_forces, hub_angular_momentum,
+    Plane, Section, bias_forces, forward_dynamics, generalized_forces, hub_angular_momentum,
     inverse_dynamics, kinetic_energy, mass_matrix, potential_energy, prescribed_hub_dynamics,
 };
 use nalgebra::Vector3;
@@ -158,19 +158,31 @@ fn mode_basis_matches_the_reference_boundary_value_problem() {
     for case in CASES {
         let model = build(case);
         let link = model.link();
-        let n = link.basis().len();
-        assert_eq!(n, case.lambda.len(), "{}: number of modes", case.name);
-        let lambda: Vec<f64> = (0..n).map(|j| link.basis().lambda(j)).collect();
-        let k = link.constants();
-        worst.check(
-            case.name,
-            [
-                rel_err(&lambda, case.lambda),
-                rel_err(k.tip_value.as_slice(), case.tip_value),
-                rel_err(k.tip_slope.as_slice(), case.tip_slope),
-            ],
-            TOL,
+        // Each plane has its own shape set; the reference's shapes are those of the plane with more modes,
+        // and a plane with fewer uses the leading ones (the payload is the same tip body in both planes).
+        assert_eq!(
+            link.modes_w().max(link.modes_v()),
+            case.lambda.len(),
+            "{}: number of modes",
+            case.name
         );
+        for (plane, k) in [
+            (Plane::W, &link.constants().w),
+            (Plane::V, &link.constants().v),
+        ] {
+            let basis = link.basis(plane);
+            let n = basis.len();
+            let lambda: Vec<f64> = (0..n).map(|j| basis.lambda(j)).collect();
+            worst.check(
+                case.name,
+                [
+                    rel_err(&lambda, &case.lambda[..n]),
+                    rel_err(k.tip_value.as_slice(), &case.tip_value[..n]),
+                    rel_err(k.tip_slope.as_slice(), &case.tip_slope[..n]),
+                ],
+                TOL,
+            );
+        }
     }
     worst.report();
 }
