@@ -5,7 +5,7 @@
 //! (up to a nesting depth, to keep lines and the compilers' recursion bounded). Constants are folded into
 //! literals printed in round-trip precision, so the generated code computes what the DAG does.
 
-use crate::expr::{Expr, Node, nodes_snapshot, reachable};
+use crate::expr::{Arena, Expr, Node, reachable, read, use_counts};
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
@@ -54,17 +54,17 @@ fn literal(c: f64, lang: Lang) -> String {
 }
 
 /// The body of one function: temporaries and output assignments, one statement per line.
-fn body(f: &Function, lang: Lang) -> (Vec<String>, usize) {
-    let nodes = nodes_snapshot();
+fn body(arena: &Arena, f: &Function, lang: Lang) -> (Vec<String>, usize) {
+    let nodes = arena.nodes();
     let roots = &f.output.1;
-    let order = reachable(&nodes, roots);
+    let order = reachable(arena, roots);
     let mut leaf: HashMap<u32, String> = HashMap::new();
     for (array, syms) in &f.inputs {
         for (k, s) in syms.iter().enumerate() {
-            leaf.insert(s.id(), format!("{array}[{k}]"));
+            leaf.insert(arena.index(*s), format!("{array}[{k}]"));
         }
     }
-    let uses = crate::expr::use_counts(&nodes, &order, roots);
+    let uses = use_counts(arena, &order, roots);
     let mut pow_base: HashMap<u32, bool> = HashMap::new();
     for &i in &order {
         if let Node::Powi(a, _) = nodes[i as usize] {
@@ -212,7 +212,8 @@ pub struct Module {
     pub temporaries: Vec<usize>,
 }
 
-/// Generates `functions` as one source file (Rust) or a `.c`/`.h` pair (C, names prefixed `prefix_`).
+/// Generates `functions` (expressions of the entered context) as one source file (Rust) or a `.c`/`.h`
+/// pair (C, names prefixed `prefix_`).
 /// `header_comment` opens the file (one line per entry); `constants` are emitted as `NAME = value`
 /// integer constants (`pub const` in Rust, `#define PREFIX_NAME` in C).
 ///
@@ -260,7 +261,7 @@ pub fn module(
         }
     }
     for f in functions {
-        let (lines, temps) = body(f, lang);
+        let (lines, temps) = read(|arena| body(arena, f, lang));
         temporaries.push(temps);
         let signature = match lang {
             Lang::Rust => {

@@ -4,10 +4,11 @@
 //! `f64` and on dual numbers runs on [`Expr`], a hash-consed expression DAG, and yields the equations of
 //! motion of a whole robot from its URDF.
 //!
-//! * [`expr`]: the DAG ([`Expr`], thread-local arena, simplification by construction), symbolic
-//!   differentiation ([`derivatives`]), sizes ([`size`]) and numeric evaluation ([`Tape`]).
+//! * [`expr`]: the DAG ([`Expr`], a handle into the arena of a [`Context`]; simplification by
+//!   construction), symbolic differentiation ([`derivatives`]), sizes ([`size`]) and numeric evaluation
+//!   ([`Tape`]).
 //! * [`model`]: [`SymbolicRobot`], M(q), h(q, q̇) and q̈ = M⁻¹(τ − h) of a robot, with chosen parameters
-//!   kept as symbols.
+//!   kept as symbols, in a context the robot owns.
 //! * [`print`]: text and LaTeX, as trees or as collected polynomials; [`equations`] writes the rows of
 //!   M(q)q̈ + h = τ.
 //! * [`codegen`]: allocation-free Rust and C; [`robot_module`] writes `mass_matrix`, `bias` and
@@ -16,9 +17,19 @@
 //! No existing crate fits (symbolica's license excludes it; the others lack DAGs, CSE or code emission),
 //! so the expression type is written here, small and tested.
 //!
+//! **Contexts.** Expressions live in a [`Context`], which owns their nodes and frees them when dropped.
+//! Operators find it through a scope: `let _scope = context.enter();` makes it the context of this
+//! thread's expression operations until the guard drops. The entry points that build expressions create
+//! their own: [`SymbolicRobot`] owns the context of its equations, and [`equations`], [`robot_module`]
+//! and [`robot_sizes`] enter it; a call leaves nothing behind once the robot is dropped. Handles and
+//! contexts are bound to their thread. A handle used outside its own context is a programming error and
+//! panics with a message saying so (see [`expr`]).
+//!
 //! ```
-//! use symbolic::{Expr, Tape, derivatives};
+//! use symbolic::{Context, Expr, Tape, derivatives};
 //! use flexlink::Scalar;
+//! let context = Context::new();
+//! let _scope = context.enter();
 //! let x = Expr::symbol("x", "x");
 //! let f = x.sin() * x + 1.0;
 //! let df = derivatives(&[f], x)[0]; // cos x · x + sin x
@@ -36,7 +47,8 @@ pub mod print;
 pub use chain;
 pub use codegen::{Function, Lang, Module};
 pub use expr::{
-    Expr, ExprSize, Func, Node, Tape, UnboundSymbol, collect_linear, derivatives, size,
+    Context, Entered, Expr, ExprSize, Func, Node, Tape, UnboundSymbol, collect_linear, derivatives,
+    size,
 };
 pub use model::{
     Basis, Parameter, ParameterKind, SymbolicError, SymbolicRobot, cholesky_solve,
@@ -99,6 +111,7 @@ pub struct Equations {
 /// [`MAX_EXPANDED_TERMS`] monomials, all rows are printed instead in terms of named shared
 /// subexpressions ([`print::cse_listing`]). Joint rows equal τ_joint, modal rows 0 (no modal forces).
 pub fn equations(robot: &SymbolicRobot, style: Style) -> Equations {
+    let _scope = robot.context().enter();
     let nq = robot.nq();
     let lhs: Vec<Expr> = (0..nq)
         .map(|i| {
@@ -143,6 +156,7 @@ pub fn equations(robot: &SymbolicRobot, style: Style) -> Equations {
 
 /// Sizes of the generated functions' expressions: (M, h, forward dynamics).
 pub fn robot_sizes(robot: &SymbolicRobot) -> [ExprSize; 3] {
+    let _scope = robot.context().enter();
     [
         size(&robot.mass),
         size(&robot.bias),
@@ -155,6 +169,7 @@ pub fn robot_sizes(robot: &SymbolicRobot) -> [ExprSize; 3] {
 /// any; constants `NQ` (and `NP`). For C the names are prefixed with `prefix` and the header is
 /// `prefix.h`.
 pub fn robot_module(robot: &SymbolicRobot, lang: Lang, prefix: &str) -> Module {
+    let _scope = robot.context().enter();
     let nq = robot.nq();
     let params = robot.parameter_symbols();
     let with_params = |mut v: Vec<(String, Vec<Expr>)>| {

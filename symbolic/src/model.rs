@@ -20,6 +20,12 @@
 //! coefficients shared). On the elbow-roll arm the forward dynamics has 4396 distinct operations
 //! (`tests/robots.rs` prints every robot's sizes).
 //!
+//! **Context.** A [`SymbolicRobot`] owns the [`Context`] its expressions live in, made fresh for it
+//! (symbols first: kept parameters, then q, q̇, q̈, τ), so that its expressions, and the generated code
+//! named after their creation order, depend only on the robot, and dropping it frees them. The sample
+//! models of the kept-parameter interpolation are built in that one context (their equations are
+//! combined); a rebuild that only decides which parameter failed the check runs in a context of its own.
+//!
 //! **Kept parameters.** Parameters are `f64` by design (the model is built and validated in `f64`; mode
 //! shapes, modal integrals and the inverted modal mass are computed from them), so a parameter cannot be
 //! made symbolic by passing a symbol through the model code. What is exact instead: the equations depend on
@@ -44,7 +50,7 @@
 //! a beam (where h moves the station along the mode shapes) fails for `h` the same way. Each kept parameter
 //! multiplies the number of model builds by the size of its basis.
 
-use crate::expr::{Expr, Tape, collect_linear, size};
+use crate::expr::{Context, Expr, Tape, collect_linear, size};
 use chain::{ChainModel, ChainWorkspace, JointKind, Motion, Mount, RobotDescription};
 use flexlink::{FlexibleLink, Scalar};
 use nalgebra::{DMatrix, Matrix3};
@@ -242,8 +248,10 @@ pub struct Parameter {
     pub nominal: f64,
     /// The basis it is interpolated in ([`ParameterKind::basis`]).
     pub basis: Basis,
-    /// The symbol (named e.g. `EI_z` or `EI_z[forearm]` when the robot has several candidates).
-    pub symbol: Expr,
+    /// The symbol's plain name, e.g. `EI_z`, or `EI_z[forearm]` when the robot has several candidates.
+    name: String,
+    /// The symbol's LaTeX.
+    latex: String,
 }
 
 impl Parameter {
@@ -347,12 +355,17 @@ impl Parameter {
             target,
             nominal,
             basis: kind.basis(),
-            symbol: Expr::symbol(&name, &latex),
+            name,
+            latex,
         })
     }
-    /// The symbol's plain name.
-    pub fn name(&self) -> String {
-        self.symbol.as_symbol().map(|s| s.name).unwrap_or_default()
+    /// The symbol's plain name (`params[k]` in generated code).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The symbol's LaTeX.
+    pub fn latex(&self) -> &str {
+        &self.latex
     }
 }
 
@@ -516,6 +529,11 @@ fn coordinate_symbols(model: &ChainModel) -> Vec<CoordinateSymbol> {
 }
 
 /// The equations of motion of a robot as expressions (see the module docs).
+///
+/// The robot owns the [`Context`] its expressions live in ([`SymbolicRobot::context`]): dropping the robot
+/// frees them. [`crate::equations`], [`crate::robot_module`] and [`crate::robot_sizes`] enter it
+/// themselves; to work on the expressions directly (evaluate them with a [`Tape`], differentiate, print),
+/// enter it first: `let _scope = robot.context().enter();`.
 #[derive(Clone, Debug)]
 pub struct SymbolicRobot {
     /// Robot name.
@@ -540,6 +558,10 @@ pub struct SymbolicRobot {
     pub bias: Vec<Expr>,
     /// q̈ = M⁻¹(τ − h) by Cholesky without pivoting.
     pub acceleration: Vec<Expr>,
+    /// The symbols of `parameters`, in order.
+    parameter_symbols: Vec<Expr>,
+    /// The context that owns every expression above.
+    context: Context,
 }
 
 impl SymbolicRobot {
@@ -566,8 +588,11 @@ impl SymbolicRobot {
         (make("q", ""), make("qd", "dot"), make("qdd", "ddot"), tau)
     }
 
-    /// The equations of `model` with every parameter folded (the states-only path).
+    /// The equations of `model` with every parameter folded (the states-only path), in a context of their
+    /// own.
     pub fn new(model: &ChainModel) -> Self {
+        let context = Context::new();
+        let _scope = context.enter();
         let (q, qd, qdd, tau) = Self::symbols(model);
         let nq = model.nq();
         let lumped = lump_fixed_bodies(model);
@@ -592,6 +617,8 @@ impl SymbolicRobot {
             mass,
             bias,
             acceleration,
+            parameter_symbols: Vec::new(),
+            context: context.clone(),
         }
     }
 
@@ -614,7 +641,7 @@ impl SymbolicRobot {
                 .any(|o| o.kind == p.kind && o.target == p.target)
             {
                 return Err(SymbolicError::Duplicate {
-                    parameter: p.name(),
+                    parameter: p.name().to_string(),
                 });
             }
             params.push(p);
@@ -639,8 +666,14 @@ impl SymbolicRobot {
         if params.is_empty() {
             return Ok(Self::new(&model));
         }
+        let context = Context::new();
+        let _scope = context.enter();
+        let symbols: Vec<Expr> = params
+            .iter()
+            .map(|p| Expr::symbol(&p.name, &p.latex))
+            .collect();
         let (q, qd, qdd, tau) = Self::symbols(&model);
-        let (mass, bias) = interpolate(robot, gravity, &params, &q, &qd)?;
+        let (mass, bias) = interpolate(robot, gravity, &params, &symbols, &q, &qd)?;
         let nq = model.nq();
         let rhs: Vec<Expr> = (0..nq).map(|i| tau[i] - bias[i]).collect();
         let acceleration = cholesky_solve(nq, &mass, &rhs);
@@ -657,6 +690,8 @@ impl SymbolicRobot {
             mass,
             bias,
             acceleration,
+            parameter_symbols: symbols,
+            context: context.clone(),
         };
         out.check_parameters(robot, gravity)?;
         Ok(out)
@@ -669,7 +704,12 @@ impl SymbolicRobot {
 
     /// The parameter symbols, in order.
     pub fn parameter_symbols(&self) -> Vec<Expr> {
-        self.parameters.iter().map(|p| p.symbol).collect()
+        self.parameter_symbols.clone()
+    }
+
+    /// The context that owns this robot's expressions.
+    pub fn context(&self) -> &Context {
+        &self.context
     }
 
     /// The structural check of the module docs: every parameter at its check point at once, two random
@@ -731,7 +771,7 @@ impl SymbolicRobot {
                 .unwrap_or(&self.parameters[0])
         };
         Err(SymbolicError::NotPolynomial {
-            parameter: culprit.name(),
+            parameter: culprit.name().to_string(),
             basis: culprit.basis.name(),
             mismatch: worst,
         })
@@ -848,10 +888,13 @@ fn interpolate(
     robot: &RobotDescription,
     gravity: [f64; 3],
     params: &[Parameter],
+    symbols: &[Expr],
     q: &[Expr],
     qd: &[Expr],
 ) -> Result<MassBias, SymbolicError> {
-    let Some((p, rest)) = params.split_first() else {
+    let (Some((p, rest)), Some((symbol, rest_symbols))) =
+        (params.split_first(), symbols.split_first())
+    else {
         let model = ChainModel::new(robot, gravity).map_err(|e| SymbolicError::Rebuild {
             parameter: "gravity".into(),
             value: f64::NAN,
@@ -885,7 +928,7 @@ fn interpolate(
     let vinv = v
         .try_inverse()
         .ok_or_else(|| SymbolicError::Rebuild {
-            parameter: p.name(),
+            parameter: p.name().to_string(),
             value: p.nominal,
             reason: "singular interpolation system".into(),
         })?
@@ -894,9 +937,9 @@ fn interpolate(
     for &value in &points {
         let mut r = robot.clone();
         set(&mut r, p, value)?;
-        samples.push(interpolate(&r, gravity, rest, q, qd)?);
+        samples.push(interpolate(&r, gravity, rest, rest_symbols, q, qd)?);
     }
-    let basis = p.basis.eval(&p.symbol);
+    let basis = p.basis.eval(symbol);
     let combine = |pick: &dyn Fn(&MassBias) -> &Vec<Expr>| -> Vec<Expr> {
         let n = pick(&samples[0]).len();
         (0..n)

@@ -7,7 +7,7 @@
 //!   like monomials collected: the readable form of equations of motion, which are polynomial in the modal
 //!   coordinates and rates.
 
-use crate::expr::{Expr, Func, Node, SymbolInfo, nodes_snapshot, symbols_snapshot};
+use crate::expr::{Arena, Expr, Func, Node, SymbolInfo, reachable, read, use_counts};
 use std::collections::BTreeMap;
 
 /// Output style of the tree printer.
@@ -209,15 +209,23 @@ pub fn latex(x: Expr) -> String {
 
 /// `x` as a tree in `style`.
 pub fn print(x: Expr, style: Style) -> String {
-    let nodes = nodes_snapshot();
-    let symbols = symbols_snapshot();
-    Printer {
-        nodes: &nodes,
-        symbols: &symbols,
-        style,
+    read(|a| {
+        Printer {
+            nodes: a.nodes(),
+            symbols: a.symbols(),
+            style,
+        }
+        .print(a.index(x))
+        .0
+    })
+}
+
+impl std::fmt::Display for Expr {
+    /// Plain text of the expression written out as a tree (exponential in the depth of sharing: for big
+    /// DAGs use [`cse_listing`]).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&text(*self))
     }
-    .print(x.id())
-    .0
 }
 
 /// `roots` with their shared subexpressions named: temporaries `t0, t1, …` (each a node used more than once,
@@ -225,9 +233,13 @@ pub fn print(x: Expr, style: Style) -> String {
 /// size, for expressions too big to write out as trees.
 pub fn cse_listing(roots: &[Expr], style: Style) -> (Vec<(String, String)>, Vec<String>) {
     use flexlink::Scalar;
-    let nodes = nodes_snapshot();
-    let order = crate::expr::reachable(&nodes, roots);
-    let uses = crate::expr::use_counts(&nodes, &order, roots);
+    let (order, uses) = read(|a| {
+        let order = reachable(a, roots);
+        let uses = use_counts(a, &order, roots);
+        (order, uses)
+    });
+    // Nodes are read one at a time: the loop builds new ones in the same context.
+    let node = |i: u32| read(|a| a.nodes()[i as usize]);
     let mut sub: BTreeMap<u32, Expr> = BTreeMap::new();
     // Nesting depth of each inline expression: deeper than MAX_DEPTH gets a name too, so that printing
     // (recursive) stays shallow.
@@ -236,14 +248,14 @@ pub fn cse_listing(roots: &[Expr], style: Style) -> (Vec<(String, String)>, Vec<
     let mut temps = Vec::new();
     for &i in &order {
         let s = |x: u32| sub[&x];
-        let d = 1 + match nodes[i as usize] {
+        let d = 1 + match node(i) {
             Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => depth[&a].max(depth[&b]),
             Node::Powi(a, _) | Node::Call(_, a) => depth[&a],
             Node::Const(_) | Node::Sym(_) => 0,
         };
-        let rebuilt = match nodes[i as usize] {
+        let rebuilt = match node(i) {
             Node::Const(_) | Node::Sym(_) => {
-                sub.insert(i, Expr::from_node_id(i));
+                sub.insert(i, read(|a| a.handle(i)));
                 depth.insert(i, 0);
                 continue;
             }
@@ -251,13 +263,7 @@ pub fn cse_listing(roots: &[Expr], style: Style) -> (Vec<(String, String)>, Vec<
             Node::Mul(a, b) => s(a) * s(b),
             Node::Div(a, b) => s(a) / s(b),
             Node::Powi(a, n) => s(a).powi(n),
-            Node::Call(f, a) => match f {
-                Func::Sin => s(a).sin(),
-                Func::Cos => s(a).cos(),
-                Func::Sqrt => s(a).sqrt(),
-                Func::Exp => s(a).exp(),
-                Func::Tanh => s(a).tanh(),
-            },
+            Node::Call(f, a) => s(a).call(f),
         };
         if uses.get(&i).copied().unwrap_or(0) > 1 || d > MAX_DEPTH {
             let k = temps.len();
@@ -277,10 +283,14 @@ pub fn cse_listing(roots: &[Expr], style: Style) -> (Vec<(String, String)>, Vec<
 /// A monomial: atoms (arena indices) with their positive exponents, sorted by atom.
 type Monomial = Vec<(u32, i32)>;
 
-/// An expression multiplied out into collected monomials over atoms (see the module docs).
+/// An expression multiplied out into collected monomials over atoms (see the module docs). Its atoms are
+/// nodes of the expression's context, which [`Polynomial::coefficient`] and [`Polynomial::print`] need
+/// entered.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polynomial {
     terms: BTreeMap<Monomial, f64>,
+    /// Id of the context of the atoms.
+    context: u32,
 }
 
 fn mono_mul(a: &Monomial, b: &Monomial) -> Monomial {
@@ -302,78 +312,87 @@ fn mono_mul(a: &Monomial, b: &Monomial) -> Monomial {
     out
 }
 
-impl Polynomial {
-    /// Expands `x`, or `None` if some intermediate polynomial would exceed `max_terms` terms.
-    pub fn expand(x: Expr, max_terms: usize) -> Option<Self> {
-        let nodes = nodes_snapshot();
-        let mut memo: BTreeMap<u32, Polynomial> = BTreeMap::new();
-        let order = crate::expr::reachable(&nodes, &[x]);
-        for &i in &order {
-            let atom = || Polynomial {
-                terms: BTreeMap::from([(vec![(i, 1)], 1.0)]),
-            };
-            let p = match nodes[i as usize] {
-                Node::Const(b) => Polynomial::constant(f64::from_bits(b)),
-                Node::Sym(_) | Node::Call(..) => atom(),
-                Node::Add(a, b) => memo[&a].add(&memo[&b]),
-                Node::Mul(a, b) => memo[&a].mul(&memo[&b]),
-                Node::Div(a, b) => match nodes[b as usize] {
-                    Node::Const(c) => memo[&a].scale(1.0 / f64::from_bits(c)),
-                    _ => atom(),
-                },
-                Node::Powi(a, n) if n > 0 => {
-                    let mut p = Polynomial::constant(1.0);
-                    for _ in 0..n {
-                        p = p.mul(&memo[&a]);
-                        if p.terms.len() > max_terms {
-                            return None;
-                        }
-                    }
-                    p
-                }
-                Node::Powi(..) => atom(),
-            };
-            if p.terms.len() > max_terms {
-                return None;
-            }
-            memo.insert(i, p);
-        }
-        memo.remove(&x.id())
-    }
+/// A sum of monomials, the algebra of [`Polynomial::expand`].
+struct Sum(BTreeMap<Monomial, f64>);
+
+impl Sum {
     fn constant(c: f64) -> Self {
         let mut terms = BTreeMap::new();
         if c != 0.0 {
             terms.insert(Vec::new(), c);
         }
-        Self { terms }
+        Self(terms)
     }
     fn scale(&self, c: f64) -> Self {
-        Self {
-            terms: self
-                .terms
+        Self(
+            self.0
                 .iter()
                 .map(|(m, v)| (m.clone(), v * c))
                 .filter(|(_, v)| *v != 0.0)
                 .collect(),
-        }
+        )
     }
     fn add(&self, o: &Self) -> Self {
-        let mut terms = self.terms.clone();
-        for (m, v) in &o.terms {
+        let mut terms = self.0.clone();
+        for (m, v) in &o.0 {
             *terms.entry(m.clone()).or_insert(0.0) += v;
         }
         terms.retain(|_, v| *v != 0.0);
-        Self { terms }
+        Self(terms)
     }
     fn mul(&self, o: &Self) -> Self {
         let mut terms: BTreeMap<Monomial, f64> = BTreeMap::new();
-        for (ma, va) in &self.terms {
-            for (mb, vb) in &o.terms {
+        for (ma, va) in &self.0 {
+            for (mb, vb) in &o.0 {
                 *terms.entry(mono_mul(ma, mb)).or_insert(0.0) += va * vb;
             }
         }
         terms.retain(|_, v| *v != 0.0);
-        Self { terms }
+        Self(terms)
+    }
+}
+
+impl Polynomial {
+    /// Expands `x` (an expression of the entered context), or `None` if some intermediate polynomial would
+    /// exceed `max_terms` terms.
+    pub fn expand(x: Expr, max_terms: usize) -> Option<Self> {
+        read(|arena| {
+            let nodes = arena.nodes();
+            let mut memo: BTreeMap<u32, Sum> = BTreeMap::new();
+            let order = reachable(arena, &[x]);
+            for &i in &order {
+                let atom = || Sum(BTreeMap::from([(vec![(i, 1)], 1.0)]));
+                let p = match nodes[i as usize] {
+                    Node::Const(b) => Sum::constant(f64::from_bits(b)),
+                    Node::Sym(_) | Node::Call(..) => atom(),
+                    Node::Add(a, b) => memo[&a].add(&memo[&b]),
+                    Node::Mul(a, b) => memo[&a].mul(&memo[&b]),
+                    Node::Div(a, b) => match nodes[b as usize] {
+                        Node::Const(c) => memo[&a].scale(1.0 / f64::from_bits(c)),
+                        _ => atom(),
+                    },
+                    Node::Powi(a, n) if n > 0 => {
+                        let mut p = Sum::constant(1.0);
+                        for _ in 0..n {
+                            p = p.mul(&memo[&a]);
+                            if p.0.len() > max_terms {
+                                return None;
+                            }
+                        }
+                        p
+                    }
+                    Node::Powi(..) => atom(),
+                };
+                if p.0.len() > max_terms {
+                    return None;
+                }
+                memo.insert(i, p);
+            }
+            memo.remove(&x.id()).map(|p| Polynomial {
+                terms: p.0,
+                context: arena.id(),
+            })
+        })
     }
     /// Number of monomials.
     pub fn len(&self) -> usize {
@@ -384,8 +403,14 @@ impl Polynomial {
         self.terms.is_empty()
     }
     /// The coefficient of the monomial Π atomᵢ^nᵢ (atoms as expressions), 0 if absent.
+    ///
+    /// # Panics
+    /// If the polynomial's context is not the entered one, or an atom is not of it.
     pub fn coefficient(&self, monomial: &[(Expr, i32)]) -> f64 {
-        let mut m: Monomial = monomial.iter().map(|(a, n)| (a.id(), *n)).collect();
+        let mut m: Monomial = read(|a| {
+            a.ensure(self.context);
+            monomial.iter().map(|(x, n)| (a.index(*x), *n)).collect()
+        });
         m.sort();
         self.terms.get(&m).copied().unwrap_or(0.0)
     }
@@ -397,12 +422,19 @@ impl Polynomial {
     }
     /// The polynomial in `style`, monomials by total degree then by atom (symbols first, in their order of
     /// creation).
+    ///
+    /// # Panics
+    /// If the polynomial's context is not the entered one.
     pub fn print(&self, style: Style) -> String {
-        let nodes = nodes_snapshot();
-        let symbols = symbols_snapshot();
+        read(|a| {
+            a.ensure(self.context);
+            self.print_in(a, style)
+        })
+    }
+    fn print_in(&self, arena: &Arena, style: Style) -> String {
         let printer = Printer {
-            nodes: &nodes,
-            symbols: &symbols,
+            nodes: arena.nodes(),
+            symbols: arena.symbols(),
             style,
         };
         let latex = matches!(style, Style::Latex { .. });
@@ -456,6 +488,8 @@ mod tests {
 
     #[test]
     fn trees_print_with_signs_and_precedence() {
+        let context = crate::Context::new();
+        let _scope = context.enter();
         // Reference: the expressions written by hand.
         let x = Expr::symbol("x", "x");
         let y = Expr::symbol("y", r"\theta");
@@ -477,6 +511,8 @@ mod tests {
 
     #[test]
     fn shared_subexpressions_are_named_once() {
+        let context = crate::Context::new();
+        let _scope = context.enter();
         // Reference: s = x + y is used twice in s² + sin s, so it is the one temporary.
         let x = Expr::symbol("x", "x");
         let y = Expr::symbol("y", "y");
@@ -488,6 +524,8 @@ mod tests {
 
     #[test]
     fn expansion_collects_like_monomials() {
+        let context = crate::Context::new();
+        let _scope = context.enter();
         // Reference: (x + y)² − (x − y)² = 4xy, and (x + 1)·sin y = x sin y + sin y.
         let x = Expr::symbol("x", "x");
         let y = Expr::symbol("y", "y");

@@ -12,6 +12,7 @@ use flexlink::{FlexibleLink, LinkParams, ModalDamping};
 use symbolic::{Expr, Polynomial, Style, SymbolicRobot, equations};
 
 fn row(sym: &SymbolicRobot, i: usize) -> Polynomial {
+    let _scope = sym.context().enter();
     let nq = sym.nq();
     let mut lhs = sym.bias[i];
     for j in 0..nq {
@@ -40,6 +41,7 @@ fn rig_rows_have_the_corrected_coefficients() {
     let one = |x: Expr| [(x, 1)];
     let [th, q1, _, p1, _] = [0, 1, 2, 3, 4].map(|i| sym.q[i]);
     let [thdd, q1dd, _, p1dd, _] = [0, 1, 2, 3, 4].map(|i| sym.qdd[i]);
+    let _scope = sym.context().enter();
     let w1 = row(&sym, 1);
     assert!(close(w1.coefficient(&one(q1dd)), k.modal_mass[(0, 0)]));
     assert!(close(w1.coefficient(&one(thdd)), b * c1));

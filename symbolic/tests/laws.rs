@@ -8,7 +8,7 @@
 use flexlink::Scalar;
 use num_dual::Dual64;
 use proptest::prelude::*;
-use symbolic::{Expr, Tape, derivatives};
+use symbolic::{Context, Expr, Tape, derivatives};
 
 #[derive(Clone, Debug)]
 enum Op {
@@ -114,6 +114,8 @@ proptest! {
     ) {
         let want = run(x, y, &program);
         let dual = run(Dual64::from_re(x).derivative(), Dual64::from(y), &program);
+        let context = Context::new();
+        let _scope = context.enter();
         let (sx, sy) = (Expr::symbol("x", "x"), Expr::symbol("y", "y"));
         let f = run(sx, sy, &program);
         let df = derivatives(&[f], sx)[0];

@@ -13,6 +13,7 @@ fn rig_text() -> String {
 
 /// M and h of the symbolic robot at (q, q̇, params) against the f64 model of `text`.
 fn compare(sym: &SymbolicRobot, text: &str, values: &[f64], rng: &mut SplitMix) -> f64 {
+    let _scope = sym.context().enter();
     let r = chain::from_str(text).unwrap();
     let model = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
     let nq = sym.nq();

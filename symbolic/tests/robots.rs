@@ -19,6 +19,7 @@ fn symbolic_equations_equal_the_f64_path_on_every_robot() {
     for path in robot_files() {
         let model = model(&path);
         let sym = SymbolicRobot::new(&model);
+        let _scope = sym.context().enter();
         let nq = sym.nq();
         let mut inputs = sym.q.clone();
         inputs.extend(&sym.qd);
@@ -70,6 +71,7 @@ fn symbolic_derivatives_equal_dual_number_derivatives() {
     for stem in ["paper_rig_roll15", "elbow_roll_arm"] {
         let model = model(&robot(stem));
         let sym = SymbolicRobot::new(&model);
+        let _scope = sym.context().enter();
         let nq = sym.nq();
         let (q, qd) = random_state(&mut rng, &sym.is_joint);
         let tau: Vec<f64> = (0..nq).map(|_| rng.symmetric(1.0)).collect();
