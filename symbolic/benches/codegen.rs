@@ -8,6 +8,9 @@ use chain::{ChainModel, ChainWorkspace};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
+#[path = "../tests/common/rng.rs"]
+mod rng;
+
 #[allow(clippy::all, unused_parens)]
 mod paper_rig_roll15 {
     include!("generated/paper_rig_roll15.rs");
@@ -25,8 +28,8 @@ fn model(stem: &str) -> ChainModel {
 
 /// A fixed, generic state: joint angles and rates of order one, deflections of millimetres.
 fn state(nq: usize, is_joint: &[bool]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let mut rng = symbolic::SplitMix(42);
-    let (q, qd) = symbolic::random_state(&mut rng, is_joint);
+    let mut rng = rng::SplitMix(42);
+    let (q, qd) = rng::random_state(&mut rng, is_joint);
     let tau = (0..nq).map(|_| rng.symmetric(1.0)).collect();
     (q, qd, tau)
 }

@@ -739,10 +739,10 @@ impl SymbolicRobot {
         let tape =
             Tape::new(&roots, &inputs).expect("M and h depend on q, q̇ and the kept parameters");
         let mut ws = ChainWorkspace::<f64>::new(&model);
-        let mut rng = crate::SplitMix(0x5EED);
+        let mut rng = SplitMix(0x5EED);
         let mut worst = 0.0f64;
         for _ in 0..2 {
-            let (q, qd) = crate::random_state(&mut rng, &self.is_joint);
+            let (q, qd) = rng.state(&self.is_joint);
             let m = chain::mass_matrix(&model, &mut ws, &q).clone();
             let h = chain::bias_forces(&model, &mut ws, &q, &qd).clone();
             let mut x = q.clone();
@@ -867,6 +867,38 @@ pub fn lump_fixed_bodies(model: &ChainModel) -> ChainModel {
         }
     }
     out
+}
+
+/// The reproducible generator (SplitMix64) of the structural check's states.
+struct SplitMix(u64);
+
+impl SplitMix {
+    /// The next number, uniform in [0, 1).
+    fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [−a, a].
+    fn symmetric(&mut self, a: f64) -> f64 {
+        a * (2.0 * self.next_f64() - 1.0)
+    }
+    /// A state (q, q̇): joint coordinates in [−π, π] rad (or m), joint rates in [−2, 2], modal coordinates
+    /// in [−5, 5] mm and modal rates in [−0.05, 0.05] m/s (small deflections, where M is positive definite).
+    fn state(&mut self, is_joint: &[bool]) -> (Vec<f64>, Vec<f64>) {
+        let q = is_joint
+            .iter()
+            .map(|&j| self.symmetric(if j { std::f64::consts::PI } else { 5e-3 }))
+            .collect();
+        let qd = is_joint
+            .iter()
+            .map(|&j| self.symmetric(if j { 2.0 } else { 0.05 }))
+            .collect();
+        (q, qd)
+    }
 }
 
 fn is_joint(model: &ChainModel) -> Vec<bool> {

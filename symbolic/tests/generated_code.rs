@@ -10,7 +10,7 @@ mod common;
 use common::*;
 use std::path::Path;
 use std::process::{Command, Stdio};
-use symbolic::{Lang, SplitMix, SymbolicRobot, random_state, robot_module};
+use symbolic::{Lang, SymbolicRobot, robot_module};
 
 const RUST_MAIN: &str = r#"
 #[allow(clippy::all, unused_parens)]

@@ -5,7 +5,7 @@ mod common;
 
 use chain::{ChainModel, ChainWorkspace};
 use common::*;
-use symbolic::{Basis, Parameter, SplitMix, SymbolicError, SymbolicRobot, Tape, random_state};
+use symbolic::{Basis, Parameter, SymbolicError, SymbolicRobot, Tape};
 
 fn rig_text() -> String {
     std::fs::read_to_string(robot("paper_rig_roll15")).unwrap()

@@ -9,9 +9,7 @@ mod common;
 
 use common::*;
 use num_dual::{Derivative, DualDVec64};
-use symbolic::{
-    SplitMix, SymbolicRobot, Tape, derivatives, lump_fixed_bodies, random_state, robot_sizes,
-};
+use symbolic::{SymbolicRobot, Tape, derivatives, lump_fixed_bodies, robot_sizes};
 
 #[test]
 fn symbolic_equations_equal_the_f64_path_on_every_robot() {

@@ -1,5 +1,10 @@
-//! Helpers shared by the symbolic integration tests: the shipped robots and the f64 reference path.
+//! Helpers shared by the symbolic integration tests: the shipped robots, the f64 reference path and a
+//! reproducible generator of states.
 #![allow(dead_code)]
+
+mod rng;
+#[allow(unused_imports)]
+pub use rng::{SplitMix, random_state};
 
 use chain::{ChainModel, ChainWorkspace};
 use std::path::{Path, PathBuf};
