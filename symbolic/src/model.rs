@@ -359,7 +359,7 @@ impl Parameter {
             latex,
         })
     }
-    /// The symbol's plain name (`params[k]` in generated code).
+    /// The symbol's plain name, e.g. `EI_z` (in generated code the parameter is `params[k]`).
     pub fn name(&self) -> &str {
         &self.name
     }
