@@ -5,7 +5,7 @@ mod common;
 
 use chain::{ChainModel, ChainWorkspace};
 use common::*;
-use symbolic::{Basis, Parameter, SplitMix, SymbolicError, SymbolicRobot, Tape, random_state};
+use symbolic::{Basis, Parameter, SymbolicError, SymbolicRobot, Tape};
 
 fn rig_text() -> String {
     std::fs::read_to_string(robot("paper_rig_roll15")).unwrap()
@@ -13,6 +13,7 @@ fn rig_text() -> String {
 
 /// M and h of the symbolic robot at (q, q̇, params) against the f64 model of `text`.
 fn compare(sym: &SymbolicRobot, text: &str, values: &[f64], rng: &mut SplitMix) -> f64 {
+    let _scope = sym.context().enter();
     let r = chain::from_str(text).unwrap();
     let model = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
     let nq = sym.nq();

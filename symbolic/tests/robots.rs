@@ -9,9 +9,7 @@ mod common;
 
 use common::*;
 use num_dual::{Derivative, DualDVec64};
-use symbolic::{
-    SplitMix, SymbolicRobot, Tape, derivatives, lump_fixed_bodies, random_state, robot_sizes,
-};
+use symbolic::{SymbolicRobot, Tape, derivatives, lump_fixed_bodies, robot_sizes};
 
 #[test]
 fn symbolic_equations_equal_the_f64_path_on_every_robot() {
@@ -19,6 +17,7 @@ fn symbolic_equations_equal_the_f64_path_on_every_robot() {
     for path in robot_files() {
         let model = model(&path);
         let sym = SymbolicRobot::new(&model);
+        let _scope = sym.context().enter();
         let nq = sym.nq();
         let mut inputs = sym.q.clone();
         inputs.extend(&sym.qd);
@@ -70,6 +69,7 @@ fn symbolic_derivatives_equal_dual_number_derivatives() {
     for stem in ["paper_rig_roll15", "elbow_roll_arm"] {
         let model = model(&robot(stem));
         let sym = SymbolicRobot::new(&model);
+        let _scope = sym.context().enter();
         let nq = sym.nq();
         let (q, qd) = random_state(&mut rng, &sym.is_joint);
         let tau: Vec<f64> = (0..nq).map(|_| rng.symmetric(1.0)).collect();
