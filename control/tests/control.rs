@@ -654,6 +654,40 @@ fn forty_state_flexible_plant() {
     assert!(max_modulus_or_real(false, &eig_c) < 0.0 && max_modulus_or_real(true, &eig_d) < 1.0);
 }
 
+#[test]
+fn a_nearly_uncontrollable_problem_is_a_typed_error_not_a_wrong_answer() {
+    // Reference: a draw of the property test below, (n, m) = (6, 1), every eigenvalue of A unstable and
+    // the controllability matrix's singular values spanning 240 to 9e-4: ‖X‖ ≈ 1e10, so rounding limits
+    // the relative residual to ~6e-6 (Newton's steps cannot lower it). The solver must say so.
+    let (n, seed, shift) = (6, 4_121_264_860_081_589_936_u64, 1.831_216_151_464_968_3);
+    let a = seeded(n, n, seed) * 2.0 + DMatrix::identity(n, n) * shift;
+    let b = seeded(n, 1, seed ^ 1);
+    let c = seeded(n, n, seed ^ 2);
+    let q = c.transpose() * &c + DMatrix::identity(n, n) * 0.1;
+    let sr = seeded(1, 1, seed ^ 3);
+    let r = DMatrix::identity(1, 1) + &sr * sr.transpose() * 0.1;
+    match solve_care(&a, &b, &q, &r, None) {
+        Err(ControlError::NoConvergence { residual, .. }) => {
+            assert!(residual > 1e-10 && residual < 1e-4, "residual {residual:e}")
+        }
+        other => panic!("expected NoConvergence, got {other:?}"),
+    }
+}
+
+/// σ_max/σ_min of [B, ÂB, …, Âⁿ⁻¹B] with Â = A/max(1, ‖A‖₂): how close (A, B) is to uncontrollable.
+fn controllability_condition(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
+    let (n, m) = (a.nrows(), b.ncols());
+    let scaled = a / a.norm().max(1.0);
+    let mut k = DMatrix::zeros(n, n * m);
+    let mut block = b.clone();
+    for i in 0..n {
+        k.view_mut((0, i * m), (n, m)).copy_from(&block);
+        block = &scaled * block;
+    }
+    let sv = k.singular_values();
+    sv.max() / sv.min()
+}
+
 /// A deterministic matrix with entries in [−1, 1) from a seed.
 fn seeded(rows: usize, cols: usize, seed: u64) -> DMatrix<f64> {
     let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
@@ -668,9 +702,12 @@ fn seeded(rows: usize, cols: usize, seed: u64) -> DMatrix<f64> {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
 
-    /// Law: for random (generically controllable) A, B with Q = CᵀC + εI > 0, R > 0 and a cross term
-    /// small enough to keep [[Q, N], [Nᵀ, R]] > 0, both solvers give residual ≤ 1e-10 and a stable
-    /// closed loop, and Newton refinement never makes the doubling's residual worse.
+    /// Law: for random, well controllable A, B with Q = CᵀC + εI > 0, R > 0 and a cross term small
+    /// enough to keep [[Q, N], [Nᵀ, R]] > 0, both solvers give residual ≤ 1e-10 and a stable closed loop,
+    /// and Newton refinement never makes the doubling's residual worse. On rare draws (A, B) is nearly
+    /// uncontrollable, ‖X‖ reaches ~1e10 and rounding limits the relative residual to ~1e-6 (scipy reaches
+    /// only ~1e-7 there): those must give a typed error or a true, small residual, never a panic or a
+    /// wrong answer.
     #[test]
     fn random_problems_solve_to_small_residual(
         n in 1_usize..9, m in 1_usize..4, seed in any::<u64>(), shift in -2.0_f64..2.0, cross in 0.0_f64..0.5
@@ -684,19 +721,39 @@ proptest! {
         // N = CᵀE with ‖E‖₂ ≤ ‖E‖_F ≤ 1/2 ≤ λ_min(R): Q − NR⁻¹Nᵀ ≥ 0.1 I.
         let nc = c.transpose() * seeded(n, m, seed ^ 4) * (cross / ((n * m) as f64).sqrt());
         let m5 = [a.clone(), b.clone(), q.clone(), r.clone(), nc.clone()];
-        let s = solve_care(&a, &b, &q, &r, Some(&nc)).unwrap();
-        prop_assert!(s.relative_residual <= 1e-10 && residual(false, &m5, &s.x) <= 1e-10);
-        prop_assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
+        // The law's domain: (A, B) well controllable, the controllability matrix [B, ÂB, …, Âⁿ⁻¹B]
+        // (Â = A/max(1, ‖A‖)) of condition ≤ 1e4. Outside it the solvers must still not panic.
+        let well_conditioned = controllability_condition(&a, &b) <= 1e4;
+        let plain = RiccatiOptions { max_newton_steps: 0, residual_tolerance: 1.0, ..RiccatiOptions::default() };
+        let s0 = solve_care_with(&a, &b, &q, &r, Some(&nc), &plain);
+        let s = solve_care(&a, &b, &q, &r, Some(&nc));
+        if well_conditioned {
+            let (s0, s) = (s0.unwrap(), s.unwrap());
+            prop_assert!(s0.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
+            prop_assert!(s.relative_residual <= 1e-10 && residual(false, &m5, &s.x) <= 1e-10);
+            prop_assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
+            prop_assert!(s.relative_residual <= s0.relative_residual);
+        } else if let Ok(s) = s {
+            // A solution is returned only within the solver's tolerance (1e-8), with its true residual,
+            // and stabilizing.
+            let true_residual = residual(false, &m5, &s.x);
+            prop_assert!(s.relative_residual <= 1e-8 && true_residual <= 2.0 * s.relative_residual + 1e-15);
+            prop_assert!(s.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
+        }
         let ad = &a * 0.5;
         let m5d = [ad.clone(), b.clone(), q.clone(), r.clone(), nc.clone()];
-        let d = solve_dare(&ad, &b, &q, &r, Some(&nc)).unwrap();
-        prop_assert!(d.relative_residual <= 1e-10 && residual(true, &m5d, &d.x) <= 1e-10);
-        prop_assert!(d.closed_loop_eigenvalues.iter().all(|z| z.norm() < 1.0));
-        // Doubling alone: stabilizing, and never better than after refinement. (On some draws ‖X‖ ~ 1e9
-        // and κ(X) ~ 1e10, where the doubling alone reaches only ~1e-5 and scipy ~1e-7.)
-        let plain = RiccatiOptions { max_newton_steps: 0, residual_tolerance: 1.0, ..RiccatiOptions::default() };
-        let s0 = solve_care_with(&a, &b, &q, &r, Some(&nc), &plain).unwrap();
-        prop_assert!(s.relative_residual <= s0.relative_residual);
-        prop_assert!(s0.closed_loop_eigenvalues.iter().all(|z| z.re < 0.0));
+        match solve_dare(&ad, &b, &q, &r, Some(&nc)) {
+            Ok(d) => {
+                // The solver's contract (residual within its tolerance, 1e-8, and reported truly)
+                // everywhere; the law's 1e-10 in its domain.
+                let true_residual = residual(true, &m5d, &d.x);
+                prop_assert!(d.relative_residual <= 1e-8 && true_residual <= 2.0 * d.relative_residual + 1e-15);
+                if controllability_condition(&ad, &b) <= 1e4 {
+                    prop_assert!(d.relative_residual <= 1e-10 && true_residual <= 1e-10);
+                }
+                prop_assert!(d.closed_loop_eigenvalues.iter().all(|z| z.norm() < 1.0));
+            }
+            Err(e) => prop_assert!(controllability_condition(&ad, &b) > 1e4, "{e}"),
+        }
     }
 }
