@@ -18,6 +18,8 @@ const EXPECTED: &[&str] = &[
     "paper_rig_roll15.urdf",
     "rotating_beam.urdf",
     "elbow_roll_arm.urdf",
+    "two_link_arm.urdf",
+    "two_link_arm_roll30.urdf",
     "ur5.urdf",
 ];
 
