@@ -2,7 +2,7 @@
 # Side-by-side comparison of flexrobot with Pinocchio, Drake and Exudyn (issue 8): one command, one run, one
 # machine. From the repository root (or anywhere):
 #
-#   bash bench/compare/run.sh                 # everything (~10-20 min on 2 cores): writes bench/compare/results/*.json
+#   bash bench/compare/run.sh                 # everything (~60-80 min on 2 cores): writes bench/compare/results/*
 #                                             # and prints the tables of BENCHMARKS.md
 #   bash bench/compare/run.sh --write         # ... and rewrites the generated section of BENCHMARKS.md
 #   SMOKE=1 bash bench/compare/run.sh         # a quick check that every side runs (~1 min after the installs;
@@ -18,9 +18,13 @@
 #   5. rigid_peers.py: accuracy of ours vs Pinocchio vs Drake at the ten reference states, [A B] of Pinocchio vs
 #      Drake, Python-binding timings of both;
 #   6. spinup_exudyn.py: the Kane-Ryan-Banerjee spin-up in flexrobot (2/4/8 modes) and Exudyn (ANCF cables);
-#   7. report.py: machine, versions, the tables (markdown on stdout), results/summary.json.
+#   7. two_link_exudyn.py: the two-link arm (robots/two_link_arm*.urdf) in flexrobot (1-32 modes, three
+#      integrators) and Exudyn (ANCF cables, geometrically exact 3-D beams), ~30-40 min on 2 cores; writes
+#      results/two_link.json and results/two_link_exudyn_reference.csv (TWO_LINK=0 skips it and keeps them);
+#   8. report.py: machine, versions, the tables (markdown on stdout), results/summary.json.
 # Environment: VENV, PYTHON (the interpreter that makes the venv, default python3.12, else python3), OMEGAS (spin-up rates,
-# default "4 6"), REPEAT (default 3), SMOKE, CRITERION=0 to reuse the last criterion results.
+# default "4 6"), REPEAT (default 3), SMOKE, CRITERION=0 to reuse the last criterion results, TWO_LINK=0 to reuse
+# the last two-link results, TWO_LINK_ARGS (extra options of two_link_exudyn.py, e.g. "--beam-attr basis=NAME").
 set -euo pipefail
 export PYTHONDONTWRITEBYTECODE=1   # no __pycache__ in bench/compare
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -87,7 +91,14 @@ for w in $OMEGAS; do
     --out "$RESULTS/spinup_omega$w.json" --repeat "$REPEAT" ${SMOKE:+--smoke}
 done
 
-echo "== 7. report"
+if [[ "${TWO_LINK:-1}" != 0 ]]; then
+  echo "== 7. flexible, two links: flexrobot vs Exudyn"
+  # shellcheck disable=SC2086
+  "$PY" -W ignore::DeprecationWarning "$HERE/two_link_exudyn.py" --flexrobot "$EXE" --out "$RESULTS/two_link.json" \
+    --repeat "$REPEAT" ${SMOKE:+--smoke} ${TWO_LINK_ARGS:-}
+fi
+
+echo "== 8. report"
 "$PY" "$HERE/report.py" --results "$RESULTS" --criterion "$TARGET_DIR/criterion" --since "$SINCE" $WRITE
 [[ -n "$SMOKE" ]] && rm -rf "$RESULTS"
 echo "== done in $(( $(date +%s) - STARTED )) s"
