@@ -383,8 +383,9 @@ def main():
     ap.add_argument("--flexrobot", default=str(REPO / "target" / "release" / "flexrobot"))
     ap.add_argument("--variants", default="planar,roll30")
     ap.add_argument("--out", default=str(HERE / "results" / "two_link.json"))
-    ap.add_argument("--reference", help="the Exudyn reference CSV (written after a full run; read with "
-                                        "--no-exudyn); default: two_link_exudyn_reference.csv beside --out")
+    ap.add_argument("--reference", help="the Exudyn reference CSV, written after a full run (default: "
+                                        "two_link_exudyn_reference.csv beside --out) and read with --no-exudyn "
+                                        "(default: the committed one in bench/compare/results)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--beam-attr", action="append", default=[], metavar="[LINK:]NAME=VALUE",
                     help="set an attribute on the robot files' flex:beam elements (every link, or LINK's) in "
@@ -409,7 +410,8 @@ def main():
         args.modes, args.grid = [1, 2], [(meth, [1e-4]) for meth, _ in args.grid]
     variants = args.variants.split(",")
     attrs = parse_beam_attrs(args.beam_attr)
-    ref_csv = Path(args.reference) if args.reference else Path(args.out).parent / "two_link_exudyn_reference.csv"
+    default_csv = (HERE / "results" if args.no_exudyn else Path(args.out).parent) / "two_link_exudyn_reference.csv"
+    ref_csv = Path(args.reference) if args.reference else default_csv
     versions = {"numpy": np.__version__, "python": platform.python_version()}
     if not args.no_exudyn:
         import exudyn
