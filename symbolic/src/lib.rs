@@ -4,10 +4,11 @@
 //! `f64` and on dual numbers runs on [`Expr`], a hash-consed expression DAG, and yields the equations of
 //! motion of a whole robot from its URDF.
 //!
-//! * [`expr`]: the DAG ([`Expr`], thread-local arena, simplification by construction), symbolic
-//!   differentiation ([`derivatives`]), sizes ([`size`]) and numeric evaluation ([`Tape`]).
+//! * [`expr`]: the DAG ([`Expr`], a handle into the arena of a [`Context`]; simplification by
+//!   construction), symbolic differentiation ([`derivatives`]), sizes ([`size`]) and numeric evaluation
+//!   ([`Tape`]).
 //! * [`model`]: [`SymbolicRobot`], M(q), h(q, q̇) and q̈ = M⁻¹(τ − h) of a robot, with chosen parameters
-//!   kept as symbols.
+//!   kept as symbols, in a context the robot owns.
 //! * [`print`]: text and LaTeX, as trees or as collected polynomials; [`equations`] writes the rows of
 //!   M(q)q̈ + h = τ.
 //! * [`codegen`]: allocation-free Rust and C; [`robot_module`] writes `mass_matrix`, `bias` and
@@ -16,9 +17,19 @@
 //! No existing crate fits (symbolica's license excludes it; the others lack DAGs, CSE or code emission),
 //! so the expression type is written here, small and tested.
 //!
+//! **Contexts.** Expressions live in a [`Context`], which owns their nodes and frees them when dropped.
+//! Operators find it through a scope: `let _scope = context.enter();` makes it the context of this
+//! thread's expression operations until the guard drops. The entry points that build expressions create
+//! their own: [`SymbolicRobot`] owns the context of its equations, and [`equations`], [`robot_module`]
+//! and [`robot_sizes`] enter it; a call leaves nothing behind once the robot is dropped. Handles and
+//! contexts are bound to their thread. A handle used outside its own context is a programming error and
+//! panics with a message saying so (see [`expr`]).
+//!
 //! ```
-//! use symbolic::{Expr, Tape, derivatives};
+//! use symbolic::{Context, Expr, Tape, derivatives};
 //! use flexlink::Scalar;
+//! let context = Context::new();
+//! let _scope = context.enter();
 //! let x = Expr::symbol("x", "x");
 //! let f = x.sin() * x + 1.0;
 //! let df = derivatives(&[f], x)[0]; // cos x · x + sin x
@@ -36,48 +47,14 @@ pub mod print;
 pub use chain;
 pub use codegen::{Function, Lang, Module};
 pub use expr::{
-    Expr, ExprSize, Func, Node, Tape, UnboundSymbol, collect_linear, derivatives, size,
+    Context, Entered, Expr, ExprSize, Func, Node, Tape, UnboundSymbol, collect_linear, derivatives,
+    size,
 };
 pub use model::{
     Basis, Parameter, ParameterKind, SymbolicError, SymbolicRobot, lump_fixed_bodies,
     mass_matrix_rows,
 };
 pub use print::{Polynomial, Style};
-
-/// A small reproducible generator (SplitMix64) for the states of checks, so that they need no dependency.
-#[derive(Clone, Debug)]
-pub struct SplitMix(pub u64);
-
-impl SplitMix {
-    /// The next number, uniform in [0, 1).
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Uniform in [−a, a].
-    pub fn symmetric(&mut self, a: f64) -> f64 {
-        a * (2.0 * self.next_f64() - 1.0)
-    }
-}
-
-/// A random state (q, q̇) for checks: joint coordinates in [−π, π] rad (or m), joint rates in [−2, 2],
-/// modal coordinates in [−5, 5] mm and modal rates in [−0.05, 0.05] m/s (small deflections, where M is
-/// positive definite).
-pub fn random_state(rng: &mut SplitMix, is_joint: &[bool]) -> (Vec<f64>, Vec<f64>) {
-    let q = is_joint
-        .iter()
-        .map(|&j| rng.symmetric(if j { std::f64::consts::PI } else { 5e-3 }))
-        .collect();
-    let qd = is_joint
-        .iter()
-        .map(|&j| rng.symmetric(if j { 2.0 } else { 0.05 }))
-        .collect();
-    (q, qd)
-}
 
 /// Terms of an expanded equation row above which [`equations`] falls back to the shared-temporaries form.
 pub const MAX_EXPANDED_TERMS: usize = 3000;
@@ -99,6 +76,7 @@ pub struct Equations {
 /// [`MAX_EXPANDED_TERMS`] monomials, all rows are printed instead in terms of named shared
 /// subexpressions ([`print::cse_listing`]). Joint rows equal τ_joint, modal rows 0 (no modal forces).
 pub fn equations(robot: &SymbolicRobot, style: Style) -> Equations {
+    let _scope = robot.context().enter();
     let nq = robot.nq();
     let lhs: Vec<Expr> = (0..nq)
         .map(|i| {
@@ -143,6 +121,7 @@ pub fn equations(robot: &SymbolicRobot, style: Style) -> Equations {
 
 /// Sizes of the generated functions' expressions: (M, h, forward dynamics).
 pub fn robot_sizes(robot: &SymbolicRobot) -> [ExprSize; 3] {
+    let _scope = robot.context().enter();
     [
         size(&robot.mass),
         size(&robot.bias),
@@ -155,6 +134,7 @@ pub fn robot_sizes(robot: &SymbolicRobot) -> [ExprSize; 3] {
 /// any; constants `NQ` (and `NP`). For C the names are prefixed with `prefix` and the header is
 /// `prefix.h`.
 pub fn robot_module(robot: &SymbolicRobot, lang: Lang, prefix: &str) -> Module {
+    let _scope = robot.context().enter();
     let nq = robot.nq();
     let params = robot.parameter_symbols();
     let with_params = |mut v: Vec<(String, Vec<Expr>)>| {
