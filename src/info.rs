@@ -43,6 +43,58 @@ pub struct BeamInfo {
     pub frequencies_w_hz: Vec<f64>,
     /// Clamped-free natural frequencies of v (Hz).
     pub frequencies_v_hz: Vec<f64>,
+    /// The basis of the normal modes (`clamped-free`, `clamped-tip-mass`).
+    pub basis: &'static str,
+    /// The correction shapes (`none`, `tip`, `joints`).
+    pub corrections: &'static str,
+    /// The joints mounted at the beam's tip station (what the tip carries).
+    pub tip_joints: Vec<String>,
+    /// What the retained shapes of w capture.
+    pub truncation_w: Truncation,
+    /// What the retained shapes of v capture.
+    pub truncation_v: Truncation,
+}
+
+/// What one plane's retained shapes capture of the exact clamped Euler-Bernoulli beam
+/// (`docs/model.md` §3.8): the Rayleigh-Ritz fractions of the static tip compliance (1 with the tip
+/// correction shapes) and the highest basis frequency.
+#[derive(Debug, Clone, Serialize)]
+pub struct Truncation {
+    /// Shapes (coordinates) of the plane.
+    pub shapes: usize,
+    /// Fraction of the tip-force compliance L³/3EI captured, φ(L)ᵀK⁻¹φ(L)/(L³/3EI).
+    pub tip_force_captured: f64,
+    /// Fraction of the tip-moment compliance L/EI captured, φ'(L)ᵀK⁻¹φ'(L)/(L/EI).
+    pub tip_moment_captured: f64,
+    /// Highest basis frequency (Hz): the top normal mode's, or a correction shape's Ritz frequency; 0
+    /// without shapes.
+    pub highest_frequency_hz: f64,
+}
+
+impl Truncation {
+    fn of(link: &flexlink::FlexibleLink, plane: flexlink::Plane) -> Self {
+        let c = link.tip_compliance(plane);
+        Self {
+            shapes: link.shapes(plane),
+            tip_force_captured: c.force_captured,
+            tip_moment_captured: c.moment_captured,
+            highest_frequency_hz: link
+                .basis_frequencies(plane)
+                .iter()
+                .fold(0.0, |m: f64, w| m.max(*w))
+                / std::f64::consts::TAU,
+        }
+    }
+
+    /// The larger fraction of the tip compliance (force or moment) the plane leaves out; 0 for a plane
+    /// without shapes (rigid by choice).
+    pub fn left_out(&self) -> f64 {
+        if self.shapes == 0 {
+            0.0
+        } else {
+            (1.0 - self.tip_force_captured).max(1.0 - self.tip_moment_captured)
+        }
+    }
 }
 
 /// One generalised coordinate.
@@ -75,7 +127,7 @@ impl RobotInfo {
                 format!("{} ({})", jd.name, jd.kind.as_str())
             });
             let ld = &robot.links[l];
-            let beam = ld.beam.as_ref().map(|b| {
+            let beam = ld.beam.as_ref().zip(ld.flexible.as_ref()).map(|(b, f)| {
                 // The loader validated the mode counts (≤ MAX_MODES), so the basis exists.
                 let hz = |n: usize, ei: f64| match flexlink::ModeBasis::clamped_free(b.length, n) {
                     Ok(basis) => {
@@ -93,6 +145,19 @@ impl RobotInfo {
                     length: b.length,
                     frequencies_w_hz: hz(b.modes_w, b.youngs_modulus * s.i_z),
                     frequencies_v_hz: hz(b.modes_v, b.youngs_modulus * s.i_y),
+                    basis: match b.basis {
+                        flexlink::BasisKind::ClampedTipMass => "clamped-tip-mass",
+                        _ => "clamped-free",
+                    },
+                    corrections: b.corrections.name(),
+                    tip_joints: robot
+                        .joints
+                        .iter()
+                        .filter(|j| j.parent == ld.name && b.is_tip_station(j.origin.xyz[0]))
+                        .map(|j| j.name.clone())
+                        .collect(),
+                    truncation_w: Truncation::of(f, flexlink::Plane::W),
+                    truncation_v: Truncation::of(f, flexlink::Plane::V),
                 }
             });
             links.push(LinkInfo {
@@ -175,6 +240,21 @@ impl RobotInfo {
                 );
                 let _ = writeln!(s, "  w (along y, EI_z): [{}] Hz", fmt(&b.frequencies_w_hz));
                 let _ = writeln!(s, "  v (along z, EI_y): [{}] Hz", fmt(&b.frequencies_v_hz));
+                let _ = writeln!(
+                    s,
+                    "  basis {}, corrections {}; static tip compliance captured by the shapes:",
+                    b.basis, b.corrections
+                );
+                for (tag, t) in [("w", &b.truncation_w), ("v", &b.truncation_v)] {
+                    let _ = writeln!(
+                        s,
+                        "  {tag}: {} shapes, force {:.6}, moment {:.6}, highest frequency {:.4} Hz",
+                        t.shapes,
+                        t.tip_force_captured,
+                        t.tip_moment_captured,
+                        t.highest_frequency_hz
+                    );
+                }
             }
         }
         if !self.sensors.is_empty() {

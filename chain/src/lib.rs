@@ -54,8 +54,8 @@ pub use linearize::{
     Output, SecondOrderForm,
 };
 pub use model::description::{
-    Actuator, BeamDescription, Face, Inertial, JointDescription, JointKind, LinkDescription,
-    Origin, SectionSpec, Sensor,
+    Actuator, BeamDescription, CorrectionSet, Face, Inertial, JointDescription, JointKind,
+    LinkDescription, Origin, SectionSpec, Sensor,
 };
 pub use model::error::{LoadError, Owner};
 pub use model::graph::{Coordinate, CoordinateKind, KinematicGraph};

@@ -310,7 +310,7 @@ impl ChainModel {
     }
 }
 
-fn rigid_inertia(inertial: Option<&Inertial>) -> (f64, Vector3<f64>, Matrix3<f64>) {
+pub(crate) fn rigid_inertia(inertial: Option<&Inertial>) -> (f64, Vector3<f64>, Matrix3<f64>) {
     let Some(i) = inertial else {
         return (0.0, Vector3::zeros(), Matrix3::zeros());
     };

@@ -4,7 +4,7 @@
 //! [`crate::from_file`]) has passed; it is immutable. Positions in the file are kept (`line`) so that later stages can name
 //! the place too.
 
-use flexlink::{BasisKind, FlexibleLink};
+use flexlink::{BasisKind, Corrections, FlexibleLink, Plane, TipBody};
 
 /// A rigid transform from a parent frame to a child frame: translation `xyz` (m) and URDF roll-pitch-yaw
 /// `rpy` (rad, R = R_z(yaw) R_y(pitch) R_x(roll)).
@@ -60,8 +60,16 @@ pub struct BeamDescription {
     pub modes_w: usize,
     /// Modes for v (along z).
     pub modes_v: usize,
-    /// Mode basis.
+    /// Mode basis (the normal modes' tip condition).
     pub basis: BasisKind,
+    /// Which static correction shapes each plane adds to its normal modes.
+    pub corrections: CorrectionSet,
+    /// The interior stations (m, ascending) of the `joints` corrections: every station strictly inside
+    /// the beam that carries a child joint (empty for the other sets). Resolved by the loader.
+    pub correction_stations: Vec<f64>,
+    /// The tip body of a [`BasisKind::ClampedTipMass`] eigenproblem: what the tip station carries at the
+    /// reference pose (`docs/urdf-extension.md`); `None` for clamped-free. Resolved by the loader.
+    pub tip_body: Option<TipBody>,
     /// Young's modulus (Pa).
     pub youngs_modulus: f64,
     /// Density (kg/m³).
@@ -97,9 +105,40 @@ impl BeamDescription {
         }
     }
 
-    /// flexlink parameters of the bare beam (clamp at the link frame origin, no payload, its own basis).
+    /// Shapes (generalised coordinates) of one plane: its normal modes plus the correction shapes (none
+    /// when the plane has no normal modes: it is rigid).
+    pub fn shapes(&self, plane: Plane) -> usize {
+        let modes = match plane {
+            Plane::W => self.modes_w,
+            Plane::V => self.modes_v,
+        };
+        if modes == 0 {
+            0
+        } else {
+            modes + self.flexlink_corrections().count()
+        }
+    }
+
+    /// `true` if station `x` (m) is the beam's tip, to the loader's tolerance 1e-9·max(L, 1 m).
+    pub fn is_tip_station(&self, x: f64) -> bool {
+        (x - self.length).abs() <= 1e-9 * self.length.max(1.0)
+    }
+
+    /// The correction shapes as flexlink's [`Corrections`].
+    pub fn flexlink_corrections(&self) -> Corrections {
+        match self.corrections {
+            CorrectionSet::None => Corrections::none(),
+            CorrectionSet::Tip => Corrections::tip(),
+            CorrectionSet::Joints => {
+                Corrections::tip().with_stations(self.correction_stations.iter().copied())
+            }
+        }
+    }
+
+    /// flexlink parameters of the beam: clamp at the link frame origin, no payload (the bodies it carries
+    /// are the chain's), its basis with the tip body and the correction shapes.
     pub fn link_params(&self) -> flexlink::LinkParams {
-        flexlink::LinkParams::new(
+        let params = flexlink::LinkParams::new(
             self.length,
             self.youngs_modulus,
             self.density,
@@ -111,6 +150,49 @@ impl BeamDescription {
             flexlink::ModalDamping::PerMode(self.damping_v.clone()),
         )
         .with_basis(self.basis)
+        .with_corrections(self.flexlink_corrections());
+        match self.tip_body {
+            Some(tb) if self.basis == BasisKind::ClampedTipMass => params.with_tip_body(tb),
+            _ => params,
+        }
+    }
+}
+
+/// The static correction shapes of a beam (`corrections` attribute of `<flex:beam>`, see
+/// `docs/urdf-extension.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum CorrectionSet {
+    /// `none`: normal modes only.
+    #[default]
+    None,
+    /// `tip`: the static shapes of a unit tip force and a unit tip moment.
+    Tip,
+    /// `joints`: `tip`, plus a force and a moment shape at every interior station carrying a child joint.
+    Joints,
+}
+
+impl CorrectionSet {
+    /// The attribute values, in the order of the variants.
+    pub const NAMES: [&'static str; 3] = ["none", "tip", "joints"];
+
+    /// The set named `name` in the file, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "none" => Some(Self::None),
+            "tip" => Some(Self::Tip),
+            "joints" => Some(Self::Joints),
+            _ => None,
+        }
+    }
+
+    /// The attribute value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::Tip => "tip",
+            Self::Joints => "joints",
+        }
     }
 }
 

@@ -196,9 +196,10 @@ impl KinematicGraph {
             }
             if let Some(beam) = &links[l].beam {
                 let name = &links[l].name;
-                for (plane, tag, n) in
-                    [(Plane::W, 'w', beam.modes_w), (Plane::V, 'v', beam.modes_v)]
-                {
+                for (plane, tag, n) in [
+                    (Plane::W, 'w', beam.shapes(Plane::W)),
+                    (Plane::V, 'v', beam.shapes(Plane::V)),
+                ] {
                     for mode in 0..n {
                         coordinates.push(Coordinate {
                             name: format!("{name}.{tag}{}", mode + 1),

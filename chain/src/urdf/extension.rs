@@ -6,7 +6,14 @@ use super::positions::{Elem, attribute_display, flex_children, line, unknown_ele
 use crate::model::description::*;
 use crate::model::error::{LoadError, Owner};
 use crate::suggest::nearest;
-use flexlink::{BasisKind, FlexibleLink, MAX_MODES};
+use flexlink::{BasisKind, MAX_MODES};
+
+/// Normal modes per plane of a `<flex:beam>` without `modes` (`docs/model.md` §3.8, the measured table).
+pub const DEFAULT_MODES: usize = 2;
+/// The basis of a `<flex:beam>` without `basis`.
+pub const DEFAULT_BASIS: BasisKind = BasisKind::ClampedFree;
+/// The correction shapes of a `<flex:beam>` without `corrections`.
+pub const DEFAULT_CORRECTIONS: CorrectionSet = CorrectionSet::None;
 use roxmltree::{Document, Node};
 
 /// Every element of the flex namespace sits where the extension allows it; other versions of the namespace,
@@ -96,7 +103,14 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
     let owner = Owner(Some(("link", link.to_string())));
     let ln = line(doc, node);
     // The beam element has children, so check its attributes directly.
-    const BEAM_ATTRS: &[&str] = &["length", "modes", "modes_w", "modes_v", "basis"];
+    const BEAM_ATTRS: &[&str] = &[
+        "length",
+        "modes",
+        "modes_w",
+        "modes_v",
+        "basis",
+        "corrections",
+    ];
     for a in node.attributes() {
         if a.namespace().is_some() || !BEAM_ATTRS.contains(&a.name()) {
             return Err(LoadError::UnknownAttribute {
@@ -113,7 +127,7 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
         line: ln,
     };
     let length = e.required_positive("length")?;
-    let modes = e.optional_usize("modes")?.unwrap_or(2);
+    let modes = e.optional_usize("modes")?.unwrap_or(DEFAULT_MODES);
     let modes_w = e.optional_usize("modes_w")?.unwrap_or(modes);
     let modes_v = e.optional_usize("modes_v")?.unwrap_or(modes);
     for (attr, n) in [("modes_w", modes_w), ("modes_v", modes_v)] {
@@ -121,10 +135,23 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
             return Err(e.invalid(attr, &n.to_string(), &format!("at most {MAX_MODES} modes")));
         }
     }
-    let basis = match node.attribute("basis").unwrap_or("clamped-free") {
-        "clamped-free" => BasisKind::ClampedFree,
-        "clamped-tip-mass" => BasisKind::ClampedTipMass,
-        other => return Err(e.invalid("basis", other, "`clamped-free` or `clamped-tip-mass`")),
+    let basis = match node.attribute("basis") {
+        None => DEFAULT_BASIS,
+        Some("clamped-free") => BasisKind::ClampedFree,
+        Some("clamped-tip-mass") => BasisKind::ClampedTipMass,
+        Some(other) => {
+            return Err(e.invalid("basis", other, "one of `clamped-free`, `clamped-tip-mass`"));
+        }
+    };
+    let corrections = match node.attribute("corrections") {
+        None => DEFAULT_CORRECTIONS,
+        Some(name) => CorrectionSet::from_name(name).ok_or_else(|| {
+            let valid: Vec<String> = CorrectionSet::NAMES
+                .iter()
+                .map(|n| format!("`{n}`"))
+                .collect();
+            e.invalid("corrections", name, &format!("one of {}", valid.join(", ")))
+        })?,
     };
     let mut material = None;
     let mut section = None;
@@ -220,6 +247,9 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
         modes_w,
         modes_v,
         basis,
+        corrections,
+        correction_stations: Vec::new(),
+        tip_body: None,
         youngs_modulus,
         density,
         section,
@@ -376,14 +406,14 @@ fn parse_actuator(
     Ok((actuator, viscous, coulomb))
 }
 
-/// A link's `flex:` children: its beam (at most one) with the flexible link built from it, and its strain
-/// gauges, appended to `sensors` with their lines.
+/// A link's `flex:` children: its beam (at most one; the loader builds its flexible link once the tree
+/// is known) and its strain gauges, appended to `sensors` with their lines.
 pub(super) fn link_extension(
     doc: &Document,
     node: Node,
     link: &str,
     sensors: &mut Vec<(Sensor, u32)>,
-) -> Result<(Option<BeamDescription>, Option<FlexibleLink>), LoadError> {
+) -> Result<Option<BeamDescription>, LoadError> {
     let owner = Owner(Some(("link", link.to_string())));
     let mut beam = None;
     for child in flex_children(node) {
@@ -423,17 +453,7 @@ pub(super) fn link_extension(
         };
         sensors.push((parse_strain_gauge(doc, child, link, b)?, line(doc, child)));
     }
-    let flexible = match &beam {
-        Some(b) => Some(
-            FlexibleLink::new(b.link_params()).map_err(|source| LoadError::Model {
-                link: link.to_string(),
-                source,
-                line: b.line,
-            })?,
-        ),
-        None => None,
-    };
-    Ok((beam, flexible))
+    Ok(beam)
 }
 
 /// A joint's `flex:` children: its actuator (at most one, whose friction adds to the joint's) and its

@@ -9,6 +9,8 @@ use crate::model::description::*;
 use crate::model::error::{LoadError, Owner};
 use crate::model::graph::KinematicGraph;
 use crate::model::robot::RobotDescription;
+use crate::model::tip_body::{joint_stations, tip_body};
+use flexlink::{BasisKind, FlexibleLink};
 use roxmltree::Document;
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
@@ -55,12 +57,12 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
             message: format!("link `{}` read by urdf-rs has no <link> element", l.name),
         })?;
         let inertial = inertial_of(&doc, node, l)?;
-        let (beam, flexible) = link_extension(&doc, node, &l.name, &mut sensors)?;
+        let beam = link_extension(&doc, node, &l.name, &mut sensors)?;
         links.push(LinkDescription {
             name: l.name.clone(),
             inertial,
             beam,
-            flexible,
+            flexible: None,
             line: line(&doc, node),
         });
     }
@@ -87,7 +89,15 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
             });
         }
     }
+    for l in &mut links {
+        if let Some(b) = &mut l.beam
+            && b.corrections == CorrectionSet::Joints
+        {
+            b.correction_stations = joint_stations(&joints, &l.name, b);
+        }
+    }
     let graph = KinematicGraph::build(&links, &joints)?;
+    build_flexible_links(&mut links, &joints, &graph)?;
     Ok(RobotDescription {
         name: urdf.name,
         links,
@@ -95,6 +105,34 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
         sensors: sensors.into_iter().map(|(s, _)| s).collect(),
         graph,
     })
+}
+
+/// Resolves each beam's tip body (for a clamped-tip-mass basis) from the tree and builds its flexible link.
+fn build_flexible_links(
+    links: &mut [LinkDescription],
+    joints: &[JointDescription],
+    graph: &KinematicGraph,
+) -> Result<(), LoadError> {
+    for i in 0..links.len() {
+        let tip = match &links[i].beam {
+            Some(b) if b.basis == BasisKind::ClampedTipMass => {
+                Some(tip_body(links, joints, graph, i))
+            }
+            _ => None,
+        };
+        let l = &mut links[i];
+        if let Some(b) = &mut l.beam {
+            b.tip_body = tip;
+            let flexible =
+                FlexibleLink::new(b.link_params()).map_err(|source| LoadError::Model {
+                    link: l.name.clone(),
+                    source,
+                    line: b.line,
+                })?;
+            l.flexible = Some(flexible);
+        }
+    }
+    Ok(())
 }
 
 /// The XML document, with a `<robot name="…">` root.
