@@ -32,7 +32,9 @@
     housing instead (same location; only their small rotary inertia about the joint axis is misattributed).
   * Housings are approximated as solid cylinders or boxes (formulas in each comment).
   * Tubes are aluminium: E = 70e9 Pa, density 2700 kg/m^3.
-  * Damping 1% in every mode of both beams, 2 modes per plane.
+  * Damping 1% in every mode of both beams, 2 modes per plane of the default basis: the modes of each beam
+    loaded by what its tip carries (the outboard arm at the reference pose), within 1e-4 of the converged
+    histories (docs/model.md §3.8); the 1% then refers to the loaded modes (~18 Hz and up).
   * Joint limits are plausible values; effort limits are 2.5-4.5x the static gravity torque with the arm
     stretched out (shoulder ~15.3 N m, elbow ~5.5 N m, wrist ~0.5 N m).
 

@@ -104,7 +104,7 @@
         <box size="1.2 0.002 0.040"/>
       </geometry>
     </visual>
-    <flex:beam length="1.2" modes="2">
+    <flex:beam length="1.2" modes="2" basis="clamped-free" corrections="none">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.002" along_z="0.040"/>
       <flex:damping w="0.01" v="0.005"/>

@@ -21,7 +21,7 @@
 
   Derived numbers (clamped-free, non-rotating): beam mass 12 kg; f_1 = 0.604 Hz, f_2 = 3.79 Hz in both
   planes; beam inertia about the hub axis J_0 = rho*A*L^3/3 = 400 kg m^2.
-  modes = 4 in each plane. No damping (the benchmark is undamped; flex:damping defaults to 0).
+  modes = 4 clamped-free modes in each plane, no correction shapes (the tip carries nothing). No damping (the benchmark is undamped; flex:damping defaults to 0).
 -->
 <robot name="rotating_beam" xmlns:flex="urn:flexrobot:urdf:1">
 
@@ -60,7 +60,7 @@
 
   <!-- The beam (no <inertial>: its mass is the distributed rho*A of flex:beam). -->
   <link name="beam">
-    <flex:beam length="10" modes="4">
+    <flex:beam length="10" modes="4" basis="clamped-free" corrections="none">
       <flex:material youngs_modulus="7e10" density="3000"/>
       <flex:section area="4e-4" i_y="2e-7" i_z="2e-7"/>
     </flex:beam>

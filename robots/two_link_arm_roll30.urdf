@@ -48,7 +48,10 @@
   finite-element model; `flexrobot modes` approaches them from above as the number of modes grows).
   The benchmark manoeuvre (shoulder=cycloidal:1.2,1.6, elbow=cycloidal:0.8,0.8, gravity off, 3 s) bends
   link 1's tip by up to 11 % and link 2's by up to 4 % of their lengths.
-  modes = 4 in each plane (bench/compare/two_link_exudyn.py rewrites this per run).
+  modes = 4 clamped-free modes in each plane and no correction shapes: the benchmark of the bare modes
+  (bench/compare/two_link_exudyn.py rewrites `modes` per run). corrections="tip" on both beams captures the
+  loads the tips carry: 1 mode is then within 1e-4 of the converged histories; the default basis (the modes
+  loaded by the tip bodies) is within 7e-4 at 2 modes (docs/model.md §3.8).
 -->
 <robot name="two_link_arm_roll30" xmlns:flex="urn:flexrobot:urdf:1">
 
@@ -95,7 +98,7 @@
         <box size="1.0 0.008 0.013392857"/>
       </geometry>
     </visual>
-    <flex:beam length="1.0" modes="4">
+    <flex:beam length="1.0" modes="4" basis="clamped-free" corrections="none">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.008" along_z="0.013392857142857143"/>
     </flex:beam>
@@ -152,7 +155,7 @@
         <box size="0.8 0.007 0.009995835"/>
       </geometry>
     </visual>
-    <flex:beam length="0.8" modes="4">
+    <flex:beam length="0.8" modes="4" basis="clamped-free" corrections="none">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.007" along_z="0.009995835068721365"/>
     </flex:beam>

@@ -320,7 +320,6 @@ fn the_tip_body_of_a_moving_joint_is_the_outboard_arm_at_the_reference_pose() {
     assert!(
         names.iter().any(|c| c.name == "link1.w6") && !names.iter().any(|c| c.name == "link1.w7")
     );
-    // Link 2 has nothing on a moving joint but its payload; link 1's flexible link has the tip body built in.
     let f = r.link("link1").unwrap().flexible.as_ref().unwrap();
     assert_eq!(f.params().basis, BasisKind::ClampedTipMass);
     assert_eq!(f.params().tip_body, Some(tb));
@@ -334,36 +333,38 @@ fn the_tip_body_of_a_moving_joint_is_the_outboard_arm_at_the_reference_pose() {
 
 #[test]
 fn clamped_tip_mass_without_a_tip_body_has_the_clamped_free_shapes() {
-    // Reference: with r = c = j = 0 the frequency equation is 1 + cos λ cosh λ = 0 (docs/model.md §3.1).
-    let text = arm("clamped-tip-mass", "none", 3);
-    let r = load(&text);
-    let link2 = r.link("link2").unwrap().flexible.as_ref().unwrap();
-    assert_eq!(link2.params().basis, BasisKind::ClampedFree);
-    let text2 = text.replacen(
-        r#"<flex:beam length="0.8" modes="2">"#,
-        r#"<flex:beam length="0.8" modes="2" basis="clamped-tip-mass">"#,
-        1,
-    );
-    let r2 = load(&text2.replace(r#"<origin xyz="0.8 0 0"/>"#, r#"<origin xyz="0.7 0 0"/>"#));
-    let f = r2.link("link2").unwrap().flexible.as_ref().unwrap();
-    let tb = r2
-        .link("link2")
-        .unwrap()
-        .beam
-        .as_ref()
-        .unwrap()
-        .tip_body
-        .unwrap();
-    assert_eq!(tb.mass, 0.0);
-    let cf = flexlink::ModeBasis::clamped_free(0.8, 2).unwrap();
-    for j in 0..2 {
-        let lam = f.basis(Plane::W).lambda(j);
-        assert!(
-            (lam - cf.lambda(j)).abs() < 1e-12,
-            "{lam} vs {}",
-            cf.lambda(j)
+    // Reference: with r = c = j = 0 the frequency equation is 1 + cos λ cosh λ = 0 (docs/model.md §3.1):
+    // a loaded basis on a tip that carries nothing is the clamped-free basis, and the loader builds it as
+    // such (the same link as basis="clamped-free").
+    let text = arm("clamped-tip-mass", "none", 3)
+        .replace(r#"<origin xyz="0.8 0 0"/>"#, r#"<origin xyz="0.7 0 0"/>"#)
+        .replace(
+            r#"<flex:beam length="0.8" modes="2">"#,
+            r#"<flex:beam length="0.8" modes="2" basis="clamped-tip-mass">"#,
         );
-    }
+    let r = load(&text);
+    let l2 = r.link("link2").unwrap();
+    assert_eq!(l2.beam.as_ref().unwrap().basis, BasisKind::ClampedFree);
+    assert_eq!(l2.beam.as_ref().unwrap().tip_body, None);
+    let f = l2.flexible.as_ref().unwrap();
+    let cf = load(&text.replace(
+        r#"modes="2" basis="clamped-tip-mass">"#,
+        r#"modes="2" basis="clamped-free">"#,
+    ));
+    let g = cf.link("link2").unwrap().flexible.as_ref().unwrap();
+    assert_eq!(f.params(), g.params());
+    assert_eq!(f.constants().w.stiffness, g.constants().w.stiffness);
+    // Link 1 carries the outboard arm: its basis stays loaded.
+    assert_eq!(
+        r.link("link1")
+            .unwrap()
+            .flexible
+            .as_ref()
+            .unwrap()
+            .params()
+            .basis,
+        BasisKind::ClampedTipMass
+    );
 }
 
 #[test]
@@ -444,7 +445,7 @@ fn hub_link_difference(basis: &str, corr: &str) -> f64 {
 fn two_link_frequencies(modes: usize, basis: &str, corrections: &str) -> Vec<f64> {
     let path = format!("{}/../robots/two_link_arm.urdf", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(path).unwrap().replace(
-        r#"modes="4">"#,
+        r#"modes="4" basis="clamped-free" corrections="none">"#,
         &format!(r#"modes="{modes}" basis="{basis}" corrections="{corrections}">"#),
     );
     let r = load(&text);
@@ -517,7 +518,7 @@ fn mass_matrix_is_symmetric_positive_definite_and_energy_is_conserved() {
     for (basis, corr) in [("clamped-tip-mass", "joints"), ("clamped-free", "tip")] {
         let path = format!("{}/../robots/two_link_arm.urdf", env!("CARGO_MANIFEST_DIR"));
         let text = std::fs::read_to_string(path).unwrap().replace(
-            r#"modes="4">"#,
+            r#"modes="4" basis="clamped-free" corrections="none">"#,
             &format!(r#"modes="2" basis="{basis}" corrections="{corr}">"#),
         );
         let r = load(&text);

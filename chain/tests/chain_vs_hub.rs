@@ -93,7 +93,7 @@ fn rig_with_payload(roll: f64, mass: f64, jp: f64, jx: f64) -> String {
   <link name="base"/>
   <link name="hub"><inertial><mass value="0.8"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.04"/></inertial></link>
   <link name="beam">
-    <flex:beam length="1.2" modes="3">
+    <flex:beam length="1.2" modes="3" basis="clamped-free">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.002" along_z="0.040"/>
     </flex:beam>

@@ -50,7 +50,7 @@ fn urdf(disc: f64) -> String {
     };
     let beam = |l: f64, e: f64, rho: f64, a: f64, iy: f64, iz: f64| {
         format!(
-            r#"<flex:beam length="{l}" modes_w="2" modes_v="0">
+            r#"<flex:beam length="{l}" modes_w="2" modes_v="0" basis="clamped-free">
       <flex:material youngs_modulus="{e}" density="{rho}"/>
       <flex:section area="{a}" i_y="{iy}" i_z="{iz}"/>
     </flex:beam>"#

@@ -29,7 +29,7 @@ fn hub_beam(jh: f64, n: usize) -> RobotDescription {
   </joint>
   <joint name="clamp" type="fixed"><parent link="hub"/><child link="beam"/></joint>
   <link name="beam">
-    <flex:beam length="1" modes="{n}">
+    <flex:beam length="1" modes="{n}" basis="clamped-free">
       <flex:material youngs_modulus="1" density="1"/>
       <flex:section area="1" i_y="1" i_z="1"/>
     </flex:beam>

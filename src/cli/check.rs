@@ -33,7 +33,7 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
                 eprintln!(
                     "{}: warning: link `{}`, plane {tag}: the {} shapes capture {:.1} % of the static \
                      tip-force and {:.1} % of the tip-moment compliance (more than {:.0} % left out); \
-                     add modes or corrections=\"tip\" on its <flex:beam>",
+                     add modes, basis=\"clamped-tip-mass\" or corrections=\"tip\" on its <flex:beam>",
                     path.display(),
                     l.name,
                     t.shapes,

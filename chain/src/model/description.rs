@@ -163,7 +163,7 @@ impl BeamDescription {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]
 pub enum CorrectionSet {
-    /// `none`: normal modes only.
+    /// `none`: normal modes only (the default).
     #[default]
     None,
     /// `tip`: the static shapes of a unit tip force and a unit tip moment.

@@ -8,11 +8,16 @@ use crate::model::error::{LoadError, Owner};
 use crate::suggest::nearest;
 use flexlink::{BasisKind, MAX_MODES};
 
-/// Normal modes per plane of a `<flex:beam>` without `modes` (`docs/model.md` §3.8, the measured table).
+/// Normal modes per plane of a `<flex:beam>` without `modes`: with the default loaded basis, 2 modes are
+/// within 7e-4 of the converged tip histories on the shipped multi-link arms (`docs/model.md` §3.8, "Bases
+/// on multi-link arms").
 pub const DEFAULT_MODES: usize = 2;
-/// The basis of a `<flex:beam>` without `basis`.
-pub const DEFAULT_BASIS: BasisKind = BasisKind::ClampedFree;
-/// The correction shapes of a `<flex:beam>` without `corrections`.
+/// The basis of a `<flex:beam>` without `basis`: the modes of the beam loaded by what its tip carries (on
+/// a bare tip exactly the clamped-free modes). Its highest shape stays near the link's own second mode, so
+/// it adds no stiffness, and its modal damping ratios refer to the loaded link's modes.
+pub const DEFAULT_BASIS: BasisKind = BasisKind::ClampedTipMass;
+/// The correction shapes of a `<flex:beam>` without `corrections`: none (the tip pair makes static tip
+/// loads exact, at the price of shapes at several kHz, `docs/model.md` §3.8).
 pub const DEFAULT_CORRECTIONS: CorrectionSet = CorrectionSet::None;
 use roxmltree::{Document, Node};
 

@@ -108,6 +108,7 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
 }
 
 /// Resolves each beam's tip body (for a clamped-tip-mass basis) from the tree and builds its flexible link.
+/// A clamped-tip-mass beam whose tip carries nothing gets the clamped-free basis (the same shapes).
 fn build_flexible_links(
     links: &mut [LinkDescription],
     joints: &[JointDescription],
@@ -122,7 +123,11 @@ fn build_flexible_links(
         };
         let l = &mut links[i];
         if let Some(b) = &mut l.beam {
-            b.tip_body = tip;
+            // A tip that carries nothing: the loaded modes are the clamped-free ones, computed as such.
+            if tip.is_some_and(|t| t == flexlink::TipBody::default()) {
+                b.basis = BasisKind::ClampedFree;
+            }
+            b.tip_body = tip.filter(|_| b.basis == BasisKind::ClampedTipMass);
             let flexible =
                 FlexibleLink::new(b.link_params()).map_err(|source| LoadError::Model {
                     link: l.name.clone(),
