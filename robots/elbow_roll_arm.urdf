@@ -32,9 +32,9 @@
     housing instead (same location; only their small rotary inertia about the joint axis is misattributed).
   * Housings are approximated as solid cylinders or boxes (formulas in each comment).
   * Tubes are aluminium: E = 70e9 Pa, density 2700 kg/m^3.
-  * Damping 1% in every mode of both beams, 2 modes per plane of the default basis: the modes of each beam
-    loaded by what its tip carries (the outboard arm at the reference pose), within 1e-4 of the converged
-    histories (docs/model.md §3.8); the 1% then refers to the loaded modes (~18 Hz and up).
+  * Damping 1% in every mode of both beams, 2 clamped-free modes per plane (pinned: the default basis, the
+    modes loaded by what each tip carries, is within 1e-4 of its converged histories where these 2 bare
+    modes are 27 % off, docs/model.md §3.8; with it the 1% refers to the loaded modes).
   * Joint limits are plausible values; effort limits are 2.5-4.5x the static gravity torque with the arm
     stretched out (shoulder ~15.3 N m, elbow ~5.5 N m, wrist ~0.5 N m).
 
@@ -109,7 +109,7 @@
         <cylinder radius="0.015" length="0.5"/>
       </geometry>
     </visual>
-    <flex:beam length="0.5" modes="2">
+    <flex:beam length="0.5" modes="2" basis="clamped-free">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:section area="1.3430e-4" i_y="1.3674e-8" i_z="1.3674e-8" torsion="2.7347e-8"/>
       <flex:damping w="0.01" v="0.01"/>
@@ -181,7 +181,7 @@
         <box size="0.45 0.015 0.030"/>
       </geometry>
     </visual>
-    <flex:beam length="0.45" modes="2">
+    <flex:beam length="0.45" modes="2" basis="clamped-free">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:section area="1.26e-4" i_y="1.4067e-8" i_z="4.5495e-9" torsion="1.0574e-8"/>
       <flex:damping w="0.01" v="0.01"/>

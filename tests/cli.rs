@@ -109,7 +109,12 @@ fn check_accepts_every_robot_file() {
         );
         let stdout = text(&out.stdout);
         assert!(stdout.contains(": ok: robot `"), "{stdout}");
-        assert!(out.stderr.is_empty(), "{}", text(&out.stderr));
+        // The only stderr output is the truncation warning (the two-link benchmark arms keep bare modes).
+        let stderr = text(&out.stderr);
+        assert!(
+            stderr.lines().all(|l| l.contains(": warning: link `")),
+            "{stderr}"
+        );
     }
 }
 

@@ -41,10 +41,17 @@ fn info_reports_the_captured_tip_compliance_and_the_highest_frequency() {
     assert!((w["highest_frequency_hz"].as_f64().unwrap() - f2).abs() < 1e-9 * f2);
     assert_eq!(w["shapes"], 2);
 
-    // The elbow-roll arm's beams take the default basis, loaded by the housings and the outboard arm at
+    // The elbow-roll arm's beams without their pinned basis take the default one, loaded by the housings and the outboard arm at
     // their tips: 2 shapes per plane that capture all but < 2 % of the tip compliance, and whose highest
     // frequency lies below the bare beam's second mode.
-    let out = flexrobot(&["info", "robots/elbow_roll_arm.urdf", "--json"]);
+    let dir = std::env::temp_dir().join(format!("flexrobot-cli-bases-info-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let default = dir.join("elbow_default.urdf");
+    let text = std::fs::read_to_string("robots/elbow_roll_arm.urdf")
+        .unwrap()
+        .replace(r#" basis="clamped-free""#, "");
+    std::fs::write(&default, text).unwrap();
+    let out = flexrobot(&["info", default.to_str().unwrap(), "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for l in v["links"]
         .as_array()
@@ -73,19 +80,20 @@ fn info_reports_the_captured_tip_compliance_and_the_highest_frequency() {
             assert!(t["highest_frequency_hz"].as_f64().unwrap() < b[bare][1].as_f64().unwrap());
         }
     }
-    let text = flexrobot(&["info", "robots/elbow_roll_arm.urdf"]);
+    let text = flexrobot(&["info", default.to_str().unwrap()]);
     let s = String::from_utf8(text.stdout).unwrap();
     assert!(
         s.contains("basis clamped-tip-mass, corrections none"),
         "{s}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn check_warns_when_a_loaded_tip_is_truncated() {
     // The two-link arm keeps 4 bare clamped-free modes: they capture ~90 % of the tip-moment compliance
-    // (docs/model.md §3.8), so `check` warns on stderr and still succeeds; the elbow-roll arm, with its loaded
-    // modes, and the paper rig, whose tip carries nothing, pass silently.
+    // (docs/model.md §3.8), so `check` warns on stderr and still succeeds; the paper rig, whose tip carries
+    // nothing, passes silently.
     let out = flexrobot(&["check", "robots/two_link_arm.urdf"]);
     assert!(out.status.success());
     let err = String::from_utf8(out.stderr).unwrap();
@@ -93,7 +101,10 @@ fn check_warns_when_a_loaded_tip_is_truncated() {
         err.contains("warning: link `link1`, plane w") && err.contains("link `link2`"),
         "{err}"
     );
-    for quiet in ["robots/elbow_roll_arm.urdf", "robots/paper_rig_roll15.urdf"] {
+    for quiet in [
+        "robots/paper_rig_roll15.urdf",
+        "robots/paper_rig_roll0.urdf",
+    ] {
         let out = flexrobot(&["check", quiet]);
         assert!(out.status.success());
         assert!(
