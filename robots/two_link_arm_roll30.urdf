@@ -55,15 +55,18 @@
   <!-- World-fixed root: the pedestal. -->
   <link name="base"/>
 
-  <!-- Shoulder: vertical z axis on the pedestal, an ideal torque source (the benchmark prescribes its
-       angle). -->
+  <!-- Shoulder: vertical z axis on the pedestal. A geared DC motor (assumed, a small brushed servomotor):
+       k_t = 0.0302 N m/A, R = 0.299 ohm, rotor 3.4e-6 kg m^2 behind an 80:1 gear, i.e. N^2 J_r = 0.0218 kg m^2
+       reflected to the joint. The benchmark prescribes the angle; the reflected inertia then enters the driving
+       torque only, not the motion. -->
   <joint name="shoulder" type="revolute">
     <parent link="base"/>
     <child link="shoulder_hub"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-3.141592653589793" upper="3.141592653589793" effort="30" velocity="4"/>
-    <flex:actuator type="torque"/>
+    <flex:actuator type="dc_motor" torque_constant="0.0302" resistance="0.299" rotor_inertia="3.4e-6"
+                   gear_ratio="80"/>
     <flex:angle_sensor name="shoulder_angle"/>
   </joint>
 
@@ -119,15 +122,21 @@
     </inertial>
   </link>
 
-  <!-- Elbow: z axis through the elbow body's centre, an ideal torque source (the benchmark prescribes its
-       angle). Its axis turns with link 1's tip slope. -->
+  <!-- Elbow: z axis through the elbow body's centre; its axis turns with link 1's tip slope. A geared DC
+       motor (assumed): k_t = 0.0229 N m/A, R = 0.99 ohm, rotor 1.1e-6 kg m^2 behind a 50:1 gear, N^2 J_r =
+       2.75e-3 kg m^2 at the joint (prescribed in the benchmark: torque only). The reflected inertia also keeps
+       the mass matrix well conditioned: without it, turning the elbow while link 2's first mode holds its tip
+       still costs only about 1e-5 kg m^2 (against 49 for the stiffest direction), and the second-order
+       truncation of the beams' kinetic energy makes M indefinite at modal amplitudes of a few mm in every
+       mode. -->
   <joint name="elbow" type="revolute">
     <parent link="elbow_housing"/>
     <child link="link2_flange"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-2.6179938779914944" upper="2.6179938779914944" effort="10" velocity="4"/>
-    <flex:actuator type="torque"/>
+    <flex:actuator type="dc_motor" torque_constant="0.0229" resistance="0.99" rotor_inertia="1.1e-6"
+                   gear_ratio="50"/>
     <flex:angle_sensor name="elbow_angle"/>
   </joint>
 

@@ -98,6 +98,11 @@ pub fn check_accelerations(
     got: &[f64],
     want: &[f64],
 ) {
+    // rel_err's max ignores NaN: a failed reference must fail here, not compare as equal.
+    assert!(
+        want.iter().all(|x| x.is_finite()),
+        "{what}: the f64 path's q̈ is not finite (M not positive definite at this state)"
+    );
     let r: Vec<f64> = tau.iter().zip(h).map(|(t, h)| t - h).collect();
     let be = backward_error(m, got, &r);
     assert!(be < 1e-12, "{what}: backward error {be:e}");
