@@ -27,6 +27,11 @@
 //! ```
 //!
 //! whose Lagrange terms are added to the rows above (the J_p φ'(L) ω̇ terms are its first part).
+//!
+//! **Twist and offset tip body** (`docs/model.md` §9). A twisting link has the coordinates [q; p; r] and
+//! the twist rows M_t r̈ + D_t ṙ + K_t r = M_x χ(L); an offset tip body or the twist adds the Lagrange terms
+//! of the coupling form (the sections' polar inertia, the tip body's first moment and parallel-axis inertia,
+//! its turning with the twist) to every row, and the modal mass matrix is then the full coupled one.
 
 use crate::constants::PlaneConstants;
 use crate::kernels::{block_mul_into, block_mul_transpose_into};
@@ -50,7 +55,8 @@ pub struct BaseMotion<S> {
 pub struct TipLoad<S> {
     /// Force [F_x, F_y, F_z] (N).
     pub force: Vector3<S>,
-    /// Moment [M_x, M_y, M_z] (N·m), right-handed; M_x does no work on the torsion-free beam.
+    /// Moment [M_x, M_y, M_z] (N·m), right-handed; M_x twists a twisting link (and does no work on a
+    /// torsion-free one).
     pub moment: Vector3<S>,
 }
 
@@ -70,28 +76,30 @@ impl<S: Scalar> TipLoad<S> {
 pub struct ModalWorkspace<S> {
     tmp_w: Vec<S>,
     tmp_v: Vec<S>,
-    /// The modal bias h of M_qq[q̈; p̈] + h = 0, length n_w + n_v (N).
+    tmp_n: Vec<S>,
+    /// The modal bias h of M[q̈; p̈; r̈] + h = 0, length n_w + n_v + n_t (N, N·m).
     pub bias: DVector<S>,
-    /// The modal accelerations [q̈; p̈] of the last forward dynamics (m/s²).
+    /// The modal accelerations [q̈; p̈; r̈] of the last forward dynamics (m/s², rad/s²).
     pub acceleration: DVector<S>,
 }
 
 impl<S: Scalar> ModalWorkspace<S> {
     /// Allocates the workspace for `link`.
     pub fn new(link: &FlexibleLink) -> Self {
-        let (nw, nv) = (link.modes_w(), link.modes_v());
+        let (nw, nv, n) = (link.modes_w(), link.modes_v(), link.modal_coordinates());
         Self {
             tmp_w: vec![S::zero(); nw],
             tmp_v: vec![S::zero(); nv],
-            bias: DVector::from_element(nw + nv, S::zero()),
-            acceleration: DVector::from_element(nw + nv, S::zero()),
+            tmp_n: vec![S::zero(); n],
+            bias: DVector::from_element(n, S::zero()),
+            acceleration: DVector::from_element(n, S::zero()),
         }
     }
 }
 
-/// The modal bias h(q, p, q̇, ṗ; base, tip) of M_qq[q̈; p̈] + h = 0 under the given base motion (module
-/// docs). `qp` = [q; p] and `qpd` = [q̇; ṗ] (m, m/s), length n_w + n_v. The result is left in `ws.bias`.
-/// Performs no heap allocation.
+/// The modal bias h(η, η̇; base, tip) of M η̈ + h = 0 under the given base motion (module docs).
+/// `qp` = η = [q; p; r] and `qpd` = [q̇; ṗ; ṙ] (m, m/s; rad, rad/s), length n_w + n_v + n_t
+/// ([`FlexibleLink::modal_coordinates`]). The result is left in `ws.bias`. Performs no heap allocation.
 pub fn modal_bias_forces<'w, S: Scalar>(
     link: &FlexibleLink,
     ws: &'w mut ModalWorkspace<S>,
@@ -100,25 +108,25 @@ pub fn modal_bias_forces<'w, S: Scalar>(
     qpd: &[S],
     tip: &TipLoad<S>,
 ) -> &'w DVector<S> {
-    let (nw, nv) = (link.modes_w(), link.modes_v());
+    let (nw, nv, n) = (link.modes_w(), link.modes_v(), link.modal_coordinates());
     assert_eq!(
         qp.len(),
-        nw + nv,
-        "`qp` has length {}, the link has n_w + n_v = {}",
+        n,
+        "`qp` has length {}, the link has n_w + n_v + n_t = {}",
         qp.len(),
-        nw + nv
+        n
     );
     assert_eq!(
         qpd.len(),
-        nw + nv,
-        "`qpd` has length {}, the link has n_w + n_v = {}",
+        n,
+        "`qpd` has length {}, the link has n_w + n_v + n_t = {}",
         qpd.len(),
-        nw + nv
+        n
     );
     let k = link.constants();
     let (kw, kv) = (&k.w, &k.v);
-    let (q, p) = qp.split_at(nw);
-    let (qd, pd) = qpd.split_at(nw);
+    let (q, p) = (&qp[..nw], &qp[nw..nw + nv]);
+    let (qd, pd) = (&qpd[..nw], &qpd[nw..nw + nv]);
     let [o1, o2, o3] = [
         &base.angular_velocity[0],
         &base.angular_velocity[1],
@@ -166,7 +174,8 @@ pub fn modal_bias_forces<'w, S: Scalar>(
         - (spin_x.clone() * o2 - o1s.clone() * &ws_l) * dj;
     let tip_v = g1 * &wsd_l * 2.0 + g1_dot * &ws_l - (spin_x * o3 - o1s.clone() * &vs_l) * dj;
 
-    let (hw, hv) = ws.bias.as_mut_slice().split_at_mut(nw);
+    let (hw, rest) = ws.bias.as_mut_slice().split_at_mut(nw);
+    let (hv, ht) = rest.split_at_mut(nv);
     // w rows.
     block_mul_into(&kw.stiffness, 0, 0, q, hw);
     block_mul_into(mt_wv, 0, 0, pd, &mut ws.tmp_w); // M_t^wv ṗ
@@ -224,7 +233,31 @@ pub fn modal_bias_forces<'w, S: Scalar>(
             + m[1].clone() * dphi_v[i]
             + tip_v.clone() * dphi_v[i];
     }
+    if let Some(form) = link.coupling() {
+        twist_rows(link, &qp[nw + nv..], &qpd[nw + nv..], &m[0], ht);
+        form.add_rows(
+            &base.angular_velocity,
+            &base.angular_acceleration,
+            &base.gravity,
+            qp,
+            qpd,
+            ws.bias.as_mut_slice(),
+            &mut ws.tmp_n,
+        );
+    }
     &ws.bias
+}
+
+/// The twist's own rows: h_t = K_t r + D_t ṙ − M_x χ(L) (`docs/model.md` §9).
+pub(crate) fn twist_rows<S: Scalar>(link: &FlexibleLink, r: &[S], rd: &[S], mx: &S, ht: &mut [S]) {
+    let Some(t) = link.twist_constants() else {
+        return;
+    };
+    block_mul_into(&t.stiffness, 0, 0, r, ht);
+    let d = link.damping_t();
+    for k in 0..ht.len() {
+        ht[k] += rd[k].clone() * d[k] - mx.clone() * t.tip_value[k];
+    }
 }
 
 /// h += [F_x S + (ω₂² + ω₃²)K_c + g_x K_m − softening·M_t] x for one plane.
@@ -253,8 +286,8 @@ fn axial_and_spin_terms<S: Scalar>(
     }
 }
 
-/// The modal accelerations [q̈; p̈] = −M_qq⁻¹ h under the given base motion (M_qq inverted once at build
-/// time). The result is left in `ws.acceleration`. Performs no heap allocation.
+/// The modal accelerations η̈ = −M⁻¹h under the given base motion (M, per plane or the coupled one,
+/// inverted once at build time). The result is left in `ws.acceleration`. Performs no heap allocation.
 pub fn modal_forward_dynamics<'w, S: Scalar>(
     link: &FlexibleLink,
     ws: &'w mut ModalWorkspace<S>,
@@ -264,6 +297,19 @@ pub fn modal_forward_dynamics<'w, S: Scalar>(
     tip: &TipLoad<S>,
 ) -> &'w DVector<S> {
     modal_bias_forces(link, ws, base, qp, qpd, tip);
+    if let Some(inv) = link.inv_coupled_mass() {
+        block_mul_into(
+            inv,
+            0,
+            0,
+            ws.bias.as_slice(),
+            ws.acceleration.as_mut_slice(),
+        );
+        for a in ws.acceleration.iter_mut() {
+            *a = -a.clone();
+        }
+        return &ws.acceleration;
+    }
     let nw = link.modes_w();
     let (hw, hv) = ws.bias.as_slice().split_at(nw);
     let (aw, av) = ws.acceleration.as_mut_slice().split_at_mut(nw);

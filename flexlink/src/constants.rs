@@ -194,3 +194,59 @@ impl ModalConstants {
         self.w.is_empty() && self.v.is_empty()
     }
 }
+
+/// The modal constants of the twist (n_t shapes; `docs/model.md` §9) and the slope integrals through which
+/// the sections' polar inertia couples it with bending; SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TwistConstants {
+    /// μ_t = ρI_pL/2 (kg·m²): the twist shapes' generalised mass.
+    pub mu: f64,
+    /// ρI_p (kg·m): the sections' polar inertia per length.
+    pub polar_inertia: f64,
+    /// ρI_p∫χχᵀ + J_t χ(L)χ(L)ᵀ (kg·m²), J_t the tip body's inertia about the beam axis through the tip
+    /// point: the twist block of the modal mass matrix.
+    pub modal_mass: DMatrix<f64>,
+    /// GJ∫χ'χ'ᵀ (N·m): the twist's stiffness.
+    pub stiffness: DMatrix<f64>,
+    /// χ(L): the tip twist per unit coordinate.
+    pub tip_value: DVector<f64>,
+    /// ∫χ dx (m).
+    pub integral: DVector<f64>,
+    /// C_w = ∫φ'_w χᵀ dx (n_w × n_t).
+    pub slope_w: DMatrix<f64>,
+    /// C_v = ∫φ'_v χᵀ dx (n_v × n_t).
+    pub slope_v: DMatrix<f64>,
+    /// S_wv = ∫φ'_w φ'_vᵀ dx (n_w × n_v, 1/m).
+    pub slope_wv: DMatrix<f64>,
+}
+
+impl TwistConstants {
+    /// The constants from the twist integrals and the link's (validated, twisting) parameters.
+    pub(crate) fn new(ints: &crate::TwistIntegrals, params: &LinkParams) -> Self {
+        let polar = params.density * params.polar_moment_of_area();
+        let gj = params.torsional_stiffness().unwrap_or(0.0);
+        let jt = params.payload.axial_inertia_about_tip();
+        let tip = &ints.tip_value;
+        Self {
+            mu: 0.5 * polar * params.length,
+            polar_inertia: polar,
+            modal_mass: &ints.chi_chi * polar + tip * tip.transpose() * jt,
+            stiffness: &ints.dchi_dchi * gj,
+            tip_value: tip.clone(),
+            integral: ints.chi.clone(),
+            slope_w: ints.slope_w.clone(),
+            slope_v: ints.slope_v.clone(),
+            slope_wv: ints.slope_wv.clone(),
+        }
+    }
+
+    /// Number of twist shapes n_t.
+    pub fn len(&self) -> usize {
+        self.tip_value.len()
+    }
+
+    /// `true` without twist shapes.
+    pub fn is_empty(&self) -> bool {
+        self.tip_value.is_empty()
+    }
+}

@@ -27,7 +27,8 @@ pub fn kinetic_energy<S: Scalar>(
 }
 
 /// Potential energy V = ½qᵀK_w q + ½pᵀK_v p − g⁽³⁾·∫m r dx (J): bending strain energy plus the potential
-/// of the fictive gravity g − a_b, with ∫m r = [∫m(h+x) − ½qᵀK_m q − ½pᵀK_m p, eᵀq, eᵀp] to second order.
+/// of the fictive gravity g − a_b, with ∫m r = [∫m(h+x) − ½qᵀK_m q − ½pᵀK_m p, eᵀq, eᵀp] to second order;
+/// a twisting link adds ½rᵀK_t r, an offset tip body −g⁽³⁾·σ(η) (`docs/model.md` §9).
 /// With a time-varying base acceleration V depends on time, and T + V is not conserved.
 /// Performs no heap allocation.
 pub fn potential_energy<S: Scalar>(
@@ -37,9 +38,10 @@ pub fn potential_energy<S: Scalar>(
     base_acceleration: &Vector3<S>,
 ) -> S {
     model.check_len("x", x.len());
-    let k = model.link().constants();
-    let nw = model.link().modes_w();
-    let (q, p) = (&x[1..1 + nw], &x[1 + nw..]);
+    let link = model.link();
+    let k = link.constants();
+    let (nw, nv) = (link.modes_w(), link.modes_v());
+    let (q, p) = (&x[1..1 + nw], &x[1 + nw..1 + nw + nv]);
     let g = link_gravity(model, &x[0], base_acceleration);
     block_mul_into(&k.w.stiffness, 0, 0, q, &mut ws.km_q);
     block_mul_into(&k.v.stiffness, 0, 0, p, &mut ws.km_p);
@@ -49,7 +51,21 @@ pub fn potential_energy<S: Scalar>(
     let r_x = -(dot(q, &ws.km_q) + dot(p, &ws.km_p)) * 0.5 + k.first_moment;
     let r_y = dot_const(k.w.gravity_coupling.as_slice(), q);
     let r_z = dot_const(k.v.gravity_coupling.as_slice(), p);
-    elastic - (r_x * &g[0] + r_y * &g[1] + r_z * &g[2])
+    let v = elastic - (r_x * &g[0] + r_y * &g[1] + r_z * &g[2]);
+    let Some(form) = link.coupling() else {
+        return v;
+    };
+    // The twist's strain energy ½rᵀK_t r and the tip body's first moment in gravity, −g·σ(η).
+    let mut extra = S::zero();
+    if let Some(t) = link.twist_constants() {
+        let r = &x[1 + nw + nv..];
+        block_mul_into(&t.stiffness, 0, 0, r, &mut ws.tmp_n[..r.len()]);
+        extra += dot(r, &ws.tmp_n[..r.len()]) * 0.5;
+    }
+    if form.has_moment {
+        extra -= form.first_moment(&x[1..], &mut ws.tmp_n).dot(&g);
+    }
+    v + extra
 }
 
 /// Angular momentum about the actuator axis, p_θ = ∂T/∂θ̇ = Jθ̇ + c̃ᵀẋ_m (kg·m²/s): conserved when no
@@ -63,18 +79,26 @@ pub fn hub_angular_momentum<S: Scalar>(
     model.check_len("xd", xd.len());
     update_mass(model, ws, x);
     let mut h = ws.j.clone() * &xd[0];
+    if model.axis_form.is_some() {
+        // The hub row c̃(η) is state-dependent; update_mass put it in M.
+        for (i, v) in xd[1..].iter().enumerate() {
+            h += v.clone() * &ws.mass[(0, 1 + i)];
+        }
+        return h;
+    }
     for (i, v) in xd[1..].iter().enumerate() {
         h += v.clone() * model.coupling[i];
     }
     h
 }
 
-/// Power dissipated by modal damping and hub friction, q̇ᵀD_w q̇ + ṗᵀD_v ṗ + B_hθ̇² + T_cθ̇ tanh(θ̇/ω_c) (W),
+/// Power dissipated by modal damping and hub friction, q̇ᵀD_w q̇ + ṗᵀD_v ṗ + ṙᵀD_t ṙ + B_hθ̇² +
+/// T_cθ̇ tanh(θ̇/ω_c) (W),
 /// so that dE/dt = T_ext θ̇ + (tip-load power) − dissipated_power.
 pub fn dissipated_power<S: Scalar>(model: &HubLink, xd: &[S]) -> S {
     model.check_len("xd", xd.len());
     let link = model.link();
-    let nw = link.modes_w();
+    let (nw, nv) = (link.modes_w(), link.modes_v());
     let hub = model.hub();
     let w = &xd[0];
     let mut pw = w.clone() * w * hub.viscous_friction
@@ -82,8 +106,11 @@ pub fn dissipated_power<S: Scalar>(model: &HubLink, xd: &[S]) -> S {
     for (i, v) in xd[1..1 + nw].iter().enumerate() {
         pw += v.clone() * v * link.damping_w()[i];
     }
-    for (i, v) in xd[1 + nw..].iter().enumerate() {
+    for (i, v) in xd[1 + nw..1 + nw + nv].iter().enumerate() {
         pw += v.clone() * v * link.damping_v()[i];
+    }
+    for (i, v) in xd[1 + nw + nv..].iter().enumerate() {
+        pw += v.clone() * v * link.damping_t()[i];
     }
     pw
 }

@@ -42,6 +42,14 @@ pub enum ParamError {
         /// Why it is rejected.
         reason: &'static str,
     },
+    /// A quantity the requested model needs was not given.
+    #[error("`{field}` is missing: {reason}")]
+    Missing {
+        /// The parameter's name.
+        field: &'static str,
+        /// What needs it.
+        reason: &'static str,
+    },
     /// A per-mode list (damping ratios) has the wrong length.
     #[error("`{field}` lists {given} values for {modes} modes")]
     WrongLength {

@@ -27,6 +27,9 @@ pub fn forward_dynamics<'w, S: Scalar>(
     for i in 0..nq {
         ws.rhs[i] = ws.forces[i].clone() - &ws.bias[i];
     }
+    if let (Some(gyro), Some(inv)) = (&model.schur_gyro, model.link().inv_coupled_mass()) {
+        return coupled_forward(model, ws, x, gyro, inv);
+    }
     let mut num = ws.rhs[0].clone();
     for i in 1..nq {
         num -= ws.rhs[i].clone() * model.schur_z[i - 1];
@@ -53,6 +56,25 @@ pub fn prescribed_hub_dynamics<'w, S: Scalar>(
 ) -> (&'w DVector<S>, S) {
     evaluate(model, ws, x, xd, input);
     let nq = model.nq();
+    if let Some(inv) = model.link().inv_coupled_mass() {
+        // c̃(η) is the hub column of M (update_mass filled it).
+        for i in 1..nq {
+            ws.rhs[i] = ws.forces[i].clone() - &ws.bias[i] - theta_dd.clone() * &ws.mass[(i, 0)];
+        }
+        block_mul_into(
+            inv,
+            0,
+            0,
+            &ws.rhs.as_slice()[1..],
+            &mut ws.acceleration.as_mut_slice()[1..],
+        );
+        ws.acceleration[0] = theta_dd.clone();
+        let mut torque = ws.j.clone() * theta_dd + &ws.bias[0] - &ws.forces[0] + &input.torque;
+        for i in 1..nq {
+            torque += ws.acceleration[i].clone() * &ws.mass[(0, i)];
+        }
+        return (&ws.acceleration, torque);
+    }
     for i in 1..nq {
         ws.rhs[i] = ws.forces[i].clone() - &ws.bias[i] - theta_dd.clone() * model.coupling[i - 1];
     }
@@ -65,6 +87,40 @@ pub fn prescribed_hub_dynamics<'w, S: Scalar>(
         torque += ws.acceleration[i].clone() * model.coupling[i - 1];
     }
     (&ws.acceleration, torque)
+}
+
+/// The Schur solve with the state-dependent hub row c̃(η) = c̃₀ + B(n)η of a coupled link: z(η) = M_b⁻¹c̃(η)
+/// = z₀ + (M_b⁻¹B(n))η, θ̈ = (r_θ − zᵀr_m)/(J − c̃ᵀz), η̈ = M_b⁻¹r_m − zθ̈ (M_b the coupled modal mass).
+fn coupled_forward<'w, S: Scalar>(
+    model: &HubLink,
+    ws: &'w mut HubWorkspace<S>,
+    x: &[S],
+    gyro: &nalgebra::DMatrix<f64>,
+    inv: &nalgebra::DMatrix<f64>,
+) -> &'w DVector<S> {
+    let nq = model.nq();
+    block_mul_into(gyro, 0, 0, &x[1..], &mut ws.tmp_n);
+    let mut num = ws.rhs[0].clone();
+    let mut den = ws.j.clone();
+    for i in 1..nq {
+        let z = ws.tmp_n[i - 1].clone() + model.schur_z[i - 1];
+        num -= ws.rhs[i].clone() * &z;
+        den -= ws.mass[(0, i)].clone() * &z;
+        ws.tmp_n[i - 1] = z;
+    }
+    let theta_dd = num / den;
+    block_mul_into(
+        inv,
+        0,
+        0,
+        &ws.rhs.as_slice()[1..],
+        &mut ws.acceleration.as_mut_slice()[1..],
+    );
+    for i in 1..nq {
+        ws.acceleration[i] -= ws.tmp_n[i - 1].clone() * &theta_dd;
+    }
+    ws.acceleration[0] = theta_dd;
+    &ws.acceleration
 }
 
 /// ẍ_m = M_b⁻¹ r_m − z θ̈ into `ws.acceleration[1..]`.

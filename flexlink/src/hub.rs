@@ -12,7 +12,14 @@
 //! M is symmetric and, for small deflections, positive definite; its lower-right block is constant, so
 //! forward dynamics is a Schur-complement solve with a constant, pre-inverted block (no pivoting, no
 //! value-dependent branch).
+//!
+//! **Twist and offset tip body** (`docs/model.md` §9). A twisting link appends the twist coordinates r to
+//! x = [θ_b, q, p, r]; the twist, or a tip body whose centre of mass is off the tip point, adds the coupling
+//! form at ω = θ̇_b n: T ∋ θ̇_b c̃(η)ᵀη̇ with c̃(η) = b(n) + B(n)η, so the hub row of M depends (linearly) on the
+//! state, J gains nᵀT₀n + 2k(n)ᵀη + ηᵀK(n)η and the modal block becomes the full coupled (still constant)
+//! mass matrix.
 
+use crate::coupling::AxisForm;
 use crate::error::ParamError;
 use crate::kernels::{block_mul_into, block_mul_transpose_into, dot, dot_const};
 use crate::link::FlexibleLink;
@@ -31,12 +38,16 @@ pub struct HubLink {
     pub(crate) b: f64,
     /// R_x(ζ_A)ᵀ: frame (1) → the tilted actuator frame before the θ_b rotation.
     pub(crate) tilt_t: Matrix3<f64>,
-    /// c̃ = [b c_w; −a c_v], the hub row of M off the diagonal (kg·m).
+    /// c̃ = [b c_w; −a c_v] (+ b(n) with coupling terms), the constant part of the hub row of M off the
+    /// diagonal (kg·m).
     pub(crate) coupling: Vec<f64>,
-    /// z = M_b⁻¹ c̃ with M_b = blockdiag(M_qq^ww, M_qq^vv) (m⁻¹… per unit θ̈).
+    /// z = M_b⁻¹ c̃ with M_b = blockdiag(M_qq^ww, M_qq^vv), or the coupled modal mass (m⁻¹… per unit θ̈).
     pub(crate) schur_z: Vec<f64>,
     /// s₀ = c̃ᵀM_b⁻¹c̃ (kg·m²).
     pub(crate) schur_s0: f64,
+    /// The coupling form at the axis, and M_b⁻¹B(n), when the link twists or its tip body is offset.
+    pub(crate) axis_form: Option<AxisForm>,
+    pub(crate) schur_gyro: Option<DMatrix<f64>>,
 }
 
 impl HubLink {
@@ -52,15 +63,29 @@ impl HubLink {
             &link.constants().w.hub_coupling,
             &link.constants().v.hub_coupling,
         );
-        let mut coupling = Vec::with_capacity(nw + nv);
+        let mut coupling = Vec::with_capacity(link.modal_coordinates());
         coupling.extend((0..nw).map(|i| b * cw[i]));
         coupling.extend((0..nv).map(|i| -a * cv[i]));
-        let zw = link.inv_mass_w() * DVector::from_column_slice(&coupling[..nw]);
-        let zv = link.inv_mass_v() * DVector::from_column_slice(&coupling[nw..]);
-        let schur_z: Vec<f64> = zw.iter().chain(zv.iter()).copied().collect();
-        let schur_s0 = coupling.iter().zip(&schur_z).map(|(c, z)| c * z).sum();
         let (st, ct) = hub.tilt.sin_cos();
         let tilt_t = Matrix3::new(1.0, 0.0, 0.0, 0.0, ct, st, 0.0, -st, ct);
+        let (axis_form, schur_gyro, schur_z) = match (link.coupling(), link.inv_coupled_mass()) {
+            (Some(form), Some(inv)) => {
+                let axis = form.at_axis(&Vector3::new(0.0, a, b));
+                coupling.resize(link.modal_coordinates(), 0.0);
+                for (c, r) in coupling.iter_mut().zip(axis.rate.iter()) {
+                    *c += r;
+                }
+                let z = inv * DVector::from_column_slice(&coupling);
+                let gyro = inv * &axis.gyro;
+                (Some(axis), Some(gyro), z.iter().copied().collect())
+            }
+            _ => {
+                let zw = link.inv_mass_w() * DVector::from_column_slice(&coupling[..nw]);
+                let zv = link.inv_mass_v() * DVector::from_column_slice(&coupling[nw..]);
+                (None, None, zw.iter().chain(zv.iter()).copied().collect())
+            }
+        };
+        let schur_s0 = coupling.iter().zip(&schur_z).map(|(c, z)| c * z).sum();
         Ok(Self {
             link,
             hub,
@@ -70,6 +95,8 @@ impl HubLink {
             coupling,
             schur_z,
             schur_s0,
+            axis_form,
+            schur_gyro,
         })
     }
 
@@ -87,20 +114,21 @@ impl HubLink {
     pub fn hub(&self) -> &HubParams {
         &self.hub
     }
-    /// Number of generalised coordinates 1 + n_w + n_v.
+    /// Number of generalised coordinates 1 + n_w + n_v + n_t.
     pub fn nq(&self) -> usize {
-        1 + self.link.modes_w() + self.link.modes_v()
+        1 + self.link.modal_coordinates()
     }
     /// The actuator axis in the link frame, n⁽³⁾ = [0, sin ζ_L, cos ζ_L] (eq. 8).
     pub fn axis(&self) -> [f64; 3] {
         [0.0, self.a, self.b]
     }
 
-    /// Coordinate names, `theta_b`, `q1`…, `p1`… (the layout of x).
+    /// Coordinate names, `theta_b`, `q1`…, `p1`…, `r1`… (the layout of x).
     pub fn coordinate_names(&self) -> Vec<String> {
         let mut v = vec!["theta_b".to_string()];
         v.extend((1..=self.link.modes_w()).map(|i| format!("q{i}")));
         v.extend((1..=self.link.modes_v()).map(|i| format!("p{i}")));
+        v.extend((1..=self.link.modes_t()).map(|i| format!("r{i}")));
         v
     }
 
@@ -130,8 +158,8 @@ pub struct HubInput<S> {
     pub base_acceleration: Vector3<S>,
     /// Tip force F = [F_x, F_y, F_z] (N) in the undeformed link frame (3).
     pub tip_force: Vector3<S>,
-    /// Tip moment M = [M_x, M_y, M_z] (N·m) in frame (3), right-handed (the paper's M_ye = −M_y). M_x does no
-    /// work on this torsion-free link.
+    /// Tip moment M = [M_x, M_y, M_z] (N·m) in frame (3), right-handed (the paper's M_ye = −M_y). M_x twists
+    /// a twisting link and does no work on a torsion-free one.
     pub tip_moment: Vector3<S>,
 }
 
@@ -172,6 +200,9 @@ pub struct HubWorkspace<S> {
     pub(crate) s_p: Vec<S>,
     /// Scratch of length max(n_w, n_v).
     pub(crate) tmp: Vec<S>,
+    /// Scratch of length n_w + n_v + n_t, twice (coupling terms only).
+    pub(crate) tmp_n: Vec<S>,
+    pub(crate) tmp_n2: Vec<S>,
     /// Fictive gravity g⁽³⁾ (m/s²) at the last evaluation.
     pub(crate) gravity: Vector3<S>,
     /// J(q, p) (kg·m²) at the last evaluation.
@@ -204,18 +235,26 @@ impl<S: Scalar> HubWorkspace<S> {
             &model.link.constants().v.modal_mass,
         );
         let mut mass = DMatrix::from_element(nq, nq, S::zero());
-        for i in 0..nw + nv {
+        for i in 0..nq - 1 {
             mass[(0, 1 + i)] = S::from(model.coupling[i]);
             mass[(1 + i, 0)] = S::from(model.coupling[i]);
         }
-        for i in 0..nw {
-            for k in 0..nw {
-                mass[(1 + i, 1 + k)] = S::from(mw[(i, k)]);
+        if let Some(full) = model.link.coupled_modal_mass() {
+            for i in 0..nq - 1 {
+                for k in 0..nq - 1 {
+                    mass[(1 + i, 1 + k)] = S::from(full[(i, k)]);
+                }
             }
-        }
-        for i in 0..nv {
-            for k in 0..nv {
-                mass[(1 + nw + i, 1 + nw + k)] = S::from(mv[(i, k)]);
+        } else {
+            for i in 0..nw {
+                for k in 0..nw {
+                    mass[(1 + i, 1 + k)] = S::from(mw[(i, k)]);
+                }
+            }
+            for i in 0..nv {
+                for k in 0..nv {
+                    mass[(1 + nw + i, 1 + nw + k)] = S::from(mv[(i, k)]);
+                }
             }
         }
         Self {
@@ -228,6 +267,8 @@ impl<S: Scalar> HubWorkspace<S> {
             s_q: z(),
             s_p: zv(),
             tmp: vec![S::zero(); nw.max(nv)],
+            tmp_n: vec![S::zero(); nq - 1],
+            tmp_n2: vec![S::zero(); nq - 1],
             gravity: Vector3::zeros(),
             j: S::zero(),
             axial_slope: S::zero(),
@@ -285,7 +326,7 @@ pub(crate) fn update_mass<S: Scalar>(model: &HubLink, ws: &mut HubWorkspace<S>, 
     let k = model.link.constants();
     let (nw, nv) = (model.link.modes_w(), model.link.modes_v());
     let (a, b) = (model.a, model.b);
-    let (q, p) = (&x[1..1 + nw], &x[1 + nw..]);
+    let (q, p) = (&x[1..1 + nw], &x[1 + nw..1 + nw + nv]);
     // my = b M_t q − a M_t p, w rows then v rows.
     block_mul_into(&k.w.mass_translational, 0, 0, q, &mut ws.my_w);
     block_mul_into(&k.mass_translational_wv, 0, 0, p, &mut ws.tmp[..nw]);
@@ -312,6 +353,32 @@ pub(crate) fn update_mass<S: Scalar>(model: &HubLink, ws: &mut HubWorkspace<S>, 
     ws.mass[(0, 0)] = j.clone();
     ws.j = j;
     ws.axial_slope = s;
+    if let Some(axis) = &model.axis_form {
+        update_coupled_mass(model, axis, ws, &x[1..]);
+    }
+}
+
+/// The coupling form's share of M (module docs): c̃(η) = c̃₀ + B(n)η in the hub row and column, and
+/// nᵀT₀n + 2k(n)ᵀη + ηᵀK(n)η added to J. Leaves K(n)η in `ws.tmp_n2`.
+fn update_coupled_mass<S: Scalar>(
+    model: &HubLink,
+    axis: &AxisForm,
+    ws: &mut HubWorkspace<S>,
+    eta: &[S],
+) {
+    block_mul_into(&axis.gyro, 0, 0, eta, &mut ws.tmp_n);
+    for i in 0..eta.len() {
+        let c = ws.tmp_n[i].clone() + model.coupling[i];
+        ws.mass[(0, 1 + i)] = c.clone();
+        ws.mass[(1 + i, 0)] = c;
+    }
+    block_mul_into(&axis.stiff, 0, 0, eta, &mut ws.tmp_n2);
+    let mut extra = S::from(axis.rigid);
+    for i in 0..eta.len() {
+        extra += (ws.tmp_n2[i].clone() + axis.force[i] * 2.0) * &eta[i];
+    }
+    ws.j += extra;
+    ws.mass[(0, 0)] = ws.j.clone();
 }
 
 /// Fills the state-dependent intermediates, J, M[0,0], h and Q into the workspace.
@@ -331,8 +398,8 @@ pub(crate) fn evaluate<S: Scalar>(
     let k = link.constants();
     let (nw, nv) = (link.modes_w(), link.modes_v());
     let (a, b) = (model.a, model.b);
-    let (theta, q, p) = (&x[0], &x[1..1 + nw], &x[1 + nw..]);
-    let (w, qd, pd) = (&xd[0], &xd[1..1 + nw], &xd[1 + nw..]);
+    let (theta, q, p) = (&x[0], &x[1..1 + nw], &x[1 + nw..1 + nw + nv]);
+    let (w, qd, pd) = (&xd[0], &xd[1..1 + nw], &xd[1 + nw..1 + nw + nv]);
 
     block_mul_into(&k.w.axial_gravity_stiffness, 0, 0, q, &mut ws.km_q);
     block_mul_into(&k.v.axial_gravity_stiffness, 0, 0, p, &mut ws.km_p);
@@ -423,5 +490,74 @@ pub(crate) fn evaluate<S: Scalar>(
         ws.forces[1 + nw + i] =
             f[2].clone() * phi_v[i] - m[1].clone() * dphi_v[i] - f[0].clone() * &ws.s_p[i];
     }
+    if let Some(axis) = &model.axis_form {
+        evaluate_coupled(model, axis, ws, x, xd, &g3, &m[0]);
+    }
     ws.gravity = g3;
+}
+
+/// The twist rows and the coupling form's Lagrange terms at ω = θ̇_b n (module docs), added to h and Q;
+/// `update_mass` must have run (it leaves K(n)η in `ws.tmp_n2`).
+///
+/// h_θ += θ̇_b J̇_c + η̇ᵀB(n)η̇ − (g × n)·σ(η),  J̇_c = 2[k(n) + K(n)η]ᵀη̇;
+/// h_η += θ̇_b[B(n) − B(n)ᵀ]η̇ − θ̇_b²[k(n) + K(n)η] − Σᵢgᵢ(G₁,ᵢ + G₂,ᵢη);  twist rows K_t r + D_t ṙ;
+/// Q_r = M_x χ(L).
+fn evaluate_coupled<S: Scalar>(
+    model: &HubLink,
+    axis: &AxisForm,
+    ws: &mut HubWorkspace<S>,
+    x: &[S],
+    xd: &[S],
+    g3: &Vector3<S>,
+    mx: &S,
+) {
+    let link = &model.link;
+    let (nw, nv) = (link.modes_w(), link.modes_v());
+    let n = link.modal_coordinates();
+    let (eta, eta_d, w) = (&x[1..], &xd[1..], &xd[0]);
+    let Some(form) = link.coupling() else {
+        return;
+    };
+    // The twist's own rows and the tip torque (these rows start here).
+    let o = 1 + nw + nv;
+    let (r, rd) = (&x[o..], &xd[o..]);
+    if let Some(t) = link.twist_constants() {
+        block_mul_into(&t.stiffness, 0, 0, r, &mut ws.tmp_n[..r.len()]);
+        let d = link.damping_t();
+        for k in 0..r.len() {
+            ws.bias[o + k] = ws.tmp_n[k].clone() + rd[k].clone() * d[k];
+            ws.forces[o + k] = mx.clone() * t.tip_value[k];
+        }
+    }
+    let w2 = w.clone() * w;
+    // Hub row: θ̇J̇_c + η̇ᵀB(n)η̇.
+    let mut jdot_half = S::zero();
+    for i in 0..n {
+        jdot_half += (ws.tmp_n2[i].clone() + axis.force[i]) * &eta_d[i];
+    }
+    block_mul_into(&axis.gyro, 0, 0, eta_d, &mut ws.tmp_n);
+    let gyro_power = dot(eta_d, &ws.tmp_n);
+    ws.bias[0] += w.clone() * jdot_half * 2.0 + gyro_power;
+    // Modal rows: θ̇[B − Bᵀ]η̇ − θ̇²[k + Kη].
+    block_mul_into(&axis.skew, 0, 0, eta_d, &mut ws.tmp_n);
+    for i in 0..n {
+        ws.bias[1 + i] += ws.tmp_n[i].clone() * w - (ws.tmp_n2[i].clone() + axis.force[i]) * &w2;
+    }
+    // Gravity on the tip body's first moment: −g·σ(η).
+    if form.has_moment {
+        let sigma = form.first_moment(eta, &mut ws.tmp_n);
+        let (a, b) = (model.a, model.b);
+        let g_cross_n = Vector3::new(
+            g3[1].clone() * b - g3[2].clone() * a,
+            -g3[0].clone() * b,
+            g3[0].clone() * a,
+        );
+        ws.bias[0] -= sigma.dot(&g_cross_n);
+        for i in 0..3 {
+            block_mul_into(&form.moment2[i], 0, 0, eta, &mut ws.tmp_n);
+            for k in 0..n {
+                ws.bias[1 + k] -= (ws.tmp_n[k].clone() + form.moment1[i][k]) * &g3[i];
+            }
+        }
+    }
 }

@@ -42,6 +42,7 @@ mod base_motion;
 mod basis;
 mod bias_forces;
 mod constants;
+mod coupling;
 mod energy;
 mod error;
 mod forward_dynamics;
@@ -56,13 +57,15 @@ mod paper_form;
 mod params;
 pub mod quadrature;
 mod scalar;
+mod twist_integrals;
 
 pub use base_motion::{
     BaseMotion, ModalWorkspace, TipLoad, modal_bias_forces, modal_forward_dynamics,
 };
-pub use basis::{BasisKind, Corrections, MAX_MODES, MAX_STATIONS, ModeBasis};
+pub use basis::{BasisKind, Corrections, MAX_MODES, MAX_STATIONS, ModeBasis, TwistBasis};
 pub use bias_forces::{bias_forces, generalized_forces};
-pub use constants::{ModalConstants, PlaneConstants};
+pub use constants::{ModalConstants, PlaneConstants, TwistConstants};
+pub use coupling::{PolarMomentum, polar_momentum};
 pub use energy::{dissipated_power, hub_angular_momentum, kinetic_energy, potential_energy};
 pub use error::{BasisError, ParamError};
 pub use forward_dynamics::{forward_dynamics, prescribed_hub_dynamics};
@@ -71,7 +74,10 @@ pub use integrals::ModalIntegrals;
 pub use inverse_dynamics::inverse_dynamics;
 pub use link::{FlexibleLink, Plane, TipCompliance};
 pub use mass_matrix::mass_matrix;
-pub use outputs::{end_point_angle, strain, tip_deflection, tip_foreshortening, tip_slope};
+pub use outputs::{
+    end_point_angle, strain, tip_deflection, tip_foreshortening, tip_slope, tip_twist, twist,
+};
 pub use paper_form::PaperModalForm;
 pub use params::{HubParams, LinkParams, ModalDamping, Payload, Section, TipBody};
 pub use scalar::Scalar;
+pub use twist_integrals::TwistIntegrals;

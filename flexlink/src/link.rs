@@ -1,18 +1,22 @@
 //! [`FlexibleLink`]: one validated, immutable flexible link (a shape set per plane, integrals, modal
 //! constants).
 
-use crate::basis::ModeBasis;
-use crate::constants::ModalConstants;
+use crate::basis::{BasisKind, ModeBasis, TwistBasis};
+use crate::constants::{ModalConstants, TwistConstants};
+use crate::coupling::{CouplingForm, add_sections, add_tip_body};
 use crate::error::ParamError;
 use crate::integrals::{ModalIntegrals, beam_rule, cross_phi_phi};
 use crate::params::LinkParams;
+use crate::twist_integrals::TwistIntegrals;
 use nalgebra::{DMatrix, DVector};
 
 /// One homogeneous flexible link, built once from [`LinkParams`] and immutable afterwards.
 ///
 /// Each bending plane has its own shape set ([`ModeBasis`]: its normal modes, then its correction shapes),
 /// its modal integrals and its block of the [`ModalConstants`]. [`Self::modes_w`] and [`Self::modes_v`]
-/// count a plane's shapes: its generalised coordinates.
+/// count a plane's shapes: its generalised coordinates. A twisting link adds the twist's shape set
+/// ([`TwistBasis`], [`Self::modes_t`] shapes) and its [`TwistConstants`]; the modal coordinates are then
+/// η = [q; p; r].
 #[derive(Debug, Clone)]
 pub struct FlexibleLink {
     params: LinkParams,
@@ -29,6 +33,26 @@ pub struct FlexibleLink {
     /// rule of the integrals and of [`Self::slope_integral`].
     lambda_max: f64,
     kinks: Vec<f64>,
+    basis_t: TwistBasis,
+    twist: Option<Twist>,
+    coupling: Option<Coupling>,
+}
+
+/// The twist's integrals, constants and damping.
+#[derive(Debug, Clone)]
+struct Twist {
+    integrals: TwistIntegrals,
+    constants: TwistConstants,
+    damping: DVector<f64>,
+}
+
+/// The second-order coupling terms of the twist and of an offset tip body, and the full modal mass matrix
+/// they make (no longer block-diagonal by plane) with its inverse.
+#[derive(Debug, Clone)]
+struct Coupling {
+    form: CouplingForm,
+    mass: DMatrix<f64>,
+    inv_mass: DMatrix<f64>,
 }
 
 /// The exact Euler-Bernoulli static compliance of the clamped beam's tip in one plane, and the fraction of
@@ -116,6 +140,56 @@ impl FlexibleLink {
         };
         let inv_mass_w = invert(&constants.w.modal_mass);
         let inv_mass_v = invert(&constants.v.modal_mass);
+        let basis_t = twist_basis(&params)?;
+        let twist = if basis_t.is_empty() {
+            None
+        } else {
+            let lam = lambda_max.max(basis_t.lambda_max());
+            let mut all_kinks = kinks.clone();
+            all_kinks.extend(basis_t.kinks());
+            let rule_t = beam_rule(l, lam, &all_kinks);
+            let integrals = TwistIntegrals::new(&basis_t, &basis_w, &basis_v, &rule_t);
+            let constants = TwistConstants::new(&integrals, &params);
+            let zt = params
+                .damping_t
+                .ratios("damping_t", params.modes_t, basis_t.len())?;
+            let speed =
+                (params.torsional_stiffness().unwrap_or(0.0) / constants.polar_inertia).sqrt();
+            let damping = DVector::from_fn(zt.len(), |k, _| {
+                2.0 * zt[k] * basis_t.wavenumber(k) * speed * constants.mu
+            });
+            Some(Twist {
+                integrals,
+                constants,
+                damping,
+            })
+        };
+        let coupling = (twist.is_some() || params.payload.has_offset()).then(|| {
+            let form = coupling_form(
+                &params,
+                &constants,
+                &integrals_w,
+                &integrals_v,
+                twist.as_ref(),
+            );
+            let (nw, nv) = (basis_w.len(), basis_v.len());
+            let mut mass = form.mass.clone();
+            {
+                let mut b = mass.view_mut((0, 0), (nw, nw));
+                b += &constants.w.modal_mass;
+            }
+            {
+                let mut b = mass.view_mut((nw, nw), (nv, nv));
+                b += &constants.v.modal_mass;
+            }
+            let mass = (&mass + mass.transpose()) * 0.5;
+            let inv_mass = invert(&mass);
+            Coupling {
+                form,
+                mass,
+                inv_mass,
+            }
+        });
         Ok(Self {
             params,
             basis_w,
@@ -129,6 +203,9 @@ impl FlexibleLink {
             inv_mass_v,
             lambda_max,
             kinks,
+            basis_t,
+            twist,
+            coupling,
         })
     }
 
@@ -197,6 +274,59 @@ impl FlexibleLink {
     pub fn damping_v(&self) -> &DVector<f64> {
         &self.damping_v
     }
+    /// n_t, the number of twist shapes (the twist coordinates r); 0 for a torsion-free link.
+    pub fn modes_t(&self) -> usize {
+        self.basis_t.len()
+    }
+    /// n_w + n_v + n_t, the number of modal coordinates η = [q; p; r].
+    pub fn modal_coordinates(&self) -> usize {
+        self.modes_w() + self.modes_v() + self.modes_t()
+    }
+    /// The twist's shape set (empty for a torsion-free link).
+    pub fn basis_t(&self) -> &TwistBasis {
+        &self.basis_t
+    }
+    /// The twist's integrals, if the link twists.
+    pub fn twist_integrals(&self) -> Option<&TwistIntegrals> {
+        self.twist.as_ref().map(|t| &t.integrals)
+    }
+    /// The twist's modal constants, if the link twists.
+    pub fn twist_constants(&self) -> Option<&TwistConstants> {
+        self.twist.as_ref().map(|t| &t.constants)
+    }
+    /// Viscous modal damping coefficients of the twist, diag(D_t) (kg·m²/s); empty without twist.
+    pub fn damping_t(&self) -> &[f64] {
+        self.twist.as_ref().map_or(&[], |t| t.damping.as_slice())
+    }
+    /// GJ (N·m²), if the link twists.
+    pub fn torsional_stiffness(&self) -> Option<f64> {
+        self.twist.as_ref().and(self.params.torsional_stiffness())
+    }
+    /// The twist's basis frequencies ω_k = β_k√(GJ/ρI_p) (rad/s): the clamped-free or loaded natural
+    /// frequencies of the normal modes, then the Ritz frequencies of the correction shapes.
+    pub fn twist_frequencies(&self) -> Vec<f64> {
+        let Some(t) = &self.twist else {
+            return Vec::new();
+        };
+        let speed =
+            (self.params.torsional_stiffness().unwrap_or(0.0) / t.constants.polar_inertia).sqrt();
+        (0..self.basis_t.len())
+            .map(|k| self.basis_t.wavenumber(k) * speed)
+            .collect()
+    }
+    /// The full modal mass matrix of η = [q; p; r] (kg, kg·m, kg·m²) when the twist or an offset tip body
+    /// couples the fields; `None` when it is blockdiag(M_qq^w, M_qq^v).
+    pub fn coupled_modal_mass(&self) -> Option<&DMatrix<f64>> {
+        self.coupling.as_ref().map(|c| &c.mass)
+    }
+    /// The coupling terms' canonical form, if any.
+    pub(crate) fn coupling(&self) -> Option<&CouplingForm> {
+        self.coupling.as_ref().map(|c| &c.form)
+    }
+    /// The inverse of [`Self::coupled_modal_mass`].
+    pub(crate) fn inv_coupled_mass(&self) -> Option<&DMatrix<f64>> {
+        self.coupling.as_ref().map(|c| &c.inv_mass)
+    }
     /// Inverse of the w-plane modal mass block (1/kg).
     pub(crate) fn inv_mass_w(&self) -> &DMatrix<f64> {
         &self.inv_mass_w
@@ -260,6 +390,83 @@ impl FlexibleLink {
             moment_captured: mm / moment,
         }
     }
+}
+
+/// The twist's shape set of `params`: the loaded basis takes the tip body's inertia about the axis.
+fn twist_basis(params: &LinkParams) -> Result<TwistBasis, ParamError> {
+    let l = params.length;
+    let polar = params.density * params.polar_moment_of_area();
+    let ratio = params
+        .eigen_tip_inertia_t()
+        .map_or(0.0, |jt| jt / (polar * l));
+    let kind = match params.basis {
+        BasisKind::ClampedFree => BasisKind::ClampedFree,
+        _ => BasisKind::ClampedTipMass,
+    };
+    Ok(TwistBasis::new(
+        kind,
+        l,
+        params.modes_t,
+        ratio,
+        &params.corrections,
+    )?)
+}
+
+/// The canonical form of the coupling terms: the sections' polar inertia (twisting link) and the tip body
+/// (`docs/model.md` §9).
+fn coupling_form(
+    params: &LinkParams,
+    k: &ModalConstants,
+    ints_w: &ModalIntegrals,
+    ints_v: &ModalIntegrals,
+    twist: Option<&Twist>,
+) -> CouplingForm {
+    let (nw, nv) = (k.w.len(), k.v.len());
+    let nt = twist.map_or(0, |t| t.constants.len());
+    let n = nw + nv + nt;
+    let mut form = CouplingForm::zeros(n);
+    if let Some(t) = twist {
+        let c = &t.constants;
+        add_sections(
+            &mut form,
+            (nw, nv),
+            c.polar_inertia,
+            params.length,
+            [&ints_w.slope, &ints_v.slope, &c.slope_wv],
+            [&c.slope_w, &c.slope_v],
+            &c.integral,
+            &t.integrals.chi_chi,
+            [&k.w.tip_value, &k.v.tip_value],
+        );
+    }
+    // z = [w_L, v_L, W, V, Θ] = Zη.
+    let mut z = DMatrix::zeros(5, n);
+    for i in 0..nw {
+        z[(0, i)] = k.w.tip_value[i];
+        z[(2, i)] = k.w.tip_slope[i];
+    }
+    for i in 0..nv {
+        z[(1, nw + i)] = k.v.tip_value[i];
+        z[(3, nw + i)] = k.v.tip_slope[i];
+    }
+    if let Some(t) = twist {
+        for j in 0..nt {
+            z[(4, nw + nv + j)] = t.constants.tip_value[j];
+        }
+    }
+    let mut axial = DMatrix::zeros(n, n);
+    axial.view_mut((0, 0), (nw, nw)).copy_from(&k.w.slope);
+    axial.view_mut((nw, nw), (nv, nv)).copy_from(&k.v.slope);
+    let pl = &params.payload;
+    let body = crate::coupling::TipSpace::new(
+        pl.mass,
+        pl.offset,
+        pl.axial_inertia,
+        params.hub_offset + params.length,
+        twist.is_some(),
+    );
+    add_tip_body(&mut form, &body, &z, &axial);
+    form.finish()
 }
 
 /// One of the two bending planes.

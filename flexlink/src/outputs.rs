@@ -50,6 +50,28 @@ pub fn tip_foreshortening<S: Scalar>(link: &FlexibleLink, qp: &[S]) -> S {
     -(quad(q, &k.w.slope) + quad(p, &k.v.slope)) * 0.5
 }
 
+/// Tip twist θ_t(L) = χ(L)ᵀr (rad) of a link with modal coordinates `qp` = [q; p; r] (zero for a
+/// torsion-free link).
+pub fn tip_twist<S: Scalar>(link: &FlexibleLink, qp: &[S]) -> S {
+    let o = link.modes_w() + link.modes_v();
+    match link.twist_constants() {
+        Some(t) => dot_const(t.tip_value.as_slice(), &qp[o..o + link.modes_t()]),
+        None => S::zero(),
+    }
+}
+
+/// Twist θ_t(x) = Σ_k χ_k(x) r_k (rad) at station `x` (m from the clamp): the rotation about the deformed
+/// axis that a body mounted there gains (`docs/model.md` §9).
+pub fn twist<S: Scalar>(link: &FlexibleLink, qp: &[S], x: f64) -> S {
+    let o = link.modes_w() + link.modes_v();
+    let b = link.basis_t();
+    let mut acc = S::zero();
+    for (k, rk) in qp[o..o + link.modes_t()].iter().enumerate() {
+        acc.add_scaled(rk, b.eval(k, x, 0));
+    }
+    acc
+}
+
 /// Bending strain ε = −y w''(x) − z v''(x) at station `x` (m from the clamp) and fibre (y, z) (m) of the
 /// section, positive in tension. For a rectangular section the faces are at y = ±t_y/2, z = ±t_z/2.
 pub fn strain<S: Scalar>(link: &FlexibleLink, qp: &[S], x: f64, y: f64, z: f64) -> S {

@@ -17,8 +17,8 @@ pub struct Section {
     pub i_y: f64,
     /// I_z = ∫y² dA (m⁴): bending in the x₃–y₃ plane (deflection w).
     pub i_z: f64,
-    /// Saint-Venant torsion constant J (m⁴), if known. Torsion is not modelled; J is kept so that the
-    /// torsional stiffness GJ can be checked where roll is present (model-notes §6).
+    /// Saint-Venant torsion constant J (m⁴), if known: the twist's stiffness is GJ (`docs/model.md` §9).
+    /// Needed when the link twists ([`LinkParams::modes_t`] > 0).
     pub torsion: Option<f64>,
 }
 
@@ -55,9 +55,10 @@ impl Section {
     }
 }
 
-/// A rigid payload clamped at the tip, its centre of mass on the neutral axis (the paper's assumption;
-/// offset payloads are child links in `chain`), axisymmetric about the link axis: inertia
-/// diag(J_x, J_p, J_p) in the tip section's frame.
+/// A rigid payload clamped to the tip section, axisymmetric about an axis parallel to the link axis through
+/// its centre of mass: inertia diag(J_x, J_p, J_p) about its centre of mass in the tip section's frame. Its
+/// centre of mass sits at `offset` from the tip point (the paper's payload has none); an offset couples the
+/// bending planes with each other and with the twist (`docs/model.md` §9).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Payload {
     /// Mass m_p (kg).
@@ -66,6 +67,22 @@ pub struct Payload {
     pub inertia: f64,
     /// Rotary inertia J_x (kg·m²) about the link axis x₃ through its centre of mass.
     pub axial_inertia: f64,
+    /// Position c = [c_x, c_y, c_z] (m) of its centre of mass from the tip point, in the tip section's
+    /// frame (x along the beam axis).
+    pub offset: [f64; 3],
+}
+
+impl Payload {
+    /// `true` when the centre of mass is off the tip point.
+    pub fn has_offset(&self) -> bool {
+        self.offset.iter().any(|&c| c != 0.0)
+    }
+
+    /// Its inertia about the link axis through the tip point, J_x + m(c_y² + c_z²) (kg·m²).
+    pub fn axial_inertia_about_tip(&self) -> f64 {
+        let [_, cy, cz] = self.offset;
+        self.axial_inertia + self.mass * (cy * cy + cz * cz)
+    }
 }
 
 /// The rigid body at the tip that a [`BasisKind::ClampedTipMass`] eigenproblem includes (`docs/model.md` §3,
@@ -76,7 +93,8 @@ pub struct Payload {
 /// It shapes the basis only. The dynamics take the link's mass distribution from the beam and its
 /// [`Payload`]; in a chain the tip's bodies are the child links, and the beam's tip body describes them for
 /// the shapes alone. Physical when m ≥ 0, J ≥ 0 and J ≥ s²/m (J − s²/m is the inertia about its own
-/// centre of mass; s = 0 when m = 0).
+/// centre of mass; s = 0 when m = 0). The twist's loaded basis takes its tip inertia from
+/// [`LinkParams::tip_inertia_t`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TipBody {
     /// Mass m (kg).
@@ -103,13 +121,17 @@ impl TipBody {
         }
     }
 
-    /// The payload as a tip body (centre of mass at the tip, J_p about both transverse axes).
+    /// The payload as a tip body: its first moment along the axis m·c_x and its inertias about the tip
+    /// point by parallel axes, J_zz = J_p + m(c_x² + c_y²), J_yy = J_p + m(c_x² + c_z²). (The eigenproblem
+    /// keeps each plane separate; the products of inertia an offset creates stay in the dynamics.)
     pub fn from_payload(payload: &Payload) -> Self {
+        let m = payload.mass;
+        let [cx, cy, cz] = payload.offset;
         Self {
-            mass: payload.mass,
-            first_moment: 0.0,
-            inertia_w: payload.inertia,
-            inertia_v: payload.inertia,
+            mass: m,
+            first_moment: m * cx,
+            inertia_w: payload.inertia + m * (cx * cx + cy * cy),
+            inertia_v: payload.inertia + m * (cx * cx + cz * cz),
         }
     }
 
@@ -192,7 +214,8 @@ impl ModalDamping {
     }
 }
 
-/// Parameters of one homogeneous flexible link (Euler-Bernoulli, inextensible, torsion-free).
+/// Parameters of one homogeneous flexible link (Euler-Bernoulli, inextensible; St-Venant torsion when
+/// [`Self::modes_t`] > 0, torsion-free otherwise).
 ///
 /// Build a [`crate::FlexibleLink`] from it with [`crate::FlexibleLink::new`], which validates it.
 #[derive(Debug, Clone, PartialEq)]
@@ -226,6 +249,21 @@ pub struct LinkParams {
     /// Static correction shapes added to each plane that has normal modes ([`Corrections`]). The number of
     /// shapes of a plane, its coordinates, is its normal modes plus [`Corrections::count`].
     pub corrections: Corrections,
+    /// Number of normal modes of the twist θ_t about the beam axis (`docs/model.md` §9); 0 (the default)
+    /// makes the link torsion-free. With twist modes the link needs [`Self::shear_modulus`] and
+    /// [`Section::torsion`].
+    pub modes_t: usize,
+    /// Shear modulus G (Pa): the twist's stiffness is GJ.
+    pub shear_modulus: Option<f64>,
+    /// Polar second moment I_p = ∫(y² + z²) dA (m⁴) of the section, for the sections' polar inertia
+    /// ρI_p per length; `None` takes I_y + I_z (a solid section about its centroid).
+    pub polar_moment: Option<f64>,
+    /// Modal damping ratios of the twist.
+    pub damping_t: ModalDamping,
+    /// The tip inertia J_t (kg·m²) about the beam axis in the twist's [`BasisKind::ClampedTipMass`]
+    /// eigenproblem; `None` takes the payload's, J_x + m(c_y² + c_z²). Must be `None` for
+    /// [`BasisKind::ClampedFree`].
+    pub tip_inertia_t: Option<f64>,
     /// Keep the foreshortening u = −½∫(w'² + v'²) (default `true`). Switching it off removes the
     /// centrifugal and axial geometric stiffening and the axial shortening of the tip together (the
     /// "conventional" linear-deformation model that Kane, Ryan & Banerjee (1987) showed to diverge in spin-up);
@@ -251,6 +289,11 @@ impl LinkParams {
             basis: BasisKind::ClampedFree,
             tip_body: None,
             corrections: Corrections::none(),
+            modes_t: 0,
+            shear_modulus: None,
+            polar_moment: None,
+            damping_t: ModalDamping::default(),
+            tip_inertia_t: None,
             foreshortening: true,
         }
     }
@@ -273,6 +316,7 @@ impl LinkParams {
             mass,
             inertia,
             axial_inertia: inertia,
+            offset: self.payload.offset,
         };
         self
     }
@@ -287,6 +331,7 @@ impl LinkParams {
             mass,
             inertia: transverse_inertia,
             axial_inertia,
+            offset: self.payload.offset,
         };
         self
     }
@@ -323,6 +368,55 @@ impl LinkParams {
         self.corrections = corrections;
         self
     }
+    /// Lets the link twist: `modes_t` twist modes and the shear modulus G (Pa).
+    pub fn with_torsion(mut self, modes_t: usize, shear_modulus: f64) -> Self {
+        self.modes_t = modes_t;
+        self.shear_modulus = Some(shear_modulus);
+        self
+    }
+    /// Sets the section's polar second moment I_p (m⁴).
+    pub fn with_polar_moment(mut self, polar_moment: f64) -> Self {
+        self.polar_moment = Some(polar_moment);
+        self
+    }
+    /// Sets the tip inertia about the beam axis (kg·m²) of the twist's loaded basis (and selects the
+    /// clamped-tip-mass basis).
+    pub fn with_tip_inertia_t(mut self, tip_inertia_t: f64) -> Self {
+        self.basis = BasisKind::ClampedTipMass;
+        self.tip_inertia_t = Some(tip_inertia_t);
+        self
+    }
+    /// The twist eigenproblem's tip inertia about the axis: none for clamped-free, else `tip_inertia_t` or
+    /// the payload's.
+    pub fn eigen_tip_inertia_t(&self) -> Option<f64> {
+        match self.basis {
+            BasisKind::ClampedFree => None,
+            _ => Some(
+                self.tip_inertia_t
+                    .unwrap_or_else(|| self.payload.axial_inertia_about_tip()),
+            ),
+        }
+    }
+    /// Sets the twist's modal damping.
+    pub fn with_torsion_damping(mut self, damping_t: ModalDamping) -> Self {
+        self.damping_t = damping_t;
+        self
+    }
+    /// Sets the payload's centre of mass `offset` (m) from the tip point, in the tip section's frame.
+    pub fn with_payload_offset(mut self, offset: [f64; 3]) -> Self {
+        self.payload.offset = offset;
+        self
+    }
+
+    /// The polar second moment of the section: the given one, or I_y + I_z (m⁴).
+    pub fn polar_moment_of_area(&self) -> f64 {
+        self.polar_moment
+            .unwrap_or(self.section.i_y + self.section.i_z)
+    }
+    /// GJ (N·m²), if both G and J are given.
+    pub fn torsional_stiffness(&self) -> Option<f64> {
+        Some(self.shear_modulus? * self.section.torsion?)
+    }
 
     /// The tip body of the eigenproblem: none for clamped-free, else `tip_body` or the payload.
     pub fn eigen_tip_body(&self) -> Option<TipBody> {
@@ -349,6 +443,16 @@ impl LinkParams {
         non_negative("payload.mass", self.payload.mass)?;
         non_negative("payload.inertia", self.payload.inertia)?;
         non_negative("payload.axial_inertia", self.payload.axial_inertia)?;
+        for (field, c) in [
+            "payload.offset[0]",
+            "payload.offset[1]",
+            "payload.offset[2]",
+        ]
+        .iter()
+        .zip(self.payload.offset)
+        {
+            finite(field, c)?;
+        }
         // Triangle inequality of the principal moments diag(J_x, J_p, J_p): J_x ≤ 2 J_p.
         if self.payload.axial_inertia > 2.0 * self.payload.inertia * (1.0 + 1e-12) {
             return Err(ParamError::Unphysical {
@@ -357,7 +461,12 @@ impl LinkParams {
                 reason: "exceeds twice the transverse inertia (triangle inequality of a rigid body)",
             });
         }
-        for (field, n) in [("modes_w", self.modes_w), ("modes_v", self.modes_v)] {
+        self.validate_torsion()?;
+        for (field, n) in [
+            ("modes_w", self.modes_w),
+            ("modes_v", self.modes_v),
+            ("modes_t", self.modes_t),
+        ] {
             if n > MAX_MODES {
                 return Err(ParamError::Basis(BasisError::TooManyShapes {
                     field,
@@ -376,6 +485,42 @@ impl LinkParams {
                 });
             }
             tb.validate()?;
+        }
+        Ok(())
+    }
+
+    /// G, J and I_p: positive where given, and G and J present when the link twists.
+    fn validate_torsion(&self) -> Result<(), ParamError> {
+        if let Some(g) = self.shear_modulus {
+            positive("shear_modulus", g)?;
+        }
+        if let Some(ip) = self.polar_moment {
+            positive("polar_moment", ip)?;
+        }
+        if let Some(jt) = self.tip_inertia_t {
+            non_negative("tip_inertia_t", jt)?;
+            if self.basis == BasisKind::ClampedFree {
+                return Err(ParamError::Unphysical {
+                    field: "tip_inertia_t",
+                    value: jt,
+                    reason: "clamped-free shapes have no tip body; use the clamped-tip-mass basis",
+                });
+            }
+        }
+        if self.modes_t == 0 {
+            return Ok(());
+        }
+        if self.shear_modulus.is_none() {
+            return Err(ParamError::Missing {
+                field: "shear_modulus",
+                reason: "a twisting link (modes_t > 0) needs the shear modulus G",
+            });
+        }
+        if self.section.torsion.is_none() {
+            return Err(ParamError::Missing {
+                field: "section.torsion",
+                reason: "a twisting link (modes_t > 0) needs the section's torsion constant J",
+            });
         }
         Ok(())
     }

@@ -23,6 +23,10 @@
 //! M- and K-orthogonal: the modes are exact eigenfunctions of the same operator, so K(φ_j, r) =
 //! γ_j⁴ M(φ_j, r) = 0 for every residual r. The Ritz values ω̂_k = γ̂_k²√(EI/ρA) are their frequencies.
 //!
+//! The twist uses the same machinery ([`Field::Twist`]): the static twist under a unit torque at a is
+//! min(x, a)/GJ (θ' jumps at a), the mass inner product is ∫ρI_p uv + J_t u_L v_L and the stiffness
+//! GJ∫u'v'.
+//!
 //! Integrals over shapes with kinks split the quadrature panels at every station (exact for the cubic
 //! pieces; the static-static blocks are checked against their closed forms in the tests). A correction
 //! shape is a small difference of its terms when the retained modes already hold most of its static
@@ -116,8 +120,8 @@ impl Corrections {
         Ok(())
     }
 
-    /// The static loads (force or moment, station), tip first.
-    fn loads(&self, length: f64) -> Vec<(Load, f64)> {
+    /// The static loads (force and moment, or torque; station) of `field`, tip first.
+    fn loads(&self, length: f64, field: Field) -> Vec<(Load, f64)> {
         let mut v = Vec::with_capacity(self.count());
         let at = self
             .tip
@@ -125,8 +129,13 @@ impl Corrections {
             .into_iter()
             .chain(self.stations.iter().copied());
         for a in at {
-            v.push((Load::Force, a));
-            v.push((Load::Moment, a));
+            match field {
+                Field::Bending => {
+                    v.push((Load::Force, a));
+                    v.push((Load::Moment, a));
+                }
+                Field::Twist => v.push((Load::Torque, a)),
+            }
         }
         v
     }
@@ -136,9 +145,45 @@ impl Corrections {
 enum Load {
     Force,
     Moment,
+    Torque,
 }
 
-/// Derivatives 0..=4 at x of the static deflection under a unit load at a (EI = 1; module docs).
+/// The deformation field a shape set describes: what its loads, strain and frequencies are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Field {
+    /// Bending (Euler-Bernoulli): loads force and moment, stiffness EI∫u''v'', ω² = γ⁴EI/ρA, shapes
+    /// normalised to ρAL/4.
+    Bending,
+    /// Twist (St-Venant): load torque, stiffness GJ∫u'v', ω² = β²GJ/ρI_p, shapes normalised to ρI_pL/2.
+    Twist,
+}
+
+impl Field {
+    /// The derivative that carries the strain.
+    fn strain_order(self) -> usize {
+        match self {
+            Field::Bending => 2,
+            Field::Twist => 1,
+        }
+    }
+    /// The generalised mass of a shape over the field's mass per length and L.
+    fn unit_mass(self) -> f64 {
+        match self {
+            Field::Bending => 0.25,
+            Field::Twist => 0.5,
+        }
+    }
+    /// λ = L·(eigenvalue)^power: γL from γ⁴, βL from β².
+    fn eigen_power(self) -> f64 {
+        match self {
+            Field::Bending => 0.25,
+            Field::Twist => 0.5,
+        }
+    }
+}
+
+/// Derivatives 0..=4 at x of the static deflection (EI = 1) or twist (GJ = 1) under a unit load at a
+/// (module docs).
 fn static_derivatives(load: Load, a: f64, x: f64) -> [f64; 5] {
     match (load, x <= a) {
         (Load::Force, true) => [
@@ -151,6 +196,8 @@ fn static_derivatives(load: Load, a: f64, x: f64) -> [f64; 5] {
         (Load::Force, false) => [a * a * (3.0 * x - a) / 6.0, 0.5 * a * a, 0.0, 0.0, 0.0],
         (Load::Moment, true) => [0.5 * x * x, x, 1.0, 0.0, 0.0],
         (Load::Moment, false) => [a * x - 0.5 * a * a, a, 0.0, 0.0, 0.0],
+        (Load::Torque, true) => [x, 1.0, 0.0, 0.0, 0.0],
+        (Load::Torque, false) => [a, 0.0, 0.0, 0.0, 0.0],
     }
 }
 
@@ -174,11 +221,14 @@ struct Samples {
     tip: [f64; 2],
 }
 
-/// The inner products of the eigenproblem in units ρA = EI = 1, on one quadrature rule.
+/// The inner products of the eigenproblem in units ρA = EI = 1 (twist: ρI_p = GJ = 1), on one quadrature
+/// rule.
 struct InnerProducts<'a> {
     weights: &'a [f64],
-    /// m/ρA (m), s/ρA (m²), J/ρA (m³).
+    /// m/ρA (m), s/ρA (m²), J/ρA (m³); for the twist J_t/ρI_p (m), 0, 0.
     tip: [f64; 3],
+    /// The derivative in the strain energy (2 bending, 1 twist).
+    strain: usize,
 }
 
 impl InnerProducts<'_> {
@@ -193,24 +243,27 @@ impl InnerProducts<'_> {
     }
     fn stiffness(&self, u: &Samples, v: &Samples) -> f64 {
         (0..self.weights.len())
-            .map(|k| self.weights[k] * u.nodes[k][2] * v.nodes[k][2])
+            .map(|k| self.weights[k] * u.nodes[k][self.strain] * v.nodes[k][self.strain])
             .sum()
     }
 }
 
 impl RitzShapes {
-    /// Builds the correction shapes of `corrections` for a plane whose normal modes are evaluated by `mode`
-    /// (`n_modes` of them, mass-normalised to L/4 in units ρA = 1, highest λ `lam_max`), beam length
-    /// `length` and tip body `tip`. The stations must have been validated.
+    /// Builds the correction shapes of `corrections` for a `field` whose normal modes are evaluated by
+    /// `mode` (`n_modes` of them, mass-normalised to L/4 (bending) or L/2 (twist) in units of the mass per
+    /// length, highest λ `lam_max`), beam length `length` and tip body `tip` (for the twist, `tip.mass` is
+    /// J_t/(ρI_pL)). The stations must have been validated.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         corrections: &Corrections,
+        field: Field,
         length: f64,
         tip: TipRatios,
         n_modes: usize,
         lam_max: f64,
         mode: impl Fn(usize, f64) -> [f64; 5],
     ) -> Result<Self, BasisError> {
-        let loads = corrections.loads(length);
+        let loads = corrections.loads(length, field);
         let ns = loads.len();
         if ns == 0 {
             return Ok(Self::default());
@@ -224,6 +277,7 @@ impl RitzShapes {
                 tip.moment * length * length,
                 tip.inertia * length.powi(3),
             ],
+            strain: field.strain_order(),
         };
         let sample = |f: &dyn Fn(f64) -> [f64; 5]| {
             let at_l = f(length);
@@ -307,7 +361,7 @@ impl RitzShapes {
         let mut mode_coef = DMatrix::<f64>::zeros(ns, n_modes);
         let mut lambda = Vec::with_capacity(ns);
         let mut cancellation = Vec::with_capacity(ns);
-        let unit = (0.25 * length).sqrt();
+        let unit = (field.unit_mass() * length).sqrt();
         for (k, &col) in order.iter().enumerate() {
             // ψ_k = Σ_a Y_ak r_a, r_a = s_a/n_a − Σ_j C_ja φ_j; tip value fixes the sign ((−1)^index).
             let tip_value: f64 = (0..ns).map(|a| y[(a, col)] * residuals[a].tip[0]).sum();
@@ -320,7 +374,7 @@ impl RitzShapes {
                     mode_coef[(k, j)] -= c * y[(a, col)] * coef[(j, a)];
                 }
             }
-            lambda.push(eig.eigenvalues[col].max(0.0).powf(0.25) * length);
+            lambda.push(eig.eigenvalues[col].max(0.0).powf(field.eigen_power()) * length);
             let terms: f64 = (0..ns)
                 .map(|a| static_coef[(k, a)].abs() * norms[a])
                 .sum::<f64>()
@@ -413,6 +467,7 @@ mod tests {
                 [-a.powi(3) / 6.0, 0.5 * a * a, 0.0, 0.0],
             ],
             Load::Moment => [[0.0, 0.0, 0.5, 0.0], [-0.5 * a * a, a, 0.0, 0.0]],
+            Load::Torque => [[0.0, 1.0, 0.0, 0.0], [a, 0.0, 0.0, 0.0]],
         }
     }
 
@@ -443,11 +498,12 @@ mod tests {
         // force, s_j'(a_i) for a moment (at a = b: a³/3, a²/2, a, the cantilever compliances).
         let length = 1.3;
         let corr = Corrections::tip().with_stations([0.31, 0.8]);
-        let loads = corr.loads(length);
+        let loads = corr.loads(length, Field::Bending);
         let rule = CompositeRule::split(0.0, length, 5, 24, &corr.stations);
         let ip = InnerProducts {
             weights: &rule.weights,
             tip: [0.0; 3],
+            strain: 2,
         };
         let samples: Vec<Samples> = loads
             .iter()

@@ -35,12 +35,14 @@
 
 mod corrections;
 mod frequency;
+mod torsion;
 
 pub use corrections::{Corrections, MAX_STATIONS};
 pub(crate) use frequency::TipRatios;
+pub use torsion::TwistBasis;
 
 use crate::error::BasisError;
-use corrections::RitzShapes;
+use corrections::{Field, RitzShapes};
 use frequency::{frequency_roots, raw_derivatives, sigma_tau};
 
 /// Which tip boundary condition the normal modes satisfy.
@@ -170,9 +172,15 @@ impl ModeBasis {
         };
         if !corrections.is_empty() && n > 0 {
             let lam_max = basis.lambda.last().copied().unwrap_or(1.0);
-            basis.ritz = RitzShapes::new(corrections, length, tip, n, lam_max, |i, x| {
-                basis.mode_derivatives(i, x)
-            })?;
+            basis.ritz = RitzShapes::new(
+                corrections,
+                Field::Bending,
+                length,
+                tip,
+                n,
+                lam_max,
+                |i, x| basis.mode_derivatives(i, x),
+            )?;
         }
         Ok(basis)
     }

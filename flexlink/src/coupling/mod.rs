@@ -1,0 +1,212 @@
+//! The second-order terms that the twist and an offset tip body add to a link (`docs/model.md` §9): the
+//! sections' polar inertia turning with the twisted, tilted sections (`sections`) and the tip body's first
+//! moment, its inertia about the tip point and its turning with the twist (`tip_body`).
+//!
+//! Both are kinetic energies of bodies whose configuration is a function of the modal coordinates
+//! η = [q; p; r], truncated at second order in η. Under a base frame turning with ω (frame (3)
+//! components), such an energy and the gravity potential take one canonical form,
+//!
+//! ```text
+//! T_c = ½η̇ᵀM_cη̇ + η̇ᵀ[B(ω)η + b(ω)] + ½ηᵀK(ω)η + k(ω)ᵀη + ½ωᵀT₀ω,
+//! V_c = −g·σ(η),   σ(η) = σ₀ + G₁η + ½[ηᵀG₂,ᵢη]ᵢ,
+//! ```
+//!
+//! with b, B linear in ω (b(ω) = Σᵢωᵢbᵢ, B(ω) = Σᵢωᵢ Bᵢ) and K, k quadratic (K(ω) = Σᵢⱼωᵢωⱼ Kᵢⱼ); σ is the
+//! tip body's first moment about the tip point in frame (3). Its Lagrange terms on the left of the modal
+//! rows are
+//!
+//! ```text
+//! M_c η̈ + [B(ω) − B(ω)ᵀ]η̇ + [B(ω̇) − K(ω)]η + b(ω̇) − k(ω) − Σᵢ gᵢ(G₁,ᵢ + G₂,ᵢη),
+//! ```
+//!
+//! and a hub joint turning the frame at ω = θ̇n adds θ̇c̃ᵀη̇ with c̃(η) = b(n) + B(n)η to its row of M and
+//! nᵀT₀n + 2k(n)ᵀη + ηᵀK(n)η to its inertia J (`crate::HubLink`). The form is built once in f64; every
+//! function here that takes a state performs no allocation and no branch on a value.
+
+mod sections;
+mod tip_body;
+
+pub use sections::{PolarMomentum, polar_momentum};
+
+use crate::kernels::block_mul_into;
+use crate::scalar::Scalar;
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
+/// The pairs (i, j), i ≤ j, of the quadratic ω-coefficients, in storage order; ωᵢωⱼ enters K(ω) and k(ω)
+/// with the weight 1 on the diagonal and 2 off it.
+pub(crate) const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+
+/// The canonical second-order form of the module docs, in the link's modal coordinates (n = n_w + n_v +
+/// n_t).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct CouplingForm {
+    /// M_c (kg, kg·m, kg·m²).
+    pub mass: DMatrix<f64>,
+    /// bᵢ.
+    pub rate: [DVector<f64>; 3],
+    /// Bᵢ.
+    pub gyro: [DMatrix<f64>; 3],
+    /// Bᵢ − Bᵢᵀ.
+    pub skew: [DMatrix<f64>; 3],
+    /// Kᵢⱼ in the order of [`PAIRS`].
+    pub stiff: [DMatrix<f64>; 6],
+    /// kᵢⱼ in the order of [`PAIRS`].
+    pub force: [DVector<f64>; 6],
+    /// T₀ (kg·m²).
+    pub rigid: Matrix3<f64>,
+    /// σ₀, G₁ (rows i) and G₂,ᵢ of the tip body's first moment (kg·m).
+    pub moment0: Vector3<f64>,
+    pub moment1: [DVector<f64>; 3],
+    pub moment2: [DMatrix<f64>; 3],
+    /// `false` when σ vanishes identically (no tip-body first moment): its products are skipped.
+    pub has_moment: bool,
+}
+
+impl CouplingForm {
+    /// The zero form of n coordinates.
+    pub(crate) fn zeros(n: usize) -> Self {
+        let v = || DVector::zeros(n);
+        let m = || DMatrix::zeros(n, n);
+        Self {
+            mass: m(),
+            rate: [v(), v(), v()],
+            gyro: [m(), m(), m()],
+            skew: [m(), m(), m()],
+            stiff: [m(), m(), m(), m(), m(), m()],
+            force: [v(), v(), v(), v(), v(), v()],
+            rigid: Matrix3::zeros(),
+            moment0: Vector3::zeros(),
+            moment1: [v(), v(), v()],
+            moment2: [m(), m(), m()],
+            has_moment: false,
+        }
+    }
+
+    /// Number of coordinates n.
+    pub(crate) fn len(&self) -> usize {
+        self.mass.nrows()
+    }
+
+    /// Completes the form after its parts were added: the skew parts Bᵢ − Bᵢᵀ.
+    pub(crate) fn finish(mut self) -> Self {
+        let sym = |m: &DMatrix<f64>| (m + m.transpose()) * 0.5;
+        self.mass = sym(&self.mass);
+        for m in self.stiff.iter_mut().chain(self.moment2.iter_mut()) {
+            *m = sym(m);
+        }
+        for i in 0..3 {
+            self.skew[i] = &self.gyro[i] - self.gyro[i].transpose();
+        }
+        self.has_moment = self.moment0.amax() > 0.0
+            || self.moment1.iter().any(|g| g.amax() > 0.0)
+            || self.moment2.iter().any(|g| g.amax() > 0.0);
+        self
+    }
+
+    /// The form at a fixed axis n (ω = θ̇n): (b(n), B(n), K(n), k(n), nᵀT₀n).
+    pub(crate) fn at_axis(&self, n: &Vector3<f64>) -> AxisForm {
+        let len = self.len();
+        let mut rate = DVector::zeros(len);
+        let mut gyro = DMatrix::zeros(len, len);
+        for i in 0..3 {
+            rate += &self.rate[i] * n[i];
+            gyro += &self.gyro[i] * n[i];
+        }
+        let mut stiff = DMatrix::zeros(len, len);
+        let mut force = DVector::zeros(len);
+        for (p, &(i, j)) in PAIRS.iter().enumerate() {
+            let w = if i == j { 1.0 } else { 2.0 } * n[i] * n[j];
+            stiff += &self.stiff[p] * w;
+            force += &self.force[p] * w;
+        }
+        let skew = &gyro - gyro.transpose();
+        AxisForm {
+            rate,
+            gyro,
+            skew,
+            stiff,
+            force,
+            rigid: n.dot(&(self.rigid * n)),
+        }
+    }
+
+    /// out += [B(ω) − B(ω)ᵀ]η̇ + [B(ω̇) − K(ω)]η + b(ω̇) − k(ω) − Σᵢgᵢ(G₁,ᵢ + G₂,ᵢη): the form's Lagrange
+    /// terms except M_c η̈ (module docs). `tmp` has length n. Performs no heap allocation.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn add_rows<S: Scalar>(
+        &self,
+        omega: &Vector3<S>,
+        omega_dot: &Vector3<S>,
+        gravity: &Vector3<S>,
+        eta: &[S],
+        eta_dot: &[S],
+        out: &mut [S],
+        tmp: &mut [S],
+    ) {
+        for i in 0..3 {
+            add_product(&self.skew[i], eta_dot, &omega[i], out, tmp);
+            add_product(&self.gyro[i], eta, &omega_dot[i], out, tmp);
+            for (o, b) in out.iter_mut().zip(self.rate[i].iter()) {
+                o.add_scaled(&omega_dot[i], *b);
+            }
+        }
+        for (p, &(i, j)) in PAIRS.iter().enumerate() {
+            let w = omega[i].clone() * &omega[j] * if i == j { -1.0 } else { -2.0 };
+            add_product(&self.stiff[p], eta, &w, out, tmp);
+            for (o, k) in out.iter_mut().zip(self.force[p].iter()) {
+                o.add_scaled(&w, *k);
+            }
+        }
+        if self.has_moment {
+            for i in 0..3 {
+                let minus_g = -gravity[i].clone();
+                add_product(&self.moment2[i], eta, &minus_g, out, tmp);
+                for (o, g) in out.iter_mut().zip(self.moment1[i].iter()) {
+                    o.add_scaled(&minus_g, *g);
+                }
+            }
+        }
+    }
+
+    /// The tip body's first moment σ(η) in frame (3) (kg·m). `tmp` has length n. No allocation.
+    pub(crate) fn first_moment<S: Scalar>(&self, eta: &[S], tmp: &mut [S]) -> Vector3<S> {
+        Vector3::from_fn(|i, _| {
+            let mut s = S::from(self.moment0[i]);
+            if self.has_moment {
+                block_mul_into(&self.moment2[i], 0, 0, eta, tmp);
+                for k in 0..eta.len() {
+                    s += (tmp[k].clone() * 0.5 + self.moment1[i][k]) * &eta[k];
+                }
+            }
+            s
+        })
+    }
+}
+
+/// out += c·(m x), with `tmp` as scratch.
+fn add_product<S: Scalar>(m: &DMatrix<f64>, x: &[S], c: &S, out: &mut [S], tmp: &mut [S]) {
+    block_mul_into(m, 0, 0, x, tmp);
+    for (o, t) in out.iter_mut().zip(tmp.iter()) {
+        *o += t.clone() * c;
+    }
+}
+
+/// The canonical form at a fixed axis n, for a hub joint turning the frame at ω = θ̇n.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct AxisForm {
+    /// b(n): the constant part of the hub row c̃.
+    pub rate: DVector<f64>,
+    /// B(n): c̃(η) = b(n) + B(n)η.
+    pub gyro: DMatrix<f64>,
+    /// B(n) − B(n)ᵀ.
+    pub skew: DMatrix<f64>,
+    /// K(n), so that J ∋ ηᵀK(n)η.
+    pub stiff: DMatrix<f64>,
+    /// k(n), so that J ∋ 2k(n)ᵀη.
+    pub force: DVector<f64>,
+    /// nᵀT₀n (kg·m²), the undeformed inertia it adds about the axis.
+    pub rigid: f64,
+}
+
+pub(crate) use sections::add_sections;
+pub(crate) use tip_body::{TipSpace, add_tip_body};

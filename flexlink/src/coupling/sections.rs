@@ -1,0 +1,204 @@
+//! The sections' polar inertia (`docs/model.md` §9): a twisting link's sections carry ρI_p per length
+//! about their own axis. The section at x turns by R_z(w')R_y(−v')R_x(θ_t), so its spin about its axis is,
+//! to second order,
+//!
+//! ```text
+//! Ω_x = ω·t + θ̇_t + v'ẇ',     t = [1 − ½(w'² + v'²), w', v']   (the deformed axis),
+//! ```
+//!
+//! and T_s = ½ρI_p∫Ω_x² dx = ½ωᵀI_pol ω + ω·h_pol + ½ρI_p ṙᵀ(∫χχᵀ)ṙ with
+//!
+//! ```text
+//! I_pol = ρI_p ⎡ L − qᵀS_w q − pᵀS_v p   w_L        v_L      ⎤      h_pol = ρI_p ⎡ (∫χ)ᵀṙ + q̇ᵀS_wv p ⎤
+//!              ⎢ w_L                     qᵀS_w q    qᵀS_wv p ⎥                   ⎢ qᵀC_w ṙ           ⎥
+//!              ⎣ v_L                     qᵀS_wv p   pᵀS_v p  ⎦                   ⎣ pᵀC_v ṙ           ⎦
+//! ```
+//!
+//! (S = ∫φ'φ'ᵀ per plane, S_wv = ∫φ'_wφ'_vᵀ, C = ∫φ'χᵀ; w_L = ∫w'). A torsion-free link's sections carry
+//! no inertia (Euler-Bernoulli).
+
+use super::{CouplingForm, PAIRS};
+use crate::link::FlexibleLink;
+use crate::scalar::Scalar;
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
+/// The sections' part of the canonical form: the pieces of T_s (module docs) by ω-coefficient.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn add_sections(
+    form: &mut CouplingForm,
+    (nw, nv): (usize, usize),
+    polar: f64,
+    length: f64,
+    slope: [&DMatrix<f64>; 3],
+    twist_slope: [&DMatrix<f64>; 2],
+    chi_integral: &DVector<f64>,
+    chi_chi: &DMatrix<f64>,
+    tip_value: [&DVector<f64>; 2],
+) {
+    let (o_p, o_r) = (nw, nw + nv);
+    let nt = chi_integral.len();
+    let [s_w, s_v, s_wv] = slope;
+    let [c_w, c_v] = twist_slope;
+    let stiff = |form: &mut CouplingForm,
+                 pair: (usize, usize),
+                 r: usize,
+                 c: usize,
+                 m: &DMatrix<f64>,
+                 f: f64| {
+        let p = PAIRS.iter().position(|&x| x == pair).unwrap_or(0);
+        let mut view = form.stiff[p].view_mut((r, c), (m.nrows(), m.ncols()));
+        view += m * f;
+    };
+    // ½ρI_pLω₁².
+    form.rigid[(0, 0)] += polar * length;
+    // −½ρI_pω₁²(qᵀS_w q + pᵀS_v p).
+    stiff(form, (0, 0), 0, 0, s_w, -polar);
+    stiff(form, (0, 0), o_p, o_p, s_v, -polar);
+    // ½ρI_p(ω₂w' + ω₃v')².
+    stiff(form, (1, 1), 0, 0, s_w, polar);
+    stiff(form, (2, 2), o_p, o_p, s_v, polar);
+    stiff(form, (1, 2), 0, o_p, s_wv, 0.5 * polar);
+    stiff(form, (1, 2), o_p, 0, &s_wv.transpose(), 0.5 * polar);
+    // ρI_pω₁(ω₂w_L + ω₃v_L): k₁₂, k₁₃ carry half of it (weight 2 off the diagonal).
+    for i in 0..nw {
+        form.force[3][i] += 0.5 * polar * tip_value[0][i];
+    }
+    for i in 0..nv {
+        form.force[4][o_p + i] += 0.5 * polar * tip_value[1][i];
+    }
+    // ρI_pω₁(∫χ)ᵀṙ.
+    for k in 0..nt {
+        form.rate[0][o_r + k] += polar * chi_integral[k];
+    }
+    // ρI_pω₁ q̇ᵀS_wv p, ρI_p ṙᵀ(ω₂C_wᵀq + ω₃C_vᵀp).
+    {
+        let mut v = form.gyro[0].view_mut((0, o_p), (nw, nv));
+        v += s_wv * polar;
+    }
+    {
+        let mut v = form.gyro[1].view_mut((o_r, 0), (nt, nw));
+        v += c_w.transpose() * polar;
+    }
+    {
+        let mut v = form.gyro[2].view_mut((o_r, o_p), (nt, nv));
+        v += c_v.transpose() * polar;
+    }
+    // ½ρI_p ṙᵀ(∫χχᵀ)ṙ.
+    let mut v = form.mass.view_mut((o_r, o_r), (nt, nt));
+    v += chi_chi * polar;
+}
+
+/// The sections' polar inertia I_pol about the link frame's origin (kg·m²), their relative angular
+/// momentum h_pol (kg·m²/s) and both rates, of a twisting link (module docs; zero for a torsion-free link):
+/// the terms the twist adds to the beam body's inertia I_O and relative momentum h_rel
+/// (`docs/model.md` §6.6, §9). The sections' spin kinetic energy is ½ωᵀI_polω + ω·h_pol +
+/// ½ρI_p ṙᵀ(∫χχᵀ)ṙ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolarMomentum<S> {
+    /// I_pol (kg·m²).
+    pub inertia: Matrix3<S>,
+    /// dI_pol/dt (kg·m²/s).
+    pub inertia_rate: Matrix3<S>,
+    /// h_pol (kg·m²/s).
+    pub relative: Vector3<S>,
+    /// dh_pol/dt (kg·m²/s²).
+    pub relative_rate: Vector3<S>,
+}
+
+/// xᵀ M y for a constant M (only the leading x.len() × y.len() block is used).
+fn bilinear<S: Scalar>(x: &[S], m: &DMatrix<f64>, y: &[S]) -> S {
+    let mut acc = S::zero();
+    for (i, xi) in x.iter().enumerate() {
+        let mut row = S::zero();
+        for (j, yj) in y.iter().enumerate() {
+            row.add_scaled(yj, m[(i, j)]);
+        }
+        acc += row * xi;
+    }
+    acc
+}
+
+/// The sections' polar inertia, relative momentum and their rates ([`PolarMomentum`]) at the modal
+/// coordinates `qp` = [q; p; r], rates `qpd` and accelerations `qpdd` (each of length n_w + n_v + n_t).
+/// Performs no heap allocation.
+pub fn polar_momentum<S: Scalar>(
+    link: &FlexibleLink,
+    qp: &[S],
+    qpd: &[S],
+    qpdd: &[S],
+) -> PolarMomentum<S> {
+    let (nw, nv, nt) = (link.modes_w(), link.modes_v(), link.modes_t());
+    let n = nw + nv + nt;
+    for (what, len) in [("qp", qp.len()), ("qpd", qpd.len()), ("qpdd", qpdd.len())] {
+        assert_eq!(
+            len, n,
+            "`{what}` has length {len}, the link has n_w + n_v + n_t = {n}"
+        );
+    }
+    let zero = PolarMomentum {
+        inertia: Matrix3::zeros(),
+        inertia_rate: Matrix3::zeros(),
+        relative: Vector3::zeros(),
+        relative_rate: Vector3::zeros(),
+    };
+    let Some(t) = link.twist_constants() else {
+        return zero;
+    };
+    let jp = t.polar_inertia;
+    let (q, p, _) = split3(qp, nw, nv);
+    let (qd, pd, rd) = split3(qpd, nw, nv);
+    let (qdd, _, rdd) = split3(qpdd, nw, nv);
+    let k = link.constants();
+    let (s_w, s_v) = (
+        &link.integrals(crate::Plane::W).slope,
+        &link.integrals(crate::Plane::V).slope,
+    );
+    let dot = |a: &[f64], x: &[S]| crate::kernels::dot_const(a, x);
+    let (phi_w, phi_v) = (k.w.tip_value.as_slice(), k.v.tip_value.as_slice());
+    let (sww, svv, swv) = (
+        bilinear(q, s_w, q),
+        bilinear(p, s_v, p),
+        bilinear(q, &t.slope_wv, p),
+    );
+    let (sww_d, svv_d) = (bilinear(q, s_w, qd) * 2.0, bilinear(p, s_v, pd) * 2.0);
+    let swv_d = bilinear(qd, &t.slope_wv, p) + bilinear(q, &t.slope_wv, pd);
+    let (w_l, v_l) = (dot(phi_w, q), dot(phi_v, p));
+    let (w_ld, v_ld) = (dot(phi_w, qd), dot(phi_v, pd));
+    let sym = |d: [S; 3], o: [S; 3]| {
+        let [a, b, c] = d;
+        let [xy, xz, yz] = o;
+        Matrix3::new(a, xy.clone(), xz.clone(), xy, b, yz.clone(), xz, yz, c).map(|x| x * jp)
+    };
+    let inertia = sym(
+        [-(sww.clone() + &svv) + link.params().length, sww, svv],
+        [w_l, v_l, swv],
+    );
+    let inertia_rate = sym(
+        [-(sww_d.clone() + &svv_d), sww_d, svv_d],
+        [w_ld, v_ld, swv_d],
+    );
+    let m_chi = t.integral.as_slice();
+    let relative = Vector3::new(
+        dot(m_chi, rd) + bilinear(qd, &t.slope_wv, p),
+        bilinear(q, &t.slope_w, rd),
+        bilinear(p, &t.slope_v, rd),
+    )
+    .map(|x| x * jp);
+    let relative_rate = Vector3::new(
+        dot(m_chi, rdd) + bilinear(qdd, &t.slope_wv, p) + bilinear(qd, &t.slope_wv, pd),
+        bilinear(qd, &t.slope_w, rd) + bilinear(q, &t.slope_w, rdd),
+        bilinear(pd, &t.slope_v, rd) + bilinear(p, &t.slope_v, rdd),
+    )
+    .map(|x| x * jp);
+    PolarMomentum {
+        inertia,
+        inertia_rate,
+        relative,
+        relative_rate,
+    }
+}
+
+/// [q; p; r] split by plane.
+fn split3<S>(x: &[S], nw: usize, nv: usize) -> (&[S], &[S], &[S]) {
+    (&x[..nw], &x[nw..nw + nv], &x[nw + nv..])
+}
