@@ -210,3 +210,28 @@ pub(crate) struct AxisForm {
 
 pub(crate) use sections::add_sections;
 pub(crate) use tip_body::{TipSpace, add_tip_body};
+
+#[cfg(test)]
+impl CouplingForm {
+    /// T_c at (ω, η, η̇) (module docs), for the tests.
+    pub(crate) fn energy(&self, w: &Vector3<f64>, eta: &DVector<f64>, eta_d: &DVector<f64>) -> f64 {
+        let mut b = DMatrix::zeros(self.len(), self.len());
+        let mut r = DVector::zeros(self.len());
+        let mut k = DMatrix::zeros(self.len(), self.len());
+        let mut f = DVector::zeros(self.len());
+        for i in 0..3 {
+            b += &self.gyro[i] * w[i];
+            r += &self.rate[i] * w[i];
+        }
+        for (p, &(i, j)) in PAIRS.iter().enumerate() {
+            let c = if i == j { 1.0 } else { 2.0 } * w[i] * w[j];
+            k += &self.stiff[p] * c;
+            f += &self.force[p] * c;
+        }
+        0.5 * eta_d.dot(&(&self.mass * eta_d))
+            + eta_d.dot(&(&b * eta + r))
+            + 0.5 * eta.dot(&(&k * eta))
+            + f.dot(eta)
+            + 0.5 * w.dot(&(self.rigid * w))
+    }
+}

@@ -202,3 +202,59 @@ pub fn polar_momentum<S: Scalar>(
 fn split3<S>(x: &[S], nw: usize, nv: usize) -> (&[S], &[S], &[S]) {
     (&x[..nw], &x[nw..nw + nv], &x[nw + nv..])
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::params::{LinkParams, Section};
+    use crate::quadrature::CompositeRule;
+    use crate::{FlexibleLink, Plane};
+    use nalgebra::{DVector, Vector3};
+
+    #[test]
+    fn the_second_order_form_is_the_sections_exact_spin_energy_to_third_order() {
+        // Reference: the exact spin energy ½ρI_p∫Ω_x² dx of sections turning by R_z(α)R_y(β)R_x(θ_t),
+        // α = w', β = −v': Ω_x = ω·t + θ̇_t − α̇ sin β with t = [cos α cos β, sin α cos β, −sin β] (no
+        // payload, so the coupling form holds the sections alone), by 40-panel Gauss quadrature, against
+        // the canonical form at deflections ε·η: the difference is of third order or higher (halving ε
+        // divides it by 8 to 16; a wrong second-order term would leave a factor 4).
+        let link = FlexibleLink::new(
+            LinkParams::new(0.9, 7e10, 2700.0, Section::rectangle(0.01, 0.02))
+                .with_modes(2, 3)
+                .with_torsion(2, 2.6e10),
+        )
+        .unwrap();
+        let form = link.coupling().unwrap();
+        let polar = link.twist_constants().unwrap().polar_inertia;
+        let (bw, bv, bt) = (link.basis(Plane::W), link.basis(Plane::V), link.basis_t());
+        let w = Vector3::new(1.3, -0.7, 0.9);
+        let eta0 = DVector::from_vec(vec![0.4, -0.3, 0.2, 0.5, -0.1, 0.6, -0.4]);
+        let etad0 = DVector::from_vec(vec![-0.5, 0.7, 0.3, -0.2, 0.4, 0.8, 0.5]);
+        let rule = CompositeRule::new(0.0, 0.9, 40, 24);
+        let exact = |eta: &DVector<f64>, etad: &DVector<f64>| {
+            let field = |x: f64, v: &DVector<f64>| {
+                let a: f64 = (0..2).map(|i| bw.eval(i, x, 1) * v[i]).sum();
+                let b: f64 = -(0..3).map(|i| bv.eval(i, x, 1) * v[2 + i]).sum::<f64>();
+                let t: f64 = (0..2).map(|k| bt.eval(k, x, 0) * v[5 + k]).sum();
+                (a, b, t)
+            };
+            0.5 * polar
+                * rule.integrate(|x| {
+                    let (al, be, _) = field(x, eta);
+                    let (ald, _, thd) = field(x, etad);
+                    let t = Vector3::new(al.cos() * be.cos(), al.sin() * be.cos(), -be.sin());
+                    (w.dot(&t) + thd - ald * be.sin()).powi(2)
+                })
+        };
+        let err = |eps: f64| {
+            let (e, ed) = (&eta0 * eps, &etad0 * eps);
+            (exact(&e, &ed) - form.energy(&w, &e, &ed)).abs()
+        };
+        let (e1, e2) = (err(2e-2), err(1e-2));
+        let scale = form.energy(&w, &(&eta0 * 1e-2), &(&etad0 * 1e-2));
+        println!(
+            "sections: {e1:.3e} → {e2:.3e} (energy {scale:.3e}), ratio {:.2}",
+            e1 / e2
+        );
+        assert!(e1 / e2 > 7.5 && e1 / e2 < 17.0, "ratio {}", e1 / e2);
+    }
+}

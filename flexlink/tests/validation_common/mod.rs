@@ -280,7 +280,7 @@ impl<F: Fn(f64) -> f64> ODE<f64, Vec<f64>> for PrescribedHub<'_, F> {
     }
 }
 
-/// The modal equations of one link under a constant base motion and tip load, y = [q; p; q̇; ṗ].
+/// The modal equations of one link under a constant base motion and tip load, y = [η; η̇], η = [q; p; r].
 pub struct ModalOde<'a> {
     pub link: &'a FlexibleLink,
     pub base: BaseMotion<f64>,
@@ -301,7 +301,7 @@ impl<'a> ModalOde<'a> {
 
 impl ODE<f64, Vec<f64>> for ModalOde<'_> {
     fn diff(&self, _t: f64, y: &Vec<f64>, dydt: &mut Vec<f64>) {
-        let n = self.link.modes_w() + self.link.modes_v();
+        let n = self.link.modal_coordinates();
         let (x, xd) = y.split_at(n);
         let mut ws = self.ws.borrow_mut();
         let acc = modal_forward_dynamics(self.link, &mut ws, &self.base, x, xd, &self.tip);

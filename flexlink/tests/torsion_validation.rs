@@ -1,0 +1,534 @@
+//! The twist against closed forms and against an independent finite-element beam (docs/model.md §9):
+//! cantilever torsion frequencies, the tip rotary inertia's frequency equation with the loaded and the
+//! clamped-free shapes, the static tip torque, bending-torsion coupling by an offset tip body, and exact
+//! derivatives of the twisting hub link by dual numbers.
+
+mod validation_common;
+
+use flexlink::{
+    BaseMotion, BasisKind, Corrections, FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace,
+    LinkParams, Section, TipLoad, forward_dynamics, tip_twist, twist,
+};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use std::f64::consts::PI;
+use validation_common::{block, generalised_eigenvalues, jacobian_of, linearise_modal, seeded};
+
+/// Aluminium bar 0.9 m × 10 × 20 mm: E = 70 GPa, G = 26 GPa, ρ = 2700 kg/m³.
+const L: f64 = 0.9;
+const E: f64 = 7e10;
+const G: f64 = 2.6e10;
+const RHO: f64 = 2700.0;
+
+fn bar() -> LinkParams {
+    LinkParams::new(L, E, RHO, Section::rectangle(0.01, 0.02))
+}
+
+/// GJ and ρI_p of the bar from its section data (I_p = I_y + I_z for the solid section).
+fn torsion_data(p: &LinkParams) -> (f64, f64) {
+    let s = &p.section;
+    (G * s.torsion.unwrap(), RHO * (s.i_y + s.i_z))
+}
+
+/// The no-motion linear system of the link's modal coordinates: (K, M) with K = ∂h/∂η at rest, no
+/// gravity and no tip load (duals of `modal_bias_forces`), and M the coupled modal mass.
+fn at_rest(link: &FlexibleLink) -> (DMatrix<f64>, DMatrix<f64>) {
+    let n = link.modal_coordinates();
+    let base = BaseMotion {
+        angular_velocity: Vector3::zeros(),
+        angular_acceleration: Vector3::zeros(),
+        gravity: Vector3::zeros(),
+    };
+    let zero = vec![0.0; n];
+    let (k, _, _) = linearise_modal(link, &base, &TipLoad::zero(), &zero, &zero);
+    (k, link.coupled_modal_mass().unwrap().clone())
+}
+
+/// The twist block (K_t, M_t) of the rest system, after checking that bending and twist are uncoupled
+/// (no offset tip body, no motion): the off-diagonal blocks vanish.
+fn twist_block(link: &FlexibleLink) -> (DMatrix<f64>, DMatrix<f64>) {
+    let (k, m) = at_rest(link);
+    let (n, o) = (link.modal_coordinates(), link.modes_w() + link.modes_v());
+    for a in [&k, &m] {
+        let off = a.view((0, o), (o, n - o)).amax();
+        assert!(
+            off <= 1e-14 * a.amax(),
+            "bending and twist coupled at rest: {off:e}"
+        );
+    }
+    (block(&k, o, n - o), block(&m, o, n - o))
+}
+
+#[test]
+fn cantilever_torsion_frequencies_are_exact_with_clamped_free_shapes() {
+    // Reference: St-Venant torsion GJθ'' = ρI_pθ̈ of a clamped-free shaft has ω_k = (2k − 1)π/(2L)·√(GJ/ρI_p)
+    // with the shapes sin((2k − 1)πx/2L) (the wave equation with θ(0) = 0, θ'(L) = 0): the shapes are the
+    // exact modes, so the Ritz frequencies are exact. The
+    // polar moment defaults to I_y + I_z and can be given.
+    for polar in [None, Some(3e-9)] {
+        let mut p = bar().with_modes(2, 2).with_torsion(6, G);
+        if let Some(ip) = polar {
+            p = p.with_polar_moment(ip);
+        }
+        let (gj, rho_ip) = torsion_data(&p);
+        let rho_ip = polar.map_or(rho_ip, |ip| RHO * ip);
+        let link = FlexibleLink::new(p).unwrap();
+        let (k, m) = twist_block(&link);
+        let ev = generalised_eigenvalues(&k, &m);
+        for (i, lam) in ev.iter().enumerate() {
+            let want = (2 * i + 1) as f64 * PI / (2.0 * L) * (gj / rho_ip).sqrt();
+            let err = (lam.sqrt() - want).abs() / want;
+            println!(
+                "I_p {polar:?}: mode {}: {:.6} rad/s, error {err:.1e}",
+                i + 1,
+                lam.sqrt()
+            );
+            assert!(err < 1e-10, "mode {}: relative error {err:e}", i + 1);
+            let f = link.twist_frequencies()[i];
+            assert!((f - want).abs() < 1e-10 * want, "twist_frequencies[{i}]");
+        }
+    }
+}
+
+/// The k-th root (k ≥ 1) of βL tan βL = ratio on ((k − 1)π, (k − ½)π), by bisection; written here
+/// independently of the crate's root finder.
+fn tip_inertia_root(ratio: f64, k: usize) -> f64 {
+    let (mut a, mut b) = ((k - 1) as f64 * PI + 1e-12, (k as f64 - 0.5) * PI - 1e-12);
+    let f = |l: f64| l * l.tan() - ratio;
+    assert!(f(a) < 0.0 && f(b) > 0.0);
+    for _ in 0..200 {
+        let c = 0.5 * (a + b);
+        if f(c) < 0.0 { a = c } else { b = c }
+    }
+    0.5 * (a + b)
+}
+
+#[test]
+fn tip_rotary_inertia_frequencies_exact_with_the_loaded_basis_and_from_above_with_clamped_free() {
+    // Reference: the shaft with a rigid disc of inertia J_tip at its free end, GJθ'(L) = −J_tip θ̈(L), has
+    // ω = β√(GJ/ρI_p) with βL tan βL = ρI_pL/J_tip (θ = sin βx in the tip condition). The
+    // loaded basis consists of these modes, so its frequencies are exact, one shape each; the clamped-free
+    // sines are admissible but do not satisfy the tip condition, so by the Rayleigh-Ritz minimax
+    // principle their lowest frequency lies above the exact one and falls monotonically with more shapes.
+    let (jx, jp) = (3e-3, 2e-3);
+    let loaded = |nt: usize| {
+        bar()
+            .with_modes(1, 1)
+            .with_torsion(nt, G)
+            .with_axisymmetric_payload(0.5, jp, jx)
+    };
+    let (gj, rho_ip) = torsion_data(&loaded(1));
+    let speed = (gj / rho_ip).sqrt();
+    let ratio = rho_ip * L / jx;
+    let exact: Vec<f64> = (1..=3)
+        .map(|k| tip_inertia_root(ratio, k) / L * speed)
+        .collect();
+    // One loaded shape, then three.
+    for nt in [1, 3] {
+        let link = FlexibleLink::new(loaded(nt).with_basis(BasisKind::ClampedTipMass)).unwrap();
+        let (k, m) = twist_block(&link);
+        let ev = generalised_eigenvalues(&k, &m);
+        for (i, lam) in ev.iter().enumerate() {
+            let err = (lam.sqrt() - exact[i]).abs() / exact[i];
+            println!(
+                "loaded basis, n_t = {nt}: mode {}: {:.8} rad/s, error {err:.1e}",
+                i + 1,
+                lam.sqrt()
+            );
+            assert!(err < 1e-10, "loaded mode {}: relative error {err:e}", i + 1);
+        }
+    }
+    // The same J_tip given directly instead of the payload's.
+    let link = FlexibleLink::new(
+        bar()
+            .with_modes(1, 1)
+            .with_torsion(1, G)
+            .with_tip_inertia_t(jx),
+    )
+    .unwrap();
+    assert!((link.twist_frequencies()[0] - exact[0]).abs() < 1e-10 * exact[0]);
+    // Clamped-free sines: from above, monotonically.
+    let mut last = f64::INFINITY;
+    let mut errs = vec![];
+    for nt in [1, 2, 4, 8, 16, 32] {
+        let link = FlexibleLink::new(loaded(nt)).unwrap();
+        let (k, m) = twist_block(&link);
+        let w1 = generalised_eigenvalues(&k, &m)[0].sqrt();
+        let err = (w1 - exact[0]) / exact[0];
+        println!("clamped-free, n_t = {nt}: ω₁ = {w1:.8} rad/s, error {err:.2e}");
+        assert!(
+            w1 >= exact[0] * (1.0 - 1e-13),
+            "below the exact frequency at n_t = {nt}"
+        );
+        assert!(w1 <= last * (1.0 + 1e-13), "not monotone at n_t = {nt}");
+        last = w1;
+        errs.push(err);
+    }
+    // Convergence: every sine has θ'(L) = 0 while the loaded mode's tip slope is not zero, so the
+    // coefficients of its sine series fall like k⁻² and the Rayleigh quotient's error like 1/n_t: it halves
+    // with each doubling.
+    for pair in errs.windows(2) {
+        assert!(
+            pair[1] < 0.51 * pair[0],
+            "convergence slower than 1/n_t: {errs:?}"
+        );
+    }
+    assert!(errs[5] < 4e-3, "32 sines: error {:e}", errs[5]);
+}
+
+/// The static solution η = −K⁻¹h(0) of the modal equations at rest under a tip load (h is affine in η
+/// there).
+fn static_response(link: &FlexibleLink, tip: &TipLoad<f64>) -> DVector<f64> {
+    let n = link.modal_coordinates();
+    let base = BaseMotion {
+        angular_velocity: Vector3::zeros(),
+        angular_acceleration: Vector3::zeros(),
+        gravity: Vector3::zeros(),
+    };
+    let zero = vec![0.0; n];
+    let (k, _, h0) = linearise_modal(link, &base, tip, &zero, &zero);
+    -k.lu().solve(&h0).unwrap()
+}
+
+#[test]
+fn static_tip_torque_twists_the_tip_by_tl_over_gj() {
+    // Reference: a shaft clamped at x = 0 under a tip torque T twists by θ(x) = Tx/GJ (St-Venant). With the
+    // torque correction shape the shape set holds this field, so it is exact; with n plain sines the tip
+    // twist is the truncated modal sum Σ χ_k(L)²T/(GJβ_k²L/2) = (8/π²)Σ_{k≤n}(2k − 1)⁻² · TL/GJ, below
+    // TL/GJ. The bending planes do not respond to M_x.
+    let torque = 0.37;
+    let tip = TipLoad {
+        force: Vector3::zeros(),
+        moment: Vector3::new(torque, 0.0, 0.0),
+    };
+    let (gj, _) = torsion_data(&bar());
+    let exact = torque * L / gj;
+    for basis in [BasisKind::ClampedFree, BasisKind::ClampedTipMass] {
+        let p = bar()
+            .with_modes(2, 2)
+            .with_torsion(3, G)
+            .with_axisymmetric_payload(0.2, 1e-4, 1.5e-4)
+            .with_corrections(Corrections::tip().with_stations([0.4 * L]))
+            .with_basis(basis);
+        let link = FlexibleLink::new(p).unwrap();
+        let eta = static_response(&link, &tip);
+        let nb = link.modes_w() + link.modes_v();
+        assert!(
+            eta.rows(0, nb).amax() < 1e-14 * exact,
+            "bending responds to M_x"
+        );
+        let tip_err = (tip_twist(&link, eta.as_slice()) - exact).abs() / exact;
+        println!("{basis:?} with corrections: tip twist error {tip_err:.1e}");
+        assert!(tip_err < 1e-12, "tip twist error {tip_err:e}");
+        for x in [0.1, 0.3, 0.5, 0.77] {
+            let th = twist(&link, eta.as_slice(), x);
+            assert!((th - torque * x / gj).abs() < 1e-12 * exact, "twist at {x}");
+        }
+    }
+    for nt in [1, 2, 5, 12] {
+        let link = FlexibleLink::new(bar().with_modes(1, 1).with_torsion(nt, G)).unwrap();
+        let eta = static_response(&link, &tip);
+        let series: f64 = (1..=nt)
+            .map(|k| 1.0 / ((2 * k - 1) as f64).powi(2))
+            .sum::<f64>()
+            * 8.0
+            / (PI * PI);
+        let got = tip_twist(&link, eta.as_slice()) / exact;
+        println!("{nt} sines: tip twist / (TL/GJ) = {got:.12} (series {series:.12})");
+        assert!((got - series).abs() < 1e-12 && got < 1.0);
+    }
+}
+
+/// An independent finite-element model of the clamped beam with a rigid tip body: Hermite-cubic elements
+/// for w (EI_z), v (EI_y) and the twist θ (GJ, ρI_p), nodal unknowns [w, w', v, v', θ, θ'], consistent
+/// mass, and the tip body's exact linear kinetic energy. Written for this test; shares no code with the
+/// crate.
+struct FiniteElementBeam {
+    stiffness: DMatrix<f64>,
+    mass: DMatrix<f64>,
+}
+
+impl FiniteElementBeam {
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        elements: usize,
+        (ei_w, ei_v, gj): (f64, f64, f64),
+        (rho_a, rho_ip): (f64, f64),
+        mass: f64,
+        offset: Vector3<f64>,
+        inertia_cm: Matrix3<f64>,
+    ) -> Self {
+        let h = L / elements as f64;
+        let nd = 6 * (elements + 1);
+        let mut k = DMatrix::zeros(nd, nd);
+        let mut m = DMatrix::zeros(nd, nd);
+        // ∫N''N''ᵀ, ∫N'N'ᵀ and ∫NNᵀ of the Hermite cubics [N₁, hN₂, N₃, hN₄] on one element.
+        let h2 = h * h;
+        let bend = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                12.0,
+                6.0 * h,
+                -12.0,
+                6.0 * h,
+                6.0 * h,
+                4.0 * h2,
+                -6.0 * h,
+                2.0 * h2,
+                -12.0,
+                -6.0 * h,
+                12.0,
+                -6.0 * h,
+                6.0 * h,
+                2.0 * h2,
+                -6.0 * h,
+                4.0 * h2,
+            ],
+        ) / (h * h2);
+        let geo = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                36.0,
+                3.0 * h,
+                -36.0,
+                3.0 * h,
+                3.0 * h,
+                4.0 * h2,
+                -3.0 * h,
+                -h2,
+                -36.0,
+                -3.0 * h,
+                36.0,
+                -3.0 * h,
+                3.0 * h,
+                -h2,
+                -3.0 * h,
+                4.0 * h2,
+            ],
+        ) / (30.0 * h);
+        let cons = DMatrix::from_row_slice(
+            4,
+            4,
+            &[
+                156.0,
+                22.0 * h,
+                54.0,
+                -13.0 * h,
+                22.0 * h,
+                4.0 * h2,
+                13.0 * h,
+                -3.0 * h2,
+                54.0,
+                13.0 * h,
+                156.0,
+                -22.0 * h,
+                -13.0 * h,
+                -3.0 * h2,
+                -22.0 * h,
+                4.0 * h2,
+            ],
+        ) * (h / 420.0);
+        for e in 0..elements {
+            for (field, kk, mm) in [
+                (0, &bend * ei_w, &cons * rho_a),
+                (2, &bend * ei_v, &cons * rho_a),
+                (4, &geo * gj, &cons * rho_ip),
+            ] {
+                let dofs = [
+                    6 * e + field,
+                    6 * e + field + 1,
+                    6 * (e + 1) + field,
+                    6 * (e + 1) + field + 1,
+                ];
+                for (a, &i) in dofs.iter().enumerate() {
+                    for (b, &j) in dofs.iter().enumerate() {
+                        k[(i, j)] += kk[(a, b)];
+                        m[(i, j)] += mm[(a, b)];
+                    }
+                }
+            }
+        }
+        // Tip body: its centre of mass moves with ṙ_L + φ̇ × c, r_L = [0, w, v] (inextensible: no axial
+        // motion at first order), and the tip section turns by φ = [θ, −v', w']; T = ½m|ṙ_c|² + ½φ̇ᵀI_cφ̇.
+        let tip = 6 * elements;
+        let mut trans = DMatrix::<f64>::zeros(3, nd);
+        let mut rot = DMatrix::<f64>::zeros(3, nd);
+        trans[(1, tip)] = 1.0;
+        trans[(2, tip + 2)] = 1.0;
+        rot[(0, tip + 4)] = 1.0;
+        rot[(1, tip + 3)] = -1.0;
+        rot[(2, tip + 1)] = 1.0;
+        let cx = offset.cross_matrix();
+        let vel = &trans - cx * &rot;
+        m += vel.transpose() * &vel * mass + rot.transpose() * inertia_cm * &rot;
+        // Clamp: w, w', v, v', θ vanish at x = 0 (θ' is free there).
+        let keep: Vec<usize> = (5..nd).collect();
+        let pick = |a: &DMatrix<f64>| {
+            DMatrix::from_fn(keep.len(), keep.len(), |i, j| a[(keep[i], keep[j])])
+        };
+        Self {
+            stiffness: pick(&k),
+            mass: pick(&m),
+        }
+    }
+}
+
+#[test]
+fn offset_tip_body_couples_bending_and_twist_as_an_independent_finite_element_beam() {
+    // Reference: the natural frequencies of the clamped beam carrying a rigid body whose centre of mass is
+    // off the tip point (c = [c_x, c_y, c_z]): the offset couples the twist with both bending planes
+    // through the tip body's inertia. The reference is `FiniteElementBeam` above, Richardson-extrapolated
+    // from 30 and 60 Hermite elements (its error falls like h⁴; the 60-element values differ from the
+    // extrapolation by ≤ 5e-8, the extrapolated ones are limited by rounding near 1e-10). The crate's Ritz
+    // model uses the loaded bases and tip correction shapes; at 8 normal modes per field its lowest five
+    // frequencies agree with the reference to 1e-10 (measured), asserted at 1e-9. Without the coupling (the same body on the
+    // axis) the frequencies differ by percents, so the comparison tests the coupling terms.
+    let (mass, jp, jx) = (0.3, 2e-4, 1.5e-4);
+    let offset = [0.02, -0.03, 0.04];
+    let p = bar()
+        .with_modes(8, 8)
+        .with_torsion(8, G)
+        .with_axisymmetric_payload(mass, jp, jx)
+        .with_payload_offset(offset)
+        .with_basis(BasisKind::ClampedTipMass)
+        .with_corrections(Corrections::tip());
+    let s = p.section;
+    let (gj, rho_ip) = torsion_data(&p);
+    let fe = |elements: usize, c: [f64; 3]| {
+        let beam = FiniteElementBeam::new(
+            elements,
+            (E * s.i_z, E * s.i_y, gj),
+            (RHO * s.area, rho_ip),
+            mass,
+            Vector3::from(c),
+            Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
+        );
+        let ev = generalised_eigenvalues(&beam.stiffness, &beam.mass);
+        ev.iter().take(5).map(|l| l.sqrt()).collect::<Vec<f64>>()
+    };
+    let (coarse, fine) = (fe(30, offset), fe(60, offset));
+    let on_axis = fe(30, [0.0; 3]);
+    let link = FlexibleLink::new(p).unwrap();
+    let (k, m) = at_rest(&link);
+    let model: Vec<f64> = generalised_eigenvalues(&k, &m)
+        .iter()
+        .take(5)
+        .map(|l| l.sqrt())
+        .collect();
+    let mut coupling_effect = 0.0f64;
+    for i in 0..5 {
+        let mesh = (coarse[i] - fine[i]).abs() / fine[i];
+        let reference = (16.0 * fine[i] - coarse[i]) / 15.0;
+        let err = (model[i] - reference).abs() / reference;
+        let err60 = (model[i] - fine[i]).abs() / reference;
+        let shift = (on_axis[i] - fine[i]).abs() / fine[i];
+        coupling_effect = coupling_effect.max(shift);
+        println!(
+            "mode {}: model {:.8} rad/s, FE {:.8} rad/s, error {err:.1e} (vs 60 el. {err60:.1e}, mesh {mesh:.1e}, on-axis body {:.6})",
+            i + 1,
+            model[i],
+            reference,
+            on_axis[i]
+        );
+        assert!(mesh < 1e-6, "FE reference not converging: {mesh:e}");
+        assert!(err < 1e-9, "mode {}: relative error {err:e}", i + 1);
+    }
+    assert!(
+        coupling_effect > 1e-2,
+        "the offset must matter: {coupling_effect:e}"
+    );
+}
+
+/// nq = 1 + 2 + 2 + 2 of the twisting hub link; z = [x, ẋ, T].
+const NQ: usize = 7;
+const NZ: usize = 2 * NQ + 1;
+
+#[test]
+fn dual_jacobian_of_the_twisting_hub_link_matches_central_differences() {
+    // Reference: central differences of forward dynamics (error O(δ²)) against the exact Jacobian by
+    // num-dual's DualDVec64 (docs/model.md §9 terms on every scalar): a twisting link with an offset
+    // payload on a rolled, tilted hub with gravity and tip loads, at a deflected, moving state.
+    let link = FlexibleLink::new(
+        bar()
+            .with_modes(2, 2)
+            .with_torsion(2, G)
+            .with_hub_offset(0.05)
+            .with_axisymmetric_payload(0.3, 2e-4, 1.5e-4)
+            .with_payload_offset([0.02, -0.03, 0.04]),
+    )
+    .unwrap();
+    let model = HubLink::new(
+        link,
+        HubParams {
+            inertia: 0.05,
+            roll: 0.3,
+            tilt: 0.2,
+            gravity: [0.0, 0.0, -9.81],
+            // Far from tanh's overflow: num-dual's tanh of a dual is sinh/cosh, NaN beyond |θ̇/ω_c| ≈ 710.
+            coulomb_velocity: 1.0,
+            ..HubParams::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(model.nq(), NQ);
+    let z0: [f64; NZ] = [
+        0.4, 0.002, -0.001, 0.001, 0.0005, 0.01, -0.004, // θ, q, p, r
+        1.3, 0.05, 0.1, -0.02, 0.03, 0.4, -0.2, // θ̇, q̇, ṗ, ṙ
+        0.7,  // T
+    ];
+    let input = |t: f64| HubInput {
+        torque: t,
+        base_acceleration: Vector3::new(0.3, -0.2, 0.1),
+        tip_force: Vector3::new(0.2, 0.1, -0.3),
+        tip_moment: Vector3::new(0.02, 0.01, -0.01),
+    };
+    let f64_acc = |z: &[f64]| {
+        let mut ws = HubWorkspace::<f64>::new(&model);
+        forward_dynamics(&model, &mut ws, &z[..NQ], &z[NQ..2 * NQ], &input(z[2 * NQ]))
+            .as_slice()
+            .to_vec()
+    };
+    let zd = seeded(&z0, 0, NZ);
+    let inp = validation_common::lift_input(&input(0.0));
+    let dual_input = HubInput {
+        torque: zd[2 * NQ].clone(),
+        ..inp
+    };
+    let mut ws = HubWorkspace::<num_dual::DualDVec64>::new(&model);
+    let acc = forward_dynamics(&model, &mut ws, &zd[..NQ], &zd[NQ..2 * NQ], &dual_input)
+        .as_slice()
+        .to_vec();
+    let jac = jacobian_of(&acc, NZ);
+    let values = f64_acc(&z0);
+    let typical: Vec<f64> = (0..NZ)
+        .map(|i| match i {
+            0 | 7 | 14 => 1.0,
+            1..=4 => 1e-3,
+            5 | 6 => 1e-2,
+            _ => 0.1,
+        })
+        .collect();
+    // Step 1e-3 of each coordinate's typical size: the differences' truncation error (∝ δ², read off the
+    // θ column at 1e-2 and 3e-3) and their rounding error (∝ 1/δ, the fast twist rows) are both ≈ 2e-7
+    // there.
+    let mut worst = 0.0f64;
+    for j in 0..NZ {
+        let d = 1e-3 * typical[j];
+        let (mut zp, mut zm) = (z0, z0);
+        zp[j] += d;
+        zm[j] -= d;
+        let (ap, am) = (f64_acc(&zp), f64_acc(&zm));
+        for i in 0..NQ {
+            assert_eq!(acc[i].re, values[i], "dual value differs from f64");
+            let fd = (ap[i] - am[i]) / (2.0 * d);
+            let scale = jac.column(j).amax().max(1e-6);
+            worst = worst.max((fd - jac[(i, j)]).abs() / scale);
+        }
+    }
+    println!("dual vs central differences: worst relative difference {worst:.1e}");
+    assert!(
+        worst < 2e-6,
+        "Jacobian differs from differences by {worst:e}"
+    );
+}
