@@ -1,4 +1,4 @@
-//! The link as a component under arbitrary 3-D base motion (model-notes §6): the modal equations of one
+//! The link as a component under arbitrary 3-D base motion (docs/model.md §6): the modal equations of one
 //! link whose base frame (3) moves with any angular velocity ω, angular acceleration ω̇ and translational
 //! acceleration a_O, the last passed in as the fictive gravity g − a_O. This is the component the chain's
 //! recursion calls; for ω = θ̇_b n, ω̇ = θ̈_b n it is exactly the modal rows of [`crate::HubLink`].

@@ -4,7 +4,7 @@ use crate::hub::{HubInput, HubLink, HubWorkspace, evaluate};
 use crate::scalar::Scalar;
 use nalgebra::DVector;
 
-/// The bias vector h of M ẍ + h = Q (model-notes §4): Coriolis and centrifugal terms (θ̇J̇ in the hub row,
+/// The bias vector h of M ẍ + h = Q (docs/model.md §4): Coriolis and centrifugal terms (θ̇J̇ in the hub row,
 /// the θ̇² softening and stiffening in the modal rows), elastic forces, modal damping, hub friction, and the
 /// gravity of g − a_b (the input's base acceleration as fictive gravity).
 ///

@@ -3,7 +3,7 @@
 //!
 //! The equations of motion use the *dimensional* constants below (the Lagrangian form of `docs/model.md`
 //! §4); the paper's normalised constants (rows divided by μ) are available as methods of each plane. Each
-//! plane has its own shape set (`docs/model.md` §3, bases for what a link carries), so its blocks are
+//! plane has its own shape set (`docs/model.md` §3.8), so its blocks are
 //! n_w × n_w or n_v × n_v, and the one block that couples q and p, ∫m φ_w φ_vᵀ, is n_w × n_v. The mass
 //! density per unit length is m(x) = ρA + m_p δ(x − L); J_p is the payload's transverse rotary inertia.
 

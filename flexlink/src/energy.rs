@@ -1,4 +1,4 @@
-//! Energies, hub angular momentum and dissipated power of a [`HubLink`] (model-notes §4).
+//! Energies, hub angular momentum and dissipated power of a [`HubLink`] (docs/model.md §4).
 
 use crate::hub::{HubLink, HubWorkspace, link_gravity, update_mass};
 use crate::kernels::{block_mul_into, dot, dot_const};

@@ -77,7 +77,7 @@ pub enum ParamError {
     #[error("mode basis: {0}")]
     Basis(#[from] BasisError),
     /// The paper's published modal form has a singular mass matrix I − G for these parameters (the sign
-    /// error of the paper's eqs. (21) and (23), see model-notes §3).
+    /// error of the paper's eqs. (21) and (23), see docs/model.md §3, §7).
     #[error(
         "the paper's published mass matrix (I − G) is singular for payload mass {payload_mass} kg"
     )]

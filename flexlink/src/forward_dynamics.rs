@@ -9,7 +9,7 @@ use nalgebra::DVector;
 ///
 /// M's modal block M_b is constant and inverted once at build time, so the solve is a Schur complement:
 /// θ̈ = (r_θ − zᵀr_m)/(J − c̃ᵀM_b⁻¹c̃), ẍ_m = M_b⁻¹r_m − zθ̈ with z = M_b⁻¹c̃ and r = Q − h. The divisor is
-/// positive for small deflections (model-notes §4, Bessel): the margin J_h + J_0 − c̃ᵀM_b⁻¹c̃ is the hub
+/// positive for small deflections (docs/model.md §4, Bessel): the margin J_h + J_0 − c̃ᵀM_b⁻¹c̃ is the hub
 /// inertia plus the part of the link's inertia outside the mode span, and the second-order foreshortening
 /// terms of J(q,p) must stay below it. With J_h = 0 and many modes that margin is small (≈ 6e-5·ρAL³ for
 /// six modes), and high-mode amplitudes of ~0.3 % of L already make M indefinite: the model is then outside

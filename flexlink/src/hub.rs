@@ -1,4 +1,4 @@
-//! [`HubLink`]: one flexible link on its actuated hub joint, the paper's system (model-notes §4).
+//! [`HubLink`]: one flexible link on its actuated hub joint, the paper's system (docs/model.md §4).
 //!
 //! Generalised coordinates x = [θ_b, q₁…q_{n_w}, p₁…p_{n_v}] (rad, m, m); the equations of motion are
 //! M(x)ẍ + h(x, ẋ, t) = Q(x, u), the Lagrange equations of the second-order reduced Lagrangian
@@ -291,7 +291,7 @@ impl<S: Scalar> HubWorkspace<S> {
     }
 }
 
-/// Fictive gravity in the link frame, g⁽³⁾ = R_x(ζ_L)ᵀ R_z(θ_b)ᵀ R_x(ζ_A)ᵀ (g − a_b) (model-notes §1, eq. 11-12).
+/// Fictive gravity in the link frame, g⁽³⁾ = R_x(ζ_L)ᵀ R_z(θ_b)ᵀ R_x(ζ_A)ᵀ (g − a_b) (docs/model.md §1, eq. 11-12).
 pub(crate) fn link_gravity<S: Scalar>(
     model: &HubLink,
     theta: &S,
@@ -342,7 +342,7 @@ pub(crate) fn update_mass<S: Scalar>(model: &HubLink, ws: &mut HubWorkspace<S>, 
     }
     block_mul_into(&k.w.centrifugal_stiffness, 0, 0, q, &mut ws.kc_q);
     block_mul_into(&k.v.centrifugal_stiffness, 0, 0, p, &mut ws.kc_p);
-    // J(q,p) = J_h + J_0 + yᵀ(∫mφφᵀ)y − qᵀK_c q − pᵀK_c p (model-notes §4)
+    // J(q,p) = J_h + J_0 + yᵀ(∫mφφᵀ)y − qᵀK_c q − pᵀK_c p (docs/model.md §4)
     //        + (J_x − J_p)s², s = a w'(L) + b v'(L): the tilted tip section spins an axisymmetric payload
     //          about its own axis at Ω_x = sθ̇ (zero for J_x = J_p).
     let s = dot_const(k.w.tip_slope.as_slice(), q) * a + dot_const(k.v.tip_slope.as_slice(), p) * b;

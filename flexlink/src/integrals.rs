@@ -221,8 +221,8 @@ mod tests {
 
     #[test]
     fn southwell_coefficients_from_p2() {
-        // Reference: Southwell coefficients at zero hub radius, K_S,i = (2/L)·P2_ii/... in the notes'
-        // form K_S,i = 5/4 − σλ/2 + (σλ)²/3: 1.1933, 6.4782, 17.860 (model-notes §3).
+        // Reference: Southwell coefficients at zero hub radius, K_S,i = (2/L)·P2_ii/... in the form of
+        // docs/model.md §3.5, K_S,i = 5/4 − σλ/2 + (σλ)²/3: 1.1933, 6.4782, 17.860.
         let b = ModeBasis::clamped_free(1.0, 3).unwrap();
         let cf = ModalIntegrals::closed_form(&b).unwrap();
         // −κ_ii = (ρA/2μ) P2_ii with μ = ρAL/4 → K_S = 2 P2_ii / L.

@@ -1,7 +1,7 @@
 //! # flexlink: one flexible link on a rotating and translating hub
 //!
 //! The model of *"Modelling and Experimental Validation of Two-Dimensional Transverse Vibrations in a
-//! Flexible Robot Link"*, re-derived and corrected in `model-notes.md`: a homogeneous, inextensible
+//! Flexible Robot Link"*, re-derived and corrected in `docs/model.md`: a homogeneous, inextensible
 //! Euler-Bernoulli link clamped to a hub at offset h, bending in two planes (w along y₃, v along z₃),
 //! coupled by centrifugal terms and stiffened by the centrifugal tension, with a roll misalignment ζ_L
 //! between the actuator axis and the section's principal axes, an actuator tilt ζ_A, a tip payload and tip

@@ -47,7 +47,7 @@ struct Twist {
 }
 
 /// The second-order coupling terms of the twist and of an offset tip body, and the full modal mass matrix
-/// they make (no longer block-diagonal by plane) with its inverse.
+/// they make (not block-diagonal by plane) with its inverse.
 #[derive(Debug, Clone)]
 struct Coupling {
     form: CouplingForm,
@@ -486,7 +486,7 @@ mod tests {
 
     #[test]
     fn rig_frequencies_and_constants() {
-        // Reference: model-notes §5 (clamped-free rig): f_w = 1.142, 7.159 Hz; f_v = 22.85, 143.2 Hz;
+        // Reference: docs/model.md §5 (clamped-free rig): f_w = 1.142, 7.159 Hz; f_v = 22.85, 143.2 Hz;
         // α = [−1.3652, −0.2178] m and d1 = [1.566, 0.868] at h = 0.
         let link = FlexibleLink::new(LinkParams::paper_rig()).unwrap();
         let fw: Vec<f64> = link
@@ -616,7 +616,7 @@ mod foreshortening_tests {
 
     #[test]
     fn without_foreshortening_the_geometric_stiffness_matrices_vanish() {
-        // Reference: u = −½∫(w'² + v'²) is the only source of K_c, K_m and S (model-notes §2, §3).
+        // Reference: u = −½∫(w'² + v'²) is the only source of K_c, K_m and S (docs/model.md §2, §3).
         let with = FlexibleLink::new(LinkParams::paper_rig().with_payload(0.1, 1e-4)).unwrap();
         let without = FlexibleLink::new(
             LinkParams::paper_rig()

@@ -1,4 +1,4 @@
-//! The mass matrix M(x) of a [`HubLink`] (model-notes §4).
+//! The mass matrix M(x) of a [`HubLink`] (docs/model.md §4).
 
 use crate::hub::{HubLink, HubWorkspace, update_mass};
 use crate::scalar::Scalar;

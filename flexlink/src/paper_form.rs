@@ -1,6 +1,6 @@
 //! The paper's published modal form, eqs. (23)-(24) with θ̈_b as an input, reproduced as printed, so that
 //! users can reproduce the paper. **Prefer [`crate::HubLink`]**: this form carries the paper's errors
-//! (model-notes §3), which vanish on the paper's rig (m_p = 0, no tip moment):
+//! (docs/model.md §3, §7), which vanish on the paper's rig (m_p = 0, no tip moment):
 //!
 //! * mass matrix (I − G) instead of (I + G) (the sign of "+G q̈" in eqs. (21), (23)); indefinite once
 //!   n·m_p > μ;

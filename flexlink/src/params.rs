@@ -1,6 +1,6 @@
 //! Link and hub parameters (SI units, angles in radians), validated once when the model is built.
 //!
-//! **Frame convention** (model-notes §1). The link frame (3) has x₃ along the undeformed neutral axis,
+//! **Frame convention** (docs/model.md §1). The link frame (3) has x₃ along the undeformed neutral axis,
 //! from the hub's rotation axis outwards, and y₃, z₃ along the principal axes of the cross-section. The
 //! beam occupies h ≤ x₃ ≤ h + L (h = hub offset). Deflection w is along y₃ and bends with EI_z,
 //! I_z = ∫y² dA; deflection v is along z₃ and bends with EI_y, I_y = ∫z² dA.
@@ -85,9 +85,9 @@ impl Payload {
     }
 }
 
-/// The rigid body at the tip that a [`BasisKind::ClampedTipMass`] eigenproblem includes (`docs/model.md` §3,
-/// bases for what a link carries): its mass, its first moment s = m·c_x (centre of mass at c_x beyond the
-/// tip along the beam axis x₃) and its rotary inertias about the **tip point**, J_zz for the w plane (the
+/// The rigid body at the tip that a [`BasisKind::ClampedTipMass`] eigenproblem includes
+/// (`docs/model.md` §3.8): its mass, its first moment s = m·c_x (centre of mass at c_x beyond the tip along
+/// the beam axis x₃) and its rotary inertias about the **tip point**, J_zz for the w plane (the
 /// tip section turns by w'(L) about z₃) and J_yy for the v plane.
 ///
 /// It shapes the basis only. The dynamics take the link's mass distribution from the beam and its
@@ -299,7 +299,7 @@ impl LinkParams {
     }
 
     /// The paper's rig link: aluminium 1200 × 40 × 2 mm, E = 70 GPa, ρ = 2700 kg/m³, the 2 mm side along
-    /// y₃ in the plane of rotation (model-notes §5), no hub offset, two modes per plane.
+    /// y₃ in the plane of rotation (docs/model.md §5), no hub offset, two modes per plane.
     pub fn paper_rig() -> Self {
         Self::new(1.2, 70e9, 2700.0, Section::rectangle(0.002, 0.040))
     }
@@ -526,7 +526,7 @@ impl LinkParams {
     }
 }
 
-/// Parameters of the hub joint that drives a single link (model-notes §1 and §4).
+/// Parameters of the hub joint that drives a single link (docs/model.md §1 and §4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HubParams {
     /// J_h (kg·m²): rigid hub plus gear-reflected rotor inertia about the actuator axis.
@@ -608,7 +608,7 @@ mod tests {
 
     #[test]
     fn rig_section_properties() {
-        // Reference: model-notes §5: ρA = 0.216 kg/m, EI_z = 1.867 N·m², EI_y = 746.7 N·m².
+        // Reference: docs/model.md §5: ρA = 0.216 kg/m, EI_z = 1.867 N·m², EI_y = 746.7 N·m².
         let p = LinkParams::paper_rig();
         assert_relative_eq!(p.density * p.section.area, 0.216, max_relative = 1e-12);
         assert_relative_eq!(

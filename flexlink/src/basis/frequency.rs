@@ -1,5 +1,5 @@
 //! The clamped beam with a rigid tip body: frequency equation, its roots, and the mode constants σ, τ
-//! (`docs/model.md` §3, bases for what a link carries).
+//! (`docs/model.md` §3.8).
 //!
 //! In units where L = 1 and ρA = 1, the tip body has mass r = m/(ρAL), first moment c = s/(ρAL²) (s = m·c_x,
 //! its centre of mass c_x beyond the tip along the axis) and rotary inertia j = J/(ρAL³) about the tip

@@ -1,5 +1,5 @@
 //! Assumed-mode shape sets of one bending plane of a clamped beam (`docs/model.md` §3, paper eqs. (19)-(20);
-//! `docs/model.md` §3, bases for what a link carries).
+//! `docs/model.md` §3.8).
 //!
 //! A plane's shape set is its **normal modes**, Euler-Bernoulli eigenfunctions of the beam clamped at x = 0,
 //!
@@ -363,7 +363,7 @@ mod tests {
 
     #[test]
     fn clamped_free_roots_solve_the_frequency_equation() {
-        // Reference: 1 + cos λ cosh λ = 0 (model-notes §3), written as cos λ + 1/cosh λ = 0 so that the
+        // Reference: 1 + cos λ cosh λ = 0 (docs/model.md §3), written as cos λ + 1/cosh λ = 0 so that the
         // residual is O(1)-scaled; and the tabulated values 1.875104, 4.694091, 7.854757, 10.995541.
         let b = ModeBasis::clamped_free(1.2, 30).unwrap();
         for j in 0..30 {
@@ -400,7 +400,7 @@ mod tests {
     #[test]
     fn clamped_free_boundary_conditions_and_normalisation() {
         // Reference: clamped-free BCs φ(0) = φ'(0) = 0, φ''(L) = φ'''(L) = 0; φ_j(L) = (−1)^(j+1) (eq. 20);
-        // φ'_j(L) = (−1)^(j+1) σ_j γ_j; for L = 1.2: φ'_1(L) = 1.1471, φ'_2(L) = −3.9840 (model-notes §3).
+        // φ'_j(L) = (−1)^(j+1) σ_j γ_j; for L = 1.2: φ'_1(L) = 1.1471, φ'_2(L) = −3.9840 (docs/model.md §3).
         let l = 1.2;
         let b = ModeBasis::clamped_free(l, 30).unwrap();
         for j in 0..30 {
@@ -449,7 +449,7 @@ mod tests {
     #[test]
     fn tip_mass_root_matches_closed_frequency_equation() {
         // Reference: 1 + cos λ cosh λ + rλ(cos λ sinh λ − sin λ cosh λ) = 0; λ₁ = 1.2479 at r = 1
-        // (Blevins, Formulas for Natural Frequency and Mode Shape, table 8-8; model-notes §7.3).
+        // (Blevins, Formulas for Natural Frequency and Mode Shape, table 8-8; docs/model.md §8.3).
         let b = ModeBasis::clamped_tip_mass(1.0, 3, 1.0, 0.0).unwrap();
         let lam = b.lambda(0);
         let f =
