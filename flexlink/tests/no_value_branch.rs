@@ -217,3 +217,78 @@ fn every_model_function_runs_on_a_scalar_without_value() {
         &mut out,
     );
 }
+
+#[test]
+fn the_twisting_link_runs_on_a_scalar_without_value() {
+    // The same rule for the terms of docs/model.md §9: a twisting link with an offset payload (the coupling
+    // form, the state-dependent hub row, the coupled Schur solve), bit for bit against f64.
+    let link = FlexibleLink::new(
+        LinkParams::new(0.9, 7e10, 2700.0, Section::rectangle(0.01, 0.02))
+            .with_hub_offset(0.05)
+            .with_axisymmetric_payload(0.3, 2e-4, 1.5e-4)
+            .with_payload_offset([0.02, -0.03, 0.04])
+            .with_modes(2, 2)
+            .with_torsion(2, 2.6e10)
+            .with_corrections(Corrections::tip())
+            .with_torsion_damping(ModalDamping::Uniform(0.02)),
+    )
+    .unwrap();
+    let hub = HubParams {
+        inertia: 0.05,
+        coulomb_friction: 0.02,
+        roll: 0.26,
+        tilt: 0.1,
+        ..HubParams::default()
+    };
+    let model = HubLink::new(link.clone(), hub).unwrap();
+    let nq = model.nq();
+    let mut x: Vec<f64> = (0..nq).map(|i| 0.002 * (1.3 * i as f64).sin()).collect();
+    x[0] = 0.3;
+    let xd: Vec<f64> = (0..nq)
+        .map(|i| 0.05 * (0.7 * i as f64 + 0.4).cos())
+        .collect();
+    let input_f = HubInput {
+        torque: 0.4,
+        base_acceleration: Vector3::new(0.1, -0.2, 0.3),
+        tip_force: Vector3::new(0.5, -0.3, 0.2),
+        tip_moment: Vector3::new(0.03, 0.02, -0.03),
+    };
+    let input = HubInput {
+        torque: Opaque(input_f.torque),
+        base_acceleration: input_f.base_acceleration.map(Opaque),
+        tip_force: input_f.tip_force.map(Opaque),
+        tip_moment: input_f.tip_moment.map(Opaque),
+    };
+    let mut ws = HubWorkspace::<Opaque>::new(&model);
+    let mut wf = HubWorkspace::<f64>::new(&model);
+    let (xo, xdo) = (o(&x), o(&xd));
+    let acc: Vec<f64> = forward_dynamics(&model, &mut ws, &xo, &xdo, &input)
+        .iter()
+        .map(|v| v.0)
+        .collect();
+    let acc_f = forward_dynamics(&model, &mut wf, &x, &xd, &input_f).clone();
+    for (a, b) in acc.iter().zip(acc_f.iter()) {
+        assert_eq!(a.to_bits(), b.to_bits());
+    }
+    let _ = mass_matrix(&model, &mut ws, &xo);
+    let _ = inverse_dynamics(&model, &mut ws, &xo, &xdo, &o(acc_f.as_slice()), &input);
+    let _ = prescribed_hub_dynamics(&model, &mut ws, &xo, &xdo, &Opaque(0.2), &input);
+    let _ = kinetic_energy(&model, &mut ws, &xo, &xdo);
+    let _ = potential_energy(&model, &mut ws, &xo, &input.base_acceleration);
+    let _ = hub_angular_momentum(&model, &mut ws, &xo, &xdo);
+    let _ = dissipated_power(&model, &xdo);
+    let _ = tip_twist(&link, &xo[1..]);
+    let _ = twist(&link, &xo[1..], 0.4);
+    let _ = polar_momentum(&link, &xo[1..], &xdo[1..], &xdo[1..]);
+    let mut mw = ModalWorkspace::<Opaque>::new(&link);
+    let base = BaseMotion {
+        angular_velocity: Vector3::new(0.3, -0.2, 0.5).map(Opaque),
+        angular_acceleration: Vector3::new(0.1, 0.4, -0.2).map(Opaque),
+        gravity: Vector3::new(0.0, 1.0, -9.81).map(Opaque),
+    };
+    let tip = TipLoad {
+        force: input.tip_force.clone(),
+        moment: input.tip_moment.clone(),
+    };
+    let _ = modal_forward_dynamics(&link, &mut mw, &base, &xo[1..], &xdo[1..], &tip);
+}
