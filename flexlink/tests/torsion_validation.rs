@@ -532,3 +532,56 @@ fn dual_jacobian_of_the_twisting_hub_link_matches_central_differences() {
         "Jacobian differs from differences by {worst:e}"
     );
 }
+
+#[test]
+fn non_physical_torsion_parameters_are_typed_errors_naming_the_parameter() {
+    // Reference: the crate's error contract (a typed error that names the parameter, never a panic or a
+    // NaN), for every twist parameter.
+    use flexlink::{BasisError, ModalDamping, ParamError};
+    let twisting = || bar().with_modes(1, 1).with_torsion(2, G);
+    let mut no_g = bar().with_modes(1, 1);
+    no_g.modes_t = 2;
+    let mut free_with_inertia = twisting();
+    free_with_inertia.tip_inertia_t = Some(1e-3);
+    let cases: Vec<(LinkParams, &str)> = vec![
+        (no_g, "shear_modulus"),
+        (
+            LinkParams::new(L, E, RHO, Section::general(2e-4, 1.7e-9, 6.7e-9)).with_torsion(2, G),
+            "section.torsion",
+        ),
+        (bar().with_torsion(2, -G), "shear_modulus"),
+        (bar().with_torsion(2, 0.0), "shear_modulus"),
+        (twisting().with_polar_moment(f64::NAN), "polar_moment"),
+        (twisting().with_polar_moment(-1e-9), "polar_moment"),
+        (free_with_inertia, "tip_inertia_t"),
+        (twisting().with_tip_inertia_t(-1e-3), "tip_inertia_t"),
+        (
+            twisting().with_torsion_damping(ModalDamping::PerMode(vec![0.01, 0.02, 0.03])),
+            "damping_t",
+        ),
+        (
+            twisting().with_torsion_damping(ModalDamping::PerMode(vec![0.01, -0.02])),
+            "damping_t",
+        ),
+        (
+            twisting().with_payload_offset([0.0, f64::INFINITY, 0.0]),
+            "payload.offset[1]",
+        ),
+        (bar().with_torsion(101, G), "modes_t"),
+    ];
+    for (p, field) in cases {
+        let err = FlexibleLink::new(p).expect_err(field);
+        let named = match &err {
+            ParamError::Missing { field, .. }
+            | ParamError::NotPositive { field, .. }
+            | ParamError::Negative { field, .. }
+            | ParamError::NotFinite { field, .. }
+            | ParamError::Unphysical { field, .. }
+            | ParamError::WrongLength { field, .. }
+            | ParamError::Basis(BasisError::TooManyShapes { field, .. }) => *field,
+            other => panic!("{field}: unexpected error {other:?}"),
+        };
+        assert_eq!(named, field, "{err}");
+        assert!(err.to_string().contains(field), "{err}");
+    }
+}
