@@ -64,8 +64,9 @@ fn cantilever_torsion_frequencies_are_exact_with_clamped_free_shapes() {
     // with the shapes sin((2k − 1)πx/2L) (the wave equation with θ(0) = 0, θ'(L) = 0): the shapes are the
     // exact modes, so the Ritz frequencies are exact. The
     // polar moment defaults to I_y + I_z and can be given.
-    for polar in [None, Some(3e-9)] {
-        let mut p = bar().with_modes(2, 2).with_torsion(6, G);
+    // A link that only twists (no bending modes) is the same shaft.
+    for (polar, bending) in [(None, 2), (Some(3e-9), 2), (None, 0)] {
+        let mut p = bar().with_modes(bending, bending).with_torsion(6, G);
         if let Some(ip) = polar {
             p = p.with_polar_moment(ip);
         }
@@ -78,7 +79,7 @@ fn cantilever_torsion_frequencies_are_exact_with_clamped_free_shapes() {
             let want = (2 * i + 1) as f64 * PI / (2.0 * L) * (gj / rho_ip).sqrt();
             let err = (lam.sqrt() - want).abs() / want;
             println!(
-                "I_p {polar:?}: mode {}: {:.6} rad/s, error {err:.1e}",
+                "I_p {polar:?}, {bending} bending modes: mode {}: {:.6} rad/s, error {err:.1e}",
                 i + 1,
                 lam.sqrt()
             );
