@@ -586,3 +586,91 @@ fn non_physical_torsion_parameters_are_typed_errors_naming_the_parameter() {
         assert!(err.to_string().contains(field), "{err}");
     }
 }
+
+#[test]
+fn gravity_on_an_offset_tip_body_twists_and_bends_the_beam_as_the_finite_element_beam() {
+    // Reference: `FiniteElementBeam` statics, K u = Q with the tip body's weight m g applied at its centre
+    // of mass (virtual work F·δr_c, δr_c = δr_L + δφ × c): the weight's moment about the tip point,
+    // m c × g, twists the beam (m(c_y g_z − c_z g_y) about the axis) and bends it. Hermite cubics hold the
+    // static fields of tip loads exactly (cubic deflections, linear twist), so the reference is exact. The
+    // crate's model sees the weight through the first moment σ(η) (docs/model.md §9.4); its tip force,
+    // moment and torque correction shapes hold the same static fields. Two things are taken out on the
+    // model's side: the beam's own weight (the difference of the link with and without the tip body, same
+    // basis and stiffness) and the second-order gravity stiffness −g·G₂ (the odd part in g, at
+    // g = ±10⁻³ of the direction below, leaves O(g³)). Measured agreement: 1e-12 relative.
+    let (mass, jp, jx) = (0.3, 2e-4, 1.5e-4);
+    let offset = [0.02, -0.03, 0.04];
+    let gdir = Vector3::new(0.4, -1.0, 0.7);
+    let params = |payload: bool| {
+        let p = bar()
+            .with_modes(3, 3)
+            .with_torsion(2, G)
+            .with_corrections(Corrections::tip());
+        if payload {
+            p.with_axisymmetric_payload(mass, jp, jx)
+                .with_payload_offset(offset)
+        } else {
+            p
+        }
+    };
+    let static_tip = |payload: bool, g: f64| -> Vec<f64> {
+        let link = FlexibleLink::new(params(payload)).unwrap();
+        let n = link.modal_coordinates();
+        let base = BaseMotion {
+            angular_velocity: Vector3::zeros(),
+            angular_acceleration: Vector3::zeros(),
+            gravity: gdir * g,
+        };
+        let zero = vec![0.0; n];
+        let (k, _, h0) = linearise_modal(&link, &base, &TipLoad::zero(), &zero, &zero);
+        let eta = -k.lu().solve(&h0).unwrap();
+        let [wl, vl] = flexlink::tip_deflection(&link, eta.as_slice());
+        let [ws, vs] = flexlink::tip_slope(&link, eta.as_slice());
+        vec![wl, ws, vl, vs, tip_twist(&link, eta.as_slice())]
+    };
+    let g = 1e-3;
+    let model: Vec<f64> = (0..5)
+        .map(|i| {
+            let odd =
+                |payload| (static_tip(payload, g)[i] - static_tip(payload, -g)[i]) / (2.0 * g);
+            odd(true) - odd(false)
+        })
+        .collect();
+    let p = params(true);
+    let s = p.section;
+    let (gj, rho_ip) = torsion_data(&p);
+    let elements = 10;
+    let beam = FiniteElementBeam::new(
+        elements,
+        (E * s.i_z, E * s.i_y, gj),
+        (RHO * s.area, rho_ip),
+        mass,
+        Vector3::from(offset),
+        Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
+    );
+    // Q = (T − [c]×B)ᵀ m g at the tip (the reduced unknowns start after the clamped node's five).
+    let tip = 6 * elements - 5;
+    let nd = beam.stiffness.nrows();
+    let c = Vector3::from(offset);
+    let mut vel = DMatrix::<f64>::zeros(3, nd);
+    vel[(1, tip)] = 1.0;
+    vel[(2, tip + 2)] = 1.0;
+    let mut rot = DMatrix::<f64>::zeros(3, nd);
+    rot[(0, tip + 4)] = 1.0;
+    rot[(1, tip + 3)] = -1.0;
+    rot[(2, tip + 1)] = 1.0;
+    vel -= c.cross_matrix() * &rot;
+    let load = vel.transpose() * (gdir * mass);
+    let u = beam.stiffness.clone().lu().solve(&load).unwrap();
+    let reference: Vec<f64> = (0..5).map(|i| u[tip + i]).collect();
+    let torque = mass * (c[1] * gdir[2] - c[2] * gdir[1]);
+    assert!((reference[4] - torque * L / gj).abs() < 1e-12 * reference[4].abs());
+    for (i, name) in ["w_L", "w'_L", "v_L", "v'_L", "θ_L"].iter().enumerate() {
+        let err = (model[i] - reference[i]).abs() / reference[i].abs();
+        println!(
+            "{name} per m/s²: model {:.12e}, FE {:.12e}, relative error {err:.1e}",
+            model[i], reference[i]
+        );
+        assert!(err < 1e-10, "{name}: relative error {err:e}");
+    }
+}
