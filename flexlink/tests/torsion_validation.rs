@@ -10,6 +10,9 @@ use flexlink::{
     LinkParams, Section, TipLoad, forward_dynamics, tip_twist, twist,
 };
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use num_dual::{DualNum, HyperDual64};
+
+type H = HyperDual64;
 use std::f64::consts::PI;
 use validation_common::{block, generalised_eigenvalues, jacobian_of, linearise_modal, seeded};
 
@@ -239,13 +242,69 @@ fn static_tip_torque_twists_the_tip_by_tl_over_gj() {
     }
 }
 
-/// An independent finite-element model of the clamped beam with a rigid tip body: Hermite-cubic elements
-/// for w (EI_z), v (EI_y) and the twist θ (GJ, ρI_p), nodal unknowns [w, w', v, v', θ, θ'], consistent
-/// mass, and the tip body's exact linear kinetic energy. Written for this test; shares no code with the
-/// crate.
+/// An independent finite-element model of the clamped beam with a rigid tip body, in a frame spinning at
+/// Ω about the beam axis: Hermite-cubic elements for w (EI_z), v (EI_y) and the twist θ (GJ, ρI_p), nodal
+/// unknowns [w, w', v, v', θ, θ'], consistent mass. Its kinetic energy, to second order in the unknowns,
+///
+/// ```text
+/// beam:      ½ρA∫[(ẇ − Ωv)² + (v̇ + Ωw)²]                (material points at [x, w, v], spun about x)
+/// sections:  ½ρI_p∫(Ω(1 − ½(w'² + v'²)) + θ̇ + v'ẇ')²    (axial spin of R_z(w')R_y(−v')R_x(θ))
+/// tip body:  ½m|Ω × r_c + ṙ_c|² + ½(Ω + ω_r)ᵀRI_cRᵀ(Ω + ω_r),  r_c = r_L + Rc, [ω_r]× = ṘRᵀ,
+/// ```
+///
+/// R = R_z(w'_L)R_y(−v'_L)R_x(θ_L) exactly; the tip body's second-order terms are read from its exact
+/// energy by hyper-dual numbers. With T = ½u̇ᵀMu̇ + u̇ᵀNu + ½uᵀK_Ωu + …, the equations are
+/// M ü + (N − Nᵀ)u̇ + (K − K_Ω)u = f. Written for this test; shares no code with the crate.
 struct FiniteElementBeam {
+    /// K − K_Ω.
     stiffness: DMatrix<f64>,
     mass: DMatrix<f64>,
+    /// N − Nᵀ.
+    gyro: DMatrix<f64>,
+}
+
+/// R_x, R_y, R_z and their derivatives with respect to the angle.
+fn rotation(axis: usize, a: H, derivative: bool) -> Matrix3<H> {
+    let (s, c) = (a.sin(), a.cos());
+    let (o, z) = (H::from(1.0), H::from(0.0));
+    let (s, c, o) = if derivative { (c, -s, z) } else { (s, c, o) };
+    match axis {
+        0 => Matrix3::new(o, z, z, z, c, -s, z, s, c),
+        1 => Matrix3::new(c, z, s, z, o, z, -s, z, c),
+        _ => Matrix3::new(c, -s, z, s, c, z, z, z, o),
+    }
+}
+
+/// The tip body's exact kinetic energy at tip unknowns z = [w_L, v_L, W, V, Θ] and rates ż, spin Ω.
+fn tip_energy(
+    z: &[H; 5],
+    zd: &[H; 5],
+    spin: f64,
+    mass: f64,
+    c: &Vector3<f64>,
+    inertia_cm: &Matrix3<f64>,
+) -> H {
+    let lift = |m: &Matrix3<f64>| m.map(H::from);
+    let (w, v) = (z[2], -z[3]);
+    let (wd, vd) = (zd[2], -zd[3]);
+    let [rz, ry, rx] = [
+        rotation(2, w, false),
+        rotation(1, v, false),
+        rotation(0, z[4], false),
+    ];
+    let r = rz * ry * rx;
+    let r_dot = rotation(2, w, true) * ry * rx * wd
+        + rz * rotation(1, v, true) * rx * vd
+        + rz * ry * rotation(0, z[4], true) * zd[4];
+    let wr = r_dot * r.transpose();
+    let omega = Vector3::new(H::from(spin), H::from(0.0), H::from(0.0))
+        + Vector3::new(wr[(2, 1)], wr[(0, 2)], wr[(1, 0)]);
+    let cc = c.map(H::from);
+    let rc = Vector3::new(H::from(0.0), z[0], z[1]) + r * cc;
+    let vel = Vector3::new(H::from(spin), H::from(0.0), H::from(0.0)).cross(&rc)
+        + Vector3::new(H::from(0.0), zd[0], zd[1])
+        + r_dot * cc;
+    vel.dot(&vel) * (0.5 * mass) + omega.dot(&(r * lift(inertia_cm) * r.transpose() * omega)) * 0.5
 }
 
 impl FiniteElementBeam {
@@ -257,122 +316,135 @@ impl FiniteElementBeam {
         mass: f64,
         offset: Vector3<f64>,
         inertia_cm: Matrix3<f64>,
+        spin: f64,
     ) -> Self {
         let h = L / elements as f64;
         let nd = 6 * (elements + 1);
         let mut k = DMatrix::zeros(nd, nd);
         let mut m = DMatrix::zeros(nd, nd);
+        let mut n = DMatrix::zeros(nd, nd);
         // ∫N''N''ᵀ, ∫N'N'ᵀ and ∫NNᵀ of the Hermite cubics [N₁, hN₂, N₃, hN₄] on one element.
         let h2 = h * h;
-        let bend = DMatrix::from_row_slice(
-            4,
-            4,
-            &[
-                12.0,
-                6.0 * h,
-                -12.0,
-                6.0 * h,
-                6.0 * h,
-                4.0 * h2,
-                -6.0 * h,
-                2.0 * h2,
-                -12.0,
-                -6.0 * h,
-                12.0,
-                -6.0 * h,
-                6.0 * h,
-                2.0 * h2,
-                -6.0 * h,
-                4.0 * h2,
-            ],
-        ) / (h * h2);
-        let geo = DMatrix::from_row_slice(
-            4,
-            4,
-            &[
-                36.0,
-                3.0 * h,
-                -36.0,
-                3.0 * h,
-                3.0 * h,
-                4.0 * h2,
-                -3.0 * h,
-                -h2,
-                -36.0,
-                -3.0 * h,
-                36.0,
-                -3.0 * h,
-                3.0 * h,
-                -h2,
-                -3.0 * h,
-                4.0 * h2,
-            ],
-        ) / (30.0 * h);
-        let cons = DMatrix::from_row_slice(
-            4,
-            4,
-            &[
-                156.0,
-                22.0 * h,
-                54.0,
-                -13.0 * h,
-                22.0 * h,
-                4.0 * h2,
-                13.0 * h,
-                -3.0 * h2,
-                54.0,
-                13.0 * h,
-                156.0,
-                -22.0 * h,
-                -13.0 * h,
-                -3.0 * h2,
-                -22.0 * h,
-                4.0 * h2,
-            ],
-        ) * (h / 420.0);
+        #[rustfmt::skip]
+        let bend = DMatrix::from_row_slice(4, 4, &[
+            12.0, 6.0 * h, -12.0, 6.0 * h,
+            6.0 * h, 4.0 * h2, -6.0 * h, 2.0 * h2,
+            -12.0, -6.0 * h, 12.0, -6.0 * h,
+            6.0 * h, 2.0 * h2, -6.0 * h, 4.0 * h2,
+        ]) / (h * h2);
+        #[rustfmt::skip]
+        let geo = DMatrix::from_row_slice(4, 4, &[
+            36.0, 3.0 * h, -36.0, 3.0 * h,
+            3.0 * h, 4.0 * h2, -3.0 * h, -h2,
+            -36.0, -3.0 * h, 36.0, -3.0 * h,
+            3.0 * h, -h2, -3.0 * h, 4.0 * h2,
+        ]) / (30.0 * h);
+        #[rustfmt::skip]
+        let cons = DMatrix::from_row_slice(4, 4, &[
+            156.0, 22.0 * h, 54.0, -13.0 * h,
+            22.0 * h, 4.0 * h2, 13.0 * h, -3.0 * h2,
+            54.0, 13.0 * h, 156.0, -22.0 * h,
+            -13.0 * h, -3.0 * h2, -22.0 * h, 4.0 * h2,
+        ]) * (h / 420.0);
+        let (w2, om2) = (spin * spin, spin);
+        // (row field, column field, K − K_Ω, M, N) blocks per element.
+        let zero = DMatrix::zeros(4, 4);
+        let blocks = [
+            (
+                0,
+                0,
+                &bend * ei_w - (&cons * rho_a - &geo * rho_ip) * w2,
+                &cons * rho_a,
+                zero.clone(),
+            ),
+            (
+                2,
+                2,
+                &bend * ei_v - (&cons * rho_a - &geo * rho_ip) * w2,
+                &cons * rho_a,
+                zero.clone(),
+            ),
+            (4, 4, &geo * gj, &cons * rho_ip, zero.clone()),
+            // ρAΩ(v̇ᵀC w − ẇᵀC v) and ρI_pΩ ẇ'ᵀ v'.
+            (2, 0, zero.clone(), zero.clone(), &cons * (rho_a * om2)),
+            (
+                0,
+                2,
+                zero.clone(),
+                zero.clone(),
+                (&geo * rho_ip - &cons * rho_a) * om2,
+            ),
+        ];
         for e in 0..elements {
-            for (field, kk, mm) in [
-                (0, &bend * ei_w, &cons * rho_a),
-                (2, &bend * ei_v, &cons * rho_a),
-                (4, &geo * gj, &cons * rho_ip),
-            ] {
-                let dofs = [
-                    6 * e + field,
-                    6 * e + field + 1,
-                    6 * (e + 1) + field,
-                    6 * (e + 1) + field + 1,
-                ];
-                for (a, &i) in dofs.iter().enumerate() {
-                    for (b, &j) in dofs.iter().enumerate() {
+            let dofs = |f: usize| {
+                [
+                    6 * e + f,
+                    6 * e + f + 1,
+                    6 * (e + 1) + f,
+                    6 * (e + 1) + f + 1,
+                ]
+            };
+            for (fr, fc, kk, mm, nn) in &blocks {
+                let (rows, cols) = (dofs(*fr), dofs(*fc));
+                for (a, &i) in rows.iter().enumerate() {
+                    for (b, &j) in cols.iter().enumerate() {
                         k[(i, j)] += kk[(a, b)];
                         m[(i, j)] += mm[(a, b)];
+                        n[(i, j)] += nn[(a, b)];
                     }
                 }
             }
         }
-        // Tip body: its centre of mass moves with ṙ_L + φ̇ × c, r_L = [0, w, v] (inextensible: no axial
-        // motion at first order), and the tip section turns by φ = [θ, −v', w']; T = ½m|ṙ_c|² + ½φ̇ᵀI_cφ̇.
+        // The tip body's second derivatives at rest by hyper-duals: y = [z, ż].
         let tip = 6 * elements;
-        let mut trans = DMatrix::<f64>::zeros(3, nd);
-        let mut rot = DMatrix::<f64>::zeros(3, nd);
-        trans[(1, tip)] = 1.0;
-        trans[(2, tip + 2)] = 1.0;
-        rot[(0, tip + 4)] = 1.0;
-        rot[(1, tip + 3)] = -1.0;
-        rot[(2, tip + 1)] = 1.0;
-        let cx = offset.cross_matrix();
-        let vel = &trans - cx * &rot;
-        m += vel.transpose() * &vel * mass + rot.transpose() * inertia_cm * &rot;
+        let map = [tip, tip + 2, tip + 1, tip + 3, tip + 4];
+        let second = |a: usize, b: usize| {
+            let y: [HyperDual64; 10] = std::array::from_fn(|i| {
+                HyperDual64::new(0.0, (i == a) as u8 as f64, (i == b) as u8 as f64, 0.0)
+            });
+            let z = [y[0], y[1], y[2], y[3], y[4]];
+            let zd = [y[5], y[6], y[7], y[8], y[9]];
+            tip_energy(&z, &zd, spin, mass, &offset, &inertia_cm).eps1eps2
+        };
+        for a in 0..5 {
+            for b in 0..5 {
+                m[(map[a], map[b])] += second(5 + a, 5 + b);
+                n[(map[a], map[b])] += second(5 + a, b);
+                k[(map[a], map[b])] -= second(a, b);
+            }
+        }
         // Clamp: w, w', v, v', θ vanish at x = 0 (θ' is free there).
         let keep: Vec<usize> = (5..nd).collect();
         let pick = |a: &DMatrix<f64>| {
             DMatrix::from_fn(keep.len(), keep.len(), |i, j| a[(keep[i], keep[j])])
         };
+        let gyro = &n - n.transpose();
         Self {
             stiffness: pick(&k),
             mass: pick(&m),
+            gyro: pick(&gyro),
         }
     }
+}
+
+/// Natural frequencies (rad/s, ascending) of M ü + G u̇ + K u = 0 with K positive definite: the eigenvalues
+/// μ = 1/λ of the inverse state matrix [[−K⁻¹G, −K⁻¹M], [I, 0]] are ±i/ω, and the largest, the lowest
+/// frequencies, come out accurately whatever the stiffest mode.
+fn gyroscopic_frequencies(m: &DMatrix<f64>, g: &DMatrix<f64>, k: &DMatrix<f64>) -> Vec<f64> {
+    let n = m.nrows();
+    let kinv = k.clone().cholesky().expect("K positive definite").inverse();
+    let mut b = DMatrix::zeros(2 * n, 2 * n);
+    b.view_mut((0, 0), (n, n)).copy_from(&(-&kinv * g));
+    b.view_mut((0, n), (n, n)).copy_from(&(-&kinv * m));
+    b.view_mut((n, 0), (n, n)).fill_with_identity();
+    let mut w: Vec<f64> = b
+        .complex_eigenvalues()
+        .iter()
+        .filter(|mu| mu.im < 0.0)
+        .map(|mu| 1.0 / mu.norm())
+        .collect();
+    w.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    w
 }
 
 #[test]
@@ -404,6 +476,7 @@ fn offset_tip_body_couples_bending_and_twist_as_an_independent_finite_element_be
             mass,
             Vector3::from(c),
             Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
+            0.0,
         );
         let ev = generalised_eigenvalues(&beam.stiffness, &beam.mass);
         ev.iter().take(5).map(|l| l.sqrt()).collect::<Vec<f64>>()
@@ -647,6 +720,7 @@ fn gravity_on_an_offset_tip_body_twists_and_bends_the_beam_as_the_finite_element
         mass,
         Vector3::from(offset),
         Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
+        0.0,
     );
     // Q = (T − [c]×B)ᵀ m g at the tip (the reduced unknowns start after the clamped node's five).
     let tip = 6 * elements - 5;
@@ -673,4 +747,65 @@ fn gravity_on_an_offset_tip_body_twists_and_bends_the_beam_as_the_finite_element
         );
         assert!(err < 1e-10, "{name}: relative error {err:e}");
     }
+}
+
+#[test]
+fn spin_about_the_link_axis_matches_the_spinning_finite_element_beam() {
+    // Reference: `FiniteElementBeam` in a frame spinning at Ω about the beam axis (the elbow roll at a
+    // constant rate), Richardson-extrapolated from 24 and 48 elements: its centrifugal softening, Coriolis
+    // coupling of the planes, the sections' polar spin terms and the offset tip body's exact second-order
+    // energy (docs/model.md §9.2, §9.4), against the crate's modal equations M η̈ + G η̇ + K η = f at
+    // ω = [Ω, 0, 0] (K, G by duals of `modal_bias_forces`). The spin splits each bending pair into
+    // forward and backward whirl and moves the frequencies by percents; the lowest five agree to the
+    // tolerance below.
+    let (mass, jp, jx) = (0.3, 2e-4, 1.5e-4);
+    let offset = [0.02, -0.03, 0.04];
+    let spin = 15.0;
+    let p = bar()
+        .with_modes(8, 8)
+        .with_torsion(8, G)
+        .with_axisymmetric_payload(mass, jp, jx)
+        .with_payload_offset(offset)
+        .with_basis(BasisKind::ClampedTipMass)
+        .with_corrections(Corrections::tip());
+    let s = p.section;
+    let (gj, rho_ip) = torsion_data(&p);
+    let fe = |elements: usize, spin: f64| {
+        let beam = FiniteElementBeam::new(
+            elements,
+            (E * s.i_z, E * s.i_y, gj),
+            (RHO * s.area, rho_ip),
+            mass,
+            Vector3::from(offset),
+            Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
+            spin,
+        );
+        gyroscopic_frequencies(&beam.mass, &beam.gyro, &beam.stiffness)[..5].to_vec()
+    };
+    let (coarse, fine, at_rest) = (fe(24, spin), fe(48, spin), fe(24, 0.0));
+    let link = FlexibleLink::new(p).unwrap();
+    let n = link.modal_coordinates();
+    let base = BaseMotion {
+        angular_velocity: Vector3::new(spin, 0.0, 0.0),
+        angular_acceleration: Vector3::zeros(),
+        gravity: Vector3::zeros(),
+    };
+    let zero = vec![0.0; n];
+    let (k, g, _) = linearise_modal(&link, &base, &TipLoad::zero(), &zero, &zero);
+    let model = gyroscopic_frequencies(link.coupled_modal_mass().unwrap(), &g, &k);
+    let mut spin_effect = 0.0f64;
+    for i in 0..5 {
+        let reference = (16.0 * fine[i] - coarse[i]) / 15.0;
+        let mesh = (fine[i] - coarse[i]).abs() / reference;
+        let err = (model[i] - reference).abs() / reference;
+        spin_effect = spin_effect.max((at_rest[i] - coarse[i]).abs() / coarse[i]);
+        println!(
+            "mode {}: model {:.8} rad/s, FE {reference:.8} rad/s, error {err:.1e} (mesh {mesh:.1e}, at rest {:.6})",
+            i + 1,
+            model[i],
+            at_rest[i]
+        );
+        assert!(err < 1e-9, "mode {}: relative error {err:e}", i + 1);
+    }
+    assert!(spin_effect > 1e-2, "the spin must matter: {spin_effect:e}");
 }
