@@ -1,18 +1,19 @@
 //! The twist against closed forms and against an independent finite-element beam (docs/model.md §9):
 //! cantilever torsion frequencies, the tip rotary inertia's frequency equation with the loaded and the
-//! clamped-free shapes, the static tip torque, bending-torsion coupling by an offset tip body, and exact
-//! derivatives of the twisting hub link by dual numbers.
+//! clamped-free shapes, the static tip torque, bending-torsion coupling by an offset tip body at rest, under
+//! its weight, spinning about the link axis and in a turning frame (against `finite_element_beam`), typed
+//! errors, and exact derivatives of the twisting hub link by dual numbers.
 
+mod finite_element_beam;
 mod validation_common;
+
+use finite_element_beam::{FiniteElementBeam, TipBodyData, gyroscopic_frequencies};
 
 use flexlink::{
     BaseMotion, BasisKind, Corrections, FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace,
     LinkParams, Section, TipLoad, forward_dynamics, tip_twist, twist,
 };
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-use num_dual::{DualNum, HyperDual64};
-
-type H = HyperDual64;
 use std::f64::consts::PI;
 use validation_common::{block, generalised_eigenvalues, jacobian_of, linearise_modal, seeded};
 
@@ -242,218 +243,13 @@ fn static_tip_torque_twists_the_tip_by_tl_over_gj() {
     }
 }
 
-/// An independent finite-element model of the clamped beam with a rigid tip body, in a frame spinning at
-/// Ω about the beam axis: Hermite-cubic elements for w (EI_z), v (EI_y) and the twist θ (GJ, ρI_p), nodal
-/// unknowns [w, w', v, v', θ, θ'], consistent mass. Its kinetic energy, to second order in the unknowns,
-///
-/// ```text
-/// beam:      ½ρA∫[(ẇ − Ωv)² + (v̇ + Ωw)²]                (material points at [x, w, v], spun about x)
-/// sections:  ½ρI_p∫(Ω(1 − ½(w'² + v'²)) + θ̇ + v'ẇ')²    (axial spin of R_z(w')R_y(−v')R_x(θ))
-/// tip body:  ½m|Ω × r_c + ṙ_c|² + ½(Ω + ω_r)ᵀRI_cRᵀ(Ω + ω_r),  r_c = r_L + Rc, [ω_r]× = ṘRᵀ,
-/// ```
-///
-/// R = R_z(w'_L)R_y(−v'_L)R_x(θ_L) exactly; the tip body's second-order terms are read from its exact
-/// energy by hyper-dual numbers. With T = ½u̇ᵀMu̇ + u̇ᵀNu + ½uᵀK_Ωu + …, the equations are
-/// M ü + (N − Nᵀ)u̇ + (K − K_Ω)u = f. Written for this test; shares no code with the crate.
-struct FiniteElementBeam {
-    /// K − K_Ω.
-    stiffness: DMatrix<f64>,
-    mass: DMatrix<f64>,
-    /// N − Nᵀ.
-    gyro: DMatrix<f64>,
-}
-
-/// R_x, R_y, R_z and their derivatives with respect to the angle.
-fn rotation(axis: usize, a: H, derivative: bool) -> Matrix3<H> {
-    let (s, c) = (a.sin(), a.cos());
-    let (o, z) = (H::from(1.0), H::from(0.0));
-    let (s, c, o) = if derivative { (c, -s, z) } else { (s, c, o) };
-    match axis {
-        0 => Matrix3::new(o, z, z, z, c, -s, z, s, c),
-        1 => Matrix3::new(c, z, s, z, o, z, -s, z, c),
-        _ => Matrix3::new(c, -s, z, s, c, z, z, z, o),
-    }
-}
-
-/// The tip body's exact kinetic energy at tip unknowns z = [w_L, v_L, W, V, Θ] and rates ż, spin Ω.
-fn tip_energy(
-    z: &[H; 5],
-    zd: &[H; 5],
-    spin: f64,
-    mass: f64,
-    c: &Vector3<f64>,
-    inertia_cm: &Matrix3<f64>,
-) -> H {
-    let lift = |m: &Matrix3<f64>| m.map(H::from);
-    let (w, v) = (z[2], -z[3]);
-    let (wd, vd) = (zd[2], -zd[3]);
-    let [rz, ry, rx] = [
-        rotation(2, w, false),
-        rotation(1, v, false),
-        rotation(0, z[4], false),
-    ];
-    let r = rz * ry * rx;
-    let r_dot = rotation(2, w, true) * ry * rx * wd
-        + rz * rotation(1, v, true) * rx * vd
-        + rz * ry * rotation(0, z[4], true) * zd[4];
-    let wr = r_dot * r.transpose();
-    let omega = Vector3::new(H::from(spin), H::from(0.0), H::from(0.0))
-        + Vector3::new(wr[(2, 1)], wr[(0, 2)], wr[(1, 0)]);
-    let cc = c.map(H::from);
-    let rc = Vector3::new(H::from(0.0), z[0], z[1]) + r * cc;
-    let vel = Vector3::new(H::from(spin), H::from(0.0), H::from(0.0)).cross(&rc)
-        + Vector3::new(H::from(0.0), zd[0], zd[1])
-        + r_dot * cc;
-    vel.dot(&vel) * (0.5 * mass) + omega.dot(&(r * lift(inertia_cm) * r.transpose() * omega)) * 0.5
-}
-
-impl FiniteElementBeam {
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        elements: usize,
-        (ei_w, ei_v, gj): (f64, f64, f64),
-        (rho_a, rho_ip): (f64, f64),
-        mass: f64,
-        offset: Vector3<f64>,
-        inertia_cm: Matrix3<f64>,
-        spin: f64,
-    ) -> Self {
-        let h = L / elements as f64;
-        let nd = 6 * (elements + 1);
-        let mut k = DMatrix::zeros(nd, nd);
-        let mut m = DMatrix::zeros(nd, nd);
-        let mut n = DMatrix::zeros(nd, nd);
-        // ∫N''N''ᵀ, ∫N'N'ᵀ and ∫NNᵀ of the Hermite cubics [N₁, hN₂, N₃, hN₄] on one element.
-        let h2 = h * h;
-        #[rustfmt::skip]
-        let bend = DMatrix::from_row_slice(4, 4, &[
-            12.0, 6.0 * h, -12.0, 6.0 * h,
-            6.0 * h, 4.0 * h2, -6.0 * h, 2.0 * h2,
-            -12.0, -6.0 * h, 12.0, -6.0 * h,
-            6.0 * h, 2.0 * h2, -6.0 * h, 4.0 * h2,
-        ]) / (h * h2);
-        #[rustfmt::skip]
-        let geo = DMatrix::from_row_slice(4, 4, &[
-            36.0, 3.0 * h, -36.0, 3.0 * h,
-            3.0 * h, 4.0 * h2, -3.0 * h, -h2,
-            -36.0, -3.0 * h, 36.0, -3.0 * h,
-            3.0 * h, -h2, -3.0 * h, 4.0 * h2,
-        ]) / (30.0 * h);
-        #[rustfmt::skip]
-        let cons = DMatrix::from_row_slice(4, 4, &[
-            156.0, 22.0 * h, 54.0, -13.0 * h,
-            22.0 * h, 4.0 * h2, 13.0 * h, -3.0 * h2,
-            54.0, 13.0 * h, 156.0, -22.0 * h,
-            -13.0 * h, -3.0 * h2, -22.0 * h, 4.0 * h2,
-        ]) * (h / 420.0);
-        let (w2, om2) = (spin * spin, spin);
-        // (row field, column field, K − K_Ω, M, N) blocks per element.
-        let zero = DMatrix::zeros(4, 4);
-        let blocks = [
-            (
-                0,
-                0,
-                &bend * ei_w - (&cons * rho_a - &geo * rho_ip) * w2,
-                &cons * rho_a,
-                zero.clone(),
-            ),
-            (
-                2,
-                2,
-                &bend * ei_v - (&cons * rho_a - &geo * rho_ip) * w2,
-                &cons * rho_a,
-                zero.clone(),
-            ),
-            (4, 4, &geo * gj, &cons * rho_ip, zero.clone()),
-            // ρAΩ(v̇ᵀC w − ẇᵀC v) and ρI_pΩ ẇ'ᵀ v'.
-            (2, 0, zero.clone(), zero.clone(), &cons * (rho_a * om2)),
-            (
-                0,
-                2,
-                zero.clone(),
-                zero.clone(),
-                (&geo * rho_ip - &cons * rho_a) * om2,
-            ),
-        ];
-        for e in 0..elements {
-            let dofs = |f: usize| {
-                [
-                    6 * e + f,
-                    6 * e + f + 1,
-                    6 * (e + 1) + f,
-                    6 * (e + 1) + f + 1,
-                ]
-            };
-            for (fr, fc, kk, mm, nn) in &blocks {
-                let (rows, cols) = (dofs(*fr), dofs(*fc));
-                for (a, &i) in rows.iter().enumerate() {
-                    for (b, &j) in cols.iter().enumerate() {
-                        k[(i, j)] += kk[(a, b)];
-                        m[(i, j)] += mm[(a, b)];
-                        n[(i, j)] += nn[(a, b)];
-                    }
-                }
-            }
-        }
-        // The tip body's second derivatives at rest by hyper-duals: y = [z, ż].
-        let tip = 6 * elements;
-        let map = [tip, tip + 2, tip + 1, tip + 3, tip + 4];
-        let second = |a: usize, b: usize| {
-            let y: [HyperDual64; 10] = std::array::from_fn(|i| {
-                HyperDual64::new(0.0, (i == a) as u8 as f64, (i == b) as u8 as f64, 0.0)
-            });
-            let z = [y[0], y[1], y[2], y[3], y[4]];
-            let zd = [y[5], y[6], y[7], y[8], y[9]];
-            tip_energy(&z, &zd, spin, mass, &offset, &inertia_cm).eps1eps2
-        };
-        for a in 0..5 {
-            for b in 0..5 {
-                m[(map[a], map[b])] += second(5 + a, 5 + b);
-                n[(map[a], map[b])] += second(5 + a, b);
-                k[(map[a], map[b])] -= second(a, b);
-            }
-        }
-        // Clamp: w, w', v, v', θ vanish at x = 0 (θ' is free there).
-        let keep: Vec<usize> = (5..nd).collect();
-        let pick = |a: &DMatrix<f64>| {
-            DMatrix::from_fn(keep.len(), keep.len(), |i, j| a[(keep[i], keep[j])])
-        };
-        let gyro = &n - n.transpose();
-        Self {
-            stiffness: pick(&k),
-            mass: pick(&m),
-            gyro: pick(&gyro),
-        }
-    }
-}
-
-/// Natural frequencies (rad/s, ascending) of M ü + G u̇ + K u = 0 with K positive definite: the eigenvalues
-/// μ = 1/λ of the inverse state matrix [[−K⁻¹G, −K⁻¹M], [I, 0]] are ±i/ω, and the largest, the lowest
-/// frequencies, come out accurately whatever the stiffest mode.
-fn gyroscopic_frequencies(m: &DMatrix<f64>, g: &DMatrix<f64>, k: &DMatrix<f64>) -> Vec<f64> {
-    let n = m.nrows();
-    let kinv = k.clone().cholesky().expect("K positive definite").inverse();
-    let mut b = DMatrix::zeros(2 * n, 2 * n);
-    b.view_mut((0, 0), (n, n)).copy_from(&(-&kinv * g));
-    b.view_mut((0, n), (n, n)).copy_from(&(-&kinv * m));
-    b.view_mut((n, 0), (n, n)).fill_with_identity();
-    let mut w: Vec<f64> = b
-        .complex_eigenvalues()
-        .iter()
-        .filter(|mu| mu.im < 0.0)
-        .map(|mu| 1.0 / mu.norm())
-        .collect();
-    w.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    w
-}
-
 #[test]
 fn offset_tip_body_couples_bending_and_twist_as_an_independent_finite_element_beam() {
     // Reference: the natural frequencies of the clamped beam carrying a rigid body whose centre of mass is
     // off the tip point (c = [c_x, c_y, c_z]): the offset couples the twist with both bending planes
     // through the tip body's inertia. The reference is `FiniteElementBeam` above, Richardson-extrapolated
-    // from 30 and 60 Hermite elements (its error falls like h⁴; the 60-element values differ from the
-    // extrapolation by ≤ 5e-8, the extrapolated ones are limited by rounding near 1e-10). The crate's Ritz
+    // from 24 and 48 Hermite elements (its error falls like h⁴; the 48-element values differ from the
+    // extrapolation by ≤ 1e-7, the extrapolated ones are limited by rounding near 1e-10). The crate's Ritz
     // model uses the loaded bases and tip correction shapes; at 8 normal modes per field its lowest five
     // frequencies agree with the reference to 1e-10 (measured), asserted at 1e-9. Without the coupling (the same body on the
     // axis) the frequencies differ by percents, so the comparison tests the coupling terms.
@@ -470,19 +266,21 @@ fn offset_tip_body_couples_bending_and_twist_as_an_independent_finite_element_be
     let (gj, rho_ip) = torsion_data(&p);
     let fe = |elements: usize, c: [f64; 3]| {
         let beam = FiniteElementBeam::new(
+            L,
             elements,
-            (E * s.i_z, E * s.i_y, gj),
-            (RHO * s.area, rho_ip),
-            mass,
-            Vector3::from(c),
-            Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
+            ((E * s.i_z, E * s.i_y, gj), (RHO * s.area, rho_ip)),
+            &TipBodyData {
+                mass,
+                offset: Vector3::from(c),
+                inertia_cm: Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
+            },
+            Vector3::zeros(),
             0.0,
         );
-        let ev = generalised_eigenvalues(&beam.stiffness, &beam.mass);
-        ev.iter().take(5).map(|l| l.sqrt()).collect::<Vec<f64>>()
+        gyroscopic_frequencies(&beam.mass, &beam.gyro, &beam.stiffness)[..5].to_vec()
     };
-    let (coarse, fine) = (fe(30, offset), fe(60, offset));
-    let on_axis = fe(30, [0.0; 3]);
+    let (coarse, fine) = (fe(24, offset), fe(48, offset));
+    let on_axis = fe(24, [0.0; 3]);
     let link = FlexibleLink::new(p).unwrap();
     let (k, m) = at_rest(&link);
     let model: Vec<f64> = generalised_eigenvalues(&k, &m)
@@ -495,17 +293,17 @@ fn offset_tip_body_couples_bending_and_twist_as_an_independent_finite_element_be
         let mesh = (coarse[i] - fine[i]).abs() / fine[i];
         let reference = (16.0 * fine[i] - coarse[i]) / 15.0;
         let err = (model[i] - reference).abs() / reference;
-        let err60 = (model[i] - fine[i]).abs() / reference;
+        let err48 = (model[i] - fine[i]).abs() / reference;
         let shift = (on_axis[i] - fine[i]).abs() / fine[i];
         coupling_effect = coupling_effect.max(shift);
         println!(
-            "mode {}: model {:.8} rad/s, FE {:.8} rad/s, error {err:.1e} (vs 60 el. {err60:.1e}, mesh {mesh:.1e}, on-axis body {:.6})",
+            "mode {}: model {:.8} rad/s, FE {:.8} rad/s, error {err:.1e} (vs 48 el. {err48:.1e}, mesh {mesh:.1e}, on-axis body {:.6})",
             i + 1,
             model[i],
             reference,
             on_axis[i]
         );
-        assert!(mesh < 1e-6, "FE reference not converging: {mesh:e}");
+        assert!(mesh < 1e-5, "FE reference not converging: {mesh:e}");
         assert!(err < 1e-9, "mode {}: relative error {err:e}", i + 1);
     }
     assert!(
@@ -714,12 +512,15 @@ fn gravity_on_an_offset_tip_body_twists_and_bends_the_beam_as_the_finite_element
     let (gj, rho_ip) = torsion_data(&p);
     let elements = 10;
     let beam = FiniteElementBeam::new(
+        L,
         elements,
-        (E * s.i_z, E * s.i_y, gj),
-        (RHO * s.area, rho_ip),
-        mass,
-        Vector3::from(offset),
-        Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
+        ((E * s.i_z, E * s.i_y, gj), (RHO * s.area, rho_ip)),
+        &TipBodyData {
+            mass,
+            offset: Vector3::from(offset),
+            inertia_cm: Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
+        },
+        Vector3::zeros(),
         0.0,
     );
     // Q = (T − [c]×B)ᵀ m g at the tip (the reduced unknowns start after the clamped node's five).
@@ -772,13 +573,16 @@ fn spin_about_the_link_axis_matches_the_spinning_finite_element_beam() {
     let (gj, rho_ip) = torsion_data(&p);
     let fe = |elements: usize, spin: f64| {
         let beam = FiniteElementBeam::new(
+            L,
             elements,
-            (E * s.i_z, E * s.i_y, gj),
-            (RHO * s.area, rho_ip),
-            mass,
-            Vector3::from(offset),
-            Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
-            spin,
+            ((E * s.i_z, E * s.i_y, gj), (RHO * s.area, rho_ip)),
+            &TipBodyData {
+                mass,
+                offset: Vector3::from(offset),
+                inertia_cm: Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
+            },
+            Vector3::new(spin, 0.0, 0.0),
+            0.0,
         );
         gyroscopic_frequencies(&beam.mass, &beam.gyro, &beam.stiffness)[..5].to_vec()
     };
@@ -808,4 +612,65 @@ fn spin_about_the_link_axis_matches_the_spinning_finite_element_beam() {
         assert!(err < 1e-9, "mode {}: relative error {err:e}", i + 1);
     }
     assert!(spin_effect > 1e-2, "the spin must matter: {spin_effect:e}");
+}
+
+#[test]
+fn a_turning_frame_matches_the_finite_element_beam_in_the_same_frame() {
+    // Reference: `FiniteElementBeam` in a frame turning at a constant, general ω (spin about the link axis
+    // and rotation about both transverse axes, hub offset h), Richardson-extrapolated from 24 and 48
+    // elements: the centrifugal tension of the beam and of the tip body (through the foreshortening u_L),
+    // the in-plane softening, the Coriolis coupling, the sections' polar terms and the offset tip body's
+    // exact second-order energy (docs/model.md §9.2, §9.4, §9.5), against the crate's modal equations at
+    // that ω. Without gravity; the lowest five frequencies. The tension changes the mode shapes, so the
+    // Ritz model converges algebraically here: with 4, 8, 12 and 16 shapes per field its largest error is
+    // 5e-8, 2e-9, 3e-10 and 2e-10 (the last at the reference's own accuracy); 12 are used.
+    let (mass, jp, jx) = (0.3, 2e-4, 1.5e-4);
+    let offset = [0.02, -0.03, 0.04];
+    let (omega, hub) = (Vector3::new(5.0, 3.0, 7.0), 0.05);
+    let p = bar()
+        .with_hub_offset(hub)
+        .with_modes(12, 12)
+        .with_torsion(12, G)
+        .with_axisymmetric_payload(mass, jp, jx)
+        .with_payload_offset(offset)
+        .with_basis(BasisKind::ClampedTipMass)
+        .with_corrections(Corrections::tip());
+    let s = p.section;
+    let (gj, rho_ip) = torsion_data(&p);
+    let body = TipBodyData {
+        mass,
+        offset: Vector3::from(offset),
+        inertia_cm: Matrix3::from_diagonal(&Vector3::new(jx, jp, jp)),
+    };
+    let fe = |elements: usize, omega: Vector3<f64>| {
+        let sections = ((E * s.i_z, E * s.i_y, gj), (RHO * s.area, rho_ip));
+        let beam = FiniteElementBeam::new(L, elements, sections, &body, omega, hub);
+        gyroscopic_frequencies(&beam.mass, &beam.gyro, &beam.stiffness)[..5].to_vec()
+    };
+    let (coarse, fine, at_rest) = (fe(24, omega), fe(48, omega), fe(24, Vector3::zeros()));
+    let link = FlexibleLink::new(p).unwrap();
+    let n = link.modal_coordinates();
+    let base = BaseMotion {
+        angular_velocity: omega,
+        angular_acceleration: Vector3::zeros(),
+        gravity: Vector3::zeros(),
+    };
+    let zero = vec![0.0; n];
+    let (k, g, _) = linearise_modal(&link, &base, &TipLoad::zero(), &zero, &zero);
+    let model = gyroscopic_frequencies(link.coupled_modal_mass().unwrap(), &g, &k);
+    let mut effect = 0.0f64;
+    for i in 0..5 {
+        let reference = (16.0 * fine[i] - coarse[i]) / 15.0;
+        let mesh = (fine[i] - coarse[i]).abs() / reference;
+        let err = (model[i] - reference).abs() / reference;
+        effect = effect.max((at_rest[i] - coarse[i]).abs() / coarse[i]);
+        println!(
+            "mode {}: model {:.8} rad/s, FE {reference:.8} rad/s, error {err:.1e} (mesh {mesh:.1e}, at rest {:.6})",
+            i + 1,
+            model[i],
+            at_rest[i]
+        );
+        assert!(err < 1e-9, "mode {}: relative error {err:e}", i + 1);
+    }
+    assert!(effect > 1e-2, "the rotation must matter: {effect:e}");
 }
