@@ -7,7 +7,7 @@ use super::trajectory::{RunStats, Trajectory};
 use differential_equations::error::Error as OdeError;
 use differential_equations::interpolate::Interpolation;
 use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Fixed, Ordinary};
-use differential_equations::ode::OrdinaryNumericalMethod;
+use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use differential_equations::status::Status;
 
 pub(super) type Dop853 = ExplicitRungeKutta<Ordinary, DormandPrince, f64, Vec<f64>, 8, 12, 16>;
@@ -65,8 +65,29 @@ impl Driver<'_, '_, '_> {
     where
         M: OrdinaryNumericalMethod<f64, Vec<f64>> + Interpolation<f64, Vec<f64>>,
     {
+        let rhs = self.rhs;
+        self.segment_of(m, rhs, ta, tb, y, adaptive)
+    }
+
+    /// [`Self::segment`] with `m` stepping `ode`, the simulator's equations with another Jacobian (its
+    /// evaluations record their faults in the driver's right-hand side).
+    pub(super) fn segment_of<M, F>(
+        &mut self,
+        m: &mut M,
+        ode: &F,
+        ta: f64,
+        tb: f64,
+        y: &[f64],
+        adaptive: bool,
+    ) -> Result<Vec<f64>, SimulationError>
+    where
+        M: OrdinaryNumericalMethod<f64, Vec<f64>> + Interpolation<f64, Vec<f64>>,
+        F: ODE<f64, Vec<f64>>,
+    {
         let y0 = y.to_vec();
-        let init = m.init(self.rhs, ta, tb, &y0);
+        // The accepted state, copied for the outputs (one buffer per segment, none per step).
+        let mut y_now = y0.clone();
+        let init = m.init(ode, ta, tb, &y0);
         if let Some(f) = self.take_fault() {
             return Err(f.error());
         }
@@ -80,7 +101,7 @@ impl Driver<'_, '_, '_> {
             if m.t() + m.h() > tb {
                 m.set_h(tb - m.t());
             }
-            let step = m.step(self.rhs);
+            let step = m.step(ode);
             let fault = self.take_fault();
             let evals = step.map_err(|e| match &fault {
                 Some(f) => f.clone().error(),
@@ -117,7 +138,7 @@ impl Driver<'_, '_, '_> {
             if t - t_prev <= 4.0 * f64::EPSILON * t.abs().max(1.0) && tb - t > tiny {
                 return Err(SimulationError::StepSizeCollapse { time: t });
             }
-            let y_now = m.y().clone();
+            y_now.copy_from_slice(m.y());
             // Outputs in (t_prev, t]; at the segment end, those up to tb.
             let until = if tb - t <= tiny { tb } else { t };
             self.emit_until(t_prev, t, until, &y_now, Some(m))?;

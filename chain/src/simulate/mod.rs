@@ -71,11 +71,14 @@ mod jacobian;
 mod options;
 mod rhs;
 mod simulation;
+mod structured;
 mod trajectory;
 
 pub use error::SimulationError;
 pub use inputs::{Controller, Drive, Integrand, IntegrandInput, Signal};
 pub use jacobian::StateFunction;
-pub use options::{DEFAULT_COULOMB_VELOCITY, Method, OutputTimes, SimulationOptions};
+pub use options::{
+    DEFAULT_COULOMB_VELOCITY, DEFAULT_RHO_INFINITY, Method, OutputTimes, SimulationOptions,
+};
 pub use simulation::Simulation;
 pub use trajectory::{RunStats, Trajectory};

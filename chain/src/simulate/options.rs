@@ -43,6 +43,36 @@ pub enum Method {
         /// Step budget (accepted and rejected), per integration segment.
         max_steps: usize,
     },
+    /// Error-controlled ROS34PW2 ([`ode::rosw`]: an L-stable Rosenbrock-W method of order 3, dense output
+    /// of order 3) with the model's structured Jacobian: the current mass matrix M_FF of the free
+    /// coordinates, the constant block-diagonal modal stiffness and damping of the flexible links, and the
+    /// joints' viscous, Coulomb and back-EMF slopes; no derivative of the dynamics. A W-method keeps its
+    /// order with this approximation, so it is reused for up to 20 accepted steps. For arms with many
+    /// shapes, whose stiff modes carry little response. The motor-current and integral states are
+    /// treated explicitly: for a stiff motor current (a small inductance) use [`Method::Rodas`]. The error
+    /// per step is kept below atol + rtol·|y| componentwise.
+    RosenbrockW {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance (rad, m, A …).
+        atol: f64,
+        /// Step budget (accepted and rejected), per integration segment.
+        max_steps: usize,
+    },
+    /// Generalized-α ([`ode::galpha`], Chung & Hulbert) at the fixed step `step` (s), second order,
+    /// implicit, with the numerical damping ρ∞ ∈ [0, 1] of the modes the step does not resolve (1: none,
+    /// energy-conserving on linear systems; 0: annihilated in one step). Its modified Newton iteration
+    /// uses the same structured tangent as [`Method::RosenbrockW`], refreshed only when the iteration
+    /// contracts slowly. For sampled loops at a fixed step and arms with many shapes. The state must be
+    /// (q_F, q̇_F) alone: motors with inductance and integrands are refused
+    /// ([`SimulationError::InvalidOption`]). With a controller, each sample interval is split into equal
+    /// steps no longer than `step`.
+    GeneralizedAlpha {
+        /// Step (s).
+        step: f64,
+        /// Spectral radius at ωh → ∞, in [0, 1].
+        rho_infinity: f64,
+    },
     /// Classical fixed-step RK4 with step `step` (s); with a controller, each sample interval is split
     /// into equal steps no longer than `step`.
     FixedRk4 {
@@ -50,6 +80,10 @@ pub enum Method {
         step: f64,
     },
 }
+
+/// The default spectral radius ρ∞ of [`Method::GeneralizedAlpha`]: modes far above 1/h lose 20 % of their
+/// amplitude per step, while the resolved ones are damped only at third order in ωh.
+pub const DEFAULT_RHO_INFINITY: f64 = 0.8;
 
 impl Method {
     /// DOP853 with the given tolerances and a budget of 10⁷ steps (per integration segment: the whole run,
@@ -78,6 +112,21 @@ impl Method {
             atol,
             max_steps: 10_000_000,
         }
+    }
+
+    /// ROS34PW2 with the structured Jacobian, the given tolerances and a budget of 10⁷ steps per
+    /// integration segment.
+    pub fn rosenbrock_w(rtol: f64, atol: f64) -> Self {
+        Method::RosenbrockW {
+            rtol,
+            atol,
+            max_steps: 10_000_000,
+        }
+    }
+
+    /// Generalized-α with the step `step` (s) and the spectral radius `rho_infinity` at ωh → ∞.
+    pub fn generalized_alpha(step: f64, rho_infinity: f64) -> Self {
+        Method::GeneralizedAlpha { step, rho_infinity }
     }
 
     /// Fixed-step RK4.
@@ -217,6 +266,11 @@ pub(super) fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationErro
             rtol,
             atol,
             max_steps,
+        }
+        | Method::RosenbrockW {
+            rtol,
+            atol,
+            max_steps,
         } => {
             if !(rtol.is_finite() && rtol > 0.0 && rtol < 1.0) {
                 return Err(invalid("rtol", rtol, "must be in (0, 1)"));
@@ -231,6 +285,14 @@ pub(super) fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationErro
         Method::FixedRk4 { step } => {
             if !(step.is_finite() && step > 0.0) {
                 return Err(invalid("step", step, pos));
+            }
+        }
+        Method::GeneralizedAlpha { step, rho_infinity } => {
+            if !(step.is_finite() && step > 0.0) {
+                return Err(invalid("step", step, pos));
+            }
+            if !(0.0..=1.0).contains(&rho_infinity) {
+                return Err(invalid("rho_infinity", rho_infinity, "must be in [0, 1]"));
             }
         }
     }

@@ -341,7 +341,7 @@ impl<'a, 'm> Rhs<'a, 'm> {
 impl Rhs<'_, '_> {
     /// The integrator cannot take an error from an evaluation: record the first failure (the caller poisons
     /// the result with NaN so that the step is rejected; the driver reports it).
-    fn record_fault(&self, f: Fault) {
+    pub(super) fn record_fault(&self, f: Fault) {
         let mut fault = self.fault.borrow_mut();
         if fault.is_none() {
             *fault = Some(f);

@@ -6,6 +6,7 @@ use super::inputs::{Controller, Drive, Integrand, IntegrandInput, JointSlot};
 use super::jacobian::StateFunction;
 use super::options::{Method, SimulationOptions, validate};
 use super::rhs::{Plan, Rhs};
+use super::structured::{ModalTangent, StructuredOde, StructuredSource};
 use super::trajectory::{RunStats, Trajectory};
 use crate::algorithm::static_equilibrium::{
     EquilibriumOptions, modal_coordinates, static_equilibrium,
@@ -14,7 +15,9 @@ use crate::model::ChainModel;
 use crate::suggest::{nearest, position};
 use differential_equations::methods::ExplicitRungeKutta;
 use ode::exprb::Exprb43;
+use ode::galpha::{AlphaParameters, GeneralizedAlpha};
 use ode::rodas::Rodas4;
+use ode::rosw::Ros34pw2;
 use std::fmt;
 
 /// A simulation set-up: the model, one drive per joint, an optional controller, integrands, progress
@@ -224,6 +227,18 @@ impl<'m> Simulation<'m> {
         } else {
             1
         });
+        // The structured tangent's constant blocks (ROS34PW2 and generalized-α).
+        let modal = ModalTangent::new(model, plan);
+        if let Method::GeneralizedAlpha { .. } = options.method
+            && plan.len != 2 * nf
+        {
+            return Err(SimulationError::InvalidOption {
+                option: "method",
+                value: "generalized-alpha".into(),
+                reason: "integrates (q, q̇) alone: a motor with inductance or an integrand adds states it \
+                         does not carry (use another method)",
+            });
+        }
         let mut controller = self.controller.as_mut();
         for seg in bounds.windows(2) {
             let (ta, tb) = (seg[0], seg[1]);
@@ -264,6 +279,32 @@ impl<'m> Simulation<'m> {
                     m.max_steps = *max_steps;
                     m.jacobian_cost = jacobian_cost;
                     driver.segment(&mut m, ta, tb, &y, true)?
+                }
+                Method::RosenbrockW {
+                    rtol,
+                    atol,
+                    max_steps,
+                } => {
+                    let source = StructuredSource {
+                        rhs: &rhs,
+                        modal: &modal,
+                    };
+                    let mut m = Ros34pw2::with_source(*rtol, *atol, source);
+                    m.max_steps = *max_steps;
+                    driver.segment(&mut m, ta, tb, &y, true)?
+                }
+                Method::GeneralizedAlpha { step, rho_infinity } => {
+                    let n = ((tb - ta) / step - 1e-9).ceil().max(1.0);
+                    let alpha_error =
+                        |e: ode::galpha::GeneralizedAlphaError| SimulationError::Integrator {
+                            message: e.to_string(),
+                        };
+                    let params =
+                        AlphaParameters::chung_hulbert(*rho_infinity).map_err(alpha_error)?;
+                    let mut m =
+                        GeneralizedAlpha::new(params, (tb - ta) / n).map_err(alpha_error)?;
+                    let ode = StructuredOde::new(&rhs, &modal);
+                    driver.segment_of(&mut m, &ode, ta, tb, &y, false)?
                 }
                 Method::FixedRk4 { step } => {
                     let n = ((tb - ta) / step - 1e-9).ceil().max(1.0);
