@@ -143,7 +143,10 @@ fn main() {
             let mut settings: Vec<(&str, String, Method)> = Vec::new();
             let bound = case.t_end * w / 3.3;
             if bound < 3e4 {
-                settings.push(("DOP853", "rtol=1e-5".into(), Method::dop853(1e-5, 1e-7)));
+                for rtol in [1e-5, 1e-8] {
+                    let method = Method::dop853(rtol, rtol * 1e-2);
+                    settings.push(("DOP853", format!("rtol={rtol:e}"), method));
+                }
             } else {
                 println!(
                     "| {} | {n} | {w:.3e} | DOP853 | skipped: t_end·ω_max/3.3 = {bound:.1e} steps | | | |",
@@ -162,7 +165,7 @@ fn main() {
                 "rtol=1e-3".into(),
                 Method::exponential(1e-3, 1e-5),
             ));
-            for rtol in [1e-2, 1e-3, 1e-4] {
+            for rtol in [1e-2, 1e-3, 1e-4, 1e-6] {
                 let method = Method::rosenbrock_w(rtol, rtol * 1e-2);
                 settings.push(("ROS34PW2", format!("rtol={rtol:e}"), method));
             }

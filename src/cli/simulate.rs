@@ -31,7 +31,15 @@ Examples:
   flexrobot simulate robots/paper_rig_roll15.urdf --t-end 2 --prescribe motor=cycloidal:1.5708,1 --out run.csv
   flexrobot simulate robots/rotating_beam.urdf --t-end 30 --prescribe hub_joint=spinup:6,15 --gravity off \\
       --dt-out 0.05 --out krb.csv --plot krb.png
-  flexrobot simulate robots/paper_rig_roll0.urdf --t-end 1 --voltage motor=step:2 --fixed-step 1e-4";
+  flexrobot simulate robots/paper_rig_roll0.urdf --t-end 1 --voltage motor=step:2 --fixed-step 1e-4
+  flexrobot simulate robots/two_link_arm.urdf --t-end 3 --gravity off --prescribe shoulder=cycloidal:1.2,1.6 \\
+      --prescribe elbow=cycloidal:0.8,0.8 --method rosw --rtol 1e-4 --atol 1e-6 --out two_link.csv
+  flexrobot simulate robots/two_link_arm.urdf --t-end 3 --gravity off --torque shoulder=const:0.1 \\
+      --method galpha --fixed-step 2e-3 --rho-inf 0.8
+
+--method auto: generalized-α with --fixed-step; otherwise DOP853 while t_end·ω_max/3.3 < 5000 steps (ω_max the
+highest basis frequency of the flexible links: DOP853's step is bounded by about 3.3/ω_max), RODAS4 when
+--rtol ≤ 1e-7, ROS34PW2 otherwise (measured in BENCHMARKS.md, \"Stiff integration\").";
 
 /// The adaptive integrator of `simulate`.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -46,13 +54,46 @@ pub enum Integrator {
     /// links, prescribed or slowly varying hub motion).
     #[value(alias = "exprb43")]
     Exponential,
+    /// ROS34PW2: a Rosenbrock-W method, order 3, L-stable, with the model's structured Jacobian (mass
+    /// matrix, constant modal stiffness and damping) reused across steps; for arms with many shapes at
+    /// loose to moderate tolerances.
+    #[value(alias = "ros34pw2")]
+    Rosw,
+    /// Generalized-α (Chung & Hulbert): implicit, second order, at the fixed step --fixed-step, damping
+    /// the modes the step does not resolve by --rho-inf; for sampled loops and many shapes.
+    #[value(alias = "generalized-alpha")]
+    Galpha,
+    /// Chosen from the run: with --fixed-step, generalized-α; else DOP853 if t_end·ω_max/3.3 < 5000
+    /// (ω_max the highest basis frequency of the flexible links, 3.3/ω_max about DOP853's stable step);
+    /// else RODAS4 if --rtol ≤ 1e-7; else ROS34PW2.
+    Auto,
 }
+
+impl Integrator {
+    /// The name `--method` takes.
+    fn name(self) -> &'static str {
+        match self {
+            Integrator::Dop853 => "dop853",
+            Integrator::Rodas => "rodas",
+            Integrator::Exponential => "exponential",
+            Integrator::Rosw => "rosw",
+            Integrator::Galpha => "galpha",
+            Integrator::Auto => "auto",
+        }
+    }
+}
+
+/// The DOP853 step bound below which `--method auto` keeps the explicit method: t_end·ω_max/3.3 steps.
+const AUTO_EXPLICIT_STEPS: f64 = 5000.0;
+/// The relative tolerance at or below which `--method auto` takes RODAS4 (order 4) over ROS34PW2 (order 3).
+const AUTO_TIGHT_RTOL: f64 = 1e-7;
 
 /// Simulate a robot from rest (or --q0/--qd0) to --t-end, with prescribed motions, torques or motor
 /// voltages on its joints.
 ///
-/// Integrates with the error-controlled DOP853 method (or fixed-step RK4 with --fixed-step) and writes
-/// the trajectory as CSV (--out) and a plot of the tip deflections (--plot). Prints a summary.
+/// Integrates with the error-controlled DOP853 method (or fixed-step RK4 with --fixed-step; see --method
+/// for the others) and writes the trajectory as CSV (--out) and a plot of the tip deflections (--plot).
+/// Prints a summary.
 #[derive(clap::Args, Debug)]
 #[command(after_long_help = EXAMPLES)]
 pub struct SimulateArgs {
@@ -89,17 +130,20 @@ pub struct SimulateArgs {
         allow_negative_numbers = true
     )]
     atol: f64,
-    /// The adaptive integrator.
-    #[arg(long, value_enum, default_value_t = Integrator::Dop853)]
-    method: Integrator,
-    /// Use fixed-step RK4 with this step (s) instead of the adaptive integrator.
+    /// The integrator [default: dop853; with --fixed-step alone, RK4].
+    #[arg(long, value_enum)]
+    method: Option<Integrator>,
+    /// The fixed step (s): of RK4 without --method, of generalized-α with --method galpha or auto.
+    #[arg(long, value_name = "DT", allow_negative_numbers = true)]
+    fixed_step: Option<f64>,
+    /// Generalized-α's spectral radius at ωh → ∞, in [0, 1] (1: no numerical damping).
     #[arg(
         long,
-        value_name = "DT",
-        allow_negative_numbers = true,
-        conflicts_with = "method"
+        value_name = "RHO",
+        default_value_t = chain::simulate::DEFAULT_RHO_INFINITY,
+        allow_negative_numbers = true
     )]
-    fixed_step: Option<f64>,
+    rho_inf: f64,
     /// Output interval (s) [default: t_end/500].
     #[arg(long, value_name = "DT", allow_negative_numbers = true)]
     dt_out: Option<f64>,
@@ -145,6 +189,8 @@ fn simulation_failure(e: SimulationError) -> Failure {
             "t_end" => "--t-end",
             "dt" => "--dt-out",
             "step" => "--fixed-step",
+            "rho_infinity" => "--rho-inf",
+            "method" => "--method",
             "rtol" => "--rtol",
             "atol" => "--atol",
             "deflection_limit" => "--deflection-limit",
@@ -175,7 +221,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
         sim.end_effector(link)
             .map_err(|e| bad(format!("--end-effector: {e}")))?;
     }
-    let options = options(a, &model.coordinate_names)?;
+    let options = options(a, &model)?;
     // Progress on a terminal only, in per mille of the simulated time.
     let bar = progress_bar("simulating [{bar:40}] {percent:>3} % of t_end, {elapsed} (eta {eta})");
     if let Some(b) = bar.clone() {
@@ -237,17 +283,70 @@ fn drive(a: &SimulateArgs, sim: &mut Simulation<'_>) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The run's options: the integrator, the output times, the deflection limit and the initial state.
-fn options(a: &SimulateArgs, names: &[String]) -> Result<SimulationOptions, Failure> {
-    let mut options = SimulationOptions::new(a.t_end)
-        .method(match a.fixed_step {
-            Some(h) => Method::rk4(h),
-            None => match a.method {
-                Integrator::Dop853 => Method::dop853(a.rtol, a.atol),
-                Integrator::Rodas => Method::rodas(a.rtol, a.atol),
-                Integrator::Exponential => Method::exponential(a.rtol, a.atol),
-            },
+/// The highest basis frequency of the model's flexible links (rad/s; 0 without any).
+fn highest_frequency(model: &ChainModel) -> f64 {
+    model
+        .bodies
+        .iter()
+        .filter_map(|b| b.flexible.as_ref())
+        .flat_map(|f| {
+            [flexlink::Plane::W, flexlink::Plane::V]
+                .into_iter()
+                .flat_map(|p| f.basis_frequencies(p))
         })
+        .fold(0.0, f64::max)
+}
+
+/// The integrator of `--method` and `--fixed-step` (the rule of `--method auto` in [`Integrator::Auto`]).
+fn method(a: &SimulateArgs, model: &ChainModel) -> Result<Method, Failure> {
+    let adaptive = |m: Integrator| match m {
+        Integrator::Rodas => Method::rodas(a.rtol, a.atol),
+        Integrator::Exponential => Method::exponential(a.rtol, a.atol),
+        Integrator::Rosw => Method::rosenbrock_w(a.rtol, a.atol),
+        _ => Method::dop853(a.rtol, a.atol),
+    };
+    Ok(match (a.fixed_step, a.method) {
+        (Some(h), None) => Method::rk4(h),
+        (Some(h), Some(Integrator::Galpha | Integrator::Auto)) => {
+            Method::generalized_alpha(h, a.rho_inf)
+        }
+        (Some(_), Some(m)) => {
+            return Err(bad(format!(
+                "--fixed-step: --method {} is adaptive (a fixed step applies to RK4, without --method, and to \
+                 --method galpha or auto)",
+                m.name()
+            )));
+        }
+        (None, Some(Integrator::Galpha)) => {
+            return Err(bad(
+                "--method galpha: generalized-α runs at a fixed step; give it with --fixed-step",
+            ));
+        }
+        (None, Some(Integrator::Auto)) => {
+            let bound = a.t_end * highest_frequency(model) / 3.3;
+            let chosen = if bound < AUTO_EXPLICIT_STEPS {
+                Integrator::Dop853
+            } else if a.rtol <= AUTO_TIGHT_RTOL {
+                Integrator::Rodas
+            } else {
+                Integrator::Rosw
+            };
+            note(&format!(
+                "--method auto: {} (t_end·ω_max/3.3 = {bound:.3e} steps, rtol {:e})\n",
+                chosen.name(),
+                a.rtol
+            ));
+            adaptive(chosen)
+        }
+        (None, m) => adaptive(m.unwrap_or(Integrator::Dop853)),
+    })
+}
+
+/// The run's options: the integrator, the output times, the deflection limit and the initial state.
+fn options(a: &SimulateArgs, model: &ChainModel) -> Result<SimulationOptions, Failure> {
+    let names = &model.coordinate_names;
+    let mut options = SimulationOptions::new(a.t_end)
+        .method(method(a, model)?)
         .output(OutputTimes::Even(a.dt_out.unwrap_or(a.t_end / 500.0)));
     options.deflection_limit = match a.deflection_limit.trim() {
         "off" | "none" => None,

@@ -33,7 +33,10 @@
 //! steep Coulomb law): its step is set by accuracy alone, but at its order 4 it needs more steps than DOP853
 //! wherever the lightly damped modes ring above the tolerance, as on the rig; [`Method::Exponential`] is
 //! the exponential Rosenbrock method EXPRB43 ([`ode::exprb`]), which integrates each step's
-//! linearisation exactly, ringing included, and so takes steps set by the nonlinearity alone; [`Method::FixedRk4`] is the classical
+//! linearisation exactly, ringing included, and so takes steps set by the nonlinearity alone; [`Method::RosenbrockW`]
+//! is the Rosenbrock-W method ROS34PW2 ([`ode::rosw`], order 3) and [`Method::GeneralizedAlpha`] the fixed-step
+//! generalized-α method ([`ode::galpha`], order 2), both with the structured tangent of `structured.rs` (M_FF
+//! and the constant modal stiffness and damping, no derivative of the dynamics) for arms with many shapes; [`Method::FixedRk4`] is the classical
 //! fixed-step Runge-Kutta method (for comparison with sampled control loops; output by cubic Hermite
 //! interpolation). With a controller the run is split at the sample times and the integrator restarts at
 //! each (the input jumps there). The state is [q_F, q̇_F, motor currents, integrals]: prescribed joints
