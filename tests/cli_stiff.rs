@@ -72,7 +72,10 @@ fn simulate_runs_the_stiff_methods_and_refuses_bad_options() {
     // generalized-α; the choice is reported.
     let auto = two_link(&["--method", "auto"]);
     let out = String::from_utf8_lossy(&auto.stdout);
-    assert!(auto.status.success() && out.contains("--method auto: dop853"), "{out}");
+    assert!(
+        auto.status.success() && out.contains("--method auto: dop853"),
+        "{out}"
+    );
     let auto = two_link(&["--method", "auto", "--fixed-step", "1e-3"]);
     assert!(auto.status.success(), "{}", stderr(&auto));
     // Bad input: exit 2, naming the flag.

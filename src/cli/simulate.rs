@@ -37,9 +37,10 @@ Examples:
   flexrobot simulate robots/two_link_arm.urdf --t-end 3 --gravity off --torque shoulder=const:0.1 \\
       --method galpha --fixed-step 2e-3 --rho-inf 0.8
 
---method auto: generalized-α with --fixed-step; otherwise DOP853 while t_end·ω_max/3.3 < 5000 steps (ω_max the
-highest basis frequency of the flexible links: DOP853's step is bounded by about 3.3/ω_max), RODAS4 when
---rtol ≤ 1e-7, ROS34PW2 otherwise (measured in BENCHMARKS.md, \"Stiff integration\").";
+--method auto: generalized-α with --fixed-step; otherwise DOP853 while t_end·ω_max/3.3 < 1000 steps (ω_max the
+highest basis frequency of the flexible links: DOP853's step is bounded by about 3.3/ω_max), RODAS4 when a
+--voltage drive feeds a motor with inductance, ROS34PW2 otherwise (measured in BENCHMARKS.md, \"Stiff
+integration\"). The default stays DOP853.";
 
 /// The adaptive integrator of `simulate`.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,9 +64,10 @@ pub enum Integrator {
     /// the modes the step does not resolve by --rho-inf; for sampled loops and many shapes.
     #[value(alias = "generalized-alpha")]
     Galpha,
-    /// Chosen from the run: with --fixed-step, generalized-α; else DOP853 if t_end·ω_max/3.3 < 5000
+    /// Chosen from the run: with --fixed-step, generalized-α; else DOP853 if t_end·ω_max/3.3 < 1000
     /// (ω_max the highest basis frequency of the flexible links, 3.3/ω_max about DOP853's stable step);
-    /// else RODAS4 if --rtol ≤ 1e-7; else ROS34PW2.
+    /// else RODAS4 if a --voltage drive feeds a motor with inductance (its current is stiff, and
+    /// ROS34PW2 treats currents explicitly); else ROS34PW2.
     Auto,
 }
 
@@ -84,9 +86,7 @@ impl Integrator {
 }
 
 /// The DOP853 step bound below which `--method auto` keeps the explicit method: t_end·ω_max/3.3 steps.
-const AUTO_EXPLICIT_STEPS: f64 = 5000.0;
-/// The relative tolerance at or below which `--method auto` takes RODAS4 (order 4) over ROS34PW2 (order 3).
-const AUTO_TIGHT_RTOL: f64 = 1e-7;
+const AUTO_EXPLICIT_STEPS: f64 = 1000.0;
 
 /// Simulate a robot from rest (or --q0/--qd0) to --t-end, with prescribed motions, torques or motor
 /// voltages on its joints.
@@ -324,17 +324,27 @@ fn method(a: &SimulateArgs, model: &ChainModel) -> Result<Method, Failure> {
         }
         (None, Some(Integrator::Auto)) => {
             let bound = a.t_end * highest_frequency(model) / 3.3;
+            let inductive = model.moving_joints().iter().any(|j| {
+                j.motor().is_some_and(|m| m.has_inductance())
+                    && a.voltage
+                        .iter()
+                        .any(|v| v.split('=').next() == Some(j.name()))
+            });
             let chosen = if bound < AUTO_EXPLICIT_STEPS {
                 Integrator::Dop853
-            } else if a.rtol <= AUTO_TIGHT_RTOL {
+            } else if inductive {
                 Integrator::Rodas
             } else {
                 Integrator::Rosw
             };
             note(&format!(
-                "--method auto: {} (t_end·ω_max/3.3 = {bound:.3e} steps, rtol {:e})\n",
+                "--method auto: {} (t_end·ω_max/3.3 = {bound:.3e} steps{})\n",
                 chosen.name(),
-                a.rtol
+                if inductive {
+                    ", a motor with inductance"
+                } else {
+                    ""
+                }
             ));
             adaptive(chosen)
         }
