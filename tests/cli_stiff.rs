@@ -15,8 +15,7 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// The two-link arm's benchmark manoeuvre to 0.3 s with `extra` options; the last joint angle of the
-/// summary's final state (`elbow`, prescribed: its profile's value) and the peak tip line.
+/// `simulate` on the two-link arm's benchmark manoeuvre to 0.3 s, gravity off, with `extra` options.
 fn two_link(extra: &[&str]) -> Output {
     let mut args = vec![
         "simulate",
