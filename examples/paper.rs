@@ -24,7 +24,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "Design model: x = [θ_b, q1, q2, θ̇_b, q̇1, q̇2] (printed eq. (25) state i is x[{PRINTED_ORDER:?}[i]])"
     );
     println!(
-        "  θ_e = C_e x, C_e = [{}]  (eq. (26); model-notes §5: [1, 1.1471, −3.9840, 0, 0, 0])",
+        "  θ_e = C_e x, C_e = [{}]  (eq. (26); docs/model.md §5.3: [1, 1.1471, −3.9840, 0, 0, 0])",
         c_e.iter()
             .map(|v| format!("{v:.4}"))
             .collect::<Vec<_>>()

@@ -5,7 +5,7 @@
 //! the hub through a cycloidal move of 0.3 rad in 1 s, θ_b(t) = A(t/T − sin(2πt/T)/(2π)), and holds it for
 //! another second. The hub motion is prescribed ([`prescribed_hub_dynamics`], the paper's cascade form), so
 //! only the four modal coordinates are integrated. It is run at a roll misalignment ζ_L = 0 and 15°.
-//! Gravity is off, so that the out-of-plane coordinate p starts at its equilibrium (model-notes §5: at
+//! Gravity is off, so that the out-of-plane coordinate p starts at its equilibrium (docs/model.md §5.6: at
 //! ζ_L = 0, p ≡ 0 exactly; at 15°, p₁ is driven by −sin ζ_L α₁θ̈_b near the first v frequency).
 //!
 //! Run with `cargo run --release --example rig`.

@@ -1,10 +1,10 @@
 //! The paper's experiments reproduced: an LQG servo with an integral state designed on the linearized
 //! ζ_L = 0 rig, and closed-loop simulations of the full nonlinear model at ζ_L = 0 (Experiment 1) and
-//! ζ_L = 15° (Experiment 2) with the same controller (paper §3, model-notes §5).
+//! ζ_L = 15° (Experiment 2) with the same controller (paper §3, docs/model.md §5.4).
 //!
 //! # The pieces
 //!
-//! * [`design_model`]: the linear design model M0 ẍ + D0 ẋ + K0 x = B0 u of model-notes §5 on
+//! * [`design_model`]: the linear design model M0 ẍ + D0 ẋ + K0 x = B0 u of docs/model.md §5.3 on
 //!   x = [θ_b, q1, q2] (the ζ_L = 0 rig truncated to its two in-plane modes, p dropped: at ζ_L = 0 it is
 //!   uncontrollable from the hub), with the DC motor's voltage input, in the state ordering
 //!   x = [θ_b, q1, q2, θ̇_b, q̇1, q̇2] (see [`PRINTED_ORDER`] for the permutation of the printed eq. (25)).
@@ -25,9 +25,9 @@
 //! value: E, ρ, h = 0.05 m, the hub, the 50:1 motor, 1 % / 0.5 % modal damping, gauge stations). The rest:
 //!
 //! * **Gravity removed.** With ζ_A = 0 gravity is along the actuator axis: it does no work on θ_b
-//!   (∂V/∂θ_b = 0, model-notes §4) and only adds a static sag, about which the motion superposes to first
+//!   (∂V/∂θ_b = 0, docs/model.md §4.3) and only adds a static sag, about which the motion superposes to first
 //!   order; the rig's strain-gauge bridges read deviations from rest. Removing it makes the rest state an
-//!   exact equilibrium, so p ≡ 0 at ζ_L = 0 holds exactly (model-notes §7.5), which starting from a sagged
+//!   exact equilibrium, so p ≡ 0 at ζ_L = 0 holds exactly (docs/model.md §8.5), which starting from a sagged
 //!   equilibrium would not (the sag is stiffened by θ̇², a second-order coupling of 1-2 %).
 //! * **The motor's inductance is left out of the design** (L/R = 0.27 ms ≪ T_s): the current is algebraic,
 //!   i = (u − k_t N θ̇_b)/R, so B0 = [N k_t/R, 0, 0]ᵀ (V → N·m) and the back-EMF adds (N k_t)²/R to the hub
@@ -176,7 +176,7 @@ impl Default for StudyParameters {
     }
 }
 
-/// The linear design model of model-notes §5: M0 ẍ + D0 ẋ + K0 x = B0 u on x = [θ_b, q1, q2] (rad, m, m),
+/// The linear design model of docs/model.md §5.3: M0 ẍ + D0 ẋ + K0 x = B0 u on x = [θ_b, q1, q2] (rad, m, m),
 /// u the motor voltage (V), and its state-space form on [θ_b, q1, q2, θ̇_b, q̇1, q̇2].
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignModel {
@@ -408,7 +408,7 @@ impl Sensors {
     }
 
     /// H, 1 × 3: θ_e = θ_b + φ'(L)ᵀq from the measurements, q = G⁻¹[ε_w1, ε_w2] (the decoupling matrix
-    /// G⁻¹ of model-notes §5). `None` if G is singular.
+    /// G⁻¹ of docs/model.md §5.3). `None` if G is singular.
     pub fn end_point_angle_row(&self) -> Option<DMatrix<f64>> {
         let g = &self.gauge_rows;
         let decoupling =
@@ -682,7 +682,7 @@ pub fn zero_crossing_frequency(t: &[f64], x: &[f64], t0: f64, t1: f64) -> Option
 
 /// The hub-inertia drive of the first in-plane and first out-of-plane mode along a run:
 /// f_m(t_k) = −M_{m,θ}(q_k) θ̈_b(t_k), the modal force the hub's acceleration applies through the mass
-/// matrix's coupling (model-notes §4: M_qθ = b c, M_pθ = −a c). Returns (f_q1, f_p1) (N).
+/// matrix's coupling (docs/model.md §4.2: M_qθ = b c, M_pθ = −a c). Returns (f_q1, f_p1) (N).
 pub fn hub_drive(
     robot: &RobotDescription,
     run: &ExperimentRun,
@@ -708,8 +708,8 @@ pub fn hub_drive(
 /// M = M(0), K = ∂h/∂q and D = ∂h/∂q̇ at rest (exact, dual numbers).
 ///
 /// * `hub_damping: None`: the hub free and nothing damped (D = 0). Through the mass coupling −a c of
-///   model-notes §4 the free hub raises the frequency above the clamped f_v1 by a factor
-///   ≈ 1/√(1 − a²cᵀM_qq⁻¹c/J) (model-notes §7.15: between clamped-free and pinned-free); with the hub held
+///   docs/model.md §4.2 the free hub raises the frequency above the clamped f_v1 by a factor
+///   ≈ 1/√(1 − a²cᵀM_qq⁻¹c/J) (docs/model.md §8.15: between clamped-free and pinned-free); with the hub held
 ///   it is f_v1.
 /// * `hub_damping: Some(c)`: D as modelled (modal damping, joint viscous friction) plus c (N·m·s/rad) on the
 ///   hub, for instance the motor's back-EMF damping (N k_t)²/R when its voltage is held, as the ZOH holds it
@@ -1194,7 +1194,7 @@ fn write_csv_to(run: &ExperimentRun, w: &mut dyn std::io::Write) -> std::io::Res
 #[cfg(test)]
 mod tests {
     //! The design model against central finite differences of the nonlinear forward dynamics, the
-    //! end-point-angle row against model-notes §5, the decoupling of p at ζ_L = 0, and the signal
+    //! end-point-angle row against docs/model.md §5.3, the decoupling of p at ζ_L = 0, and the signal
     //! helpers on closed forms.
     use super::*;
     use chain::forward_dynamics;
@@ -1263,7 +1263,7 @@ mod tests {
             err <= 1e-6,
             "relative difference {err:e}\nFD {a_fd}\ndesign {a_design}"
         );
-        // The stiffness is the modal stiffness μω² (clamped-free basis: K_w = μ diag(ω²), model-notes §4).
+        // The stiffness is the modal stiffness μω² (clamped-free basis: K_w = μ diag(ω²), docs/model.md §3.6).
         let link = model
             .bodies
             .iter()
@@ -1288,7 +1288,7 @@ mod tests {
 
     #[test]
     fn out_of_plane_coordinates_decouple_at_zero_roll() {
-        // Model-notes §5: at ζ_L = 0 (a = 0) M couples θ to p by −a c = 0 and nothing else couples them at
+        // docs/model.md §5.6: at ζ_L = 0 (a = 0) M couples θ to p by −a c = 0 and nothing else couples them at
         // rest, so dropping p from the design model is exact. Exact zeros, not small numbers.
         let (_, model) = rig0();
         let nq = model.nq();
@@ -1306,7 +1306,7 @@ mod tests {
 
     #[test]
     fn end_point_angle_row_is_eq_26() {
-        // Model-notes §5: C = [1, 1.1471, −3.9840, 0, 0, 0] for L = 1.2 m (φ_j'(L) of the clamped-free basis
+        // docs/model.md §5.3: C = [1, 1.1471, −3.9840, 0, 0, 0] for L = 1.2 m (φ_j'(L) of the clamped-free basis
         // with generalised mass ρAL/4, i.e. |φ_j(L)| = 1, printed to 4 decimals), and H C = C_e up to the
         // round-off of inverting the 2 × 2 gauge matrix.
         let (robot, model) = rig0();

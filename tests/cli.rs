@@ -245,7 +245,7 @@ fn info_prints_coordinates_and_frequencies() {
         .map(|l| l.split_whitespace().nth(1).unwrap())
         .collect();
     assert_eq!(listed, RIG_COORDINATES, "{stdout}");
-    // Frequencies as printed ({:.4}) equal flexlink's, and are the model-notes §5 values.
+    // Frequencies as printed ({:.4}) equal flexlink's, and are the docs/model.md §5.2 values.
     for (plane, label, notes) in [
         (Plane::W, "w (along y", [1.142, 7.159]),
         (Plane::V, "v (along z", [22.85, 143.2]),
@@ -260,7 +260,7 @@ fn info_prints_coordinates_and_frequencies() {
         assert_eq!(shown.len(), want.len(), "{line}");
         for ((s, w), n) in shown.iter().zip(&want).zip(notes) {
             assert_eq!(format!("{s:.4}"), format!("{w:.4}"), "{line}");
-            assert!((s - n).abs() <= 5e-4 * n, "{s} Hz vs model-notes {n} Hz");
+            assert!((s - n).abs() <= 5e-4 * n, "{s} Hz vs docs/model.md §5.2 {n} Hz");
         }
     }
     assert!(stdout.contains("flexible link `beam`"));

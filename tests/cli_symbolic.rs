@@ -103,7 +103,7 @@ fn latex_equations_are_well_formed_and_use_the_named_symbols() {
 
 #[test]
 fn kept_parameters_appear_as_symbols() {
-    // Reference: the modal stiffness is K_w = EI_z ∫φ''φ'' and the damping 2ζωμ with ω ∝ √EI_z (model-notes
+    // Reference: the modal stiffness is K_w = EI_z ∫φ''φ'' and the damping 2ζωμ with ω ∝ √EI_z (docs/model.md
     // §3), so EI_z appears linearly and as √EI_z; ζ_L through sin and cos.
     let out = flexrobot(&[
         "equations",

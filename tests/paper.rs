@@ -1,7 +1,7 @@
 //! The paper's Experiments 1 and 2 (`flexrobot::paper`, `flexrobot paper`) against what the physics says
-//! must happen (model-notes §5 "Expected results" and §7 checks 5 and 16):
+//! must happen (docs/model.md §5.6 "Expected results" and §8.5 and §8.16):
 //!
-//! * ζ_L = 0, p(0) = ṗ(0) = 0, no gravity: p ≡ 0 exactly (§7.5);
+//! * ζ_L = 0, p(0) = ṗ(0) = 0, no gravity: p ≡ 0 exactly (§8.5);
 //! * ζ_L = 15°: the hub's acceleration drives p1 with −tan ζ_L times the drive of q1 (the mass matrix's
 //!   couplings b c and −a c, §4), p1 is present with the size of its quasi-static response
 //!   aα_1θ̈_b/ω_v1², and oscillates between the clamped f_v1 and the free-hub frequency;
@@ -36,7 +36,7 @@ fn peak(x: &[f64]) -> f64 {
 
 #[test]
 fn out_of_plane_motion_is_exactly_zero_at_zero_roll() {
-    // Model-notes §7.5: with ζ_L = ζ_A = 0 and no gravity the p equations are homogeneous in (p, ṗ), so
+    // docs/model.md §8.5: with ζ_L = ζ_A = 0 and no gravity the p equations are homogeneous in (p, ṗ), so
     // p(0) = ṗ(0) = 0 keeps p ≡ 0.
     let run = &study().exp1;
     let [_, _, _, p1, p2] = run.coordinates;
@@ -55,7 +55,7 @@ fn out_of_plane_motion_is_exactly_zero_at_zero_roll() {
 
 #[test]
 fn the_hub_drives_p1_with_minus_tan_roll_relative_to_q1() {
-    // Model-notes §4: the θ column of M is b c on the q rows and −a c on the p rows (a = sin ζ_L,
+    // docs/model.md §4.2: the θ column of M is b c on the q rows and −a c on the p rows (a = sin ζ_L,
     // b = cos ζ_L), so the hub-acceleration drive of p1 is −tan ζ_L times that of q1, at every instant.
     let s = study();
     let rig15 = flexrobot::chain::from_str(RIG_ROLL15_URDF).unwrap();
@@ -77,7 +77,7 @@ fn the_hub_drives_p1_with_minus_tan_roll_relative_to_q1() {
 
 #[test]
 fn p1_is_present_at_15_degrees_with_its_quasi_static_size() {
-    // Model-notes §5: p1 ≈ −aα_1θ̈_b/ω_v1² quasi-statically (α_1 = −c_1/μ). The response to θ̈_b is that
+    // docs/model.md §5.6: p1 ≈ −aα_1θ̈_b/ω_v1² quasi-statically (α_1 = −c_1/μ). The response to θ̈_b is that
     // static gain times a dynamic factor: at least ½ (the response lags but reaches the level of the
     // drive's largest value, which lasts longer than a period of f_v1), and at most 2 for a drive that
     // starts abruptly (the step response of an oscillator) plus the decaying ringing: 3.
@@ -152,7 +152,7 @@ fn p1_oscillates_between_the_clamped_and_the_free_hub_frequency() {
 
 #[test]
 fn end_point_angle_and_q1_are_almost_unchanged_at_15_degrees() {
-    // Two first-order effects of the roll on the in-plane motion (model-notes §4, M's θ column b c and
+    // Two first-order effects of the roll on the in-plane motion (docs/model.md §4.2, M's θ column b c and
     // −a c): the hub's drive of q scales by b = cos ζ_L (−3.4 %), and the in-plane inertial coupling of
     // the link to the hub, b²cᵀM_qq⁻¹c, drops by a² = sin² ζ_L (6.7 %; the rest, a²cᵀM_qq⁻¹c, couples to
     // p, whose mode lies 20 times above the loop's bandwidth and barely moves). Each changes the flexible

@@ -13,7 +13,7 @@ fn robot(file: &str) -> String {
 }
 
 /// The paper's maneuver scale: a cycloidal 0.3 rad move of the motor in 1 s, gravity off (so the
-/// out-of-plane plane sees only what the roll misalignment couples in, model-notes §5).
+/// out-of-plane plane sees only what the roll misalignment couples in, docs/model.md §5.6).
 fn cycloidal(t_end: f64) -> Maneuver {
     let mut m = Maneuver::new(
         t_end,
@@ -163,10 +163,10 @@ fn length_moves_tip_mounted_children() {
     }
 }
 
-/// Model-notes §5: at ζ_L = 0 the out-of-plane deflection is identically zero; it is odd in ζ_L (the
+/// docs/model.md §5.6: at ζ_L = 0 the out-of-plane deflection is identically zero; it is odd in ζ_L (the
 /// roll mirrors p) so its peak is even; and the coupling is through sin ζ_L, so the peak at 2ζ over
 /// the peak at ζ is sin 2ζ / sin ζ to the size of the neglected θ̇²-terms. The in-plane error is even
-/// in ζ_L. The 15° value is close to the notes' illustration (max|p1| = 3.4e-5 m for this maneuver).
+/// in ζ_L. The 15° value is close to the §5.6 illustration (max|p1| = 3.4e-5 m for this maneuver).
 #[test]
 fn roll_sweep_reproduces_the_out_of_plane_coupling() {
     let d = Design::new(
@@ -252,7 +252,7 @@ fn worst_case_is_found_again_by_a_finer_search() {
         "{}",
         wf.values[0]
     );
-    // f1 ∝ thickness (EI ∝ t³, ρA ∝ t), and the clamped-free 1.142 Hz at 2 mm (model-notes §5).
+    // f1 ∝ thickness (EI ∝ t³, ρA ∝ t), and the clamped-free 1.142 Hz at 2 mm (docs/model.md §5.2).
     for s in &fine.samples {
         let (t, f1) = (s.values[0], s.outcome.as_ref().unwrap()[1]);
         assert!((f1 * 0.002 / t - 1.142391).abs() < 1e-5, "{t} {f1}");

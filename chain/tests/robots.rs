@@ -642,7 +642,7 @@ fn the_two_rig_files_differ_only_in_name_and_roll() {
 }
 
 #[test]
-fn rig_beam_frequencies_match_model_notes_and_flexlink() {
+fn rig_beam_frequencies_match_the_model_document_and_flexlink() {
     let reference = FlexibleLink::new(LinkParams::paper_rig()).unwrap();
     let hz = |f: &FlexibleLink, p: Plane| -> Vec<f64> {
         f.basis_frequencies(p)

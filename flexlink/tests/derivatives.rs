@@ -2,7 +2,7 @@
 //! central finite differences and across dual-number types.
 //!
 //! The model code is generic over `flexlink::Scalar`; evaluating it on dual numbers gives exact
-//! derivatives (model-notes §7 check 15: "The automatic-differentiation A matrix equals finite
+//! derivatives (docs/model.md §8.15: "The automatic-differentiation A matrix equals finite
 //! differences"). The function differentiated is z = [x, ẋ, T] ↦ ẍ = M(x)⁻¹(Q(x, T) − h(x, ẋ)) with every
 //! term of the model switched on: gravity on a tilted axis (θ-dependence), roll misalignment, payload
 //! with rotary inertia, modal damping, viscous and smooth Coulomb hub friction and constant tip loads.

@@ -1,6 +1,6 @@
 //! Property tests of the single-link model over random physical parameters and small random states.
 //!
-//! Reference: model-notes §4 "Properties of M" and §7 check 9: M is symmetric, and positive definite
+//! Reference: docs/model.md §4.2 "Properties of M" and §8.9: M is symmetric, and positive definite
 //! because J_h + J_0 − cᵀM_qq⁻¹c > 0 (Bessel: cᵀM_qq⁻¹c is the m-weighted projection of (h + x) onto the
 //! mode span, ≤ J_0) while the foreshortening terms of J are second order in the deflection; the equations
 //! are M ẍ + h = Q, so inverse dynamics undoes forward dynamics; T = ½ẋᵀMẋ.
@@ -147,7 +147,7 @@ fn run_cases(what: &str, check: impl Fn(&Setup, &[f64]) -> Result<f64, TestCaseE
 
 #[test]
 fn mass_matrix_is_symmetric_and_positive_definite() {
-    // Reference: model-notes §4 "Properties of M" (symmetric; PD for small deflections), §7 check 9.
+    // Reference: docs/model.md §4.2 "Properties of M" (symmetric; PD for small deflections), §8.9.
     run_cases("M: −(smallest eigenvalue / largest)", |s, r| {
         let model = build(s);
         let (x, _, _) = state(&model, r);
@@ -174,7 +174,7 @@ fn mass_matrix_is_symmetric_and_positive_definite() {
 
 #[test]
 fn inverse_dynamics_undoes_forward_dynamics() {
-    // Reference: M ẍ + h = Q (model-notes §4): τ = Mẍ + h − Q_loads at ẍ = FD(x, ẋ, T) must return τ₀ = T
+    // Reference: M ẍ + h = Q (docs/model.md §4.5): τ = Mẍ + h − Q_loads at ẍ = FD(x, ẋ, T) must return τ₀ = T
     // and zero modal forces. Tolerance 1e-9 relative to the size of the terms of each row,
     // Σ_k|M_ik ẍ_k| + |h_i| + |Q_i| (a Schur-complement solve in f64 leaves ~1e-15 of that).
     run_cases("ID(FD): |τ − [T, 0]| / row scale", |s, r| {
@@ -213,7 +213,7 @@ fn inverse_dynamics_undoes_forward_dynamics() {
 
 #[test]
 fn kinetic_energy_is_the_mass_matrix_quadratic_form() {
-    // Reference: T = ½ẋᵀM(x)ẋ (model-notes §4 energies), ≥ 0 since M is PD (> 0 for ẋ ≠ 0). Tolerance
+    // Reference: T = ½ẋᵀM(x)ẋ (docs/model.md §4.7), ≥ 0 since M is PD (> 0 for ẋ ≠ 0). Tolerance
     // 1e-12 of ½|ẋ|ᵀ|M||ẋ|: the two sums differ only in rounding.
     run_cases("T vs ½ẋᵀMẋ: relative difference", |s, r| {
         let model = build(s);

@@ -89,7 +89,7 @@ fn rotating_cantilever_flap_frequency_matches_published_values() {
 #[test]
 fn lead_lag_is_flap_minus_spin_squared_for_every_mode_count() {
     // Reference: for equal EI the in-plane (w) operator is the out-of-plane (v) operator minus Ω²·(mass):
-    // the in-plane centrifugal softening −Ω² ∫m w² (model-notes §2, §7.4), so ω_w² = ω_v² − Ω² for every
+    // the in-plane centrifugal softening −Ω² ∫m w² (docs/model.md §2.2, §8.4), so ω_w² = ω_v² − Ω² for every
     // eigenvalue and every Galerkin truncation.
     for n in 1..=8 {
         let model = unit_link(n, 0.0);
@@ -110,7 +110,7 @@ fn lead_lag_is_flap_minus_spin_squared_for_every_mode_count() {
 #[test]
 fn one_mode_southwell_coefficients() {
     // Reference: with one clamped-free mode, ω² = ω₀² + K_S Ω² (flap) and ω² = ω₀² + (K_S − 1)Ω² (lead-lag),
-    // K_S = 5/4 − σλ/2 + (σλ)²/3 = 1.1933 for h = 0 (model-notes §3 Southwell coefficient, §7.4), and with a
+    // K_S = 5/4 − σλ/2 + (σλ)²/3 = 1.1933 for h = 0 (docs/model.md §3.5 "Southwell coefficient", §8.4), and with a
     // hub offset K_S(h) = K_S(0) + (h/L)(2 − σλ + (σλ)²/2) (from 2(P2 + 2hP1)₁₁/L with the closed-form P1, P2
     // diagonals of §3), increasing with h. ω₀ = λ₁² (units √(EI/ρAL⁴)).
     let (lam, sigma) = clamped_free_first();
@@ -174,7 +174,7 @@ fn rig_frequencies_hz(inertia: f64, modes_w: usize, modes_v: usize) -> Vec<f64> 
 fn rig_with_stiff_hub_has_clamped_free_frequencies() {
     // Reference: clamped-free frequencies f = λ²√(EI/ρA)/(2πL²) with λ = 1.875104, 4.694091 (roots of
     // 1 + cos λ cosh λ = 0): rig 1.142, 7.159 Hz in-plane (w, EI_z) and 22.85, 143.2 Hz out-of-plane
-    // (v, EI_y) (model-notes §5, §7.2, §7.15). J_h = 1e9 kg·m² clamps the hub; the residual coupling shifts
+    // (v, EI_y) (docs/model.md §5.2, §8.2, §8.15). J_h = 1e9 kg·m² clamps the hub; the residual coupling shifts
     // ω² by ~c²/(μJ_h) ≈ 1e-10 relative.
     let f = rig_frequencies_hz(1e9, 2, 2);
     let p = LinkParams::paper_rig();
@@ -211,7 +211,7 @@ fn rig_with_stiff_hub_has_clamped_free_frequencies() {
 fn free_hub_tends_to_pinned_free() {
     // Reference: as J_h decreases the hub stops clamping the link; at J_h = 0 (and h = 0) the in-plane
     // problem is the pinned-free beam, first nonzero root of tan λ = tanh λ, λ = 3.9266 (Blevins table 8-1),
-    // f = λ²√(EI_z/ρA)/(2πL²) = 5.0095 Hz for the rig (model-notes §7.15). The basis {rigid rotation,
+    // f = λ²√(EI_z/ρA)/(2πL²) = 5.0095 Hz for the rig (docs/model.md §8.15). The basis {rigid rotation,
     // clamped-free modes} is a Ritz basis for it: the estimate decreases with the mode count, from above.
     let lam_pf = bisect(|l| l.sin() * l.cosh() - l.cos() * l.sinh(), 3.5, 4.2, 1e-15);
     assert!((lam_pf - 3.9266).abs() < 5e-5);
@@ -249,7 +249,7 @@ fn free_hub_tends_to_pinned_free() {
 #[test]
 fn basis_frequencies_are_the_non_rotating_eigenvalues() {
     // Reference: without rotation and gravity the modal rows are M_qq q̈ + K_w q = 0 with a clamped-free
-    // (orthogonal) basis, so the eigenfrequencies are exactly ω_i = γ_i²√(EI/ρA) (model-notes §7.2).
+    // (orthogonal) basis, so the eigenfrequencies are exactly ω_i = γ_i²√(EI/ρA) (docs/model.md §8.2).
     let model = unit_link(6, 0.0);
     let (w, v) = spinning_frequencies_sq(&model, 0.0);
     let want = model.link().basis_frequencies(Plane::W);

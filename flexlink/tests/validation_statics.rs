@@ -64,7 +64,7 @@ fn tip(model: &HubLink, x: &[f64]) -> [f64; 2] {
 #[test]
 fn base_acceleration_is_fictive_gravity() {
     // Reference: frame (1) does not rotate, so a base acceleration a_b acts exactly as the gravity
-    // g_eff = g − a_b (model-notes §1, eq. 11). The static deflection, and the whole vector M ẍ + h − Q at an
+    // g_eff = g − a_b (docs/model.md §1.7, eq. 11). The static deflection, and the whole vector M ẍ + h − Q at an
     // arbitrary moving, deformed state with roll and tilt, are the same whether g_eff comes from gravity,
     // from −a_b, or from a mix of both.
     let cases: [([f64; 3], Vector3<f64>); 3] = [
@@ -164,7 +164,7 @@ fn static_errors() -> Vec<[f64; 4]> {
 #[test]
 fn static_deflection_converges_to_cantilever_closed_forms() {
     // Reference: qL⁴/(8EI) (uniform load q = ρA g) and PL³/(3EI) (tip force), Euler-Bernoulli cantilever
-    // (Roark, table 8.1 cases 1a and 2a); model-notes §7.11. Rig link, w plane (EI_z) and v plane (EI_y).
+    // (Roark, table 8.1 cases 1a and 2a); docs/model.md §8.11. Rig link, w plane (EI_z) and v plane (EI_y).
     // Measured relative tip errors for 1, 2, 4, 8 clamped-free modes:
     //   uniform load: +1.34e-2, −9.1e-4, −4.2e-5, −1.5e-6   (≈ n⁻⁵ from 4 to 8 modes);
     //   tip force:    −2.93e-2, −4.6e-3, −6.2e-4, −8.0e-5   (≈ n⁻³; from below: for a single point load the
@@ -194,7 +194,7 @@ fn static_deflection_converges_to_cantilever_closed_forms() {
 }
 
 /// The clamped-tip-mass frequency function 1 + cos λ cosh λ + rλ(cos λ sinh λ − sin λ cosh λ)
-/// (Blevins, Formulas for Natural Frequency and Mode Shape, table 8-8; model-notes §7.3).
+/// (Blevins, Formulas for Natural Frequency and Mode Shape, table 8-8; docs/model.md §8.3).
 fn tip_mass_function(lam: f64, r: f64) -> f64 {
     1.0 + lam.cos() * lam.cosh() + r * lam * (lam.cos() * lam.sinh() - lam.sin() * lam.cosh())
 }

@@ -1,6 +1,6 @@
-//! Validation by symmetry and conservation: roll symmetries of simulated manoeuvres (model-notes §7.5–7.7,
-//! §7.16), the 3-D base-motion component against the hub link (§6), the Jacobi integral under constant
-//! 3-D rotation (chain_checks.py §3), and the paper's published form against the corrected one (§3).
+//! Validation by symmetry and conservation: roll symmetries of simulated manoeuvres (docs/model.md §8.5–8.7,
+//! §8.16), the 3-D base-motion component against the hub link (§6), the Jacobi integral under constant
+//! 3-D rotation (docs/model.md §8.17, Jacobi integral), and the paper's published form against the corrected one (§3).
 //!
 //! Simulations use DOP853 from `differential-equations` with rtol = atol = 1e-12 unless stated.
 
@@ -64,7 +64,7 @@ fn simulate_torque(model: &HubLink, y0: Vec<f64>, tf: f64, samples: usize) -> Ve
 #[test]
 fn zero_roll_keeps_the_out_of_plane_modes_at_rest() {
     // Reference: at ζ_L = 0, ζ_A = 0 and without gravity the v rows are homogeneous in (p, ṗ, p̈): no θ̈
-    // drive (−a c θ̈ with a = 0), no centrifugal w–v coupling (ab = 0) (model-notes §5 "p ≡ 0", §7.5).
+    // drive (−a c θ̈ with a = 0), no centrifugal w–v coupling (ab = 0) (docs/model.md §5.6 "Expected results", §8.5).
     // From p(0) = ṗ(0) = 0, p stays zero — exactly, not just to the integration tolerance.
     let model = rig(0.0);
     let nq = model.nq();
@@ -87,7 +87,7 @@ fn zero_roll_keeps_the_out_of_plane_modes_at_rest() {
 fn roll_sign_flip_mirrors_the_out_of_plane_response() {
     // Reference: ζ_L → −ζ_L flips a = sin ζ_L and keeps b; the equations are invariant under
     // (θ, q, p, a) → (θ, q, −p, −a) (the p rows are odd in a and p, the θ and q rows even), so the response
-    // maps (θ, q, p) → (θ, q, −p) (model-notes §7.6). Compared to the integration tolerance (bound 1e-12);
+    // maps (θ, q, p) → (θ, q, −p) (docs/model.md §8.6). Compared to the integration tolerance (bound 1e-12);
     // measured difference exactly 0 (the mirrored integrations take identical steps).
     let plus = simulate_torque(&rig(0.26), vec![0.0; 10], 2.0, 200);
     let minus = simulate_torque(&rig(-0.26), vec![0.0; 10], 2.0, 200);
@@ -176,10 +176,10 @@ fn from_in_plane_out_of_plane(roll: f64, theta: f64, theta_d: f64, yz: &[[f64; 4
 
 #[test]
 fn square_section_response_does_not_depend_on_roll() {
-    // Reference: for I_y = I_z the Lagrangian (model-notes §4) written in y = bq − ap (in plane) and
+    // Reference: for I_y = I_z the Lagrangian (docs/model.md §4.1) written in y = bq − ap (in plane) and
     // z = aq + bp (out of plane) no longer contains ζ_L: J depends on yᵀM_t y and on qᵀK_c q + pᵀK_c p =
     // yᵀK_c y + zᵀK_c z, the hub coupling is cᵀẏ, and the elastic, kinetic and damping forms are rotation
-    // invariant (model-notes §7.7). So θ(t), y₂(t), z₂(t) are the same for every roll.
+    // invariant (docs/model.md §8.7). So θ(t), y₂(t), z₂(t) are the same for every roll.
     //
     // (a) Exactly, on the vector field: at random states given in (y, z), the accelerations mapped back to
     //     (ÿ, z̈) and θ̈ agree for ζ_L = 0, 0.3, 1.0 to rounding (measured ≤ 1.5e-15 relative).
@@ -275,7 +275,7 @@ fn square_section_response_does_not_depend_on_roll() {
 fn misalignment_drive_ratio_is_minus_tan_roll() {
     // Reference: the θ̈ drive of the modal rows is −M_mθ θ̈ = [−b c; +a c]θ̈, i.e. +bα θ̈ on q and −aα θ̈ on p
     // after dividing by μ (c = −μα, eq. 23 corrected): the p-to-q drive ratio is −tan ζ_L = −0.268 at 15°
-    // (model-notes §5 and §7.16).
+    // (docs/model.md §5.6 and §8.16).
     let roll = 15f64.to_radians();
     let model = rig(roll);
     let c = model.link().constants();
@@ -334,7 +334,7 @@ fn fifteen_degree_roll_excites_p1_quasi_statically() {
     // Reference: at ζ_L = 15° p₁ is driven by −aα₁θ̈ (plus the small centrifugal ab θ̇² coupling), far below
     // its natural frequency f_v1 = 22.85 Hz, so it follows the quasi-static deflection −r_p/K_v (error of
     // order (f_drive/f_v1)² plus the residual free oscillation); and it is proportional to sin ζ_L for small
-    // angles (model-notes §5, §7.16). The torque pulse is released at t = 1 s, so the drive keeps θ̈ ≠ 0.
+    // angles (docs/model.md §5.6, §8.16). The torque pulse is released at t = 1 s, so the drive keeps θ̈ ≠ 0.
     let run = |roll: f64, tf: f64| {
         let model = rig(roll);
         let ys = simulate_torque(&model, vec![0.0; 10], tf, 400);
@@ -378,8 +378,8 @@ fn fifteen_degree_roll_excites_p1_quasi_statically() {
 
 #[test]
 fn base_motion_component_equals_hub_link_modal_rows() {
-    // Reference: model-notes §6: the general link PDEs reduce to §2 for ω = θ̇_b n, ω̇ = θ̈_b n, n⁽³⁾ =
-    // [0, sin ζ_L, cos ζ_L] (chain_checks.py §2), with the base acceleration in g = g_eff⁽³⁾. So
+    // Reference: docs/model.md §6.2: the general link PDEs reduce to §2.6 for ω = θ̇_b n, ω̇ = θ̈_b n, n⁽³⁾ =
+    // [0, sin ζ_L, cos ζ_L] (docs/model.md §6.2-§6.3), with the base acceleration in g = g_eff⁽³⁾. So
     // `modal_bias_forces` must equal the HubLink's modal rows M_mθ θ̈ + h_m − Q_m (= the modal part of
     // inverse dynamics with ẍ_m = 0) to rounding, at random states, rolls, tilts, base accelerations and
     // tip wrenches, with a payload with rotary inertia, a hub offset, damping and unequal mode counts.
@@ -448,7 +448,7 @@ fn base_motion_component_equals_hub_link_modal_rows() {
     }
 }
 
-/// The Jacobi-integral link of chain_checks.py §3: ρA = 0.3 kg/m, EI_z = 2, EI_y = 5 N·m², L = 1.2 m,
+/// The Jacobi-integral link of docs/model.md §8.17: ρA = 0.3 kg/m, EI_z = 2, EI_y = 5 N·m², L = 1.2 m,
 /// h = 0.15 m, payload 0.25 kg with J_p = 3e-3 kg·m², 3 + 3 modes, no damping.
 fn jacobi_link() -> FlexibleLink {
     FlexibleLink::new(
@@ -499,7 +499,7 @@ fn jacobi_integral_is_conserved_under_constant_3d_rotation() {
     // Reference: for constant ω (including the spin ω₁ about the link axis) and constant g parallel to ω
     // (so that gravity is steady in the rotating frame), the modal equations are M ẍ + G ẋ + K x = f with
     // G skew (gyroscopic 2ω₁M_t) and K symmetric, so the Jacobi integral H = ½ẋᵀMẋ + ½xᵀKx − fᵀx is
-    // conserved (chain_checks.py §3, ω = [1.3, 0.7, −0.9] rad/s, g = 2ω/|ω|, F = [0.4, 0.1, −0.2] N,
+    // conserved (docs/model.md §8.17, ω = [1.3, 0.7, −0.9] rad/s, g = 2ω/|ω|, F = [0.4, 0.1, −0.2] N,
     // M = [0.07, 0.05, 0.03] N·m). K, G, f are read from the model by duals of `modal_bias_forces`; the
     // trajectory is the model's own `modal_forward_dynamics` (DOP853, rtol 1e-12, atol 1e-13). Measured drift
     // 1.6e-10 over 10 s; with the gyroscopic term made symmetric (one sign flipped) H drifts by 1.0 (relative).
@@ -626,7 +626,7 @@ fn paper_vs_corrected(mp: f64, rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
 
 #[test]
 fn paper_form_equals_corrected_form_without_payload() {
-    // Reference: the paper's errors (model-notes §3: mass matrix I − G, H = diag(1 + Σβ), κ's payload term,
+    // Reference: the paper's errors (docs/model.md §3, §7: mass matrix I − G, H = diag(1 + Σβ), κ's payload term,
     // β's sign, the tip-moment sign) all vanish for m_p = 0 and no tip moment, so eqs. (23)-(24) as printed
     // equal the corrected modal rows with θ̈ as input (the rig of the experiments).
     let mut rng = Rng::new(7);
@@ -639,7 +639,7 @@ fn paper_form_equals_corrected_form_without_payload() {
 
 #[test]
 fn paper_form_with_payload_has_mass_matrix_i_minus_g() {
-    // Reference: model-notes §3: with a payload the paper's eq. (23) has "+G q̈" on the right, i.e. the mass
+    // Reference: docs/model.md §3, §7: with a payload the paper's eq. (23) has "+G q̈" on the right, i.e. the mass
     // matrix (I − G); the Lagrangian gives (I + G), G = (m_p/μ)φ(L)φ(L)ᵀ. At rest, driven by θ̈ alone, both
     // forms have the same right-hand side bα θ̈ (q rows) and −aα θ̈ (p rows), so (I − G)q̈_paper =
     // (I + G)q̈_corrected = bαθ̈ exactly, and the accelerations differ.
@@ -703,7 +703,7 @@ fn paper_form_with_payload_has_mass_matrix_i_minus_g() {
 fn prescribed_hub_and_torque_driven_agree_along_a_manoeuvre() {
     // Reference: the cascade form (θ̈ prescribed, modal rows of eq. (23)) and the full system are the same
     // equations: prescribing the θ̈(t) of a torque-driven run reproduces its modal response, and the
-    // torque returned by prescribed_hub_dynamics is the applied one (model-notes §4).
+    // torque returned by prescribed_hub_dynamics is the applied one (docs/model.md §4.6).
     let model = rig(0.26);
     let nq = model.nq();
     let torque = pulse(1.0, 1.0);

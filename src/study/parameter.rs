@@ -15,7 +15,7 @@ use std::ops::Range;
 #[non_exhaustive]
 pub enum ParameterKind {
     /// ζ_L: roll of a joint's origin (rad), the misalignment between the actuator axis and the link's
-    /// cross-section axes (model-notes §1); for the rig, the `clamp` joint's first rpy angle.
+    /// cross-section axes (docs/model.md §1.2); for the rig, the `clamp` joint's first rpy angle.
     Roll,
     /// ζ_A: pitch of a joint's origin (rad), the tilt of the actuator axis from the vertical.
     Tilt,

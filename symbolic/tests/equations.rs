@@ -1,4 +1,4 @@
-//! The rig's printed equations carry the corrected eqs. (23)-(24) and hub equation of model-notes §4.
+//! The rig's printed equations carry the corrected eqs. (23)-(24) and hub equation of docs/model.md §3.7, §4.
 //!
 //! Reference: flexlink's own modal constants for the same link (an independent code path from chain's
 //! recursion), and the closed form J_0 = ρA[(h+L)³ − h³]/3 of the robot file's comment: in
