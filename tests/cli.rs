@@ -222,7 +222,7 @@ fn broken_files_never_crash_the_cli() {
 }
 
 #[test]
-/// Regression (issue 3): a tab in a link name makes the loader panic, so the CLI exits 101 — fixed.
+/// Regression: a tab in a link name is a typed load error (exit 2), not a loader panic (exit 101).
 fn a_tab_in_a_name_does_not_crash_the_cli() {
     let contents = broken_rig(r#"<link name="base"/>"#, "<link name=\"ba\tse\"/>");
     let file = TempRobot::new("tab-in-name", &contents);

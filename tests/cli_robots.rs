@@ -1,4 +1,4 @@
-//! Every CLI command on every shipped robot (issue 7): check, info, dynamics, simulate, linearize, modes,
+//! Every CLI command on every shipped robot: check, info, dynamics, simulate, linearize, modes,
 //! equations, codegen and sweep exit 0 with output files present, parseable and consistent with the
 //! library's model (dimensions, names), plots non-empty PNGs. (`paper` is the rig's own study:
 //! tests/paper.rs.)

@@ -1,4 +1,4 @@
-//! Design studies (issue 7): parameters written into the file, sampling, metrics with their physical
+//! Design studies: parameters written into the file, sampling, metrics with their physical
 //! references, worst cases found again by a finer search, and dimension selection.
 
 use flexrobot::chain::{self, Profile, SectionSpec};

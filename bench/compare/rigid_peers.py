@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Rigid limit, side by side: flexrobot, Pinocchio and Drake on robots/ur5.urdf (issue 8, item 1).
+"""Rigid limit, side by side: flexrobot, Pinocchio and Drake on robots/ur5.urdf.
 
     bench/compare/run.sh                      # the documented way (venv, pinned peers, all comparisons)
     python bench/compare/rigid_peers.py --flexrobot target/release/flexrobot --out bench/compare/results/rigid.json

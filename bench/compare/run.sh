@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Side-by-side comparison of flexrobot with Pinocchio, Drake and Exudyn (issue 8): one command, one run, one
+# Side-by-side comparison of flexrobot with Pinocchio, Drake and Exudyn: one command, one run, one
 # machine. From the repository root (or anywhere):
 #
 #   bash bench/compare/run.sh                 # everything (~60-80 min on 2 cores): writes bench/compare/results/*

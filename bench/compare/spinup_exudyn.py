@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Flexible, side by side: the Kane-Ryan-Banerjee spin-up beam in flexrobot and in Exudyn (issue 8, item 1).
+"""Flexible, side by side: the Kane-Ryan-Banerjee spin-up beam in flexrobot and in Exudyn.
 
     bench/compare/run.sh                      # the documented way
     python bench/compare/spinup_exudyn.py --flexrobot target/release/flexrobot --omega 6 \

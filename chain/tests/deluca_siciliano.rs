@@ -19,7 +19,7 @@
 //! * `clamp2` (fixed, at joint 2's axis) → `beam2`: flexible, as beam 1;
 //! * `payload_mount` (fixed, origin x = L2 on beam2) → `payload`: mass MP, I_zz = JP.
 //!
-//! Out-of-plane moments of inertia: the brief asked for "tiny" ixx, iyy; the loader (rightly) rejects those
+//! Out-of-plane moments of inertia: "tiny" ixx, iyy would be natural for a planar arm, but the loader rejects those
 //! because they violate the triangle inequality ixx + iyy ≥ izz (see
 //! `tiny_out_of_plane_inertia_is_rejected_by_the_loader`), so every rigid body here is a thin disc,
 //! ixx = iyy = izz/2 (× 1.01 for margin). They do not matter for planar motion about z: ω ∥ z at all

@@ -1,4 +1,4 @@
-//! Linearization: A, B, C against central finite differences of the nonlinear system (the brief's
+//! Linearization: A, B, C against central finite differences of the nonlinear system (to
 //! ≤ 1e-6 relative), the drift f(x₀, u₀) against the simulator's accelerations, and the API's errors.
 
 use chain::{

@@ -4,7 +4,7 @@
 //!
 //! The model is the paper's rig with a tip payload, hub offset h = 0.05 m, hub inertia J_h = 0.05 kg·m²,
 //! roll misalignment ζ_L = 0.26 rad, 1 % modal damping, hub friction and gravity, at a nonzero state. The
-//! workspace is built outside the timed loop. Goal (issue 1): forward dynamics of the rig model (hub + 2 + 2
+//! workspace is built outside the timed loop. Goal: forward dynamics of the rig model (hub + 2 + 2
 //! modes) in f64 ≤ 0.5 µs.
 //!
 //! Run with `cargo bench -p flexlink --bench hub_dynamics`.
