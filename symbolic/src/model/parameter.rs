@@ -1,0 +1,337 @@
+//! Kept parameters: what they are, the basis the equations are linear in, and how a value is set in a
+//! robot description.
+
+use chain::{JointKind, RobotDescription};
+use flexlink::{FlexibleLink, Scalar};
+
+use super::SymbolicError;
+use super::symbols::tex_escape;
+
+/// Which physical parameter is kept.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParameterKind {
+    /// Young's modulus E of a beam (Pa).
+    YoungsModulus,
+    /// E·I_z, the w-plane bending stiffness (N·m²).
+    BendingStiffnessW,
+    /// E·I_y, the v-plane bending stiffness (N·m²).
+    BendingStiffnessV,
+    /// Mass of a rigid link (kg).
+    Mass,
+    /// Hub offset: x of a clamp joint's origin (m).
+    HubOffset,
+    /// Roll misalignment: roll of a clamp joint's origin (rad).
+    Roll,
+}
+
+impl ParameterKind {
+    pub(super) fn parse(s: &str) -> Option<Self> {
+        Some(match s {
+            "E" => Self::YoungsModulus,
+            "EI_z" => Self::BendingStiffnessW,
+            "EI_y" => Self::BendingStiffnessV,
+            "m_p" => Self::Mass,
+            "h" => Self::HubOffset,
+            "zeta_L" => Self::Roll,
+            _ => return None,
+        })
+    }
+    pub(super) fn name(self) -> &'static str {
+        match self {
+            Self::YoungsModulus => "E",
+            Self::BendingStiffnessW => "EI_z",
+            Self::BendingStiffnessV => "EI_y",
+            Self::Mass => "m_p",
+            Self::HubOffset => "h",
+            Self::Roll => "zeta_L",
+        }
+    }
+    pub(super) fn latex(self) -> &'static str {
+        match self {
+            Self::YoungsModulus => "E",
+            Self::BendingStiffnessW => "EI_{z}",
+            Self::BendingStiffnessV => "EI_{y}",
+            Self::Mass => "m_{p}",
+            Self::HubOffset => "h",
+            Self::Roll => r"\zeta_{L}",
+        }
+    }
+    /// The basis the equations are polynomial in, for this parameter.
+    pub fn basis(self) -> Basis {
+        match self {
+            Self::YoungsModulus | Self::BendingStiffnessW | Self::BendingStiffnessV => {
+                Basis::SqrtQuadratic
+            }
+            Self::Mass => Basis::Affine,
+            Self::HubOffset => Basis::Quadratic,
+            Self::Roll => Basis::Trigonometric2,
+        }
+    }
+}
+
+/// A finite basis of functions b_k(p) in which the equations are assumed (and checked) to be linear.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Basis {
+    /// 1, √p, p.
+    SqrtQuadratic,
+    /// 1, p.
+    Affine,
+    /// 1, p, p².
+    Quadratic,
+    /// 1, cos p, sin p, cos² p, sin p cos p (the trigonometric polynomials of degree 2, written in the
+    /// b = cos ζ_L, a = sin ζ_L of the corrected eqs. (23)-(24)).
+    Trigonometric2,
+}
+
+impl Basis {
+    pub(super) fn name(self) -> &'static str {
+        match self {
+            Self::SqrtQuadratic => "(1, √p, p)",
+            Self::Affine => "(1, p)",
+            Self::Quadratic => "(1, p, p²)",
+            Self::Trigonometric2 => "(1, cos p, sin p, cos² p, sin p cos p)",
+        }
+    }
+    /// The basis functions at a value.
+    pub(super) fn eval<S: Scalar>(self, p: &S) -> Vec<S> {
+        match self {
+            Self::SqrtQuadratic => vec![S::one(), p.sqrt(), p.clone()],
+            Self::Affine => vec![S::one(), p.clone()],
+            Self::Quadratic => vec![S::one(), p.clone(), p.clone() * p.clone()],
+            Self::Trigonometric2 => {
+                let (s, c) = p.sin_cos();
+                vec![S::one(), c.clone(), s.clone(), c.clone() * c.clone(), s * c]
+            }
+        }
+    }
+    /// Interpolation points around the nominal value p0 (one per function) and one check point off them.
+    pub(super) fn samples(self, p0: f64) -> (Vec<f64>, f64) {
+        match self {
+            Self::SqrtQuadratic => (vec![p0, 2.25 * p0, 4.0 * p0], 1.7 * p0),
+            Self::Affine => {
+                let d = p0.abs().max(0.1);
+                (vec![p0, p0 + d], p0 + 0.37 * d)
+            }
+            Self::Quadratic => {
+                let d = 0.5 * p0.abs().max(0.02);
+                (vec![p0, p0 + d, p0 + 2.0 * d], p0 + 0.7 * d)
+            }
+            Self::Trigonometric2 => ((0..5).map(|j| p0 + 0.5 * j as f64).collect(), p0 + 0.33),
+        }
+    }
+}
+
+/// A parameter kept as a symbol.
+#[derive(Clone, Debug)]
+pub struct Parameter {
+    /// What it is.
+    pub kind: ParameterKind,
+    /// The link or joint it belongs to.
+    pub target: String,
+    /// Its value in the robot file (SI units).
+    pub nominal: f64,
+    /// The basis it is interpolated in ([`ParameterKind::basis`]).
+    pub basis: Basis,
+    /// The symbol's plain name, e.g. `EI_z`, or `EI_z[forearm]` when the robot has several candidates.
+    pub(super) name: String,
+    /// The symbol's LaTeX.
+    pub(super) latex: String,
+}
+
+impl Parameter {
+    /// Resolves a `--keep` spec `NAME[:TARGET]` against a robot.
+    ///
+    /// # Errors
+    /// [`SymbolicError::UnknownParameter`], [`SymbolicError::BadTarget`], [`SymbolicError::AmbiguousTarget`].
+    pub fn parse(spec: &str, robot: &RobotDescription) -> Result<Self, SymbolicError> {
+        let (name, target) = match spec.split_once(':') {
+            Some((n, t)) => (n.trim(), Some(t.trim())),
+            None => (spec.trim(), None),
+        };
+        let kind = ParameterKind::parse(name).ok_or_else(|| SymbolicError::UnknownParameter {
+            given: spec.to_string(),
+        })?;
+        let (expected, candidates): (&'static str, Vec<String>) = match kind {
+            ParameterKind::YoungsModulus
+            | ParameterKind::BendingStiffnessW
+            | ParameterKind::BendingStiffnessV => (
+                "a flexible link",
+                robot
+                    .links
+                    .iter()
+                    .filter(|l| l.flexible.is_some())
+                    .map(|l| l.name.clone())
+                    .collect(),
+            ),
+            ParameterKind::Mass => {
+                // Default candidates: rigid links fixed to a beam (payloads); any rigid link with an
+                // inertial may be named.
+                let payloads: Vec<String> = robot
+                    .joints
+                    .iter()
+                    .filter(|j| {
+                        j.kind == JointKind::Fixed
+                            && robot.link(&j.parent).is_some_and(|l| l.flexible.is_some())
+                            && robot.link(&j.child).is_some_and(|l| l.inertial.is_some())
+                    })
+                    .map(|j| j.child.clone())
+                    .collect();
+                if target.is_some() {
+                    (
+                        "a rigid link with an <inertial>",
+                        robot
+                            .links
+                            .iter()
+                            .filter(|l| l.flexible.is_none() && l.inertial.is_some())
+                            .map(|l| l.name.clone())
+                            .collect(),
+                    )
+                } else {
+                    ("payload link (a rigid link fixed to a beam)", payloads)
+                }
+            }
+            ParameterKind::HubOffset | ParameterKind::Roll => (
+                "a fixed joint that clamps a flexible link to a rigid one",
+                robot
+                    .joints
+                    .iter()
+                    .filter(|j| {
+                        j.kind == JointKind::Fixed
+                            && robot.link(&j.child).is_some_and(|l| l.flexible.is_some())
+                            && robot.link(&j.parent).is_some_and(|l| l.flexible.is_none())
+                    })
+                    .map(|j| j.name.clone())
+                    .collect(),
+            ),
+        };
+        let target = match target {
+            Some(t) => {
+                if !candidates.iter().any(|c| c == t) {
+                    return Err(SymbolicError::BadTarget {
+                        parameter: kind.name().into(),
+                        target: t.into(),
+                        expected,
+                        candidates: list(&candidates),
+                    });
+                }
+                t.to_string()
+            }
+            None if candidates.len() == 1 => candidates[0].clone(),
+            None => {
+                return Err(SymbolicError::AmbiguousTarget {
+                    parameter: kind.name().into(),
+                    expected,
+                    candidates: list(&candidates),
+                });
+            }
+        };
+        let nominal = get(robot, kind, &target);
+        let (name, latex) = if candidates.len() == 1 {
+            (kind.name().to_string(), kind.latex().to_string())
+        } else {
+            (
+                format!("{}[{target}]", kind.name()),
+                format!(r"{}^{{\mathrm{{{}}}}}", kind.latex(), tex_escape(&target)),
+            )
+        };
+        Ok(Self {
+            kind,
+            target,
+            nominal,
+            basis: kind.basis(),
+            name,
+            latex,
+        })
+    }
+    /// The symbol's plain name, e.g. `EI_z` (in generated code the parameter is `params[k]`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// The symbol's LaTeX.
+    pub fn latex(&self) -> &str {
+        &self.latex
+    }
+}
+
+pub(super) fn list(c: &[String]) -> String {
+    if c.is_empty() {
+        "none".into()
+    } else {
+        c.join(", ")
+    }
+}
+
+pub(super) fn get(robot: &RobotDescription, kind: ParameterKind, target: &str) -> f64 {
+    let link = robot.link(target);
+    let flex = link.and_then(|l| l.flexible.as_ref());
+    let joint = robot.joint(target);
+    match kind {
+        ParameterKind::YoungsModulus => flex.map_or(0.0, |f| f.params().youngs_modulus),
+        ParameterKind::BendingStiffnessW => flex.map_or(0.0, |f| f.bending_stiffness_w()),
+        ParameterKind::BendingStiffnessV => flex.map_or(0.0, |f| f.bending_stiffness_v()),
+        ParameterKind::Mass => link
+            .and_then(|l| l.inertial.as_ref())
+            .map_or(0.0, |i| i.mass),
+        ParameterKind::HubOffset => joint.map_or(0.0, |j| j.origin.xyz[0]),
+        ParameterKind::Roll => joint.map_or(0.0, |j| j.origin.rpy[0]),
+    }
+}
+
+/// The robot with the parameter set to `value`.
+pub(super) fn set(
+    robot: &mut RobotDescription,
+    p: &Parameter,
+    value: f64,
+) -> Result<(), SymbolicError> {
+    let rebuild = |reason: String| SymbolicError::Rebuild {
+        parameter: p.kind.name().into(),
+        value,
+        reason,
+    };
+    match p.kind {
+        ParameterKind::YoungsModulus
+        | ParameterKind::BendingStiffnessW
+        | ParameterKind::BendingStiffnessV => {
+            let link = robot
+                .links
+                .iter_mut()
+                .find(|l| l.name == p.target)
+                .ok_or_else(|| rebuild("no such link".into()))?;
+            let f = link
+                .flexible
+                .as_ref()
+                .ok_or_else(|| rebuild("not flexible".into()))?;
+            let mut params = f.params().clone();
+            match p.kind {
+                ParameterKind::YoungsModulus => params.youngs_modulus = value,
+                ParameterKind::BendingStiffnessW => {
+                    params.section.i_z = value / params.youngs_modulus
+                }
+                _ => params.section.i_y = value / params.youngs_modulus,
+            }
+            link.flexible = Some(FlexibleLink::new(params).map_err(|e| rebuild(e.to_string()))?);
+        }
+        ParameterKind::Mass => {
+            let inertial = robot
+                .links
+                .iter_mut()
+                .find(|l| l.name == p.target)
+                .and_then(|l| l.inertial.as_mut())
+                .ok_or_else(|| rebuild("no <inertial>".into()))?;
+            inertial.mass = value;
+        }
+        ParameterKind::HubOffset | ParameterKind::Roll => {
+            let joint = robot
+                .joints
+                .iter_mut()
+                .find(|j| j.name == p.target)
+                .ok_or_else(|| rebuild("no such joint".into()))?;
+            if p.kind == ParameterKind::HubOffset {
+                joint.origin.xyz[0] = value;
+            } else {
+                joint.origin.rpy[0] = value;
+            }
+        }
+    }
+    Ok(())
+}
