@@ -260,7 +260,10 @@ fn info_prints_coordinates_and_frequencies() {
         assert_eq!(shown.len(), want.len(), "{line}");
         for ((s, w), n) in shown.iter().zip(&want).zip(notes) {
             assert_eq!(format!("{s:.4}"), format!("{w:.4}"), "{line}");
-            assert!((s - n).abs() <= 5e-4 * n, "{s} Hz vs docs/model.md §5.2 {n} Hz");
+            assert!(
+                (s - n).abs() <= 5e-4 * n,
+                "{s} Hz vs docs/model.md §5.2 {n} Hz"
+            );
         }
     }
     assert!(stdout.contains("flexible link `beam`"));

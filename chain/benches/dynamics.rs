@@ -11,7 +11,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 fn model(file: &str) -> ChainModel {
-    let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+    let path = testkit::robots::robot_path(file);
     ChainModel::new(
         &from_file(&path).expect("shipped robot loads"),
         [0.0, 0.0, -9.81],

@@ -24,7 +24,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 fn setup(file: &str) -> (chain::RobotDescription, ChainModel) {
-    let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+    let path = testkit::robots::robot_path(file);
     let robot = from_file(&path).expect("shipped robot loads");
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
     (robot, model)

@@ -34,10 +34,7 @@ use std::time::Duration;
 const T_END: f64 = 10.0;
 
 fn rig() -> ChainModel {
-    let path = format!(
-        "{}/../robots/paper_rig_roll15.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let path = testkit::robots::robot_path("paper_rig_roll15.urdf");
     let robot = from_file(&path).expect("shipped robot loads");
     ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds")
 }

@@ -9,7 +9,7 @@ use chain::{ChainModel, ChainWorkspace, bias_forces, from_file, inverse_dynamics
 use flexlink::{FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace, ModalDamping};
 
 fn rig(file: &str) -> (ChainModel, HubLink) {
-    let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+    let path = testkit::robots::robot_path(file);
     let robot = from_file(&path).unwrap();
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
     let hub = robot.link("hub").unwrap();

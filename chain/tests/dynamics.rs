@@ -20,7 +20,7 @@ const ROBOTS: [&str; 5] = [
 ];
 
 fn model(file: &str) -> ChainModel {
-    let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+    let path = testkit::robots::robot_path(file);
     ChainModel::new(&from_file(&path).unwrap(), [0.0, 0.0, -9.81]).unwrap()
 }
 

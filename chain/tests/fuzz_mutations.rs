@@ -9,7 +9,6 @@
 use proptest::prelude::*;
 use std::ops::Range;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::path::Path;
 use std::sync::LazyLock;
 
 const RIG: &str = r#"<?xml version="1.0"?>
@@ -79,7 +78,7 @@ const RIG: &str = r#"<?xml version="1.0"?>
 /// The valid sources: the inline rig and every robot file.
 static SOURCES: LazyLock<Vec<(String, String)>> = LazyLock::new(|| {
     let mut v = vec![("inline rig".to_string(), RIG.to_string())];
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots");
+    let dir = testkit::robots::robots_dir();
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .expect("robots/ exists")
         .map(|e| e.unwrap().path())
@@ -311,7 +310,7 @@ fn apply(text: &str, m: &Mutation) -> String {
         }
         Mutation::DeleteElement(i) => {
             let els = elements(text);
-            // Never the root element (that case is covered by truncation and by load_errors.rs).
+            // Never the root element (that case is covered by truncation and by load_errors_document.rs).
             if els.len() > 1 {
                 let r = &els[1 + pick(*i, els.len() - 1)];
                 t.replace_range(r.clone(), "");

@@ -9,7 +9,7 @@ use flexlink::Plane;
 use nalgebra::DMatrix;
 
 fn robot(name: &str) -> chain::RobotDescription {
-    chain::from_file(format!("{}/../robots/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    chain::from_file(testkit::robots::robot_path(name)).unwrap()
 }
 
 /// Central differences of (f, g) in x and u with steps h·max(1, |x_j|); returns (A, B, C).

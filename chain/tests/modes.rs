@@ -256,11 +256,7 @@ fn rig_modal_damping_and_frequencies_come_back_from_the_complex_path() {
     // Reference: the rig's URDF derived numbers (clamped-free, non-rotating): f_w = 1.142, 7.159 Hz and
     // f_v = 22.85, 143.2 Hz, and its modal damping ratios 1 % (w) and 0.5 % (v): with the hub held and no
     // gravity the modes decouple and A's eigenvalues are −ζω ± iω√(1 − ζ²) exactly.
-    let r = chain::from_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../robots/paper_rig_roll0.urdf"
-    ))
-    .unwrap();
+    let r = chain::from_file(testkit::robots::robot_path("paper_rig_roll0.urdf")).unwrap();
     let m = no_gravity(&r);
     let a = modal_analysis(&m, &ModeOptions::default()).unwrap();
     assert_eq!(a.method, ModeMethod::General);
@@ -295,11 +291,7 @@ fn rig_modal_damping_and_frequencies_come_back_from_the_complex_path() {
 /// with Ω (centrifugal stiffening), and at Ω = 0 they are the clamped-free values (βL = 1.8751, 4.6941).
 #[test]
 fn campbell_diagram_obeys_the_lead_lag_law_at_every_speed() {
-    let robot = chain::from_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../robots/rotating_beam.urdf"
-    ))
-    .unwrap();
+    let robot = chain::from_file(testkit::robots::robot_path("rotating_beam.urdf")).unwrap();
     let model = no_gravity(&robot);
     let speeds: Vec<f64> = (0..=8).map(|k| 1.5 * k as f64).collect();
     let d = campbell_diagram(&model, "hub_joint", &speeds, &ModeOptions::default()).unwrap();

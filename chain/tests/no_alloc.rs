@@ -1,7 +1,7 @@
 //! Proof that the chain's dynamics hot path performs no heap allocation once the workspace is built (a
 //! counting allocator).
 //!
-//! A counting `#[global_allocator]` (`counting_alloc`) wraps `System` and counts allocations made on this
+//! A counting `#[global_allocator]` (`testkit::CountingAllocator`) wraps `System` and counts allocations made on this
 //! thread while counting is on. One `#[test]` in this binary. Every robot in `robots/`, f64 and
 //! `DualSVec64<3>`, after one warm-up call; the composite-inertia mass matrix (root and body frames) and the
 //! forward dynamics that reuses the Newton-Euler pass's kinematics are included, and the analytical
@@ -20,9 +20,9 @@ use flexlink::Scalar;
 use nalgebra::DMatrix;
 use num_dual::DualSVec64;
 
-#[path = "../../flexlink/tests/counting_alloc/mod.rs"]
-mod counting_alloc;
-use counting_alloc::count;
+#[global_allocator]
+static ALLOCATOR: testkit::CountingAllocator = testkit::CountingAllocator;
+use testkit::count;
 
 fn check<S: Scalar>(file: &str, model: &ChainModel) {
     let n = model.nq();
@@ -59,7 +59,7 @@ fn chain_dynamics_performs_no_heap_allocation() {
         "elbow_roll_arm.urdf",
         "ur5.urdf",
     ] {
-        let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+        let path = testkit::robots::robot_path(file);
         let model = ChainModel::new(&from_file(&path).unwrap(), [0.0, 0.0, -9.81]).unwrap();
         check::<f64>(file, &model);
         check::<DualSVec64<3>>(file, &model);
@@ -89,7 +89,7 @@ fn chain_dynamics_performs_no_heap_allocation() {
 
 /// The simulator's state equations and exact Jacobian (`chain::StateFunction`).
 fn check_state_function(file: &str, joint: &str, drive: Drive) {
-    let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+    let path = testkit::robots::robot_path(file);
     let robot = from_file(&path).unwrap();
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
     let mut sim = Simulation::new(&model);

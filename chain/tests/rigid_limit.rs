@@ -26,7 +26,7 @@ fn ur5_matches_pinocchio() {
         std::fs::read_to_string(format!("{root}/../bench/reference/pinocchio_ur5.json")).unwrap();
     let data: Value = serde_json::from_str(&text).unwrap();
     let model = ChainModel::new(
-        &from_file(format!("{root}/../robots/ur5.urdf")).unwrap(),
+        &from_file(testkit::robots::robot_path("ur5.urdf")).unwrap(),
         [0.0, 0.0, -9.81],
     )
     .unwrap();

@@ -108,7 +108,7 @@ const RIGID_TREE: &str = r#"<?xml version="1.0"?>
 "#;
 
 fn ur5() -> chain::RobotDescription {
-    chain::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/ur5.urdf")).unwrap()
+    chain::from_file(testkit::robots::robot_path("ur5.urdf")).unwrap()
 }
 
 fn tree() -> chain::RobotDescription {
@@ -369,11 +369,7 @@ fn tau_equals_pinocchio_rnea_at_the_committed_states() {
 
 #[test]
 fn a_flexible_model_is_refused_naming_the_link() {
-    let r = chain::from_file(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../robots/elbow_roll_arm.urdf"
-    ))
-    .unwrap();
+    let r = chain::from_file(testkit::robots::robot_path("elbow_roll_arm.urdf")).unwrap();
     let m = model(&r);
     let e = RneaDerivativesWorkspace::new(&m).unwrap_err();
     let RneaDerivativesError::FlexibleLink { link } = &e else {

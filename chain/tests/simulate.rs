@@ -16,7 +16,7 @@ const G: [f64; 3] = [0.0, 0.0, -9.81];
 const OMEGA_C: f64 = chain::simulate::DEFAULT_COULOMB_VELOCITY;
 
 fn robot(file: &str) -> RobotDescription {
-    from_file(format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    from_file(testkit::robots::robot_path(file)).unwrap()
 }
 
 fn tight(t_end: f64, dt: f64) -> SimulationOptions {

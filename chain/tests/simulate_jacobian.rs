@@ -26,7 +26,7 @@ const G: [f64; 3] = [0.0, 0.0, -9.81];
 const OMEGA_C: f64 = 0.3;
 
 fn robot(file: &str) -> RobotDescription {
-    from_file(format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    from_file(testkit::robots::robot_path(file)).unwrap()
 }
 
 fn options() -> SimulationOptions {
@@ -111,8 +111,7 @@ fn check(
 
 /// `robot` with the modes per plane of each beam changed to `modes` (more coordinates).
 fn with_modes(file: &str, modes: usize) -> RobotDescription {
-    let text = std::fs::read_to_string(format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR")))
-        .unwrap();
+    let text = std::fs::read_to_string(testkit::robots::robot_path(file)).unwrap();
     from_str(&text.replace("modes=\"2\"", &format!("modes=\"{modes}\""))).unwrap()
 }
 

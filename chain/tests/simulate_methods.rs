@@ -6,10 +6,7 @@
 use chain::{ChainModel, Drive, Method, OutputTimes, Profile, Simulation, SimulationOptions};
 
 fn rig_spin_up(method: Method) -> chain::Trajectory {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../robots/paper_rig_roll15.urdf"
-    );
+    let path = testkit::robots::robot_path("paper_rig_roll15.urdf");
     let robot = chain::from_file(path).expect("shipped robot loads");
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
     let mut sim = Simulation::new(&model);
@@ -52,10 +49,7 @@ fn rig_accuracy_converges_with_the_tolerance() {
 }
 
 fn rig() -> (chain::RobotDescription, ChainModel) {
-    let path = format!(
-        "{}/../robots/paper_rig_roll15.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let path = testkit::robots::robot_path("paper_rig_roll15.urdf");
     let robot = chain::from_file(&path).expect("shipped robot loads");
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
     (robot, model)

@@ -14,7 +14,7 @@ const G: [f64; 3] = [0.0, 0.0, -9.81];
 const ZETA: f64 = std::f64::consts::PI / 12.0;
 
 fn text(file: &str) -> String {
-    std::fs::read_to_string(format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    std::fs::read_to_string(testkit::robots::robot_path(file)).unwrap()
 }
 
 /// paper_rig_roll15.urdf with `modes` per plane and, if `payload` > 0, a point payload of that mass (kg)

@@ -20,8 +20,8 @@ use control::{
 };
 use nalgebra::{Complex, DMatrix, DVector, dmatrix};
 
-#[path = "../../flexlink/tests/counting_alloc/mod.rs"]
-mod counting_alloc;
+#[global_allocator]
+static ALLOCATOR: testkit::CountingAllocator = testkit::CountingAllocator;
 
 const TS: f64 = 0.01;
 const EQ: ServoReference = ServoReference::Equilibrium;
@@ -276,7 +276,7 @@ fn step_does_not_allocate() {
     let y = [0.01, 0.002];
     let _ = ctl.step(&[0.3], &y).unwrap();
     let mut acc = 0.0;
-    let allocations = counting_alloc::count(|| {
+    let allocations = testkit::count(|| {
         for _ in 0..100 {
             acc += ctl.step(&[0.3], &y).unwrap()[0];
         }

@@ -1,6 +1,6 @@
 //! Proof that the hot path performs no heap allocation once the workspace is built.
 //!
-//! A counting `#[global_allocator]` (`counting_alloc`) wraps `System` and counts `alloc`, `alloc_zeroed` and `realloc` calls
+//! A counting `#[global_allocator]` (`testkit::CountingAllocator`) wraps `System` and counts `alloc`, `alloc_zeroed` and `realloc` calls
 //! made on the current thread while counting is switched on (a thread-local flag, so the test harness's
 //! other threads cannot add to the count). This binary holds a single `#[test]` so that nothing else runs
 //! in it. Every model function documented "performs no heap allocation" is evaluated, for `f64` and for
@@ -18,8 +18,9 @@ use nalgebra::Vector3;
 use num_dual::{DualDVec64, DualSVec64};
 use std::hint::black_box;
 
-mod counting_alloc;
-use counting_alloc::count as allocations;
+#[global_allocator]
+static ALLOCATOR: testkit::CountingAllocator = testkit::CountingAllocator;
+use testkit::count as allocations;
 
 /// The rig with every term switched on: payload, hub offset, roll, tilt, damping, friction, gravity.
 fn rig() -> HubLink {

@@ -1,6 +1,6 @@
 //! Proof that the integrators' steps perform no heap allocation once started.
 //!
-//! A counting `#[global_allocator]` (`counting_alloc`, shared with the other crates' tests) counts the
+//! A counting `#[global_allocator]` (`testkit::CountingAllocator`, shared with the other crates' tests) counts the
 //! allocations on this thread while counting is on. This binary holds a single `#[test]`. Each method
 //! is started, takes a few warm-up steps, and then must allocate nothing in 50 more: RODAS4, ROS34PW2 with
 //! the system's Jacobian and with a second-order source, and generalized-α through both its faces.
@@ -13,9 +13,9 @@ use ode::rodas::Rodas4;
 use ode::rosw::{JacobianSource, Refresh, Ros34pw2, Structure};
 use ode::tangent::{SecondOrderSystem, Tangent};
 
-#[path = "../../flexlink/tests/counting_alloc/mod.rs"]
-mod counting_alloc;
-use counting_alloc::count;
+#[global_allocator]
+static ALLOCATOR: testkit::CountingAllocator = testkit::CountingAllocator;
+use testkit::count;
 
 /// Two coupled oscillators, one stiff (ω = 1e4), forced: y = (q₁, q₂, v₁, v₂).
 struct Pair;

@@ -8,9 +8,6 @@ use chain::{ChainModel, ChainWorkspace};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
-#[path = "../tests/common/rng.rs"]
-mod rng;
-
 #[allow(clippy::all, unused_parens)]
 mod paper_rig_roll15 {
     include!("generated/paper_rig_roll15.rs");
@@ -21,15 +18,14 @@ mod elbow_roll_arm {
 }
 
 fn model(stem: &str) -> ChainModel {
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../robots/{stem}.urdf"));
-    ChainModel::new(&chain::from_file(path).unwrap(), [0.0, 0.0, -9.81]).unwrap()
+    let robot = testkit::robots::load(&format!("{stem}.urdf"), chain::from_file);
+    ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap()
 }
 
 /// A fixed, generic state: joint angles and rates of order one, deflections of millimetres.
 fn state(nq: usize, is_joint: &[bool]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let mut rng = rng::SplitMix(42);
-    let (q, qd) = rng::random_state(&mut rng, is_joint);
+    let mut rng = testkit::SplitMix(42);
+    let (q, qd) = testkit::random_state(&mut rng, is_joint);
     let tau = (0..nq).map(|_| rng.symmetric(1.0)).collect();
     (q, qd, tau)
 }

@@ -1,6 +1,6 @@
 //! Repeated calls of the symbolic entry points leave no memory behind and cost the same each time.
 //!
-//! Reference: the workspace's counting global allocator (`counting_alloc`). A call (build the robot's
+//! Reference: the workspace's counting global allocator (`testkit::CountingAllocator`). A call (build the robot's
 //! equations, print them, generate Rust and C, count sizes, drop the robot) must return the thread's live
 //! heap bytes to what they were before it, exactly, and allocate the same number of bytes as the call
 //! before it: an expression store that outlived the call, or a pass whose work grew with everything built
@@ -9,12 +9,11 @@
 mod common;
 
 use common::*;
-#[allow(dead_code)] // its allocation counter is not used here
-#[path = "../../flexlink/tests/counting_alloc/mod.rs"]
-mod counting_alloc;
+#[global_allocator]
+static ALLOCATOR: testkit::CountingAllocator = testkit::CountingAllocator;
 
-use counting_alloc::{allocated_bytes, live_bytes};
 use symbolic::{Lang, Style, SymbolicRobot, equations, robot_module, robot_sizes};
+use testkit::{allocated_bytes, live_bytes};
 
 /// One call of every entry point on a robot; returns what it produced (kept out of the measurement by
 /// comparing only its length).

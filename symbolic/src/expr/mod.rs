@@ -269,7 +269,7 @@ mod tests {
         let context = Context::new();
         let _scope = context.enter();
         // Reference: the identities listed in the module docs; the mass-matrix columns τ(e_j) − τ(0) of
-        // `model.rs` rely on them to drop the elastic terms K q, which both sides carry inside their sums.
+        // `model/` rely on them to drop the elastic terms K q, which both sides carry inside their sums.
         let z = Expr::symbol("z", "z");
         let c = x().cos() * 0.5 + 0.45;
         assert!((c - (x().cos() * 0.5 + 0.45)).is_zero());

@@ -1,29 +1,18 @@
-//! Helpers shared by the symbolic integration tests: the shipped robots, the f64 reference path and a
-//! reproducible generator of states.
+//! Helpers shared by the symbolic integration tests: the shipped robots by stem and the f64 reference path
+//! (the generator of states and the robot files come from `testkit`).
 #![allow(dead_code)]
 
-mod rng;
 #[allow(unused_imports)]
-pub use rng::{SplitMix, random_state};
+pub use testkit::robots::robot_files;
+#[allow(unused_imports)]
+pub use testkit::{SplitMix, random_state};
 
 use chain::{ChainModel, ChainWorkspace};
 use std::path::{Path, PathBuf};
 
-/// Every robot file in `robots/`, sorted.
-pub fn robot_files() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("robots/ exists")
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
-        .collect();
-    v.sort();
-    v
-}
-
 /// A shipped robot by file stem.
 pub fn robot(stem: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../robots/{stem}.urdf"))
+    testkit::robots::robot_path(&format!("{stem}.urdf"))
 }
 
 /// The model of a robot file with gravity on.

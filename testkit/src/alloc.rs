@@ -1,8 +1,6 @@
-//! A counting `#[global_allocator]` shared by the workspace's test binaries that prove a hot path allocates
-//! nothing: `mod counting_alloc;` here, `#[path = "../../flexlink/tests/counting_alloc/mod.rs"] mod
-//! counting_alloc;` in the other crates' tests (one definition; including the module installs the
-//! allocator). It forwards to [`System`] and counts the allocations made on the current thread while
-//! counting is on, so tests running in parallel on other threads do not disturb the count (Drake's
+//! A counting global allocator for the test binaries that prove a hot path allocates nothing. A binary
+//! installs it with `#[global_allocator]` (see the crate documentation). It forwards to [`System`] and
+//! counts the allocations made on the current thread while counting is on, so tests running in parallel on other threads do not disturb the count (Drake's
 //! `LimitMalloc`, RBD.jl's `@ballocated`). It also keeps this thread's heap bytes, allocated and still
 //! live, for tests that prove a call leaves nothing behind ([`live_bytes`], [`allocated_bytes`]).
 
@@ -10,7 +8,8 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::hint::black_box;
 
-struct CountingAllocator;
+/// The allocator: [`System`], counting.
+pub struct CountingAllocator;
 
 thread_local! {
     static COUNTING: Cell<bool> = const { Cell::new(false) };
@@ -74,10 +73,8 @@ unsafe impl GlobalAlloc for CountingAllocator {
     }
 }
 
-#[global_allocator]
-static GLOBAL: CountingAllocator = CountingAllocator;
-
 /// The number of heap allocations `f` makes on this thread (its result is dropped after counting stops).
+/// Meaningful only in a binary that installed [`CountingAllocator`].
 pub fn count<R>(f: impl FnOnce() -> R) -> usize {
     COUNT.with(|c| c.set(0));
     COUNTING.with(|c| c.set(true));
@@ -89,13 +86,11 @@ pub fn count<R>(f: impl FnOnce() -> R) -> usize {
 
 /// Heap bytes allocated on this thread and not yet freed, counted from the thread's start (memory freed
 /// by another thread is not seen): the difference of two readings is what the code between them kept.
-#[allow(dead_code)] // not every test binary that includes this module reads it
 pub fn live_bytes() -> isize {
     LIVE.with(Cell::get)
 }
 
 /// Heap bytes allocated on this thread so far (reallocations count what they grew by).
-#[allow(dead_code)] // not every test binary that includes this module reads it
 pub fn allocated_bytes() -> usize {
     ALLOCATED.with(Cell::get)
 }
