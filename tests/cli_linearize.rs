@@ -2,13 +2,11 @@
 //! "did you mean"), JSON that parses with the right dimensions, and the documented state order.
 
 use assert_cmd::Command;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Output;
 
 fn robot(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("robots")
-        .join(name)
+    testkit::robots::robot_path(name)
 }
 
 fn run(args: &[&str]) -> Output {

@@ -6,18 +6,7 @@
 use assert_cmd::Command;
 use flexrobot::chain::{self, ChainModel};
 use std::path::{Path, PathBuf};
-
-fn robot_files() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
-        .collect();
-    files.sort();
-    assert!(files.len() >= 5, "{files:?}");
-    files
-}
+use testkit::robots::robot_files;
 
 fn tmp(robot: &Path, name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!(
@@ -181,7 +170,7 @@ fn every_command_runs_on_every_shipped_robot() {
 /// `flexrobot modes --sweep-spin` (the Campbell diagram) writes a CSV with one row per speed and a plot.
 #[test]
 fn campbell_diagram_from_the_command_line() {
-    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/rotating_beam.urdf");
+    let file = testkit::robots::robot_path("rotating_beam.urdf");
     let (csv, plot) = (tmp(&file, "campbell.csv"), tmp(&file, "campbell.png"));
     let out = ok(&[
         "modes",

@@ -2,10 +2,10 @@
 //! and bad input named with exit 2.
 
 use assert_cmd::Command;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 fn rig() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/paper_rig_roll0.urdf")
+    testkit::robots::robot_path("paper_rig_roll0.urdf")
 }
 
 fn flexrobot() -> Command {

@@ -2,10 +2,10 @@
 //! exit codes of bad input (2, never 101), and output directories written whole or not at all.
 
 use assert_cmd::Command;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 fn robot(stem: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("robots/{stem}.urdf"))
+    testkit::robots::robot_path(&format!("{stem}.urdf"))
 }
 
 fn flexrobot(args: &[&str]) -> std::process::Output {
@@ -128,7 +128,8 @@ fn bad_parameters_exit_2_with_the_reason() {
     let rig = robot("paper_rig_roll15");
     for (keep, expect) in [
         ("L", "is not a parameter that can be kept"),
-        ("m_p", "candidates: none"),
+        ("mass", "candidates: none"),
+        ("m_p", "`m_p` is ambiguous"),
         ("zeta_L:motor", "candidates: clamp"),
     ] {
         let out = flexrobot(&["equations", rig.to_str().unwrap(), "--keep", keep]);

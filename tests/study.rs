@@ -8,8 +8,7 @@ use flexrobot::study::{
 };
 
 fn robot(file: &str) -> String {
-    std::fs::read_to_string(format!("{}/robots/{file}", env!("CARGO_MANIFEST_DIR")))
-        .expect("shipped robot")
+    testkit::robots::robot_text(file)
 }
 
 /// The paper's maneuver scale: a cycloidal 0.3 rad move of the motor in 1 s, gravity off (so the
@@ -42,6 +41,19 @@ fn parameters_parse_with_targets_and_reject_bad_input() {
         Ok(p) => assert_eq!(p.kind, ParameterKind::Roll),
         Err(e) => panic!("names are case-insensitive: {e}"),
     }
+    // `m_p` meant an added payload here and a rigid link's mass in `--keep`: refused, naming both.
+    match Parameter::parse("m_p=0:0.1") {
+        Err(e @ StudyError::ParameterName(_)) => {
+            let msg = e.to_string();
+            assert!(msg.contains("`payload`") && msg.contains("`mass`"), "{msg}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // A parameter the symbolic equations keep but a study does not sweep.
+    assert!(matches!(
+        Parameter::parse("EI_z=1:2"),
+        Err(StudyError::UnknownParameter { .. })
+    ));
     match Parameter::parse("thicknes=0.001:0.002") {
         Err(StudyError::UnknownParameter { suggestion, .. }) => {
             assert_eq!(suggestion.0.as_deref(), Some("thickness"))

@@ -27,6 +27,7 @@ mod linalg;
 pub mod linearize;
 mod model;
 pub mod modes;
+mod parameter;
 pub mod profile;
 pub mod simulate;
 mod spatial;
@@ -68,6 +69,7 @@ pub use modes::{
     CampbellDiagram, ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions, ModesError,
     campbell_diagram, modal_analysis, modes_with,
 };
+pub use parameter::{ParameterKind, ParameterNameError};
 pub use profile::{Profile, ProfileError, ProfileSample};
 pub use simulate::{
     Controller, Drive, IntegrandInput, Method, OutputTimes, Signal, Simulation, SimulationError,

@@ -12,7 +12,7 @@ Kept parameters (PARAM = NAME or NAME:TARGET; TARGET may be omitted when the rob
   E        Young's modulus of a beam link (Pa)         basis 1, sqrt(E), E (damping ratios held)
   EI_z     w-plane bending stiffness of a beam (N m^2)  basis 1, sqrt(EI), EI
   EI_y     v-plane bending stiffness of a beam (N m^2)  basis 1, sqrt(EI), EI
-  m_p      mass of a rigid link, e.g. a payload (kg)   basis 1, m
+  mass     mass of a rigid link, e.g. a payload (kg)   basis 1, m
   h        hub offset: x of a clamp joint's origin (m)  basis 1, h, h^2
   zeta_L   roll of a clamp joint's origin (rad)          basis 1, cos, sin, cos^2, sin cos
 Every other parameter is folded to its number. A kept parameter is checked off its interpolation points

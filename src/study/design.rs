@@ -3,8 +3,9 @@
 
 use crate::study::error::StudyError;
 use crate::study::metric::{self, EndPoint, Metric, ResolvedEndPoint};
-use crate::study::parameter::{self, BoundParameter, Parameter, ParameterKind};
+use crate::study::parameter::{self, BoundParameter, Parameter};
 use crate::study::sampling::Sampling;
+use chain::ParameterKind;
 use chain::{
     ChainModel, Drive, LoadError, Method, ModeMethod, ModeOptions, OutputTimes, Profile,
     RobotDescription, Signal, Simulation, SimulationOptions, Suggestion, modal_analysis,

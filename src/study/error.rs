@@ -26,6 +26,9 @@ pub enum StudyError {
         /// The nearest known name.
         suggestion: Suggestion,
     },
+    /// A parameter name that meant different parameters to different tools (`m_p`).
+    #[error(transparent)]
+    ParameterName(chain::ParameterNameError),
     /// No metric has this name.
     #[error(
         "unknown metric `{name}`{suggestion}; known: peak_error, residual_error, peak_out_of_plane, settling_time, f1, f2, …"

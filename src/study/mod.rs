@@ -17,9 +17,10 @@ pub mod parameter;
 mod sampling;
 mod sizing;
 
+pub use chain::ParameterKind;
 pub use design::{Design, Maneuver, ManeuverDrive, Sample, SweepResult};
 pub use error::StudyError;
 pub use metric::{EndPoint, Metric};
-pub use parameter::{Parameter, ParameterKind};
+pub use parameter::Parameter;
 pub use sampling::Sampling;
 pub use sizing::{SectionScale, SizingResult, smallest_section};

@@ -6,86 +6,31 @@
 //! new length) comes back as the loader's typed error naming the element, attribute and line.
 
 use crate::study::error::StudyError;
-use chain::Suggestion;
+use chain::{ParameterKind, ParameterNameError, Suggestion};
 use std::fmt;
 use std::ops::Range;
 
-/// What a parameter changes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum ParameterKind {
-    /// ζ_L: roll of a joint's origin (rad), the misalignment between the actuator axis and the link's
-    /// cross-section axes (docs/model.md §1.2); for the rig, the `clamp` joint's first rpy angle.
-    Roll,
-    /// ζ_A: pitch of a joint's origin (rad), the tilt of the actuator axis from the vertical.
-    Tilt,
-    /// Tip payload mass (kg) of a flexible link.
-    PayloadMass,
-    /// Side of a rectangular section along the link's z axis (m); the rig's 40 mm.
-    Width,
-    /// Side of a rectangular section along the link's y axis (m), in the plane of w; the rig's 2 mm.
-    Thickness,
-    /// Beam length L (m). Joints mounted at the old tip station move to the new tip.
-    Length,
-    /// Young's modulus E (Pa).
-    YoungsModulus,
-    /// Density ρ (kg/m³).
-    Density,
-}
+/// The kinds a study sweeps (a subset of [`ParameterKind`]; the others are not written into a file here).
+pub const SWEPT: [ParameterKind; 8] = [
+    ParameterKind::Roll,
+    ParameterKind::Tilt,
+    ParameterKind::PayloadMass,
+    ParameterKind::Width,
+    ParameterKind::Thickness,
+    ParameterKind::Length,
+    ParameterKind::YoungsModulus,
+    ParameterKind::Density,
+];
 
-impl ParameterKind {
-    /// Every kind, with its CLI names (the first is canonical).
-    pub const ALL: [(ParameterKind, &'static [&'static str]); 8] = [
-        (ParameterKind::Roll, &["zeta_L", "roll"]),
-        (ParameterKind::Tilt, &["zeta_A", "tilt"]),
-        (
-            ParameterKind::PayloadMass,
-            &["payload", "payload_mass", "m_p"],
-        ),
-        (ParameterKind::Width, &["width"]),
-        (ParameterKind::Thickness, &["thickness"]),
-        (ParameterKind::Length, &["length"]),
-        (ParameterKind::YoungsModulus, &["E", "youngs_modulus"]),
-        (ParameterKind::Density, &["density", "rho"]),
-    ];
-
-    /// The canonical name (`zeta_L`, `width`, …).
-    pub fn name(self) -> &'static str {
-        Self::ALL
-            .iter()
-            .find(|(k, _)| *k == self)
-            .map_or("?", |(_, n)| n[0])
-    }
-
-    /// The SI unit of the value.
-    pub fn unit(self) -> &'static str {
-        match self {
-            Self::Roll | Self::Tilt => "rad",
-            Self::PayloadMass => "kg",
-            Self::Width | Self::Thickness | Self::Length => "m",
-            Self::YoungsModulus => "Pa",
-            Self::Density => "kg/m³",
-        }
-    }
-
-    /// `true` if the parameter belongs to a joint (else to a flexible link).
-    pub fn on_joint(self) -> bool {
-        matches!(self, Self::Roll | Self::Tilt)
-    }
-
-    fn parse(name: &str) -> Result<Self, StudyError> {
-        Self::ALL
-            .iter()
-            .find(|(_, names)| names.iter().any(|n| n.eq_ignore_ascii_case(name)))
-            .map(|(k, _)| *k)
-            .ok_or_else(|| StudyError::UnknownParameter {
-                name: name.to_string(),
-                suggestion: Suggestion::nearest(
-                    name,
-                    Self::ALL.iter().flat_map(|(_, n)| n.iter().copied()),
-                ),
-            })
-    }
+/// The swept kind named `name`.
+fn parse_kind(name: &str) -> Result<ParameterKind, StudyError> {
+    ParameterKind::parse(name, &SWEPT).map_err(|e| match e {
+        ParameterNameError::Unknown { given, suggestion } => StudyError::UnknownParameter {
+            name: given,
+            suggestion,
+        },
+        other => StudyError::ParameterName(other),
+    })
 }
 
 /// A swept parameter: what it changes, on which joint or link, over which interval.
@@ -119,7 +64,7 @@ impl Parameter {
             Some(_) => return Err(syntax("empty target after `@`")),
             None => (lhs.trim(), None),
         };
-        let kind = ParameterKind::parse(name)?;
+        let kind = parse_kind(name)?;
         let number = |s: &str| {
             s.trim()
                 .parse::<f64>()
@@ -159,6 +104,12 @@ impl Parameter {
         }
         if start > end {
             return Err(bad("FROM must not exceed TO"));
+        }
+        if !SWEPT.contains(&self.kind) {
+            return Err(StudyError::UnknownParameter {
+                name: self.kind.name().to_string(),
+                suggestion: Suggestion(None),
+            });
         }
         match self.kind {
             ParameterKind::Roll | ParameterKind::Tilt => {
@@ -496,6 +447,12 @@ fn edit_for(
                 j = fmt_value(j),
                 t = p.target,
             ));
+        }
+        _ => {
+            return Err(StudyError::UnknownParameter {
+                name: p.kind.name().to_string(),
+                suggestion: Suggestion(None),
+            });
         }
     }
     Ok(())

@@ -4,7 +4,8 @@
 use crate::study::design::{Design, Maneuver};
 use crate::study::error::StudyError;
 use crate::study::metric::{EndPoint, Metric};
-use crate::study::parameter::{Parameter, ParameterKind};
+use crate::study::parameter::Parameter;
+use chain::ParameterKind;
 use chain::SectionSpec;
 use rayon::prelude::*;
 

@@ -78,15 +78,15 @@ fn kept_e_roll_and_hub_offset_equal_the_edited_robot_file() {
 fn kept_payload_mass_equals_the_edited_robot_file() {
     let text = std::fs::read_to_string(robot("elbow_roll_arm")).unwrap();
     let robot = chain::from_str(&text).unwrap();
-    let sym =
-        SymbolicRobot::with_parameters(&robot, [0.0, 0.0, -9.81], &["m_p:payload".into()]).unwrap();
+    let sym = SymbolicRobot::with_parameters(&robot, [0.0, 0.0, -9.81], &["mass:payload".into()])
+        .unwrap();
     let edited = text.replace(
         "<mass value=\"0.5\"/>\n      <inertia ixx=\"3e-4\"",
         "<mass value=\"1.25\"/>\n      <inertia ixx=\"3e-4\"",
     );
     assert_ne!(edited, text);
     let err = compare(&sym, &edited, &[1.25], &mut SplitMix(5));
-    println!("m_p kept: relative error {err:.1e}");
+    println!("mass kept: relative error {err:.1e}");
     assert!(err < 1e-12, "{err:e}");
 }
 
@@ -124,9 +124,17 @@ fn unknown_ambiguous_and_wrong_targets_are_named() {
         e => panic!("{e:?}"),
     }
     assert!(matches!(
-        err(&rig, "m_p"),
+        err(&rig, "mass"),
         SymbolicError::AmbiguousTarget { .. }
     ));
+    // `m_p` meant a rigid link's mass here and an added payload in a sweep: refused, naming both.
+    match err(&rig, "m_p") {
+        e @ SymbolicError::ParameterName(_) => {
+            let msg = e.to_string();
+            assert!(msg.contains("`payload`") && msg.contains("`mass`"), "{msg}");
+        }
+        e => panic!("{e:?}"),
+    }
     assert!(matches!(
         SymbolicRobot::with_parameters(&rig, g, &["h".into(), "h:clamp".into()]).unwrap_err(),
         SymbolicError::Duplicate { .. }

@@ -41,7 +41,7 @@
 //! |---|---|---|---|
 //! | `E[:LINK]` | Young's modulus of a beam (Pa) | 1, √E, E | stiffness K ∝ E; modal damping D = 2ζωμ with ω ∝ √E (the damping *ratios* are held) |
 //! | `EI_z[:LINK]`, `EI_y[:LINK]` | bending stiffness of the w (v) plane (N·m²) | 1, √EI, EI | as E, one plane |
-//! | `m_p[:LINK]` | mass of a rigid link, e.g. a payload fixed at a tip (kg) | 1, m | T and the gravity potential are linear in a rigid body's mass (its centre and central inertia held) |
+//! | `mass[:LINK]` | mass of a rigid link, e.g. a payload fixed at a tip (kg) | 1, m | T and the gravity potential are linear in a rigid body's mass (its centre and central inertia held) |
 //! | `h[:JOINT]` | hub offset: x of a clamp joint's origin (m) | 1, h, h² | positions are affine in h, T quadratic in them |
 //! | `zeta_L[:JOINT]` | roll misalignment: the clamp's origin roll (rad) | 1, cos ζ, sin ζ, cos² ζ, sin ζ cos ζ | rotations are affine in (cos ζ, sin ζ), T quadratic in them (with sin² = 1 − cos²) |
 //!
@@ -57,9 +57,10 @@ mod symbols;
 
 use assembly::collect_all;
 pub use assembly::{lump_fixed_bodies, mass_matrix_rows};
+pub use chain::ParameterKind;
 use interpolate::{SplitMix, interpolate, is_joint};
 use parameter::set;
-pub use parameter::{Basis, Parameter, ParameterKind};
+pub use parameter::{Basis, Parameter};
 use symbols::coordinate_symbols;
 
 use crate::expr::{Context, Expr, Tape};
@@ -71,13 +72,16 @@ use chain::{ChainModel, ChainWorkspace, RobotDescription};
 pub enum SymbolicError {
     /// A `--keep` name that is not a keepable parameter.
     #[error(
-        "`{given}` is not a parameter that can be kept; choose one of E, EI_z, EI_y (beam link), m_p (rigid \
+        "`{given}` is not a parameter that can be kept; choose one of E, EI_z, EI_y (beam link), mass (rigid \
          link), h, zeta_L (clamp joint), optionally with :TARGET"
     )]
     UnknownParameter {
         /// What was given.
         given: String,
     },
+    /// A parameter name that meant different parameters to different tools (`m_p`).
+    #[error(transparent)]
+    ParameterName(chain::ParameterNameError),
     /// A target that is not a link or joint of the right kind.
     #[error("{parameter}: `{target}` is not {expected}; candidates: {candidates}")]
     BadTarget {

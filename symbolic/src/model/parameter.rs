@@ -1,71 +1,32 @@
 //! Kept parameters: what they are, the basis the equations are linear in, and how a value is set in a
 //! robot description.
 
-use chain::{JointKind, RobotDescription};
+use chain::{JointKind, ParameterKind, ParameterNameError, RobotDescription};
 use flexlink::{FlexibleLink, Scalar};
 
 use super::SymbolicError;
 use super::symbols::tex_escape;
 
-/// Which physical parameter is kept.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ParameterKind {
-    /// Young's modulus E of a beam (Pa).
-    YoungsModulus,
-    /// E·I_z, the w-plane bending stiffness (N·m²).
-    BendingStiffnessW,
-    /// E·I_y, the v-plane bending stiffness (N·m²).
-    BendingStiffnessV,
-    /// Mass of a rigid link (kg).
-    Mass,
-    /// Hub offset: x of a clamp joint's origin (m).
-    HubOffset,
-    /// Roll misalignment: roll of a clamp joint's origin (rad).
-    Roll,
-}
+/// The kinds that can be kept as symbols (a subset of [`ParameterKind`]).
+pub const KEPT: [ParameterKind; 6] = [
+    ParameterKind::YoungsModulus,
+    ParameterKind::BendingStiffnessW,
+    ParameterKind::BendingStiffnessV,
+    ParameterKind::BodyMass,
+    ParameterKind::HubOffset,
+    ParameterKind::Roll,
+];
 
-impl ParameterKind {
-    pub(super) fn parse(s: &str) -> Option<Self> {
-        Some(match s {
-            "E" => Self::YoungsModulus,
-            "EI_z" => Self::BendingStiffnessW,
-            "EI_y" => Self::BendingStiffnessV,
-            "m_p" => Self::Mass,
-            "h" => Self::HubOffset,
-            "zeta_L" => Self::Roll,
-            _ => return None,
-        })
-    }
-    pub(super) fn name(self) -> &'static str {
-        match self {
-            Self::YoungsModulus => "E",
-            Self::BendingStiffnessW => "EI_z",
-            Self::BendingStiffnessV => "EI_y",
-            Self::Mass => "m_p",
-            Self::HubOffset => "h",
-            Self::Roll => "zeta_L",
-        }
-    }
-    pub(super) fn latex(self) -> &'static str {
-        match self {
-            Self::YoungsModulus => "E",
-            Self::BendingStiffnessW => "EI_{z}",
-            Self::BendingStiffnessV => "EI_{y}",
-            Self::Mass => "m_{p}",
-            Self::HubOffset => "h",
-            Self::Roll => r"\zeta_{L}",
-        }
-    }
-    /// The basis the equations are polynomial in, for this parameter.
-    pub fn basis(self) -> Basis {
-        match self {
-            Self::YoungsModulus | Self::BendingStiffnessW | Self::BendingStiffnessV => {
-                Basis::SqrtQuadratic
-            }
-            Self::Mass => Basis::Affine,
-            Self::HubOffset => Basis::Quadratic,
-            Self::Roll => Basis::Trigonometric2,
-        }
+/// The LaTeX of a kept kind's symbol.
+pub(super) fn latex(kind: ParameterKind) -> &'static str {
+    match kind {
+        ParameterKind::YoungsModulus => "E",
+        ParameterKind::BendingStiffnessW => "EI_{z}",
+        ParameterKind::BendingStiffnessV => "EI_{y}",
+        ParameterKind::BodyMass => "m",
+        ParameterKind::HubOffset => "h",
+        ParameterKind::Roll => r"\zeta_{L}",
+        other => other.name(),
     }
 }
 
@@ -84,6 +45,18 @@ pub enum Basis {
 }
 
 impl Basis {
+    /// The basis the equations are polynomial in, for a kept kind; `None` for a kind that cannot be kept.
+    pub fn of(kind: ParameterKind) -> Option<Self> {
+        Some(match kind {
+            ParameterKind::YoungsModulus
+            | ParameterKind::BendingStiffnessW
+            | ParameterKind::BendingStiffnessV => Self::SqrtQuadratic,
+            ParameterKind::BodyMass => Self::Affine,
+            ParameterKind::HubOffset => Self::Quadratic,
+            ParameterKind::Roll => Self::Trigonometric2,
+            _ => return None,
+        })
+    }
     pub(super) fn name(self) -> &'static str {
         match self {
             Self::SqrtQuadratic => "(1, √p, p)",
@@ -130,7 +103,7 @@ pub struct Parameter {
     pub target: String,
     /// Its value in the robot file (SI units).
     pub nominal: f64,
-    /// The basis it is interpolated in ([`ParameterKind::basis`]).
+    /// The basis it is interpolated in ([`Basis::of`]).
     pub basis: Basis,
     /// The symbol's plain name, e.g. `EI_z`, or `EI_z[forearm]` when the robot has several candidates.
     pub(super) name: String,
@@ -148,7 +121,13 @@ impl Parameter {
             Some((n, t)) => (n.trim(), Some(t.trim())),
             None => (spec.trim(), None),
         };
-        let kind = ParameterKind::parse(name).ok_or_else(|| SymbolicError::UnknownParameter {
+        let kind = ParameterKind::parse(name, &KEPT).map_err(|e| match e {
+            ParameterNameError::Unknown { .. } => SymbolicError::UnknownParameter {
+                given: spec.to_string(),
+            },
+            other => SymbolicError::ParameterName(other),
+        })?;
+        let basis = Basis::of(kind).ok_or_else(|| SymbolicError::UnknownParameter {
             given: spec.to_string(),
         })?;
         let (expected, candidates): (&'static str, Vec<String>) = match kind {
@@ -163,7 +142,7 @@ impl Parameter {
                     .map(|l| l.name.clone())
                     .collect(),
             ),
-            ParameterKind::Mass => {
+            ParameterKind::BodyMass => {
                 // Default candidates: rigid links fixed to a beam (payloads); any rigid link with an
                 // inertial may be named.
                 let payloads: Vec<String> = robot
@@ -203,6 +182,11 @@ impl Parameter {
                     .map(|j| j.name.clone())
                     .collect(),
             ),
+            _ => {
+                return Err(SymbolicError::UnknownParameter {
+                    given: spec.to_string(),
+                });
+            }
         };
         let target = match target {
             Some(t) => {
@@ -227,18 +211,18 @@ impl Parameter {
         };
         let nominal = get(robot, kind, &target);
         let (name, latex) = if candidates.len() == 1 {
-            (kind.name().to_string(), kind.latex().to_string())
+            (kind.name().to_string(), latex(kind).to_string())
         } else {
             (
                 format!("{}[{target}]", kind.name()),
-                format!(r"{}^{{\mathrm{{{}}}}}", kind.latex(), tex_escape(&target)),
+                format!(r"{}^{{\mathrm{{{}}}}}", latex(kind), tex_escape(&target)),
             )
         };
         Ok(Self {
             kind,
             target,
             nominal,
-            basis: kind.basis(),
+            basis,
             name,
             latex,
         })
@@ -269,11 +253,13 @@ pub(super) fn get(robot: &RobotDescription, kind: ParameterKind, target: &str) -
         ParameterKind::YoungsModulus => flex.map_or(0.0, |f| f.params().youngs_modulus),
         ParameterKind::BendingStiffnessW => flex.map_or(0.0, |f| f.bending_stiffness_w()),
         ParameterKind::BendingStiffnessV => flex.map_or(0.0, |f| f.bending_stiffness_v()),
-        ParameterKind::Mass => link
+        ParameterKind::BodyMass => link
             .and_then(|l| l.inertial.as_ref())
             .map_or(0.0, |i| i.mass),
         ParameterKind::HubOffset => joint.map_or(0.0, |j| j.origin.xyz[0]),
         ParameterKind::Roll => joint.map_or(0.0, |j| j.origin.rpy[0]),
+        // Not a kept kind: `Parameter::parse` refuses it before a value is read.
+        _ => 0.0,
     }
 }
 
@@ -311,7 +297,7 @@ pub(super) fn set(
             }
             link.flexible = Some(FlexibleLink::new(params).map_err(|e| rebuild(e.to_string()))?);
         }
-        ParameterKind::Mass => {
+        ParameterKind::BodyMass => {
             let inertial = robot
                 .links
                 .iter_mut()
@@ -332,6 +318,7 @@ pub(super) fn set(
                 joint.origin.rpy[0] = value;
             }
         }
+        _ => return Err(rebuild("not a parameter that can be kept".into())),
     }
     Ok(())
 }
