@@ -7,6 +7,7 @@
 
 use chain::{ChainModel, ChainWorkspace, bias_forces, from_file, inverse_dynamics, mass_matrix};
 use flexlink::{FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace, ModalDamping};
+use testkit::SplitMix;
 
 fn rig(file: &str) -> (ChainModel, HubLink) {
     let path = testkit::robots::robot_path(file);
@@ -41,14 +42,6 @@ fn rig(file: &str) -> (ChainModel, HubLink) {
     (model, HubLink::new(link, hub_params).unwrap())
 }
 
-/// A small deterministic pseudo-random sequence (xorshift), so the test needs no RNG crate.
-fn sample(seed: &mut u64, scale: f64) -> f64 {
-    *seed ^= *seed << 13;
-    *seed ^= *seed >> 7;
-    *seed ^= *seed << 17;
-    ((*seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * scale
-}
-
 #[test]
 fn one_link_chain_equals_the_hub_link_model() {
     for file in ["paper_rig_roll0.urdf", "paper_rig_roll15.urdf"] {
@@ -59,16 +52,16 @@ fn one_link_chain_equals_the_hub_link_model() {
         );
         let mut cw = ChainWorkspace::<f64>::new(&model);
         let mut hw = HubWorkspace::<f64>::new(&hub);
-        let mut seed = 0x9e3779b97f4a7c15u64;
+        let mut rng = SplitMix(0x9e37_79b9_7f4a_7c15);
         let mut worst: f64 = 0.0;
         for _ in 0..20 {
             let q: Vec<f64> = (0..5)
-                .map(|i| sample(&mut seed, if i == 0 { 3.0 } else { 0.02 }))
+                .map(|i| rng.symmetric(if i == 0 { 3.0 } else { 0.02 }))
                 .collect();
             let qd: Vec<f64> = (0..5)
-                .map(|i| sample(&mut seed, if i == 0 { 2.0 } else { 0.2 }))
+                .map(|i| rng.symmetric(if i == 0 { 2.0 } else { 0.2 }))
                 .collect();
-            let qdd: Vec<f64> = (0..5).map(|_| sample(&mut seed, 3.0)).collect();
+            let qdd: Vec<f64> = (0..5).map(|_| rng.symmetric(3.0)).collect();
             let tc = inverse_dynamics(&model, &mut cw, &q, &qd, &qdd).clone();
             let th =
                 flexlink::inverse_dynamics(&hub, &mut hw, &q, &qd, &qdd, &HubInput::zero()).clone();
@@ -136,17 +129,17 @@ fn locked_rigid_child_equals_the_link_with_that_payload() {
     let mut cw = ChainWorkspace::<f64>::new(&model);
     let mut hw = HubWorkspace::<f64>::new(&hub);
     let mut diff = |eps: f64| {
-        let mut seed = 12345u64;
+        let mut rng = SplitMix(12345);
         let (mut hub_row, mut modal_rows): (f64, f64) = (0.0, 0.0);
         for _ in 0..10 {
             let q: Vec<f64> = (0..7)
-                .map(|i| sample(&mut seed, if i == 0 { 3.0 } else { eps }))
+                .map(|i| rng.symmetric(if i == 0 { 3.0 } else { eps }))
                 .collect();
             let qd: Vec<f64> = (0..7)
-                .map(|i| sample(&mut seed, if i == 0 { 2.0 } else { 10.0 * eps }))
+                .map(|i| rng.symmetric(if i == 0 { 2.0 } else { 10.0 * eps }))
                 .collect();
             let qdd: Vec<f64> = (0..7)
-                .map(|i| sample(&mut seed, if i == 0 { 3.0 } else { 100.0 * eps }))
+                .map(|i| rng.symmetric(if i == 0 { 3.0 } else { 100.0 * eps }))
                 .collect();
             let tc = inverse_dynamics(&model, &mut cw, &q, &qd, &qdd).clone();
             let th =

@@ -14,6 +14,7 @@ use flexlink::Scalar;
 use nalgebra::{Const, DMatrix};
 use num_dual::{Derivative, DualSVec64};
 use proptest::prelude::*;
+use testkit::SplitMix;
 
 const ROBOTS: [&str; 5] = [
     "paper_rig_roll0.urdf",
@@ -126,17 +127,10 @@ fn check(file: &str, m: &ChainModel, u: &[f64]) -> [f64; 4] {
 fn composite_inertia_equals_newton_euler_columns_on_every_robot() {
     for file in ROBOTS {
         let m = model(file);
-        let mut seed = 0x9e3779b97f4a7c15u64;
+        let mut rng = SplitMix(0x9e37_79b9_7f4a_7c15);
         let mut worst = [0.0f64; 4];
         for _ in 0..20 {
-            let u: Vec<f64> = (0..m.nq())
-                .map(|_| {
-                    seed ^= seed << 13;
-                    seed ^= seed >> 7;
-                    seed ^= seed << 17;
-                    (seed >> 11) as f64 / (1u64 << 53) as f64
-                })
-                .collect();
+            let u: Vec<f64> = (0..m.nq()).map(|_| rng.next_f64()).collect();
             for (w, e) in worst.iter_mut().zip(check(file, &m, &u)) {
                 *w = w.max(e);
             }
