@@ -41,7 +41,7 @@ fn parameters_parse_with_targets_and_reject_bad_input() {
         Ok(p) => assert_eq!(p.kind, ParameterKind::Roll),
         Err(e) => panic!("names are case-insensitive: {e}"),
     }
-    // `m_p` meant an added payload here and a rigid link's mass in `--keep`: refused, naming both.
+    // `m_p` could be an added payload or a rigid link's mass: refused, naming both.
     match Parameter::parse("m_p=0:0.1") {
         Err(e @ StudyError::ParameterName(_)) => {
             let msg = e.to_string();

@@ -38,7 +38,7 @@ pub enum ParameterKind {
     Density,
 }
 
-/// A name that meant different parameters to different tools, and what to write instead.
+/// A name that could name either of two parameters, and what to write instead.
 const AMBIGUOUS: [(&str, &str); 1] = [(
     "m_p",
     "write `payload` for a point payload added at a beam's tip, or `mass` for the mass of a rigid \
@@ -92,8 +92,8 @@ impl ParameterKind {
     /// with the nearest of its own names as the suggestion.
     ///
     /// # Errors
-    /// [`ParameterNameError::Unknown`], or [`ParameterNameError::Ambiguous`] for a name that meant
-    /// different parameters to different tools (`m_p`).
+    /// [`ParameterNameError::Unknown`], or [`ParameterNameError::Ambiguous`] for a name that could name
+    /// either of two parameters (`m_p`).
     pub fn parse(name: &str, accepted: &[ParameterKind]) -> Result<Self, ParameterNameError> {
         if let Some((given, instead)) = AMBIGUOUS.iter().find(|(n, _)| n.eq_ignore_ascii_case(name))
         {
@@ -132,7 +132,7 @@ pub enum ParameterNameError {
         /// The nearest accepted name.
         suggestion: Suggestion,
     },
-    /// A name that meant different parameters to different tools.
+    /// A name that could name either of two parameters.
     #[error("`{given}` is ambiguous: {instead}")]
     Ambiguous {
         /// The name given.

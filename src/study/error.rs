@@ -26,7 +26,7 @@ pub enum StudyError {
         /// The nearest known name.
         suggestion: Suggestion,
     },
-    /// A parameter name that meant different parameters to different tools (`m_p`).
+    /// A parameter name that could name either of two parameters (`m_p`).
     #[error(transparent)]
     ParameterName(chain::ParameterNameError),
     /// No metric has this name.

@@ -127,7 +127,7 @@ fn unknown_ambiguous_and_wrong_targets_are_named() {
         err(&rig, "mass"),
         SymbolicError::AmbiguousTarget { .. }
     ));
-    // `m_p` meant a rigid link's mass here and an added payload in a sweep: refused, naming both.
+    // `m_p` could be a rigid link's mass or an added payload: refused, naming both.
     match err(&rig, "m_p") {
         e @ SymbolicError::ParameterName(_) => {
             let msg = e.to_string();

@@ -79,7 +79,7 @@ pub enum SymbolicError {
         /// What was given.
         given: String,
     },
-    /// A parameter name that meant different parameters to different tools (`m_p`).
+    /// A parameter name that could name either of two parameters (`m_p`).
     #[error(transparent)]
     ParameterName(chain::ParameterNameError),
     /// A target that is not a link or joint of the right kind.
