@@ -2,7 +2,7 @@
 //! generalized-α with the structured tangent) perform no heap allocation: a run's allocations do not
 //! depend on its number of steps (a counting allocator).
 //!
-//! A counting `#[global_allocator]` (`counting_alloc`) counts the allocations on this thread. One `#[test]`
+//! A counting `#[global_allocator]` (`testkit::CountingAllocator`) counts the allocations on this thread. One `#[test]`
 //! in this binary. Each method runs the two-link arm (8 modes, both joints prescribed) and the elbow-roll
 //! arm (free joints, torque drives) with a single output time at the end, once to 0.2 s and once to
 //! 0.4 s: the second takes about twice the steps, and must allocate exactly as often (the set-up, the
@@ -11,13 +11,12 @@
 
 use chain::{ChainModel, Drive, Method, OutputTimes, Profile, Simulation, SimulationOptions};
 
-#[path = "../../flexlink/tests/counting_alloc/mod.rs"]
-mod counting_alloc;
-use counting_alloc::count;
+#[global_allocator]
+static ALLOCATOR: testkit::CountingAllocator = testkit::CountingAllocator;
+use testkit::count;
 
 fn model(file: &str, modes: usize) -> ChainModel {
-    let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(path).expect("shipped robot");
+    let text = std::fs::read_to_string(testkit::robots::robot_path(file)).expect("shipped robot");
     let text = text
         .replace("modes=\"4\"", &format!("modes=\"{modes}\""))
         .replace("modes=\"2\"", &format!("modes=\"{modes}\""));

@@ -1,5 +1,5 @@
 //! The twisting link's hot path performs no heap allocation once its workspace is built, like the
-//! torsion-free one (`no_alloc.rs`): the counting `#[global_allocator]` of `counting_alloc` counts this
+//! torsion-free one (`no_alloc.rs`): the counting `#[global_allocator]` (`testkit::CountingAllocator`) counts this
 //! thread's allocations during each call, after one warm-up call, for `f64` and for the seeded Jacobian scalar
 //! `DualSVec64<15>` (N = 2·nq + 1, nq = 1 + 2 + 2 + 2). The link twists and carries an offset payload, so
 //! every term of docs/model.md §9 (the coupling form, the state-dependent hub row, the coupled Schur solve)
@@ -16,8 +16,9 @@ use nalgebra::Vector3;
 use num_dual::DualSVec64;
 use std::hint::black_box;
 
-mod counting_alloc;
-use counting_alloc::count as allocations;
+#[global_allocator]
+static ALLOCATOR: testkit::CountingAllocator = testkit::CountingAllocator;
+use testkit::count as allocations;
 
 fn twisting_rig() -> HubLink {
     let params = LinkParams::new(0.9, 7e10, 2700.0, Section::rectangle(0.01, 0.02))

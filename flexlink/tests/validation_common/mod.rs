@@ -372,7 +372,7 @@ pub fn linspace(tf: f64, n: usize) -> Vec<f64> {
     (0..=n).map(|k| tf * k as f64 / n as f64).collect()
 }
 
-/// The fictive gravity in the link frame, g⁽³⁾ = R_x(ζ_L)ᵀ R_z(θ_b)ᵀ R_x(ζ_A)ᵀ (g − a_b) (model-notes §1),
+/// The fictive gravity in the link frame, g⁽³⁾ = R_x(ζ_L)ᵀ R_z(θ_b)ᵀ R_x(ζ_A)ᵀ (g − a_b) (`docs/model.md` §1.7),
 /// computed here with nalgebra rotations, independently of the model.
 pub fn link_frame_gravity(
     roll: f64,
