@@ -42,6 +42,14 @@ pub enum ParamError {
         /// Why it is rejected.
         reason: &'static str,
     },
+    /// A quantity the requested model needs was not given.
+    #[error("`{field}` is missing: {reason}")]
+    Missing {
+        /// The parameter's name.
+        field: &'static str,
+        /// What needs it.
+        reason: &'static str,
+    },
     /// A per-mode list (damping ratios) has the wrong length.
     #[error("`{field}` lists {given} values for {modes} modes")]
     WrongLength {
@@ -69,7 +77,7 @@ pub enum ParamError {
     #[error("mode basis: {0}")]
     Basis(#[from] BasisError),
     /// The paper's published modal form has a singular mass matrix I − G for these parameters (the sign
-    /// error of the paper's eqs. (21) and (23), see model-notes §3).
+    /// error of the paper's eqs. (21) and (23), see docs/model.md §3, §7).
     #[error(
         "the paper's published mass matrix (I − G) is singular for payload mass {payload_mass} kg"
     )]

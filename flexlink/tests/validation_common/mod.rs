@@ -280,7 +280,7 @@ impl<F: Fn(f64) -> f64> ODE<f64, Vec<f64>> for PrescribedHub<'_, F> {
     }
 }
 
-/// The modal equations of one link under a constant base motion and tip load, y = [q; p; q̇; ṗ].
+/// The modal equations of one link under a constant base motion and tip load, y = [η; η̇], η = [q; p; r].
 pub struct ModalOde<'a> {
     pub link: &'a FlexibleLink,
     pub base: BaseMotion<f64>,
@@ -301,7 +301,7 @@ impl<'a> ModalOde<'a> {
 
 impl ODE<f64, Vec<f64>> for ModalOde<'_> {
     fn diff(&self, _t: f64, y: &Vec<f64>, dydt: &mut Vec<f64>) {
-        let n = self.link.modes_w() + self.link.modes_v();
+        let n = self.link.modal_coordinates();
         let (x, xd) = y.split_at(n);
         let mut ws = self.ws.borrow_mut();
         let acc = modal_forward_dynamics(self.link, &mut ws, &self.base, x, xd, &self.tip);
@@ -372,7 +372,7 @@ pub fn linspace(tf: f64, n: usize) -> Vec<f64> {
     (0..=n).map(|k| tf * k as f64 / n as f64).collect()
 }
 
-/// The fictive gravity in the link frame, g⁽³⁾ = R_x(ζ_L)ᵀ R_z(θ_b)ᵀ R_x(ζ_A)ᵀ (g − a_b) (model-notes §1),
+/// The fictive gravity in the link frame, g⁽³⁾ = R_x(ζ_L)ᵀ R_z(θ_b)ᵀ R_x(ζ_A)ᵀ (g − a_b) (`docs/model.md` §1.7),
 /// computed here with nalgebra rotations, independently of the model.
 pub fn link_frame_gravity(
     roll: f64,
