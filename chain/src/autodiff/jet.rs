@@ -2,10 +2,9 @@
 //! operation an inlined fixed-length loop.
 //!
 //! Written by hand because num-dual's `DualSVec64<N>` (an `Option` of an nalgebra vector, operations
-//! through nalgebra's generic kernels) measured about 160× an `f64` evaluation of the chain's inverse
-//! dynamics at N = 16 (UR5: 96 µs against 0.59 µs, `benches/linearize.rs`); this type computes the same
-//! derivatives (checked against `DualSVec64` in the tests) about 3-4× faster (31 µs then; 13 µs since the
-//! chain's 3×3 products are hand-written, `algorithm/kernels.rs`). It implements
+//! through nalgebra's generic kernels) is several times slower on the chain's inverse dynamics at the
+//! linearization's widths (BENCHMARKS.md, "The Jet against num-dual"; `benches/linearize.rs`); this type
+//! computes the same derivatives (checked against `DualSVec64` in the tests). It implements
 //! [`flexlink::Scalar`], so the model code runs on it unchanged.
 
 use flexlink::Scalar;
