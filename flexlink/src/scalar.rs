@@ -149,9 +149,15 @@ macro_rules! impl_scalar_for_dual {
             fn exp(&self) -> Self {
                 DualNum::exp(self)
             }
+            /// tanh x = −sgn(x)·m/(m + 2) with m = expm1(−2|x|). num-dual's own tanh divides sinh by cosh,
+            /// which overflow to inf/inf = NaN for |x| ≳ 710 (a smooth Coulomb law reaches that at a
+            /// few rad/s); this form saturates at ±1 with a zero slope, and expm1 keeps it accurate
+            /// near 0. The sign is taken from the value part, as the chain rule does.
             #[inline]
             fn tanh(&self) -> Self {
-                DualNum::tanh(self)
+                let s = if num_dual::DualStruct::re(self) < 0.0 { -1.0 } else { 1.0 };
+                let m = DualNum::exp_m1(&(self.clone() * (-2.0 * s)));
+                -(m.clone() / (m + 2.0)) * s
             }
             #[inline]
             fn powi(&self, n: i32) -> Self {
@@ -213,6 +219,31 @@ mod tests {
         let fd = (model_like(x0 + h) - model_like(x0 - h)) / (2.0 * h);
         assert_relative_eq!(f0, model_like(x0), epsilon = 1e-15);
         assert_relative_eq!(df, fd, epsilon = 1e-8);
+    }
+
+    #[test]
+    fn dual_tanh_is_finite_and_exact_across_the_range() {
+        // Reference: d/dx tanh x = 1 − tanh² x and d²/dx² tanh x = −2 tanh x (1 − tanh² x), with
+        // f64::tanh as the value. Beyond |x| ≈ 710 sinh and cosh overflow; tanh saturates at ±1.
+        for &x in &[
+            -1e6, -800.0, -20.0, -0.37, -1e-9, 0.0, 1e-12, 0.37, 3.0, 20.0, 711.0, 1e6,
+        ] {
+            let t = f64::tanh(x);
+            let (f, df) = first_derivative(|v: Dual64| Scalar::tanh(&v), x);
+            assert!(
+                f.is_finite() && df.is_finite(),
+                "tanh({x}) = {f}, slope {df}"
+            );
+            assert_relative_eq!(f, t, max_relative = 4.0 * f64::EPSILON);
+            assert_relative_eq!(df, 1.0 - t * t, epsilon = 1e-15, max_relative = 1e-14);
+            let y2 = Scalar::tanh(&Dual2_64::from_re(x).derivative());
+            assert_relative_eq!(
+                y2.v2,
+                -2.0 * t * (1.0 - t * t),
+                epsilon = 1e-15,
+                max_relative = 1e-13
+            );
+        }
     }
 
     #[test]

@@ -168,3 +168,31 @@ pub(crate) fn moving_joints(robot: &RobotDescription, bodies: &[Body]) -> Vec<Mo
     joints.sort_by_key(|j| j.coordinate);
     joints
 }
+
+#[cfg(test)]
+mod tests {
+    use super::CoulombFriction;
+    use num_dual::{Dual64, first_derivative};
+
+    /// The smooth Coulomb law in dual numbers stays finite far beyond the band |θ̇| < ω_c. Reference:
+    /// T = −T_c tanh(θ̇/ω_c) with slope −(T_c/ω_c)(1 − tanh²), which `damping` gives in closed form.
+    #[test]
+    fn coulomb_torque_in_duals_is_finite_at_any_rate() {
+        let friction = CoulombFriction { torque: 0.3 };
+        let omega_c = 1e-3;
+        for &rate in &[-50.0, -2.0, -1e-4, 0.0, 5e-4, 0.71, 2.0, 50.0] {
+            let (t, slope) = first_derivative(|r: Dual64| friction.torque(&r, omega_c), rate);
+            assert!(
+                t.is_finite() && slope.is_finite(),
+                "rate {rate}: {t}, {slope}"
+            );
+            approx::assert_relative_eq!(t, -0.3 * (rate / omega_c).tanh(), max_relative = 1e-15);
+            approx::assert_relative_eq!(
+                -slope,
+                friction.damping(rate, omega_c),
+                epsilon = 1e-12,
+                max_relative = 1e-12
+            );
+        }
+    }
+}
