@@ -125,8 +125,8 @@ fn dual_pass<const N: usize>(
         }
         d.qdd[c] = Jet::from(qdd0[c]);
     }
-    // τ(q, q̇) in duals; the Coulomb law's slope is added in closed form by the caller (num-dual's tanh
-    // overflows to NaN for |θ̇/ω_c| ≳ 700).
+    // τ(q, q̇) in duals, without the Coulomb law: its slope (T_c/ω_c)(1 − tanh²) is added in closed form
+    // by the caller, which also covers operating points deep in the saturated range.
     drive_torques(joints, None, plan, values, &d.qd, currents, &mut d.tau);
     for (t, &b) in plan.tip_bodies.iter().enumerate() {
         let f0 = values.tip[t];
