@@ -149,6 +149,49 @@ TWO_LINK_TITLE = {"planar": "planar (robots/two_link_arm.urdf, ANCF cables)",
                   "roll30": "link 2 rolled 30° (robots/two_link_arm_roll30.urdf, geometrically exact 3-D beams)"}
 
 
+def two_link_series(v):
+    """A variant's series of flexrobot runs (two_link_exudyn.py's --series); results without series are one."""
+    if "series" in v:
+        return v["series"]
+    return {"default": {"beam_attrs": [], "finest": v["finest"], "runs": v["runs"]["flexrobot"],
+                        "converged_gap_flexrobot_vs_exudyn": v["converged_gap_flexrobot_vs_exudyn"],
+                        "matched": v["matched"]}}
+
+
+def two_link_run_rows(rows, cols):
+    out = []
+    for r in rows:
+        errs = [max(r["error_vs_own_finest"][q] for q in qs) for _, qs in cols]
+        out.append(f"| {r['key']} | {med(r['total_s'])} | {med(r['solve_s'])} | {med(r['cpu_s'])} | "
+                   + " | ".join(f"{e:.1e}" for e in errs) + f" | {r['error_exudyn']:.1e} |")
+    return out
+
+
+def two_link_goal_lines(tl):
+    """The two-link goals against this run: ≥ 10× (goal 30×) Exudyn's cheapest run at matched accuracy 1e-2 of
+    each one's own finest; ≥ 10× Exudyn at its defaults with flexrobot within 5e-2 of Exudyn's finest."""
+    lines = ["", "The two-link goals, by this run (Exudyn / flexrobot total wall time, median [range]; CPU time "
+                 "beside it):", ""]
+    verdict = lambda r: ("not met" if not r else "met, and the 30× goal too" if r["median"] >= 30
+                         else "met" if r["median"] >= 10 else "not met")
+    for variant, v in tl["variants"].items():
+        for name, se in two_link_series(v).items():
+            for m in se["matched"]:
+                if m["against"] == "own finest" and m["tolerance"] == 1e-2:
+                    what = "≥ 10× (goal 30×) at ≤ 1e-2 of each one's own finest"
+                elif m["against"] == "Exudyn's finest" and m["exudyn"].endswith(" defaults"):
+                    what = "≥ 10× Exudyn at its defaults, flexrobot within 5e-2 of Exudyn's finest"
+                else:
+                    continue
+                r = m["ratio_total"]
+                runs = (f"{m['flexrobot']} against {m['exudyn']}" if m["flexrobot"] and m["exudyn"] else
+                        "no flexrobot run qualifies" if not m["flexrobot"] else "no Exudyn run qualifies")
+                lines.append(f"* {variant}, series `{name}`, {what}: **{verdict(r)}**"
+                             + (f", {fmt_ratio_range(r)} (CPU {fmt_ratio_range(m['ratio_cpu'])})" if r else "")
+                             + f" ({runs}).")
+    return lines
+
+
 def two_link_lines(tl):
     """The two-link arm's tables (two_link_exudyn.py's results): convergence, matched accuracy, checks."""
     b = tl["benchmark"]
@@ -157,35 +200,45 @@ def two_link_lines(tl):
     lines = ["", f"The two-link runs: {m['cpu']}, {m['nproc']} cores, load average {' '.join(m['load_average'])} at "
                  f"their start, {' '.join(m['load_average_end'])} at their end; {ver}"
                  + (f"; flexrobot's flex:beam attributes {', '.join(tl['beam_attrs'])}" if tl["beam_attrs"] else "")
-                 + ". Under load the wall times stretch; the CPU column is the time the process computed."]
+                 + ". Under load the wall times stretch; the CPU column is the time the process computed. Every "
+                   "series of flexrobot runs (a basis) is measured against its own finest run; all runs of both "
+                   "libraries were timed in the same interleaved rounds."]
+    lines += two_link_goal_lines(tl)
     for variant, v in tl["variants"].items():
         cols = TWO_LINK_COLUMNS[variant]
+        series = two_link_series(v)
+        head = ("| run | total (s), median [min, max] | solve (s) | CPU (s) | "
+                + " | ".join(f"{c} vs own finest" for c, _ in cols) + " | max vs Exudyn's finest |")
+        rule = "| --- | --- | --- | --- | " + " | ".join("---" for _ in cols) + " | --- |"
         lines += ["", f"### Flexible, two links: {TWO_LINK_TITLE[variant]}, {b['motion']['shoulder']} and "
-                      f"{b['motion']['elbow']}, to {b['t_end']:g} s", "",
-                  "| run | total (s), median [min, max] | solve (s) | CPU (s) | "
-                  + " | ".join(f"{c} vs own finest" for c, _ in cols)
-                  + " | max vs Exudyn's finest |",
-                  "| --- | --- | --- | --- | " + " | ".join("---" for _ in cols) + " | --- |"]
-        for lib in ("flexrobot", "exudyn"):
-            for r in v["runs"][lib]:
-                errs = [max(r["error_vs_own_finest"][q] for q in qs) for _, qs in cols]
-                lines.append(f"| {r['key']} | {med(r['total_s'])} | {med(r['solve_s'])} | {med(r['cpu_s'])} | "
-                             + " | ".join(f"{e:.1e}" for e in errs) + f" | {r['error_exudyn']:.1e} |")
+                      f"{b['motion']['elbow']}, to {b['t_end']:g} s"]
+        for name, se in series.items():
+            attrs = ", ".join(f"`{a}`" for a in se["beam_attrs"]) or "the robot file's"
+            lines += ["", f"flexrobot, series `{name}` (flex:beam attributes {attrs}):", "", head, rule]
+            lines += two_link_run_rows(se["runs"], cols)
+        lines += ["", "Exudyn:", "", head, rule] + two_link_run_rows(v["runs"]["exudyn"], cols)
         for key, err in v.get("failed", {}).items():
             lines.append(f"| {key} | failed ({err}) |" + " |" * (len(cols) + 3))
-        gap = v["converged_gap_flexrobot_vs_exudyn"]
-        lines += ["", f"Finest runs: {v['finest']['flexrobot']} and {v['finest']['exudyn']}; they differ by "
-                      + ", ".join(f"{q} {gap[q]:.1e}" for q in v["quantities"]) + ". Matched accuracy (cheapest "
-                      "run of each library, by median total time, within the tolerance of its own finest run; "
-                      "the ratio is Exudyn's time over flexrobot's, [range over the repeats]):", "",
-                  "| tolerance | against | flexrobot run | Exudyn run | Exudyn / flexrobot, total | solve | CPU |",
-                  "| --- | --- | --- | --- | --- | --- | --- |"]
-        for m in v["matched"]:
-            e = m["exudyn"] + (f" (its own error {m['exudyn_error_vs_own_finest']:.1e})"
-                               if "exudyn_error_vs_own_finest" in m else "") if m["exudyn"] else "– (none)"
-            lines.append(f"| {m['tolerance']:g} | {m['against']} | {m['flexrobot'] or '– (none)'} | {e} "
-                         f"| **{fmt_ratio_range(m['ratio_total'])}** | {fmt_ratio_range(m['ratio_solve'])} "
-                         f"| {fmt_ratio_range(m['ratio_cpu'])} |")
+        for name, se in series.items():
+            gap = se["converged_gap_flexrobot_vs_exudyn"]
+            lines += ["", f"Series `{name}`: finest runs {se['finest']['flexrobot']} and {se['finest']['exudyn']}; "
+                          "they differ by " + ", ".join(f"{q} {gap[q]:.1e}" for q in v["quantities"])
+                      + ". Matched accuracy (cheapest run of each library, by median total time, within the "
+                        "tolerance of its own finest run; the ratio is Exudyn's time over flexrobot's, [range over "
+                        "the repeats]):", "",
+                      "| tolerance | against | flexrobot run | Exudyn run | Exudyn / flexrobot, total | solve | CPU |",
+                      "| --- | --- | --- | --- | --- | --- | --- |"]
+            for mt in se["matched"]:
+                e = mt["exudyn"] + (f" (its own error {mt['exudyn_error_vs_own_finest']:.1e})"
+                                    if "exudyn_error_vs_own_finest" in mt else "") if mt["exudyn"] else "– (none)"
+                lines.append(f"| {mt['tolerance']:g} | {mt['against']} | {mt['flexrobot'] or '– (none)'} | {e} "
+                             f"| **{fmt_ratio_range(mt['ratio_total'])}** | {fmt_ratio_range(mt['ratio_solve'])} "
+                             f"| {fmt_ratio_range(mt['ratio_cpu'])} |")
+        for pair, err in v.get("finest_between_series", {}).items():
+            lines += ["", f"The series' finest runs against each other ({pair.replace(' vs ', ' against ')}): "
+                          + ", ".join(f"{q} {x:.1e}" for q, x in err.items()) + "."]
+        if "checks_series" in v:
+            lines += ["", f"The checks below use series `{v['checks_series']}`."]
         lines += two_link_checks(v.get("checks", {}))
     return lines
 
@@ -198,17 +251,19 @@ def two_link_checks(c):
                       f"{max(e['error'].values()):.1e}."]
     if "small_motion" in c:
         sm = c["small_motion"]
-        g = lambda d: max(x for q, x in d.items() if q.startswith("tip_"))
-        lines += ["", "flexrobot's finest-in-time runs (RODAS4, rtol 1e-8) against Exudyn's finest, the full motion "
-                      f"and a small one (both angles × {sm['scale']:g}: the deflections shrink tenfold and the beam's "
-                      f"geometric nonlinearity drops out), max over the tip deflections; \"N₁→N₂\" removes the "
-                      f"basis's truncation error, which falls as 1/N, by extrapolation "
-                      f"(N₂ y(N₂) − N₁ y(N₁)) / (N₂ − N₁):", "",
-                  "| flexrobot modes | gap, full motion | gap, small motion |", "| --- | --- | --- |"]
-        for m, r in sm["by_modes"].items():
-            lines.append(f"| {m} | {g(r['gap_full']):.1e} | {g(r['gap_small']):.1e} |")
-        for m, r in sm["extrapolated"].items():
-            lines.append(f"| {m.replace(',', '→')} | {g(r['gap_full']):.1e} | {g(r['gap_small']):.1e} |")
+        tips = [q for q in next(iter(sm["by_modes"].values()))["gap_full"] if q.startswith("tip_")]
+        lines += ["", f"flexrobot's finest-in-time runs (RODAS4, rtol 1e-8) against Exudyn ({sm['exudyn']}), "
+                      f"the "
+                      f"full motion and a small one (both angles × {sm['scale']:g}: the deflections shrink tenfold "
+                      f"and the beam's geometric nonlinearity drops out), each tip deflection's error over its "
+                      f"peak, full / small; \"N₁→N₂\" removes the basis's truncation error as if it fell as 1/N, "
+                      f"by extrapolation (N₂ y(N₂) − N₁ y(N₁)) / (N₂ − N₁):", "",
+                  "| flexrobot modes | " + " | ".join(f"{q}, full / small" for q in tips) + " |",
+                  "| --- | " + " | ".join("---" for _ in tips) + " |"]
+        rows = list(sm["by_modes"].items()) + [(m.replace(",", "→"), r) for m, r in sm["extrapolated"].items()]
+        for m, r in rows:
+            gaps = [f"{r['gap_full'][q]:.1e} / {r['gap_small'][q]:.1e}" for q in tips]
+            lines.append(f"| {m} | " + " | ".join(gaps) + " |")
     if "frequencies_hz" in c:
         f = c["frequencies_hz"]
         fine = list(f["exudyn"].values())[-1]
@@ -371,7 +426,8 @@ def main():
 
     if two_link:
         lines += two_link_lines(two_link)
-        summary["two_link"] = {v: {k: x[k] for k in ("finest", "converged_gap_flexrobot_vs_exudyn", "matched")}
+        keys = ("finest", "converged_gap_flexrobot_vs_exudyn", "matched")
+        summary["two_link"] = {v: {name: {k: se[k] for k in keys} for name, se in two_link_series(x).items()}
                                for v, x in two_link["variants"].items()}
 
     head = []
@@ -392,7 +448,9 @@ def main():
                         f"matched accuracy " + ", ".join(f"{m['ratio']['total']:.1f}× (≤ {m['tolerance']:g})" for m in rr)
                         + f"; the converged tip histories differ by {s['converged_gap_flexrobot_vs_exudyn']:.1e} of "
                         f"the peak")
-    for variant, v in (two_link or {}).get("variants", {}).items():
+    two_link_series_all = [(vn, name, se) for vn, x in (two_link or {}).get("variants", {}).items()
+                           for name, se in two_link_series(x).items()]
+    for variant, name, v in two_link_series_all:
         parts = []
         for m in v["matched"]:
             if not m["ratio_total"]:
@@ -400,13 +458,16 @@ def main():
             r = f"{m['ratio_total']['median']:.1f}×"
             if m["against"] == "own finest":
                 parts.append(f"{r} at ≤ {m['tolerance']:g} of each one's own finest")
+            elif m["against"] == "Exudyn's finest, both":
+                parts.append(f"{r} at ≤ {m['tolerance']:g} of Exudyn's finest")
             else:
                 how = m["exudyn"].split(" defaults", 1)[1].strip()
                 parts.append(f"{r} against Exudyn at its defaults{' with ' + how if how else ''} (its error "
                              f"{m['exudyn_error_vs_own_finest']:.0e}), flexrobot within {m['tolerance']:g} of "
                              f"Exudyn's finest")
         gap = max(x for q, x in v["converged_gap_flexrobot_vs_exudyn"].items() if q.startswith("tip_"))
-        head.append(f"two-link arm ({variant}): Exudyn / flexrobot wall time " + ("; ".join(parts) or "–")
+        head.append(f"two-link arm ({variant}, series `{name}`): Exudyn / flexrobot wall time "
+                    + ("; ".join(parts) or "–")
                     + f"; the finest tip deflections differ by up to {gap:.1e} of the peak")
     if head:
         lines[2:2] = ["Headlines of this run:", ""] + [f"* {h}" for h in head] + [""]

@@ -18,8 +18,9 @@
 #   5. rigid_peers.py: accuracy of ours vs Pinocchio vs Drake at the ten reference states, [A B] of Pinocchio vs
 #      Drake, Python-binding timings of both;
 #   6. spinup_exudyn.py: the Kane-Ryan-Banerjee spin-up in flexrobot (2/4/8 modes) and Exudyn (ANCF cables);
-#   7. two_link_exudyn.py: the two-link arm (robots/two_link_arm*.urdf) in flexrobot (1-32 modes, three
-#      integrators) and Exudyn (ANCF cables, geometrically exact 3-D beams), ~30-40 min on 2 cores; writes
+#   7. two_link_exudyn.py: the two-link arm (robots/two_link_arm*.urdf) in flexrobot (the loaded basis at 1-8
+#      modes, the clamped-free one at 1-16, four integrators) and Exudyn (ANCF cables, geometrically exact 3-D
+#      beams), ~40-60 min on 2 cores; writes
 #      results/two_link.json and results/two_link_exudyn_reference.csv (TWO_LINK=0 skips it and keeps them);
 #   8. report.py: machine, versions, the tables (markdown on stdout), results/summary.json.
 # Environment: VENV, PYTHON (the interpreter that makes the venv, default python3.12, else python3), OMEGAS (spin-up rates,

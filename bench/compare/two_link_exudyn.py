@@ -5,8 +5,9 @@
     bench/compare/run.sh                      # the documented way
     python bench/compare/two_link_exudyn.py --flexrobot target/release/flexrobot \
         --out bench/compare/results/two_link.json
-    python bench/compare/two_link_exudyn.py --no-exudyn --beam-attr basis=NAME   # flexrobot only, against the
-                                                                                 # committed Exudyn reference
+    python bench/compare/two_link_exudyn.py --no-exudyn      # flexrobot only, against the committed Exudyn
+                                                             # reference
+    python bench/compare/two_link_exudyn.py --series "NAME|basis=clamped-free|modes=2,4|ref-modes=16|grid=rosw:1e-3"
 
 The manoeuvre: both joints prescribed, shoulder = cycloidal:1.2,1.6 and elbow = cycloidal:0.8,0.8 (flexrobot's
 profiles), gravity off, 3 s; the tips bend by up to 11 % (link 1) and 4 % (link 2) of their lengths. Compared,
@@ -17,28 +18,38 @@ reference interpolated to the run's samples), against (i) the same library's fin
 finest run; a run's `error` is the largest over the quantities.
 
 flexrobot: `flexrobot simulate` on a copy of the robot file with `modes` set on every flex:beam (and any
-`--beam-attr [LINK:]NAME=VALUE`, e.g. a basis), for each modes x method x rtol (--grid; atol = rtol/100); its finest
-run: --ref-modes modes, RODAS4 at rtol 1e-8. Exudyn (two_link_models.py): planar ANCF cables, and for the
-rolled variant geometrically exact 3-D beams (torsion-rigid: flexrobot does not model torsion), generalized-
-alpha (rho_inf = 0.9) at a fixed step, sparse solver, Newton absolute tolerance 1e-5 (the default 1e-10 lies
-below the round-off of the axial forces, EA = E A of the bars; the step control then cuts the step below 1e-5 s);
+`--beam-attr [LINK:]NAME=VALUE`), in series (--series; DEFAULT_SERIES: the loaded basis `clamped-tip-mass`, the
+robot files' default, and `clamped-free`, each named explicitly so that the tables do not depend on the files'
+pins): each series has its beam attributes, its modes x method x rtol grid (atol = rtol/100) and its own finest
+run (its ref-modes, RODAS4 at rtol 1e-8), against which its runs' errors are taken; the series' finest runs are
+also compared with each other. All runs of all series and of Exudyn are timed in the same interleaved rounds.
+Exudyn (two_link_models.py): planar ANCF cables, and for the rolled variant geometrically exact 3-D beams
+(torsion-rigid: flexrobot does not model torsion), generalized-alpha (rho_inf = 0.9) at a fixed step, sparse
+solver, Newton absolute tolerance 1e-5 (the default 1e-10 lies below the round-off of the axial forces, EA = E A
+of the bars; the step control then cuts the step below 1e-5 s);
 refined in elements and step until the tip histories converge. "Exudyn at its defaults": 8 elements per link,
 SimulationSettings() as constructed (numberOfSteps 100, i.e. h = 0.03 s for 3 s, adaptive step, dense solver,
 modified Newton, rho_inf = 0.9) but for endTime, the sensor output and that one Newton tolerance; also with
 h = 1e-3 (a user's usual first step); the run at literally every default is timed over its first --literal-t s.
 
-Checks (not in the tables): EA / 10 and, for the rolled arm, GJ = the bars' own torsion stiffness against the
-torsion-rigid model; the spatial model at roll 0 against the planar one; a small motion (both angles x 0.1,
-deflections x 0.1, so that the beam's geometric nonlinearity drops out) against Exudyn's at that motion, at
-N modes and with the basis's truncation error (proportional to 1/N) extrapolated away, beside the same for the
-full motion; the natural frequencies at rest (joints held) of flexrobot's basis against the planar elements.
+Checks (not in the tables; flexrobot's runs with the first series): EA / 10 and, for the rolled arm, GJ = the
+bars' own torsion stiffness against the torsion-rigid model; the spatial model at roll 0 against the planar one;
+for both variants a small motion (both angles x 0.1, deflections x 0.1, so that the beam's geometric
+nonlinearity drops out) against Exudyn's at that motion (the planar finest; for the rolled arm 32 elements,
+h = 2.5 ms), at --small-modes and ref-modes, and with a truncation error proportional to 1/N extrapolated away,
+beside the same for the full motion; the natural frequencies at rest (joints held) of flexrobot's basis against
+the planar elements.
 
 Wall times, median (min, max) of --repeat runs (a configuration whose first run takes over 5 s runs once),
 in interleaved rounds: `total` is flexrobot's whole `flexrobot simulate` process (start, URDF load, model
 build, integration, CSV write) and Exudyn's model build + Assemble + SolveDynamic in this process; `solve` is
 the integration alone (flexrobot's `simulated ... in X s`; Exudyn's SolveDynamic); `cpu` is the CPU time of
-the same span as `total` (less sensitive to a shared machine's load). Matched accuracy: for each tolerance,
-the cheapest run (median total) of each library within it of its own finest run (the finest excluded).
+the same span as `total` (less sensitive to a shared machine's load). Matched accuracy, per series: for each
+tolerance, the cheapest run (median total) of each library within it of its own finest run (the finest
+excluded), and of each within it of Exudyn's finest; and Exudyn at its defaults against the cheapest flexrobot
+run within 5e-2 of Exudyn's finest. Ratios are Exudyn / flexrobot: the medians', and the range the repeats'
+extremes allow. Exudyn's runs are not cached: each is run in this process, --repeat times unless its first run
+takes over 5 s.
 """
 
 import argparse
@@ -73,6 +84,10 @@ EXUDYN_GRID = {"planar": [S(2, 5e-3), S(4, 1e-2), S(4, 5e-3), S(4, 2.5e-3), S(8,
                "roll30": [S(4, 5e-3), S(8, 5e-3), S(8, 2.5e-3), S(16, 2.5e-3), S(32, 2.5e-3), S(32, 1.25e-3),
                           S(64, 1.25e-3)]}
 EXUDYN_DEFAULTS = {"planar": [S(8, defaults=True), S(8, 1e-3, defaults=True)], "roll30": []}
+# flexrobot's series (--series): the loaded basis (the robot files' default) and the clamped-free one
+DEFAULT_SERIES = ["loaded|basis=clamped-tip-mass|modes=1,2,4,8|ref-modes=12|"
+                  "grid=dop853:1e-5 rodas:1e-3,1e-4,1e-6 rosw:1e-3,1e-4,1e-6 auto:1e-3,1e-4,1e-6",
+                  "clamped-free|basis=clamped-free|modes=1,2,4,8,16|ref-modes=32|grid=rodas:1e-3,1e-4 rosw:1e-3,1e-4"]
 SMOKE_GRID = {"planar": [S(2, 1e-2), S(4, 1e-2)], "roll30": [S(2, 1e-2), S(4, 1e-2)]}
 
 
@@ -90,6 +105,31 @@ def history_error(run, ref, quantities):
 
 
 # ------------------------------------------------------------------------------------------------- flexrobot
+
+def parse_grid(text):
+    """`METHOD:RTOL,RTOL METHOD:RTOL ...` -> [(method, [rtol, ...]), ...]."""
+    return [(g.split(":")[0], [float(x) for x in g.split(":")[1].split(",")]) for g in text.split()]
+
+
+def parse_series(text, args):
+    """--series NAME|modes=1,2|ref-modes=16|grid=rodas:1e-3 rosw:1e-4|basis=clamped-tip-mass (module doc)."""
+    name, *fields = text.split("|")
+    if not re.fullmatch(r"[\w.-]+", name):
+        raise SystemExit(f"--series {text!r}: the name {name!r} must be a word")
+    sr = {"name": name, "spec": [], "modes": args.modes, "grid": args.grid, "ref_modes": args.ref_modes}
+    for f in fields:
+        key, _, value = f.partition("=")
+        if key == "modes":
+            sr["modes"] = [int(x) for x in value.split(",")]
+        elif key == "ref-modes":
+            sr["ref_modes"] = int(value)
+        elif key == "grid":
+            sr["grid"] = parse_grid(value)
+        else:
+            sr["spec"].append(f)
+    sr["attrs"] = parse_beam_attrs(sr["spec"])
+    return sr
+
 
 def parse_beam_attrs(items):
     out = []
@@ -129,8 +169,10 @@ def ours_modes(exe, robot, modes, attrs, workdir, count):
     """flexrobot's natural frequencies at rest, joints held (`flexrobot modes`): the lowest `count` w modes."""
     urdf = Path(workdir) / f"{Path(robot).stem}_{modes}_modes.urdf"
     urdf.write_text(models.set_beam_attributes(Path(robot).read_text(), [(None, "modes", str(modes))] + attrs))
-    out = subprocess.run([exe, "modes", str(urdf), "--gravity", "off", "--json"], capture_output=True, text=True,
-                         check=True).stdout
+    proc = subprocess.run([exe, "modes", str(urdf), "--gravity", "off", "--json"], capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise subprocess.CalledProcessError(proc.returncode, proc.args, proc.stdout, proc.stderr)
+    out = proc.stdout
     data = json.loads(out)
     return [m["frequency_hz"] for m in data["modes"] if m["dominant"]["plane"] == "w"][:count]
 
@@ -181,6 +223,19 @@ def exudyn_settings(s):
             "newton_abs_tol": s.newton_abs_tol, "defaults": s.defaults}
 
 
+def series_key(sr, modes, method, rtol):
+    return f"flexrobot {sr['name']} modes={modes} {method} rtol={rtol:g}"
+
+
+def add_errors(r, h, own, exu_ref, quantities):
+    """A run's peaks and its errors against its own library's finest run and against Exudyn's finest."""
+    r["peak"] = {q: float(h[q][np.abs(h[q]).argmax()]) for q in quantities}
+    r["error_vs_own_finest"] = history_error(h, own, quantities)
+    r["error_vs_exudyn_finest"] = history_error(h, exu_ref, quantities)
+    r["error"] = max(r["error_vs_own_finest"].values())
+    r["error_exudyn"] = max(r["error_vs_exudyn_finest"].values())
+
+
 def study_variant(variant, args, attrs, workdir, ref_csv):
     robot, quantities = ROBOTS[variant], QUANTITIES[variant]
     arm = models.read_arm(robot)
@@ -188,29 +243,30 @@ def study_variant(variant, args, attrs, workdir, ref_csv):
     smoke = args.smoke
     t_end = 0.5 if smoke else T_END
     timer = Timer(args.repeat)
-    configs, exu_rows, ours_rows = [], [], []
+    configs, exu_rows = [], []
     if not args.no_exudyn:
         grid = SMOKE_GRID[variant] if smoke else EXUDYN_GRID[variant]
         for s in grid + ([] if smoke else EXUDYN_DEFAULTS[variant]):
             key = models.label(s, model)
             configs.append((key, exudyn_fn(variant, arm, s, t_end=t_end)))
             exu_rows.append((key, s))
-    ref_modes = 4 if smoke else args.ref_modes
-    ours_grid = [(m, meth, rt) for m in args.modes for meth, rtols in args.grid for rt in rtols]
-    ours_grid.append((ref_modes, "rodas", 1e-8))
-    for m, meth, rt in ours_grid:
-        key = f"flexrobot modes={m} {meth} rtol={rt:g}"
-        if any(k == key for k, _ in configs):
-            continue
-        fn = (lambda m=m, meth=meth, rt=rt: ours_run(args.flexrobot, robot, m, meth, rt, attrs, workdir, t_end))
-        configs.append((key, fn))
-        ours_rows.append((key, {"modes": m, "method": meth, "rtol": rt, "atol": rt * 1e-2}))
+    for sr in args.series:
+        sr["ref_modes_run"] = 4 if smoke else sr["ref_modes"]
+        grid = [(m, meth, rt) for m in sr["modes"] for meth, rtols in sr["grid"] for rt in rtols]
+        grid.append((sr["ref_modes_run"], "rodas", 1e-8))
+        sr["rows"] = []
+        for m, meth, rt in grid:
+            key = series_key(sr, m, meth, rt)
+            if any(k == key for k, _ in configs):
+                continue
+            fn = (lambda m=m, meth=meth, rt=rt, at=attrs + sr["attrs"]:
+                  ours_run(args.flexrobot, robot, m, meth, rt, at, workdir, t_end, tag=f"_{sr['name']}"))
+            configs.append((key, fn))
+            sr["rows"].append((key, {"modes": m, "method": meth, "rtol": rt, "atol": rt * 1e-2}))
     timer.run(configs)
 
     out = {"robot": str(robot.relative_to(REPO)), "model": model, "quantities": quantities, "runs": {}}
-    lib_rows = {"exudyn": [(k, exudyn_settings(s)) for k, s in exu_rows], "flexrobot": ours_rows}
-    for lib, rows in lib_rows.items():
-        out["runs"][lib] = [timer.row(k, **st) for k, st in rows if k not in timer.failed]
+    out["runs"]["exudyn"] = [timer.row(k, **exudyn_settings(s)) for k, s in exu_rows if k not in timer.failed]
     out["failed"] = timer.failed
     finest = {}
     if not args.no_exudyn:
@@ -222,29 +278,43 @@ def study_variant(variant, args, attrs, workdir, ref_csv):
     else:
         exu_ref = read_reference(ref_csv, variant)
         finest["exudyn"] = f"the committed reference ({Path(ref_csv).name})"
-    finest["flexrobot"] = f"flexrobot modes={ref_modes} rodas rtol=1e-08"
     out["finest"] = finest
-    ours_ref = timer.hist[finest["flexrobot"]]
-    for lib in ("exudyn", "flexrobot"):
-        own = exu_ref if lib == "exudyn" else ours_ref
-        for r in out["runs"][lib]:
-            h = timer.hist[r["key"]]
-            r["peak"] = {q: float(h[q][np.abs(h[q]).argmax()]) for q in quantities}
-            r["error_vs_own_finest"] = history_error(h, own, quantities)
-            r["error_vs_exudyn_finest"] = history_error(h, exu_ref, quantities)
-            r["error"] = max(r["error_vs_own_finest"].values())
-            r["error_exudyn"] = max(r["error_vs_exudyn_finest"].values())
-    out["converged_gap_flexrobot_vs_exudyn"] = history_error(ours_ref, exu_ref, quantities)
-    out["matched"] = matched(out, smoke)
+    for r in out["runs"]["exudyn"]:
+        add_errors(r, timer.hist[r["key"]], exu_ref, exu_ref, quantities)
+    out["series"] = {}
+    for sr in args.series:
+        fin = series_key(sr, sr["ref_modes_run"], "rodas", 1e-8)
+        if fin in timer.failed:
+            raise SystemExit(f"{variant}: flexrobot's finest run of series {sr['name']} failed: {timer.failed[fin]}")
+        ours_ref = timer.hist[fin]
+        rows = [timer.row(k, **st) for k, st in sr["rows"] if k not in timer.failed]
+        for r in rows:
+            add_errors(r, timer.hist[r["key"]], ours_ref, exu_ref, quantities)
+        se = {"beam_attrs": args.beam_attr + sr["spec"], "finest": {"flexrobot": fin, "exudyn": finest["exudyn"]},
+              "runs": rows, "converged_gap_flexrobot_vs_exudyn": history_error(ours_ref, exu_ref, quantities)}
+        se["matched"] = matched({"runs": {"exudyn": out["runs"]["exudyn"], "flexrobot": rows},
+                                 "finest": se["finest"]})
+        out["series"][sr["name"]] = se
+        sr["_reference"] = ours_ref
+    # the series' finest runs against each other (each within its own truncation of the converged model)
+    names = [sr["name"] for sr in args.series]
+    out["finest_between_series"] = {f"{a} vs {b}": history_error(args.series[i]["_reference"],
+                                                                 args.series[j]["_reference"], quantities)
+                                    for i, a in enumerate(names) for j, b in enumerate(names) if i < j}
+    first = args.series[0]
+    ours_ref = first["_reference"]
+    out["checks_series"] = first["name"]
     if not smoke and not args.no_exudyn and not args.skip_checks:
-        out["checks"] = checks(variant, arm, args, attrs, workdir, timer, exu_ref, ours_ref, quantities)
+        out["checks"] = checks(variant, arm, args, attrs + first["attrs"], first, workdir, timer, exu_ref, ours_ref,
+                               quantities)
     out["_exudyn_reference_history"] = exu_ref
     return out
 
 
-def matched(v, smoke):
+def matched(v):
     """Cheapest run per library within each tolerance of its own finest run (finest excluded), the ratio
-    Exudyn / flexrobot; and the cheapest flexrobot run within 5e-2 of Exudyn's finest against Exudyn's defaults."""
+    Exudyn / flexrobot; the same with both within the tolerance of Exudyn's finest; and the cheapest flexrobot
+    run within 5e-2 of Exudyn's finest against Exudyn's defaults."""
     runs = v["runs"]
     fin = v["finest"]
     pick = lambda rows, tol, err="error": min((r for r in rows if r[err] <= tol), key=lambda r: r["total_s"]["median"],
@@ -261,6 +331,13 @@ def matched(v, smoke):
                     "ratio_total": ratio(e, o, "total_s") if e and o else None,
                     "ratio_solve": ratio(e, o, "solve_s") if e and o else None,
                     "ratio_cpu": ratio(e, o, "cpu_s") if e and o else None})
+    for tol in TOLERANCES:
+        e, o = pick(grid, tol, "error_exudyn"), pick(ours, tol, "error_exudyn")
+        out.append({"tolerance": tol, "against": "Exudyn's finest, both", "exudyn": e and e["key"],
+                    "flexrobot": o and o["key"],
+                    "ratio_total": ratio(e, o, "total_s") if e and o else None,
+                    "ratio_solve": ratio(e, o, "solve_s") if e and o else None,
+                    "ratio_cpu": ratio(e, o, "cpu_s") if e and o else None})
     o = pick(ours, 5e-2, "error_exudyn")
     for d in (r for r in runs["exudyn"] if r["defaults"]):
         out.append({"tolerance": 5e-2, "against": "Exudyn's finest", "exudyn": d["key"],
@@ -271,46 +348,64 @@ def matched(v, smoke):
     return out
 
 
-def checks(variant, arm, args, attrs, workdir, timer, exu_ref, ours_ref, quantities):
-    """The model checks of the module doc for one variant (single runs)."""
+def small_motion(variant, arm, args, attrs, tag, workdir, exu_settings, exu_full, known, quantities):
+    """The gap to Exudyn (its run at `exu_settings`, `exu_full` that run's full-motion histories) at the full
+    motion and at a small one (both angles x SMALL: deflections x SMALL, the beam's geometric nonlinearity
+    drops out), for flexrobot at --small-modes and the modes of `known` ({modes: full-motion histories}),
+    RODAS4 at rtol 1e-8; and after removing the basis's truncation error as if it fell as 1/N:
+    y(inf) ~ (N2 y(N2) - N1 y(N1)) / (N2 - N1)."""
+    model = "planar" if variant == "planar" else "spatial"
+    exu_small, *_ = exudyn_fn(variant, arm, exu_settings, scale=SMALL)()
+    small = {"scale": SMALL, "exudyn": models.label(exu_settings, model), "by_modes": {}, "extrapolated": {}}
+    hist = {}
+    for m in sorted({*args.small_modes, *known}):
+        large = known[m] if m in known else \
+            ours_run(args.flexrobot, ROBOTS[variant], m, "rodas", 1e-8, attrs, workdir, tag=tag)[0]
+        sm = ours_run(args.flexrobot, ROBOTS[variant], m, "rodas", 1e-8, attrs, workdir, scale=SMALL,
+                      tag=tag + "_small")[0]
+        hist[m] = (large, sm)
+        small["by_modes"][str(m)] = {"gap_full": history_error(large, exu_full, quantities),
+                                     "gap_small": history_error(sm, exu_small, quantities)}
+        print(f"small motion, modes={m}: {small['by_modes'][str(m)]}", flush=True)
+    ms = sorted(hist)
+    for n1, n2 in zip(ms, ms[1:]):
+        ext = lambda a, b: {"t": a["t"], **{q: (n2 * b[q] - n1 * a[q]) / (n2 - n1) for q in quantities}}
+        small["extrapolated"][f"{n1},{n2}"] = {
+            "gap_full": history_error(ext(hist[n1][0], hist[n2][0]), exu_full, quantities),
+            "gap_small": history_error(ext(hist[n1][1], hist[n2][1]), exu_small, quantities)}
+    return small
+
+
+def checks(variant, arm, args, attrs, series, workdir, timer, exu_ref, ours_ref, quantities):
+    """The model checks of the module doc for one variant (single runs), flexrobot's with the first series."""
+    ref_modes, tag = series["ref_modes"], f"_{series['name']}"
     out = {}
     if variant == "planar":
         base = S(16, 1e-3)
         h, *_ = exudyn_fn(variant, arm, S(16, 1e-3, ea_factor=0.1))()
         out["ea_over_10"] = {"against": models.label(base, "planar"),
                              "error": history_error(h, timer.hist[models.label(base, "planar")], quantities)}
-        # the small motion (deflections x 0.1): the gap at N modes, and after removing the basis's truncation
-        # error, which falls as 1/N (the frequencies show it): y(inf) ~ (N2 y(N2) - N1 y(N1)) / (N2 - N1)
         ref_s = EXUDYN_GRID["planar"][-1]
-        exu_small, *_ = exudyn_fn(variant, arm, ref_s, scale=SMALL)()
-        small = {"scale": SMALL, "exudyn": models.label(ref_s, "planar"), "by_modes": {}, "extrapolated": {}}
-        hist = {}
-        for m in sorted({*args.small_modes, args.ref_modes}):
-            large = ours_ref if m == args.ref_modes else \
-                ours_run(args.flexrobot, ROBOTS[variant], m, "rodas", 1e-8, attrs, workdir)[0]
-            sm = ours_run(args.flexrobot, ROBOTS[variant], m, "rodas", 1e-8, attrs, workdir, scale=SMALL,
-                          tag="_small")[0]
-            hist[m] = (large, sm)
-            small["by_modes"][str(m)] = {"gap_full": history_error(large, exu_ref, quantities),
-                                         "gap_small": history_error(sm, exu_small, quantities)}
-            print(f"small motion, modes={m}: {small['by_modes'][str(m)]}", flush=True)
-        ms = sorted(hist)
-        for n1, n2 in zip(ms, ms[1:]):
-            ext = lambda a, b: {"t": a["t"], **{q: (n2 * b[q] - n1 * a[q]) / (n2 - n1) for q in quantities}}
-            small["extrapolated"][f"{n1},{n2}"] = {
-                "gap_full": history_error(ext(hist[n1][0], hist[n2][0]), exu_ref, quantities),
-                "gap_small": history_error(ext(hist[n1][1], hist[n2][1]), exu_small, quantities)}
-        out["small_motion"] = small
+        known = {ref_modes: ours_ref}
+        out["small_motion"] = small_motion(variant, arm, args, attrs, tag, workdir, ref_s, exu_ref, known,
+                                           quantities)
         # natural frequencies at rest, joints held: flexrobot's basis against the finite elements
         count = 4
         freqs = {"exudyn": {str(n): models.planar_frequencies(arm, n, count) for n in (16, 32)}, "flexrobot": {}}
-        for m in sorted({*args.modes, args.ref_modes, 48}):
-            freqs["flexrobot"][str(m)] = ours_modes(args.flexrobot, ROBOTS[variant], m, attrs, workdir, count)
+        for m in sorted({*series["modes"], ref_modes, args.freq_modes}):
+            try:
+                freqs["flexrobot"][str(m)] = ours_modes(args.flexrobot, ROBOTS[variant], m, attrs, workdir, count)
+            except subprocess.CalledProcessError as e:
+                freqs.setdefault("failed", {})[str(m)] = e.stderr.strip()
         out["frequencies_hz"] = freqs
         STATE["planar_reference"] = exu_ref
     else:
         base = S(32, 2.5e-3)
         h, *_ = exudyn_fn(variant, arm, S(32, 2.5e-3, gj_factor=1.0))()
+        # the small motion against the 32-element run (the 64-element one is 3x dearer; they differ by 2e-3)
+        out["small_motion"] = small_motion(variant, arm, args, attrs, tag, workdir, base,
+                                           timer.hist[models.label(base, "spatial")], {ref_modes: ours_ref},
+                                           quantities)
         out["torsion_of_the_bars"] = {
             "against": models.label(base, "spatial"),
             "error": history_error(h, timer.hist[models.label(base, "spatial")], quantities),
@@ -395,7 +490,14 @@ def main():
                     help="flexrobot's methods and their rtols (DOP853's step is set by stability, not by rtol, "
                          "below 1e-4)")
     ap.add_argument("--ref-modes", type=int, default=32, help="flexrobot's finest run (RODAS4, rtol 1e-8)")
-    ap.add_argument("--small-modes", default="8,16", help="flexrobot's modes in the small-motion check")
+    ap.add_argument("--series", action="append", default=[], metavar="NAME|FIELD|...",
+                    help="a series of flexrobot runs, each with its own finest run: NAME, then |-separated fields "
+                         "modes=LIST, ref-modes=N, grid=GRID (default: --modes, --ref-modes, --grid) and "
+                         "[LINK:]ATTR=VALUE beam attributes (added to --beam-attr); repeatable, the first one's "
+                         "runs make the checks (default: DEFAULT_SERIES, the loaded and the clamped-free basis)")
+    ap.add_argument("--small-modes", default="4,8", help="flexrobot's modes in the small-motion check")
+    ap.add_argument("--freq-modes", type=int, default=48,
+                    help="the highest shape count of the natural-frequency check")
     ap.add_argument("--literal-t", type=float, default=0.02,
                     help="simulated time of the run at literally all of Exudyn's defaults (it is extrapolated)")
     ap.add_argument("--no-exudyn", action="store_true",
@@ -404,10 +506,12 @@ def main():
     ap.add_argument("--smoke", action="store_true", help="coarse, short runs only (a quick check that both run)")
     args = ap.parse_args()
     args.modes = [int(x) for x in args.modes.split(",")]
-    args.grid = [(g.split(":")[0], [float(x) for x in g.split(":")[1].split(",")]) for g in args.grid.split()]
+    args.grid = parse_grid(args.grid)
     args.small_modes = [int(x) for x in args.small_modes.split(",")]
+    args.series = [parse_series(x, args) for x in (args.series or DEFAULT_SERIES)]
     if args.smoke:
-        args.modes, args.grid = [1, 2], [(meth, [1e-4]) for meth, _ in args.grid]
+        for sr in args.series:
+            sr["modes"], sr["grid"] = [1, 2], [(meth, [1e-4]) for meth, _ in sr["grid"]]
     variants = args.variants.split(",")
     attrs = parse_beam_attrs(args.beam_attr)
     default_csv = (HERE / "results" if args.no_exudyn else Path(args.out).parent) / "two_link_exudyn_reference.csv"
@@ -434,6 +538,8 @@ def main():
         "versions": versions,
         "machine": {**start, "load_average_end": machine()["load_average"]},
         "beam_attrs": args.beam_attr,
+        "series": {sr["name"]: {"spec": sr["spec"], "modes": sr["modes"], "ref_modes": sr["ref_modes"],
+                                "grid": [[m, r] for m, r in sr["grid"]]} for sr in args.series},
         "variants": {v: strip(r) for v, r in results.items()},
     }
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
@@ -441,8 +547,17 @@ def main():
     if not args.no_exudyn and not args.smoke and set(variants) >= {"planar", "roll30"}:
         write_reference(ref_csv, results, versions)
     for v, r in results.items():
-        print(json.dumps({v: {"finest": r["finest"], "gap": r["converged_gap_flexrobot_vs_exudyn"],
-                              "matched": r["matched"]}}, indent=1))
+        for name, se in r["series"].items():
+            print(f"== {v}, series {name} ({' '.join(se['beam_attrs'])}): finest {se['finest']}")
+            print("   converged gap to Exudyn's finest: "
+                  + ", ".join(f"{q} {x:.1e}" for q, x in se["converged_gap_flexrobot_vs_exudyn"].items()))
+            for m in se["matched"]:
+                rt = m["ratio_total"]
+                print(f"   tol {m['tolerance']:g} vs {m['against']}: flexrobot {m['flexrobot']}, exudyn {m['exudyn']}: "
+                      + (f"Exudyn/flexrobot total {rt['median']:.1f}x [{rt['low']:.1f}, {rt['high']:.1f}]"
+                         if rt else "-"))
+        for pair, err in r["finest_between_series"].items():
+            print(f"== {v}, finest {pair}: " + ", ".join(f"{q} {x:.1e}" for q, x in err.items()))
 
 
 def arm_dict(a):
