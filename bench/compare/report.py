@@ -219,6 +219,10 @@ def two_link_lines(tl):
         lines += ["", "Exudyn:", "", head, rule] + two_link_run_rows(v["runs"]["exudyn"], cols)
         for key, err in v.get("failed", {}).items():
             lines.append(f"| {key} | failed ({err}) |" + " |" * (len(cols) + 3))
+        fin = next((r for r in v["runs"]["exudyn"] if r["key"] == v["finest"]["exudyn"]), None)
+        if fin and "peak" in fin:
+            lines += ["", "Peaks of Exudyn's finest run (the errors' denominators): "
+                          + ", ".join(f"{q} {x:.3g} m" for q, x in fin["peak"].items()) + "."]
         for name, se in series.items():
             gap = se["converged_gap_flexrobot_vs_exudyn"]
             lines += ["", f"Series `{name}`: finest runs {se['finest']['flexrobot']} and {se['finest']['exudyn']}; "
@@ -258,6 +262,7 @@ def two_link_checks(c):
                       f"and the beam's geometric nonlinearity drops out), each tip deflection's error over its "
                       f"peak, full / small; \"N₁→N₂\" removes the basis's truncation error as if it fell as 1/N, "
                       f"by extrapolation (N₂ y(N₂) − N₁ y(N₁)) / (N₂ − N₁):", "",
+                  *([sm["note"].capitalize() + ".", ""] if "note" in sm else []),
                   "| flexrobot modes | " + " | ".join(f"{q}, full / small" for q in tips) + " |",
                   "| --- | " + " | ".join("---" for _ in tips) + " |"]
         rows = list(sm["by_modes"].items()) + [(m.replace(",", "→"), r) for m, r in sm["extrapolated"].items()]
