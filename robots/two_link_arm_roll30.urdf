@@ -48,10 +48,15 @@
   finite-element model; `flexrobot modes` approaches them from above as the number of modes grows).
   The benchmark manoeuvre (shoulder=cycloidal:1.2,1.6, elbow=cycloidal:0.8,0.8, gravity off, 3 s) bends
   link 1's tip by up to 11 % and link 2's by up to 4 % of their lengths.
-  modes = 4 clamped-free modes in each plane and no correction shapes: the benchmark of the bare modes
-  (bench/compare/two_link_exudyn.py rewrites `modes` per run). corrections="tip" on both beams captures the
-  loads the tips carry: 1 mode is then within 1e-4 of the converged histories; the default basis (the modes
-  loaded by the tip bodies) is within 7e-4 at 2 modes (docs/model.md §3.8).
+  Basis: 2 modes in each plane loaded by what the tip carries (basis="clamped-tip-mass": link 1's by the elbow
+  body, link 2 and the payload at the reference pose, link 2's by the payload; docs/model.md §3.8), no
+  correction shapes, as a <flex:beam> without `basis` or `modes` has them. On the benchmark manoeuvre they are
+  within 6.8e-4 (planar) and 1.9e-3 (rolled) of the converged histories (12 loaded modes); clamped-free modes
+  are 2.1e-1 and 4.8e-1 off at 4 modes, 2.7e-2 and 7.0e-2 at 16. corrections="tip" captures the
+  tip loads exactly: 1 mode is then within 1e-4. The converged histories differ from the converged fully
+  nonlinear finite elements by 4.3 % (link 1) and 5.4 % (link 2) of the peaks, 2.5e-4 at a tenth of the motion:
+  the beam's geometric nonlinearity at tip slopes of ~0.17 rad (BENCHMARKS.md; bench/compare/two_link_exudyn.py
+  rewrites `modes` and `basis` per run).
 -->
 <robot name="two_link_arm_roll30" xmlns:flex="urn:flexrobot:urdf:1">
 
@@ -101,7 +106,7 @@
         <box size="1.0 0.008 0.013392857"/>
       </geometry>
     </visual>
-    <flex:beam length="1.0" modes="4" basis="clamped-free" corrections="none">
+    <flex:beam length="1.0" modes="2" basis="clamped-tip-mass" corrections="none">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.008" along_z="0.013392857142857143"/>
     </flex:beam>
@@ -164,7 +169,7 @@
         <box size="0.8 0.007 0.009995835"/>
       </geometry>
     </visual>
-    <flex:beam length="0.8" modes="4" basis="clamped-free" corrections="none">
+    <flex:beam length="0.8" modes="2" basis="clamped-tip-mass" corrections="none">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.007" along_z="0.009995835068721365"/>
     </flex:beam>

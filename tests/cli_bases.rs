@@ -91,14 +91,15 @@ fn info_reports_the_captured_tip_compliance_and_the_highest_frequency() {
 
 #[test]
 fn check_warns_when_a_loaded_tip_is_truncated() {
-    // The two-link arm keeps 4 bare clamped-free modes: they capture ~90 % of the tip-moment compliance
-    // (docs/model.md §3.8), so `check` warns on stderr and still succeeds; the paper rig, whose tip carries
-    // nothing, passes silently.
+    // The two-link arm keeps 2 modes loaded by its tip bodies: on link 1 (which carries the elbow, link 2
+    // and the payload) they capture 99.96 % of the tip-moment compliance, on link 2 (a 0.2 kg payload of
+    // small rotary inertia) 88.7 % (docs/model.md §3.8), so `check` warns on stderr for link 2 alone and
+    // still succeeds; the paper rig, whose tip carries nothing, passes silently.
     let out = flexrobot(&["check", "robots/two_link_arm.urdf"]);
     assert!(out.status.success());
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(
-        err.contains("warning: link `link1`, plane w") && err.contains("link `link2`"),
+        err.contains("warning: link `link2`, plane w") && !err.contains("link `link1`"),
         "{err}"
     );
     for quiet in [

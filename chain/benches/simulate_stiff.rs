@@ -6,9 +6,9 @@
 //! * `elbow_roll_1.5s`: `robots/elbow_roll_arm.urdf` as shipped (2 modes per plane), base yaw to 0.5 rad
 //!   and shoulder pitch to 0.8 rad cycloidal in 1 s, the other joints held, gravity off, 1.5 s; ROS34PW2
 //!   at rtol 1e-4 (atol 1e-6) and generalized-α at h = 2 ms, ρ∞ = 0.8;
-//! * `two_link_3s_16modes`: `robots/two_link_arm.urdf` with 16 modes per plane, shoulder cycloidal to
-//!   1.2 rad in 1.6 s and elbow to 0.8 rad in 0.8 s, gravity off, 3 s; ROS34PW2 at rtol 1e-4 and
-//!   generalized-α at h = 5 ms.
+//! * `two_link_3s_16modes`: `robots/two_link_arm.urdf` with 16 clamped-free modes per plane, shoulder
+//!   cycloidal to 1.2 rad in 1.6 s and elbow to 0.8 rad in 0.8 s, gravity off, 3 s; ROS34PW2 at rtol 1e-4
+//!   and generalized-α at h = 5 ms.
 //!
 //! The real-time factor is the simulated time over the median wall time. Output every 5 ms.
 
@@ -21,7 +21,14 @@ fn model(file: &str, modes: Option<usize>) -> ChainModel {
     let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
     let mut text = std::fs::read_to_string(path).expect("shipped robot");
     if let Some(n) = modes {
-        text = text.replace("modes=\"4\"", &format!("modes=\"{n}\""));
+        text = text.replace(
+            r#"modes="2" basis="clamped-tip-mass""#,
+            &format!(r#"modes="{n}" basis="clamped-free""#),
+        );
+        assert!(
+            text.contains(&format!("modes=\"{n}\"")),
+            "{file}: no modes set"
+        );
     }
     let robot = chain::from_str(&text).expect("robot loads");
     ChainModel::new(&robot, [0.0, 0.0, 0.0]).expect("model builds")

@@ -8,10 +8,21 @@ use chain::{
     SimulationError, SimulationOptions, Trajectory, kinetic_energy, potential_energy,
 };
 
+/// A shipped robot with `modes` shapes per plane; the two-link arm on the clamped-free basis (the step
+/// bounds ω_max the tests cite are that basis's).
 fn model(file: &str, modes: usize) -> ChainModel {
     let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(path).expect("shipped robot");
-    let text = text.replace("modes=\"4\"", &format!("modes=\"{modes}\""));
+    let text = text
+        .replace("modes=\"4\"", &format!("modes=\"{modes}\""))
+        .replace(
+            r#"modes="2" basis="clamped-tip-mass""#,
+            &format!(r#"modes="{modes}" basis="clamped-free""#),
+        );
+    assert!(
+        text.contains(&format!("modes=\"{modes}\"")),
+        "{file}: no modes set"
+    );
     let robot = chain::from_str(&text).expect("robot loads");
     ChainModel::new(&robot, [0.0, 0.0, 0.0]).expect("model builds")
 }
