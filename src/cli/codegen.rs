@@ -1,7 +1,8 @@
 //! `flexrobot codegen`: allocation-free Rust or C for a robot's mass matrix, bias and forward dynamics.
 
 use super::args::Gravity;
-use super::common::{Failure, bad, emit, failed, load};
+use super::common::{Failure, bad, emit, failed, load, output_path};
+use flexrobot::output::OutputKind;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use symbolic::{Lang, SymbolicRobot, robot_module, robot_sizes};
@@ -66,6 +67,7 @@ pub struct CodegenArgs {
 
 /// Runs the command.
 pub fn run(a: &CodegenArgs) -> Result<(), Failure> {
+    output_path("--out", Some(&a.out), OutputKind::Directory)?;
     let out = a.out.as_path();
     let robot = load(&a.robot)?;
     let sym = SymbolicRobot::with_parameters(&robot, a.gravity.vector(), &a.keep)

@@ -2,6 +2,7 @@
 //! robot file and the output files.
 
 use chain::{LinearizeError, ModesError};
+use flexrobot::output::{OutputKind, OutputPath};
 use std::io::{IsTerminal, Write as _};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -70,10 +71,19 @@ fn quiet() -> bool {
     QUIET.load(Ordering::Relaxed)
 }
 
-/// Prints to stdout; a closed pipe (`| head`) is not an error.
+/// Set once an output file goes to standard output (`--out -`): the reports then go to stderr.
+static STDOUT_TAKEN: AtomicBool = AtomicBool::new(false);
+
+/// Prints to stdout, or to stderr when an output file goes to stdout; a closed pipe (`| head`) is not an
+/// error.
 pub fn emit(text: &str) {
-    let mut out = std::io::stdout().lock();
-    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+    let _ = if STDOUT_TAKEN.load(Ordering::Relaxed) {
+        let mut err = std::io::stderr().lock();
+        err.write_all(text.as_bytes()).and_then(|()| err.flush())
+    } else {
+        let mut out = std::io::stdout().lock();
+        out.write_all(text.as_bytes()).and_then(|()| out.flush())
+    };
 }
 
 /// Prints a "wrote FILE" note unless `--quiet`.
@@ -124,7 +134,7 @@ pub fn read_text(path: &Path) -> Result<String, Failure> {
 }
 
 /// `--plot FILE` must end in `.png` or `.svg`; checked before any long computation.
-pub fn check_plot_path(p: Option<&Path>) -> Result<(), Failure> {
+fn check_plot_path(p: Option<&Path>) -> Result<(), Failure> {
     match p {
         Some(p)
             if !matches!(
@@ -143,7 +153,35 @@ pub fn check_plot_path(p: Option<&Path>) -> Result<(), Failure> {
     }
 }
 
-/// Writes `bytes` to a temporary file beside `path`, then renames it: the file is whole or absent.
-pub fn write_whole(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
-    flexrobot::plot::write_atomically(path, bytes).map_err(|e| failed(e.to_string()))
+/// Checks an output path given by `option` before any work ([`OutputPath::check`]); a bad one is bad
+/// input (exit 2). At most one output may go to standard output, and the reports then go to stderr.
+pub fn output_path(
+    option: &'static str,
+    path: Option<&Path>,
+    kind: OutputKind,
+) -> Result<Option<OutputPath>, Failure> {
+    let Some(path) = path else {
+        return Ok(None);
+    };
+    let out = OutputPath::check(option, path, kind).map_err(|e| bad(e.to_string()))?;
+    if out.is_stdout() && STDOUT_TAKEN.swap(true, Ordering::Relaxed) {
+        return Err(bad(format!(
+            "{option} {}: another output already goes to standard output",
+            path.display()
+        )));
+    }
+    Ok(Some(out))
+}
+
+/// Checks a `--plot` path: its extension ([`check_plot_path`]) and the path itself ([`output_path`]).
+pub fn plot_path(path: Option<&Path>) -> Result<Option<OutputPath>, Failure> {
+    check_plot_path(path)?;
+    output_path("--plot", path, OutputKind::File)
+}
+
+/// Writes `bytes` to the checked output `out`: a regular file whole or not at all, a FIFO, device or
+/// standard output in place ([`flexrobot::output`]). A failure (a full disk) is exit 1 naming the path.
+pub fn write_whole(out: &OutputPath, bytes: &[u8]) -> Result<(), Failure> {
+    out.write(|w| w.write_all(bytes))
+        .map_err(|e| failed(e.to_string()))
 }

@@ -2,13 +2,15 @@
 
 use super::args::Gravity;
 use super::common::{
-    Failure, bad, check_plot_path, emit, emit_json, failed, load, modes_failure, note, write_whole,
+    Failure, bad, emit, emit_json, failed, load, modes_failure, note, output_path, plot_path,
+    write_whole,
 };
 use chain::flexlink::Plane;
 use chain::{
     CampbellDiagram, ChainModel, ModeGroup, ModeMethod, ModeOptions, campbell_diagram,
     modal_analysis,
 };
+use flexrobot::output::{OutputKind, OutputPath};
 use std::path::PathBuf;
 
 /// Natural frequencies (Hz), damping ratios and mode shapes about rest or a steady spin, and in which
@@ -60,6 +62,10 @@ fn group_json(g: &ModeGroup, fraction: f64) -> serde_json::Value {
 
 /// Runs the command.
 pub fn run(a: &ModesArgs) -> Result<(), Failure> {
+    let outputs = CampbellOutputs {
+        csv: output_path("--out", a.out.as_deref(), OutputKind::File)?,
+        plot: plot_path(a.plot.as_deref())?,
+    };
     let robot = load(&a.robot)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
@@ -92,7 +98,7 @@ pub fn run(a: &ModesArgs) -> Result<(), Failure> {
         method,
     };
     if let Some(spec) = &a.sweep_spin {
-        return campbell(a, &robot, &model, spec, &options);
+        return campbell(a, &robot, &model, spec, &options, &outputs);
     }
     let modes = modal_analysis(&model, &options).map_err(modes_failure)?;
     if a.json {
@@ -163,6 +169,12 @@ Examples:
   flexrobot modes robots/rotating_beam.urdf --sweep-spin hub_joint=0:10:0.5 --gravity off \\
       --plot campbell.png --out campbell.csv   # Campbell diagram";
 
+/// The checked `--out` and `--plot` of a Campbell diagram.
+struct CampbellOutputs {
+    csv: Option<OutputPath>,
+    plot: Option<OutputPath>,
+}
+
 /// `--sweep-spin JOINT=FROM:TO:STEP`: the Campbell diagram, printed, and written as CSV and a plot.
 fn campbell(
     a: &ModesArgs,
@@ -170,6 +182,7 @@ fn campbell(
     model: &ChainModel,
     spec: &str,
     options: &ModeOptions,
+    outputs: &CampbellOutputs,
 ) -> Result<(), Failure> {
     let usage = || {
         bad(format!(
@@ -196,7 +209,6 @@ fn campbell(
             "--sweep-spin `{spec}`: {n} speeds; at most 10000"
         )));
     }
-    check_plot_path(a.plot.as_deref())?;
     let speeds: Vec<f64> = (0..n).map(|k| from + k as f64 * step).collect();
     let d = campbell_diagram(model, joint.trim(), &speeds, options).map_err(modes_failure)?;
     let m = d.modes();
@@ -224,11 +236,12 @@ fn campbell(
     } else {
         emit(&summary(robot, &d, m));
     }
-    if let Some(path) = &a.out {
-        write_whole(path, csv.as_bytes())?;
-        note(&format!("wrote {}\n", path.display()));
+    if let Some(out) = &outputs.csv {
+        write_whole(out, csv.as_bytes())?;
+        note(&format!("wrote {}\n", out.path().display()));
     }
-    if let Some(path) = &a.plot {
+    if let Some(out) = &outputs.plot {
+        let path = out.path();
         let shown = m.min(8);
         let mut series: Vec<(String, Vec<f64>, Vec<f64>)> = (0..shown)
             .map(|k| {

@@ -1,6 +1,7 @@
 //! `flexrobot paper --out DIR`: the paper's Experiments 1 and 2 reproduced ([`flexrobot::paper`]).
 
-use super::common::{Failure, bad, emit, failed};
+use super::common::{Failure, bad, emit, failed, output_path};
+use flexrobot::output::{OutputKind, OutputPath};
 use flexrobot::paper::{PaperError, Study, StudyParameters};
 use std::path::PathBuf;
 
@@ -42,13 +43,9 @@ pub struct PaperArgs {
 
 /// Runs the study and writes its files into `--out`.
 pub fn run(a: &PaperArgs) -> Result<(), Failure> {
-    let (out, t_end) = (a.out.as_path(), a.t_end);
-    if out.exists() && !out.is_dir() {
-        return Err(bad(format!(
-            "--out {}: exists and is not a directory",
-            out.display()
-        )));
-    }
+    let t_end = a.t_end;
+    let out = output_path("--out", Some(&a.out), OutputKind::Directory)?;
+    let out = out.as_ref().map_or(a.out.as_path(), OutputPath::path);
     if !(t_end.is_finite() && t_end > 0.0) {
         return Err(bad(format!("--t-end {t_end}: must be positive and finite")));
     }

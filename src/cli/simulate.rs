@@ -2,12 +2,13 @@
 //! written as CSV and plotted.
 
 use super::args::{OnOff, drive_profile, drive_spec, values};
-use super::common::{Failure, bad, check_plot_path, emit, failed, load, note, progress_bar};
+use super::common::{Failure, bad, emit, failed, load, note, output_path, plot_path, progress_bar};
 use chain::{
     ChainModel, Drive, Method, OutputTimes, Signal, Simulation, SimulationError, SimulationOptions,
     Trajectory,
 };
-use std::path::{Path, PathBuf};
+use flexrobot::output::{OutputKind, OutputPath};
+use std::path::PathBuf;
 
 /// Profiles, CSV columns and examples, for `--help`.
 pub const EXAMPLES: &str = "\
@@ -164,7 +165,8 @@ pub struct SimulateArgs {
     /// Stop when a flexible link's tip deflection exceeds RATIO × its length (`off`: never).
     #[arg(long, value_name = "RATIO", default_value = "1")]
     deflection_limit: String,
-    /// Write the trajectory as CSV to this file (written whole or not at all).
+    /// Write the trajectory as CSV to this file, whole or not at all (`-`: standard output, and the
+    /// summary goes to stderr).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Plot the tip deflections (or, without flexible links, the joint coordinates) to this .png or
@@ -211,7 +213,8 @@ fn simulation_failure(e: SimulationError) -> Failure {
 /// Runs the command.
 pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     // Check what can be checked before the (possibly long) run.
-    check_plot_path(a.plot.as_deref())?;
+    let out = output_path("--out", a.out.as_deref(), OutputKind::File)?;
+    let plot_out = plot_path(a.plot.as_deref())?;
     let robot = load(&a.robot)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
@@ -237,19 +240,19 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     let elapsed = started.elapsed().as_secs_f64();
     drop(sim);
     emit(&summary(&run, elapsed));
-    if let Some(path) = &a.out {
-        flexrobot::output::write_atomically(path, |w| run.write_csv_to(w))
+    if let Some(out) = &out {
+        out.write(|w| run.write_csv_to(w))
             .map_err(|e| failed(e.to_string()))?;
         note(&format!(
             "wrote {} ({} rows, {} columns)\n",
-            path.display(),
+            out.path().display(),
             run.len(),
             run.csv_header().len()
         ));
     }
-    if let Some(path) = &a.plot {
-        plot(path, &run)?;
-        note(&format!("wrote {}\n", path.display()));
+    if let Some(out) = &plot_out {
+        plot(out, &run)?;
+        note(&format!("wrote {}\n", out.path().display()));
     }
     Ok(())
 }
@@ -373,7 +376,7 @@ fn options(a: &SimulateArgs, model: &ChainModel) -> Result<SimulationOptions, Fa
 }
 
 /// `--plot`: the tip deflections, or the joint coordinates of a robot without flexible links.
-fn plot(path: &Path, run: &Trajectory) -> Result<(), Failure> {
+fn plot(out: &OutputPath, run: &Trajectory) -> Result<(), Failure> {
     let (series, label): (Vec<(String, Vec<f64>)>, &str) = if run.flexible_links.is_empty() {
         (
             run.joints
@@ -403,7 +406,7 @@ fn plot(path: &Path, run: &Trajectory) -> Result<(), Failure> {
         run.robot,
         label.split(" (").next().unwrap_or(label)
     );
-    flexrobot::plot::plot_time_series(path, &title, &series, &run.times, label)
+    flexrobot::plot::plot_time_series(out.path(), &title, &series, &run.times, label)
         .map_err(|e| failed(format!("--plot: {e}")))
 }
 

@@ -1,8 +1,9 @@
 //! `flexrobot size`: the smallest section of a flexible link that meets a requirement
 //! ([`flexrobot::study::smallest_section`]).
 
-use super::common::{Failure, bad, emit, failed, note, read_text, write_whole};
+use super::common::{Failure, bad, emit, failed, note, output_path, read_text, write_whole};
 use super::maneuver::{ManeuverArgs, study_failure};
+use flexrobot::output::OutputKind;
 use flexrobot::study::{Metric, SectionScale, StudyError, smallest_section};
 use std::path::PathBuf;
 
@@ -58,6 +59,7 @@ pub enum ScaleArg {
 
 /// Runs the command.
 pub fn run(a: &SizeArgs) -> Result<(), Failure> {
+    let json = output_path("--json", a.json.as_deref(), OutputKind::File)?;
     let (lo, hi) = a
         .bounds
         .split_once(':')
@@ -112,7 +114,7 @@ pub fn run(a: &SizeArgs) -> Result<(), Failure> {
             "; WARNING: the metric is not monotone in the scale over the bounds"
         }
     ));
-    if let Some(path) = &a.json {
+    if let Some(out) = &json {
         let v = serde_json::json!({
             "link": r.link, "scale": r.scale, "section_m": r.section, "value": r.value,
             "metric": metric.to_string(), "unit": metric.unit(), "required": a.require,
@@ -120,8 +122,8 @@ pub fn run(a: &SizeArgs) -> Result<(), Failure> {
             "evaluations": r.evaluations.iter().map(|(s, v)| serde_json::json!({"scale": s, "value": v})).collect::<Vec<_>>(),
         });
         let text = serde_json::to_string_pretty(&v).map_err(|e| failed(e.to_string()))?;
-        write_whole(path, text.as_bytes())?;
-        note(&format!("wrote {}\n", path.display()));
+        write_whole(out, text.as_bytes())?;
+        note(&format!("wrote {}\n", out.path().display()));
     }
     Ok(())
 }

@@ -1,9 +1,10 @@
 //! `flexrobot sweep`: tolerance and worst-case studies over parameter intervals ([`flexrobot::study`]).
 
 use super::common::{
-    Failure, bad, check_plot_path, emit, failed, note, progress_bar, read_text, write_whole,
+    Failure, bad, emit, failed, note, output_path, plot_path, progress_bar, read_text, write_whole,
 };
 use super::maneuver::{ManeuverArgs, study_failure};
+use flexrobot::output::OutputKind;
 use flexrobot::study::{Design, Metric, Parameter, Sampling, SweepResult};
 use std::path::{Path, PathBuf};
 
@@ -72,7 +73,9 @@ pub struct SweepArgs {
 
 /// Runs the command.
 pub fn run(a: &SweepArgs) -> Result<(), Failure> {
-    check_plot_path(a.plot.as_deref())?;
+    let out = output_path("--out", a.out.as_deref(), OutputKind::File)?;
+    let json = output_path("--json", a.json.as_deref(), OutputKind::File)?;
+    let plot_out = plot_path(a.plot.as_deref())?;
     let params = a
         .params
         .iter()
@@ -128,19 +131,19 @@ pub fn run(a: &SweepArgs) -> Result<(), Failure> {
             first.map_or("(none)", String::as_str)
         )));
     }
-    if let Some(path) = &a.out {
-        write_whole(path, result.to_csv().as_bytes())?;
-        note(&format!("wrote {}\n", path.display()));
+    if let Some(out) = &out {
+        write_whole(out, result.to_csv().as_bytes())?;
+        note(&format!("wrote {}\n", out.path().display()));
     }
-    if let Some(path) = &a.json {
+    if let Some(out) = &json {
         let text = serde_json::to_string_pretty(&result.to_json())
             .map_err(|e| failed(format!("--json: {e}")))?;
-        write_whole(path, text.as_bytes())?;
-        note(&format!("wrote {}\n", path.display()));
+        write_whole(out, text.as_bytes())?;
+        note(&format!("wrote {}\n", out.path().display()));
     }
-    if let Some(path) = &a.plot {
-        plot(path, &result, &design)?;
-        note(&format!("wrote {}\n", path.display()));
+    if let Some(out) = &plot_out {
+        plot(out.path(), &result, &design)?;
+        note(&format!("wrote {}\n", out.path().display()));
     }
     Ok(())
 }
