@@ -9,6 +9,7 @@
 //! * [`symbolic`]: the same model code on symbolic expressions.
 #![warn(missing_docs)]
 
+pub mod bounds;
 pub mod info;
 pub mod output;
 pub mod paper;

@@ -7,6 +7,7 @@ use chain::{
     ChainModel, Drive, Method, OutputTimes, Signal, Simulation, SimulationError, SimulationOptions,
     Trajectory,
 };
+use flexrobot::bounds::{TRAJECTORY_MEMORY_LIMIT, TrajectoryShape, check_trajectory_memory};
 use flexrobot::output::{OutputKind, OutputPath};
 use std::path::PathBuf;
 
@@ -184,6 +185,7 @@ fn simulation_failure(e: SimulationError) -> Failure {
             | SimulationError::NoMotor { .. }
             | SimulationError::InvalidOption { .. }
             | SimulationError::InitialState { .. }
+            | SimulationError::NothingToSimulate { .. }
             | SimulationError::Controller { .. }
     );
     let message = if let SimulationError::InvalidOption { option, .. } = &e {
@@ -225,6 +227,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
             .map_err(|e| bad(format!("--end-effector: {e}")))?;
     }
     let options = options(a, &model)?;
+    check_memory(a, &model)?;
     // Progress on a terminal only, in per mille of the simulated time.
     let bar = progress_bar("simulating [{bar:40}] {percent:>3} % of t_end, {elapsed} (eta {eta})");
     if let Some(b) = bar.clone() {
@@ -255,6 +258,27 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
         note(&format!("wrote {}\n", out.path().display()));
     }
     Ok(())
+}
+
+/// Refuses a run whose trajectory would not fit in memory ([`flexrobot::bounds`]); an invalid output step
+/// or end time is left to the run's own validation.
+fn check_memory(a: &SimulateArgs, model: &ChainModel) -> Result<(), Failure> {
+    let dt = a.dt_out.unwrap_or(a.t_end / 500.0);
+    if !(dt.is_finite() && dt > 0.0 && a.t_end.is_finite() && a.t_end > 0.0) {
+        return Ok(());
+    }
+    // The output times 0, dt, 2dt, … and t_end itself (as the run lays them out); `as` saturates.
+    let rows = ((a.t_end / dt + 1e-9).floor() + 2.0) as u64;
+    let shape = TrajectoryShape {
+        rows,
+        coordinates: model.nq(),
+        joints: model.moving_joints().len(),
+        motors: a.voltage.len(),
+        flexible_links: model.bodies.iter().filter(|b| b.flexible.is_some()).count(),
+    };
+    check_trajectory_memory(&shape, TRAJECTORY_MEMORY_LIMIT)
+        .map(|_| ())
+        .map_err(|e| bad(format!("--dt-out {dt:e}: {e}")))
 }
 
 /// Puts the drives of `--prescribe`, `--torque` and `--voltage` on their joints, at most one per joint.

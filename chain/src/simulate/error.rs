@@ -109,6 +109,15 @@ pub enum SimulationError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// The robot has no generalised coordinate (no moving joint, no flexible link): there is no motion to
+    /// integrate.
+    #[error(
+        "robot `{robot}` has nothing to simulate: no moving joint and no flexible link, so no coordinate"
+    )]
+    NothingToSimulate {
+        /// The robot's name.
+        robot: String,
+    },
     /// An initial state of the wrong length.
     #[error("initial `{what}` has {given} values, the model has {expected} coordinates ({names})")]
     InitialState {

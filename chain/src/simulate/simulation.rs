@@ -158,6 +158,11 @@ impl<'m> Simulation<'m> {
         let outputs = validate(options)?;
         let model = self.model;
         let nq = model.nq();
+        if nq == 0 {
+            return Err(SimulationError::NothingToSimulate {
+                robot: model.name.clone(),
+            });
+        }
         let names = || model.coordinate_names.join(", ");
         let mut q0 = options.q0.clone().unwrap_or_else(|| vec![0.0; nq]);
         let qd0 = options.qd0.clone().unwrap_or_else(|| vec![0.0; nq]);

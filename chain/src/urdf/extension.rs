@@ -137,7 +137,20 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
     let modes_v = e.optional_usize("modes_v")?.unwrap_or(modes);
     for (attr, n) in [("modes_w", modes_w), ("modes_v", modes_v)] {
         if n > MAX_MODES {
-            return Err(e.invalid(attr, &n.to_string(), &format!("at most {MAX_MODES} modes")));
+            // Name the attribute the file gave: `modes` sets both planes.
+            let given = if node.attribute(attr).is_some() {
+                attr
+            } else {
+                "modes"
+            };
+            return Err(e.invalid(
+                given,
+                &n.to_string(),
+                &format!(
+                    "at most {MAX_MODES} modes per plane (the count up to which flexlink's shapes are \
+                     verified to evaluate to ~1e-14 and its root scan to find every frequency)"
+                ),
+            ));
         }
     }
     let basis = match node.attribute("basis") {
