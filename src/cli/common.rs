@@ -125,7 +125,11 @@ pub fn progress_bar(template: &str) -> Option<indicatif::ProgressBar> {
 
 /// Loads and validates a robot file; its errors are bad input.
 pub fn load(path: &Path) -> Result<chain::RobotDescription, Failure> {
-    chain::from_file(path).map_err(|e| bad(format!("{}: {e}", path.display())))
+    chain::from_file(path).map_err(|e| match e {
+        // The reading error names the path already.
+        chain::LoadError::Io { .. } => bad(e.to_string()),
+        e => bad(format!("{}: {e}", path.display())),
+    })
 }
 
 /// Reads a text file named on the command line; a missing or unreadable file is bad input.

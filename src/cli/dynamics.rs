@@ -19,7 +19,7 @@ Examples:
 /// Print the mass matrix M(q) and bias vector h(q, q̇) at a state, with the inverse-dynamics forces
 /// τ = M q̈ + h (--qdd) or the forward-dynamics accelerations q̈ = M⁻¹(τ − h) (--tau).
 #[derive(clap::Args, Debug)]
-#[command(after_long_help = EXAMPLES)]
+#[command(after_long_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct DynamicsArgs {
     /// The robot file.
     robot: PathBuf,

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 /// (u:JOINT) if it has a DC motor, else its torque (tau:JOINT); default outputs: joint angles and tip
 /// deflections.
 #[derive(clap::Args, Debug)]
-#[command(after_long_help = EXAMPLES)]
+#[command(after_long_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct LinearizeArgs {
     /// The robot file.
     robot: PathBuf,

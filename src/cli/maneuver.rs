@@ -37,6 +37,12 @@ pub struct ManeuverArgs {
 impl ManeuverArgs {
     /// The maneuver, or bad input naming the option.
     pub fn maneuver(&self) -> Result<Maneuver, Failure> {
+        if !(self.t_end.is_finite() && self.t_end > 0.0) {
+            return Err(bad(format!(
+                "--t-end {}: must be positive and finite (s)",
+                self.t_end
+            )));
+        }
         let mut drives = Vec::new();
         for (option, specs) in [
             ("maneuver", &self.maneuver),

@@ -16,7 +16,7 @@ use std::path::PathBuf;
 /// Natural frequencies (Hz), damping ratios and mode shapes about rest or a steady spin, and in which
 /// link and plane each mode lives (kinetic-energy fractions). Joints are held unless --free.
 #[derive(clap::Args, Debug)]
-#[command(after_long_help = EXAMPLES)]
+#[command(after_long_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct ModesArgs {
     /// The robot file.
     robot: PathBuf,

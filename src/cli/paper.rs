@@ -26,7 +26,7 @@ Example:
 /// Reproduce the paper's Experiments 1 and 2 (LQG with an integral state, 0.3 rad step, ζ_L = 0 and
 /// 15°): print the report, write CSV files and figures like the paper's Figs. 4-7 into DIR.
 #[derive(clap::Args, Debug)]
-#[command(after_long_help = PAPER_HELP)]
+#[command(after_long_help = PAPER_HELP, allow_negative_numbers = true)]
 pub struct PaperArgs {
     /// The output directory (created if absent).
     #[arg(long, value_name = "DIR")]

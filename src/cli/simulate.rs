@@ -97,7 +97,7 @@ const AUTO_EXPLICIT_STEPS: f64 = 1000.0;
 /// for the others) and writes the trajectory as CSV (--out) and a plot of the tip deflections (--plot).
 /// Prints a summary.
 #[derive(clap::Args, Debug)]
-#[command(after_long_help = EXAMPLES)]
+#[command(after_long_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct SimulateArgs {
     /// The robot file.
     robot: PathBuf,
@@ -395,8 +395,41 @@ fn options(a: &SimulateArgs, model: &ChainModel) -> Result<SimulationOptions, Fa
     };
     options.q0 = values("q0", &a.q0, names)?;
     options.qd0 = values("qd0", &a.qd0, names)?;
+    prescribed_start(a, model, &options)?;
     options.from_static_equilibrium = a.from_equilibrium;
     Ok(options)
+}
+
+/// A prescribed joint starts where its profile does: a `--q0` or `--qd0` entry for it that differs from
+/// the profile's position or rate at t = 0 would be overridden, so it is refused.
+fn prescribed_start(
+    a: &SimulateArgs,
+    model: &ChainModel,
+    options: &SimulationOptions,
+) -> Result<(), Failure> {
+    for spec in &a.prescribe {
+        let (joint, profile) = drive_spec("prescribe", spec, "motor=cycloidal:1.57,1")?;
+        let Some(j) = model.moving_joints().iter().find(|j| j.name() == joint) else {
+            continue; // reported by the drive itself
+        };
+        let start = drive_profile("prescribe", spec, profile)?.sample(0.0);
+        let c = j.coordinate();
+        for (option, given, value) in [
+            ("q0", &options.q0, start.position),
+            ("qd0", &options.qd0, start.velocity),
+        ] {
+            if let Some(v) = given.as_ref().map(|v| v[c])
+                && (v - value).abs() > 1e-12 * value.abs().max(1.0)
+            {
+                return Err(bad(format!(
+                    "--{option}: `{}` = {v} for the prescribed joint `{joint}`, whose profile starts at {value}; \
+                     a prescribed joint follows its profile (give its entry as {value} or leave --{option} out)",
+                    model.coordinate_names[c]
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// `--plot`: the tip deflections, or the joint coordinates of a robot without flexible links.

@@ -20,7 +20,7 @@ Example:
 /// Dimension selection: the smallest rectangular section of a flexible link that meets a required
 /// end-point accuracy (or frequency) for a maneuver.
 #[derive(clap::Args, Debug)]
-#[command(after_long_help = EXAMPLES)]
+#[command(after_long_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct SizeArgs {
     /// The robot file.
     robot: PathBuf,
@@ -71,6 +71,13 @@ pub fn run(a: &SizeArgs) -> Result<(), Failure> {
             ))
         })?;
     let metric = Metric::parse(&a.metric).map_err(|e| bad(format!("--metric {e}")))?;
+    if !(a.require.is_finite() && a.require > 0.0) {
+        // Every metric is a magnitude (an error, a time, a frequency).
+        return Err(bad(format!(
+            "--require {}: must be positive and finite ({metric} is a magnitude)",
+            a.require
+        )));
+    }
     let source = read_text(&a.robot)?;
     let scale = match a.scale {
         ScaleArg::Thickness => SectionScale::Thickness,

@@ -31,7 +31,7 @@ Examples:
 /// material) over intervals, simulate a maneuver for each sample in parallel, and report the worst
 /// case of each metric with the parameters that cause it.
 #[derive(clap::Args, Debug)]
-#[command(after_long_help = EXAMPLES)]
+#[command(after_long_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct SweepArgs {
     /// The robot file.
     robot: PathBuf,
