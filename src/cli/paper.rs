@@ -1,6 +1,7 @@
 //! `flexrobot paper --out DIR`: the paper's Experiments 1 and 2 reproduced ([`flexrobot::paper`]).
 
-use super::common::{Failure, bad, emit, failed};
+use super::common::{Failure, bad, emit, failed, output_path};
+use flexrobot::output::{OutputKind, OutputPath};
 use flexrobot::paper::{PaperError, Study, StudyParameters};
 use std::path::PathBuf;
 
@@ -25,7 +26,7 @@ Example:
 /// Reproduce the paper's Experiments 1 and 2 (LQG with an integral state, 0.3 rad step, ζ_L = 0 and
 /// 15°): print the report, write CSV files and figures like the paper's Figs. 4-7 into DIR.
 #[derive(clap::Args, Debug)]
-#[command(after_long_help = PAPER_HELP)]
+#[command(after_long_help = PAPER_HELP, allow_negative_numbers = true)]
 pub struct PaperArgs {
     /// The output directory (created if absent).
     #[arg(long, value_name = "DIR")]
@@ -42,13 +43,9 @@ pub struct PaperArgs {
 
 /// Runs the study and writes its files into `--out`.
 pub fn run(a: &PaperArgs) -> Result<(), Failure> {
-    let (out, t_end) = (a.out.as_path(), a.t_end);
-    if out.exists() && !out.is_dir() {
-        return Err(bad(format!(
-            "--out {}: exists and is not a directory",
-            out.display()
-        )));
-    }
+    let t_end = a.t_end;
+    let out = output_path("--out", Some(&a.out), OutputKind::Directory)?;
+    let out = out.as_ref().map_or(a.out.as_path(), OutputPath::path);
     if !(t_end.is_finite() && t_end > 0.0) {
         return Err(bad(format!("--t-end {t_end}: must be positive and finite")));
     }

@@ -2,12 +2,14 @@
 //! written as CSV and plotted.
 
 use super::args::{OnOff, drive_profile, drive_spec, values};
-use super::common::{Failure, bad, check_plot_path, emit, failed, load, note, progress_bar};
+use super::common::{Failure, bad, emit, failed, load, note, output_path, plot_path, progress_bar};
 use chain::{
     ChainModel, Drive, Method, OutputTimes, Signal, Simulation, SimulationError, SimulationOptions,
     Trajectory,
 };
-use std::path::{Path, PathBuf};
+use flexrobot::bounds::{TRAJECTORY_MEMORY_LIMIT, TrajectoryShape, check_trajectory_memory};
+use flexrobot::output::{OutputKind, OutputPath};
+use std::path::PathBuf;
 
 /// Profiles, CSV columns and examples, for `--help`.
 pub const EXAMPLES: &str = "\
@@ -95,7 +97,7 @@ const AUTO_EXPLICIT_STEPS: f64 = 1000.0;
 /// for the others) and writes the trajectory as CSV (--out) and a plot of the tip deflections (--plot).
 /// Prints a summary.
 #[derive(clap::Args, Debug)]
-#[command(after_long_help = EXAMPLES)]
+#[command(after_long_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct SimulateArgs {
     /// The robot file.
     robot: PathBuf,
@@ -164,7 +166,8 @@ pub struct SimulateArgs {
     /// Stop when a flexible link's tip deflection exceeds RATIO × its length (`off`: never).
     #[arg(long, value_name = "RATIO", default_value = "1")]
     deflection_limit: String,
-    /// Write the trajectory as CSV to this file (written whole or not at all).
+    /// Write the trajectory as CSV to this file, whole or not at all (`-`: standard output, and the
+    /// summary goes to stderr).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Plot the tip deflections (or, without flexible links, the joint coordinates) to this .png or
@@ -182,6 +185,7 @@ fn simulation_failure(e: SimulationError) -> Failure {
             | SimulationError::NoMotor { .. }
             | SimulationError::InvalidOption { .. }
             | SimulationError::InitialState { .. }
+            | SimulationError::NothingToSimulate { .. }
             | SimulationError::Controller { .. }
     );
     let message = if let SimulationError::InvalidOption { option, .. } = &e {
@@ -211,7 +215,8 @@ fn simulation_failure(e: SimulationError) -> Failure {
 /// Runs the command.
 pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     // Check what can be checked before the (possibly long) run.
-    check_plot_path(a.plot.as_deref())?;
+    let out = output_path("--out", a.out.as_deref(), OutputKind::File)?;
+    let plot_out = plot_path(a.plot.as_deref())?;
     let robot = load(&a.robot)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
@@ -222,6 +227,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
             .map_err(|e| bad(format!("--end-effector: {e}")))?;
     }
     let options = options(a, &model)?;
+    check_memory(a, &model)?;
     // Progress on a terminal only, in per mille of the simulated time.
     let bar = progress_bar("simulating [{bar:40}] {percent:>3} % of t_end, {elapsed} (eta {eta})");
     if let Some(b) = bar.clone() {
@@ -237,21 +243,42 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     let elapsed = started.elapsed().as_secs_f64();
     drop(sim);
     emit(&summary(&run, elapsed));
-    if let Some(path) = &a.out {
-        flexrobot::output::write_atomically(path, |w| run.write_csv_to(w))
+    if let Some(out) = &out {
+        out.write(|w| run.write_csv_to(w))
             .map_err(|e| failed(e.to_string()))?;
         note(&format!(
             "wrote {} ({} rows, {} columns)\n",
-            path.display(),
+            out.path().display(),
             run.len(),
             run.csv_header().len()
         ));
     }
-    if let Some(path) = &a.plot {
-        plot(path, &run)?;
-        note(&format!("wrote {}\n", path.display()));
+    if let Some(out) = &plot_out {
+        plot(out, &run)?;
+        note(&format!("wrote {}\n", out.path().display()));
     }
     Ok(())
+}
+
+/// Refuses a run whose trajectory would not fit in memory ([`flexrobot::bounds`]); an invalid output step
+/// or end time is left to the run's own validation.
+fn check_memory(a: &SimulateArgs, model: &ChainModel) -> Result<(), Failure> {
+    let dt = a.dt_out.unwrap_or(a.t_end / 500.0);
+    if !(dt.is_finite() && dt > 0.0 && a.t_end.is_finite() && a.t_end > 0.0) {
+        return Ok(());
+    }
+    // The output times 0, dt, 2dt, … and t_end itself (as the run lays them out); `as` saturates.
+    let rows = ((a.t_end / dt + 1e-9).floor() + 2.0) as u64;
+    let shape = TrajectoryShape {
+        rows,
+        coordinates: model.nq(),
+        joints: model.moving_joints().len(),
+        motors: a.voltage.len(),
+        flexible_links: model.bodies.iter().filter(|b| b.flexible.is_some()).count(),
+    };
+    check_trajectory_memory(&shape, TRAJECTORY_MEMORY_LIMIT)
+        .map(|_| ())
+        .map_err(|e| bad(format!("--dt-out {dt:e}: {e}")))
 }
 
 /// Puts the drives of `--prescribe`, `--torque` and `--voltage` on their joints, at most one per joint.
@@ -368,12 +395,45 @@ fn options(a: &SimulateArgs, model: &ChainModel) -> Result<SimulationOptions, Fa
     };
     options.q0 = values("q0", &a.q0, names)?;
     options.qd0 = values("qd0", &a.qd0, names)?;
+    prescribed_start(a, model, &options)?;
     options.from_static_equilibrium = a.from_equilibrium;
     Ok(options)
 }
 
+/// A prescribed joint starts where its profile does: a `--q0` or `--qd0` entry for it that differs from
+/// the profile's position or rate at t = 0 would be overridden, so it is refused.
+fn prescribed_start(
+    a: &SimulateArgs,
+    model: &ChainModel,
+    options: &SimulationOptions,
+) -> Result<(), Failure> {
+    for spec in &a.prescribe {
+        let (joint, profile) = drive_spec("prescribe", spec, "motor=cycloidal:1.57,1")?;
+        let Some(j) = model.moving_joints().iter().find(|j| j.name() == joint) else {
+            continue; // reported by the drive itself
+        };
+        let start = drive_profile("prescribe", spec, profile)?.sample(0.0);
+        let c = j.coordinate();
+        for (option, given, value) in [
+            ("q0", &options.q0, start.position),
+            ("qd0", &options.qd0, start.velocity),
+        ] {
+            if let Some(v) = given.as_ref().map(|v| v[c])
+                && (v - value).abs() > 1e-12 * value.abs().max(1.0)
+            {
+                return Err(bad(format!(
+                    "--{option}: `{}` = {v} for the prescribed joint `{joint}`, whose profile starts at {value}; \
+                     a prescribed joint follows its profile (give its entry as {value} or leave --{option} out)",
+                    model.coordinate_names[c]
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// `--plot`: the tip deflections, or the joint coordinates of a robot without flexible links.
-fn plot(path: &Path, run: &Trajectory) -> Result<(), Failure> {
+fn plot(out: &OutputPath, run: &Trajectory) -> Result<(), Failure> {
     let (series, label): (Vec<(String, Vec<f64>)>, &str) = if run.flexible_links.is_empty() {
         (
             run.joints
@@ -403,7 +463,7 @@ fn plot(path: &Path, run: &Trajectory) -> Result<(), Failure> {
         run.robot,
         label.split(" (").next().unwrap_or(label)
     );
-    flexrobot::plot::plot_time_series(path, &title, &series, &run.times, label)
+    flexrobot::plot::plot_time_series(out.path(), &title, &series, &run.times, label)
         .map_err(|e| failed(format!("--plot: {e}")))
 }
 

@@ -1,8 +1,9 @@
 //! `flexrobot size`: the smallest section of a flexible link that meets a requirement
 //! ([`flexrobot::study::smallest_section`]).
 
-use super::common::{Failure, bad, emit, failed, note, read_text, write_whole};
+use super::common::{Failure, bad, emit, failed, note, output_path, read_text, write_whole};
 use super::maneuver::{ManeuverArgs, study_failure};
+use flexrobot::output::OutputKind;
 use flexrobot::study::{Metric, SectionScale, StudyError, smallest_section};
 use std::path::PathBuf;
 
@@ -19,7 +20,7 @@ Example:
 /// Dimension selection: the smallest rectangular section of a flexible link that meets a required
 /// end-point accuracy (or frequency) for a maneuver.
 #[derive(clap::Args, Debug)]
-#[command(after_long_help = EXAMPLES)]
+#[command(after_long_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct SizeArgs {
     /// The robot file.
     robot: PathBuf,
@@ -58,6 +59,7 @@ pub enum ScaleArg {
 
 /// Runs the command.
 pub fn run(a: &SizeArgs) -> Result<(), Failure> {
+    let json = output_path("--json", a.json.as_deref(), OutputKind::File)?;
     let (lo, hi) = a
         .bounds
         .split_once(':')
@@ -69,6 +71,13 @@ pub fn run(a: &SizeArgs) -> Result<(), Failure> {
             ))
         })?;
     let metric = Metric::parse(&a.metric).map_err(|e| bad(format!("--metric {e}")))?;
+    if !(a.require.is_finite() && a.require > 0.0) {
+        // Every metric is a magnitude (an error, a time, a frequency).
+        return Err(bad(format!(
+            "--require {}: must be positive and finite ({metric} is a magnitude)",
+            a.require
+        )));
+    }
     let source = read_text(&a.robot)?;
     let scale = match a.scale {
         ScaleArg::Thickness => SectionScale::Thickness,
@@ -112,7 +121,7 @@ pub fn run(a: &SizeArgs) -> Result<(), Failure> {
             "; WARNING: the metric is not monotone in the scale over the bounds"
         }
     ));
-    if let Some(path) = &a.json {
+    if let Some(out) = &json {
         let v = serde_json::json!({
             "link": r.link, "scale": r.scale, "section_m": r.section, "value": r.value,
             "metric": metric.to_string(), "unit": metric.unit(), "required": a.require,
@@ -120,8 +129,8 @@ pub fn run(a: &SizeArgs) -> Result<(), Failure> {
             "evaluations": r.evaluations.iter().map(|(s, v)| serde_json::json!({"scale": s, "value": v})).collect::<Vec<_>>(),
         });
         let text = serde_json::to_string_pretty(&v).map_err(|e| failed(e.to_string()))?;
-        write_whole(path, text.as_bytes())?;
-        note(&format!("wrote {}\n", path.display()));
+        write_whole(out, text.as_bytes())?;
+        note(&format!("wrote {}\n", out.path().display()));
     }
     Ok(())
 }
