@@ -15,9 +15,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81])?;
     println!(
         "{}: {} coordinates: {}",
-        model.name,
+        model.name(),
         model.nq(),
-        model.coordinate_names.join(", ")
+        model.coordinate_names().join(", ")
     );
 
     let mut sim = Simulation::new(&model);
@@ -28,7 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The other joints are held (prescribed constant motion; their holding torques are computed): the
     // elbow roll at 0.4 rad, so the forearm's section axes are rolled against the plane of the swing and
     // it vibrates in both planes (the elbow-roll wrist); the rest at zero.
-    for j in robot.joints.iter().filter(|j| j.kind.is_actuated()) {
+    for j in robot.joints().iter().filter(|j| j.kind.is_actuated()) {
         let hold = if j.name == "elbow_roll" { 0.4 } else { 0.0 };
         if j.name != "shoulder_pitch" {
             sim.drive(&j.name, Drive::Prescribed(Profile::constant(hold)?))?;

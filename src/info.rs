@@ -112,22 +112,22 @@ impl RobotInfo {
     /// Summarises a loaded robot. The beam frequencies are those of the bare clamped-free beam,
     /// ω_i = γ_i²√(EI/ρA), whatever basis the file selects.
     pub fn new(robot: &RobotDescription) -> Self {
-        let g = &robot.graph;
-        let mut depth = vec![0usize; robot.links.len()];
-        let mut links = Vec::with_capacity(robot.links.len());
+        let g = &robot.graph();
+        let mut depth = vec![0usize; robot.links().len()];
+        let mut links = Vec::with_capacity(robot.links().len());
         for &l in g.order() {
             let joint = g.parent_joint(l).map(|j| {
-                let jd = &robot.joints[j];
+                let jd = &robot.joints()[j];
                 let pi = robot
-                    .links
+                    .links()
                     .iter()
                     .position(|x| x.name == jd.parent)
                     .unwrap_or(0);
                 depth[l] = depth[pi] + 1;
                 format!("{} ({})", jd.name, jd.kind.as_str())
             });
-            let ld = &robot.links[l];
-            let beam = ld.beam.as_ref().zip(ld.flexible.as_ref()).map(|(b, f)| {
+            let ld = &robot.links()[l];
+            let beam = ld.beam().zip(ld.flexible()).map(|(b, f)| {
                 // The loader validated the mode counts (≤ MAX_MODES), so the basis exists.
                 let hz = |n: usize, ei: f64| match flexlink::ModeBasis::clamped_free(b.length, n) {
                     Ok(basis) => {
@@ -151,7 +151,7 @@ impl RobotInfo {
                     },
                     corrections: b.corrections.name(),
                     tip_joints: robot
-                        .joints
+                        .joints()
                         .iter()
                         .filter(|j| j.parent == ld.name && b.is_tip_station(j.origin.xyz[0]))
                         .map(|j| j.name.clone())
@@ -175,7 +175,7 @@ impl RobotInfo {
                 let (kind, unit) = match c.kind {
                     CoordinateKind::Joint { joint } => (
                         "joint",
-                        if robot.joints[joint].kind == chain::JointKind::Prismatic {
+                        if robot.joints()[joint].kind == chain::JointKind::Prismatic {
                             "m"
                         } else {
                             "rad"
@@ -191,11 +191,15 @@ impl RobotInfo {
             })
             .collect();
         Self {
-            name: robot.name.clone(),
+            name: robot.name().to_owned(),
             total_mass: robot.mass(),
             links,
             coordinates,
-            sensors: robot.sensors.iter().map(|s| s.name().to_string()).collect(),
+            sensors: robot
+                .sensors()
+                .iter()
+                .map(|s| s.name().to_string())
+                .collect(),
         }
     }
 

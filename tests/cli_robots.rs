@@ -48,7 +48,7 @@ fn every_command_runs_on_every_shipped_robot() {
         let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
         let nq = model.nq();
         let joint = robot
-            .joints
+            .joints()
             .iter()
             .find(|j| j.kind.is_actuated())
             .map(|j| j.name.clone())
@@ -115,7 +115,11 @@ fn every_command_runs_on_every_shipped_robot() {
         let held: serde_json::Value = serde_json::from_str(&ok(&["modes", f, "--json"])).unwrap();
         let free: serde_json::Value =
             serde_json::from_str(&ok(&["modes", f, "--free", &joint, "--json"])).unwrap();
-        let flexible = model.bodies.iter().filter(|b| b.flexible.is_some()).count();
+        let flexible = model
+            .bodies()
+            .iter()
+            .filter(|b| b.flexible.is_some())
+            .count();
         assert_eq!(
             held["modes"].as_array().unwrap().is_empty(),
             flexible == 0,

@@ -90,7 +90,7 @@ fn p1_is_present_at_15_degrees_with_its_quasi_static_size() {
     let m = flexrobot::chain::mass_matrix(&model, &mut ws, &vec![0.0; model.nq()]).clone();
     let k_v1 = {
         let link = model
-            .bodies
+            .bodies()
             .iter()
             .find_map(|b| b.flexible.as_ref())
             .unwrap();

@@ -105,7 +105,7 @@ fn values_are_written_into_the_file_and_validated_by_the_loader() {
     let r = chain::from_str(&d.source_with(&values).unwrap()).unwrap();
     assert_eq!(r.joint("clamp").unwrap().origin.rpy, [0.1, 0.0, 0.0]);
     assert_eq!(r.joint("motor").unwrap().origin.rpy, [0.0, 0.05, 0.0]);
-    let beam = r.link("beam").unwrap().beam.as_ref().unwrap();
+    let beam = r.link("beam").unwrap().beam().unwrap();
     assert_eq!(
         beam.section,
         SectionSpec::Rectangle {
@@ -118,7 +118,7 @@ fn values_are_written_into_the_file_and_validated_by_the_loader() {
     // The payload is a 0.3 kg body at the tip: the robot's mass grows by exactly that, beam mass updated.
     let nominal = chain::from_str(&src).unwrap();
     let beam_mass = |r: &chain::RobotDescription| {
-        let b = r.link("beam").unwrap().beam.as_ref().unwrap();
+        let b = r.link("beam").unwrap().beam().unwrap();
         b.density * b.section().area * b.length
     };
     let grown = r.mass() - nominal.mass() - (beam_mass(&r) - beam_mass(&nominal));
@@ -150,10 +150,7 @@ fn length_moves_tip_mounted_children() {
     )
     .unwrap();
     let r = chain::from_str(&d.source_with(&[0.55]).unwrap()).unwrap();
-    assert_eq!(
-        r.link("upper_arm").unwrap().beam.as_ref().unwrap().length,
-        0.55
-    );
+    assert_eq!(r.link("upper_arm").unwrap().beam().unwrap().length, 0.55);
     assert_eq!(r.joint("elbow_pitch").unwrap().origin.xyz[0], 0.55);
     assert_eq!(r.joint("upper_clamp").unwrap().origin.xyz[0], 0.04);
     // Ambiguous targets are named.

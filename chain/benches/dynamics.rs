@@ -30,7 +30,7 @@ fn bench(c: &mut Criterion) {
         let q: Vec<f64> = (0..n)
             .map(|i| {
                 let v = 0.3 + 0.01 * i as f64;
-                if m.coordinate_names[i].contains('.') {
+                if m.coordinate_names()[i].contains('.') {
                     v * 1e-3
                 } else {
                     v

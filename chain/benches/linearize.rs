@@ -33,7 +33,7 @@ fn setup(file: &str) -> (chain::RobotDescription, ChainModel) {
 fn state(model: &ChainModel) -> OperatingPoint {
     let mut op = OperatingPoint::rest(model);
     for i in 0..model.nq() {
-        let modal = model.coordinate_names[i].contains('.');
+        let modal = model.coordinate_names()[i].contains('.');
         op.q[i] = (0.3 + 0.01 * i as f64) * if modal { 1e-3 } else { 1.0 };
         op.qd[i] = 0.2 - 0.03 * i as f64;
     }

@@ -68,7 +68,7 @@ fn model(case: &Case, modes: usize) -> ChainModel {
 
 /// The highest basis frequency of the flexible links (rad/s).
 fn omega_max(m: &ChainModel) -> f64 {
-    m.bodies
+    m.bodies()
         .iter()
         .filter_map(|b| b.flexible.as_ref())
         .flat_map(|f| {

@@ -58,12 +58,12 @@ pub use model::description::{
     Actuator, BeamDescription, CorrectionSet, Face, Inertial, JointDescription, JointKind,
     LinkDescription, Origin, SectionSpec, Sensor,
 };
-pub use model::error::{LoadError, Owner};
+pub use model::error::{EditError, LoadError, Owner};
 pub use model::graph::{Coordinate, CoordinateKind, KinematicGraph};
 pub use model::robot::RobotDescription;
 pub use model::{
     Body, ChainModel, CoordinateRole, CoulombFriction, DcMotor, Motion, Mount, MovingJoint,
-    Station, rpy_matrix,
+    Station, lump_fixed_bodies, rpy_matrix,
 };
 pub use modes::{
     CampbellDiagram, ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions, ModesError,

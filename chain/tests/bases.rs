@@ -89,7 +89,7 @@ fn static_tip_force_and_moment_are_exact_with_tip_corrections() {
                 ));
                 let model = ChainModel::new(&r, gravity).unwrap();
                 let eq = static_equilibrium(&model, &vec![0.0; model.nq()], &opts).unwrap();
-                let f = r.link("beam").unwrap().flexible.as_ref().unwrap();
+                let f = r.link("beam").unwrap().flexible().unwrap();
                 let qp = &eq.q[1..];
                 let k = match plane {
                     Plane::W => 0,
@@ -131,7 +131,7 @@ fn without_corrections_the_static_tip_deflection_is_short() {
     ));
     let model = ChainModel::new(&r, [0.0, -9.81, 0.0]).unwrap();
     let eq = static_equilibrium(&model, &vec![0.0; model.nq()], &Default::default()).unwrap();
-    let f = r.link("beam").unwrap().flexible.as_ref().unwrap();
+    let f = r.link("beam").unwrap().flexible().unwrap();
     let w = flexlink::tip_deflection(f, &eq.q[1..])[0];
     let w_ref = -6e-7 * 9.81 / (3.0 * 2.0);
     let captured = w / w_ref;
@@ -185,7 +185,7 @@ fn clamped_tip_mass_with_one_mode_has_the_exact_first_frequency() {
         "none",
     ));
     let beam = r.link("beam").unwrap();
-    let tb = beam.beam.as_ref().unwrap().tip_body.unwrap();
+    let tb = beam.beam().unwrap().tip_body.unwrap();
     assert_eq!((tb.mass, tb.first_moment), (m, 0.0));
     assert!((tb.inertia_w - jzz).abs() < 1e-15 && (tb.inertia_v - jyy).abs() < 1e-15);
     let model = ChainModel::new(&r, [0.0; 3]).unwrap();
@@ -293,7 +293,7 @@ fn the_tip_body_of_a_moving_joint_is_the_outboard_arm_at_the_reference_pose() {
     // ρAL = 2700·0.007·0.01·0.8 = 0.1512 kg, centre 0.45, J = ρAL(0.05² + 0.05·0.8 + 0.8²/3) about the tip.
     // Payload: 0.2 kg at x = 0.85, J = 5e-5 + 0.2·0.85². The sensor at x = 0.4 is inside the beam: not in it.
     let r = load(&arm("clamped-tip-mass", "joints", 2));
-    let b = r.link("link1").unwrap().beam.as_ref().unwrap();
+    let b = r.link("link1").unwrap().beam().unwrap();
     let tb = b.tip_body.unwrap();
     let bar = 2700.0 * 0.007 * 0.01 * 0.8;
     let bar_j = bar * (0.05f64.powi(2) + 0.05 * 0.8 + 0.8f64.powi(2) / 3.0);
@@ -316,19 +316,16 @@ fn the_tip_body_of_a_moving_joint_is_the_outboard_arm_at_the_reference_pose() {
     assert_eq!(b.corrections, CorrectionSet::Joints);
     assert_eq!(b.correction_stations, vec![0.4]);
     assert_eq!(b.shapes(Plane::W), 2 + 4);
-    let names = &r.graph.coordinates();
+    let names = &r.graph().coordinates();
     assert!(
         names.iter().any(|c| c.name == "link1.w6") && !names.iter().any(|c| c.name == "link1.w7")
     );
-    let f = r.link("link1").unwrap().flexible.as_ref().unwrap();
+    let f = r.link("link1").unwrap().flexible().unwrap();
     assert_eq!(f.params().basis, BasisKind::ClampedTipMass);
     assert_eq!(f.params().tip_body, Some(tb));
     // A clamped-free basis carries no tip body.
     let cf = load(&arm("clamped-free", "tip", 2));
-    assert_eq!(
-        cf.link("link1").unwrap().beam.as_ref().unwrap().tip_body,
-        None
-    );
+    assert_eq!(cf.link("link1").unwrap().beam().unwrap().tip_body, None);
 }
 
 #[test]
@@ -344,25 +341,19 @@ fn clamped_tip_mass_without_a_tip_body_has_the_clamped_free_shapes() {
         );
     let r = load(&text);
     let l2 = r.link("link2").unwrap();
-    assert_eq!(l2.beam.as_ref().unwrap().basis, BasisKind::ClampedFree);
-    assert_eq!(l2.beam.as_ref().unwrap().tip_body, None);
-    let f = l2.flexible.as_ref().unwrap();
+    assert_eq!(l2.beam().unwrap().basis, BasisKind::ClampedFree);
+    assert_eq!(l2.beam().unwrap().tip_body, None);
+    let f = l2.flexible().unwrap();
     let cf = load(&text.replace(
         r#"modes="2" basis="clamped-tip-mass">"#,
         r#"modes="2" basis="clamped-free">"#,
     ));
-    let g = cf.link("link2").unwrap().flexible.as_ref().unwrap();
+    let g = cf.link("link2").unwrap().flexible().unwrap();
     assert_eq!(f.params(), g.params());
     assert_eq!(f.constants().w.stiffness, g.constants().w.stiffness);
     // Link 1 carries the outboard arm: its basis stays loaded.
     assert_eq!(
-        r.link("link1")
-            .unwrap()
-            .flexible
-            .as_ref()
-            .unwrap()
-            .params()
-            .basis,
+        r.link("link1").unwrap().flexible().unwrap().params().basis,
         BasisKind::ClampedTipMass
     );
 }
@@ -392,10 +383,10 @@ fn hub_link_difference(basis: &str, corr: &str) -> f64 {
         .replace(r#"<link name="hub"/>"#, r#"<link name="hub"><inertial><mass value="1"/><inertia ixx="0.03" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.05"/></inertial></link>"#);
     let r = load(&text);
     let model = ChainModel::new(&r, [0.0, 0.0, -9.81]).unwrap();
-    let beam = r.link("beam").unwrap().beam.clone().unwrap();
+    let beam = r.link("beam").unwrap().beam().cloned().unwrap();
     let params = beam.link_params().with_payload(m, j);
     let link = FlexibleLink::new(params).unwrap();
-    let chain_link = r.link("beam").unwrap().flexible.as_ref().unwrap();
+    let chain_link = r.link("beam").unwrap().flexible().unwrap();
     for k in 0..link.shapes(Plane::W) {
         assert_eq!(
             link.basis(Plane::W).lambda(k),
@@ -535,7 +526,7 @@ fn mass_matrix_is_symmetric_positive_definite_and_energy_is_conserved() {
         qd0[0] = 2.0;
         let at = |name: &str| {
             model
-                .coordinate_names
+                .coordinate_names()
                 .iter()
                 .position(|c| c == name)
                 .unwrap()

@@ -50,7 +50,7 @@ fn body_frame_composite_inertia_equals_columns_and_root_form_on_every_robot() {
         let mut worst = (0.0f64, 0.0f64);
         for _ in 0..20 {
             let q: Vec<f64> = m
-                .coordinate_names
+                .coordinate_names()
                 .iter()
                 .map(|name| {
                     seed ^= seed << 13;

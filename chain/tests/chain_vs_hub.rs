@@ -16,7 +16,7 @@ fn rig(file: &str) -> (ChainModel, HubLink) {
     let hub = robot.link("hub").unwrap();
     let motor = robot.joint("motor").unwrap();
     let clamp = robot.joint("clamp").unwrap();
-    let beam = robot.link("beam").unwrap().beam.clone().unwrap();
+    let beam = robot.link("beam").unwrap().beam().cloned().unwrap();
     let reflected = match motor.actuator {
         Some(chain::Actuator::DcMotor {
             rotor_inertia,
@@ -47,7 +47,7 @@ fn one_link_chain_equals_the_hub_link_model() {
     for file in ["paper_rig_roll0.urdf", "paper_rig_roll15.urdf"] {
         let (model, hub) = rig(file);
         assert_eq!(
-            model.coordinate_names,
+            model.coordinate_names(),
             ["motor", "beam.w1", "beam.w2", "beam.v1", "beam.v2"]
         );
         let mut cw = ChainWorkspace::<f64>::new(&model);

@@ -33,7 +33,6 @@
 //! exact one by O(q²) (its beams' own kinetic energy is kept to second order).
 
 use chain::{ChainModel, ChainWorkspace, Mount, bias_forces, mass_matrix};
-use flexlink::FlexibleLink;
 use nalgebra::{DMatrix, DVector};
 
 #[path = "reference/deluca_siciliano.rs"]
@@ -113,40 +112,17 @@ fn description(disc: f64) -> chain::RobotDescription {
 /// The chain as loaded (foreshortening on).
 fn with_foreshortening(disc: f64) -> ChainModel {
     let m = ChainModel::new(&description(disc), [0.0; 3]).unwrap();
-    assert_eq!(m.coordinate_names, COORDINATES);
+    assert_eq!(m.coordinate_names(), COORDINATES);
     m
 }
 
-/// Foreshortening off, switched in the description before the model is built, so that both the beams'
-/// own constants and the beam-mount stations (S_s = ∫₀ˢφ'φ'ᵀ, computed by `ChainModel::new`) see it.
+/// Foreshortening off, switched in the description before the model is built
+/// ([`chain::RobotDescription::without_foreshortening`]), so that both the beams' own constants and the
+/// beam-mount stations (S_s = ∫₀ˢφ'φ'ᵀ, computed by `ChainModel::new`) see it.
 fn without_foreshortening(disc: f64) -> ChainModel {
-    let mut robot = description(disc);
-    for link in &mut robot.links {
-        if let Some(f) = &link.flexible {
-            let p = f.params().clone().without_foreshortening();
-            link.flexible = Some(FlexibleLink::new(p).unwrap());
-        }
-    }
+    let robot = description(disc).without_foreshortening().unwrap();
     let m = ChainModel::new(&robot, [0.0; 3]).unwrap();
-    assert_eq!(m.coordinate_names, COORDINATES);
-    m
-}
-
-/// Foreshortening off by rebuilding each body's `flexible` after the model is built (the recipe of the
-/// brief). The stations cached in `Mount::Beam` keep S_s, so this alone would leave the axial shortening
-/// u(s) of the mounts in; `clear_stations` zeroes it too.
-fn rebuilt_after(disc: f64, clear_stations: bool) -> ChainModel {
-    let mut m = with_foreshortening(disc);
-    for b in &mut m.bodies {
-        if let Some(f) = &b.flexible {
-            let p = f.params().clone().without_foreshortening();
-            b.flexible = Some(FlexibleLink::new(p).unwrap());
-        }
-        if clear_stations && let Mount::Beam(st) = &mut b.mount {
-            st.slope_integral_w.fill(0.0);
-            st.slope_integral_v.fill(0.0);
-        }
-    }
+    assert_eq!(m.coordinate_names(), COORDINATES);
     m
 }
 
@@ -178,7 +154,7 @@ fn the_chain_without_foreshortening_equals_de_luca_siciliano() {
     // The mode data of the two independent bases agree (flexlink's vs the script's mpmath shapes).
     let model = without_foreshortening(0.505);
     for (name, tip, slope) in [("beam1", TIP1, SLOPE1), ("beam2", TIP2, SLOPE2)] {
-        let b = model.bodies.iter().find(|b| b.name == name).unwrap();
+        let b = model.bodies().iter().find(|b| b.name == name).unwrap();
         let basis = b.flexible.as_ref().unwrap().basis(flexlink::Plane::W);
         for j in 0..2 {
             assert!((basis.tip_value(j) - tip[j]).abs() < 1e-13);
@@ -204,19 +180,6 @@ fn the_chain_without_foreshortening_equals_de_luca_siciliano() {
     eprintln!("without foreshortening: worst entry-wise relative difference {worst_entry:.2e}");
     assert!(em < 1e-9 && eh < 1e-9, "M {em:e}, h {eh:e}");
     assert!(worst_entry < 1e-9, "{worst_entry:e}");
-}
-
-#[test]
-fn switching_foreshortening_off_after_the_build_needs_the_stations_cleared() {
-    // Rebuilding `flexible` alone leaves the mounts' u(s) = −½qᵀS_s q in (it changes M at FIRST order in
-    // q, see `foreshortening_enters_m_at_first_order_and_the_chain_has_it_right`): not the reference. With the cached stations cleared it is the same model as switching off before the build.
-    let (em_stale, _) = worst_vs_reference(&rebuilt_after(0.505, false));
-    let (em, eh) = worst_vs_reference(&rebuilt_after(0.505, true));
-    eprintln!(
-        "rebuilt after the build: stations kept M {em_stale:.2e}; stations cleared M {em:.2e}, h {eh:.2e}"
-    );
-    assert!(em_stale > 1e-8, "{em_stale:e}");
-    assert!(em < 1e-9 && eh < 1e-9, "M {em:e}, h {eh:e}");
 }
 
 #[test]
@@ -247,7 +210,7 @@ fn m_of(m: &[[f64; 6]; 6]) -> DMatrix<f64> {
 fn the_mount_station_data_equal_the_scripts() {
     // S_s = ∫₀^L1 φ'φ'ᵀ at joint 2's mount (chain, foreshortening on) against the script's mpmath value.
     let model = with_foreshortening(0.505);
-    let hub2 = model.bodies.iter().find(|b| b.name == "hub2").unwrap();
+    let hub2 = model.bodies().iter().find(|b| b.name == "hub2").unwrap();
     let Mount::Beam(st) = &hub2.mount else {
         panic!("joint 2 is mounted on beam 1")
     };

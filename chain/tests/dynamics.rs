@@ -8,7 +8,6 @@ use chain::{
     mass_matrix, potential_energy,
 };
 use differential_equations::prelude::*;
-use flexlink::{FlexibleLink, ModalDamping};
 use std::cell::RefCell;
 
 const ROBOTS: [&str; 5] = [
@@ -24,19 +23,12 @@ fn model(file: &str) -> ChainModel {
     ChainModel::new(&from_file(&path).unwrap(), [0.0, 0.0, -9.81]).unwrap()
 }
 
-/// The same model without any dissipation (modal damping and joint friction set to zero).
-fn conservative(mut m: ChainModel) -> ChainModel {
-    for b in &mut m.bodies {
-        b.viscous_friction = 0.0;
-        if let Some(f) = &b.flexible {
-            let p = f
-                .params()
-                .clone()
-                .with_damping(ModalDamping::Uniform(0.0), ModalDamping::Uniform(0.0));
-            b.flexible = Some(FlexibleLink::new(p).unwrap());
-        }
-    }
-    m
+/// The same robot without any dissipation (modal damping and viscous joint friction set to zero in the
+/// description, [`chain::RobotDescription::without_damping`]).
+fn conservative(file: &str) -> ChainModel {
+    let path = testkit::robots::robot_path(file);
+    let robot = from_file(&path).unwrap().without_damping().unwrap();
+    ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap()
 }
 
 fn sample(seed: &mut u64, scale: f64) -> f64 {
@@ -50,12 +42,12 @@ fn sample(seed: &mut u64, scale: f64) -> f64 {
 fn state(m: &ChainModel, seed: &mut u64) -> (Vec<f64>, Vec<f64>) {
     let modal = |name: &str| name.contains(".w") || name.contains(".v");
     let q = m
-        .coordinate_names
+        .coordinate_names()
         .iter()
         .map(|n| sample(seed, if modal(n) { 2e-3 } else { 1.5 }))
         .collect();
     let qd = m
-        .coordinate_names
+        .coordinate_names()
         .iter()
         .map(|n| sample(seed, if modal(n) { 2e-2 } else { 1.0 }))
         .collect();
@@ -109,7 +101,7 @@ impl ODE<f64, Vec<f64>> for Free<'_> {
 #[test]
 fn elbow_roll_arm_conserves_energy_in_free_motion_with_gravity() {
     // Issue 4: relative drift ≤ 1e-6 over 5 s at a tight tolerance, no damping or torque, gravity on.
-    let m = conservative(model("elbow_roll_arm.urdf"));
+    let m = conservative("elbow_roll_arm.urdf");
     let n = m.nq();
     let mut seed = 7u64;
     let (q0, qd0) = state(&m, &mut seed);

@@ -174,7 +174,7 @@ fn elbow_roll_arm_with_torques_friction_and_base_motion_matches_finite_differenc
     for (k, v) in op.q.iter_mut().enumerate() {
         *v = 0.3
             * ((k as f64) * 1.7).sin()
-            * if m.coordinate_names[k].contains('.') {
+            * if m.coordinate_names()[k].contains('.') {
                 0.01
             } else {
                 1.0
@@ -183,7 +183,7 @@ fn elbow_roll_arm_with_torques_friction_and_base_motion_matches_finite_differenc
     for (k, v) in op.qd.iter_mut().enumerate() {
         *v = 0.5
             * ((k as f64) * 0.9).cos()
-            * if m.coordinate_names[k].contains('.') {
+            * if m.coordinate_names()[k].contains('.') {
                 0.1
             } else {
                 1.0
@@ -355,7 +355,7 @@ fn truncation_keeps_the_named_states_and_their_blocks() {
     }
     assert_eq!(design.second_order.mass.shape(), (3, 3));
     // θ_e = θ_b + Σφ'_j(L) q_j at ζ_L = 0 (eq. (26)): C's θ_e row has 1 on q:motor and φ'(L) on the modes.
-    let f = r.link("beam").unwrap().flexible.as_ref().unwrap();
+    let f = r.link("beam").unwrap().flexible().unwrap();
     let dphi = &f.constants().w.tip_slope;
     assert_eq!(design.c[(2, 0)], 1.0);
     assert!((design.c[(2, 1)] - dphi[0]).abs() < 1e-12 * dphi[0].abs());

@@ -11,7 +11,7 @@ use load_errors_support::*;
 fn the_inline_rig_is_valid() {
     let r = from_str(RIG).expect("the inline rig loads");
     let names: Vec<&str> = r
-        .graph
+        .graph()
         .coordinates()
         .iter()
         .map(|c| c.name.as_str())
@@ -145,31 +145,31 @@ fn plain_urdf_loads_as_a_rigid_robot() {
 </robot>
 "#;
     let r = from_str(text).expect("a plain URDF loads");
-    assert_eq!(r.name, "plain");
-    assert_eq!(r.links.len(), 5);
+    assert_eq!(r.name(), "plain");
+    assert_eq!(r.links().len(), 5);
     assert!(
-        r.links
+        r.links()
             .iter()
-            .all(|l| l.beam.is_none() && l.flexible.is_none())
+            .all(|l| l.beam().is_none() && l.flexible().is_none())
     );
-    assert!(r.sensors.is_empty());
-    assert!(r.joints.iter().all(|j| j.actuator.is_none()));
+    assert!(r.sensors().is_empty());
+    assert!(r.joints().iter().all(|j| j.actuator.is_none()));
     // Coordinates = the actuated joints, depth-first from the root with children in joint file order:
     // base -> arm (yaw) -> tool (weld, fixed) -> wheel (spin); then base -> carriage (slide).
     let names: Vec<&str> = r
-        .graph
+        .graph()
         .coordinates()
         .iter()
         .map(|c| c.name.as_str())
         .collect();
     assert_eq!(names, ["yaw", "spin", "slide"]);
     assert!(
-        r.graph
+        r.graph()
             .coordinates()
             .iter()
             .all(|c| matches!(c.kind, chain::CoordinateKind::Joint { .. }))
     );
-    assert_eq!(r.links[r.graph.root()].name, "base");
+    assert_eq!(r.links()[r.graph().root()].name, "base");
     assert!((r.mass() - 2.0).abs() < 1e-15);
     let yaw = r.joint("yaw").unwrap();
     assert_eq!(yaw.limits, Some((-1.5, 1.5)));

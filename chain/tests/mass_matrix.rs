@@ -68,7 +68,7 @@ fn max_abs<S>(b: &DMatrix<S>, part: impl Fn(&S) -> f64) -> f64 {
 
 /// Coordinates from unit-interval samples `u`: joints O(1) rad or m, modal coordinates ≤ 2 mm.
 fn coordinates(m: &ChainModel, u: &[f64]) -> Vec<f64> {
-    m.coordinate_names
+    m.coordinate_names()
         .iter()
         .zip(u)
         .map(|(n, x)| (2.0 * x - 1.0) * if is_modal(n) { 2e-3 } else { 1.5 })
@@ -91,7 +91,7 @@ fn check(file: &str, m: &ChainModel, u: &[f64]) -> [f64; 4] {
         .map(|(i, x)| {
             let d = nalgebra::SVector::<f64, ND>::from_fn(|k, _| {
                 let s = ((i * 7 + k * 3) % 5) as f64 - 2.0;
-                if is_modal(&m.coordinate_names[i]) {
+                if is_modal(&m.coordinate_names()[i]) {
                     s * 1e-3
                 } else {
                     s

@@ -41,7 +41,7 @@ fn ur5_matches_pinocchio() {
         .iter()
         .map(|n| {
             model
-                .coordinate_names
+                .coordinate_names()
                 .iter()
                 .position(|c| c == n)
                 .expect("joint exists")
@@ -56,7 +56,7 @@ fn ur5_matches_pinocchio() {
         out
     };
     let tool = model
-        .bodies
+        .bodies()
         .iter()
         .position(|b| b.name == "tool0")
         .expect("tool0 link");

@@ -173,7 +173,7 @@ fn state(m: &ChainModel, u: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let n = m.nq();
     let prismatic: Vec<bool> = (0..n)
         .map(|c| {
-            m.bodies
+            m.bodies()
                 .iter()
                 .any(|b| b.coordinate == Some(c) && b.motion == chain::Motion::Prismatic)
         })
@@ -208,9 +208,9 @@ proptest! {
             let (q, qd, qdd) = state(&m, &u);
             let (ta, aq, aqd) = analytical(&m, &q, &qd, &qdd);
             let (td, dq, dqd) = dual(&m, &q, &qd, &qdd);
-            prop_assert!(rel_vec(&ta, &td) < 1e-13, "{}: τ {:e}", m.name, rel_vec(&ta, &td));
-            prop_assert!(rel(&aq, &dq) < 1e-12, "{}: ∂τ/∂q {:e}", m.name, rel(&aq, &dq));
-            prop_assert!(rel(&aqd, &dqd) < 1e-12, "{}: ∂τ/∂q̇ {:e}", m.name, rel(&aqd, &dqd));
+            prop_assert!(rel_vec(&ta, &td) < 1e-13, "{}: τ {:e}", m.name(), rel_vec(&ta, &td));
+            prop_assert!(rel(&aq, &dq) < 1e-12, "{}: ∂τ/∂q {:e}", m.name(), rel(&aq, &dq));
+            prop_assert!(rel(&aqd, &dqd) < 1e-12, "{}: ∂τ/∂q̇ {:e}", m.name(), rel(&aqd, &dqd));
         }
     }
 
@@ -226,10 +226,10 @@ proptest! {
             let (q, qd, _) = state(&m, &u);
             let z = vec![0.0; n];
             let (g, kq, _) = analytical(&m, &q, &z, &z);
-            prop_assert!(rel(&kq, &kq.transpose()) < 1e-13, "{}: {:e}", m.name, rel(&kq, &kq.transpose()));
+            prop_assert!(rel(&kq, &kq.transpose()) < 1e-13, "{}: {:e}", m.name(), rel(&kq, &kq.transpose()));
             let (h, _, dqd) = analytical(&m, &q, &qd, &z);
             let mut lhs = &dqd * nalgebra::DVector::from_column_slice(&qd);
-            for b in &m.bodies {
+            for b in m.bodies() {
                 if let Some(c) = b.coordinate {
                     lhs[c] -= b.viscous_friction * qd[c];
                 }
@@ -237,11 +237,11 @@ proptest! {
             // τ(q, q̇, 0) − τ(q, 0, 0) includes the friction b q̇ once; remove it too.
             let rhs: Vec<f64> = (0..n)
                 .map(|i| {
-                    let b = m.bodies.iter().find(|b| b.coordinate == Some(i)).unwrap();
+                    let b = m.bodies().iter().find(|b| b.coordinate == Some(i)).unwrap();
                     2.0 * (h[i] - g[i] - b.viscous_friction * qd[i])
                 })
                 .collect();
-            prop_assert!(rel_vec(lhs.as_slice(), &rhs) < 1e-12, "{}: {:e}", m.name, rel_vec(lhs.as_slice(), &rhs));
+            prop_assert!(rel_vec(lhs.as_slice(), &rhs) < 1e-12, "{}: {:e}", m.name(), rel_vec(lhs.as_slice(), &rhs));
         }
     }
 }
@@ -297,20 +297,20 @@ fn analytical_equals_central_differences() {
             }
             println!(
                 "{}: central differences ∂τ/∂q {:.1e}, ∂τ/∂q̇ {:.1e}",
-                m.name,
+                m.name(),
                 rel(&aq, &fq),
                 rel(&aqd, &fqd)
             );
             assert!(
                 rel(&aq, &fq) < 1e-8,
                 "{}: ∂τ/∂q {:e}",
-                m.name,
+                m.name(),
                 rel(&aq, &fq)
             );
             assert!(
                 rel(&aqd, &fqd) < 1e-8,
                 "{}: ∂τ/∂q̇ {:e}",
-                m.name,
+                m.name(),
                 rel(&aqd, &fqd)
             );
         }
@@ -376,7 +376,7 @@ fn a_flexible_model_is_refused_naming_the_link() {
         panic!("{e}");
     };
     assert!(
-        m.bodies
+        m.bodies()
             .iter()
             .any(|b| &b.name == link && b.flexible.is_some())
     );

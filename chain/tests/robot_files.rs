@@ -42,8 +42,8 @@ fn every_robot_file_loads() {
     }
     for path in &files {
         let r = from_file(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        assert!(!r.links.is_empty(), "{}", path.display());
-        assert!(!r.graph.coordinates().is_empty(), "{}", path.display());
+        assert!(!r.links().is_empty(), "{}", path.display());
+        assert!(!r.graph().coordinates().is_empty(), "{}", path.display());
     }
 }
 
@@ -96,7 +96,7 @@ fn check_round_trip(path: &Path) {
     let robot = doc.root_element();
     let file = path.file_name().unwrap().to_string_lossy();
     assert_eq!(
-        r.name,
+        r.name(),
         robot.attribute("name").unwrap(),
         "{file}: robot name"
     );
@@ -113,12 +113,12 @@ fn check_round_trip(path: &Path) {
             n.is_element() && n.tag_name().namespace().is_none() && n.tag_name().name() == "joint"
         })
         .collect();
-    assert_eq!(r.links.len(), links.len(), "{file}: link count");
-    assert_eq!(r.joints.len(), joints.len(), "{file}: joint count");
+    assert_eq!(r.links().len(), links.len(), "{file}: link count");
+    assert_eq!(r.joints().len(), joints.len(), "{file}: joint count");
 
     let mut expected_sensors: Vec<(String, Sensor)> = Vec::new();
     let mut modes_of: HashMap<&str, (usize, usize)> = HashMap::new();
-    for (ln, ld) in links.iter().zip(&r.links) {
+    for (ln, ld) in links.iter().zip(r.links()) {
         let name = ln.attribute("name").unwrap();
         assert_eq!(ld.name, name, "{file}: links in file order");
         let line = doc.text_pos_at(ln.range().start).row;
@@ -126,12 +126,12 @@ fn check_round_trip(path: &Path) {
         check_inertial(&file, name, ln, ld);
         check_beam(&file, name, ln, ld, &mut expected_sensors, &mut modes_of);
     }
-    for (jn, jd) in joints.iter().zip(&r.joints) {
+    for (jn, jd) in joints.iter().zip(r.joints()) {
         check_joint(&file, &doc, jn, jd, &mut expected_sensors);
     }
 
     // Sensors: the same set (the loader lists link sensors, then joint sensors, each in file order).
-    let mut got: Vec<&Sensor> = r.sensors.iter().collect();
+    let mut got: Vec<&Sensor> = r.sensors().iter().collect();
     got.sort_by(|a, b| a.name().cmp(b.name()));
     expected_sensors.sort_by(|a, b| a.0.cmp(&b.0));
     let want: Vec<&Sensor> = expected_sensors.iter().map(|(_, s)| s).collect();
@@ -183,14 +183,14 @@ fn check_beam<'a>(
     match flex_child(*ln, "beam") {
         None => {
             assert!(
-                ld.beam.is_none() && ld.flexible.is_none(),
+                ld.beam().is_none() && ld.flexible().is_none(),
                 "{file}: `{name}` is rigid"
             );
             assert!(flex_child(*ln, "strain_gauge").is_none());
         }
         Some(b) => {
-            let got = ld.beam.as_ref().expect("beam read");
-            let flex = ld.flexible.as_ref().expect("flexible model built");
+            let got = ld.beam().expect("beam read");
+            let flex = ld.flexible().expect("flexible model built");
             assert_eq!(
                 got.length,
                 num(b, "length").unwrap(),
@@ -440,7 +440,7 @@ fn check_coordinates(
         .map(|l| l.attribute("name").unwrap())
         .find(|l| !child_of.contains_key(l))
         .expect("a root");
-    assert_eq!(r.links[r.graph.root()].name, root, "{file}: root");
+    assert_eq!(r.links()[r.graph().root()].name, root, "{file}: root");
     let mut expected = Vec::new();
     let mut stack = vec![root];
     while let Some(link) = stack.pop() {
@@ -464,12 +464,15 @@ fn check_coordinates(
     }
     assert_eq!(coordinate_names(r), expected, "{file}: coordinate order");
     // Every coordinate's kind points at the right joint or link.
-    for c in r.graph.coordinates() {
+    for c in r.graph().coordinates() {
         match c.kind {
-            CoordinateKind::Joint { joint } => assert_eq!(r.joints[joint].name, c.name),
+            CoordinateKind::Joint { joint } => assert_eq!(r.joints()[joint].name, c.name),
             CoordinateKind::Modal { link, plane, mode } => {
                 let tag = if plane == Plane::W { 'w' } else { 'v' };
-                assert_eq!(format!("{}.{tag}{}", r.links[link].name, mode + 1), c.name);
+                assert_eq!(
+                    format!("{}.{tag}{}", r.links()[link].name, mode + 1),
+                    c.name
+                );
             }
         }
     }

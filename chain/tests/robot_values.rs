@@ -24,7 +24,7 @@ fn check_rig(file: &str, roll: f64) {
 
     let beam = r.link("beam").expect("link `beam`");
     assert!(beam.inertial.is_none(), "{file}: a bare beam");
-    let b = beam.beam.as_ref().expect("`beam` is flexible");
+    let b = beam.beam().expect("`beam` is flexible");
     assert_eq!(b.length, 1.2);
     assert_eq!((b.modes_w, b.modes_v), (2, 2));
     assert_eq!(b.basis, chain::flexlink::BasisKind::ClampedFree);
@@ -43,7 +43,7 @@ fn check_rig(file: &str, roll: f64) {
 
     // Gauges at the zeros of φ₃'' (0.159, 0.596 m), one pair per plane, offset = half the side.
     let gauges: Vec<(&str, f64, Face, f64, f64)> = r
-        .sensors
+        .sensors()
         .iter()
         .filter_map(|s| match s {
             Sensor::StrainGauge {
@@ -102,12 +102,12 @@ fn check_rig(file: &str, roll: f64) {
         (motor.viscous_friction, motor.coulomb_friction),
         (0.01, 0.05)
     );
-    assert!(r.sensors.contains(&Sensor::Angle {
+    assert!(r.sensors().contains(&Sensor::Angle {
         name: "pot".into(),
         joint: "motor".into(),
         gain: 1.0
     }));
-    assert!(r.sensors.contains(&Sensor::Tachometer {
+    assert!(r.sensors().contains(&Sensor::Tachometer {
         name: "tacho".into(),
         joint: "motor".into(),
         gain: 1.5
@@ -130,7 +130,7 @@ fn check_rig(file: &str, roll: f64) {
 
     // The hub: a rigid body, no beam.
     let hub = r.link("hub").unwrap();
-    assert!(hub.beam.is_none());
+    assert!(hub.beam().is_none());
     assert_eq!(hub.inertial.unwrap().mass, 0.8);
 }
 
@@ -150,21 +150,21 @@ fn the_two_rig_files_differ_only_in_name_and_roll() {
     let a = load("paper_rig_roll0.urdf");
     let b = load("paper_rig_roll15.urdf");
     assert_eq!(
-        (a.name.as_str(), b.name.as_str()),
+        (a.name(), b.name()),
         ("paper_rig_roll0", "paper_rig_roll15")
     );
-    assert_eq!(a.sensors, b.sensors);
-    for (ja, jb) in a.joints.iter().zip(&b.joints) {
+    assert_eq!(a.sensors(), b.sensors());
+    for (ja, jb) in a.joints().iter().zip(b.joints()) {
         if ja.name == "clamp" {
             assert_eq!(ja.origin.xyz, jb.origin.xyz);
         } else {
             assert_eq!(ja, jb);
         }
     }
-    for (la, lb) in a.links.iter().zip(&b.links) {
+    for (la, lb) in a.links().iter().zip(b.links()) {
         assert_eq!(
-            (&la.name, &la.inertial, &la.beam),
-            (&lb.name, &lb.inertial, &lb.beam)
+            (&la.name, &la.inertial, la.beam()),
+            (&lb.name, &lb.inertial, lb.beam())
         );
     }
 }
@@ -180,7 +180,7 @@ fn rig_beam_frequencies_match_the_model_document_and_flexlink() {
     };
     for file in ["paper_rig_roll0.urdf", "paper_rig_roll15.urdf"] {
         let r = load(file);
-        let flex = r.link("beam").unwrap().flexible.as_ref().unwrap();
+        let flex = r.link("beam").unwrap().flexible().unwrap();
         let (fw, fv) = (hz(flex, Plane::W), hz(flex, Plane::V));
         // docs/model.md §5, to the digits printed there.
         for (f, want) in fw
@@ -240,7 +240,7 @@ fn rotating_beam_values() {
         ]
     );
     let link = r.link("beam").unwrap();
-    let b = link.beam.as_ref().unwrap();
+    let b = link.beam().unwrap();
     assert_eq!(b.length, 10.0);
     assert_eq!(
         b.section,
@@ -256,7 +256,7 @@ fn rotating_beam_values() {
         (b.damping_w.as_slice(), b.damping_v.as_slice()),
         (&[0.0; 4][..], &[0.0; 4][..])
     );
-    let flex = link.flexible.as_ref().unwrap();
+    let flex = link.flexible().unwrap();
     assert_rel(flex.mass_per_length(), 1.2, 1e-12, "ρA");
     assert_rel(link.mass(), 12.0, 1e-12, "beam mass");
     // Both planes alike: f₁ = 0.604 Hz, f₂ = 3.79 Hz (the file's header).
@@ -300,19 +300,18 @@ fn elbow_roll_arm_values() {
     // Joints mounted on the flexible links sit at their tips.
     assert_eq!(
         r.joint("elbow_pitch").unwrap().origin.xyz[0],
-        r.link("upper_arm").unwrap().beam.as_ref().unwrap().length
+        r.link("upper_arm").unwrap().beam().unwrap().length
     );
     assert_eq!(
         r.joint("wrist_pitch").unwrap().origin.xyz[0],
-        r.link("forearm").unwrap().beam.as_ref().unwrap().length
+        r.link("forearm").unwrap().beam().unwrap().length
     );
     assert_eq!(r.joint("elbow_roll").unwrap().axis, [1.0, 0.0, 0.0]);
     // Bare clamped-free first modes (the file's header): upper arm 115 Hz; forearm 85 Hz (w), 149 Hz (v).
     let f1 = |link: &str, p: Plane| {
         r.link(link)
             .unwrap()
-            .flexible
-            .as_ref()
+            .flexible()
             .unwrap()
             .basis_frequencies(p)[0]
             / TAU
@@ -328,7 +327,7 @@ fn elbow_roll_arm_values() {
 #[test]
 fn ur5_is_rigid_with_six_joint_coordinates() {
     let r = load("ur5.urdf");
-    assert!(r.links.iter().all(|l| l.beam.is_none()));
+    assert!(r.links().iter().all(|l| l.beam().is_none()));
     assert_eq!(
         coordinate_names(&r),
         [
@@ -341,7 +340,7 @@ fn ur5_is_rigid_with_six_joint_coordinates() {
         ]
     );
     assert!(
-        r.joints
+        r.joints()
             .iter()
             .filter(|j| j.kind.is_actuated())
             .all(|j| j.actuator == Some(Actuator::Torque))

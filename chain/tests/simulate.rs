@@ -4,7 +4,7 @@
 
 use chain::{
     ChainModel, ChainWorkspace, Controller, Drive, Method, OutputTimes, Profile, RobotDescription,
-    Signal, Simulation, SimulationError, SimulationOptions, from_file, inverse_dynamics,
+    Signal, Simulation, SimulationError, SimulationOptions, from_file, from_str, inverse_dynamics,
     kinetic_energy, potential_energy,
 };
 use flexlink::{
@@ -93,7 +93,7 @@ fn energy_balance_with_a_torque_input() {
     let model = ChainModel::new(&robot, G).unwrap();
     let joint = robot.joint("motor").unwrap();
     let (b, tc) = (joint.viscous_friction, joint.coulomb_friction);
-    let beam = model.bodies.iter().find(|b| b.name == "beam").unwrap();
+    let beam = model.bodies().iter().find(|b| b.name == "beam").unwrap();
     let link = beam.flexible.clone().unwrap();
     let o = beam.modal_offset;
     let (nw, nv) = (link.modes_w(), link.modes_v());
@@ -165,7 +165,7 @@ fn hub_link(robot: &RobotDescription) -> HubLink {
     let hub = robot.link("hub").unwrap();
     let motor = robot.joint("motor").unwrap();
     let clamp = robot.joint("clamp").unwrap();
-    let beam = robot.link("beam").unwrap().beam.clone().unwrap();
+    let beam = robot.link("beam").unwrap().beam().cloned().unwrap();
     let reflected = match motor.actuator {
         Some(chain::Actuator::DcMotor {
             rotor_inertia,
@@ -349,10 +349,7 @@ fn kane_ryan_banerjee_spin_up() {
 
     // KRB's "conventional" model, without the foreshortening (geometric stiffening): the in-plane softening
     // −θ̇² wins once θ̇ exceeds ω₁ = 3.8 rad/s and the deflection diverges (KRB 1987, Fig. 4 and §5).
-    let mut linear = robot.clone();
-    let beam = linear.links.iter_mut().find(|l| l.name == "beam").unwrap();
-    let params = beam.flexible.as_ref().unwrap().params().clone();
-    beam.flexible = Some(FlexibleLink::new(params.without_foreshortening()).unwrap());
+    let linear = robot.without_foreshortening().unwrap();
     let model = ChainModel::new(&linear, [0.0; 3]).unwrap();
     let mut sim = Simulation::new(&model);
     sim.drive(
@@ -479,7 +476,7 @@ fn dc_motor_with_and_without_inductance() {
     // constant L/R = 0.27 ms is far below the mechanical ones, so the L = 0 model (i = (u − k_t N θ̇)/R,
     // no current state) must agree closely (singular perturbation, error O(L/R)); the algebraic current is
     // checked against its formula, and at the end the current must satisfy the quasi-static equation.
-    let mut robot = robot("paper_rig_roll15.urdf");
+    let robot = robot("paper_rig_roll15.urdf");
     let (kt, r, l, n) = match robot.joint("motor").unwrap().actuator {
         Some(chain::Actuator::DcMotor {
             torque_constant,
@@ -498,11 +495,10 @@ fn dc_motor_with_and_without_inductance() {
         .unwrap();
     let with_l = sim.run(&opts).unwrap();
     drop(sim);
-    let ji = robot.joints.iter().position(|j| j.name == "motor").unwrap();
-    if let Some(chain::Actuator::DcMotor { inductance, .. }) = &mut robot.joints[ji].actuator {
-        *inductance = 0.0;
-    }
-    // The model owns the motor data: rebuild it without the inductance.
+    // The model owns the motor data: the file again with L = 0.
+    let text = testkit::robots::robot_text("paper_rig_roll15.urdf");
+    assert!(text.contains(r#"inductance="8.2e-5""#));
+    let robot = from_str(&text.replace(r#"inductance="8.2e-5""#, r#"inductance="0""#)).unwrap();
     let model = ChainModel::new(&robot, G).unwrap();
     let mut sim = Simulation::new(&model);
     sim.drive("motor", Drive::Voltage(Signal::function(u)))

@@ -29,6 +29,14 @@ fn robot(file: &str) -> RobotDescription {
     from_file(testkit::robots::robot_path(file)).unwrap()
 }
 
+/// The rig with its motor's inductance written as `l` in the file.
+fn without_inductance(l: f64) -> RobotDescription {
+    let text = testkit::robots::robot_text("paper_rig_roll15.urdf");
+    assert!(text.contains(r#"inductance="8.2e-5""#));
+    chain::from_str(&text.replace(r#"inductance="8.2e-5""#, &format!(r#"inductance="{l}""#)))
+        .unwrap()
+}
+
 fn options() -> SimulationOptions {
     SimulationOptions::new(3.0).coulomb_velocity(OMEGA_C)
 }
@@ -149,13 +157,10 @@ proptest! {
     #[test]
     fn rig_voltage_drive(unit in units(11), t in 0.0f64..3.0) {
         for inductance in [None, Some(0.0)] {
-            let mut robot = robot("paper_rig_roll15.urdf");
-            if let Some(l) = inductance {
-                let ji = robot.joints.iter().position(|j| j.name == "motor").unwrap();
-                if let Some(chain::Actuator::DcMotor { inductance, .. }) = &mut robot.joints[ji].actuator {
-                    *inductance = l;
-                }
-            }
+            let robot = match inductance {
+                None => robot("paper_rig_roll15.urdf"),
+                Some(l) => without_inductance(l),
+            };
             let model = ChainModel::new(&robot, G).unwrap();
             let mut sim = Simulation::new(&model);
             sim.drive("motor", Drive::Voltage(Signal::function(|t| 2.0 * t.cos()))).unwrap();

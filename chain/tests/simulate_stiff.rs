@@ -186,7 +186,7 @@ fn controllers_and_torque_drives_work_with_the_stiff_methods() {
     // explicit method of order 8, independent of the structured Jacobian).
     let m = model("two_link_arm.urdf", 4);
     let elbow = m
-        .coordinate_names
+        .coordinate_names()
         .iter()
         .position(|n| n == "elbow")
         .expect("the arm has an elbow");

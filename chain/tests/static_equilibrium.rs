@@ -46,7 +46,7 @@ fn arm(e: &str) -> ChainModel {
 }
 
 fn tip(model: &ChainModel, q: &[f64], link: &str) -> [f64; 2] {
-    let b = model.bodies.iter().find(|b| b.name == link).unwrap();
+    let b = model.bodies().iter().find(|b| b.name == link).unwrap();
     let f = b.flexible.as_ref().unwrap();
     flexlink::tip_deflection(
         f,
@@ -194,7 +194,7 @@ fn newton_converges_quadratically_to_a_round_off_residual() {
             );
         }
         // Joint coordinates are held.
-        for b in &model.bodies {
+        for b in model.bodies() {
             if let Some(j) = b.coordinate {
                 assert_eq!(eq.q[j], q[j]);
             }
@@ -300,7 +300,7 @@ fn a_run_from_equilibrium_uses_the_prescribed_joints_at_t_0() {
         assert!(
             (run.q[0][c] - eq.q[c]).abs() <= 1e-15,
             "{}",
-            model.coordinate_names[c]
+            model.coordinate_names()[c]
         );
     }
     let scale = tip(&model, &eq.q, "upper_arm")[1].abs();
@@ -370,7 +370,7 @@ fn too_few_iterations_fail_with_the_worst_coordinate() {
     eprintln!("{e}");
     assert_eq!(*iterations, 1);
     assert!(*residual > 0.0);
-    assert!(model.coordinate_names.contains(coordinate));
+    assert!(model.coordinate_names().contains(coordinate));
     assert!(
         coordinate.contains(".w") || coordinate.contains(".v"),
         "{coordinate}"

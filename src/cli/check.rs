@@ -47,10 +47,10 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
     emit(&format!(
         "{}: ok: robot `{}`, {} links, {} joints, {} coordinates\n",
         path.display(),
-        r.name,
-        r.links.len(),
-        r.joints.len(),
-        r.graph.coordinates().len()
+        r.name(),
+        r.links().len(),
+        r.joints().len(),
+        r.graph().coordinates().len()
     ));
     Ok(())
 }

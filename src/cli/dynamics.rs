@@ -65,7 +65,7 @@ pub fn run(a: &DynamicsArgs) -> Result<(), Failure> {
     let robot = load(&a.robot)?;
     let model = ChainModel::new(&robot, gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
-    let names = &model.coordinate_names;
+    let names = &model.coordinate_names();
     let nq = model.nq();
     let zeros = || vec![0.0; nq];
     let q = values("q", &a.q, names)?.unwrap_or_else(zeros);
@@ -111,7 +111,7 @@ pub fn run(a: &DynamicsArgs) -> Result<(), Failure> {
     }
     if a.json {
         let mut v = serde_json::json!({
-            "robot": model.name,
+            "robot": model.name(),
             "gravity": gravity == OnOff::On,
             "coordinates": names,
             "q": q,
@@ -148,7 +148,7 @@ fn text(
     h: &[f64],
     result: Option<&Solved>,
 ) -> String {
-    let names = &model.coordinate_names;
+    let names = &model.coordinate_names();
     let nq = model.nq();
     let w = names.iter().map(|n| n.len()).max().unwrap_or(1).max(5);
     const CELL: usize = 13;
@@ -156,7 +156,7 @@ fn text(
     let _ = writeln!(
         s,
         "robot `{}`, gravity {}, {nq} coordinates",
-        model.name,
+        model.name(),
         gravity.word()
     );
     let columns = |s: &mut String, heads: &[&str]| {

@@ -169,7 +169,7 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
             .iter()
             .map(|j| Output::JointAngle(j.clone()))
             .collect();
-        for b in &model.bodies {
+        for b in model.bodies() {
             if b.flexible.is_some() {
                 for plane in [chain::flexlink::Plane::W, chain::flexlink::Plane::V] {
                     v.push(Output::TipDeflection {
@@ -192,7 +192,7 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
         Some(p) => operating_point(p, &model)?,
         None => OperatingPoint::rest(&model),
     };
-    let names = &model.coordinate_names;
+    let names = &model.coordinate_names();
     if let Some(q) = values("q", &a.q, names)? {
         op.q = q;
     }
@@ -201,7 +201,7 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
     }
     if let Some(tau) = values("tau", &a.tau, names)? {
         for (c, t) in tau.iter().enumerate() {
-            match model.bodies.iter().find(|b| b.coordinate == Some(c)) {
+            match model.bodies().iter().find(|b| b.coordinate == Some(c)) {
                 Some(b) => op = op.with_input(Input::JointTorque(b.joint.clone()), *t),
                 None if *t != 0.0 => {
                     return Err(bad(format!(

@@ -217,7 +217,7 @@ fn campbell(
     }
     if a.json {
         let v = serde_json::json!({
-            "robot": robot.name, "joint": d.joint, "speeds_rad_s": d.speeds,
+            "robot": robot.name(), "joint": d.joint, "speeds_rad_s": d.speeds,
             "frequencies_hz": d.frequencies, "dominant": d.dominant,
         });
         emit_json(&v)?;
@@ -247,7 +247,7 @@ fn campbell(
         ));
         flexrobot::plot::plot_xy(
             path,
-            &format!("{}: Campbell diagram, spin of `{}`", robot.name, d.joint),
+            &format!("{}: Campbell diagram, spin of `{}`", robot.name(), d.joint),
             "spin speed Ω (rad/s)",
             "natural frequency (Hz)",
             &series,
@@ -262,7 +262,7 @@ fn summary(robot: &chain::RobotDescription, d: &CampbellDiagram, m: usize) -> St
     let shown = m.min(6);
     let mut s = format!(
         "{}: Campbell diagram of `{}`, {} speeds, {m} modes (first {shown} shown, Hz)\n  Ω (rad/s)",
-        robot.name,
+        robot.name(),
         d.joint,
         d.speeds.len()
     );

@@ -286,7 +286,7 @@ fn drive(a: &SimulateArgs, sim: &mut Simulation<'_>) -> Result<(), Failure> {
 /// The highest basis frequency of the model's flexible links (rad/s; 0 without any).
 fn highest_frequency(model: &ChainModel) -> f64 {
     model
-        .bodies
+        .bodies()
         .iter()
         .filter_map(|b| b.flexible.as_ref())
         .flat_map(|f| {
@@ -354,7 +354,7 @@ fn method(a: &SimulateArgs, model: &ChainModel) -> Result<Method, Failure> {
 
 /// The run's options: the integrator, the output times, the deflection limit and the initial state.
 fn options(a: &SimulateArgs, model: &ChainModel) -> Result<SimulationOptions, Failure> {
-    let names = &model.coordinate_names;
+    let names = &model.coordinate_names();
     let mut options = SimulationOptions::new(a.t_end)
         .method(method(a, model)?)
         .output(OutputTimes::Even(a.dt_out.unwrap_or(a.t_end / 500.0)));

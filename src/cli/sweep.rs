@@ -228,7 +228,7 @@ fn plot(path: &Path, r: &SweepResult, design: &Design) -> Result<(), Failure> {
     };
     let title = format!(
         "{}: {metric} over {} samples",
-        design.nominal().name,
+        design.nominal().name(),
         r.samples.len()
     );
     flexrobot::plot::plot_scatter(

@@ -34,7 +34,7 @@ pub fn hub_drive(
     run: &ExperimentRun,
 ) -> Result<(Vec<f64>, Vec<f64>), PaperError> {
     let model = ChainModel::new(robot, [0.0; 3]).map_err(|source| PaperError::Load {
-        rig: robot.name.clone(),
+        rig: robot.name().to_owned(),
         source: Box::new(source),
     })?;
     let [theta, q1, _, p1, _] = run.coordinates;
@@ -64,7 +64,7 @@ pub fn hub_drive(
 /// `None` if the rig has no flexible link with a v mode or M is singular.
 pub fn out_of_plane_mode(robot: &RobotDescription, hub_damping: Option<f64>) -> Option<(f64, f64)> {
     let model = ChainModel::new(robot, [0.0; 3]).ok()?;
-    let link = model.bodies.iter().find_map(|b| b.flexible.as_ref())?;
+    let link = model.bodies().iter().find_map(|b| b.flexible.as_ref())?;
     let omega_v1 = *link.basis_frequencies(flexlink::Plane::V).first()?;
     let (theta, _, _) = motor(&model)?;
     let nq = model.nq();

@@ -46,13 +46,13 @@ pub fn design_model(
     model: &ChainModel,
 ) -> Result<DesignModel, PaperError> {
     let rig_error = |what: &str| PaperError::Rig {
-        rig: robot.name.clone(),
+        rig: robot.name().to_owned(),
         what: what.to_string(),
     };
     let (theta, k_u, back_emf) =
         motor(model).ok_or_else(|| rig_error("no joint with a dc_motor actuator"))?;
     let beam = model
-        .bodies
+        .bodies()
         .iter()
         .find(|b| b.flexible.as_ref().is_some_and(|f| f.modes_w() >= 2))
         .ok_or_else(|| rig_error("no flexible link with two in-plane (w) modes"))?;
@@ -96,7 +96,7 @@ pub fn design_model(
     let mut b = DMatrix::<f64>::zeros(6, 1);
     b.view_mut((3, 0), (3, 1)).copy_from(&(&m_inv * &b0));
     Ok(DesignModel {
-        robot: robot.name.clone(),
+        robot: robot.name().to_owned(),
         coordinates,
         m0,
         d0,
@@ -144,17 +144,17 @@ impl Sensors {
         coordinates: [usize; 3],
     ) -> Result<Self, PaperError> {
         let rig_error = |what: &str| PaperError::Rig {
-            rig: robot.name.clone(),
+            rig: robot.name().to_owned(),
             what: what.to_string(),
         };
         let motor_joint = &model
-            .bodies
+            .bodies()
             .iter()
             .find(|b| b.coordinate == Some(coordinates[0]))
             .ok_or_else(|| rig_error("no body on the hub coordinate"))?
             .joint;
         let angle_gain = robot
-            .sensors
+            .sensors()
             .iter()
             .find_map(|s| match s {
                 Sensor::Angle { joint, gain, .. } if joint == motor_joint => Some(*gain),
@@ -162,7 +162,7 @@ impl Sensors {
             })
             .ok_or_else(|| rig_error("no angle sensor on the motor joint"))?;
         let beam = model
-            .bodies
+            .bodies()
             .iter()
             .find(|b| b.flexible.is_some() && b.modal_offset == coordinates[1])
             .ok_or_else(|| rig_error("no flexible link on the modal coordinates"))?;
@@ -172,7 +172,7 @@ impl Sensors {
             .ok_or_else(|| rig_error("no flexible link"))?;
         let basis = link.basis(flexlink::Plane::W);
         let gauges: Vec<(String, [f64; 2])> = robot
-            .sensors
+            .sensors()
             .iter()
             .filter_map(|s| match s {
                 Sensor::StrainGauge {

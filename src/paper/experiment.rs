@@ -56,23 +56,23 @@ pub fn run_experiment(
         source,
     };
     let model = ChainModel::new(robot, [0.0; 3]).map_err(|source| PaperError::Load {
-        rig: robot.name.clone(),
+        rig: robot.name().to_owned(),
         source: Box::new(source),
     })?;
     let design = design_model(robot, &model)?;
     let sensors = Sensors::new(robot, &model, design.coordinates)?;
     let motor_joint = model
-        .bodies
+        .bodies()
         .iter()
         .find(|b| b.coordinate == Some(design.coordinates[0]))
         .map(|b| b.joint.clone())
         .unwrap_or_default();
     let roll = robot
-        .joints
+        .joints()
         .iter()
         .find(|j| {
             model
-                .bodies
+                .bodies()
                 .iter()
                 .any(|b| b.joint == j.name && b.flexible.is_some())
         })
@@ -102,7 +102,7 @@ pub fn run_experiment(
     let held = held.into_inner();
     let coordinate = |c: usize| -> Vec<f64> { run.q.iter().map(|q| q[c]).collect() };
     let nw = model
-        .bodies
+        .bodies()
         .iter()
         .find_map(|b| {
             b.flexible

@@ -70,7 +70,7 @@ impl Study {
             }
         }
         let model0 = ChainModel::new(rig0, [0.0; 3]).map_err(|source| PaperError::Load {
-            rig: rig0.name.clone(),
+            rig: rig0.name().to_owned(),
             source: Box::new(source),
         })?;
         let design = design_model(rig0, &model0)?;
@@ -81,7 +81,7 @@ impl Study {
         let f1 = ExperimentFigures::of(&exp1, p.step);
         let f2 = ExperimentFigures::of(&exp2, p.step);
         let f_v1 = model0
-            .bodies
+            .bodies()
             .iter()
             .find_map(|b| b.flexible.as_ref())
             .map_or(f64::NAN, |f| {

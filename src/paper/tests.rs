@@ -73,7 +73,7 @@ fn design_model_equals_finite_differences_of_the_nonlinear_dynamics() {
     );
     // The stiffness is the modal stiffness μω² (clamped-free basis: K_w = μ diag(ω²), docs/model.md §3.6).
     let link = model
-        .bodies
+        .bodies()
         .iter()
         .find_map(|b| b.flexible.as_ref())
         .unwrap();
@@ -102,11 +102,20 @@ fn out_of_plane_coordinates_decouple_at_zero_roll() {
     let nq = model.nq();
     let mut ws = ChainWorkspace::<f64>::new(&model);
     let m = mass_matrix(&model, &mut ws, &vec![0.0; nq]).clone();
-    let v =
-        ["beam.v1", "beam.v2"].map(|n| model.coordinate_names.iter().position(|c| c == n).unwrap());
+    let v = ["beam.v1", "beam.v2"].map(|n| {
+        model
+            .coordinate_names()
+            .iter()
+            .position(|c| c == n)
+            .unwrap()
+    });
     for &p in &v {
         for c in ["motor", "beam.w1", "beam.w2"] {
-            let i = model.coordinate_names.iter().position(|x| x == c).unwrap();
+            let i = model
+                .coordinate_names()
+                .iter()
+                .position(|x| x == c)
+                .unwrap();
             assert_eq!(m[(p, i)], 0.0, "M[{p}, {c}]");
         }
     }

@@ -392,7 +392,7 @@ impl Design {
             let options = ModeOptions {
                 spin: Vec::new(),
                 free: robot
-                    .joints
+                    .joints()
                     .iter()
                     .filter(|j| j.kind.is_actuated() && !held.contains(&j.name.as_str()))
                     .map(|j| j.name.clone())
@@ -477,9 +477,9 @@ impl Design {
 /// The joint or link a parameter applies to: the one named, or the only candidate.
 fn resolve_target(robot: &RobotDescription, p: &Parameter) -> Result<String, StudyError> {
     let flexible: Vec<&str> = robot
-        .links
+        .links()
         .iter()
-        .filter(|l| l.beam.is_some())
+        .filter(|l| l.beam().is_some())
         .map(|l| l.name.as_str())
         .collect();
     let target_error = |reason: String| StudyError::Target {
@@ -489,7 +489,7 @@ fn resolve_target(robot: &RobotDescription, p: &Parameter) -> Result<String, Stu
     if p.kind.on_joint() {
         // ζ_L: the joint carrying a flexible link (its clamp); ζ_A: a moving joint.
         let candidates: Vec<&str> = robot
-            .joints
+            .joints()
             .iter()
             .filter(|j| match p.kind {
                 ParameterKind::Roll => flexible.contains(&j.child.as_str()),
@@ -502,7 +502,7 @@ fn resolve_target(robot: &RobotDescription, p: &Parameter) -> Result<String, Stu
                 if robot.joint(t).is_none() {
                     return Err(target_error(format!(
                         "no joint `{t}`{}",
-                        Suggestion::nearest(t, robot.joints.iter().map(|j| j.name.as_str()))
+                        Suggestion::nearest(t, robot.joints().iter().map(|j| j.name.as_str()))
                     )));
                 }
                 Ok(t.clone())

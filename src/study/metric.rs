@@ -148,27 +148,27 @@ impl EndPoint {
     pub(crate) fn resolve(&self, model: &ChainModel) -> Result<ResolvedEndPoint, String> {
         let find = |name: &str| {
             model
-                .bodies
+                .bodies()
                 .iter()
                 .position(|b| b.name == name)
                 .ok_or_else(|| {
                     format!(
                         "no link `{name}`{}",
-                        Suggestion::nearest(name, model.bodies.iter().map(|b| b.name.as_str()))
+                        Suggestion::nearest(name, model.bodies().iter().map(|b| b.name.as_str()))
                     )
                 })
         };
         match self {
             EndPoint::Auto => {
-                let body = model.bodies.len() - 1;
+                let body = model.bodies().len() - 1;
                 Ok(ResolvedEndPoint {
                     body,
-                    tip: model.bodies[body].flexible.is_some(),
+                    tip: model.bodies()[body].flexible.is_some(),
                 })
             }
             EndPoint::Tip(name) => {
                 let body = find(name)?;
-                if model.bodies[body].flexible.is_none() {
+                if model.bodies()[body].flexible.is_none() {
                     return Err(format!("link `{name}` is rigid: it has no beam tip"));
                 }
                 Ok(ResolvedEndPoint { body, tip: true })
@@ -191,7 +191,7 @@ pub(crate) fn end_point_position(
 ) -> Vector3<f64> {
     forward_kinematics(model, ws, q, zeros, zeros);
     let st = &ws.bodies[end.body];
-    let body = &model.bodies[end.body];
+    let body = &model.bodies()[end.body];
     match (&body.flexible, end.tip) {
         (Some(link), true) => {
             let o = body.modal_offset;

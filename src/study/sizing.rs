@@ -105,16 +105,16 @@ pub fn smallest_section(
         Some(l) => l.to_string(),
         None => design
             .nominal()
-            .links
+            .links()
             .iter()
-            .find(|l| l.beam.is_some())
+            .find(|l| l.beam().is_some())
             .map(|l| l.name.clone())
             .unwrap_or_default(),
     };
     let beam = design
         .nominal()
         .link(&link_name)
-        .and_then(|l| l.beam.as_ref())
+        .and_then(|l| l.beam())
         .ok_or_else(|| StudyError::Target {
             parameter: target.clone(),
             reason: format!("`{link_name}` has no beam"),

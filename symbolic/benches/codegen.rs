@@ -36,7 +36,7 @@ macro_rules! robot_bench {
         let nq = model.nq();
         assert_eq!(nq, $m::NQ);
         let is_joint: Vec<bool> = (0..nq)
-            .map(|i| model.bodies.iter().any(|b| b.coordinate == Some(i)))
+            .map(|i| model.bodies().iter().any(|b| b.coordinate == Some(i)))
             .collect();
         let (q, qd, tau) = state(nq, &is_joint);
         let mut ws = ChainWorkspace::<f64>::new(&model);

@@ -50,10 +50,7 @@ pub use expr::{
     Context, Entered, Expr, ExprSize, Func, Node, Tape, UnboundSymbol, collect_linear, derivatives,
     size,
 };
-pub use model::{
-    Basis, Parameter, ParameterKind, SymbolicError, SymbolicRobot, lump_fixed_bodies,
-    mass_matrix_rows,
-};
+pub use model::{Basis, Parameter, ParameterKind, SymbolicError, SymbolicRobot, mass_matrix_rows};
 pub use print::{Polynomial, Style};
 
 /// Terms of an expanded equation row above which [`equations`] falls back to the shared-temporaries form.

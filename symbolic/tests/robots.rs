@@ -7,9 +7,10 @@
 
 mod common;
 
+use chain::lump_fixed_bodies;
 use common::*;
 use num_dual::{Derivative, DualDVec64};
-use symbolic::{SymbolicRobot, Tape, derivatives, lump_fixed_bodies, robot_sizes};
+use symbolic::{SymbolicRobot, Tape, derivatives, robot_sizes};
 
 #[test]
 fn symbolic_equations_equal_the_f64_path_on_every_robot() {
@@ -154,7 +155,7 @@ fn lumping_fixed_rigid_bodies_keeps_the_dynamics() {
         let lumped = lump_fixed_bodies(&model);
         let name = path.file_stem().unwrap().to_string_lossy().to_string();
         let is_joint: Vec<bool> = (0..model.nq())
-            .map(|i| model.bodies.iter().any(|b| b.coordinate == Some(i)))
+            .map(|i| model.bodies().iter().any(|b| b.coordinate == Some(i)))
             .collect();
         let mut ws = chain::ChainWorkspace::<f64>::new(&model);
         let mut wl = chain::ChainWorkspace::<f64>::new(&lumped);
@@ -168,8 +169,8 @@ fn lumping_fixed_rigid_bodies_keeps_the_dynamics() {
             assert!(rel_err(hl.as_slice(), h.as_slice()) < 1e-12, "{name}: h");
         }
         if name == "elbow_roll_arm" {
-            assert_eq!(lumped.bodies.len(), model.bodies.len() - 1);
-            assert!(lumped.bodies.iter().all(|b| b.name != "payload"));
+            assert_eq!(lumped.bodies().len(), model.bodies().len() - 1);
+            assert!(lumped.bodies().iter().all(|b| b.name != "payload"));
         }
     }
 }

@@ -138,17 +138,19 @@ pub struct Body {
     pub viscous_friction: f64,
 }
 
-/// The dynamics model of a robot: bodies in topological order, coordinates, gravity.
+/// The dynamics model of a robot: bodies in topological order, coordinates, gravity. Built once by
+/// [`ChainModel::new`] and read through accessors (a [`Body`] is reached by shared reference only); a
+/// changed robot is a changed [`RobotDescription`] built again.
 #[derive(Debug, Clone)]
 pub struct ChainModel {
     /// Robot name.
-    pub name: String,
+    pub(crate) name: String,
     /// Bodies, parents first; body 0 is the root (fixed to the world).
-    pub bodies: Vec<Body>,
+    pub(crate) bodies: Vec<Body>,
     /// Names of the generalised coordinates (the graph's documented order).
-    pub coordinate_names: Vec<String>,
+    pub(crate) coordinate_names: Vec<String>,
     /// Gravity in the root frame (m/s²).
-    pub gravity: Vector3<f64>,
+    pub(crate) gravity: Vector3<f64>,
     /// What each coordinate is (joint, or link, plane and mode), in coordinate order.
     pub(crate) roles: Vec<CoordinateRole>,
     /// The moving joints with their drive physics, in coordinate order.
@@ -162,16 +164,12 @@ impl ChainModel {
     /// z up).
     ///
     /// # Errors
-    /// [`LoadError::NonPhysical`] for a non-finite gravity component.
+    /// [`LoadError::NonFiniteGravity`] for a non-finite gravity component.
     pub fn new(robot: &RobotDescription, gravity: [f64; 3]) -> Result<Self, LoadError> {
         if let Some(k) = gravity.iter().position(|g| !g.is_finite()) {
-            return Err(LoadError::NonPhysical {
-                element: "gravity".into(),
-                owner: Default::default(),
-                attribute: ["x", "y", "z"][k].into(),
-                value: gravity[k].to_string(),
-                reason: "must be finite".into(),
-                line: 0,
+            return Err(LoadError::NonFiniteGravity {
+                axis: ['x', 'y', 'z'][k],
+                value: gravity[k],
             });
         }
         let g = &robot.graph;
@@ -202,7 +200,7 @@ impl ChainModel {
         for &l in order {
             let ld = &robot.links[l];
             let (mass, first_moment, inertia) = rigid_inertia(ld.inertial.as_ref());
-            let flexible = ld.flexible.clone();
+            let flexible = ld.flexible().cloned();
             let mut body = Body {
                 name: ld.name.clone(),
                 parent: None,
@@ -254,7 +252,7 @@ impl ChainModel {
                     body.rotor_inertia = gear_ratio * gear_ratio * rotor_inertia;
                 }
                 let xyz = Vector3::from(j.origin.xyz);
-                body.mount = match &robot.links[pl].flexible {
+                body.mount = match robot.links[pl].flexible() {
                     None => Mount::Rigid { translation: xyz },
                     Some(f) => Mount::Beam(station(f, xyz)),
                 };
@@ -284,6 +282,26 @@ impl ChainModel {
             roles,
             sensors: robot.sensors.clone(),
         })
+    }
+
+    /// The robot's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Bodies, parents first; body 0 is the root (fixed to the world).
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// Names of the generalised coordinates (the graph's documented order).
+    pub fn coordinate_names(&self) -> &[String] {
+        &self.coordinate_names
+    }
+
+    /// Gravity in the root frame (m/s²).
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
     }
 
     /// What coordinate `c` is (joint, or link, plane and 1-based mode).

@@ -80,6 +80,9 @@ pub struct BeamDescription {
     pub damping_w: Vec<f64>,
     /// Modal damping ratios of v, one per mode.
     pub damping_v: Vec<f64>,
+    /// Keep the axial foreshortening u = −½∫(w'² + v'²) (flexlink's `LinkParams::foreshortening`): `true`
+    /// for every beam read from a file; [`crate::RobotDescription::without_foreshortening`] clears it.
+    pub foreshortening: bool,
     /// Line of the `<flex:beam>` element.
     pub line: u32,
 }
@@ -151,6 +154,11 @@ impl BeamDescription {
         )
         .with_basis(self.basis)
         .with_corrections(self.flexlink_corrections());
+        let params = if self.foreshortening {
+            params
+        } else {
+            params.without_foreshortening()
+        };
         match self.tip_body {
             Some(tb) if self.basis == BasisKind::ClampedTipMass => params.with_tip_body(tb),
             _ => params,
@@ -336,6 +344,10 @@ pub struct JointDescription {
 }
 
 /// A link of the file.
+///
+/// Its fields are read through a [`crate::RobotDescription`] (by shared reference only); the beam is held
+/// once, as the file's numbers together with the flexlink model built from them ([`LinkDescription::beam`],
+/// [`LinkDescription::flexible`]), so that the two cannot disagree.
 #[derive(Debug, Clone)]
 pub struct LinkDescription {
     /// Link name.
@@ -343,20 +355,58 @@ pub struct LinkDescription {
     /// The rigid body attached to the link frame, if any (for a flexible link: in addition to the beam).
     pub inertial: Option<Inertial>,
     /// The beam, for a flexible link.
-    pub beam: Option<BeamDescription>,
-    /// The beam's flexlink model (clamped at the link origin, no payload), for a flexible link.
-    pub flexible: Option<FlexibleLink>,
+    pub(crate) beam: Option<Beam>,
     /// Line of the `<link>` element.
     pub line: u32,
 }
 
+/// A flexible link's beam: the file's description and the flexlink model built from it (clamped at the link
+/// origin, no payload). Built only by [`Beam::new`], so the model is always the description's.
+#[derive(Debug, Clone)]
+pub(crate) struct Beam {
+    description: BeamDescription,
+    model: FlexibleLink,
+}
+
+impl Beam {
+    /// Builds the flexlink model of `description` ([`BeamDescription::link_params`]).
+    pub(crate) fn new(description: BeamDescription) -> Result<Self, flexlink::ParamError> {
+        let model = FlexibleLink::new(description.link_params())?;
+        Ok(Self { description, model })
+    }
+    pub(crate) fn description(&self) -> &BeamDescription {
+        &self.description
+    }
+    pub(crate) fn model(&self) -> &FlexibleLink {
+        &self.model
+    }
+    /// The beam with its description changed by `edit` and its model rebuilt from it.
+    pub(crate) fn edited(
+        &self,
+        edit: impl FnOnce(&mut BeamDescription),
+    ) -> Result<Self, flexlink::ParamError> {
+        let mut description = self.description.clone();
+        edit(&mut description);
+        Self::new(description)
+    }
+}
+
 impl LinkDescription {
+    /// The beam as the file describes it, for a flexible link.
+    pub fn beam(&self) -> Option<&BeamDescription> {
+        self.beam.as_ref().map(Beam::description)
+    }
+
+    /// The beam's flexlink model (clamped at the link origin, no payload), for a flexible link.
+    pub fn flexible(&self) -> Option<&FlexibleLink> {
+        self.beam.as_ref().map(Beam::model)
+    }
+
     /// Total mass of the link: its rigid body plus the beam's ρAL (kg).
     pub fn mass(&self) -> f64 {
         self.inertial.map_or(0.0, |i| i.mass)
             + self
-                .flexible
-                .as_ref()
+                .flexible()
                 .map_or(0.0, |f| f.mass_per_length() * f.params().length)
     }
 }

@@ -232,6 +232,60 @@ pub enum LoadError {
         /// Line of its `<flex:beam>`.
         line: u32,
     },
+    /// A gravity vector with a non-finite component, given to [`crate::ChainModel::new`].
+    #[error("gravity: component {axis} is {value}; it must be finite")]
+    NonFiniteGravity {
+        /// `x`, `y` or `z` (root frame).
+        axis: char,
+        /// The value given.
+        value: f64,
+    },
+}
+
+/// Why a parameter of a [`crate::RobotDescription`] could not be set
+/// ([`crate::RobotDescription::set_parameter`]).
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum EditError {
+    /// No link of that name.
+    #[error("no link `{link}`")]
+    NoLink {
+        /// The name given.
+        link: String,
+    },
+    /// No joint of that name.
+    #[error("no joint `{joint}`")]
+    NoJoint {
+        /// The name given.
+        joint: String,
+    },
+    /// A beam parameter on a link without a `<flex:beam>`.
+    #[error("link `{link}` is not flexible")]
+    NotFlexible {
+        /// The link.
+        link: String,
+    },
+    /// A mass on a link without an `<inertial>`.
+    #[error("link `{link}` has no <inertial>")]
+    NoInertial {
+        /// The link.
+        link: String,
+    },
+    /// A kind that is not set in place (it changes the file's structure: a payload body, a section side,
+    /// a length, a density, a tilt).
+    #[error("`{parameter}` is not a parameter that can be set in place")]
+    NotSettable {
+        /// The parameter's canonical name.
+        parameter: &'static str,
+    },
+    /// The beam rebuilt with the value is not a valid flexlink model.
+    #[error("link `{link}`: {source}")]
+    Beam {
+        /// The link.
+        link: String,
+        /// flexlink's error.
+        source: flexlink::ParamError,
+    },
 }
 
 /// The link or joint an element belongs to, displayed as ` in link `NAME`` (or nothing).

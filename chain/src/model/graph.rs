@@ -6,7 +6,7 @@
 //! joints have none), then, for a flexible link, its modal coordinates `LINK.w1 … LINK.wN`, `LINK.v1 …
 //! LINK.vM`.
 
-use crate::model::description::{JointDescription, LinkDescription};
+use crate::model::description::{BeamDescription, JointDescription, LinkDescription};
 use crate::model::error::LoadError;
 use flexlink::Plane;
 use petgraph::Direction;
@@ -91,9 +91,10 @@ fn cycle_error(
 
 impl KinematicGraph {
     /// Builds and checks the graph: every joint's links exist, no link has two parents, exactly one root,
-    /// no cycle.
+    /// no cycle. `beams[l]` is link `l`'s beam, whose shapes give the link's modal coordinates.
     pub(crate) fn build(
         links: &[LinkDescription],
+        beams: &[Option<BeamDescription>],
         joints: &[JointDescription],
     ) -> Result<Self, LoadError> {
         let mut graph = StableDiGraph::with_capacity(links.len(), joints.len());
@@ -194,7 +195,7 @@ impl KinematicGraph {
                     kind: CoordinateKind::Joint { joint: ji },
                 });
             }
-            if let Some(beam) = &links[l].beam {
+            if let Some(beam) = &beams[l] {
                 let name = &links[l].name;
                 for (plane, tag, n) in [
                     (Plane::W, 'w', beam.shapes(Plane::W)),

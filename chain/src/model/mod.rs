@@ -7,8 +7,10 @@ pub(crate) mod description;
 pub(crate) mod drives;
 pub(crate) mod error;
 pub(crate) mod graph;
+pub(crate) mod lump;
 pub(crate) mod robot;
 pub(crate) mod tip_body;
 
 pub use chain_model::{Body, ChainModel, CoordinateRole, Motion, Mount, Station, rpy_matrix};
 pub use drives::{CoulombFriction, DcMotor, MovingJoint};
+pub use lump::lump_fixed_bodies;

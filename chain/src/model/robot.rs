@@ -1,25 +1,43 @@
 //! [`RobotDescription`]: a loaded, validated robot file (its elements in [`super::description`], its tree
-//! in [`super::graph`]).
+//! in [`super::graph`]), read through accessors and changed only by the edits here, each of which keeps a
+//! flexible link's model the one built from its beam's numbers.
 
-use super::description::{JointDescription, LinkDescription, Sensor};
+use super::description::{Beam, BeamDescription, JointDescription, LinkDescription, Sensor};
+use super::error::{EditError, LoadError};
 use super::graph::KinematicGraph;
+use crate::parameter::ParameterKind;
 
 /// A loaded, validated robot.
 #[derive(Debug, Clone)]
 pub struct RobotDescription {
-    /// The robot's name.
-    pub name: String,
-    /// Links, in file order.
-    pub links: Vec<LinkDescription>,
-    /// Joints, in file order.
-    pub joints: Vec<JointDescription>,
-    /// Sensors, in file order.
-    pub sensors: Vec<Sensor>,
-    /// The kinematic graph (links as nodes, joints as edges).
-    pub graph: KinematicGraph,
+    pub(crate) name: String,
+    pub(crate) links: Vec<LinkDescription>,
+    pub(crate) joints: Vec<JointDescription>,
+    pub(crate) sensors: Vec<Sensor>,
+    pub(crate) graph: KinematicGraph,
 }
 
 impl RobotDescription {
+    /// The robot's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Links, in file order.
+    pub fn links(&self) -> &[LinkDescription] {
+        &self.links
+    }
+    /// Joints, in file order.
+    pub fn joints(&self) -> &[JointDescription] {
+        &self.joints
+    }
+    /// Sensors, in file order.
+    pub fn sensors(&self) -> &[Sensor] {
+        &self.sensors
+    }
+    /// The kinematic graph (links as nodes, joints as edges).
+    pub fn graph(&self) -> &KinematicGraph {
+        &self.graph
+    }
     /// The link called `name`.
     pub fn link(&self, name: &str) -> Option<&LinkDescription> {
         self.links.iter().find(|l| l.name == name)
@@ -31,5 +49,145 @@ impl RobotDescription {
     /// Total mass (kg).
     pub fn mass(&self) -> f64 {
         self.links.iter().map(LinkDescription::mass).sum()
+    }
+
+    /// Sets parameter `kind` of link or joint `target` to `value`, in place: a beam's Young's modulus E or
+    /// bending stiffness E·I_z (w plane) or E·I_y (v plane, each held by changing I at fixed E; the beam's
+    /// model is rebuilt from the changed numbers), a rigid link's `<inertial>` mass, a joint origin's x (the
+    /// hub offset) or roll. The tree and the coordinates do not change. A clamped-tip-mass beam keeps the
+    /// tip body resolved when the file was loaded.
+    ///
+    /// # Errors
+    /// [`EditError`] naming the link or joint that is missing or lacks the part, a kind that changes the
+    /// structure, or the beam that the value makes invalid.
+    pub fn set_parameter(
+        &mut self,
+        kind: ParameterKind,
+        target: &str,
+        value: f64,
+    ) -> Result<(), EditError> {
+        match kind {
+            ParameterKind::YoungsModulus
+            | ParameterKind::BendingStiffnessW
+            | ParameterKind::BendingStiffnessV => self.edit_beam(target, |b| match kind {
+                ParameterKind::YoungsModulus => b.youngs_modulus = value,
+                ParameterKind::BendingStiffnessW => {
+                    let mut s = b.section();
+                    s.i_z = value / b.youngs_modulus;
+                    b.section = general(s);
+                }
+                _ => {
+                    let mut s = b.section();
+                    s.i_y = value / b.youngs_modulus;
+                    b.section = general(s);
+                }
+            }),
+            ParameterKind::BodyMass => {
+                let link = self
+                    .links
+                    .iter_mut()
+                    .find(|l| l.name == target)
+                    .ok_or_else(|| EditError::NoLink {
+                        link: target.into(),
+                    })?;
+                let inertial = link
+                    .inertial
+                    .as_mut()
+                    .ok_or_else(|| EditError::NoInertial {
+                        link: target.into(),
+                    })?;
+                inertial.mass = value;
+                Ok(())
+            }
+            ParameterKind::HubOffset | ParameterKind::Roll => {
+                let joint = self
+                    .joints
+                    .iter_mut()
+                    .find(|j| j.name == target)
+                    .ok_or_else(|| EditError::NoJoint {
+                        joint: target.into(),
+                    })?;
+                if kind == ParameterKind::HubOffset {
+                    joint.origin.xyz[0] = value;
+                } else {
+                    joint.origin.rpy[0] = value;
+                }
+                Ok(())
+            }
+            _ => Err(EditError::NotSettable {
+                parameter: kind.name(),
+            }),
+        }
+    }
+
+    /// The robot without the beams' axial foreshortening (the linear "conventional" flexible model: no
+    /// geometric stiffening), every beam's model and every beam mount rebuilt without it.
+    ///
+    /// # Errors
+    /// [`LoadError::Model`] if a beam's model cannot be rebuilt.
+    pub fn without_foreshortening(&self) -> Result<Self, LoadError> {
+        self.with_every_beam(|b| b.foreshortening = false)
+    }
+
+    /// The robot without dissipation: zero modal damping on every beam and zero viscous friction at every
+    /// joint (Coulomb friction, which the simulation alone applies, is kept).
+    ///
+    /// # Errors
+    /// [`LoadError::Model`] if a beam's model cannot be rebuilt.
+    pub fn without_damping(&self) -> Result<Self, LoadError> {
+        let mut robot = self.with_every_beam(|b| {
+            b.damping_w.iter_mut().for_each(|z| *z = 0.0);
+            b.damping_v.iter_mut().for_each(|z| *z = 0.0);
+        })?;
+        for j in &mut robot.joints {
+            j.viscous_friction = 0.0;
+        }
+        Ok(robot)
+    }
+
+    fn with_every_beam(&self, edit: impl Fn(&mut BeamDescription)) -> Result<Self, LoadError> {
+        let mut robot = self.clone();
+        for l in &mut robot.links {
+            if let Some(beam) = &l.beam {
+                let line = beam.description().line;
+                l.beam = Some(beam.edited(&edit).map_err(|source| LoadError::Model {
+                    link: l.name.clone(),
+                    source,
+                    line,
+                })?);
+            }
+        }
+        Ok(robot)
+    }
+
+    fn edit_beam(
+        &mut self,
+        link: &str,
+        edit: impl FnOnce(&mut BeamDescription),
+    ) -> Result<(), EditError> {
+        let l = self
+            .links
+            .iter_mut()
+            .find(|l| l.name == link)
+            .ok_or_else(|| EditError::NoLink { link: link.into() })?;
+        let beam: &Beam = l
+            .beam
+            .as_ref()
+            .ok_or_else(|| EditError::NotFlexible { link: link.into() })?;
+        l.beam = Some(beam.edited(edit).map_err(|source| EditError::Beam {
+            link: link.into(),
+            source,
+        })?);
+        Ok(())
+    }
+}
+
+/// The section written as its four numbers.
+fn general(s: flexlink::Section) -> super::description::SectionSpec {
+    super::description::SectionSpec::General {
+        area: s.area,
+        i_y: s.i_y,
+        i_z: s.i_z,
+        torsion: s.torsion,
     }
 }

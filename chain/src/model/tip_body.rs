@@ -59,14 +59,14 @@ impl MassProperties {
 }
 
 /// A link's own mass properties in its frame: its `<inertial>` plus its beam as a rigid slender bar.
-fn own(link: &LinkDescription) -> MassProperties {
+fn own(link: &LinkDescription, beam: Option<&BeamDescription>) -> MassProperties {
     let (mass, first_moment, inertia) = rigid_inertia(link.inertial.as_ref());
     let mut m = MassProperties {
         mass,
         first_moment,
         inertia,
     };
-    if let Some(b) = &link.beam {
+    if let Some(b) = beam {
         let bar = b.density * b.section().area * b.length;
         let j = bar * b.length * b.length / 3.0;
         m.add(&MassProperties {
@@ -81,16 +81,17 @@ fn own(link: &LinkDescription) -> MassProperties {
 /// The mass properties of link `link` and everything outboard of it, in its frame, at the reference pose.
 fn subtree(
     links: &[LinkDescription],
+    beams: &[Option<BeamDescription>],
     joints: &[JointDescription],
     graph: &KinematicGraph,
     index: &dyn Fn(&str) -> Option<usize>,
     link: usize,
 ) -> MassProperties {
-    let mut m = own(&links[link]);
+    let mut m = own(&links[link], beams[link].as_ref());
     for ji in graph.child_joints(link) {
         let j = &joints[ji];
         if let Some(child) = index(&j.child) {
-            let c = subtree(links, joints, graph, index, child);
+            let c = subtree(links, beams, joints, graph, index, child);
             m.add(&c.moved(&rpy_matrix(j.origin.rpy), &Vector3::from(j.origin.xyz)));
         }
     }
@@ -107,11 +108,12 @@ fn at_clamp(x: f64, length: f64) -> bool {
 /// beam's frame; see the module docs. Zero when the tip carries nothing.
 pub(crate) fn tip_body(
     links: &[LinkDescription],
+    beams: &[Option<BeamDescription>],
     joints: &[JointDescription],
     graph: &KinematicGraph,
     link: usize,
 ) -> TipBody {
-    let Some(beam) = &links[link].beam else {
+    let Some(beam) = &beams[link] else {
         return TipBody::default();
     };
     let index = |name: &str| links.iter().position(|l| l.name == name);
@@ -122,7 +124,7 @@ pub(crate) fn tip_body(
             continue;
         }
         if let Some(child) = index(&j.child) {
-            let c = subtree(links, joints, graph, &index, child);
+            let c = subtree(links, beams, joints, graph, &index, child);
             let p = Vector3::from(j.origin.xyz) - Vector3::new(beam.length, 0.0, 0.0);
             total.add(&c.moved(&rpy_matrix(j.origin.rpy), &p));
         }

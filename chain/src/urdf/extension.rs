@@ -260,6 +260,7 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
         section,
         damping_w,
         damping_v,
+        foreshortening: true,
         line: ln,
     })
 }

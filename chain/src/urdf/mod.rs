@@ -10,7 +10,7 @@ use crate::model::error::{LoadError, Owner};
 use crate::model::graph::KinematicGraph;
 use crate::model::robot::RobotDescription;
 use crate::model::tip_body::{joint_stations, tip_body};
-use flexlink::{BasisKind, FlexibleLink};
+use flexlink::BasisKind;
 use roxmltree::Document;
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
@@ -51,31 +51,32 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
     let urdf = read_urdf(text)?;
     let (link_nodes, joint_nodes) = element_nodes(&doc, robot)?;
     let mut links = Vec::with_capacity(urdf.links.len());
+    let mut beams = Vec::with_capacity(urdf.links.len());
     let mut sensors = Vec::new();
     for l in &urdf.links {
         let node = *link_nodes.get(&l.name).ok_or_else(|| LoadError::Urdf {
             message: format!("link `{}` read by urdf-rs has no <link> element", l.name),
         })?;
         let inertial = inertial_of(&doc, node, l)?;
-        let beam = link_extension(&doc, node, &l.name, &mut sensors)?;
+        beams.push(link_extension(&doc, node, &l.name, &mut sensors)?);
         links.push(LinkDescription {
             name: l.name.clone(),
             inertial,
-            beam,
-            flexible: None,
+            beam: None,
             line: line(&doc, node),
         });
     }
-    let beams: HashMap<&str, &BeamDescription> = links
+    let beam_of: HashMap<&str, &BeamDescription> = links
         .iter()
-        .filter_map(|l| l.beam.as_ref().map(|b| (l.name.as_str(), b)))
+        .zip(&beams)
+        .filter_map(|(l, b)| b.as_ref().map(|b| (l.name.as_str(), b)))
         .collect();
     let mut joints = Vec::with_capacity(urdf.joints.len());
     for j in &urdf.joints {
         let node = *joint_nodes.get(&j.name).ok_or_else(|| LoadError::Urdf {
             message: format!("joint `{}` read by urdf-rs has no <joint> element", j.name),
         })?;
-        let mut joint = joint_description(&doc, node, j, &beams)?;
+        let mut joint = joint_description(&doc, node, j, &beam_of)?;
         joint_extension(&doc, node, &mut joint, &mut sensors)?;
         joints.push(joint);
     }
@@ -89,15 +90,15 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
             });
         }
     }
-    for l in &mut links {
-        if let Some(b) = &mut l.beam
+    for (l, b) in links.iter().zip(&mut beams) {
+        if let Some(b) = b
             && b.corrections == CorrectionSet::Joints
         {
             b.correction_stations = joint_stations(&joints, &l.name, b);
         }
     }
-    let graph = KinematicGraph::build(&links, &joints)?;
-    build_flexible_links(&mut links, &joints, &graph)?;
+    let graph = KinematicGraph::build(&links, &beams, &joints)?;
+    build_flexible_links(&mut links, beams, &joints, &graph)?;
     Ok(RobotDescription {
         name: urdf.name,
         links,
@@ -111,30 +112,33 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
 /// A clamped-tip-mass beam whose tip carries nothing gets the clamped-free basis (the same shapes).
 fn build_flexible_links(
     links: &mut [LinkDescription],
+    beams: Vec<Option<BeamDescription>>,
     joints: &[JointDescription],
     graph: &KinematicGraph,
 ) -> Result<(), LoadError> {
-    for i in 0..links.len() {
-        let tip = match &links[i].beam {
+    let tips: Vec<Option<flexlink::TipBody>> = beams
+        .iter()
+        .enumerate()
+        .map(|(i, b)| match b {
             Some(b) if b.basis == BasisKind::ClampedTipMass => {
-                Some(tip_body(links, joints, graph, i))
+                Some(tip_body(links, &beams, joints, graph, i))
             }
             _ => None,
-        };
-        let l = &mut links[i];
-        if let Some(b) = &mut l.beam {
+        })
+        .collect();
+    for ((l, b), tip) in links.iter_mut().zip(beams).zip(tips) {
+        if let Some(mut b) = b {
             // A tip that carries nothing: the loaded modes are the clamped-free ones, computed as such.
             if tip.is_some_and(|t| t == flexlink::TipBody::default()) {
                 b.basis = BasisKind::ClampedFree;
             }
             b.tip_body = tip.filter(|_| b.basis == BasisKind::ClampedTipMass);
-            let flexible =
-                FlexibleLink::new(b.link_params()).map_err(|source| LoadError::Model {
-                    link: l.name.clone(),
-                    source,
-                    line: b.line,
-                })?;
-            l.flexible = Some(flexible);
+            let line = b.line;
+            l.beam = Some(Beam::new(b).map_err(|source| LoadError::Model {
+                link: l.name.clone(),
+                source,
+                line,
+            })?);
         }
     }
     Ok(())

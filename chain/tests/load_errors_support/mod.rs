@@ -71,7 +71,7 @@ pub fn line_of(text: &str, needle: &str) -> u32 {
 /// The error `text` must produce.
 pub fn load_err(text: &str) -> LoadError {
     match from_str(text) {
-        Ok(r) => panic!("expected an error, but robot `{}` loaded", r.name),
+        Ok(r) => panic!("expected an error, but robot `{}` loaded", r.name()),
         Err(e) => e,
     }
 }

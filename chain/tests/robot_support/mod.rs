@@ -10,7 +10,7 @@ pub fn load(name: &str) -> RobotDescription {
 
 /// The coordinate names in the graph's order.
 pub fn coordinate_names(r: &RobotDescription) -> Vec<&str> {
-    r.graph
+    r.graph()
         .coordinates()
         .iter()
         .map(|c| c.name.as_str())

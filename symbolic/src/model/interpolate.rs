@@ -8,8 +8,9 @@ use nalgebra::DMatrix;
 use num_traits::Zero;
 
 use super::SymbolicError;
-use super::assembly::{lump_fixed_bodies, mass_matrix_rows};
+use super::assembly::mass_matrix_rows;
 use super::parameter::{Parameter, set};
+use chain::lump_fixed_bodies;
 
 /// The reproducible generator (SplitMix64) of the structural check's states.
 pub(super) struct SplitMix(pub(super) u64);
@@ -45,7 +46,7 @@ impl SplitMix {
 
 pub(super) fn is_joint(model: &ChainModel) -> Vec<bool> {
     let mut v = vec![false; model.nq()];
-    for b in &model.bodies {
+    for b in model.bodies() {
         if let Some(i) = b.coordinate {
             v[i] = true;
         }

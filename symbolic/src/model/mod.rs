@@ -15,7 +15,7 @@
 //! distinct operations.
 //!
 //! Two steps keep the expressions small without changing what they compute: the model the algorithms run
-//! on has each rigid body that is fixed to a rigid parent merged into it ([`lump_fixed_bodies`]: one
+//! on has each rigid body that is fixed to a rigid parent merged into it ([`chain::lump_fixed_bodies`]: one
 //! body's work less per pass), and M, h and q̈ get one pass of [`collect_linear`] (sums collected, equal
 //! coefficients shared). On the elbow-roll arm the forward dynamics has 4396 distinct operations
 //! (`tests/robots.rs` prints every robot's sizes).
@@ -56,7 +56,7 @@ mod parameter;
 mod symbols;
 
 use assembly::collect_all;
-pub use assembly::{lump_fixed_bodies, mass_matrix_rows};
+pub use assembly::mass_matrix_rows;
 pub use chain::ParameterKind;
 use interpolate::{SplitMix, interpolate, is_joint};
 use parameter::set;
@@ -64,7 +64,7 @@ pub use parameter::{Basis, Parameter};
 use symbols::coordinate_symbols;
 
 use crate::expr::{Context, Expr, Tape};
-use chain::{ChainModel, ChainWorkspace, RobotDescription};
+use chain::{ChainModel, ChainWorkspace, RobotDescription, lump_fixed_bodies};
 
 /// Errors of the symbolic model builder.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -214,8 +214,8 @@ impl SymbolicRobot {
         let acceleration = chain::ldlt_solve(nq, &mass, &rhs);
         let (mass, bias, acceleration) = collect_all(nq, &mass, &bias, &acceleration);
         Self {
-            name: model.name.clone(),
-            coordinates: model.coordinate_names.clone(),
+            name: model.name().to_string(),
+            coordinates: model.coordinate_names().to_vec(),
             is_joint: is_joint(model),
             q,
             qd,
@@ -287,8 +287,8 @@ impl SymbolicRobot {
         let acceleration = chain::ldlt_solve(nq, &mass, &rhs);
         let (mass, bias, acceleration) = collect_all(nq, &mass, &bias, &acceleration);
         let out = Self {
-            name: model.name.clone(),
-            coordinates: model.coordinate_names.clone(),
+            name: model.name().to_string(),
+            coordinates: model.coordinate_names().to_vec(),
             is_joint: is_joint(&model),
             q,
             qd,

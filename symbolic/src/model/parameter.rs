@@ -2,7 +2,7 @@
 //! robot description.
 
 use chain::{JointKind, ParameterKind, ParameterNameError, RobotDescription};
-use flexlink::{FlexibleLink, Scalar};
+use flexlink::Scalar;
 
 use super::SymbolicError;
 use super::symbols::tex_escape;
@@ -136,9 +136,9 @@ impl Parameter {
             | ParameterKind::BendingStiffnessV => (
                 "a flexible link",
                 robot
-                    .links
+                    .links()
                     .iter()
-                    .filter(|l| l.flexible.is_some())
+                    .filter(|l| l.flexible().is_some())
                     .map(|l| l.name.clone())
                     .collect(),
             ),
@@ -146,11 +146,13 @@ impl Parameter {
                 // Default candidates: rigid links fixed to a beam (payloads); any rigid link with an
                 // inertial may be named.
                 let payloads: Vec<String> = robot
-                    .joints
+                    .joints()
                     .iter()
                     .filter(|j| {
                         j.kind == JointKind::Fixed
-                            && robot.link(&j.parent).is_some_and(|l| l.flexible.is_some())
+                            && robot
+                                .link(&j.parent)
+                                .is_some_and(|l| l.flexible().is_some())
                             && robot.link(&j.child).is_some_and(|l| l.inertial.is_some())
                     })
                     .map(|j| j.child.clone())
@@ -159,9 +161,9 @@ impl Parameter {
                     (
                         "a rigid link with an <inertial>",
                         robot
-                            .links
+                            .links()
                             .iter()
-                            .filter(|l| l.flexible.is_none() && l.inertial.is_some())
+                            .filter(|l| l.flexible().is_none() && l.inertial.is_some())
                             .map(|l| l.name.clone())
                             .collect(),
                     )
@@ -172,12 +174,14 @@ impl Parameter {
             ParameterKind::HubOffset | ParameterKind::Roll => (
                 "a fixed joint that clamps a flexible link to a rigid one",
                 robot
-                    .joints
+                    .joints()
                     .iter()
                     .filter(|j| {
                         j.kind == JointKind::Fixed
-                            && robot.link(&j.child).is_some_and(|l| l.flexible.is_some())
-                            && robot.link(&j.parent).is_some_and(|l| l.flexible.is_none())
+                            && robot.link(&j.child).is_some_and(|l| l.flexible().is_some())
+                            && robot
+                                .link(&j.parent)
+                                .is_some_and(|l| l.flexible().is_none())
                     })
                     .map(|j| j.name.clone())
                     .collect(),
@@ -247,7 +251,7 @@ pub(super) fn list(c: &[String]) -> String {
 
 pub(super) fn get(robot: &RobotDescription, kind: ParameterKind, target: &str) -> f64 {
     let link = robot.link(target);
-    let flex = link.and_then(|l| l.flexible.as_ref());
+    let flex = link.and_then(|l| l.flexible());
     let joint = robot.joint(target);
     match kind {
         ParameterKind::YoungsModulus => flex.map_or(0.0, |f| f.params().youngs_modulus),
@@ -263,62 +267,18 @@ pub(super) fn get(robot: &RobotDescription, kind: ParameterKind, target: &str) -
     }
 }
 
-/// The robot with the parameter set to `value`.
+/// The robot with the parameter set to `value` (chain's [`RobotDescription::set_parameter`], which rebuilds
+/// a beam's model from its changed numbers).
 pub(super) fn set(
     robot: &mut RobotDescription,
     p: &Parameter,
     value: f64,
 ) -> Result<(), SymbolicError> {
-    let rebuild = |reason: String| SymbolicError::Rebuild {
-        parameter: p.kind.name().into(),
-        value,
-        reason,
-    };
-    match p.kind {
-        ParameterKind::YoungsModulus
-        | ParameterKind::BendingStiffnessW
-        | ParameterKind::BendingStiffnessV => {
-            let link = robot
-                .links
-                .iter_mut()
-                .find(|l| l.name == p.target)
-                .ok_or_else(|| rebuild("no such link".into()))?;
-            let f = link
-                .flexible
-                .as_ref()
-                .ok_or_else(|| rebuild("not flexible".into()))?;
-            let mut params = f.params().clone();
-            match p.kind {
-                ParameterKind::YoungsModulus => params.youngs_modulus = value,
-                ParameterKind::BendingStiffnessW => {
-                    params.section.i_z = value / params.youngs_modulus
-                }
-                _ => params.section.i_y = value / params.youngs_modulus,
-            }
-            link.flexible = Some(FlexibleLink::new(params).map_err(|e| rebuild(e.to_string()))?);
-        }
-        ParameterKind::BodyMass => {
-            let inertial = robot
-                .links
-                .iter_mut()
-                .find(|l| l.name == p.target)
-                .and_then(|l| l.inertial.as_mut())
-                .ok_or_else(|| rebuild("no <inertial>".into()))?;
-            inertial.mass = value;
-        }
-        ParameterKind::HubOffset | ParameterKind::Roll => {
-            let joint = robot
-                .joints
-                .iter_mut()
-                .find(|j| j.name == p.target)
-                .ok_or_else(|| rebuild("no such joint".into()))?;
-            if p.kind == ParameterKind::HubOffset {
-                joint.origin.xyz[0] = value;
-            } else {
-                joint.origin.rpy[0] = value;
-            }
-        }
-        _ => return Err(rebuild("not a parameter that can be kept".into())),
-    }
-    Ok(())
+    robot
+        .set_parameter(p.kind, &p.target, value)
+        .map_err(|e| SymbolicError::Rebuild {
+            parameter: p.kind.name().into(),
+            value,
+            reason: e.to_string(),
+        })
 }

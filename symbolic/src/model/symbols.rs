@@ -39,12 +39,16 @@ pub(super) fn coordinate_symbols(model: &ChainModel) -> Vec<CoordinateSymbol> {
     let nq = model.nq();
     let mut out: Vec<Option<CoordinateSymbol>> = vec![None; nq];
     let joints = model
-        .bodies
+        .bodies()
         .iter()
         .filter(|b| b.coordinate.is_some())
         .count();
-    let flexible = model.bodies.iter().filter(|b| b.flexible.is_some()).count();
-    for b in &model.bodies {
+    let flexible = model
+        .bodies()
+        .iter()
+        .filter(|b| b.flexible.is_some())
+        .count();
+    for b in model.bodies() {
         if let Some(i) = b.coordinate {
             out[i] = Some(CoordinateSymbol {
                 base: r"\theta".into(),
