@@ -51,8 +51,8 @@ pub use autodiff::Jet;
 pub use flexlink;
 pub use linalg::ldlt_solve;
 pub use linearize::{
-    DiscreteSystem, Input, JointDrive, LinearSystem, Linearization, LinearizeError, OperatingPoint,
-    Output, SecondOrderForm,
+    DiscreteSystem, Input, JointDrive, LinearSystem, Linearization, LinearizeError,
+    NonFiniteQuantity, OperatingPoint, Output, SecondOrderForm,
 };
 pub use model::description::{
     Actuator, BeamDescription, CorrectionSet, Face, Inertial, JointDescription, JointKind,
@@ -73,7 +73,7 @@ pub use parameter::{ParameterKind, ParameterNameError};
 pub use profile::{Profile, ProfileError, ProfileSample};
 pub use simulate::{
     Controller, Drive, IntegrandInput, Method, OutputTimes, Signal, Simulation, SimulationError,
-    SimulationOptions, StateFunction, Trajectory,
+    SimulationOption, SimulationOptions, StateFunction, Trajectory,
 };
 pub use suggest::Suggestion;
 pub use urdf::{NAMESPACE, from_file, from_str};

@@ -5,7 +5,8 @@
 
 use chain::{
     ChainModel, ChainWorkspace, Controller, Drive, Method, OutputTimes, Profile, Simulation,
-    SimulationError, SimulationOptions, Trajectory, kinetic_energy, potential_energy,
+    SimulationError, SimulationOption, SimulationOptions, Trajectory, kinetic_energy,
+    potential_energy,
 };
 
 fn model(file: &str, modes: usize) -> ChainModel {
@@ -253,24 +254,33 @@ fn bad_options_of_the_stiff_methods_are_typed_errors() {
     };
     assert_eq!(
         option(err(Method::generalized_alpha(1e-3, 1.5))),
-        "rho_infinity"
+        SimulationOption::RhoInfinity
     );
     assert_eq!(
         option(err(Method::generalized_alpha(1e-3, -0.1))),
-        "rho_infinity"
+        SimulationOption::RhoInfinity
     );
     assert_eq!(
         option(err(Method::generalized_alpha(f64::NAN, 0.8))),
-        "step"
+        SimulationOption::Step
     );
-    assert_eq!(option(err(Method::generalized_alpha(0.0, 0.8))), "step");
-    assert_eq!(option(err(Method::rosenbrock_w(0.0, 1e-9))), "rtol");
-    assert_eq!(option(err(Method::rosenbrock_w(1e-6, -1.0))), "atol");
+    assert_eq!(
+        option(err(Method::generalized_alpha(0.0, 0.8))),
+        SimulationOption::Step
+    );
+    assert_eq!(
+        option(err(Method::rosenbrock_w(0.0, 1e-9))),
+        SimulationOption::Rtol
+    );
+    assert_eq!(
+        option(err(Method::rosenbrock_w(1e-6, -1.0))),
+        SimulationOption::Atol
+    );
     // Generalized-α carries (q, q̇) only: an integrand's state is refused, naming the method.
     let mut sim = Simulation::new(&m);
     sim.integrand(|i| i.qd[0] * i.qd[0]);
     let e = sim
         .run(&SimulationOptions::new(0.1).method(Method::generalized_alpha(1e-3, 0.8)))
         .expect_err("refused");
-    assert_eq!(option(e), "method");
+    assert_eq!(option(e), SimulationOption::Method);
 }

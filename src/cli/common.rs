@@ -35,10 +35,7 @@ pub fn failed(message: impl Into<String>) -> Failure {
 pub fn linearize_failure(e: LinearizeError) -> Failure {
     let computation = match &e {
         LinearizeError::NotPositiveDefinite { .. } => true,
-        LinearizeError::NonFinite { quantity, .. } => !matches!(
-            *quantity,
-            "position" | "velocity" | "input value" | "current"
-        ),
+        LinearizeError::NonFinite { quantity, .. } => !quantity.is_given(),
         _ => false,
     };
     if computation {

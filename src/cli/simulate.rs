@@ -4,8 +4,8 @@
 use super::args::{OnOff, drive_profile, drive_spec, values};
 use super::common::{Failure, bad, check_plot_path, emit, failed, load, note, progress_bar};
 use chain::{
-    ChainModel, Drive, Method, OutputTimes, Signal, Simulation, SimulationError, SimulationOptions,
-    Trajectory,
+    ChainModel, Drive, Method, OutputTimes, Signal, Simulation, SimulationError, SimulationOption,
+    SimulationOptions, Trajectory,
 };
 use std::path::{Path, PathBuf};
 
@@ -185,16 +185,16 @@ fn simulation_failure(e: SimulationError) -> Failure {
             | SimulationError::Controller { .. }
     );
     let message = if let SimulationError::InvalidOption { option, .. } = &e {
-        let flag = match *option {
-            "t_end" => "--t-end",
-            "dt" => "--dt-out",
-            "step" => "--fixed-step",
-            "rho_infinity" => "--rho-inf",
-            "method" => "--method",
-            "rtol" => "--rtol",
-            "atol" => "--atol",
-            "deflection_limit" => "--deflection-limit",
-            other => other,
+        let flag = match option {
+            SimulationOption::TEnd => "--t-end",
+            SimulationOption::Dt => "--dt-out",
+            SimulationOption::Step => "--fixed-step",
+            SimulationOption::RhoInfinity => "--rho-inf",
+            SimulationOption::Method => "--method",
+            SimulationOption::Rtol => "--rtol",
+            SimulationOption::Atol => "--atol",
+            SimulationOption::DeflectionLimit => "--deflection-limit",
+            other => other.name(),
         };
         format!("{flag}: {e}")
     } else if input {

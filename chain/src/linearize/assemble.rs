@@ -4,7 +4,7 @@
 
 use super::channels::{Input, JointDrive, Output};
 use super::dual::DualPass;
-use super::error::LinearizeError;
+use super::error::{LinearizeError, NonFiniteQuantity};
 use super::linearization::{Linearization, Names};
 use super::operating_point::{OpValues, OperatingPoint};
 use super::plan::{InputKind, Plan, state_name};
@@ -186,7 +186,7 @@ impl Linearization<'_> {
             if !r[a].is_finite() {
                 return Err(LinearizeError::NonFinite {
                     name: names[c].clone(),
-                    quantity: "generalised force",
+                    quantity: NonFiniteQuantity::GeneralisedForce,
                 });
             }
         }
@@ -270,7 +270,7 @@ impl Linearization<'_> {
             if !v.is_finite() {
                 return Err(LinearizeError::NonFinite {
                     name: self.outputs[k].name(),
-                    quantity: "output",
+                    quantity: NonFiniteQuantity::Output,
                 });
             }
         }
@@ -426,7 +426,7 @@ impl Linearization<'_> {
         if let Some(k) = a.iter().position(|v| !v.is_finite()) {
             return Err(LinearizeError::NonFinite {
                 name: state_name(&p.model.coordinate_names, plan, self.joints, k % nx),
-                quantity: "Jacobian entry",
+                quantity: NonFiniteQuantity::JacobianEntry,
             });
         }
         Ok(FirstOrder { a, b, xdot0 })

@@ -118,7 +118,7 @@ pub enum LinearizeError {
         /// The coordinate, state, input or output.
         name: String,
         /// What is non-finite.
-        quantity: &'static str,
+        quantity: NonFiniteQuantity,
     },
     /// The mass-matrix block of the free coordinates is not positive definite at the operating point: the
     /// Cholesky pivot of this state is not positive (a free coordinate without inertia, or deflections
@@ -153,4 +153,49 @@ pub enum LinearizeError {
     /// The discretization failed.
     #[error("discretization: {0}")]
     Discretize(#[from] ControlError),
+}
+
+/// What [`LinearizeError::NonFinite`] found non-finite: a value given at the operating point, or one the
+/// dynamics computed there. Displayed in words.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum NonFiniteQuantity {
+    /// A given coordinate value q.
+    Position,
+    /// A given coordinate rate q̇.
+    Velocity,
+    /// A given input value.
+    InputValue,
+    /// A given motor current.
+    Current,
+    /// A generalised force of the dynamics at the operating point.
+    GeneralisedForce,
+    /// An output at the operating point.
+    Output,
+    /// An entry of the Jacobians.
+    JacobianEntry,
+}
+
+impl NonFiniteQuantity {
+    /// `true` for a value given at the operating point (bad input), `false` for one the dynamics computed.
+    pub fn is_given(self) -> bool {
+        matches!(
+            self,
+            Self::Position | Self::Velocity | Self::InputValue | Self::Current
+        )
+    }
+}
+
+impl std::fmt::Display for NonFiniteQuantity {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Position => "position",
+            Self::Velocity => "velocity",
+            Self::InputValue => "input value",
+            Self::Current => "current",
+            Self::GeneralisedForce => "generalised force",
+            Self::Output => "output",
+            Self::JacobianEntry => "Jacobian entry",
+        })
+    }
 }

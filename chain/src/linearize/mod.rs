@@ -57,7 +57,7 @@ mod terms;
 pub use crate::autodiff::Jet;
 pub use crate::model::CoordinateRole;
 pub use channels::{Input, JointDrive, Output};
-pub use error::LinearizeError;
+pub use error::{LinearizeError, NonFiniteQuantity};
 pub use linearization::Linearization;
 pub use operating_point::OperatingPoint;
 pub use system::{DiscreteSystem, LinearSystem, SecondOrderForm};

@@ -1,7 +1,7 @@
 //! The operating point ([`OperatingPoint`]), its checks, and the operating values of the drive channels.
 
 use super::channels::Input;
-use super::error::LinearizeError;
+use super::error::{LinearizeError, NonFiniteQuantity};
 use super::linearization::Linearization;
 use super::plan::Plan;
 use crate::model::ChainModel;
@@ -117,7 +117,11 @@ impl Linearization<'_> {
             if let Some(c) = v.iter().position(|x| !x.is_finite()) {
                 return Err(LinearizeError::NonFinite {
                     name: model.coordinate_names[c].clone(),
-                    quantity: if what == "q" { "position" } else { "velocity" },
+                    quantity: if what == "q" {
+                        NonFiniteQuantity::Position
+                    } else {
+                        NonFiniteQuantity::Velocity
+                    },
                 });
             }
         }
@@ -126,7 +130,7 @@ impl Linearization<'_> {
             if !v.is_finite() {
                 return Err(LinearizeError::NonFinite {
                     name: i.name(),
-                    quantity: "input value",
+                    quantity: NonFiniteQuantity::InputValue,
                 });
             }
             // Every channel with a value must exist (drives are not required for unselected channels).
@@ -159,7 +163,7 @@ impl Linearization<'_> {
             if !i.is_finite() {
                 return Err(LinearizeError::NonFinite {
                     name: format!("i:{}", j.name),
-                    quantity: "current",
+                    quantity: NonFiniteQuantity::Current,
                 });
             }
             currents.push(i);

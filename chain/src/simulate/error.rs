@@ -5,6 +5,63 @@ use crate::algorithm::static_equilibrium::StaticEquilibriumError;
 use crate::suggest::Suggestion;
 use thiserror::Error;
 
+/// An option of a run ([`crate::simulate::SimulationOptions`], [`crate::simulate::Controller`]), as
+/// [`SimulationError::InvalidOption`] names it; displayed as its field name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum SimulationOption {
+    /// `t_end`: the end time.
+    TEnd,
+    /// `coulomb_velocity`: ω_c of the smooth Coulomb friction.
+    CoulombVelocity,
+    /// `deflection_limit`: the small-deflection bound.
+    DeflectionLimit,
+    /// `rtol`: the relative tolerance of an adaptive method.
+    Rtol,
+    /// `atol`: the absolute tolerance of an adaptive method.
+    Atol,
+    /// `max_steps`: the step budget of an adaptive method.
+    MaxSteps,
+    /// `step`: the step of a fixed-step method.
+    Step,
+    /// `rho_infinity`: generalized-α's spectral radius at infinity.
+    RhoInfinity,
+    /// `dt`: the spacing of evenly spaced output times.
+    Dt,
+    /// `output time`: one of the listed output times.
+    OutputTime,
+    /// `sample_time`: the controller's sample time.
+    SampleTime,
+    /// `method`: the integration method.
+    Method,
+}
+
+impl SimulationOption {
+    /// The field name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::TEnd => "t_end",
+            Self::CoulombVelocity => "coulomb_velocity",
+            Self::DeflectionLimit => "deflection_limit",
+            Self::Rtol => "rtol",
+            Self::Atol => "atol",
+            Self::MaxSteps => "max_steps",
+            Self::Step => "step",
+            Self::RhoInfinity => "rho_infinity",
+            Self::Dt => "dt",
+            Self::OutputTime => "output time",
+            Self::SampleTime => "sample_time",
+            Self::Method => "method",
+        }
+    }
+}
+
+impl std::fmt::Display for SimulationOption {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// Why a simulation could not be set up or did not finish. Each variant names the joint, coordinate,
 /// option or time at fault.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -102,8 +159,8 @@ pub enum SimulationError {
     /// An option out of range.
     #[error("option `{option}` = {value} {reason}")]
     InvalidOption {
-        /// The option (`t_end`, `rtol`, `dt`, …).
-        option: &'static str,
+        /// The option.
+        option: SimulationOption,
         /// The value given.
         value: String,
         /// What is wrong.

@@ -77,7 +77,7 @@ mod simulation;
 mod structured;
 mod trajectory;
 
-pub use error::SimulationError;
+pub use error::{SimulationError, SimulationOption};
 pub use inputs::{Controller, Drive, Integrand, IntegrandInput, Signal};
 pub use jacobian::StateFunction;
 pub use options::{

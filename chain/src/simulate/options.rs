@@ -1,7 +1,7 @@
 //! The options of one run: the integration method, the output times, the Coulomb velocity scale, the
 //! deflection limit and the initial state, and their validation.
 
-use super::error::SimulationError;
+use super::error::{SimulationError, SimulationOption};
 
 /// Default velocity scale ω_c of the smooth Coulomb friction law T_c·tanh(θ̇/ω_c) (rad/s or m/s).
 pub const DEFAULT_COULOMB_VELOCITY: f64 = 1e-3;
@@ -229,7 +229,7 @@ impl SimulationOptions {
     }
 }
 
-fn invalid(option: &'static str, value: f64, reason: &'static str) -> SimulationError {
+fn invalid(option: SimulationOption, value: f64, reason: &'static str) -> SimulationError {
     SimulationError::InvalidOption {
         option,
         value: value.to_string(),
@@ -241,15 +241,19 @@ fn invalid(option: &'static str, value: f64, reason: &'static str) -> Simulation
 pub(super) fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationError> {
     let pos = "must be positive and finite";
     if !(o.t_end.is_finite() && o.t_end > 0.0) {
-        return Err(invalid("t_end", o.t_end, pos));
+        return Err(invalid(SimulationOption::TEnd, o.t_end, pos));
     }
     if !(o.coulomb_velocity.is_finite() && o.coulomb_velocity > 0.0) {
-        return Err(invalid("coulomb_velocity", o.coulomb_velocity, pos));
+        return Err(invalid(
+            SimulationOption::CoulombVelocity,
+            o.coulomb_velocity,
+            pos,
+        ));
     }
     if let Some(r) = o.deflection_limit
         && !(r.is_finite() && r > 0.0)
     {
-        return Err(invalid("deflection_limit", r, pos));
+        return Err(invalid(SimulationOption::DeflectionLimit, r, pos));
     }
     match o.method {
         Method::Adaptive {
@@ -273,37 +277,49 @@ pub(super) fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationErro
             max_steps,
         } => {
             if !(rtol.is_finite() && rtol > 0.0 && rtol < 1.0) {
-                return Err(invalid("rtol", rtol, "must be in (0, 1)"));
+                return Err(invalid(SimulationOption::Rtol, rtol, "must be in (0, 1)"));
             }
             if !(atol.is_finite() && atol > 0.0) {
-                return Err(invalid("atol", atol, pos));
+                return Err(invalid(SimulationOption::Atol, atol, pos));
             }
             if max_steps == 0 {
-                return Err(invalid("max_steps", 0.0, "must be at least 1"));
+                return Err(invalid(
+                    SimulationOption::MaxSteps,
+                    0.0,
+                    "must be at least 1",
+                ));
             }
         }
         Method::FixedRk4 { step } => {
             if !(step.is_finite() && step > 0.0) {
-                return Err(invalid("step", step, pos));
+                return Err(invalid(SimulationOption::Step, step, pos));
             }
         }
         Method::GeneralizedAlpha { step, rho_infinity } => {
             if !(step.is_finite() && step > 0.0) {
-                return Err(invalid("step", step, pos));
+                return Err(invalid(SimulationOption::Step, step, pos));
             }
             if !(0.0..=1.0).contains(&rho_infinity) {
-                return Err(invalid("rho_infinity", rho_infinity, "must be in [0, 1]"));
+                return Err(invalid(
+                    SimulationOption::RhoInfinity,
+                    rho_infinity,
+                    "must be in [0, 1]",
+                ));
             }
         }
     }
     let mut times = match &o.output {
         OutputTimes::Even(dt) => {
             if !(dt.is_finite() && *dt > 0.0) {
-                return Err(invalid("dt", *dt, pos));
+                return Err(invalid(SimulationOption::Dt, *dt, pos));
             }
             let n = (o.t_end / dt + 1e-9).floor();
             if n > 1e8 {
-                return Err(invalid("dt", *dt, "gives more than 1e8 output times"));
+                return Err(invalid(
+                    SimulationOption::Dt,
+                    *dt,
+                    "gives more than 1e8 output times",
+                ));
             }
             let mut v: Vec<f64> = (0..=n as usize).map(|k| k as f64 * dt).collect();
             if o.t_end - v[v.len() - 1] > 1e-9 * dt {
@@ -318,7 +334,11 @@ pub(super) fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationErro
                 .iter()
                 .find(|t| !(t.is_finite() && **t >= 0.0 && **t <= o.t_end))
             {
-                return Err(invalid("output time", bad, "must lie in [0, t_end]"));
+                return Err(invalid(
+                    SimulationOption::OutputTime,
+                    bad,
+                    "must lie in [0, t_end]",
+                ));
             }
             t.clone()
         }

@@ -1,7 +1,7 @@
 //! [`Simulation`]: a set-up (drives, controller, integrands, end effector) and its run.
 
 use super::driver::{Dop853, Driver, Rk4};
-use super::error::SimulationError;
+use super::error::{SimulationError, SimulationOption};
 use super::inputs::{Controller, Drive, Integrand, IntegrandInput, JointSlot};
 use super::jacobian::StateFunction;
 use super::options::{Method, SimulationOptions, validate};
@@ -107,7 +107,7 @@ impl<'m> Simulation<'m> {
     pub fn controller(&mut self, controller: Controller<'m>) -> Result<&mut Self, SimulationError> {
         if !(controller.sample_time.is_finite() && controller.sample_time > 0.0) {
             return Err(SimulationError::InvalidOption {
-                option: "sample_time",
+                option: SimulationOption::SampleTime,
                 value: controller.sample_time.to_string(),
                 reason: "must be positive and finite",
             });
@@ -233,7 +233,7 @@ impl<'m> Simulation<'m> {
             && plan.len != 2 * nf
         {
             return Err(SimulationError::InvalidOption {
-                option: "method",
+                option: SimulationOption::Method,
                 value: "generalized-alpha".into(),
                 reason: "integrates (q, q̇) alone: a motor with inductance or an integrand adds states it \
                          does not carry (use another method)",
