@@ -50,7 +50,9 @@ fn bench(c: &mut Criterion) {
             b.iter(|| black_box(mass_matrix(&m, &mut ws, black_box(&q))[(0, 0)]))
         });
         g.bench_function("forward_dynamics", |b| {
-            b.iter(|| black_box(forward_dynamics(&m, &mut ws, black_box(&q), &qd, &qdd)[0]))
+            b.iter(|| {
+                black_box(forward_dynamics(&m, &mut ws, black_box(&q), &qd, &qdd).unwrap()[0])
+            })
         });
         if name == "rig" {
             // Seeds e_j on q, q̇ and the motor torque: 2·nq + 1 = 11 directions.
@@ -66,7 +68,9 @@ fn bench(c: &mut Criterion) {
             let mut wsx = ChainWorkspace::<DualSVec64<ND>>::new(&m);
             g.bench_function("forward_dynamics_dual11", |b| {
                 b.iter(|| {
-                    black_box(forward_dynamics(&m, &mut wsx, black_box(&qx), &qdx, &taux)[0].re)
+                    black_box(
+                        forward_dynamics(&m, &mut wsx, black_box(&qx), &qdx, &taux).unwrap()[0].re,
+                    )
                 })
             });
         }

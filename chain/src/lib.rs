@@ -37,7 +37,7 @@ mod workspace;
 
 pub use algorithm::body_frame_mass_matrix::mass_matrix_body_frames;
 pub use algorithm::energy::{kinetic_energy, potential_energy};
-pub use algorithm::forward_dynamics::forward_dynamics;
+pub use algorithm::forward_dynamics::{ForwardDynamicsError, forward_dynamics};
 pub use algorithm::inverse_dynamics::inverse_dynamics;
 pub use algorithm::kinematics::forward_kinematics;
 pub use algorithm::mass_matrix::{bias_forces, mass_matrix};

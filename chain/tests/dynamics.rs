@@ -71,7 +71,9 @@ fn mass_matrix_is_symmetric_positive_definite_and_fd_inverts_id() {
             );
             let qdd: Vec<f64> = (0..m.nq()).map(|_| sample(&mut seed, 2.0)).collect();
             let tau = inverse_dynamics(&m, &mut ws, &q, &qd, &qdd).clone();
-            let back = forward_dynamics(&m, &mut ws, &q, &qd, tau.as_slice()).clone();
+            let back = forward_dynamics(&m, &mut ws, &q, &qd, tau.as_slice())
+                .unwrap()
+                .clone();
             let err = back
                 .iter()
                 .zip(&qdd)
@@ -92,7 +94,7 @@ impl ODE<f64, Vec<f64>> for Free<'_> {
     fn diff(&self, _t: f64, y: &Vec<f64>, dydt: &mut Vec<f64>) {
         let n = self.model.nq();
         let mut ws = self.ws.borrow_mut();
-        let acc = forward_dynamics(self.model, &mut ws, &y[..n], &y[n..], &self.tau);
+        let acc = forward_dynamics(self.model, &mut ws, &y[..n], &y[n..], &self.tau).unwrap();
         dydt[..n].copy_from_slice(&y[n..]);
         dydt[n..].copy_from_slice(acc.as_slice());
     }

@@ -36,7 +36,7 @@ fn check<S: Scalar>(file: &str, model: &ChainModel) {
         let _ = mass_matrix(model, ws, &q);
         let _ = mass_matrix_body_frames(model, ws, &q);
         let _ = bias_forces(model, ws, &q, &qd);
-        let _ = forward_dynamics(model, ws, &q, &qd, &qd);
+        let _ = forward_dynamics(model, ws, &q, &qd, &qd).unwrap();
         let _ = kinetic_energy(model, ws, &q, &qd);
         let _ = potential_energy(model, ws, &q);
     };

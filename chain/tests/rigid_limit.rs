@@ -92,7 +92,9 @@ fn ur5_matches_pinocchio() {
             worst[2] = worst[2].max(rel(h[k], h_ref[i], scale));
         }
         let tau_in = ours(&vec_of(&s["aba_tau_in"]));
-        let ddq = forward_dynamics(&model, &mut ws, &q, &v, &tau_in).clone();
+        let ddq = forward_dynamics(&model, &mut ws, &q, &v, &tau_in)
+            .unwrap()
+            .clone();
         let ddq_ref = vec_of(&s["aba_ddq"]);
         let ascale = ddq_ref.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         for (i, &k) in perm.iter().enumerate() {

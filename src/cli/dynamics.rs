@@ -85,13 +85,9 @@ pub fn run(a: &DynamicsArgs) -> Result<(), Failure> {
             })
         }
         (None, Some(t)) => {
-            if m.clone().cholesky().is_none() {
-                return Err(failed(
-                    "the mass matrix is not positive definite at this state (deflections outside the \
-                     small-deflection range?)",
-                ));
-            }
-            let a = chain::forward_dynamics(&model, &mut ws, &q, &qd, &t).clone();
+            let a = chain::forward_dynamics(&model, &mut ws, &q, &qd, &t)
+                .map_err(|e| failed(e.to_string()))?
+                .clone();
             Some(Solved::Forward {
                 tau: t,
                 qdd: a.as_slice().to_vec(),

@@ -23,7 +23,7 @@ fn design_model_equals_finite_differences_of_the_nonlinear_dynamics() {
     let nq = model.nq();
     let mut ws = ChainWorkspace::<f64>::new(&model);
     let mut qdd = |q: &[f64], qd: &[f64], tau: &[f64]| -> Vec<f64> {
-        let a = forward_dynamics(&model, &mut ws, q, qd, tau);
+        let a = forward_dynamics(&model, &mut ws, q, qd, tau).unwrap();
         d.coordinates.iter().map(|&c| a[c]).collect()
     };
     let zero = vec![0.0; nq];

@@ -47,7 +47,9 @@ macro_rules! robot_bench {
         // cond(M)·10³ε (below 1e-7 here; `tests/generated_code.rs` checks the backward error to 1e-12).
         let mut out = [0.0; $m::NQ];
         $m::forward_dynamics(&qa, &qda, &taua, &mut out);
-        let generic = chain::forward_dynamics(&model, &mut ws, &q, &qd, &tau).clone();
+        let generic = chain::forward_dynamics(&model, &mut ws, &q, &qd, &tau)
+            .unwrap()
+            .clone();
         let scale = generic.amax();
         assert!(
             out.iter()
@@ -64,7 +66,8 @@ macro_rules! robot_bench {
                     black_box(&q),
                     black_box(&qd),
                     black_box(&tau),
-                )[0]
+                )
+                .unwrap()[0]
             })
         });
         g.bench_function("generated", |b| {

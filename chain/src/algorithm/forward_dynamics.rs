@@ -8,19 +8,39 @@ use crate::model::ChainModel;
 use crate::workspace::ChainWorkspace;
 use flexlink::Scalar;
 use nalgebra::DVector;
+use thiserror::Error;
+
+/// Why [`forward_dynamics`] has no accelerations.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ForwardDynamicsError {
+    /// M(q) is not positive definite: the Cholesky pivot of this coordinate is not positive and finite (a
+    /// coordinate without inertia, or deflections far outside the small-deflection range).
+    #[error(
+        "the mass matrix is not positive definite at this state: pivot of coordinate `{coordinate}` is {pivot:e} (deflections outside the small-deflection range?)"
+    )]
+    NotPositiveDefinite {
+        /// The coordinate whose pivot failed.
+        coordinate: String,
+        /// The pivot's value.
+        pivot: f64,
+    },
+}
 
 /// The accelerations q̈ = M(q)⁻¹(τ − h(q, q̇)) for generalised forces `tau` (joint torques or forces; modal
 /// forces, usually zero). M is factorised by Cholesky without pivoting (M is symmetric positive definite for
-/// small deflections); a mass matrix that is not (a deflection far outside the model's range) gives NaN
-/// accelerations, as the square root of its failing pivot would. The result is left in
-/// `ws.acceleration`. No heap allocation for fixed-size scalars.
+/// small deflections). The result is left in `ws.acceleration`. No heap allocation for fixed-size scalars.
+///
+/// # Errors
+/// [`ForwardDynamicsError::NotPositiveDefinite`] naming the coordinate whose pivot fails; `ws.acceleration`
+/// then holds τ − h.
 pub fn forward_dynamics<'w, S: Scalar>(
     model: &ChainModel,
     ws: &'w mut ChainWorkspace<S>,
     q: &[S],
     qd: &[S],
     tau: &[S],
-) -> &'w DVector<S> {
+) -> Result<&'w DVector<S>, ForwardDynamicsError> {
     let nq = model.nq();
     assert_eq!(tau.len(), nq, "`tau` must have length nq = {nq}");
     bias_forces(model, ws, q, qd);
@@ -36,10 +56,12 @@ pub fn forward_dynamics<'w, S: Scalar>(
         ..
     } = ws;
     let m = &*mass;
-    if cholesky(nq, |i, j| m[(i, j)].clone(), factor).is_ok() {
-        cholesky_solve(factor, nq, acceleration.as_mut_slice());
-    } else {
-        acceleration.fill(S::from(f64::NAN));
-    }
-    &ws.acceleration
+    cholesky(nq, |i, j| m[(i, j)].clone(), factor).map_err(|e| {
+        ForwardDynamicsError::NotPositiveDefinite {
+            coordinate: model.coordinate_names[e.index].clone(),
+            pivot: e.pivot,
+        }
+    })?;
+    cholesky_solve(factor, nq, acceleration.as_mut_slice());
+    Ok(&ws.acceleration)
 }

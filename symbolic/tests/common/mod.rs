@@ -31,6 +31,7 @@ pub fn reference(
     let nq = model.nq();
     let mut ws = ChainWorkspace::<f64>::new(model);
     let acc = chain::forward_dynamics(model, &mut ws, q, qd, tau)
+        .expect("M positive definite at the test states")
         .as_slice()
         .to_vec();
     let m = (0..nq * nq).map(|k| ws.mass[(k / nq, k % nq)]).collect();
