@@ -3,33 +3,43 @@
 //! * [`from_file`] / [`from_str`]: load a robot described in URDF plus the flexrobot extension
 //!   (`docs/urdf-extension.md`, namespace [`NAMESPACE`]) into a validated, immutable [`RobotDescription`];
 //!   every failure is a typed [`LoadError`] naming the element, link or joint, attribute and line.
+//!   [`RobotDescription::set_parameter`] is the one way to change a loaded robot in place.
 //! * [`KinematicGraph`]: links as nodes and joints as edges (petgraph), checked to be a tree, with the
 //!   documented order of the generalised coordinates ([`Coordinate`]).
 //!
-//! * [`ChainModel`] and the algorithms in [`algorithm`]: multi-link dynamics built from [`flexlink`]'s link
-//!   component (inverse dynamics, mass matrix, bias forces, forward dynamics, energies, the static
-//!   equilibrium under gravity [`static_equilibrium`]).
-//! * [`Profile`] (module [`profile`]): prescribed-motion and input profiles θ(t) with exact derivatives, and
-//!   their CLI syntax.
-//! * [`Linearization`] (module [`linearize`]): exact A, B, C, D about any operating point, with named states,
-//!   inputs and outputs, the second-order form and ZOH; [`modes`]: natural frequencies, damping ratios and
-//!   mode shapes with their kinetic-energy distribution over links and planes.
-//! * [`Simulation`] (module [`simulate`]): time simulation with torque, prescribed-motion and DC-motor drives,
-//!   a sampled controller, and the [`Trajectory`] with its CSV writer.
+//! * [`ChainModel`] and the algorithms, free functions named after what they compute: multi-link dynamics
+//!   built from [`flexlink`]'s link component ([`inverse_dynamics`], [`mass_matrix`], [`bias_forces`],
+//!   [`forward_dynamics`], [`kinetic_energy`], [`potential_energy`], the static equilibrium under gravity
+//!   [`static_equilibrium`]).
+//! * [`Profile`]: prescribed-motion and input profiles θ(t) with exact derivatives, and their CLI syntax.
+//! * [`Linearization`]: exact A, B, C, D about any operating point, with named states, inputs and outputs,
+//!   the second-order form and ZOH; [`modal_analysis`]: natural frequencies, damping ratios and mode
+//!   shapes with their kinetic-energy distribution over links and planes.
+//! * [`Simulation`]: time simulation with torque, prescribed-motion and DC-motor drives, a sampled
+//!   controller, and the [`Trajectory`] with its CSV writer.
+//!
+//! ## One path per item
+//! Every public item is reached at the crate root and only there (`chain::Simulation`,
+//! `chain::forward_dynamics`): the folders by concern (`model/`, `algorithm/`, `linearize/`, `simulate/`,
+//! …) are private and this file re-exports what users need, as Pinocchio keeps its algorithms in one
+//! namespace. A flat surface of about a hundred names reads as one list, and the folders can be
+//! rearranged without moving a caller. [`flexlink`], the link component, is re-exported whole so that
+//! its types (`Plane`, `LinkParams`) come with the version chain is built on.
 #![warn(missing_docs)]
+#![warn(unnameable_types)]
 // Load errors are cold and carry the place (element, owner, attribute, value, line) by value; boxing them
 // would only make matching on them clumsier.
 #![allow(clippy::result_large_err)]
 
-pub mod algorithm;
+mod algorithm;
 mod autodiff;
 mod linalg;
-pub mod linearize;
+mod linearize;
 mod model;
-pub mod modes;
+mod modes;
 mod parameter;
-pub mod profile;
-pub mod simulate;
+mod profile;
+mod simulate;
 mod spatial;
 mod suggest;
 mod urdf;
@@ -39,7 +49,7 @@ pub use algorithm::body_frame_mass_matrix::mass_matrix_body_frames;
 pub use algorithm::energy::{kinetic_energy, potential_energy};
 pub use algorithm::forward_dynamics::{ForwardDynamicsError, forward_dynamics};
 pub use algorithm::inverse_dynamics::inverse_dynamics;
-pub use algorithm::kinematics::forward_kinematics;
+pub use algorithm::kinematics::{forward_kinematics, position_kinematics};
 pub use algorithm::mass_matrix::{bias_forces, mass_matrix};
 pub use algorithm::rnea_derivatives::{
     RneaDerivativesError, RneaDerivativesWorkspace, inverse_dynamics_derivatives,
@@ -67,13 +77,14 @@ pub use model::{
 };
 pub use modes::{
     CampbellDiagram, ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions, ModesError,
-    campbell_diagram, modal_analysis, modes_with,
+    campbell_diagram, modal_analysis, modes, modes_with,
 };
 pub use parameter::{ParameterKind, ParameterNameError};
-pub use profile::{Profile, ProfileError, ProfileSample};
+pub use profile::{Profile, ProfileError, ProfileSample, Spline};
 pub use simulate::{
-    Controller, Drive, IntegrandInput, Method, OutputTimes, Signal, Simulation, SimulationError,
-    SimulationOption, SimulationOptions, StateFunction, Trajectory,
+    Controller, DEFAULT_COULOMB_VELOCITY, DEFAULT_RHO_INFINITY, Drive, Integrand, IntegrandInput,
+    Method, OutputTimes, RunStats, Signal, Simulation, SimulationError, SimulationOption,
+    SimulationOptions, StateFunction, Trajectory,
 };
 pub use suggest::Suggestion;
 pub use urdf::{NAMESPACE, from_file, from_str};

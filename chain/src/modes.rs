@@ -15,10 +15,8 @@
 //! fractions of a shape φ are e_c = Re(φ̄_c (Mφ)_c)/Re(φᴴMφ) (M the symmetric mass matrix of the
 //! coordinate states), summed per link and plane (w along the link's y axis, v along z) and per joint.
 
-use crate::linearize::{
-    CoordinateRole, JointDrive, LinearSystem, Linearization, LinearizeError, OperatingPoint,
-};
-use crate::model::ChainModel;
+use crate::linearize::{JointDrive, LinearSystem, Linearization, LinearizeError, OperatingPoint};
+use crate::model::{ChainModel, CoordinateRole};
 use flexlink::Plane;
 use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
 use std::f64::consts::TAU;

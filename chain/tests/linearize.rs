@@ -266,7 +266,7 @@ fn the_drift_equals_the_simulators_accelerations() {
         .unwrap();
     let mut lin = Linearization::new(&m);
     lin.drive("motor", JointDrive::Voltage).unwrap();
-    lin.coulomb_friction(Some(chain::simulate::DEFAULT_COULOMB_VELOCITY))
+    lin.coulomb_friction(Some(chain::DEFAULT_COULOMB_VELOCITY))
         .unwrap();
     let op = OperatingPoint {
         q: q0,

@@ -9,7 +9,7 @@
 //! exact state Jacobian (`StateFunction`, the jet pass included) for torque, voltage and prescribed
 //! drives. (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.)
 
-use chain::algorithm::kinematics::position_kinematics;
+use chain::position_kinematics;
 use chain::{
     ChainModel, ChainWorkspace, Drive, Profile, RneaDerivativesWorkspace, Signal, Simulation,
     SimulationOptions, bias_forces, forward_dynamics, forward_kinematics, from_file,

@@ -13,7 +13,7 @@ use flexlink::{
 use std::cell::Cell;
 
 const G: [f64; 3] = [0.0, 0.0, -9.81];
-const OMEGA_C: f64 = chain::simulate::DEFAULT_COULOMB_VELOCITY;
+const OMEGA_C: f64 = chain::DEFAULT_COULOMB_VELOCITY;
 
 fn robot(file: &str) -> RobotDescription {
     from_file(testkit::robots::robot_path(file)).unwrap()

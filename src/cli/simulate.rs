@@ -140,7 +140,7 @@ pub struct SimulateArgs {
     #[arg(
         long,
         value_name = "RHO",
-        default_value_t = chain::simulate::DEFAULT_RHO_INFINITY,
+        default_value_t = chain::DEFAULT_RHO_INFINITY,
         allow_negative_numbers = true
     )]
     rho_inf: f64,

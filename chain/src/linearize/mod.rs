@@ -54,8 +54,6 @@ mod rigid;
 mod system;
 mod terms;
 
-pub use crate::autodiff::Jet;
-pub use crate::model::CoordinateRole;
 pub use channels::{Input, JointDrive, Output};
 pub use error::{LinearizeError, NonFiniteQuantity};
 pub use linearization::Linearization;

@@ -25,7 +25,7 @@ pub fn lump_fixed_bodies(model: &ChainModel) -> ChainModel {
             unreachable!("checked by rigid_fixed")
         };
         let rot = body.mount_rotation;
-        // Xᵀ I X of the module chain::algorithm::mass_matrix: (m, Rh + m r, R I Rᵀ + 2(r·Rh)𝟙 − Rh rᵀ −
+        // Xᵀ I X of `algorithm/mass_matrix.rs`: (m, Rh + m r, R I Rᵀ + 2(r·Rh)𝟙 − Rh rᵀ −
         // r (Rh)ᵀ + m(|r|²𝟙 − r rᵀ)).
         let h = rot * body.first_moment;
         let m = body.mass;
