@@ -87,12 +87,12 @@ impl<S: Scalar> ChainWorkspace<S> {
             .bodies
             .iter()
             .map(|b| {
-                let np = match (&b.mount, b.parent) {
-                    (Mount::Beam(_), Some(p)) => model.bodies[p]
-                        .flexible
-                        .as_ref()
-                        .map_or(0, |f| f.modes_w() + f.modes_v()),
-                    _ => 0,
+                let np = match &b.mount {
+                    Mount::Beam(sta) => {
+                        let (nw, nv) = sta.shapes();
+                        nw + nv
+                    }
+                    Mount::Rigid { .. } => 0,
                 };
                 BodyState {
                     rotation_parent: Matrix3::identity(),

@@ -179,15 +179,11 @@ pub(crate) fn rnea<S: Scalar>(
         }
         let f_par = mul_mv(&st.rotation_parent, &st.force);
         let m_par_origin = mul_mv(&st.rotation_parent, &st.moment);
-        if let Mount::Beam(_) = body.mount {
-            let pf = model.bodies[pi]
-                .flexible
-                .as_ref()
-                .expect("a beam mount has a flexible parent");
-            let o = model.bodies[pi].modal_offset;
+        if let Mount::Beam(sta) = &body.mount {
+            let ((nw, nv), o) = (sta.shapes(), sta.modal_offset);
             // Moment about the mount frame's origin A (a prismatic joint's offset is a lever arm).
             let m_a = &m_par_origin + cross(&(&st.position_parent - &st.mount_parent), &f_par);
-            for j in 0..pf.modes_w() + pf.modes_v() {
+            for j in 0..nw + nv {
                 ws.tau[o + j] += f_par.dot(&st.mount_velocity_partials[j])
                     + m_a.dot(&st.mount_angular_partials[j]);
             }

@@ -131,12 +131,7 @@ pub fn position_kinematics<S: Scalar>(model: &ChainModel, ws: &mut ChainWorkspac
                 (translation.map(S::from), lift::<S>(&body.mount_rotation))
             }
             Mount::Beam(sta) => {
-                let pf = model.bodies[pi]
-                    .flexible
-                    .as_ref()
-                    .expect("a beam mount has a flexible parent");
-                let (nw, nv) = (pf.modes_w(), pf.modes_v());
-                let o = model.bodies[pi].modal_offset;
+                let ((nw, nv), o) = (sta.shapes(), sta.modal_offset);
                 let g = beam_mount(sta, nw, &q[o..o + nw + nv], st);
                 (
                     g.position,
@@ -254,12 +249,7 @@ pub fn forward_kinematics<S: Scalar>(
                 )
             }
             Mount::Beam(sta) => {
-                let pf = model.bodies[pi]
-                    .flexible
-                    .as_ref()
-                    .expect("a beam mount has a flexible parent");
-                let (nw, nv) = (pf.modes_w(), pf.modes_v());
-                let o = model.bodies[pi].modal_offset;
+                let ((nw, nv), o) = (sta.shapes(), sta.modal_offset);
                 let g = beam_mount(sta, nw, &q[o..o + nw + nv], st);
                 let (dw, dv) = (&qd[o..o + nw], &qd[o + nw..o + nw + nv]);
                 let (aw, av) = (&qdd[o..o + nw], &qdd[o + nw..o + nw + nv]);

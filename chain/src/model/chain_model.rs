@@ -82,11 +82,15 @@ pub enum Mount {
     Beam(Station),
 }
 
-/// A station on a flexible parent's beam, with the mode-shape data the kinematics needs there.
+/// A station on a flexible parent's beam, with the mode-shape data the kinematics needs there and where
+/// the parent's modal coordinates sit in q: all a beam mount needs of its parent, so no algorithm looks
+/// the parent's beam up.
 #[derive(Debug, Clone)]
 pub struct Station {
     /// x along the beam (m).
     pub x: f64,
+    /// Index of the parent's first modal coordinate (w shapes, then v shapes) in q.
+    pub modal_offset: usize,
     /// Offset d = [0, y, z] of the joint frame from the deformed axis, in the deformed section frame (m).
     pub offset: Vector3<f64>,
     /// φ_j(s) of the parent's w shapes, j < n_w.
@@ -101,6 +105,13 @@ pub struct Station {
     pub slope_integral_w: DMatrix<f64>,
     /// S_v(s) = ∫₀ˢ φ_v'φ_v'ᵀ dx (1/m).
     pub slope_integral_v: DMatrix<f64>,
+}
+
+impl Station {
+    /// The parent's shape counts (n_w, n_v).
+    pub fn shapes(&self) -> (usize, usize) {
+        (self.phi_w.len(), self.phi_v.len())
+    }
 }
 
 /// One body of the chain (a link).
@@ -196,7 +207,7 @@ impl ChainModel {
                 _ => {}
             }
         }
-        let mut bodies = Vec::with_capacity(order.len());
+        let mut bodies: Vec<Body> = Vec::with_capacity(order.len());
         for &l in order {
             let ld = &robot.links[l];
             let (mass, first_moment, inertia) = rigid_inertia(ld.inertial.as_ref());
@@ -254,7 +265,7 @@ impl ChainModel {
                 let xyz = Vector3::from(j.origin.xyz);
                 body.mount = match robot.links[pl].flexible() {
                     None => Mount::Rigid { translation: xyz },
-                    Some(f) => Mount::Beam(station(f, xyz)),
+                    Some(f) => Mount::Beam(station(f, xyz, bodies[parent].modal_offset)),
                 };
             }
             bodies.push(body);
@@ -343,7 +354,7 @@ pub(crate) fn rigid_inertia(inertial: Option<&Inertial>) -> (f64, Vector3<f64>, 
 }
 
 /// Mode data at the station x = xyz[0] of a flexible parent (the loader checked 0 ≤ x ≤ L).
-fn station(f: &FlexibleLink, xyz: Vector3<f64>) -> Station {
+fn station(f: &FlexibleLink, xyz: Vector3<f64>, modal_offset: usize) -> Station {
     let x = xyz[0].clamp(0.0, f.params().length);
     let slope = |plane: Plane| {
         if f.params().foreshortening {
@@ -359,6 +370,7 @@ fn station(f: &FlexibleLink, xyz: Vector3<f64>) -> Station {
     };
     Station {
         x,
+        modal_offset,
         offset: Vector3::new(0.0, xyz[1], xyz[2]),
         phi_w: values(Plane::W, 0),
         phi_v: values(Plane::V, 0),

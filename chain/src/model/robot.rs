@@ -69,33 +69,25 @@ impl RobotDescription {
         match kind {
             ParameterKind::YoungsModulus
             | ParameterKind::BendingStiffnessW
-            | ParameterKind::BendingStiffnessV => self.edit_beam(target, |b| match kind {
-                ParameterKind::YoungsModulus => b.youngs_modulus = value,
-                ParameterKind::BendingStiffnessW => {
-                    let mut s = b.section();
+            | ParameterKind::BendingStiffnessV => self.edit_beam(target, |b| {
+                if kind == ParameterKind::YoungsModulus {
+                    b.youngs_modulus = value;
+                    return;
+                }
+                let mut s = b.section();
+                if kind == ParameterKind::BendingStiffnessW {
                     s.i_z = value / b.youngs_modulus;
-                    b.section = general(s);
-                }
-                _ => {
-                    let mut s = b.section();
+                } else {
                     s.i_y = value / b.youngs_modulus;
-                    b.section = general(s);
                 }
+                b.section = general(s);
             }),
             ParameterKind::BodyMass => {
-                let link = self
-                    .links
-                    .iter_mut()
-                    .find(|l| l.name == target)
-                    .ok_or_else(|| EditError::NoLink {
+                let inertial = self.link_mut(target)?.inertial.as_mut().ok_or_else(|| {
+                    EditError::NoInertial {
                         link: target.into(),
-                    })?;
-                let inertial = link
-                    .inertial
-                    .as_mut()
-                    .ok_or_else(|| EditError::NoInertial {
-                        link: target.into(),
-                    })?;
+                    }
+                })?;
                 inertial.mass = value;
                 Ok(())
             }
@@ -160,16 +152,19 @@ impl RobotDescription {
         Ok(robot)
     }
 
+    fn link_mut(&mut self, name: &str) -> Result<&mut LinkDescription, EditError> {
+        self.links
+            .iter_mut()
+            .find(|l| l.name == name)
+            .ok_or_else(|| EditError::NoLink { link: name.into() })
+    }
+
     fn edit_beam(
         &mut self,
         link: &str,
         edit: impl FnOnce(&mut BeamDescription),
     ) -> Result<(), EditError> {
-        let l = self
-            .links
-            .iter_mut()
-            .find(|l| l.name == link)
-            .ok_or_else(|| EditError::NoLink { link: link.into() })?;
+        let l = self.link_mut(link)?;
         let beam: &Beam = l
             .beam
             .as_ref()

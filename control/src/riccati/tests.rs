@@ -6,16 +6,12 @@ use super::schur::*;
 use super::*;
 use nalgebra::linalg::Schur;
 use nalgebra::{DMatrix, DVector};
+use testkit::SplitMix;
 
-/// A deterministic pseudo-random matrix with entries in [−1, 1).
+/// A deterministic pseudo-random matrix with entries in [−1, 1] (testkit's SplitMix).
 fn random(rows: usize, cols: usize, seed: u64) -> DMatrix<f64> {
-    let mut state = seed.wrapping_mul(0x2545_F491_4F6C_DD1D) | 1;
-    DMatrix::from_fn(rows, cols, |_, _| {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        2.0 * ((state >> 11) as f64 / (1_u64 << 53) as f64) - 1.0
-    })
+    let mut rng = SplitMix(seed);
+    DMatrix::from_fn(rows, cols, |_, _| rng.symmetric(1.0))
 }
 
 /// The n² × n² Kronecker solve of `op` vec(X) = −vec(C): the reference for n ≤ 40.
