@@ -4,14 +4,14 @@
 //! `f64` and on dual numbers runs on [`Expr`], a hash-consed expression DAG, and yields the equations of
 //! motion of a whole robot from its URDF.
 //!
-//! * [`expr`]: the DAG ([`Expr`], a handle into the arena of a [`Context`]; simplification by
+//! * `expr/`: the DAG ([`Expr`], a handle into the arena of a [`Context`]; simplification by
 //!   construction), symbolic differentiation ([`derivatives`]), sizes ([`size`]) and numeric evaluation
 //!   ([`Tape`]).
-//! * [`model`]: [`SymbolicRobot`], M(q), h(q, q̇) and q̈ = M⁻¹(τ − h) of a robot, with chosen parameters
+//! * `model/`: [`SymbolicRobot`], M(q), h(q, q̇) and q̈ = M⁻¹(τ − h) of a robot, with chosen parameters
 //!   kept as symbols, in a context the robot owns.
-//! * [`print`]: text and LaTeX, as trees or as collected polynomials; [`equations`] writes the rows of
+//! * `print.rs`: text and LaTeX ([`text`], [`latex`]), as trees or as collected polynomials; [`equations`] writes the rows of
 //!   M(q)q̈ + h = τ.
-//! * [`codegen`]: allocation-free Rust and C; [`robot_module`] writes `mass_matrix`, `bias` and
+//! * `codegen.rs`: allocation-free Rust and C; [`robot_module`] writes `mass_matrix`, `bias` and
 //!   `forward_dynamics` for a robot.
 //!
 //! No existing crate fits (symbolica's license excludes it; the others lack DAGs, CSE or code emission),
@@ -23,7 +23,9 @@
 //! their own: [`SymbolicRobot`] owns the context of its equations, and [`equations`], [`robot_module`]
 //! and [`robot_sizes`] enter it; a call leaves nothing behind once the robot is dropped. Handles and
 //! contexts are bound to their thread. A handle used outside its own context is a programming error and
-//! panics with a message saying so (see [`expr`]).
+//! panics with a message saying so (see [`Context`]).
+//!
+//! Every public item is reached at the crate root only; the modules are private (as in `chain`).
 //!
 //! ```
 //! use symbolic::{Context, Expr, Tape, derivatives};
@@ -38,20 +40,21 @@
 //! assert!((v[1] - (0.5f64.cos() * 0.5 + 0.5f64.sin())).abs() < 1e-15);
 //! ```
 #![warn(missing_docs)]
+#![warn(unnameable_types)]
 
-pub mod codegen;
-pub mod expr;
-pub mod model;
-pub mod print;
+mod codegen;
+mod expr;
+mod model;
+mod print;
 
 pub use chain;
 pub use codegen::{Function, Lang, Module};
 pub use expr::{
-    Context, Entered, Expr, ExprSize, Func, Node, Tape, UnboundSymbol, collect_linear, derivatives,
-    size,
+    Context, Entered, Expr, ExprSize, Func, Node, SymbolInfo, Tape, UnboundSymbol, collect_linear,
+    derivatives, size,
 };
-pub use model::{Basis, Parameter, ParameterKind, SymbolicError, SymbolicRobot, mass_matrix_rows};
-pub use print::{Polynomial, Style};
+pub use model::{Basis, Parameter, SymbolicError, SymbolicRobot, mass_matrix_rows};
+pub use print::{Polynomial, Style, latex, text};
 
 /// Terms of an expanded equation row above which [`equations`] falls back to the shared-temporaries form.
 pub const MAX_EXPANDED_TERMS: usize = 3000;

@@ -57,7 +57,6 @@ mod symbols;
 
 use assembly::collect_all;
 pub use assembly::mass_matrix_rows;
-pub use chain::ParameterKind;
 use interpolate::{SplitMix, interpolate, is_joint};
 use parameter::set;
 pub use parameter::{Basis, Parameter};
