@@ -9,7 +9,7 @@
 //! exact state Jacobian (`StateFunction`, the jet pass included) for torque, voltage and prescribed
 //! drives. (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.)
 
-use chain::algorithm::kinematics::position_kinematics;
+use chain::position_kinematics;
 use chain::{
     ChainModel, ChainWorkspace, Drive, Profile, RneaDerivativesWorkspace, Signal, Simulation,
     SimulationOptions, bias_forces, forward_dynamics, forward_kinematics, from_file,
@@ -36,7 +36,7 @@ fn check<S: Scalar>(file: &str, model: &ChainModel) {
         let _ = mass_matrix(model, ws, &q);
         let _ = mass_matrix_body_frames(model, ws, &q);
         let _ = bias_forces(model, ws, &q, &qd);
-        let _ = forward_dynamics(model, ws, &q, &qd, &qd);
+        let _ = forward_dynamics(model, ws, &q, &qd, &qd).unwrap();
         let _ = kinetic_energy(model, ws, &q, &qd);
         let _ = potential_energy(model, ws, &q);
     };

@@ -65,7 +65,7 @@ pub fn run(a: &DynamicsArgs) -> Result<(), Failure> {
     let robot = load(&a.robot)?;
     let model = ChainModel::new(&robot, gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
-    let names = &model.coordinate_names;
+    let names = &model.coordinate_names();
     let nq = model.nq();
     let zeros = || vec![0.0; nq];
     let q = values("q", &a.q, names)?.unwrap_or_else(zeros);
@@ -85,13 +85,9 @@ pub fn run(a: &DynamicsArgs) -> Result<(), Failure> {
             })
         }
         (None, Some(t)) => {
-            if m.clone().cholesky().is_none() {
-                return Err(failed(
-                    "the mass matrix is not positive definite at this state (deflections outside the \
-                     small-deflection range?)",
-                ));
-            }
-            let a = chain::forward_dynamics(&model, &mut ws, &q, &qd, &t).clone();
+            let a = chain::forward_dynamics(&model, &mut ws, &q, &qd, &t)
+                .map_err(|e| failed(e.to_string()))?
+                .clone();
             Some(Solved::Forward {
                 tau: t,
                 qdd: a.as_slice().to_vec(),
@@ -111,7 +107,7 @@ pub fn run(a: &DynamicsArgs) -> Result<(), Failure> {
     }
     if a.json {
         let mut v = serde_json::json!({
-            "robot": model.name,
+            "robot": model.name(),
             "gravity": gravity == OnOff::On,
             "coordinates": names,
             "q": q,
@@ -148,7 +144,7 @@ fn text(
     h: &[f64],
     result: Option<&Solved>,
 ) -> String {
-    let names = &model.coordinate_names;
+    let names = &model.coordinate_names();
     let nq = model.nq();
     let w = names.iter().map(|n| n.len()).max().unwrap_or(1).max(5);
     const CELL: usize = 13;
@@ -156,7 +152,7 @@ fn text(
     let _ = writeln!(
         s,
         "robot `{}`, gravity {}, {nq} coordinates",
-        model.name,
+        model.name(),
         gravity.word()
     );
     let columns = |s: &mut String, heads: &[&str]| {

@@ -4,8 +4,8 @@
 use super::args::{OnOff, drive_profile, drive_spec, values};
 use super::common::{Failure, bad, emit, failed, load, note, output_path, plot_path, progress_bar};
 use chain::{
-    ChainModel, Drive, Method, OutputTimes, Signal, Simulation, SimulationError, SimulationOptions,
-    Trajectory,
+    ChainModel, Drive, Method, OutputTimes, Signal, Simulation, SimulationError, SimulationOption,
+    SimulationOptions, Trajectory,
 };
 use flexrobot::bounds::{TRAJECTORY_MEMORY_LIMIT, TrajectoryShape, check_trajectory_memory};
 use flexrobot::output::{OutputKind, OutputPath};
@@ -142,7 +142,7 @@ pub struct SimulateArgs {
     #[arg(
         long,
         value_name = "RHO",
-        default_value_t = chain::simulate::DEFAULT_RHO_INFINITY,
+        default_value_t = chain::DEFAULT_RHO_INFINITY,
         allow_negative_numbers = true
     )]
     rho_inf: f64,
@@ -189,16 +189,16 @@ fn simulation_failure(e: SimulationError) -> Failure {
             | SimulationError::Controller { .. }
     );
     let message = if let SimulationError::InvalidOption { option, .. } = &e {
-        let flag = match *option {
-            "t_end" => "--t-end",
-            "dt" => "--dt-out",
-            "step" => "--fixed-step",
-            "rho_infinity" => "--rho-inf",
-            "method" => "--method",
-            "rtol" => "--rtol",
-            "atol" => "--atol",
-            "deflection_limit" => "--deflection-limit",
-            other => other,
+        let flag = match option {
+            SimulationOption::TEnd => "--t-end",
+            SimulationOption::Dt => "--dt-out",
+            SimulationOption::Step => "--fixed-step",
+            SimulationOption::RhoInfinity => "--rho-inf",
+            SimulationOption::Method => "--method",
+            SimulationOption::Rtol => "--rtol",
+            SimulationOption::Atol => "--atol",
+            SimulationOption::DeflectionLimit => "--deflection-limit",
+            other => other.name(),
         };
         format!("{flag}: {e}")
     } else if input {
@@ -313,7 +313,7 @@ fn drive(a: &SimulateArgs, sim: &mut Simulation<'_>) -> Result<(), Failure> {
 /// The highest basis frequency of the model's flexible links (rad/s; 0 without any).
 fn highest_frequency(model: &ChainModel) -> f64 {
     model
-        .bodies
+        .bodies()
         .iter()
         .filter_map(|b| b.flexible.as_ref())
         .flat_map(|f| {
@@ -381,7 +381,7 @@ fn method(a: &SimulateArgs, model: &ChainModel) -> Result<Method, Failure> {
 
 /// The run's options: the integrator, the output times, the deflection limit and the initial state.
 fn options(a: &SimulateArgs, model: &ChainModel) -> Result<SimulationOptions, Failure> {
-    let names = &model.coordinate_names;
+    let names = &model.coordinate_names();
     let mut options = SimulationOptions::new(a.t_end)
         .method(method(a, model)?)
         .output(OutputTimes::Even(a.dt_out.unwrap_or(a.t_end / 500.0)));

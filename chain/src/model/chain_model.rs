@@ -82,11 +82,15 @@ pub enum Mount {
     Beam(Station),
 }
 
-/// A station on a flexible parent's beam, with the mode-shape data the kinematics needs there.
+/// A station on a flexible parent's beam, with the mode-shape data the kinematics needs there and where
+/// the parent's modal coordinates sit in q: all a beam mount needs of its parent, so no algorithm looks
+/// the parent's beam up.
 #[derive(Debug, Clone)]
 pub struct Station {
     /// x along the beam (m).
     pub x: f64,
+    /// Index of the parent's first modal coordinate (w shapes, then v shapes) in q.
+    pub modal_offset: usize,
     /// Offset d = [0, y, z] of the joint frame from the deformed axis, in the deformed section frame (m).
     pub offset: Vector3<f64>,
     /// φ_j(s) of the parent's w shapes, j < n_w.
@@ -101,6 +105,13 @@ pub struct Station {
     pub slope_integral_w: DMatrix<f64>,
     /// S_v(s) = ∫₀ˢ φ_v'φ_v'ᵀ dx (1/m).
     pub slope_integral_v: DMatrix<f64>,
+}
+
+impl Station {
+    /// The parent's shape counts (n_w, n_v).
+    pub fn shapes(&self) -> (usize, usize) {
+        (self.phi_w.len(), self.phi_v.len())
+    }
 }
 
 /// One body of the chain (a link).
@@ -138,17 +149,19 @@ pub struct Body {
     pub viscous_friction: f64,
 }
 
-/// The dynamics model of a robot: bodies in topological order, coordinates, gravity.
+/// The dynamics model of a robot: bodies in topological order, coordinates, gravity. Built once by
+/// [`ChainModel::new`] and read through accessors (a [`Body`] is reached by shared reference only); a
+/// changed robot is a changed [`RobotDescription`] built again.
 #[derive(Debug, Clone)]
 pub struct ChainModel {
     /// Robot name.
-    pub name: String,
+    pub(crate) name: String,
     /// Bodies, parents first; body 0 is the root (fixed to the world).
-    pub bodies: Vec<Body>,
+    pub(crate) bodies: Vec<Body>,
     /// Names of the generalised coordinates (the graph's documented order).
-    pub coordinate_names: Vec<String>,
+    pub(crate) coordinate_names: Vec<String>,
     /// Gravity in the root frame (m/s²).
-    pub gravity: Vector3<f64>,
+    pub(crate) gravity: Vector3<f64>,
     /// What each coordinate is (joint, or link, plane and mode), in coordinate order.
     pub(crate) roles: Vec<CoordinateRole>,
     /// The moving joints with their drive physics, in coordinate order.
@@ -162,16 +175,12 @@ impl ChainModel {
     /// z up).
     ///
     /// # Errors
-    /// [`LoadError::NonPhysical`] for a non-finite gravity component.
+    /// [`LoadError::NonFiniteGravity`] for a non-finite gravity component.
     pub fn new(robot: &RobotDescription, gravity: [f64; 3]) -> Result<Self, LoadError> {
         if let Some(k) = gravity.iter().position(|g| !g.is_finite()) {
-            return Err(LoadError::NonPhysical {
-                element: "gravity".into(),
-                owner: Default::default(),
-                attribute: ["x", "y", "z"][k].into(),
-                value: gravity[k].to_string(),
-                reason: "must be finite".into(),
-                line: 0,
+            return Err(LoadError::NonFiniteGravity {
+                axis: ['x', 'y', 'z'][k],
+                value: gravity[k],
             });
         }
         let g = &robot.graph;
@@ -198,11 +207,11 @@ impl ChainModel {
                 _ => {}
             }
         }
-        let mut bodies = Vec::with_capacity(order.len());
+        let mut bodies: Vec<Body> = Vec::with_capacity(order.len());
         for &l in order {
             let ld = &robot.links[l];
             let (mass, first_moment, inertia) = rigid_inertia(ld.inertial.as_ref());
-            let flexible = ld.flexible.clone();
+            let flexible = ld.flexible().cloned();
             let mut body = Body {
                 name: ld.name.clone(),
                 parent: None,
@@ -254,9 +263,9 @@ impl ChainModel {
                     body.rotor_inertia = gear_ratio * gear_ratio * rotor_inertia;
                 }
                 let xyz = Vector3::from(j.origin.xyz);
-                body.mount = match &robot.links[pl].flexible {
+                body.mount = match robot.links[pl].flexible() {
                     None => Mount::Rigid { translation: xyz },
-                    Some(f) => Mount::Beam(station(f, xyz)),
+                    Some(f) => Mount::Beam(station(f, xyz, bodies[parent].modal_offset)),
                 };
             }
             bodies.push(body);
@@ -284,6 +293,26 @@ impl ChainModel {
             roles,
             sensors: robot.sensors.clone(),
         })
+    }
+
+    /// The robot's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Bodies, parents first; body 0 is the root (fixed to the world).
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// Names of the generalised coordinates (the graph's documented order).
+    pub fn coordinate_names(&self) -> &[String] {
+        &self.coordinate_names
+    }
+
+    /// Gravity in the root frame (m/s²).
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
     }
 
     /// What coordinate `c` is (joint, or link, plane and 1-based mode).
@@ -325,7 +354,7 @@ pub(crate) fn rigid_inertia(inertial: Option<&Inertial>) -> (f64, Vector3<f64>, 
 }
 
 /// Mode data at the station x = xyz[0] of a flexible parent (the loader checked 0 ≤ x ≤ L).
-fn station(f: &FlexibleLink, xyz: Vector3<f64>) -> Station {
+fn station(f: &FlexibleLink, xyz: Vector3<f64>, modal_offset: usize) -> Station {
     let x = xyz[0].clamp(0.0, f.params().length);
     let slope = |plane: Plane| {
         if f.params().foreshortening {
@@ -341,6 +370,7 @@ fn station(f: &FlexibleLink, xyz: Vector3<f64>) -> Station {
     };
     Station {
         x,
+        modal_offset,
         offset: Vector3::new(0.0, xyz[1], xyz[2]),
         phi_w: values(Plane::W, 0),
         phi_v: values(Plane::V, 0),
