@@ -274,7 +274,11 @@ fn check_memory(a: &SimulateArgs, model: &ChainModel) -> Result<(), Failure> {
         coordinates: model.nq(),
         joints: model.moving_joints().len(),
         motors: a.voltage.len(),
-        flexible_links: model.bodies.iter().filter(|b| b.flexible.is_some()).count(),
+        flexible_links: model
+            .bodies()
+            .iter()
+            .filter(|b| b.flexible.is_some())
+            .count(),
     };
     check_trajectory_memory(&shape, TRAJECTORY_MEMORY_LIMIT)
         .map(|_| ())
@@ -424,7 +428,7 @@ fn prescribed_start(
                 return Err(bad(format!(
                     "--{option}: `{}` = {v} for the prescribed joint `{joint}`, whose profile starts at {value}; \
                      a prescribed joint follows its profile (give its entry as {value} or leave --{option} out)",
-                    model.coordinate_names[c]
+                    model.coordinate_names()[c]
                 )));
             }
         }
