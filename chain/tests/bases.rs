@@ -2,7 +2,8 @@
 //! docs/model.md §3.8): the tip body the loader resolves, static tip loads with correction shapes against
 //! the cantilever's closed forms, the first frequency of a beam with a tip body against its frequency
 //! equation, a one-link chain against flexlink's hub-link model with the same basis, convergence orders on
-//! the two-link arm, symmetric positive-definite mass matrices and energy conservation.
+//! the two-link arm, symmetric positive-definite mass matrices, energy conservation, and the tip histories of
+//! two bases: one answer undamped, each basis its own with modal damping.
 
 use chain::{
     ChainModel, ChainWorkspace, CorrectionSet, EquilibriumOptions, LoadError, ModeGroup,
@@ -610,4 +611,67 @@ fn bad_basis_and_corrections_are_named() {
         matches!(&e, LoadError::Model { link, line: 8, .. } if link == "link1"),
         "{e:?}"
     );
+}
+
+/// Tip deflection histories (w of each flexible link, every 10 ms) of the arm of [`arm`] with link 1 on the
+/// given basis and the modal damping ratio `zeta` in both its planes; shoulder cycloidal 0.5 rad in 0.8 s,
+/// elbow held, gravity off, 1 s, DOP853 at rtol 1e-9.
+fn arm_tip_histories(basis: &str, corrections: &str, modes: usize, zeta: f64) -> Vec<[f64; 2]> {
+    let text = arm(basis, corrections, modes).replacen(
+        "<flex:rectangle along_y=\"0.008\" along_z=\"0.0134\"/>",
+        &format!(
+            "<flex:rectangle along_y=\"0.008\" along_z=\"0.0134\"/>\
+             <flex:damping w=\"{zeta}\" v=\"{zeta}\"/>"
+        ),
+        1,
+    );
+    let model = ChainModel::new(&load(&text), [0.0; 3]).unwrap();
+    let mut sim = chain::Simulation::new(&model);
+    let cycloid = chain::Profile::cycloidal(0.5, 0.8).unwrap();
+    sim.drive("shoulder", chain::Drive::Prescribed(cycloid))
+        .unwrap();
+    let held = chain::Profile::constant(0.0).unwrap();
+    sim.drive("elbow", chain::Drive::Prescribed(held)).unwrap();
+    let options = chain::SimulationOptions::new(1.0)
+        .method(chain::Method::dop853(1e-9, 1e-12))
+        .output(chain::OutputTimes::Even(0.01));
+    let run = sim.run(&options).unwrap();
+    run.tip_deflections
+        .iter()
+        .map(|links| [links[0][0], links[1][0]])
+        .collect()
+}
+
+/// The largest difference of two tip histories over either link, each relative to the peak of `b`'s.
+fn history_difference(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+    (0..2)
+        .map(|k| {
+            let peak = b.iter().map(|y| y[k].abs()).fold(0.0, f64::max);
+            let diff = a.iter().zip(b).map(|(x, y)| (x[k] - y[k]).abs());
+            diff.fold(0.0, f64::max) / peak
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn undamped_the_bases_converge_to_one_answer_damped_each_to_its_own() {
+    // Reference: every admissible shape set is a Ritz discretisation of the same undamped beam, so the
+    // converged histories of two bases must agree (docs/model.md §3.8); modal damping 2ζω acts on each shape
+    // at its own basis frequency (docs/urdf-extension.md, `flex:damping`), so with the same ζ the loaded
+    // modes (link 1 carries a 0.5 kg housing, the elbow and link 2) and the bare clamped-free modes with tip
+    // corrections are two different damping operators. Measured: undamped, 4 loaded modes and 4 clamped-free
+    // modes + tip corrections differ by 3.1e-6 of the peaks; with ζ = 5 % by 1.4e-1; the damped loaded basis
+    // is within 7.6e-7 of itself at 6 modes (its own converged answer).
+    let loaded = |modes, zeta| arm_tip_histories("clamped-tip-mass", "none", modes, zeta);
+    let corrected = |zeta| arm_tip_histories("clamped-free", "tip", 4, zeta);
+    let undamped = history_difference(&loaded(4, 0.0), &corrected(0.0));
+    let damped = history_difference(&loaded(4, 0.05), &corrected(0.05));
+    let own = history_difference(&loaded(4, 0.05), &loaded(6, 0.05));
+    println!("undamped {undamped:.3e}, damped {damped:.3e}, damped loaded 4 vs 6 modes {own:.3e}");
+    assert!(undamped < 1e-4, "undamped bases differ by {undamped}");
+    assert!(
+        own < 1e-4,
+        "the damped loaded basis is not converged: {own}"
+    );
+    assert!(damped > 100.0 * undamped.max(own), "damped {damped}");
 }
