@@ -32,9 +32,15 @@
     housing instead (same location; only their small rotary inertia about the joint axis is misattributed).
   * Housings are approximated as solid cylinders or boxes (formulas in each comment).
   * Tubes are aluminium: E = 70e9 Pa, density 2700 kg/m^3.
-  * Damping 1% in every mode of both beams, 2 clamped-free modes per plane (pinned: the default basis, the
-    modes loaded by what each tip carries, is within 1e-4 of its converged histories where these 2 bare
-    modes are 27 % off, docs/model.md §3.8; with it the 1% refers to the loaded modes).
+  * 2 modes per plane of the default basis (clamped-tip-mass: each beam's modes loaded by everything outboard
+    of its tip at the reference pose, docs/urdf-extension.md). On the README's manoeuvre (base yaw 0.5 rad and
+    shoulder pitch 0.8 rad cycloidal in 1 s, the other joints held, gravity off, 1.5 s), against the same
+    basis at 16 modes, the peak tip deflection errors are 4.2e-3 (1 mode), 4.8e-5 (2 modes), 3.7e-6
+    (3 modes); 2 bare clamped-free modes are 27 % off (docs/model.md §3.8).
+  * Damping 1% in every mode of both beams: the ratios act at each beam's own basis frequencies, here the
+    loaded modes (8-400 Hz). Undamped, these 2 modes are within 6.3e-5 of 24 clamped-free modes with tip
+    corrections; damped, that basis damps the arm's vibration at its bare beam frequencies (115-931 Hz and
+    kHz correction shapes) and its histories sit 4.8e-2 from these.
   * Joint limits are plausible values; effort limits are 2.5-4.5x the static gravity torque with the arm
     stretched out (shoulder ~15.3 N m, elbow ~5.5 N m, wrist ~0.5 N m).
 
@@ -42,6 +48,8 @@
   forearm tube 0.153, wrist_housing 0.3, payload 0.5; total moving mass 3.13 kg.
   First bending modes (rough, tip mass + 0.24 beam mass on a clamped cantilever): upper arm ~18 Hz;
   forearm ~18 Hz in w (weak plane), ~31 Hz in v (strong plane). Bare clamped-free: 115 Hz; 85 / 149 Hz.
+  The loaded basis (the outboard arm's rotary inertia about each tip included): first modes upper arm 8.2 Hz,
+  forearm 14.8 Hz (w) and 26.1 Hz (v); highest (flexrobot info) 81 Hz, 226 Hz (w) and 398 Hz (v).
 -->
 <robot name="elbow_roll_arm" xmlns:flex="urn:flexrobot:urdf:1">
 
@@ -109,7 +117,7 @@
         <cylinder radius="0.015" length="0.5"/>
       </geometry>
     </visual>
-    <flex:beam length="0.5" modes="2" basis="clamped-free">
+    <flex:beam length="0.5" modes="2">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:section area="1.3430e-4" i_y="1.3674e-8" i_z="1.3674e-8" torsion="2.7347e-8"/>
       <flex:damping w="0.01" v="0.01"/>
@@ -181,7 +189,7 @@
         <box size="0.45 0.015 0.030"/>
       </geometry>
     </visual>
-    <flex:beam length="0.45" modes="2" basis="clamped-free">
+    <flex:beam length="0.45" modes="2">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:section area="1.26e-4" i_y="1.4067e-8" i_z="4.5495e-9" torsion="1.0574e-8"/>
       <flex:damping w="0.01" v="0.01"/>

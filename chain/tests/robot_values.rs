@@ -307,20 +307,81 @@ fn elbow_roll_arm_values() {
         r.link("forearm").unwrap().beam.as_ref().unwrap().length
     );
     assert_eq!(r.joint("elbow_roll").unwrap().axis, [1.0, 0.0, 0.0]);
-    // Bare clamped-free first modes (the file's header): upper arm 115 Hz; forearm 85 Hz (w), 149 Hz (v).
-    let f1 = |link: &str, p: Plane| {
-        r.link(link)
-            .unwrap()
-            .flexible
-            .as_ref()
-            .unwrap()
-            .basis_frequencies(p)[0]
-            / TAU
+    // The default basis (clamped-tip-mass): the first frequency of each plane is the first root of the
+    // frequency equation of a cantilever carrying the tip body the loader resolves (docs/model.md §3.8, both
+    // tip terms and the first moment), to 1e-8; the file's header gives them rounded (8.2 Hz; 14.8 / 26.1 Hz).
+    let loaded = |link: &str, p: Plane| {
+        let l = r.link(link).unwrap();
+        let b = l.beam.as_ref().unwrap();
+        let tb = b
+            .tip_body
+            .expect("each beam's tip carries the outboard arm");
+        let (ll, rho_a) = (b.length, b.density * b.section().area);
+        let ei = b.youngs_modulus
+            * match p {
+                Plane::W => b.section().i_z,
+                Plane::V => b.section().i_y,
+            };
+        let jt = match p {
+            Plane::W => tb.inertia_w,
+            Plane::V => tb.inertia_v,
+        };
+        let (m, c, j) = (
+            tb.mass / (rho_a * ll),
+            tb.first_moment / (rho_a * ll * ll),
+            jt / (rho_a * ll.powi(3)),
+        );
+        let f = |x: f64| {
+            let (sn, cs, sh, ch) = (x.sin(), x.cos(), x.sinh(), x.cosh());
+            1.0 + cs * ch + m * x * (cs * sh - sn * ch) - j * x.powi(3) * (sn * ch + cs * sh)
+                + (m * j - c * c) * x.powi(4) * (1.0 - cs * ch)
+                - 2.0 * c * x * x * sn * sh
+        };
+        let (mut lo, mut hi) = (1e-3, 1e-3);
+        while f(hi).signum() == f(lo).signum() {
+            lo = hi;
+            hi += 1e-3;
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid).signum() == f(lo).signum() {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let want = lo * lo / (ll * ll) * (ei / rho_a).sqrt() / TAU;
+        let got = l.flexible.as_ref().unwrap().basis_frequencies(p)[0] / TAU;
+        assert_rel(got, want, 1e-8, &format!("{link} loaded f1 {p:?}"));
+        got
     };
-    assert_rel(f1("upper_arm", Plane::W), 115.0, 0.01, "upper arm f1 w");
-    assert_rel(f1("upper_arm", Plane::V), 115.0, 0.01, "upper arm f1 v");
-    assert_rel(f1("forearm", Plane::W), 85.0, 0.01, "forearm f1 w");
-    assert_rel(f1("forearm", Plane::V), 149.0, 0.01, "forearm f1 v");
+    println!(
+        "loaded first frequencies: upper arm {:.2} / {:.2} Hz, forearm {:.2} / {:.2} Hz",
+        loaded("upper_arm", Plane::W),
+        loaded("upper_arm", Plane::V),
+        loaded("forearm", Plane::W),
+        loaded("forearm", Plane::V)
+    );
+    // The bare clamped-free first modes of the header, 1.8751²/(2πL²)·√(EI/ρA): upper arm 115 Hz; forearm
+    // 85 Hz (w), 149 Hz (v).
+    let bare = |link: &str, i: f64| {
+        let b = r.link(link).unwrap().beam.as_ref().unwrap();
+        let rho_a = b.density * b.section().area;
+        1.875_104_068_711_961_f64.powi(2) / (TAU * b.length.powi(2))
+            * (b.youngs_modulus * i / rho_a).sqrt()
+    };
+    let upper = r
+        .link("upper_arm")
+        .unwrap()
+        .beam
+        .as_ref()
+        .unwrap()
+        .section();
+    let fore = r.link("forearm").unwrap().beam.as_ref().unwrap().section();
+    assert_rel(bare("upper_arm", upper.i_z), 115.0, 0.01, "upper arm f1 w");
+    assert_rel(bare("upper_arm", upper.i_y), 115.0, 0.01, "upper arm f1 v");
+    assert_rel(bare("forearm", fore.i_z), 85.0, 0.01, "forearm f1 w");
+    assert_rel(bare("forearm", fore.i_y), 149.0, 0.01, "forearm f1 v");
     // Total moving mass 3.13 kg (the base has none).
     assert_rel(r.mass(), 3.13, 0.005, "total mass");
 }

@@ -73,10 +73,12 @@ fn kept_e_roll_and_hub_offset_equal_the_edited_robot_file() {
 }
 
 /// Reference: the elbow-roll arm's file with the payload's mass edited (it hangs on the wrist, a rigid link
-/// named explicitly).
+/// named explicitly), both beams pinned to clamped-free shapes, which do not depend on the payload.
 #[test]
 fn kept_payload_mass_equals_the_edited_robot_file() {
     let text = std::fs::read_to_string(robot("elbow_roll_arm")).unwrap();
+    let text = text.replace("modes=\"2\">", "modes=\"2\" basis=\"clamped-free\">");
+    assert_eq!(text.matches("basis=\"clamped-free\"").count(), 2);
     let robot = chain::from_str(&text).unwrap();
     let sym = SymbolicRobot::with_parameters(&robot, [0.0, 0.0, -9.81], &["mass:payload".into()])
         .unwrap();
@@ -88,6 +90,30 @@ fn kept_payload_mass_equals_the_edited_robot_file() {
     let err = compare(&sym, &edited, &[1.25], &mut SplitMix(5));
     println!("mass kept: relative error {err:.1e}");
     assert!(err < 1e-12, "{err:e}");
+}
+
+/// Reference: with the shipped (default, clamped-tip-mass) basis the payload is in the forearm's tip body,
+/// so the forearm's mode shapes depend on its mass (docs/model.md §3.8): keeping it is refused, naming the
+/// beam; a mass not carried by a loaded tip (the yaw housing, inboard of every beam) is kept.
+#[test]
+fn a_mass_in_a_loaded_tip_body_is_refused() {
+    let arm = chain::from_file(robot("elbow_roll_arm")).unwrap();
+    let g = [0.0, 0.0, -9.81];
+    match SymbolicRobot::with_parameters(&arm, g, &["mass:payload".into()]) {
+        Err(e @ SymbolicError::ChangesShapes { .. }) => {
+            let msg = e.to_string();
+            assert!(
+                msg.contains("`payload`") && msg.contains("`forearm`"),
+                "{msg}"
+            );
+        }
+        other => panic!("expected ChangesShapes, got {:?}", other.err()),
+    }
+    match SymbolicRobot::with_parameters(&arm, g, &["mass:elbow_housing".into()]) {
+        Err(SymbolicError::ChangesShapes { beam, .. }) => assert_eq!(beam, "upper_arm"),
+        other => panic!("expected ChangesShapes, got {:?}", other.err()),
+    }
+    assert!(SymbolicRobot::with_parameters(&arm, g, &["mass:yaw_housing".into()]).is_ok());
 }
 
 /// Reference: h enters quadratically (T is quadratic in positions), so an affine basis must be refused by

@@ -45,8 +45,9 @@
 //! | `h[:JOINT]` | hub offset: x of a clamp joint's origin (m) | 1, h, h² | positions are affine in h, T quadratic in them |
 //! | `zeta_L[:JOINT]` | roll misalignment: the clamp's origin roll (rad) | 1, cos ζ, sin ζ, cos² ζ, sin ζ cos ζ | rotations are affine in (cos ζ, sin ζ), T quadratic in them (with sin² = 1 − cos²) |
 //!
-//! Limits: parameters that change the mode shapes (a payload with the `clamped-tip-mass` basis, the beam
-//! length, density or area) are not polynomial in any fixed basis and fail the check; a joint mounted *on*
+//! Limits: parameters that change the mode shapes are not polynomial in any fixed basis: the mass of a
+//! body in a `clamped-tip-mass` beam's tip body is refused by name, the beam length, density or area fail
+//! the check; a joint mounted *on*
 //! a beam (where h moves the station along the mode shapes) fails for `h` the same way. Each kept parameter
 //! multiplies the number of model builds by the size of its basis.
 
@@ -119,6 +120,19 @@ pub enum SymbolicError {
         value: f64,
         /// Why.
         reason: String,
+    },
+    /// A rigid body's mass that enters a beam's clamped-tip-mass eigenproblem (it is in that beam's tip
+    /// body): each value gives other mode shapes, so no fixed basis holds the equations.
+    #[error(
+        "{parameter}: `{target}` is carried by the tip of `{beam}`, whose clamped-tip-mass modes depend on          its mass; pin basis=\"clamped-free\" on that beam to keep it"
+    )]
+    ChangesShapes {
+        /// The parameter.
+        parameter: String,
+        /// The rigid link.
+        target: String,
+        /// The flexible link whose basis takes the mass.
+        beam: String,
     },
     /// The equations are not in the parameter's basis (the structural check failed).
     #[error(

@@ -209,6 +209,15 @@ impl Parameter {
                 });
             }
         };
+        if kind == ParameterKind::BodyMass
+            && let Some(beam) = loaded_beam_carrying(robot, &target)
+        {
+            return Err(SymbolicError::ChangesShapes {
+                parameter: kind.name().into(),
+                target,
+                beam,
+            });
+        }
         let nominal = get(robot, kind, &target);
         let (name, latex) = if candidates.len() == 1 {
             (kind.name().to_string(), latex(kind).to_string())
@@ -235,6 +244,22 @@ impl Parameter {
     pub fn latex(&self) -> &str {
         &self.latex
     }
+}
+
+/// The flexible link, if any, whose clamped-tip-mass basis has rigid link `link` in its tip body: the
+/// first beam up the tree from `link` whose joint toward it is mounted at the beam's tip station.
+fn loaded_beam_carrying(robot: &RobotDescription, link: &str) -> Option<String> {
+    let mut current = link;
+    while let Some(j) = robot.joints.iter().find(|j| j.child == current) {
+        if let Some(b) = robot.link(&j.parent).and_then(|l| l.beam.as_ref())
+            && b.tip_body.is_some()
+            && b.is_tip_station(j.origin.xyz[0])
+        {
+            return Some(j.parent.clone());
+        }
+        current = &j.parent;
+    }
+    None
 }
 
 pub(super) fn list(c: &[String]) -> String {
