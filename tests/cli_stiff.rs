@@ -77,6 +77,39 @@ fn simulate_runs_the_stiff_methods_and_refuses_bad_options() {
     );
     let auto = two_link(&["--method", "auto", "--fixed-step", "1e-3"]);
     assert!(auto.status.success(), "{}", stderr(&auto));
+    // The elbow-roll arm's manoeuvre (README.md): t_end·ω_max/3.3 ≈ 1140 steps (ω_max = 2π·398 Hz) keeps
+    // DOP853 at the default rtol 1e-8 (the tight-tolerance bound 3000) and takes ROS34PW2 at rtol 1e-4.
+    for (rtol, chosen) in [("1e-8", "dop853"), ("1e-4", "rosw")] {
+        let auto = run(&[
+            "simulate",
+            "robots/elbow_roll_arm.urdf",
+            "--t-end",
+            "1.5",
+            "--gravity",
+            "off",
+            "--prescribe",
+            "base_yaw=cycloidal:0.5,1",
+            "--prescribe",
+            "shoulder_pitch=cycloidal:0.8,1",
+            "--prescribe",
+            "elbow_pitch=const:0",
+            "--prescribe",
+            "elbow_roll=const:0",
+            "--prescribe",
+            "wrist_pitch=const:0",
+            "--method",
+            "auto",
+            "--rtol",
+            rtol,
+            "--atol",
+            "1e-10",
+        ]);
+        let out = String::from_utf8_lossy(&auto.stdout);
+        assert!(
+            auto.status.success() && out.contains(&format!("--method auto: {chosen}")),
+            "rtol {rtol}: {out}"
+        );
+    }
     // Bad input: exit 2, naming the flag.
     for (args, flag) in [
         (&["--method", "galpha"][..], "--method galpha"),

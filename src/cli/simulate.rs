@@ -37,8 +37,9 @@ Examples:
   flexrobot simulate robots/two_link_arm.urdf --t-end 3 --gravity off --torque shoulder=const:0.1 \\
       --method galpha --fixed-step 2e-3 --rho-inf 0.8
 
---method auto: generalized-α with --fixed-step; otherwise DOP853 while t_end·ω_max/3.3 < 1000 steps (ω_max the
-highest basis frequency of the flexible links: DOP853's step is bounded by about 3.3/ω_max), RODAS4 when a
+--method auto: generalized-α with --fixed-step; otherwise DOP853 while t_end·ω_max/3.3 < 1000 steps, or < 3000
+at --rtol 1e-7 or tighter (ω_max the highest basis frequency of the flexible links: DOP853's step is bounded by
+about 3.3/ω_max, and at tight tolerances ROS34PW2, of order 3, needs more steps than that), RODAS4 when a
 --voltage drive feeds a motor with inductance, ROS34PW2 otherwise (measured in BENCHMARKS.md, \"Stiff
 integration\"). The default stays DOP853.";
 
@@ -64,8 +65,9 @@ pub enum Integrator {
     /// the modes the step does not resolve by --rho-inf; for sampled loops and many shapes.
     #[value(alias = "generalized-alpha")]
     Galpha,
-    /// Chosen from the run: with --fixed-step, generalized-α; else DOP853 if t_end·ω_max/3.3 < 1000
-    /// (ω_max the highest basis frequency of the flexible links, 3.3/ω_max about DOP853's stable step);
+    /// Chosen from the run: with --fixed-step, generalized-α; else DOP853 if t_end·ω_max/3.3 < 1000, or
+    /// < 3000 at --rtol ≤ 1e-7 (ω_max the highest basis frequency of the flexible links, 3.3/ω_max about
+    /// DOP853's stable step);
     /// else RODAS4 if a --voltage drive feeds a motor with inductance (its current is stiff, and
     /// ROS34PW2 treats currents explicitly); else ROS34PW2.
     Auto,
@@ -87,6 +89,13 @@ impl Integrator {
 
 /// The DOP853 step bound below which `--method auto` keeps the explicit method: t_end·ω_max/3.3 steps.
 const AUTO_EXPLICIT_STEPS: f64 = 1000.0;
+
+/// The bound of [`AUTO_EXPLICIT_STEPS`] at tight tolerances (rtol ≤ [`AUTO_TIGHT_RTOL`]), where ROS34PW2's
+/// order 3 costs it more steps than DOP853's stability bound (BENCHMARKS.md, "Stiff integration").
+const AUTO_EXPLICIT_STEPS_TIGHT: f64 = 3000.0;
+
+/// The relative tolerance at and below which [`AUTO_EXPLICIT_STEPS_TIGHT`] applies.
+const AUTO_TIGHT_RTOL: f64 = 1e-7;
 
 /// Simulate a robot from rest (or --q0/--qd0) to --t-end, with prescribed motions, torques or motor
 /// voltages on its joints.
@@ -330,7 +339,12 @@ fn method(a: &SimulateArgs, model: &ChainModel) -> Result<Method, Failure> {
                         .iter()
                         .any(|v| v.split('=').next() == Some(j.name()))
             });
-            let chosen = if bound < AUTO_EXPLICIT_STEPS {
+            let explicit_steps = if a.rtol <= AUTO_TIGHT_RTOL {
+                AUTO_EXPLICIT_STEPS_TIGHT
+            } else {
+                AUTO_EXPLICIT_STEPS
+            };
+            let chosen = if bound < explicit_steps {
                 Integrator::Dop853
             } else if inductive {
                 Integrator::Rodas
