@@ -41,16 +41,15 @@ fn info_reports_the_captured_tip_compliance_and_the_highest_frequency() {
     assert!((w["highest_frequency_hz"].as_f64().unwrap() - f2).abs() < 1e-9 * f2);
     assert_eq!(w["shapes"], 2);
 
-    // The elbow-roll arm's beams without their pinned basis take the default one, loaded by the housings and the outboard arm at
-    // their tips: 2 shapes per plane that capture all but < 2 % of the tip compliance, and whose highest
-    // frequency lies below the bare beam's second mode.
-    let dir = std::env::temp_dir().join(format!("flexrobot-cli-bases-info-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let default = dir.join("elbow_default.urdf");
-    let text = std::fs::read_to_string("robots/elbow_roll_arm.urdf")
-        .unwrap()
-        .replace(r#" basis="clamped-free""#, "");
-    std::fs::write(&default, text).unwrap();
+    // The elbow-roll arm's beams have no `basis` and take the default one, loaded by the housings and the
+    // outboard arm at their tips: 2 shapes per plane that capture all but < 2 % of the tip compliance, and
+    // whose highest frequency lies below the bare beam's second mode.
+    let text = std::fs::read_to_string("robots/elbow_roll_arm.urdf").unwrap();
+    assert!(
+        !text.contains("basis="),
+        "the shipped elbow-roll arm pins a basis"
+    );
+    let default = Path::new("robots/elbow_roll_arm.urdf");
     let out = flexrobot(&["info", default.to_str().unwrap(), "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for l in v["links"]
@@ -86,7 +85,6 @@ fn info_reports_the_captured_tip_compliance_and_the_highest_frequency() {
         s.contains("basis clamped-tip-mass, corrections none"),
         "{s}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

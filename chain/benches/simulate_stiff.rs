@@ -1,11 +1,13 @@
 //! Benchmarks of the stiff methods with the structured Jacobian (`Method::rosenbrock_w`, ROS34PW2, and
-//! `Method::generalized_alpha`) on two flexible arms, at the settings that keep the tip deflections
-//! within 2 % of a time-converged run (`examples/stiff_methods.rs` measures the errors; BENCHMARKS.md,
-//! "Stiff integration"):
+//! `Method::generalized_alpha`) on two flexible arms, RODAS4 and EXPRB43 beside them on the elbow-roll arm,
+//! at settings that keep the tip deflections within 2 % of a converged run (`examples/stiff_methods.rs`
+//! measures the integration errors; BENCHMARKS.md, "Stiff integration", gives both):
 //!
-//! * `elbow_roll_1.5s`: `robots/elbow_roll_arm.urdf` as shipped (2 modes per plane), base yaw to 0.5 rad
-//!   and shoulder pitch to 0.8 rad cycloidal in 1 s, the other joints held, gravity off, 1.5 s; ROS34PW2
-//!   at rtol 1e-4 (atol 1e-6) and generalized-α at h = 2 ms, ρ∞ = 0.8;
+//! * `elbow_roll_1.5s`: `robots/elbow_roll_arm.urdf` as shipped (2 clamped-tip-mass modes per plane) on
+//!   the README's manoeuvre: base yaw to 0.5 rad and shoulder pitch to 0.8 rad cycloidal in 1 s, the other
+//!   joints held, gravity off, 1.5 s; ROS34PW2 at rtol 1e-3 (atol 1e-5; what `--method auto` picks at
+//!   the README's tolerance) and 1e-4, RODAS4 and EXPRB43 at rtol 1e-3, generalized-α at h = 2 and
+//!   4 ms, ρ∞ = 0.8;
 //! * `two_link_3s_16modes`: `robots/two_link_arm.urdf` with 16 modes per plane, shoulder cycloidal to
 //!   1.2 rad in 1.6 s and elbow to 0.8 rad in 0.8 s, gravity off, 3 s; ROS34PW2 at rtol 1e-4 and
 //!   generalized-α at h = 5 ms.
@@ -66,9 +68,13 @@ fn bench(c: &mut Criterion) {
             &elbow,
             &elbow_motion[..],
             1.5,
-            [
+            vec![
                 ("ros34pw2_rtol1e-4", Method::rosenbrock_w(1e-4, 1e-6)),
+                ("ros34pw2_rtol1e-3", Method::rosenbrock_w(1e-3, 1e-5)),
+                ("rodas4_rtol1e-3", Method::rodas(1e-3, 1e-5)),
+                ("exprb43_rtol1e-3", Method::exponential(1e-3, 1e-5)),
                 ("galpha_h2ms", Method::generalized_alpha(2e-3, 0.8)),
+                ("galpha_h4ms", Method::generalized_alpha(4e-3, 0.8)),
             ],
         ),
         (
@@ -76,7 +82,7 @@ fn bench(c: &mut Criterion) {
             &two_link,
             &two_link_motion[..],
             3.0,
-            [
+            vec![
                 ("ros34pw2_rtol1e-4", Method::rosenbrock_w(1e-4, 1e-6)),
                 ("galpha_h5ms", Method::generalized_alpha(5e-3, 0.8)),
             ],
