@@ -7,7 +7,9 @@ For each basis (clamped-free or clamped-tip-mass) and correction set (none, tip,
 normal modes per plane, `flexrobot simulate` runs a copy of the robot file with those attributes on every
 <flex:beam> (RODAS4, rtol 1e-8, atol 1e-10). The error of a run is, over the tip deflections tip_w:LINK and
 tip_v:LINK of every flexible link, the largest max_t |y - y_ref| / max_t |y_ref| (quantities whose peak is
-below 1e-9 m are skipped); y_ref is the run with --ref-modes clamped-free modes plus joint corrections. For the
+below 1e-9 m are skipped); y_ref is the run with --ref-modes shapes of --ref-basis (default clamped-free) plus
+--ref-corrections (default joints). --undamped sets every <flex:damping> ratio to 0: the ratios act at each
+basis's own frequencies, so damped runs of two bases converge to two answers, undamped ones to one. For the
 two-link arm the converged run is also compared with Exudyn's converged histories
 (bench/compare/results/two_link_exudyn_reference.csv, planar ANCF cables). Standard library only.
 
@@ -73,10 +75,16 @@ def read_csv(path, columns=None):
     return out
 
 
-def run(exe, arm, attrs, workdir, tag):
+def undamped(text):
+    """`text` with every <flex:damping> ratio set to 0."""
+    return re.sub(r"<flex:damping\b[^>]*/>", '<flex:damping w="0" v="0"/>', text)
+
+
+def run(exe, arm, attrs, workdir, tag, damping=True):
     a = ARMS[arm]
     urdf = Path(workdir) / f"{arm}_{tag}.urdf"
-    urdf.write_text(set_beam_attributes(a["robot"].read_text(), attrs))
+    text = set_beam_attributes(a["robot"].read_text(), attrs)
+    urdf.write_text(text if damping else undamped(text))
     out = urdf.with_suffix(".csv")
     args = [exe, "simulate", str(urdf), "--t-end", str(a["t_end"]), "--gravity", "off", "--method", "rodas",
             "--rtol", "1e-8", "--atol", "1e-10", "--dt-out", str(DT_OUT), "--quiet", "--out", str(out)]
@@ -119,14 +127,19 @@ def main():
     ap.add_argument("--arm", default="two_link", choices=sorted(ARMS))
     ap.add_argument("--modes", default="1,2,4,8")
     ap.add_argument("--ref-modes", type=int, default=24)
+    ap.add_argument("--ref-basis", default="clamped-free", choices=["clamped-free", "clamped-tip-mass"])
+    ap.add_argument("--ref-corrections", default="joints", choices=["none", "tip", "joints"])
+    ap.add_argument("--undamped", action="store_true", help="set every damping ratio to 0")
     ap.add_argument("--out", help="write the table as JSON here")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as wd:
-        ref, err = run(args.flexrobot, args.arm, {"modes": args.ref_modes, "basis": "clamped-free",
-                                                  "corrections": "joints"}, wd, "ref")
+        ref, err = run(args.flexrobot, args.arm, {"modes": args.ref_modes, "basis": args.ref_basis,
+                                                  "corrections": args.ref_corrections}, wd, "ref",
+                       not args.undamped)
         if ref is None:
             raise SystemExit(f"reference run failed: {err}")
-        table = {"arm": args.arm, "ref_modes": args.ref_modes, "rows": []}
+        table = {"arm": args.arm, "ref_modes": args.ref_modes, "ref_basis": args.ref_basis,
+                 "ref_corrections": args.ref_corrections, "undamped": args.undamped, "rows": []}
         exu = ARMS[args.arm]["exudyn"]
         if exu:
             e = read_csv(HERE / "results" / "two_link_exudyn_reference.csv")
@@ -137,7 +150,7 @@ def main():
         for basis, corr in BASES:
             for m in [int(x) for x in args.modes.split(",")]:
                 h, err = run(args.flexrobot, args.arm, {"modes": m, "basis": basis, "corrections": corr}, wd,
-                             f"{basis}_{corr}_{m}")
+                             f"{basis}_{corr}_{m}", not args.undamped)
                 row = {"basis": basis, "corrections": corr, "modes": m}
                 if h is None:
                     row["refused"] = err
