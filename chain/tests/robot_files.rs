@@ -206,9 +206,16 @@ fn check_beam<'a>(
             );
             assert_eq!((flex.modes_w(), flex.modes_v()), (mw, mv));
             modes_of.insert(name, (mw, mv));
-            let basis = match b.attribute("basis").unwrap_or("clamped-free") {
-                "clamped-free" => chain::flexlink::BasisKind::ClampedFree,
-                "clamped-tip-mass" => chain::flexlink::BasisKind::ClampedTipMass,
+            // The default basis is clamped-tip-mass; a beam whose tip station carries no joint gets the
+            // clamped-free basis itself (docs/urdf-extension.md).
+            let tip_carries = ln.document().root_element().children().any(|j| {
+                j.has_tag_name("joint")
+                    && std_child(j, "parent").and_then(|p| p.attribute("link")) == Some(name)
+                    && vec3(std_child(j, "origin"), "xyz")[0] == got.length
+            });
+            let basis = match b.attribute("basis").unwrap_or("clamped-tip-mass") {
+                "clamped-tip-mass" if tip_carries => chain::flexlink::BasisKind::ClampedTipMass,
+                "clamped-free" | "clamped-tip-mass" => chain::flexlink::BasisKind::ClampedFree,
                 other => panic!("basis {other}"),
             };
             assert_eq!(got.basis, basis);
