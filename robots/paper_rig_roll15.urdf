@@ -96,8 +96,6 @@
     mode 3, docs/model.md section 5.2; the paper gives no positions). sg_w* on face +y measure w (offset = half
     of along_y = 1 mm, the default), sg_v* on face +z measure v (offset = half of along_z = 20 mm, the
     default). gauge_factor 2.1 is assumed (typical constantan foil gauge).
-    basis="clamped-free" is the paper's model (its clamped-free modes, eq. (19)); the tip carries nothing, so
-    the default clamped-tip-mass basis would give the same shapes.
   -->
   <link name="beam">
     <visual>
