@@ -294,9 +294,8 @@ impl Linearization<'_> {
                         ru[(a, k)] = -1.0;
                     }
                 }
-                InputKind::Voltage { slot } => {
+                InputKind::Voltage { slot, motor: mo } => {
                     let j = &self.joints[*slot];
-                    let mo = j.motor.expect("voltage inputs are checked to have a motor");
                     match plan.current_of[*slot] {
                         Some(ci) => bi[(ci, k)] = mo.current_rate_per_voltage(),
                         None => {
@@ -349,9 +348,8 @@ impl Linearization<'_> {
         }
         // ∂R_F/∂i = −N k_t on the motor's row.
         let mut r_i = DMatrix::<f64>::zeros(nf, ni);
-        for (ci, &s) in plan.currents.iter().enumerate() {
+        for (ci, (&s, mo)) in plan.currents.iter().zip(&plan.current_motors).enumerate() {
             let j = &self.joints[s];
-            let mo = j.motor.expect("current states belong to motors");
             if let Some(a) = plan.free.iter().position(|c| *c == j.coordinate) {
                 r_i[(a, ci)] = -mo.gain();
             }
@@ -385,8 +383,8 @@ impl Linearization<'_> {
         for k in 0..ns {
             a[(k, ns + k)] = 1.0;
         }
-        for (fa, &c) in plan.free.iter().enumerate() {
-            let row = ns + plan.state_of[c].expect("free coordinates are states");
+        for (fa, &st) in plan.free_states.iter().enumerate() {
+            let row = ns + st;
             for j in 0..2 * ns {
                 a[(row, j)] = acc_x[(fa, j)];
             }
@@ -409,9 +407,8 @@ impl Linearization<'_> {
             xdot0[k] = op.qd[c];
             xdot0[ns + k] = operating.qdd[c];
         }
-        for (ci, &s) in plan.currents.iter().enumerate() {
+        for (ci, (&s, mo)) in plan.currents.iter().zip(&plan.current_motors).enumerate() {
             let j = &self.joints[s];
-            let mo = j.motor.expect("current states belong to motors");
             let row = 2 * ns + ci;
             a[(row, row)] = mo.current_rate_per_current();
             if let Some(st) = plan.state_of[j.coordinate] {
@@ -510,8 +507,7 @@ fn second_order_form(
     let mut so_k = DMatrix::<f64>::zeros(ns, ns);
     let mut so_b = DMatrix::<f64>::zeros(ns, nu);
     let mut so_g = DMatrix::<f64>::zeros(ns, ni);
-    for (fa, &cf) in plan.free.iter().enumerate() {
-        let row = plan.state_of[cf].expect("free coordinates are states");
+    for (fa, (&cf, &row)) in plan.free.iter().zip(&plan.free_states).enumerate() {
         for (s2, &c2) in plan.states.iter().enumerate() {
             so_m[(row, s2)] = m[(cf, c2)];
             so_k[(row, s2)] = jr_f[(fa, s2)];

@@ -154,9 +154,8 @@ impl Linearization<'_> {
             }
         }
         let mut currents = Vec::with_capacity(plan.currents.len());
-        for &s in &plan.currents {
+        for (&s, m) in plan.currents.iter().zip(&plan.current_motors) {
             let j = &self.joints[s];
-            let m = j.motor.expect("current states belong to motors");
             let given = op.currents.iter().find(|(n, _)| *n == j.name).map(|c| c.1);
             let u = op.input(&Input::Voltage(j.name.clone()));
             let i = given.unwrap_or(m.algebraic_current(u, &op.qd[j.coordinate]));

@@ -6,7 +6,7 @@ use super::error::LinearizeError;
 use super::linearization::Linearization;
 use super::operating_point::OperatingPoint;
 use crate::model::description::{Face, Sensor};
-use crate::model::{Motion, Mount, MovingJoint};
+use crate::model::{DcMotor, Motion, Mount, MovingJoint};
 use crate::suggest::nearest;
 use flexlink::Plane;
 use nalgebra::{Matrix3, Vector3};
@@ -16,8 +16,8 @@ use nalgebra::{Matrix3, Vector3};
 pub(super) enum InputKind {
     /// Generalised-force direction on a coordinate.
     Torque { coordinate: usize },
-    /// Voltage of the joint slot.
-    Voltage { slot: usize },
+    /// Voltage of the joint slot, with the slot's motor.
+    Voltage { slot: usize, motor: DcMotor },
     /// Tip force on a body along an axis.
     TipForce { body: usize, axis: usize },
     /// Base acceleration along an axis.
@@ -68,8 +68,12 @@ pub(super) struct Plan {
     pub(super) state_of: Vec<Option<usize>>,
     /// Free coordinates (dynamic rows), in coordinate order.
     pub(super) free: Vec<usize>,
+    /// Per free coordinate: its index in `states` (every free coordinate is a state).
+    pub(super) free_states: Vec<usize>,
     /// Slots with a current state, in slot order.
     pub(super) currents: Vec<usize>,
+    /// Per current state: the slot's motor (a current state exists only for a motor with inductance).
+    pub(super) current_motors: Vec<DcMotor>,
     /// Per slot: its current state's index among the currents.
     pub(super) current_of: Vec<Option<usize>>,
     /// Per slot: the drive.
@@ -103,10 +107,10 @@ impl Linearization<'_> {
             }
             Input::Voltage(j) => {
                 let s = self.slot(j)?;
-                if drives[s] != JointDrive::Voltage {
-                    return Err(mismatch(j, "voltage-driven"));
+                match (drives[s], self.joints[s].motor) {
+                    (JointDrive::Voltage, Some(motor)) => InputKind::Voltage { slot: s, motor },
+                    _ => return Err(mismatch(j, "voltage-driven")),
                 }
-                InputKind::Voltage { slot: s }
             }
             Input::PrescribedAcceleration(j) => {
                 let s = self.slot(j)?;
@@ -272,15 +276,20 @@ impl Linearization<'_> {
                 accel_input[*coordinate] = true;
             }
         }
-        let free: Vec<usize> = (0..nq).filter(|&c| !prescribed[c]).collect();
         let states: Vec<usize> = (0..nq)
             .filter(|&c| !prescribed[c] || accel_input[c])
             .collect();
         let mut state_of = vec![None; nq];
+        let (mut free, mut free_states) = (Vec::new(), Vec::new());
         for (k, &c) in states.iter().enumerate() {
             state_of[c] = Some(k);
+            if !prescribed[c] {
+                free.push(c);
+                free_states.push(k);
+            }
         }
         let mut currents = Vec::new();
+        let mut current_motors = Vec::new();
         let mut current_of = vec![None; self.joints.len()];
         for (s, j) in self.joints.iter().enumerate() {
             if self.drives[s] == JointDrive::Voltage
@@ -289,6 +298,7 @@ impl Linearization<'_> {
             {
                 current_of[s] = Some(currents.len());
                 currents.push(s);
+                current_motors.push(m);
             }
         }
         let mut tip_bodies: Vec<usize> = Vec::new();
@@ -313,7 +323,9 @@ impl Linearization<'_> {
             states,
             state_of,
             free,
+            free_states,
             currents,
+            current_motors,
             current_of,
             drives: self.drives.clone(),
             inputs,
