@@ -305,6 +305,13 @@ impl ChainModel {
         &self.bodies
     }
 
+    /// The flexible bodies with their beams, parents first.
+    pub fn flexible_bodies(&self) -> impl Iterator<Item = (&Body, &FlexibleLink)> {
+        self.bodies
+            .iter()
+            .filter_map(|b| b.flexible.as_ref().map(|f| (b, f)))
+    }
+
     /// Names of the generalised coordinates (the graph's documented order).
     pub fn coordinate_names(&self) -> &[String] {
         &self.coordinate_names

@@ -184,9 +184,7 @@ impl Driver<'_, '_, '_> {
         let model = self.rhs.model;
         let mut s = self.rhs.scratch.borrow_mut();
         self.rhs.fill_state(t, y, &mut s).map_err(Fault::error)?;
-        for &b in &plan.flexible {
-            let body = &model.bodies[b];
-            let f = body.flexible.as_ref().expect("flexible bodies have a beam");
+        for (body, f) in model.flexible_bodies() {
             let o = body.modal_offset;
             let [w, v] = flexlink::tip_deflection(f, &s.q[o..o + f.modes_w() + f.modes_v()]);
             let deflection = w.hypot(v);
@@ -253,11 +251,9 @@ impl Driver<'_, '_, '_> {
         tr.motor_currents
             .push(plan.motors.iter().map(|&j| s.current[j]).collect());
         tr.tip_deflections.push(
-            plan.flexible
-                .iter()
-                .map(|&b| {
-                    let body = &model.bodies[b];
-                    let f = body.flexible.as_ref().expect("flexible bodies have a beam");
+            model
+                .flexible_bodies()
+                .map(|(body, f)| {
                     let o = body.modal_offset;
                     flexlink::tip_deflection(f, &s.q[o..o + f.modes_w() + f.modes_v()])
                 })

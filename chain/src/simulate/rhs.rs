@@ -31,8 +31,6 @@ pub(super) struct Plan {
     pub(super) integrals: usize,
     /// State length.
     pub(super) len: usize,
-    /// Flexible bodies.
-    pub(super) flexible: Vec<usize>,
     /// ω_c.
     pub(super) coulomb_velocity: f64,
     /// Tip-deflection limit (fraction of the length).
@@ -71,9 +69,6 @@ impl Plan {
                 }
             }
         }
-        let flexible = (0..model.bodies.len())
-            .filter(|&b| model.bodies[b].flexible.is_some())
-            .collect();
         Self {
             free,
             free_index,
@@ -82,7 +77,6 @@ impl Plan {
             current_state,
             integrals: next,
             len: next + integrands,
-            flexible,
             coulomb_velocity: o.coulomb_velocity,
             deflection_limit: o.deflection_limit,
         }

@@ -387,10 +387,9 @@ impl<'m> Simulation<'m> {
                 .iter()
                 .map(|&s| self.joints[s].name.clone())
                 .collect(),
-            flexible_links: plan
-                .flexible
-                .iter()
-                .map(|&b| model.bodies[b].name.clone())
+            flexible_links: model
+                .flexible_bodies()
+                .map(|(b, _)| b.name.clone())
                 .collect(),
             end_effector: model.bodies[self.end_effector].name.clone(),
             times: Vec::new(),
