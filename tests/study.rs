@@ -1,10 +1,10 @@
 //! Design studies: parameters written into the file, sampling, metrics with their physical
 //! references, worst cases found again by a finer search, and dimension selection.
 
-use flexrobot::chain::{self, Profile, SectionSpec};
+use flexrobot::chain::{self, ParameterKind, Profile, SectionSpec};
 use flexrobot::study::{
-    Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, ParameterKind, Sampling,
-    SectionScale, StudyError, smallest_section,
+    Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, Sampling, SectionScale,
+    StudyError, smallest_section,
 };
 
 fn robot(file: &str) -> String {

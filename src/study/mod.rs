@@ -8,19 +8,18 @@
 //! picks the smallest section that meets a required end-point accuracy.
 //!
 //! Each sample writes its values into the robot *file* and loads it again, so it passes the same
-//! validation as a user's file (see [`parameter`]).
+//! validation as a user's file (see [`Parameter`]).
 
 mod design;
 mod error;
 mod metric;
-pub mod parameter;
+mod parameter;
 mod sampling;
 mod sizing;
 
-pub use chain::ParameterKind;
 pub use design::{Design, Maneuver, ManeuverDrive, Sample, SweepResult};
 pub use error::StudyError;
 pub use metric::{EndPoint, Metric};
-pub use parameter::Parameter;
+pub use parameter::{Parameter, SWEPT};
 pub use sampling::Sampling;
 pub use sizing::{SectionScale, SizingResult, smallest_section};
