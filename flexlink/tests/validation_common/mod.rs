@@ -170,20 +170,16 @@ pub fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> f64 {
     0.5 * (a + b)
 }
 
-/// A small deterministic generator (SplitMix64), uniform in [lo, hi).
-pub struct Rng(u64);
+/// Draws for the checks, from testkit's SplitMix64.
+pub struct Rng(testkit::SplitMix);
 
 impl Rng {
     pub fn new(seed: u64) -> Self {
-        Self(seed)
+        Self(testkit::SplitMix(seed))
     }
+    /// Uniform in [lo, hi).
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+        self.0.uniform(lo, hi)
     }
     pub fn vec(&mut self, n: usize, amp: f64) -> Vec<f64> {
         (0..n).map(|_| self.uniform(-amp, amp)).collect()
