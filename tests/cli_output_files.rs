@@ -170,17 +170,18 @@ fn every_command_checks_its_output_paths_first() {
     let missing = dir.0.join("missing").join("r.json");
     let rig = rig();
     let maneuver = ["--maneuver", "motor=cycloidal:0.3,1", "--t-end", "1"];
+    let sweep = [
+        "sweep",
+        s(&rig),
+        "--param",
+        "zeta_L=-0.2:0.2",
+        "--grid",
+        "2",
+    ];
     let cases: Vec<(Vec<&str>, String)> = vec![
         (
             [
-                &[
-                    "sweep",
-                    s(&rig),
-                    "--param",
-                    "zeta_L=-0.2:0.2",
-                    "--grid",
-                    "2",
-                ][..],
+                &sweep[..],
                 &maneuver,
                 &["--metric", "peak_error", "--json", s(&missing)],
             ]
@@ -198,14 +199,7 @@ fn every_command_checks_its_output_paths_first() {
         ),
         (
             [
-                &[
-                    "sweep",
-                    s(&rig),
-                    "--param",
-                    "zeta_L=-0.2:0.2",
-                    "--grid",
-                    "2",
-                ][..],
+                &sweep[..],
                 &maneuver,
                 &["--metric", "peak_error", "--out", "-", "--json", "-"],
             ]
