@@ -46,7 +46,7 @@ fn negative_numbers_reach_the_range_checks() {
         ),
         (
             vec!["simulate", rig, "--t-end", "-1"],
-            "--t-end: option `t_end` = -1",
+            "--t-end -1: must be positive and finite",
         ),
         (
             vec!["paper", "--out", "unused", "--t-end", "-1"],

@@ -172,7 +172,15 @@ fn bad_names_exit_2_with_a_suggestion() {
         ),
         (
             vec!["linearize", rig.to_str().unwrap(), "--inputs", "taw:motor"],
-            "did you mean `tau`",
+            "did you mean `tau:motor`",
+        ),
+        (
+            vec!["linearize", rig.to_str().unwrap(), "--inputs", "a_base:w"],
+            "did you mean `a_base:x|y|z`",
+        ),
+        (
+            vec!["linearize", rig.to_str().unwrap(), "--inputs", "tau"],
+            "did you mean `tau:JOINT`",
         ),
         (
             vec!["modes", rig.to_str().unwrap(), "--free", "motr"],

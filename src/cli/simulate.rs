@@ -197,7 +197,12 @@ fn simulation_failure(e: SimulationError) -> Failure {
             | SimulationError::NothingToSimulate { .. }
             | SimulationError::Controller { .. }
     );
-    let message = if let SimulationError::InvalidOption { option, .. } = &e {
+    let message = if let SimulationError::InvalidOption {
+        option,
+        value,
+        reason,
+    } = &e
+    {
         let flag = match option {
             SimulationOption::TEnd => "--t-end",
             SimulationOption::Dt => "--dt-out",
@@ -209,7 +214,7 @@ fn simulation_failure(e: SimulationError) -> Failure {
             SimulationOption::DeflectionLimit => "--deflection-limit",
             other => other.name(),
         };
-        format!("{flag}: {e}")
+        format!("{flag} {value}: {reason}")
     } else if input {
         e.to_string()
     } else {

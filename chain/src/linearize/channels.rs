@@ -2,7 +2,7 @@
 //! channels ([`Input`]) and the output channels ([`Output`]), with their parsers.
 
 use super::error::LinearizeError;
-use crate::suggest::nearest;
+use crate::suggest::{Suggestion, nearest};
 use flexlink::Plane;
 use std::fmt;
 
@@ -73,10 +73,7 @@ impl Input {
         let err = || LinearizeError::UnknownChannel {
             what: "input",
             name: name.to_string(),
-            suggestion: nearest(
-                name.split(':').next().unwrap_or(""),
-                ["tau", "u", "f_x", "f_y", "f_z", "a_base", "qdd"],
-            ),
+            suggestion: suggest_input(name),
             expected: INPUT_FORMS,
         };
         let (kind, arg) = name.split_once(':').ok_or_else(err)?;
@@ -101,6 +98,25 @@ impl fmt::Display for Input {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.name())
     }
+}
+
+/// The input kinds, the part of a name before `:`.
+const INPUT_KINDS: [&str; 7] = ["tau", "u", "f_x", "f_y", "f_z", "a_base", "qdd"];
+
+/// What to suggest for an input name that does not parse: the nearest kind with the argument given, or
+/// with the kind's form where the argument cannot be right (no argument; an axis other than x, y, z).
+fn suggest_input(name: &str) -> Suggestion {
+    let (kind, arg) = name.split_once(':').unwrap_or((name, ""));
+    let Suggestion(best) = nearest(kind, INPUT_KINDS);
+    Suggestion(best.map(|k| {
+        let arg = match k.as_str() {
+            "a_base" if axis_index(arg).is_none() => "x|y|z",
+            "tau" | "u" | "qdd" if arg.is_empty() => "JOINT",
+            "f_x" | "f_y" | "f_z" if arg.is_empty() => "LINK",
+            _ => arg,
+        };
+        format!("{k}:{arg}")
+    }))
 }
 
 fn axis_index(s: &str) -> Option<usize> {
