@@ -301,7 +301,7 @@ fn simulate_and_dynamics_reject_bad_arguments_with_exit_2() {
                 "--t-end".as_ref(),
                 "-1".as_ref(),
             ],
-            "t_end",
+            "--t-end -1: must be positive",
         ),
         (
             vec![
