@@ -85,7 +85,7 @@ struct InputTerms {
     bi: DMatrix<f64>,
     /// The rows q̈_P = u of prescribed accelerations.
     qdd_p_input: DMatrix<f64>,
-    /// (input, coordinate) of each prescribed acceleration input.
+    /// (input, state) of each prescribed acceleration input.
     mass_cols_p: Vec<(usize, usize)>,
     /// ∂R_F/∂i.
     r_i: DMatrix<f64>,
@@ -286,7 +286,7 @@ impl Linearization<'_> {
         let mut ru = DMatrix::<f64>::zeros(nf, nu); // ∂R_F/∂u
         let mut bi = DMatrix::<f64>::zeros(ni, nu); // ∂(di/dt)/∂u
         let mut qdd_p_input = DMatrix::<f64>::zeros(ns, nu); // q̈_P = u rows
-        let mut mass_cols_p: Vec<(usize, usize)> = Vec::new(); // (input, coordinate) of prescribed inputs
+        let mut mass_cols_p: Vec<(usize, usize)> = Vec::new(); // (input, state) of prescribed inputs
         for (k, inp) in plan.inputs.iter().enumerate() {
             match inp {
                 InputKind::Torque { coordinate } => {
@@ -336,15 +336,16 @@ impl Linearization<'_> {
                         ru[(a, k)] = -(sc.ws.tau[c] - without[c]);
                     }
                 }
-                InputKind::Prescribed { coordinate } => {
-                    for (a, &c) in plan.free.iter().enumerate() {
-                        ru[(a, k)] = m[(c, *coordinate)];
-                    }
-                    let s = plan.state_of[*coordinate].expect("prescribed inputs are states");
-                    qdd_p_input[(s, k)] = 1.0;
-                    mass_cols_p.push((k, *coordinate));
-                }
+                // with their states, below
+                InputKind::Prescribed { .. } => {}
             }
+        }
+        for p in &plan.prescribed_inputs {
+            for (a, &c) in plan.free.iter().enumerate() {
+                ru[(a, p.input)] = m[(c, p.coordinate)];
+            }
+            qdd_p_input[(p.state, p.input)] = 1.0;
+            mass_cols_p.push((p.input, p.state));
         }
         // ∂R_F/∂i = −N k_t on the motor's row.
         let mut r_i = DMatrix::<f64>::zeros(nf, ni);
@@ -523,8 +524,7 @@ fn second_order_form(
             so_g[(row, ci)] = -terms.r_i[(fa, ci)];
         }
     }
-    for &(k, cp) in &terms.mass_cols_p {
-        let s = plan.state_of[cp].expect("prescribed inputs are states");
+    for &(k, s) in &terms.mass_cols_p {
         so_m[(s, s)] = 1.0;
         so_b[(s, k)] = 1.0;
     }

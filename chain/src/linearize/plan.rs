@@ -59,6 +59,17 @@ pub(super) enum OutputKind {
     },
 }
 
+/// A prescribed-acceleration input with its coordinate and the state that carries it.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PrescribedInput {
+    /// Its index among the inputs.
+    pub(super) input: usize,
+    /// The prescribed coordinate.
+    pub(super) coordinate: usize,
+    /// The coordinate's index in `states`.
+    pub(super) state: usize,
+}
+
 /// The layout of one linearization, resolved from the drives, inputs and outputs.
 #[derive(Debug, Clone)]
 pub(super) struct Plan {
@@ -70,6 +81,8 @@ pub(super) struct Plan {
     pub(super) free: Vec<usize>,
     /// Per free coordinate: its index in `states` (every free coordinate is a state).
     pub(super) free_states: Vec<usize>,
+    /// The prescribed-acceleration inputs, in input order, with their states.
+    pub(super) prescribed_inputs: Vec<PrescribedInput>,
     /// Slots with a current state, in slot order.
     pub(super) currents: Vec<usize>,
     /// Per current state: the slot's motor (a current state exists only for a motor with inductance).
@@ -281,13 +294,25 @@ impl Linearization<'_> {
             .collect();
         let mut state_of = vec![None; nq];
         let (mut free, mut free_states) = (Vec::new(), Vec::new());
+        let mut prescribed_inputs = Vec::new();
         for (k, &c) in states.iter().enumerate() {
             state_of[c] = Some(k);
             if !prescribed[c] {
                 free.push(c);
                 free_states.push(k);
             }
+            // A prescribed coordinate is a state exactly when an input gives its acceleration.
+            for (input, i) in inputs.iter().enumerate() {
+                if matches!(i, InputKind::Prescribed { coordinate } if *coordinate == c) {
+                    prescribed_inputs.push(PrescribedInput {
+                        input,
+                        coordinate: c,
+                        state: k,
+                    });
+                }
+            }
         }
+        prescribed_inputs.sort_by_key(|p| p.input);
         let mut currents = Vec::new();
         let mut current_motors = Vec::new();
         let mut current_of = vec![None; self.joints.len()];
@@ -324,6 +349,7 @@ impl Linearization<'_> {
             state_of,
             free,
             free_states,
+            prescribed_inputs,
             currents,
             current_motors,
             current_of,
