@@ -43,6 +43,10 @@ pub struct BeamInfo {
     pub frequencies_w_hz: Vec<f64>,
     /// Clamped-free natural frequencies of v (Hz).
     pub frequencies_v_hz: Vec<f64>,
+    /// Clamped-free natural frequencies of the twist, (2k − 1)π/(2L)·√(GJ/ρI_p) (Hz); absent for a beam
+    /// rigid in torsion.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub frequencies_t_hz: Vec<f64>,
     /// The basis of the normal modes (`clamped-free`, `clamped-tip-mass`).
     pub basis: &'static str,
     /// The correction shapes (`none`, `tip`, `joints`).
@@ -53,6 +57,21 @@ pub struct BeamInfo {
     pub truncation_w: Truncation,
     /// What the retained shapes of v capture.
     pub truncation_v: Truncation,
+}
+
+/// The clamped-free twist frequencies (2k − 1)π/(2L)·√(GJ/ρI_p) (Hz) of the beam's normal twist modes
+/// (`docs/model.md` §9.3); empty for a beam rigid in torsion.
+fn twist_hz(b: &chain::BeamDescription, f: &flexlink::FlexibleLink) -> Vec<f64> {
+    let (Some(gj), Some(t)) = (f.torsional_stiffness(), f.twist_constants()) else {
+        return Vec::new();
+    };
+    let speed = (gj / t.polar_inertia).sqrt();
+    (1..=b.modes_t)
+        .map(|k| {
+            (2 * k - 1) as f64 * std::f64::consts::FRAC_PI_2 / b.length * speed
+                / std::f64::consts::TAU
+        })
+        .collect()
 }
 
 /// What one plane's retained shapes capture of the exact clamped Euler-Bernoulli beam
@@ -145,6 +164,7 @@ impl RobotInfo {
                     length: b.length,
                     frequencies_w_hz: hz(b.modes_w, b.youngs_modulus * s.i_z),
                     frequencies_v_hz: hz(b.modes_v, b.youngs_modulus * s.i_y),
+                    frequencies_t_hz: twist_hz(b, f),
                     basis: match b.basis {
                         flexlink::BasisKind::ClampedTipMass => "clamped-tip-mass",
                         _ => "clamped-free",
@@ -182,6 +202,7 @@ impl RobotInfo {
                         },
                     ),
                     CoordinateKind::Modal { .. } => ("modal", "m"),
+                    CoordinateKind::Twist { .. } => ("twist", "rad"),
                 };
                 CoordinateInfo {
                     name: c.name.clone(),
@@ -244,6 +265,9 @@ impl RobotInfo {
                 );
                 let _ = writeln!(s, "  w (along y, EI_z): [{}] Hz", fmt(&b.frequencies_w_hz));
                 let _ = writeln!(s, "  v (along z, EI_y): [{}] Hz", fmt(&b.frequencies_v_hz));
+                if !b.frequencies_t_hz.is_empty() {
+                    let _ = writeln!(s, "  t (twist, GJ):     [{}] Hz", fmt(&b.frequencies_t_hz));
+                }
                 let _ = writeln!(
                     s,
                     "  basis {}, corrections {}; static tip compliance captured by the shapes:",

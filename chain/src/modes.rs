@@ -79,6 +79,11 @@ pub enum ModeGroup {
         /// w (along the link's y) or v (along z).
         plane: Plane,
     },
+    /// The twist coordinates of a flexible link (about its x axis).
+    Twist {
+        /// The link.
+        link: String,
+    },
     /// The current states (an electrical mode with no kinetic energy).
     Electrical,
 }
@@ -95,6 +100,7 @@ impl fmt::Display for ModeGroup {
                     Plane::V => "v (along z)",
                 }
             ),
+            ModeGroup::Twist { link } => write!(f, "{link} twist (about x)"),
             ModeGroup::Electrical => f.write_str("motor currents"),
         }
     }
@@ -261,6 +267,7 @@ fn groups(sys: &LinearSystem) -> Vec<ModeGroup> {
                 link: link.clone(),
                 plane: *plane,
             },
+            CoordinateRole::Twist { link, .. } => ModeGroup::Twist { link: link.clone() },
         })
         .collect()
 }

@@ -88,10 +88,7 @@ impl<S: Scalar> ChainWorkspace<S> {
             .iter()
             .map(|b| {
                 let np = match &b.mount {
-                    Mount::Beam(sta) => {
-                        let (nw, nv) = sta.shapes();
-                        nw + nv
-                    }
+                    Mount::Beam(sta) => sta.modal_len(),
                     Mount::Rigid { .. } => 0,
                 };
                 BodyState {

@@ -481,6 +481,9 @@ fn check_coordinates(
                     c.name
                 );
             }
+            CoordinateKind::Twist { link, mode } => {
+                assert_eq!(format!("{}.t{}", r.links()[link].name, mode + 1), c.name);
+            }
         }
     }
 }

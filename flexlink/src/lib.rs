@@ -65,7 +65,7 @@ pub use base_motion::{
 pub use basis::{BasisKind, Corrections, MAX_MODES, MAX_STATIONS, ModeBasis, TwistBasis};
 pub use bias_forces::{bias_forces, generalized_forces};
 pub use constants::{ModalConstants, PlaneConstants, TwistConstants};
-pub use coupling::{PolarMomentum, polar_momentum};
+pub use coupling::{PolarMomentum, polar_inertia, polar_momentum, polar_rate_column};
 pub use energy::{dissipated_power, hub_angular_momentum, kinetic_energy, potential_energy};
 pub use error::{BasisError, ParamError};
 pub use forward_dynamics::{forward_dynamics, prescribed_hub_dynamics};

@@ -56,6 +56,12 @@ fn group_json(g: &ModeGroup, fraction: f64) -> serde_json::Value {
             "plane": match plane { Plane::W => "w", Plane::V => "v" },
             "fraction": fraction,
         }),
+        ModeGroup::Twist { link } => serde_json::json!({
+            "group": g.to_string(),
+            "link": link,
+            "plane": "t",
+            "fraction": fraction,
+        }),
         ModeGroup::Electrical => serde_json::json!({"group": g.to_string(), "fraction": fraction}),
     }
 }

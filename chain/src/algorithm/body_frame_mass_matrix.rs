@@ -119,7 +119,7 @@ pub fn mass_matrix_body_frames<'w, S: Scalar>(
     // coordinate on the way.
     for (k, body) in model.bodies.iter().enumerate() {
         let modes = body.flexible.as_ref().map_or(0..0, |fl| {
-            body.modal_offset..body.modal_offset + fl.modes_w() + fl.modes_v()
+            body.modal_offset..body.modal_offset + fl.modal_coordinates()
         });
         let joint = body.coordinate;
         for col in joint.into_iter().chain(modes.clone()) {

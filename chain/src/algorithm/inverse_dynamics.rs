@@ -2,9 +2,11 @@
 //! written so that it is *exactly* the Lagrange equations of the chain's kinetic energy T = Σ T_b.
 //!
 //! * Rigid body b: T_b = ½m|v + ω×c|² + ½ωᵀI_cω.
-//! * Flexible body b (beam from its frame origin along +x, modal coordinates η = [q; p]): T_b is the beam's
-//!   kinetic energy ½∫m|v + ω×r + ṙ|² truncated at second order in the deflection, r = [x + u, w, v]
-//!   (docs/model.md §2, §6). Its momentum P = ∂T/∂v = m v + ω×R_m + Ṙ_m and angular momentum about the origin
+//! * Flexible body b (beam from its frame origin along +x, modal coordinates η = [q; p], and [q; p; r] for a
+//!   twisting beam): T_b is the beam's kinetic energy ½∫m|v + ω×r + ṙ|² truncated at second order in the
+//!   deflection, r = [x + u, w, v] (docs/model.md §2, §6), plus, for a twisting beam, the sections' spin
+//!   energy ½ρI_p∫Ω_x² (§9.2), whose inertia I_pol and relative momentum h_pol add to I_O and h_rel below
+//!   ([`flexlink::polar_momentum`]) and whose modal terms are in flexlink's rows, with the coupled modal mass. Its momentum P = ∂T/∂v = m v + ω×R_m + Ṙ_m and angular momentum about the origin
 //!   H = ∂T/∂ω = R_m×v + I_O(η)ω + h_rel(η, η̇) use the same truncation:
 //!   R_m = ∫m r = [∫m x − ½(qᵀK_m q + pᵀK_m p), eᵀq, eᵀp],
 //!   I_O = ∫m(|r|²𝟙 − rrᵀ) = [[qᵀM_t q + pᵀM_t p, −cᵀq, −cᵀp], [·, J_0 − qᵀK_c q − pᵀK_c p + pᵀM_t p, −qᵀM_t p],
@@ -25,7 +27,7 @@ use crate::spatial::kernels::{
     cmul, cross, cross_cv, cross_vc, dot_c, mul_mv, mul_tvc, quad, scale_c,
 };
 use crate::workspace::ChainWorkspace;
-use flexlink::{BaseMotion, Scalar, TipLoad, modal_bias_forces};
+use flexlink::{BaseMotion, Scalar, TipLoad, modal_bias_forces, polar_momentum};
 use nalgebra::{DVector, Matrix3, Vector3};
 
 /// The generalised forces τ(q, q̇, q̈) = M(q)q̈ + h(q, q̇), with gravity (the model's) when `with_gravity`.
@@ -59,7 +61,7 @@ pub(crate) fn rnea<S: Scalar>(
         let mut moment = cross_cv(mc, &a_g) + cmul(&body.inertia, wd) + cross(w, &iw);
         if let Some(f) = &body.flexible {
             let k = f.constants();
-            let (nw, nv) = (f.modes_w(), f.modes_v());
+            let (nw, nv, n) = (f.modes_w(), f.modes_v(), f.modal_coordinates());
             let o = body.modal_offset;
             let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
             let (dw, dv) = (&qd[o..o + nw], &qd[o + nw..o + nw + nv]);
@@ -80,7 +82,7 @@ pub(crate) fn rnea<S: Scalar>(
                 &k.mass_translational_wv,
             );
             // R_m, I_O and their rates.
-            let (rm, io) = beam_inertia(k, qw, qv);
+            let (rm, mut io) = beam_inertia(k, qw, qv);
             let rmd = Vector3::new(
                 -(quad(km_w, qw, dw) + quad(km_v, qv, dv)),
                 dot_c(e_w, dw),
@@ -104,7 +106,7 @@ pub(crate) fn rnea<S: Scalar>(
             let kccd = (quad(kc_w, qw, dw) + quad(kc_v, qv, dv)) * 2.0;
             let mqpd = quad(mt_wv, dw, qv) + quad(mt_wv, qw, dv);
             let (cqd, cpd) = (dot_c(c_w, dw), dot_c(c_v, dv));
-            let iod = sym3(
+            let mut iod = sym3(
                 mqqd.clone() + &mppd,
                 -cqd.clone(),
                 -cpd.clone(),
@@ -112,12 +114,21 @@ pub(crate) fn rnea<S: Scalar>(
                 -mqpd,
                 -kccd + mqqd,
             );
-            let h_rel = Vector3::new(quad(mt_wv, qw, dv) - quad(mt_wv, dw, qv), -cpd, cqd);
-            let hd_rel = Vector3::new(
+            let mut h_rel = Vector3::new(quad(mt_wv, qw, dv) - quad(mt_wv, dw, qv), -cpd, cqd);
+            let mut hd_rel = Vector3::new(
                 quad(mt_wv, qw, av) - quad(mt_wv, aw, qv),
                 -dot_c(c_v, av),
                 dot_c(c_w, aw),
             );
+            if f.modes_t() > 0 {
+                // The sections' polar inertia turning with the twisted, tilted sections (§9.2).
+                let (eta, eta_d, eta_dd) = (&q[o..o + n], &qd[o..o + n], &qdd[o..o + n]);
+                let pm = polar_momentum(f, eta, eta_d, eta_dd);
+                io += pm.inertia;
+                iod += pm.inertia_rate;
+                h_rel += pm.relative;
+                hd_rel += pm.relative_rate;
+            }
             let iow = mul_mv(&io, w);
             moment += cross(&rm, &a_g)
                 + mul_mv(&io, wd)
@@ -134,14 +145,20 @@ pub(crate) fn rnea<S: Scalar>(
                 angular_acceleration: wd.clone(),
                 gravity: -a_g,
             };
-            let h = modal_bias_forces(
-                f,
-                mws,
-                &base,
-                &q[o..o + nw + nv],
-                &qd[o..o + nw + nv],
-                &TipLoad::zero(),
-            );
+            let h = modal_bias_forces(f, mws, &base, &q[o..o + n], &qd[o..o + n], &TipLoad::zero());
+            if let Some(mc) = f.coupled_modal_mass() {
+                // The twist couples the fields' modal mass (§9.5): one full block.
+                for i in 0..n {
+                    let mut r = h[i].clone();
+                    for (j, a) in qdd[o..o + n].iter().enumerate() {
+                        r.add_scaled(a, mc[(i, j)]);
+                    }
+                    ws.tau[o + i] = r;
+                }
+                st.force = force;
+                st.moment = moment;
+                continue;
+            }
             let (mq_w, mq_v) = (&k.w.modal_mass, &k.v.modal_mass);
             for i in 0..nw {
                 let mut r = h[i].clone();
@@ -180,10 +197,10 @@ pub(crate) fn rnea<S: Scalar>(
         let f_par = mul_mv(&st.rotation_parent, &st.force);
         let m_par_origin = mul_mv(&st.rotation_parent, &st.moment);
         if let Mount::Beam(sta) = &body.mount {
-            let ((nw, nv), o) = (sta.shapes(), sta.modal_offset);
+            let o = sta.modal_offset;
             // Moment about the mount frame's origin A (a prismatic joint's offset is a lever arm).
             let m_a = &m_par_origin + cross(&(&st.position_parent - &st.mount_parent), &f_par);
-            for j in 0..nw + nv {
+            for j in 0..sta.modal_len() {
                 ws.tau[o + j] += f_par.dot(&st.mount_velocity_partials[j])
                     + m_a.dot(&st.mount_angular_partials[j]);
             }

@@ -25,16 +25,18 @@ fn axis_rotation<S: Scalar>(a: &Vector3<f64>, theta: &S) -> Matrix3<S> {
 pub(crate) struct BeamMount<S> {
     /// Position of the mount frame's origin in the parent frame, r(s) + R_ψ d (m).
     pub position: Vector3<S>,
-    /// R_ψ = R_z(α) R_y(β), α = w'(s), β = −v'(s).
+    /// R_ψ = R_z(α) R_y(β) R_x(θ_t), α = w'(s), β = −v'(s), θ_t = χ(s)ᵀr (no R_x without twist).
     pub rotation: Matrix3<S>,
     /// R_z(α) e_y, the axis of the β rotation.
     pub e2: Vector3<S>,
+    /// R_z(α) R_y(β) e_x, the deformed axis, about which the twist turns (zero without twist).
+    pub e3: Vector3<S>,
     /// R_ψ d, the joint origin's offset from the deformed axis (parent frame, m).
     pub offset: Vector3<S>,
 }
 
-/// Pose of the mount frame on the beam at station `sta` for the parent's modal coordinates `eta` = [q; p]
-/// (`nw` w modes first), and the partial velocities ∂v_A/∂η̇_j, ∂ω_A/∂η̇_j of its origin, written to
+/// Pose of the mount frame on the beam at station `sta` for the parent's modal coordinates `eta` =
+/// [q; p; r] (`nw` w modes first, then the v modes and the twist modes), and the partial velocities ∂v_A/∂η̇_j, ∂ω_A/∂η̇_j of its origin, written to
 /// `st.mount_velocity_partials` and `st.mount_angular_partials` (parent frame).
 pub(crate) fn beam_mount<S: Scalar>(
     sta: &Station,
@@ -42,8 +44,9 @@ pub(crate) fn beam_mount<S: Scalar>(
     eta: &[S],
     st: &mut BodyState<S>,
 ) -> BeamMount<S> {
-    let (qw, qv) = eta.split_at(nw);
-    let nv = qv.len();
+    let nv = sta.phi_v.len();
+    let (qw, rest) = eta.split_at(nw);
+    let (qv, qr) = rest.split_at(nv);
     let (phi_w, phi_v) = (sta.phi_w.as_slice(), sta.phi_v.as_slice());
     let (dphi_w, dphi_v) = (sta.dphi_w.as_slice(), sta.dphi_v.as_slice());
     let (s_w, s_v) = (&sta.slope_integral_w, &sta.slope_integral_v);
@@ -77,8 +80,31 @@ pub(crate) fn beam_mount<S: Scalar>(
         z0.clone(),
         cb,
     );
-    let rotation = mul_mm(&rz, &ry);
-    let e2 = Vector3::new(-sa, ca, z0);
+    let bend = mul_mm(&rz, &ry);
+    let e2 = Vector3::new(-sa, ca, z0.clone());
+    // A twisting beam turns the section about the deformed axis e3 by θ_t (docs/model.md §9.1, §9.6).
+    let (rotation, e3) = if sta.chi.is_empty() {
+        (bend, Vector3::zeros())
+    } else {
+        let (st_, ct) = dot_c(sta.chi.as_slice(), qr).sin_cos();
+        let rx = Matrix3::new(
+            S::one(),
+            z0.clone(),
+            z0.clone(),
+            z0.clone(),
+            ct.clone(),
+            -st_.clone(),
+            z0.clone(),
+            st_,
+            ct,
+        );
+        let e3 = Vector3::new(
+            bend[(0, 0)].clone(),
+            bend[(1, 0)].clone(),
+            bend[(2, 0)].clone(),
+        );
+        (mul_mm(&bend, &rx), e3)
+    };
     let offset = mul_mv(&rotation, &sta.offset.map(S::from));
     let position = Vector3::new(u + sta.x, w, v) + &offset;
     for j in 0..nw {
@@ -101,10 +127,16 @@ pub(crate) fn beam_mount<S: Scalar>(
             Vector3::new(-sp, S::zero(), S::from(phi_v[j])) + cross(&dwj, &offset);
         st.mount_angular_partials[nw + j] = dwj;
     }
+    for (k, chi) in sta.chi.iter().enumerate() {
+        let dwk = &e3 * S::from(*chi);
+        st.mount_velocity_partials[nw + nv + k] = cross(&dwk, &offset);
+        st.mount_angular_partials[nw + nv + k] = dwk;
+    }
     BeamMount {
         position,
         rotation,
         e2,
+        e3,
         offset,
     }
 }
@@ -131,8 +163,8 @@ pub fn position_kinematics<S: Scalar>(model: &ChainModel, ws: &mut ChainWorkspac
                 (translation.map(S::from), lift::<S>(&body.mount_rotation))
             }
             Mount::Beam(sta) => {
-                let ((nw, nv), o) = (sta.shapes(), sta.modal_offset);
-                let g = beam_mount(sta, nw, &q[o..o + nw + nv], st);
+                let (nw, o) = (sta.phi_w.len(), sta.modal_offset);
+                let g = beam_mount(sta, nw, &q[o..o + sta.modal_len()], st);
                 (
                     g.position,
                     mul_mm(&g.rotation, &lift::<S>(&body.mount_rotation)),
@@ -250,7 +282,7 @@ pub fn forward_kinematics<S: Scalar>(
             }
             Mount::Beam(sta) => {
                 let ((nw, nv), o) = (sta.shapes(), sta.modal_offset);
-                let g = beam_mount(sta, nw, &q[o..o + nw + nv], st);
+                let g = beam_mount(sta, nw, &q[o..o + sta.modal_len()], st);
                 let (dw, dv) = (&qd[o..o + nw], &qd[o + nw..o + nw + nv]);
                 let (aw, av) = (&qdd[o..o + nw], &qdd[o + nw..o + nw + nv]);
                 let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
@@ -269,8 +301,17 @@ pub fn forward_kinematics<S: Scalar>(
                     + quad(s_v, dv, dv));
                 // ω_ψ = α̇ e_z + β̇ R_z(α)e_y, and its rate.
                 let e2d = Vector3::new(-g.e2[1].clone(), g.e2[0].clone(), S::zero());
-                let w_psi = cscale(&Vector3::z(), &ald) + &g.e2 * bed.clone();
-                let wd_psi = cscale(&Vector3::z(), &aldd) + &g.e2 * bedd + e2d * (bed * &ald);
+                let mut w_psi = cscale(&Vector3::z(), &ald) + &g.e2 * bed.clone();
+                let mut wd_psi = cscale(&Vector3::z(), &aldd) + &g.e2 * bedd + e2d * (bed * &ald);
+                if !sta.chi.is_empty() {
+                    // The twist turns about e3 at θ̇_t; e3 itself turns with the bending rate ω_ψ.
+                    let (nb, chi) = (o + nw + nv, sta.chi.as_slice());
+                    let thd = dot_c(chi, &qd[nb..nb + chi.len()]);
+                    let thdd = dot_c(chi, &qdd[nb..nb + chi.len()]);
+                    let e3d = cross(&w_psi, &g.e3);
+                    w_psi += &g.e3 * thd.clone();
+                    wd_psi += &g.e3 * thdd + e3d * thd;
+                }
                 let w_x_dd = cross(&w_psi, &g.offset);
                 let pd_rel = Vector3::new(ud, wd, vd) + &w_x_dd;
                 let pdd_rel = Vector3::new(udd, wdd, vdd)

@@ -61,7 +61,7 @@ use crate::spatial::SpatialInertia;
 use crate::spatial::kernels::{cscale, lift};
 use crate::spatial::wrench_to_outer;
 use crate::workspace::ChainWorkspace;
-use flexlink::Scalar;
+use flexlink::{Scalar, polar_inertia, polar_rate_column};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 /// The joint's motion subspace S = [linear; angular] in root coordinates (Plücker, at the root origin) for
@@ -106,17 +106,61 @@ pub(crate) fn own_inertia<S: Scalar>(
         return own;
     };
     let k = fl.constants();
-    let (nw, nv) = (fl.modes_w(), fl.modes_v());
+    let (nw, nv, n) = (fl.modes_w(), fl.modes_v(), fl.modal_coordinates());
     let o = body.modal_offset;
-    let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
+    let eta = &q[o..o + n];
+    let (qw, qv) = (&eta[..nw], &eta[nw..nw + nv]);
     let (rm, io) = beam_inertia(k, qw, qv);
     own.mass += S::from(k.mass);
     own.first_moment += rm;
     own.inertia += io;
+    // A twisting beam's sections add their polar inertia I_pol to I_O and ∂h_pol/∂η̇_j to H_j
+    // (docs/model.md §9.2), and its modal mass is the coupled one (§9.5).
+    let twist = fl.modes_t() > 0;
+    if twist {
+        own.inertia += polar_inertia(fl, eta);
+    }
+    for j in 0..n {
+        let (e, h) = beam_column(k, qw, qv, j);
+        if twist {
+            column(o + j, e, h + polar_rate_column(fl, eta, j));
+        } else {
+            column(o + j, e, h);
+        }
+    }
+    if let Some(mc) = fl.coupled_modal_mass() {
+        for j in 0..n {
+            for i in 0..n {
+                mass[(o + i, o + j)] = S::from(mc[(i, j)]);
+            }
+        }
+    } else {
+        for (b, m) in [(0, &k.w.modal_mass), (nw, &k.v.modal_mass)] {
+            for j in 0..m.ncols() {
+                for i in 0..m.nrows() {
+                    mass[(o + b + i, o + b + j)] = S::from(m[(i, j)]);
+                }
+            }
+        }
+    }
+    own
+}
+
+/// Modal coordinate j's unit-acceleration wrench [E_j; H_j] of the bending beam (module docs; its frame,
+/// at its origin): a w column, a v column, or zero for a twist column (the sections have no first moment,
+/// and their H part is [`polar_rate_column`]).
+#[inline(always)]
+fn beam_column<S: Scalar>(
+    k: &flexlink::ModalConstants,
+    qw: &[S],
+    qv: &[S],
+    j: usize,
+) -> (Vector3<S>, Vector3<S>) {
+    let (nw, nv) = (qw.len(), qv.len());
     let (pw, pv) = (&k.w, &k.v);
     let mt = &k.mass_translational_wv;
     let z = S::zero;
-    for j in 0..nw {
+    if j < nw {
         let (mut kq, mut mp) = (S::zero(), S::zero());
         for (i, x) in qw.iter().enumerate() {
             kq.add_scaled(x, pw.axial_gravity_stiffness[(i, j)]);
@@ -124,16 +168,12 @@ pub(crate) fn own_inertia<S: Scalar>(
         for (i, x) in qv.iter().enumerate() {
             mp.add_scaled(x, mt[(j, i)]);
         }
-        column(
-            o + j,
+        (
             Vector3::new(-kq, S::from(pw.gravity_coupling[j]), z()),
             Vector3::new(-mp, z(), S::from(pw.hub_coupling_translational[j])),
-        );
-        for i in 0..nw {
-            mass[(o + i, o + j)] = S::from(pw.modal_mass[(i, j)]);
-        }
-    }
-    for j in 0..nv {
+        )
+    } else if j < nw + nv {
+        let j = j - nw;
         let (mut kp, mut mqw) = (S::zero(), S::zero());
         for (i, x) in qv.iter().enumerate() {
             kp.add_scaled(x, pv.axial_gravity_stiffness[(i, j)]);
@@ -141,16 +181,13 @@ pub(crate) fn own_inertia<S: Scalar>(
         for (i, x) in qw.iter().enumerate() {
             mqw.add_scaled(x, mt[(i, j)]);
         }
-        column(
-            o + nw + j,
+        (
             Vector3::new(-kp, z(), S::from(pv.gravity_coupling[j])),
             Vector3::new(mqw, S::from(-pv.hub_coupling_translational[j]), z()),
-        );
-        for i in 0..nv {
-            mass[(o + nw + i, o + nw + j)] = S::from(pv.modal_mass[(i, j)]);
-        }
+        )
+    } else {
+        (Vector3::zeros(), Vector3::zeros())
     }
-    own
 }
 
 /// M(q) from the poses and mount partials already in `ws.bodies` for these `q` (by
@@ -226,7 +263,7 @@ pub(crate) fn composite_mass_matrix<S: Scalar>(
     // Columns: each unit generalised force against every ancestor coordinate, one 6-vector dot each.
     for (k, body) in model.bodies.iter().enumerate() {
         let modes = body.flexible.as_ref().map_or(0..0, |fl| {
-            body.modal_offset..body.modal_offset + fl.modes_w() + fl.modes_v()
+            body.modal_offset..body.modal_offset + fl.modal_coordinates()
         });
         let joint = body.coordinate;
         let columns = joint.into_iter().chain(modes.clone());

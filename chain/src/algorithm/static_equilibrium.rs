@@ -138,7 +138,7 @@ pub(crate) fn modal_coordinates(model: &ChainModel) -> Vec<usize> {
     let mut modal = Vec::new();
     for b in &model.bodies {
         if let Some(f) = &b.flexible {
-            modal.extend(b.modal_offset..b.modal_offset + f.modes_w() + f.modes_v());
+            modal.extend(b.modal_offset..b.modal_offset + f.modal_coordinates());
         }
     }
     modal

@@ -8,9 +8,10 @@
 //!
 //! * position r(s) = [s + u(s), w(s), v(s)] + R_ψ d, with u(s) = −½(qᵀS_s q + pᵀS_s p),
 //!   S_s = ∫₀ˢ φ'φ'ᵀ dx, and d the joint origin's offset (y, z) from the axis;
-//! * orientation R_ψ = R_z(w'(s)) R_y(−v'(s)): the tangent of the deformed beam to second order, a
-//!   torsion-free section (an exact map, so the recursion's velocities are its exact derivatives and the
-//!   equations stay Lagrangian: symmetric M, conserved energy).
+//! * orientation R_ψ = R_z(w'(s)) R_y(−v'(s)) R_x(θ_t(s)): the tangent of the deformed beam to second order,
+//!   turned about it by the twist θ_t(s) = χ(s)ᵀr of a twisting beam (`docs/model.md` §9.6; no R_x for a
+//!   torsion-free one). The map is exact, so the recursion's velocities are its exact derivatives and the
+//!   equations stay Lagrangian: symmetric M, conserved energy.
 
 use crate::model::description::{Actuator, Inertial, JointKind, Sensor};
 use crate::model::drives::{MovingJoint, moving_joints};
@@ -38,7 +39,7 @@ pub fn rpy_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
     )
 }
 
-/// What a generalised coordinate is, by name, for reports (which link and plane a mode lives in).
+/// What a generalised coordinate is, by name, for reports (which link and field a mode lives in).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum CoordinateRole {
     /// A joint coordinate.
@@ -52,6 +53,13 @@ pub enum CoordinateRole {
         link: String,
         /// The plane (w along y, v along z of the link frame).
         plane: Plane,
+        /// 1-based mode number.
+        mode: usize,
+    },
+    /// A twist coordinate of a flexible link (rad).
+    Twist {
+        /// The link.
+        link: String,
         /// 1-based mode number.
         mode: usize,
     },
@@ -89,7 +97,7 @@ pub enum Mount {
 pub struct Station {
     /// x along the beam (m).
     pub x: f64,
-    /// Index of the parent's first modal coordinate (w shapes, then v shapes) in q.
+    /// Index of the parent's first modal coordinate (w shapes, then v shapes, then twist shapes) in q.
     pub modal_offset: usize,
     /// Offset d = [0, y, z] of the joint frame from the deformed axis, in the deformed section frame (m).
     pub offset: Vector3<f64>,
@@ -105,12 +113,19 @@ pub struct Station {
     pub slope_integral_w: DMatrix<f64>,
     /// S_v(s) = ∫₀ˢ φ_v'φ_v'ᵀ dx (1/m).
     pub slope_integral_v: DMatrix<f64>,
+    /// χ_k(s) of the parent's twist shapes, k < n_t (empty for a torsion-free parent).
+    pub chi: DVector<f64>,
 }
 
 impl Station {
-    /// The parent's shape counts (n_w, n_v).
+    /// The parent's bending shape counts (n_w, n_v).
     pub fn shapes(&self) -> (usize, usize) {
         (self.phi_w.len(), self.phi_v.len())
+    }
+    /// The parent's modal coordinates n_w + n_v + n_t: the length of its slice of q from
+    /// [`Self::modal_offset`].
+    pub fn modal_len(&self) -> usize {
+        self.phi_w.len() + self.phi_v.len() + self.chi.len()
     }
 }
 
@@ -141,7 +156,8 @@ pub struct Body {
     pub inertia: Matrix3<f64>,
     /// The beam, for a flexible link.
     pub flexible: Option<FlexibleLink>,
-    /// Index of the first modal coordinate (w modes, then v modes) in q, for a flexible link.
+    /// Index of the first modal coordinate (w modes, then v modes, then twist modes) in q, for a flexible
+    /// link.
     pub modal_offset: usize,
     /// Reflected rotor inertia N²J_r on the joint coordinate (kg·m²).
     pub rotor_inertia: f64,
@@ -204,6 +220,9 @@ impl ChainModel {
                     plane: Plane::V,
                     mode: 0,
                 } if modal_offset[link] == usize::MAX => modal_offset[link] = i,
+                CoordinateKind::Twist { link, mode: 0 } if modal_offset[link] == usize::MAX => {
+                    modal_offset[link] = i
+                }
                 _ => {}
             }
         }
@@ -280,6 +299,10 @@ impl ChainModel {
                 CoordinateKind::Modal { link, plane, mode } => CoordinateRole::Modal {
                     link: robot.links[link].name.clone(),
                     plane,
+                    mode: mode + 1,
+                },
+                CoordinateKind::Twist { link, mode } => CoordinateRole::Twist {
+                    link: robot.links[link].name.clone(),
                     mode: mode + 1,
                 },
             })
@@ -385,5 +408,9 @@ fn station(f: &FlexibleLink, xyz: Vector3<f64>, modal_offset: usize) -> Station 
         dphi_v: values(Plane::V, 1),
         slope_integral_w: slope(Plane::W),
         slope_integral_v: slope(Plane::V),
+        chi: {
+            let basis = f.basis_t();
+            DVector::from_fn(basis.len(), |k, _| basis.eval(k, x, 0))
+        },
     }
 }

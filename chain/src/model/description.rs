@@ -80,6 +80,18 @@ pub struct BeamDescription {
     pub damping_w: Vec<f64>,
     /// Modal damping ratios of v, one per mode.
     pub damping_v: Vec<f64>,
+    /// Normal modes of the twist about the beam axis (`modes_t`; 0, the default, is a link rigid in
+    /// torsion, `docs/model.md` §9).
+    pub modes_t: usize,
+    /// Shear modulus G (Pa), given or from Poisson's ratio; needed when the beam twists.
+    pub shear_modulus: Option<f64>,
+    /// The section's polar second moment I_p (m⁴) when the file gives one; `None` takes I_y + I_z.
+    pub polar_moment: Option<f64>,
+    /// Modal damping ratios of the twist, one per twist mode.
+    pub damping_t: Vec<f64>,
+    /// The tip body's inertia about the beam axis through the tip point (kg·m²), for the twist's
+    /// clamped-tip-mass shapes; `None` for clamped-free. Resolved by the loader with [`Self::tip_body`].
+    pub tip_inertia_t: Option<f64>,
     /// Keep the axial foreshortening u = −½∫(w'² + v'²) (flexlink's `LinkParams::foreshortening`): `true`
     /// for every beam read from a file; [`crate::RobotDescription::without_foreshortening`] clears it.
     pub foreshortening: bool,
@@ -122,6 +134,16 @@ impl BeamDescription {
         }
     }
 
+    /// Shapes (generalised coordinates) of the twist: its normal modes plus one torque correction shape per
+    /// load point of the correction set (none without twist modes).
+    pub fn twist_shapes(&self) -> usize {
+        if self.modes_t == 0 {
+            0
+        } else {
+            self.modes_t + self.flexlink_corrections().twist_count()
+        }
+    }
+
     /// `true` if station `x` (m) is the beam's tip, to the loader's tolerance 1e-9·max(L, 1 m).
     pub fn is_tip_station(&self, x: f64) -> bool {
         (x - self.length).abs() <= 1e-9 * self.length.max(1.0)
@@ -159,8 +181,24 @@ impl BeamDescription {
         } else {
             params.without_foreshortening()
         };
-        match self.tip_body {
+        let params = match self.tip_body {
             Some(tb) if self.basis == BasisKind::ClampedTipMass => params.with_tip_body(tb),
+            _ => params,
+        };
+        if self.modes_t == 0 {
+            return params;
+        }
+        // G may be absent here only for a description that bypassed the loader; flexlink then refuses
+        // the link, naming the field.
+        let mut params =
+            params.with_torsion_damping(flexlink::ModalDamping::PerMode(self.damping_t.clone()));
+        params.modes_t = self.modes_t;
+        params.shear_modulus = self.shear_modulus;
+        if let Some(ip) = self.polar_moment {
+            params = params.with_polar_moment(ip);
+        }
+        match self.tip_inertia_t {
+            Some(jt) if self.basis == BasisKind::ClampedTipMass => params.with_tip_inertia_t(jt),
             _ => params,
         }
     }

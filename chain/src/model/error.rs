@@ -203,7 +203,7 @@ pub enum LoadError {
     ModeListLength {
         /// The link.
         link: String,
-        /// `w` or `v`.
+        /// `w`, `v` or `t` (the twist).
         plane: &'static str,
         /// Values given.
         given: usize,

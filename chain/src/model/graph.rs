@@ -4,7 +4,7 @@
 //! **Coordinate order.** Depth-first from the root, children in the order their joints appear in the file;
 //! for each link in that order, first its joint's coordinate (named after the joint, e.g. `motor`; fixed
 //! joints have none), then, for a flexible link, its modal coordinates `LINK.w1 … LINK.wN`, `LINK.v1 …
-//! LINK.vM`.
+//! LINK.vM` and, for a twisting link, its twist coordinates `LINK.t1 … LINK.tK`.
 
 use crate::model::description::{BeamDescription, JointDescription, LinkDescription};
 use crate::model::error::LoadError;
@@ -30,12 +30,19 @@ pub enum CoordinateKind {
         /// 0-based mode number.
         mode: usize,
     },
+    /// Twist coordinate `mode` (0-based) of link `link` (index into the links): rad.
+    Twist {
+        /// Link index.
+        link: usize,
+        /// 0-based mode number.
+        mode: usize,
+    },
 }
 
 /// A generalised coordinate with its stable name.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Coordinate {
-    /// Stable name: the joint name, or `LINK.wK` / `LINK.vK` (K 1-based).
+    /// Stable name: the joint name, or `LINK.wK` / `LINK.vK` / `LINK.tK` (K 1-based).
     pub name: String,
     /// What it is.
     pub kind: CoordinateKind,
@@ -212,6 +219,12 @@ impl KinematicGraph {
                         });
                     }
                 }
+                for mode in 0..beam.twist_shapes() {
+                    coordinates.push(Coordinate {
+                        name: format!("{name}.t{}", mode + 1),
+                        kind: CoordinateKind::Twist { link: l, mode },
+                    });
+                }
             }
         }
         // Names are unique; a clash between a joint and a modal coordinate (a joint called `beam.w1`) is
@@ -223,7 +236,10 @@ impl KinematicGraph {
                     (CoordinateKind::Joint { joint }, _) | (_, CoordinateKind::Joint { joint }) => {
                         joints[joint].line
                     }
-                    (_, CoordinateKind::Modal { link, .. }) => links[link].line,
+                    (
+                        _,
+                        CoordinateKind::Modal { link, .. } | CoordinateKind::Twist { link, .. },
+                    ) => links[link].line,
                 };
                 return Err(LoadError::Duplicate {
                     what: "coordinate",

@@ -5,8 +5,9 @@
 //! The **tip body** is everything outboard of the joints mounted at the beam's tip station, at the
 //! reference pose: every joint coordinate zero, every flexible link undeformed and counted as a rigid
 //! slender bar (mass ρAL, centre of mass at L/2, transverse inertia ρAL³/3 about its clamp; the
-//! Euler-Bernoulli beam has no section rotary inertia). Its mass m, first moment s = m·c_x along the beam
-//! axis and inertias J_zz (w plane) and J_yy (v plane) about the tip point enter the eigenproblem. The
+//! Euler-Bernoulli beam has no section rotary inertia, a twisting one its polar inertia ρI_pL). Its mass m,
+//! first moment s = m·c_x along the beam axis and inertias J_zz (w plane) and J_yy (v plane) about the tip
+//! point enter the bending eigenproblem, J_xx about the beam axis the twist's (`docs/model.md` §9.3). The
 //! off-axis parts (c_y, c_z, products of inertia) do not: flexlink's tip condition has none. The basis
 //! only shapes the coordinates; the dynamics use the actual bodies and stay exact for any basis.
 
@@ -69,10 +70,20 @@ fn own(link: &LinkDescription, beam: Option<&BeamDescription>) -> MassProperties
     if let Some(b) = beam {
         let bar = b.density * b.section().area * b.length;
         let j = bar * b.length * b.length / 3.0;
+        // The sections' polar inertia ρI_pL about the bar's axis counts when the beam twists: a
+        // torsion-free beam's sections carry none (`docs/model.md` §9.2).
+        let polar = if b.modes_t > 0 {
+            b.density
+                * b.polar_moment
+                    .unwrap_or_else(|| b.section().i_y + b.section().i_z)
+                * b.length
+        } else {
+            0.0
+        };
         m.add(&MassProperties {
             mass: bar,
             first_moment: Vector3::new(bar * b.length / 2.0, 0.0, 0.0),
-            inertia: Matrix3::from_diagonal(&Vector3::new(0.0, j, j)),
+            inertia: Matrix3::from_diagonal(&Vector3::new(polar, j, j)),
         });
     }
     m
@@ -103,6 +114,14 @@ fn at_clamp(x: f64, length: f64) -> bool {
     x.abs() <= 1e-9 * length.max(1.0)
 }
 
+/// What a beam's tip carries, for its loaded shape sets: the bending eigenproblem's [`TipBody`] and the
+/// inertia about the beam axis through the tip point (kg·m²) of the twist's.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct TipLoad {
+    pub(crate) body: TipBody,
+    pub(crate) axial_inertia: f64,
+}
+
 /// The tip body of flexible link `link` (an index into `links`, whose beam has length L): everything
 /// outboard of the joints mounted at its tip station, at the reference pose, about the tip point in the
 /// beam's frame; see the module docs. Zero when the tip carries nothing.
@@ -112,9 +131,9 @@ pub(crate) fn tip_body(
     joints: &[JointDescription],
     graph: &KinematicGraph,
     link: usize,
-) -> TipBody {
+) -> TipLoad {
     let Some(beam) = &beams[link] else {
-        return TipBody::default();
+        return TipLoad::default();
     };
     let index = |name: &str| links.iter().position(|l| l.name == name);
     let mut total = MassProperties::zero();
@@ -129,11 +148,14 @@ pub(crate) fn tip_body(
             total.add(&c.moved(&rpy_matrix(j.origin.rpy), &p));
         }
     }
-    TipBody {
-        mass: total.mass,
-        first_moment: total.first_moment.x,
-        inertia_w: total.inertia[(2, 2)],
-        inertia_v: total.inertia[(1, 1)],
+    TipLoad {
+        body: TipBody {
+            mass: total.mass,
+            first_moment: total.first_moment.x,
+            inertia_w: total.inertia[(2, 2)],
+            inertia_v: total.inertia[(1, 1)],
+        },
+        axial_inertia: total.inertia[(0, 0)],
     }
 }
 

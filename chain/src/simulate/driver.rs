@@ -186,7 +186,7 @@ impl Driver<'_, '_, '_> {
         self.rhs.fill_state(t, y, &mut s).map_err(Fault::error)?;
         for (body, f) in model.flexible_bodies() {
             let o = body.modal_offset;
-            let [w, v] = flexlink::tip_deflection(f, &s.q[o..o + f.modes_w() + f.modes_v()]);
+            let [w, v] = flexlink::tip_deflection(f, &s.q[o..o + f.modal_coordinates()]);
             let deflection = w.hypot(v);
             let limit = ratio * f.params().length;
             if deflection > limit {
@@ -255,7 +255,7 @@ impl Driver<'_, '_, '_> {
                 .flexible_bodies()
                 .map(|(body, f)| {
                     let o = body.modal_offset;
-                    flexlink::tip_deflection(f, &s.q[o..o + f.modes_w() + f.modes_v()])
+                    flexlink::tip_deflection(f, &s.q[o..o + f.modal_coordinates()])
                 })
                 .collect(),
         );

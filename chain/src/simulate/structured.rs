@@ -48,11 +48,15 @@ impl ModalTangent {
             let Some(f) = &body.flexible else { continue };
             let k = f.constants();
             let o = body.modal_offset;
-            let planes = [
-                (o, &k.w.stiffness, f.damping_w()),
-                (o + f.modes_w(), &k.v.stiffness, f.damping_v()),
+            let (nw, nv) = (f.modes_w(), f.modes_v());
+            let mut fields = vec![
+                (o, &k.w.stiffness, f.damping_w().as_slice()),
+                (o + nw, &k.v.stiffness, f.damping_v().as_slice()),
             ];
-            for (start, kk, dd) in planes {
+            if let Some(t) = f.twist_constants() {
+                fields.push((o + nw + nv, &t.stiffness, f.damping_t()));
+            }
+            for (start, kk, dd) in fields {
                 for i in 0..kk.nrows() {
                     let Some(a) = plan.free_index[start + i] else {
                         continue;

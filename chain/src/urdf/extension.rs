@@ -2,7 +2,7 @@
 //! gauge and actuator elements.
 
 use super::NAMESPACE;
-use super::positions::{Elem, attribute_display, flex_children, line, unknown_element};
+use super::positions::{Elem, attribute_display, flex_children, fmt_value, line, unknown_element};
 use crate::model::description::*;
 use crate::model::error::{LoadError, Owner};
 use crate::suggest::nearest;
@@ -113,6 +113,7 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
         "modes",
         "modes_w",
         "modes_v",
+        "modes_t",
         "basis",
         "corrections",
     ];
@@ -135,10 +136,15 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
     let modes = e.optional_usize("modes")?.unwrap_or(DEFAULT_MODES);
     let modes_w = e.optional_usize("modes_w")?.unwrap_or(modes);
     let modes_v = e.optional_usize("modes_v")?.unwrap_or(modes);
-    for (attr, n) in [("modes_w", modes_w), ("modes_v", modes_v)] {
+    let modes_t = e.optional_usize("modes_t")?.unwrap_or(0);
+    for (attr, n) in [
+        ("modes_w", modes_w),
+        ("modes_v", modes_v),
+        ("modes_t", modes_t),
+    ] {
         if n > MAX_MODES {
-            // Name the attribute the file gave: `modes` sets both planes.
-            let given = if node.attribute(attr).is_some() {
+            // Name the attribute the file gave: `modes` sets both planes (not the twist).
+            let given = if node.attribute(attr).is_some() || attr == "modes_t" {
                 attr
             } else {
                 "modes"
@@ -147,7 +153,7 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
                 given,
                 &n.to_string(),
                 &format!(
-                    "at most {MAX_MODES} modes per plane (the count up to which flexlink's shapes are \
+                    "at most {MAX_MODES} modes per field (the count up to which flexlink's shapes are \
                      verified to evaluate to ~1e-14 and its root scan to find every frequency)"
                 ),
             ));
@@ -173,6 +179,7 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
     };
     let mut material = None;
     let mut section = None;
+    let mut polar_moment = None;
     let mut damping = None;
     for child in flex_children(node) {
         let cl = line(doc, child);
@@ -190,19 +197,31 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
         match child.tag_name().name() {
             "material" => {
                 dup(material.is_some(), "flex:material")?;
-                let m = Elem::new(doc, child, owner.clone(), &["youngs_modulus", "density"])?;
+                let m = Elem::new(
+                    doc,
+                    child,
+                    owner.clone(),
+                    &["youngs_modulus", "density", "shear_modulus", "poisson"],
+                )?;
+                let youngs_modulus = m.required_positive("youngs_modulus")?;
+                let shear_modulus = shear_modulus(&m, youngs_modulus)?;
                 material = Some((
-                    m.required_positive("youngs_modulus")?,
+                    youngs_modulus,
                     m.required_positive("density")?,
+                    shear_modulus,
+                    cl,
                 ));
             }
             "rectangle" => {
                 dup(section.is_some(), "flex:rectangle")?;
                 let r = Elem::new(doc, child, owner.clone(), &["along_y", "along_z"])?;
-                section = Some(SectionSpec::Rectangle {
-                    along_y: r.required_positive("along_y")?,
-                    along_z: r.required_positive("along_z")?,
-                });
+                section = Some((
+                    SectionSpec::Rectangle {
+                        along_y: r.required_positive("along_y")?,
+                        along_z: r.required_positive("along_z")?,
+                    },
+                    cl,
+                ));
             }
             "section" => {
                 dup(section.is_some(), "flex:section")?;
@@ -210,25 +229,51 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
                     doc,
                     child,
                     owner.clone(),
-                    &["area", "i_y", "i_z", "torsion"],
+                    &["area", "i_y", "i_z", "torsion", "polar_moment"],
                 )?;
                 let torsion = s
                     .optional_f64("torsion")?
                     .map(|t| s.positive("torsion", t))
                     .transpose()?;
-                section = Some(SectionSpec::General {
-                    area: s.required_positive("area")?,
-                    i_y: s.required_positive("i_y")?,
-                    i_z: s.required_positive("i_z")?,
-                    torsion,
-                });
+                let (area, i_y, i_z) = (
+                    s.required_positive("area")?,
+                    s.required_positive("i_y")?,
+                    s.required_positive("i_z")?,
+                );
+                if let Some(j) = torsion {
+                    // St-Venant: the torsion constant of any solid or hollow section is at most its polar
+                    // moment about the centroid, I_y + I_z, equal only for circles and rings.
+                    s.check(
+                        "torsion",
+                        j,
+                        j <= (i_y + i_z) * (1.0 + 1e-9),
+                        &format!(
+                            "the torsion constant cannot exceed the polar moment I_y + I_z = {} m⁴",
+                            fmt_value(i_y + i_z)
+                        ),
+                    )?;
+                }
+                polar_moment = s
+                    .optional_f64("polar_moment")?
+                    .map(|ip| s.positive("polar_moment", ip))
+                    .transpose()?;
+                section = Some((
+                    SectionSpec::General {
+                        area,
+                        i_y,
+                        i_z,
+                        torsion,
+                    },
+                    cl,
+                ));
             }
             "damping" => {
                 dup(damping.is_some(), "flex:damping")?;
-                let d = Elem::new(doc, child, owner.clone(), &["w", "v"])?;
+                let d = Elem::new(doc, child, owner.clone(), &["w", "v", "t"])?;
                 damping = Some((
                     damping_ratios(&d, link, "w", modes_w)?,
                     damping_ratios(&d, link, "v", modes_v)?,
+                    damping_ratios(&d, link, "t", modes_t)?,
                 ));
             }
             other => {
@@ -242,7 +287,7 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
             }
         }
     }
-    let Some((youngs_modulus, density)) = material else {
+    let Some((youngs_modulus, density, shear_modulus, material_line)) = material else {
         return Err(LoadError::MissingElement {
             element: "flex:beam".into(),
             owner,
@@ -250,7 +295,7 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
             line: ln,
         });
     };
-    let Some(section) = section else {
+    let Some((section, section_line)) = section else {
         return Err(LoadError::MissingElement {
             element: "flex:beam".into(),
             owner,
@@ -258,8 +303,27 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
             line: ln,
         });
     };
-    let (damping_w, damping_v) =
-        damping.unwrap_or_else(|| (vec![0.0; modes_w], vec![0.0; modes_v]));
+    if modes_t > 0 {
+        // A twisting beam needs GJ: G from the material, J from the section (a rectangle computes it).
+        if shear_modulus.is_none() {
+            return Err(LoadError::MissingAttribute {
+                element: "flex:material".into(),
+                owner,
+                attribute: "shear_modulus (or poisson), needed by modes_t > 0".into(),
+                line: material_line,
+            });
+        }
+        if let SectionSpec::General { torsion: None, .. } = section {
+            return Err(LoadError::MissingAttribute {
+                element: "flex:section".into(),
+                owner,
+                attribute: "torsion, needed by modes_t > 0".into(),
+                line: section_line,
+            });
+        }
+    }
+    let (damping_w, damping_v, damping_t) =
+        damping.unwrap_or_else(|| (vec![0.0; modes_w], vec![0.0; modes_v], vec![0.0; modes_t]));
     Ok(BeamDescription {
         length,
         modes_w,
@@ -273,12 +337,45 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
         section,
         damping_w,
         damping_v,
+        modes_t,
+        shear_modulus,
+        polar_moment,
+        damping_t,
+        tip_inertia_t: None,
         foreshortening: true,
         line: ln,
     })
 }
 
-/// The modal damping ratios of one plane (`attr` = `w` or `v`) of a `<flex:damping>` element: one value for
+/// The shear modulus of a `<flex:material>`: `shear_modulus` (Pa), or E/(2(1 + ν)) from Poisson's ratio
+/// `poisson` (an isotropic material), or `None` when neither is given; both at once is an error.
+fn shear_modulus(m: &Elem, youngs_modulus: f64) -> Result<Option<f64>, LoadError> {
+    let g = m
+        .optional_f64("shear_modulus")?
+        .map(|g| m.positive("shear_modulus", g))
+        .transpose()?;
+    let Some(nu) = m.optional_f64("poisson")? else {
+        return Ok(g);
+    };
+    if g.is_some() {
+        return Err(m.invalid(
+            "poisson",
+            &fmt_value(nu),
+            "absent when shear_modulus is given (give one of the two)",
+        ));
+    }
+    // An isotropic material is stable (positive definite strain energy) for −1 < ν < ½; ν = ½ is the
+    // incompressible limit, where G = E/3 is still finite.
+    m.check(
+        "poisson",
+        nu,
+        nu.is_finite() && nu > -1.0 && nu <= 0.5,
+        "must lie in (−1, 0.5] for an isotropic material",
+    )?;
+    Ok(Some(youngs_modulus / (2.0 * (1.0 + nu))))
+}
+
+/// The modal damping ratios of one field (`attr` = `w`, `v` or `t`) of a `<flex:damping>` element: one value for
 /// every mode, or one per mode; zero when the attribute is absent.
 fn damping_ratios(
     d: &Elem,

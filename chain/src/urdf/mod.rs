@@ -9,7 +9,7 @@ use crate::model::description::*;
 use crate::model::error::{LoadError, Owner};
 use crate::model::graph::KinematicGraph;
 use crate::model::robot::RobotDescription;
-use crate::model::tip_body::{joint_stations, tip_body};
+use crate::model::tip_body::{TipLoad, joint_stations, tip_body};
 use flexlink::BasisKind;
 use roxmltree::Document;
 use std::collections::{HashMap, HashSet};
@@ -116,7 +116,7 @@ fn build_flexible_links(
     joints: &[JointDescription],
     graph: &KinematicGraph,
 ) -> Result<(), LoadError> {
-    let tips: Vec<Option<flexlink::TipBody>> = beams
+    let tips: Vec<Option<TipLoad>> = beams
         .iter()
         .enumerate()
         .map(|(i, b)| match b {
@@ -129,10 +129,14 @@ fn build_flexible_links(
     for ((l, b), tip) in links.iter_mut().zip(beams).zip(tips) {
         if let Some(mut b) = b {
             // A tip that carries nothing: the loaded modes are the clamped-free ones, computed as such.
-            if tip.is_some_and(|t| t == flexlink::TipBody::default()) {
+            if tip.is_some_and(|t| {
+                t.body == flexlink::TipBody::default() && (b.modes_t == 0 || t.axial_inertia == 0.0)
+            }) {
                 b.basis = BasisKind::ClampedFree;
             }
-            b.tip_body = tip.filter(|_| b.basis == BasisKind::ClampedTipMass);
+            let tip = tip.filter(|_| b.basis == BasisKind::ClampedTipMass);
+            b.tip_body = tip.map(|t| t.body);
+            b.tip_inertia_t = tip.filter(|_| b.modes_t > 0).map(|t| t.axial_inertia);
             let line = b.line;
             l.beam = Some(Beam::new(b).map_err(|source| LoadError::Model {
                 link: l.name.clone(),

@@ -79,9 +79,14 @@ impl Corrections {
         self.stations.extend(stations);
         self
     }
-    /// Number of correction shapes, 2·(tip + stations).
+    /// Number of correction shapes of a bending plane, 2·(tip + stations): a force and a moment shape per
+    /// load point.
     pub fn count(&self) -> usize {
-        2 * (usize::from(self.tip) + self.stations.len())
+        2 * self.twist_count()
+    }
+    /// Number of correction shapes of the twist, tip + stations: a torque shape per load point.
+    pub fn twist_count(&self) -> usize {
+        usize::from(self.tip) + self.stations.len()
     }
     /// `true` without any correction shape.
     pub fn is_empty(&self) -> bool {

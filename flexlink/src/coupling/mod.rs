@@ -26,7 +26,7 @@
 mod sections;
 mod tip_body;
 
-pub use sections::{PolarMomentum, polar_momentum};
+pub use sections::{PolarMomentum, polar_inertia, polar_momentum, polar_rate_column};
 
 use crate::kernels::block_mul_into;
 use crate::scalar::Scalar;

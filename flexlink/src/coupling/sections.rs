@@ -155,24 +155,15 @@ pub fn polar_momentum<S: Scalar>(
     );
     let dot = |a: &[f64], x: &[S]| crate::kernels::dot_const(a, x);
     let (phi_w, phi_v) = (k.w.tip_value.as_slice(), k.v.tip_value.as_slice());
-    let (sww, svv, swv) = (
-        bilinear(q, s_w, q),
-        bilinear(p, s_v, p),
-        bilinear(q, &t.slope_wv, p),
-    );
     let (sww_d, svv_d) = (bilinear(q, s_w, qd) * 2.0, bilinear(p, s_v, pd) * 2.0);
     let swv_d = bilinear(qd, &t.slope_wv, p) + bilinear(q, &t.slope_wv, pd);
-    let (w_l, v_l) = (dot(phi_w, q), dot(phi_v, p));
     let (w_ld, v_ld) = (dot(phi_w, qd), dot(phi_v, pd));
     let sym = |d: [S; 3], o: [S; 3]| {
         let [a, b, c] = d;
         let [xy, xz, yz] = o;
         Matrix3::new(a, xy.clone(), xz.clone(), xy, b, yz.clone(), xz, yz, c).map(|x| x * jp)
     };
-    let inertia = sym(
-        [-(sww.clone() + &svv) + link.params().length, sww, svv],
-        [w_l, v_l, swv],
-    );
+    let inertia = polar_inertia(link, qp);
     let inertia_rate = sym(
         [-(sww_d.clone() + &svv_d), sww_d, svv_d],
         [w_ld, v_ld, swv_d],
@@ -195,6 +186,81 @@ pub fn polar_momentum<S: Scalar>(
         inertia_rate,
         relative,
         relative_rate,
+    }
+}
+
+/// The sections' polar inertia I_pol (kg·m²) alone, at the modal coordinates `qp` = [q; p; r]: the
+/// position-level part of [`polar_momentum`], what a mass matrix needs. Zero for a torsion-free link.
+/// Performs no heap allocation.
+pub fn polar_inertia<S: Scalar>(link: &FlexibleLink, qp: &[S]) -> Matrix3<S> {
+    let Some(t) = link.twist_constants() else {
+        return Matrix3::zeros();
+    };
+    let (nw, nv) = (link.modes_w(), link.modes_v());
+    let (q, p, _) = split3(qp, nw, nv);
+    let k = link.constants();
+    let (s_w, s_v) = (
+        &link.integrals(crate::Plane::W).slope,
+        &link.integrals(crate::Plane::V).slope,
+    );
+    let (sww, svv, swv) = (
+        bilinear(q, s_w, q),
+        bilinear(p, s_v, p),
+        bilinear(q, &t.slope_wv, p),
+    );
+    let w_l = crate::kernels::dot_const(k.w.tip_value.as_slice(), q);
+    let v_l = crate::kernels::dot_const(k.v.tip_value.as_slice(), p);
+    let jp = t.polar_inertia;
+    let xx = -(sww.clone() + &svv) + link.params().length;
+    Matrix3::new(
+        xx,
+        w_l.clone(),
+        v_l.clone(),
+        w_l,
+        sww,
+        swv.clone(),
+        v_l,
+        swv,
+        svv,
+    )
+    .map(|x| x * jp)
+}
+
+/// Column `j` of ∂h_pol/∂η̇ (kg·m², kg·m per m of a bending coordinate) at the modal coordinates `qp` =
+/// [q; p; r]: the sections' relative angular momentum is linear in the rates, h_pol = Σ_j (∂h_pol/∂η̇_j)η̇_j,
+/// and this column is what a unit rate of coordinate j adds to the beam body's angular momentum (its
+/// block H of the body's inertia, `docs/model.md` §9.2). From h_pol = ρI_p[(∫χ)ᵀṙ + q̇ᵀS_wv p, qᵀC_w ṙ,
+/// pᵀC_v ṙ]: a w column is [ρI_p(S_wv p)_j, 0, 0], a v column zero, a twist column ρI_p[∫χ_k,
+/// (C_wᵀq)_k, (C_vᵀp)_k]. Zero for a torsion-free link. Performs no heap allocation.
+pub fn polar_rate_column<S: Scalar>(link: &FlexibleLink, qp: &[S], j: usize) -> Vector3<S> {
+    let Some(t) = link.twist_constants() else {
+        return Vector3::zeros();
+    };
+    let (nw, nv) = (link.modes_w(), link.modes_v());
+    let (q, p, _) = split3(qp, nw, nv);
+    let jp = t.polar_inertia;
+    let column = |m: &DMatrix<f64>, x: &[S], c: usize| {
+        let mut acc = S::zero();
+        for (i, xi) in x.iter().enumerate() {
+            acc.add_scaled(xi, m[(i, c)]);
+        }
+        acc * jp
+    };
+    if j < nw {
+        let mut acc = S::zero();
+        for (i, pi) in p.iter().enumerate() {
+            acc.add_scaled(pi, t.slope_wv[(j, i)]);
+        }
+        Vector3::new(acc * jp, S::zero(), S::zero())
+    } else if j < nw + nv {
+        Vector3::zeros()
+    } else {
+        let k = j - nw - nv;
+        Vector3::new(
+            S::from(jp * t.integral[k]),
+            column(&t.slope_w, q, k),
+            column(&t.slope_v, p, k),
+        )
     }
 }
 
