@@ -36,6 +36,9 @@ pub enum ParameterKind {
     BendingStiffnessV,
     /// Density ρ of a beam (kg/m³).
     Density,
+    /// G·J, the torsional stiffness of a twisting beam (N·m²; docs/model.md §9.1), set through G with the
+    /// section's torsion constant J held.
+    TorsionalStiffness,
 }
 
 /// A name that could name either of two parameters, and what to write instead.
@@ -47,7 +50,7 @@ const AMBIGUOUS: [(&str, &str); 1] = [(
 
 impl ParameterKind {
     /// Every kind with its names (the first is canonical), matched without regard to ASCII case.
-    pub const ALL: [(ParameterKind, &'static [&'static str]); 12] = [
+    pub const ALL: [(ParameterKind, &'static [&'static str]); 13] = [
         (ParameterKind::Roll, &["zeta_L", "roll"]),
         (ParameterKind::Tilt, &["zeta_A", "tilt"]),
         (ParameterKind::HubOffset, &["h", "hub_offset"]),
@@ -60,6 +63,7 @@ impl ParameterKind {
         (ParameterKind::BendingStiffnessW, &["EI_z"]),
         (ParameterKind::BendingStiffnessV, &["EI_y"]),
         (ParameterKind::Density, &["density", "rho"]),
+        (ParameterKind::TorsionalStiffness, &["GJ"]),
     ];
 
     /// The canonical name (`zeta_L`, `payload`, `EI_z`, …).
@@ -77,7 +81,7 @@ impl ParameterKind {
             Self::PayloadMass | Self::BodyMass => "kg",
             Self::HubOffset | Self::Width | Self::Thickness | Self::Length => "m",
             Self::YoungsModulus => "Pa",
-            Self::BendingStiffnessW | Self::BendingStiffnessV => "N·m²",
+            Self::BendingStiffnessW | Self::BendingStiffnessV | Self::TorsionalStiffness => "N·m²",
             Self::Density => "kg/m³",
         }
     }

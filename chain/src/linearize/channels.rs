@@ -49,8 +49,8 @@ pub enum Input {
 const AXES: [&str; 3] = ["x", "y", "z"];
 const INPUT_FORMS: &str =
     "inputs are tau:JOINT, u:JOINT, f_x:LINK, f_y:LINK, f_z:LINK, a_base:x|y|z, qdd:JOINT";
-const OUTPUT_FORMS: &str = "outputs are q:JOINT, qd:JOINT, tip_w:LINK, tip_v:LINK, theta_e:LINK, \
-     sensor:NAME (or a sensor's bare name), ee_x:LINK, ee_y:LINK, ee_z:LINK";
+const OUTPUT_FORMS: &str = "outputs are q:JOINT, qd:JOINT, tip_w:LINK, tip_v:LINK, twist:LINK, \
+     theta_e:LINK, sensor:NAME (or a sensor's bare name), ee_x:LINK, ee_y:LINK, ee_z:LINK";
 
 impl Input {
     /// The channel's name.
@@ -124,8 +124,8 @@ fn axis_index(s: &str) -> Option<usize> {
 }
 
 /// An output channel. Every output is a function of the state (D = 0). Names ([`Output::name`],
-/// [`Output::parse`]): `q:<joint>`, `qd:<joint>`, `tip_w:<link>`, `tip_v:<link>`, `theta_e:<link>`,
-/// `sensor:<name>`, `ee_x:<link>` / `ee_y:<link>` / `ee_z:<link>`.
+/// [`Output::parse`]): `q:<joint>`, `qd:<joint>`, `tip_w:<link>`, `tip_v:<link>`, `twist:<link>`,
+/// `theta_e:<link>`, `sensor:<name>`, `ee_x:<link>` / `ee_y:<link>` / `ee_z:<link>`.
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Output {
@@ -142,6 +142,9 @@ pub enum Output {
         /// The plane.
         plane: Plane,
     },
+    /// Tip twist θ_t(L) = χ(L)ᵀr of a twisting link (rad, about the link's deformed axis; docs/model.md
+    /// §9.3).
+    TipTwist(String),
     /// End-point angle θ_e = θ_b + n·ψ(L) (rad) of a flexible link: its hub joint's angle θ_b plus the tip
     /// section's rotation ψ = [0, −v'(L), w'(L)] about the hub axis n (in the link frame). For the paper's
     /// rig, n = [0, sin ζ_L, cos ζ_L] and this is eq. (26) generalised to ζ_L ≠ 0 (docs/model.md §4):
@@ -171,6 +174,7 @@ impl Output {
                 Plane::W => format!("tip_w:{link}"),
                 Plane::V => format!("tip_v:{link}"),
             },
+            Output::TipTwist(l) => format!("twist:{l}"),
             Output::EndPointAngle(l) => format!("theta_e:{l}"),
             Output::Sensor(s) => format!("sensor:{s}"),
             Output::EndEffector { link, axis } => format!("ee_{}:{link}", AXES[*axis]),
@@ -188,7 +192,8 @@ impl Output {
             suggestion: nearest(
                 name.split(':').next().unwrap_or(""),
                 [
-                    "q", "qd", "tip_w", "tip_v", "theta_e", "sensor", "ee_x", "ee_y", "ee_z",
+                    "q", "qd", "tip_w", "tip_v", "twist", "theta_e", "sensor", "ee_x", "ee_y",
+                    "ee_z",
                 ],
             ),
             expected: OUTPUT_FORMS,
@@ -214,6 +219,7 @@ impl Output {
                 link: arg.into(),
                 plane: Plane::V,
             },
+            "twist" => Output::TipTwist(arg.into()),
             "theta_e" => Output::EndPointAngle(arg.into()),
             "sensor" => Output::Sensor(arg.into()),
             "ee_x" | "ee_y" | "ee_z" => Output::EndEffector {

@@ -73,6 +73,14 @@ pub enum LinearizeError {
         /// What was asked (tip deflection, tip force, end-point angle).
         what: &'static str,
     },
+    /// A twist asked of a flexible link without twist modes.
+    #[error(
+        "link `{link}` does not twist (its <flex:beam> has no modes_t), so it has no tip twist"
+    )]
+    NotTwisting {
+        /// The link.
+        link: String,
+    },
     /// A voltage on a joint without a DC motor.
     #[error(
         "joint `{joint}` has no DC motor (`<flex:actuator type=\"dc_motor\">`), so it cannot be driven by a voltage"

@@ -41,6 +41,9 @@ pub(super) enum OutputKind {
         body: usize,
         plane: Plane,
     },
+    Twist {
+        body: usize,
+    },
     EndPoint {
         body: usize,
         hub: usize,
@@ -175,6 +178,17 @@ impl Linearization<'_> {
                 body: self.flexible_body(link, "tip deflection")?,
                 plane: *plane,
             },
+            Output::TipTwist(link) => {
+                let body = self.flexible_body(link, "tip twist")?;
+                if self.model.bodies[body]
+                    .flexible
+                    .as_ref()
+                    .is_none_or(|f| f.modes_t() == 0)
+                {
+                    return Err(LinearizeError::NotTwisting { link: link.clone() });
+                }
+                OutputKind::Twist { body }
+            }
             Output::EndPointAngle(link) => {
                 let body = self.flexible_body(link, "end-point angle")?;
                 let (hub, axis) = self

@@ -61,7 +61,7 @@ pub(super) fn output_value<S: Scalar>(
             .expect("resolved outputs are on flexible links");
         (
             f,
-            &q[b.modal_offset..b.modal_offset + f.modes_w() + f.modes_v()],
+            &q[b.modal_offset..b.modal_offset + f.modal_coordinates()],
         )
     };
     match kind {
@@ -74,6 +74,10 @@ pub(super) fn output_value<S: Scalar>(
                 Plane::W => w,
                 Plane::V => v,
             }
+        }
+        OutputKind::Twist { body } => {
+            let (f, qp) = modal(*body);
+            flexlink::tip_twist(f, qp)
         }
         OutputKind::EndPoint { body, hub, axis } => {
             let (f, qp) = modal(*body);
@@ -97,7 +101,7 @@ pub(super) fn output_value<S: Scalar>(
             match &b.flexible {
                 None => st.position_world[*axis].clone(),
                 Some(f) => {
-                    let qp = &q[b.modal_offset..b.modal_offset + f.modes_w() + f.modes_v()];
+                    let qp = &q[b.modal_offset..b.modal_offset + f.modal_coordinates()];
                     let [w, v] = flexlink::tip_deflection(f, qp);
                     let u = flexlink::tip_foreshortening(f, qp) + f.params().length;
                     let r = Vector3::new(u, w, v);

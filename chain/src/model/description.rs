@@ -83,8 +83,10 @@ pub struct BeamDescription {
     /// Normal modes of the twist about the beam axis (`modes_t`; 0, the default, is a link rigid in
     /// torsion, `docs/model.md` §9).
     pub modes_t: usize,
-    /// Shear modulus G (Pa), given or from Poisson's ratio; needed when the beam twists.
+    /// Shear modulus G (Pa) as the file gives it (`shear_modulus`); see [`Self::shear_modulus_value`].
     pub shear_modulus: Option<f64>,
+    /// Poisson's ratio ν as the file gives it (`poisson`), for G = E/(2(1 + ν)) of an isotropic material.
+    pub poisson: Option<f64>,
     /// The section's polar second moment I_p (m⁴) when the file gives one; `None` takes I_y + I_z.
     pub polar_moment: Option<f64>,
     /// Modal damping ratios of the twist, one per twist mode.
@@ -144,6 +146,15 @@ impl BeamDescription {
         }
     }
 
+    /// The shear modulus G (Pa): the given one, or E/(2(1 + ν)) from Poisson's ratio (so that it follows
+    /// an edited E); `None` when the file gives neither.
+    pub fn shear_modulus_value(&self) -> Option<f64> {
+        self.shear_modulus.or_else(|| {
+            self.poisson
+                .map(|nu| self.youngs_modulus / (2.0 * (1.0 + nu)))
+        })
+    }
+
     /// `true` if station `x` (m) is the beam's tip, to the loader's tolerance 1e-9·max(L, 1 m).
     pub fn is_tip_station(&self, x: f64) -> bool {
         (x - self.length).abs() <= 1e-9 * self.length.max(1.0)
@@ -193,7 +204,7 @@ impl BeamDescription {
         let mut params =
             params.with_torsion_damping(flexlink::ModalDamping::PerMode(self.damping_t.clone()));
         params.modes_t = self.modes_t;
-        params.shear_modulus = self.shear_modulus;
+        params.shear_modulus = self.shear_modulus_value();
         if let Some(ip) = self.polar_moment {
             params = params.with_polar_moment(ip);
         }

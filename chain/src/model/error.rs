@@ -44,6 +44,21 @@ pub enum LoadError {
         /// Line.
         line: u32,
     },
+    /// What a twisting beam (`modes_t` > 0) needs is missing: the material's shear modulus, or a general
+    /// section's torsion constant.
+    #[error(
+        "line {line}: <{element}>{owner}: a twisting beam (modes_t > 0) needs `{attribute}` (docs/urdf-extension.md)"
+    )]
+    MissingForTwist {
+        /// The element (`flex:material`, `flex:section`).
+        element: &'static str,
+        /// ` in link `NAME``.
+        owner: Owner,
+        /// What to give (`shear_modulus` or `poisson`, `torsion`).
+        attribute: &'static str,
+        /// Line of the element.
+        line: u32,
+    },
     /// A required child element is missing.
     #[error("line {line}: <{element}>{owner}: missing element <{child}>")]
     MissingElement {
@@ -262,6 +277,12 @@ pub enum EditError {
     /// A beam parameter on a link without a `<flex:beam>`.
     #[error("link `{link}` is not flexible")]
     NotFlexible {
+        /// The link.
+        link: String,
+    },
+    /// A twist parameter on a beam without twist modes.
+    #[error("link `{link}` does not twist (its <flex:beam> has no modes_t)")]
+    NoTwist {
         /// The link.
         link: String,
     },

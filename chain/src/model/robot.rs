@@ -53,7 +53,8 @@ impl RobotDescription {
 
     /// Sets parameter `kind` of link or joint `target` to `value`, in place: a beam's Young's modulus E or
     /// bending stiffness E·I_z (w plane) or E·I_y (v plane, each held by changing I at fixed E; the beam's
-    /// model is rebuilt from the changed numbers), a rigid link's `<inertial>` mass, a joint origin's x (the
+    /// model is rebuilt from the changed numbers), a twisting beam's torsional stiffness G·J (by changing
+    /// G at fixed J; a G that came from Poisson's ratio follows E otherwise), a rigid link's `<inertial>` mass, a joint origin's x (the
     /// hub offset) or roll. The tree and the coordinates do not change. A clamped-tip-mass beam keeps the
     /// tip body resolved when the file was loaded.
     ///
@@ -82,6 +83,27 @@ impl RobotDescription {
                 }
                 b.section = general(s);
             }),
+            ParameterKind::TorsionalStiffness => {
+                let beam = self
+                    .link(target)
+                    .ok_or_else(|| EditError::NoLink {
+                        link: target.into(),
+                    })?
+                    .beam()
+                    .ok_or_else(|| EditError::NotFlexible {
+                        link: target.into(),
+                    })?;
+                let torsion = beam.section().torsion.filter(|_| beam.modes_t > 0);
+                let Some(j) = torsion else {
+                    return Err(EditError::NoTwist {
+                        link: target.into(),
+                    });
+                };
+                self.edit_beam(target, |b| {
+                    b.shear_modulus = Some(value / j);
+                    b.poisson = None;
+                })
+            }
             ParameterKind::BodyMass => {
                 let inertial = self.link_mut(target)?.inertial.as_mut().ok_or_else(|| {
                     EditError::NoInertial {
@@ -130,6 +152,7 @@ impl RobotDescription {
         let mut robot = self.with_every_beam(|b| {
             b.damping_w.iter_mut().for_each(|z| *z = 0.0);
             b.damping_v.iter_mut().for_each(|z| *z = 0.0);
+            b.damping_t.iter_mut().for_each(|z| *z = 0.0);
         })?;
         for j in &mut robot.joints {
             j.viscous_friction = 0.0;

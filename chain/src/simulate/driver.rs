@@ -259,6 +259,16 @@ impl Driver<'_, '_, '_> {
                 })
                 .collect(),
         );
+        tr.tip_twists.push(
+            model
+                .flexible_bodies()
+                .filter(|(_, f)| f.modes_t() > 0)
+                .map(|(body, f)| {
+                    let o = body.modal_offset;
+                    flexlink::tip_twist(f, &s.q[o..o + f.modal_coordinates()])
+                })
+                .collect(),
+        );
         let p = &s.ws.bodies[self.end_effector].position_world;
         tr.end_effector_positions.push([p[0], p[1], p[2]]);
         tr.integrals.push(y[plan.integrals..].to_vec());

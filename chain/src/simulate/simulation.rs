@@ -391,6 +391,11 @@ impl<'m> Simulation<'m> {
                 .flexible_bodies()
                 .map(|(b, _)| b.name.clone())
                 .collect(),
+            twisting_links: model
+                .flexible_bodies()
+                .filter(|(_, f)| f.modes_t() > 0)
+                .map(|(b, _)| b.name.clone())
+                .collect(),
             end_effector: model.bodies[self.end_effector].name.clone(),
             times: Vec::new(),
             q: Vec::new(),
@@ -399,6 +404,7 @@ impl<'m> Simulation<'m> {
             joint_torques: Vec::new(),
             motor_currents: Vec::new(),
             tip_deflections: Vec::new(),
+            tip_twists: Vec::new(),
             end_effector_positions: Vec::new(),
             integrals: Vec::new(),
             stats: RunStats::default(),

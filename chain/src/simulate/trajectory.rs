@@ -38,6 +38,8 @@ pub struct Trajectory {
     pub motors: Vec<String>,
     /// The flexible links (the columns of `tip_deflections`).
     pub flexible_links: Vec<String>,
+    /// The twisting flexible links, a subset of `flexible_links` (the columns of `tip_twists`).
+    pub twisting_links: Vec<String>,
     /// The link whose origin is reported in `end_effector_positions`.
     pub end_effector: String,
     /// Output times (s).
@@ -57,6 +59,8 @@ pub struct Trajectory {
     pub motor_currents: Vec<Vec<f64>>,
     /// Tip deflection [w(L), v(L)] = [φ(L)ᵀq, φ(L)ᵀp] of each flexible link (m, link frame).
     pub tip_deflections: Vec<Vec<[f64; 2]>>,
+    /// Tip twist θ_t(L) = χ(L)ᵀr of each twisting link (rad, about its deformed axis).
+    pub tip_twists: Vec<Vec<f64>>,
     /// Position of the end-effector link's origin in the root frame (m).
     pub end_effector_positions: Vec<[f64; 3]>,
     /// Values of the integrals added with [`Simulation::integrand`](super::Simulation::integrand), in the order added.
@@ -95,7 +99,7 @@ impl Trajectory {
     }
 
     /// The CSV header: `t`; `q:<joint>` for each joint; `qd:<joint>` for each joint; `tip_w:<link>`,
-    /// `tip_v:<link>` for each flexible link; each modal coordinate by name (`beam.w1` …); `ee_x`, `ee_y`,
+    /// `tip_v:<link>` for each flexible link, and `tip_t:<link>` for a twisting one; each modal coordinate by name (`beam.w1` …); `ee_x`, `ee_y`,
     /// `ee_z`; then `tau:<joint>` (the drive torque) for each joint and `i:<joint>` for each voltage-driven
     /// motor.
     pub fn csv_header(&self) -> Vec<String> {
@@ -105,6 +109,9 @@ impl Trajectory {
         for l in &self.flexible_links {
             h.push(format!("tip_w:{l}"));
             h.push(format!("tip_v:{l}"));
+            if self.twisting_links.contains(l) {
+                h.push(format!("tip_t:{l}"));
+            }
         }
         h.extend(
             self.modal_coordinates()
@@ -122,8 +129,12 @@ impl Trajectory {
         let mut r = vec![self.times[k]];
         r.extend(self.joint_coordinates.iter().map(|&c| self.q[k][c]));
         r.extend(self.joint_coordinates.iter().map(|&c| self.qd[k][c]));
-        for d in &self.tip_deflections[k] {
+        let mut twists = self.tip_twists[k].iter();
+        for (l, d) in self.flexible_links.iter().zip(&self.tip_deflections[k]) {
             r.extend(d);
+            if self.twisting_links.contains(l) {
+                r.extend(twists.next());
+            }
         }
         r.extend(self.modal_coordinates().into_iter().map(|c| self.q[k][c]));
         r.extend(self.end_effector_positions[k]);

@@ -204,11 +204,10 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
                     &["youngs_modulus", "density", "shear_modulus", "poisson"],
                 )?;
                 let youngs_modulus = m.required_positive("youngs_modulus")?;
-                let shear_modulus = shear_modulus(&m, youngs_modulus)?;
                 material = Some((
                     youngs_modulus,
                     m.required_positive("density")?,
-                    shear_modulus,
+                    shear(&m)?,
                     cl,
                 ));
             }
@@ -287,7 +286,7 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
             }
         }
     }
-    let Some((youngs_modulus, density, shear_modulus, material_line)) = material else {
+    let Some((youngs_modulus, density, (shear_modulus, poisson), material_line)) = material else {
         return Err(LoadError::MissingElement {
             element: "flex:beam".into(),
             owner,
@@ -305,19 +304,19 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
     };
     if modes_t > 0 {
         // A twisting beam needs GJ: G from the material, J from the section (a rectangle computes it).
-        if shear_modulus.is_none() {
-            return Err(LoadError::MissingAttribute {
-                element: "flex:material".into(),
+        if shear_modulus.is_none() && poisson.is_none() {
+            return Err(LoadError::MissingForTwist {
+                element: "flex:material",
                 owner,
-                attribute: "shear_modulus (or poisson), needed by modes_t > 0".into(),
+                attribute: "shear_modulus` or `poisson",
                 line: material_line,
             });
         }
         if let SectionSpec::General { torsion: None, .. } = section {
-            return Err(LoadError::MissingAttribute {
-                element: "flex:section".into(),
+            return Err(LoadError::MissingForTwist {
+                element: "flex:section",
                 owner,
-                attribute: "torsion, needed by modes_t > 0".into(),
+                attribute: "torsion",
                 line: section_line,
             });
         }
@@ -339,6 +338,7 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
         damping_v,
         modes_t,
         shear_modulus,
+        poisson,
         polar_moment,
         damping_t,
         tip_inertia_t: None,
@@ -347,15 +347,15 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
     })
 }
 
-/// The shear modulus of a `<flex:material>`: `shear_modulus` (Pa), or E/(2(1 + ν)) from Poisson's ratio
-/// `poisson` (an isotropic material), or `None` when neither is given; both at once is an error.
-fn shear_modulus(m: &Elem, youngs_modulus: f64) -> Result<Option<f64>, LoadError> {
+/// The shear data of a `<flex:material>`: `shear_modulus` G (Pa) or Poisson's ratio `poisson` ν (an
+/// isotropic material, G = E/(2(1 + ν))), each checked; neither is `(None, None)`, both at once an error.
+fn shear(m: &Elem) -> Result<(Option<f64>, Option<f64>), LoadError> {
     let g = m
         .optional_f64("shear_modulus")?
         .map(|g| m.positive("shear_modulus", g))
         .transpose()?;
     let Some(nu) = m.optional_f64("poisson")? else {
-        return Ok(g);
+        return Ok((g, None));
     };
     if g.is_some() {
         return Err(m.invalid(
@@ -372,7 +372,7 @@ fn shear_modulus(m: &Elem, youngs_modulus: f64) -> Result<Option<f64>, LoadError
         nu.is_finite() && nu > -1.0 && nu <= 0.5,
         "must lie in (−1, 0.5] for an isotropic material",
     )?;
-    Ok(Some(youngs_modulus / (2.0 * (1.0 + nu))))
+    Ok((None, Some(nu)))
 }
 
 /// The modal damping ratios of one field (`attr` = `w`, `v` or `t`) of a `<flex:damping>` element: one value for

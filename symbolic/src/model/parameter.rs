@@ -8,10 +8,11 @@ use super::SymbolicError;
 use super::symbols::tex_escape;
 
 /// The kinds that can be kept as symbols (a subset of [`ParameterKind`]).
-pub const KEPT: [ParameterKind; 6] = [
+pub const KEPT: [ParameterKind; 7] = [
     ParameterKind::YoungsModulus,
     ParameterKind::BendingStiffnessW,
     ParameterKind::BendingStiffnessV,
+    ParameterKind::TorsionalStiffness,
     ParameterKind::BodyMass,
     ParameterKind::HubOffset,
     ParameterKind::Roll,
@@ -23,6 +24,7 @@ pub(super) fn latex(kind: ParameterKind) -> &'static str {
         ParameterKind::YoungsModulus => "E",
         ParameterKind::BendingStiffnessW => "EI_{z}",
         ParameterKind::BendingStiffnessV => "EI_{y}",
+        ParameterKind::TorsionalStiffness => "GJ",
         ParameterKind::BodyMass => "m",
         ParameterKind::HubOffset => "h",
         ParameterKind::Roll => r"\zeta_{L}",
@@ -48,9 +50,12 @@ impl Basis {
     /// The basis the equations are polynomial in, for a kept kind; `None` for a kind that cannot be kept.
     pub fn of(kind: ParameterKind) -> Option<Self> {
         Some(match kind {
+            // The stiffness is linear in the parameter and the modal damping 2ζωμ goes with ω ∝ √p
+            // (for E also through a G given by Poisson's ratio).
             ParameterKind::YoungsModulus
             | ParameterKind::BendingStiffnessW
-            | ParameterKind::BendingStiffnessV => Self::SqrtQuadratic,
+            | ParameterKind::BendingStiffnessV
+            | ParameterKind::TorsionalStiffness => Self::SqrtQuadratic,
             ParameterKind::BodyMass => Self::Affine,
             ParameterKind::HubOffset => Self::Quadratic,
             ParameterKind::Roll => Self::Trigonometric2,
@@ -131,6 +136,15 @@ impl Parameter {
             given: spec.to_string(),
         })?;
         let (expected, candidates): (&'static str, Vec<String>) = match kind {
+            ParameterKind::TorsionalStiffness => (
+                "a twisting flexible link",
+                robot
+                    .links()
+                    .iter()
+                    .filter(|l| l.flexible().is_some_and(|f| f.modes_t() > 0))
+                    .map(|l| l.name.clone())
+                    .collect(),
+            ),
             ParameterKind::YoungsModulus
             | ParameterKind::BendingStiffnessW
             | ParameterKind::BendingStiffnessV => (
@@ -282,6 +296,9 @@ pub(super) fn get(robot: &RobotDescription, kind: ParameterKind, target: &str) -
         ParameterKind::YoungsModulus => flex.map_or(0.0, |f| f.params().youngs_modulus),
         ParameterKind::BendingStiffnessW => flex.map_or(0.0, |f| f.bending_stiffness_w()),
         ParameterKind::BendingStiffnessV => flex.map_or(0.0, |f| f.bending_stiffness_v()),
+        ParameterKind::TorsionalStiffness => {
+            flex.and_then(|f| f.torsional_stiffness()).unwrap_or(0.0)
+        }
         ParameterKind::BodyMass => link
             .and_then(|l| l.inertial.as_ref())
             .map_or(0.0, |i| i.mass),

@@ -1,4 +1,4 @@
-//! The names of the coordinate symbols (θ, q, p per joint and link), plain and LaTeX.
+//! The names of the coordinate symbols (θ per joint; q, p and r per link), plain and LaTeX.
 
 use chain::ChainModel;
 
@@ -10,7 +10,7 @@ pub fn tex_escape(s: &str) -> String {
 /// What a coordinate is, for naming its symbols.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct CoordinateSymbol {
-    /// LaTeX base letter (`\theta`, `q`, `p`).
+    /// LaTeX base letter (`\theta`, `q`, `p`, `r`).
     pub(super) base: String,
     /// Subscript (joint name or mode number), if any.
     pub(super) sub: Option<String>,
@@ -68,6 +68,14 @@ pub(super) fn coordinate_symbols(model: &ChainModel) -> Vec<CoordinateSymbol> {
             for k in 0..f.modes_v() {
                 out[b.modal_offset + f.modes_w() + k] = Some(CoordinateSymbol {
                     base: "p".into(),
+                    sub: Some((k + 1).to_string()),
+                    sup: sup.clone(),
+                });
+            }
+            // The twist coordinates r (docs/model.md §9.3).
+            for k in 0..f.modes_t() {
+                out[b.modal_offset + f.modes_w() + f.modes_v() + k] = Some(CoordinateSymbol {
+                    base: "r".into(),
                     sub: Some((k + 1).to_string()),
                     sup: sup.clone(),
                 });
