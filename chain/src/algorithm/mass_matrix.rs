@@ -18,7 +18,9 @@
 //! ```
 //!
 //! (m, R_m and I_O include the body's rigid inertia; rigid bodies have only the 6×6 block, a spatial inertia
-//! I_b). This is exactly what inverse dynamics implies at zero velocity and gravity: its wrench is
+//! I_b). A twisting beam (η = [q; p; r]) adds its sections' polar inertia I_pol to I_O and ∂h_pol/∂η̇ to H
+//! (docs/model.md §9.6: ρI_p(S_wv p)_j on a w column, ρI_p[∫χ_k, (C_wᵀq)_k, (C_vᵀp)_k] on a twist column,
+//! whose E is zero), and M_ηη is its coupled modal mass. This is exactly what inverse dynamics implies at zero velocity and gravity: its wrench is
 //! F = m a + ω̇×R_m + Eη̈, M = R_m×a + I_Oω̇ + Hη̈, and the modal rows of
 //! [`flexlink::modal_bias_forces`] at ω = 0, g − a_O = −a reduce to M_ηη η̈ + Eᵀa + Hᵀω̇ (the e g, K_m g_x,
 //! c_t ω̇₃, c_t ω̇₂ and M_t ω̇₁ terms; the chain's beams carry no payload, whose J_p terms would add to H).
