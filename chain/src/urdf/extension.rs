@@ -153,8 +153,13 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
                 given,
                 &n.to_string(),
                 &format!(
-                    "at most {MAX_MODES} modes per field (the count up to which flexlink's shapes are \
-                     verified to evaluate to ~1e-14 and its root scan to find every frequency)"
+                    "at most {MAX_MODES} {} (the count up to which flexlink's shapes are verified to \
+                     evaluate to ~1e-14 and its root scan to find every frequency)",
+                    if attr == "modes_t" {
+                        "twist modes"
+                    } else {
+                        "modes per plane"
+                    }
                 ),
             ));
         }
