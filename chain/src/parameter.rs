@@ -163,6 +163,7 @@ mod tests {
         ParameterKind::BendingStiffnessW,
         ParameterKind::BendingStiffnessV,
         ParameterKind::Density,
+        ParameterKind::TorsionalStiffness,
     ];
 
     #[test]

@@ -117,7 +117,7 @@ fn check_round_trip(path: &Path) {
     assert_eq!(r.joints().len(), joints.len(), "{file}: joint count");
 
     let mut expected_sensors: Vec<(String, Sensor)> = Vec::new();
-    let mut modes_of: HashMap<&str, (usize, usize)> = HashMap::new();
+    let mut modes_of: HashMap<&str, (usize, usize, usize)> = HashMap::new();
     for (ln, ld) in links.iter().zip(r.links()) {
         let name = ln.attribute("name").unwrap();
         assert_eq!(ld.name, name, "{file}: links in file order");
@@ -177,7 +177,7 @@ fn check_beam<'a>(
     ln: &roxmltree::Node<'_, '_>,
     ld: &LinkDescription,
     expected_sensors: &mut Vec<(String, Sensor)>,
-    modes_of: &mut HashMap<&'a str, (usize, usize)>,
+    modes_of: &mut HashMap<&'a str, (usize, usize, usize)>,
 ) {
     // The beam.
     match flex_child(*ln, "beam") {
@@ -205,7 +205,13 @@ fn check_beam<'a>(
                 "{file}: `{name}` modes"
             );
             assert_eq!((flex.modes_w(), flex.modes_v()), (mw, mv));
-            modes_of.insert(name, (mw, mv));
+            let mt = num(b, "modes_t").map_or(0, |m| m as usize);
+            assert_eq!(
+                (got.modes_t, flex.modes_t()),
+                (mt, mt),
+                "{file}: `{name}` twist"
+            );
+            modes_of.insert(name, (mw, mv, mt));
             // The default basis is clamped-tip-mass; a beam whose tip station carries no joint gets the
             // clamped-free basis itself (docs/urdf-extension.md).
             let tip_carries = ln.document().root_element().children().any(|j| {
@@ -429,10 +435,10 @@ fn check_coordinates(
     r: &RobotDescription,
     links: &[roxmltree::Node<'_, '_>],
     joints: &[roxmltree::Node<'_, '_>],
-    modes_of: &HashMap<&str, (usize, usize)>,
+    modes_of: &HashMap<&str, (usize, usize, usize)>,
 ) {
     // Coordinates by the documented rule, computed here from the XML: depth-first from the root, children in
-    // the order of their joints in the file; the link's joint coordinate, then LINK.w1.., LINK.v1...
+    // the order of their joints in the file; the link's joint coordinate, then LINK.w1.., LINK.v1.., LINK.t1...
     let child_of: HashMap<&str, &str> = joints
         .iter()
         .map(|j| {
@@ -458,9 +464,10 @@ fn check_coordinates(
         {
             expected.push(j.attribute("name").unwrap().to_string());
         }
-        if let Some(&(mw, mv)) = modes_of.get(link) {
+        if let Some(&(mw, mv, mt)) = modes_of.get(link) {
             expected.extend((1..=mw).map(|k| format!("{link}.w{k}")));
             expected.extend((1..=mv).map(|k| format!("{link}.v{k}")));
+            expected.extend((1..=mt).map(|k| format!("{link}.t{k}")));
         }
         let kids: Vec<&str> = joints
             .iter()
