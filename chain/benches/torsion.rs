@@ -51,13 +51,17 @@ fn bench(c: &mut Criterion) {
             let op = state(&m);
             let qdd: Vec<f64> = (0..n).map(|i| 0.5 - 0.07 * i as f64).collect();
             let mut ws = ChainWorkspace::<f64>::new(&m);
-            g.bench_function(format!("{name}/t{modes_t}/forward_dynamics (nq {n})"), |b| {
-                b.iter(|| {
-                    black_box(
-                        forward_dynamics(&m, &mut ws, black_box(&op.q), &op.qd, &qdd).unwrap()[0],
-                    )
-                })
-            });
+            g.bench_function(
+                format!("{name}/t{modes_t}/forward_dynamics (nq {n})"),
+                |b| {
+                    b.iter(|| {
+                        black_box(
+                            forward_dynamics(&m, &mut ws, black_box(&op.q), &op.qd, &qdd).unwrap()
+                                [0],
+                        )
+                    })
+                },
+            );
             let mut lin = Linearization::new(&m);
             let inputs: Vec<Input> = lin
                 .joint_names()
