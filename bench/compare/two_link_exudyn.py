@@ -8,6 +8,7 @@
     python bench/compare/two_link_exudyn.py --no-exudyn      # flexrobot only, against the committed Exudyn
                                                              # reference
     python bench/compare/two_link_exudyn.py --series "NAME|basis=clamped-free|modes=2,4|ref-modes=16|grid=rosw:1e-3"
+    python bench/compare/two_link_exudyn.py --twist --twist-refine   # the twist study only (below)
 
 The manoeuvre: both joints prescribed, shoulder = cycloidal:1.2,1.6 and elbow = cycloidal:0.8,0.8 (flexrobot's
 profiles), gravity off, 3 s; the tips bend by up to 11 % (link 1) and 4 % (link 2) of their lengths. Compared,
@@ -24,9 +25,9 @@ pins): each series has its beam attributes, its modes x method x rtol grid (atol
 run (its ref-modes, RODAS4 at rtol 1e-8), against which its runs' errors are taken; the series' finest runs are
 also compared with each other. All runs of all series and of Exudyn are timed in the same interleaved rounds.
 Exudyn (two_link_models.py): planar ANCF cables, and for the rolled variant geometrically exact 3-D beams
-(torsion-rigid: flexrobot does not model torsion), generalized-alpha (rho_inf = 0.9) at a fixed step, sparse
-solver, Newton absolute tolerance 1e-5 (the default 1e-10 lies below the round-off of the axial forces, EA = E A
-of the bars; the step control then cuts the step below 1e-5 s);
+(torsion-rigid, GJ x 1000, against flexrobot's links without twist), generalized-alpha (rho_inf = 0.9) at a
+fixed step, sparse solver, Newton absolute tolerance 1e-5 (the default 1e-10 lies below the round-off of the
+axial forces, EA = E A of the bars; the step control then cuts the step below 1e-5 s);
 refined in elements and step until the tip histories converge. "Exudyn at its defaults": 8 elements per link,
 SimulationSettings() as constructed (numberOfSteps 100, i.e. h = 0.03 s for 3 s, adaptive step, dense solver,
 modified Newton, rho_inf = 0.9) but for endTime, the sensor output and that one Newton tolerance; also with
@@ -39,6 +40,14 @@ nonlinearity drops out) against Exudyn's at that motion (the planar finest; for 
 h = 2.5 ms), at --small-modes and ref-modes, and with a truncation error proportional to 1/N extrapolated away,
 beside the same for the full motion; the natural frequencies at rest (joints held) of flexrobot's basis against
 the planar elements.
+
+The twist study (--twist, alone): the rolled arm with twisting links (`modes_t` = 0, 1, 2, 4 on both links,
+`poisson` = two_link_models.POISSON on their material: the G of Exudyn's section; the first series' ref-modes
+loaded bending modes, RODAS4 at rtol 1e-8) against Exudyn with the bars' own GJ (32 elements, h = 2.5 ms;
+--twist-refine adds 64 elements, h = 1.25 ms) and the torsion-rigid pair, at the full motion and at the
+small one; it writes results/two_link_twist.json and Exudyn's histories with GJ to
+results/two_link_twist_exudyn_reference.csv (the reference of tests/cli_torsion_exudyn.rs). A beam attribute
+`material.NAME=VALUE` (--beam-attr, --series) sets NAME on the beam's <flex:material>.
 
 Wall times, median (min, max) of --repeat runs (a configuration whose first run takes over 5 s runs once),
 in interleaved rounds: `total` is flexrobot's whole `flexrobot simulate` process (start, URDF load, model
@@ -134,7 +143,7 @@ def parse_series(text, args):
 def parse_beam_attrs(items):
     out = []
     for item in items:
-        m = re.fullmatch(r"(?:([A-Za-z_][\w.-]*):)?([A-Za-z_][\w-]*)=(.*)", item)
+        m = re.fullmatch(r"(?:([A-Za-z_][\w-]*):)?([A-Za-z_][\w.-]*)=(.*)", item)
         if not m:
             raise SystemExit(f"--beam-attr {item!r}: expected [LINK:]NAME=VALUE")
         out.append((m.group(1), m.group(2), m.group(3)))
@@ -430,6 +439,102 @@ def checks(variant, arm, args, attrs, series, workdir, timer, exu_ref, ours_ref,
 
 STATE = {}
 
+# The twist study (--twist): flexrobot's rolled arm with twisting links against Exudyn with the bars' own GJ.
+TWIST_MODES_T = (0, 1, 2, 4)
+TWIST_EXUDYN = [S(32, 2.5e-3, gj_factor=1.0), S(64, 1.25e-3, gj_factor=1.0)]  # the reference; its refinement
+TWIST_RIGID = S(32, 2.5e-3)  # Exudyn torsion-rigid (GJ x 1000), for the torsion-rigid pair
+
+
+def twist_attrs(modes_t):
+    """Beam attributes of a flexrobot run with `modes_t` twist modes on both links (none for 0: the shipped
+    file): the twist's shear modulus from Poisson's ratio, G = E/(2(1 + nu)), the number Exudyn's section uses."""
+    if modes_t == 0:
+        return []
+    return [(None, "modes_t", str(modes_t)), (None, "material.poisson", repr(models.POISSON))]
+
+
+def twist_study(args, workdir):
+    """flexrobot (the loaded basis at the series' finest bending modes, modes_t in TWIST_MODES_T, RODAS4 at
+    rtol 1e-8) against Exudyn with the bars' GJ (TWIST_EXUDYN; the first is the reference, --twist-refine adds
+    the second) and against Exudyn torsion-rigid, at the full motion and at the small one; returns the results
+    and the Exudyn histories {label: {scale: history}}."""
+    variant, quantities = "roll30", QUANTITIES["roll30"]
+    robot, arm = ROBOTS[variant], models.read_arm(ROBOTS[variant])
+    modes = args.series[0]["ref_modes"]
+    exu_runs = [TWIST_RIGID] + TWIST_EXUDYN[:2 if args.twist_refine else 1]
+    exu, ours, timing = {}, {}, {}
+    for s in exu_runs:
+        key = models.label(s, "spatial")
+        for scale in (1.0, SMALL):
+            hist, solve, total, cpu, stats = exudyn_fn(variant, arm, s, scale=scale)()
+            exu.setdefault(key, {})[scale] = hist
+            timing[f"{key} scale={scale:g}"] = {"solve_s": solve, "cpu_s": cpu, "stats": stats}
+            print(f"{key} scale={scale:g}: solve {solve:.1f} s", flush=True)
+    attrs = [(None, "basis", "clamped-tip-mass")]
+    for mt in TWIST_MODES_T:
+        for scale in (1.0, SMALL):
+            hist, solve, total, cpu, stats = ours_run(args.flexrobot, robot, modes, "rodas", 1e-8,
+                                                      attrs + twist_attrs(mt), workdir, scale=scale,
+                                                      tag=f"_t{mt}_{scale:g}")
+            ours.setdefault(mt, {})[scale] = hist
+            timing[f"flexrobot modes={modes} modes_t={mt} scale={scale:g}"] = {"solve_s": solve, "cpu_s": cpu,
+                                                                              "stats": stats}
+            print(f"flexrobot modes={modes} modes_t={mt} scale={scale:g}: solve {solve:.2f} s", flush=True)
+    ref = models.label(TWIST_EXUDYN[0], "spatial")
+    rigid = models.label(TWIST_RIGID, "spatial")
+    err = lambda run, against: {f"{sc:g}": history_error(run[sc], against[sc], quantities) for sc in (1.0, SMALL)}
+    peaks = lambda h: {f"{sc:g}": {q: float(h[sc][q][np.abs(h[sc][q]).argmax()]) for q in quantities}
+                       for sc in (1.0, SMALL)}
+    out = {"robot": str(robot.relative_to(REPO)), "quantities": quantities, "small_scale": SMALL,
+           "flexrobot": {"modes": modes, "basis": "clamped-tip-mass", "method": "rodas", "rtol": 1e-8,
+                         "atol": 1e-10, "modes_t": list(TWIST_MODES_T), "poisson": models.POISSON},
+           "exudyn_reference": ref, "exudyn_torsion_rigid": rigid,
+           "peaks": {ref: peaks(exu[ref]), rigid: peaks(exu[rigid])},
+           "exudyn_gj_vs_torsion_rigid": err(exu[ref], exu[rigid]),
+           "flexrobot_vs_exudyn_gj": {str(mt): err(ours[mt], exu[ref]) for mt in TWIST_MODES_T},
+           "flexrobot_rigid_vs_exudyn_rigid": err(ours[0], exu[rigid]),
+           "flexrobot_vs_own_finest_twist": {str(mt): err(ours[mt], ours[TWIST_MODES_T[-1]])
+                                             for mt in TWIST_MODES_T},
+           "timing": timing}
+    if args.twist_refine:
+        fine = models.label(TWIST_EXUDYN[1], "spatial")
+        out["exudyn_refined"] = fine
+        out["exudyn_gj_vs_refined"] = err(exu[ref], exu[fine])
+        out["flexrobot_vs_exudyn_gj_refined"] = {str(mt): err(ours[mt], exu[fine]) for mt in TWIST_MODES_T}
+    return out, {k: v for k, v in exu.items() if k != rigid}
+
+
+def write_twist_reference(path, exu, versions):
+    """Exudyn's histories with the bars' GJ: columns LABEL-SHORT/SCALE/QUANTITY (e32 = 32 elements...)."""
+    t = next(iter(exu.values()))[1.0]["t"]
+    header = ["# Exudyn's histories of the rolled two-link arm with the bars' own torsion stiffness GJ",
+              "# (bench/compare/two_link_exudyn.py --twist), the reference of flexrobot's twisting links;",
+              f"# exudyn {versions['exudyn']}, numpy {versions['numpy']}, Python {versions['python']}.",
+              f"# Robot: robots/two_link_arm_roll30.urdf; G = E/(2(1 + {models.POISSON})), J = Roark's rectangle "
+              "formula (flexlink::Section::rectangle),",
+              "# polar inertia rho (I_y + I_z); ObjectBeamGeometricallyExact, generalized-alpha rho_inf = 0.9, "
+              "fixed step, Newton abs. tol. 1e-5.",
+              f"# Manoeuvre (scale 1): shoulder=cycloidal:{MOTION[0][0]},{MOTION[0][1]}, elbow=cycloidal:"
+              f"{MOTION[1][0]},{MOTION[1][1]}; scale {SMALL:g}: both angles x {SMALL:g}; gravity off, "
+              f"t = 0..{T_END} s every {DT_OUT} s.",
+              "# Columns eN/SCALE/QUANTITY: N elements per link (" +
+              ", ".join(f"e{s.elements}: {models.label(s, 'spatial')}" for s in TWIST_EXUDYN
+                        if models.label(s, 'spatial') in exu) + ");",
+              "# tip_w:LINK, tip_v:LINK = the tip's y, z in the link's clamp frame (m); ee_x, ee_y, ee_z = the "
+              "world position of link 2's tip (m)."]
+    cols = [("t", t)]
+    for s in TWIST_EXUDYN:
+        key = models.label(s, "spatial")
+        if key not in exu:
+            continue
+        for scale in (1.0, SMALL):
+            h = exu[key][scale]
+            for q in QUANTITIES["roll30"]:
+                cols.append((f"e{s.elements}/{scale:g}/{q}", np.interp(t, h["t"], h[q])))
+    lines = header + [",".join(n for n, _ in cols)]
+    lines += [",".join(f"{x:.10g}" for x in row) for row in np.column_stack([c for _, c in cols])]
+    Path(path).write_text("\n".join(lines) + "\n")
+
 
 def read_reference(path, variant):
     lines = [line for line in Path(path).read_text().splitlines() if not line.startswith("#")]
@@ -503,6 +608,11 @@ def main():
     ap.add_argument("--no-exudyn", action="store_true",
                     help="flexrobot only, against the committed reference CSV (Exudyn need not be installed)")
     ap.add_argument("--skip-checks", action="store_true")
+    ap.add_argument("--twist", action="store_true",
+                    help="only the twist study (twist_study): writes --out (default results/two_link_twist.json) "
+                         "and two_link_twist_exudyn_reference.csv beside it")
+    ap.add_argument("--twist-refine", action="store_true",
+                    help="the twist study also with Exudyn's refined run (64 elements, h/2)")
     ap.add_argument("--smoke", action="store_true", help="coarse, short runs only (a quick check that both run)")
     args = ap.parse_args()
     args.modes = [int(x) for x in args.modes.split(",")]
@@ -521,6 +631,19 @@ def main():
         import exudyn
         versions["exudyn"] = exudyn.__version__
     start = machine()
+    if args.twist:
+        if args.no_exudyn:
+            raise SystemExit("--twist needs Exudyn")
+        out_path = Path(args.out if args.out != ap.get_default("out") else HERE / "results" / "two_link_twist.json")
+        with tempfile.TemporaryDirectory() as tmp:
+            res, exu = twist_study(args, tmp)
+        res = {"generator": "bench/compare/two_link_exudyn.py --twist", "versions": versions,
+               "machine": {**start, "load_average_end": machine()["load_average"]}, **res}
+        out_path.parent.mkdir(parents=True, exist_ok=True)
+        out_path.write_text(json.dumps(res, indent=1) + "\n")
+        write_twist_reference(out_path.parent / "two_link_twist_exudyn_reference.csv", exu, versions)
+        print(json.dumps({k: res[k] for k in res if k.startswith(("exudyn_gj", "flexrobot"))}, indent=1))
+        return
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
         for variant in variants:

@@ -20,13 +20,15 @@ rotation about z constrained; joint 2 with the offset theta_2(t)).
 Spatial (`spatial`): ObjectBeamGeometricallyExact (Simo-Reissner beam on SE(3), shear deformable, linear
 interpolation) with Euler-parameter nodes (NodeRigidBodyEP; Exudyn's Lie-group node does not converge in its
 implicit integrator); section stiffness diag(EA, kGA, kGA, GJ x `gj_factor`, EI_y, EI_z) with k = 5/6,
-G = E/(2(1 + nu)), nu = 0.33 (assumed: the robot file has no Poisson ratio), section inertia
-rho diag(I_y + I_z, I_y, I_z). Link 2's nodes carry the roll in their reference rotation, so its section axes
-are the robot file's link-2 frame. The hub and the bodies are RigidBody nodes; every clamp and joint is a
+G = the robot file's `shear_modulus`, or E/(2(1 + nu)) with its `poisson` (nu = 0.33 when it gives neither),
+J = flexrobot's torsion constant of the section (for a rectangle Roark's formula, as flexlink::Section::rectangle
+computes it, so that both codes have the same GJ), section inertia rho diag(I_y + I_z, I_y, I_z) (flexrobot's
+polar inertia rho I_p with I_p = I_y + I_z). Link 2's nodes carry the roll in their reference rotation, so its
+section axes are the robot file's link-2 frame. The hub and the bodies are RigidBody nodes; every clamp and joint is a
 GenericJoint with all six axes constrained; the hub's and joint 2's rotations follow the cycloids through the
 joints' offset functions (Tait-Bryan angles added to the joint frame: about z here). flexrobot does not model
-torsion, so the comparison takes gj_factor = 1000 (a torsion-rigid link); gj_factor = 1 is the bar's
-Saint-Venant stiffness.
+torsion unless a beam has `modes_t`, so the comparison with torsion-rigid links takes gj_factor = 1000;
+gj_factor = 1 is the bar's Saint-Venant stiffness (the comparison with flexrobot's twisting links).
 
 Outputs, sampled every `dt_out` (flexrobot's CSV column names): `tip_w:LINK`, `tip_v:LINK` = the y and z
 components, in the link's clamp frame, of the link's tip position relative to its root, where the clamp frame
@@ -57,6 +59,7 @@ class Beam:
     i_y: float
     i_z: float
     torsion: float
+    shear_modulus: float
 
     @property
     def rho_a(self):
@@ -81,10 +84,11 @@ class Arm:
 
 
 def rectangle_torsion(a, b):
-    """Saint-Venant torsion constant of a solid a x b rectangle (series solution)."""
+    """Saint-Venant torsion constant of a solid a x b rectangle by Roark's formula, as flexrobot's
+    flexlink::Section::rectangle: J = a b^3 [1/3 - 0.21 (b/a)(1 - b^4/(12 a^4))], a >= b (within 0.04 % and
+    0.14 % of the exact series for the two bars)."""
     a, b = max(a, b), min(a, b)
-    s = sum(math.tanh(n * math.pi * a / (2 * b)) / n ** 5 for n in range(1, 400, 2))
-    return a * b ** 3 / 3 * (1 - 192 / math.pi ** 5 * b / a * s)
+    return a * b ** 3 * (1 / 3 - 0.21 * (b / a) * (1 - b ** 4 / (12 * a ** 4)))
 
 
 def _floats(text, n, what):
@@ -110,6 +114,10 @@ def read_arm(path):
         b = links[name].find(f"{NS}beam")
         mat = b.find(f"{NS}material")
         e, rho = float(mat.get("youngs_modulus")), float(mat.get("density"))
+        if mat.get("shear_modulus"):
+            g = float(mat.get("shear_modulus"))
+        else:
+            g = e / (2 * (1 + float(mat.get("poisson") or POISSON)))
         rect, sec = b.find(f"{NS}rectangle"), b.find(f"{NS}section")
         if rect is not None:
             ty, tz = float(rect.get("along_y")), float(rect.get("along_z"))
@@ -117,7 +125,7 @@ def read_arm(path):
         else:
             area, i_y, i_z = (float(sec.get(k)) for k in ("area", "i_y", "i_z"))
             j = float(sec.get("torsion")) if sec.get("torsion") else i_y + i_z
-        return Beam(float(b.get("length")), e, rho, area, i_y, i_z, j)
+        return Beam(float(b.get("length")), e, rho, area, i_y, i_z, j, g)
 
     def body(name):
         inert = links[name].find("inertial")
@@ -332,7 +340,7 @@ def spatial(arm, s, motion, t_end, dt_out, roll=None):
     ep = lambda r: list(RotationMatrix2EulerParameters(_rotation_x(r)))
 
     def beam(x0, b, r):
-        e, g = b.youngs_modulus, b.youngs_modulus / (2 * (1 + POISSON))
+        e, g = b.youngs_modulus, b.shear_modulus
         sec = exu.BeamSection()
         sec.massPerLength = b.rho_a
         sec.stiffnessMatrix = np.diag([e * b.area, SHEAR_FACTOR * g * b.area, SHEAR_FACTOR * g * b.area,
@@ -396,11 +404,18 @@ def label(s, model):
 
 def set_beam_attributes(text, attrs):
     """The robot file's text with attributes set on its <flex:beam> elements: `attrs` is a list of
-    (link or None, name, value); an existing attribute is replaced, a missing one added."""
-    def edit(m, link):
+    (link or None, name, value); an existing attribute is replaced, a missing one added. A name
+    `material.NAME` sets NAME on the beam's <flex:material> instead."""
+    def edit(m, link, element="beam"):
         tag = m.group(0)
         for lk, name, value in attrs:
             if lk is not None and lk != link:
+                continue
+            if element == "material":
+                if not name.startswith("material."):
+                    continue
+                name = name[len("material."):]
+            elif name.startswith("material."):
                 continue
             if re.search(rf'\s{re.escape(name)}="[^"]*"', tag):
                 tag = re.sub(rf'(\s{re.escape(name)})="[^"]*"', rf'\1="{value}"', tag)
@@ -408,10 +423,15 @@ def set_beam_attributes(text, attrs):
                 tag = tag[:-1].rstrip() + f' {name}="{value}">'
         return tag
 
+    def edit_material(m, link):
+        tag, close = (m.group(0)[:-2], "/>") if m.group(0).endswith("/>") else (m.group(0)[:-1], ">")
+        return edit(re.match(r".*", tag + ">", re.S), link, "material")[:-1] + close
+
     out, pos = [], 0
     for lm in re.finditer(r'<link\s+name="([^"]+)"[^>]*>(.*?)</link>', text, re.S):
         start = lm.start(2)
         body = re.sub(r"<flex:beam\b[^>]*>", lambda m: edit(m, lm.group(1)), lm.group(2))
+        body = re.sub(r"<flex:material\b[^>]*?/?>", lambda m: edit_material(m, lm.group(1)), body)
         out.append(text[pos:start] + body)
         pos = lm.end(2)
     out.append(text[pos:])
