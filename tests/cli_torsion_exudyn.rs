@@ -15,9 +15,10 @@
 //! loaded bending modes, RODAS4 at rtol 1e-6) 11 % and 3.9 % at the full motion, which is the size of the
 //! gap of the two torsion-rigid models (13 % and 6.6 %: the beam's geometric nonlinearity, which flexrobot
 //! keeps to second order), and at a tenth of the motion, where that gap drops out, 3.4e-3 and 5.5e-4
-//! (torsion-rigid: 2.5e-2 and 6.2e-3). The tolerances below are those figures with a margin of about 1.5,
-//! rounded; part of the small-motion gap is the reference's own discretization (the 32-element run is
-//! 2.6e-3 off the 64-element one on link 1's v). Each test also checks that the torsion-rigid arm fails
+//! (torsion-rigid: 2.5e-2 and 6.2e-3). The tolerances below are the measured figures (in each test) with a
+//! margin of 1.5 to 3, rounded: the integration's rtol and a change of build or platform move them far less,
+//! while part of the small-motion gap is the reference's own discretization (the 32-element run is 2.6e-3
+//! off the 64-element one on link 1's v). Each test also checks that the torsion-rigid arm fails
 //! the same tolerance on the quantities the twist moves, so that it is the twist that closes the gap.
 
 mod cli_support;
