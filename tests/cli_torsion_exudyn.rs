@@ -3,9 +3,10 @@
 //! geometrically exact 3-D beams with the bars' own torsion stiffness GJ.
 //!
 //! Reference: bench/compare/results/two_link_twist_exudyn_reference.csv, written by
-//! `bench/compare/two_link_exudyn.py --twist --twist-refine` (Exudyn 1.13.6, its header has the settings): the
-//! 64-element histories (h = 1.25 ms) of the benchmark manoeuvre (shoulder cycloidal:1.2,1.6, elbow
-//! cycloidal:0.8,0.8, gravity off, 3 s) and of the same manoeuvre with both angles × 0.1. Both codes use the
+//! `bench/compare/two_link_exudyn.py --twist --twist-refine` (Exudyn 1.13.6, its header has the settings):
+//! the finest histories (64 elements per link, h = 0.625 ms) of the benchmark manoeuvre (shoulder
+//! cycloidal:1.2,1.6, elbow cycloidal:0.8,0.8, gravity off, 3 s) and of the same manoeuvre with both angles
+//! × 0.1. Both codes use the
 //! same G = E/(2(1 + 0.33)), the same J (Roark's rectangle formula, flexlink::Section::rectangle) and the
 //! same polar inertia ρ(I_y + I_z). Error of a quantity: max_t |y − y_ref| / max_t |y_ref|.
 //!
@@ -14,12 +15,13 @@
 //! flexrobot without twist is 70 % and 31 % off the reference, with twist (1 mode per link, the files' 2
 //! loaded bending modes, RODAS4 at rtol 1e-6) 11 % and 3.9 % at the full motion, which is the size of the
 //! gap of the two torsion-rigid models (13 % and 6.6 %: the beam's geometric nonlinearity, which flexrobot
-//! keeps to second order), and at a tenth of the motion, where that gap drops out, 3.4e-3 and 5.5e-4
-//! (torsion-rigid: 2.5e-2 and 6.2e-3). The tolerances below are the measured figures (in each test) with a
+//! keeps to second order), and at a tenth of the motion, where that gap drops out, 2.2e-3 and 4.9e-4
+//! (torsion-rigid: 2.4e-2 and 6.2e-3). The tolerances below are the measured figures (in each test) with a
 //! margin of 1.5 to 3, rounded: the integration's rtol and a change of build or platform move them far less,
-//! while part of the small-motion gap is the reference's own discretization (the 32-element run is 2.6e-3
-//! off the 64-element one on link 1's v). Each test also checks that the torsion-rigid arm fails
-//! the same tolerance on the quantities the twist moves, so that it is the twist that closes the gap.
+//! while part of the small-motion gap is the reference's own discretization (on link 1's v the 32-element
+//! run at h = 2.5 ms is 3.7e-3 off the reference, the 64-element one at h = 1.25 ms 1.2e-3). Each test also
+//! checks that the torsion-rigid arm fails the same tolerance on the quantities the twist moves, so that it
+//! is the twist that closes the gap.
 
 mod cli_support;
 
@@ -37,7 +39,7 @@ const QUANTITIES: [&str; 7] = [
     "ee_z",
 ];
 
-/// The reference CSV's columns by name (`t`, `e64/1/tip_w:link1`, ...), the `#` header skipped.
+/// The reference CSV's columns by name (`t`, `e64h0.625ms/1/tip_w:link1`, ...), the `#` header skipped.
 fn reference() -> HashMap<String, Vec<f64>> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("bench/compare/results/two_link_twist_exudyn_reference.csv");
@@ -107,7 +109,7 @@ fn errors(run: &HashMap<String, Vec<f64>>, scale: &str) -> HashMap<&'static str,
     QUANTITIES
         .iter()
         .map(|&q| {
-            let (y, y_ref) = (&run[q], &r[&format!("e64/{scale}/{q}")]);
+            let (y, y_ref) = (&run[q], &r[&format!("e64h0.625ms/{scale}/{q}")]);
             let peak = y_ref.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
             let gap = y
                 .iter()
@@ -140,17 +142,17 @@ fn check(scale: &str, tolerance: &[(&str, f64)], rigid_fails: &[&str]) {
 
 #[test]
 fn the_twisting_arm_follows_exudyn_with_the_bars_gj_at_a_tenth_of_the_motion() {
-    // Linear regime: measured 2.0e-4, 3.4e-3, 8.7e-4, 8.5e-4, 5.6e-7, 1.8e-5, 5.5e-4.
+    // Linear regime: measured 2.3e-4, 2.2e-3, 6.5e-4, 6.5e-4, 6.9e-7, 2.4e-5, 4.9e-4.
     let tol = [
         ("tip_w:link1", 5e-4),
-        ("tip_v:link1", 5e-3),
+        ("tip_v:link1", 4e-3),
         ("tip_w:link2", 1.5e-3),
         ("tip_v:link2", 1.5e-3),
-        ("ee_x", 1e-6),
-        ("ee_y", 5e-5),
+        ("ee_x", 2e-6),
+        ("ee_y", 6e-5),
         ("ee_z", 1e-3),
     ];
-    // torsion-rigid: tip_v:link1 2.5e-2, tip_v:link2 4.9e-3, ee_z 6.2e-3
+    // torsion-rigid: tip_v:link1 2.4e-2, tip_v:link2 4.7e-3, ee_z 6.2e-3
     check("0.1", &tol, &["tip_v:link1", "tip_v:link2", "ee_z"]);
 }
 

@@ -44,8 +44,8 @@ the planar elements.
 The twist study (--twist, alone): the rolled arm with twisting links (`modes_t` = 0, 1, 2, 4 on both links,
 `poisson` = two_link_models.POISSON on their material: the G of Exudyn's section; the first series' ref-modes
 loaded bending modes, RODAS4 at rtol 1e-8) against Exudyn with the bars' own GJ (32 elements, h = 2.5 ms;
---twist-refine adds 64 elements, h = 1.25 ms) and the torsion-rigid pair, at the full motion and at the
-small one; it writes results/two_link_twist.json and Exudyn's histories with GJ to
+--twist-refine adds 64 elements at h = 1.25 and 0.625 ms, the last the reference) and the torsion-rigid pair,
+at the full motion and at the small one; it writes results/two_link_twist.json and Exudyn's histories with GJ to
 results/two_link_twist_exudyn_reference.csv (the reference of tests/cli_torsion_exudyn.rs). A beam attribute
 `material.NAME=VALUE` (--beam-attr, --series) sets NAME on the beam's <flex:material>.
 
@@ -441,7 +441,8 @@ STATE = {}
 
 # The twist study (--twist): flexrobot's rolled arm with twisting links against Exudyn with the bars' own GJ.
 TWIST_MODES_T = (0, 1, 2, 4)
-TWIST_EXUDYN = [S(32, 2.5e-3, gj_factor=1.0), S(64, 1.25e-3, gj_factor=1.0)]  # the reference; its refinement
+# Exudyn with the bars' GJ, coarse to fine: the first alone, or all with --twist-refine (the last is the reference)
+TWIST_EXUDYN = [S(32, 2.5e-3, gj_factor=1.0), S(64, 1.25e-3, gj_factor=1.0), S(64, 6.25e-4, gj_factor=1.0)]
 TWIST_RIGID = S(32, 2.5e-3)  # Exudyn torsion-rigid (GJ x 1000), for the torsion-rigid pair
 
 
@@ -455,13 +456,14 @@ def twist_attrs(modes_t):
 
 def twist_study(args, workdir):
     """flexrobot (the loaded basis at the series' finest bending modes, modes_t in TWIST_MODES_T, RODAS4 at
-    rtol 1e-8) against Exudyn with the bars' GJ (TWIST_EXUDYN; the first is the reference, --twist-refine adds
-    the second) and against Exudyn torsion-rigid, at the full motion and at the small one; returns the results
-    and the Exudyn histories {label: {scale: history}}."""
+    rtol 1e-8) against Exudyn with the bars' GJ (TWIST_EXUDYN: the first, or all with --twist-refine; the finest
+    run is the reference) and against Exudyn torsion-rigid, at the full motion and at the small one; returns
+    the results and the Exudyn histories with GJ {label: {scale: history}}."""
     variant, quantities = "roll30", QUANTITIES["roll30"]
     robot, arm = ROBOTS[variant], models.read_arm(ROBOTS[variant])
     modes = args.series[0]["ref_modes"]
-    exu_runs = [TWIST_RIGID] + TWIST_EXUDYN[:2 if args.twist_refine else 1]
+    gj_runs = TWIST_EXUDYN if args.twist_refine else TWIST_EXUDYN[:1]
+    exu_runs = [TWIST_RIGID] + gj_runs
     exu, ours, timing = {}, {}, {}
     for s in exu_runs:
         key = models.label(s, "spatial")
@@ -480,7 +482,8 @@ def twist_study(args, workdir):
             timing[f"flexrobot modes={modes} modes_t={mt} scale={scale:g}"] = {"solve_s": solve, "cpu_s": cpu,
                                                                               "stats": stats}
             print(f"flexrobot modes={modes} modes_t={mt} scale={scale:g}: solve {solve:.2f} s", flush=True)
-    ref = models.label(TWIST_EXUDYN[0], "spatial")
+    gj_keys = [models.label(s, "spatial") for s in gj_runs]
+    ref = gj_keys[-1]
     rigid = models.label(TWIST_RIGID, "spatial")
     err = lambda run, against: {f"{sc:g}": history_error(run[sc], against[sc], quantities) for sc in (1.0, SMALL)}
     peaks = lambda h: {f"{sc:g}": {q: float(h[sc][q][np.abs(h[sc][q]).argmax()]) for q in quantities}
@@ -492,20 +495,18 @@ def twist_study(args, workdir):
            "peaks": {ref: peaks(exu[ref]), rigid: peaks(exu[rigid])},
            "exudyn_gj_vs_torsion_rigid": err(exu[ref], exu[rigid]),
            "flexrobot_vs_exudyn_gj": {str(mt): err(ours[mt], exu[ref]) for mt in TWIST_MODES_T},
+           "exudyn_gj_vs_reference": {k: err(exu[k], exu[ref]) for k in gj_keys},
+           "flexrobot_vs_each_exudyn_gj": {k: {str(mt): err(ours[mt], exu[k]) for mt in TWIST_MODES_T}
+                                           for k in gj_keys},
            "flexrobot_rigid_vs_exudyn_rigid": err(ours[0], exu[rigid]),
            "flexrobot_vs_own_finest_twist": {str(mt): err(ours[mt], ours[TWIST_MODES_T[-1]])
                                              for mt in TWIST_MODES_T},
            "timing": timing}
-    if args.twist_refine:
-        fine = models.label(TWIST_EXUDYN[1], "spatial")
-        out["exudyn_refined"] = fine
-        out["exudyn_gj_vs_refined"] = err(exu[ref], exu[fine])
-        out["flexrobot_vs_exudyn_gj_refined"] = {str(mt): err(ours[mt], exu[fine]) for mt in TWIST_MODES_T}
     return out, {k: v for k, v in exu.items() if k != rigid}
 
 
 def write_twist_reference(path, exu, versions):
-    """Exudyn's histories with the bars' GJ: columns LABEL-SHORT/SCALE/QUANTITY (e32 = 32 elements...)."""
+    """Exudyn's histories with the bars' GJ: columns eNhHms/SCALE/QUANTITY (N elements per link, step H ms)."""
     t = next(iter(exu.values()))[1.0]["t"]
     header = ["# Exudyn's histories of the rolled two-link arm with the bars' own torsion stiffness GJ",
               "# (bench/compare/two_link_exudyn.py --twist), the reference of flexrobot's twisting links;",
@@ -517,9 +518,9 @@ def write_twist_reference(path, exu, versions):
               f"# Manoeuvre (scale 1): shoulder=cycloidal:{MOTION[0][0]},{MOTION[0][1]}, elbow=cycloidal:"
               f"{MOTION[1][0]},{MOTION[1][1]}; scale {SMALL:g}: both angles x {SMALL:g}; gravity off, "
               f"t = 0..{T_END} s every {DT_OUT} s.",
-              "# Columns eN/SCALE/QUANTITY: N elements per link (" +
-              ", ".join(f"e{s.elements}: {models.label(s, 'spatial')}" for s in TWIST_EXUDYN
-                        if models.label(s, 'spatial') in exu) + ");",
+              "# Columns eNhHms/SCALE/QUANTITY: N elements per link, fixed step H ms ("
+              + ", ".join(models.label(s, "spatial") for s in TWIST_EXUDYN if models.label(s, "spatial") in exu)
+              + "; the last is the finest);",
               "# tip_w:LINK, tip_v:LINK = the tip's y, z in the link's clamp frame (m); ee_x, ee_y, ee_z = the "
               "world position of link 2's tip (m)."]
     cols = [("t", t)]
@@ -530,7 +531,7 @@ def write_twist_reference(path, exu, versions):
         for scale in (1.0, SMALL):
             h = exu[key][scale]
             for q in QUANTITIES["roll30"]:
-                cols.append((f"e{s.elements}/{scale:g}/{q}", np.interp(t, h["t"], h[q])))
+                cols.append((f"e{s.elements}h{s.h * 1e3:g}ms/{scale:g}/{q}", np.interp(t, h["t"], h[q])))
     lines = header + [",".join(n for n, _ in cols)]
     lines += [",".join(f"{x:.10g}" for x in row) for row in np.column_stack([c for _, c in cols])]
     Path(path).write_text("\n".join(lines) + "\n")
@@ -612,7 +613,7 @@ def main():
                     help="only the twist study (twist_study): writes --out (default results/two_link_twist.json) "
                          "and two_link_twist_exudyn_reference.csv beside it")
     ap.add_argument("--twist-refine", action="store_true",
-                    help="the twist study also with Exudyn's refined run (64 elements, h/2)")
+                    help="the twist study also with Exudyn's refined runs (TWIST_EXUDYN: 64 elements, h/2, h/4)")
     ap.add_argument("--smoke", action="store_true", help="coarse, short runs only (a quick check that both run)")
     args = ap.parse_args()
     args.modes = [int(x) for x in args.modes.split(",")]
