@@ -11,6 +11,7 @@
 
 pub mod bounds;
 pub mod info;
+pub mod interrupt;
 pub mod output;
 pub mod paper;
 pub mod plot;

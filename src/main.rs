@@ -1,12 +1,15 @@
 //! The `flexrobot` command line: the library's jobs for people who don't write Rust.
 //!
-//! Exit codes: 0 success, 2 bad input (a robot file that does not load, bad arguments), 1 other failure.
+//! Exit codes: 0 success, 2 bad input (a robot file that does not load, bad arguments), 1 other failure,
+//! 130 (SIGINT, Ctrl-C) or 143 (SIGTERM) for `simulate`, `sweep`, `size` and `paper` stopped by the
+//! signal, with no partial output file left behind ([`flexrobot::interrupt`]).
 //! Each command lives in its own file in `cli/`; this file parses the command line and dispatches.
 
 use clap::{Parser, Subcommand};
 use cli::{
     check, codegen, dynamics, equations, info, linearize, modes, paper, simulate, size, sweep,
 };
+use flexrobot::interrupt;
 use std::process::ExitCode;
 
 mod cli;
@@ -56,6 +59,16 @@ fn run() -> ExitCode {
         }
     };
     cli::common::set_quiet(cli.quiet);
+    // The long commands poll the stop flag of SIGINT/SIGTERM; the others keep the default action (the
+    // signal ends them at once, and they write their outputs only at the end, atomically).
+    if matches!(
+        cli.command,
+        Command::Simulate(_) | Command::Sweep(_) | Command::Size(_) | Command::Paper(_)
+    ) && let Err(e) = interrupt::install()
+    {
+        eprintln!("error: cannot install the SIGINT/SIGTERM handlers: {e}");
+        return ExitCode::from(1);
+    }
     let result = match &cli.command {
         Command::Check(a) => check::run(a),
         Command::Info(a) => info::run(a),
@@ -71,6 +84,12 @@ fn run() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // A failure after a stop request is the interruption's (a cancelled run, an abandoned write):
+        // exit 128 + the signal's number, as the shells report a process the signal ended.
+        Err(_) if let Some(signal) = interrupt::requested() => {
+            eprintln!("error: interrupted by {signal}");
+            ExitCode::from(signal.exit_code())
+        }
         Err(f) => {
             eprintln!("error: {}", f.message);
             ExitCode::from(f.code)

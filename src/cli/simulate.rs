@@ -248,6 +248,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
         b.set_length(1000);
         sim.on_progress(move |f| b.set_position((f * 1000.0).round() as u64));
     }
+    sim.stop_when(|| flexrobot::interrupt::requested().is_some());
     let started = std::time::Instant::now();
     let run = sim.run(&options).map_err(simulation_failure);
     if let Some(b) = &bar {

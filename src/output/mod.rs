@@ -9,6 +9,9 @@
 //!   descriptors (`/dev/fd/N`): opened and written directly, never replaced;
 //! * `-` or `/dev/stdout`: standard output.
 //!
+//! Once a stop is requested ([`crate::interrupt`]), every write fails and a temporary file is removed,
+//! never renamed into place.
+//!
 //! [`OutputPath`] checks a path before any work is done (its directory exists and is writable, it is not
 //! a directory where a file is expected). The library crates compute and write onto any
 //! [`std::io::Write`]; only this crate touches files.
@@ -17,6 +20,7 @@ mod path;
 
 pub use path::{OutputKind, OutputPath, OutputPathError, OutputProblem};
 
+use crate::interrupt::{self, Checked};
 use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -142,7 +146,7 @@ pub fn write_atomically(
     };
     match destination(path).map_err(error)? {
         Destination::Stdout => {
-            let mut w = BufWriter::new(io::stdout().lock());
+            let mut w = BufWriter::new(Checked(io::stdout().lock()));
             match fill(&mut w).and_then(|()| w.flush()) {
                 Err(e) if e.kind() != io::ErrorKind::BrokenPipe => Err(error(e)),
                 _ => Ok(()),
@@ -153,7 +157,7 @@ pub fn write_atomically(
                 .write(true)
                 .open(&target)
                 .map_err(error)?;
-            let mut w = BufWriter::new(file);
+            let mut w = BufWriter::new(Checked(file));
             fill(&mut w).and_then(|()| w.flush()).map_err(error)
         }
         Destination::Replace(target) => replace(&target, fill).map_err(error),
@@ -193,11 +197,13 @@ fn replace(target: &Path, fill: impl FnOnce(&mut dyn Write) -> io::Result<()>) -
         .create_new(true)
         .open(&tmp)?;
     let result = (|| {
-        let mut w = BufWriter::new(file);
+        let mut w = BufWriter::new(Checked(file));
         fill(&mut w)?;
-        let file = w.into_inner().map_err(io::IntoInnerError::into_error)?;
+        let Checked(file) = w.into_inner().map_err(io::IntoInnerError::into_error)?;
         file.sync_all()?;
         drop(file);
+        // An interrupted process abandons the file rather than completing it.
+        interrupt::check().map_err(io::Error::other)?;
         fs::rename(&tmp, target)
     })();
     if result.is_err() {

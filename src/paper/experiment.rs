@@ -2,7 +2,7 @@
 
 use chain::{
     ChainModel, Controller, Drive, Method, OutputTimes, RobotDescription, Signal, Simulation,
-    SimulationOptions, Trajectory,
+    SimulationError, SimulationOptions, Trajectory,
 };
 use control::DiscreteController;
 use std::cell::RefCell;
@@ -44,16 +44,20 @@ pub struct ExperimentRun {
 /// DOP853 with rtol 10⁻¹⁰ and atol 10⁻¹², restarted at every sample (the input jumps there).
 ///
 /// # Errors
-/// [`PaperError::Rig`] for a rig without the design's sensors or motor, [`PaperError::Simulation`].
+/// [`PaperError::Rig`] for a rig without the design's sensors or motor, [`PaperError::Simulation`],
+/// [`PaperError::Interrupted`] once a stop is requested ([`crate::interrupt`]).
 pub fn run_experiment(
     name: &'static str,
     robot: &RobotDescription,
     controller: &DiscreteController,
     p: &StudyParameters,
 ) -> Result<ExperimentRun, PaperError> {
-    let simulation_error = |source| PaperError::Simulation {
-        experiment: name,
-        source,
+    let simulation_error = |source| match source {
+        SimulationError::Cancelled { .. } => PaperError::Interrupted(crate::interrupt::stopped()),
+        source => PaperError::Simulation {
+            experiment: name,
+            source,
+        },
     };
     let model = ChainModel::new(robot, [0.0; 3]).map_err(|source| PaperError::Load {
         rig: robot.name().to_owned(),
@@ -94,6 +98,7 @@ pub fn run_experiment(
         };
         sim.controller(Controller::new(p.sample_time, &[motor_joint.as_str()], law))
             .map_err(simulation_error)?;
+        sim.stop_when(|| crate::interrupt::requested().is_some());
         let options = SimulationOptions::new(p.t_end)
             .method(Method::dop853(1e-10, 1e-12))
             .output(OutputTimes::Even(p.output_interval));

@@ -127,6 +127,9 @@ pub enum PaperError {
         /// Its value.
         value: f64,
     },
+    /// A stop was requested ([`crate::interrupt`]) before the study finished; nothing was written.
+    #[error(transparent)]
+    Interrupted(#[from] crate::interrupt::Interrupted),
     /// An output file could not be written (nothing of the set was written).
     #[error("cannot write {}: {message}", path.display())]
     Write {

@@ -149,7 +149,8 @@ impl Study {
     /// # Errors
     /// [`PaperError::Write`] naming the file. A failure while writing leaves `dir`'s files as they were;
     /// only a failing rename (which the operating system does not do within a writable directory) could
-    /// leave some replaced. The staging directory is removed either way.
+    /// leave some replaced. The staging directory is removed either way. [`PaperError::Interrupted`] once
+    /// a stop is requested ([`crate::interrupt`]): nothing is replaced.
     pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, PaperError> {
         let write_error = |path: &Path, message: String| PaperError::Write {
             path: path.to_path_buf(),
@@ -160,6 +161,8 @@ impl Study {
         let _ = std::fs::remove_dir_all(&staging);
         std::fs::create_dir(&staging).map_err(|e| write_error(&staging, e.to_string()))?;
         let result = self.write_into(&staging);
+        // An interrupted process leaves the directory as it was.
+        let result = result.and_then(|()| Ok(crate::interrupt::check()?));
         let result = result.and_then(|()| {
             let mut written = Vec::new();
             for name in Self::FILES {

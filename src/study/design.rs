@@ -1,11 +1,13 @@
 //! [`Design`]: a robot file, the parameters to vary, a maneuver and the metrics; evaluates one sample or
 //! a whole sweep in parallel.
 
+use crate::interrupt;
 use crate::study::error::StudyError;
 use crate::study::metric::{self, EndPoint, Metric, ResolvedEndPoint};
 use crate::study::parameter::{self, BoundParameter, Parameter};
 use crate::study::sampling::Sampling;
 use chain::ParameterKind;
+use chain::SimulationError;
 use chain::{
     ChainModel, Drive, LoadError, Method, ModeMethod, ModeOptions, OutputTimes, Profile,
     RobotDescription, Signal, Simulation, SimulationOptions, Suggestion, modal_analysis,
@@ -359,9 +361,13 @@ impl Design {
                 .output(OutputTimes::Even(
                     self.maneuver.t_end / self.maneuver.samples as f64,
                 ));
-            let run = sim.run(&options).map_err(|source| StudyError::Simulation {
-                sample: sample.clone(),
-                source: Box::new(source),
+            sim.stop_when(|| interrupt::requested().is_some());
+            let run = sim.run(&options).map_err(|source| match source {
+                SimulationError::Cancelled { .. } => StudyError::Interrupted(interrupt::stopped()),
+                source => StudyError::Simulation {
+                    sample: sample.clone(),
+                    source: Box::new(source),
+                },
             })?;
             let errors = metric::end_point_errors(&model, &run, end);
             for (o, m) in out.iter_mut().zip(&self.metrics) {
@@ -429,37 +435,101 @@ impl Design {
 
     /// Evaluates the design at every sample of `sampling`, in parallel (rayon), calling `progress` with
     /// the number of finished samples and the total after each one. Failed samples are kept with their
-    /// error; the sweep itself fails only for an unusable sampling.
+    /// error; the sweep itself fails only for an unusable sampling or an interruption.
     ///
     /// # Errors
-    /// [`StudyError::InvalidOption`] from the sampling.
+    /// [`StudyError::InvalidOption`] from the sampling, [`StudyError::Interrupted`] once a stop is
+    /// requested ([`crate::interrupt`]).
     pub fn sweep(
         &self,
         sampling: &Sampling,
         progress: &(dyn Fn(usize, usize) + Sync),
     ) -> Result<SweepResult, StudyError> {
+        self.sweep_resuming(sampling, &[], progress, &|_, _| {})
+    }
+
+    /// The parameter values of every sample of `sampling`, in sampling order (SI units).
+    ///
+    /// # Errors
+    /// [`StudyError::InvalidOption`] from the sampling.
+    pub fn sample_values(&self, sampling: &Sampling) -> Result<Vec<Vec<f64>>, StudyError> {
         let degenerate: Vec<bool> = self
             .params
             .iter()
             .map(|p| p.range.start == p.range.end)
             .collect();
-        let points = sampling.unit_points(&degenerate)?;
-        let total = points.len();
-        let done = AtomicUsize::new(0);
-        let samples = points
-            .par_iter()
+        Ok(sampling
+            .unit_points(&degenerate)?
+            .iter()
             .map(|u| {
-                let values: Vec<f64> = self
-                    .params
+                self.params
                     .iter()
                     .zip(u)
                     .map(|(p, &x)| p.range.start + x * (p.range.end - p.range.start))
-                    .collect();
-                let outcome = self.evaluate(&values).map_err(|e| e.to_string());
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                Sample { values, outcome }
+                    .collect()
             })
-            .collect();
+            .collect())
+    }
+
+    /// [`Design::sweep`] that takes the samples `finished` earlier (each with its index in the sampling)
+    /// as they are and evaluates only the others, calling `on_sample(index, sample)` as each of those
+    /// finishes (from the worker threads, in completion order): a sweep that records its samples as they
+    /// complete can be finished after an interruption, and the sampling being seeded, the result is the
+    /// one an uninterrupted sweep gives.
+    ///
+    /// # Errors
+    /// As [`Design::sweep`]; [`StudyError::Resume`] for a finished sample whose index is outside the
+    /// sampling, given twice, or whose values are not the sampling's at that index.
+    pub fn sweep_resuming(
+        &self,
+        sampling: &Sampling,
+        finished: &[(usize, Sample)],
+        progress: &(dyn Fn(usize, usize) + Sync),
+        on_sample: &(dyn Fn(usize, &Sample) + Sync),
+    ) -> Result<SweepResult, StudyError> {
+        let points = self.sample_values(sampling)?;
+        let total = points.len();
+        let mut known: Vec<Option<&Sample>> = vec![None; total];
+        for (index, sample) in finished {
+            let resume = |reason: String| StudyError::Resume {
+                index: *index,
+                reason,
+            };
+            let Some(slot) = known.get_mut(*index) else {
+                return Err(resume(format!("the sampling has {total} samples")));
+            };
+            if slot.is_some() {
+                return Err(resume("given twice".into()));
+            }
+            if sample.values != points[*index] {
+                return Err(resume(format!(
+                    "its values ({}) are not the sampling's ({}): another study or seed",
+                    self.label(&sample.values),
+                    self.label(&points[*index])
+                )));
+            }
+            *slot = Some(sample);
+        }
+        let done = AtomicUsize::new(finished.len());
+        let samples = points
+            .into_par_iter()
+            .zip(known)
+            .enumerate()
+            .map(|(index, (values, known))| {
+                if let Some(sample) = known {
+                    return Ok(sample.clone());
+                }
+                interrupt::check()?;
+                let outcome = match self.evaluate(&values) {
+                    Err(StudyError::Interrupted(e)) => return Err(StudyError::Interrupted(e)),
+                    outcome => outcome.map_err(|e| e.to_string()),
+                };
+                let sample = Sample { values, outcome };
+                on_sample(index, &sample);
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                Ok(sample)
+            })
+            .collect::<Result<Vec<_>, StudyError>>()?;
         Ok(SweepResult {
             parameters: self.parameter_labels(),
             parameter_units: self.params.iter().map(|p| p.kind.unit()).collect(),

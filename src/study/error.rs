@@ -113,6 +113,17 @@ pub enum StudyError {
         /// What went wrong.
         reason: String,
     },
+    /// A sample given to resume a sweep does not belong to it.
+    #[error("resumed sample {index}: {reason}")]
+    Resume {
+        /// Its index in the sampling.
+        index: usize,
+        /// What does not match.
+        reason: String,
+    },
+    /// A stop was requested ([`crate::interrupt`]) before the study finished.
+    #[error(transparent)]
+    Interrupted(#[from] crate::interrupt::Interrupted),
     /// Dimension selection found no section in the bounds that meets the requirement.
     #[error("no section between scale {lo} and {hi} meets {metric} ≤ {required}: {reason}")]
     Infeasible {

@@ -48,7 +48,8 @@ pub struct SizingResult {
 ///
 /// # Errors
 /// [`StudyError::Target`] if the link has no rectangular section, [`StudyError::InvalidOption`] for bad
-/// bounds, [`StudyError::Infeasible`] if no scanned scale meets the requirement, and the errors of
+/// bounds, [`StudyError::Infeasible`] if no scanned scale meets the requirement,
+/// [`StudyError::Interrupted`] once a stop is requested ([`crate::interrupt`]), and the errors of
 /// [`Design::new`].
 #[allow(clippy::too_many_arguments)]
 pub fn smallest_section(
@@ -145,18 +146,23 @@ pub fn smallest_section(
             v >= required
         }
     };
-    let eval = |s: f64| -> f64 {
-        design
-            .evaluate(&values_at(s))
-            .map(|v| v[0])
-            .unwrap_or(f64::NAN)
+    // A failed run counts as infeasible (NaN); an interruption ends the search.
+    let eval = |s: f64| -> Result<f64, StudyError> {
+        match design.evaluate(&values_at(s)) {
+            Ok(v) => Ok(v[0]),
+            Err(StudyError::Interrupted(e)) => Err(StudyError::Interrupted(e)),
+            Err(_) => Ok(f64::NAN),
+        }
     };
     // Coarse scan, geometric in the scale.
     let n = 9;
     let scan: Vec<f64> = (0..n)
         .map(|k| lo * (hi / lo).powf(k as f64 / (n - 1) as f64))
         .collect();
-    let scanned: Vec<(f64, f64)> = scan.par_iter().map(|&s| (s, eval(s))).collect();
+    let scanned: Vec<(f64, f64)> = scan
+        .par_iter()
+        .map(|&s| Ok((s, eval(s)?)))
+        .collect::<Result<_, StudyError>>()?;
     let mut evaluations = scanned.clone();
     let first_ok = scanned.iter().position(|(_, v)| feasible(*v));
     let Some(k) = first_ok else {
@@ -180,7 +186,7 @@ pub fn smallest_section(
     if k > 0 {
         while (b - a) > rel_tol * b {
             let m = (a * b).sqrt();
-            let v = eval(m);
+            let v = eval(m)?;
             evaluations.push((m, v));
             if feasible(v) {
                 b = m;

@@ -24,6 +24,8 @@ pub(super) struct Driver<'d, 'a, 'm> {
     pub(super) next_output: usize,
     pub(super) t_end: f64,
     pub(super) progress: Option<&'d mut (dyn FnMut(f64) + 'm)>,
+    /// Polled before every step: `true` stops the run with [`SimulationError::Cancelled`].
+    pub(super) stop: Option<&'d (dyn Fn() -> bool + 'm)>,
     pub(super) last_progress: f64,
     pub(super) stats: RunStats,
     pub(super) trajectory: &'d mut Trajectory,
@@ -98,6 +100,9 @@ impl Driver<'_, '_, '_> {
         let mut rejections = 0usize;
         let mut faulty = 0usize;
         while tb - m.t() > tiny {
+            if self.stop.is_some_and(|stop| stop()) {
+                return Err(SimulationError::Cancelled { time: m.t() });
+            }
             if m.t() + m.h() > tb {
                 m.set_h(tb - m.t());
             }

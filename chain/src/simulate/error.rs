@@ -124,6 +124,13 @@ pub enum SimulationError {
         /// Time (s).
         time: f64,
     },
+    /// The caller's stop check ([`Simulation::stop_when`](super::Simulation::stop_when)) asked the run to
+    /// stop; the trajectory so far is dropped.
+    #[error("stopped on request at t = {time} s")]
+    Cancelled {
+        /// The time reached (s).
+        time: f64,
+    },
     /// Another error of the integrator.
     #[error("integrator: {message}")]
     Integrator {

@@ -27,6 +27,7 @@ pub struct Simulation<'m> {
     joints: Vec<JointSlot>,
     controller: Option<Controller<'m>>,
     progress: Option<Box<dyn FnMut(f64) + 'm>>,
+    stop: Option<Box<dyn Fn() -> bool + 'm>>,
     integrands: Vec<Integrand<'m>>,
     end_effector: usize,
 }
@@ -63,6 +64,7 @@ impl<'m> Simulation<'m> {
             joints,
             controller: None,
             progress: None,
+            stop: None,
             integrands: Vec::new(),
             end_effector: model.bodies.len().saturating_sub(1),
         }
@@ -132,6 +134,14 @@ impl<'m> Simulation<'m> {
         self
     }
 
+    /// Stops the run when `stop()` returns `true` (a user's interruption, a time budget): it is called
+    /// before every step, so it must be cheap (an atomic load), and the run then ends with
+    /// [`SimulationError::Cancelled`] at the time reached.
+    pub fn stop_when(&mut self, stop: impl Fn() -> bool + 'm) -> &mut Self {
+        self.stop = Some(Box::new(stop));
+        self
+    }
+
     /// Reports the origin of link `link` as the end effector.
     ///
     /// # Errors
@@ -153,7 +163,8 @@ impl<'m> Simulation<'m> {
     /// [`SimulationError::InvalidOption`], [`SimulationError::InitialState`] or
     /// [`SimulationError::Controller`] for a bad set-up; [`SimulationError::NonFinite`],
     /// [`SimulationError::NotPositiveDefinite`], [`SimulationError::StepSizeCollapse`],
-    /// [`SimulationError::MaxSteps`] or [`SimulationError::Integrator`] during the run.
+    /// [`SimulationError::MaxSteps`] or [`SimulationError::Integrator`] during the run;
+    /// [`SimulationError::Cancelled`] when the stop check of [`Simulation::stop_when`] says so.
     pub fn run(&mut self, options: &SimulationOptions) -> Result<Trajectory, SimulationError> {
         let outputs = validate(options)?;
         let model = self.model;
@@ -209,6 +220,7 @@ impl<'m> Simulation<'m> {
             next_output: 0,
             t_end: options.t_end,
             progress: self.progress.as_deref_mut(),
+            stop: self.stop.as_deref(),
             last_progress: -1.0,
             stats: RunStats::default(),
             trajectory: &mut trajectory,

@@ -1,0 +1,161 @@
+//! SIGINT and SIGTERM during the long commands: the exit status is 128 + the signal's number (130, 143,
+//! the shells' convention for a process a signal ended) and no output file, partial or temporary, is left.
+#![cfg(unix)]
+
+mod cli_support;
+
+use cli_support::{TempDir, rig};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// `true` once the process catches both SIGINT and SIGTERM (Linux: the `SigCgt` mask of
+/// /proc/PID/status, bit n − 1 for signal n); elsewhere after a fixed wait.
+fn handlers_installed(child: &Child, since: Instant) -> bool {
+    match std::fs::read_to_string(format!("/proc/{}/status", child.id())) {
+        Ok(status) => status
+            .lines()
+            .find_map(|l| l.strip_prefix("SigCgt:"))
+            .and_then(|m| u64::from_str_radix(m.trim(), 16).ok())
+            .is_some_and(|mask| mask & (1 << 1) != 0 && mask & (1 << 14) != 0),
+        Err(_) => since.elapsed() > Duration::from_secs(2),
+    }
+}
+
+/// Runs `flexrobot ARGS`, sends `signal` once its handlers are in place and its run has gone on for a
+/// moment, and returns its exit code and standard error.
+fn interrupted(args: &[&str], signal: libc::c_int) -> (Option<i32>, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let started = Instant::now();
+    while !handlers_installed(&child, started) {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "flexrobot {} ended before its handlers were installed",
+            args.join(" ")
+        );
+        assert!(started.elapsed() < Duration::from_secs(60), "no handlers");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    // Into the computation (loading and checking the robot takes milliseconds).
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "flexrobot {} finished before the signal; make its run longer",
+        args.join(" ")
+    );
+    let pid = libc::pid_t::try_from(child.id()).unwrap();
+    // SAFETY: `kill` on our own child's id; no memory is involved.
+    assert_eq!(unsafe { libc::kill(pid, signal) }, 0);
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(
+        started.elapsed() < Duration::from_secs(120),
+        "the run did not stop promptly: {stderr}"
+    );
+    (out.status.code(), stderr)
+}
+
+/// What is left in `dir` (nothing, for an interrupted run).
+fn left_in(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .map(|d| {
+            d.map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+#[test]
+fn simulate_stops_on_sigint_and_sigterm_without_output() {
+    for (signal, code, name) in [
+        (libc::SIGINT, 130, "SIGINT"),
+        (libc::SIGTERM, 143, "SIGTERM"),
+    ] {
+        let dir = TempDir::new(&format!("interrupt-simulate-{name}"));
+        let (csv, png) = (dir.0.join("run.csv"), dir.0.join("run.png"));
+        let rig = rig();
+        let (status, stderr) = interrupted(
+            &[
+                "simulate",
+                s(&rig),
+                "--t-end",
+                "100000",
+                "--voltage",
+                "motor=step:2",
+                "--out",
+                s(&csv),
+                "--plot",
+                s(&png),
+            ],
+            signal,
+        );
+        assert_eq!(status, Some(code), "{name}: {stderr}");
+        assert_eq!(stderr.trim(), format!("error: interrupted by {name}"));
+        assert_eq!(left_in(&dir.0), Vec::<String>::new(), "{name}");
+    }
+}
+
+#[test]
+fn sweep_and_size_stop_on_a_signal_without_output() {
+    let dir = TempDir::new("interrupt-studies");
+    let rig = rig();
+    let (csv, json) = (dir.0.join("sweep.csv"), dir.0.join("sweep.json"));
+    let maneuver = ["--maneuver", "motor=cycloidal:0.3,1", "--t-end", "2000"];
+    let sweep = [
+        &[
+            "sweep",
+            s(&rig),
+            "--param",
+            "zeta_L=-0.2:0.2",
+            "--samples",
+            "8",
+        ][..],
+        &maneuver,
+        &[
+            "--metric",
+            "peak_error",
+            "--out",
+            s(&csv),
+            "--json",
+            s(&json),
+        ],
+    ]
+    .concat();
+    let (status, stderr) = interrupted(&sweep, libc::SIGTERM);
+    assert_eq!(status, Some(143), "{stderr}");
+    assert_eq!(stderr.trim(), "error: interrupted by SIGTERM");
+    assert_eq!(left_in(&dir.0), Vec::<String>::new());
+
+    let size = [
+        &["size", s(&rig), "--bounds", "0.5:4", "--require", "1e-3"][..],
+        &maneuver,
+        &["--metric", "peak_error", "--json", s(&json)],
+    ]
+    .concat();
+    let (status, stderr) = interrupted(&size, libc::SIGINT);
+    assert_eq!(status, Some(130), "{stderr}");
+    assert_eq!(stderr.trim(), "error: interrupted by SIGINT");
+    assert_eq!(left_in(&dir.0), Vec::<String>::new());
+}
+
+#[test]
+fn paper_stops_on_sigint_without_output() {
+    let dir = TempDir::new("interrupt-paper");
+    let out = dir.0.join("paper");
+    let (status, stderr) = interrupted(
+        &["paper", "--out", s(&out), "--t-end", "5000"],
+        libc::SIGINT,
+    );
+    assert_eq!(status, Some(130), "{stderr}");
+    assert_eq!(stderr.trim(), "error: interrupted by SIGINT");
+    assert_eq!(left_in(&out), Vec::<String>::new());
+}
