@@ -29,6 +29,11 @@ fn handlers_installed(child: &Child, since: Instant) -> bool {
 /// Runs `flexrobot ARGS`, sends `signal` once its handlers are in place and its run has gone on for a
 /// moment, and returns its exit code and standard error.
 fn interrupted(args: &[&str], signal: libc::c_int) -> (Option<i32>, String) {
+    interrupted_after(args, signal, Duration::from_millis(300))
+}
+
+/// [`interrupted`] with the signal `after` the handlers are in place.
+fn interrupted_after(args: &[&str], signal: libc::c_int, after: Duration) -> (Option<i32>, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
         .args(args)
         .stdout(Stdio::null())
@@ -46,7 +51,7 @@ fn interrupted(args: &[&str], signal: libc::c_int) -> (Option<i32>, String) {
         std::thread::sleep(Duration::from_millis(10));
     }
     // Into the computation (loading and checking the robot takes milliseconds).
-    std::thread::sleep(Duration::from_millis(300));
+    std::thread::sleep(after);
     assert!(
         child.try_wait().unwrap().is_none(),
         "flexrobot {} finished before the signal; make its run longer",
@@ -158,4 +163,73 @@ fn paper_stops_on_sigint_without_output() {
     assert_eq!(status, Some(130), "{stderr}");
     assert_eq!(stderr.trim(), "error: interrupted by SIGINT");
     assert_eq!(left_in(&out), Vec::<String>::new());
+}
+
+/// A sweep with a journal keeps the samples finished before Ctrl-C, and the same command then finishes
+/// it with the files of an uninterrupted sweep.
+#[test]
+fn an_interrupted_sweep_is_finished_from_its_journal() {
+    let dir = TempDir::new("interrupt-resume");
+    let p = |name: &str| dir.0.join(name);
+    let rig = rig();
+    let study = |out: &Path, journal: &Path| -> Vec<String> {
+        [
+            "sweep",
+            s(&rig),
+            "--param",
+            "zeta_L=-0.2:0.2",
+            "--samples",
+            "32",
+            "--seed",
+            "2",
+            "--maneuver",
+            "motor=cycloidal:0.3,1",
+            "--t-end",
+            "2",
+            "--metric",
+            "peak_error",
+            "--out",
+            s(out),
+            "--resume",
+            s(journal),
+        ]
+        .map(String::from)
+        .to_vec()
+    };
+    let args = study(&p("resumed.csv"), &p("run.journal"));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (status, stderr) = interrupted_after(&args, libc::SIGINT, Duration::from_millis(1000));
+    assert_eq!(status, Some(130), "{stderr}");
+    assert_eq!(left_in(&dir.0), vec!["run.journal".to_string()]);
+    let journal = std::fs::read_to_string(p("run.journal")).unwrap();
+    let finished = journal.lines().count() - 3;
+    assert!(finished < 32 && journal.ends_with('\n'), "{journal}");
+
+    let resumed = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
+        .args(&args)
+        .output()
+        .unwrap();
+    assert_eq!(
+        resumed.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    if finished > 0 {
+        let stdout = String::from_utf8_lossy(&resumed.stdout);
+        assert!(
+            stdout.contains(&format!("{finished} samples taken from the journal")),
+            "{stdout}"
+        );
+    }
+    let whole = study(&p("whole.csv"), &p("whole.journal"));
+    let whole = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
+        .args(&whole)
+        .output()
+        .unwrap();
+    assert_eq!(whole.status.code(), Some(0));
+    assert_eq!(
+        std::fs::read(p("resumed.csv")).unwrap(),
+        std::fs::read(p("whole.csv")).unwrap()
+    );
 }

@@ -4,9 +4,11 @@ use super::common::{
     Failure, bad, emit, failed, note, output_path, plot_path, progress_bar, read_text, write_whole,
 };
 use super::maneuver::{ManeuverArgs, study_failure};
-use flexrobot::output::OutputKind;
-use flexrobot::study::{Design, Metric, Parameter, Sampling, SweepResult};
+use flexrobot::output::{OutputKind, OutputPath};
+use flexrobot::study::{Design, Metric, Parameter, Sample, Sampling, StudyError, SweepResult};
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// The parameters, metrics and examples, for `--help`.
 pub const EXAMPLES: &str = "\
@@ -69,6 +71,11 @@ pub struct SweepArgs {
     /// Plot the first metric against each parameter (.png or .svg).
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
+    /// Record each sample in this journal as it finishes (created if absent), and take the samples
+    /// already in it instead of computing them: a sweep stopped by Ctrl-C or a crash is finished by the
+    /// same command. The journal holds only this study's samples (another study's is refused).
+    #[arg(long, value_name = "FILE")]
+    resume: Option<PathBuf>,
 }
 
 /// Runs the command.
@@ -76,6 +83,11 @@ pub fn run(a: &SweepArgs) -> Result<(), Failure> {
     let out = output_path("--out", a.out.as_deref(), OutputKind::File)?;
     let json = output_path("--json", a.json.as_deref(), OutputKind::File)?;
     let plot_out = plot_path(a.plot.as_deref())?;
+    let journal = output_path("--resume", a.resume.as_deref(), OutputKind::File)?;
+    if journal.as_ref().is_some_and(OutputPath::is_stdout) {
+        return Err(bad("--resume -: the journal must be a file"));
+    }
+    let journal = journal.map(|j| j.path().to_path_buf());
     let params = a
         .params
         .iter()
@@ -116,10 +128,14 @@ pub fn run(a: &SweepArgs) -> Result<(), Failure> {
         }
     };
     let started = std::time::Instant::now();
-    let result = design.sweep(&sampling, &report).map_err(study_failure)?;
+    let result = match &journal {
+        None => design.sweep(&sampling, &report),
+        Some(path) => sweep_with_journal(&design, &sampling, path, &report)?,
+    };
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    let result = result.map_err(study_failure)?;
     emit(&summary(&result, started.elapsed().as_secs_f64()));
     if result.failures() == result.samples.len() {
         let first = result
@@ -146,6 +162,70 @@ pub fn run(a: &SweepArgs) -> Result<(), Failure> {
         note(&format!("wrote {}\n", out.path().display()));
     }
     Ok(())
+}
+
+/// The sweep with its journal at `path` ([`SweepArgs::resume`]): the samples already in it are taken,
+/// the journal is rewritten whole with them (dropping an incomplete last line), and each new sample is
+/// appended as it finishes. A journal that cannot be read or written is exit 1 (2 if it is another
+/// study's), before the sweep.
+fn sweep_with_journal(
+    design: &Design,
+    sampling: &Sampling,
+    path: &Path,
+    report: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Result<SweepResult, StudyError>, Failure> {
+    let named = |e: &dyn std::fmt::Display| format!("--resume {}: {e}", path.display());
+    let header = design
+        .journal_header(sampling)
+        .map_err(|e| bad(named(&e)))?;
+    let finished = match std::fs::read_to_string(path) {
+        Ok(text) => design
+            .read_journal(sampling, &text)
+            .map_err(|e| bad(named(&e)))?,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+        Err(e) => return Err(failed(named(&e))),
+    };
+    let mut text = header;
+    for (index, sample) in &finished {
+        text.push_str(&design.journal_line(*index, sample));
+    }
+    flexrobot::output::write_atomically(path, |w| w.write_all(text.as_bytes()))
+        .map_err(|e| failed(e.to_string()))?;
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(path)
+        .map_err(|e| failed(named(&e)))?;
+    let file = Mutex::new(file);
+    let write_error = Mutex::new(None::<std::io::Error>);
+    // One write per line (O_APPEND), so that a crash leaves at most an incomplete last line.
+    let record = |index: usize, sample: &Sample| {
+        let line = design.journal_line(index, sample);
+        let written = match file.lock() {
+            Ok(mut f) => f.write_all(line.as_bytes()),
+            Err(_) => Ok(()),
+        };
+        if let (Err(e), Ok(mut slot)) = (written, write_error.lock()) {
+            slot.get_or_insert(e);
+        }
+    };
+    if !finished.is_empty() {
+        note(&format!(
+            "--resume {}: {} samples taken from the journal\n",
+            path.display(),
+            finished.len()
+        ));
+    }
+    let result = design.sweep_resuming(sampling, &finished, report, &record);
+    if let Some(e) = write_error.into_inner().ok().flatten() {
+        return Err(failed(named(&e)));
+    }
+    if let Err(StudyError::Interrupted(_)) = &result {
+        note(&format!(
+            "--resume {}: the finished samples are kept; the same command finishes the sweep\n",
+            path.display()
+        ));
+    }
+    Ok(result)
 }
 
 fn summary(r: &SweepResult, elapsed: f64) -> String {

@@ -198,12 +198,12 @@ impl SweepResult {
 /// A design study: the robot file, the parameters, the maneuver and the metrics, checked once.
 #[derive(Debug, Clone)]
 pub struct Design {
-    source: String,
+    pub(super) source: String,
     source_name: String,
-    params: Vec<BoundParameter>,
-    maneuver: Maneuver,
-    metrics: Vec<Metric>,
-    end_point: EndPoint,
+    pub(super) params: Vec<BoundParameter>,
+    pub(super) maneuver: Maneuver,
+    pub(super) metrics: Vec<Metric>,
+    pub(super) end_point: EndPoint,
     nominal: RobotDescription,
 }
 

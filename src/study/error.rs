@@ -121,6 +121,14 @@ pub enum StudyError {
         /// What does not match.
         reason: String,
     },
+    /// A sweep's journal does not belong to the study or does not parse.
+    #[error("journal line {line}: {reason}")]
+    Journal {
+        /// The line (from 1).
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
     /// A stop was requested ([`crate::interrupt`]) before the study finished.
     #[error(transparent)]
     Interrupted(#[from] crate::interrupt::Interrupted),

@@ -12,6 +12,7 @@
 
 mod design;
 mod error;
+mod journal;
 mod metric;
 mod parameter;
 mod sampling;
