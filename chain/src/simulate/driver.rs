@@ -15,6 +15,9 @@ pub(super) type Rk4 = ExplicitRungeKutta<Ordinary, Fixed, f64, Vec<f64>, 4, 4, 4
 
 /// Consecutive rejected steps with a failing evaluation before the failure is reported.
 const MAX_FAULTY_REJECTIONS: usize = 12;
+/// The cause of [`SimulationError::StepSizeCollapse`] when the step size itself collapsed.
+const COLLAPSED: &str =
+    "the step size collapsed (a stiff or discontinuous input, or tolerances too tight)";
 /// Consecutive rejected steps before the step size is declared collapsed.
 const MAX_REJECTIONS: usize = 200;
 
@@ -34,12 +37,14 @@ pub(super) struct Driver<'d, 'a, 'm> {
 
 fn integrator_error(e: OdeError<f64, Vec<f64>>) -> SimulationError {
     match e {
-        OdeError::StepSize { t, .. } => SimulationError::StepSizeCollapse { time: t },
+        OdeError::StepSize { t, .. } => SimulationError::Integrator {
+            message: format!("{COLLAPSED} at t = {t} s"),
+        },
         OdeError::MaxSteps { t, .. } => SimulationError::MaxSteps { time: t },
         OdeError::Stiffness { t, .. } => SimulationError::Integrator {
             message: format!(
-                "the problem is stiff at t = {t} s for the explicit integrator (try a fixed step, or a smaller \
-                 Coulomb velocity scale or motor inductance)"
+                "the problem is stiff for the explicit integrator near t = {t} s (try a fixed step, or a \
+                 smaller Coulomb velocity scale or motor inductance)"
             ),
         },
         OdeError::BadInput { msg } => SimulationError::Integrator { message: msg },
@@ -108,10 +113,26 @@ impl Driver<'_, '_, '_> {
             }
             let step = m.step(ode);
             let fault = self.take_fault();
-            let evals = step.map_err(|e| match &fault {
-                Some(f) => f.clone().error(),
-                None => integrator_error(e),
-            })?;
+            let evals = match step {
+                Ok(evals) => evals,
+                Err(e) => {
+                    return Err(match fault {
+                        Some(f) => f.error(),
+                        // A step that failed from the accepted state (t, y), named by that state.
+                        None => match e {
+                            OdeError::StepSize { .. } => {
+                                self.collapse(COLLAPSED.into(), m.t(), m.y())
+                            }
+                            e => match integrator_error(e) {
+                                SimulationError::Integrator { message } => {
+                                    self.collapse(message, m.t(), m.y())
+                                }
+                                other => other,
+                            },
+                        },
+                    });
+                }
+            };
             self.stats.evaluations += evals.function;
             self.stats.jacobians += evals.jacobian;
             let rejected = matches!(m.status(), Status::RejectedStep);
@@ -130,7 +151,7 @@ impl Driver<'_, '_, '_> {
                 self.stats.rejected_steps += 1;
                 rejections += 1;
                 if rejections >= MAX_REJECTIONS {
-                    return Err(SimulationError::StepSizeCollapse { time: m.t() });
+                    return Err(self.collapse(COLLAPSED.into(), m.t(), m.y()));
                 }
                 continue;
             }
@@ -141,7 +162,7 @@ impl Driver<'_, '_, '_> {
             self.check_state(t, m.y())?;
             self.check_deflection(t, m.y())?;
             if t - t_prev <= 4.0 * f64::EPSILON * t.abs().max(1.0) && tb - t > tiny {
-                return Err(SimulationError::StepSizeCollapse { time: t });
+                return Err(self.collapse(COLLAPSED.into(), t, m.y()));
             }
             y_now.copy_from_slice(m.y());
             // Outputs in (t_prev, t]; at the segment end, those up to tb.
@@ -159,6 +180,17 @@ impl Driver<'_, '_, '_> {
         let t_now = m.t();
         self.emit_until(t_now, t_now, tb, &y_end, None::<&mut M>)?;
         Ok(y_end)
+    }
+
+    /// A failed step from the accepted state (t, y) (`cause`: a collapsed step size, an implicit step that
+    /// did not converge), named by the state ([`Rhs::step_failure`]).
+    fn collapse(&self, cause: String, t: f64, y: &[f64]) -> SimulationError {
+        let named = self.rhs.step_failure(t, y, cause.clone());
+        // Naming evaluates the dynamics; it leaves no fault for the run.
+        self.take_fault();
+        named.unwrap_or_else(|| SimulationError::Integrator {
+            message: format!("{cause} at t = {t} s"),
+        })
     }
 
     /// Checks an accepted state for non-finite values, naming the coordinate.

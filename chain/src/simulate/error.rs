@@ -80,15 +80,20 @@ pub enum SimulationError {
         /// `integrand`, `integral`, `state Jacobian`.
         quantity: &'static str,
     },
-    /// The mass-matrix block of the free coordinates is not positive definite: the deflections are outside
-    /// the model's small-deflection range (or a free coordinate has no inertia).
+    /// The mass-matrix block M_FF of the free coordinates is not positive definite: the deflections are
+    /// outside the model's small-deflection range (or a free coordinate has no inertia).
     #[error(
-        "the mass matrix of the free coordinates is not positive definite at t = {time} s (deflections outside \
-         the small-deflection range, or a free coordinate without inertia)"
+        "the mass matrix of the free coordinates is not positive definite at t = {time} s (Cholesky pivot \
+         {pivot:.3e} of its diagonal entry at `{coordinate}`): deflections outside the small-deflection \
+         range, or a free coordinate without inertia"
     )]
     NotPositiveDefinite {
         /// Time (s).
         time: f64,
+        /// The free coordinate at whose pivot the factorisation M_FF = L Lᵀ (in coordinate order) fails.
+        coordinate: String,
+        /// That pivot relative to its diagonal entry, d_j / M_jj: ≤ 0, or not finite.
+        pivot: f64,
     },
     /// A flexible link's tip deflection exceeded the limit ([`SimulationOptions::deflection_limit`](super::SimulationOptions::deflection_limit) times
     /// its length): the small-deflection model no longer applies (or the motion diverges).
@@ -108,13 +113,29 @@ pub enum SimulationError {
         /// The limit as a fraction of the link's length.
         ratio: f64,
     },
-    /// The adaptive step size collapsed (the integrator could not meet the tolerance).
+    /// The integrator could not go on from the accepted state at `time`: its step size collapsed (it could
+    /// not meet the tolerance), or an implicit step did not converge. In a diverging run the accelerations
+    /// grow without bound as M_FF approaches a loss of definiteness, so the error names the free coordinate
+    /// with the largest acceleration there and M_FF's smallest relative Cholesky pivot d_j / M_jj with its
+    /// coordinate (1 for an uncoupled coordinate; near 0 in front of a loss of definiteness).
     #[error(
-        "the step size collapsed at t = {time} s (a stiff or discontinuous input, or tolerances too tight)"
+        "{cause}, from the state at t = {time} s; there `{coordinate}` has the largest acceleration, {acceleration:.3e}, and \
+         the mass matrix's smallest relative Cholesky pivot is {pivot:.3e}, at `{pivot_coordinate}` (near 0: \
+         the deflections approach the end of the small-deflection range)"
     )]
     StepSizeCollapse {
-        /// Time (s).
+        /// Time (s) of the last accepted state.
         time: f64,
+        /// What failed: `the step size collapsed (...)` or the implicit method's message.
+        cause: String,
+        /// The free coordinate with the largest |q̈| at that state.
+        coordinate: String,
+        /// Its acceleration (rad/s², m/s², or the modal coordinate's unit per s²).
+        acceleration: f64,
+        /// The free coordinate at M_FF's smallest relative Cholesky pivot.
+        pivot_coordinate: String,
+        /// That pivot, d_j / M_jj.
+        pivot: f64,
     },
     /// The step budget was exhausted.
     #[error(

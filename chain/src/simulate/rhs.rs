@@ -179,6 +179,43 @@ impl<'a, 'm> Rhs<'a, 'm> {
         Ok(())
     }
 
+    /// The error for a step that failed (`cause`) from the accepted state (t, y): M_FF's failure if it is
+    /// not positive definite there, otherwise [`SimulationError::StepSizeCollapse`] naming the free
+    /// coordinate with the largest acceleration and M_FF's smallest relative Cholesky pivot. `None` if the
+    /// state cannot be evaluated.
+    pub(super) fn step_failure(&self, t: f64, y: &[f64], cause: String) -> Option<SimulationError> {
+        let mut guard = self.scratch.borrow_mut();
+        let s = &mut *guard;
+        match self.evaluate(t, y, s) {
+            Err(Fault::Dynamics(e @ SimulationError::NotPositiveDefinite { .. })) => {
+                return Some(e);
+            }
+            Err(_) => return None,
+            Ok(()) => {}
+        }
+        let free = &self.plan.free;
+        let nf = free.len();
+        let names = &self.model.coordinate_names;
+        let largest =
+            |v: &mut dyn Iterator<Item = (usize, f64)>| v.max_by(|a, b| a.1.total_cmp(&b.1));
+        let (c, _) = largest(&mut free.iter().map(|&c| (c, s.qdd[c].abs())))?;
+        // The evaluation's factor: l_jj² = d_j.
+        let (a, neg_pivot) = largest(&mut (0..nf).map(|a| {
+            (
+                a,
+                -s.chol[a * nf + a].powi(2) / s.ws.mass[(free[a], free[a])],
+            )
+        }))?;
+        Some(SimulationError::StepSizeCollapse {
+            time: t,
+            cause,
+            coordinate: names[c].clone(),
+            acceleration: s.qdd[c],
+            pivot_coordinate: names[free[a]].clone(),
+            pivot: -neg_pivot,
+        })
+    }
+
     /// Evaluates the dynamics at (t, y): accelerations, drive and friction forces, currents, integrands.
     pub(super) fn evaluate(&self, t: f64, y: &[f64], s: &mut Scratch) -> Result<(), Fault> {
         self.fill_state(t, y, s)?;
@@ -261,8 +298,14 @@ impl<'a, 'm> Rhs<'a, 'm> {
         }
         // M_FF = L Lᵀ, L row-major in `chol`.
         let nf = free.len();
-        cholesky(nf, |i, j| m[(free[i], free[j])], chol)
-            .map_err(|_| Fault::Dynamics(SimulationError::NotPositiveDefinite { time: t }))?;
+        cholesky(nf, |i, j| m[(free[i], free[j])], chol).map_err(|e| {
+            let c = free[e.index];
+            Fault::Dynamics(SimulationError::NotPositiveDefinite {
+                time: t,
+                coordinate: names[c].clone(),
+                pivot: e.pivot / m[(c, c)],
+            })
+        })?;
         cholesky_solve(chol, nf, rhs);
         for (a, &fa) in free.iter().enumerate() {
             if !rhs[a].is_finite() {
