@@ -2,14 +2,13 @@
 //!
 //! Exit codes: 0 success, 2 bad input (a robot file that does not load, bad arguments), 1 other failure,
 //! 130 (SIGINT, Ctrl-C) or 143 (SIGTERM) for `simulate`, `sweep`, `size` and `paper` stopped by the
-//! signal, with no partial output file left behind ([`flexrobot::interrupt`]).
+//! signal, with no partial output file left behind (the library's `interrupt` module).
 //! Each command lives in its own file in `cli/`; this file parses the command line and dispatches.
 
 use clap::{Parser, Subcommand};
 use cli::{
     check, codegen, dynamics, equations, info, linearize, modes, paper, simulate, size, sweep,
 };
-use flexrobot::interrupt;
 use std::process::ExitCode;
 
 mod cli;
@@ -64,10 +63,10 @@ fn run() -> ExitCode {
     if matches!(
         cli.command,
         Command::Simulate(_) | Command::Sweep(_) | Command::Size(_) | Command::Paper(_)
-    ) && let Err(e) = interrupt::install()
+    ) && let Err(f) = cli::common::stop_on_signals()
     {
-        eprintln!("error: cannot install the SIGINT/SIGTERM handlers: {e}");
-        return ExitCode::from(1);
+        eprintln!("error: {}", f.message);
+        return ExitCode::from(f.code);
     }
     let result = match &cli.command {
         Command::Check(a) => check::run(a),
@@ -84,13 +83,8 @@ fn run() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        // A failure after a stop request is the interruption's (a cancelled run, an abandoned write):
-        // exit 128 + the signal's number, as the shells report a process the signal ended.
-        Err(_) if let Some(signal) = interrupt::requested() => {
-            eprintln!("error: interrupted by {signal}");
-            ExitCode::from(signal.exit_code())
-        }
         Err(f) => {
+            let f = cli::common::after_stop(f);
             eprintln!("error: {}", f.message);
             ExitCode::from(f.code)
         }

@@ -186,3 +186,22 @@ pub fn write_whole(out: &OutputPath, bytes: &[u8]) -> Result<(), Failure> {
     out.write(|w| w.write_all(bytes))
         .map_err(|e| failed(e.to_string()))
 }
+
+/// Installs the SIGINT/SIGTERM handlers of [`flexrobot::interrupt`] for a command whose long loops poll
+/// them (`simulate`, `sweep`, `size`, `paper`); the other commands keep the default action.
+pub fn stop_on_signals() -> Result<(), Failure> {
+    flexrobot::interrupt::install()
+        .map_err(|e| failed(format!("cannot install the SIGINT/SIGTERM handlers: {e}")))
+}
+
+/// A failure after a stop request is the interruption's (a cancelled run, an abandoned write): exit
+/// 128 + the signal's number, as the shells report a process the signal ended.
+pub fn after_stop(f: Failure) -> Failure {
+    match flexrobot::interrupt::requested() {
+        Some(signal) => Failure {
+            code: signal.exit_code(),
+            message: format!("interrupted by {signal}"),
+        },
+        None => f,
+    }
+}

@@ -88,6 +88,14 @@ pub fn run(a: &SweepArgs) -> Result<(), Failure> {
         return Err(bad("--resume -: the journal must be a file"));
     }
     let journal = journal.map(|j| j.path().to_path_buf());
+    if let Some(j) = &journal
+        && [&a.out, &a.json, &a.plot].contains(&&Some(j.clone()))
+    {
+        return Err(bad(format!(
+            "--resume {}: the journal must not be one of the outputs",
+            j.display()
+        )));
+    }
     let params = a
         .params
         .iter()
