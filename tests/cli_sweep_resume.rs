@@ -102,7 +102,7 @@ fn a_resumed_sweep_equals_the_uninterrupted_one() {
             "{a} and {b} differ"
         );
     }
-    // The journal is complete now: the same lines, in another completion order, and no fragment.
+    // The resumed journal is complete: the same lines, in another completion order, and no fragment.
     let completed = std::fs::read_to_string(p("partial.journal")).unwrap();
     let mut got: Vec<&str> = completed.lines().collect();
     let mut want = lines.clone();
