@@ -29,11 +29,18 @@ fn handlers_installed(child: &Child, since: Instant) -> bool {
 /// Runs `flexrobot ARGS`, sends `signal` once its handlers are in place and its run has gone on for a
 /// moment, and returns its exit code and standard error.
 fn interrupted(args: &[&str], signal: libc::c_int) -> (Option<i32>, String) {
-    interrupted_after(args, signal, Duration::from_millis(300))
+    let since = Instant::now();
+    interrupted_when(args, signal, &|| {
+        since.elapsed() > Duration::from_millis(300)
+    })
 }
 
-/// [`interrupted`] with the signal `after` the handlers are in place.
-fn interrupted_after(args: &[&str], signal: libc::c_int, after: Duration) -> (Option<i32>, String) {
+/// [`interrupted`] with the signal once `ready()` (polled after the handlers are in place).
+fn interrupted_when(
+    args: &[&str],
+    signal: libc::c_int,
+    ready: &dyn Fn() -> bool,
+) -> (Option<i32>, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
         .args(args)
         .stdout(Stdio::null())
@@ -51,7 +58,15 @@ fn interrupted_after(args: &[&str], signal: libc::c_int, after: Duration) -> (Op
         std::thread::sleep(Duration::from_millis(10));
     }
     // Into the computation (loading and checking the robot takes milliseconds).
-    std::thread::sleep(after);
+    while !ready() {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "flexrobot {} finished before the signal; make its run longer",
+            args.join(" ")
+        );
+        assert!(started.elapsed() < Duration::from_secs(60), "never ready");
+        std::thread::sleep(Duration::from_millis(5));
+    }
     assert!(
         child.try_wait().unwrap().is_none(),
         "flexrobot {} finished before the signal; make its run longer",
@@ -179,7 +194,7 @@ fn an_interrupted_sweep_is_finished_from_its_journal() {
             "--param",
             "zeta_L=-0.2:0.2",
             "--samples",
-            "32",
+            "48",
             "--seed",
             "2",
             "--maneuver",
@@ -198,12 +213,18 @@ fn an_interrupted_sweep_is_finished_from_its_journal() {
     };
     let args = study(&p("resumed.csv"), &p("run.journal"));
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let (status, stderr) = interrupted_after(&args, libc::SIGINT, Duration::from_millis(1000));
+    // Ctrl-C once a few samples are in the journal (three header lines, then one per sample).
+    let journal_lines =
+        || std::fs::read_to_string(p("run.journal")).map_or(0, |t| t.matches('\n').count());
+    let (status, stderr) = interrupted_when(&args, libc::SIGINT, &|| journal_lines() >= 3 + 4);
     assert_eq!(status, Some(130), "{stderr}");
     assert_eq!(left_in(&dir.0), vec!["run.journal".to_string()]);
     let journal = std::fs::read_to_string(p("run.journal")).unwrap();
     let finished = journal.lines().count() - 3;
-    assert!(finished < 32 && journal.ends_with('\n'), "{journal}");
+    assert!(
+        (4..48).contains(&finished) && journal.ends_with('\n'),
+        "{journal}"
+    );
 
     let resumed = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
         .args(&args)
