@@ -1,5 +1,6 @@
 //! The result of a run ([`Trajectory`]) with its CSV form, and the integrator statistics ([`RunStats`]).
 
+use super::decimal::push_decimal;
 use std::io::Write;
 
 /// Integrator statistics of a run.
@@ -119,35 +120,65 @@ impl Trajectory {
 
     /// The CSV row of output `k`, in the order of [`Trajectory::csv_header`].
     pub fn csv_row(&self, k: usize) -> Vec<f64> {
-        let mut r = vec![self.times[k]];
+        let mut r = Vec::new();
+        self.extend_csv_row(k, &self.modal_coordinates(), &mut r);
+        r
+    }
+
+    /// Appends the CSV row of output `k` to `r`; `modal` are [`Self::modal_coordinates`].
+    fn extend_csv_row(&self, k: usize, modal: &[usize], r: &mut Vec<f64>) {
+        r.push(self.times[k]);
         r.extend(self.joint_coordinates.iter().map(|&c| self.q[k][c]));
         r.extend(self.joint_coordinates.iter().map(|&c| self.qd[k][c]));
         for d in &self.tip_deflections[k] {
             r.extend(d);
         }
-        r.extend(self.modal_coordinates().into_iter().map(|c| self.q[k][c]));
+        r.extend(modal.iter().map(|&c| self.q[k][c]));
         r.extend(self.end_effector_positions[k]);
         r.extend(&self.joint_torques[k]);
         r.extend(&self.motor_currents[k]);
-        r
     }
 
     /// The time series of the CSV column `name` (see [`Trajectory::csv_header`]).
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let i = self.csv_header().iter().position(|h| h == name)?;
-        Some((0..self.len()).map(|k| self.csv_row(k)[i]).collect())
+        let modal = self.modal_coordinates();
+        let mut row = Vec::new();
+        Some(
+            (0..self.len())
+                .map(|k| {
+                    row.clear();
+                    self.extend_csv_row(k, &modal, &mut row);
+                    row[i]
+                })
+                .collect(),
+        )
     }
 
     /// Writes the trajectory as CSV ([`Trajectory::csv_header`], then one row per output time; numbers in
-    /// Rust's shortest round-trip form).
+    /// Rust's shortest round-trip form, as `Display` writes them). One line is formatted at a time into a
+    /// reused buffer; give a buffered writer.
     ///
     /// # Errors
     /// The writer's I/O error.
     pub fn write_csv_to(&self, mut w: impl Write) -> std::io::Result<()> {
         writeln!(w, "{}", self.csv_header().join(","))?;
+        let modal = self.modal_coordinates();
+        let mut row = Vec::new();
+        let mut line = Vec::new();
+        let mut digits = zmij::Buffer::new();
         for k in 0..self.len() {
-            let row: Vec<String> = self.csv_row(k).iter().map(|v| v.to_string()).collect();
-            writeln!(w, "{}", row.join(","))?;
+            row.clear();
+            self.extend_csv_row(k, &modal, &mut row);
+            line.clear();
+            for (i, &v) in row.iter().enumerate() {
+                if i > 0 {
+                    line.push(b',');
+                }
+                push_decimal(&mut line, &mut digits, v);
+            }
+            line.push(b'\n');
+            w.write_all(&line)?;
         }
         w.flush()
     }
