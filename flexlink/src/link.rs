@@ -358,8 +358,17 @@ impl FlexibleLink {
             return DMatrix::zeros(n, n);
         }
         let rule = beam_rule(x, self.lambda_max, &self.kinks);
+        // φ'_j at the nodes, once per shape (not once per entry of S): the same products and sum as
+        // `rule.integrate(|t| φ'_i(t) φ'_j(t))`.
+        let slopes: Vec<Vec<f64>> = (0..n)
+            .map(|j| rule.nodes.iter().map(|&t| basis.eval(j, t, 1)).collect())
+            .collect();
         DMatrix::from_fn(n, n, |i, j| {
-            rule.integrate(|t| basis.eval(i, t, 1) * basis.eval(j, t, 1))
+            rule.weights
+                .iter()
+                .zip(slopes[i].iter().zip(&slopes[j]))
+                .map(|(w, (a, b))| w * (a * b))
+                .sum()
         })
     }
 
