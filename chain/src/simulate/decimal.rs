@@ -9,9 +9,9 @@
 
 use std::io::Write;
 
-/// Room for the digits of any finite value in `zmij`'s fixed or exponent form (at most 17 significant
-/// digits with up to 5 leading or 15 trailing zeros around them).
-const MAX_DIGITS: usize = 40;
+/// The decimal exponents E of zmij's exponent form (d.ddd·10^E) laid out here; beyond them (|v| < 1e-40 or
+/// ≥ 1e41) the standard library writes the number.
+const LAID_OUT: std::ops::RangeInclusive<i64> = -40..=40;
 
 /// Appends `v` to `out` as `format!("{v}")` writes it. `digits` is the formatter's scratch.
 pub(super) fn push_decimal(out: &mut Vec<u8>, digits: &mut zmij::Buffer, v: f64) {
@@ -20,85 +20,119 @@ pub(super) fn push_decimal(out: &mut Vec<u8>, digits: &mut zmij::Buffer, v: f64)
         return;
     }
     if !v.is_finite() || !push_finite(out, digits.format_finite(v).as_bytes(), v) {
-        // NaN and the infinities (and any layout not recognised below) as the standard library writes
-        // them; writing into a Vec cannot fail.
+        // NaN, the infinities, the extreme magnitudes and any text not recognised below, as the standard
+        // library writes them; writing into a Vec cannot fail.
         let _ = write!(out, "{v}");
     }
 }
 
-/// Lays out the non-zero number `text` (`zmij`'s form of `v`: an optional `-`, digits with an optional
-/// `.`, an optional exponent `e±N`) as `Display` does. Returns `false`, leaving `out` unchanged, for a
-/// text it does not recognise.
+/// Lays out the non-zero number `text`, `zmij`'s form of `v`, as `Display` does. `zmij` writes
+/// 1e-5 ≤ |v| < 1e16 in positional form (`0.00012`, `12.5`, `1200.0`), which is `Display`'s but for the
+/// `.0` of an integer, and the rest as `d.ddde±E`. Returns `false`, leaving `out` unchanged, for a text it
+/// does not recognise or an exponent outside [`LAID_OUT`].
 fn push_finite(out: &mut Vec<u8>, text: &[u8], v: f64) -> bool {
-    let (negative, text) = match text.split_first() {
-        Some((b'-', rest)) => (true, rest),
-        _ => (false, text),
-    };
-    let (mantissa, exponent) = match text.iter().position(|&c| c == b'e' || c == b'E') {
-        Some(i) => match parse_exponent(&text[i + 1..]) {
-            Some(e) => (&text[..i], e),
-            None => return false,
+    let (sign, body) = text.split_at(usize::from(text.first() == Some(&b'-')));
+    match body.iter().rposition(|&c| c == b'e') {
+        None => positional(out, sign, body, v),
+        Some(i) => match parse_exponent(&body[i + 1..]) {
+            Some(e) if LAID_OUT.contains(&e) => exponential(out, sign, &body[..i], e, v),
+            _ => false,
         },
-        None => (text, 0),
+    }
+}
+
+/// `DIGITS.FRACTION` or `INTEGER.0`: copied, without the `.0`, the last digit raised at a tie.
+fn positional(out: &mut Vec<u8>, sign: &[u8], body: &[u8], v: f64) -> bool {
+    let Some(point) = body.iter().position(|&c| c == b'.') else {
+        return false;
     };
-    // The mantissa's digits, and how many of them stand before its point.
-    let mut d = [0u8; MAX_DIGITS];
-    let mut n = 0;
-    let mut point = None;
-    for &c in mantissa {
-        match c {
-            b'.' if point.is_none() => point = Some(n),
-            b'0'..=b'9' if n < MAX_DIGITS => {
-                d[n] = c;
-                n += 1;
-            }
-            _ => return false,
-        }
+    if body.len() > 40
+        || point + 1 == body.len()
+        || !body.iter().all(|&c| c.is_ascii_digit() || c == b'.')
+    {
+        return false;
     }
-    let integer_digits = point.unwrap_or(n);
-    let first = d[..n].iter().position(|&c| c != b'0').unwrap_or(n);
-    let last = d[..n]
-        .iter()
-        .rposition(|&c| c != b'0')
-        .map_or(first, |i| i + 1);
-    if first == last {
-        return false; // no significant digit: not the non-zero value this is called with
-    }
-    let digits = &mut d[first..last];
-    // value = 0.DIGITS × 10^k
-    let k = integer_digits as i64 - first as i64 + exponent;
-    let len = digits.len() as i64;
-    if exact_tie(v, digits, k - len - 1) {
-        // Rounded to the even digit, which is never 9 (and never 0: shortest digits end in non-zero);
-        // the standard library's upper candidate is the next digit, without a carry.
-        match digits.last_mut() {
-            Some(c) if (b'1'..=b'8').contains(c) => *c += 1,
-            _ => return false,
-        }
-    }
-    if negative {
-        out.push(b'-');
-    }
-    if k <= 0 {
-        out.extend_from_slice(b"0.");
-        out.extend(std::iter::repeat_n(b'0', (-k) as usize));
-        out.extend_from_slice(digits);
-    } else if k < len {
-        let (int, frac) = digits.split_at(k as usize);
-        out.extend_from_slice(int);
-        out.push(b'.');
-        out.extend_from_slice(frac);
+    let integer = body.ends_with(b".0");
+    let shown = if integer { &body[..point] } else { body };
+    // The significant digits end before an integer's trailing zeros; the last one's decimal exponent.
+    let (significant, last_exponent) = if integer {
+        let zeros = shown.iter().rev().take_while(|&&c| c == b'0').count();
+        (shown.len() - zeros, zeros as i64)
     } else {
-        out.extend_from_slice(digits);
-        out.extend(std::iter::repeat_n(b'0', (k - len) as usize));
+        (shown.len(), -((body.len() - point - 1) as i64))
+    };
+    let mut line = [0u8; 48];
+    line[..shown.len()].copy_from_slice(shown);
+    if !round_tie_up(v, &mut line[..significant], last_exponent) {
+        return false;
     }
+    out.extend_from_slice(sign);
+    out.extend_from_slice(&line[..shown.len()]);
     true
 }
 
-/// Whether |v| is exactly (DIGITS·10 + 5)·10^j: halfway between DIGITS·10^(j+1) and the next candidate
-/// up. With |v| = m·2^p (m odd) and T = DIGITS·10 + 5 (odd), m·2^p = T·5^j·2^j needs p = j and then
-/// m = T·5^j (j ≥ 0) or m·5^(−j) = T (j < 0), compared in integers.
-fn exact_tie(v: f64, digits: &[u8], j: i64) -> bool {
+/// `d.ddde±E` (or `de±E`) in positional form: `0.000ddd` for E < 0, `dddd000` or `ddd.d` otherwise.
+fn exponential(out: &mut Vec<u8>, sign: &[u8], mantissa: &[u8], e: i64, v: f64) -> bool {
+    let mut d = [0u8; 24];
+    let n = match mantissa {
+        [first] => {
+            d[0] = *first;
+            1
+        }
+        [first, b'.', rest @ ..] if rest.len() < d.len() => {
+            d[0] = *first;
+            d[1..=rest.len()].copy_from_slice(rest);
+            rest.len() + 1
+        }
+        _ => return false,
+    };
+    let digits = &mut d[..n];
+    if !digits.iter().all(u8::is_ascii_digit) || !round_tie_up(v, digits, e - (n as i64 - 1)) {
+        return false;
+    }
+    // At most "0." with 39 zeros and 17 digits, or 41 digits and zeros with a point.
+    let mut line = [b'0'; 64];
+    let len = if e < 0 {
+        let zeros = (-e - 1) as usize;
+        line[1] = b'.';
+        line[2 + zeros..2 + zeros + n].copy_from_slice(digits);
+        2 + zeros + n
+    } else if (e as usize) + 1 >= n {
+        line[..n].copy_from_slice(digits);
+        e as usize + 1
+    } else {
+        let (int, frac) = digits.split_at(e as usize + 1);
+        line[..int.len()].copy_from_slice(int);
+        line[int.len()] = b'.';
+        line[int.len() + 1..=n].copy_from_slice(frac);
+        n + 1
+    };
+    out.extend_from_slice(sign);
+    out.extend_from_slice(&line[..len]);
+    true
+}
+
+/// Raises the last of `digits` (the shortest digits of |v|, `.` allowed among them; the last one has the
+/// decimal exponent `last_exponent`) by one when |v| lies exactly halfway above them ([`exact_tie`]).
+/// Returns `false` if that digit cannot be raised without a carry (never, see the module doc).
+fn round_tie_up(v: f64, digits: &mut [u8], last_exponent: i64) -> bool {
+    let (m, p) = odd_binary(v);
+    if p != last_exponent - 1 || !exact_tie(m, digits, last_exponent - 1) {
+        return true;
+    }
+    // Rounded to the even digit, which is never 9 (and never 0: shortest digits end in non-zero); the
+    // standard library's upper candidate is the next digit.
+    match digits.last_mut() {
+        Some(c) if (b'1'..=b'8').contains(c) => {
+            *c += 1;
+            true
+        }
+        _ => false,
+    }
+}
+
+/// |v| = m·2^p with m odd (v finite, non-zero).
+fn odd_binary(v: f64) -> (u64, i64) {
     let bits = v.to_bits();
     let biased = ((bits >> 52) & 0x7ff) as i64;
     let fraction = bits & ((1u64 << 52) - 1);
@@ -107,19 +141,27 @@ fn exact_tie(v: f64, digits: &[u8], j: i64) -> bool {
     } else {
         (fraction | (1u64 << 52), biased - 1075)
     };
-    if mantissa == 0 {
-        return false;
+    let z = mantissa.trailing_zeros().min(63);
+    (mantissa >> z, e + i64::from(z))
+}
+
+/// Whether m·2^j = (DIGITS·10 + 5)·10^j, i.e. |v| lies exactly halfway between DIGITS·10^(j+1) and the
+/// next candidate up. T = DIGITS·10 + 5 is odd, so with 2^j on both sides it is m = T·5^j (j ≥ 0) or
+/// m·5^(−j) = T (j < 0), compared in integers. `digits` may hold a `.` and leading zeros.
+fn exact_tie(m: u64, digits: &[u8], j: i64) -> bool {
+    let mut t = 0u128;
+    let mut significant = 0;
+    for &c in digits.iter().filter(|&&c| c != b'.') {
+        if significant > 0 || c != b'0' {
+            significant += 1;
+        }
+        if significant > 18 {
+            return false;
+        }
+        t = t * 10 + u128::from(c.wrapping_sub(b'0') % 10);
     }
-    let z = mantissa.trailing_zeros();
-    let (m, p) = (u128::from(mantissa >> z), e + i64::from(z));
-    if p != j || digits.len() > 18 {
-        return false;
-    }
-    let t = digits
-        .iter()
-        .fold(0u128, |acc, &c| acc * 10 + u128::from(c - b'0'))
-        * 10
-        + 5;
+    let t = t * 10 + 5;
+    let m = u128::from(m);
     // Multiplies `x` by 5 `times` times, stopping once it passes `bound`.
     let times_five = |mut x: u128, times: i64, bound: u128| {
         for _ in 0..times {
