@@ -150,7 +150,7 @@ pub enum ParameterNameError {
 mod tests {
     use super::*;
 
-    const ALL_KINDS: [ParameterKind; 12] = [
+    const ALL_KINDS: [ParameterKind; 13] = [
         ParameterKind::Roll,
         ParameterKind::Tilt,
         ParameterKind::HubOffset,

@@ -100,9 +100,9 @@ impl Trajectory {
     }
 
     /// The CSV header: `t`; `q:<joint>` for each joint; `qd:<joint>` for each joint; `tip_w:<link>`,
-    /// `tip_v:<link>` for each flexible link, and `tip_t:<link>` for a twisting one; each modal coordinate by name (`beam.w1` …); `ee_x`, `ee_y`,
-    /// `ee_z`; then `tau:<joint>` (the drive torque) for each joint and `i:<joint>` for each voltage-driven
-    /// motor.
+    /// `tip_v:<link>` for each flexible link, and `tip_t:<link>` for a twisting one; each modal coordinate
+    /// by name (`beam.w1` …); `ee_x`, `ee_y`, `ee_z`; then `tau:<joint>` (the drive torque) for each joint
+    /// and `i:<joint>` for each voltage-driven motor.
     pub fn csv_header(&self) -> Vec<String> {
         let mut h = vec!["t".to_string()];
         h.extend(self.joints.iter().map(|j| format!("q:{j}")));
