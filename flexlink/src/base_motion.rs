@@ -76,7 +76,6 @@ impl<S: Scalar> TipLoad<S> {
 pub struct ModalWorkspace<S> {
     tmp_w: Vec<S>,
     tmp_v: Vec<S>,
-    tmp_n: Vec<S>,
     /// The modal bias h of M[q̈; p̈; r̈] + h = 0, length n_w + n_v + n_t (N, N·m).
     pub bias: DVector<S>,
     /// The modal accelerations [q̈; p̈; r̈] of the last forward dynamics (m/s², rad/s²).
@@ -90,7 +89,6 @@ impl<S: Scalar> ModalWorkspace<S> {
         Self {
             tmp_w: vec![S::zero(); nw],
             tmp_v: vec![S::zero(); nv],
-            tmp_n: vec![S::zero(); n],
             bias: DVector::from_element(n, S::zero()),
             acceleration: DVector::from_element(n, S::zero()),
         }
@@ -242,7 +240,6 @@ pub fn modal_bias_forces<'w, S: Scalar>(
             qp,
             qpd,
             ws.bias.as_mut_slice(),
-            &mut ws.tmp_n,
         );
     }
     &ws.bias

@@ -148,10 +148,14 @@ pub(crate) fn rnea<S: Scalar>(
             let h = modal_bias_forces(f, mws, &base, &q[o..o + n], &qd[o..o + n], &TipLoad::zero());
             if let Some(mc) = f.coupled_modal_mass() {
                 // The twist couples the fields' modal mass (§9.5): one full block.
+                // (Its blocks between fields the sections do not couple are zero: skipped.)
                 for i in 0..n {
                     let mut r = h[i].clone();
                     for (j, a) in qdd[o..o + n].iter().enumerate() {
-                        r.add_scaled(a, mc[(i, j)]);
+                        let m = mc[(i, j)];
+                        if m != 0.0 {
+                            r.add_scaled(a, m);
+                        }
                     }
                     ws.tau[o + i] = r;
                 }

@@ -60,6 +60,56 @@ pub(crate) struct CouplingForm {
     pub moment2: [DMatrix<f64>; 3],
     /// `false` when σ vanishes identically (no tip-body first moment): its products are skipped.
     pub has_moment: bool,
+    /// The nonzero entries of Bᵢ − Bᵢᵀ, Bᵢ, Kᵢⱼ and G₂,ᵢ, which [`Self::add_rows`] multiplies (built by
+    /// [`Self::finish`]).
+    sparse: SparseForm,
+}
+
+/// The matrices of the rows' products by their nonzero entries: the sections' form fills a few blocks of
+/// each n × n matrix (a pair of planes, or the twist against one plane), so the dense products would
+/// spend most of their work on zeros.
+#[derive(Debug, Clone, PartialEq, Default)]
+struct SparseForm {
+    skew: [SparseRows; 3],
+    gyro: [SparseRows; 3],
+    stiff: [SparseRows; 6],
+    moment2: [SparseRows; 3],
+}
+
+/// A constant matrix stored by its rows' nonzero entries, for out += c·(M x) with x and c of any
+/// [`Scalar`]. Written here because nalgebra-sparse's products need the matrix and the vector in one
+/// scalar type, and these multiply f64 entries into duals and expressions (one dual×f64 product per
+/// entry, as `kernels.rs` does for dense blocks).
+#[derive(Debug, Clone, PartialEq, Default)]
+struct SparseRows {
+    /// (row, [(column, value)]) for every row with a nonzero entry.
+    rows: Vec<(usize, Vec<(usize, f64)>)>,
+}
+
+impl SparseRows {
+    fn new(m: &DMatrix<f64>) -> Self {
+        let rows = (0..m.nrows())
+            .filter_map(|i| {
+                let row: Vec<(usize, f64)> = (0..m.ncols())
+                    .filter(|&j| m[(i, j)] != 0.0)
+                    .map(|j| (j, m[(i, j)]))
+                    .collect();
+                (!row.is_empty()).then_some((i, row))
+            })
+            .collect();
+        Self { rows }
+    }
+
+    /// out += c·(M x). Performs no heap allocation.
+    fn add_product<S: Scalar>(&self, x: &[S], c: &S, out: &mut [S]) {
+        for (i, row) in &self.rows {
+            let mut acc = S::zero();
+            for &(j, v) in row {
+                acc.add_scaled(&x[j], v);
+            }
+            out[*i] += acc * c;
+        }
+    }
 }
 
 impl CouplingForm {
@@ -79,6 +129,7 @@ impl CouplingForm {
             moment1: [v(), v(), v()],
             moment2: [m(), m(), m()],
             has_moment: false,
+            sparse: SparseForm::default(),
         }
     }
 
@@ -100,6 +151,12 @@ impl CouplingForm {
         self.has_moment = self.moment0.amax() > 0.0
             || self.moment1.iter().any(|g| g.amax() > 0.0)
             || self.moment2.iter().any(|g| g.amax() > 0.0);
+        self.sparse = SparseForm {
+            skew: self.skew.each_ref().map(SparseRows::new),
+            gyro: self.gyro.each_ref().map(SparseRows::new),
+            stiff: self.stiff.each_ref().map(SparseRows::new),
+            moment2: self.moment2.each_ref().map(SparseRows::new),
+        };
         self
     }
 
@@ -131,8 +188,8 @@ impl CouplingForm {
     }
 
     /// out += [B(ω) − B(ω)ᵀ]η̇ + [B(ω̇) − K(ω)]η + b(ω̇) − k(ω) − Σᵢgᵢ(G₁,ᵢ + G₂,ᵢη): the form's Lagrange
-    /// terms except M_c η̈ (module docs). `tmp` has length n. Performs no heap allocation.
-    #[allow(clippy::too_many_arguments)]
+    /// terms except M_c η̈ (module docs), each product over the matrix's nonzero entries. Performs no heap
+    /// allocation.
     pub(crate) fn add_rows<S: Scalar>(
         &self,
         omega: &Vector3<S>,
@@ -141,18 +198,18 @@ impl CouplingForm {
         eta: &[S],
         eta_dot: &[S],
         out: &mut [S],
-        tmp: &mut [S],
     ) {
+        let sp = &self.sparse;
         for i in 0..3 {
-            add_product(&self.skew[i], eta_dot, &omega[i], out, tmp);
-            add_product(&self.gyro[i], eta, &omega_dot[i], out, tmp);
+            sp.skew[i].add_product(eta_dot, &omega[i], out);
+            sp.gyro[i].add_product(eta, &omega_dot[i], out);
             for (o, b) in out.iter_mut().zip(self.rate[i].iter()) {
                 o.add_scaled(&omega_dot[i], *b);
             }
         }
         for (p, &(i, j)) in PAIRS.iter().enumerate() {
             let w = omega[i].clone() * &omega[j] * if i == j { -1.0 } else { -2.0 };
-            add_product(&self.stiff[p], eta, &w, out, tmp);
+            sp.stiff[p].add_product(eta, &w, out);
             for (o, k) in out.iter_mut().zip(self.force[p].iter()) {
                 o.add_scaled(&w, *k);
             }
@@ -160,7 +217,7 @@ impl CouplingForm {
         if self.has_moment {
             for i in 0..3 {
                 let minus_g = -gravity[i].clone();
-                add_product(&self.moment2[i], eta, &minus_g, out, tmp);
+                sp.moment2[i].add_product(eta, &minus_g, out);
                 for (o, g) in out.iter_mut().zip(self.moment1[i].iter()) {
                     o.add_scaled(&minus_g, *g);
                 }
@@ -180,14 +237,6 @@ impl CouplingForm {
             }
             s
         })
-    }
-}
-
-/// out += c·(m x), with `tmp` as scratch.
-fn add_product<S: Scalar>(m: &DMatrix<f64>, x: &[S], c: &S, out: &mut [S], tmp: &mut [S]) {
-    block_mul_into(m, 0, 0, x, tmp);
-    for (o, t) in out.iter_mut().zip(tmp.iter()) {
-        *o += t.clone() * c;
     }
 }
 
