@@ -13,8 +13,8 @@
 //! jet type (see `chain/src/autodiff/jet.rs`). Measured figures are in `BENCHMARKS.md`.
 
 use chain::{
-    ChainModel, ChainWorkspace, Input, Jet, Linearization, OperatingPoint,
-    RneaDerivativesWorkspace, from_file, inverse_dynamics, inverse_dynamics_derivatives,
+    ChainModel, ChainWorkspace, Input, Jet, Linearization, RneaDerivativesWorkspace, from_file,
+    inverse_dynamics, inverse_dynamics_derivatives,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::DMatrix;
@@ -23,21 +23,14 @@ use num_dual::{Derivative, DualSVec64};
 use std::hint::black_box;
 use std::time::Duration;
 
+mod common;
+use common::state;
+
 fn setup(file: &str) -> (chain::RobotDescription, ChainModel) {
     let path = testkit::robots::robot_path(file);
     let robot = from_file(&path).expect("shipped robot loads");
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds");
     (robot, model)
-}
-
-fn state(model: &ChainModel) -> OperatingPoint {
-    let mut op = OperatingPoint::rest(model);
-    for i in 0..model.nq() {
-        let modal = model.coordinate_names()[i].contains('.');
-        op.q[i] = (0.3 + 0.01 * i as f64) * if modal { 1e-3 } else { 1.0 };
-        op.qd[i] = 0.2 - 0.03 * i as f64;
-    }
-    op
 }
 
 fn bench(c: &mut Criterion) {

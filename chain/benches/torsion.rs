@@ -4,12 +4,13 @@
 //! share of coordinates (the time ratio to the torsion-free model at most the ratio of the coordinate
 //! counts, for forward dynamics that of nq, for [A B] that of the states). Figures in `BENCHMARKS.md`.
 
-use chain::{
-    ChainModel, ChainWorkspace, Input, Linearization, OperatingPoint, forward_dynamics, from_str,
-};
+use chain::{ChainModel, ChainWorkspace, Input, Linearization, forward_dynamics, from_str};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
+
+mod common;
+use common::state;
 
 /// The shipped robot `file` with `modes_t` twist modes on every beam.
 fn twisting(file: &str, modes_t: usize) -> ChainModel {
@@ -25,16 +26,6 @@ fn twisting(file: &str, modes_t: usize) -> ChainModel {
     };
     let robot = from_str(&text).expect("the twisting variant loads");
     ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds")
-}
-
-fn state(model: &ChainModel) -> OperatingPoint {
-    let mut op = OperatingPoint::rest(model);
-    for i in 0..model.nq() {
-        let modal = model.coordinate_names()[i].contains('.');
-        op.q[i] = (0.3 + 0.01 * i as f64) * if modal { 1e-3 } else { 1.0 };
-        op.qd[i] = 0.2 - 0.03 * i as f64;
-    }
-    op
 }
 
 fn bench(c: &mut Criterion) {

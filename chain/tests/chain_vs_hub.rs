@@ -1,4 +1,4 @@
-//! A one-link chain equals flexlink's single-link model to 1e-12.
+//! A one-link chain equals flexlink's single-link model to 1e-12, bending and twisting.
 //!
 //! Reference: flexlink's [`HubLink`], the Lagrangian of docs/model.md §4, built from the same data as the
 //! shipped rig files: hub inertia = the hub link's I_zz plus the reflected rotor inertia N²J_r, hub offset =
@@ -42,6 +42,36 @@ fn rig(file: &str) -> (ChainModel, HubLink) {
     (model, HubLink::new(link, hub_params).unwrap())
 }
 
+/// The worst relative difference between the chain and the hub link, over 20 random states (the hub angle
+/// O(1) rad, modal coordinates O(`eps`), rates ten times, accelerations O(1)): of inverse dynamics, of M and
+/// of h, each over its own scale.
+fn worst_difference(model: &ChainModel, hub: &HubLink, rng: &mut SplitMix, eps: f64) -> f64 {
+    let n = model.nq();
+    assert_eq!(n, hub.nq());
+    let mut cw = ChainWorkspace::<f64>::new(model);
+    let mut hw = HubWorkspace::<f64>::new(hub);
+    let mut worst: f64 = 0.0;
+    for _ in 0..20 {
+        let q: Vec<f64> = (0..n)
+            .map(|i| rng.symmetric(if i == 0 { 3.0 } else { eps }))
+            .collect();
+        let qd: Vec<f64> = (0..n)
+            .map(|i| rng.symmetric(if i == 0 { 2.0 } else { 10.0 * eps }))
+            .collect();
+        let qdd: Vec<f64> = (0..n).map(|_| rng.symmetric(3.0)).collect();
+        let tc = inverse_dynamics(model, &mut cw, &q, &qd, &qdd).clone();
+        let th = flexlink::inverse_dynamics(hub, &mut hw, &q, &qd, &qdd, &HubInput::zero()).clone();
+        worst = worst.max((&tc - &th).amax() / th.amax().max(1.0));
+        let mc = mass_matrix(model, &mut cw, &q).clone();
+        let mh = flexlink::mass_matrix(hub, &mut hw, &q).clone();
+        worst = worst.max((&mc - &mh).amax() / mh.amax());
+        let hc = bias_forces(model, &mut cw, &q, &qd).clone();
+        let hh = flexlink::bias_forces(hub, &mut hw, &q, &qd, &HubInput::zero()).clone();
+        worst = worst.max((&hc - &hh).amax() / hh.amax().max(1.0));
+    }
+    worst
+}
+
 #[test]
 fn one_link_chain_equals_the_hub_link_model() {
     for file in ["paper_rig_roll0.urdf", "paper_rig_roll15.urdf"] {
@@ -50,30 +80,8 @@ fn one_link_chain_equals_the_hub_link_model() {
             model.coordinate_names(),
             ["motor", "beam.w1", "beam.w2", "beam.v1", "beam.v2"]
         );
-        let mut cw = ChainWorkspace::<f64>::new(&model);
-        let mut hw = HubWorkspace::<f64>::new(&hub);
         let mut rng = SplitMix(0x9e37_79b9_7f4a_7c15);
-        let mut worst: f64 = 0.0;
-        for _ in 0..20 {
-            let q: Vec<f64> = (0..5)
-                .map(|i| rng.symmetric(if i == 0 { 3.0 } else { 0.02 }))
-                .collect();
-            let qd: Vec<f64> = (0..5)
-                .map(|i| rng.symmetric(if i == 0 { 2.0 } else { 0.2 }))
-                .collect();
-            let qdd: Vec<f64> = (0..5).map(|_| rng.symmetric(3.0)).collect();
-            let tc = inverse_dynamics(&model, &mut cw, &q, &qd, &qdd).clone();
-            let th =
-                flexlink::inverse_dynamics(&hub, &mut hw, &q, &qd, &qdd, &HubInput::zero()).clone();
-            let scale = th.amax().max(1.0);
-            worst = worst.max((&tc - &th).amax() / scale);
-            let mc = mass_matrix(&model, &mut cw, &q).clone();
-            let mh = flexlink::mass_matrix(&hub, &mut hw, &q).clone();
-            worst = worst.max((&mc - &mh).amax() / mh.amax());
-            let hc = bias_forces(&model, &mut cw, &q, &qd).clone();
-            let hh = flexlink::bias_forces(&hub, &mut hw, &q, &qd, &HubInput::zero()).clone();
-            worst = worst.max((&hc - &hh).amax() / hh.amax().max(1.0));
-        }
+        let worst = worst_difference(&model, &hub, &mut rng, 0.02);
         eprintln!("{file}: worst relative difference {worst:e}");
         assert!(worst < 1e-12, "{file}: worst relative difference {worst:e}");
     }
@@ -165,5 +173,48 @@ fn locked_rigid_child_equals_the_link_with_that_payload() {
             (3.3..4.7).contains(&modal_ratio),
             "modal rows do not converge like ε²: ratio {modal_ratio}"
         );
+    }
+}
+
+/// A hub turning about z, and a 0.9 m aluminium strip clamped to it at 5 cm with roll `roll`, bending with
+/// 3 shapes per plane and twisting with 2.
+fn twisting_rig(roll: f64) -> String {
+    format!(
+        r#"<robot name="twist_rig" xmlns:flex="urn:flexrobot:urdf:1">
+  <link name="base"/>
+  <link name="hub"><inertial><mass value="0.8"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.04"/></inertial></link>
+  <link name="beam">
+    <flex:beam length="0.9" modes="3" modes_t="2" basis="clamped-free">
+      <flex:material youngs_modulus="70e9" density="2700" shear_modulus="26e9"/>
+      <flex:rectangle along_y="0.004" along_z="0.030"/>
+      <flex:damping w="0.01" v="0.02" t="0.03"/>
+    </flex:beam>
+  </link>
+  <joint name="motor" type="continuous"><parent link="base"/><child link="hub"/><axis xyz="0 0 1"/></joint>
+  <joint name="clamp" type="fixed"><parent link="hub"/><child link="beam"/><origin xyz="0.05 0 0" rpy="{roll} 0 0"/></joint>
+</robot>"#
+    )
+}
+
+#[test]
+fn one_twisting_link_in_a_chain_equals_flexlinks_twisting_hub_link() {
+    // Reference: flexlink's HubLink with the same twisting link (the Lagrangian of docs/model.md §4 with
+    // the sections' canonical form of §9.5, checked there against a finite-element beam), hub inertia the
+    // hub link's I_zz, offset and roll from the clamp. The chain computes the same equations by recursive
+    // Newton-Euler with the beam's momentum and the sections' I_pol, h_pol (§9.6): equal to round-off.
+    for roll in [0.0, 0.3] {
+        let robot = chain::from_str(&twisting_rig(roll)).unwrap();
+        let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
+        let beam = robot.link("beam").unwrap().beam().unwrap();
+        let link = FlexibleLink::new(beam.link_params().with_hub_offset(0.05)).unwrap();
+        let hub_params = HubParams {
+            inertia: 0.04,
+            roll,
+            ..HubParams::default()
+        };
+        let hub = HubLink::new(link, hub_params).unwrap();
+        let worst = worst_difference(&model, &hub, &mut SplitMix(0x5eed_0f7a), 0.02);
+        eprintln!("twisting, roll {roll}: worst relative difference {worst:e}");
+        assert!(worst < 1e-12, "roll {roll}: {worst:e}");
     }
 }

@@ -1,33 +1,13 @@
 //! The twist composed in a chain (docs/model.md §9.6): twisting links through robot files, checked against
-//! flexlink's single link, the definition of M, the energy, and closed forms.
+//! the definition of M, the energy and closed forms (the one-link chain against flexlink's twisting hub link
+//! is in `chain_vs_hub.rs`).
 
 use chain::{
-    ChainModel, ChainWorkspace, CoordinateRole, RobotDescription, bias_forces, from_str,
-    inverse_dynamics, kinetic_energy, mass_matrix, potential_energy,
+    ChainModel, ChainWorkspace, CoordinateRole, RobotDescription, from_str, inverse_dynamics,
+    kinetic_energy, mass_matrix, potential_energy,
 };
-use flexlink::{FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace};
 use nalgebra::DMatrix;
 use testkit::SplitMix;
-
-/// A hub turning about z, and a 0.9 m aluminium strip clamped to it at 5 cm with roll `roll`, bending with
-/// 3 shapes per plane and twisting with `modes_t` shapes.
-fn rig(roll: f64, modes_t: usize, damping: &str) -> String {
-    format!(
-        r#"<robot name="twist_rig" xmlns:flex="urn:flexrobot:urdf:1">
-  <link name="base"/>
-  <link name="hub"><inertial><mass value="0.8"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.04"/></inertial></link>
-  <link name="beam">
-    <flex:beam length="0.9" modes="3" modes_t="{modes_t}" basis="clamped-free">
-      <flex:material youngs_modulus="70e9" density="2700" shear_modulus="26e9"/>
-      <flex:rectangle along_y="0.004" along_z="0.030"/>
-      {damping}
-    </flex:beam>
-  </link>
-  <joint name="motor" type="continuous"><parent link="base"/><child link="hub"/><axis xyz="0 0 1"/></joint>
-  <joint name="clamp" type="fixed"><parent link="hub"/><child link="beam"/><origin xyz="0.05 0 0" rpy="{roll} 0 0"/></joint>
-</robot>"#
-    )
-}
 
 /// A spatial arm whose links twist: base yaw, a shoulder pitch, an upper beam carrying a sensor box off its
 /// axis at mid-span, an elbow roll about the upper beam's axis at its tip, a forearm beam, and a wrist body
@@ -122,49 +102,6 @@ fn twist_coordinates_are_named_after_the_link_and_field() {
             mode: 1
         }
     );
-}
-
-#[test]
-fn one_twisting_link_in_a_chain_equals_flexlinks_twisting_hub_link() {
-    // Reference: flexlink's HubLink with the same twisting link (the Lagrangian of docs/model.md §4 with
-    // the sections' canonical form of §9.5, checked there against a finite-element beam), hub inertia the
-    // hub link's I_zz, offset and roll from the clamp. The chain computes the same equations by recursive
-    // Newton-Euler with the beam's momentum and the sections' I_pol, h_pol: equal to round-off.
-    for roll in [0.0, 0.3] {
-        let damping = r#"<flex:damping w="0.01" v="0.02" t="0.03"/>"#;
-        let (robot, model) = model_of(&rig(roll, 2, damping), [0.0, 0.0, -9.81]);
-        let beam = robot.link("beam").unwrap().beam().unwrap();
-        let link = FlexibleLink::new(beam.link_params().with_hub_offset(0.05)).unwrap();
-        let hub = HubLink::new(
-            link,
-            HubParams {
-                inertia: 0.04,
-                roll,
-                ..HubParams::default()
-            },
-        )
-        .unwrap();
-        assert_eq!(model.nq(), hub.nq());
-        let mut cw = ChainWorkspace::<f64>::new(&model);
-        let mut hw = HubWorkspace::<f64>::new(&hub);
-        let mut rng = SplitMix(0x5eed_0f7a);
-        let mut worst: f64 = 0.0;
-        for _ in 0..20 {
-            let [q, qd, qdd] = state(&model, &mut rng, 0.02);
-            let tc = inverse_dynamics(&model, &mut cw, &q, &qd, &qdd).clone();
-            let th =
-                flexlink::inverse_dynamics(&hub, &mut hw, &q, &qd, &qdd, &HubInput::zero()).clone();
-            worst = worst.max((&tc - &th).amax() / th.amax().max(1.0));
-            let mc = mass_matrix(&model, &mut cw, &q).clone();
-            let mh = flexlink::mass_matrix(&hub, &mut hw, &q).clone();
-            worst = worst.max((&mc - &mh).amax() / mh.amax());
-            let hc = bias_forces(&model, &mut cw, &q, &qd).clone();
-            let hh = flexlink::bias_forces(&hub, &mut hw, &q, &qd, &HubInput::zero()).clone();
-            worst = worst.max((&hc - &hh).amax() / hh.amax().max(1.0));
-        }
-        eprintln!("roll {roll}: worst relative difference {worst:e}");
-        assert!(worst < 1e-12, "roll {roll}: {worst:e}");
-    }
 }
 
 /// The columns τ(q, 0, e_i) − τ(q, 0, 0) of inverse dynamics: M by its definition.
