@@ -13,8 +13,8 @@
 //! jet type (see `chain/src/autodiff/jet.rs`). Measured figures are in `BENCHMARKS.md`.
 
 use chain::{
-    ChainModel, ChainWorkspace, Input, Jet, Linearization, RneaDerivativesWorkspace, from_file,
-    inverse_dynamics, inverse_dynamics_derivatives,
+    ChainModel, ChainWorkspace, Jet, RneaDerivativesWorkspace, from_file, inverse_dynamics,
+    inverse_dynamics_derivatives,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::DMatrix;
@@ -24,7 +24,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 mod common;
-use common::state;
+use common::{state, torque_linearization};
 
 fn setup(file: &str) -> (chain::RobotDescription, ChainModel) {
     let path = testkit::robots::robot_path(file);
@@ -42,13 +42,7 @@ fn bench(c: &mut Criterion) {
         ("ur5", "ur5.urdf"),
     ] {
         let (_, model) = setup(file);
-        let mut lin = Linearization::new(&model);
-        let inputs: Vec<Input> = lin
-            .joint_names()
-            .iter()
-            .map(|j| Input::JointTorque(j.to_string()))
-            .collect();
-        lin.inputs(&inputs).expect("inputs");
+        let mut lin = torque_linearization(&model);
         let op = state(&model);
         g.bench_function(format!("{name}/AB"), |b| {
             b.iter(|| black_box(lin.linearize(black_box(&op)).expect("linearizes").a[(0, 0)]))

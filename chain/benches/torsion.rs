@@ -4,13 +4,13 @@
 //! share of coordinates (the time ratio to the torsion-free model at most the ratio of the coordinate
 //! counts, for forward dynamics that of nq, for [A B] that of the states). Figures in `BENCHMARKS.md`.
 
-use chain::{ChainModel, ChainWorkspace, Input, Linearization, forward_dynamics, from_str};
+use chain::{ChainModel, ChainWorkspace, forward_dynamics, from_str};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
 
 mod common;
-use common::state;
+use common::{state, torque_linearization};
 
 /// The shipped robot `file` with `modes_t` twist modes on every beam.
 fn twisting(file: &str, modes_t: usize) -> ChainModel {
@@ -53,13 +53,7 @@ fn bench(c: &mut Criterion) {
                     })
                 },
             );
-            let mut lin = Linearization::new(&m);
-            let inputs: Vec<Input> = lin
-                .joint_names()
-                .iter()
-                .map(|j| Input::JointTorque(j.to_string()))
-                .collect();
-            lin.inputs(&inputs).expect("inputs");
+            let mut lin = torque_linearization(&m);
             g.bench_function(format!("{name}/t{modes_t}/AB (states {})", 2 * n), |b| {
                 b.iter(|| black_box(lin.linearize(black_box(&op)).expect("linearizes").a[(0, 0)]))
             });
