@@ -5,14 +5,17 @@
 //! other threads cannot add to the count). This binary holds a single `#[test]` so that nothing else runs
 //! in it. Every model function documented "performs no heap allocation" is evaluated, for `f64` and for
 //! `DualSVec64<11>` (the seeded Jacobian scalar of the rig, N = 2·nq + 1 for 2 + 2 modes), after one
-//! warm-up call; each must allocate nothing. (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.)
+//! warm-up call; each must allocate nothing. (Drake's `LimitMalloc`, RBD.jl's `@ballocated`.) The same on a
+//! twisting link with an offset payload, so that every term of docs/model.md §9 (the coupling form, the
+//! state-dependent hub row, the coupled Schur solve) is evaluated, for `f64` and `DualSVec64<15>`
+//! (nq = 1 + 2 + 2 + 2).
 
 use flexlink::{
     BaseMotion, FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace, LinkParams, ModalDamping,
-    ModalWorkspace, Scalar, TipLoad, bias_forces, dissipated_power, end_point_angle,
+    ModalWorkspace, Scalar, Section, TipLoad, bias_forces, dissipated_power, end_point_angle,
     forward_dynamics, generalized_forces, hub_angular_momentum, inverse_dynamics, kinetic_energy,
-    mass_matrix, modal_bias_forces, modal_forward_dynamics, potential_energy,
-    prescribed_hub_dynamics, tip_deflection, tip_foreshortening, tip_slope,
+    mass_matrix, modal_bias_forces, modal_forward_dynamics, polar_momentum, potential_energy,
+    prescribed_hub_dynamics, tip_deflection, tip_foreshortening, tip_slope, tip_twist, twist,
 };
 use nalgebra::Vector3;
 use num_dual::{DualDVec64, DualSVec64};
@@ -29,6 +32,28 @@ fn rig() -> HubLink {
         .with_hub_offset(0.05)
         .with_payload(0.1, 2e-5)
         .with_damping(ModalDamping::Uniform(0.01), ModalDamping::Uniform(0.01));
+    let hub = HubParams {
+        inertia: 0.05,
+        viscous_friction: 0.01,
+        coulomb_friction: 0.02,
+        coulomb_velocity: 0.05,
+        roll: 0.26,
+        tilt: 0.02,
+        ..HubParams::default()
+    };
+    HubLink::new(FlexibleLink::new(params).unwrap(), hub).unwrap()
+}
+
+/// A twisting link with every term: twist with damping, an offset payload, hub offset, roll, tilt.
+fn twisting_rig() -> HubLink {
+    let params = LinkParams::new(0.9, 7e10, 2700.0, Section::rectangle(0.01, 0.02))
+        .with_modes(2, 2)
+        .with_torsion(2, 2.6e10)
+        .with_hub_offset(0.05)
+        .with_axisymmetric_payload(0.3, 2e-4, 1.5e-4)
+        .with_payload_offset([0.02, -0.03, 0.04])
+        .with_damping(ModalDamping::Uniform(0.01), ModalDamping::Uniform(0.01))
+        .with_torsion_damping(ModalDamping::Uniform(0.02));
     let hub = HubParams {
         inertia: 0.05,
         viscous_friction: 0.01,
@@ -58,7 +83,7 @@ fn counts<S: Scalar>(
         torque: lift(0.4, 2 * nq),
         base_acceleration: Vector3::new(c(0.1), c(-0.2), c(0.05)),
         tip_force: Vector3::new(c(0.5), c(0.1), c(-0.1)),
-        tip_moment: Vector3::new(c(0.0), c(0.01), c(0.02)),
+        tip_moment: Vector3::new(c(0.03), c(0.01), c(0.02)),
     };
     let theta_dd = c(1.5);
     let base = BaseMotion {
@@ -70,7 +95,7 @@ fn counts<S: Scalar>(
         force: input.tip_force.clone(),
         moment: input.tip_moment.clone(),
     };
-    let (qp, qpd) = (&x[1..], &xd[1..]);
+    let (qp, qpd, qpdd) = (&x[1..], &xd[1..], &xdd[1..]);
     assert_eq!(qp.len(), nm);
 
     let mut ws = HubWorkspace::<S>::new(model);
@@ -122,6 +147,12 @@ fn counts<S: Scalar>(
     check!("tip_deflection", tip_deflection(link, qp));
     check!("tip_slope", tip_slope(link, qp));
     check!("tip_foreshortening", tip_foreshortening(link, qp));
+    check!("tip_twist", tip_twist(link, qp));
+    check!("twist", twist(link, qp, 0.4));
+    check!(
+        "polar_momentum",
+        polar_momentum(link, qp, qpd, qpdd).relative[0].clone()
+    );
     check!(
         "modal_bias_forces",
         modal_bias_forces(link, &mut mws, &base, qp, qpd, &tip)[0].clone()
@@ -147,12 +178,23 @@ fn hot_path_performs_no_heap_allocation() {
             .any(|(name, c)| *name == "forward_dynamics" && *c > 0)
     );
 
-    let f64_counts = counts(&model, |v, _| v);
-    let dual_counts = counts(&model, |v, i| DualSVec64::<11>::from_re(v).derivative(i));
-    let offenders: Vec<String> = f64_counts
+    let twisting = twisting_rig();
+    assert_eq!(twisting.nq(), 7);
+    let runs = [
+        ("f64", counts(&model, |v, _| v)),
+        (
+            "DualSVec64<11>",
+            counts(&model, |v, i| DualSVec64::<11>::from_re(v).derivative(i)),
+        ),
+        ("f64, twisting", counts(&twisting, |v, _| v)),
+        (
+            "DualSVec64<15>, twisting",
+            counts(&twisting, |v, i| DualSVec64::<15>::from_re(v).derivative(i)),
+        ),
+    ];
+    let offenders: Vec<String> = runs
         .iter()
-        .map(|(n, c)| ("f64", n, c))
-        .chain(dual_counts.iter().map(|(n, c)| ("DualSVec64<11>", n, c)))
+        .flat_map(|(s, c)| c.iter().map(move |(n, c)| (s, n, c)))
         .filter(|(_, _, c)| **c > 0)
         .map(|(s, n, c)| format!("{n}::<{s}>: {c} allocation(s)"))
         .collect();
@@ -160,7 +202,8 @@ fn hot_path_performs_no_heap_allocation() {
         offenders.is_empty(),
         "hot-path functions allocate: {offenders:#?}"
     );
-    // Every function was counted for both scalars.
-    assert_eq!(f64_counts.len(), 16);
-    assert_eq!(dual_counts.len(), 16);
+    // Every function was counted for every scalar and link.
+    for (s, c) in &runs {
+        assert_eq!(c.len(), 19, "{s}");
+    }
 }
