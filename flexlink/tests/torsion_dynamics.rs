@@ -17,7 +17,7 @@ use flexlink::{
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::cell::RefCell;
 use std::f64::consts::PI;
-use validation_common::{ModalOde, Rng, linearise_modal, link_frame_gravity, linspace, rel_diff};
+use validation_common::{ModalOde, Rng, base_motion_against_hub, linearise_modal, linspace};
 
 /// The rig's aluminium strip (1.2 m × 40 × 2 mm, E = 70 GPa, G = 26 GPa, ρ = 2700 kg/m³; GJ = 2.7 N·m²,
 /// soft enough in twist for an explicit integrator) with a 0.1 kg payload whose centre of mass is off the
@@ -116,35 +116,14 @@ fn base_motion_rows_equal_the_hub_links_modal_rows_with_twist_and_offset_payload
         let mut xd = rng.vec(nq, 0.3);
         xd[0] = rng.uniform(-3.0, 3.0);
         let theta_dd = rng.uniform(-5.0, 5.0);
-        let mut xdd = vec![0.0; nq];
-        xdd[0] = theta_dd;
         let input = HubInput {
             torque: 0.0,
             base_acceleration: rng.vec3(3.0),
             tip_force: rng.vec3(2.0),
             tip_moment: rng.vec3(0.5),
         };
-        let mut ws = HubWorkspace::<f64>::new(&model);
-        let tau = inverse_dynamics(&model, &mut ws, &x, &xd, &xdd, &input).as_slice()[1..].to_vec();
-        let n = Vector3::from(model.axis());
-        let base = BaseMotion {
-            angular_velocity: n * xd[0],
-            angular_acceleration: n * theta_dd,
-            gravity: link_frame_gravity(roll, tilt, x[0], gravity, &input.base_acceleration),
-        };
-        let tip = TipLoad {
-            force: input.tip_force,
-            moment: input.tip_moment,
-        };
-        let mut mws = ModalWorkspace::<f64>::new(&link);
-        let h = modal_bias_forces(&link, &mut mws, &base, &x[1..], &xd[1..], &tip)
-            .as_slice()
-            .to_vec();
-        let d = rel_diff(&tau, &h);
-        assert!(
-            d < 1e-12,
-            "draw {draw}: relative difference {d:e}\n{tau:?}\n{h:?}"
-        );
+        let d = base_motion_against_hub(&model, &x, &xd, theta_dd, &input);
+        assert!(d < 1e-12, "draw {draw}: relative difference {d:e}");
     }
 }
 

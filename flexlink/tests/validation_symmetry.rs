@@ -9,14 +9,14 @@ mod validation_common;
 use differential_equations::prelude::*;
 use flexlink::{
     BaseMotion, FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace, LinkParams, ModalDamping,
-    ModalWorkspace, PaperModalForm, Section, TipLoad, forward_dynamics, inverse_dynamics,
-    mass_matrix, modal_bias_forces, prescribed_hub_dynamics,
+    PaperModalForm, Section, TipLoad, forward_dynamics, inverse_dynamics, mass_matrix,
+    prescribed_hub_dynamics,
 };
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::f64::consts::{PI, TAU};
 use validation_common::{
-    ModalOde, Rng, TorqueDriven, block, integrate, linearise_modal, link_frame_gravity, linspace,
-    rel_diff,
+    ModalOde, Rng, TorqueDriven, base_motion_against_hub, block, integrate, linearise_modal,
+    link_frame_gravity, linspace, rel_diff,
 };
 
 // ---------------------------------------------------------------------------------------------------
@@ -416,35 +416,14 @@ fn base_motion_component_equals_hub_link_modal_rows() {
         let mut xd = rng.vec(nq, 0.3);
         xd[0] = rng.uniform(-3.0, 3.0);
         let theta_dd = rng.uniform(-5.0, 5.0);
-        let mut xdd = vec![0.0; nq];
-        xdd[0] = theta_dd;
         let input = HubInput {
             torque: rng.uniform(-1.0, 1.0),
             base_acceleration: rng.vec3(3.0),
             tip_force: rng.vec3(2.0),
             tip_moment: rng.vec3(0.5),
         };
-        let mut ws = HubWorkspace::<f64>::new(&model);
-        let tau = inverse_dynamics(&model, &mut ws, &x, &xd, &xdd, &input).as_slice()[1..].to_vec();
-        let n = Vector3::from(model.axis());
-        let base = BaseMotion {
-            angular_velocity: n * xd[0],
-            angular_acceleration: n * theta_dd,
-            gravity: link_frame_gravity(roll, tilt, x[0], gravity, &input.base_acceleration),
-        };
-        let tip = TipLoad {
-            force: input.tip_force,
-            moment: input.tip_moment,
-        };
-        let mut mws = ModalWorkspace::<f64>::new(&link);
-        let h = modal_bias_forces(&link, &mut mws, &base, &x[1..], &xd[1..], &tip)
-            .as_slice()
-            .to_vec();
-        let d = rel_diff(&tau, &h);
-        assert!(
-            d < 1e-12,
-            "draw {draw}: relative difference {d:e}\n{tau:?}\n{h:?}"
-        );
+        let d = base_motion_against_hub(&model, &x, &xd, theta_dd, &input);
+        assert!(d < 1e-12, "draw {draw}: relative difference {d:e}");
     }
 }
 

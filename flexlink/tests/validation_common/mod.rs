@@ -383,3 +383,42 @@ pub fn link_frame_gravity(
     let g_eff = Vector3::from(gravity) - base_acceleration;
     (rx(tilt) * rz * rx(roll)).inverse() * g_eff
 }
+
+/// The relative difference between the modal rows of the hub link's inverse dynamics at (x, ẋ, ẍ =
+/// [θ̈, 0, …]) and the base-motion component's bias under the motion the hub imposes on the link frame
+/// (ω = θ̇n, ω̇ = θ̈n, the link-frame fictive gravity) with the same tip loads (docs/model.md §6.3: the two
+/// must be the same rows).
+pub fn base_motion_against_hub(
+    model: &HubLink,
+    x: &[f64],
+    xd: &[f64],
+    theta_dd: f64,
+    input: &HubInput<f64>,
+) -> f64 {
+    let (link, hub) = (model.link(), model.hub());
+    let mut xdd = vec![0.0; model.nq()];
+    xdd[0] = theta_dd;
+    let mut ws = HubWorkspace::<f64>::new(model);
+    let tau = inverse_dynamics(model, &mut ws, x, xd, &xdd, input).as_slice()[1..].to_vec();
+    let n = Vector3::from(model.axis());
+    let base = BaseMotion {
+        angular_velocity: n * xd[0],
+        angular_acceleration: n * theta_dd,
+        gravity: link_frame_gravity(
+            hub.roll,
+            hub.tilt,
+            x[0],
+            hub.gravity,
+            &input.base_acceleration,
+        ),
+    };
+    let tip = TipLoad {
+        force: input.tip_force,
+        moment: input.tip_moment,
+    };
+    let mut mws = ModalWorkspace::<f64>::new(link);
+    let h = modal_bias_forces(link, &mut mws, &base, &x[1..], &xd[1..], &tip)
+        .as_slice()
+        .to_vec();
+    rel_diff(&tau, &h)
+}
