@@ -210,4 +210,19 @@ fn campbell_diagram_from_the_command_line() {
         .output()
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
+    // So is a range with more speeds than the cap, even one whose count overflows an integer (a tiny
+    // step or a huge range): a typed error, not an arithmetic panic (exit 101).
+    for range in [
+        "hub_joint=0:1:1e-300",
+        "hub_joint=0:1e300:1",
+        "hub_joint=0:1:1e-4",
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
+            .args(["modes", file.to_str().unwrap(), "--sweep-spin", range])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{range}: {err}");
+        assert!(err.contains("at most 10000"), "{range}: {err}");
+    }
 }

@@ -209,12 +209,20 @@ fn campbell(
             "--sweep-spin `{spec}`: need FROM <= TO and STEP > 0, all finite"
         )));
     }
-    let n = ((to - from) / step + 1e-9).floor() as usize + 1;
-    if n > 10_000 {
+    // Counted in f64 and bounded before the conversion: a tiny STEP or a huge range would saturate the
+    // integer count.
+    let count = ((to - from) / step + 1e-9).floor() + 1.0;
+    if count > 10_000.0 {
+        let count = if count < 1e12 {
+            format!("{count:.0}")
+        } else {
+            format!("{count:.1e}")
+        };
         return Err(bad(format!(
-            "--sweep-spin `{spec}`: {n} speeds; at most 10000"
+            "--sweep-spin `{spec}`: {count} speeds; at most 10000"
         )));
     }
+    let n = count as usize;
     let speeds: Vec<f64> = (0..n).map(|k| from + k as f64 * step).collect();
     let d = campbell_diagram(model, joint.trim(), &speeds, options).map_err(modes_failure)?;
     let m = d.modes();
