@@ -474,12 +474,13 @@ fn command_flags(
             one((
                 name(joints),
                 prop_oneof![4 => Just("0".to_string()), 1 => hostile()],
+                // Extreme ranges and steps often: they set the number of speeds.
                 prop_oneof![
-                    4 => (0.5f64..10.0).prop_map(|v| format!("{v}")),
+                    2 => (0.5f64..10.0).prop_map(|v| format!("{v}")),
                     1 => proptest::sample::select(&["1e300", "inf", "NaN", "-1", ""][..]).prop_map(str::to_string),
                 ],
                 prop_oneof![
-                    4 => (1.0f64..5.0).prop_map(|v| format!("{v}")),
+                    2 => (1.0f64..5.0).prop_map(|v| format!("{v}")),
                     1 => proptest::sample::select(&["1e-300", "1e-9", "0", "-1", "NaN"][..]).prop_map(str::to_string),
                 ],
             )
