@@ -20,7 +20,7 @@
 //! value, few samples, `-q`). `FLEXROBOT_FUZZ_CASES` sets the number of cases (default `DEFAULT_CASES`).
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -28,6 +28,8 @@ use std::time::{Duration, Instant};
 
 /// Cases run by default: well under a minute in the test profile.
 const DEFAULT_CASES: u32 = 1000;
+/// The draws' seed by default.
+const DEFAULT_SEED: u64 = 0x00f1_e7b0;
 /// A run that takes longer is killed and fails its case.
 const TIME_BOUND: Duration = Duration::from_secs(20);
 
@@ -812,9 +814,20 @@ fn generated_command_lines_exit_cleanly() {
         .unwrap_or(DEFAULT_CASES);
     let root = std::env::temp_dir().join(format!("flexrobot-cli-fuzz-{}", std::process::id()));
     std::fs::create_dir_all(&root).unwrap();
+    // A fixed seed by default, so that a test run is repeatable; `FLEXROBOT_FUZZ_SEED` picks another
+    // (a number) or fresh draws (`random`) for a campaign.
+    let rng_seed = match std::env::var("FLEXROBOT_FUZZ_SEED").as_deref() {
+        Ok("random") => RngSeed::Random,
+        Ok(v) => RngSeed::Fixed(
+            v.parse()
+                .expect("FLEXROBOT_FUZZ_SEED is a number or `random`"),
+        ),
+        Err(_) => RngSeed::Fixed(DEFAULT_SEED),
+    };
     let mut runner = TestRunner::new(Config {
         cases,
         failure_persistence: None,
+        rng_seed,
         ..Config::default()
     });
     let counter = std::cell::Cell::new(0usize);

@@ -133,7 +133,9 @@ fn bad_output_paths_are_refused_before_the_run() {
     let blocker = dir.0.join("a-file");
     std::fs::write(&blocker, "x").unwrap();
     let under_a_file = blocker.join("x.csv");
-    let cases: [(Vec<&str>, &str); 4] = [
+    // A path that ends with a separator names a directory, existing or not (found by tests/cli_fuzz.rs).
+    let slashed = format!("{}/", s(&dir.0.join("run.svg")));
+    let cases: [(Vec<&str>, &str); 5] = [
         (
             vec!["--out", s(&missing)],
             &format!("--out {}: the directory", s(&missing)),
@@ -149,6 +151,10 @@ fn bad_output_paths_are_refused_before_the_run() {
         (
             vec!["--out", s(&under_a_file)],
             &format!("{} is not a directory", s(&blocker)),
+        ),
+        (
+            vec!["--out", s(&good), "--plot", &slashed],
+            &format!("--plot {slashed}: ends with a separator"),
         ),
     ];
     for (args, expected) in cases {

@@ -67,6 +67,17 @@ pub(crate) fn destination(path: &Path) -> io::Result<Destination> {
     if names_stdout(path) {
         return Ok(Destination::Stdout);
     }
+    // `out.svg/` names a directory whether or not it exists: no file can be written there.
+    if path
+        .as_os_str()
+        .to_string_lossy()
+        .ends_with(std::path::is_separator)
+    {
+        return Err(io::Error::new(
+            io::ErrorKind::IsADirectory,
+            "ends with a separator, so it names a directory; a file is expected",
+        ));
+    }
     let mut at = path.to_path_buf();
     for _ in 0..MAX_LINKS {
         let meta = match fs::symlink_metadata(&at) {
