@@ -25,14 +25,9 @@ use std::hint::black_box;
 static ALLOCATOR: testkit::CountingAllocator = testkit::CountingAllocator;
 use testkit::count as allocations;
 
-/// The rig with every term switched on: payload, hub offset, roll, tilt, damping, friction, gravity.
-fn rig() -> HubLink {
-    let params = LinkParams::paper_rig()
-        .with_modes(2, 2)
-        .with_hub_offset(0.05)
-        .with_payload(0.1, 2e-5)
-        .with_damping(ModalDamping::Uniform(0.01), ModalDamping::Uniform(0.01));
-    let hub = HubParams {
+/// A hub with every term: inertia, viscous and Coulomb friction, roll and tilt.
+fn hub() -> HubParams {
+    HubParams {
         inertia: 0.05,
         viscous_friction: 0.01,
         coulomb_friction: 0.02,
@@ -40,8 +35,17 @@ fn rig() -> HubLink {
         roll: 0.26,
         tilt: 0.02,
         ..HubParams::default()
-    };
-    HubLink::new(FlexibleLink::new(params).unwrap(), hub).unwrap()
+    }
+}
+
+/// The rig with every term switched on: payload, hub offset, roll, tilt, damping, friction, gravity.
+fn rig() -> HubLink {
+    let params = LinkParams::paper_rig()
+        .with_modes(2, 2)
+        .with_hub_offset(0.05)
+        .with_payload(0.1, 2e-5)
+        .with_damping(ModalDamping::Uniform(0.01), ModalDamping::Uniform(0.01));
+    HubLink::new(FlexibleLink::new(params).unwrap(), hub()).unwrap()
 }
 
 /// A twisting link with every term: twist with damping, an offset payload, hub offset, roll, tilt.
@@ -54,16 +58,7 @@ fn twisting_rig() -> HubLink {
         .with_payload_offset([0.02, -0.03, 0.04])
         .with_damping(ModalDamping::Uniform(0.01), ModalDamping::Uniform(0.01))
         .with_torsion_damping(ModalDamping::Uniform(0.02));
-    let hub = HubParams {
-        inertia: 0.05,
-        viscous_friction: 0.01,
-        coulomb_friction: 0.02,
-        coulomb_velocity: 0.05,
-        roll: 0.26,
-        tilt: 0.02,
-        ..HubParams::default()
-    };
-    HubLink::new(FlexibleLink::new(params).unwrap(), hub).unwrap()
+    HubLink::new(FlexibleLink::new(params).unwrap(), hub()).unwrap()
 }
 
 /// Allocation counts of every hot-path function on scalar `S`, `lift(value, seed)` making the state.
