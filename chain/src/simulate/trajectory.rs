@@ -93,6 +93,19 @@ impl Trajectory {
         self.prescribed[j].then(|| self.joint_torques.iter().map(|r| r[j]).collect())
     }
 
+    /// What every CSV row repeats, worked out once per write: the modal columns and which flexible links
+    /// twist.
+    fn csv_layout(&self) -> CsvLayout {
+        CsvLayout {
+            modal: self.modal_coordinates(),
+            twisting: self
+                .flexible_links
+                .iter()
+                .map(|l| self.twisting_links.contains(l))
+                .collect(),
+        }
+    }
+
     fn modal_coordinates(&self) -> Vec<usize> {
         (0..self.coordinate_names.len())
             .filter(|c| !self.joint_coordinates.contains(c))
@@ -128,23 +141,23 @@ impl Trajectory {
     /// The CSV row of output `k`, in the order of [`Trajectory::csv_header`].
     pub fn csv_row(&self, k: usize) -> Vec<f64> {
         let mut r = Vec::new();
-        self.extend_csv_row(k, &self.modal_coordinates(), &mut r);
+        self.extend_csv_row(k, &self.csv_layout(), &mut r);
         r
     }
 
-    /// Appends the CSV row of output `k` to `r`; `modal` are [`Self::modal_coordinates`].
-    fn extend_csv_row(&self, k: usize, modal: &[usize], r: &mut Vec<f64>) {
+    /// Appends the CSV row of output `k` to `r`, in the columns of `layout` ([`Self::csv_layout`]).
+    fn extend_csv_row(&self, k: usize, layout: &CsvLayout, r: &mut Vec<f64>) {
         r.push(self.times[k]);
         r.extend(self.joint_coordinates.iter().map(|&c| self.q[k][c]));
         r.extend(self.joint_coordinates.iter().map(|&c| self.qd[k][c]));
         let mut twists = self.tip_twists[k].iter();
-        for (l, d) in self.flexible_links.iter().zip(&self.tip_deflections[k]) {
+        for (&twisting, d) in layout.twisting.iter().zip(&self.tip_deflections[k]) {
             r.extend(d);
-            if self.twisting_links.contains(l) {
+            if twisting {
                 r.extend(twists.next());
             }
         }
-        r.extend(modal.iter().map(|&c| self.q[k][c]));
+        r.extend(layout.modal.iter().map(|&c| self.q[k][c]));
         r.extend(self.end_effector_positions[k]);
         r.extend(&self.joint_torques[k]);
         r.extend(&self.motor_currents[k]);
@@ -153,13 +166,13 @@ impl Trajectory {
     /// The time series of the CSV column `name` (see [`Trajectory::csv_header`]).
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let i = self.csv_header().iter().position(|h| h == name)?;
-        let modal = self.modal_coordinates();
+        let layout = self.csv_layout();
         let mut row = Vec::new();
         Some(
             (0..self.len())
                 .map(|k| {
                     row.clear();
-                    self.extend_csv_row(k, &modal, &mut row);
+                    self.extend_csv_row(k, &layout, &mut row);
                     row[i]
                 })
                 .collect(),
@@ -174,13 +187,13 @@ impl Trajectory {
     /// The writer's I/O error.
     pub fn write_csv_to(&self, mut w: impl Write) -> std::io::Result<()> {
         writeln!(w, "{}", self.csv_header().join(","))?;
-        let modal = self.modal_coordinates();
+        let layout = self.csv_layout();
         let mut row = Vec::new();
         let mut line = Vec::new();
         let mut digits = zmij::Buffer::new();
         for k in 0..self.len() {
             row.clear();
-            self.extend_csv_row(k, &modal, &mut row);
+            self.extend_csv_row(k, &layout, &mut row);
             line.clear();
             for (i, &v) in row.iter().enumerate() {
                 if i > 0 {
@@ -193,4 +206,12 @@ impl Trajectory {
         }
         w.flush()
     }
+}
+
+/// The CSV columns every row repeats ([`Trajectory::csv_layout`]).
+struct CsvLayout {
+    /// The modal coordinates' indices, in column order.
+    modal: Vec<usize>,
+    /// Per flexible link, whether it has a `tip_t` column.
+    twisting: Vec<bool>,
 }
