@@ -7,7 +7,8 @@
 
 use clap::{Parser, Subcommand};
 use cli::{
-    check, codegen, dynamics, equations, info, linearize, modes, paper, simulate, size, sweep,
+    check, codegen, compare, dynamics, equations, info, linearize, modes, paper, simulate, size,
+    sweep,
 };
 use std::process::ExitCode;
 
@@ -35,6 +36,7 @@ enum Command {
     Modes(modes::ModesArgs),
     Sweep(sweep::SweepArgs),
     Size(size::SizeArgs),
+    Compare(compare::CompareArgs),
     Paper(paper::PaperArgs),
     Equations(equations::EquationsArgs),
     Codegen(codegen::CodegenArgs),
@@ -62,7 +64,11 @@ fn run() -> ExitCode {
     // signal ends them at once, and they write their outputs only at the end, atomically).
     if matches!(
         cli.command,
-        Command::Simulate(_) | Command::Sweep(_) | Command::Size(_) | Command::Paper(_)
+        Command::Simulate(_)
+            | Command::Sweep(_)
+            | Command::Size(_)
+            | Command::Compare(_)
+            | Command::Paper(_)
     ) && let Err(f) = cli::common::stop_on_signals()
     {
         eprintln!("error: {}", f.message);
@@ -77,6 +83,7 @@ fn run() -> ExitCode {
         Command::Modes(a) => modes::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Size(a) => size::run(a),
+        Command::Compare(a) => compare::run(a),
         Command::Paper(a) => paper::run(a),
         Command::Equations(a) => equations::run(a),
         Command::Codegen(a) => codegen::run(a),

@@ -21,6 +21,7 @@ const EXPECTED: &[&str] = &[
     "paper_rig_roll0.urdf",
     "paper_rig_roll15.urdf",
     "rotating_beam.urdf",
+    "conventional_wrist_arm.urdf",
     "elbow_roll_arm.urdf",
     "two_link_arm.urdf",
     "two_link_arm_roll30.urdf",

@@ -9,8 +9,8 @@ use crate::study::sampling::Sampling;
 use chain::ParameterKind;
 use chain::SimulationError;
 use chain::{
-    ChainModel, Drive, LoadError, Method, ModeMethod, ModeOptions, OutputTimes, Profile,
-    RobotDescription, Signal, Simulation, SimulationOptions, Suggestion, modal_analysis,
+    ChainModel, Drive, Method, ModeMethod, ModeOptions, OutputTimes, Profile, RobotDescription,
+    Signal, Simulation, SimulationOptions, Suggestion, Trajectory, modal_analysis,
 };
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -59,7 +59,8 @@ impl Maneuver {
         }
     }
 
-    fn residual_start(&self) -> f64 {
+    /// Where the residual metrics start (s): [`Maneuver::residual_from`], or half the run.
+    pub fn residual_start(&self) -> f64 {
         self.residual_from.unwrap_or(0.5 * self.t_end)
     }
 
@@ -286,6 +287,11 @@ impl Design {
         self.params.iter().map(|p| p.label.clone()).collect()
     }
 
+    /// The maneuver.
+    pub fn maneuver(&self) -> &Maneuver {
+        &self.maneuver
+    }
+
     /// The metrics.
     pub fn metrics(&self) -> &[Metric] {
         &self.metrics
@@ -341,34 +347,9 @@ impl Design {
             sample: sample.clone(),
             source: Box::new(source),
         })?;
-        let load = |source: LoadError| StudyError::Load {
-            sample: sample.clone(),
-            source: Box::new(source),
-        };
         let mut out = vec![f64::NAN; self.metrics.len()];
         if self.metrics.iter().any(|m| m.needs_simulation()) {
-            let model = ChainModel::new(&robot, self.maneuver.gravity).map_err(load)?;
-            let end: ResolvedEndPoint =
-                self.end_point
-                    .resolve(&model)
-                    .map_err(|reason| StudyError::Target {
-                        parameter: "end point".into(),
-                        reason,
-                    })?;
-            let mut sim = self.simulation(&model, &sample)?;
-            let options = SimulationOptions::new(self.maneuver.t_end)
-                .method(Method::dop853(self.maneuver.rtol, self.maneuver.atol))
-                .output(OutputTimes::Even(
-                    self.maneuver.t_end / self.maneuver.samples as f64,
-                ));
-            sim.stop_when(|| interrupt::requested().is_some());
-            let run = sim.run(&options).map_err(|source| match source {
-                SimulationError::Cancelled { .. } => StudyError::Interrupted(interrupt::stopped()),
-                source => StudyError::Simulation {
-                    sample: sample.clone(),
-                    source: Box::new(source),
-                },
-            })?;
+            let (model, run, end) = self.run(&robot, &sample)?;
             let errors = metric::end_point_errors(&model, &run, end);
             for (o, m) in out.iter_mut().zip(&self.metrics) {
                 if m.needs_simulation() {
@@ -385,45 +366,7 @@ impl Design {
             })
             .max()
         {
-            // `flexrobot modes` at rest, gravity off: the maneuver's prescribed joints held, the others free;
-            // the undamped problem K φ = ω² M φ (rigid-body modes of free joints left out).
-            let model = ChainModel::new(&robot, [0.0; 3]).map_err(load)?;
-            let held: Vec<&str> = self
-                .maneuver
-                .drives
-                .iter()
-                .filter(|(_, d)| matches!(d, ManeuverDrive::Prescribed(_)))
-                .map(|(j, _)| j.as_str())
-                .collect();
-            let options = ModeOptions {
-                spin: Vec::new(),
-                free: robot
-                    .joints()
-                    .iter()
-                    .filter(|j| j.kind.is_actuated() && !held.contains(&j.name.as_str()))
-                    .map(|j| j.name.clone())
-                    .collect(),
-                method: ModeMethod::Symmetric,
-            };
-            let f: Vec<f64> = modal_analysis(&model, &options)
-                .map_err(|e| StudyError::Modes {
-                    sample: sample.clone(),
-                    reason: e.to_string(),
-                })?
-                .modes
-                .iter()
-                .filter(|m| !m.rigid_body)
-                .map(|m| m.frequency_hz)
-                .collect();
-            if f.len() < k_max {
-                return Err(StudyError::Modes {
-                    sample,
-                    reason: format!(
-                        "the structure has {} vibration modes, f{k_max} was asked",
-                        f.len()
-                    ),
-                });
-            }
+            let f = self.frequencies(&robot, &sample, k_max)?;
             for (o, m) in out.iter_mut().zip(&self.metrics) {
                 if let Metric::NaturalFrequency(k) = m {
                     *o = f[k - 1];
@@ -431,6 +374,105 @@ impl Design {
             }
         }
         Ok(out)
+    }
+
+    /// Runs the maneuver on `robot` (the sample labelled `sample`): its model, the run sampled at
+    /// [`Maneuver::samples`] even times, and the end point resolved on the model.
+    ///
+    /// # Errors
+    /// [`StudyError::Load`], [`StudyError::Target`] for an end point the robot lacks,
+    /// [`StudyError::Simulation`], [`StudyError::Interrupted`].
+    pub(super) fn run(
+        &self,
+        robot: &RobotDescription,
+        sample: &str,
+    ) -> Result<(ChainModel, Trajectory, ResolvedEndPoint), StudyError> {
+        let model =
+            ChainModel::new(robot, self.maneuver.gravity).map_err(|source| StudyError::Load {
+                sample: sample.to_string(),
+                source: Box::new(source),
+            })?;
+        let end = self
+            .end_point
+            .resolve(&model)
+            .map_err(|reason| StudyError::Target {
+                parameter: "end point".into(),
+                reason,
+            })?;
+        let run = {
+            let mut sim = self.simulation(&model, sample)?;
+            let options = SimulationOptions::new(self.maneuver.t_end)
+                .method(Method::dop853(self.maneuver.rtol, self.maneuver.atol))
+                .output(OutputTimes::Even(
+                    self.maneuver.t_end / self.maneuver.samples as f64,
+                ));
+            sim.stop_when(|| interrupt::requested().is_some());
+            sim.run(&options).map_err(|source| match source {
+                SimulationError::Cancelled { .. } => StudyError::Interrupted(interrupt::stopped()),
+                source => StudyError::Simulation {
+                    sample: sample.to_string(),
+                    source: Box::new(source),
+                },
+            })?
+        };
+        Ok((model, run, end))
+    }
+
+    /// The first `count` natural frequencies (Hz) of `robot`, as [`Metric::NaturalFrequency`] defines
+    /// them: `flexrobot modes` at rest, gravity off, the maneuver's prescribed joints held and the others
+    /// free, the undamped problem K φ = ω² M φ with the rigid-body modes of free joints left out.
+    ///
+    /// # Errors
+    /// [`StudyError::Load`], or [`StudyError::Modes`] for a singular structure or one with fewer than
+    /// `count` vibration modes.
+    pub(super) fn frequencies(
+        &self,
+        robot: &RobotDescription,
+        sample: &str,
+        count: usize,
+    ) -> Result<Vec<f64>, StudyError> {
+        let model = ChainModel::new(robot, [0.0; 3]).map_err(|source| StudyError::Load {
+            sample: sample.to_string(),
+            source: Box::new(source),
+        })?;
+        let held: Vec<&str> = self
+            .maneuver
+            .drives
+            .iter()
+            .filter(|(_, d)| matches!(d, ManeuverDrive::Prescribed(_)))
+            .map(|(j, _)| j.as_str())
+            .collect();
+        let options = ModeOptions {
+            spin: Vec::new(),
+            free: robot
+                .joints()
+                .iter()
+                .filter(|j| j.kind.is_actuated() && !held.contains(&j.name.as_str()))
+                .map(|j| j.name.clone())
+                .collect(),
+            method: ModeMethod::Symmetric,
+        };
+        let f: Vec<f64> = modal_analysis(&model, &options)
+            .map_err(|e| StudyError::Modes {
+                sample: sample.to_string(),
+                reason: e.to_string(),
+            })?
+            .modes
+            .iter()
+            .filter(|m| !m.rigid_body)
+            .map(|m| m.frequency_hz)
+            .take(count)
+            .collect();
+        if f.len() < count {
+            return Err(StudyError::Modes {
+                sample: sample.to_string(),
+                reason: format!(
+                    "the structure has {} vibration modes, f{count} was asked",
+                    f.len()
+                ),
+            });
+        }
+        Ok(f)
     }
 
     /// Evaluates the design at every sample of `sampling`, in parallel (rayon), calling `progress` with

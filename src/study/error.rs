@@ -97,6 +97,16 @@ pub enum StudyError {
         /// The simulation set-up's error (naming the joint, with a suggestion).
         source: Box<SimulationError>,
     },
+    /// A joint of the maneuver, or one to leave free, is in none of the compared designs.
+    #[error("{option} `{joint}`: no design has this joint{suggestion}")]
+    NoDesignHas {
+        /// The option that names it (`maneuver`, `free`).
+        option: &'static str,
+        /// The joint named.
+        joint: String,
+        /// The nearest joint of any design.
+        suggestion: Suggestion,
+    },
     /// The sample's simulation failed (set-up, divergence, step-size collapse…).
     #[error("sample {sample}: {source}")]
     Simulation {

@@ -205,12 +205,13 @@ pub(crate) fn end_point_position(
     }
 }
 
-/// The end-point error |p(q) − p(q with every modal coordinate zero)| (m) at each output time.
-pub(crate) fn end_point_errors(
+/// The end-point deviation p(q) − p(q with every modal coordinate zero) in the root frame (m) at each
+/// output time: the end point against where the undeformed robot at the same joint coordinates puts it.
+pub(crate) fn end_point_deviations(
     model: &ChainModel,
     run: &Trajectory,
     end: ResolvedEndPoint,
-) -> Vec<f64> {
+) -> Vec<Vector3<f64>> {
     let nq = model.nq();
     let mut ws = ChainWorkspace::<f64>::new(model);
     let zeros = vec![0.0; nq];
@@ -226,8 +227,20 @@ pub(crate) fn end_point_errors(
                 rigid[c] = if modal[c] { 0.0 } else { q[c] };
             }
             let p0 = end_point_position(model, &mut ws, end, &rigid, &zeros);
-            (p - p0).norm()
+            p - p0
         })
+        .collect()
+}
+
+/// The end-point error |p(q) − p(q with every modal coordinate zero)| (m) at each output time.
+pub(crate) fn end_point_errors(
+    model: &ChainModel,
+    run: &Trajectory,
+    end: ResolvedEndPoint,
+) -> Vec<f64> {
+    end_point_deviations(model, run, end)
+        .iter()
+        .map(Vector3::norm)
         .collect()
 }
 

@@ -5,11 +5,14 @@
 //! (mounting roll ζ_L, actuator tilt ζ_A, payload, section, length, material), a [`Maneuver`] and the
 //! [`Metric`]s; [`Design::sweep`] evaluates a grid or a seeded Latin-hypercube/Monte-Carlo [`Sampling`] in
 //! parallel and [`SweepResult::worst`] names the worst case with its parameters. [`smallest_section`]
-//! picks the smallest section that meets a required end-point accuracy.
+//! picks the smallest section that meets a required end-point accuracy. [`compare`] runs one maneuver on
+//! several designs (the elbow-roll wrist against the conventional one) and tabulates masses, frequencies,
+//! end-point errors per axis and peak joint torques.
 //!
 //! Each sample writes its values into the robot *file* and loads it again, so it passes the same
 //! validation as a user's file (see [`Parameter`]).
 
+mod compare;
 mod design;
 mod error;
 mod journal;
@@ -18,6 +21,7 @@ mod parameter;
 mod sampling;
 mod sizing;
 
+pub use compare::{AxisErrors, Candidate, CompareOptions, Comparison, DesignSummary, compare};
 pub use design::{Design, Maneuver, ManeuverDrive, Sample, SweepResult};
 pub use error::StudyError;
 pub use metric::{EndPoint, Metric};
