@@ -205,3 +205,47 @@ fn a_joint_no_design_has_is_an_error_naming_it() {
     let e = compare(&[], &m, &CompareOptions::default()).unwrap_err();
     assert!(matches!(e, StudyError::InvalidOption { .. }), "{e:?}");
 }
+
+/// A limit case of the elbow-roll study: with a forearm of round section (I_y = I_z) and a wrist whose
+/// bodies are symmetric about the forearm's axis, turning the elbow roll joint is a symmetry of the arm,
+/// so a yaw move gives the same horizontal end-point error at every roll angle (to the integration
+/// tolerance); the shipped, rectangular forearm does not have that symmetry, and the roll angle matters.
+#[test]
+fn the_roll_angle_is_a_symmetry_of_an_axisymmetric_forearm() {
+    let shipped = robot_text("elbow_roll_arm.urdf");
+    let round = shipped
+        .replace(
+            r#"i_y="1.4067e-8" i_z="4.5495e-9""#,
+            r#"i_y="1.4067e-8" i_z="1.4067e-8""#,
+        )
+        .replace(
+            r#"ixx="1.09375e-4" ixy="0" ixz="0" iyy="9.375e-5" iyz="0" izz="1.09375e-4""#,
+            r#"ixx="1.09375e-4" ixy="0" ixz="0" iyy="1.09375e-4" iyz="0" izz="1.09375e-4""#,
+        );
+    assert_ne!(round, shipped);
+    let peak = |source: &str, roll: f64| {
+        let mut m = Maneuver::new(
+            1.0,
+            vec![
+                drive("base_yaw", "cycloidal:1,0.5"),
+                drive("elbow_roll", &format!("const:{roll}")),
+            ],
+        );
+        m.gravity = [0.0; 3];
+        let r = compare(
+            &[candidate("arm", source.into())],
+            &m,
+            &CompareOptions::default(),
+        )
+        .unwrap();
+        r.designs[0].peak_error.horizontal
+    };
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let (a, b) = (peak(&round, 0.0), peak(&round, half_pi));
+    assert!(rel(b, a) < 1e-8, "round forearm: {a} at 0, {b} at π/2");
+    let (a, b) = (peak(&shipped, 0.0), peak(&shipped, half_pi));
+    assert!(
+        rel(b, a) > 0.05,
+        "rectangular forearm: {a} at 0, {b} at π/2"
+    );
+}
