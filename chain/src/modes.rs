@@ -127,6 +127,14 @@ pub struct Mode {
 }
 
 impl Mode {
+    /// A real eigenvalue λ that is not a rigid-body mode: it does not oscillate. λ < 0 is an overdamped
+    /// decay with time constant −1/λ (a motor's electrical or back-EMF damping on a free joint, for
+    /// example); λ > 0 a divergence. Its `damping_ratio` (±1) and `frequency_hz` (|λ|/2π) are then no
+    /// vibration's.
+    pub fn is_real(&self) -> bool {
+        !self.rigid_body && self.eigenvalue.im == 0.0 && self.eigenvalue.re != 0.0
+    }
+
     /// The group holding the largest kinetic-energy fraction, and that fraction.
     pub fn dominant(&self) -> (&ModeGroup, f64) {
         self.energy
@@ -146,12 +154,36 @@ pub struct ModalAnalysis {
     pub method: ModeMethod,
     /// The modes.
     pub modes: Vec<Mode>,
+    /// The names of the first-order states the analysis linearized (as [`LinearSystem::state_names`]).
+    pub state_names: Vec<String>,
+    /// ẋ₀ = f(x₀, u₀) at the operating point, per state: all zero at an equilibrium. Elsewhere (a beam
+    /// released undeflected under gravity, a free joint whose weight is not balanced) the modes are those
+    /// of the tangent system at a passing state.
+    pub state_derivative0: Vec<f64>,
+}
+
+impl ModalAnalysis {
+    /// The largest |ẋ₀| and its state's name (`None` without states): how far the operating point is from
+    /// an equilibrium.
+    pub fn equilibrium_distance(&self) -> Option<(&str, f64)> {
+        self.state_names
+            .iter()
+            .zip(&self.state_derivative0)
+            .map(|(n, v)| (n.as_str(), v.abs()))
+            .fold(None, |best: Option<(&str, f64)>, (n, v)| match best {
+                Some((_, b)) if b >= v => best,
+                _ => Some((n, v)),
+            })
+    }
 }
 
 /// Set-up of [`modal_analysis`]: every joint is held at its operating motion (prescribed) unless freed;
 /// spinning joints turn at a steady rate.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ModeOptions {
+    /// The pose (and rates, input values, currents) to linearize about; `None` is rest
+    /// ([`OperatingPoint::rest`]). Held joints stay at its angles; `spin` sets the rates of its joints.
+    pub operating_point: Option<OperatingPoint>,
     /// (joint, Ω in rad/s): steady spin of a prescribed joint.
     pub spin: Vec<(String, f64)>,
     /// Joints left free (torque-driven at zero torque).
@@ -160,8 +192,10 @@ pub struct ModeOptions {
     pub method: ModeMethod,
 }
 
-/// Natural frequencies, damping ratios and shapes of `model` about rest (q = 0) or a steady spin, with
-/// joints held at their prescribed motion unless `options.free` names them.
+/// Natural frequencies, damping ratios and shapes of `model` about the operating point of `options` (rest,
+/// q = 0, by default) or a steady spin, with joints held at their prescribed motion unless `options.free`
+/// names them. The linearization is taken at that pose: the configuration-dependent mass matrix M(q) and
+/// the gravity stiffness ∂h/∂q there (docs/model.md, "Linearization").
 ///
 /// # Errors
 /// [`ModesError::Linearize`] (unknown joints, a singular mass matrix …), [`ModesError::SpinAndFree`],
@@ -185,10 +219,15 @@ pub fn modal_analysis(
         }
         lin.drive(j, JointDrive::Torque)?;
     }
-    let mut op = OperatingPoint::rest(model);
+    let mut op = options
+        .operating_point
+        .clone()
+        .unwrap_or_else(|| OperatingPoint::rest(model));
     for (j, omega) in &options.spin {
         lin.drive(j, JointDrive::Prescribed)?;
-        op = op.with_coordinate(model, j, 0.0, *omega)?;
+        let c = OperatingPoint::coordinate(model, j)?;
+        let angle = op.q.get(c).copied().unwrap_or(0.0);
+        op = op.with_coordinate(model, j, angle, *omega)?;
     }
     let sys = lin.linearize(&op)?;
     modes_with(&sys, options.method)
@@ -227,6 +266,8 @@ pub fn modes_with(sys: &LinearSystem, method: ModeMethod) -> Result<ModalAnalysi
                 ModeMethod::Symmetric
             },
             modes: Vec::new(),
+            state_names: sys.state_names.clone(),
+            state_derivative0: sys.state_derivative0.clone(),
         });
     }
     let (used, modes) = match method {
@@ -253,6 +294,8 @@ pub fn modes_with(sys: &LinearSystem, method: ModeMethod) -> Result<ModalAnalysi
         coordinates: so.coordinates.clone(),
         method: used,
         modes,
+        state_names: sys.state_names.clone(),
+        state_derivative0: sys.state_derivative0.clone(),
     })
 }
 
