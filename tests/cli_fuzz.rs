@@ -330,7 +330,7 @@ fn command_flags(
             )),
             boxed(flag("--free", one(name(joints)))),
             boxed(flag(
-                "--method",
+                "--eigen",
                 one(
                     proptest::sample::select(&["auto", "symmetric", "general", "", "qr"][..])
                         .prop_map(str::to_string),

@@ -1,9 +1,10 @@
 //! `flexrobot linearize`: A, B, C, D (and Φ, Γ with --dt) about an operating point, with names.
 
 use super::args::{Gravity, values};
-use super::common::{Failure, bad, emit, emit_json, linearize_failure, load, read_text, rows};
-use chain::{ChainModel, Input, JointDrive, LinearSystem, Linearization, OperatingPoint, Output};
-use std::path::{Path, PathBuf};
+use super::common::{Failure, bad, emit, emit_json, linearize_failure, load, rows};
+use super::pose::{Drift, PoseArgs};
+use chain::{ChainModel, Input, JointDrive, LinearSystem, Linearization, Output};
+use std::path::PathBuf;
 
 /// Linearize a robot about an operating point: A, B, C, D with named states, inputs and outputs.
 ///
@@ -16,14 +17,8 @@ use std::path::{Path, PathBuf};
 pub struct LinearizeArgs {
     /// The robot file.
     robot: PathBuf,
-    /// Operating point: {"q": {COORD: v}, "qd": {COORD: v}, "inputs": {INPUT: v}, "currents": {JOINT: A}}
-    /// (default: rest).
-    #[arg(long, value_name = "STATE.json")]
-    at: Option<PathBuf>,
-    /// Coordinates of the operating point, one per coordinate in `flexrobot info` order (instead of
-    /// --at's "q").
-    #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
-    q: Vec<String>,
+    #[command(flatten)]
+    pose: PoseArgs,
     /// Rates of the operating point, one per coordinate.
     #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
     qd: Vec<String>,
@@ -58,62 +53,6 @@ fn split(lists: &[String]) -> Vec<String> {
         .filter(|s| !s.is_empty())
         .map(String::from)
         .collect()
-}
-
-/// Reads STATE.json: `{"q": {COORD: value}, "qd": {COORD: value}, "inputs": {INPUT: value},
-/// "currents": {JOINT: amperes}}`, every member optional.
-fn operating_point(path: &Path, model: &ChainModel) -> Result<OperatingPoint, Failure> {
-    let text = read_text(path)?;
-    let v: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| bad(format!("{}: not JSON: {e}", path.display())))?;
-    let obj = v
-        .as_object()
-        .ok_or_else(|| bad(format!("{}: expected a JSON object", path.display())))?;
-    for k in obj.keys() {
-        if !["q", "qd", "inputs", "currents"].contains(&k.as_str()) {
-            return Err(bad(format!(
-                "{}: unknown member `{k}` (expected q, qd, inputs, currents)",
-                path.display()
-            )));
-        }
-    }
-    let members = |key: &str| -> Result<Vec<(String, f64)>, Failure> {
-        let Some(m) = obj.get(key) else {
-            return Ok(Vec::new());
-        };
-        let m = m.as_object().ok_or_else(|| {
-            bad(format!(
-                "{}: `{key}` must map names to numbers",
-                path.display()
-            ))
-        })?;
-        m.iter()
-            .map(|(n, x)| {
-                x.as_f64()
-                    .filter(|x| x.is_finite())
-                    .map(|x| (n.clone(), x))
-                    .ok_or_else(|| {
-                        bad(format!(
-                            "{}: `{key}.{n}` is not a finite number",
-                            path.display()
-                        ))
-                    })
-            })
-            .collect()
-    };
-    let mut op = OperatingPoint::rest(model);
-    let at = |n: &str| OperatingPoint::coordinate(model, n).map_err(linearize_failure);
-    for (n, x) in members("q")? {
-        op.q[at(&n)?] = x;
-    }
-    for (n, x) in members("qd")? {
-        op.qd[at(&n)?] = x;
-    }
-    for (n, x) in members("inputs")? {
-        op = op.with_input(Input::parse(&n).map_err(linearize_failure)?, x);
-    }
-    op.currents = members("currents")?;
-    Ok(op)
 }
 
 /// Runs the command.
@@ -188,14 +127,8 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
             .map_err(linearize_failure)?
     };
     lin.outputs(&outputs).map_err(linearize_failure)?;
-    let mut op = match &a.at {
-        Some(p) => operating_point(p, &model)?,
-        None => OperatingPoint::rest(&model),
-    };
+    let mut op = a.pose.operating_point(&model)?;
     let names = &model.coordinate_names();
-    if let Some(q) = values("q", &a.q, names)? {
-        op.q = q;
-    }
     if let Some(qd) = values("qd", &a.qd, names)? {
         op.qd = qd;
     }
@@ -213,7 +146,10 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
             }
         }
     }
+    a.pose.settle(&model, &mut op)?;
     let sys = lin.linearize(&op).map_err(linearize_failure)?;
+    let drift = Drift::new(&sys.state_names, &sys.state_derivative0);
+    drift.warn();
     let discrete = match a.dt {
         Some(dt) => Some(sys.discretize(dt).map_err(|e| bad(format!("--dt: {e}")))?),
         None => None,
@@ -232,6 +168,7 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
             "u0": sys.input0,
             "y0": sys.output0,
             "xdot0": sys.state_derivative0,
+            "equilibrium": drift.json(),
             "second_order": {
                 "coordinates": sys.second_order.coordinates,
                 "M": rows(&sys.second_order.mass),
@@ -247,7 +184,7 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
         }
         emit_json(&v)?;
     } else {
-        let mut t = text(&sys);
+        let mut t = text(&sys, &drift);
         if let Some(d) = &discrete {
             t.push_str(&format!("\nZOH, T = {} s\n", d.sample_time));
             t.push_str(&matrix("Phi", &d.phi, &sys.state_names, &sys.state_names));
@@ -280,7 +217,7 @@ fn matrix(name: &str, m: &nalgebra::DMatrix<f64>, rows: &[String], cols: &[Strin
     s
 }
 
-fn text(sys: &LinearSystem) -> String {
+fn text(sys: &LinearSystem, drift: &Drift) -> String {
     let mut s = format!(
         "{}: {} states, {} inputs, {} outputs (ẋ = Ax + Bu, y = Cx + Du about the operating point; SI units)\n",
         sys.robot,
@@ -291,13 +228,7 @@ fn text(sys: &LinearSystem) -> String {
     s.push_str(&format!("states:  {}\n", sys.state_names.join(", ")));
     s.push_str(&format!("inputs:  {}\n", sys.input_names.join(", ")));
     s.push_str(&format!("outputs: {}\n", sys.output_names.join(", ")));
-    let drift = sys
-        .state_derivative0
-        .iter()
-        .fold(0.0_f64, |m, v| m.max(v.abs()));
-    s.push_str(&format!(
-        "max |f(x0, u0)| = {drift:.3e} (0 at an equilibrium)\n"
-    ));
+    s.push_str(&drift.line());
     s.push_str(&matrix("A", &sys.a, &sys.state_names, &sys.state_names));
     s.push_str(&matrix("B", &sys.b, &sys.state_names, &sys.input_names));
     s.push_str(&matrix("C", &sys.c, &sys.output_names, &sys.state_names));
@@ -312,4 +243,5 @@ Examples:
   flexrobot linearize robots/elbow_roll_arm.urdf --inputs tau:shoulder_pitch,a_base:z --json
   flexrobot linearize robots/rotating_beam.urdf --prescribe hub_joint --at spin.json --dt 0.01
   flexrobot linearize robots/ur5.urdf --q 0,-1,1,0,1,0 --qd 0.5,0,0,0,0,0 --tau 0,20,5,0,0,0 --json
+  flexrobot linearize robots/paper_rig_roll0.urdf --from-equilibrium   # about the beam's static sag
 where spin.json is {\"qd\": {\"hub_joint\": 4.0}}.";

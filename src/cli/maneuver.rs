@@ -28,6 +28,10 @@ pub struct ManeuverArgs {
     /// DOP853 relative tolerance.
     #[arg(long, default_value_t = 1e-8)]
     rtol: f64,
+    /// Start every run with the flexible links in their static equilibrium under gravity at the joints'
+    /// start pose (each sample its own), as `simulate --from-equilibrium`.
+    #[arg(long)]
+    from_equilibrium: bool,
     /// The point whose accuracy counts: tip:LINK (a flexible link's tip) or origin:LINK; default the last
     /// link (its tip if flexible).
     #[arg(long, value_name = "tip:LINK|origin:LINK")]
@@ -70,6 +74,7 @@ impl ManeuverArgs {
         m.gravity = self.gravity.vector();
         m.rtol = self.rtol;
         m.atol = self.rtol * 1e-2;
+        m.from_equilibrium = self.from_equilibrium;
         Ok(m)
     }
 

@@ -13,6 +13,7 @@ pub mod linearize;
 pub mod maneuver;
 pub mod modes;
 pub mod paper;
+pub mod pose;
 pub mod simulate;
 pub mod size;
 pub mod sweep;

@@ -5,16 +5,24 @@ use super::common::{
     Failure, bad, emit, emit_json, failed, load, modes_failure, note, output_path, plot_path,
     write_whole,
 };
+use super::pose::{Drift, PoseArgs};
 use chain::flexlink::Plane;
 use chain::{
-    CampbellDiagram, ChainModel, ModeGroup, ModeMethod, ModeOptions, campbell_diagram,
-    modal_analysis,
+    CampbellDiagram, ChainModel, ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions,
+    campbell_diagram, modal_analysis,
 };
 use flexrobot::output::{OutputKind, OutputPath};
 use std::path::PathBuf;
 
-/// Natural frequencies (Hz), damping ratios and mode shapes about rest or a steady spin, and in which
-/// link and plane each mode lives (kinetic-energy fractions). Joints are held unless --free.
+/// Natural frequencies (Hz), damping ratios and mode shapes about a pose (rest by default) or a steady
+/// spin, and in which link and plane each mode lives (kinetic-energy fractions). Joints are held at the
+/// pose unless --free.
+///
+/// The damping ratios of `<flex:damping>` apply to each link's basis modes (the clamped shapes of each
+/// plane); the ζ printed is that of each assembled mode of the whole structure, which mixes the links'
+/// shapes, joints and motors, so it differs from the ratios in the file (a mode whose energy sits in
+/// stiff, lightly damped shapes, or in a free hub, has less). The report gives max |f(x0, u0)|, the
+/// operating point's distance from an equilibrium, and warns when it exceeds 1e-6 g.
 #[derive(clap::Args, Debug)]
 #[command(after_long_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct ModesArgs {
@@ -26,9 +34,11 @@ pub struct ModesArgs {
     /// Leave a joint free (repeatable).
     #[arg(long, value_name = "JOINT")]
     free: Vec<String>,
+    #[command(flatten)]
+    pose: PoseArgs,
     /// Eigenproblem: auto, symmetric (undamped K φ = ω² M φ) or general (first-order A).
-    #[arg(long, default_value = "auto")]
-    method: String,
+    #[arg(long, default_value = "auto", value_name = "auto|symmetric|general")]
+    eigen: String,
     #[command(flatten)]
     gravity: Gravity,
     /// Print JSON instead of text.
@@ -88,17 +98,20 @@ pub fn run(a: &ModesArgs) -> Result<(), Failure> {
             .ok_or_else(|| bad(format!("--spin `{s}`: `{w}` is not a finite number")))?;
         spin.push((j.trim().to_string(), w));
     }
-    let method = match a.method.as_str() {
+    let method = match a.eigen.as_str() {
         "auto" => ModeMethod::Auto,
         "symmetric" => ModeMethod::Symmetric,
         "general" => ModeMethod::General,
         m => {
             return Err(bad(format!(
-                "--method `{m}`: expected auto, symmetric or general"
+                "--eigen `{m}`: expected auto, symmetric or general"
             )));
         }
     };
+    let mut op = a.pose.operating_point(&model)?;
+    a.pose.settle(&model, &mut op)?;
     let options = ModeOptions {
+        operating_point: Some(op),
         spin,
         free: a.free.clone(),
         method,
@@ -107,6 +120,8 @@ pub fn run(a: &ModesArgs) -> Result<(), Failure> {
         return campbell(a, &robot, &model, spec, &options, &outputs);
     }
     let modes = modal_analysis(&model, &options).map_err(modes_failure)?;
+    let drift = Drift::new(&modes.state_names, &modes.state_derivative0);
+    drift.warn();
     if a.json {
         let list: Vec<serde_json::Value> = modes
             .modes
@@ -118,6 +133,7 @@ pub fn run(a: &ModesArgs) -> Result<(), Failure> {
                     "damped_frequency_hz": m.damped_frequency_hz,
                     "damping_ratio": m.damping_ratio,
                     "rigid_body": m.rigid_body,
+                    "kind": kind(m),
                     "eigenvalue": [m.eigenvalue.re, m.eigenvalue.im],
                     "dominant": group_json(g, f),
                     "energy": m.energy.iter().map(|(g, f)| group_json(g, *f)).collect::<Vec<_>>(),
@@ -132,38 +148,86 @@ pub fn run(a: &ModesArgs) -> Result<(), Failure> {
             "robot": modes.robot,
             "method": format!("{:?}", modes.method).to_lowercase(),
             "coordinates": modes.coordinates,
+            "equilibrium": drift.json(),
             "modes": list,
         });
         emit_json(&v)?;
     } else {
-        let mut s = format!(
-            "{}: {} modes ({:?} eigenproblem; coordinates {})\n",
-            modes.robot,
-            modes.modes.len(),
-            modes.method,
-            modes.coordinates.join(", ")
-        );
-        s.push_str("   #       f (Hz)        ζ  lives in\n");
-        for (k, m) in modes.modes.iter().enumerate() {
-            let (g, f) = m.dominant();
-            let second = m
-                .energy
-                .get(1)
-                .filter(|(_, f)| *f > 0.01)
-                .map(|(g, f)| format!(", {g} {:.0} %", 100.0 * f))
-                .unwrap_or_default();
-            let tag = if m.rigid_body { " (rigid body)" } else { "" };
-            s.push_str(&format!(
-                "{:>4} {:>12.5} {:>8.4}  {g} {:.0} %{second}{tag}\n",
+        emit(&table(&modes, &drift));
+    }
+    Ok(())
+}
+
+/// What a mode is: `vibration` (a complex pair, or a real ω² > 0 of the symmetric path), `rigid_body`
+/// (λ = 0), `overdamped` (a real λ < 0: a decay without oscillation) or `divergent` (a real λ > 0).
+fn kind(m: &Mode) -> &'static str {
+    if m.rigid_body {
+        "rigid_body"
+    } else if m.is_real() && m.eigenvalue.re < 0.0 {
+        "overdamped"
+    } else if m.is_real() {
+        "divergent"
+    } else {
+        "vibration"
+    }
+}
+
+/// An energy fraction as a percentage with one decimal; round-off below zero (a shape whose complex
+/// parts cross) is shown as 0.0, never -0.0.
+fn percent(fraction: f64) -> String {
+    format!("{:.1}", (100.0 * fraction).max(0.0) + 0.0)
+}
+
+/// The text report: a header, the distance from equilibrium, and one row per mode.
+fn table(modes: &ModalAnalysis, drift: &Drift) -> String {
+    let mut s = format!(
+        "{}: {} modes ({:?} eigenproblem; coordinates {})\n",
+        modes.robot,
+        modes.modes.len(),
+        modes.method,
+        modes.coordinates.join(", ")
+    );
+    s.push_str(&drift.line());
+    s.push_str(
+        "ζ: damping ratio of each assembled mode (<flex:damping> gives the links' basis modes' ratios)\n",
+    );
+    s.push_str("   #       f (Hz)        ζ  lives in\n");
+    for (k, m) in modes.modes.iter().enumerate() {
+        let (g, f) = m.dominant();
+        let second = m
+            .energy
+            .get(1)
+            .filter(|(_, f)| *f > 0.01)
+            .map(|(g, f)| format!(", {g} {} %", percent(*f)))
+            .unwrap_or_default();
+        let lives = format!("{g} {} %{second}", percent(f));
+        let row = match kind(m) {
+            "overdamped" => format!(
+                "{:>4}   overdamped, λ = {:.5e} 1/s (time constant {:.5e} s)  {lives}\n",
+                k + 1,
+                m.eigenvalue.re,
+                -1.0 / m.eigenvalue.re
+            ),
+            "divergent" => format!(
+                "{:>4}   divergent, λ = +{:.5e} 1/s (unstable)  {lives}\n",
+                k + 1,
+                m.eigenvalue.re
+            ),
+            other => format!(
+                "{:>4} {:>12.5} {:>8.4}  {lives}{}\n",
                 k + 1,
                 m.frequency_hz,
                 m.damping_ratio,
-                100.0 * f
-            ));
-        }
-        emit(&s);
+                if other == "rigid_body" {
+                    " (rigid body)"
+                } else {
+                    ""
+                }
+            ),
+        };
+        s.push_str(&row);
     }
-    Ok(())
+    s
 }
 
 /// `flexrobot modes --help` examples.
@@ -171,9 +235,12 @@ pub const EXAMPLES: &str = "\
 Examples:
   flexrobot modes robots/paper_rig_roll15.urdf                 # hub held: the beam's clamped modes
   flexrobot modes robots/paper_rig_roll15.urdf --free motor    # hub free (with its motor's inertia)
+  flexrobot modes robots/elbow_roll_arm.urdf --at rolled.json --from-equilibrium   # forearm rolled 90°
+  flexrobot modes robots/paper_rig_roll0.urdf --q 0,0.01,0,0,0 --eigen general --json
   flexrobot modes robots/rotating_beam.urdf --spin hub_joint=4 --gravity off --json
   flexrobot modes robots/rotating_beam.urdf --sweep-spin hub_joint=0:10:0.5 --gravity off \\
-      --plot campbell.png --out campbell.csv   # Campbell diagram";
+      --plot campbell.png --out campbell.csv   # Campbell diagram
+where rolled.json is {\"q\": {\"elbow_roll\": 1.5708}} (any coordinate not named stays 0).";
 
 /// The checked `--out` and `--plot` of a Campbell diagram.
 struct CampbellOutputs {

@@ -43,6 +43,10 @@ pub struct Maneuver {
     pub atol: f64,
     /// Output samples over the run (the metrics' time resolution; default 1000).
     pub samples: usize,
+    /// Start each run with the flexible links in their static equilibrium under gravity at the joints'
+    /// start pose ([`SimulationOptions::from_static_equilibrium`]), each sample at its own (default off:
+    /// the links start undeflected).
+    pub from_equilibrium: bool,
 }
 
 impl Maneuver {
@@ -56,6 +60,7 @@ impl Maneuver {
             rtol: 1e-8,
             atol: 1e-10,
             samples: 1000,
+            from_equilibrium: false,
         }
     }
 
@@ -360,7 +365,8 @@ impl Design {
                 .method(Method::dop853(self.maneuver.rtol, self.maneuver.atol))
                 .output(OutputTimes::Even(
                     self.maneuver.t_end / self.maneuver.samples as f64,
-                ));
+                ))
+                .from_static_equilibrium(self.maneuver.from_equilibrium);
             sim.stop_when(|| interrupt::requested().is_some());
             let run = sim.run(&options).map_err(|source| match source {
                 SimulationError::Cancelled { .. } => StudyError::Interrupted(interrupt::stopped()),
@@ -396,6 +402,7 @@ impl Design {
                 .map(|(j, _)| j.as_str())
                 .collect();
             let options = ModeOptions {
+                operating_point: None,
                 spin: Vec::new(),
                 free: robot
                     .joints()
