@@ -104,8 +104,9 @@ fn the_command_files_share_nothing_through_main() {
         );
         files += 1;
     }
-    // The eleven commands (sweep and size share `maneuver.rs`), `common.rs`, `args.rs` and `mod.rs`.
-    assert_eq!(files, COMMANDS.len() + 4);
+    // The eleven commands (sweep and size share `maneuver.rs`, linearize and modes `pose.rs`),
+    // `common.rs`, `args.rs` and `mod.rs`.
+    assert_eq!(files, COMMANDS.len() + 5);
     for c in COMMANDS {
         assert!(dir.join(format!("{c}.rs")).is_file(), "src/cli/{c}.rs");
     }

@@ -11,7 +11,8 @@ use std::path::PathBuf;
 /// States are q then q̇ of the free coordinates, then the currents of voltage-driven motors with
 /// inductance (`q:motor`, `qd:beam.w1`, `i:motor`). Default inputs: each joint's motor voltage
 /// (u:JOINT) if it has a DC motor, else its torque (tau:JOINT); default outputs: joint angles and tip
-/// deflections.
+/// deflections. The report gives max |f(x0, u0)|, the operating point's distance from an equilibrium,
+/// and warns when it exceeds 1e-6 g (with gravity on, the undeflected beams sag: --from-equilibrium).
 #[derive(clap::Args, Debug)]
 #[command(after_long_help = EXAMPLES, allow_negative_numbers = true)]
 pub struct LinearizeArgs {

@@ -21,8 +21,8 @@ pub struct PoseArgs {
     #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
     q: Vec<String>,
     /// Replace the modal coordinates of the operating point by the flexible links' static equilibrium
-    /// under gravity, the joints held at its angles (as `simulate --from-equilibrium`; rates are not
-    /// taken into account).
+    /// under gravity, the joints held at its angles (as `simulate --from-equilibrium`; the rates and
+    /// the input values of --at, such as tip forces or a base acceleration, are not taken into account).
     #[arg(long)]
     from_equilibrium: bool,
 }
