@@ -37,7 +37,7 @@ impl PoseArgs {
             Some(p) => read_operating_point(p, model)?,
             None => OperatingPoint::rest(model),
         };
-        if let Some(q) = values("q", &self.q, &model.coordinate_names())? {
+        if let Some(q) = values("q", &self.q, model.coordinate_names())? {
             op.q = q;
         }
         Ok(op)
