@@ -129,6 +129,20 @@ fn from_equilibrium_linearizes_at_the_static_sag_and_reports_an_equilibrium() {
     }
     let modes = ok_json(&run_str(&["modes", path, "--from-equilibrium", "--json"]));
     assert_eq!(modes["equilibrium"]["is_equilibrium"], true);
+    // Without gravity a moving point is no equilibrium either, but no static deflection would help.
+    let moving = run_str(&[
+        "linearize",
+        path,
+        "--qd",
+        "2,0,0,0,0",
+        "--gravity",
+        "off",
+        "--json",
+    ]);
+    let warning = text(&moving.stderr);
+    assert!(warning.contains("not an equilibrium"), "{warning}");
+    assert!(!warning.contains("--from-equilibrium"), "{warning}");
+    assert_eq!(ok_json(&moving)["equilibrium"]["is_equilibrium"], false);
 }
 
 #[test]

@@ -150,7 +150,7 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
     a.pose.settle(&model, &mut op)?;
     let sys = lin.linearize(&op).map_err(linearize_failure)?;
     let drift = Drift::new(&sys.state_names, &sys.state_derivative0);
-    drift.warn();
+    drift.warn(a.gravity.vector() != [0.0; 3]);
     let discrete = match a.dt {
         Some(dt) => Some(sys.discretize(dt).map_err(|e| bad(format!("--dt: {e}")))?),
         None => None,

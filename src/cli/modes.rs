@@ -121,7 +121,7 @@ pub fn run(a: &ModesArgs) -> Result<(), Failure> {
     }
     let modes = modal_analysis(&model, &options).map_err(modes_failure)?;
     let drift = Drift::new(&modes.state_names, &modes.state_derivative0);
-    drift.warn();
+    drift.warn(a.gravity.vector() != [0.0; 3]);
     if a.json {
         let list: Vec<serde_json::Value> = modes
             .modes
@@ -172,8 +172,8 @@ fn kind(m: &Mode) -> &'static str {
     }
 }
 
-/// An energy fraction as a percentage with one decimal; round-off below zero (a shape whose complex
-/// parts cross) is shown as 0.0, never -0.0.
+/// An energy fraction as a percentage with one decimal. The share of a group moving against an
+/// inertially coupled one can come out slightly below zero; it is shown as 0.0, never -0.0.
 fn percent(fraction: f64) -> String {
     format!("{:.1}", (100.0 * fraction).max(0.0) + 0.0)
 }

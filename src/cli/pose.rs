@@ -181,12 +181,14 @@ impl<'a> Drift<'a> {
         )
     }
 
-    /// Warns on stderr when the point is not an equilibrium.
-    pub fn warn(&self) {
+    /// Warns on stderr when the point is not an equilibrium; with `gravity` on and the largest drift in
+    /// a modal coordinate, names --from-equilibrium.
+    pub fn warn(&self, gravity: bool) {
         if !self.is_equilibrium() {
             let state = self.state.unwrap_or("?");
-            // Modal coordinates are named LINK.w1, LINK.v2 …: their drift is a beam's undeflected weight.
-            let hint = if state.contains('.') {
+            // Modal coordinates are named LINK.w1, LINK.v2 …: their drift under gravity is a beam's
+            // undeflected weight.
+            let hint = if gravity && state.contains('.') {
                 "; --from-equilibrium takes the flexible links' static deflection"
             } else {
                 ""
