@@ -9,8 +9,9 @@ use crate::study::sampling::Sampling;
 use chain::ParameterKind;
 use chain::SimulationError;
 use chain::{
-    ChainModel, Drive, Method, ModeMethod, ModeOptions, OutputTimes, Profile, RobotDescription,
-    Signal, Simulation, SimulationOptions, Suggestion, Trajectory, modal_analysis,
+    ChainModel, Drive, Method, ModeMethod, ModeOptions, OperatingPoint, OutputTimes, Profile,
+    RobotDescription, Signal, Simulation, SimulationOptions, Suggestion, Trajectory,
+    modal_analysis,
 };
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -43,6 +44,10 @@ pub struct Maneuver {
     pub atol: f64,
     /// Output samples over the run (the metrics' time resolution; default 1000).
     pub samples: usize,
+    /// Start each run with the flexible links in their static equilibrium under gravity at the joints'
+    /// start pose ([`SimulationOptions::from_static_equilibrium`]), each sample at its own (default off:
+    /// the links start undeflected).
+    pub from_equilibrium: bool,
 }
 
 impl Maneuver {
@@ -56,6 +61,7 @@ impl Maneuver {
             rtol: 1e-8,
             atol: 1e-10,
             samples: 1000,
+            from_equilibrium: false,
         }
     }
 
@@ -405,7 +411,8 @@ impl Design {
                 .method(Method::dop853(self.maneuver.rtol, self.maneuver.atol))
                 .output(OutputTimes::Even(
                     self.maneuver.t_end / self.maneuver.samples as f64,
-                ));
+                ))
+                .from_static_equilibrium(self.maneuver.from_equilibrium);
             sim.stop_when(|| interrupt::requested().is_some());
             sim.run(&options).map_err(|source| match source {
                 SimulationError::Cancelled { .. } => StudyError::Interrupted(interrupt::stopped()),
@@ -419,8 +426,9 @@ impl Design {
     }
 
     /// The first `count` natural frequencies (Hz) of `robot`, as [`Metric::NaturalFrequency`] defines
-    /// them: `flexrobot modes` at rest, gravity off, the maneuver's prescribed joints held and the others
-    /// free, the undamped problem K φ = ω² M φ with the rigid-body modes of free joints left out.
+    /// them: `flexrobot modes` at the maneuver's start pose (each prescribed joint at its profile's value at
+    /// t = 0, everything else at zero), gravity off, the prescribed joints held and the others free, the
+    /// undamped problem K φ = ω² M φ with the rigid-body modes of free joints left out.
     ///
     /// # Errors
     /// [`StudyError::Load`], or [`StudyError::Modes`] for a singular structure or one with fewer than
@@ -442,7 +450,20 @@ impl Design {
             .filter(|(_, d)| matches!(d, ManeuverDrive::Prescribed(_)))
             .map(|(j, _)| j.as_str())
             .collect();
+        let modes_error = |reason: String| StudyError::Modes {
+            sample: sample.to_string(),
+            reason,
+        };
+        let mut pose = OperatingPoint::rest(&model);
+        for (joint, drive) in &self.maneuver.drives {
+            if let ManeuverDrive::Prescribed(p) = drive {
+                pose = pose
+                    .with_coordinate(&model, joint, p.position(0.0), 0.0)
+                    .map_err(|e| modes_error(e.to_string()))?;
+            }
+        }
         let options = ModeOptions {
+            operating_point: Some(pose),
             spin: Vec::new(),
             free: robot
                 .joints()
@@ -453,10 +474,7 @@ impl Design {
             method: ModeMethod::Symmetric,
         };
         let f: Vec<f64> = modal_analysis(&model, &options)
-            .map_err(|e| StudyError::Modes {
-                sample: sample.to_string(),
-                reason: e.to_string(),
-            })?
+            .map_err(|e| modes_error(e.to_string()))?
             .modes
             .iter()
             .filter(|m| !m.rigid_body)

@@ -25,8 +25,8 @@ pub enum Metric {
         /// The band (m).
         band: f64,
     },
-    /// The k-th (1-based) natural frequency (Hz) of the structure linearised about the undeformed rest
-    /// state, gravity off, with the maneuver's prescribed joints held and the others free: the undamped
+    /// The k-th (1-based) natural frequency (Hz) of the structure linearised about the undeformed
+    /// maneuver's start pose (each prescribed joint at its profile's value at t = 0), gravity off, with the maneuver's prescribed joints held and the others free: the undamped
     /// K φ = ω² M φ of `chain::modal_analysis` (as `flexrobot modes --method symmetric`), rigid-body modes
     /// left out.
     NaturalFrequency(usize),
