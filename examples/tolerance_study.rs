@@ -6,8 +6,8 @@
 
 use flexrobot::chain::Profile;
 use flexrobot::study::{
-    Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, Sampling, SectionScale,
-    smallest_section,
+    Component, Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, Sampling,
+    SectionScale, smallest_section,
 };
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -22,8 +22,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     maneuver.gravity = [0.0; 3];
     let metrics = [
-        Metric::PeakOutOfPlane,
-        Metric::PeakEndPointError,
+        Metric::PeakTipV,
+        Metric::PeakError(Component::Norm),
         Metric::NaturalFrequency(1),
     ];
     let design = Design::new(
@@ -35,7 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ],
         maneuver.clone(),
         &metrics,
-        EndPoint::Auto,
+        EndPoint::Last,
     )?;
     let result = design.sweep(
         &Sampling::LatinHypercube {
@@ -62,9 +62,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         SectionScale::Thickness,
         (0.5, 4.0),
         0.02,
-        Metric::PeakEndPointError,
+        Metric::PeakError(Component::Norm),
         maneuver,
-        EndPoint::Auto,
+        EndPoint::Last,
         1e-3,
     )?;
     println!(

@@ -3,8 +3,8 @@
 
 use flexrobot::chain::{self, ParameterKind, Profile, SectionSpec};
 use flexrobot::study::{
-    Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, Sampling, SectionScale,
-    StudyError, smallest_section,
+    Component, Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, Sampling,
+    SectionScale, StudyError, smallest_section,
 };
 
 fn robot(file: &str) -> String {
@@ -97,8 +97,8 @@ fn values_are_written_into_the_file_and_validated_by_the_loader() {
         "rig",
         &params,
         cycloidal(0.5),
-        &[Metric::PeakEndPointError],
-        EndPoint::Auto,
+        &[Metric::PeakError(Component::Norm)],
+        EndPoint::Last,
     )
     .unwrap();
     let values = [0.1, 0.05, 0.0025, 0.045, 7.1e10, 2650.0, 0.3];
@@ -145,8 +145,8 @@ fn length_moves_tip_mounted_children() {
         "elbow",
         &[param("length@upper_arm=0.4:0.6")],
         m,
-        &[Metric::PeakEndPointError],
-        EndPoint::Auto,
+        &[Metric::PeakError(Component::Norm)],
+        EndPoint::Last,
     )
     .unwrap();
     let r = chain::from_str(&d.source_with(&[0.55]).unwrap()).unwrap();
@@ -159,8 +159,8 @@ fn length_moves_tip_mounted_children() {
         "elbow",
         &[param("thickness=0.001:0.002")],
         cycloidal(0.1),
-        &[Metric::PeakEndPointError],
-        EndPoint::Auto,
+        &[Metric::PeakError(Component::Norm)],
+        EndPoint::Last,
     ) {
         Err(StudyError::Target { reason, .. }) => {
             assert!(
@@ -183,8 +183,8 @@ fn roll_sweep_reproduces_the_out_of_plane_coupling() {
         "rig",
         &[param("zeta_L=-0.26:0.26")],
         cycloidal(2.0),
-        &[Metric::PeakOutOfPlane, Metric::PeakEndPointError],
-        EndPoint::Auto,
+        &[Metric::PeakTipV, Metric::PeakError(Component::Norm)],
+        EndPoint::Last,
     )
     .unwrap();
     let r = d
@@ -232,8 +232,11 @@ fn worst_case_is_found_again_by_a_finer_search() {
         "rig",
         &[param(&format!("thickness={lo}:{hi}"))],
         m,
-        &[Metric::ResidualEndPointError, Metric::NaturalFrequency(1)],
-        EndPoint::Auto,
+        &[
+            Metric::ResidualError(Component::Norm),
+            Metric::NaturalFrequency(1),
+        ],
+        EndPoint::Last,
     )
     .unwrap();
     let coarse = d
@@ -285,9 +288,9 @@ fn smallest_section_is_feasible_and_tight() {
         SectionScale::Thickness,
         (0.5, 4.0),
         required,
-        Metric::PeakEndPointError,
+        Metric::PeakError(Component::Norm),
         cycloidal(1.5),
-        EndPoint::Auto,
+        EndPoint::Last,
         1e-3,
     )
     .unwrap();
@@ -300,8 +303,8 @@ fn smallest_section_is_feasible_and_tight() {
         "rig",
         &[param("thickness=0.001:0.01")],
         cycloidal(1.5),
-        &[Metric::PeakEndPointError],
-        EndPoint::Auto,
+        &[Metric::PeakError(Component::Norm)],
+        EndPoint::Last,
     )
     .unwrap();
     let thinner = d.evaluate(&[r.section[0] * 0.99]).unwrap()[0];
@@ -314,9 +317,9 @@ fn smallest_section_is_feasible_and_tight() {
         SectionScale::Thickness,
         (0.5, 1.0),
         1e-6,
-        Metric::PeakEndPointError,
+        Metric::PeakError(Component::Norm),
         cycloidal(1.5),
-        EndPoint::Auto,
+        EndPoint::Last,
         1e-3,
     );
     assert!(matches!(e, Err(StudyError::Infeasible { .. })), "{e:?}");
@@ -331,8 +334,8 @@ fn failing_samples_are_kept_with_their_error() {
         "rig",
         &[param("length=0.5:1.2")],
         cycloidal(0.3),
-        &[Metric::PeakEndPointError],
-        EndPoint::Auto,
+        &[Metric::PeakError(Component::Norm)],
+        EndPoint::Last,
     )
     .unwrap();
     let r = d
@@ -359,8 +362,8 @@ fn set_up_errors_name_the_place() {
         "rig",
         &[],
         m,
-        &[Metric::PeakEndPointError],
-        EndPoint::Auto,
+        &[Metric::PeakError(Component::Norm)],
+        EndPoint::Last,
     ) {
         Err(StudyError::Maneuver { source }) => {
             assert!(source.to_string().contains("motor"), "{source}")
@@ -372,8 +375,8 @@ fn set_up_errors_name_the_place() {
         "rig",
         &[param("zeta_L@clmp=0:0.1")],
         cycloidal(1.0),
-        &[Metric::PeakEndPointError],
-        EndPoint::Auto,
+        &[Metric::PeakError(Component::Norm)],
+        EndPoint::Last,
     ) {
         Err(StudyError::Target { reason, .. }) => assert!(reason.contains("clamp"), "{reason}"),
         other => panic!("{other:?}"),
@@ -383,8 +386,8 @@ fn set_up_errors_name_the_place() {
         "rig",
         &[param("zeta_L=0:0.1"), param("zeta_L@clamp=0:0.2")],
         cycloidal(1.0),
-        &[Metric::PeakEndPointError],
-        EndPoint::Auto,
+        &[Metric::PeakError(Component::Norm)],
+        EndPoint::Last,
     ) {
         Ok(d) => assert!(matches!(
             d.source_with(&[0.0, 0.1]),
@@ -398,7 +401,7 @@ fn set_up_errors_name_the_place() {
             "rig",
             &[],
             cycloidal(1.0),
-            &[Metric::PeakEndPointError],
+            &[Metric::PeakError(Component::Norm)],
             EndPoint::Tip("hub".into())
         ),
         Err(StudyError::Target { .. })

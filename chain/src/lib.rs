@@ -33,6 +33,7 @@
 
 mod algorithm;
 mod autodiff;
+mod end_point;
 mod linalg;
 mod linearize;
 mod model;
@@ -58,6 +59,10 @@ pub use algorithm::static_equilibrium::{
     EquilibriumOptions, StaticEquilibrium, StaticEquilibriumError, static_equilibrium,
 };
 pub use autodiff::Jet;
+pub use end_point::{
+    EndFrame, EndPoint, EndPointError, EndPointProbe, EndPointSample, end_point_pose,
+    rotation_vector,
+};
 pub use flexlink;
 pub use linalg::ldlt_solve;
 pub use linearize::{
@@ -65,15 +70,15 @@ pub use linearize::{
     NonFiniteQuantity, OperatingPoint, Output, SecondOrderForm,
 };
 pub use model::description::{
-    Actuator, BeamDescription, CorrectionSet, Face, Inertial, JointDescription, JointKind,
-    LinkDescription, Origin, SectionSpec, Sensor,
+    Actuator, BeamDescription, CorrectionSet, Face, FrameDescription, Inertial, JointDescription,
+    JointKind, LinkDescription, Origin, SectionSpec, Sensor,
 };
 pub use model::error::{EditError, LoadError, Owner};
 pub use model::graph::{Coordinate, CoordinateKind, KinematicGraph};
 pub use model::robot::RobotDescription;
 pub use model::{
-    Body, ChainModel, CoordinateRole, CoulombFriction, DcMotor, Motion, Mount, MovingJoint,
-    Station, lump_fixed_bodies, rpy_matrix,
+    Body, BodyFrame, ChainModel, CoordinateRole, CoulombFriction, DcMotor, Motion, Mount,
+    MovingJoint, Station, lump_fixed_bodies, rpy_matrix,
 };
 pub use modes::{
     CampbellDiagram, ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions, ModesError,

@@ -106,8 +106,8 @@ fn rig_with_motor_voltage_matches_finite_differences() {
             link: "beam".into(),
             plane: Plane::V,
         },
-        Output::EndEffector {
-            link: "beam".into(),
+        Output::EndPointPosition {
+            point: Some(chain::EndPoint::Link("beam".into())),
             axis: 1,
         },
     ])
@@ -152,12 +152,12 @@ fn elbow_roll_arm_with_torques_friction_and_base_motion_matches_finite_differenc
     ]);
     lin.inputs(&inputs).unwrap();
     lin.outputs(&[
-        Output::EndEffector {
-            link: "payload".into(),
+        Output::EndPointPosition {
+            point: Some(chain::EndPoint::Link("payload".into())),
             axis: 0,
         },
-        Output::EndEffector {
-            link: "forearm".into(),
+        Output::EndPointPosition {
+            point: Some(chain::EndPoint::Link("forearm".into())),
             axis: 2,
         },
         Output::TipDeflection {

@@ -447,12 +447,12 @@ fn linearization_analytical_path_equals_the_dual_path() {
     lin.outputs(&[
         Output::JointAngle("elbow_joint".into()),
         Output::JointRate("wrist_1_joint".into()),
-        Output::EndEffector {
-            link: "wrist_3_link".into(),
+        Output::EndPointPosition {
+            point: Some(chain::EndPoint::Link("wrist_3_link".into())),
             axis: 0,
         },
-        Output::EndEffector {
-            link: "tool0".into(),
+        Output::EndPointPosition {
+            point: Some(chain::EndPoint::Link("tool0".into())),
             axis: 2,
         },
     ])
@@ -485,16 +485,16 @@ fn linearization_analytical_path_equals_the_dual_path() {
     lin.outputs(&[
         Output::JointAngle("j2".into()),
         Output::JointRate("j3".into()),
-        Output::EndEffector {
-            link: "l3".into(),
+        Output::EndPointPosition {
+            point: Some(chain::EndPoint::Link("l3".into())),
             axis: 1,
         },
-        Output::EndEffector {
-            link: "l6".into(),
+        Output::EndPointPosition {
+            point: Some(chain::EndPoint::Link("l6".into())),
             axis: 0,
         },
-        Output::EndEffector {
-            link: "l4".into(),
+        Output::EndPointPosition {
+            point: Some(chain::EndPoint::Link("l4".into())),
             axis: 2,
         },
     ])
@@ -521,8 +521,8 @@ fn linearization_analytical_path_equals_the_dual_path() {
     lin.drive("j1", JointDrive::Voltage).unwrap();
     lin.inputs(&[Input::Voltage("j1".into()), Input::JointTorque("j5".into())])
         .unwrap();
-    lin.outputs(&[Output::EndEffector {
-        link: "l6".into(),
+    lin.outputs(&[Output::EndPointPosition {
+        point: Some(chain::EndPoint::Link("l6".into())),
         axis: 1,
     }])
     .unwrap();

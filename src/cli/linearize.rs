@@ -2,7 +2,10 @@
 
 use super::args::{Gravity, values};
 use super::common::{Failure, bad, emit, emit_json, linearize_failure, load, read_text, rows};
-use chain::{ChainModel, Input, JointDrive, LinearSystem, Linearization, OperatingPoint, Output};
+use chain::{
+    ChainModel, EndPoint, Input, JointDrive, LinearSystem, Linearization, LinearizeError,
+    OperatingPoint, Output,
+};
 use std::path::{Path, PathBuf};
 
 /// Linearize a robot about an operating point: A, B, C, D with named states, inputs and outputs.
@@ -34,9 +37,13 @@ pub struct LinearizeArgs {
     #[arg(long, value_name = "NAMES")]
     inputs: Vec<String>,
     /// Outputs, comma-separated: q:JOINT, qd:JOINT, tip_w|tip_v:LINK, theta_e:LINK, SENSOR,
-    /// ee_x|ee_y|ee_z:LINK.
+    /// ee_x|ee_y|ee_z (the --end-point's world position) or ee_x|ee_y|ee_z:SPEC (another end point).
     #[arg(long, value_name = "NAMES")]
     outputs: Vec<String>,
+    /// The end point of the ee_x, ee_y, ee_z outputs: LINK (its beam tip if flexible, else its
+    /// origin), tip:LINK, origin:LINK, LINK@S or a <flex:frame>'s name [default: the last link's end].
+    #[arg(long, value_name = "SPEC")]
+    end_point: Option<String>,
     /// Hold a joint at its operating motion (prescribed; repeatable).
     #[arg(long, value_name = "JOINT")]
     prescribe: Vec<String>,
@@ -163,6 +170,12 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
         }
     }
     lin.inputs(&inputs).map_err(linearize_failure)?;
+    if let Some(spec) = &a.end_point {
+        EndPoint::parse(spec)
+            .map_err(LinearizeError::from)
+            .and_then(|p| lin.end_point(p).map(|_| ()))
+            .map_err(|e| bad(format!("--end-point: {e}")))?;
+    }
     // Outputs: given, or every joint angle and every flexible link's tip deflections.
     let outputs: Vec<Output> = if a.outputs.is_empty() {
         let mut v: Vec<Output> = joints

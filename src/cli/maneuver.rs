@@ -28,9 +28,10 @@ pub struct ManeuverArgs {
     /// DOP853 relative tolerance.
     #[arg(long, default_value_t = 1e-8)]
     rtol: f64,
-    /// The point whose accuracy counts: tip:LINK (a flexible link's tip) or origin:LINK; default the last
-    /// link (its tip if flexible).
-    #[arg(long, value_name = "tip:LINK|origin:LINK")]
+    /// The point whose accuracy counts: LINK (its tip if flexible, else its origin), tip:LINK,
+    /// origin:LINK, LINK@S (the deformed beam section S m along it) or a <flex:frame>'s name [default:
+    /// the last link's end].
+    #[arg(long, value_name = "SPEC")]
     end_point: Option<String>,
 }
 
@@ -76,14 +77,8 @@ impl ManeuverArgs {
     /// `--end-point`, or the default.
     pub fn end_point(&self) -> Result<EndPoint, Failure> {
         match self.end_point.as_deref() {
-            None => Ok(EndPoint::Auto),
-            Some(s) => match s.split_once(':') {
-                Some(("tip", l)) => Ok(EndPoint::Tip(l.to_string())),
-                Some(("origin", l)) => Ok(EndPoint::Origin(l.to_string())),
-                _ => Err(bad(format!(
-                    "--end-point `{s}`: expected tip:LINK or origin:LINK"
-                ))),
-            },
+            None => Ok(EndPoint::Last),
+            Some(s) => EndPoint::parse(s).map_err(|e| bad(format!("--end-point: {e}"))),
         }
     }
 }
@@ -92,6 +87,7 @@ impl ManeuverArgs {
 pub fn study_failure(e: StudyError) -> Failure {
     match e {
         StudyError::Simulation { .. } | StudyError::Modes { .. } => failed(e.to_string()),
+        StudyError::EndPoint(_) => bad(format!("--end-point: {e}")),
         _ => bad(e.to_string()),
     }
 }

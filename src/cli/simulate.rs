@@ -4,8 +4,8 @@
 use super::args::{OnOff, drive_profile, drive_spec, values};
 use super::common::{Failure, bad, emit, failed, load, note, output_path, plot_path, progress_bar};
 use chain::{
-    ChainModel, Drive, Method, OutputTimes, Signal, Simulation, SimulationError, SimulationOption,
-    SimulationOptions, Trajectory,
+    ChainModel, Drive, EndPoint, Method, OutputTimes, Signal, Simulation, SimulationError,
+    SimulationOption, SimulationOptions, Trajectory,
 };
 use flexrobot::bounds::{TRAJECTORY_MEMORY_LIMIT, TrajectoryShape, check_trajectory_memory};
 use flexrobot::output::{OutputKind, OutputPath};
@@ -25,9 +25,11 @@ joint torque (N·m, or N for a prismatic joint); a voltage profile feeds the joi
 without a drive are free.
 
 CSV columns (--out): t, q:<joint>..., qd:<joint>..., tip_w:<link>, tip_v:<link> for each flexible link, the
-modal coordinates by name (beam.w1, ...), ee_x, ee_y, ee_z (the end-effector link's origin), then
-tau:<joint>... (drive torques; for prescribed joints the driving torque) and i:<joint> for voltage-driven
-motors.
+modal coordinates by name (beam.w1, ...), the end point (--end-point) in world axes: ee_x, ee_y, ee_z its
+position (m), ee_dx, ee_dy, ee_dz its deviation from the rigid pose (the same joint coordinates with every
+modal coordinate zero, m) and ee_rx, ee_ry, ee_rz its orientation error (the rotation vector of
+R R_rigid^T, twist included, rad), then tau:<joint>... (drive torques; for prescribed joints the driving
+torque) and i:<joint> for voltage-driven motors.
 
 Examples:
   flexrobot simulate robots/paper_rig_roll15.urdf --t-end 2 --prescribe motor=cycloidal:1.5708,1 --out run.csv
@@ -168,10 +170,11 @@ pub struct SimulateArgs {
     /// positions (the modal entries of --q0 are replaced; leave --qd0 zero).
     #[arg(long)]
     from_equilibrium: bool,
-    /// The link whose origin is reported as ee_x, ee_y, ee_z [default: the last link in depth-first
-    /// order].
-    #[arg(long, value_name = "LINK")]
-    end_effector: Option<String>,
+    /// The end point of the ee_* columns: LINK (its beam tip if flexible, else its origin), tip:LINK,
+    /// origin:LINK, LINK@S (the deformed section S m along the beam) or a <flex:frame>'s name
+    /// [default: the last link in depth-first order, its beam tip if flexible].
+    #[arg(long, value_name = "SPEC")]
+    end_point: Option<String>,
     /// Stop when a flexible link's tip deflection exceeds RATIO × its length (`off`: never).
     #[arg(long, value_name = "RATIO", default_value = "1")]
     deflection_limit: String,
@@ -190,7 +193,7 @@ fn simulation_failure(e: SimulationError) -> Failure {
     let input = matches!(
         e,
         SimulationError::UnknownJoint { .. }
-            | SimulationError::UnknownLink { .. }
+            | SimulationError::EndPoint { .. }
             | SimulationError::NoMotor { .. }
             | SimulationError::InvalidOption { .. }
             | SimulationError::InitialState { .. }
@@ -236,9 +239,11 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
     let mut sim = Simulation::new(&model);
     drive(a, &mut sim)?;
-    if let Some(link) = &a.end_effector {
-        sim.end_effector(link)
-            .map_err(|e| bad(format!("--end-effector: {e}")))?;
+    if let Some(spec) = &a.end_point {
+        EndPoint::parse(spec)
+            .map_err(SimulationError::from)
+            .and_then(|p| sim.end_point(&p).map(|_| ()))
+            .map_err(|e| bad(format!("--end-point: {e}")))?;
     }
     let options = options(a, &model)?;
     check_memory(a, &model)?;

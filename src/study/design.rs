@@ -3,9 +3,10 @@
 
 use crate::interrupt;
 use crate::study::error::StudyError;
-use crate::study::metric::{self, EndPoint, Metric, ResolvedEndPoint};
+use crate::study::metric::{self, EndPointRun, Metric};
 use crate::study::parameter::{self, BoundParameter, Parameter};
 use crate::study::sampling::Sampling;
+use chain::EndPoint;
 use chain::ParameterKind;
 use chain::SimulationError;
 use chain::{
@@ -266,13 +267,7 @@ impl Design {
             StudyError::Simulation { source, .. } => StudyError::Maneuver { source },
             e => e,
         })?;
-        design
-            .end_point
-            .resolve(&model)
-            .map_err(|reason| StudyError::Target {
-                parameter: "end point".into(),
-                reason,
-            })?;
+        design.end_point.resolve(&model)?;
         Ok(design)
     }
 
@@ -326,6 +321,10 @@ impl Design {
             };
             sim.drive(joint, d).map_err(wrap)?;
         }
+        sim.end_point(&self.end_point).map_err(|e| match e {
+            SimulationError::EndPoint(e) => StudyError::EndPoint(e),
+            e => wrap(e),
+        })?;
         Ok(sim)
     }
 
@@ -348,13 +347,6 @@ impl Design {
         let mut out = vec![f64::NAN; self.metrics.len()];
         if self.metrics.iter().any(|m| m.needs_simulation()) {
             let model = ChainModel::new(&robot, self.maneuver.gravity).map_err(load)?;
-            let end: ResolvedEndPoint =
-                self.end_point
-                    .resolve(&model)
-                    .map_err(|reason| StudyError::Target {
-                        parameter: "end point".into(),
-                        reason,
-                    })?;
             let mut sim = self.simulation(&model, &sample)?;
             let options = SimulationOptions::new(self.maneuver.t_end)
                 .method(Method::dop853(self.maneuver.rtol, self.maneuver.atol))
@@ -369,10 +361,10 @@ impl Design {
                     source: Box::new(source),
                 },
             })?;
-            let errors = metric::end_point_errors(&model, &run, end);
+            let end = EndPointRun::new(&run);
             for (o, m) in out.iter_mut().zip(&self.metrics) {
                 if m.needs_simulation() {
-                    *o = metric::from_run(*m, &run, &errors, self.maneuver.residual_start());
+                    *o = metric::from_run(*m, &run, &end, self.maneuver.residual_start());
                 }
             }
         }

@@ -31,7 +31,8 @@ pub enum StudyError {
     ParameterName(chain::ParameterNameError),
     /// No metric has this name.
     #[error(
-        "unknown metric `{name}`{suggestion}; known: peak_error, residual_error, peak_out_of_plane, settling_time, f1, f2, …"
+        "unknown metric `{name}`{suggestion}; known: {}",
+        crate::study::METRIC_NAMES
     )]
     UnknownMetric {
         /// The name given.
@@ -39,6 +40,9 @@ pub enum StudyError {
         /// The nearest known name.
         suggestion: Suggestion,
     },
+    /// The end point names no link or frame of the robot, or a tip or station it cannot have.
+    #[error(transparent)]
+    EndPoint(#[from] chain::EndPointError),
     /// A parameter's interval is not usable.
     #[error("parameter {parameter}: interval [{from}, {to}]: {reason}")]
     Range {

@@ -1,26 +1,81 @@
-//! What a study measures on each sample: end-point accuracy, out-of-plane deflection, settling, and the
-//! natural frequencies.
+//! What a study measures on each sample: end-point accuracy in world axes (norm, horizontal, vertical, per
+//! axis, out of the plane of the motion), a link's own tip deflection, settling, and the natural
+//! frequencies. The end point is `chain::EndPoint`; its deviation from the rigid pose is the
+//! simulation's (`chain::Trajectory::end_point_deviations`).
 
 use crate::study::error::StudyError;
-use chain::flexlink::{tip_deflection, tip_foreshortening};
-use chain::{ChainModel, ChainWorkspace, Suggestion, Trajectory, forward_kinematics};
-use nalgebra::Vector3;
+use chain::{Suggestion, Trajectory};
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use std::fmt;
+
+/// A component of the end-point deviation d = p − p_rigid (world axes) that an error metric measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Component {
+    /// |d|.
+    Norm,
+    /// |d_xy|, the horizontal part (z is up).
+    Horizontal,
+    /// |d_z|, the vertical part.
+    Vertical,
+    /// |d_x|.
+    X,
+    /// |d_y|.
+    Y,
+    /// |d_z| under its axis name.
+    Z,
+    /// |d·n|, n the normal of the plane of the motion ([`plane_normal`]): out of that plane, whatever a
+    /// link's roll.
+    OutOfPlane,
+}
+
+impl Component {
+    const ALL: [(Component, &'static str); 7] = [
+        (Component::Norm, ""),
+        (Component::Horizontal, "_h"),
+        (Component::Vertical, "_v"),
+        (Component::X, "_x"),
+        (Component::Y, "_y"),
+        (Component::Z, "_z"),
+        (Component::OutOfPlane, "_out_of_plane"),
+    ];
+
+    fn suffix(self) -> &'static str {
+        Self::ALL
+            .iter()
+            .find(|(c, _)| *c == self)
+            .map_or("", |(_, s)| s)
+    }
+
+    /// The measured size of deviation `d` with the plane normal `n`.
+    fn of(self, d: &Vector3<f64>, n: &Vector3<f64>) -> f64 {
+        match self {
+            Component::Norm => d.norm(),
+            Component::Horizontal => d[0].hypot(d[1]),
+            Component::Vertical | Component::Z => d[2].abs(),
+            Component::X => d[0].abs(),
+            Component::Y => d[1].abs(),
+            Component::OutOfPlane => d.dot(n).abs(),
+        }
+    }
+}
 
 /// A scalar figure of one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum Metric {
-    /// max over time of |p(t) − p_rigid(t)| (m): the end point against where it would be on the
-    /// undeformed robot at the same joint coordinates.
-    PeakEndPointError,
-    /// The same maximum over t ≥ the maneuver's `residual_from` (m): what is left after the motion.
-    ResidualEndPointError,
-    /// max over time and flexible links of |v(L)|, the tip deflection along the link's z axis (m): for
-    /// the paper's rig, the out-of-plane vibration that a roll misalignment ζ_L excites.
-    PeakOutOfPlane,
-    /// The earliest time after which the end-point error stays within `band` metres (s); the run's end
-    /// time if it never settles.
+    /// max over time of a component of d = p(t) − p_rigid(t) (m), in world axes: the end point against
+    /// where it would be on the undeformed robot at the same joint coordinates (`peak_error`,
+    /// `peak_error_h`, `peak_error_v`, `peak_error_x|y|z`, `peak_out_of_plane`).
+    PeakError(Component),
+    /// The same maximum over t ≥ the maneuver's `residual_from` (m): what is left after the motion
+    /// (`residual_error`, `residual_error_h`, …, `residual_out_of_plane`).
+    ResidualError(Component),
+    /// max over time and flexible links of |v(L)|, the tip deflection along each link's own z axis (m,
+    /// `peak_tip_v`): in a rolled link's frame, not in world axes.
+    PeakTipV,
+    /// The earliest time after which the end-point error |d| stays within `band` metres (s); the run's
+    /// end time if it never settles.
     SettlingTime {
         /// The band (m).
         band: f64,
@@ -32,8 +87,14 @@ pub enum Metric {
     NaturalFrequency(usize),
 }
 
+/// The metric names `Metric::parse` takes, for help texts.
+pub const METRIC_NAMES: &str = "peak_error, peak_error_h, peak_error_v, peak_error_x, peak_error_y, \
+     peak_error_z, peak_out_of_plane, residual_error (and residual_error_h, _v, _x, _y, _z), \
+     residual_out_of_plane, peak_tip_v, settling_time[:BAND], f1, f2, …";
+
 impl Metric {
-    /// Parses `peak_error`, `residual_error`, `peak_out_of_plane`, `settling_time[:BAND]` or `fK`
+    /// Parses one of [`METRIC_NAMES`]: `peak_error[_h|_v|_x|_y|_z]`, `peak_out_of_plane`,
+    /// `residual_error[_h|…]`, `residual_out_of_plane`, `peak_tip_v`, `settling_time[:BAND]` or `fK`
     /// (K = 1, 2, …).
     ///
     /// # Errors
@@ -54,11 +115,32 @@ impl Metric {
             }
             return Ok(Metric::NaturalFrequency(k));
         }
-        let m = match name {
-            "peak_error" | "peak_end_point_error" => Metric::PeakEndPointError,
-            "residual_error" | "residual_end_point_error" => Metric::ResidualEndPointError,
-            "peak_out_of_plane" => Metric::PeakOutOfPlane,
-            "settling_time" => {
+        let component = |rest: &str| {
+            Component::ALL
+                .iter()
+                .find(|(_, s)| *s == rest)
+                .map(|(c, _)| *c)
+        };
+        let error = name
+            .strip_prefix("peak")
+            .map(|r| (true, r))
+            .or_else(|| name.strip_prefix("residual").map(|r| (false, r)))
+            .and_then(|(peak, r)| {
+                let c = match r.strip_prefix("_error") {
+                    Some(rest) => component(rest)?,
+                    None if r == "_out_of_plane" => Component::OutOfPlane,
+                    None => return None,
+                };
+                // `_error_out_of_plane` is spelt `_out_of_plane`.
+                (r != "_error_out_of_plane").then_some((peak, c))
+            });
+        let m = match (name, error) {
+            (_, Some((true, c))) => Metric::PeakError(c),
+            (_, Some((false, c))) => Metric::ResidualError(c),
+            ("peak_end_point_error", _) => Metric::PeakError(Component::Norm),
+            ("residual_end_point_error", _) => Metric::ResidualError(Component::Norm),
+            ("peak_tip_v", _) => Metric::PeakTipV,
+            ("settling_time", _) => {
                 let band = match arg {
                     Some(a) => a
                         .parse::<f64>()
@@ -77,8 +159,17 @@ impl Metric {
                         name,
                         [
                             "peak_error",
+                            "peak_error_h",
+                            "peak_error_v",
+                            "peak_error_x",
+                            "peak_error_y",
+                            "peak_error_z",
                             "residual_error",
+                            "residual_error_h",
+                            "residual_error_v",
                             "peak_out_of_plane",
+                            "residual_out_of_plane",
+                            "peak_tip_v",
                             "settling_time",
                             "f1",
                             "f2",
@@ -117,142 +208,106 @@ impl Metric {
 impl fmt::Display for Metric {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Metric::PeakEndPointError => f.write_str("peak_error"),
-            Metric::ResidualEndPointError => f.write_str("residual_error"),
-            Metric::PeakOutOfPlane => f.write_str("peak_out_of_plane"),
+            Metric::PeakError(Component::OutOfPlane) => f.write_str("peak_out_of_plane"),
+            Metric::ResidualError(Component::OutOfPlane) => f.write_str("residual_out_of_plane"),
+            Metric::PeakError(c) => write!(f, "peak_error{}", c.suffix()),
+            Metric::ResidualError(c) => write!(f, "residual_error{}", c.suffix()),
+            Metric::PeakTipV => f.write_str("peak_tip_v"),
             Metric::SettlingTime { band } => write!(f, "settling_time:{band}"),
             Metric::NaturalFrequency(k) => write!(f, "f{k}"),
         }
     }
 }
 
-/// The point whose accuracy is measured.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum EndPoint {
-    /// The last body in the model's order: its beam tip if it is flexible, else its origin.
-    Auto,
-    /// The tip (x = L, deflected) of a flexible link.
-    Tip(String),
-    /// The origin of a link.
-    Origin(String),
-}
-
-/// The end point resolved on a model: body index, and whether it is the beam tip.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct ResolvedEndPoint {
-    pub body: usize,
-    pub tip: bool,
-}
-
-impl EndPoint {
-    pub(crate) fn resolve(&self, model: &ChainModel) -> Result<ResolvedEndPoint, String> {
-        let find = |name: &str| {
-            model
-                .bodies()
-                .iter()
-                .position(|b| b.name == name)
-                .ok_or_else(|| {
-                    format!(
-                        "no link `{name}`{}",
-                        Suggestion::nearest(name, model.bodies().iter().map(|b| b.name.as_str()))
-                    )
-                })
+/// The normal n of the plane of the motion: the smallest principal axis of the rigid end-point path
+/// p_rigid(t) (the eigenvector of the smallest eigenvalue of its scatter matrix about the mean). A yaw
+/// move's path is a horizontal arc, so n = ±e_z and the out-of-plane error is |d_z|, whatever the links'
+/// roll. A path with no plane falls back on a definite one, so the metric is never undefined: a straight
+/// path (second principal spread within round-off of zero, 1e-9 m plus 1e-9 of the first) lies in the
+/// vertical plane through it, n = a × e_z normalised for its direction a (for a vertical line, n = e_x);
+/// a point path (every spread below 1e-9 m: nothing moved the end point) takes the horizontal plane,
+/// n = e_z, where gravity's sag is the out-of-plane part.
+pub fn plane_normal(rigid: &[Vector3<f64>]) -> Vector3<f64> {
+    let n = rigid.len().max(1) as f64;
+    let mean = rigid.iter().fold(Vector3::zeros(), |a, p| a + p) / n;
+    let scatter = rigid.iter().fold(Matrix3::zeros(), |a, p| {
+        let d = p - mean;
+        a + d * d.transpose()
+    }) / n;
+    let eig = SymmetricEigen::new(scatter);
+    let mut order = [0, 1, 2];
+    order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
+    let spread = |k: usize| eig.eigenvalues[order[k]].max(0.0).sqrt();
+    let axis = |k: usize| eig.eigenvectors.column(order[k]).into_owned();
+    const ROUND_OFF: f64 = 1e-9;
+    if spread(0) <= ROUND_OFF {
+        return Vector3::z();
+    }
+    if spread(1) <= ROUND_OFF * (1.0 + spread(0)) {
+        let h = axis(0).cross(&Vector3::z());
+        return if h.norm() <= ROUND_OFF {
+            Vector3::x()
+        } else {
+            h.normalize()
         };
-        match self {
-            EndPoint::Auto => {
-                let body = model.bodies().len() - 1;
-                Ok(ResolvedEndPoint {
-                    body,
-                    tip: model.bodies()[body].flexible.is_some(),
-                })
-            }
-            EndPoint::Tip(name) => {
-                let body = find(name)?;
-                if model.bodies()[body].flexible.is_none() {
-                    return Err(format!("link `{name}` is rigid: it has no beam tip"));
-                }
-                Ok(ResolvedEndPoint { body, tip: true })
-            }
-            EndPoint::Origin(name) => Ok(ResolvedEndPoint {
-                body: find(name)?,
-                tip: false,
-            }),
+    }
+    axis(2)
+}
+
+/// The end point of a run in world axes: its deviations d(t) and the normal of the plane of the motion.
+pub(crate) struct EndPointRun {
+    deviations: Vec<Vector3<f64>>,
+    normal: Vector3<f64>,
+}
+
+impl EndPointRun {
+    /// The run's end point (`Trajectory::end_point_positions`, `end_point_deviations`).
+    pub(crate) fn new(run: &Trajectory) -> Self {
+        let deviations: Vec<Vector3<f64>> = run
+            .end_point_deviations
+            .iter()
+            .map(|d| Vector3::from(*d))
+            .collect();
+        let rigid: Vec<Vector3<f64>> = run
+            .end_point_positions
+            .iter()
+            .zip(&deviations)
+            .map(|(p, d)| Vector3::from(*p) - d)
+            .collect();
+        Self {
+            normal: plane_normal(&rigid),
+            deviations,
         }
+    }
+
+    fn component(&self, c: Component) -> impl Iterator<Item = f64> + '_ {
+        self.deviations.iter().map(move |d| c.of(d, &self.normal))
     }
 }
 
-/// The end point's position in the root frame (m) for coordinates `q`.
-pub(crate) fn end_point_position(
-    model: &ChainModel,
-    ws: &mut ChainWorkspace<f64>,
-    end: ResolvedEndPoint,
-    q: &[f64],
-    zeros: &[f64],
-) -> Vector3<f64> {
-    forward_kinematics(model, ws, q, zeros, zeros);
-    let st = &ws.bodies[end.body];
-    let body = &model.bodies()[end.body];
-    match (&body.flexible, end.tip) {
-        (Some(link), true) => {
-            let o = body.modal_offset;
-            let qp = &q[o..o + link.modes_w() + link.modes_v()];
-            let [w, v] = tip_deflection(link, qp);
-            let u = tip_foreshortening(link, qp);
-            let local = Vector3::new(link.params().length + u, w, v);
-            st.position_world + st.rotation_world * local
-        }
-        _ => st.position_world,
-    }
-}
-
-/// The end-point error |p(q) − p(q with every modal coordinate zero)| (m) at each output time.
-pub(crate) fn end_point_errors(
-    model: &ChainModel,
-    run: &Trajectory,
-    end: ResolvedEndPoint,
-) -> Vec<f64> {
-    let nq = model.nq();
-    let mut ws = ChainWorkspace::<f64>::new(model);
-    let zeros = vec![0.0; nq];
-    let modal: Vec<bool> = (0..nq)
-        .map(|c| !run.joint_coordinates.contains(&c))
-        .collect();
-    let mut rigid = vec![0.0; nq];
-    run.q
-        .iter()
-        .map(|q| {
-            let p = end_point_position(model, &mut ws, end, q, &zeros);
-            for c in 0..nq {
-                rigid[c] = if modal[c] { 0.0 } else { q[c] };
-            }
-            let p0 = end_point_position(model, &mut ws, end, &rigid, &zeros);
-            (p - p0).norm()
-        })
-        .collect()
-}
-
-/// Evaluates a simulation metric on a run (`errors` from [`end_point_errors`]).
+/// Evaluates a simulation metric on a run.
 pub(crate) fn from_run(
     metric: Metric,
     run: &Trajectory,
-    errors: &[f64],
+    end: &EndPointRun,
     residual_from: f64,
 ) -> f64 {
     let t = &run.times;
     match metric {
-        Metric::PeakEndPointError => errors.iter().fold(0.0, |m: f64, &e| m.max(e)),
-        Metric::ResidualEndPointError => errors
-            .iter()
+        Metric::PeakError(c) => end.component(c).fold(0.0, f64::max),
+        Metric::ResidualError(c) => end
+            .component(c)
             .zip(t)
             .filter(|(_, t)| **t >= residual_from)
-            .fold(0.0, |m: f64, (&e, _)| m.max(e)),
-        Metric::PeakOutOfPlane => run
+            .fold(0.0, |m: f64, (e, _)| m.max(e)),
+        Metric::PeakTipV => run
             .tip_deflections
             .iter()
             .flat_map(|row| row.iter().map(|d| d[1].abs()))
             .fold(0.0, f64::max),
         Metric::SettlingTime { band } => {
             // The first sample after the last one outside the band.
+            let errors: Vec<f64> = end.component(Component::Norm).collect();
             match errors.iter().rposition(|&e| e > band) {
                 None => t.first().copied().unwrap_or(0.0),
                 Some(k) if k + 1 < t.len() => t[k + 1],

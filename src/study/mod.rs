@@ -18,9 +18,10 @@ mod parameter;
 mod sampling;
 mod sizing;
 
+pub use chain::EndPoint;
 pub use design::{Design, Maneuver, ManeuverDrive, Sample, SweepResult};
 pub use error::StudyError;
-pub use metric::{EndPoint, Metric};
+pub use metric::{Component, METRIC_NAMES, Metric, plane_normal};
 pub use parameter::{Parameter, SWEPT};
 pub use sampling::Sampling;
 pub use sizing::{SectionScale, SizingResult, smallest_section};

@@ -3,8 +3,9 @@
 
 use crate::study::design::{Design, Maneuver};
 use crate::study::error::StudyError;
-use crate::study::metric::{EndPoint, Metric};
+use crate::study::metric::Metric;
 use crate::study::parameter::Parameter;
+use chain::EndPoint;
 use chain::ParameterKind;
 use chain::SectionSpec;
 use rayon::prelude::*;

@@ -35,15 +35,11 @@ pub(crate) struct BeamMount<S> {
     pub offset: Vector3<S>,
 }
 
-/// Pose of the mount frame on the beam at station `sta` for the parent's modal coordinates `eta` =
-/// [q; p; r] (`nw` w modes first, then the v modes and the twist modes), and the partial velocities ∂v_A/∂η̇_j, ∂ω_A/∂η̇_j of its origin, written to
-/// `st.mount_velocity_partials` and `st.mount_angular_partials` (parent frame).
-pub(crate) fn beam_mount<S: Scalar>(
-    sta: &Station,
-    nw: usize,
-    eta: &[S],
-    st: &mut BodyState<S>,
-) -> BeamMount<S> {
+/// Pose of the deformed section frame at station `sta` for the parent's modal coordinates `eta` =
+/// [q; p; r] (`nw` w modes first, then the v modes and the twist modes), offset by `sta.offset` in that
+/// section's axes: the one mount map, shared by joints on a beam and by the end-point frames
+/// ([`crate::EndPoint`]).
+pub(crate) fn section_frame<S: Scalar>(sta: &Station, nw: usize, eta: &[S]) -> BeamMount<S> {
     let nv = sta.phi_v.len();
     let (qw, rest) = eta.split_at(nw);
     let (qv, qr) = rest.split_at(nv);
@@ -107,31 +103,6 @@ pub(crate) fn beam_mount<S: Scalar>(
     };
     let offset = mul_mv(&rotation, &sta.offset.map(S::from));
     let position = Vector3::new(u + sta.x, w, v) + &offset;
-    for j in 0..nw {
-        let dwj = cscale(&Vector3::z(), &S::from(dphi_w[j]));
-        let mut sq = S::zero();
-        for (k, qk) in qw.iter().enumerate() {
-            sq.add_scaled(qk, s_w[(j, k)]);
-        }
-        st.mount_velocity_partials[j] =
-            Vector3::new(-sq, S::from(phi_w[j]), S::zero()) + cross(&dwj, &offset);
-        st.mount_angular_partials[j] = dwj;
-    }
-    for j in 0..nv {
-        let dwj = &e2 * S::from(-dphi_v[j]);
-        let mut sp = S::zero();
-        for (k, pk) in qv.iter().enumerate() {
-            sp.add_scaled(pk, s_v[(j, k)]);
-        }
-        st.mount_velocity_partials[nw + j] =
-            Vector3::new(-sp, S::zero(), S::from(phi_v[j])) + cross(&dwj, &offset);
-        st.mount_angular_partials[nw + j] = dwj;
-    }
-    for (k, chi) in sta.chi.iter().enumerate() {
-        let dwk = &e3 * S::from(*chi);
-        st.mount_velocity_partials[nw + nv + k] = cross(&dwk, &offset);
-        st.mount_angular_partials[nw + nv + k] = dwk;
-    }
     BeamMount {
         position,
         rotation,
@@ -139,6 +110,51 @@ pub(crate) fn beam_mount<S: Scalar>(
         e3,
         offset,
     }
+}
+
+/// Pose of the mount frame on the beam at station `sta` ([`section_frame`]) and the partial velocities
+/// ∂v_A/∂η̇_j, ∂ω_A/∂η̇_j of its origin, written to `st.mount_velocity_partials` and
+/// `st.mount_angular_partials` (parent frame).
+pub(crate) fn beam_mount<S: Scalar>(
+    sta: &Station,
+    nw: usize,
+    eta: &[S],
+    st: &mut BodyState<S>,
+) -> BeamMount<S> {
+    let g = section_frame(sta, nw, eta);
+    let nv = sta.phi_v.len();
+    let (qw, rest) = eta.split_at(nw);
+    let qv = &rest[..nv];
+    let (phi_w, phi_v) = (sta.phi_w.as_slice(), sta.phi_v.as_slice());
+    let (dphi_w, dphi_v) = (sta.dphi_w.as_slice(), sta.dphi_v.as_slice());
+    let (s_w, s_v) = (&sta.slope_integral_w, &sta.slope_integral_v);
+    let (e2, e3, offset) = (&g.e2, &g.e3, &g.offset);
+    for j in 0..nw {
+        let dwj = cscale(&Vector3::z(), &S::from(dphi_w[j]));
+        let mut sq = S::zero();
+        for (k, qk) in qw.iter().enumerate() {
+            sq.add_scaled(qk, s_w[(j, k)]);
+        }
+        st.mount_velocity_partials[j] =
+            Vector3::new(-sq, S::from(phi_w[j]), S::zero()) + cross(&dwj, offset);
+        st.mount_angular_partials[j] = dwj;
+    }
+    for j in 0..nv {
+        let dwj = e2 * S::from(-dphi_v[j]);
+        let mut sp = S::zero();
+        for (k, pk) in qv.iter().enumerate() {
+            sp.add_scaled(pk, s_v[(j, k)]);
+        }
+        st.mount_velocity_partials[nw + j] =
+            Vector3::new(-sp, S::zero(), S::from(phi_v[j])) + cross(&dwj, offset);
+        st.mount_angular_partials[nw + j] = dwj;
+    }
+    for (k, chi) in sta.chi.iter().enumerate() {
+        let dwk = e3 * S::from(*chi);
+        st.mount_velocity_partials[nw + nv + k] = cross(&dwk, offset);
+        st.mount_angular_partials[nw + nv + k] = dwk;
+    }
+    g
 }
 
 /// Position kinematics only: every body's pose (`rotation_parent`, `position_parent`, `mount_parent`,

@@ -2,6 +2,7 @@
 //! channels ([`Input`]) and the output channels ([`Output`]), with their parsers.
 
 use super::error::LinearizeError;
+use crate::end_point::EndPoint;
 use crate::suggest::{Suggestion, nearest};
 use flexlink::Plane;
 use std::fmt;
@@ -50,7 +51,8 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 const INPUT_FORMS: &str =
     "inputs are tau:JOINT, u:JOINT, f_x:LINK, f_y:LINK, f_z:LINK, a_base:x|y|z, qdd:JOINT";
 const OUTPUT_FORMS: &str = "outputs are q:JOINT, qd:JOINT, tip_w:LINK, tip_v:LINK, twist:LINK, \
-     theta_e:LINK, sensor:NAME (or a sensor's bare name), ee_x:LINK, ee_y:LINK, ee_z:LINK";
+     theta_e:LINK, sensor:NAME (or a sensor's bare name), ee_x, ee_y, ee_z (the end point) or \
+     ee_x:SPEC, ee_y:SPEC, ee_z:SPEC (SPEC an end point: LINK, FRAME, tip:LINK, origin:LINK, LINK@S)";
 
 impl Input {
     /// The channel's name.
@@ -125,7 +127,7 @@ fn axis_index(s: &str) -> Option<usize> {
 
 /// An output channel. Every output is a function of the state (D = 0). Names ([`Output::name`],
 /// [`Output::parse`]): `q:<joint>`, `qd:<joint>`, `tip_w:<link>`, `tip_v:<link>`, `twist:<link>`,
-/// `theta_e:<link>`, `sensor:<name>`, `ee_x:<link>` / `ee_y:<link>` / `ee_z:<link>`.
+/// `theta_e:<link>`, `sensor:<name>`, `ee_x` / `ee_y` / `ee_z`, `ee_x:<end point>` / ….
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum Output {
@@ -154,11 +156,13 @@ pub enum Output {
     /// face, −z v''(x) on a ±z face, docs/urdf-extension.md), an angle sensor's gain·θ, a tachometer's
     /// gain·θ̇.
     Sensor(String),
-    /// Position (m) along axis 0, 1, 2 of the root frame of a link's origin, or of a flexible link's
-    /// deformed tip r(L) = [L + u(L), w(L), v(L)].
-    EndEffector {
-        /// The link.
-        link: String,
+    /// Position (m) along axis 0, 1, 2 of the world frame of an end point ([`EndPoint`]): `ee_x` the
+    /// linearization's ([`Linearization::end_point`](crate::Linearization::end_point)), `ee_x:SPEC`
+    /// the one SPEC names (`ee_x:LINK` the link's end: its deformed tip r(L) = [L + u(L), w(L), v(L)]
+    /// if it is flexible, else its origin).
+    EndPointPosition {
+        /// The end point, `None` for the linearization's.
+        point: Option<EndPoint>,
         /// 0, 1, 2 = x, y, z.
         axis: usize,
     },
@@ -177,7 +181,10 @@ impl Output {
             Output::TipTwist(l) => format!("twist:{l}"),
             Output::EndPointAngle(l) => format!("theta_e:{l}"),
             Output::Sensor(s) => format!("sensor:{s}"),
-            Output::EndEffector { link, axis } => format!("ee_{}:{link}", AXES[*axis]),
+            Output::EndPointPosition { point, axis } => match point {
+                None => format!("ee_{}", AXES[*axis]),
+                Some(p) => format!("ee_{}:{p}", AXES[*axis]),
+            },
         }
     }
 
@@ -198,6 +205,9 @@ impl Output {
             ),
             expected: OUTPUT_FORMS,
         };
+        if let Some(axis) = name.strip_prefix("ee_").and_then(axis_index) {
+            return Ok(Output::EndPointPosition { point: None, axis });
+        }
         let Some((kind, arg)) = name.split_once(':') else {
             return if name.is_empty() {
                 Err(err())
@@ -222,8 +232,8 @@ impl Output {
             "twist" => Output::TipTwist(arg.into()),
             "theta_e" => Output::EndPointAngle(arg.into()),
             "sensor" => Output::Sensor(arg.into()),
-            "ee_x" | "ee_y" | "ee_z" => Output::EndEffector {
-                link: arg.into(),
+            "ee_x" | "ee_y" | "ee_z" => Output::EndPointPosition {
+                point: Some(EndPoint::parse(arg).map_err(LinearizeError::EndPoint)?),
                 axis: axis_index(&kind[3..]).ok_or_else(err)?,
             },
             _ => return Err(err()),

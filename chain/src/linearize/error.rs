@@ -27,6 +27,9 @@ pub enum LinearizeError {
         /// The nearest link name, if any.
         suggestion: Suggestion,
     },
+    /// A bad end point (`ee_x:SPEC`, [`crate::Linearization::end_point`]).
+    #[error(transparent)]
+    EndPoint(#[from] crate::end_point::EndPointError),
     /// No sensor has this name.
     #[error("no sensor `{name}`{suggestion}")]
     UnknownSensor {

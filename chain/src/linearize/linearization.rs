@@ -8,6 +8,7 @@ use super::operating_point::OperatingPoint;
 use super::rigid;
 use super::system::LinearSystem;
 use crate::autodiff::width::ByWidth;
+use crate::end_point::EndPoint;
 use crate::model::{ChainModel, CoordinateRole, MovingJoint};
 use crate::suggest::{nearest, position};
 use crate::workspace::ChainWorkspace;
@@ -45,6 +46,8 @@ pub struct Linearization<'m> {
     pub(super) analytical: bool,
     pub(super) rigid: Option<rigid::RigidScratch>,
     pub(super) names: Option<Names>,
+    /// The end point of the `ee_x`, `ee_y`, `ee_z` outputs.
+    pub(super) end_point: EndPoint,
 }
 
 /// The names of a result, kept from the last linearization with the same states and currents (the
@@ -87,7 +90,19 @@ impl<'m> Linearization<'m> {
             analytical: true,
             rigid: None,
             names: None,
+            end_point: EndPoint::Last,
         }
+    }
+
+    /// The end point of the outputs `ee_x`, `ee_y`, `ee_z` ([`EndPoint::Last`] unless set).
+    ///
+    /// # Errors
+    /// [`LinearizeError::EndPoint`] if `point` names no link or frame of the model.
+    pub fn end_point(&mut self, point: EndPoint) -> Result<&mut Self, LinearizeError> {
+        point.resolve(self.model)?;
+        self.end_point = point;
+        self.forget_plan();
+        Ok(self)
     }
 
     /// Whether the state Jacobians of an all-rigid model come from the analytical inverse-dynamics

@@ -5,6 +5,7 @@ use super::channels::{Input, JointDrive, Output};
 use super::error::LinearizeError;
 use super::linearization::Linearization;
 use super::operating_point::OperatingPoint;
+use crate::end_point::EndFrame;
 use crate::model::description::{Face, Sensor};
 use crate::model::{DcMotor, Motion, Mount, MovingJoint};
 use crate::suggest::nearest;
@@ -57,7 +58,7 @@ pub(super) enum OutputKind {
         gain: f64,
     },
     Position {
-        body: usize,
+        frame: EndFrame,
         axis: usize,
     },
 }
@@ -196,16 +197,19 @@ impl Linearization<'_> {
                     .ok_or_else(|| LinearizeError::NoHubJoint { link: link.clone() })?;
                 OutputKind::EndPoint { body, hub, axis }
             }
-            Output::EndEffector { link, axis } => {
+            Output::EndPointPosition { point, axis } => {
                 if *axis > 2 {
                     return Err(LinearizeError::InvalidOption {
-                        option: "end-effector axis",
+                        option: "end-point axis",
                         value: axis.to_string(),
                         reason: "must be 0, 1 or 2",
                     });
                 }
                 OutputKind::Position {
-                    body: self.body(link)?,
+                    frame: point
+                        .as_ref()
+                        .unwrap_or(&self.end_point)
+                        .resolve(self.model)?,
                     axis: *axis,
                 }
             }

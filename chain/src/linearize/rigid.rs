@@ -12,6 +12,7 @@ use super::plan::{OutputKind, Plan};
 use crate::algorithm::rnea_derivatives::{
     RneaDerivativesWorkspace, inverse_dynamics_derivatives_at,
 };
+use crate::end_point::end_point_pose;
 use crate::linearize::JointDrive;
 use crate::model::{ChainModel, Motion, MovingJoint};
 use crate::workspace::ChainWorkspace;
@@ -124,10 +125,10 @@ pub(super) fn state_jacobians(
                     jy[(o, ns + s)] = *gain;
                 }
             }
-            OutputKind::Position { body, axis } => {
-                let p = bodies[*body].position_world;
+            OutputKind::Position { frame, axis } => {
+                let p = end_point_pose(poses, frame, q).0;
                 y0[o] = p[*axis];
-                let mut b = *body;
+                let mut b = frame.body();
                 loop {
                     let bd = &model.bodies[b];
                     if let (Some(c), Some(_)) = (bd.coordinate, bd.parent) {
@@ -173,8 +174,8 @@ mod tests {
             lin.inputs(&[Input::JointTorque(first.clone())]).unwrap();
             lin.outputs(&[
                 Output::JointAngle(first),
-                Output::EndEffector {
-                    link: last,
+                Output::EndPointPosition {
+                    point: Some(crate::EndPoint::Origin(last)),
                     axis: 2,
                 },
             ])

@@ -7,6 +7,7 @@ use super::channels::JointDrive;
 use super::operating_point::OpValues;
 use super::plan::{OutputKind, Plan};
 use crate::algorithm::kinematics::forward_kinematics;
+use crate::end_point::end_point_pose;
 use crate::model::{ChainModel, MovingJoint};
 use crate::workspace::ChainWorkspace;
 use flexlink::{Plane, Scalar};
@@ -95,20 +96,7 @@ pub(super) fn output_value<S: Scalar>(
             let (f, qp) = modal(*body);
             flexlink::strain(f, qp, *station, *y, *z) * *gain
         }
-        OutputKind::Position { body, axis } => {
-            let st = &ws.bodies[*body];
-            let b = &model.bodies[*body];
-            match &b.flexible {
-                None => st.position_world[*axis].clone(),
-                Some(f) => {
-                    let qp = &q[b.modal_offset..b.modal_offset + f.modal_coordinates()];
-                    let [w, v] = flexlink::tip_deflection(f, qp);
-                    let u = flexlink::tip_foreshortening(f, qp) + f.params().length;
-                    let r = Vector3::new(u, w, v);
-                    (&st.position_world + &st.rotation_world * r)[*axis].clone()
-                }
-            }
-        }
+        OutputKind::Position { frame, axis } => end_point_pose(ws, frame, q).0[*axis].clone(),
     }
 }
 

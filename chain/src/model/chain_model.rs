@@ -99,7 +99,8 @@ pub struct Station {
     pub x: f64,
     /// Index of the parent's first modal coordinate (w shapes, then v shapes, then twist shapes) in q.
     pub modal_offset: usize,
-    /// Offset d = [0, y, z] of the joint frame from the deformed axis, in the deformed section frame (m).
+    /// Offset d of the frame from the deformed axis, in the deformed section frame (m): [0, y, z] for a
+    /// joint frame, any [x, y, z] for a named frame.
     pub offset: Vector3<f64>,
     /// φ_j(s) of the parent's w shapes, j < n_w.
     pub phi_w: DVector<f64>,
@@ -127,6 +128,22 @@ impl Station {
     pub fn modal_len(&self) -> usize {
         self.phi_w.len() + self.phi_v.len() + self.chi.len()
     }
+}
+
+/// A named frame on a body (a `<flex:frame>` of the robot file, docs/urdf-extension.md): a pose fixed in
+/// the link frame, or riding on the deformed section of the link's beam at a station. Its pose is
+/// [`crate::EndPoint`]'s, through the same mount map as a joint on a beam.
+#[derive(Debug, Clone)]
+pub struct BodyFrame {
+    /// The frame's name.
+    pub name: String,
+    /// The body it is on.
+    pub body: usize,
+    /// Where it sits: fixed in the body frame, or on the beam at a station with its offset in the
+    /// deformed section's axes.
+    pub mount: Mount,
+    /// Its rotation relative to the body frame or the deformed section frame (the element's `rpy`).
+    pub rotation: Matrix3<f64>,
 }
 
 /// One body of the chain (a link).
@@ -184,6 +201,8 @@ pub struct ChainModel {
     pub(crate) joints: Vec<MovingJoint>,
     /// The sensors of the robot file.
     pub(crate) sensors: Vec<Sensor>,
+    /// The named frames of the robot file, in file order per link, links in body order.
+    pub(crate) frames: Vec<BodyFrame>,
 }
 
 impl ChainModel {
@@ -284,10 +303,32 @@ impl ChainModel {
                 let xyz = Vector3::from(j.origin.xyz);
                 body.mount = match robot.links[pl].flexible() {
                     None => Mount::Rigid { translation: xyz },
-                    Some(f) => Mount::Beam(station(f, xyz, bodies[parent].modal_offset)),
+                    Some(f) => Mount::Beam(station(
+                        f,
+                        xyz[0],
+                        Vector3::new(0.0, xyz[1], xyz[2]),
+                        bodies[parent].modal_offset,
+                    )),
                 };
             }
             bodies.push(body);
+        }
+        let mut frames = Vec::new();
+        for (bi, &l) in order.iter().enumerate() {
+            let ld = &robot.links[l];
+            for fr in &ld.frames {
+                let xyz = Vector3::from(fr.xyz);
+                let mount = match (fr.station, ld.flexible()) {
+                    (Some(x), Some(f)) => Mount::Beam(station(f, x, xyz, bodies[bi].modal_offset)),
+                    _ => Mount::Rigid { translation: xyz },
+                };
+                frames.push(BodyFrame {
+                    name: fr.name.clone(),
+                    body: bi,
+                    mount,
+                    rotation: rpy_matrix(fr.rpy),
+                });
+            }
         }
         let roles = g
             .coordinates()
@@ -315,6 +356,7 @@ impl ChainModel {
             gravity: Vector3::from(gravity),
             roles,
             sensors: robot.sensors.clone(),
+            frames,
         })
     }
 
@@ -363,6 +405,11 @@ impl ChainModel {
         &self.sensors
     }
 
+    /// The named frames of the robot file (`<flex:frame>`).
+    pub fn frames(&self) -> &[BodyFrame] {
+        &self.frames
+    }
+
     /// Number of generalised coordinates.
     pub fn nq(&self) -> usize {
         self.coordinate_names.len()
@@ -383,9 +430,15 @@ pub(crate) fn rigid_inertia(inertial: Option<&Inertial>) -> (f64, Vector3<f64>, 
     (i.mass, c * i.mass, io)
 }
 
-/// Mode data at the station x = xyz[0] of a flexible parent (the loader checked 0 ≤ x ≤ L).
-fn station(f: &FlexibleLink, xyz: Vector3<f64>, modal_offset: usize) -> Station {
-    let x = xyz[0].clamp(0.0, f.params().length);
+/// Mode data at the station `x` of a flexible link (the loader checked 0 ≤ x ≤ L), with the frame's
+/// `offset` from the deformed axis in the section's axes.
+pub(crate) fn station(
+    f: &FlexibleLink,
+    x: f64,
+    offset: Vector3<f64>,
+    modal_offset: usize,
+) -> Station {
+    let x = x.clamp(0.0, f.params().length);
     let slope = |plane: Plane| {
         if f.params().foreshortening {
             f.slope_integral(plane, x)
@@ -401,7 +454,7 @@ fn station(f: &FlexibleLink, xyz: Vector3<f64>, modal_offset: usize) -> Station 
     Station {
         x,
         modal_offset,
-        offset: Vector3::new(0.0, xyz[1], xyz[2]),
+        offset,
         phi_w: values(Plane::W, 0),
         phi_v: values(Plane::V, 0),
         dphi_w: values(Plane::W, 1),

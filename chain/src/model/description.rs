@@ -405,7 +405,24 @@ pub struct LinkDescription {
     pub inertial: Option<Inertial>,
     /// The beam, for a flexible link.
     pub(crate) beam: Option<Beam>,
+    /// The link's named frames (`<flex:frame>`), in file order.
+    pub(crate) frames: Vec<FrameDescription>,
     /// Line of the `<link>` element.
+    pub line: u32,
+}
+
+/// A named frame on a link (`<flex:frame name xyz rpy station>`, docs/urdf-extension.md).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameDescription {
+    /// The frame's name (unique among frames and links).
+    pub name: String,
+    /// Offset (m): in the link frame, or with a station in the deformed section frame at the station.
+    pub xyz: [f64; 3],
+    /// Roll-pitch-yaw of the frame relative to the same axes (rad).
+    pub rpy: [f64; 3],
+    /// Station x along the beam (m, 0 ≤ x ≤ L) for a frame riding on the deformed section there.
+    pub station: Option<f64>,
+    /// Line of the element.
     pub line: u32,
 }
 
@@ -449,6 +466,11 @@ impl LinkDescription {
     /// The beam's flexlink model (clamped at the link origin, no payload), for a flexible link.
     pub fn flexible(&self) -> Option<&FlexibleLink> {
         self.beam.as_ref().map(Beam::model)
+    }
+
+    /// The link's named frames (`<flex:frame>`), in file order.
+    pub fn frames(&self) -> &[FrameDescription] {
+        &self.frames
     }
 
     /// Total mass of the link: its rigid body plus the beam's ρAL (kg).

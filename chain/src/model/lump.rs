@@ -51,6 +51,17 @@ pub fn lump_fixed_bodies(model: &ChainModel) -> ChainModel {
                 _ => {}
             }
         }
+        for f in out.frames.iter_mut() {
+            if f.body == b {
+                f.body = p;
+                if let Mount::Rigid { translation } = &mut f.mount {
+                    *translation = r + rot * *translation;
+                }
+                f.rotation = rot * f.rotation;
+            } else if f.body > b {
+                f.body -= 1;
+            }
+        }
     }
     out
 }

@@ -11,6 +11,9 @@ pub(crate) mod lump;
 pub(crate) mod robot;
 pub(crate) mod tip_body;
 
-pub use chain_model::{Body, ChainModel, CoordinateRole, Motion, Mount, Station, rpy_matrix};
+pub(crate) use chain_model::station;
+pub use chain_model::{
+    Body, BodyFrame, ChainModel, CoordinateRole, Motion, Mount, Station, rpy_matrix,
+};
 pub use drives::{CoulombFriction, DcMotor, MovingJoint};
 pub use lump::lump_fixed_bodies;

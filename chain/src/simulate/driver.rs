@@ -4,6 +4,7 @@
 use super::error::{Fault, SimulationError, non_finite};
 use super::rhs::Rhs;
 use super::trajectory::{RunStats, Trajectory};
+use crate::end_point::EndPointProbe;
 use differential_equations::error::Error as OdeError;
 use differential_equations::interpolate::Interpolation;
 use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Fixed, Ordinary};
@@ -32,7 +33,7 @@ pub(super) struct Driver<'d, 'a, 'm> {
     pub(super) last_progress: f64,
     pub(super) stats: RunStats,
     pub(super) trajectory: &'d mut Trajectory,
-    pub(super) end_effector: usize,
+    pub(super) end_point: EndPointProbe,
 }
 
 fn integrator_error(e: OdeError<f64, Vec<f64>>) -> SimulationError {
@@ -306,8 +307,10 @@ impl Driver<'_, '_, '_> {
                 })
                 .collect(),
         );
-        let p = &s.ws.bodies[self.end_effector].position_world;
-        tr.end_effector_positions.push([p[0], p[1], p[2]]);
+        let e = self.end_point.sample_with(model, &s.ws, &s.q);
+        tr.end_point_positions.push(e.position.into());
+        tr.end_point_deviations.push(e.deviation.into());
+        tr.end_point_rotation_errors.push(e.rotation_error.into());
         tr.integrals.push(y[plan.integrals..].to_vec());
         Ok(())
     }

@@ -168,14 +168,9 @@ pub enum SimulationError {
         /// The joint names, comma-separated.
         known: String,
     },
-    /// No link has this name.
-    #[error("no link `{name}`{suggestion}")]
-    UnknownLink {
-        /// The name given.
-        name: String,
-        /// The nearest link name, if any.
-        suggestion: Suggestion,
-    },
+    /// The end point names no link or frame of the robot, or a tip or station it cannot have.
+    #[error(transparent)]
+    EndPoint(#[from] crate::end_point::EndPointError),
     /// A voltage drive on a joint without a DC motor.
     #[error(
         "joint `{joint}` has no DC motor (`<flex:actuator type=\"dc_motor\">`), so it cannot be driven by a voltage"

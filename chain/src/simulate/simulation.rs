@@ -11,8 +11,9 @@ use super::trajectory::{RunStats, Trajectory};
 use crate::algorithm::static_equilibrium::{
     EquilibriumOptions, modal_coordinates, static_equilibrium,
 };
+use crate::end_point::{EndFrame, EndPoint, EndPointProbe};
 use crate::model::ChainModel;
-use crate::suggest::{nearest, position};
+use crate::suggest::position;
 use differential_equations::methods::ExplicitRungeKutta;
 use ode::exprb::Exprb43;
 use ode::galpha::{AlphaParameters, GeneralizedAlpha};
@@ -29,7 +30,7 @@ pub struct Simulation<'m> {
     progress: Option<Box<dyn FnMut(f64) + 'm>>,
     stop: Option<Box<dyn Fn() -> bool + 'm>>,
     integrands: Vec<Integrand<'m>>,
-    end_effector: usize,
+    end_point: EndFrame,
 }
 
 impl fmt::Debug for Simulation<'_> {
@@ -39,14 +40,14 @@ impl fmt::Debug for Simulation<'_> {
             .field("joints", &self.joints)
             .field("controller", &self.controller)
             .field("integrands", &self.integrands.len())
-            .field("end_effector", &self.model.bodies[self.end_effector].name)
+            .field("end_point", &self.end_point.label())
             .finish_non_exhaustive()
     }
 }
 
 impl<'m> Simulation<'m> {
     /// A set-up of `model` (which holds the joints' Coulomb friction and motor data) with every joint free
-    /// and the end effector at the last body of the depth-first order.
+    /// and the end point at the end of the last body of the depth-first order ([`EndPoint::Last`]).
     pub fn new(model: &'m ChainModel) -> Self {
         let joints = model
             .moving_joints()
@@ -66,7 +67,7 @@ impl<'m> Simulation<'m> {
             progress: None,
             stop: None,
             integrands: Vec::new(),
-            end_effector: model.bodies.len().saturating_sub(1),
+            end_point: last_end(model),
         }
     }
 
@@ -142,18 +143,12 @@ impl<'m> Simulation<'m> {
         self
     }
 
-    /// Reports the origin of link `link` as the end effector.
+    /// Reports `point` as the end point (the CSV's `ee_*` columns).
     ///
     /// # Errors
-    /// [`SimulationError::UnknownLink`] (with a suggestion).
-    pub fn end_effector(&mut self, link: &str) -> Result<&mut Self, SimulationError> {
-        let bodies = &self.model.bodies;
-        self.end_effector = bodies.iter().position(|b| b.name == link).ok_or_else(|| {
-            SimulationError::UnknownLink {
-                name: link.to_string(),
-                suggestion: nearest(link, bodies.iter().map(|b| b.name.as_str())),
-            }
-        })?;
+    /// [`SimulationError::EndPoint`] naming the link or frame, with a suggestion.
+    pub fn end_point(&mut self, point: &EndPoint) -> Result<&mut Self, SimulationError> {
+        self.end_point = point.resolve(self.model)?;
         Ok(self)
     }
 
@@ -224,7 +219,7 @@ impl<'m> Simulation<'m> {
             last_progress: -1.0,
             stats: RunStats::default(),
             trajectory: &mut trajectory,
-            end_effector: self.end_effector,
+            end_point: EndPointProbe::new(model, self.end_point.clone()),
         };
         // The segments: the controller's sample intervals, or the whole run.
         let bounds: Vec<f64> = match &self.controller {
@@ -408,7 +403,7 @@ impl<'m> Simulation<'m> {
                 .filter(|(_, f)| f.modes_t() > 0)
                 .map(|(b, _)| b.name.clone())
                 .collect(),
-            end_effector: model.bodies[self.end_effector].name.clone(),
+            end_point: self.end_point.label().to_string(),
             times: Vec::new(),
             q: Vec::new(),
             qd: Vec::new(),
@@ -417,9 +412,19 @@ impl<'m> Simulation<'m> {
             motor_currents: Vec::new(),
             tip_deflections: Vec::new(),
             tip_twists: Vec::new(),
-            end_effector_positions: Vec::new(),
+            end_point_positions: Vec::new(),
+            end_point_deviations: Vec::new(),
+            end_point_rotation_errors: Vec::new(),
             integrals: Vec::new(),
             stats: RunStats::default(),
         }
+    }
+}
+
+/// The default end point: [`EndPoint::Last`], which every model with a body has.
+fn last_end(model: &ChainModel) -> EndFrame {
+    match EndPoint::Last.resolve(model) {
+        Ok(f) => f,
+        Err(e) => unreachable!("the last body always resolves: {e}"),
     }
 }

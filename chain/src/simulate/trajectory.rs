@@ -41,8 +41,8 @@ pub struct Trajectory {
     pub flexible_links: Vec<String>,
     /// The twisting flexible links, a subset of `flexible_links` (the columns of `tip_twists`).
     pub twisting_links: Vec<String>,
-    /// The link whose origin is reported in `end_effector_positions`.
-    pub end_effector: String,
+    /// The end point reported in `end_point_positions` ([`EndFrame::label`](crate::EndFrame::label)).
+    pub end_point: String,
     /// Output times (s).
     pub times: Vec<f64>,
     /// Coordinates.
@@ -62,8 +62,13 @@ pub struct Trajectory {
     pub tip_deflections: Vec<Vec<[f64; 2]>>,
     /// Tip twist θ_t(L) = χ(L)ᵀr of each twisting link (rad, about its deformed axis).
     pub tip_twists: Vec<Vec<f64>>,
-    /// Position of the end-effector link's origin in the root frame (m).
-    pub end_effector_positions: Vec<[f64; 3]>,
+    /// Position of the end point in world axes (m).
+    pub end_point_positions: Vec<[f64; 3]>,
+    /// The end point's deviation p − p_rigid from its rigid pose (the same joint coordinates, every modal
+    /// coordinate zero), world axes (m).
+    pub end_point_deviations: Vec<[f64; 3]>,
+    /// The end point's orientation error, the rotation vector of R R_rigidᵀ, world axes (rad).
+    pub end_point_rotation_errors: Vec<[f64; 3]>,
     /// Values of the integrals added with [`Simulation::integrand`](super::Simulation::integrand), in the order added.
     pub integrals: Vec<Vec<f64>>,
     /// Integrator statistics.
@@ -132,7 +137,12 @@ impl Trajectory {
                 .into_iter()
                 .map(|c| self.coordinate_names[c].clone()),
         );
-        h.extend(["ee_x", "ee_y", "ee_z"].map(String::from));
+        h.extend(
+            [
+                "ee_x", "ee_y", "ee_z", "ee_dx", "ee_dy", "ee_dz", "ee_rx", "ee_ry", "ee_rz",
+            ]
+            .map(String::from),
+        );
         h.extend(self.joints.iter().map(|j| format!("tau:{j}")));
         h.extend(self.motors.iter().map(|j| format!("i:{j}")));
         h
@@ -158,7 +168,9 @@ impl Trajectory {
             }
         }
         r.extend(layout.modal.iter().map(|&c| self.q[k][c]));
-        r.extend(self.end_effector_positions[k]);
+        r.extend(self.end_point_positions[k]);
+        r.extend(self.end_point_deviations[k]);
+        r.extend(self.end_point_rotation_errors[k]);
         r.extend(&self.joint_torques[k]);
         r.extend(&self.motor_currents[k]);
     }

@@ -2,7 +2,9 @@
 //! gauge and actuator elements.
 
 use super::NAMESPACE;
-use super::positions::{Elem, attribute_display, flex_children, fmt_value, line, unknown_element};
+use super::positions::{
+    Elem, attribute_display, flex_children, fmt_value, line, non_physical, unknown_element,
+};
 use crate::model::description::*;
 use crate::model::error::{LoadError, Owner};
 use crate::suggest::nearest;
@@ -54,7 +56,7 @@ pub(super) fn check_namespaces(doc: &Document) -> Result<(), LoadError> {
                     .unwrap_or_default();
                 let name = n.tag_name().name();
                 let allowed: &[&str] = match (pname, pflex) {
-                    ("link", false) => &["beam", "strain_gauge"],
+                    ("link", false) => &["beam", "strain_gauge", "frame"],
                     ("joint", false) => &["actuator", "angle_sensor", "tachometer"],
                     ("beam", true) => &["material", "rectangle", "section", "damping"],
                     _ => &[],
@@ -527,13 +529,76 @@ fn parse_actuator(
     Ok((actuator, viscous, coulomb))
 }
 
+/// Three numbers separated by white space (`xyz`, `rpy`), zero when the attribute is absent.
+fn triple(e: &Elem, attr: &str) -> Result<[f64; 3], LoadError> {
+    let Some(text) = e.node.attribute(attr) else {
+        return Ok([0.0; 3]);
+    };
+    let vals = text
+        .split_whitespace()
+        .map(|t| e.parse_f64(attr, t).and_then(|v| e.finite(attr, v)))
+        .collect::<Result<Vec<f64>, _>>()?;
+    match vals[..] {
+        [a, b, c] => Ok([a, b, c]),
+        _ => Err(e.invalid(attr, text, "three numbers")),
+    }
+}
+
+/// A `<flex:frame name xyz rpy [station]>`: a station only on a flexible link, within its beam.
+fn parse_frame(
+    doc: &Document,
+    node: Node,
+    link: &str,
+    beam: Option<&BeamDescription>,
+) -> Result<FrameDescription, LoadError> {
+    let e = Elem::new(
+        doc,
+        node,
+        Owner(Some(("link", link.to_string()))),
+        &["name", "xyz", "rpy", "station"],
+    )?;
+    let name = e.required_str("name")?.trim();
+    if name.is_empty() {
+        return Err(e.invalid("name", name, "a non-empty name"));
+    }
+    let (xyz, rpy) = (triple(&e, "xyz")?, triple(&e, "rpy")?);
+    let station = match (e.optional_f64("station")?, beam) {
+        (None, _) => None,
+        (Some(x), None) => {
+            return Err(non_physical(
+                &e.name(),
+                &e.owner,
+                "station",
+                x,
+                "a station needs a flexible link (a <flex:beam>); on a rigid link the frame is fixed \
+                 in the link frame: give xyz alone",
+                e.line,
+            ));
+        }
+        (Some(x), Some(b)) => Some(e.check(
+            "station",
+            x,
+            x.is_finite() && x >= 0.0 && x <= b.length,
+            &format!("the station must lie on the beam, 0 ≤ x ≤ {} m", b.length),
+        )?),
+    };
+    Ok(FrameDescription {
+        name: name.to_string(),
+        xyz,
+        rpy,
+        station,
+        line: e.line,
+    })
+}
+
 /// A link's `flex:` children: its beam (at most one; the loader builds its flexible link once the tree
-/// is known) and its strain gauges, appended to `sensors` with their lines.
+/// is known), its strain gauges, appended to `sensors` with their lines, and its named frames.
 pub(super) fn link_extension(
     doc: &Document,
     node: Node,
     link: &str,
     sensors: &mut Vec<(Sensor, u32)>,
+    frames: &mut Vec<FrameDescription>,
 ) -> Result<Option<BeamDescription>, LoadError> {
     let owner = Owner(Some(("link", link.to_string())));
     let mut beam = None;
@@ -549,14 +614,14 @@ pub(super) fn link_extension(
                 }
                 beam = Some(parse_beam(doc, child, link)?);
             }
-            "strain_gauge" => {}
+            "strain_gauge" | "frame" => {}
             other => {
                 return Err(unknown_element(
                     doc,
                     child,
                     other,
                     "link",
-                    &["beam", "strain_gauge"],
+                    &["beam", "strain_gauge", "frame"],
                 ));
             }
         }
@@ -573,6 +638,9 @@ pub(super) fn link_extension(
             });
         };
         sensors.push((parse_strain_gauge(doc, child, link, b)?, line(doc, child)));
+    }
+    for child in flex_children(node).filter(|c| c.tag_name().name() == "frame") {
+        frames.push(parse_frame(doc, child, link, beam.as_ref())?);
     }
     Ok(beam)
 }

@@ -58,13 +58,31 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
             message: format!("link `{}` read by urdf-rs has no <link> element", l.name),
         })?;
         let inertial = inertial_of(&doc, node, l)?;
-        beams.push(link_extension(&doc, node, &l.name, &mut sensors)?);
+        let mut frames = Vec::new();
+        beams.push(link_extension(
+            &doc,
+            node,
+            &l.name,
+            &mut sensors,
+            &mut frames,
+        )?);
         links.push(LinkDescription {
             name: l.name.clone(),
             inertial,
             beam: None,
+            frames,
             line: line(&doc, node),
         });
+    }
+    let mut frame_names: HashSet<&str> = links.iter().map(|l| l.name.as_str()).collect();
+    for f in links.iter().flat_map(|l| &l.frames) {
+        if !frame_names.insert(&f.name) {
+            return Err(LoadError::Duplicate {
+                what: "frame or link name",
+                name: f.name.clone(),
+                line: f.line,
+            });
+        }
     }
     let beam_of: HashMap<&str, &BeamDescription> = links
         .iter()
