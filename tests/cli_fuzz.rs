@@ -278,7 +278,7 @@ fn command_flags(
             boxed(flag("--q0", list(n))),
             boxed(flag("--qd0", list(n))),
             boxed(Just(vec!["--from-equilibrium".to_string()])),
-            boxed(flag("--end-effector", one(name(links)))),
+            boxed(flag("--end-point", one(name(links)))),
             boxed(flag("--deflection-limit", one(number()))),
             boxed(flag("--out", one(out_path("csv")))),
             boxed(flag(

@@ -44,7 +44,7 @@ fn a_regular_file_is_replaced_and_nothing_else_is_left() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_rig_csv(&std::fs::read_to_string(&path).unwrap());
     assert_eq!(std::fs::read_dir(&dir.0).unwrap().count(), 1);
-    assert!(text(&out.stdout).contains(&format!("wrote {} (501 rows, 13 columns)", s(&path))));
+    assert!(text(&out.stdout).contains(&format!("wrote {} (501 rows, 19 columns)", s(&path))));
 }
 
 /// `--out -`: the CSV is standard output, and the summary and the "wrote" note go to standard error.

@@ -42,7 +42,7 @@ fn simulate_writes_the_documented_csv() {
         .collect();
     assert_eq!(rows.len(), 51);
     for r in &rows {
-        assert_eq!(r.len(), 13);
+        assert_eq!(r.len(), 19);
         assert!(r.iter().all(|v| v.is_finite()));
         let tau = (r[0] / 0.4).min(1.0);
         let want = tau - (std::f64::consts::TAU * tau).sin() / std::f64::consts::TAU;
@@ -51,7 +51,22 @@ fn simulate_writes_the_documented_csv() {
     assert_eq!(rows[50][0], 0.5);
     // The beam deflects during the manoeuvre and the motor needs a torque.
     assert!(rows.iter().any(|r| r[3].abs() > 1e-3));
-    assert!(rows.iter().any(|r| r[12].abs() > 0.1));
+    assert!(rows.iter().any(|r| r[18].abs() > 0.1));
+    // The end point is the beam's tip: its rigid pose p − d is the undeformed tip, 1.25 m off the axis
+    // at the motor angle (the clamp at 0.05 m plus L = 1.2 m).
+    for r in &rows {
+        assert!(
+            (r[9] - r[12] - 1.25 * r[1].cos()).abs() < 1e-12,
+            "t = {}",
+            r[0]
+        );
+        assert!(
+            (r[10] - r[13] - 1.25 * r[1].sin()).abs() < 1e-12,
+            "t = {}",
+            r[0]
+        );
+    }
+    assert!(rows.iter().any(|r| r[13].abs() > 1e-3));
     // Only the CSV is in the directory: no temporary file left behind.
     assert_eq!(std::fs::read_dir(&dir.0).unwrap().count(), 1);
 }
@@ -453,4 +468,74 @@ fn simulate_from_equilibrium_starts_and_stays_in_the_deflected_shape() {
     let straight = csv(None);
     assert_eq!(straight[0][3], 0.0);
     assert!(straight.iter().any(|r| r[3].abs() > 0.5 * closed.abs()));
+}
+
+/// `--end-point` in `simulate`: one spelling (the old `--end-effector` is gone), any end point, bad ones
+/// refused naming the option with the nearest name; a rigid robot's deviation and orientation error are
+/// exactly zero (no modal coordinate: the pose is its rigid pose).
+#[test]
+fn simulate_end_point_option() {
+    let dir = TempDir::new("simulate_end_point");
+    let csv = dir.0.join("run.csv");
+    let base = |extra: &[&str]| {
+        let mut args: Vec<std::ffi::OsString> = vec![
+            "simulate".into(),
+            rig().into(),
+            "--t-end".into(),
+            "0.2".into(),
+            "--prescribe".into(),
+            "motor=cycloidal:1,0.2".into(),
+            "--out".into(),
+            csv.clone().into(),
+        ];
+        args.extend(extra.iter().map(Into::into));
+        let refs: Vec<&std::ffi::OsStr> = args.iter().map(|a| a.as_os_str()).collect();
+        run(&refs)
+    };
+    for (spec, expect) in [
+        ("tip:bem", "did you mean `beam`"),
+        ("tip:hub", "`hub` is rigid"),
+        ("beam@2", "not on the beam"),
+        ("top:beam", "tip:LINK"),
+    ] {
+        let out = base(&["--end-point", spec]);
+        assert_eq!(out.status.code(), Some(2), "{spec}");
+        let e = text(&out.stderr);
+        assert!(
+            e.contains("--end-point") && e.contains(expect),
+            "{spec}: {e}"
+        );
+    }
+    assert_eq!(base(&["--end-effector", "beam"]).status.code(), Some(2));
+    // origin:beam is the clamp, which no modal coordinate moves.
+    let out = base(&["--end-point", "origin:beam"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let contents = std::fs::read_to_string(&csv).unwrap();
+    for row in contents.lines().skip(1) {
+        let r: Vec<f64> = row.split(',').map(|f| f.parse().unwrap()).collect();
+        assert!((r[9] - 0.05 * r[1].cos()).abs() < 1e-15, "{row}");
+        assert!(r[12..18].iter().all(|v| *v == 0.0), "{row}");
+    }
+    let ur5 = run(&[
+        "simulate".as_ref(),
+        testkit::robots::robot_path("ur5.urdf").as_os_str(),
+        "--t-end".as_ref(),
+        "0.1".as_ref(),
+        "--prescribe".as_ref(),
+        "shoulder_pan_joint=cycloidal:0.5,0.1".as_ref(),
+        "--out".as_ref(),
+        csv.as_os_str(),
+    ]);
+    assert_eq!(ur5.status.code(), Some(0), "{}", text(&ur5.stderr));
+    let contents = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = contents.lines().next().unwrap().split(',').collect();
+    let dx = header.iter().position(|h| *h == "ee_dx").unwrap();
+    assert_eq!(
+        header[dx..dx + 6],
+        ["ee_dx", "ee_dy", "ee_dz", "ee_rx", "ee_ry", "ee_rz"]
+    );
+    for row in contents.lines().skip(1) {
+        let r: Vec<f64> = row.split(',').map(|f| f.parse().unwrap()).collect();
+        assert!(r[dx..dx + 6].iter().all(|v| *v == 0.0), "{row}");
+    }
 }

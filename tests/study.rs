@@ -404,7 +404,7 @@ fn set_up_errors_name_the_place() {
             &[Metric::PeakError(Component::Norm)],
             EndPoint::Tip("hub".into())
         ),
-        Err(StudyError::Target { .. })
+        Err(StudyError::EndPoint(chain::EndPointError::RigidLink { .. }))
     ));
     assert!(matches!(
         Metric::parse("peak_eror"),
@@ -415,4 +415,106 @@ fn set_up_errors_name_the_place() {
         Metric::parse("settling_time:0.002").unwrap(),
         Metric::SettlingTime { band: 0.002 }
     );
+}
+
+/// The world-axis metrics on a yaw move of the rolled rig (ζ_L = 15°, gravity off): the rigid end point
+/// sweeps a horizontal arc, so the normal of the plane of the motion is ±e_z and the out-of-plane error
+/// is |d_z|, the vertical one (the rolled beam's in-plane vibration w shows there as w sin ζ_L, which
+/// `peak_tip_v`, in the link's own rolled frame, does not see). The components are bounded by the norm,
+/// |d|² = |d_xy|² + d_z², and |d_xy| ≥ |d_x|, |d_y|.
+#[test]
+fn world_axis_metrics_on_a_yaw_move() {
+    use Component::*;
+    let metrics = [
+        Metric::PeakError(OutOfPlane),
+        Metric::PeakError(Vertical),
+        Metric::PeakError(Z),
+        Metric::PeakError(Horizontal),
+        Metric::PeakError(X),
+        Metric::PeakError(Y),
+        Metric::PeakError(Norm),
+        Metric::PeakTipV,
+        Metric::ResidualError(OutOfPlane),
+        Metric::ResidualError(Vertical),
+    ];
+    let mut m = cycloidal(1.5);
+    m.residual_from = Some(1.0);
+    let d = Design::new(
+        &robot("paper_rig_roll15.urdf"),
+        "rig",
+        &[],
+        m,
+        &metrics,
+        EndPoint::Last,
+    )
+    .unwrap();
+    let v = d.evaluate(&[]).unwrap();
+    // The plane's normal is e_z to round-off (an eigenvector of the path's scatter matrix).
+    assert!((v[0] - v[1]).abs() <= 1e-12 * v[1], "{v:?}");
+    assert!((v[8] - v[9]).abs() <= 1e-12 * v[9], "{v:?}");
+    assert_eq!(v[1], v[2]);
+    assert!(
+        v[6] <= v[3].hypot(v[1]) * (1.0 + 1e-12) && v[6] >= v[3].max(v[1]),
+        "{v:?}"
+    );
+    assert!(v[3] >= v[4].max(v[5]), "{v:?}");
+    // w sin ζ_L dominates the vertical error: far above the link frame's own v(L).
+    assert!(v[1] > 10.0 * v[7], "{v:?}");
+}
+
+/// The plane of the motion (`plane_normal`): a tilted circle's normal; a straight path's vertical plane
+/// (normal horizontal, perpendicular to the path), a vertical line's e_x; a point's e_z.
+#[test]
+fn plane_normal_and_its_degenerate_cases() {
+    use flexrobot::study::plane_normal;
+    use nalgebra::Vector3;
+    let tilt = 0.3f64;
+    let circle: Vec<Vector3<f64>> = (0..50)
+        .map(|k| {
+            let a = 0.05 * k as f64;
+            Vector3::new(a.cos(), a.sin() * tilt.cos(), a.sin() * tilt.sin())
+        })
+        .collect();
+    let n = plane_normal(&circle);
+    let expected = Vector3::new(0.0, -tilt.sin(), tilt.cos());
+    assert!((n.dot(&expected).abs() - 1.0).abs() < 1e-12, "{n}");
+    let line: Vec<Vector3<f64>> = (0..10)
+        .map(|k| Vector3::new(1.0, 2.0, 0.5) * (0.1 * k as f64) + Vector3::new(0.3, 0.0, 1.0))
+        .collect();
+    let n = plane_normal(&line);
+    let a = Vector3::new(1.0, 2.0, 0.5).normalize();
+    assert!(
+        n.dot(&a).abs() < 1e-12 && n[2].abs() < 1e-12 && (n.norm() - 1.0).abs() < 1e-12,
+        "{n}"
+    );
+    let vertical: Vec<Vector3<f64>> = (0..10)
+        .map(|k| Vector3::new(0.2, 0.1, 0.1 * k as f64))
+        .collect();
+    assert_eq!(plane_normal(&vertical), Vector3::x());
+    let point = vec![Vector3::new(0.4, 0.5, 0.6); 7];
+    assert_eq!(plane_normal(&point), Vector3::z());
+    assert_eq!(plane_normal(&[]), Vector3::z());
+}
+
+#[test]
+fn world_axis_metric_names_parse_and_print_back() {
+    for name in [
+        "peak_error",
+        "peak_error_h",
+        "peak_error_v",
+        "peak_error_x",
+        "peak_error_y",
+        "peak_error_z",
+        "peak_out_of_plane",
+        "residual_error",
+        "residual_error_h",
+        "residual_error_v",
+        "residual_out_of_plane",
+        "peak_tip_v",
+    ] {
+        assert_eq!(Metric::parse(name).unwrap().to_string(), name);
+    }
+    for bad in ["peak_error_out_of_plane", "peak", "peak_error_w"] {
+        assert!(Metric::parse(bad).is_err(), "{bad}");
+    }
 }

@@ -595,15 +595,20 @@ fn csv_has_the_documented_header() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "t,q:motor,qd:motor,tip_w:beam,tip_v:beam,beam.w1,beam.w2,beam.v1,beam.v2,ee_x,ee_y,ee_z,tau:motor"
+        "t,q:motor,qd:motor,tip_w:beam,tip_v:beam,beam.w1,beam.w2,beam.v1,beam.v2,ee_x,ee_y,ee_z,\
+         ee_dx,ee_dy,ee_dz,ee_rx,ee_ry,ee_rz,tau:motor"
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), 4);
     assert_eq!(rows[3][1], 1.0);
-    // The end effector is the beam's origin (the clamp, 0.05 m off the axis) at the hub angle.
-    assert!((rows[3][9] - 0.05 * 1f64.cos()).abs() < 1e-12);
+    // The end point is the beam's tip; its rigid pose p − d is the undeformed tip, 0.05 + 1.2 m off the
+    // axis at the hub angle, and the deviation is the vibration the move left.
+    for (i, trig) in [(9, 1f64.cos()), (10, 1f64.sin())] {
+        assert!((rows[3][i] - rows[3][i + 3] - 1.25 * trig).abs() < 1e-12);
+    }
+    assert!(rows[3][13].abs() > 1e-3, "{:?}", rows[3]);
     assert_eq!(
         run.column("tau:motor").unwrap(),
         run.driving_torque("motor").unwrap()

@@ -17,9 +17,15 @@ only when the robot has several candidates):
   zeta_L  mounting roll of the joint carrying a flexible link    zeta_A  tilt (pitch) of a moving joint
   payload tip payload mass (kg)     width / thickness  sides of the rectangular section along z / y (m)
   length  beam length (m)           E / density        material (Pa, kg/m³)
-METRICS: peak_error, residual_error (t >= --residual-from), peak_out_of_plane (m), settling_time[:BAND]
-(s, band in m, default 1 mm), f1, f2, ... (Hz, at rest, prescribed joints held).
-The end-point error is |p - p_rigid|: the end point against the undeformed robot at the same joint angles.
+METRICS (m unless noted) of the end-point error d = p - p_rigid in world axes (the --end-point against
+the undeformed robot at the same joint angles), peak over the run or residual (t >= --residual-from):
+  peak_error, residual_error        |d|
+  peak_error_h, residual_error_h    |d_xy|, horizontal      peak_error_v, residual_error_v  |d_z|, vertical
+  peak_error_x|_y|_z, residual_error_x|_y|_z                one world axis
+  peak_out_of_plane, residual_out_of_plane   along the normal of the plane of the rigid end-point path
+                                    (|d_z| for a yaw move; a straight path: its vertical plane; none: z)
+  peak_tip_v  max |v(L)| of the flexible links, in each link's own (rolled) frame
+  settling_time[:BAND] (s, band in m, default 1 mm)   f1, f2, ... (Hz, at rest, prescribed joints held)
 
 Examples:
   flexrobot sweep robots/paper_rig_roll0.urdf --param zeta_L=-0.26:0.26 --grid 9 \\

@@ -223,10 +223,11 @@ impl fmt::Display for Metric {
 /// p_rigid(t) (the eigenvector of the smallest eigenvalue of its scatter matrix about the mean). A yaw
 /// move's path is a horizontal arc, so n = ±e_z and the out-of-plane error is |d_z|, whatever the links'
 /// roll. A path with no plane falls back on a definite one, so the metric is never undefined: a straight
-/// path (second principal spread within round-off of zero, 1e-9 m plus 1e-9 of the first) lies in the
-/// vertical plane through it, n = a × e_z normalised for its direction a (for a vertical line, n = e_x);
-/// a point path (every spread below 1e-9 m: nothing moved the end point) takes the horizontal plane,
-/// n = e_z, where gravity's sag is the out-of-plane part.
+/// path (second principal spread below 1e-6 of the first, where the eigenvalues' round-off, 1e-16 of
+/// the largest, leaves four decades of margin; a 1 mrad arc is still 1e-4) lies in the vertical plane
+/// through it, n = a × e_z normalised for its direction a (for a vertical line, n = e_x); a point path
+/// (every spread below 1e-9 m: nothing moved the end point) takes the horizontal plane, n = e_z, where
+/// gravity's sag is the out-of-plane part.
 pub fn plane_normal(rigid: &[Vector3<f64>]) -> Vector3<f64> {
     let n = rigid.len().max(1) as f64;
     let mean = rigid.iter().fold(Vector3::zeros(), |a, p| a + p) / n;
@@ -239,13 +240,12 @@ pub fn plane_normal(rigid: &[Vector3<f64>]) -> Vector3<f64> {
     order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
     let spread = |k: usize| eig.eigenvalues[order[k]].max(0.0).sqrt();
     let axis = |k: usize| eig.eigenvectors.column(order[k]).into_owned();
-    const ROUND_OFF: f64 = 1e-9;
-    if spread(0) <= ROUND_OFF {
+    if spread(0) <= 1e-9 {
         return Vector3::z();
     }
-    if spread(1) <= ROUND_OFF * (1.0 + spread(0)) {
+    if spread(1) <= 1e-6 * spread(0) {
         let h = axis(0).cross(&Vector3::z());
-        return if h.norm() <= ROUND_OFF {
+        return if h.norm() <= 1e-9 {
             Vector3::x()
         } else {
             h.normalize()

@@ -98,4 +98,4 @@ impl Drop for TempDir {
     }
 }
 
-pub const RIG_CSV_HEADER: &str = "t,q:motor,qd:motor,tip_w:beam,tip_v:beam,beam.w1,beam.w2,beam.v1,beam.v2,ee_x,ee_y,ee_z,tau:motor";
+pub const RIG_CSV_HEADER: &str = "t,q:motor,qd:motor,tip_w:beam,tip_v:beam,beam.w1,beam.w2,beam.v1,beam.v2,ee_x,ee_y,ee_z,ee_dx,ee_dy,ee_dz,ee_rx,ee_ry,ee_rz,tau:motor";

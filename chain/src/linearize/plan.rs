@@ -58,7 +58,7 @@ pub(super) enum OutputKind {
         gain: f64,
     },
     Position {
-        frame: EndFrame,
+        frame: Box<EndFrame>,
         axis: usize,
     },
 }
@@ -206,10 +206,12 @@ impl Linearization<'_> {
                     });
                 }
                 OutputKind::Position {
-                    frame: point
-                        .as_ref()
-                        .unwrap_or(&self.end_point)
-                        .resolve(self.model)?,
+                    frame: Box::new(
+                        point
+                            .as_ref()
+                            .unwrap_or(&self.end_point)
+                            .resolve(self.model)?,
+                    ),
                     axis: *axis,
                 }
             }
