@@ -55,9 +55,9 @@ fn block(n: usize) -> u64 {
 /// written. On the rig with 10⁶ rows the estimate, 392 MB, is 3 % under the measured peak resident size
 /// of 406 MB above the binary's own (the integrator's and the model's memory).
 pub fn trajectory_bytes(shape: &TrajectoryShape) -> u64 {
-    // Slots: the output times given to the run and recorded (8 + 8), six vectors (24 each), the
-    // end-effector position (24).
-    let slots = 16 + 6 * 24 + 24;
+    // Slots: the output times given to the run and recorded (8 + 8), six vectors (24 each), the end
+    // point's position, deviation and orientation error (24 each).
+    let slots = 16 + 6 * 24 + 3 * 24;
     let blocks = 3 * block(shape.coordinates)
         + block(shape.joints)
         + block(shape.motors)
@@ -96,20 +96,20 @@ mod tests {
         flexible_links: 1,
     };
 
-    /// The rig's row by hand: slots 16 + 144 + 24 = 184; q, q̇, q̈ of 5 values are blocks of
-    /// ⌈48/16⌉·16 = 48 bytes; one torque and two tip deflections are 32-byte blocks: 184 + 144 + 64 = 392.
+    /// The rig's row by hand: slots 16 + 144 + 72 = 232; q, q̇, q̈ of 5 values are blocks of
+    /// ⌈48/16⌉·16 = 48 bytes; one torque and two tip deflections are 32-byte blocks: 232 + 144 + 64 = 440.
     #[test]
     fn the_estimate_counts_every_row() {
-        assert_eq!(trajectory_bytes(&RIG), 501 * 392);
-        assert_eq!(check_trajectory_memory(&RIG, 501 * 392), Ok(501 * 392));
+        assert_eq!(trajectory_bytes(&RIG), 501 * 440);
+        assert_eq!(check_trajectory_memory(&RIG, 501 * 440), Ok(501 * 440));
     }
 
     /// One byte over the limit is refused, with the figures in the message; a row count that would
     /// overflow saturates and is refused too.
     #[test]
     fn over_the_limit_is_refused() {
-        let e = check_trajectory_memory(&RIG, 501 * 392 - 1).unwrap_err();
-        assert_eq!(e.estimate, 501 * 392);
+        let e = check_trajectory_memory(&RIG, 501 * 440 - 1).unwrap_err();
+        assert_eq!(e.estimate, 501 * 440);
         let huge = TrajectoryShape {
             rows: u64::MAX,
             ..RIG

@@ -233,3 +233,50 @@ fn modes_report_frequencies_damping_and_where_each_mode_lives() {
     assert_eq!(out.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&out.stdout).contains("rigid body"));
 }
+
+/// `linearize --end-point`: `ee_x, ee_y, ee_z` are the end point's world position, by default the last
+/// link's end (the rig's beam tip, 1.25 m from the axis at rest: clamp 0.05 m plus L = 1.2 m), or the
+/// named one (`origin:beam`, the clamp at 0.05 m); `ee_x:SPEC` names its own; bad specs are refused
+/// naming the option and the nearest name.
+#[test]
+fn linearize_end_point_outputs() {
+    let rig = robot("paper_rig_roll0.urdf");
+    let rig = rig.to_str().unwrap();
+    let y0 = |extra: &[&str]| {
+        let mut args = vec!["linearize", rig, "--json", "--gravity", "off"];
+        args.extend(extra);
+        let v = json(&run(&args));
+        let names: Vec<String> = v["outputs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n.as_str().unwrap().to_string())
+            .collect();
+        let values: Vec<f64> = v["y0"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        (names, values)
+    };
+    let (names, values) = y0(&["--outputs", "ee_x,ee_y,ee_z,ee_x:origin:beam"]);
+    assert_eq!(names, ["ee_x", "ee_y", "ee_z", "ee_x:origin:beam"]);
+    assert_eq!(values, [0.05 + 1.2, 0.0, 0.0, 0.05]);
+    let (_, values) = y0(&["--outputs", "ee_x", "--end-point", "origin:beam"]);
+    assert_eq!(values, [0.05]);
+    let (_, values) = y0(&["--outputs", "ee_x", "--end-point", "beam@0.6"]);
+    assert_eq!(values, [0.05 + 0.6]);
+    for (spec, expect) in [
+        ("tip:bem", "did you mean `beam`"),
+        ("beam@-1", "not on the beam"),
+    ] {
+        let out = run(&["linearize", rig, "--outputs", "ee_x", "--end-point", spec]);
+        assert_eq!(out.status.code(), Some(2), "{spec}");
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            e.contains("--end-point") && e.contains(expect),
+            "{spec}: {e}"
+        );
+    }
+}
