@@ -52,8 +52,9 @@ fn block(n: usize) -> u64 {
 /// The estimated memory (bytes) of a trajectory of `shape`: per row the output time and the slots of the
 /// per-row vectors, plus the heap blocks of q, q̇, q̈, the torques, the currents and the tip deflections.
 /// The spare capacity of a growing vector is not counted: the operating system maps it only when it is
-/// written. On the rig with 10⁶ rows the estimate, 392 MB, is 3 % under the measured peak resident size
-/// of 406 MB above the binary's own (the integrator's and the model's memory).
+/// written. On the rig with 10⁶ rows (`simulate --t-end 10 --dt-out 1e-5`) the estimate, 440 MB, is 16 %
+/// under the measured peak resident size of 523 MB above the binary's own (7 MB); the end point's
+/// deviation and orientation error add 48 bytes a row to both.
 pub fn trajectory_bytes(shape: &TrajectoryShape) -> u64 {
     // Slots: the output times given to the run and recorded (8 + 8), six vectors (24 each), the end
     // point's position, deviation and orientation error (24 each).
