@@ -160,7 +160,7 @@ mod tests {
     use crate::algorithm::kinematics::position_kinematics;
     use crate::linearize::{Input, Linearization, OperatingPoint, Output};
 
-    /// The path is taken for the rigid UR5 with end-effector outputs and refused for a flexible arm (so the
+    /// The path is taken for the rigid UR5 with end-point outputs and refused for a flexible arm (so the
     /// integration test comparing it with the dual path compares two different computations).
     #[test]
     fn covers_the_rigid_arm_and_refuses_a_flexible_one() {

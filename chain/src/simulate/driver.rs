@@ -277,7 +277,7 @@ impl Driver<'_, '_, '_> {
         let plan = &rhs.plan;
         let mut guard = rhs.scratch.borrow_mut();
         let s = &mut *guard;
-        // The evaluation's Newton-Euler pass left the poses of q in the workspace (the end effector's).
+        // The evaluation's Newton-Euler pass left the poses of q in the workspace (the end point's).
         rhs.evaluate(t, y, s).map_err(Fault::error)?;
         let tr = &mut *self.trajectory;
         tr.times.push(t);

@@ -1,4 +1,4 @@
-//! [`Simulation`]: a set-up (drives, controller, integrands, end effector) and its run.
+//! [`Simulation`]: a set-up (drives, controller, integrands, end point) and its run.
 
 use super::driver::{Dop853, Driver, Rk4};
 use super::error::{SimulationError, SimulationOption};
@@ -22,7 +22,7 @@ use ode::rosw::Ros34pw2;
 use std::fmt;
 
 /// A simulation set-up: the model, one drive per joint, an optional controller, integrands, progress
-/// reporting and the end-effector link. Run it with [`Simulation::run`].
+/// reporting and the end point. Run it with [`Simulation::run`].
 pub struct Simulation<'m> {
     model: &'m ChainModel,
     joints: Vec<JointSlot>,
