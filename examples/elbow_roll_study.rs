@@ -6,8 +6,8 @@
 
 use flexrobot::chain::Profile;
 use flexrobot::study::{
-    Candidate, CompareOptions, Comparison, Design, EndPoint, Maneuver, ManeuverDrive, Metric,
-    Parameter, compare,
+    Candidate, CompareOptions, Comparison, Component, Design, EndPoint, Maneuver, ManeuverDrive,
+    Metric, Parameter, compare,
 };
 
 const DESIGNS: [(&str, &str); 2] = [
@@ -90,7 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     ] {
         row(label, &compare(&candidates, &maneuver(roll)?, &options)?);
     }
-    // The payload: the `payload` link's mass, edited in each file as a study edits it.
+    // The payload: the mass of the payload the forearm carries, edited in each file as a study edits it.
     for mass in [0.25, 1.0] {
         let edited = candidates
             .iter()
@@ -98,10 +98,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let design = Design::new(
                     &c.source,
                     &c.name,
-                    &[Parameter::parse("mass@payload=0:2")?],
+                    &[Parameter::parse("payload@forearm=0:2")?],
                     maneuver(0.0)?,
-                    &[Metric::PeakEndPointError],
-                    EndPoint::Auto,
+                    &[Metric::PeakError(Component::Norm)],
+                    EndPoint::Last,
                 )?;
                 Ok(Candidate {
                     name: c.name.clone(),

@@ -9,7 +9,8 @@
 use crate::info::RobotInfo;
 use crate::study::design::{Design, Maneuver, ManeuverDrive};
 use crate::study::error::StudyError;
-use crate::study::metric::{self, EndPoint, Metric};
+use crate::study::metric::{Component, Metric};
+use chain::EndPoint;
 use chain::{Profile, RobotDescription, Suggestion};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -38,7 +39,7 @@ pub struct CompareOptions {
 impl Default for CompareOptions {
     fn default() -> Self {
         Self {
-            end_point: EndPoint::Auto,
+            end_point: EndPoint::Last,
             frequencies: 2,
             free: Vec::new(),
         }
@@ -149,7 +150,7 @@ pub fn compare(
         });
     }
     let metrics = [
-        Metric::PeakEndPointError,
+        Metric::PeakError(Component::Norm),
         Metric::NaturalFrequency(options.frequencies),
     ];
     let robots = candidates
@@ -234,9 +235,13 @@ fn summarise(
     maneuver: &Maneuver,
 ) -> Result<DesignSummary, StudyError> {
     let robot = design.nominal();
-    let (model, run, end) = design.run(robot, name)?;
+    let (_, run) = design.run(robot, name)?;
     let frequencies_hz = design.frequencies(robot, name, count)?;
-    let deviations = metric::end_point_deviations(&model, &run, end);
+    let deviations: Vec<Vector3<f64>> = run
+        .end_point_deviations
+        .iter()
+        .map(|d| Vector3::from(*d))
+        .collect();
     let residual_from = design.maneuver().residual_start();
     let residual = deviations
         .iter()

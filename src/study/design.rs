@@ -3,9 +3,10 @@
 
 use crate::interrupt;
 use crate::study::error::StudyError;
-use crate::study::metric::{self, EndPoint, Metric, ResolvedEndPoint};
+use crate::study::metric::{self, EndPointRun, Metric};
 use crate::study::parameter::{self, BoundParameter, Parameter};
 use crate::study::sampling::Sampling;
+use chain::EndPoint;
 use chain::ParameterKind;
 use chain::SimulationError;
 use chain::{
@@ -273,13 +274,7 @@ impl Design {
             StudyError::Simulation { source, .. } => StudyError::Maneuver { source },
             e => e,
         })?;
-        design
-            .end_point
-            .resolve(&model)
-            .map_err(|reason| StudyError::Target {
-                parameter: "end point".into(),
-                reason,
-            })?;
+        design.end_point.resolve(&model)?;
         Ok(design)
     }
 
@@ -338,6 +333,10 @@ impl Design {
             };
             sim.drive(joint, d).map_err(wrap)?;
         }
+        sim.end_point(&self.end_point).map_err(|e| match e {
+            SimulationError::EndPoint(e) => StudyError::EndPoint(e),
+            e => wrap(e),
+        })?;
         Ok(sim)
     }
 
@@ -355,11 +354,11 @@ impl Design {
         })?;
         let mut out = vec![f64::NAN; self.metrics.len()];
         if self.metrics.iter().any(|m| m.needs_simulation()) {
-            let (model, run, end) = self.run(&robot, &sample)?;
-            let errors = metric::end_point_errors(&model, &run, end);
+            let (_, run) = self.run(&robot, &sample)?;
+            let end = EndPointRun::new(&run);
             for (o, m) in out.iter_mut().zip(&self.metrics) {
                 if m.needs_simulation() {
-                    *o = metric::from_run(*m, &run, &errors, self.maneuver.residual_start());
+                    *o = metric::from_run(*m, &run, &end, self.maneuver.residual_start());
                 }
             }
         }
@@ -383,27 +382,20 @@ impl Design {
     }
 
     /// Runs the maneuver on `robot` (the sample labelled `sample`): its model, the run sampled at
-    /// [`Maneuver::samples`] even times, and the end point resolved on the model.
+    /// [`Maneuver::samples`] even times, with the end point's position, deviation and orientation error.
     ///
     /// # Errors
-    /// [`StudyError::Load`], [`StudyError::Target`] for an end point the robot lacks,
+    /// [`StudyError::Load`], [`StudyError::EndPoint`] for an end point the robot lacks,
     /// [`StudyError::Simulation`], [`StudyError::Interrupted`].
     pub(super) fn run(
         &self,
         robot: &RobotDescription,
         sample: &str,
-    ) -> Result<(ChainModel, Trajectory, ResolvedEndPoint), StudyError> {
+    ) -> Result<(ChainModel, Trajectory), StudyError> {
         let model =
             ChainModel::new(robot, self.maneuver.gravity).map_err(|source| StudyError::Load {
                 sample: sample.to_string(),
                 source: Box::new(source),
-            })?;
-        let end = self
-            .end_point
-            .resolve(&model)
-            .map_err(|reason| StudyError::Target {
-                parameter: "end point".into(),
-                reason,
             })?;
         let run = {
             let mut sim = self.simulation(&model, sample)?;
@@ -422,7 +414,7 @@ impl Design {
                 },
             })?
         };
-        Ok((model, run, end))
+        Ok((model, run))
     }
 
     /// The first `count` natural frequencies (Hz) of `robot`, as [`Metric::NaturalFrequency`] defines
