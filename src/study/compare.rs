@@ -3,7 +3,8 @@
 //! The question the elbow-roll wrist raises is comparative: does moving the roll joint from the wrist to
 //! the elbow make the arm more accurate for the same motion? [`compare`] runs one [`Maneuver`] on each
 //! [`Candidate`] and reports, per design, what a designer weighs: the total and the moving mass, the
-//! first natural frequencies, the peak and residual end-point error per axis, and the peak joint torques
+//! first natural frequencies, the peak and residual end-point error per axis and in orientation, and the
+//! peak joint torques
 //! ([`DesignSummary`]). The end-point deviation histories are kept for overlaid plots.
 
 use crate::info::RobotInfo;
@@ -101,6 +102,11 @@ pub struct DesignSummary {
     pub peak_error: AxisErrors,
     /// The largest end-point deviation over t ≥ the maneuver's residual start (m).
     pub residual_error: AxisErrors,
+    /// The largest orientation error |r| over the whole run (rad): r is the rotation vector of R R_rigidᵀ,
+    /// the end frame against its rigid pose (it includes the links' twist).
+    pub peak_rotation_error: f64,
+    /// The largest |r| over t ≥ the maneuver's residual start (rad).
+    pub residual_rotation_error: f64,
     /// The largest |τ| of each moving joint over the run (N·m or N), in coordinate order.
     pub peak_torques: Vec<(String, f64)>,
     /// The joints the maneuver drives on this design (the others of [`CompareOptions::free`] are free,
@@ -260,6 +266,17 @@ fn summarise(
             (joint.clone(), peak)
         })
         .collect();
+    let rotation: Vec<f64> = run
+        .end_point_rotation_errors
+        .iter()
+        .map(|r| Vector3::from(*r).norm())
+        .collect();
+    let peak_rotation_error = rotation.iter().fold(0.0, |m: f64, &r| m.max(r));
+    let residual_rotation_error = rotation
+        .iter()
+        .zip(&run.times)
+        .filter(|(_, t)| **t >= residual_from)
+        .fold(0.0, |m: f64, (&r, _)| m.max(r));
     let (total_mass, moving_mass) = masses(robot);
     Ok(DesignSummary {
         name: name.to_string(),
@@ -269,6 +286,8 @@ fn summarise(
         frequencies_hz,
         peak_error: AxisErrors::of(&deviations),
         residual_error: AxisErrors::of(residual),
+        peak_rotation_error,
+        residual_rotation_error,
         peak_torques,
         driven: maneuver
             .drives
@@ -362,6 +381,15 @@ impl Comparison {
                 ));
             }
         }
+        let mrad = |v: f64| format!("{:.3}", v * 1e3);
+        rows.push((
+            "peak orientation error (mrad)".into(),
+            cells(&|d| mrad(d.peak_rotation_error)),
+        ));
+        rows.push((
+            "residual orientation error (mrad)".into(),
+            cells(&|d| mrad(d.residual_rotation_error)),
+        ));
         for joint in self.joints() {
             rows.push((
                 format!("peak |tau| {joint} (N m)"),
@@ -409,7 +437,8 @@ impl Comparison {
     }
 
     /// JSON: `{residual_from, designs: [{name, robot, total_mass, moving_mass, frequencies_hz,
-    /// peak_error: {norm, x, y, z, horizontal, vertical}, residual_error: {…}, peak_torques: {JOINT: τ}}]}`
+    /// peak_error: {norm, x, y, z, horizontal, vertical}, residual_error: {…}, peak_rotation_error,
+    /// residual_rotation_error, peak_torques: {JOINT: τ}}]}`
     /// (SI units).
     pub fn to_json(&self) -> serde_json::Value {
         use serde_json::json;
@@ -431,6 +460,8 @@ impl Comparison {
                     "frequencies_hz": d.frequencies_hz,
                     "peak_error": d.peak_error.to_json(),
                     "residual_error": d.residual_error.to_json(),
+                    "peak_rotation_error": d.peak_rotation_error,
+                    "residual_rotation_error": d.residual_rotation_error,
                     "peak_torques": torques,
                 })
             })
