@@ -149,10 +149,12 @@ fn demo_panels(t: &[f64]) -> Vec<Panel> {
                 "θ(t)".to_owned(),
                 t.iter().map(|&t| 0.5 * (1.0 - (-t).exp())).collect(),
             )],
+            references: Vec::new(),
         },
         Panel {
             y_label: "tip deflection (m)".to_owned(),
             series: s,
+            references: Vec::new(),
         },
         Panel {
             y_label: "torque (N m)".to_owned(),
@@ -160,6 +162,7 @@ fn demo_panels(t: &[f64]) -> Vec<Panel> {
                 "τ(t)".to_owned(),
                 t.iter().map(|&t| 3.0 * (-2.0 * t).exp()).collect(),
             )],
+            references: Vec::new(),
         },
     ]
 }
@@ -290,10 +293,12 @@ fn extreme_magnitudes_and_many_curves_plot() {
         Panel {
             y_label: "strain (-)".to_owned(),
             series: tiny.clone(),
+            references: Vec::new(),
         },
         Panel {
             y_label: "stiffness (N/m)".to_owned(),
             series: huge,
+            references: Vec::new(),
         },
     ];
     plot_panels(&dir.join("extreme.png"), "Extremes", &t, &panels).unwrap();
@@ -438,6 +443,7 @@ fn empty_inputs_are_typed_errors() {
             &[Panel {
                 y_label: "y".into(),
                 series: vec![],
+                references: Vec::new(),
             }],
         ),
         plot_xy(&dir.join("e.png"), "T", "x", "y", &[]),

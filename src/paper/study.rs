@@ -201,8 +201,8 @@ impl Study {
                     series: vec![
                         ("θ_e, Exp. 1 (ζ_L = 0)".into(), e1.theta_e.clone()),
                         ("θ_e, Exp. 2 (ζ_L = 15°)".into(), e2.theta_e.clone()),
-                        ("reference".into(), vec![r; e1.t.len()]),
                     ],
+                    references: vec![("reference".into(), r)],
                 }],
             ),
             (
@@ -215,6 +215,7 @@ impl Study {
                         ("p1, Exp. 1 (ζ_L = 0)".into(), e1.p[0].clone()),
                         ("p1, Exp. 2, for scale".into(), e2.p[0].clone()),
                     ],
+                    references: Vec::new(),
                 }],
             ),
             (
@@ -227,6 +228,7 @@ impl Study {
                         ("q1, Exp. 1 (ζ_L = 0)".into(), e1.q[0].clone()),
                         ("q1, Exp. 2 (ζ_L = 15°)".into(), e2.q[0].clone()),
                     ],
+                    references: Vec::new(),
                 }],
             ),
             (
@@ -236,6 +238,7 @@ impl Study {
                 vec![crate::plot::Panel {
                     y_label: "p1 (m)".into(),
                     series: vec![("p1, Exp. 2".into(), e2.p[0].clone())],
+                    references: Vec::new(),
                 }],
             ),
         ];

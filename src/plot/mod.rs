@@ -5,13 +5,22 @@
 //! * [`plot_time_series`]: one panel, several named curves against time;
 //! * [`plot_panels`]: several [`Panel`]s stacked vertically, sharing the time axis (the paper's
 //!   Figs. 4-7 style: joint angle, tip deflection, ... one above the other);
-//! * [`plot_xy`]: curves with their own abscissa each (Campbell diagrams: frequency against speed).
+//! * [`plot_xy`]: curves with their own abscissa each (Campbell diagrams: frequency against speed);
+//! * [`plot_scatter`] and [`plot_scatter_panels`]: points not joined (the samples of a study), in one
+//!   panel or in several stacked panels sharing the x axis.
+//!
+//! A [`Panel`] may carry reference levels (a set point), drawn grey and dashed under the data. Fields
+//! of one unit whose sizes differ by orders of magnitude go into panels of their own
+//! ([`panels_by_magnitude`]).
 //!
 //! The output format follows the file's extension, case-insensitively: `.png` (a raster of
 //! [`SINGLE_SIZE`] or [`panels_size`] pixels) or `.svg` (a vector drawing of the same nominal size). Any
 //! other extension is [`PlotError::UnsupportedExtension`].
 //!
-//! Every curve has a legend entry, placed to the right of its panel's plotting area so it never hides
+//! PNG lines and dots are anti-aliased, and a wide line is the union of its segments' strokes, so a
+//! steep spike is drawn solid (see `stroke.rs`).
+//!
+//! Every curve has a legend entry (a line, or a dot for a scatter), placed to the right of its panel's plotting area so it never hides
 //! data (a panel with more curves than its height has room for lists the first ones and "+ N more").
 //! Curves are coloured from the ten-colour Tableau palette, which repeats after ten curves. Axis labels are the caller's, units included (`"tip deflection (m)"`); the time axis is always
 //! `"time (s)"`.
@@ -31,7 +40,8 @@
 //! let w: Vec<f64> = t.iter().map(|&t| 0.01 * (10.0 * t).sin()).collect();
 //! plot_time_series(Path::new("tip.png"), "Tip deflection", &[("w(L, t)".into(), w.clone())], &t,
 //!     "tip deflection (m)")?;
-//! let panels = [Panel { y_label: "tip deflection (m)".into(), series: vec![("w".into(), w)] }];
+//! let panels = [Panel { y_label: "tip deflection (m)".into(), series: vec![("w".into(), w)],
+//!     references: vec![("zero".into(), 0.0)] }];
 //! plot_panels(Path::new("fig4.svg"), "Fig. 4", &t, &panels)?;
 //! # Ok::<(), flexrobot::plot::PlotError>(())
 //! ```
@@ -44,6 +54,7 @@ use std::path::{Path, PathBuf};
 use plotters::prelude::*;
 
 mod render;
+mod stroke;
 #[cfg(test)]
 mod tests;
 mod text;
@@ -102,6 +113,8 @@ const PALETTE: [RGBColor; 10] = [
 /// Radius (px) of a scatter plot's dots.
 const MARKER_RADIUS: i32 = 3;
 const GRID: RGBColor = RGBColor(225, 225, 225);
+/// Colour of reference levels (dashed, under the data).
+const REFERENCE: RGBColor = RGBColor(90, 90, 90);
 
 /// Size in pixels, (width, height), of a [`plot_panels`] figure with `n` panels.
 pub fn panels_size(n: usize) -> (u32, u32) {
@@ -173,6 +186,63 @@ pub struct Panel {
     pub y_label: String,
     /// The curves: name (legend entry) and one value per time sample.
     pub series: Vec<(String, Vec<f64>)>,
+    /// Constant reference levels (name, value), e.g. a step's set point: drawn as grey dashed lines
+    /// under the curves, so data that runs along a reference stays visible, and listed after the curves
+    /// in the legend.
+    pub references: Vec<(String, f64)>,
+}
+
+/// One panel of [`plot_scatter_panels`]: point sets sharing a y axis, `(name, x, y)` each.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ScatterPanel {
+    /// The y axis label, units included.
+    pub y_label: String,
+    /// The point sets: name (legend entry), abscissae and ordinates (of equal length).
+    pub series: Vec<(String, Vec<f64>, Vec<f64>)>,
+}
+
+/// The largest |value| over a panel's curves and references (0 for an empty panel).
+pub fn peak(panel: &Panel) -> f64 {
+    panel
+        .series
+        .iter()
+        .flat_map(|(_, y)| y.iter())
+        .chain(panel.references.iter().map(|(_, v)| v))
+        .fold(0.0, |m: f64, v| m.max(v.abs()))
+}
+
+/// Whether fields whose peaks are `peaks` need panels of their own: the largest peak exceeds `ratio`
+/// times the smallest non-zero one. A field that is zero throughout is drawn beside any other (it
+/// shrinks nothing); non-finite peaks are ignored.
+pub fn peaks_differ(peaks: &[f64], ratio: f64) -> bool {
+    let nonzero = peaks
+        .iter()
+        .map(|p| p.abs())
+        .filter(|p| p.is_finite() && *p > 0.0);
+    let (lo, hi) = nonzero.fold((f64::INFINITY, 0.0f64), |(lo, hi), p| {
+        (lo.min(p), hi.max(p))
+    });
+    hi > ratio * lo
+}
+
+/// Fields of one unit (one [`Panel`] each, e.g. the w and the v deflections) as one panel labelled
+/// `merged_label`, or, when their [`peak`]s differ by more than `ratio` ([`peaks_differ`]), as they
+/// are, one panel per field: a 0.16 m curve beside a 3.5e-5 m one would draw the small one as a flat
+/// line on the zero axis.
+pub fn panels_by_magnitude(fields: Vec<Panel>, merged_label: &str, ratio: f64) -> Vec<Panel> {
+    let peaks: Vec<f64> = fields.iter().map(peak).collect();
+    if fields.len() < 2 || peaks_differ(&peaks, ratio) {
+        return fields;
+    }
+    let mut merged = Panel {
+        y_label: merged_label.to_owned(),
+        ..Panel::default()
+    };
+    for field in fields {
+        merged.series.extend(field.series);
+        merged.references.extend(field.references);
+    }
+    vec![merged]
 }
 
 /// Plots named curves against time in one panel.
@@ -200,6 +270,7 @@ pub fn plot_time_series(
         panels: vec![PanelSpec {
             y_label,
             curves,
+            references: Vec::new(),
             y_range,
         }],
         x_label: "time (s)",
@@ -226,10 +297,25 @@ pub fn plot_panels(path: &Path, title: &str, t: &[f64], panels: &[Panel]) -> Res
             )));
         }
         let curves = time_curves(&panel.series, t)?;
-        let y_range = padded_range(curves.iter().flat_map(|c| c.y.iter().copied()), true);
+        let references: Vec<(&str, f64)> = panel
+            .references
+            .iter()
+            .map(|(name, v)| (name.as_str(), *v))
+            .collect();
+        for (name, v) in &references {
+            check_finite(name, &[*v])?;
+        }
+        let y_range = padded_range(
+            curves
+                .iter()
+                .flat_map(|c| c.y.iter().copied())
+                .chain(references.iter().map(|r| r.1)),
+            true,
+        );
         specs.push(PanelSpec {
             y_label: &panel.y_label,
             curves,
+            references,
             y_range,
         });
     }
@@ -267,6 +353,44 @@ pub fn plot_scatter(
     xy_figure(path, title, x_label, y_label, series, true)
 }
 
+/// Like [`plot_scatter`] with several panels stacked vertically that share the x axis (`x_label`,
+/// labelled under the bottom panel only), each with its own y axis and legend: one panel per figure
+/// of a study, say. The figure is [`SINGLE_SIZE`] for one panel and [`panels_size`] for more.
+pub fn plot_scatter_panels(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    panels: &[ScatterPanel],
+) -> Result<(), PlotError> {
+    let format = Format::of(path)?;
+    if panels.is_empty() {
+        return Err(empty("the list of panels"));
+    }
+    let mut specs = Vec::with_capacity(panels.len());
+    for panel in panels {
+        specs.push(xy_panel(&panel.y_label, &panel.series, CurveKind::Markers)?);
+    }
+    let x_range = padded_range(
+        specs
+            .iter()
+            .flat_map(|p| p.curves.iter().flat_map(|c| c.x.iter().copied())),
+        true,
+    );
+    let size = if specs.len() == 1 {
+        SINGLE_SIZE
+    } else {
+        panels_size(specs.len())
+    };
+    let figure = Figure {
+        title,
+        size,
+        panels: specs,
+        x_label,
+        x_range,
+    };
+    write_figure(path, format, &figure)
+}
+
 fn xy_figure(
     path: &Path,
     title: &str,
@@ -276,8 +400,35 @@ fn xy_figure(
     markers: bool,
 ) -> Result<(), PlotError> {
     let format = Format::of(path)?;
+    let kind = if markers {
+        CurveKind::Markers
+    } else {
+        CurveKind::Line
+    };
+    let panel = xy_panel(y_label, series, kind)?;
+    // Dots at the ends of a scatter would sit on the frame: give its x axis the y axis's margin.
+    let x_range = padded_range(
+        panel.curves.iter().flat_map(|c| c.x.iter().copied()),
+        markers,
+    );
+    let figure = Figure {
+        title,
+        size: SINGLE_SIZE,
+        panels: vec![panel],
+        x_label,
+        x_range,
+    };
+    write_figure(path, format, &figure)
+}
+
+/// One panel of curves with their own abscissae, checked.
+fn xy_panel<'a>(
+    y_label: &'a str,
+    series: &'a [(String, Vec<f64>, Vec<f64>)],
+    kind: CurveKind,
+) -> Result<PanelSpec<'a>, PlotError> {
     if series.is_empty() {
-        return Err(empty("the list of series"));
+        return Err(empty(&format!("the series of panel {y_label:?}")));
     }
     let mut curves = Vec::with_capacity(series.len());
     for (name, x, y) in series {
@@ -293,28 +444,15 @@ fn xy_figure(
         }
         check_finite(&format!("{name} (x)"), x)?;
         check_finite(name, y)?;
-        curves.push(Curve {
-            name,
-            x,
-            y,
-            markers,
-        });
+        curves.push(Curve { name, x, y, kind });
     }
-    // Dots at the ends of a scatter would sit on the frame: give its x axis the y axis's margin.
-    let x_range = padded_range(curves.iter().flat_map(|c| c.x.iter().copied()), markers);
     let y_range = padded_range(curves.iter().flat_map(|c| c.y.iter().copied()), true);
-    let figure = Figure {
-        title,
-        size: SINGLE_SIZE,
-        panels: vec![PanelSpec {
-            y_label,
-            curves,
-            y_range,
-        }],
-        x_label,
-        x_range,
-    };
-    write_figure(path, format, &figure)
+    Ok(PanelSpec {
+        y_label,
+        curves,
+        references: Vec::new(),
+        y_range,
+    })
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -339,17 +477,28 @@ impl Format {
     }
 }
 
+/// How a curve is drawn, in its panel and in the legend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum CurveKind {
+    /// Points joined by a line; a line in the legend.
+    Line,
+    /// Points drawn as dots and not joined (a scatter plot: samples whose order means nothing); a dot
+    /// in the legend.
+    Markers,
+}
+
 struct Curve<'a> {
     name: &'a str,
     x: &'a [f64],
     y: &'a [f64],
-    /// Draw the points as dots (a scatter plot) instead of joining them.
-    markers: bool,
+    kind: CurveKind,
 }
 
 struct PanelSpec<'a> {
     y_label: &'a str,
     curves: Vec<Curve<'a>>,
+    /// Constant levels drawn dashed under the curves: (name, value).
+    references: Vec<(&'a str, f64)>,
     y_range: Range<f64>,
 }
 

@@ -9,9 +9,10 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::text::TextFix;
 use super::{
-    DESC_FONT, FONT_TTF, Figure, Format, GRID, LEGEND_FONT, LEGEND_MAX_WIDTH, LEGEND_MIN_WIDTH,
-    LINE_WIDTH, MARKER_RADIUS, PALETTE, PANEL_GAP, PANEL_PLOT_HEIGHT, PanelSpec, PlotError,
-    TICK_FONT, TITLE_FONT, TITLE_HEIGHT, TOP_MARGIN, X_AXIS_HEIGHT, Y_AXIS_WIDTH,
+    CurveKind, DESC_FONT, FONT_TTF, Figure, Format, GRID, LEGEND_FONT, LEGEND_MAX_WIDTH,
+    LEGEND_MIN_WIDTH, LINE_WIDTH, MARKER_RADIUS, PALETTE, PANEL_GAP, PANEL_PLOT_HEIGHT, PanelSpec,
+    PlotError, REFERENCE, TICK_FONT, TITLE_FONT, TITLE_HEIGHT, TOP_MARGIN, X_AXIS_HEIGHT,
+    Y_AXIS_WIDTH,
 };
 
 pub(super) fn backend_error(e: impl std::fmt::Display) -> PlotError {
@@ -97,9 +98,9 @@ pub(super) fn draw_figure<DB: DrawingBackend>(
     let legend_width = figure
         .panels
         .iter()
-        .flat_map(|p| p.curves.iter())
-        .map(|c| {
-            root.estimate_text_size(c.name, &font(LEGEND_FONT))
+        .flat_map(legend_entries)
+        .map(|(name, _)| {
+            root.estimate_text_size(name, &font(LEGEND_FONT))
                 .map(|(w, _)| w)
                 .unwrap_or(0)
         })
@@ -167,29 +168,63 @@ pub(super) fn draw_panel<DB: DrawingBackend>(
     }
     mesh.draw().map_err(backend_error)?;
 
+    // References first, so the data is drawn over them.
+    let (plot_width, _) = chart.plotting_area().dim_in_pixel();
+    for &(_, level) in &panel.references {
+        let dashes = dashes(&figure.x_range, plot_width);
+        chart
+            .draw_series(dashes.into_iter().map(|(a, b)| {
+                PathElement::new(vec![(a, level), (b, level)], REFERENCE.stroke_width(1))
+            }))
+            .map_err(backend_error)?;
+    }
     for (k, curve) in panel.curves.iter().enumerate() {
         let color = &PALETTE[k % PALETTE.len()];
-        if curve.markers {
-            chart
-                .draw_series(
-                    curve
-                        .x
-                        .iter()
-                        .zip(curve.y.iter())
-                        .map(|(&x, &y)| Circle::new((x, y), MARKER_RADIUS, color.filled())),
-                )
-                .map_err(backend_error)?;
-        } else {
-            let style = Color::stroke_width(color, LINE_WIDTH);
-            chart
-                .draw_series(LineSeries::new(
-                    curve.x.iter().copied().zip(curve.y.iter().copied()),
-                    style,
-                ))
-                .map_err(backend_error)?;
+        match curve.kind {
+            CurveKind::Markers => {
+                chart
+                    .draw_series(
+                        curve
+                            .x
+                            .iter()
+                            .zip(curve.y.iter())
+                            .map(|(&x, &y)| Circle::new((x, y), MARKER_RADIUS, color.filled())),
+                    )
+                    .map_err(backend_error)?;
+            }
+            CurveKind::Line => {
+                let style = Color::stroke_width(color, LINE_WIDTH);
+                chart
+                    .draw_series(LineSeries::new(
+                        curve.x.iter().copied().zip(curve.y.iter().copied()),
+                        style,
+                    ))
+                    .map_err(backend_error)?;
+            }
         }
     }
     Ok(())
+}
+
+/// Dash length and gap (px) of a reference line.
+const DASH: (f64, f64) = (9.0, 6.0);
+
+/// The dashes of a horizontal line across `x_range`, drawn `width_px` pixels wide: (start, end) in
+/// data units, the last one cut at the range's end.
+pub(super) fn dashes(x_range: &Range<f64>, width_px: u32) -> Vec<(f64, f64)> {
+    let span = x_range.end - x_range.start;
+    if !(span.is_finite() && span > 0.0) || width_px == 0 {
+        return vec![(x_range.start, x_range.end)];
+    }
+    let per_px = span / f64::from(width_px);
+    let (on, period) = (DASH.0 * per_px, (DASH.0 + DASH.1) * per_px);
+    let count = (span / period).ceil() as usize;
+    (0..count)
+        .map(|i| {
+            let a = x_range.start + i as f64 * period;
+            (a, (a + on).min(x_range.end))
+        })
+        .collect()
 }
 
 /// The step between the labelled ticks plotters puts on an axis spanning `range` with at most
@@ -237,8 +272,44 @@ pub(super) fn tick_format(range: &Range<f64>, max_ticks: usize) -> impl Fn(f64) 
     }
 }
 
-/// Draws the legend of a panel in the column right of its plotting area: one coloured line and name
-/// per curve, from the top of the plotting area down. When the entries do not all fit, the last row
+/// What a legend entry shows left of its name.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Swatch {
+    /// A curve drawn as a line.
+    Line(RGBColor),
+    /// A scatter's points.
+    Dot(RGBColor),
+    /// A reference level.
+    Dashed,
+}
+
+impl Swatch {
+    pub(super) fn of(kind: CurveKind, color: RGBColor) -> Self {
+        match kind {
+            CurveKind::Line => Swatch::Line(color),
+            CurveKind::Markers => Swatch::Dot(color),
+        }
+    }
+}
+
+/// A panel's legend entries: the curves' (in their colours), then the references'.
+pub(super) fn legend_entries<'a>(panel: &PanelSpec<'a>) -> Vec<(&'a str, Swatch)> {
+    panel
+        .curves
+        .iter()
+        .enumerate()
+        .map(|(k, c)| (c.name, Swatch::of(c.kind, PALETTE[k % PALETTE.len()])))
+        .chain(
+            panel
+                .references
+                .iter()
+                .map(|(name, _)| (*name, Swatch::Dashed)),
+        )
+        .collect()
+}
+
+/// Draws the legend of a panel in the column right of its plotting area: one swatch (a line, a dot or
+/// a dashed reference) and name per curve, then per reference, from the top of the plotting area down. When the entries do not all fit, the last row
 /// says how many were left out.
 pub(super) fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -250,16 +321,39 @@ pub(super) fn draw_legend<DB: DrawingBackend>(
     let x0 = 8;
     let top = TOP_MARGIN as i32 + ROW / 2 + 2;
     let fit = usize::try_from((h as i32 - top + ROW / 2) / ROW).unwrap_or(0);
-    let n = panel.curves.len();
+    let entries = legend_entries(panel);
+    let n = entries.len();
     let shown = if n <= fit { n } else { fit.saturating_sub(1) };
     let text_style = font(LEGEND_FONT).pos(Pos::new(HPos::Left, VPos::Center));
     let mut y = top;
-    for (k, curve) in panel.curves.iter().take(shown).enumerate() {
-        let style = Color::stroke_width(&PALETTE[k % PALETTE.len()], LINE_WIDTH + 1);
-        area.draw(&PathElement::new(vec![(x0, y), (x0 + SWATCH, y)], style))
-            .map_err(backend_error)?;
+    for (name, swatch) in entries.iter().take(shown) {
+        match *swatch {
+            Swatch::Line(color) => area
+                .draw(&PathElement::new(
+                    vec![(x0, y), (x0 + SWATCH, y)],
+                    color.stroke_width(LINE_WIDTH + 1),
+                ))
+                .map_err(backend_error)?,
+            Swatch::Dot(color) => area
+                .draw(&Circle::new(
+                    (x0 + SWATCH / 2, y),
+                    MARKER_RADIUS + 1,
+                    color.filled(),
+                ))
+                .map_err(backend_error)?,
+            Swatch::Dashed => {
+                let dash = DASH.0 as i32;
+                for a in [x0, x0 + SWATCH - dash] {
+                    area.draw(&PathElement::new(
+                        vec![(a, y), (a + dash, y)],
+                        REFERENCE.stroke_width(1),
+                    ))
+                    .map_err(backend_error)?;
+                }
+            }
+        }
         area.draw(&Text::new(
-            curve.name.to_owned(),
+            (*name).to_owned(),
             (x0 + SWATCH + 8, y),
             text_style.clone(),
         ))

@@ -1,4 +1,5 @@
-//! Text layout with the embedded font (`TextFix`, a backend wrapper), so raster and SVG text agree.
+//! Text layout with the embedded font (`TextFix`, a backend wrapper), so raster and SVG text agree; the
+//! wrapper also draws raster paths and dots anti-aliased (see `stroke`).
 
 use std::sync::OnceLock;
 
@@ -9,6 +10,7 @@ use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
 };
 
+use super::stroke::Coverage;
 use super::{EM_PER_SIZE, FONT_TTF};
 
 //
@@ -62,14 +64,37 @@ pub(super) fn layout_line(font: &FontRef<'static>, size: f64, text: &str) -> Lin
 
 /// A drawing backend that lays out (and, if `raster`, draws) text itself; everything else is the
 /// wrapped backend's.
+///
+/// A raster backend also gets anti-aliased paths and filled circles ([`Coverage`]).
 pub(super) struct TextFix<B> {
     inner: B,
     raster: bool,
+    coverage: Coverage,
 }
 
 impl<B: DrawingBackend> TextFix<B> {
     pub(super) fn new(inner: B, raster: bool) -> Self {
-        Self { inner, raster }
+        let coverage = Coverage::new(inner.get_size());
+        Self {
+            inner,
+            raster,
+            coverage,
+        }
+    }
+
+    /// Draws the shape accumulated in `self.coverage` in `color`, each pixel blended by its coverage.
+    fn flush_coverage(
+        &mut self,
+        color: BackendColor,
+    ) -> Result<(), DrawingErrorKind<B::ErrorType>> {
+        let inner = &mut self.inner;
+        self.coverage.drain(|x, y, c| {
+            let pixel = BackendColor {
+                alpha: color.alpha * f64::from(c),
+                rgb: color.rgb,
+            };
+            inner.draw_pixel((x, y), pixel)
+        })
     }
 }
 
@@ -120,7 +145,29 @@ impl<B: DrawingBackend> DrawingBackend for TextFix<B> {
         path: I,
         style: &S,
     ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.inner.draw_path(path, style)
+        if !self.raster {
+            return self.inner.draw_path(path, style);
+        }
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        let r = f64::from(style.stroke_width().max(1)) / 2.0;
+        let point = |(x, y): BackendCoord| (f64::from(x), f64::from(y));
+        let mut points = path.into_iter().map(point);
+        let Some(mut a) = points.next() else {
+            return Ok(());
+        };
+        let mut single = true;
+        for b in points {
+            self.coverage.add_segment(a, b, r);
+            a = b;
+            single = false;
+        }
+        if single {
+            self.coverage.add_disc(a, r);
+        }
+        self.flush_coverage(color)
     }
 
     fn draw_circle<S: BackendStyle>(
@@ -130,7 +177,18 @@ impl<B: DrawingBackend> DrawingBackend for TextFix<B> {
         style: &S,
         fill: bool,
     ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        self.inner.draw_circle(center, radius, style, fill)
+        if !(self.raster && fill) {
+            return self.inner.draw_circle(center, radius, style, fill);
+        }
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.coverage.add_disc(
+            (f64::from(center.0), f64::from(center.1)),
+            f64::from(radius),
+        );
+        self.flush_coverage(color)
     }
 
     fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(

@@ -2,7 +2,7 @@
 
 use std::ops::Range;
 
-use super::{Curve, Figure, PlotError};
+use super::{Curve, CurveKind, Figure, PlotError};
 
 pub(super) fn empty(what: &str) -> PlotError {
     PlotError::Empty {
@@ -46,7 +46,7 @@ pub(super) fn time_curves<'a>(
                 name,
                 x: t,
                 y,
-                markers: false,
+                kind: CurveKind::Line,
             })
         })
         .collect()
