@@ -413,3 +413,172 @@ fn set_up_errors_name_the_place() {
         Metric::SettlingTime { band: 0.002 }
     );
 }
+
+/// `payload@LINK` is the payload the chain beyond LINK carries. On the two-link arm it is the 0.2 kg
+/// cube on link 2's tip: the swept value replaces its mass and scales its inertia with it (the cube's
+/// radius of gyration kept), and no second mass is added. Link 1's chain reaches the flexible link 2,
+/// whose payload that is: ambiguous, refused naming payload@link2.
+#[test]
+fn payload_scales_the_payload_the_chain_carries() {
+    let src = robot("two_link_arm.urdf");
+    let mut m = cycloidal(0.5);
+    m.drives[0].0 = "shoulder".into();
+    let d = Design::new(
+        &src,
+        "arm",
+        &[param("payload@link2=0:0.5")],
+        m,
+        &[Metric::NaturalFrequency(1)],
+        EndPoint::Auto,
+    )
+    .unwrap();
+    let nominal = chain::from_str(&src).unwrap();
+    let r = chain::from_str(&d.source_with(&[0.4]).unwrap()).unwrap();
+    assert_eq!(r.links().len(), nominal.links().len());
+    assert!((r.mass() - nominal.mass() - 0.2).abs() < 1e-12);
+    let payload = r.link("payload").unwrap().inertial.as_ref().unwrap();
+    assert_eq!(payload.mass, 0.4);
+    // 5.3333e-5 kg·m² at 0.2 kg in the file: twice that at 0.4 kg.
+    assert!((payload.inertia[0] - 2.0 * 5.3333e-5).abs() < 1e-18);
+    assert_eq!(payload.inertia[1], 0.0);
+    // No payload: the cube is massless.
+    let r = chain::from_str(&d.source_with(&[0.0]).unwrap()).unwrap();
+    assert_eq!(
+        r.link("payload").unwrap().inertial.as_ref().unwrap().mass,
+        0.0
+    );
+
+    let mut m = cycloidal(0.5);
+    m.drives[0].0 = "shoulder".into();
+    let d = Design::new(
+        &src,
+        "arm",
+        &[param("payload@link1=0:0.5")],
+        m,
+        &[Metric::NaturalFrequency(1)],
+        EndPoint::Auto,
+    )
+    .unwrap();
+    match d.source_with(&[0.3]) {
+        Err(StudyError::Target { reason, .. }) => {
+            assert!(reason.contains("payload@link2"), "{reason}")
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// A settling time the run never reaches is "not settled" (+∞), not the run's end time: 0.3 s into
+/// a 1 s move the end point is still far outside a 1 µm band. It is the worst case, an empty CSV cell,
+/// null with a flag in JSON, and survives the journal.
+#[test]
+fn an_unsettled_run_is_reported_as_not_settled() {
+    let metrics = [
+        Metric::SettlingTime { band: 1e-6 },
+        Metric::SettlingTime { band: 10.0 },
+    ];
+    let d = Design::new(
+        &robot("paper_rig_roll0.urdf"),
+        "rig",
+        &[param("zeta_L=0:0.1")],
+        cycloidal(0.3),
+        &metrics,
+        EndPoint::Auto,
+    )
+    .unwrap();
+    let v = d.evaluate(&[0.0]).unwrap();
+    assert_eq!(v[0], f64::INFINITY);
+    assert!(metrics[0].is_not_settled(v[0]));
+    assert_eq!(metrics[0].format_value(v[0]), "not settled");
+    // A band wider than any deflection is met from the first sample.
+    assert_eq!(v[1], 0.0);
+    assert!(!metrics[1].is_not_settled(v[1]));
+
+    let sampling = Sampling::Grid { per_axis: 2 };
+    let r = d.sweep(&sampling, &|_, _| {}).unwrap();
+    let csv = r.to_csv();
+    let row = csv.lines().nth(1).unwrap();
+    assert_eq!(row, "0e0,,0e0,", "{csv}");
+    let json = r.to_json();
+    assert!(json["samples"][0]["metrics"][0].is_null());
+    assert_eq!(
+        json["samples"][0]["not_settled"][0],
+        "settling_time:0.000001"
+    );
+    assert!(json["worst"][0]["value"].is_null());
+    assert_eq!(json["worst"][0]["not_settled"], true);
+    assert!(json["worst"][1].get("not_settled").is_none());
+    // The journal round-trips it.
+    let mut text = d.journal_header(&sampling).unwrap();
+    text.push_str(&d.journal_line(0, &r.samples[0]));
+    let back = d.read_journal(&sampling, &text).unwrap();
+    assert_eq!(back[0].1, r.samples[0]);
+}
+
+/// `size` names the option that picks the link when the robot has several flexible links.
+#[test]
+fn size_asks_for_the_link_by_its_option() {
+    let mut m = cycloidal(0.5);
+    m.drives[0].0 = "shoulder".into();
+    let e = smallest_section(
+        &robot("two_link_arm.urdf"),
+        "arm",
+        None,
+        SectionScale::Thickness,
+        (0.5, 2.0),
+        1e-3,
+        Metric::PeakEndPointError,
+        m,
+        EndPoint::Auto,
+        1e-3,
+    );
+    match e {
+        Err(StudyError::Target { reason, .. }) => {
+            assert!(
+                reason.contains("--link LINK") && reason.contains("link1, link2"),
+                "{reason}"
+            )
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// A sweep plot with several parameters puts each on its interval, 0 = FROM and 1 = TO: a Latin
+/// hypercube of 4 samples has one point in each quarter of every interval, so none lies on a bound
+/// (normalising to the samples' own range would put one at 0 and one at 1 exactly).
+#[test]
+fn sweep_abscissae_are_fractions_of_the_parameter_interval() {
+    let d = Design::new(
+        &robot("paper_rig_roll0.urdf"),
+        "rig",
+        &[param("zeta_L=-0.2:0.2"), param("thickness=0.0015:0.0025")],
+        cycloidal(0.5),
+        &[Metric::NaturalFrequency(1)],
+        EndPoint::Auto,
+    )
+    .unwrap();
+    let r = d
+        .sweep(
+            &Sampling::LatinHypercube {
+                samples: 4,
+                seed: 3,
+            },
+            &|_, _| {},
+        )
+        .unwrap();
+    assert_eq!(r.parameter_ranges, [-0.2..0.2, 0.0015..0.0025]);
+    assert_eq!(r.interval_fraction(0, 0.0), 0.5);
+    assert_eq!(r.interval_fraction(1, 0.0025), 1.0);
+    for i in 0..2 {
+        let mut quarters: Vec<usize> = r
+            .samples
+            .iter()
+            .map(|s| {
+                let u = r.interval_fraction(i, s.values[i]);
+                assert!(u > 0.0 && u < 1.0, "parameter {i}: {u}");
+                (u * 4.0) as usize
+            })
+            .collect();
+        quarters.sort_unstable();
+        assert_eq!(quarters, [0, 1, 2, 3]);
+    }
+}

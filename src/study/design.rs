@@ -101,6 +101,8 @@ pub struct SweepResult {
     pub parameters: Vec<String>,
     /// Parameter units.
     pub parameter_units: Vec<&'static str>,
+    /// The parameters' intervals (FROM..TO, SI units; `start == end` for a held parameter).
+    pub parameter_ranges: Vec<std::ops::Range<f64>>,
     /// The metrics.
     pub metrics: Vec<Metric>,
     /// The samples, in sampling order.
@@ -124,13 +126,20 @@ impl SweepResult {
             .map(|(s, _)| s)
     }
 
+    /// `value` of parameter `i` as a fraction of its interval: 0 at FROM, 1 at TO (the abscissa of a
+    /// sweep plot with several parameters). NaN for a held parameter (FROM = TO).
+    pub fn interval_fraction(&self, i: usize, value: f64) -> f64 {
+        let range = &self.parameter_ranges[i];
+        (value - range.start) / (range.end - range.start)
+    }
+
     /// Number of failed samples.
     pub fn failures(&self) -> usize {
         self.samples.iter().filter(|s| s.outcome.is_err()).count()
     }
 
-    /// CSV: one row per sample, the parameters, then the metrics (empty for a failed sample) and an
-    /// `error` column.
+    /// CSV: one row per sample, the parameters, then the metrics (empty for a failed sample, and for a
+    /// settling time that did not settle) and an `error` column.
     pub fn to_csv(&self) -> String {
         let mut s = String::new();
         let mut header: Vec<String> = self
@@ -147,7 +156,14 @@ impl SweepResult {
             let mut row: Vec<String> = sample.values.iter().map(|v| format!("{v:e}")).collect();
             match &sample.outcome {
                 Ok(m) => {
-                    row.extend(m.iter().map(|v| format!("{v:e}")));
+                    // A settling time that did not settle is an empty cell.
+                    row.extend(self.metrics.iter().zip(m).map(|(metric, v)| {
+                        if metric.is_not_settled(*v) {
+                            String::new()
+                        } else {
+                            format!("{v:e}")
+                        }
+                    }));
                     row.push(String::new());
                 }
                 Err(e) => {
@@ -162,25 +178,45 @@ impl SweepResult {
     }
 
     /// JSON: `{parameters: [{name, unit}], metrics: [{name, unit}], samples: [{values, metrics | error}],
-    /// worst: [{metric, values, value}]}`.
+    /// worst: [{metric, values, value}]}`. A settling time that did not settle is `null` among a
+    /// sample's `metrics`, which then has `not_settled`: the names of those metrics; a worst case that
+    /// did not settle has `value: null` and `not_settled: true`.
     pub fn to_json(&self) -> serde_json::Value {
         use serde_json::json;
         let samples: Vec<_> = self
             .samples
             .iter()
             .map(|s| match &s.outcome {
-                Ok(m) => json!({"values": s.values, "metrics": m}),
+                Ok(m) => {
+                    let unsettled: Vec<String> = self
+                        .metrics
+                        .iter()
+                        .zip(m)
+                        .filter(|(metric, v)| metric.is_not_settled(**v))
+                        .map(|(metric, _)| metric.to_string())
+                        .collect();
+                    let mut sample = json!({"values": s.values, "metrics": m});
+                    if !unsettled.is_empty() {
+                        sample["not_settled"] = json!(unsettled);
+                    }
+                    sample
+                }
                 Err(e) => json!({"values": s.values, "error": e}),
             })
             .collect();
         let worst: Vec<_> = (0..self.metrics.len())
             .filter_map(|m| {
                 self.worst(m).map(|s| {
-                    json!({
+                    let value = s.outcome.as_ref().map(|v| v[m]).unwrap_or(f64::NAN);
+                    let mut worst = json!({
                         "metric": self.metrics[m].to_string(),
                         "values": s.values,
-                        "value": s.outcome.as_ref().map(|v| v[m]).unwrap_or(f64::NAN),
-                    })
+                        "value": value,
+                    });
+                    if self.metrics[m].is_not_settled(value) {
+                        worst["not_settled"] = json!(true);
+                    }
+                    worst
                 })
             })
             .collect();
@@ -533,6 +569,7 @@ impl Design {
         Ok(SweepResult {
             parameters: self.parameter_labels(),
             parameter_units: self.params.iter().map(|p| p.kind.unit()).collect(),
+            parameter_ranges: self.params.iter().map(|p| p.range.clone()).collect(),
             metrics: self.metrics.clone(),
             samples,
         })

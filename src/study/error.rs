@@ -133,10 +133,15 @@ pub enum StudyError {
     #[error(transparent)]
     Interrupted(#[from] crate::interrupt::Interrupted),
     /// Dimension selection found no section in the bounds that meets the requirement.
-    #[error("no section between scale {lo} and {hi} meets {metric} ≤ {required}: {reason}")]
+    #[error(
+        "no section between scale {lo} and {hi} meets {metric} {} {required}: {reason}",
+        if *at_least { "≥" } else { "≤" }
+    )]
     Infeasible {
         /// The metric.
         metric: String,
+        /// The requirement is a lower bound (a frequency), not an upper one (an error, a time).
+        at_least: bool,
         /// The requirement.
         required: f64,
         /// Smallest scale tried.

@@ -7,6 +7,9 @@ use chain::{ChainModel, ChainWorkspace, Suggestion, Trajectory, forward_kinemati
 use nalgebra::Vector3;
 use std::fmt;
 
+/// How reports spell a settling time that did not settle ([`Metric::is_not_settled`]).
+pub const NOT_SETTLED: &str = "not settled";
+
 /// A scalar figure of one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
@@ -19,8 +22,11 @@ pub enum Metric {
     /// max over time and flexible links of |v(L)|, the tip deflection along the link's z axis (m): for
     /// the paper's rig, the out-of-plane vibration that a roll misalignment ζ_L excites.
     PeakOutOfPlane,
-    /// The earliest time after which the end-point error stays within `band` metres (s); the run's end
-    /// time if it never settles.
+    /// The earliest time after which the end-point error stays within `band` metres (s). A run whose
+    /// last sample is still outside the band has not settled: its value is `f64::INFINITY` (later than
+    /// any time of the run), which [`Metric::is_not_settled`] recognises; it is the worst value a
+    /// sweep can find, fails every requirement of `size`, reads "not settled" in text, null with a
+    /// `not_settled` flag in JSON and an empty cell in CSV.
     SettlingTime {
         /// The band (m).
         band: f64,
@@ -106,6 +112,20 @@ impl Metric {
     /// lower.
     pub fn larger_is_worse(self) -> bool {
         !matches!(self, Metric::NaturalFrequency(_))
+    }
+
+    /// `true` if `value` of this metric means "not settled" (a settling time of `f64::INFINITY`).
+    pub fn is_not_settled(self, value: f64) -> bool {
+        matches!(self, Metric::SettlingTime { .. }) && value == f64::INFINITY
+    }
+
+    /// `value` with its unit for reports (`4.200000e-3 m`), or `not settled`.
+    pub fn format_value(self, value: f64) -> String {
+        if self.is_not_settled(value) {
+            NOT_SETTLED.to_string()
+        } else {
+            format!("{value:.6e} {}", self.unit())
+        }
     }
 
     /// `true` if the metric needs a simulation (frequencies need only the model).
@@ -252,11 +272,11 @@ pub(crate) fn from_run(
             .flat_map(|row| row.iter().map(|d| d[1].abs()))
             .fold(0.0, f64::max),
         Metric::SettlingTime { band } => {
-            // The first sample after the last one outside the band.
+            // The first sample after the last one outside the band; none if the last is outside.
             match errors.iter().rposition(|&e| e > band) {
                 None => t.first().copied().unwrap_or(0.0),
                 Some(k) if k + 1 < t.len() => t[k + 1],
-                Some(_) => t.last().copied().unwrap_or(0.0),
+                Some(_) => f64::INFINITY,
             }
         }
         Metric::NaturalFrequency(_) => f64::NAN,

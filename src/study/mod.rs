@@ -20,7 +20,7 @@ mod sizing;
 
 pub use design::{Design, Maneuver, ManeuverDrive, Sample, SweepResult};
 pub use error::StudyError;
-pub use metric::{EndPoint, Metric};
+pub use metric::{EndPoint, Metric, NOT_SETTLED};
 pub use parameter::{Parameter, SWEPT};
 pub use sampling::Sampling;
 pub use sizing::{SectionScale, SizingResult, smallest_section};

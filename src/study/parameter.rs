@@ -430,23 +430,14 @@ fn edit_for(
         ParameterKind::PayloadMass => {
             let beam = beam_of(doc, &p.target)
                 .ok_or_else(|| missing(format!("link `{}` has no flex:beam", p.target)))?;
-            if v == 0.0 {
-                return Ok(());
+            match payload_link(doc, &p.target).map_err(missing)? {
+                Some(payload) => scale_mass(source, payload, v, &by, edits).map_err(missing)?,
+                None if v == 0.0 => {}
+                None => {
+                    let length = beam.attribute("length").unwrap_or("0");
+                    appended.push_str(&tip_payload(&p.target, length, v));
+                }
             }
-            let length = beam.attribute("length").unwrap_or("0");
-            // A solid sphere of radius PAYLOAD_RADIUS: rotary inertia 2/5 m r² (URDF needs a rigid body
-            // with positive-definite inertia; a point mass is the limit r → 0).
-            let j = 0.4 * v * PAYLOAD_RADIUS * PAYLOAD_RADIUS;
-            let name = format!("{}_study_payload", p.target);
-            appended.push_str(&format!(
-                "\n  <link name=\"{name}\"><inertial><mass value=\"{m}\"/>\
-                 <inertia ixx=\"{j}\" ixy=\"0\" ixz=\"0\" iyy=\"{j}\" iyz=\"0\" izz=\"{j}\"/>\
-                 </inertial></link>\n  <joint name=\"{name}_mount\" type=\"fixed\"><parent link=\"{t}\"/>\
-                 <child link=\"{name}\"/><origin xyz=\"{length} 0 0\" rpy=\"0 0 0\"/></joint>\n",
-                m = fmt_value(v),
-                j = fmt_value(j),
-                t = p.target,
-            ));
         }
         _ => {
             return Err(StudyError::UnknownParameter {
@@ -456,6 +447,143 @@ fn edit_for(
         }
     }
     Ok(())
+}
+
+/// The link that carries the payload of flexible link `link`: the rigid link at the end of the chain of
+/// joints (fixed or moving) that starts at `link`'s tip, or `None` if nothing is mounted on `link`.
+/// A chain that branches or reaches another flexible link is an error (the reason).
+fn payload_link<'a, 'i>(
+    doc: &'a roxmltree::Document<'i>,
+    link: &str,
+) -> Result<Option<roxmltree::Node<'a, 'i>>, String> {
+    let children = |parent: &str| -> Vec<&'a str> {
+        doc.root_element()
+            .children()
+            .filter(|n| n.has_tag_name("joint"))
+            .filter(|j| plain_child(*j, "parent").and_then(|n| n.attribute("link")) == Some(parent))
+            .filter_map(|j| plain_child(j, "child").and_then(|n| n.attribute("link")))
+            .collect()
+    };
+    let mut current = link.to_string();
+    // At most one step per link: a loop in a malformed file ends here too.
+    for _ in 0..=doc.root_element().children().count() {
+        match children(&current).as_slice() {
+            [] if current == link => return Ok(None),
+            [] => {
+                return find_link(doc, &current)
+                    .map(Some)
+                    .ok_or_else(|| format!("no link `{current}`"));
+            }
+            [one] => {
+                if beam_of(doc, one).is_some() {
+                    return Err(format!(
+                        "the chain beyond `{link}` reaches the flexible link `{one}`: the payload at \
+                         the end of the chain belongs to the outermost flexible link (payload@{})",
+                        outermost_flexible(doc, one, &children)
+                    ));
+                }
+                current = (*one).to_string();
+            }
+            many => {
+                return Err(format!(
+                    "the chain beyond `{link}` branches at `{current}` (into {}): which payload is \
+                     meant is ambiguous",
+                    many.join(", ")
+                ));
+            }
+        }
+    }
+    Err(format!("the joints beyond `{link}` form a loop"))
+}
+
+/// The last flexible link met following single children from `from` (for the hint of
+/// [`payload_link`]).
+fn outermost_flexible<'a>(
+    doc: &roxmltree::Document<'_>,
+    from: &'a str,
+    children: &dyn Fn(&str) -> Vec<&'a str>,
+) -> &'a str {
+    let mut last = from;
+    let mut current = from;
+    for _ in 0..=doc.root_element().children().count() {
+        match children(current).as_slice() {
+            [one] => {
+                if beam_of(doc, one).is_some() {
+                    last = one;
+                }
+                current = one;
+            }
+            _ => break,
+        }
+    }
+    last
+}
+
+/// Edits that set the mass of `link` (a rigid link with an `<inertial>`) to `mass`, scaling its
+/// inertia tensor by the same factor (the payload's shape, its radius of gyration, is kept).
+fn scale_mass(
+    source: &str,
+    link: roxmltree::Node<'_, '_>,
+    mass: f64,
+    by: &str,
+    edits: &mut Vec<Edit>,
+) -> Result<(), String> {
+    let name = link.attribute("name").unwrap_or("?");
+    let no_mass = || {
+        format!(
+            "the payload link `{name}` has no mass to scale (give it an <inertial> with a positive \
+             <mass> in the file)"
+        )
+    };
+    let inertial = plain_child(link, "inertial").ok_or_else(no_mass)?;
+    let mass_node = plain_child(inertial, "mass").ok_or_else(no_mass)?;
+    let r = attribute_range(mass_node, "value").ok_or_else(no_mass)?;
+    let old: f64 = source[r.clone()]
+        .trim()
+        .parse()
+        .map_err(|_| format!("the mass of the payload link `{name}` is not a number"))?;
+    if !(old.is_finite() && old > 0.0) {
+        return Err(no_mass());
+    }
+    edits.push(Edit {
+        range: r,
+        text: fmt_value(mass),
+        by: by.to_string(),
+    });
+    let factor = mass / old;
+    if let Some(inertia) = plain_child(inertial, "inertia") {
+        for component in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
+            let Some(r) = attribute_range(inertia, component) else {
+                continue;
+            };
+            let value: f64 = source[r.clone()].trim().parse().map_err(|_| {
+                format!("inertia `{component}` of the payload link `{name}` is not a number")
+            })?;
+            edits.push(Edit {
+                range: r,
+                text: fmt_value(value * factor),
+                by: by.to_string(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// A payload of `mass` kg at the tip (x = `length`) of `link`: a solid sphere of radius
+/// [`PAYLOAD_RADIUS`] on a fixed joint, as URDF text to append to the robot.
+fn tip_payload(link: &str, length: &str, mass: f64) -> String {
+    // Rotary inertia 2/5 m r² (URDF needs a rigid body with positive-definite inertia; a point mass is
+    // the limit r → 0).
+    let j = 0.4 * mass * PAYLOAD_RADIUS * PAYLOAD_RADIUS;
+    let name = format!("{link}_study_payload");
+    format!(
+        "\n  <link name=\"{name}\"><inertial><mass value=\"{m}\"/>\
+         <inertia ixx=\"{j}\" ixy=\"0\" ixz=\"0\" iyy=\"{j}\" iyz=\"0\" izz=\"{j}\"/>\
+         </inertial></link>\n  <joint name=\"{name}_mount\" type=\"fixed\"><parent link=\"{link}\"/>\
+         <child link=\"{name}\"/><origin xyz=\"{length} 0 0\" rpy=\"0 0 0\"/></joint>\n",
+        m = fmt_value(mass),
+        j = fmt_value(j),
+    )
 }
 
 /// Radius (m) of the solid sphere a swept payload is modelled as: 2 cm (its rotary inertia, 2/5 m r²,

@@ -35,9 +35,9 @@ pub struct SizingResult {
     pub beam_mass: f64,
     /// Every evaluation made: (scale, metric value or NaN for a failed run), in scale order.
     pub evaluations: Vec<(f64, f64)>,
-    /// `false` if the coarse scan found the metric meeting the requirement at some scale and missing it
-    /// at a larger one: the requirement is then not monotone in the section and the answer is only the
-    /// smallest feasible scale of the scan's bracket.
+    /// `true` if the evaluated values are monotone in the scale (all finite, never rising after
+    /// falling nor falling after rising). When `false` the answer is only the smallest feasible scale
+    /// the scan and the bisection saw: a smaller one may meet the requirement between the evaluations.
     pub monotone: bool,
 }
 
@@ -91,27 +91,21 @@ pub fn smallest_section(
         SectionScale::Width => &[ParameterKind::Width],
         SectionScale::Both => &[ParameterKind::Thickness, ParameterKind::Width],
     };
+    let link_name = match link {
+        Some(l) => l.to_string(),
+        None => only_flexible_link(source, source_name)?,
+    };
     // Parameters with placeholder ranges; the nominal sides come from the loaded file.
     let params: Vec<Parameter> = kinds
         .iter()
         .map(|&kind| Parameter {
             kind,
-            target: link.map(str::to_string),
+            target: Some(link_name.clone()),
             range: 1.0..1.0,
         })
         .collect();
     let design = Design::new(source, source_name, &params, maneuver, &[metric], end_point)?;
     let target = design.parameter_labels()[0].clone();
-    let link_name = match link {
-        Some(l) => l.to_string(),
-        None => design
-            .nominal()
-            .links()
-            .iter()
-            .find(|l| l.beam().is_some())
-            .map(|l| l.name.clone())
-            .unwrap_or_default(),
-    };
     let beam = design
         .nominal()
         .link(&link_name)
@@ -139,13 +133,6 @@ pub fn smallest_section(
             .map(|k| if *k == ParameterKind::Thickness { y } else { z })
             .collect()
     };
-    let feasible = |v: f64| {
-        if metric.larger_is_worse() {
-            v <= required
-        } else {
-            v >= required
-        }
-    };
     // A failed run counts as infeasible (NaN); an interruption ends the search.
     let eval = |s: f64| -> Result<f64, StudyError> {
         match design.evaluate(&values_at(s)) {
@@ -154,7 +141,80 @@ pub fn smallest_section(
             Err(_) => Ok(f64::NAN),
         }
     };
-    // Coarse scan, geometric in the scale.
+    let search = smallest_feasible(&eval, metric, required, bounds, rel_tol)?;
+    let b = search.scale;
+    let section = sides(b);
+    Ok(SizingResult {
+        link: link_name,
+        scale: b,
+        section,
+        value: search.value,
+        beam_mass: density * section[0] * section[1] * length,
+        evaluations: search.evaluations,
+        monotone: search.monotone,
+    })
+}
+
+/// The robot's only flexible link, the default of [`smallest_section`]'s `link`.
+fn only_flexible_link(source: &str, source_name: &str) -> Result<String, StudyError> {
+    let robot = chain::from_str(source).map_err(|e| StudyError::Load {
+        sample: format!("nominal ({source_name})"),
+        source: Box::new(e),
+    })?;
+    let flexible: Vec<&str> = robot
+        .links()
+        .iter()
+        .filter(|l| l.beam().is_some())
+        .map(|l| l.name.as_str())
+        .collect();
+    let target = |reason: String| StudyError::Target {
+        parameter: "link".into(),
+        reason,
+    };
+    match flexible.as_slice() {
+        [one] => Ok((*one).to_string()),
+        [] => Err(target("the robot has no flexible link to size".into())),
+        many => Err(target(format!(
+            "several flexible links ({}): choose the one to size with --link LINK",
+            many.join(", ")
+        ))),
+    }
+}
+
+/// What [`smallest_feasible`] found.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Search {
+    /// The smallest feasible scale found.
+    pub scale: f64,
+    /// The metric there.
+    pub value: f64,
+    /// Every evaluation, in scale order.
+    pub evaluations: Vec<(f64, f64)>,
+    /// Whether the evaluations are monotone in the scale ([`monotone`]).
+    pub monotone: bool,
+}
+
+/// The search of [`smallest_section`] on the metric `eval(scale)`: a coarse scan of 9 scales in
+/// parallel, geometric over `bounds`, finds the first feasible one; bisection (geometric) between it
+/// and the infeasible scale before it narrows the boundary to a relative width `rel_tol`.
+///
+/// # Errors
+/// [`StudyError::Infeasible`] if no scanned scale meets the requirement; `eval`'s errors.
+pub(crate) fn smallest_feasible(
+    eval: &(dyn Fn(f64) -> Result<f64, StudyError> + Sync),
+    metric: Metric,
+    required: f64,
+    (lo, hi): (f64, f64),
+    rel_tol: f64,
+) -> Result<Search, StudyError> {
+    let at_least = !metric.larger_is_worse();
+    let feasible = |v: f64| {
+        if at_least {
+            v >= required
+        } else {
+            v <= required
+        }
+    };
     let n = 9;
     let scan: Vec<f64> = (0..n)
         .map(|k| lo * (hi / lo).powf(k as f64 / (n - 1) as f64))
@@ -171,16 +231,16 @@ pub fn smallest_section(
             .filter(|(_, v)| v.is_finite())
             .map(|(s, v)| format!("{v:e} at scale {s:.3}"))
             .next_back()
-            .unwrap_or_else(|| "every run failed".into());
+            .unwrap_or_else(|| "no run gave a finite value".into());
         return Err(StudyError::Infeasible {
             metric: metric.to_string(),
+            at_least,
             required,
             lo,
             hi,
             reason: format!("at the largest scale: {best}"),
         });
     };
-    let monotone = scanned[k..].iter().all(|(_, v)| feasible(*v));
     let (mut a, mut b) = (if k == 0 { lo } else { scanned[k - 1].0 }, scanned[k].0);
     let mut vb = scanned[k].1;
     if k > 0 {
@@ -197,14 +257,76 @@ pub fn smallest_section(
         }
     }
     evaluations.sort_by(|x, y| x.0.total_cmp(&y.0));
-    let section = sides(b);
-    Ok(SizingResult {
-        link: link_name,
+    let monotone = monotone(&evaluations);
+    Ok(Search {
         scale: b,
-        section,
         value: vb,
-        beam_mass: density * section[0] * section[1] * length,
         evaluations,
         monotone,
     })
+}
+
+/// Whether the values of `evaluations` (in scale order) are monotone: all finite (a failed run or a
+/// settling time that did not settle breaks it) and never rising after falling, nor falling after
+/// rising. Only then is the first feasible scale the boundary of the feasible set.
+pub(crate) fn monotone(evaluations: &[(f64, f64)]) -> bool {
+    if evaluations.iter().any(|(_, v)| !v.is_finite()) {
+        return false;
+    }
+    let steps = evaluations.windows(2).map(|w| w[1].1 - w[0].1);
+    let (rises, falls) = steps.fold((false, false), |(r, f), d| (r || d > 0.0, f || d < 0.0));
+    !(rises && falls)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An error that falls with the scale to 0.5 at s = 2, then rises again (a heavier section
+    /// overshooting more) while staying within the requirement of 1: every scanned scale from the
+    /// first feasible one on meets it, yet the values are not monotone and a smaller feasible scale
+    /// could hide between evaluations, so `monotone` is false.
+    #[test]
+    fn monotone_means_the_evaluations_are() {
+        let dip = |s: f64| {
+            Ok(if s <= 2.0 {
+                1.0 / s
+            } else {
+                0.5 + 0.1 * (s - 2.0)
+            })
+        };
+        let r = smallest_feasible(&dip, Metric::PeakEndPointError, 1.0, (0.25, 4.0), 1e-3).unwrap();
+        assert!((r.scale - 1.0).abs() < 2e-3, "{}", r.scale);
+        assert!(r.value <= 1.0);
+        assert!(!r.monotone);
+        // 1/s alone is monotone; the search finds s = 1 within the tolerance.
+        let r = smallest_feasible(
+            &|s| Ok(1.0 / s),
+            Metric::PeakEndPointError,
+            1.0,
+            (0.25, 4.0),
+            1e-3,
+        )
+        .unwrap();
+        assert!(r.monotone && (r.scale - 1.0).abs() < 2e-3);
+        assert!(r.evaluations.windows(2).all(|w| w[0].0 < w[1].0));
+        // A failed run (NaN) or an unsettled one (+∞) among the evaluations breaks monotonicity.
+        assert!(!monotone(&[(1.0, 2.0), (2.0, f64::NAN), (3.0, 0.5)]));
+        assert!(!monotone(&[(1.0, f64::INFINITY), (2.0, 1.0)]));
+        assert!(monotone(&[(1.0, 2.0), (2.0, 2.0), (3.0, 0.5)]));
+    }
+
+    /// A frequency must be at least the requirement: the message says ≥, an error's says ≤.
+    #[test]
+    fn infeasible_requirements_print_their_relation() {
+        let low = |s: f64| Ok(s);
+        let e = smallest_feasible(&low, Metric::NaturalFrequency(1), 10.0, (0.5, 2.0), 1e-3)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("f1 ≥ 10"), "{e}");
+        let e = smallest_feasible(&low, Metric::PeakEndPointError, 0.1, (0.5, 2.0), 1e-3)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("peak_error ≤ 0.1"), "{e}");
+    }
 }
