@@ -106,6 +106,24 @@ impl fmt::Display for ModeGroup {
     }
 }
 
+impl ModeGroup {
+    /// A short name for a legend: `forearm w`, `forearm v`, `forearm twist`, `joint elbow`,
+    /// `motor currents` (the `Display` form adds the axes: `forearm w (along y)`).
+    pub fn short_name(&self) -> String {
+        match self {
+            ModeGroup::Link { link, plane } => format!(
+                "{link} {}",
+                match plane {
+                    Plane::W => "w",
+                    Plane::V => "v",
+                }
+            ),
+            ModeGroup::Twist { link } => format!("{link} twist"),
+            other => other.to_string(),
+        }
+    }
+}
+
 /// One mode.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mode {
@@ -524,8 +542,10 @@ pub struct CampbellDiagram {
     /// mode m at `speeds[k]`. Modes are ordered by frequency at each speed (curves may swap at crossings).
     pub frequencies: Vec<Vec<f64>>,
     /// The group (link and plane, or joint) holding most of each mode's kinetic energy, as in
-    /// `frequencies`.
+    /// `frequencies`, as text ([`ModeGroup`]'s `Display`).
     pub dominant: Vec<Vec<String>>,
+    /// The same groups ([`ModeGroup::short_name`] names them for a legend).
+    pub dominant_groups: Vec<Vec<ModeGroup>>,
 }
 
 impl CampbellDiagram {
@@ -548,6 +568,7 @@ pub fn campbell_diagram(
 ) -> Result<CampbellDiagram, ModesError> {
     let mut frequencies = Vec::with_capacity(speeds.len());
     let mut dominant = Vec::with_capacity(speeds.len());
+    let mut dominant_groups = Vec::with_capacity(speeds.len());
     for &omega in speeds {
         let mut o = options.clone();
         o.spin.retain(|(j, _)| j != joint);
@@ -556,11 +577,13 @@ pub fn campbell_diagram(
         let elastic: Vec<&Mode> = analysis.modes.iter().filter(|m| !m.rigid_body).collect();
         frequencies.push(elastic.iter().map(|m| m.frequency_hz).collect());
         dominant.push(elastic.iter().map(|m| m.dominant().0.to_string()).collect());
+        dominant_groups.push(elastic.iter().map(|m| m.dominant().0.clone()).collect());
     }
     Ok(CampbellDiagram {
         joint: joint.to_string(),
         speeds: speeds.to_vec(),
         frequencies,
         dominant,
+        dominant_groups,
     })
 }

@@ -325,7 +325,30 @@ fn campbell_diagram_obeys_the_lead_lag_law_at_every_speed() {
         }
         assert!(v[0] >= previous_flap, "flap frequency falls at Ω = {omega}");
         previous_flap = v[0];
+        // The groups behind the text, and their legend names: link and plane.
+        let names: Vec<String> = d.dominant_groups[k]
+            .iter()
+            .map(ModeGroup::short_name)
+            .collect();
+        for (name, text) in names.iter().zip(&d.dominant[k]) {
+            assert!(["beam w", "beam v"].contains(&name.as_str()), "{name}");
+            assert!(text.starts_with(name.as_str()), "{text} / {name}");
+        }
     }
+    assert_eq!(
+        ModeGroup::Twist {
+            link: "forearm".into()
+        }
+        .short_name(),
+        "forearm twist"
+    );
+    assert_eq!(
+        ModeGroup::Joint {
+            joint: "elbow".into()
+        }
+        .short_name(),
+        "joint elbow"
+    );
     // Ω = 0: clamped-free, f = (βL)²/(2π) √(EI/ρAL⁴) with L = 10 m, EI = 1.4e4 N·m², ρA = 1.2 kg/m.
     let scale = (1.4e4f64 / (1.2 * 1e4)).sqrt() / std::f64::consts::TAU;
     for (m, beta) in [(0, 1.875104068711961f64), (2, 4.694091132974175)] {

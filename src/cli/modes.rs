@@ -260,7 +260,7 @@ fn campbell(
         let mut series: Vec<(String, Vec<f64>, Vec<f64>)> = (0..shown)
             .map(|k| {
                 (
-                    format!("mode {} ({})", k + 1, d.dominant[d.dominant.len() - 1][k]),
+                    campbell_label(&d, k),
                     d.speeds.clone(),
                     d.frequencies.iter().map(|f| f[k]).collect(),
                 )
@@ -283,6 +283,15 @@ fn campbell(
         note(&format!("wrote {}\n", path.display()));
     }
     Ok(())
+}
+
+/// The legend entry of mode `k` in a Campbell diagram: the link and plane (or joint) that holds most of
+/// its energy at the highest speed, and its rank, e.g. `forearm w (f1)`.
+fn campbell_label(d: &CampbellDiagram, k: usize) -> String {
+    match d.dominant_groups.last().and_then(|g| g.get(k)) {
+        Some(group) => format!("{} (f{})", group.short_name(), k + 1),
+        None => format!("f{}", k + 1),
+    }
 }
 
 fn summary(robot: &chain::RobotDescription, d: &CampbellDiagram, m: usize) -> String {
