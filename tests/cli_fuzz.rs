@@ -348,7 +348,7 @@ fn command_flags(
             let study = cmd == "sweep";
             let mut v = vec![
                 boxed(flag(
-                    "--maneuver",
+                    "--prescribe",
                     one((name(joints), profile()).prop_map(|(j, p)| format!("{j}={p}"))),
                 )),
                 drive("--torque"),
@@ -360,7 +360,8 @@ fn command_flags(
                     "--end-point",
                     one(name(links).prop_map(|l| format!("tip:{l}"))),
                 )),
-                boxed(flag("--json", one(out_path("json")))),
+                boxed(flag("--json-file", one(out_path("json")))),
+                boxed(Just(vec!["--json".to_string()])),
             ];
             if study {
                 v.extend([
@@ -501,7 +502,7 @@ fn command_flags(
             )),
         ],
         "sweep" => vec![
-            boxed(flag("--maneuver", one(maneuver.clone()))),
+            boxed(flag("--prescribe", one(maneuver.clone()))),
             boxed(flag("--t-end", one(t_end()))),
             boxed(flag("--metric", metric())),
             boxed(flag("--param", one(param))),
@@ -511,7 +512,7 @@ fn command_flags(
             )),
         ],
         "size" => vec![
-            boxed(flag("--maneuver", one(maneuver))),
+            boxed(flag("--prescribe", one(maneuver))),
             boxed(flag("--t-end", one(t_end()))),
             boxed(flag("--metric", metric())),
             boxed(flag("--require", one(prop_oneof![5 => Just("0.02".to_string()), 1 => hostile()]))),

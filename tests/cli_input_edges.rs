@@ -17,7 +17,7 @@ fn negative_numbers_reach_the_range_checks() {
     let rig = rig();
     let rig = rig.to_str().unwrap();
     let maneuver = [
-        "--maneuver",
+        "--prescribe",
         "motor=cycloidal:0.3,1",
         "--metric",
         "peak_error",

@@ -129,7 +129,7 @@ fn sweep_and_size_stop_on_a_signal_without_output() {
     let dir = TempDir::new("interrupt-studies");
     let rig = rig();
     let (csv, json) = (dir.0.join("sweep.csv"), dir.0.join("sweep.json"));
-    let maneuver = ["--maneuver", "motor=cycloidal:0.3,1", "--t-end", "2000"];
+    let maneuver = ["--prescribe", "motor=cycloidal:0.3,1", "--t-end", "2000"];
     let sweep = [
         &[
             "sweep",
@@ -145,7 +145,7 @@ fn sweep_and_size_stop_on_a_signal_without_output() {
             "peak_error",
             "--out",
             s(&csv),
-            "--json",
+            "--json-file",
             s(&json),
         ],
     ]
@@ -158,7 +158,7 @@ fn sweep_and_size_stop_on_a_signal_without_output() {
     let size = [
         &["size", s(&rig), "--bounds", "0.5:4", "--require", "1e-3"][..],
         &maneuver,
-        &["--metric", "peak_error", "--json", s(&json)],
+        &["--metric", "peak_error", "--json-file", s(&json)],
     ]
     .concat();
     let (status, stderr) = interrupted(&size, libc::SIGINT);
@@ -197,7 +197,7 @@ fn an_interrupted_sweep_is_finished_from_its_journal() {
             "48",
             "--seed",
             "2",
-            "--maneuver",
+            "--prescribe",
             "motor=cycloidal:0.3,1",
             "--t-end",
             "2",

@@ -110,3 +110,50 @@ fn the_command_files_share_nothing_through_main() {
         assert!(dir.join(format!("{c}.rs")).is_file(), "src/cli/{c}.rs");
     }
 }
+
+/// `--gravity` reads the same in every command that takes it: one shared option, one description.
+#[test]
+fn gravity_is_described_one_way() {
+    let mut descriptions = std::collections::BTreeSet::new();
+    let mut with_gravity = Vec::new();
+    for c in COMMANDS {
+        let long = help(&[c, "--help"]);
+        let mut lines = long
+            .lines()
+            .skip_while(|l| !l.trim_start().starts_with("--gravity"));
+        if lines.next().is_none() {
+            continue;
+        }
+        with_gravity.push(c);
+        let text: Vec<&str> = lines
+            .take_while(|l| !l.trim_start().starts_with("--") && !l.trim_start().starts_with("-q"))
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect();
+        descriptions.insert(text.join(" "));
+    }
+    assert!(
+        with_gravity.len() >= 8,
+        "commands with --gravity: {with_gravity:?}"
+    );
+    assert_eq!(descriptions.len(), 1, "{descriptions:#?}");
+}
+
+/// The guide's command table has a row for every command (and for `compare`).
+#[test]
+fn the_guide_lists_every_command() {
+    let guide =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/guide.md"))
+            .expect("docs/guide.md");
+    let rows: Vec<&str> = guide
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .filter_map(|l| l.split([' ', '`']).next())
+        .collect();
+    for c in COMMANDS.iter().chain(&["compare"]) {
+        assert!(
+            rows.contains(c),
+            "docs/guide.md has no row for `{c}`: {rows:?}"
+        );
+    }
+}

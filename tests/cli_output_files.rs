@@ -175,7 +175,7 @@ fn every_command_checks_its_output_paths_first() {
     std::fs::write(&file, "x").unwrap();
     let missing = dir.0.join("missing").join("r.json");
     let rig = rig();
-    let maneuver = ["--maneuver", "motor=cycloidal:0.3,1", "--t-end", "1"];
+    let maneuver = ["--prescribe", "motor=cycloidal:0.3,1", "--t-end", "1"];
     let sweep = [
         "sweep",
         s(&rig),
@@ -189,28 +189,28 @@ fn every_command_checks_its_output_paths_first() {
             [
                 &sweep[..],
                 &maneuver,
-                &["--metric", "peak_error", "--json", s(&missing)],
+                &["--metric", "peak_error", "--json-file", s(&missing)],
             ]
             .concat(),
-            format!("--json {}", s(&missing)),
+            format!("--json-file {}", s(&missing)),
         ),
         (
             [
                 &["size", s(&rig), "--bounds", "0.5:4", "--require", "1"][..],
                 &maneuver,
-                &["--metric", "peak_error", "--json", s(&missing)],
+                &["--metric", "peak_error", "--json-file", s(&missing)],
             ]
             .concat(),
-            format!("--json {}", s(&missing)),
+            format!("--json-file {}", s(&missing)),
         ),
         (
             [
                 &sweep[..],
                 &maneuver,
-                &["--metric", "peak_error", "--out", "-", "--json", "-"],
+                &["--metric", "peak_error", "--out", "-", "--json-file", "-"],
             ]
             .concat(),
-            "--json -: another output already goes to standard output".into(),
+            "--json-file -: another output already goes to standard output".into(),
         ),
         (
             vec!["paper", "--out", s(&file)],

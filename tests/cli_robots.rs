@@ -153,7 +153,7 @@ fn every_command_runs_on_every_shipped_robot() {
             &param,
             "--grid",
             "2",
-            "--maneuver",
+            "--prescribe",
             &drive,
             "--t-end",
             "0.05",

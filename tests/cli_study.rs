@@ -25,7 +25,7 @@ fn sweep_writes_csv_json_and_plot_and_names_the_worst_case() {
         .args(["sweep", rig().to_str().unwrap()])
         .args(["--param", "zeta_L=-0.26:0.26", "--grid", "3"])
         .args([
-            "--maneuver",
+            "--prescribe",
             "motor=cycloidal:0.3,1",
             "--t-end",
             "1.5",
@@ -36,7 +36,7 @@ fn sweep_writes_csv_json_and_plot_and_names_the_worst_case() {
         .args([
             "--out",
             csv.to_str().unwrap(),
-            "--json",
+            "--json-file",
             json.to_str().unwrap(),
         ])
         .args(["--plot", png.to_str().unwrap()])
@@ -79,7 +79,7 @@ fn size_finds_a_section() {
             "0.5:4",
         ])
         .args([
-            "--maneuver",
+            "--prescribe",
             "motor=cycloidal:0.3,1",
             "--t-end",
             "1.5",
@@ -94,7 +94,7 @@ fn size_finds_a_section() {
             "--tolerance",
             "1e-2",
         ])
-        .args(["--json", json.to_str().unwrap()])
+        .args(["--json-file", json.to_str().unwrap()])
         .output()
         .unwrap();
     assert!(
@@ -110,7 +110,7 @@ fn size_finds_a_section() {
     let out = flexrobot()
         .args(["size", rig().to_str().unwrap(), "--bounds", "0.5:0.6"])
         .args([
-            "--maneuver",
+            "--prescribe",
             "motor=cycloidal:0.3,1",
             "--t-end",
             "1",
@@ -138,7 +138,7 @@ fn bad_input_exits_2_with_the_place() {
             "peak_error",
         ),
         (
-            &["--param", "zeta_L=0:0.1", "--maneuver", "motr=step:1"],
+            &["--param", "zeta_L=0:0.1", "--prescribe", "motr=step:1"],
             "motor",
         ),
     ];
@@ -149,12 +149,46 @@ fn bad_input_exits_2_with_the_place() {
         if !args.contains(&"--metric") {
             cmd.args(["--metric", "peak_error"]);
         }
-        if !args.contains(&"--maneuver") {
-            cmd.args(["--maneuver", "motor=cycloidal:0.3,1"]);
+        if !args.contains(&"--prescribe") {
+            cmd.args(["--prescribe", "motor=cycloidal:0.3,1"]);
         }
         let out = cmd.output().unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(expect), "{args:?}: {err}");
     }
+}
+
+/// One spelling per thing: `--prescribe` (as in `simulate`), `--json` a flag printing JSON on standard
+/// output, `--json-file FILE` for the file; the old `--maneuver` and `--json FILE` are refused.
+#[test]
+fn study_options_are_spelled_as_elsewhere() {
+    let study = |args: &[&str]| {
+        flexrobot()
+            .args(["sweep", rig().to_str().unwrap(), "--param", "zeta_L=0:0.1"])
+            .args(["--grid", "2", "--t-end", "0.2", "--metric", "f1", "-q"])
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let out = study(&["--maneuver", "motor=cycloidal:0.3,1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--maneuver"));
+    let out = study(&["--prescribe", "motor=cycloidal:0.3,1", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["samples"].as_array().unwrap().len(), 2);
+    assert_eq!(j["metrics"][0]["name"], "f1");
+    let file = tmp("spelled.json");
+    let out = study(&[
+        "--prescribe",
+        "motor=cycloidal:0.3,1",
+        "--json",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "--json takes no value");
 }

@@ -26,7 +26,7 @@ fn sweep(seed: &str, extra: &[&str]) -> std::process::Output {
             "6",
             "--seed",
             seed,
-            "--maneuver",
+            "--prescribe",
             "motor=cycloidal:0.3,0.3",
             "--t-end",
             "0.4",
@@ -50,7 +50,7 @@ fn a_resumed_sweep_equals_the_uninterrupted_one() {
         &[
             "--out",
             s(&p("full.csv")),
-            "--json",
+            "--json-file",
             s(&p("full.json")),
             "--resume",
             s(&p("full.journal")),
@@ -83,7 +83,7 @@ fn a_resumed_sweep_equals_the_uninterrupted_one() {
         &[
             "--out",
             s(&p("resumed.csv")),
-            "--json",
+            "--json-file",
             s(&p("resumed.json")),
             "--resume",
             s(&p("partial.journal")),

@@ -32,11 +32,10 @@ impl OnOff {
     }
 }
 
-/// `--gravity on|off` of the commands that evaluate the model at one state (`dynamics`, `linearize`,
-/// `modes`, `equations`, `codegen`).
+/// `--gravity on|off`, described one way in every command that takes it.
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct Gravity {
-    /// Gravity on or off.
+    /// Gravity along −z of the robot's root frame: on (9.81 m/s²) or off.
     #[arg(long, value_enum, default_value_t = OnOff::On)]
     pub gravity: OnOff,
 }

@@ -1,6 +1,7 @@
-//! The maneuver options `sweep` and `size` share, and their study errors' exit codes.
+//! The maneuver options the study commands share (`sweep`, `size`), and their study errors' exit
+//! codes.
 
-use super::args::{OnOff, drive_profile, drive_spec};
+use super::args::{Gravity, drive_profile, drive_spec};
 use super::common::{Failure, bad, failed};
 use flexrobot::study::{EndPoint, Maneuver, ManeuverDrive, StudyError};
 
@@ -8,8 +9,8 @@ use flexrobot::study::{EndPoint, Maneuver, ManeuverDrive, StudyError};
 #[derive(clap::Args, Debug)]
 pub struct ManeuverArgs {
     /// Prescribe a joint's motion: JOINT=PROFILE (repeatable; profiles as in `simulate`).
-    #[arg(long, alias = "prescribe", value_name = "JOINT=PROFILE")]
-    maneuver: Vec<String>,
+    #[arg(long, value_name = "JOINT=PROFILE")]
+    prescribe: Vec<String>,
     /// Drive a joint with a torque (N·m) or force (N): JOINT=PROFILE (repeatable).
     #[arg(long, value_name = "JOINT=PROFILE")]
     torque: Vec<String>,
@@ -22,9 +23,8 @@ pub struct ManeuverArgs {
     /// Residual metrics look at t >= this time (s); default half of --t-end.
     #[arg(long, value_name = "T")]
     residual_from: Option<f64>,
-    /// Gravity along −z (9.81 m/s²), or none.
-    #[arg(long, value_enum, default_value_t = OnOff::On)]
-    gravity: OnOff,
+    #[command(flatten)]
+    gravity: Gravity,
     /// DOP853 relative tolerance.
     #[arg(long, default_value_t = 1e-8)]
     rtol: f64,
@@ -45,7 +45,7 @@ impl ManeuverArgs {
         }
         let mut drives = Vec::new();
         for (option, specs) in [
-            ("maneuver", &self.maneuver),
+            ("prescribe", &self.prescribe),
             ("torque", &self.torque),
             ("voltage", &self.voltage),
         ] {
@@ -53,7 +53,7 @@ impl ManeuverArgs {
                 let (joint, profile) = drive_spec(option, spec, "motor=cycloidal:0.3,1")?;
                 let p = drive_profile(option, spec, profile)?;
                 let drive = match option {
-                    "maneuver" => ManeuverDrive::Prescribed(p),
+                    "prescribe" => ManeuverDrive::Prescribed(p),
                     "torque" => ManeuverDrive::Torque(p),
                     _ => ManeuverDrive::Voltage(p),
                 };
@@ -62,7 +62,7 @@ impl ManeuverArgs {
         }
         if drives.is_empty() {
             return Err(bad(
-                "no maneuver: give --maneuver JOINT=PROFILE (or --torque / --voltage)",
+                "no maneuver: give --prescribe JOINT=PROFILE (or --torque / --voltage)",
             ));
         }
         let mut m = Maneuver::new(self.t_end, drives);

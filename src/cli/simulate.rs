@@ -1,7 +1,7 @@
 //! `flexrobot simulate`: a run from rest (or a given state) under prescribed motions, torques or voltages,
 //! written as CSV and plotted.
 
-use super::args::{OnOff, drive_profile, drive_spec, values};
+use super::args::{Gravity, drive_profile, drive_spec, values};
 use super::common::{Failure, bad, emit, failed, load, note, output_path, plot_path, progress_bar};
 use chain::{
     ChainModel, Drive, Method, OutputTimes, Signal, Simulation, SimulationError, SimulationOption,
@@ -122,9 +122,8 @@ pub struct SimulateArgs {
     /// Feed a joint's DC motor with a voltage (V): JOINT=PROFILE (repeatable).
     #[arg(long, value_name = "JOINT=PROFILE")]
     voltage: Vec<String>,
-    /// Gravity (−9.81 m/s² along the root's z) on or off.
-    #[arg(long, value_enum, default_value_t = OnOff::On)]
-    gravity: OnOff,
+    #[command(flatten)]
+    gravity: Gravity,
     /// Relative tolerance of the adaptive integrator.
     #[arg(
         long,
@@ -180,7 +179,8 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Plot the tip deflections (or, without flexible links, the joint coordinates) to this .png or
-    /// .svg file.
+    /// .svg file: w and v in one panel, or one panel each when their peaks differ by more than 10×;
+    /// tip twists in a panel of their own.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
 }
@@ -456,40 +456,75 @@ fn prescribed_start(
     Ok(())
 }
 
-/// `--plot`: the tip deflections, or the joint coordinates of a robot without flexible links.
+/// `--plot`: the tip deflections, or the joint coordinates of a robot without flexible links. The w
+/// and v deflections share a panel unless their peaks differ by more than [`PANEL_RATIO`]; tip twists
+/// (rad) have a panel of their own.
 fn plot(out: &OutputPath, run: &Trajectory) -> Result<(), Failure> {
-    let (series, label): (Vec<(String, Vec<f64>)>, &str) = if run.flexible_links.is_empty() {
-        (
-            run.joints
-                .iter()
-                .map(|j| (j.clone(), run.column(&format!("q:{j}")).unwrap_or_default()))
-                .collect(),
-            "joint coordinate (rad or m)",
+    use flexrobot::plot::{Panel, panels_by_magnitude, plot_panels};
+    let title = |what: &str| format!("{}: {what}", run.robot);
+    if run.flexible_links.is_empty() {
+        let series: Vec<(String, Vec<f64>)> = run
+            .joints
+            .iter()
+            .zip(&run.joint_coordinates)
+            .map(|(j, &c)| (j.clone(), run.q.iter().map(|q| q[c]).collect()))
+            .collect();
+        let label = "joint coordinate (rad or m)";
+        return flexrobot::plot::plot_time_series(
+            out.path(),
+            &title("joint coordinate"),
+            &series,
+            &run.times,
+            label,
         )
-    } else {
-        (
-            run.flexible_links
+        .map_err(|e| failed(format!("--plot: {e}")));
+    }
+    let field = |p: usize, label: &str| Panel {
+        y_label: label.into(),
+        series: run
+            .flexible_links
+            .iter()
+            .enumerate()
+            .map(|(i, l)| {
+                (
+                    format!("{}(L) of {l}", ["w", "v"][p]),
+                    run.tip_deflections.iter().map(|d| d[i][p]).collect(),
+                )
+            })
+            .collect(),
+        references: Vec::new(),
+    };
+    let mut panels = panels_by_magnitude(
+        vec![
+            field(0, "tip deflection w, along y (m)"),
+            field(1, "tip deflection v, along z (m)"),
+        ],
+        "tip deflection (m)",
+        PANEL_RATIO,
+    );
+    if !run.twisting_links.is_empty() {
+        panels.push(Panel {
+            y_label: "tip twist (rad)".into(),
+            series: run
+                .twisting_links
                 .iter()
-                .flat_map(|l| {
-                    ["w", "v"].map(|p| {
-                        (
-                            format!("{p}(L) of {l}"),
-                            run.column(&format!("tip_{p}:{l}")).unwrap_or_default(),
-                        )
-                    })
+                .enumerate()
+                .map(|(i, l)| {
+                    (
+                        format!("twist(L) of {l}"),
+                        run.tip_twists.iter().map(|t| t[i]).collect(),
+                    )
                 })
                 .collect(),
-            "tip deflection (m)",
-        )
-    };
-    let title = format!(
-        "{}: {}",
-        run.robot,
-        label.split(" (").next().unwrap_or(label)
-    );
-    flexrobot::plot::plot_time_series(out.path(), &title, &series, &run.times, label)
+            references: Vec::new(),
+        });
+    }
+    plot_panels(out.path(), &title("tip deflection"), &run.times, &panels)
         .map_err(|e| failed(format!("--plot: {e}")))
 }
+
+/// w and v share a panel of `--plot` unless one's peak exceeds the other's by more than this factor.
+const PANEL_RATIO: f64 = 10.0;
 
 /// The index and value of the largest |x|.
 fn max_abs(x: impl Iterator<Item = f64>) -> (usize, f64) {

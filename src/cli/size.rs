@@ -1,7 +1,9 @@
 //! `flexrobot size`: the smallest section of a flexible link that meets a requirement
 //! ([`flexrobot::study::smallest_section`]).
 
-use super::common::{Failure, bad, emit, failed, note, output_path, read_text, write_whole};
+use super::common::{
+    Failure, bad, emit, emit_json, failed, note, output_path, read_text, write_whole,
+};
 use super::maneuver::{ManeuverArgs, study_failure};
 use flexrobot::output::OutputKind;
 use flexrobot::study::{Metric, SectionScale, StudyError, smallest_section};
@@ -10,12 +12,12 @@ use std::path::PathBuf;
 /// The search and an example, for `--help`.
 pub const EXAMPLES: &str = "\
 Finds the smallest scale s in --bounds of the nominal rectangular section (thickness, width or both) for
-which --metric meets --require (<= for errors and times, >= for frequencies), by a coarse scan of 9 scales
+which --metric meets --require (≤ for errors and times, ≥ for frequencies), by a coarse scan of 9 scales
 then bisection.
 
 Example:
   flexrobot size robots/paper_rig_roll0.urdf --scale thickness --bounds 0.5:4 \\
-      --maneuver motor=cycloidal:0.3,1 --t-end 2 --metric peak_error --require 0.02";
+      --prescribe motor=cycloidal:0.3,1 --t-end 2 --metric peak_error --require 0.02";
 
 /// Dimension selection: the smallest rectangular section of a flexible link that meets a required
 /// end-point accuracy (or frequency) for a maneuver.
@@ -44,9 +46,12 @@ pub struct SizeArgs {
     /// Relative width of the final bracket on the scale.
     #[arg(long, default_value_t = 1e-3)]
     tolerance: f64,
-    /// Write the result as JSON.
+    /// Print the result as JSON on standard output, instead of the sentence.
+    #[arg(long)]
+    json: bool,
+    /// Write the result as JSON to this file (whole or not at all).
     #[arg(long, value_name = "FILE")]
-    json: Option<PathBuf>,
+    json_file: Option<PathBuf>,
 }
 
 /// Which sides of the section scale.
@@ -59,7 +64,7 @@ pub enum ScaleArg {
 
 /// Runs the command.
 pub fn run(a: &SizeArgs) -> Result<(), Failure> {
-    let json = output_path("--json", a.json.as_deref(), OutputKind::File)?;
+    let json = output_path("--json-file", a.json_file.as_deref(), OutputKind::File)?;
     let (lo, hi) = a
         .bounds
         .split_once(':')
@@ -101,18 +106,21 @@ pub fn run(a: &SizeArgs) -> Result<(), Failure> {
         StudyError::Infeasible { .. } => failed(e.to_string()),
         e => study_failure(e),
     })?;
-    emit(&format!(
-        "smallest section of `{}` meeting {metric} {} {:e} {}: {:.4e} m (along y) x {:.4e} m (along z), scale {:.4} of nominal, beam mass {:.4} kg; {metric} = {:.6e} {} ({} runs in {:.1} s{})\n",
+    let sentence = format!(
+        "smallest section of `{}` meeting {metric} {} {:e} {}: {:.4e} m (along y) x {:.4e} m (along z), scale {:.4} of nominal, beam mass {:.4} kg; {metric} = {} ({} runs in {:.1} s{})\n",
         r.link,
-        if metric.larger_is_worse() { "<=" } else { ">=" },
+        if metric.larger_is_worse() {
+            "≤"
+        } else {
+            "≥"
+        },
         a.require,
         metric.unit(),
         r.section[0],
         r.section[1],
         r.scale,
         r.beam_mass,
-        r.value,
-        metric.unit(),
+        metric.format_value(r.value),
         r.evaluations.len(),
         started.elapsed().as_secs_f64(),
         if r.monotone {
@@ -120,14 +128,31 @@ pub fn run(a: &SizeArgs) -> Result<(), Failure> {
         } else {
             "; WARNING: the metric is not monotone in the scale over the bounds"
         }
-    ));
+    );
+    let evaluations: Vec<serde_json::Value> = r
+        .evaluations
+        .iter()
+        .map(|(s, v)| {
+            let mut e = serde_json::json!({"scale": s, "value": v});
+            if metric.is_not_settled(*v) {
+                e["not_settled"] = serde_json::json!(true);
+            }
+            e
+        })
+        .collect();
+    let v = serde_json::json!({
+        "link": r.link, "scale": r.scale, "section_m": r.section, "value": r.value,
+        "metric": metric.to_string(), "unit": metric.unit(), "required": a.require,
+        "relation": if metric.larger_is_worse() { "≤" } else { "≥" },
+        "beam_mass_kg": r.beam_mass, "monotone": r.monotone,
+        "evaluations": evaluations,
+    });
+    if a.json {
+        emit_json(&v)?;
+    } else {
+        emit(&sentence);
+    }
     if let Some(out) = &json {
-        let v = serde_json::json!({
-            "link": r.link, "scale": r.scale, "section_m": r.section, "value": r.value,
-            "metric": metric.to_string(), "unit": metric.unit(), "required": a.require,
-            "beam_mass_kg": r.beam_mass, "monotone": r.monotone,
-            "evaluations": r.evaluations.iter().map(|(s, v)| serde_json::json!({"scale": s, "value": v})).collect::<Vec<_>>(),
-        });
         let text = serde_json::to_string_pretty(&v).map_err(|e| failed(e.to_string()))?;
         write_whole(out, text.as_bytes())?;
         note(&format!("wrote {}\n", out.path().display()));

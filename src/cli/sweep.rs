@@ -1,10 +1,12 @@
 //! `flexrobot sweep`: tolerance and worst-case studies over parameter intervals ([`flexrobot::study`]).
 
 use super::common::{
-    Failure, bad, emit, failed, note, output_path, plot_path, progress_bar, read_text, write_whole,
+    Failure, bad, emit, emit_json, failed, note, output_path, plot_path, progress_bar, read_text,
+    write_whole,
 };
 use super::maneuver::{ManeuverArgs, study_failure};
 use flexrobot::output::{OutputKind, OutputPath};
+use flexrobot::plot::ScatterPanel;
 use flexrobot::study::{Design, Metric, Parameter, Sample, Sampling, StudyError, SweepResult};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -15,18 +17,23 @@ pub const EXAMPLES: &str = "\
 PARAMETERS (NAME[@TARGET]=FROM:TO, SI units, angles in rad; TARGET is the joint or flexible link, needed
 only when the robot has several candidates):
   zeta_L  mounting roll of the joint carrying a flexible link    zeta_A  tilt (pitch) of a moving joint
-  payload tip payload mass (kg)     width / thickness  sides of the rectangular section along z / y (m)
+  payload payload mass (kg), below  width / thickness  sides of the rectangular section along z / y (m)
   length  beam length (m)           E / density        material (Pa, kg/m³)
+payload@LINK is the mass of the payload the chain beyond LINK's tip carries: the rigid link at the end of
+that chain of joints, its inertia scaled with it. With nothing mounted on LINK, a 2 cm solid sphere is added
+at its tip. A chain that branches or reaches another flexible link (payload@ that one), or a payload link
+without mass, is refused.
 METRICS: peak_error, residual_error (t >= --residual-from), peak_out_of_plane (m), settling_time[:BAND]
-(s, band in m, default 1 mm), f1, f2, ... (Hz, at rest, prescribed joints held).
+(s, band in m, default 1 mm; `not settled` if the run ends outside the band: null with a not_settled flag
+in JSON, an empty CSV cell), f1, f2, ... (Hz, at rest, prescribed joints held).
 The end-point error is |p - p_rigid|: the end point against the undeformed robot at the same joint angles.
 
 Examples:
   flexrobot sweep robots/paper_rig_roll0.urdf --param zeta_L=-0.26:0.26 --grid 9 \\
-      --maneuver motor=cycloidal:0.3,1 --t-end 2 --metric peak_out_of_plane --metric peak_error \\
-      --out sweep.csv --json sweep.json --plot sweep.png
+      --prescribe motor=cycloidal:0.3,1 --t-end 2 --metric peak_out_of_plane --metric peak_error \\
+      --out sweep.csv --json-file sweep.json --plot sweep.png
   flexrobot sweep robots/paper_rig_roll0.urdf --param zeta_L=-0.1:0.1 --param payload=0:0.2 \\
-      --param thickness=0.0018:0.0022 --samples 64 --seed 1 --maneuver motor=cycloidal:0.3,1 --t-end 2 \\
+      --param thickness=0.0018:0.0022 --samples 64 --seed 1 --prescribe motor=cycloidal:0.3,1 --t-end 2 \\
       --metric residual_error --metric f1";
 
 /// Tolerance and worst-case study: vary parameters (mounting roll, tilt, payload, section, length,
@@ -59,16 +66,21 @@ pub struct SweepArgs {
     seed: u64,
     #[command(flatten)]
     maneuver: ManeuverArgs,
-    /// A figure to compute for each sample (repeatable; the first is plotted).
+    /// A figure to compute for each sample (repeatable; each is plotted).
     #[arg(long = "metric", value_name = "METRIC", required = true)]
     metrics: Vec<String>,
     /// Write every sample as CSV.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
-    /// Write the samples and the worst cases as JSON.
+    /// Print the samples and the worst cases as JSON on standard output, instead of the summary.
+    #[arg(long)]
+    json: bool,
+    /// Write the samples and the worst cases as JSON to this file (whole or not at all).
     #[arg(long, value_name = "FILE")]
-    json: Option<PathBuf>,
-    /// Plot the first metric against each parameter (.png or .svg).
+    json_file: Option<PathBuf>,
+    /// Plot every metric against each parameter (.png or .svg): one panel per metric, stacked; the x
+    /// axis is the parameter, or, when several vary, each parameter normalised to its interval (0 =
+    /// FROM, 1 = TO).
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
     /// Record each sample in this journal as it finishes (created if absent), and take the samples
@@ -81,7 +93,7 @@ pub struct SweepArgs {
 /// Runs the command.
 pub fn run(a: &SweepArgs) -> Result<(), Failure> {
     let out = output_path("--out", a.out.as_deref(), OutputKind::File)?;
-    let json = output_path("--json", a.json.as_deref(), OutputKind::File)?;
+    let json = output_path("--json-file", a.json_file.as_deref(), OutputKind::File)?;
     let plot_out = plot_path(a.plot.as_deref())?;
     let journal = output_path("--resume", a.resume.as_deref(), OutputKind::File)?;
     if journal.as_ref().is_some_and(OutputPath::is_stdout) {
@@ -89,7 +101,7 @@ pub fn run(a: &SweepArgs) -> Result<(), Failure> {
     }
     let journal = journal.map(|j| j.path().to_path_buf());
     if let Some(j) = &journal
-        && [&a.out, &a.json, &a.plot].contains(&&Some(j.clone()))
+        && [&a.out, &a.json_file, &a.plot].contains(&&Some(j.clone()))
     {
         return Err(bad(format!(
             "--resume {}: the journal must not be one of the outputs",
@@ -144,7 +156,11 @@ pub fn run(a: &SweepArgs) -> Result<(), Failure> {
         b.finish_and_clear();
     }
     let result = result.map_err(study_failure)?;
-    emit(&summary(&result, started.elapsed().as_secs_f64()));
+    if a.json {
+        emit_json(&result.to_json())?;
+    } else {
+        emit(&summary(&result, started.elapsed().as_secs_f64()));
+    }
     if result.failures() == result.samples.len() {
         let first = result
             .samples
@@ -161,7 +177,7 @@ pub fn run(a: &SweepArgs) -> Result<(), Failure> {
     }
     if let Some(out) = &json {
         let text = serde_json::to_string_pretty(&result.to_json())
-            .map_err(|e| failed(format!("--json: {e}")))?;
+            .map_err(|e| failed(format!("--json-file: {e}")))?;
         write_whole(out, text.as_bytes())?;
         note(&format!("wrote {}\n", out.path().display()));
     }
@@ -248,6 +264,7 @@ fn summary(r: &SweepResult, elapsed: f64) -> String {
     for (m, metric) in r.metrics.iter().enumerate() {
         if let Some(w) = r.worst(m) {
             let v = w.outcome.as_ref().map(|v| v[m]).unwrap_or(f64::NAN);
+            let value = metric.format_value(v);
             let at: Vec<String> = r
                 .parameters
                 .iter()
@@ -255,12 +272,7 @@ fn summary(r: &SweepResult, elapsed: f64) -> String {
                 .zip(&w.values)
                 .map(|((p, u), x)| format!("{p} = {x:.6e} {u}"))
                 .collect();
-            let _ = writeln!(
-                s,
-                "worst {metric}: {v:.6e} {} at {}",
-                metric.unit(),
-                at.join(", ")
-            );
+            let _ = writeln!(s, "worst {metric}: {value} at {}", at.join(", "));
         }
     }
     for sample in r.samples.iter().filter(|s| s.outcome.is_err()).take(3) {
@@ -271,63 +283,100 @@ fn summary(r: &SweepResult, elapsed: f64) -> String {
     s
 }
 
+/// `--plot`: one panel per metric, stacked, each metric against every parameter that varies. With
+/// one varying parameter the x axis is its value; with several, each is normalised to its interval
+/// (0 = FROM, 1 = TO) so that they share the axis. Samples that failed, and values that are not
+/// numbers (a settling time that did not settle), are left out and counted in the legend.
 fn plot(path: &Path, r: &SweepResult, design: &Design) -> Result<(), Failure> {
-    let metric = r.metrics[0];
-    let ok: Vec<(&Vec<f64>, f64)> = r
+    let ok: Vec<(&Vec<f64>, &Vec<f64>)> = r
         .samples
         .iter()
-        .filter_map(|s| s.outcome.as_ref().ok().map(|v| (&s.values, v[0])))
-        .filter(|(_, v)| v.is_finite())
+        .filter_map(|s| s.outcome.as_ref().ok().map(|m| (&s.values, m)))
         .collect();
-    // One scatter per parameter that varies, metric on the y axis; held parameters are skipped.
+    // Held parameters (FROM = TO) are skipped.
     let varying: Vec<usize> = (0..r.parameters.len())
         .filter(|&i| {
-            let first = ok.first().map(|(v, _)| v[i]);
-            ok.iter().any(|(v, _)| Some(v[i]) != first)
+            let range = &r.parameter_ranges[i];
+            range.end > range.start
         })
         .collect();
-    let series: Vec<(String, Vec<f64>, Vec<f64>)> = if varying.len() == 1 {
-        let i = varying[0];
-        vec![(
-            format!("{} samples", ok.len()),
-            ok.iter().map(|(v, _)| v[i]).collect(),
-            ok.iter().map(|(_, m)| *m).collect(),
-        )]
-    } else {
-        // Several parameters: each on its own normalised axis, 0 = FROM, 1 = TO.
-        varying
-            .iter()
-            .map(|&i| {
-                let (lo, hi) = ok
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (v, _)| {
-                        (a.min(v[i]), b.max(v[i]))
-                    });
-                (
-                    r.parameters[i].clone(),
-                    ok.iter().map(|(v, _)| (v[i] - lo) / (hi - lo)).collect(),
-                    ok.iter().map(|(_, m)| *m).collect(),
-                )
-            })
-            .collect()
-    };
-    let x_label = if varying.len() == 1 {
+    if varying.is_empty() {
+        return Err(failed(
+            "--plot: no parameter varies (every interval is a single value)",
+        ));
+    }
+    let single = varying.len() == 1;
+    let panels: Vec<ScatterPanel> = r
+        .metrics
+        .iter()
+        .enumerate()
+        .map(|(m, metric)| {
+            let points: Vec<(&Vec<f64>, f64)> = ok
+                .iter()
+                .map(|(v, ms)| (*v, ms[m]))
+                .filter(|(_, y)| y.is_finite())
+                .collect();
+            let left_out = ok.len() - points.len();
+            let note = if left_out == 0 {
+                String::new()
+            } else {
+                let why = if matches!(metric, Metric::SettlingTime { .. }) {
+                    flexrobot::study::NOT_SETTLED
+                } else {
+                    "not finite"
+                };
+                format!(" ({left_out} {why}, not drawn)")
+            };
+            let series = varying
+                .iter()
+                .map(|&i| {
+                    let name = if single {
+                        format!("{} samples{note}", points.len())
+                    } else {
+                        format!("{}{note}", r.parameters[i])
+                    };
+                    let x = points
+                        .iter()
+                        .map(|(v, _)| {
+                            if single {
+                                v[i]
+                            } else {
+                                r.interval_fraction(i, v[i])
+                            }
+                        })
+                        .collect();
+                    (name, x, points.iter().map(|(_, y)| *y).collect())
+                })
+                .collect();
+            ScatterPanel {
+                y_label: format!("{metric} ({})", metric.unit()),
+                series,
+            }
+        })
+        .filter(|p: &ScatterPanel| {
+            let drawn = p.series.iter().all(|(_, x, _)| !x.is_empty());
+            if !drawn {
+                note(&format!("--plot: no sample has a {} to draw\n", p.y_label));
+            }
+            drawn
+        })
+        .collect();
+    if panels.is_empty() {
+        return Err(failed("--plot: no sample has a value to draw"));
+    }
+    let x_label = if single {
         let i = varying[0];
         format!("{} ({})", r.parameters[i], r.parameter_units[i])
     } else {
         "parameter, normalised to its interval (0 = from, 1 = to)".to_string()
     };
+    let metrics: Vec<String> = r.metrics.iter().map(ToString::to_string).collect();
     let title = format!(
-        "{}: {metric} over {} samples",
+        "{}: {} over {} samples",
         design.nominal().name(),
+        metrics.join(", "),
         r.samples.len()
     );
-    flexrobot::plot::plot_scatter(
-        path,
-        &title,
-        &x_label,
-        &format!("{metric} ({})", metric.unit()),
-        &series,
-    )
-    .map_err(|e| failed(format!("--plot: {e}")))
+    flexrobot::plot::plot_scatter_panels(path, &title, &x_label, &panels)
+        .map_err(|e| failed(format!("--plot: {e}")))
 }
