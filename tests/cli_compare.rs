@@ -29,9 +29,9 @@ fn study() -> Command {
             robot("conventional_wrist_arm.urdf"),
             robot("elbow_roll_arm.urdf"),
         ])
-        .args(["--maneuver", "base_yaw=cycloidal:0.5,0.5"])
-        .args(["--maneuver", "wrist_roll=const:1.5707963267948966"])
-        .args(["--maneuver", "elbow_roll=const:1.5707963267948966"])
+        .args(["--prescribe", "base_yaw=cycloidal:0.5,0.5"])
+        .args(["--prescribe", "wrist_roll=const:1.5707963267948966"])
+        .args(["--prescribe", "elbow_roll=const:1.5707963267948966"])
         .args(["--t-end", "0.8", "--gravity", "off"]);
     c
 }
@@ -125,7 +125,7 @@ fn bad_input_is_exit_2_naming_it_before_any_run() {
     // A joint in no design.
     let out = flexrobot()
         .args(["compare", &robot("elbow_roll_arm.urdf")])
-        .args(["--maneuver", "base_yw=cycloidal:0.5,0.5", "--t-end", "0.5"])
+        .args(["--prescribe", "base_yw=cycloidal:0.5,0.5", "--t-end", "0.5"])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));

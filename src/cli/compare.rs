@@ -21,9 +21,9 @@ error, and every moving joint not driven is held at 0 unless --free names it.
 
 Example (the elbow-roll wrist against the conventional one, a 1 rad base yaw in 1 s):
   flexrobot compare robots/conventional_wrist_arm.urdf robots/elbow_roll_arm.urdf \\
-      --maneuver base_yaw=cycloidal:1,1 --t-end 2 --gravity off --plot compare.png
+      --prescribe base_yaw=cycloidal:1,1 --t-end 2 --gravity off --plot compare.png
 The same with the roll joint of each design turned by 90 degrees (each design has one of the two):
-  ... --maneuver wrist_roll=const:1.5708 --maneuver elbow_roll=const:1.5708";
+  ... --prescribe wrist_roll=const:1.5708 --prescribe elbow_roll=const:1.5708";
 
 /// Runs the same maneuver on several designs and prints one table: masses, first natural frequencies,
 /// peak and residual end-point error per axis, peak joint torques.

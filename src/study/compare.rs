@@ -487,10 +487,12 @@ impl Comparison {
             Panel {
                 y_label: "horizontal end-point error (m)".into(),
                 series: series(|d| d.x.hypot(d.y)),
+                references: Vec::new(),
             },
             Panel {
                 y_label: "vertical end-point error d_z (m)".into(),
                 series: series(|d| d.z),
+                references: Vec::new(),
             },
         ];
         plot_panels(

@@ -60,6 +60,9 @@ impl Component {
     }
 }
 
+/// How reports spell a settling time that did not settle ([`Metric::is_not_settled`]).
+pub const NOT_SETTLED: &str = "not settled";
+
 /// A scalar figure of one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
@@ -74,16 +77,19 @@ pub enum Metric {
     /// max over time and flexible links of |v(L)|, the tip deflection along each link's own z axis (m,
     /// `peak_tip_v`): in a rolled link's frame, not in world axes.
     PeakTipV,
-    /// The earliest time after which the end-point error |d| stays within `band` metres (s); the run's
-    /// end time if it never settles.
+    /// The earliest time after which the end-point error |d| stays within `band` metres (s). A run whose
+    /// last sample is still outside the band has not settled: its value is `f64::INFINITY` (later than
+    /// any time of the run), which [`Metric::is_not_settled`] recognises; it is the worst value a
+    /// sweep can find, fails every requirement of `size`, reads "not settled" in text, null with a
+    /// `not_settled` flag in JSON and an empty cell in CSV.
     SettlingTime {
         /// The band (m).
         band: f64,
     },
-    /// The k-th (1-based) natural frequency (Hz) of the structure linearised about the undeformed
-    /// maneuver's start pose (each prescribed joint at its profile's value at t = 0), gravity off, with the maneuver's prescribed joints held and the others free: the undamped
-    /// K φ = ω² M φ of `chain::modal_analysis` (as `flexrobot modes --method symmetric`), rigid-body modes
-    /// left out.
+    /// The k-th (1-based) natural frequency (Hz) of the undeformed structure linearised at the
+    /// maneuver's start pose (each prescribed joint at its profile's value at t = 0), gravity off, with
+    /// the prescribed joints held and the others free: the undamped K φ = ω² M φ of
+    /// `chain::modal_analysis` (as `flexrobot modes --eigen symmetric`), rigid-body modes left out.
     NaturalFrequency(usize),
 }
 
@@ -199,6 +205,20 @@ impl Metric {
         !matches!(self, Metric::NaturalFrequency(_))
     }
 
+    /// `true` if `value` of this metric means "not settled" (a settling time of `f64::INFINITY`).
+    pub fn is_not_settled(self, value: f64) -> bool {
+        matches!(self, Metric::SettlingTime { .. }) && value == f64::INFINITY
+    }
+
+    /// `value` with its unit for reports (`4.200000e-3 m`), or `not settled`.
+    pub fn format_value(self, value: f64) -> String {
+        if self.is_not_settled(value) {
+            NOT_SETTLED.to_string()
+        } else {
+            format!("{value:.6e} {}", self.unit())
+        }
+    }
+
     /// `true` if the metric needs a simulation (frequencies need only the model).
     pub(crate) fn needs_simulation(self) -> bool {
         !matches!(self, Metric::NaturalFrequency(_))
@@ -306,12 +326,12 @@ pub(crate) fn from_run(
             .flat_map(|row| row.iter().map(|d| d[1].abs()))
             .fold(0.0, f64::max),
         Metric::SettlingTime { band } => {
-            // The first sample after the last one outside the band.
+            // The first sample after the last one outside the band; none if the last is outside.
             let errors: Vec<f64> = end.component(Component::Norm).collect();
             match errors.iter().rposition(|&e| e > band) {
                 None => t.first().copied().unwrap_or(0.0),
                 Some(k) if k + 1 < t.len() => t[k + 1],
-                Some(_) => t.last().copied().unwrap_or(0.0),
+                Some(_) => f64::INFINITY,
             }
         }
         Metric::NaturalFrequency(_) => f64::NAN,

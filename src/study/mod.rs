@@ -25,7 +25,7 @@ pub use chain::EndPoint;
 pub use compare::{AxisErrors, Candidate, CompareOptions, Comparison, DesignSummary, compare};
 pub use design::{Design, Maneuver, ManeuverDrive, Sample, SweepResult};
 pub use error::StudyError;
-pub use metric::{Component, METRIC_NAMES, Metric, plane_normal};
+pub use metric::{Component, METRIC_NAMES, Metric, NOT_SETTLED, plane_normal};
 pub use parameter::{Parameter, SWEPT};
 pub use sampling::Sampling;
 pub use sizing::{SectionScale, SizingResult, smallest_section};
