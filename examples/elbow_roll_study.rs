@@ -19,27 +19,30 @@ fn source(file: &str) -> std::io::Result<String> {
     std::fs::read_to_string(format!("{}/robots/{file}", env!("CARGO_MANIFEST_DIR")))
 }
 
-/// The yaw move with each design's roll joint held at `roll` (rad); gravity off, so that the figures are
-/// the move's alone.
-fn maneuver(roll: f64) -> Result<Maneuver, Box<dyn std::error::Error>> {
+/// The yaw move alone; gravity off, so that the figures are the move's alone (`compare` holds the other
+/// joints at zero).
+fn yaw() -> Result<Maneuver, Box<dyn std::error::Error>> {
     let mut m = Maneuver::new(
         2.0,
-        vec![
-            (
-                "base_yaw".into(),
-                ManeuverDrive::Prescribed(Profile::cycloidal(1.0, 1.0)?),
-            ),
-            (
-                "wrist_roll".into(),
-                ManeuverDrive::Prescribed(Profile::constant(roll)?),
-            ),
-            (
-                "elbow_roll".into(),
-                ManeuverDrive::Prescribed(Profile::constant(roll)?),
-            ),
-        ],
+        vec![(
+            "base_yaw".into(),
+            ManeuverDrive::Prescribed(Profile::cycloidal(1.0, 1.0)?),
+        )],
     );
     m.gravity = [0.0; 3];
+    Ok(m)
+}
+
+/// The yaw move with each design's roll joint held at `roll` (rad): `wrist_roll` on the conventional
+/// arm, `elbow_roll` on the other (a drive applies to the designs that have its joint).
+fn maneuver(roll: f64) -> Result<Maneuver, Box<dyn std::error::Error>> {
+    let mut m = yaw()?;
+    for joint in ["wrist_roll", "elbow_roll"] {
+        m.drives.push((
+            joint.into(),
+            ManeuverDrive::Prescribed(Profile::constant(roll)?),
+        ));
+    }
     Ok(m)
 }
 
@@ -91,7 +94,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         row(label, &compare(&candidates, &maneuver(roll)?, &options)?);
     }
     // The payload: the mass of the payload the forearm carries, edited in each file as a study edits it.
-    for mass in [0.25, 1.0] {
+    for mass in [0.25, 0.5, 1.0] {
         let edited = candidates
             .iter()
             .map(|c| {
@@ -99,7 +102,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     &c.source,
                     &c.name,
                     &[Parameter::parse("payload@forearm=0:2")?],
-                    maneuver(0.0)?,
+                    yaw()?,
                     &[Metric::PeakError(Component::Norm)],
                     EndPoint::Last,
                 )?;
@@ -111,7 +114,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect::<Result<Vec<_>, Box<dyn std::error::Error>>>()?;
         row(
             &format!("payload {mass} kg"),
-            &compare(&edited, &maneuver(0.0)?, &options)?,
+            &compare(&edited, &yaw()?, &options)?,
         );
     }
     Ok(())
