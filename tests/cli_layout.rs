@@ -6,7 +6,7 @@ use std::path::Path;
 use std::process::Command;
 
 /// The commands, in the order `flexrobot --help` lists them.
-const COMMANDS: [&str; 11] = [
+const COMMANDS: [&str; 12] = [
     "check",
     "info",
     "simulate",
@@ -15,6 +15,7 @@ const COMMANDS: [&str; 11] = [
     "modes",
     "sweep",
     "size",
+    "compare",
     "paper",
     "equations",
     "codegen",
@@ -104,7 +105,7 @@ fn the_command_files_share_nothing_through_main() {
         );
         files += 1;
     }
-    // The eleven commands (sweep and size share `maneuver.rs`, linearize and modes `pose.rs`),
+    // The twelve commands (sweep, size and compare share `maneuver.rs`, linearize and modes `pose.rs`),
     // `common.rs`, `args.rs` and `mod.rs`.
     assert_eq!(files, COMMANDS.len() + 5);
     for c in COMMANDS {
@@ -151,7 +152,7 @@ fn the_guide_lists_every_command() {
         .filter_map(|l| l.strip_prefix("| `"))
         .filter_map(|l| l.split([' ', '`']).next())
         .collect();
-    for c in COMMANDS.iter().chain(&["compare"]) {
+    for c in &COMMANDS {
         assert!(
             rows.contains(c),
             "docs/guide.md has no row for `{c}`: {rows:?}"

@@ -206,9 +206,9 @@ fn sweep_from_equilibrium_starts_each_run_at_rest_in_the_sagged_shape() {
         let out = flexrobot()
             .args(["sweep", rig.to_str().unwrap(), "-q"])
             .args(["--param", "zeta_L=0:0", "--samples", "1"])
-            .args(["--maneuver", "motor=const:0", "--t-end", "0.3"])
+            .args(["--prescribe", "motor=const:0", "--t-end", "0.3"])
             .args(["--metric", "peak_error", "--metric", "residual_error"])
-            .args(["--json", json.to_str().unwrap()])
+            .args(["--json-file", json.to_str().unwrap()])
             .args(extra)
             .output()
             .unwrap();
