@@ -16,21 +16,9 @@ fn run_str(args: &[&str]) -> Output {
 }
 
 /// A uniform beam (EI = ρA = L = 1, one clamped-free mode per plane) on a joint `pitch` about y.
-const PITCHED_BEAM: &str = r#"<?xml version="1.0"?>
-<robot name="pitched_beam" xmlns:flex="urn:flexrobot:urdf:1">
-  <link name="base"/>
-  <link name="hub"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
-  <joint name="pitch" type="continuous">
-    <parent link="base"/><child link="hub"/><axis xyz="0 1 0"/>
-  </joint>
-  <joint name="clamp" type="fixed"><parent link="hub"/><child link="beam"/></joint>
-  <link name="beam">
-    <flex:beam length="1" modes="1" basis="clamped-free">
-      <flex:material youngs_modulus="1" density="1"/>
-      <flex:section area="1" i_y="1" i_z="1"/>
-    </flex:beam>
-  </link>
-</robot>"#;
+fn pitched_beam() -> String {
+    testkit::fixtures::unit_beam_on_hub("pitched_beam", "pitch", "0 1 0", 1.0, 1)
+}
 
 /// ω² (rad²/s²) of the w-plane mode in a `modes --json` report.
 fn w_omega_sq(v: &serde_json::Value) -> f64 {
@@ -49,7 +37,7 @@ fn modes_at_a_pose_given_by_q_or_at_take_the_pose_s_gravity_stiffness() {
     // θ about y, the beam carries the axial weight ρA g sin θ (L − x), and its w-plane mode has
     // ω² = β⁴ + g sin θ ∫(1 − x) φ'² / ∫ φ² = 12.3624 + 1.570878 g sin θ (EI = ρA = L = 1; the ratio by
     // composite Simpson on 4000 intervals).
-    let robot = TempRobot::new("pitched-beam", PITCHED_BEAM);
+    let robot = TempRobot::new("pitched-beam", &pitched_beam());
     let dir = TempDir::new("poses-at");
     let at = dir.0.join("pose.json");
     std::fs::write(&at, r#"{"q": {"pitch": 1.2}}"#).unwrap();

@@ -12,29 +12,12 @@ use flexlink::Plane;
 /// A uniform beam on a hub turning about z: E I = 1 (both planes), ρA = 1, L = 1, so that ω is in units
 /// of √(EI/ρAL⁴) (rad/s); hub inertia `jh` about z (kg·m²), clamp offset 0, `n` modes per plane.
 fn hub_beam(jh: f64, n: usize) -> RobotDescription {
-    let inertial = if jh > 0.0 {
-        format!(
-            r#"<inertial><mass value="1"/><inertia ixx="{jh}" ixy="0" ixz="0" iyy="{jh}" iyz="0" izz="{jh}"/></inertial>"#
-        )
-    } else {
-        String::new()
-    };
-    chain::from_str(&format!(
-        r#"<?xml version="1.0"?>
-<robot name="hub_beam" xmlns:flex="urn:flexrobot:urdf:1">
-  <link name="base"/>
-  <link name="hub">{inertial}</link>
-  <joint name="hub_joint" type="continuous">
-    <parent link="base"/><child link="hub"/><axis xyz="0 0 1"/>
-  </joint>
-  <joint name="clamp" type="fixed"><parent link="hub"/><child link="beam"/></joint>
-  <link name="beam">
-    <flex:beam length="1" modes="{n}" basis="clamped-free">
-      <flex:material youngs_modulus="1" density="1"/>
-      <flex:section area="1" i_y="1" i_z="1"/>
-    </flex:beam>
-  </link>
-</robot>"#
+    chain::from_str(&testkit::fixtures::unit_beam_on_hub(
+        "hub_beam",
+        "hub_joint",
+        "0 0 1",
+        jh,
+        n,
     ))
     .unwrap()
 }

@@ -84,22 +84,12 @@ fn free_shoulder_with_held_elbow_has_the_closed_form_frequency_at_every_pose() {
 
 /// A uniform beam (EI = ρA = L = 1, one clamped-free mode per plane) on a held joint about `axis`.
 fn pitched_beam(axis: &str) -> RobotDescription {
-    chain::from_str(&format!(
-        r#"<?xml version="1.0"?>
-<robot name="pitched_beam" xmlns:flex="urn:flexrobot:urdf:1">
-  <link name="base"/>
-  <link name="hub"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
-  <joint name="pitch" type="continuous">
-    <parent link="base"/><child link="hub"/><axis xyz="{axis}"/>
-  </joint>
-  <joint name="clamp" type="fixed"><parent link="hub"/><child link="beam"/></joint>
-  <link name="beam">
-    <flex:beam length="1" modes="1" basis="clamped-free">
-      <flex:material youngs_modulus="1" density="1"/>
-      <flex:section area="1" i_y="1" i_z="1"/>
-    </flex:beam>
-  </link>
-</robot>"#
+    chain::from_str(&testkit::fixtures::unit_beam_on_hub(
+        "pitched_beam",
+        "pitch",
+        axis,
+        1.0,
+        1,
     ))
     .unwrap()
 }

@@ -633,14 +633,19 @@ impl Design {
     }
 }
 
-/// The joint or link a parameter applies to: the one named, or the only candidate.
-fn resolve_target(robot: &RobotDescription, p: &Parameter) -> Result<String, StudyError> {
-    let flexible: Vec<&str> = robot
+/// The names of the robot's flexible links, in file order.
+pub(super) fn flexible_links(robot: &RobotDescription) -> Vec<&str> {
+    robot
         .links()
         .iter()
         .filter(|l| l.beam().is_some())
         .map(|l| l.name.as_str())
-        .collect();
+        .collect()
+}
+
+/// The joint or link a parameter applies to: the one named, or the only candidate.
+fn resolve_target(robot: &RobotDescription, p: &Parameter) -> Result<String, StudyError> {
+    let flexible = flexible_links(robot);
     let target_error = |reason: String| StudyError::Target {
         parameter: p.to_string(),
         reason,

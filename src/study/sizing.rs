@@ -1,7 +1,7 @@
 //! Dimension selection: the smallest rectangular section of a flexible link that meets a required
 //! figure (an end-point accuracy, a frequency) for a maneuver.
 
-use crate::study::design::{Design, Maneuver};
+use crate::study::design::{Design, Maneuver, flexible_links};
 use crate::study::error::StudyError;
 use crate::study::metric::Metric;
 use crate::study::parameter::Parameter;
@@ -162,12 +162,7 @@ fn only_flexible_link(source: &str, source_name: &str) -> Result<String, StudyEr
         sample: format!("nominal ({source_name})"),
         source: Box::new(e),
     })?;
-    let flexible: Vec<&str> = robot
-        .links()
-        .iter()
-        .filter(|l| l.beam().is_some())
-        .map(|l| l.name.as_str())
-        .collect();
+    let flexible = flexible_links(&robot);
     let target = |reason: String| StudyError::Target {
         parameter: "link".into(),
         reason,

@@ -1,6 +1,7 @@
 //! Test support shared by the workspace's tests and benchmarks (a dev-dependency only, never published).
 //!
 //! * [`robots`]: the shipped robot files of `robots/`, by name, with a loader that names the file it failed on;
+//! * [`fixtures`]: robot files that tests write, small models with answers in closed form;
 //! * [`SplitMix`]: a small seeded generator, so that checks at random states are reproducible and need no
 //!   RNG crate;
 //! * [`CountingAllocator`]: a counting global allocator for tests that prove a hot path allocates nothing
@@ -15,6 +16,7 @@
 //! ```
 
 pub mod alloc;
+pub mod fixtures;
 mod rng;
 pub mod robots;
 
