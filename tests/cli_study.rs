@@ -126,7 +126,7 @@ fn size_finds_a_section() {
 
 #[test]
 fn bad_input_exits_2_with_the_place() {
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 7] = [
         (
             &["--param", "thicknes=0.001:0.002"],
             "did you mean `thickness`",
@@ -140,6 +140,15 @@ fn bad_input_exits_2_with_the_place() {
         (
             &["--param", "zeta_L=0:0.1", "--prescribe", "motr=step:1"],
             "motor",
+        ),
+        // A study option is named by the option that sets it.
+        (
+            &["--param", "zeta_L=0:0.1", "--residual-from", "3"],
+            "--residual-from 3: must lie in [0, t_end]",
+        ),
+        (
+            &["--param", "zeta_L=0:0.1", "--samples", "0"],
+            "--samples 0:",
         ),
     ];
     for (args, expect) in cases {

@@ -93,6 +93,29 @@ pub fn study_failure(e: StudyError) -> Failure {
     match e {
         StudyError::Simulation { .. } | StudyError::Modes { .. } => failed(e.to_string()),
         StudyError::EndPoint(_) => bad(format!("--end-point: {e}")),
+        StudyError::InvalidOption {
+            option,
+            value,
+            reason,
+        } => match flag(option) {
+            Some(flag) => bad(format!("{flag} {value}: {reason}")),
+            None => bad(e.to_string()),
+        },
         _ => bad(e.to_string()),
     }
+}
+
+/// The command-line option that sets the study option the library calls `option`, where there is one.
+fn flag(option: &str) -> Option<&'static str> {
+    Some(match option {
+        "t_end" => "--t-end",
+        "residual_from" => "--residual-from",
+        "samples" => "--samples",
+        "rel_tol" => "--tolerance",
+        "required" => "--require",
+        "frequencies" => "--frequencies",
+        "scale bounds" => "--bounds",
+        "grid points per axis" | "grid size" => "--grid",
+        _ => return None,
+    })
 }
