@@ -51,7 +51,7 @@ fn compare_prints_one_column_per_design_and_the_same_figures_as_json() {
         "f1 (Hz)",
         "f2 (Hz)",
         "peak error horizontal (mm)",
-        "residual error vertical (mm)",
+        "residual error z (vertical) (mm)",
         "peak |tau| base_yaw (N m)",
         "peak |tau| wrist_roll (N m)",
         "peak |tau| elbow_roll (N m)",

@@ -117,13 +117,12 @@ fn residual_vertical_error_of_a_held_cantilever_is_its_static_sag() {
     let sag = rho_a * g * l.powi(4) / (8.0 * e * i_y);
     // Six clamped-free modes represent the uniform-load deflection to about 6e-6 of it.
     assert!(
-        rel(d.residual_error.vertical, sag) < 2e-5,
+        rel(d.residual_error.z, sag) < 2e-5,
         "{} against {sag}",
-        d.residual_error.vertical
+        d.residual_error.z
     );
-    assert_eq!(d.residual_error.vertical, d.residual_error.z);
     // The undamped first swing overshoots the static sag, at most by a factor 2 (a suddenly applied load).
-    assert!(d.peak_error.vertical > sag && d.peak_error.vertical < 2.0 * sag);
+    assert!(d.peak_error.z > sag && d.peak_error.z < 2.0 * sag);
     // Foreshortening of the sagged beam: |u(L)| = ½∫v'² ≈ (sag/L)²·L·O(1), far below the sag.
     assert!(d.residual_error.horizontal < 1e-2 * sag);
     assert_eq!(d.residual_error.y, 0.0);
@@ -180,7 +179,7 @@ fn the_wrist_designs_have_the_same_mass_and_differ_in_the_forearm_load() {
     // A yaw move of an arm stretched out horizontally, gravity off, deflects only in the horizontal plane.
     for d in &r.designs {
         assert!(
-            d.peak_error.vertical < 1e-9 * d.peak_error.horizontal,
+            d.peak_error.z < 1e-9 * d.peak_error.horizontal,
             "{}",
             d.name
         );

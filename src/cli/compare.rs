@@ -13,7 +13,7 @@ use std::path::PathBuf;
 pub const EXAMPLES: &str = "\
 For each design: the total mass and the mass some moving joint carries; the first natural frequencies
 (joints of the maneuver held, the others free, gravity off, as the sweep metric fK); the peak and the
-residual end-point error as |d| and per axis of the root frame (x, y, z, horizontal, vertical), where
+residual end-point error as |d| and per axis of the root frame (x, y, z vertical, and horizontal), where
 d = p - p_rigid is the end point against the undeformed robot at the same joint angles; and the peak
 |torque| of every moving joint. The designs need not have the same joints: a drive applies to each
 design that has its joint (the table's row of driven joints says which), a joint in no design is an

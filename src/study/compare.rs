@@ -56,12 +56,10 @@ pub struct AxisErrors {
     pub x: f64,
     /// max |d_y|.
     pub y: f64,
-    /// max |d_z|.
+    /// max |d_z|: along the vertical (gravity acts along −z).
     pub z: f64,
-    /// max √(d_x² + d_y²): in the root's horizontal plane (gravity acts along −z).
+    /// max √(d_x² + d_y²): in the root's horizontal plane.
     pub horizontal: f64,
-    /// max |d_z|: along the vertical (the same figure as `z`, named for the table).
-    pub vertical: f64,
 }
 
 impl AxisErrors {
@@ -73,14 +71,13 @@ impl AxisErrors {
             y: m.y.max(d.y.abs()),
             z: m.z.max(d.z.abs()),
             horizontal: m.horizontal.max(d.x.hypot(d.y)),
-            vertical: m.vertical.max(d.z.abs()),
         })
     }
 
     fn to_json(self) -> serde_json::Value {
         serde_json::json!({
             "norm": self.norm, "x": self.x, "y": self.y, "z": self.z,
-            "horizontal": self.horizontal, "vertical": self.vertical,
+            "horizontal": self.horizontal,
         })
     }
 }
@@ -371,9 +368,8 @@ impl Comparison {
                 ("|d|", (|e: AxisErrors| e.norm) as fn(AxisErrors) -> f64),
                 ("x", |e: AxisErrors| e.x),
                 ("y", |e: AxisErrors| e.y),
-                ("z", |e: AxisErrors| e.z),
+                ("z (vertical)", |e: AxisErrors| e.z),
                 ("horizontal", |e: AxisErrors| e.horizontal),
-                ("vertical", |e: AxisErrors| e.vertical),
             ] {
                 rows.push((
                     format!("{label} error {axis} (mm)"),
@@ -437,7 +433,7 @@ impl Comparison {
     }
 
     /// JSON: `{residual_from, designs: [{name, robot, total_mass, moving_mass, frequencies_hz,
-    /// peak_error: {norm, x, y, z, horizontal, vertical}, residual_error: {…}, peak_rotation_error,
+    /// peak_error: {norm, x, y, z, horizontal}, residual_error: {…}, peak_rotation_error,
     /// residual_rotation_error, peak_torques: {JOINT: τ}}]}`
     /// (SI units).
     pub fn to_json(&self) -> serde_json::Value {
