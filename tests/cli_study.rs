@@ -201,3 +201,56 @@ fn study_options_are_spelled_as_elsewhere() {
     ]);
     assert_eq!(out.status.code(), Some(2), "--json takes no value");
 }
+
+/// `--param q:JOINT` sweeps the start angle of the rig's motor. With gravity off, a turn about the
+/// vertical motor axis is a symmetry of the rig, so a world-axis error metric is the same at every start
+/// angle (to the integrator's tolerance: the joint angle is a state, so the step sequence differs).
+#[test]
+fn sweep_varies_a_joint_start_angle() {
+    let csv = tmp("q.csv");
+    let out = flexrobot()
+        .args(["sweep", rig().to_str().unwrap()])
+        .args(["--param", "q:motor=0:1.5", "--grid", "2"])
+        .args(["--prescribe", "motor=cycloidal:0.3,1", "--t-end", "1.2"])
+        .args(["--gravity", "off", "--metric", "peak_error", "-q"])
+        .args(["--out", csv.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 3, "{text}");
+    assert!(
+        lines[0].starts_with("q:motor (rad),peak_error (m)"),
+        "{text}"
+    );
+    let row = |i: usize| -> Vec<f64> {
+        lines[i]
+            .split(',')
+            .take(2)
+            .map(|c| c.parse().unwrap())
+            .collect()
+    };
+    let (a, b) = (row(1), row(2));
+    assert_eq!((a[0], b[0]), (0.0, 1.5));
+    assert!(a[1] > 1e-4, "{text}");
+    assert!((a[1] - b[1]).abs() < 1e-6 * a[1], "{text}");
+
+    let bad = flexrobot()
+        .args(["sweep", rig().to_str().unwrap()])
+        .args(["--param", "q:motr=0:1", "--grid", "2"])
+        .args(["--prescribe", "motor=cycloidal:0.3,1", "--t-end", "1"])
+        .args(["--metric", "peak_error", "-q"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        stderr.contains("q:motr") && stderr.contains("`motor`"),
+        "{stderr}"
+    );
+}

@@ -3,7 +3,7 @@
 
 use flexrobot::chain::{self, ParameterKind, Profile, SectionSpec};
 use flexrobot::study::{
-    Component, Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, Sampling,
+    Component, Design, EndPoint, Maneuver, ManeuverDrive, Metric, Parameter, Quantity, Sampling,
     SectionScale, StudyError, smallest_section,
 };
 
@@ -33,12 +33,12 @@ fn param(spec: &str) -> Parameter {
 #[test]
 fn parameters_parse_with_targets_and_reject_bad_input() {
     let p = param("thickness@beam=0.0015:0.003");
-    assert_eq!(p.kind, ParameterKind::Thickness);
+    assert_eq!(p.kind, Quantity::File(ParameterKind::Thickness));
     assert_eq!(p.target.as_deref(), Some("beam"));
     assert_eq!(p.range, 0.0015..0.003);
     assert_eq!(param("payload=0.1").range, 0.1..0.1);
     match Parameter::parse("zeta_l=0:0.1") {
-        Ok(p) => assert_eq!(p.kind, ParameterKind::Roll),
+        Ok(p) => assert_eq!(p.kind, Quantity::File(ParameterKind::Roll)),
         Err(e) => panic!("names are case-insensitive: {e}"),
     }
     // `m_p` could be an added payload or a rigid link's mass: refused, naming both.

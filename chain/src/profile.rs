@@ -270,10 +270,27 @@ impl Spline {
 enum Kind {
     Constant(f64),
     Step(f64),
-    Cycloidal { angle: f64, duration: f64 },
-    Quintic { angle: f64, duration: f64 },
-    SpinUp { omega: f64, duration: f64 },
-    Tabulated { spline: Spline, source: String },
+    Cycloidal {
+        angle: f64,
+        duration: f64,
+    },
+    Quintic {
+        angle: f64,
+        duration: f64,
+    },
+    SpinUp {
+        omega: f64,
+        duration: f64,
+    },
+    Tabulated {
+        spline: Spline,
+        source: String,
+    },
+    /// `base` started from `offset`: θ = offset + θ_base(t), the rates unchanged.
+    Shifted {
+        base: Box<Profile>,
+        offset: f64,
+    },
 }
 
 /// A profile θ(t) with exact θ̇(t) and θ̈(t); see the [module documentation](self) for the kinds and their
@@ -641,7 +658,37 @@ impl Profile {
                 }
             }
             Kind::Tabulated { spline, .. } => spline.sample(t),
+            Kind::Shifted { base, offset } => {
+                let s = base.sample(t);
+                ProfileSample {
+                    position: offset + s.position,
+                    ..s
+                }
+            }
         }
+    }
+
+    /// This profile started from `offset` (rad or m): θ(t) = `offset` + θ_self(t), with the same rates.
+    /// A study that varies a prescribed joint's start pose moves its profile so (the motion is then taken
+    /// from the start pose); an offset of zero returns the profile unchanged.
+    ///
+    /// # Errors
+    /// [`ProfileError::NonPhysical`] for a non-finite offset.
+    pub fn shifted(&self, offset: f64) -> Result<Self, ProfileError> {
+        let offset = finite("shifted", "offset", offset)?;
+        if offset == 0.0 {
+            return Ok(self.clone());
+        }
+        Ok(match &self.0 {
+            Kind::Shifted { base, offset: o } => Self(Kind::Shifted {
+                base: base.clone(),
+                offset: o + offset,
+            }),
+            _ => Self(Kind::Shifted {
+                base: Box::new(self.clone()),
+                offset,
+            }),
+        })
     }
 
     /// θ(t).
@@ -659,10 +706,12 @@ impl Profile {
         self.sample(t).acceleration
     }
 
-    /// The spline of a tabulated profile, `None` for a closed-form one.
+    /// The spline of a tabulated profile (of a shifted one: its base's, without the offset), `None` for a
+    /// closed-form one.
     pub fn spline(&self) -> Option<&Spline> {
         match &self.0 {
             Kind::Tabulated { spline, .. } => Some(spline),
+            Kind::Shifted { base, .. } => base.spline(),
             _ => None,
         }
     }
@@ -699,7 +748,8 @@ impl FromStr for Profile {
 }
 
 impl fmt::Display for Profile {
-    /// The CLI syntax of the profile (`cycloidal:1.5,2`; `csv:FILE` for a table read from a file).
+    /// The CLI syntax of the profile (`cycloidal:1.5,2`; `csv:FILE` for a table read from a file); a
+    /// [shifted](Profile::shifted) one as `cycloidal:1.5,2 from 0.3`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.0 {
             Kind::Constant(v) => write!(f, "const:{v}"),
@@ -708,6 +758,7 @@ impl fmt::Display for Profile {
             Kind::Quintic { angle, duration } => write!(f, "quintic:{angle},{duration}"),
             Kind::SpinUp { omega, duration } => write!(f, "spinup:{omega},{duration}"),
             Kind::Tabulated { source, .. } => write!(f, "csv:{source}"),
+            Kind::Shifted { base, offset } => write!(f, "{base} from {offset}"),
         }
     }
 }

@@ -233,3 +233,34 @@ fn csv_errors_name_line_and_column() {
         "m.csv: line 2, column 2: `x` is not a number"
     );
 }
+
+/// A shifted profile is the base moved by its offset: θ = c + θ_base(t) exactly, the rates untouched
+/// (so the derivatives still match finite differences), shifts add up, a zero shift is the base itself,
+/// and a non-finite offset is refused.
+#[test]
+fn shifted_profiles_move_the_position_only() {
+    let base: Profile = "cycloidal:1.5,2".parse().unwrap();
+    let p = base.shifted(0.3).unwrap();
+    for &t in &times(3.0) {
+        let (s, b) = (p.sample(t), base.sample(t));
+        assert_eq!(s.position, 0.3 + b.position, "t = {t}");
+        assert_eq!((s.velocity, s.acceleration), (b.velocity, b.acceleration));
+    }
+    // Away from the switch times 0 and 2 s, where θ̈ has a kink.
+    let smooth: Vec<f64> = times(3.0)
+        .into_iter()
+        .filter(|t| t.abs() > 1e-3 && (t - 2.0).abs() > 1e-3)
+        .collect();
+    check_derivatives(&p, &smooth, 1e-7);
+    assert_eq!(p.to_string(), "cycloidal:1.5,2 from 0.3");
+    let twice = p.shifted(-0.1).unwrap();
+    assert_eq!(twice, base.shifted(0.3 + -0.1).unwrap());
+    assert_eq!(base.shifted(0.0).unwrap(), base);
+    assert!(matches!(
+        base.shifted(f64::NAN),
+        Err(ProfileError::NonPhysical {
+            parameter: "offset",
+            ..
+        })
+    ));
+}

@@ -19,6 +19,9 @@ only when the robot has several candidates):
   zeta_L  mounting roll of the joint carrying a flexible link    zeta_A  tilt (pitch) of a moving joint
   payload payload mass (kg), below  width / thickness  sides of the rectangular section along z / y (m)
   length  beam length (m)           E / density        material (Pa, kg/m³)
+  q:JOINT the joint's start position (rad, m if prismatic): a prescribed joint's profile is taken from it
+          (--prescribe JOINT=const:0 holds the joint there), another joint starts there at rest; the
+          modal metrics hold the joint there
 payload@LINK is the mass of the payload the chain beyond LINK's tip carries: the rigid link at the end of
 that chain of joints, its inertia scaled with it. With nothing mounted on LINK, a 2 cm solid sphere is added
 at its tip. A chain that branches or reaches another flexible link (payload@ that one), or a payload link
@@ -41,7 +44,11 @@ Examples:
       --out sweep.csv --json-file sweep.json --plot sweep.png
   flexrobot sweep robots/paper_rig_roll0.urdf --param zeta_L=-0.1:0.1 --param payload=0:0.2 \\
       --param thickness=0.0018:0.0022 --samples 64 --seed 1 --prescribe motor=cycloidal:0.3,1 --t-end 2 \\
-      --metric residual_error --metric f1";
+      --metric residual_error --metric f1
+  flexrobot sweep robots/elbow_roll_arm.urdf --param q:elbow_roll=0:1.5708 --grid 5 \
+      --prescribe base_yaw=cycloidal:1,1 --prescribe elbow_roll=const:0 --prescribe shoulder_pitch=const:0 \
+      --prescribe elbow_pitch=const:0 --prescribe wrist_pitch=const:0 --t-end 2 --gravity off \
+      --metric peak_error_h --metric f1";
 
 /// Tolerance and worst-case study: vary parameters (mounting roll, tilt, payload, section, length,
 /// material) over intervals, simulate a maneuver for each sample in parallel, and report the worst

@@ -238,8 +238,8 @@ fn summarise(
     maneuver: &Maneuver,
 ) -> Result<DesignSummary, StudyError> {
     let robot = design.nominal();
-    let (_, run) = design.run(robot, name)?;
-    let frequencies_hz = design.frequencies(robot, name, count)?;
+    let (_, run) = design.run(robot, &[], name)?;
+    let frequencies_hz = design.frequencies(robot, &[], name, count)?;
     let deviations: Vec<Vector3<f64>> = run
         .end_point_deviations
         .iter()

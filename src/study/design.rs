@@ -4,15 +4,14 @@
 use crate::interrupt;
 use crate::study::error::StudyError;
 use crate::study::metric::{self, EndPointRun, Metric};
-use crate::study::parameter::{self, BoundParameter, Parameter};
+use crate::study::parameter::{self, BoundParameter, Parameter, Quantity};
 use crate::study::sampling::Sampling;
+use crate::study::target::resolve_target;
 use chain::EndPoint;
-use chain::ParameterKind;
 use chain::SimulationError;
 use chain::{
     ChainModel, Drive, Method, ModeMethod, ModeOptions, OperatingPoint, OutputTimes, Profile,
-    RobotDescription, Signal, Simulation, SimulationOptions, Suggestion, Trajectory,
-    modal_analysis,
+    RobotDescription, Signal, Simulation, SimulationOptions, Trajectory, modal_analysis,
 };
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -282,11 +281,12 @@ impl Design {
         let mut params = Vec::with_capacity(parameters.len());
         for p in parameters {
             p.validate()?;
-            let target = resolve_target(&nominal, p)?;
+            let (target, unit) = resolve_target(&nominal, p)?;
             params.push(BoundParameter {
                 kind: p.kind,
                 target,
                 range: p.range.clone(),
+                unit,
                 label: p.to_string(),
             });
         }
@@ -306,10 +306,12 @@ impl Design {
                 source: Box::new(e),
             }
         })?;
-        design.simulation(&model, "nominal").map_err(|e| match e {
-            StudyError::Simulation { source, .. } => StudyError::Maneuver { source },
-            e => e,
-        })?;
+        design
+            .simulation(&model, &[], "nominal")
+            .map_err(|e| match e {
+                StudyError::Simulation { source, .. } => StudyError::Maneuver { source },
+                e => e,
+            })?;
         design.end_point.resolve(&model)?;
         Ok(design)
     }
@@ -351,19 +353,47 @@ impl Design {
         parameter::apply(&self.source, &self.params, values)
     }
 
+    /// The start positions a sample's `values` give (the [`Quantity::JointPosition`] parameters), by
+    /// joint.
+    pub(super) fn start_pose<'a>(&'a self, values: &[f64]) -> Vec<(&'a str, f64)> {
+        self.params
+            .iter()
+            .zip(values)
+            .filter(|(p, _)| p.kind == Quantity::JointPosition)
+            .map(|(p, &v)| (p.target.as_str(), v))
+            .collect()
+    }
+
+    /// The maneuver's simulation of `model`, started from `start` (joint positions by name; a prescribed
+    /// joint's profile is shifted to start there).
     fn simulation<'m>(
         &self,
         model: &'m ChainModel,
+        start: &[(&str, f64)],
         sample: &str,
     ) -> Result<Simulation<'m>, StudyError> {
         let wrap = |e| StudyError::Simulation {
             sample: sample.to_string(),
             source: Box::new(e),
         };
+        let from = |joint: &str| {
+            start
+                .iter()
+                .filter(|(j, _)| *j == joint)
+                .map(|(_, q)| q)
+                .sum::<f64>()
+        };
         let mut sim = Simulation::new(model);
         for (joint, drive) in &self.maneuver.drives {
             let d = match drive {
-                ManeuverDrive::Prescribed(p) => Drive::Prescribed(p.clone()),
+                ManeuverDrive::Prescribed(p) => {
+                    Drive::Prescribed(p.shifted(from(joint)).map_err(|e| {
+                        StudyError::StartPose {
+                            sample: sample.to_string(),
+                            reason: format!("joint `{joint}`: {e}"),
+                        }
+                    })?)
+                }
                 ManeuverDrive::Torque(p) => Drive::Torque(Signal::from(p.clone())),
                 ManeuverDrive::Voltage(p) => Drive::Voltage(Signal::from(p.clone())),
             };
@@ -388,9 +418,10 @@ impl Design {
             sample: sample.clone(),
             source: Box::new(source),
         })?;
+        let start = self.start_pose(values);
         let mut out = vec![f64::NAN; self.metrics.len()];
         if self.metrics.iter().any(|m| m.needs_simulation()) {
-            let (_, run) = self.run(&robot, &sample)?;
+            let (_, run) = self.run(&robot, &start, &sample)?;
             let end = EndPointRun::new(&run);
             for (o, m) in out.iter_mut().zip(&self.metrics) {
                 if m.needs_simulation() {
@@ -407,7 +438,7 @@ impl Design {
             })
             .max()
         {
-            let f = self.frequencies(&robot, &sample, k_max)?;
+            let f = self.frequencies(&robot, &start, &sample, k_max)?;
             for (o, m) in out.iter_mut().zip(&self.metrics) {
                 if let Metric::NaturalFrequency(k) = m {
                     *o = f[k - 1];
@@ -417,8 +448,10 @@ impl Design {
         Ok(out)
     }
 
-    /// Runs the maneuver on `robot` (the sample labelled `sample`): its model, the run sampled at
-    /// [`Maneuver::samples`] even times, with the end point's position, deviation and orientation error.
+    /// Runs the maneuver on `robot` (the sample labelled `sample`) from the start pose `start` (joint
+    /// positions by name; [`Design::start_pose`]): its model, the run sampled at [`Maneuver::samples`] even
+    /// times, with the end point's position, deviation and orientation error. A joint of `start` that the
+    /// maneuver does not prescribe starts there at rest.
     ///
     /// # Errors
     /// [`StudyError::Load`], [`StudyError::EndPoint`] for an end point the robot lacks,
@@ -426,6 +459,7 @@ impl Design {
     pub(super) fn run(
         &self,
         robot: &RobotDescription,
+        start: &[(&str, f64)],
         sample: &str,
     ) -> Result<(ChainModel, Trajectory), StudyError> {
         let model =
@@ -434,13 +468,32 @@ impl Design {
                 source: Box::new(source),
             })?;
         let run = {
-            let mut sim = self.simulation(&model, sample)?;
-            let options = SimulationOptions::new(self.maneuver.t_end)
+            let mut sim = self.simulation(&model, start, sample)?;
+            let mut options = SimulationOptions::new(self.maneuver.t_end)
                 .method(Method::dop853(self.maneuver.rtol, self.maneuver.atol))
                 .output(OutputTimes::Even(
                     self.maneuver.t_end / self.maneuver.samples as f64,
                 ))
                 .from_static_equilibrium(self.maneuver.from_equilibrium);
+            let unprescribed: Vec<(&str, f64)> = start
+                .iter()
+                .filter(|(j, _)| !self.prescribes(j))
+                .copied()
+                .collect();
+            if !unprescribed.is_empty() {
+                let nq = model.coordinate_names().len();
+                let mut q0 = vec![0.0; nq];
+                for (joint, q) in unprescribed {
+                    let c = OperatingPoint::coordinate(&model, joint).map_err(|e| {
+                        StudyError::StartPose {
+                            sample: sample.to_string(),
+                            reason: e.to_string(),
+                        }
+                    })?;
+                    q0[c] += q;
+                }
+                options = options.initial_state(q0, vec![0.0; nq]);
+            }
             sim.stop_when(|| interrupt::requested().is_some());
             sim.run(&options).map_err(|source| match source {
                 SimulationError::Cancelled { .. } => StudyError::Interrupted(interrupt::stopped()),
@@ -455,8 +508,9 @@ impl Design {
 
     /// The first `count` natural frequencies (Hz) of `robot`, as [`Metric::NaturalFrequency`] defines
     /// them: `flexrobot modes` at the maneuver's start pose (each prescribed joint at its profile's value at
-    /// t = 0, everything else at zero), gravity off, the prescribed joints held and the others free, the
-    /// undamped problem K φ = ω² M φ with the rigid-body modes of free joints left out.
+    /// t = 0, each joint of `start` at its position there, everything else at zero), gravity off, the
+    /// prescribed joints and those of `start` held and the others free, the undamped problem
+    /// K φ = ω² M φ with the rigid-body modes of free joints left out.
     ///
     /// # Errors
     /// [`StudyError::Load`], or [`StudyError::Modes`] for a singular structure or one with fewer than
@@ -464,6 +518,7 @@ impl Design {
     pub(super) fn frequencies(
         &self,
         robot: &RobotDescription,
+        start: &[(&str, f64)],
         sample: &str,
         count: usize,
     ) -> Result<Vec<f64>, StudyError> {
@@ -477,18 +532,32 @@ impl Design {
             .iter()
             .filter(|(_, d)| matches!(d, ManeuverDrive::Prescribed(_)))
             .map(|(j, _)| j.as_str())
+            .chain(start.iter().map(|(j, _)| *j))
             .collect();
         let modes_error = |reason: String| StudyError::Modes {
             sample: sample.to_string(),
             reason,
         };
         let mut pose = OperatingPoint::rest(&model);
-        for (joint, drive) in &self.maneuver.drives {
-            if let ManeuverDrive::Prescribed(p) = drive {
-                pose = pose
-                    .with_coordinate(&model, joint, p.position(0.0), 0.0)
-                    .map_err(|e| modes_error(e.to_string()))?;
+        let profile_start = self
+            .maneuver
+            .drives
+            .iter()
+            .filter_map(|(joint, drive)| match drive {
+                ManeuverDrive::Prescribed(p) => Some((joint.as_str(), p.position(0.0))),
+                _ => None,
+            });
+        let mut at: Vec<(&str, f64)> = Vec::new();
+        for (joint, q) in profile_start.chain(start.iter().copied()) {
+            match at.iter_mut().find(|(j, _)| *j == joint) {
+                Some((_, sum)) => *sum += q,
+                None => at.push((joint, q)),
             }
+        }
+        for (joint, q) in at {
+            pose = pose
+                .with_coordinate(&model, joint, q, 0.0)
+                .map_err(|e| modes_error(e.to_string()))?;
         }
         let options = ModeOptions {
             operating_point: Some(pose),
@@ -620,7 +689,7 @@ impl Design {
             .collect::<Result<Vec<_>, StudyError>>()?;
         Ok(SweepResult {
             parameters: self.parameter_labels(),
-            parameter_units: self.params.iter().map(|p| p.kind.unit()).collect(),
+            parameter_units: self.params.iter().map(|p| p.unit).collect(),
             parameter_ranges: self.params.iter().map(|p| p.range.clone()).collect(),
             metrics: self.metrics.clone(),
             samples,
@@ -631,78 +700,12 @@ impl Design {
     pub fn source_name(&self) -> &str {
         &self.source_name
     }
-}
 
-/// The names of the robot's flexible links, in file order.
-pub(super) fn flexible_links(robot: &RobotDescription) -> Vec<&str> {
-    robot
-        .links()
-        .iter()
-        .filter(|l| l.beam().is_some())
-        .map(|l| l.name.as_str())
-        .collect()
-}
-
-/// The joint or link a parameter applies to: the one named, or the only candidate.
-fn resolve_target(robot: &RobotDescription, p: &Parameter) -> Result<String, StudyError> {
-    let flexible = flexible_links(robot);
-    let target_error = |reason: String| StudyError::Target {
-        parameter: p.to_string(),
-        reason,
-    };
-    if p.kind.on_joint() {
-        // ζ_L: the joint carrying a flexible link (its clamp); ζ_A: a moving joint.
-        let candidates: Vec<&str> = robot
-            .joints()
+    /// `true` if the maneuver prescribes `joint`'s motion.
+    fn prescribes(&self, joint: &str) -> bool {
+        self.maneuver
+            .drives
             .iter()
-            .filter(|j| match p.kind {
-                ParameterKind::Roll => flexible.contains(&j.child.as_str()),
-                _ => j.kind.is_actuated(),
-            })
-            .map(|j| j.name.as_str())
-            .collect();
-        match &p.target {
-            Some(t) => {
-                if robot.joint(t).is_none() {
-                    return Err(target_error(format!(
-                        "no joint `{t}`{}",
-                        Suggestion::nearest(t, robot.joints().iter().map(|j| j.name.as_str()))
-                    )));
-                }
-                Ok(t.clone())
-            }
-            None => match candidates.as_slice() {
-                [one] => Ok((*one).to_string()),
-                [] => Err(target_error(
-                    "no joint qualifies; name one with NAME@JOINT".into(),
-                )),
-                many => Err(target_error(format!(
-                    "several joints qualify ({}); name one with {}@JOINT",
-                    many.join(", "),
-                    p.kind.name()
-                ))),
-            },
-        }
-    } else {
-        match &p.target {
-            Some(t) => {
-                if !flexible.contains(&t.as_str()) {
-                    return Err(target_error(format!(
-                        "`{t}` is not a flexible link{}",
-                        Suggestion::nearest(t, flexible.iter().copied())
-                    )));
-                }
-                Ok(t.clone())
-            }
-            None => match flexible.as_slice() {
-                [one] => Ok((*one).to_string()),
-                [] => Err(target_error("the robot has no flexible link".into())),
-                many => Err(target_error(format!(
-                    "several flexible links ({}); name one with {}@LINK",
-                    many.join(", "),
-                    p.kind.name()
-                ))),
-            },
-        }
+            .any(|(j, d)| j == joint && matches!(d, ManeuverDrive::Prescribed(_)))
     }
 }

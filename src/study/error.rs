@@ -119,6 +119,14 @@ pub enum StudyError {
         /// The simulation's error (naming time and coordinate).
         source: Box<SimulationError>,
     },
+    /// A sample's start pose (its `q:JOINT` parameters) cannot be set.
+    #[error("sample {sample}: start pose: {reason}")]
+    StartPose {
+        /// The sample's parameter values.
+        sample: String,
+        /// Why (an unknown joint coordinate, a start position that overflows the profile).
+        reason: String,
+    },
     /// The linearised structure at rest has a non-finite or singular mass or stiffness matrix.
     #[error("sample {sample}: natural frequencies: {reason}")]
     Modes {

@@ -40,7 +40,7 @@ impl Design {
         columns.extend(
             self.params
                 .iter()
-                .map(|p| format!("{} ({})", p.label, p.kind.unit())),
+                .map(|p| format!("{} ({})", p.label, p.unit)),
         );
         columns.extend(self.metrics.iter().map(|m| format!("{m} ({})", m.unit())));
         columns.push("error".into());

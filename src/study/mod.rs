@@ -20,12 +20,13 @@ mod metric;
 mod parameter;
 mod sampling;
 mod sizing;
+mod target;
 
 pub use chain::EndPoint;
 pub use compare::{AxisErrors, Candidate, CompareOptions, Comparison, DesignSummary, compare};
 pub use design::{Design, Maneuver, ManeuverDrive, Sample, SweepResult};
 pub use error::StudyError;
 pub use metric::{Component, METRIC_NAMES, Metric, NOT_SETTLED, plane_normal};
-pub use parameter::{Parameter, SWEPT};
+pub use parameter::{Parameter, Quantity, SWEPT};
 pub use sampling::Sampling;
 pub use sizing::{SectionScale, SizingResult, smallest_section};

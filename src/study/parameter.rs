@@ -4,6 +4,9 @@
 //! swept attributes replaced, loaded again by [`chain::from_str`]. So every sample passes exactly the
 //! validation a user's file does, and a non-physical combination (a negative thickness, a gauge beyond the
 //! new length) comes back as the loader's typed error naming the element, attribute and line.
+//!
+//! A joint's start position (`q:JOINT`) is the one parameter that is not in the file: it sets the pose a
+//! sample starts from ([`Quantity::JointPosition`]).
 
 use crate::study::error::StudyError;
 use chain::{ParameterKind, ParameterNameError, Suggestion};
@@ -33,12 +36,41 @@ fn parse_kind(name: &str) -> Result<ParameterKind, StudyError> {
     })
 }
 
+/// What a swept parameter changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Quantity {
+    /// A value written into the robot file (one of [`SWEPT`]).
+    File(ParameterKind),
+    /// A moving joint's position at the start of the maneuver (rad, or m for a prismatic joint), written
+    /// `q:JOINT`. A prescribed joint's profile is then taken from that position (θ = q + θ_profile(t),
+    /// [`chain::Profile::shifted`]); any other joint starts there at rest. The modal metrics hold the joint
+    /// at that position.
+    JointPosition,
+}
+
+impl Quantity {
+    /// The name as written in a spec (`thickness`, `q`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::File(kind) => kind.name(),
+            Self::JointPosition => "q",
+        }
+    }
+}
+
+impl From<ParameterKind> for Quantity {
+    fn from(kind: ParameterKind) -> Self {
+        Self::File(kind)
+    }
+}
+
 /// A swept parameter: what it changes, on which joint or link, over which interval.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Parameter {
     /// What it changes.
-    pub kind: ParameterKind,
-    /// The joint (for ζ_L, ζ_A) or flexible link it applies to; `None` picks the only candidate.
+    pub kind: Quantity,
+    /// The joint (for ζ_L, ζ_A, q) or flexible link it applies to; `None` picks the only candidate.
     pub target: Option<String>,
     /// The closed interval of values (SI units); `start == end` holds the parameter at one value.
     pub range: Range<f64>,
@@ -46,7 +78,8 @@ pub struct Parameter {
 
 impl Parameter {
     /// Parses `NAME[@TARGET]=FROM:TO` (or `NAME[@TARGET]=VALUE`), e.g. `zeta_L=-0.26:0.26`,
-    /// `thickness@beam=0.0015:0.003`, `payload=0.1`.
+    /// `thickness@beam=0.0015:0.003`, `payload=0.1`, and a joint's start position `q:JOINT=FROM:TO`
+    /// (`q@JOINT` is the same).
     ///
     /// # Errors
     /// [`StudyError::Syntax`], [`StudyError::UnknownParameter`] (with a suggestion) or
@@ -59,12 +92,20 @@ impl Parameter {
         let (lhs, rhs) = spec
             .split_once('=')
             .ok_or_else(|| syntax("expected NAME[@TARGET]=FROM:TO, e.g. zeta_L=-0.26:0.26"))?;
-        let (name, target) = match lhs.split_once('@') {
+        let at = match lhs.split_once('@') {
+            None => lhs.trim().split_once(':').filter(|(n, _)| n.trim() == "q"),
+            some => some,
+        };
+        let (name, target) = match at {
             Some((n, t)) if !t.trim().is_empty() => (n.trim(), Some(t.trim().to_string())),
-            Some(_) => return Err(syntax("empty target after `@`")),
+            Some(_) => return Err(syntax("empty target after `@` or `q:`")),
             None => (lhs.trim(), None),
         };
-        let kind = parse_kind(name)?;
+        let kind = if name == "q" {
+            Quantity::JointPosition
+        } else {
+            Quantity::File(parse_kind(name)?)
+        };
         let number = |s: &str| {
             s.trim()
                 .parse::<f64>()
@@ -105,13 +146,17 @@ impl Parameter {
         if start > end {
             return Err(bad("FROM must not exceed TO"));
         }
-        if !SWEPT.contains(&self.kind) {
+        let kind = match self.kind {
+            Quantity::JointPosition => return Ok(()),
+            Quantity::File(kind) => kind,
+        };
+        if !SWEPT.contains(&kind) {
             return Err(StudyError::UnknownParameter {
-                name: self.kind.name().to_string(),
+                name: kind.name().to_string(),
                 suggestion: Suggestion(None),
             });
         }
-        match self.kind {
+        match kind {
             ParameterKind::Roll | ParameterKind::Tilt => {
                 if start < -std::f64::consts::PI || end > std::f64::consts::PI {
                     return Err(bad("angles are in radians, within [-π, π]"));
@@ -139,9 +184,10 @@ impl Parameter {
 
 impl fmt::Display for Parameter {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match &self.target {
-            Some(t) => write!(f, "{}@{t}", self.kind.name()),
-            None => f.write_str(self.kind.name()),
+        match (&self.target, self.kind) {
+            (Some(t), Quantity::JointPosition) => write!(f, "q:{t}"),
+            (Some(t), kind) => write!(f, "{}@{t}", kind.name()),
+            (None, kind) => f.write_str(kind.name()),
         }
     }
 }
@@ -150,10 +196,12 @@ impl fmt::Display for Parameter {
 /// [`crate::study::Design::new`].
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct BoundParameter {
-    pub kind: ParameterKind,
+    pub kind: Quantity,
     /// The joint or link name.
     pub target: String,
     pub range: Range<f64>,
+    /// The SI unit of the value.
+    pub unit: &'static str,
     /// The parameter as the user wrote it (for messages and column names).
     pub label: String,
 }
@@ -170,7 +218,9 @@ pub(crate) fn apply(
     let mut edits: Vec<Edit> = Vec::new();
     let mut appended = String::new();
     for (p, &v) in params.iter().zip(values) {
-        edit_for(&doc, source, p, v, &mut edits, &mut appended)?;
+        if let Quantity::File(kind) = p.kind {
+            edit_for(&doc, source, p, kind, v, &mut edits, &mut appended)?;
+        }
     }
     // Later edits first, so earlier byte ranges stay valid; two edits of one attribute are a conflict.
     edits.sort_by_key(|e| std::cmp::Reverse(e.range.start));
@@ -272,6 +322,7 @@ fn edit_for(
     doc: &roxmltree::Document<'_>,
     source: &str,
     p: &BoundParameter,
+    kind: ParameterKind,
     v: f64,
     edits: &mut Vec<Edit>,
     appended: &mut String,
@@ -281,11 +332,11 @@ fn edit_for(
         reason: what,
     };
     let by = p.label.clone();
-    match p.kind {
+    match kind {
         ParameterKind::Roll | ParameterKind::Tilt => {
             let joint = find_joint(doc, &p.target)
                 .ok_or_else(|| missing(format!("no joint `{}`", p.target)))?;
-            let component = usize::from(p.kind == ParameterKind::Tilt);
+            let component = usize::from(kind == ParameterKind::Tilt);
             match plain_child(joint, "origin") {
                 Some(origin) => match attribute_range(origin, "rpy") {
                     Some(r) => {
@@ -344,7 +395,7 @@ fn edit_for(
                     p.target
                 ))
             })?;
-            let attr = if p.kind == ParameterKind::Width {
+            let attr = if kind == ParameterKind::Width {
                 "along_z"
             } else {
                 "along_y"
@@ -363,7 +414,7 @@ fn edit_for(
             let material = flex_child(beam, "material").ok_or_else(|| {
                 missing(format!("the beam of `{}` has no flex:material", p.target))
             })?;
-            let attr = if p.kind == ParameterKind::YoungsModulus {
+            let attr = if kind == ParameterKind::YoungsModulus {
                 "youngs_modulus"
             } else {
                 "density"
@@ -441,7 +492,7 @@ fn edit_for(
         }
         _ => {
             return Err(StudyError::UnknownParameter {
-                name: p.kind.name().to_string(),
+                name: kind.name().to_string(),
                 suggestion: Suggestion(None),
             });
         }

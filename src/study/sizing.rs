@@ -1,10 +1,11 @@
 //! Dimension selection: the smallest rectangular section of a flexible link that meets a required
 //! figure (an end-point accuracy, a frequency) for a maneuver.
 
-use crate::study::design::{Design, Maneuver, flexible_links};
+use crate::study::design::{Design, Maneuver};
 use crate::study::error::StudyError;
 use crate::study::metric::Metric;
 use crate::study::parameter::Parameter;
+use crate::study::target::flexible_links;
 use chain::EndPoint;
 use chain::ParameterKind;
 use chain::SectionSpec;
@@ -100,7 +101,7 @@ pub fn smallest_section(
     let params: Vec<Parameter> = kinds
         .iter()
         .map(|&kind| Parameter {
-            kind,
+            kind: kind.into(),
             target: Some(link_name.clone()),
             range: 1.0..1.0,
         })
