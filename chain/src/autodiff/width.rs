@@ -1,14 +1,16 @@
 //! The one dispatch from a number of derivative directions to [`Jet`](super::Jet) widths: passes of the
 //! narrowest width that holds the directions left, each width's scratch built on first use and reused.
 //!
-//! The widths step by 4 up to 24, then by 2 to 28, then 32: a pass costs about its width, so the steps
-//! bound the wasted directions, and the set is small enough to compile once per width. Each direction of a
+//! The widths step by 4 up to 24, then by 2 to 28, then by 4 to 40: a pass costs about its width plus a
+//! fixed part (the values, which every pass computes again), so the steps bound the wasted directions,
+//! the widest pass holds a multi-link arm's states and inputs with its twist modes in one pass, and the
+//! set is small enough to compile once per width. Each direction of a
 //! jet is computed by the same operations whatever the width, so the split changes no result.
 
 /// The widths a pass may take, ascending.
-const WIDTHS: [usize; 8] = [4, 8, 12, 16, 20, 24, 26, 28];
+const WIDTHS: [usize; 10] = [4, 8, 12, 16, 20, 24, 26, 28, 32, 36];
 /// The widest pass.
-const WIDEST: usize = 32;
+const WIDEST: usize = 40;
 
 /// The width of the pass that starts with `left` directions to go.
 pub(crate) fn width(left: usize) -> usize {
@@ -41,6 +43,8 @@ pub(crate) struct ByWidth<F: Family> {
     w26: Option<F::At<26>>,
     w28: Option<F::At<28>>,
     w32: Option<F::At<32>>,
+    w36: Option<F::At<36>>,
+    w40: Option<F::At<40>>,
 }
 
 impl<F: Family> Default for ByWidth<F> {
@@ -55,6 +59,8 @@ impl<F: Family> Default for ByWidth<F> {
             w26: None,
             w28: None,
             w32: None,
+            w36: None,
+            w40: None,
         }
     }
 }
@@ -80,7 +86,9 @@ impl<F: Family> ByWidth<F> {
                 24 => at!(w24),
                 26 => at!(w26),
                 28 => at!(w28),
-                _ => at!(w32),
+                32 => at!(w32),
+                36 => at!(w36),
+                _ => at!(w40),
             }
             start += w;
         }
@@ -121,14 +129,17 @@ mod tests {
         }
     }
 
-    /// Passes of 32 while more than 32 directions are left, then the narrowest width that holds the rest:
-    /// 57 = 32 + 26 (25 left), 61 = 32 + 32 (29 left), 70 = 32 + 32 + 8.
+    /// Passes of 40 while more than 40 directions are left, then the narrowest width that holds the rest:
+    /// 35 in one pass of 36, 39 in one of 40, 65 = 40 + 26 (25 left), 69 = 40 + 32 (29 left),
+    /// 90 = 40 + 40 + 12 (10 left).
     #[test]
     fn passes_cover_the_directions() {
         for (directions, passes) in [
-            (57, vec![(32, 0), (26, 32)]),
-            (61, vec![(32, 0), (32, 32)]),
-            (70, vec![(32, 0), (32, 32), (8, 64)]),
+            (35, vec![(36, 0)]),
+            (39, vec![(40, 0)]),
+            (65, vec![(40, 0), (26, 40)]),
+            (69, vec![(40, 0), (32, 40)]),
+            (90, vec![(40, 0), (40, 40), (12, 80)]),
         ] {
             let mut widths = ByWidth::<Sizes>::default();
             let mut r = Record(Vec::new());
@@ -137,5 +148,7 @@ mod tests {
         }
         assert_eq!(width(0), 4);
         assert_eq!(width(25), 26);
+        assert_eq!(width(33), 36);
+        assert_eq!(width(41), 40);
     }
 }
