@@ -27,9 +27,9 @@
 
   Modelling choices (assumed):
   * Motor stators are lumped into the rigid body on the side that carries them. The elbow-pitch and
-    wrist-pitch stators physically sit on the tip of a flexible link; a flexible link's own <inertial> is
-    attached at its clamp (docs/urdf-extension.md), not at its tip, so they are lumped into the child
-    housing instead (same location; only their small rotary inertia about the joint axis is misattributed).
+    wrist-pitch stators physically sit on the tip of a flexible link; they are lumped into the child
+    housing (same location; only their small rotary inertia about the joint axis is misattributed), so that
+    each tube's <inertial> is the tube alone.
   * Housings are approximated as solid cylinders or boxes (formulas in each comment).
   * Tubes are aluminium: E = 70e9 Pa, density 2700 kg/m^3.
   * 2 modes per plane of the default basis (clamped-tip-mass: each beam's modes loaded by everything outboard
@@ -108,15 +108,26 @@
   <!--
     Upper arm: aluminium round tube, OD 30 mm, wall 1.5 mm, L = 0.5 m (assumed).
     A = pi(r_o^2 - r_i^2) = 1.3430e-4 m^2, I_y = I_z = pi(r_o^4 - r_i^4)/4 = 1.3674e-8 m^4,
-    J = 2I = 2.7347e-8 m^4; rho*A = 0.3626 kg/m, tube mass 0.181 kg (distributed; no <inertial>).
+    J = 2I = 2.7347e-8 m^4; rho*A = 0.3626 kg/m, tube mass 0.181 kg (distributed; its <inertial> is the tube's rigid limit, docs/urdf-extension.md).
   -->
   <link name="upper_arm">
+    <inertial>
+      <origin xyz="0.25 0 0" rpy="0 0 0"/>
+      <mass value="0.18130500000000002"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0.003777187500000001" iyz="0" izz="0.003777187500000001"/>
+    </inertial>
     <visual>
       <origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry>
         <cylinder radius="0.015" length="0.5"/>
       </geometry>
     </visual>
+    <collision>
+      <origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry>
+        <cylinder radius="0.015" length="0.5"/>
+      </geometry>
+    </collision>
     <flex:beam length="0.5" modes="2">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:section area="1.3430e-4" i_y="1.3674e-8" i_z="1.3674e-8" torsion="2.7347e-8"/>
@@ -183,12 +194,23 @@
     J (thin-walled, Bredt) = 4 A_m^2 t / perimeter_m = 1.0574e-8 m^4; rho*A = 0.3402 kg/m, mass 0.153 kg.
   -->
   <link name="forearm">
+    <inertial>
+      <origin xyz="0.225 0 0" rpy="0 0 0"/>
+      <mass value="0.15309"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0.0025833937500000003" iyz="0" izz="0.0025833937500000003"/>
+    </inertial>
     <visual>
       <origin xyz="0.225 0 0" rpy="0 0 0"/>
       <geometry>
         <box size="0.45 0.015 0.030"/>
       </geometry>
     </visual>
+    <collision>
+      <origin xyz="0.225 0 0" rpy="0 0 0"/>
+      <geometry>
+        <box size="0.45 0.015 0.030"/>
+      </geometry>
+    </collision>
     <flex:beam length="0.45" modes="2">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:section area="1.26e-4" i_y="1.4067e-8" i_z="4.5495e-9" torsion="1.0574e-8"/>

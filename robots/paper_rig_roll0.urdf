@@ -22,8 +22,8 @@
   E*I_y). With zeta_L = 0 the x-y plane is the (horizontal) plane of rotation.
 
   Derived numbers (for checks; clamped-free, non-rotating):
-    A = 8e-5 m^2, rho*A = 0.216 kg/m, beam mass 0.2592 kg (the beam's mass is the distributed rho*A of
-    flex:beam, so the beam link has no <inertial>; tools that ignore flex: see it as massless).
+    A = 8e-5 m^2, rho*A = 0.216 kg/m, beam mass 0.2592 kg (the distributed rho*A of flex:beam; the beam
+    link's <inertial> is the bar's rigid limit, which tools that ignore flex: read, docs/urdf-extension.md).
     E*I_z = 1.8667 N m^2 -> f_w = 1.142, 7.159 Hz;  E*I_y = 746.67 N m^2 -> f_v = 22.85, 143.2 Hz.
     Beam inertia about the motor axis J_0 = rho*A*((h+L)^3 - h^3)/3 = 0.1406 kg m^2 for h = 0.05 m.
 -->
@@ -98,12 +98,23 @@
     default). gauge_factor 2.1 is assumed (typical constantan foil gauge).
   -->
   <link name="beam">
+    <inertial>
+      <origin xyz="0.6 0 0" rpy="0 0 0"/>
+      <mass value="0.25920000000000004"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0.031104000000000007" iyz="0" izz="0.031104000000000007"/>
+    </inertial>
     <visual>
       <origin xyz="0.6 0 0" rpy="0 0 0"/>
       <geometry>
         <box size="1.2 0.002 0.040"/>
       </geometry>
     </visual>
+    <collision>
+      <origin xyz="0.6 0 0" rpy="0 0 0"/>
+      <geometry>
+        <box size="1.2 0.002 0.040"/>
+      </geometry>
+    </collision>
     <flex:beam length="1.2" modes="2" basis="clamped-free" corrections="none">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.002" along_z="0.040"/>

@@ -58,8 +58,26 @@
     <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
 
-  <!-- The beam (no <inertial>: its mass is the distributed rho*A of flex:beam). -->
+  <!-- The beam: its mass is the distributed rho*A of flex:beam; its <inertial> is the beam's rigid limit. -->
   <link name="beam">
+    <!-- Viewers' box: the idealised section's radii of gyration, sqrt(12 I/A) = 0.0775 m each way. -->
+    <inertial>
+      <origin xyz="5.0 0 0" rpy="0 0 0"/>
+      <mass value="12.0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="100.0" iyz="0" izz="100.0"/>
+    </inertial>
+    <visual>
+      <origin xyz="5 0 0" rpy="0 0 0"/>
+      <geometry>
+        <box size="10 0.0775 0.0775"/>
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="5 0 0" rpy="0 0 0"/>
+      <geometry>
+        <box size="10 0.0775 0.0775"/>
+      </geometry>
+    </collision>
     <flex:beam length="10" modes="4" basis="clamped-free" corrections="none">
       <flex:material youngs_modulus="7e10" density="3000"/>
       <flex:section area="4e-4" i_y="2e-7" i_z="2e-7"/>

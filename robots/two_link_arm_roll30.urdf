@@ -97,15 +97,26 @@
   </joint>
 
   <!-- Link 1: solid aluminium bar 8.0 mm (along y, in the plane of motion) x 13.392857 mm (along z),
-       L = 1.0 m; E*I_z = 40 N m^2, E*I_y = 112 N m^2 (numbers in the header). No <inertial>: the bar's mass
-       is the distributed rho*A of flex:beam. -->
+       L = 1.0 m; E*I_z = 40 N m^2, E*I_y = 112 N m^2 (numbers in the header). The bar's mass is the
+       distributed rho*A of flex:beam; its <inertial> is the bar's rigid limit. -->
   <link name="link1">
+    <inertial>
+      <origin xyz="0.5 0 0" rpy="0 0 0"/>
+      <mass value="0.2892857142857143"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0.024107142857142855" iyz="0" izz="0.024107142857142855"/>
+    </inertial>
     <visual>
       <origin xyz="0.5 0 0" rpy="0 0 0"/>
       <geometry>
         <box size="1.0 0.008 0.013392857"/>
       </geometry>
     </visual>
+    <collision>
+      <origin xyz="0.5 0 0" rpy="0 0 0"/>
+      <geometry>
+        <box size="1.0 0.008 0.013392857"/>
+      </geometry>
+    </collision>
     <flex:beam length="1.0" modes="2" basis="clamped-tip-mass" corrections="none">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.008" along_z="0.013392857142857143"/>
@@ -161,14 +172,25 @@
   </joint>
 
   <!-- Link 2: solid aluminium bar 7.0 mm (along y) x 9.995835 mm (along z), L = 0.8 m; E*I_z = 20 N m^2,
-       E*I_y = 40.8 N m^2 (numbers in the header). No <inertial>: distributed mass only. -->
+       E*I_y = 40.8 N m^2 (numbers in the header). Its <inertial>: the bar's rigid limit. -->
   <link name="link2">
+    <inertial>
+      <origin xyz="0.4 0 0" rpy="0 0 0"/>
+      <mass value="0.15113702623906708"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0.00806064139941691" iyz="0" izz="0.00806064139941691"/>
+    </inertial>
     <visual>
       <origin xyz="0.4 0 0" rpy="0 0 0"/>
       <geometry>
         <box size="0.8 0.007 0.009995835"/>
       </geometry>
     </visual>
+    <collision>
+      <origin xyz="0.4 0 0" rpy="0 0 0"/>
+      <geometry>
+        <box size="0.8 0.007 0.009995835"/>
+      </geometry>
+    </collision>
     <flex:beam length="0.8" modes="2" basis="clamped-tip-mass" corrections="none">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.007" along_z="0.009995835068721365"/>

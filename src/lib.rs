@@ -10,12 +10,14 @@
 #![warn(missing_docs)]
 
 pub mod bounds;
+pub mod inertials;
 pub mod info;
 pub mod interrupt;
 pub mod output;
 pub mod paper;
 pub mod plot;
 pub mod study;
+mod urdf_edit;
 
 pub use chain;
 pub use control;

@@ -69,6 +69,9 @@ pub use linearize::{
     DiscreteSystem, Input, JointDrive, LinearSystem, Linearization, LinearizeError,
     NonFiniteQuantity, OperatingPoint, Output, SecondOrderForm,
 };
+pub use model::attachment::{
+    AttachmentProblem, SPLIT_TOLERANCE, link_rigid_limit, split_attachment,
+};
 pub use model::description::{
     Actuator, BeamDescription, CorrectionSet, Face, FrameDescription, Inertial, JointDescription,
     JointKind, LinkDescription, Origin, SectionSpec, Sensor,
@@ -92,5 +95,5 @@ pub use simulate::{
     SimulationOptions, StateFunction, Trajectory,
 };
 pub use suggest::Suggestion;
-pub use urdf::{NAMESPACE, from_file, from_str};
+pub use urdf::{FlexibleInertial, NAMESPACE, flexible_inertials, from_file, from_str};
 pub use workspace::{BodyState, ChainWorkspace};

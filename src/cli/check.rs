@@ -1,19 +1,30 @@
-//! `flexrobot check`: load and validate a robot file.
+//! `flexrobot check`: load and validate a robot file, and keep its flexible links' `<inertial>`s their
+//! rigid limits (`--fix-inertials`).
 
-use super::common::{Failure, emit, load};
-use std::path::PathBuf;
+use super::common::{Failure, bad, emit, failed, load, read_text};
+use flexrobot::inertials::{InertialFix, fix_inertials};
+use std::path::{Path, PathBuf};
 
 /// Load and validate a robot file (URDF with the flexrobot extension).
 ///
 /// Warns (stderr) for each flexible link whose tip carries a joint and each plane whose shapes leave more
-/// than 5 % of the beam's static tip compliance out (the tip's force and moment then converge slowly). Exits 0 when the file is valid, 2 with the error (naming the element, link or joint, attribute and
-/// line) when it is not.
+/// than 5 % of the beam's static tip compliance out (the tip's force and moment then converge slowly),
+/// and for each flexible link without `<inertial>` (other URDF tools see it as massless). A flexible
+/// link's `<inertial>` is the whole link's rigid limit (docs/urdf-extension.md); one that disagrees with
+/// its beam (less than the beam, as a file written with the `<inertial>` as the body at the clamp alone)
+/// is an error that `--fix-inertials` repairs. Exits 0 when the file is valid, 2 with the error (naming
+/// the element, link or joint, attribute and line) when it is not.
 ///
 /// Example: flexrobot check robots/paper_rig_roll15.urdf
 #[derive(clap::Args, Debug)]
 pub struct CheckArgs {
     /// The robot file.
     robot: PathBuf,
+    /// Rewrite, in place, each flexible link's `<inertial>` that is missing or disagrees with its beam as
+    /// the link's rigid limit: the beam's own part plus the attachment, an `<inertial>` that disagrees
+    /// being read as the attachment alone (the body at the clamp). Every other byte is kept.
+    #[arg(long)]
+    fix_inertials: bool,
 }
 
 /// The fraction of a plane's static tip compliance the shapes may leave out before `check` warns.
@@ -22,7 +33,25 @@ const TRUNCATION_WARNING: f64 = 0.05;
 /// Runs the command.
 pub fn run(a: &CheckArgs) -> Result<(), Failure> {
     let path = &a.robot;
-    let r = load(path)?;
+    if a.fix_inertials {
+        fix(path)?;
+    }
+    let r = load(path).map_err(|f| match inertials_hint(path) {
+        Some(hint) => bad(format!("{}\n{hint}", f.message)),
+        None => f,
+    })?;
+    if let Ok(links) = chain::flexible_inertials(&read_text(path)?) {
+        for l in links.iter().filter(|l| l.written.is_none()) {
+            eprintln!(
+                "{}: warning: line {}: flexible link `{}` has no <inertial>: flexrobot takes the beam \
+                 alone, other URDF tools see the link as massless; `flexrobot check --fix-inertials` \
+                 writes its rigid limit",
+                path.display(),
+                l.line,
+                l.link
+            );
+        }
+    }
     let info = flexrobot::info::RobotInfo::new(&r);
     for l in &info.links {
         let Some(b) = l.beam.as_ref().filter(|b| !b.tip_joints.is_empty()) else {
@@ -52,5 +81,54 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
         r.joints().len(),
         r.graph().coordinates().len()
     ));
+    Ok(())
+}
+
+/// The hint for a file whose flexible-link `<inertial>`s disagree with their beams.
+fn inertials_hint(path: &Path) -> Option<String> {
+    let links = chain::flexible_inertials(&std::fs::read_to_string(path).ok()?).ok()?;
+    let bad: Vec<&str> = links
+        .iter()
+        .filter(|l| l.attachment.is_err())
+        .map(|l| l.link.as_str())
+        .collect();
+    (!bad.is_empty()).then(|| {
+        format!(
+            "note: the <inertial> of a flexible link is the whole link's rigid limit, beam included; if \
+             that of {} holds only the body at the clamp, `flexrobot check --fix-inertials {}` rewrites it \
+             as the beam plus that body",
+            bad.join(", "),
+            path.display()
+        )
+    })
+}
+
+/// Rewrites the file's flexible-link `<inertial>`s that are missing or disagree with their beams.
+fn fix(path: &Path) -> Result<(), Failure> {
+    let source = read_text(path)?;
+    let (fixed, fixes) =
+        fix_inertials(&source).map_err(|e| bad(format!("{}: {e}", path.display())))?;
+    for f in &fixes {
+        match f {
+            InertialFix::Added { link, line } => eprintln!(
+                "{}: line {line}: flexible link `{link}`: wrote its beam's rigid limit as its <inertial>",
+                path.display()
+            ),
+            InertialFix::ReadAsAttachment {
+                link,
+                problem,
+                line,
+            } => eprintln!(
+                "{}: line {line}: flexible link `{link}`: its <inertial> minus the beam leaves {problem}; \
+                 read it as the body at the clamp and wrote the beam's rigid limit plus that body",
+                path.display()
+            ),
+            _ => {}
+        }
+    }
+    if fixed != source {
+        flexrobot::output::write_atomically(path, |w| w.write_all(fixed.as_bytes()))
+            .map_err(|e| failed(e.to_string()))?;
+    }
     Ok(())
 }

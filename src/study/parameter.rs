@@ -6,6 +6,10 @@
 //! new length) comes back as the loader's typed error naming the element, attribute and line.
 
 use crate::study::error::StudyError;
+use crate::urdf_edit::{
+    Edit, after_start_tag, after_tag_name, apply_edits, attribute_range, find_joint, find_link,
+    flex_child, fmt_value, plain_child,
+};
 use chain::{ParameterKind, ParameterNameError, Suggestion};
 use std::fmt;
 use std::ops::Range;
@@ -172,100 +176,16 @@ pub(crate) fn apply(
     for (p, &v) in params.iter().zip(values) {
         edit_for(&doc, source, p, v, &mut edits, &mut appended)?;
     }
-    // Later edits first, so earlier byte ranges stay valid; two edits of one attribute are a conflict.
-    edits.sort_by_key(|e| std::cmp::Reverse(e.range.start));
-    for pair in edits.windows(2) {
-        if pair[1].range.end > pair[0].range.start {
-            return Err(StudyError::Conflict {
-                first: pair[1].by.clone(),
-                second: pair[0].by.clone(),
-            });
-        }
-    }
-    let mut out = source.to_string();
-    for e in &edits {
-        out.replace_range(e.range.clone(), &e.text);
-    }
+    let mut out = apply_edits(source, edits)
+        .map_err(|(first, second)| StudyError::Conflict { first, second })?;
     if !appended.is_empty() {
         let root_end = out.rfind("</robot>").ok_or_else(|| StudyError::Source {
             reason: "no closing </robot> tag".into(),
         })?;
         out.insert_str(root_end, &appended);
     }
-    Ok(out)
-}
-
-#[derive(Debug)]
-struct Edit {
-    range: Range<usize>,
-    text: String,
-    by: String,
-}
-
-fn fmt_value(v: f64) -> String {
-    // `{:?}` of an f64 round-trips exactly.
-    format!("{v:?}")
-}
-
-fn find_joint<'a, 'i>(
-    doc: &'a roxmltree::Document<'i>,
-    name: &str,
-) -> Option<roxmltree::Node<'a, 'i>> {
-    doc.root_element()
-        .children()
-        .find(|n| n.has_tag_name("joint") && n.attribute("name") == Some(name))
-}
-
-fn find_link<'a, 'i>(
-    doc: &'a roxmltree::Document<'i>,
-    name: &str,
-) -> Option<roxmltree::Node<'a, 'i>> {
-    doc.root_element()
-        .children()
-        .find(|n| n.has_tag_name("link") && n.attribute("name") == Some(name))
-}
-
-fn flex_child<'a, 'i>(node: roxmltree::Node<'a, 'i>, tag: &str) -> Option<roxmltree::Node<'a, 'i>> {
-    node.children()
-        .find(|n| n.has_tag_name((chain::NAMESPACE, tag)))
-}
-
-fn plain_child<'a, 'i>(
-    node: roxmltree::Node<'a, 'i>,
-    tag: &str,
-) -> Option<roxmltree::Node<'a, 'i>> {
-    node.children().find(|n| {
-        n.is_element() && n.tag_name().name() == tag && n.tag_name().namespace().is_none()
-    })
-}
-
-fn attribute_range(node: roxmltree::Node<'_, '_>, name: &str) -> Option<Range<usize>> {
-    node.attributes()
-        .find(|a| a.name() == name && a.namespace().is_none())
-        .map(|a| a.range_value())
-}
-
-/// Byte offset just after the element's start-tag name (where a new attribute can go).
-fn after_tag_name(source: &str, node: roxmltree::Node<'_, '_>) -> usize {
-    let start = node.range().start;
-    let rest = &source[start + 1..];
-    let len = rest
-        .find(|c: char| c.is_whitespace() || c == '/' || c == '>')
-        .unwrap_or(0);
-    start + 1 + len
-}
-
-/// Byte offset just after the element's start tag `<…>` (where a new child can go), and whether the
-/// element is self-closing.
-fn after_start_tag(source: &str, node: roxmltree::Node<'_, '_>) -> (usize, bool) {
-    let from = node
-        .attributes()
-        .map(|a| a.range().end)
-        .max()
-        .unwrap_or_else(|| after_tag_name(source, node));
-    let close = source[from..].find('>').map_or(from, |i| from + i);
-    let self_closing = source[..close].ends_with('/');
-    (close + 1, self_closing)
+    // A flexible link's <inertial> is its rigid limit: a changed beam keeps its attachment.
+    Ok(crate::inertials::carry_attachments(source, &out))
 }
 
 fn edit_for(

@@ -401,7 +401,9 @@ pub struct JointDescription {
 pub struct LinkDescription {
     /// Link name.
     pub name: String,
-    /// The rigid body attached to the link frame, if any (for a flexible link: in addition to the beam).
+    /// The rigid body of the link frame, if any. For a flexible link it is the **attachment**, the body in
+    /// addition to the beam: the file's `<inertial>` (the whole link's rigid limit) minus the beam's own
+    /// part ([`crate::split_attachment`]); [`Self::rigid_limit`] gives the whole link's.
     pub inertial: Option<Inertial>,
     /// The beam, for a flexible link.
     pub(crate) beam: Option<Beam>,
@@ -471,6 +473,19 @@ impl LinkDescription {
     /// The link's named frames (`<flex:frame>`), in file order.
     pub fn frames(&self) -> &[FrameDescription] {
         &self.frames
+    }
+
+    /// The link's rigid-body inertia as a whole, its standard `<inertial>` as URDF tools read it: for a
+    /// flexible link its beam's rigid limit plus the attachment ([`crate::link_rigid_limit`]), for a rigid
+    /// link its `<inertial>`.
+    pub fn rigid_limit(&self) -> Option<Inertial> {
+        match self.beam() {
+            Some(b) => Some(crate::model::attachment::link_rigid_limit(
+                b,
+                self.inertial.as_ref(),
+            )),
+            None => self.inertial,
+        }
     }
 
     /// Total mass of the link: its rigid body plus the beam's ρAL (kg).

@@ -247,6 +247,19 @@ pub enum LoadError {
         /// Line of its `<flex:beam>`.
         line: u32,
     },
+    /// A flexible link's `<inertial>` (its rigid limit) minus its beam is not a rigid body
+    /// (`docs/urdf-extension.md`, "The standard `<inertial>` of a flexible link").
+    #[error(
+        "line {line}: <inertial> in link `{link}`: the link's rigid limit minus its beam's own mass properties leaves {problem}; the <inertial> of a flexible link is the whole link's (docs/urdf-extension.md)"
+    )]
+    Attachment {
+        /// The flexible link.
+        link: String,
+        /// What is wrong with the remainder.
+        problem: crate::model::attachment::AttachmentProblem,
+        /// Line of the `<mass>` (a negative mass) or the `<inertia>` element.
+        line: u32,
+    },
     /// A gravity vector with a non-finite component, given to [`crate::ChainModel::new`].
     #[error("gravity: component {axis} is {value}; it must be finite")]
     NonFiniteGravity {

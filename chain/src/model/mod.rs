@@ -2,6 +2,7 @@
 //! with the coordinate order ([`graph`]), the loaded robot ([`robot`]), the dynamics model
 //! ([`chain_model`]) and its drives ([`drives`]), and the errors of loading and building ([`error`]).
 
+pub(crate) mod attachment;
 pub(crate) mod chain_model;
 pub(crate) mod description;
 pub(crate) mod drives;

@@ -2,7 +2,10 @@
 //! in [`super::graph`]), read through accessors and changed only by the edits here, each of which keeps a
 //! flexible link's model the one built from its beam's numbers.
 
-use super::description::{Beam, BeamDescription, JointDescription, LinkDescription, Sensor};
+use super::attachment::torsion_free_attachment;
+use super::description::{
+    Beam, BeamDescription, CorrectionSet, JointDescription, LinkDescription, Sensor,
+};
 use super::error::{EditError, LoadError};
 use super::graph::KinematicGraph;
 use crate::parameter::ParameterKind;
@@ -157,6 +160,48 @@ impl RobotDescription {
         for j in &mut robot.joints {
             j.viscous_friction = 0.0;
         }
+        Ok(robot)
+    }
+
+    /// The robot's rigid limit: every beam rigid (no shapes in either plane, no twist), each flexible link
+    /// keeping its rigid-body inertia, the standard `<inertial>` URDF tools read
+    /// ([`LinkDescription::rigid_limit`]; a twisting beam's polar inertia ρI_pL joins its link's attachment).
+    /// Joints, drives, friction and sensors are kept; the coordinates are the joints' alone.
+    ///
+    /// # Errors
+    /// [`LoadError::Model`] if a beam's model cannot be rebuilt.
+    pub fn rigid_limit(&self) -> Result<Self, LoadError> {
+        let mut robot = self.clone();
+        for l in &mut robot.links {
+            let Some(beam) = &l.beam else {
+                continue;
+            };
+            let line = beam.description().line;
+            l.inertial = torsion_free_attachment(beam.description(), l.inertial.as_ref());
+            l.beam = Some(
+                beam.edited(|b| {
+                    b.modes_w = 0;
+                    b.modes_v = 0;
+                    b.modes_t = 0;
+                    b.corrections = CorrectionSet::None;
+                    b.correction_stations.clear();
+                    b.damping_w.clear();
+                    b.damping_v.clear();
+                    b.damping_t.clear();
+                    b.basis = flexlink::BasisKind::ClampedFree;
+                    b.tip_body = None;
+                    b.tip_inertia_t = None;
+                })
+                .map_err(|source| LoadError::Model {
+                    link: l.name.clone(),
+                    source,
+                    line,
+                })?,
+            );
+        }
+        let beams: Vec<Option<BeamDescription>> =
+            robot.links.iter().map(|l| l.beam().cloned()).collect();
+        robot.graph = KinematicGraph::build(&robot.links, &beams, &robot.joints)?;
         Ok(robot)
     }
 

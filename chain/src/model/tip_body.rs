@@ -11,6 +11,7 @@
 //! off-axis parts (c_y, c_z, products of inertia) do not: flexlink's tip condition has none. The basis
 //! only shapes the coordinates; the dynamics use the actual bodies and stay exact for any basis.
 
+use crate::model::attachment::Moments;
 use crate::model::chain_model::{rigid_inertia, rpy_matrix};
 use crate::model::description::{BeamDescription, JointDescription, LinkDescription};
 use crate::model::graph::KinematicGraph;
@@ -68,22 +69,11 @@ fn own(link: &LinkDescription, beam: Option<&BeamDescription>) -> MassProperties
         inertia,
     };
     if let Some(b) = beam {
-        let bar = b.density * b.section().area * b.length;
-        let j = bar * b.length * b.length / 3.0;
-        // The sections' polar inertia ρI_pL about the bar's axis counts when the beam twists: a
-        // torsion-free beam's sections carry none (`docs/model.md` §9.2).
-        let polar = if b.modes_t > 0 {
-            b.density
-                * b.polar_moment
-                    .unwrap_or_else(|| b.section().i_y + b.section().i_z)
-                * b.length
-        } else {
-            0.0
-        };
+        let bar = Moments::of_beam(b);
         m.add(&MassProperties {
-            mass: bar,
-            first_moment: Vector3::new(bar * b.length / 2.0, 0.0, 0.0),
-            inertia: Matrix3::from_diagonal(&Vector3::new(polar, j, j)),
+            mass: bar.mass,
+            first_moment: bar.first,
+            inertia: bar.inertia,
         });
     }
     m

@@ -16,10 +16,13 @@ use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 mod extension;
+mod flexible_inertial;
 mod positions;
 mod standard;
 
 use extension::{check_namespaces, joint_extension, link_extension};
+use flexible_inertial::attachment_of;
+pub use flexible_inertial::{FlexibleInertial, flexible_inertials};
 use positions::{line, xml_normalize};
 use standard::{check_standard_values, element_nodes, inertial_of, joint_description};
 
@@ -57,15 +60,14 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
         let node = *link_nodes.get(&l.name).ok_or_else(|| LoadError::Urdf {
             message: format!("link `{}` read by urdf-rs has no <link> element", l.name),
         })?;
-        let inertial = inertial_of(&doc, node, l)?;
         let mut frames = Vec::new();
-        beams.push(link_extension(
-            &doc,
-            node,
-            &l.name,
-            &mut sensors,
-            &mut frames,
-        )?);
+        let beam = link_extension(&doc, node, &l.name, &mut sensors, &mut frames)?;
+        // A flexible link's <inertial> is its rigid limit: the link's own body is what the beam leaves.
+        let inertial = match &beam {
+            Some(b) => attachment_of(&doc, node, l, b)?,
+            None => inertial_of(&doc, node, l)?,
+        };
+        beams.push(beam);
         links.push(LinkDescription {
             name: l.name.clone(),
             inertial,
@@ -167,7 +169,7 @@ fn build_flexible_links(
 }
 
 /// The XML document, with a `<robot name="…">` root.
-fn parse_document(text: &str) -> Result<Document<'_>, LoadError> {
+pub(super) fn parse_document(text: &str) -> Result<Document<'_>, LoadError> {
     let doc = Document::parse(text).map_err(|e| {
         let pos = e.pos();
         LoadError::Xml {
@@ -197,7 +199,7 @@ fn parse_document(text: &str) -> Result<Document<'_>, LoadError> {
 }
 
 /// urdf-rs's reading of the standard part, its names normalised as roxmltree normalises attribute values.
-fn read_urdf(text: &str) -> Result<urdf_rs::Robot, LoadError> {
+pub(super) fn read_urdf(text: &str) -> Result<urdf_rs::Robot, LoadError> {
     let mut urdf = urdf_rs::read_from_string(text).map_err(|e| LoadError::Urdf {
         message: e.to_string(),
     })?;

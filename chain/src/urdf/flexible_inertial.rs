@@ -1,0 +1,117 @@
+//! A flexible link's standard `<inertial>`: the link's rigid limit, split into the beam and the attachment
+//! (`crate::split_attachment`, `docs/urdf-extension.md`).
+
+use super::extension::{check_namespaces, link_extension};
+use super::positions::{child_element, line};
+use super::standard::{check_standard_values, element_nodes};
+use super::{parse_document, read_urdf};
+use crate::model::attachment::{AttachmentProblem, split_attachment};
+use crate::model::description::{BeamDescription, Inertial, Origin};
+use crate::model::error::LoadError;
+use roxmltree::{Document, Node};
+
+/// The `<inertial>` as written, without any check beyond the numbers' (`check_standard_values`), and the
+/// lines of its `<mass>` and `<inertia>`; `None` without an `<inertial>`.
+fn written(doc: &Document, node: Node, l: &urdf_rs::Link) -> Option<(Inertial, u32, u32)> {
+    let el = child_element(node, "inertial")?;
+    let ln = line(doc, el);
+    let i = &l.inertial;
+    let inertial = Inertial {
+        origin: Origin {
+            xyz: *i.origin.xyz,
+            rpy: *i.origin.rpy,
+        },
+        mass: i.mass.value,
+        inertia: [
+            i.inertia.ixx,
+            i.inertia.ixy,
+            i.inertia.ixz,
+            i.inertia.iyy,
+            i.inertia.iyz,
+            i.inertia.izz,
+        ],
+    };
+    let mass_line = child_element(el, "mass").map_or(ln, |n| line(doc, n));
+    let inertia_line = child_element(el, "inertia").map_or(ln, |n| line(doc, n));
+    Some((inertial, mass_line, inertia_line))
+}
+
+/// The line an attachment problem is reported at: the `<mass>` for a negative mass, else the `<inertia>`.
+fn problem_line(problem: &AttachmentProblem, mass_line: u32, inertia_line: u32) -> u32 {
+    match problem {
+        AttachmentProblem::NegativeMass { .. } => mass_line,
+        _ => inertia_line,
+    }
+}
+
+/// The attachment of flexible link `l` (its `<inertial>` minus the beam; `None` for a link without
+/// `<inertial>`, the beam alone, or a remainder that is zero to the tolerance).
+pub(super) fn attachment_of(
+    doc: &Document,
+    node: Node,
+    l: &urdf_rs::Link,
+    beam: &BeamDescription,
+) -> Result<Option<Inertial>, LoadError> {
+    let Some((total, mass_line, inertia_line)) = written(doc, node, l) else {
+        return Ok(None);
+    };
+    split_attachment(beam, &total).map_err(|problem| LoadError::Attachment {
+        link: l.name.clone(),
+        line: problem_line(&problem, mass_line, inertia_line),
+        problem,
+    })
+}
+
+/// A flexible link's standard `<inertial>` against its beam, as [`flexible_inertials`] reads them.
+#[derive(Debug, Clone)]
+pub struct FlexibleInertial {
+    /// The link.
+    pub link: String,
+    /// Its beam as the file gives it.
+    pub beam: BeamDescription,
+    /// The `<inertial>` as written (the link's rigid limit), if any.
+    pub written: Option<Inertial>,
+    /// The attachment it implies ([`crate::split_attachment`]): `Ok(None)` for the beam alone (and for a
+    /// link without `<inertial>`), `Err` when the remainder is not a rigid body.
+    pub attachment: Result<Option<Inertial>, AttachmentProblem>,
+    /// Line of the `<inertial>` (or of the `<link>` without one).
+    pub line: u32,
+}
+
+/// Every flexible link's `<inertial>` and beam, in file order, read without building the robot, so that a
+/// file whose `<inertial>`s disagree with its beams can be inspected and rewritten.
+///
+/// # Errors
+/// [`LoadError`] for a document that is not well-formed, whose standard part or `flex:` elements of links
+/// do not parse.
+pub fn flexible_inertials(text: &str) -> Result<Vec<FlexibleInertial>, LoadError> {
+    let doc = parse_document(text)?;
+    let robot = doc.root_element();
+    check_namespaces(&doc)?;
+    check_standard_values(&doc, robot)?;
+    let urdf = read_urdf(text)?;
+    let (link_nodes, _) = element_nodes(&doc, robot)?;
+    let mut out = Vec::new();
+    let (mut sensors, mut frames) = (Vec::new(), Vec::new());
+    for l in &urdf.links {
+        let Some(&node) = link_nodes.get(&l.name) else {
+            continue;
+        };
+        let Some(beam) = link_extension(&doc, node, &l.name, &mut sensors, &mut frames)? else {
+            continue;
+        };
+        let w = written(&doc, node, l);
+        let attachment = match &w {
+            Some((total, _, _)) => split_attachment(&beam, total),
+            None => Ok(None),
+        };
+        out.push(FlexibleInertial {
+            link: l.name.clone(),
+            beam,
+            written: w.map(|(i, _, _)| i),
+            attachment,
+            line: child_element(node, "inertial").map_or(line(&doc, node), |n| line(&doc, n)),
+        });
+    }
+    Ok(out)
+}
