@@ -4,7 +4,7 @@
 //! ([`crate::urdf_edit`]): every other byte of the file, comments and formatting included, is kept.
 
 use crate::urdf_edit::{Edit, apply_edits, attribute_range, find_link, plain_child};
-use chain::{AttachmentProblem, FlexibleInertial, Inertial, LoadError, link_rigid_limit};
+use chain::{AttachmentProblem, Inertial, LoadError, link_rigid_limit};
 use thiserror::Error;
 
 /// What [`fix_inertials`] did to one flexible link.
@@ -116,13 +116,6 @@ pub(crate) fn carry_attachments(original: &str, edited: &str) -> String {
         }
     }
     write_totals(edited, &totals).unwrap_or_else(|_| edited.to_string())
-}
-
-/// Whether `flexible_inertials` finds every flexible link's `<inertial>` written and consistent.
-pub fn consistent(links: &[FlexibleInertial]) -> bool {
-    links
-        .iter()
-        .all(|l| l.written.is_some() && l.attachment.is_ok())
 }
 
 /// A number as written: 0 plainly, anything else in the shortest form that reads back to the same f64.

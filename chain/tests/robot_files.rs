@@ -145,6 +145,31 @@ fn check_inertial(file: &str, name: &str, ln: &roxmltree::Node<'_, '_>, ld: &Lin
     // The rigid body.
     match std_child(*ln, "inertial") {
         None => assert!(ld.inertial.is_none(), "{file}: `{name}` has no inertial"),
+        // A flexible link's <inertial> is its rigid limit (docs/urdf-extension.md): the shipped ones are the
+        // beam alone, so they leave no attachment, and the rigid limit reads back as written (the numbers
+        // are the beam's ρAL, L/2 and ρAL³/12 written to round-trip; the centre-of-mass form of the
+        // inertia goes through a parallel-axis sum and back, hence the rounding tolerance).
+        Some(i) if ld.beam().is_some() => {
+            assert!(ld.inertial.is_none(), "{file}: `{name}` has no attachment");
+            let got = ld.rigid_limit().expect("rigid limit");
+            let mass = num(std_child(i, "mass").unwrap(), "value").unwrap();
+            assert_eq!(got.mass, mass, "{file}: mass of `{name}`");
+            let inertia = std_child(i, "inertia").unwrap();
+            let want = ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"].map(|a| num(inertia, a).unwrap());
+            let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (g, w) in got.inertia.iter().zip(want) {
+                assert!(
+                    (g - w).abs() <= 4.0 * f64::EPSILON * scale,
+                    "{file}: inertia of `{name}`"
+                );
+            }
+            let origin = std_child(i, "origin");
+            assert_eq!(
+                got.origin.xyz,
+                vec3(origin, "xyz"),
+                "{file}: centre of mass of `{name}`"
+            );
+        }
         Some(i) => {
             let got = ld.inertial.expect("inertial read");
             let mass = std_child(i, "mass").unwrap();
