@@ -49,13 +49,15 @@ pub enum InertialsError {
 }
 
 /// The text with each flexible link's `<inertial>` made its rigid limit, and what was done: a link without
-/// `<inertial>` gets its beam's; a link whose `<inertial>` minus its beam is not a rigid body (a file written
-/// with the `<inertial>` as the body at the clamp alone) gets its beam's plus that `<inertial>`. Links whose
+/// `<inertial>` gets its beam's; a link whose `<inertial>` weighs less than its beam (a file written with the
+/// `<inertial>` as the body at the clamp alone) gets its beam's plus that `<inertial>`. Links whose
 /// `<inertial>` is consistent are not touched, so a consistent file comes back byte for byte. The result
 /// is loaded once to check it.
 ///
 /// # Errors
-/// [`InertialsError`]: the file does not parse, or the rewritten one does not load.
+/// [`InertialsError`]: the file does not parse, the rewritten one does not load, or a link's `<inertial>`
+/// minus its beam is no rigid body in another way than a negative mass (which reading is meant cannot be
+/// told: [`LoadError::Attachment`]).
 pub fn fix_inertials(source: &str) -> Result<(String, Vec<InertialFix>), InertialsError> {
     let links = chain::flexible_inertials(source)?;
     let mut totals = Vec::new();
@@ -68,6 +70,17 @@ pub fn fix_inertials(source: &str) -> Result<(String, Vec<InertialFix>), Inertia
                     link: l.link.clone(),
                     line: l.line,
                 });
+            }
+            (Some(_), Err(problem))
+                if !matches!(problem, AttachmentProblem::NegativeMass { .. }) =>
+            {
+                // Not the clamp-body reading (that leaves a negative mass): no attachment to keep.
+                return Err(LoadError::Attachment {
+                    link: l.link.clone(),
+                    problem: *problem,
+                    line: l.line,
+                }
+                .into());
             }
             (Some(w), Err(problem)) => {
                 totals.push((l.link.as_str(), link_rigid_limit(&l.beam, Some(w))));
@@ -87,11 +100,11 @@ pub fn fix_inertials(source: &str) -> Result<(String, Vec<InertialFix>), Inertia
     Ok((out, fixes))
 }
 
-/// `edited` (a copy of `original` with some beams changed) with the `<inertial>` of each link whose beam
-/// changed rewritten so that it keeps the attachment it has in `original`. Links without `<inertial>`, or
-/// whose `<inertial>` in `original` is not a rigid body's, and a text that does not parse, are left as they
-/// are for the loader to report.
-pub(crate) fn carry_attachments(original: &str, edited: &str) -> String {
+/// `edited` (a copy of `original` with some beams' `flex:` data changed: a length, a section, a density, the
+/// twist) with the `<inertial>` of each link whose beam changed rewritten so that it keeps the attachment it
+/// has in `original`. Links without `<inertial>`, or whose `<inertial>` in `original` is not a rigid body's,
+/// and a text that does not parse, are left as they are for the loader to report.
+pub fn carry_attachments(original: &str, edited: &str) -> String {
     let (Ok(before), Ok(after)) = (
         chain::flexible_inertials(original),
         chain::flexible_inertials(edited),

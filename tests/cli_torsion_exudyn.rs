@@ -73,9 +73,11 @@ fn arm(modes_t: usize) -> String {
     let (beam, material) = (r#"corrections="none">"#, r#"density="2700"/>"#);
     assert_eq!(shipped.matches(beam).count(), 2);
     assert_eq!(shipped.matches(material).count(), 2);
-    shipped
+    let twisting = shipped
         .replace(beam, &format!(r#"corrections="none" modes_t="{modes_t}">"#))
-        .replace(material, r#"density="2700" poisson="0.33"/>"#)
+        .replace(material, r#"density="2700" poisson="0.33"/>"#);
+    // A twisting beam's rigid limit carries its sections' polar inertia: the <inertial>s follow.
+    flexrobot::inertials::carry_attachments(&shipped, &twisting)
 }
 
 /// `flexrobot simulate` of the manoeuvre at `scale`, RODAS4 at rtol 1e-6: the CSV's columns.

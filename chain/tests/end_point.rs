@@ -63,7 +63,12 @@ fn cantilever_tip_load_in_world_axes_at_a_rotated_hub() {
     const EI: f64 = 70e9 * 0.002 * 0.04 * 0.04 * 0.04 / 12.0; // v plane, along z
     const RHO_A: f64 = 1.0 * 0.04 * 0.002;
     const G: f64 = 9.81;
-    let t = text("paper_rig_roll0.urdf")
+    // The beam alone: the shipped <inertial> (the 2700 kg/m³ strip's rigid limit) is dropped with the
+    // density changed (docs/urdf-extension.md, "The standard <inertial> of a flexible link").
+    let shipped = text("paper_rig_roll0.urdf");
+    let (head, rest) = shipped.split_once("<link name=\"beam\">").unwrap();
+    let (_, tail) = rest.split_once("</inertial>").unwrap();
+    let t = format!("{head}<link name=\"beam\">{tail}")
         .replace("corrections=\"none\"", "corrections=\"tip\"")
         .replace("density=\"2700\"", "density=\"1\"")
         .replace(

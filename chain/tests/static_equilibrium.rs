@@ -386,7 +386,12 @@ fn a_column_buckling_under_its_weight_has_no_stable_equilibrium() {
     // is not positive definite at the straight shape, and the error names `beam.w1`. At 1.2 m (1.96) it
     // stands.
     let t = text("paper_rig_roll0.urdf");
-    let tall = t.replace("length=\"1.2\"", "length=\"2.5\"");
+    // The longer strip alone: its <inertial> (the 1.2 m strip's rigid limit) is dropped, so that the link
+    // is the beam alone (docs/urdf-extension.md, "The standard <inertial> of a flexible link").
+    let (head, rest) = t.split_once("<link name=\"beam\">").unwrap();
+    let (_, tail) = rest.split_once("</inertial>").unwrap();
+    let tall =
+        format!("{head}<link name=\"beam\">{tail}").replace("length=\"1.2\"", "length=\"2.5\"");
     for (text, stands) in [(t.as_str(), true), (tall.as_str(), false)] {
         let model = ChainModel::new(&from_str(text).unwrap(), [-9.81, 0.0, 0.0]).unwrap();
         let r = static_equilibrium(

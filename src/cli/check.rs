@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 /// than 5 % of the beam's static tip compliance out (the tip's force and moment then converge slowly),
 /// and for each flexible link without `<inertial>` (other URDF tools see it as massless). A flexible
 /// link's `<inertial>` is the whole link's rigid limit (docs/urdf-extension.md); one that disagrees with
-/// its beam (less than the beam, as a file written with the `<inertial>` as the body at the clamp alone)
-/// is an error that `--fix-inertials` repairs. Exits 0 when the file is valid, 2 with the error (naming
+/// its beam is an error, and one lighter than its beam (a file written with the `<inertial>` as the body at
+/// the clamp alone) is what `--fix-inertials` repairs. Exits 0 when the file is valid, 2 with the error (naming
 /// the element, link or joint, attribute and line) when it is not.
 ///
 /// Example: flexrobot check robots/paper_rig_roll15.urdf
@@ -20,9 +20,9 @@ use std::path::{Path, PathBuf};
 pub struct CheckArgs {
     /// The robot file.
     robot: PathBuf,
-    /// Rewrite, in place, each flexible link's `<inertial>` that is missing or disagrees with its beam as
-    /// the link's rigid limit: the beam's own part plus the attachment, an `<inertial>` that disagrees
-    /// being read as the attachment alone (the body at the clamp). Every other byte is kept.
+    /// Rewrite, in place, each flexible link's `<inertial>` that is missing or weighs less than its beam as
+    /// the link's rigid limit: the beam's own part plus the attachment, an `<inertial>` lighter than the
+    /// beam being read as the attachment alone (the body at the clamp). Every other byte is kept.
     #[arg(long)]
     fix_inertials: bool,
 }
@@ -89,7 +89,12 @@ fn inertials_hint(path: &Path) -> Option<String> {
     let links = chain::flexible_inertials(&std::fs::read_to_string(path).ok()?).ok()?;
     let bad: Vec<&str> = links
         .iter()
-        .filter(|l| l.attachment.is_err())
+        .filter(|l| {
+            matches!(
+                l.attachment,
+                Err(chain::AttachmentProblem::NegativeMass { .. })
+            )
+        })
         .map(|l| l.link.as_str())
         .collect();
     (!bad.is_empty()).then(|| {
