@@ -2,6 +2,8 @@
 //! standard `<inertial>` of a flexible link"): [`fix_inertials`] rewrites the ones that disagree with their
 //! beams, and the study carries each link's attachment over when it changes a beam. Edits are by byte range
 //! ([`crate::urdf_edit`]): every other byte of the file, comments and formatting included, is kept.
+// Errors are cold and carry the loader's error, with its place, by value, as chain's do.
+#![allow(clippy::result_large_err)]
 
 use crate::urdf_edit::{Edit, apply_edits, attribute_range, find_link, plain_child};
 use chain::{AttachmentProblem, Inertial, LoadError, link_rigid_limit};
