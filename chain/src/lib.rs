@@ -76,6 +76,7 @@ pub use model::description::{
 pub use model::error::{EditError, LoadError, Owner};
 pub use model::graph::{Coordinate, CoordinateKind, KinematicGraph};
 pub use model::robot::RobotDescription;
+pub use model::warning::{InertiaRepair, LoadWarning};
 pub use model::{
     Body, BodyFrame, ChainModel, CoordinateRole, CoulombFriction, DcMotor, Motion, Mount,
     MovingJoint, Station, lump_fixed_bodies, rpy_matrix,
@@ -92,5 +93,5 @@ pub use simulate::{
     SimulationOptions, StateFunction, Trajectory,
 };
 pub use suggest::Suggestion;
-pub use urdf::{NAMESPACE, from_file, from_str};
+pub use urdf::{LoadOptions, NAMESPACE, from_file, from_file_with, from_str, from_str_with};
 pub use workspace::{BodyState, ChainWorkspace};

@@ -5,7 +5,7 @@
 
 mod load_errors_support;
 
-use chain::{LoadError, from_str};
+use chain::{LoadError, LoadOptions, LoadWarning, from_str, from_str_with};
 use load_errors_support::*;
 
 #[test]
@@ -73,13 +73,15 @@ fn non_physical_general_section() {
 
 #[test]
 fn inertia_not_positive_definite() {
+    // The hub is rigid: its non-physical tensor is a warning by default (tests/load_warnings.rs) and an
+    // error when loading strictly.
     let old = r#"izz="1.44e-3""#;
     let text = rig_with(old, r#"izz="-1.44e-3""#);
-    let e = load_err(&text);
+    let e = strict_err(&text);
     let line = line_of(&text, "<inertia ");
     assert!(
-        matches!(&e, LoadError::NonPhysical { element, owner, line: l, reason, .. }
-            if element == "inertia" && *owner == in_link("hub") && *l == line && reason.contains("positive definite")),
+        matches!(&e, LoadError::Strict { warning: LoadWarning::NonPhysicalInertia { link, line: l, reason, .. } }
+            if link == "hub" && *l == line && reason.contains("positive definite")),
         "{e:?}"
     );
     let msg = e.to_string();
@@ -88,10 +90,10 @@ fn inertia_not_positive_definite() {
 
     // Positive diagonal, but an off-diagonal term makes it indefinite.
     let text = rig_with(r#"ixy="0""#, r#"ixy="0.01""#);
-    let e = load_err(&text);
+    let e = strict_err(&text);
     assert!(
-        matches!(&e, LoadError::NonPhysical { element, reason, .. }
-        if element == "inertia" && reason.contains("positive definite")),
+        matches!(&e, LoadError::Strict { warning: LoadWarning::NonPhysicalInertia { reason, .. } }
+        if reason.contains("positive definite")),
         "{e:?}"
     );
     assert_line(&e.to_string(), line);
@@ -101,16 +103,24 @@ fn inertia_not_positive_definite() {
 fn inertia_violating_the_triangle_inequality() {
     // 8.3e-4 + 8.3e-4 < 5e-3: positive definite, but no rigid body has these principal moments.
     let text = rig_with(r#"izz="1.44e-3""#, r#"izz="5e-3""#);
-    let e = load_err(&text);
+    let e = strict_err(&text);
     let line = line_of(&text, "<inertia ");
     assert!(
-        matches!(&e, LoadError::NonPhysical { element, owner, line: l, reason, .. }
-            if element == "inertia" && *owner == in_link("hub") && *l == line && reason.contains("triangle")),
+        matches!(&e, LoadError::Strict { warning: LoadWarning::NonPhysicalInertia { link, line: l, reason, .. } }
+            if link == "hub" && *l == line && reason.contains("triangle")),
         "{e:?}"
     );
     let msg = e.to_string();
     assert_line(&msg, line);
     assert_names(&msg, &["<inertia>", "link `hub`", "triangle inequality"]);
+}
+
+/// The error `text` must produce when loaded strictly.
+fn strict_err(text: &str) -> LoadError {
+    match from_str_with(text, &LoadOptions::default().strict(true)) {
+        Ok(r) => panic!("expected an error, but robot `{}` loaded", r.name()),
+        Err(e) => e,
+    }
 }
 
 #[test]
@@ -127,11 +137,11 @@ fn negative_mass() {
     assert_line(&msg, line);
     assert_names(&msg, &["<mass>", "link `hub`", "`value`", "-0.8"]);
 
-    // A massless body with rotary inertia is rejected too.
+    // A massless rigid body with rotary inertia is rejected when loading strictly.
     let text = rig_with(r#"<mass value="0.8"/>"#, r#"<mass value="0"/>"#);
-    let e = load_err(&text);
+    let e = strict_err(&text);
     assert!(
-        matches!(&e, LoadError::NonPhysical { element, .. } if element == "inertia"),
+        matches!(&e, LoadError::Strict { warning: LoadWarning::MasslessRotaryInertia { link, .. } } if link == "hub"),
         "{e:?}"
     );
     assert_line(&e.to_string(), line_of(&text, "<inertia "));

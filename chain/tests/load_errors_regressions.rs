@@ -143,7 +143,7 @@ fn coordinate_names_are_unique() {
     assert_line(&e.to_string(), line_of(&text, r#"<joint name="beam.w1""#));
 }
 
-/// The smaller checks near those above — limits, a missing robot name, the
+/// The smaller checks near those above — limits, the
 /// `flex` prefix bound to a misspelt URI, a standard element inside `<flex:beam>` — are errors with a line.
 #[test]
 fn limits_robot_name_prefix_and_plain_children_are_checked() {
@@ -168,9 +168,19 @@ fn limits_robot_name_prefix_and_plain_children_are_checked() {
         "{e:?}"
     );
 
-    let e = load_err(r#"<robot><link name="a"/></robot>"#);
+    // A missing robot name is a warning, an error only when loading strictly (tests/load_warnings.rs).
+    let e = chain::from_str_with(
+        r#"<robot><link name="a"/></robot>"#,
+        &chain::LoadOptions::default().strict(true),
+    )
+    .unwrap_err();
     assert!(
-        matches!(&e, LoadError::MissingAttribute { element, attribute, line: 1, .. } if element == "robot" && attribute == "name"),
+        matches!(
+            &e,
+            LoadError::Strict {
+                warning: chain::LoadWarning::UnnamedRobot { line: 1, .. }
+            }
+        ),
         "{e:?}"
     );
 

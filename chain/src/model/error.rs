@@ -26,11 +26,20 @@ pub enum LoadError {
         /// The parser's message.
         message: String,
     },
-    /// The standard URDF part is invalid (reported by urdf-rs, which gives no position).
-    #[error("invalid URDF: {message}")]
+    /// The standard URDF part is invalid as urdf-rs reads it (urdf-rs gives no position: the line is
+    /// that of the element the message points at, found in the document).
+    #[error("line {line}: invalid URDF: {message}")]
     Urdf {
         /// urdf-rs's message.
         message: String,
+        /// Line of the element the message concerns (of `<robot>` when none can be told).
+        line: u32,
+    },
+    /// A warning of a strict load ([`crate::LoadOptions::strict`]), which makes every warning an error.
+    #[error("{warning} (an error when loading strictly)")]
+    Strict {
+        /// The warning.
+        warning: crate::LoadWarning,
     },
     /// A required element or attribute of standard URDF or of the extension is missing.
     #[error("line {line}: <{element}>{owner}: missing attribute `{attribute}`")]

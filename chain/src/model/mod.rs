@@ -10,6 +10,7 @@ pub(crate) mod graph;
 pub(crate) mod lump;
 pub(crate) mod robot;
 pub(crate) mod tip_body;
+pub(crate) mod warning;
 
 pub(crate) use chain_model::station;
 pub use chain_model::{

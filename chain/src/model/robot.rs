@@ -15,6 +15,7 @@ pub struct RobotDescription {
     pub(crate) joints: Vec<JointDescription>,
     pub(crate) sensors: Vec<Sensor>,
     pub(crate) graph: KinematicGraph,
+    pub(crate) warnings: Vec<crate::LoadWarning>,
 }
 
 impl RobotDescription {
@@ -33,6 +34,11 @@ impl RobotDescription {
     /// Sensors, in file order.
     pub fn sensors(&self) -> &[Sensor] {
         &self.sensors
+    }
+    /// What the loader accepted from the file but a reader should know, in file order
+    /// (`docs/urdf-extension.md`, "Loading existing URDF files"); empty for a standard, physical file.
+    pub fn warnings(&self) -> &[crate::LoadWarning] {
+        &self.warnings
     }
     /// The kinematic graph (links as nodes, joints as edges).
     pub fn graph(&self) -> &KinematicGraph {

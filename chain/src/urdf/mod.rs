@@ -16,39 +16,134 @@ use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 mod extension;
+mod inertial;
 mod positions;
 mod standard;
 
+use crate::model::warning::LoadWarning;
 use extension::{check_namespaces, joint_extension, link_extension};
+use inertial::inertial_of;
 use positions::{line, xml_normalize};
-use standard::{check_standard_values, element_nodes, inertial_of, joint_description};
+use standard::{check_standard_values, element_nodes, joint_description};
 
 /// The extension's XML namespace.
 pub const NAMESPACE: &str = "urn:flexrobot:urdf:1";
 
-/// Loads and validates a robot from an extended-URDF file.
+/// How a robot file is read (`docs/urdf-extension.md`, "Loading existing URDF files").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct LoadOptions {
+    /// Every [`LoadWarning`] is an error ([`LoadError::Strict`]): the file must be standard, physical URDF
+    /// plus the extension. Off by default.
+    pub strict: bool,
+    /// The joints' standard `<dynamics damping friction>` enter the model (viscous friction in the
+    /// dynamics, Coulomb friction in the simulation). On by default; off reads the file as standard
+    /// rigid-body tools do, which ignore them. Friction of a `<flex:actuator>` is kept either way.
+    pub joint_dynamics: bool,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions {
+            strict: false,
+            joint_dynamics: true,
+        }
+    }
+}
+
+impl LoadOptions {
+    /// The default options with `strict` set.
+    pub fn strict(mut self, strict: bool) -> Self {
+        self.strict = strict;
+        self
+    }
+    /// The default options with `joint_dynamics` set.
+    pub fn joint_dynamics(mut self, on: bool) -> Self {
+        self.joint_dynamics = on;
+        self
+    }
+}
+
+/// Loads and validates a robot from an extended-URDF file, with the default [`LoadOptions`].
 ///
 /// # Errors
 /// [`LoadError`] naming the element, the link or joint, the attribute and the line.
 pub fn from_file(path: impl AsRef<Path>) -> Result<RobotDescription, LoadError> {
+    from_file_with(path, &LoadOptions::default())
+}
+
+/// Loads and validates a robot from an extended-URDF file. A `<robot>` without a name takes the file's
+/// stem. The warnings are [`RobotDescription::warnings`].
+///
+/// # Errors
+/// [`LoadError`] naming the element, the link or joint, the attribute and the line.
+pub fn from_file_with(
+    path: impl AsRef<Path>,
+    options: &LoadOptions,
+) -> Result<RobotDescription, LoadError> {
     let path = path.as_ref();
     let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    from_str(&text)
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "robot".into(), |s| s.to_string_lossy().into_owned());
+    load(&text, &stem, options)
 }
 
-/// Loads and validates a robot from extended-URDF text. A plain URDF (no extension) loads as a rigid robot.
+/// Loads and validates a robot from extended-URDF text, with the default [`LoadOptions`]. A plain URDF (no
+/// extension) loads as a rigid robot.
 ///
 /// # Errors
 /// [`LoadError`] naming the element, the link or joint, the attribute and the line.
 pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
+    from_str_with(text, &LoadOptions::default())
+}
+
+/// Loads and validates a robot from extended-URDF text. A `<robot>` without a name is called `robot`.
+/// The warnings are [`RobotDescription::warnings`].
+///
+/// # Errors
+/// [`LoadError`] naming the element, the link or joint, the attribute and the line.
+pub fn from_str_with(text: &str, options: &LoadOptions) -> Result<RobotDescription, LoadError> {
+    load(text, "robot", options)
+}
+
+fn load(
+    text: &str,
+    fallback_name: &str,
+    options: &LoadOptions,
+) -> Result<RobotDescription, LoadError> {
     let doc = parse_document(text)?;
     let robot = doc.root_element();
     check_namespaces(&doc)?;
-    check_standard_values(&doc, robot)?;
-    let urdf = read_urdf(text)?;
+    let mut warnings = Vec::new();
+    let name = match robot.attribute("name") {
+        Some(n) => n.to_string(),
+        None => {
+            warnings.push(LoadWarning::UnnamedRobot {
+                name: fallback_name.into(),
+                line: line(&doc, robot),
+            });
+            fallback_name.into()
+        }
+    };
+    warnings.extend(check_standard_values(&doc, robot)?);
+    let mut urdf = read_urdf(text, &doc)?;
+    if urdf.links.is_empty() {
+        return Err(LoadError::MissingElement {
+            element: "robot".into(),
+            owner: Owner::default(),
+            child: "link".into(),
+            line: line(&doc, robot),
+        });
+    }
+    if !options.joint_dynamics {
+        for j in &mut urdf.joints {
+            j.dynamics = None;
+        }
+    }
     let (link_nodes, joint_nodes) = element_nodes(&doc, robot)?;
     let mut links = Vec::with_capacity(urdf.links.len());
     let mut beams = Vec::with_capacity(urdf.links.len());
@@ -56,8 +151,10 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
     for l in &urdf.links {
         let node = *link_nodes.get(&l.name).ok_or_else(|| LoadError::Urdf {
             message: format!("link `{}` read by urdf-rs has no <link> element", l.name),
+            line: line(&doc, robot),
         })?;
-        let inertial = inertial_of(&doc, node, l)?;
+        let flexible = positions::flex_children(node).next().is_some();
+        let inertial = inertial_of(&doc, node, l, flexible, &mut warnings)?;
         let mut frames = Vec::new();
         beams.push(link_extension(
             &doc,
@@ -93,6 +190,7 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
     for j in &urdf.joints {
         let node = *joint_nodes.get(&j.name).ok_or_else(|| LoadError::Urdf {
             message: format!("joint `{}` read by urdf-rs has no <joint> element", j.name),
+            line: line(&doc, robot),
         })?;
         let mut joint = joint_description(&doc, node, j, &beam_of)?;
         joint_extension(&doc, node, &mut joint, &mut sensors)?;
@@ -117,12 +215,18 @@ pub fn from_str(text: &str) -> Result<RobotDescription, LoadError> {
     }
     let graph = KinematicGraph::build(&links, &beams, &joints)?;
     build_flexible_links(&mut links, beams, &joints, &graph)?;
+    if options.strict
+        && let Some(w) = warnings.first()
+    {
+        return Err(LoadError::Strict { warning: w.clone() });
+    }
     Ok(RobotDescription {
-        name: urdf.name,
+        name,
         links,
         joints,
         sensors: sensors.into_iter().map(|(s, _)| s).collect(),
         graph,
+        warnings,
     })
 }
 
@@ -166,7 +270,7 @@ fn build_flexible_links(
     Ok(())
 }
 
-/// The XML document, with a `<robot name="…">` root.
+/// The XML document, with a `<robot>` root.
 fn parse_document(text: &str) -> Result<Document<'_>, LoadError> {
     let doc = Document::parse(text).map_err(|e| {
         let pos = e.pos();
@@ -185,22 +289,47 @@ fn parse_document(text: &str) -> Result<Document<'_>, LoadError> {
             line: line(&doc, robot),
         });
     }
-    if robot.attribute("name").is_none() {
-        return Err(LoadError::MissingAttribute {
-            element: "robot".into(),
-            owner: Owner::default(),
-            attribute: "name".into(),
-            line: line(&doc, robot),
-        });
-    }
     Ok(doc)
 }
 
 /// urdf-rs's reading of the standard part, its names normalised as roxmltree normalises attribute values.
-fn read_urdf(text: &str) -> Result<urdf_rs::Robot, LoadError> {
-    let mut urdf = urdf_rs::read_from_string(text).map_err(|e| LoadError::Urdf {
-        message: e.to_string(),
-    })?;
+/// A `<texture>` without `filename` (valid URDF: a material's texture is optional, and the multibody does
+/// not use materials) is blanked out of the text first, because urdf-rs requires the attribute. An error
+/// of urdf-rs gets the line of the element it names ([`urdf_error_line`]).
+fn read_urdf(text: &str, doc: &Document) -> Result<urdf_rs::Robot, LoadError> {
+    let bare: Vec<std::ops::Range<usize>> = doc
+        .descendants()
+        .filter(|n| {
+            n.is_element()
+                && n.tag_name().namespace().is_none()
+                && n.tag_name().name() == "texture"
+                && n.attribute("filename").is_none()
+        })
+        .map(|n| n.range())
+        .collect();
+    let read = |t: &str| {
+        urdf_rs::read_from_string(t).map_err(|e| {
+            let message = e.to_string();
+            LoadError::Urdf {
+                line: urdf_error_line(doc, &message),
+                message,
+            }
+        })
+    };
+    let mut urdf = if bare.is_empty() {
+        read(text)?
+    } else {
+        let mut blanked = text.as_bytes().to_vec();
+        for r in bare {
+            for b in &mut blanked[r] {
+                if *b != b'\n' {
+                    *b = b' ';
+                }
+            }
+        }
+        // Whole elements were replaced by ASCII spaces, so the text is still UTF-8.
+        read(&String::from_utf8_lossy(&blanked))?
+    };
     // roxmltree applies XML attribute-value normalisation (tabs and line breaks become spaces); urdf-rs
     // does not. Normalise urdf-rs's names the same way so that both passes agree.
     for l in &mut urdf.links {
@@ -212,4 +341,38 @@ fn read_urdf(text: &str) -> Result<urdf_rs::Robot, LoadError> {
         j.child.link = xml_normalize(&j.child.link);
     }
     Ok(urdf)
+}
+
+/// The line of the element a urdf-rs message points at: the first element named in an "unknown variant"
+/// message, the first standard element lacking the attribute of a "missing field" message, else
+/// `<robot>`'s line. The standard checks catch the errors urdf-rs is known to make first, with their
+/// exact place; this is the fallback that keeps a line on every message.
+fn urdf_error_line(doc: &Document, message: &str) -> u32 {
+    let quoted = |key: &str| {
+        message
+            .split_once(key)
+            .and_then(|(_, rest)| rest.split('`').nth(1))
+            .map(str::to_string)
+    };
+    let standard = |n: &roxmltree::Node| n.is_element() && n.tag_name().namespace().is_none();
+    let found = if let Some(v) = quoted("unknown variant") {
+        doc.descendants()
+            .find(|n| standard(n) && n.tag_name().name() == v)
+    } else if let Some(f) = quoted("missing field") {
+        doc.descendants().find(|n| {
+            standard(n)
+                && n.attribute(f.as_str()).is_none()
+                && !n
+                    .children()
+                    .any(|c| standard(&c) && c.tag_name().name() == f)
+                && doc.descendants().any(|o| {
+                    standard(&o)
+                        && o.tag_name() == n.tag_name()
+                        && o.attribute(f.as_str()).is_some()
+                })
+        })
+    } else {
+        None
+    };
+    line(doc, found.unwrap_or_else(|| doc.root_element()))
 }

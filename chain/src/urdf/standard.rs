@@ -4,6 +4,7 @@
 use super::positions::{child_element, fmt_value, line, non_physical};
 use crate::model::description::*;
 use crate::model::error::{LoadError, Owner};
+use crate::model::warning::LoadWarning;
 use crate::suggest::nearest;
 use roxmltree::{Document, Node};
 use std::collections::HashMap;
@@ -20,7 +21,7 @@ const FIELDS: &[(&str, Attrs)] = &[
             ("quat_xyzw", 4, false),
         ],
     ),
-    ("axis", &[("xyz", 3, false)]),
+    ("axis", &[("xyz", 3, true)]),
     ("mass", &[("value", 1, true)]),
     (
         "inertia",
@@ -39,16 +40,16 @@ const FIELDS: &[(&str, Attrs)] = &[
             ("lower", 1, false),
             ("upper", 1, false),
             ("effort", 1, false),
-            ("velocity", 1, false),
+            ("velocity", 1, true),
         ],
     ),
     ("dynamics", &[("damping", 1, false), ("friction", 1, false)]),
     ("mimic", &[("multiplier", 1, false), ("offset", 1, false)]),
     ("box", &[("size", 3, true)]),
     ("cylinder", &[("radius", 1, true), ("length", 1, true)]),
-    ("capsule", &[("radius", 1, true), ("length", 1, true)]),
     ("sphere", &[("radius", 1, true)]),
     ("mesh", &[("scale", 3, false)]),
+    ("color", &[("rgba", 4, true)]),
     (
         "calibration",
         &[("rising", 1, false), ("falling", 1, false)],
@@ -90,51 +91,177 @@ const JOINT_TYPES: &[&str] = &[
     "spherical",
 ];
 
+/// The children URDF allows under each standard element (the URDF XML specification). The loader does not
+/// look inside an element without an entry: leaves, and `<transmission>`, `<gazebo>`, `<sensor>` and
+/// `<model_state>`, which describe things other than the multibody. A child not listed under a standard
+/// parent is outside URDF: ignored, with a warning.
+const CHILDREN: &[(&str, &[&str])] = &[
+    (
+        "robot",
+        &[
+            "link",
+            "joint",
+            "material",
+            "transmission",
+            "gazebo",
+            "sensor",
+            "model_state",
+        ],
+    ),
+    ("link", &["inertial", "visual", "collision"]),
+    ("inertial", &["origin", "mass", "inertia"]),
+    ("visual", &["origin", "geometry", "material"]),
+    ("collision", &["origin", "geometry"]),
+    ("geometry", &["box", "cylinder", "sphere", "mesh"]),
+    ("material", &["color", "texture"]),
+    (
+        "joint",
+        &[
+            "origin",
+            "parent",
+            "child",
+            "axis",
+            "calibration",
+            "dynamics",
+            "limit",
+            "mimic",
+            "safety_controller",
+        ],
+    ),
+];
+/// Text attributes urdf-rs requires (numeric ones are in [`FIELDS`]).
+const REQUIRED_TEXT: &[(&str, &str)] = &[
+    ("mesh", "filename"),
+    ("material", "name"),
+    ("mimic", "joint"),
+];
+/// Child elements required under a standard element (beyond a joint's `<parent>` and `<child>`).
+const REQUIRED_CHILD: &[(&str, &str)] = &[
+    ("inertial", "mass"),
+    ("inertial", "inertia"),
+    ("visual", "geometry"),
+    ("collision", "geometry"),
+];
+
+/// Elements outside URDF, by (parent, element): the first one's owner and line, and their count.
+type Foreign = Vec<((String, String), Owner, u32, usize)>;
+
 /// Checks the standard URDF part with positions, because urdf-rs's own errors carry none: required
 /// attributes and elements, numeric attributes (count and finiteness), single elements given twice, joint
-/// types, `rpy` together with `quat_xyzw`, and limits.
-pub(super) fn check_standard_values(doc: &Document, robot: Node) -> Result<(), LoadError> {
-    for top in robot
-        .children()
-        .filter(|n| n.is_element() && n.tag_name().namespace().is_none())
-    {
-        let kind = top.tag_name().name();
-        if !matches!(kind, "link" | "joint") {
+/// types, `rpy` together with `quat_xyzw`, and limits. Returns the warnings for elements outside URDF
+/// (one per element name and parent name, naming the first), in file order.
+pub(super) fn check_standard_values(
+    doc: &Document,
+    robot: Node,
+) -> Result<Vec<LoadWarning>, LoadError> {
+    let mut foreign = Foreign::new();
+    for top in robot.children().filter(|n| n.is_element()) {
+        if top.tag_name().namespace().is_some() {
             continue;
         }
-        let Some(name) = top.attribute("name") else {
-            return Err(LoadError::MissingAttribute {
-                element: kind.into(),
-                owner: Owner::default(),
-                attribute: "name".into(),
-                line: line(doc, top),
-            });
+        let kind = top.tag_name().name();
+        if !children_of("robot").contains(&kind) {
+            note_foreign(doc, top, "robot", &Owner::default(), &mut foreign);
+            continue;
+        }
+        let owner = match kind {
+            "link" | "joint" => {
+                let Some(name) = top.attribute("name") else {
+                    return Err(LoadError::MissingAttribute {
+                        element: kind.into(),
+                        owner: Owner::default(),
+                        attribute: "name".into(),
+                        line: line(doc, top),
+                    });
+                };
+                Owner(Some((
+                    if kind == "link" { "link" } else { "joint" },
+                    name.to_string(),
+                )))
+            }
+            "material" => Owner::default(),
+            _ => continue,
         };
-        let owner = Owner(Some((
-            if kind == "link" { "link" } else { "joint" },
-            name.to_string(),
-        )));
         if kind == "joint" {
             check_joint_elements(doc, top, &owner)?;
-        } else if let Some(inertial) = child_element(top, "inertial") {
-            for required in ["mass", "inertia"] {
-                if child_element(inertial, required).is_none() {
-                    return Err(LoadError::MissingElement {
-                        element: "inertial".into(),
-                        owner,
-                        child: required.into(),
-                        line: line(doc, inertial),
-                    });
-                }
-            }
         }
-        for n in top
-            .descendants()
-            .filter(|n| n.is_element() && n.tag_name().namespace().is_none())
-        {
-            check_single(doc, n, kind, name)?;
-            check_numbers(doc, n, &owner)?;
-            check_origin_and_limit(doc, n, &owner)?;
+        check_element(doc, top, &owner, &mut foreign)?;
+    }
+    foreign.sort_by_key(|f| f.2);
+    Ok(foreign
+        .into_iter()
+        .map(
+            |((parent, element), owner, line, count)| LoadWarning::NonStandardElement {
+                element,
+                parent,
+                owner,
+                count,
+                line,
+            },
+        )
+        .collect())
+}
+
+/// The children URDF allows under `element` (none for a leaf).
+fn children_of(element: &str) -> &'static [&'static str] {
+    CHILDREN
+        .iter()
+        .find(|(e, _)| *e == element)
+        .map_or(&[], |(_, c)| c)
+}
+
+/// Counts an element outside URDF under `parent`.
+fn note_foreign(doc: &Document, n: Node, parent: &str, owner: &Owner, foreign: &mut Foreign) {
+    let key = (parent.to_string(), n.tag_name().name().to_string());
+    match foreign.iter_mut().find(|f| f.0 == key) {
+        Some(f) => f.3 += 1,
+        None => foreign.push((key, owner.clone(), line(doc, n), 1)),
+    }
+}
+
+/// Checks a standard element `n` and, recursively, its standard children; notes the others.
+fn check_element(
+    doc: &Document,
+    n: Node,
+    owner: &Owner,
+    foreign: &mut Foreign,
+) -> Result<(), LoadError> {
+    let ename = n.tag_name().name();
+    check_single(doc, n, owner)?;
+    check_numbers(doc, n, owner)?;
+    check_origin_and_limit(doc, n, owner)?;
+    for (e, attr) in REQUIRED_TEXT {
+        if *e == ename && n.attribute(*attr).is_none() {
+            return Err(LoadError::MissingAttribute {
+                element: ename.into(),
+                owner: owner.clone(),
+                attribute: (*attr).into(),
+                line: line(doc, n),
+            });
+        }
+    }
+    for (e, required) in REQUIRED_CHILD {
+        if *e == ename && child_element(n, required).is_none() {
+            return Err(LoadError::MissingElement {
+                element: ename.into(),
+                owner: owner.clone(),
+                child: (*required).into(),
+                line: line(doc, n),
+            });
+        }
+    }
+    let allowed = children_of(ename);
+    if allowed.is_empty() {
+        return Ok(());
+    }
+    for c in n
+        .children()
+        .filter(|c| c.is_element() && c.tag_name().namespace().is_none())
+    {
+        if allowed.contains(&c.tag_name().name()) {
+            check_element(doc, c, owner, foreign)?;
+        } else {
+            note_foreign(doc, c, ename, owner, foreign);
         }
     }
     Ok(())
@@ -192,7 +319,7 @@ fn check_joint_elements(doc: &Document, top: Node, owner: &Owner) -> Result<(), 
 }
 
 /// An element of which URDF allows one per parent is not given twice.
-fn check_single(doc: &Document, n: Node, kind: &str, name: &str) -> Result<(), LoadError> {
+fn check_single(doc: &Document, n: Node, owner: &Owner) -> Result<(), LoadError> {
     let ename = n.tag_name().name();
     if SINGLE.contains(&ename) {
         let twins = n.parent_element().map_or(0, |p| {
@@ -207,7 +334,7 @@ fn check_single(doc: &Document, n: Node, kind: &str, name: &str) -> Result<(), L
         if twins > 1 {
             return Err(LoadError::Duplicate {
                 what: "element",
-                name: format!("<{ename}> in {kind} `{name}`"),
+                name: format!("<{ename}>{owner}"),
                 line: line(doc, n),
             });
         }
@@ -322,87 +449,6 @@ fn check_origin_and_limit(doc: &Document, n: Node, owner: &Owner) -> Result<(), 
         }
     }
     Ok(())
-}
-
-/// The inertial data of a link (none without `<inertial>`): a non-negative mass and, for a massive body, a
-/// positive-definite inertia tensor whose principal moments meet the triangle inequality.
-pub(super) fn inertial_of(
-    doc: &Document,
-    node: Node,
-    l: &urdf_rs::Link,
-) -> Result<Option<Inertial>, LoadError> {
-    let Some(el) = child_element(node, "inertial") else {
-        return Ok(None);
-    };
-    let owner = Owner(Some(("link", l.name.clone())));
-    let ln = line(doc, el);
-    let i = &l.inertial;
-    let m = i.mass.value;
-    let t = [
-        i.inertia.ixx,
-        i.inertia.ixy,
-        i.inertia.ixz,
-        i.inertia.iyy,
-        i.inertia.iyz,
-        i.inertia.izz,
-    ];
-    let mass_line = child_element(el, "mass").map_or(ln, |n| line(doc, n));
-    let inertia_line = child_element(el, "inertia").map_or(ln, |n| line(doc, n));
-    if !(m.is_finite() && m >= 0.0) {
-        return Err(non_physical(
-            "mass",
-            &owner,
-            "value",
-            m,
-            "the mass must be non-negative and finite",
-            mass_line,
-        ));
-    }
-    let mat = nalgebra::Matrix3::new(t[0], t[1], t[2], t[1], t[3], t[4], t[2], t[4], t[5]);
-    if m == 0.0 {
-        if t.iter().any(|v| *v != 0.0) {
-            return Err(LoadError::NonPhysical {
-                element: "inertia".into(),
-                owner,
-                attribute: "ixx".into(),
-                value: format!("{t:?}"),
-                reason: "a massless body cannot have rotary inertia".into(),
-                line: inertia_line,
-            });
-        }
-    } else {
-        let eig = mat.symmetric_eigenvalues();
-        let (e0, e1, e2) = (eig[0], eig[1], eig[2]);
-        let tol = 1e-9 * (e0.abs() + e1.abs() + e2.abs());
-        let pd = e0 > 0.0 && e1 > 0.0 && e2 > 0.0;
-        let triangle = e0 + e1 >= e2 - tol && e1 + e2 >= e0 - tol && e0 + e2 >= e1 - tol;
-        if !(pd && triangle) {
-            let reason = if pd {
-                "the principal moments violate the triangle inequality (no rigid body has them)"
-                    .to_string()
-            } else {
-                format!(
-                    "the inertia tensor is not positive definite (principal moments {e0:.3e}, {e1:.3e}, {e2:.3e})"
-                )
-            };
-            return Err(LoadError::NonPhysical {
-                element: "inertia".into(),
-                owner,
-                attribute: "ixx".into(),
-                value: format!("{t:?}"),
-                reason,
-                line: inertia_line,
-            });
-        }
-    }
-    Ok(Some(Inertial {
-        origin: Origin {
-            xyz: *i.origin.xyz,
-            rpy: *i.origin.rpy,
-        },
-        mass: m,
-        inertia: t,
-    }))
 }
 
 /// Elements by name.
