@@ -66,6 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         maneuver,
         EndPoint::Last,
         1e-3,
+        chain::LoadOptions::default(),
     )?;
     println!(
         "thinnest link for a 2 cm end-point accuracy: {:.3} mm x {:.1} mm ({:.3} kg of beam)",

@@ -180,3 +180,83 @@ fn bad_arguments_exit_2() {
     }
     flexrobot().arg("frobnicate").assert().code(2);
 }
+
+/// A plain URDF arm whose rigid link has a non-physical inertia (1 + 1 < 3 breaks the triangle inequality)
+/// and viscous joint friction b = 0.5 N·m·s/rad (`<dynamics damping>`).
+const WARNED_ARM: &str = r#"<robot name="arm">
+  <link name="base"/>
+  <link name="arm">
+    <inertial>
+      <origin xyz="0.2 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="3"/>
+    </inertial>
+  </link>
+  <joint name="shoulder" type="continuous">
+    <parent link="base"/>
+    <child link="arm"/>
+    <axis xyz="0 0 1"/>
+    <dynamics damping="0.5"/>
+  </joint>
+</robot>
+"#;
+
+#[test]
+fn load_warnings_go_to_stderr_and_strict_makes_them_errors() {
+    // Reference: docs/urdf-extension.md, "Loading existing URDF files": a rigid link's non-physical tensor
+    // is a warning naming the link and the line, an error with --strict.
+    let file = TempRobot::new("warned-arm", WARNED_ARM);
+    let line = line_of(WARNED_ARM, "<inertia ");
+    for command in ["check", "info"] {
+        let out = run(&[command.as_ref(), file.0.as_os_str()]);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        let stderr = text(&out.stderr);
+        assert!(
+            stderr.contains(&format!(": warning: line {line}: <inertia> in link `arm`"))
+                && stderr.contains("triangle inequality")
+                && stderr.contains("kept as written"),
+            "{command}: {stderr}"
+        );
+        let out = run(&[command.as_ref(), file.0.as_os_str(), "--strict".as_ref()]);
+        assert_eq!(out.status.code(), Some(2), "{command} --strict");
+        let stderr = text(&out.stderr);
+        assert!(
+            stderr.starts_with("error: ")
+                && stderr.contains(&format!(": line {line}: <inertia> in link `arm`")),
+            "{command} --strict: {stderr}"
+        );
+    }
+    let out = run(&["check".as_ref(), file.0.as_os_str()]);
+    assert!(
+        text(&out.stdout).contains("1 load warning"),
+        "{}",
+        text(&out.stdout)
+    );
+}
+
+#[test]
+fn joint_dynamics_off_drops_the_urdf_friction_torque() {
+    // At q̈ = 0 about a vertical axis the torque is the viscous one alone, b·q̇ = 0.5 · 2 = 1 N·m; with the
+    // joint dynamics off it is 0 (Pinocchio's reading of the file).
+    let file = TempRobot::new("damped-arm", WARNED_ARM);
+    let torque = |dynamics: &str| {
+        let out = run(&[
+            "dynamics".as_ref(),
+            file.0.as_os_str(),
+            "--q".as_ref(),
+            "0.3".as_ref(),
+            "--qd".as_ref(),
+            "2".as_ref(),
+            "--qdd".as_ref(),
+            "0".as_ref(),
+            "--joint-dynamics".as_ref(),
+            dynamics.as_ref(),
+            "--json".as_ref(),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        v["tau"][0].as_f64().unwrap_or_else(|| panic!("tau in {v}"))
+    };
+    assert!((torque("on") - 1.0).abs() < 1e-12);
+    assert!(torque("off").abs() < 1e-12);
+}

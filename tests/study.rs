@@ -292,6 +292,7 @@ fn smallest_section_is_feasible_and_tight() {
         cycloidal(1.5),
         EndPoint::Last,
         1e-3,
+        chain::LoadOptions::default(),
     )
     .unwrap();
     assert!(r.monotone);
@@ -321,6 +322,7 @@ fn smallest_section_is_feasible_and_tight() {
         cycloidal(1.5),
         EndPoint::Last,
         1e-3,
+        chain::LoadOptions::default(),
     );
     assert!(matches!(e, Err(StudyError::Infeasible { .. })), "{e:?}");
 }
@@ -635,6 +637,7 @@ fn size_asks_for_the_link_by_its_option() {
         m,
         EndPoint::Last,
         1e-3,
+        chain::LoadOptions::default(),
     );
     match e {
         Err(StudyError::Target { reason, .. }) => {

@@ -47,6 +47,29 @@ impl Gravity {
     }
 }
 
+/// How a command reads its robot files: `--strict` and `--joint-dynamics on|off`, described one way in
+/// every command that loads a robot ([`chain::LoadOptions`]).
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct Loading {
+    /// Make every load warning an error (a non-physical rigid inertia, an element outside URDF, a
+    /// <robot> without a name).
+    #[arg(long)]
+    pub strict: bool,
+    /// The joints' standard <dynamics damping friction>: on (in the model) or off (ignored, as standard
+    /// rigid-body tools such as Pinocchio do).
+    #[arg(long, value_enum, default_value_t = OnOff::On)]
+    pub joint_dynamics: OnOff,
+}
+
+impl Loading {
+    /// The library's load options.
+    pub fn options(self) -> chain::LoadOptions {
+        chain::LoadOptions::default()
+            .strict(self.strict)
+            .joint_dynamics(self.joint_dynamics == OnOff::On)
+    }
+}
+
 /// Parses a value list (`--q 0.1,0 0.2` or `--q "0.1 0 0.2"`), checking the count against the coordinates.
 pub fn values(
     option: &str,

@@ -52,6 +52,8 @@ fn identifier(name: &str) -> String {
 pub struct CodegenArgs {
     /// The robot file.
     robot: PathBuf,
+    #[command(flatten)]
+    load: super::args::Loading,
     /// Target language.
     #[arg(long, value_enum)]
     lang: CodegenLang,
@@ -69,7 +71,7 @@ pub struct CodegenArgs {
 pub fn run(a: &CodegenArgs) -> Result<(), Failure> {
     output_path("--out", Some(&a.out), OutputKind::Directory)?;
     let out = a.out.as_path();
-    let robot = load(&a.robot)?;
+    let robot = load(&a.robot, a.load)?;
     let sym = SymbolicRobot::with_parameters(&robot, a.gravity.vector(), &a.keep)
         .map_err(|e| bad(format!("{}: --keep: {e}", a.robot.display())))?;
     let id = identifier(&sym.name);

@@ -1,6 +1,7 @@
 //! What every command shares: the exit-code failure, the `--quiet` flag, printing, progress bars, the
 //! robot file and the output files.
 
+use super::args::Loading;
 use chain::{LinearizeError, ModesError};
 use flexrobot::output::{OutputKind, OutputPath};
 use std::io::{IsTerminal, Write as _};
@@ -120,13 +121,18 @@ pub fn progress_bar(template: &str) -> Option<indicatif::ProgressBar> {
     Some(bar)
 }
 
-/// Loads and validates a robot file; its errors are bad input.
-pub fn load(path: &Path) -> Result<chain::RobotDescription, Failure> {
-    chain::from_file(path).map_err(|e| match e {
+/// Loads and validates a robot file as `loading` says, printing its warnings on stderr (`PATH: warning:
+/// …`, also under `--quiet`); its errors are bad input.
+pub fn load(path: &Path, loading: Loading) -> Result<chain::RobotDescription, Failure> {
+    let robot = chain::from_file_with(path, &loading.options()).map_err(|e| match e {
         // The reading error names the path already.
         chain::LoadError::Io { .. } => bad(e.to_string()),
         e => bad(format!("{}: {e}", path.display())),
-    })
+    })?;
+    for w in robot.warnings() {
+        eprintln!("{}: warning: {w}", path.display());
+    }
+    Ok(robot)
 }
 
 /// Reads a text file named on the command line; a missing or unreadable file is bad input.

@@ -1,8 +1,8 @@
 //! `flexrobot compare`: one maneuver on several designs, one table ([`flexrobot::study::compare`]).
 
 use super::common::{
-    Failure, bad, emit, emit_json, failed, note, output_path, plot_path, progress_bar, read_text,
-    write_whole,
+    Failure, bad, emit, emit_json, failed, load, note, output_path, plot_path, progress_bar,
+    read_text, write_whole,
 };
 use super::maneuver::{ManeuverArgs, study_failure};
 use flexrobot::output::OutputKind;
@@ -34,6 +34,8 @@ pub struct CompareArgs {
     #[arg(required = true, num_args = 1..)]
     robots: Vec<PathBuf>,
     #[command(flatten)]
+    load: super::args::Loading,
+    #[command(flatten)]
     maneuver: ManeuverArgs,
     /// Leave this moving joint free (repeatable); every other joint the maneuver does not drive is held
     /// at 0.
@@ -64,6 +66,7 @@ pub fn run(a: &CompareArgs) -> Result<(), Failure> {
         .robots
         .iter()
         .map(|p| {
+            load(p, a.load)?;
             Ok(Candidate {
                 name: p.display().to_string(),
                 source: read_text(p)?,
@@ -74,6 +77,7 @@ pub fn run(a: &CompareArgs) -> Result<(), Failure> {
         end_point: a.maneuver.end_point()?,
         frequencies: a.frequencies,
         free: a.free.clone(),
+        loading: a.load.options(),
     };
     let maneuver = a.maneuver.maneuver()?;
     let bar = progress_bar(&format!(

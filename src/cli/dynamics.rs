@@ -23,6 +23,8 @@ Examples:
 pub struct DynamicsArgs {
     /// The robot file.
     robot: PathBuf,
+    #[command(flatten)]
+    load: super::args::Loading,
     /// Coordinates (rad, m; modal coordinates in m).
     #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
     q: Vec<String>,
@@ -62,7 +64,7 @@ impl Solved {
 /// Runs the command.
 pub fn run(a: &DynamicsArgs) -> Result<(), Failure> {
     let gravity = a.gravity.gravity;
-    let robot = load(&a.robot)?;
+    let robot = load(&a.robot, a.load)?;
     let model = ChainModel::new(&robot, gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
     let names = &model.coordinate_names();

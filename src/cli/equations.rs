@@ -31,6 +31,8 @@ Examples:
 pub struct EquationsArgs {
     /// The robot file.
     robot: PathBuf,
+    #[command(flatten)]
+    load: super::args::Loading,
     /// Print LaTeX (an align environment) instead of text.
     #[arg(long)]
     latex: bool,
@@ -44,7 +46,7 @@ pub struct EquationsArgs {
 /// Runs the command.
 pub fn run(a: &EquationsArgs) -> Result<(), Failure> {
     let latex = a.latex;
-    let robot = load(&a.robot)?;
+    let robot = load(&a.robot, a.load)?;
     let sym = SymbolicRobot::with_parameters(&robot, a.gravity.vector(), &a.keep)
         .map_err(|e| bad(format!("{}: --keep: {e}", a.robot.display())))?;
     let style = if latex {

@@ -11,6 +11,8 @@ use std::path::PathBuf;
 pub struct InfoArgs {
     /// The robot file.
     robot: PathBuf,
+    #[command(flatten)]
+    load: super::args::Loading,
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
@@ -18,7 +20,7 @@ pub struct InfoArgs {
 
 /// Runs the command.
 pub fn run(a: &InfoArgs) -> Result<(), Failure> {
-    let r = load(&a.robot)?;
+    let r = load(&a.robot, a.load)?;
     let info = RobotInfo::new(&r);
     if a.json {
         emit_json(&info)?;

@@ -21,6 +21,8 @@ pub struct LinearizeArgs {
     /// The robot file.
     robot: PathBuf,
     #[command(flatten)]
+    load: super::args::Loading,
+    #[command(flatten)]
     pose: PoseArgs,
     /// Rates of the operating point, one per coordinate.
     #[arg(long, value_name = "VALUES", num_args = 1.., allow_negative_numbers = true)]
@@ -64,7 +66,7 @@ fn split(lists: &[String]) -> Vec<String> {
 
 /// Runs the command.
 pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
-    let robot = load(&a.robot)?;
+    let robot = load(&a.robot, a.load)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
     let mut lin = Linearization::new(&model);

@@ -28,6 +28,8 @@ use std::path::PathBuf;
 pub struct ModesArgs {
     /// The robot file.
     robot: PathBuf,
+    #[command(flatten)]
+    load: super::args::Loading,
     /// Spin a joint steadily: JOINT=RAD_PER_S (repeatable).
     #[arg(long, value_name = "JOINT=RAD_PER_S")]
     spin: Vec<String>,
@@ -82,7 +84,7 @@ pub fn run(a: &ModesArgs) -> Result<(), Failure> {
         csv: output_path("--out", a.out.as_deref(), OutputKind::File)?,
         plot: plot_path(a.plot.as_deref())?,
     };
-    let robot = load(&a.robot)?;
+    let robot = load(&a.robot, a.load)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
     let mut spin = Vec::new();

@@ -112,6 +112,8 @@ const AUTO_TIGHT_RTOL: f64 = 1e-7;
 pub struct SimulateArgs {
     /// The robot file.
     robot: PathBuf,
+    #[command(flatten)]
+    load: super::args::Loading,
     /// End time (s); the run starts at t = 0.
     #[arg(long, value_name = "T", allow_negative_numbers = true)]
     t_end: f64,
@@ -234,7 +236,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     // Check what can be checked before the (possibly long) run.
     let out = output_path("--out", a.out.as_deref(), OutputKind::File)?;
     let plot_out = plot_path(a.plot.as_deref())?;
-    let robot = load(&a.robot)?;
+    let robot = load(&a.robot, a.load)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
     let mut sim = Simulation::new(&model);

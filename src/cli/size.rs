@@ -2,7 +2,7 @@
 //! ([`flexrobot::study::smallest_section`]).
 
 use super::common::{
-    Failure, bad, emit, emit_json, failed, note, output_path, read_text, write_whole,
+    Failure, bad, emit, emit_json, failed, load, note, output_path, read_text, write_whole,
 };
 use super::maneuver::{ManeuverArgs, study_failure};
 use flexrobot::output::OutputKind;
@@ -26,6 +26,8 @@ Example:
 pub struct SizeArgs {
     /// The robot file.
     robot: PathBuf,
+    #[command(flatten)]
+    load: super::args::Loading,
     /// The flexible link to size (default: the only one).
     #[arg(long)]
     link: Option<String>,
@@ -83,6 +85,7 @@ pub fn run(a: &SizeArgs) -> Result<(), Failure> {
             a.require
         )));
     }
+    load(&a.robot, a.load)?;
     let source = read_text(&a.robot)?;
     let scale = match a.scale {
         ScaleArg::Thickness => SectionScale::Thickness,
@@ -101,6 +104,7 @@ pub fn run(a: &SizeArgs) -> Result<(), Failure> {
         a.maneuver.maneuver()?,
         a.maneuver.end_point()?,
         a.tolerance,
+        a.load.options(),
     )
     .map_err(|e| match e {
         StudyError::Infeasible { .. } => failed(e.to_string()),

@@ -1,8 +1,8 @@
 //! `flexrobot sweep`: tolerance and worst-case studies over parameter intervals ([`flexrobot::study`]).
 
 use super::common::{
-    Failure, bad, emit, emit_json, failed, note, output_path, plot_path, progress_bar, read_text,
-    write_whole,
+    Failure, bad, emit, emit_json, failed, load, note, output_path, plot_path, progress_bar,
+    read_text, write_whole,
 };
 use super::maneuver::{ManeuverArgs, study_failure};
 use flexrobot::output::{OutputKind, OutputPath};
@@ -51,6 +51,8 @@ Examples:
 pub struct SweepArgs {
     /// The robot file.
     robot: PathBuf,
+    #[command(flatten)]
+    load: super::args::Loading,
     /// A parameter and its interval: NAME[@TARGET]=FROM:TO (repeatable).
     #[arg(
         long = "param",
@@ -136,15 +138,17 @@ pub fn run(a: &SweepArgs) -> Result<(), Failure> {
             seed: a.seed,
         },
     };
+    load(&a.robot, a.load)?;
     let source = read_text(&a.robot)?;
     let name = a.robot.display().to_string();
-    let design = Design::new(
+    let design = Design::new_with_loading(
         &source,
         &name,
         &params,
         a.maneuver.maneuver()?,
         &metrics,
         a.maneuver.end_point()?,
+        a.load.options(),
     )
     .map_err(study_failure)?;
     let bar = progress_bar("sweep [{bar:40}] {pos}/{len} samples, {elapsed} (eta {eta})");

@@ -35,6 +35,8 @@ pub struct CompareOptions {
     /// Moving joints left free. Every other moving joint the maneuver does not drive is held at zero
     /// (prescribed), as a servo holds it, so that the designs differ only in their structure.
     pub free: Vec<String>,
+    /// How the designs' files are read.
+    pub loading: chain::LoadOptions,
 }
 
 impl Default for CompareOptions {
@@ -43,6 +45,7 @@ impl Default for CompareOptions {
             end_point: EndPoint::Last,
             frequencies: 2,
             free: Vec::new(),
+            loading: chain::LoadOptions::default(),
         }
     }
 }
@@ -159,7 +162,7 @@ pub fn compare(
     let robots = candidates
         .iter()
         .map(|c| {
-            chain::from_str(&c.source).map_err(|e| StudyError::Load {
+            chain::from_str_with(&c.source, &options.loading).map_err(|e| StudyError::Load {
                 sample: c.name.clone(),
                 source: Box::new(e),
             })
@@ -188,13 +191,14 @@ pub fn compare(
         .iter()
         .zip(&robots)
         .map(|(c, robot)| {
-            Design::new(
+            Design::new_with_loading(
                 &c.source,
                 &c.name,
                 &[],
                 design_maneuver(maneuver, robot, &options.free)?,
                 &metrics,
                 options.end_point.clone(),
+                options.loading,
             )
         })
         .collect::<Result<Vec<_>, _>>()?;

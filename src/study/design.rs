@@ -249,6 +249,7 @@ pub struct Design {
     pub(super) metrics: Vec<Metric>,
     pub(super) end_point: EndPoint,
     nominal: RobotDescription,
+    loading: chain::LoadOptions,
 }
 
 impl Design {
@@ -267,7 +268,31 @@ impl Design {
         metrics: &[Metric],
         end_point: EndPoint,
     ) -> Result<Self, StudyError> {
-        let nominal = chain::from_str(source).map_err(|e| StudyError::Load {
+        Self::new_with_loading(
+            source,
+            source_name,
+            parameters,
+            maneuver,
+            metrics,
+            end_point,
+            chain::LoadOptions::default(),
+        )
+    }
+
+    /// [`Design::new`], the file and every sample read with `loading`.
+    ///
+    /// # Errors
+    /// As [`Design::new`].
+    pub fn new_with_loading(
+        source: &str,
+        source_name: &str,
+        parameters: &[Parameter],
+        maneuver: Maneuver,
+        metrics: &[Metric],
+        end_point: EndPoint,
+        loading: chain::LoadOptions,
+    ) -> Result<Self, StudyError> {
+        let nominal = chain::from_str_with(source, &loading).map_err(|e| StudyError::Load {
             sample: format!("nominal ({source_name})"),
             source: Box::new(e),
         })?;
@@ -298,6 +323,7 @@ impl Design {
             metrics: metrics.to_vec(),
             end_point,
             nominal,
+            loading,
         };
         // The nominal robot with the maneuver: catches unknown joints and end points before a long sweep.
         let model = ChainModel::new(&design.nominal, design.maneuver.gravity).map_err(|e| {
@@ -384,10 +410,11 @@ impl Design {
     pub fn evaluate(&self, values: &[f64]) -> Result<Vec<f64>, StudyError> {
         let sample = self.label(values);
         let text = self.source_with(values)?;
-        let robot = chain::from_str(&text).map_err(|source| StudyError::Load {
-            sample: sample.clone(),
-            source: Box::new(source),
-        })?;
+        let robot =
+            chain::from_str_with(&text, &self.loading).map_err(|source| StudyError::Load {
+                sample: sample.clone(),
+                source: Box::new(source),
+            })?;
         let mut out = vec![f64::NAN; self.metrics.len()];
         if self.metrics.iter().any(|m| m.needs_simulation()) {
             let (_, run) = self.run(&robot, &sample)?;

@@ -64,6 +64,7 @@ pub fn smallest_section(
     maneuver: Maneuver,
     end_point: EndPoint,
     rel_tol: f64,
+    loading: chain::LoadOptions,
 ) -> Result<SizingResult, StudyError> {
     let (lo, hi) = bounds;
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
@@ -94,7 +95,7 @@ pub fn smallest_section(
     };
     let link_name = match link {
         Some(l) => l.to_string(),
-        None => only_flexible_link(source, source_name)?,
+        None => only_flexible_link(source, source_name, &loading)?,
     };
     // Parameters with placeholder ranges; the nominal sides come from the loaded file.
     let params: Vec<Parameter> = kinds
@@ -105,7 +106,15 @@ pub fn smallest_section(
             range: 1.0..1.0,
         })
         .collect();
-    let design = Design::new(source, source_name, &params, maneuver, &[metric], end_point)?;
+    let design = Design::new_with_loading(
+        source,
+        source_name,
+        &params,
+        maneuver,
+        &[metric],
+        end_point,
+        loading,
+    )?;
     let target = design.parameter_labels()[0].clone();
     let beam = design
         .nominal()
@@ -157,8 +166,12 @@ pub fn smallest_section(
 }
 
 /// The robot's only flexible link, the default of [`smallest_section`]'s `link`.
-fn only_flexible_link(source: &str, source_name: &str) -> Result<String, StudyError> {
-    let robot = chain::from_str(source).map_err(|e| StudyError::Load {
+fn only_flexible_link(
+    source: &str,
+    source_name: &str,
+    loading: &chain::LoadOptions,
+) -> Result<String, StudyError> {
+    let robot = chain::from_str_with(source, loading).map_err(|e| StudyError::Load {
         sample: format!("nominal ({source_name})"),
         source: Box::new(e),
     })?;
