@@ -97,7 +97,7 @@ def classify_and_repair(root):
     """Counts of the rule's inertia classes; replaces in `root` the tensors the rule replaces."""
     counts = {"inertia_kept": 0, "inertia_projected": 0, "massless_rotary": 0}
     for link in root.findall("link"):
-        if any(c.tag.startswith("{") for c in link if isinstance(c.tag, str)):
+        if any(isinstance(c.tag, str) and c.tag.endswith("}beam") for c in link):
             continue  # a flexible link: never repaired (none in this corpus)
         inertial = link.find("inertial")
         if inertial is None:

@@ -153,7 +153,7 @@ fn load(
             message: format!("link `{}` read by urdf-rs has no <link> element", l.name),
             line: line(&doc, robot),
         })?;
-        let flexible = positions::flex_children(node).next().is_some();
+        let flexible = positions::flex_children(node).any(|c| c.tag_name().name() == "beam");
         let inertial = inertial_of(&doc, node, l, flexible, &mut warnings)?;
         let mut frames = Vec::new();
         beams.push(link_extension(
