@@ -197,8 +197,20 @@ fn out_of_plane_inertia_does_not_matter() {
 }
 
 #[test]
-fn tiny_out_of_plane_inertia_is_rejected_by_the_loader() {
-    let err = chain::from_str(&urdf(1e-6)).unwrap_err();
+fn tiny_out_of_plane_inertia_is_a_load_warning_and_a_strict_error() {
+    // The rigid hubs' moments break the triangle inequality: kept with a warning (positive semidefinite,
+    // docs/urdf-extension.md, "Loading existing URDF files"), an error when loading strictly.
+    let robot = chain::from_str(&urdf(1e-6)).unwrap();
+    assert!(
+        robot
+            .warnings()
+            .iter()
+            .any(|w| w.to_string().contains("triangle")),
+        "{:?}",
+        robot.warnings()
+    );
+    let err =
+        chain::from_str_with(&urdf(1e-6), &chain::LoadOptions::default().strict(true)).unwrap_err();
     assert!(err.to_string().contains("triangle"), "{err}");
 }
 
