@@ -57,8 +57,17 @@ pub struct Loading {
     pub strict: bool,
     /// The joints' standard <dynamics damping friction>: on (in the model) or off (ignored, as standard
     /// rigid-body tools such as Pinocchio do).
-    #[arg(long, value_enum, default_value_t = OnOff::On)]
-    pub joint_dynamics: OnOff,
+    #[arg(long, value_enum, default_value_t = JointDynamics::On)]
+    pub joint_dynamics: JointDynamics,
+}
+
+/// Whether the joints' standard `<dynamics damping friction>` enter the model.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointDynamics {
+    /// Viscous friction in the dynamics, Coulomb friction in the simulation.
+    On,
+    /// Ignored (the <flex:actuator>'s friction is kept).
+    Off,
 }
 
 impl Loading {
@@ -66,7 +75,7 @@ impl Loading {
     pub fn options(self) -> chain::LoadOptions {
         chain::LoadOptions::default()
             .strict(self.strict)
-            .joint_dynamics(self.joint_dynamics == OnOff::On)
+            .joint_dynamics(self.joint_dynamics == JointDynamics::On)
     }
 }
 
