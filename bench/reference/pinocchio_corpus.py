@@ -2,8 +2,8 @@
 """Rigid inverse dynamics of the example-robot-data URDF files computed with Pinocchio, and the load outcome
 that docs/urdf-extension.md ("Loading existing URDF files") predicts for each file.
 
-    python3 -m venv /tmp/venv && /tmp/venv/bin/pip install example-robot-data==6.0.0 pin==4.1.0
-    /tmp/venv/bin/python bench/reference/pinocchio_corpus.py [ROBOTS_DIR]
+    python3 -m venv .venv && .venv/bin/pip install example-robot-data==6.0.0 pin==4.1.0
+    .venv/bin/python bench/reference/pinocchio_corpus.py [ROBOTS_DIR]
 
 ROBOTS_DIR defaults to the installed package's robots/ directory (the wheel installs the files under
 site-packages/cmeel.prefix/share/example-robot-data/robots). Writes
