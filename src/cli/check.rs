@@ -7,13 +7,15 @@ use std::path::{Path, PathBuf};
 
 /// Load and validate a robot file (URDF with the flexrobot extension).
 ///
-/// Warns (stderr) for each flexible link whose tip carries a joint and each plane whose shapes leave more
-/// than 5 % of the beam's static tip compliance out (the tip's force and moment then converge slowly),
-/// and for each flexible link without `<inertial>` (other URDF tools see it as massless). A flexible
-/// link's `<inertial>` is the whole link's rigid limit (docs/urdf-extension.md); one that disagrees with
-/// its beam is an error, and one lighter than its beam (a file written with the `<inertial>` as the body at
-/// the clamp alone) is what `--fix-inertials` repairs. Exits 0 when the file is valid, 2 with the error (naming
-/// the element, link or joint, attribute and line) when it is not.
+/// Lists the load warnings (stderr: non-physical rigid inertias with their repair, elements outside URDF,
+/// a <robot> without a name; errors under --strict). Warns (stderr) for each flexible link whose tip
+/// carries a joint and each plane whose shapes leave more than 5 % of the beam's static tip compliance out
+/// (the tip's force and moment then converge slowly), and for each flexible link without `<inertial>`
+/// (other URDF tools see it as massless). A flexible link's `<inertial>` is the whole link's rigid limit
+/// (docs/urdf-extension.md); one that disagrees with its beam is an error, and one lighter than its beam (a
+/// file written with the `<inertial>` as the body at the clamp alone) is what `--fix-inertials` repairs.
+/// Exits 0 when the file is valid, 2 with the error (naming the element, link or joint, attribute and line)
+/// when it is not.
 ///
 /// Example: flexrobot check robots/paper_rig_roll15.urdf
 #[derive(clap::Args, Debug)]
@@ -25,6 +27,8 @@ pub struct CheckArgs {
     /// beam being read as the attachment alone (the body at the clamp). Every other byte is kept.
     #[arg(long)]
     fix_inertials: bool,
+    #[command(flatten)]
+    load: super::args::Loading,
 }
 
 /// The fraction of a plane's static tip compliance the shapes may leave out before `check` warns.
@@ -36,7 +40,7 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
     if a.fix_inertials {
         fix(path)?;
     }
-    let r = load(path).map_err(|f| match inertials_hint(path) {
+    let r = load(path, a.load).map_err(|f| match inertials_hint(path) {
         Some(hint) => bad(format!("{}\n{hint}", f.message)),
         None => f,
     })?;
@@ -73,8 +77,13 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
             }
         }
     }
+    let warned = match r.warnings().len() {
+        0 => String::new(),
+        1 => ", 1 load warning (above)".into(),
+        n => format!(", {n} load warnings (above)"),
+    };
     emit(&format!(
-        "{}: ok: robot `{}`, {} links, {} joints, {} coordinates\n",
+        "{}: ok: robot `{}`, {} links, {} joints, {} coordinates{warned}\n",
         path.display(),
         r.name(),
         r.links().len(),

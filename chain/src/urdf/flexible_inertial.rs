@@ -89,7 +89,7 @@ pub fn flexible_inertials(text: &str) -> Result<Vec<FlexibleInertial>, LoadError
     let robot = doc.root_element();
     check_namespaces(&doc)?;
     check_standard_values(&doc, robot)?;
-    let urdf = read_urdf(text)?;
+    let urdf = read_urdf(text, &doc)?;
     let (link_nodes, _) = element_nodes(&doc, robot)?;
     let mut out = Vec::new();
     let (mut sensors, mut frames) = (Vec::new(), Vec::new());
