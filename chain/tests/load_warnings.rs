@@ -10,8 +10,8 @@
 mod load_errors_support;
 
 use chain::{
-    ChainModel, ChainWorkspace, InertiaRepair, LoadError, LoadOptions, LoadWarning, from_file_with,
-    from_str, from_str_with, inverse_dynamics,
+    AttachmentProblem, ChainModel, ChainWorkspace, InertiaRepair, LoadError, LoadOptions,
+    LoadWarning, from_file_with, from_str, from_str_with, inverse_dynamics,
 };
 use load_errors_support::{assert_line, assert_names, line_of};
 
@@ -171,13 +171,16 @@ fn massless_body_with_rotary_inertia_is_kept_with_a_warning() {
     assert_line(&e.to_string(), line);
 }
 
+/// A flexible link's `<inertial>` is its rigid limit: what it leaves beside the beam (ρAL = 0.216 kg at
+/// x = L/2) must be a rigid body, so a tensor that breaks the triangle inequality (1 + 1 < 3, which the beam's
+/// own L²/12 part cannot mend) is an error, never a warning, and strict or not.
 #[test]
 fn non_physical_inertia_of_a_flexible_link_is_always_an_error() {
     let text = r#"<robot name="beam" xmlns:flex="urn:flexrobot:urdf:1">
   <link name="base"/>
   <link name="beam">
     <inertial>
-      <mass value="0.1"/>
+      <mass value="1"/>
       <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="3"/>
     </inertial>
     <flex:beam length="1" modes="1">
@@ -194,7 +197,8 @@ fn non_physical_inertia_of_a_flexible_link_is_always_an_error() {
 "#;
     let e = from_str(text).unwrap_err();
     assert!(
-        matches!(&e, LoadError::NonPhysical { element, .. } if element == "inertia"),
+        matches!(&e, LoadError::Attachment { link, problem: AttachmentProblem::Triangle { .. }, .. }
+            if link == "beam"),
         "{e:?}"
     );
     assert_line(&e.to_string(), line_of(text, "<inertia "));
