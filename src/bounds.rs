@@ -1,6 +1,8 @@
-//! Bounds on the memory of a run, checked before it starts. A simulation holds its whole trajectory
-//! ([`chain::Trajectory`]) until it is written, so the output step sets the memory: a run that would not
-//! fit is refused with the estimate instead of aborting out of memory halfway.
+//! Bounds on the memory of a run, checked before it starts. A simulation written to CSV streams its rows
+//! ([`chain::Simulation::run_into`], [`chain::CsvWriter`]) and holds none, so there the output step bounds
+//! only the file's size. Where the whole trajectory must be held ([`chain::Trajectory`]: a plot), the
+//! output step sets the memory: a run that would not fit is refused with the estimate instead of aborting
+//! out of memory halfway.
 
 /// The most memory a trajectory may hold (4 GiB): far above any ordinary run (the default 501 rows of
 /// a five-coordinate robot take about 200 kB) and below the memory of a common workstation.

@@ -5,14 +5,16 @@ mod cli_support;
 use cli_support::*;
 
 /// `--dt-out 1.1e-8` over 1 s is 9.1e7 rows (under the 1e8 cap of output times) of about 400 bytes each
-/// on the rig: refused at once (exit 2) naming `--dt-out`, the estimate and the limit, instead of
-/// aborting out of memory.
+/// on the rig: with `--plot`, which holds the whole trajectory, refused at once (exit 2) naming
+/// `--dt-out`, the estimate and the limit, instead of aborting out of memory. (Without a plot the rows
+/// stream and the run starts: tests/cli_interrupt.rs.)
 #[test]
 fn a_trajectory_too_large_for_memory_is_refused_before_the_run() {
     let started = std::time::Instant::now();
+    let plot = std::env::temp_dir().join(format!("flexrobot-bounds-{}.png", std::process::id()));
     let out = flexrobot()
         .args(["simulate", rig().to_str().unwrap(), "--t-end", "1"])
-        .args(["--dt-out", "1.1e-8"])
+        .args(["--dt-out", "1.1e-8", "--plot", plot.to_str().unwrap()])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
@@ -23,6 +25,7 @@ fn a_trajectory_too_large_for_memory_is_refused_before_the_run() {
     );
     assert!(err.contains("over the limit of 4096 MiB"), "{err}");
     assert!(text(&out.stdout).is_empty(), "the run started");
+    assert!(!plot.exists());
     // The refusal costs no integration: well under the seconds a million rows take.
     assert!(started.elapsed().as_secs_f64() < 5.0);
 }

@@ -254,3 +254,68 @@ fn an_interrupted_sweep_is_finished_from_its_journal() {
         std::fs::read(p("whole.csv")).unwrap()
     );
 }
+
+/// The resident memory (kB, `VmRSS` of /proc/PID/status) of a running process.
+fn resident_kb(pid: u32) -> Option<u64> {
+    std::fs::read_to_string(format!("/proc/{pid}/status"))
+        .ok()?
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+}
+
+/// The size of the temporary file a streamed CSV grows in (`.run.csv.tmp-…`), 0 before it has one.
+fn streamed_bytes(dir: &Path) -> u64 {
+    std::fs::read_dir(dir)
+        .map(|d| {
+            d.filter_map(Result::ok)
+                .filter(|e| e.file_name().to_string_lossy().starts_with(".run.csv.tmp"))
+                .filter_map(|e| e.metadata().ok())
+                .map(|m| m.len())
+                .sum()
+        })
+        .unwrap_or(0)
+}
+
+/// Without `--plot` a simulation's rows stream to the CSV as they are computed: the 9.1e7 rows of
+/// `--dt-out 1.1e-8` (which a plot refuses, tests/cli_bounds.rs) start at once; the rows reach the
+/// temporary file while the run goes on, the process's resident memory stays flat while 30 MB of rows
+/// are written (held, those rows would take about 440 bytes each in memory, src/bounds.rs: over 40 MB),
+/// and SIGINT still leaves no file, partial or temporary.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_streamed_simulation_holds_no_rows_and_leaves_no_partial_file() {
+    let dir = TempDir::new("interrupt-stream");
+    let csv = dir.0.join("run.csv");
+    let rig = rig();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
+        .args(["simulate", s(&rig), "--t-end", "1", "--dt-out", "1.1e-8"])
+        .args(["--prescribe", "motor=cycloidal:1,0.5", "--out", s(&csv)])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let started = Instant::now();
+    let wait_for = |bytes: u64, child: &mut Child| {
+        while streamed_bytes(&dir.0) < bytes {
+            assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+            assert!(started.elapsed() < Duration::from_secs(300), "too slow");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        resident_kb(child.id()).expect("a running process has a status")
+    };
+    let early = wait_for(2 << 20, &mut child);
+    let late = wait_for(32 << 20, &mut child);
+    assert!(
+        late < early + 4096,
+        "resident memory grew from {early} kB to {late} kB while 30 MB of rows were written"
+    );
+    let pid = libc::pid_t::try_from(child.id()).unwrap();
+    // SAFETY: `kill` on our own child's id; no memory is involved.
+    assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert_eq!(stderr.trim(), "error: interrupted by SIGINT");
+    assert_eq!(left_in(&dir.0), Vec::<String>::new());
+}

@@ -87,9 +87,10 @@ pub use modes::{
 pub use parameter::{ParameterKind, ParameterNameError};
 pub use profile::{Profile, ProfileError, ProfileSample, Spline};
 pub use simulate::{
-    Controller, DEFAULT_COULOMB_VELOCITY, DEFAULT_RHO_INFINITY, Drive, Integrand, IntegrandInput,
-    Method, OutputTimes, RunStats, Signal, Simulation, SimulationError, SimulationOption,
-    SimulationOptions, StateFunction, Trajectory,
+    Controller, CsvWriter, DEFAULT_COULOMB_VELOCITY, DEFAULT_RHO_INFINITY, Drive, Integrand,
+    IntegrandInput, Method, OutputTimes, Row, RowSink, RunStats, Signal, Simulation,
+    SimulationError, SimulationOption, SimulationOptions, StateFunction, Trajectory,
+    TrajectoryHeader,
 };
 pub use suggest::Suggestion;
 pub use urdf::{NAMESPACE, from_file, from_str};

@@ -106,7 +106,8 @@ pub fn rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
 }
 
 /// A progress bar on stderr when it is a terminal and not `--quiet`; `None` otherwise. The template shows
-/// what is counted (position/length).
+/// what is counted (position/length); its `{eta}` is the remaining time in hours and minutes
+/// ([`eta_text`]), so that a run whose first steps predict hours says so.
 pub fn progress_bar(template: &str) -> Option<indicatif::ProgressBar> {
     if quiet() || !std::io::stderr().is_terminal() {
         return None;
@@ -115,9 +116,30 @@ pub fn progress_bar(template: &str) -> Option<indicatif::ProgressBar> {
     bar.set_style(
         indicatif::ProgressStyle::with_template(template)
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .with_key(
+                "eta",
+                |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = w.write_str(&eta_text(state.eta(), state.pos() > 0));
+                },
+            )
             .progress_chars("=> "),
     );
     Some(bar)
+}
+
+/// A progress bar's remaining time, rounded to the second: `42 s`, `4 min 05 s`, `3 h 07 min` (hours
+/// beyond a day stay hours: `52 h 00 min`); `?` before the first progress (`started` false), when no rate
+/// is known.
+pub fn eta_text(eta: std::time::Duration, started: bool) -> String {
+    if !started {
+        return "?".into();
+    }
+    let s = eta.as_secs_f64().round() as u64;
+    match s {
+        0..60 => format!("{s} s"),
+        60..3600 => format!("{} min {:02} s", s / 60, s % 60),
+        _ => format!("{} h {:02} min", s / 3600, s % 3600 / 60),
+    }
 }
 
 /// Loads and validates a robot file; its errors are bad input.
@@ -203,5 +225,27 @@ pub fn after_stop(f: Failure) -> Failure {
             message: format!("interrupted by {signal}"),
         },
         None => f,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::eta_text;
+    use std::time::Duration;
+
+    /// Seconds under a minute, minutes and seconds under an hour, hours and minutes beyond (the case of a
+    /// run whose first steps predict hours); rounded to the nearest second.
+    #[test]
+    fn the_eta_reads_in_hours_and_minutes() {
+        let eta = |s: f64| eta_text(Duration::from_secs_f64(s), true);
+        assert_eq!(eta(0.0), "0 s");
+        assert_eq!(eta(42.4), "42 s");
+        assert_eq!(eta(59.6), "1 min 00 s");
+        assert_eq!(eta(245.0), "4 min 05 s");
+        assert_eq!(eta(3599.4), "59 min 59 s");
+        assert_eq!(eta(3600.0), "1 h 00 min");
+        assert_eq!(eta(3.0 * 3600.0 + 7.0 * 60.0 + 29.0), "3 h 07 min");
+        assert_eq!(eta(52.0 * 3600.0), "52 h 00 min");
+        assert_eq!(eta_text(Duration::from_secs(5), false), "?");
     }
 }

@@ -4,8 +4,8 @@
 use super::args::{Gravity, drive_profile, drive_spec, values};
 use super::common::{Failure, bad, emit, failed, load, note, output_path, plot_path, progress_bar};
 use chain::{
-    ChainModel, Drive, EndPoint, Method, OutputTimes, Signal, Simulation, SimulationError,
-    SimulationOption, SimulationOptions, Trajectory,
+    ChainModel, CsvWriter, Drive, EndPoint, Method, OutputTimes, Row, RowSink, RunStats, Signal,
+    Simulation, SimulationError, SimulationOption, SimulationOptions, Trajectory,
 };
 use flexrobot::bounds::{TRAJECTORY_MEMORY_LIMIT, TrajectoryShape, check_trajectory_memory};
 use flexrobot::output::{OutputKind, OutputPath};
@@ -177,13 +177,15 @@ pub struct SimulateArgs {
     /// Stop when a flexible link's tip deflection exceeds RATIO × its length (`off`: never).
     #[arg(long, value_name = "RATIO", default_value = "1")]
     deflection_limit: String,
-    /// Write the trajectory as CSV to this file, whole or not at all (`-`: standard output, and the
-    /// summary goes to stderr).
+    /// Write the trajectory as CSV to this file, row by row as the run computes them (a run without
+    /// --plot holds no row in memory); a regular file is renamed into place only when the run finished,
+    /// so it is written whole or not at all (`-`: standard output, and the summary goes to stderr).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Plot the tip deflections (or, without flexible links, the joint coordinates) to this .png or
     /// .svg file: w and v in one panel, or one panel each when their peaks differ by more than 10×;
-    /// tip twists in a panel of their own.
+    /// tip twists in a panel of their own. A plot holds the whole trajectory in memory, so a run whose
+    /// rows would exceed 4 GiB is refused before it starts.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
 }
@@ -246,7 +248,10 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
             .map_err(|e| bad(format!("--end-point: {e}")))?;
     }
     let options = options(a, &model)?;
-    check_memory(a, &model)?;
+    // Only a plot needs the whole trajectory; the CSV streams.
+    if a.plot.is_some() {
+        check_memory(a, &model)?;
+    }
     // Progress on a terminal only, in per mille of the simulated time.
     let bar = progress_bar("simulating [{bar:40}] {percent:>3} % of t_end, {elapsed} (eta {eta})");
     if let Some(b) = bar.clone() {
@@ -255,29 +260,92 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     }
     sim.stop_when(|| flexrobot::interrupt::requested().is_some());
     let started = std::time::Instant::now();
-    let run = sim.run(&options).map_err(simulation_failure);
+    let mut summary = Summary::default();
+    let mut held = a
+        .plot
+        .is_some()
+        .then(|| Trajectory::with_header(Default::default()));
+    let streamed = match &out {
+        Some(out) => stream_csv(out, &mut sim, &options, (&mut summary, &mut held)),
+        None => sim
+            .run_into(&options, &mut (&mut summary, &mut held))
+            .map(Some)
+            .map_err(simulation_failure),
+    };
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let run = run?;
     let elapsed = started.elapsed().as_secs_f64();
     drop(sim);
-    emit(&summary(&run, elapsed));
+    let Some(stats) = streamed? else {
+        // Standard output was closed by its reader (`| head`): the run stopped there, as a pipe's writer does.
+        note(&format!(
+            "standard output closed at t = {} s; the run stopped there\n",
+            summary.last_time()
+        ));
+        return Ok(());
+    };
+    emit(&summary.text(&stats, elapsed));
     if let Some(out) = &out {
-        out.write(|w| run.write_csv_to(w))
-            .map_err(|e| failed(e.to_string()))?;
         note(&format!(
             "wrote {} ({} rows, {} columns)\n",
             out.path().display(),
-            run.len(),
-            run.csv_header().len()
+            summary.rows,
+            summary.columns
         ));
     }
-    if let Some(out) = &plot_out {
-        plot(out, &run)?;
+    if let (Some(out), Some(run)) = (&plot_out, &held) {
+        plot(out, run)?;
         note(&format!("wrote {}\n", out.path().display()));
     }
     Ok(())
+}
+
+/// Runs the simulation with its CSV rows streamed to `out` as they are computed (and handed to `rest`
+/// too). A regular file is renamed into place only when the run finished and every row was written
+/// ([`OutputPath::write`]): a failed or interrupted run leaves no file. `None`: standard output was closed
+/// by its reader, which stopped the run.
+fn stream_csv(
+    out: &OutputPath,
+    sim: &mut Simulation<'_>,
+    options: &SimulationOptions,
+    mut rest: impl RowSink,
+) -> Result<Option<RunStats>, Failure> {
+    let mut outcome = None;
+    let written = out.write(|w| {
+        let mut csv = CsvWriter::new(w);
+        let run = sim.run_into(options, &mut (&mut csv, &mut rest));
+        let abandon = match &run {
+            Ok(_) => None,
+            // The sink's own error goes back to the file's writer, which names the path.
+            Err(SimulationError::Output { kind, message, .. }) => {
+                Some(std::io::Error::new(*kind, message.clone()))
+            }
+            Err(_) => Some(std::io::Error::other("the run failed")),
+        };
+        outcome = Some(run);
+        match abandon {
+            None => csv.finish().map(drop),
+            Some(e) => Err(e),
+        }
+    });
+    match (outcome, written) {
+        (Some(Err(SimulationError::Output { kind, .. })), Ok(()))
+            if kind == std::io::ErrorKind::BrokenPipe =>
+        {
+            Ok(None)
+        }
+        (Some(Err(SimulationError::Output { .. })), Err(e)) | (Some(Ok(_)), Err(e)) => {
+            Err(failed(e.to_string()))
+        }
+        (Some(Err(e)), _) => Err(simulation_failure(e)),
+        (Some(Ok(stats)), Ok(())) => Ok(Some(stats)),
+        // The file could not be opened: the run never started.
+        (None, written) => Err(failed(match written {
+            Err(e) => e.to_string(),
+            Ok(()) => format!("{}: nothing was written", out.path().display()),
+        })),
+    }
 }
 
 /// Refuses a run whose trajectory would not fit in memory ([`flexrobot::bounds`]); an invalid output step
@@ -531,62 +599,112 @@ fn plot(out: &OutputPath, run: &Trajectory) -> Result<(), Failure> {
 /// w and v share a panel of `--plot` unless one's peak exceeds the other's by more than this factor.
 const PANEL_RATIO: f64 = 10.0;
 
-/// The index and value of the largest |x|.
-fn max_abs(x: impl Iterator<Item = f64>) -> (usize, f64) {
-    x.enumerate().fold(
-        (0, 0.0),
-        |m, (k, v)| if v.abs() > m.1.abs() { (k, v) } else { m },
-    )
+/// The printed summary, gathered from the rows as they pass: their number, the final state, the peak
+/// tip deflections and the peak driving torques of prescribed joints, each with its time.
+#[derive(Debug, Default)]
+struct Summary {
+    header: chain::TrajectoryHeader,
+    /// CSV columns of a row.
+    columns: usize,
+    rows: usize,
+    /// The last row's time, coordinates and rates.
+    last: (f64, Vec<f64>, Vec<f64>),
+    /// Per flexible link and plane (w, v), the largest |deflection| and its time (the first at ties).
+    tip_peaks: Vec<[(f64, f64); 2]>,
+    /// Per joint, the largest |drive torque| and its time.
+    torque_peaks: Vec<(f64, f64)>,
 }
 
-/// The printed summary: the run's statistics, the final state, the peak tip deflections and the peak
-/// driving torques of prescribed joints.
-fn summary(run: &Trajectory, elapsed: f64) -> String {
-    use std::fmt::Write as _;
-    let mut s = String::new();
-    let n = run.len();
-    let t_end = run.times[n - 1];
-    let _ = writeln!(
-        s,
-        "simulated `{}` to t = {t_end} s in {elapsed:.6} s: {n} samples, {} steps ({} rejected), {} evaluations",
-        run.robot, run.stats.accepted_steps, run.stats.rejected_steps, run.stats.evaluations
-    );
-    let _ = writeln!(s, "final state:");
-    let width = run
-        .coordinate_names
-        .iter()
-        .map(|c| c.len())
-        .max()
-        .unwrap_or(1);
-    for (c, name) in run.coordinate_names.iter().enumerate() {
+/// Keeps `(value, time)` of the largest |value|; the first row's time starts it, at 0.
+fn keep_peak(peak: &mut (f64, f64), first: bool, value: f64, t: f64) {
+    if first {
+        *peak = (0.0, t);
+    }
+    if value.abs() > peak.0.abs() {
+        *peak = (value, t);
+    }
+}
+
+impl RowSink for Summary {
+    fn begin(&mut self, header: &chain::TrajectoryHeader) -> std::io::Result<()> {
+        *self = Summary {
+            header: header.clone(),
+            columns: header.csv_header().len(),
+            tip_peaks: vec![[(0.0, 0.0); 2]; header.flexible_links.len()],
+            torque_peaks: vec![(0.0, 0.0); header.joints.len()],
+            ..Summary::default()
+        };
+        Ok(())
+    }
+
+    fn row(&mut self, row: &Row<'_>) -> std::io::Result<()> {
+        let first = self.rows == 0;
+        self.rows += 1;
+        self.last.0 = row.t;
+        self.last.1.clear();
+        self.last.1.extend_from_slice(row.q);
+        self.last.2.clear();
+        self.last.2.extend_from_slice(row.qd);
+        for (peaks, d) in self.tip_peaks.iter_mut().zip(row.tip_deflections) {
+            for (peak, &v) in peaks.iter_mut().zip(d) {
+                keep_peak(peak, first, v, row.t);
+            }
+        }
+        for (peak, &v) in self.torque_peaks.iter_mut().zip(row.joint_torques) {
+            keep_peak(peak, first, v, row.t);
+        }
+        Ok(())
+    }
+}
+
+impl Summary {
+    /// The time of the last row taken.
+    fn last_time(&self) -> f64 {
+        self.last.0
+    }
+
+    /// The summary's text: the run's statistics, the final state, the peaks.
+    fn text(&self, stats: &RunStats, elapsed: f64) -> String {
+        use std::fmt::Write as _;
+        let h = &self.header;
+        let mut s = String::new();
+        let n = self.rows;
+        let (t_end, q, qd) = &self.last;
         let _ = writeln!(
             s,
-            "  {name:<width$}  q = {:>13.6e}  qd = {:>13.6e}",
-            run.q[n - 1][c],
-            run.qd[n - 1][c]
+            "simulated `{}` to t = {t_end} s in {elapsed:.6} s: {n} samples, {} steps ({} rejected), {} evaluations",
+            h.robot, stats.accepted_steps, stats.rejected_steps, stats.evaluations
         );
-    }
-    for (i, link) in run.flexible_links.iter().enumerate() {
-        for (p, plane) in ["w", "v"].iter().enumerate() {
-            let (k, v) = max_abs(run.tip_deflections.iter().map(|d| d[i][p]));
-            let _ = writeln!(
-                s,
-                "max |tip {plane}| of `{link}`: {:.4e} m at t = {:.6} s",
-                v.abs(),
-                run.times[k]
-            );
+        let _ = writeln!(s, "final state:");
+        let width = h
+            .coordinate_names
+            .iter()
+            .map(|c| c.len())
+            .max()
+            .unwrap_or(1);
+        for ((name, q), qd) in h.coordinate_names.iter().zip(q).zip(qd) {
+            let _ = writeln!(s, "  {name:<width$}  q = {q:>13.6e}  qd = {qd:>13.6e}");
         }
-    }
-    for (j, joint) in run.joints.iter().enumerate() {
-        if run.prescribed[j] {
-            let (k, v) = max_abs(run.joint_torques.iter().map(|r| r[j]));
-            let _ = writeln!(
-                s,
-                "max |driving torque| of `{joint}`: {:.4e} N·m (N if prismatic) at t = {:.6} s",
-                v.abs(),
-                run.times[k]
-            );
+        for (link, peaks) in h.flexible_links.iter().zip(&self.tip_peaks) {
+            for (plane, (v, t)) in ["w", "v"].iter().zip(peaks) {
+                let _ = writeln!(
+                    s,
+                    "max |tip {plane}| of `{link}`: {:.4e} m at t = {t:.6} s",
+                    v.abs()
+                );
+            }
         }
+        for ((joint, &prescribed), (v, t)) in
+            h.joints.iter().zip(&h.prescribed).zip(&self.torque_peaks)
+        {
+            if prescribed {
+                let _ = writeln!(
+                    s,
+                    "max |driving torque| of `{joint}`: {:.4e} N·m (N if prismatic) at t = {t:.6} s",
+                    v.abs()
+                );
+            }
+        }
+        s
     }
-    s
 }

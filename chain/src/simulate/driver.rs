@@ -2,8 +2,10 @@
 //! deflection checks, progress, and the outputs at the requested times.
 
 use super::error::{Fault, SimulationError, non_finite};
+use super::options::OutputSchedule;
 use super::rhs::Rhs;
-use super::trajectory::{RunStats, Trajectory};
+use super::sink::{Row, RowSink};
+use super::trajectory::RunStats;
 use crate::end_point::EndPointProbe;
 use differential_equations::error::Error as OdeError;
 use differential_equations::interpolate::Interpolation;
@@ -24,7 +26,7 @@ const MAX_REJECTIONS: usize = 200;
 
 pub(super) struct Driver<'d, 'a, 'm> {
     pub(super) rhs: &'d Rhs<'a, 'm>,
-    pub(super) outputs: &'d [f64],
+    pub(super) outputs: &'d OutputSchedule,
     pub(super) next_output: usize,
     pub(super) t_end: f64,
     pub(super) progress: Option<&'d mut (dyn FnMut(f64) + 'm)>,
@@ -32,8 +34,20 @@ pub(super) struct Driver<'d, 'a, 'm> {
     pub(super) stop: Option<&'d (dyn Fn() -> bool + 'm)>,
     pub(super) last_progress: f64,
     pub(super) stats: RunStats,
-    pub(super) trajectory: &'d mut Trajectory,
+    /// Takes each output row.
+    pub(super) sink: &'d mut dyn RowSink,
+    /// The row's per-joint, per-motor and per-link values, reused from row to row.
+    pub(super) row: RowBuffers,
     pub(super) end_point: EndPointProbe,
+}
+
+/// The parts of an output row that are not slices of the workspace, kept across rows.
+#[derive(Default)]
+pub(super) struct RowBuffers {
+    joint_torques: Vec<f64>,
+    motor_currents: Vec<f64>,
+    tip_deflections: Vec<[f64; 2]>,
+    tip_twists: Vec<f64>,
 }
 
 fn integrator_error(e: OdeError<f64, Vec<f64>>) -> SimulationError {
@@ -253,7 +267,7 @@ impl Driver<'_, '_, '_> {
     where
         M: Interpolation<f64, Vec<f64>>,
     {
-        while let Some(&t_out) = self.outputs.get(self.next_output) {
+        while let Some(t_out) = self.outputs.get(self.next_output) {
             if t_out > until {
                 break;
             }
@@ -269,7 +283,7 @@ impl Driver<'_, '_, '_> {
         Ok(())
     }
 
-    /// Appends the outputs at time `t`, state `y`, to the trajectory.
+    /// Computes the outputs at time `t`, state `y`, and hands them to the sink.
     fn record(&mut self, t: f64, y: &[f64]) -> Result<(), SimulationError> {
         self.check_state(t, y)?;
         let rhs = self.rhs;
@@ -279,39 +293,46 @@ impl Driver<'_, '_, '_> {
         let s = &mut *guard;
         // The evaluation's Newton-Euler pass left the poses of q in the workspace (the end point's).
         rhs.evaluate(t, y, s).map_err(Fault::error)?;
-        let tr = &mut *self.trajectory;
-        tr.times.push(t);
-        tr.q.push(s.q.clone());
-        tr.qd.push(s.qd.clone());
-        tr.qdd.push(s.qdd.clone());
-        tr.joint_torques
-            .push(rhs.joints.iter().map(|j| s.drive[j.coordinate]).collect());
-        tr.motor_currents
-            .push(plan.motors.iter().map(|&j| s.current[j]).collect());
-        tr.tip_deflections.push(
-            model
-                .flexible_bodies()
-                .map(|(body, f)| {
-                    let o = body.modal_offset;
-                    flexlink::tip_deflection(f, &s.q[o..o + f.modal_coordinates()])
-                })
-                .collect(),
-        );
-        tr.tip_twists.push(
+        let b = &mut self.row;
+        b.joint_torques.clear();
+        b.joint_torques
+            .extend(rhs.joints.iter().map(|j| s.drive[j.coordinate]));
+        b.motor_currents.clear();
+        b.motor_currents
+            .extend(plan.motors.iter().map(|&j| s.current[j]));
+        b.tip_deflections.clear();
+        b.tip_deflections
+            .extend(model.flexible_bodies().map(|(body, f)| {
+                let o = body.modal_offset;
+                flexlink::tip_deflection(f, &s.q[o..o + f.modal_coordinates()])
+            }));
+        b.tip_twists.clear();
+        b.tip_twists.extend(
             model
                 .flexible_bodies()
                 .filter(|(_, f)| f.modes_t() > 0)
                 .map(|(body, f)| {
                     let o = body.modal_offset;
                     flexlink::tip_twist(f, &s.q[o..o + f.modal_coordinates()])
-                })
-                .collect(),
+                }),
         );
         let e = self.end_point.sample_with(model, &s.ws, &s.q);
-        tr.end_point_positions.push(e.position.into());
-        tr.end_point_deviations.push(e.deviation.into());
-        tr.end_point_rotation_errors.push(e.rotation_error.into());
-        tr.integrals.push(y[plan.integrals..].to_vec());
-        Ok(())
+        let row = Row {
+            t,
+            q: &s.q,
+            qd: &s.qd,
+            qdd: &s.qdd,
+            joint_torques: &b.joint_torques,
+            motor_currents: &b.motor_currents,
+            tip_deflections: &b.tip_deflections,
+            tip_twists: &b.tip_twists,
+            end_point_position: e.position.into(),
+            end_point_deviation: e.deviation.into(),
+            end_point_rotation_error: e.rotation_error.into(),
+            integrals: &y[plan.integrals..],
+        };
+        self.sink
+            .row(&row)
+            .map_err(|e| SimulationError::output(t, &e))
     }
 }

@@ -146,11 +146,23 @@ pub enum SimulationError {
         time: f64,
     },
     /// The caller's stop check ([`Simulation::stop_when`](super::Simulation::stop_when)) asked the run to
-    /// stop; the trajectory so far is dropped.
+    /// stop; the rows before it have gone to the sink ([`Simulation::run`](super::Simulation::run) drops
+    /// them).
     #[error("stopped on request at t = {time} s")]
     Cancelled {
         /// The time reached (s).
         time: f64,
+    },
+    /// The row sink ([`Simulation::run_into`](super::Simulation::run_into)) could not take a row: a write
+    /// failed (a full disk, a closed pipe).
+    #[error("cannot take the output row at t = {time} s: {message}")]
+    Output {
+        /// The row's time (s).
+        time: f64,
+        /// The kind of the sink's I/O error.
+        kind: std::io::ErrorKind,
+        /// The sink's error, as text.
+        message: String,
     },
     /// Another error of the integrator.
     #[error("integrator: {message}")]
@@ -243,6 +255,17 @@ pub(super) enum Fault {
     Input(SimulationError),
     /// A failure of the dynamics at a trial state: fatal if it persists.
     Dynamics(SimulationError),
+}
+
+impl SimulationError {
+    /// [`SimulationError::Output`] for the sink's error `e` at time `t`.
+    pub(super) fn output(time: f64, e: &std::io::Error) -> Self {
+        SimulationError::Output {
+            time,
+            kind: e.kind(),
+            message: e.to_string(),
+        }
+    }
 }
 
 impl Fault {

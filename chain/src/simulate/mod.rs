@@ -1,5 +1,6 @@
 //! Time simulation of a [`ChainModel`](crate::ChainModel) in `f64`: drives, prescribed motion, DC motors, a sampled controller,
-//! and the [`Trajectory`] with its CSV writer.
+//! and where the rows go: a [`RowSink`] takes each output row as it is computed ([`Simulation::run_into`]),
+//! the [`CsvWriter`] writing it away, the [`Trajectory`] holding the whole run ([`Simulation::run`]).
 //!
 //! # Equations
 //!
@@ -67,6 +68,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod csv;
 mod decimal;
 mod driver;
 mod error;
@@ -75,9 +77,11 @@ mod jacobian;
 mod options;
 mod rhs;
 mod simulation;
+mod sink;
 mod structured;
 mod trajectory;
 
+pub use csv::CsvWriter;
 pub use error::{SimulationError, SimulationOption};
 pub use inputs::{Controller, Drive, Integrand, IntegrandInput, Signal};
 pub use jacobian::StateFunction;
@@ -85,4 +89,5 @@ pub use options::{
     DEFAULT_COULOMB_VELOCITY, DEFAULT_RHO_INFINITY, Method, OutputTimes, SimulationOptions,
 };
 pub use simulation::Simulation;
+pub use sink::{Row, RowSink, TrajectoryHeader};
 pub use trajectory::{RunStats, Trajectory};

@@ -237,8 +237,44 @@ fn invalid(option: SimulationOption, value: f64, reason: &'static str) -> Simula
     }
 }
 
-/// Checks the options and returns the sorted output times.
-pub(super) fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationError> {
+/// The output times of a run, in increasing order: evenly spaced ones computed as they are asked for (so a
+/// run's memory does not grow with their number), listed ones held.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) enum OutputSchedule {
+    /// k·dt for k = 0..=n, the last one at most t_end, then t_end itself if `t_end_after`.
+    Even {
+        dt: f64,
+        n: usize,
+        t_end: f64,
+        t_end_after: bool,
+    },
+    /// Sorted, without repeats.
+    Listed(Vec<f64>),
+}
+
+impl OutputSchedule {
+    /// The output time of index `k`, if there is one.
+    pub(super) fn get(&self, k: usize) -> Option<f64> {
+        match *self {
+            OutputSchedule::Even {
+                dt,
+                n,
+                t_end,
+                t_end_after,
+            } => match k.cmp(&n) {
+                std::cmp::Ordering::Less => Some(k as f64 * dt),
+                std::cmp::Ordering::Equal if t_end_after => Some(k as f64 * dt),
+                std::cmp::Ordering::Equal => Some((k as f64 * dt).min(t_end)),
+                std::cmp::Ordering::Greater if t_end_after && k == n + 1 => Some(t_end),
+                std::cmp::Ordering::Greater => None,
+            },
+            OutputSchedule::Listed(ref t) => t.get(k).copied(),
+        }
+    }
+}
+
+/// Checks the options and returns the output times.
+pub(super) fn validate(o: &SimulationOptions) -> Result<OutputSchedule, SimulationError> {
     let pos = "must be positive and finite";
     if !(o.t_end.is_finite() && o.t_end > 0.0) {
         return Err(invalid(SimulationOption::TEnd, o.t_end, pos));
@@ -308,7 +344,7 @@ pub(super) fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationErro
             }
         }
     }
-    let mut times = match &o.output {
+    match &o.output {
         OutputTimes::Even(dt) => {
             if !(dt.is_finite() && *dt > 0.0) {
                 return Err(invalid(SimulationOption::Dt, *dt, pos));
@@ -321,13 +357,15 @@ pub(super) fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationErro
                     "gives more than 1e8 output times",
                 ));
             }
-            let mut v: Vec<f64> = (0..=n as usize).map(|k| k as f64 * dt).collect();
-            if o.t_end - v[v.len() - 1] > 1e-9 * dt {
-                v.push(o.t_end);
-            }
-            let last = v.len() - 1;
-            v[last] = v[last].min(o.t_end);
-            v
+            let n = n as usize;
+            // The last even time, and t_end after it unless it is t_end (within a billionth of dt).
+            let t_end_after = o.t_end - n as f64 * dt > 1e-9 * dt;
+            return Ok(OutputSchedule::Even {
+                dt: *dt,
+                n,
+                t_end: o.t_end,
+                t_end_after,
+            });
         }
         OutputTimes::Times(t) => {
             if let Some(&bad) = t
@@ -340,10 +378,10 @@ pub(super) fn validate(o: &SimulationOptions) -> Result<Vec<f64>, SimulationErro
                     "must lie in [0, t_end]",
                 ));
             }
-            t.clone()
+            let mut times = t.clone();
+            times.sort_by(f64::total_cmp);
+            times.dedup();
+            Ok(OutputSchedule::Listed(times))
         }
-    };
-    times.sort_by(f64::total_cmp);
-    times.dedup();
-    Ok(times)
+    }
 }

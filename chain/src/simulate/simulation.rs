@@ -1,11 +1,12 @@
 //! [`Simulation`]: a set-up (drives, controller, integrands, end point) and its run.
 
-use super::driver::{Dop853, Driver, Rk4};
+use super::driver::{Dop853, Driver, Rk4, RowBuffers};
 use super::error::{SimulationError, SimulationOption};
 use super::inputs::{Controller, Drive, Integrand, IntegrandInput, JointSlot};
 use super::jacobian::StateFunction;
 use super::options::{Method, SimulationOptions, validate};
 use super::rhs::{Plan, Rhs};
+use super::sink::{RowSink, TrajectoryHeader};
 use super::structured::{ModalTangent, StructuredOde, StructuredSource};
 use super::trajectory::{RunStats, Trajectory};
 use crate::algorithm::static_equilibrium::{
@@ -152,15 +153,33 @@ impl<'m> Simulation<'m> {
         Ok(self)
     }
 
-    /// Runs the simulation from t = 0 to `options.t_end`.
+    /// Runs the simulation from t = 0 to `options.t_end` and holds the whole trajectory (a
+    /// [`Trajectory`] taking every row of [`Simulation::run_into`]).
+    ///
+    /// # Errors
+    /// As [`Simulation::run_into`] (a held trajectory never refuses a row).
+    pub fn run(&mut self, options: &SimulationOptions) -> Result<Trajectory, SimulationError> {
+        let mut trajectory = Trajectory::with_header(TrajectoryHeader::default());
+        trajectory.stats = self.run_into(options, &mut trajectory)?;
+        Ok(trajectory)
+    }
+
+    /// Runs the simulation from t = 0 to `options.t_end`, handing `sink` the header and then each output
+    /// row as it is computed, in time order; returns the integrator statistics. A sink that writes its
+    /// rows away keeps the run's memory independent of the number of rows.
     ///
     /// # Errors
     /// [`SimulationError::InvalidOption`], [`SimulationError::InitialState`] or
     /// [`SimulationError::Controller`] for a bad set-up; [`SimulationError::NonFinite`],
     /// [`SimulationError::NotPositiveDefinite`], [`SimulationError::StepSizeCollapse`],
     /// [`SimulationError::MaxSteps`] or [`SimulationError::Integrator`] during the run;
-    /// [`SimulationError::Cancelled`] when the stop check of [`Simulation::stop_when`] says so.
-    pub fn run(&mut self, options: &SimulationOptions) -> Result<Trajectory, SimulationError> {
+    /// [`SimulationError::Output`] when the sink fails; [`SimulationError::Cancelled`] when the stop
+    /// check of [`Simulation::stop_when`] says so. The sink has then taken the rows before the failure.
+    pub fn run_into(
+        &mut self,
+        options: &SimulationOptions,
+        sink: &mut dyn RowSink,
+    ) -> Result<RunStats, SimulationError> {
         let outputs = validate(options)?;
         let model = self.model;
         let nq = model.nq();
@@ -199,7 +218,8 @@ impl<'m> Simulation<'m> {
             }
         }
         let plan = Plan::new(model, &self.joints, self.integrands.len(), options);
-        let mut trajectory = self.empty_trajectory(&plan);
+        sink.begin(&self.header(&plan))
+            .map_err(|e| SimulationError::output(0.0, &e))?;
         let rhs = Rhs::new(model, &self.joints, &self.integrands, plan);
         let plan = &rhs.plan;
         // Initial state y = [q_F, q̇_F, currents, integrals].
@@ -218,7 +238,8 @@ impl<'m> Simulation<'m> {
             stop: self.stop.as_deref(),
             last_progress: -1.0,
             stats: RunStats::default(),
-            trajectory: &mut trajectory,
+            sink,
+            row: RowBuffers::default(),
             end_point: EndPointProbe::new(model, self.end_point.clone()),
         };
         // The segments: the controller's sample intervals, or the whole run.
@@ -329,8 +350,7 @@ impl<'m> Simulation<'m> {
         if let Some(p) = driver.progress.as_mut() {
             p(1.0);
         }
-        trajectory.stats = driver.stats;
-        Ok(trajectory)
+        Ok(driver.stats)
     }
 
     /// q0 with its modal coordinates at the static equilibrium for the joint coordinates at t = 0
@@ -377,9 +397,10 @@ impl<'m> Simulation<'m> {
         })
     }
 
-    fn empty_trajectory(&self, plan: &Plan) -> Trajectory {
+    /// The names of the run's columns.
+    fn header(&self, plan: &Plan) -> TrajectoryHeader {
         let model = self.model;
-        Trajectory {
+        TrajectoryHeader {
             robot: model.name.clone(),
             coordinate_names: model.coordinate_names.clone(),
             joints: self.joints.iter().map(|j| j.name.clone()).collect(),
@@ -404,19 +425,6 @@ impl<'m> Simulation<'m> {
                 .map(|(b, _)| b.name.clone())
                 .collect(),
             end_point: self.end_point.label().to_string(),
-            times: Vec::new(),
-            q: Vec::new(),
-            qd: Vec::new(),
-            qdd: Vec::new(),
-            joint_torques: Vec::new(),
-            motor_currents: Vec::new(),
-            tip_deflections: Vec::new(),
-            tip_twists: Vec::new(),
-            end_point_positions: Vec::new(),
-            end_point_deviations: Vec::new(),
-            end_point_rotation_errors: Vec::new(),
-            integrals: Vec::new(),
-            stats: RunStats::default(),
         }
     }
 }

@@ -1,6 +1,8 @@
-//! The result of a run ([`Trajectory`]) with its CSV form, and the integrator statistics ([`RunStats`]).
+//! The result of a run held whole ([`Trajectory`], a [`RowSink`] that keeps every row) with its CSV form,
+//! and the integrator statistics ([`RunStats`]).
 
-use super::decimal::push_decimal;
+use super::csv::CsvWriter;
+use super::sink::{Row, RowSink, TrajectoryHeader};
 use std::io::Write;
 
 /// Integrator statistics of a run.
@@ -98,132 +100,157 @@ impl Trajectory {
         self.prescribed[j].then(|| self.joint_torques.iter().map(|r| r[j]).collect())
     }
 
-    /// What every CSV row repeats, worked out once per write: the modal columns and which flexible links
-    /// twist.
-    fn csv_layout(&self) -> CsvLayout {
-        CsvLayout {
-            modal: self.modal_coordinates(),
-            twisting: self
-                .flexible_links
-                .iter()
-                .map(|l| self.twisting_links.contains(l))
-                .collect(),
+    /// An empty trajectory with the columns of `header`.
+    pub fn with_header(header: TrajectoryHeader) -> Self {
+        let TrajectoryHeader {
+            robot,
+            coordinate_names,
+            joints,
+            joint_coordinates,
+            prescribed,
+            motors,
+            flexible_links,
+            twisting_links,
+            end_point,
+        } = header;
+        Self {
+            robot,
+            coordinate_names,
+            joints,
+            joint_coordinates,
+            prescribed,
+            motors,
+            flexible_links,
+            twisting_links,
+            end_point,
+            times: Vec::new(),
+            q: Vec::new(),
+            qd: Vec::new(),
+            qdd: Vec::new(),
+            joint_torques: Vec::new(),
+            motor_currents: Vec::new(),
+            tip_deflections: Vec::new(),
+            tip_twists: Vec::new(),
+            end_point_positions: Vec::new(),
+            end_point_deviations: Vec::new(),
+            end_point_rotation_errors: Vec::new(),
+            integrals: Vec::new(),
+            stats: RunStats::default(),
         }
     }
 
-    fn modal_coordinates(&self) -> Vec<usize> {
-        (0..self.coordinate_names.len())
-            .filter(|c| !self.joint_coordinates.contains(c))
-            .collect()
+    /// The names of the columns, as a sink receives them.
+    pub fn header(&self) -> TrajectoryHeader {
+        TrajectoryHeader {
+            robot: self.robot.clone(),
+            coordinate_names: self.coordinate_names.clone(),
+            joints: self.joints.clone(),
+            joint_coordinates: self.joint_coordinates.clone(),
+            prescribed: self.prescribed.clone(),
+            motors: self.motors.clone(),
+            flexible_links: self.flexible_links.clone(),
+            twisting_links: self.twisting_links.clone(),
+            end_point: self.end_point.clone(),
+        }
     }
 
-    /// The CSV header: `t`; `q:<joint>` for each joint; `qd:<joint>` for each joint; `tip_w:<link>`,
-    /// `tip_v:<link>` for each flexible link, and `tip_t:<link>` for a twisting one; each modal coordinate
-    /// by name (`beam.w1` …); `ee_x`, `ee_y`, `ee_z`; then `tau:<joint>` (the drive torque) for each joint
-    /// and `i:<joint>` for each voltage-driven motor.
+    /// Output `k` as a row, as a sink receives it.
+    ///
+    /// # Panics
+    /// If `k` is not below [`Trajectory::len`].
+    pub fn row(&self, k: usize) -> Row<'_> {
+        Row {
+            t: self.times[k],
+            q: &self.q[k],
+            qd: &self.qd[k],
+            qdd: &self.qdd[k],
+            joint_torques: &self.joint_torques[k],
+            motor_currents: &self.motor_currents[k],
+            tip_deflections: &self.tip_deflections[k],
+            tip_twists: &self.tip_twists[k],
+            end_point_position: self.end_point_positions[k],
+            end_point_deviation: self.end_point_deviations[k],
+            end_point_rotation_error: self.end_point_rotation_errors[k],
+            integrals: &self.integrals[k],
+        }
+    }
+
+    /// Hands the header and every row to `sink`, as a run would have.
+    ///
+    /// # Errors
+    /// The sink's I/O error.
+    pub fn replay(&self, sink: &mut impl RowSink) -> std::io::Result<()> {
+        sink.begin(&self.header())?;
+        (0..self.len()).try_for_each(|k| sink.row(&self.row(k)))
+    }
+
+    /// The CSV header ([`TrajectoryHeader::csv_header`]).
     pub fn csv_header(&self) -> Vec<String> {
-        let mut h = vec!["t".to_string()];
-        h.extend(self.joints.iter().map(|j| format!("q:{j}")));
-        h.extend(self.joints.iter().map(|j| format!("qd:{j}")));
-        for l in &self.flexible_links {
-            h.push(format!("tip_w:{l}"));
-            h.push(format!("tip_v:{l}"));
-            if self.twisting_links.contains(l) {
-                h.push(format!("tip_t:{l}"));
-            }
-        }
-        h.extend(
-            self.modal_coordinates()
-                .into_iter()
-                .map(|c| self.coordinate_names[c].clone()),
-        );
-        h.extend(
-            [
-                "ee_x", "ee_y", "ee_z", "ee_dx", "ee_dy", "ee_dz", "ee_rx", "ee_ry", "ee_rz",
-            ]
-            .map(String::from),
-        );
-        h.extend(self.joints.iter().map(|j| format!("tau:{j}")));
-        h.extend(self.motors.iter().map(|j| format!("i:{j}")));
-        h
+        self.header().csv_header()
     }
 
     /// The CSV row of output `k`, in the order of [`Trajectory::csv_header`].
     pub fn csv_row(&self, k: usize) -> Vec<f64> {
+        let header = self.header();
         let mut r = Vec::new();
-        self.extend_csv_row(k, &self.csv_layout(), &mut r);
+        self.row(k)
+            .extend_csv(&header, &header.csv_layout(), &mut r);
         r
-    }
-
-    /// Appends the CSV row of output `k` to `r`, in the columns of `layout` ([`Self::csv_layout`]).
-    fn extend_csv_row(&self, k: usize, layout: &CsvLayout, r: &mut Vec<f64>) {
-        r.push(self.times[k]);
-        r.extend(self.joint_coordinates.iter().map(|&c| self.q[k][c]));
-        r.extend(self.joint_coordinates.iter().map(|&c| self.qd[k][c]));
-        let mut twists = self.tip_twists[k].iter();
-        for (&twisting, d) in layout.twisting.iter().zip(&self.tip_deflections[k]) {
-            r.extend(d);
-            if twisting {
-                r.extend(twists.next());
-            }
-        }
-        r.extend(layout.modal.iter().map(|&c| self.q[k][c]));
-        r.extend(self.end_point_positions[k]);
-        r.extend(self.end_point_deviations[k]);
-        r.extend(self.end_point_rotation_errors[k]);
-        r.extend(&self.joint_torques[k]);
-        r.extend(&self.motor_currents[k]);
     }
 
     /// The time series of the CSV column `name` (see [`Trajectory::csv_header`]).
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
-        let i = self.csv_header().iter().position(|h| h == name)?;
-        let layout = self.csv_layout();
+        let header = self.header();
+        let i = header.csv_header().iter().position(|h| h == name)?;
+        let layout = header.csv_layout();
         let mut row = Vec::new();
         Some(
             (0..self.len())
                 .map(|k| {
                     row.clear();
-                    self.extend_csv_row(k, &layout, &mut row);
+                    self.row(k).extend_csv(&header, &layout, &mut row);
                     row[i]
                 })
                 .collect(),
         )
     }
 
-    /// Writes the trajectory as CSV ([`Trajectory::csv_header`], then one row per output time; numbers in
-    /// Rust's shortest round-trip form, as `Display` writes them). One line is formatted at a time into a
-    /// reused buffer; give a buffered writer.
+    /// Writes the trajectory as CSV through a [`CsvWriter`] (the header, then one row per output time;
+    /// the bytes a run streamed through one would have written). Give a buffered writer.
     ///
     /// # Errors
     /// The writer's I/O error.
-    pub fn write_csv_to(&self, mut w: impl Write) -> std::io::Result<()> {
-        writeln!(w, "{}", self.csv_header().join(","))?;
-        let layout = self.csv_layout();
-        let mut row = Vec::new();
-        let mut line = Vec::new();
-        let mut digits = zmij::Buffer::new();
-        for k in 0..self.len() {
-            row.clear();
-            self.extend_csv_row(k, &layout, &mut row);
-            line.clear();
-            for (i, &v) in row.iter().enumerate() {
-                if i > 0 {
-                    line.push(b',');
-                }
-                push_decimal(&mut line, &mut digits, v);
-            }
-            line.push(b'\n');
-            w.write_all(&line)?;
-        }
-        w.flush()
+    pub fn write_csv_to(&self, w: impl Write) -> std::io::Result<()> {
+        let mut csv = CsvWriter::new(w);
+        self.replay(&mut csv)?;
+        csv.finish().map(drop)
     }
 }
 
-/// The CSV columns every row repeats ([`Trajectory::csv_layout`]).
-struct CsvLayout {
-    /// The modal coordinates' indices, in column order.
-    modal: Vec<usize>,
-    /// Per flexible link, whether it has a `tip_t` column.
-    twisting: Vec<bool>,
+/// The held trajectory as a sink: [`RowSink::begin`] empties it and takes the header's columns, and
+/// every row is appended.
+impl RowSink for Trajectory {
+    fn begin(&mut self, header: &TrajectoryHeader) -> std::io::Result<()> {
+        let stats = self.stats;
+        *self = Trajectory::with_header(header.clone());
+        self.stats = stats;
+        Ok(())
+    }
+
+    fn row(&mut self, row: &Row<'_>) -> std::io::Result<()> {
+        self.times.push(row.t);
+        self.q.push(row.q.to_vec());
+        self.qd.push(row.qd.to_vec());
+        self.qdd.push(row.qdd.to_vec());
+        self.joint_torques.push(row.joint_torques.to_vec());
+        self.motor_currents.push(row.motor_currents.to_vec());
+        self.tip_deflections.push(row.tip_deflections.to_vec());
+        self.tip_twists.push(row.tip_twists.to_vec());
+        self.end_point_positions.push(row.end_point_position);
+        self.end_point_deviations.push(row.end_point_deviation);
+        self.end_point_rotation_errors
+            .push(row.end_point_rotation_error);
+        self.integrals.push(row.integrals.to_vec());
+        Ok(())
+    }
 }
