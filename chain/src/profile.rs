@@ -7,11 +7,11 @@
 //! | kind | CLI syntax | θ(t) |
 //! |---|---|---|
 //! | constant | `const:VALUE` | VALUE for every t |
-//! | step | `step:VALUE` | 0 for t < 0, VALUE from t = 0 |
+//! | step | `step:VALUE,T0` | 0 for t < T0, VALUE from t = T0 (`step:VALUE`: T0 = 0) |
 //! | cycloidal | `cycloidal:ANGLE,DURATION` | A(τ − sin(2πτ)/(2π)), τ = t/T, held at A after T |
 //! | quintic | `quintic:ANGLE,DURATION` | A(10τ³ − 15τ⁴ + 6τ⁵), held at A after T |
 //! | spin-up | `spinup:OMEGA,DURATION` | (ω_s/T)[t²/2 + (T/2π)²(cos(2πt/T) − 1)] for t < T, ω_s(t − T/2) after |
-//! | tabulated | `csv:FILE` | natural cubic spline through the (t, θ) rows of FILE |
+//! | tabulated | `csv:FILE` | natural cubic spline through the (t, θ) rows of FILE, held outside them |
 //!
 //! The cycloidal and quintic profiles are rest-to-rest: θ̇ and θ̈ vanish at both ends (the quintic's θ̈ too,
 //! the cycloidal's θ̈ as sin(2πτ)). The spin-up profile is the hub manoeuvre of Kane, Ryan & Banerjee,
@@ -19,8 +19,15 @@
 //! rises smoothly from 0 to ω_s in T, θ̇ = (ω_s/T)[t − (T/2π) sin(2πt/T)], θ̈ = (ω_s/T)[1 − cos(2πt/T)],
 //! and the profile is C² at t = T.
 //!
+//! `step:VALUE` jumps at t = 0, where a run starts: in a run it is `const:VALUE` (the two differ only
+//! before t = 0). `step:VALUE,T0` jumps at T0 ≥ 0. A step's θ̇ and θ̈ are 0 everywhere: the jump is not a
+//! motion (a prescribed step moves the joint instantly, with no driving torque for the jump).
+//!
 //! A tabulated profile interpolates its rows with a natural cubic spline (θ̈ = 0 at the first and last
-//! row) and continues linearly with the end slope outside the table, so it is C² everywhere.
+//! row), with the spline's own rate and acceleration from the first row to the last, both included (so a
+//! table that starts at t = 0 gives the rate there by its spline). Outside the rows it holds the nearest
+//! row's value at rest (θ̇ = θ̈ = 0), never extrapolating: a table that does not end at rest has a jump in
+//! its rate at its last row.
 //!
 //! ```
 //! use chain::Profile;
@@ -140,7 +147,7 @@ fn usage_list() -> String {
 }
 
 const USAGE_CONST: &str = "const:VALUE";
-const USAGE_STEP: &str = "step:VALUE";
+const USAGE_STEP: &str = "step:VALUE[,T0]";
 const USAGE_CYCLOIDAL: &str = "cycloidal:ANGLE,DURATION";
 const USAGE_QUINTIC: &str = "quintic:ANGLE,DURATION";
 const USAGE_SPINUP: &str = "spinup:OMEGA,DURATION";
@@ -165,7 +172,7 @@ pub struct ProfileSample {
     pub acceleration: f64,
 }
 
-/// A natural cubic spline through strictly increasing knots, continued linearly outside them.
+/// A natural cubic spline through strictly increasing knots, held at the end values outside them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Spline {
     t: Vec<f64>,
@@ -219,31 +226,16 @@ impl Spline {
 
     fn sample(&self, t: f64) -> ProfileSample {
         let n = self.t.len();
-        // Slope of the spline at the first or last knot (for the linear continuation).
-        let end_slope = |i: usize, j: usize, at_start: bool| {
-            let h = self.t[j] - self.t[i];
-            let d = (self.y[j] - self.y[i]) / h;
-            if at_start {
-                d - h * (2.0 * self.m[i] + self.m[j]) / 6.0
-            } else {
-                d + h * (self.m[i] + 2.0 * self.m[j]) / 6.0
-            }
+        let hold = |position: f64| ProfileSample {
+            position,
+            velocity: 0.0,
+            acceleration: 0.0,
         };
-        if t <= self.t[0] {
-            let s = end_slope(0, 1, true);
-            return ProfileSample {
-                position: self.y[0] + s * (t - self.t[0]),
-                velocity: s,
-                acceleration: 0.0,
-            };
+        if t < self.t[0] {
+            return hold(self.y[0]);
         }
-        if t >= self.t[n - 1] {
-            let s = end_slope(n - 2, n - 1, false);
-            return ProfileSample {
-                position: self.y[n - 1] + s * (t - self.t[n - 1]),
-                velocity: s,
-                acceleration: 0.0,
-            };
+        if t > self.t[n - 1] {
+            return hold(self.y[n - 1]);
         }
         // The interval [t_i, t_{i+1}) holding t.
         let i = self
@@ -269,7 +261,7 @@ impl Spline {
 #[derive(Debug, Clone, PartialEq)]
 enum Kind {
     Constant(f64),
-    Step(f64),
+    Step { value: f64, at: f64 },
     Cycloidal { angle: f64, duration: f64 },
     Quintic { angle: f64, duration: f64 },
     SpinUp { omega: f64, duration: f64 },
@@ -317,12 +309,30 @@ impl Profile {
         Ok(Self(Kind::Constant(finite("const", "value", value)?)))
     }
 
-    /// θ(t) = 0 for t < 0 and `value` from t = 0 on (θ̇ = θ̈ = 0 everywhere; the jump is not a motion).
+    /// θ(t) = 0 for t < 0 and `value` from t = 0 on (θ̇ = θ̈ = 0 everywhere; the jump is not a motion). A
+    /// run starts at t = 0, so there it is [`Profile::constant`].
     ///
     /// # Errors
     /// [`ProfileError::NonPhysical`] for a non-finite value.
     pub fn step(value: f64) -> Result<Self, ProfileError> {
-        Ok(Self(Kind::Step(finite("step", "value", value)?)))
+        Self::step_at(value, 0.0)
+    }
+
+    /// θ(t) = 0 for t < `at` and `value` from t = `at` on (θ̇ = θ̈ = 0 everywhere).
+    ///
+    /// # Errors
+    /// [`ProfileError::NonPhysical`] for a non-finite value or a negative or non-finite time.
+    pub fn step_at(value: f64, at: f64) -> Result<Self, ProfileError> {
+        let value = finite("step", "value", value)?;
+        if !(at.is_finite() && at >= 0.0) {
+            return Err(ProfileError::NonPhysical {
+                kind: "step",
+                parameter: "time",
+                value: at,
+                reason: "must be non-negative and finite (a run starts at t = 0)",
+            });
+        }
+        Ok(Self(Kind::Step { value, at }))
     }
 
     /// Cycloidal rest-to-rest motion through `angle` in `duration`: θ = A(τ − sin(2πτ)/(2π)), τ = t/T, for
@@ -541,7 +551,10 @@ impl Profile {
         }
         let fields: Vec<&str> = args.split(',').map(str::trim).collect();
         let (params, usage): (&[&'static str], _) = match kind {
-            "const" | "step" => (&["value"], usage(kind)),
+            "const" => (&["value"], usage(kind)),
+            // `step:VALUE` or `step:VALUE,T0`.
+            "step" if fields.len() < 2 => (&["value"], usage(kind)),
+            "step" => (&["value", "time"], usage(kind)),
             "spinup" => (&["omega", "duration"], USAGE_SPINUP),
             _ => (&["angle", "duration"], usage(kind)),
         };
@@ -569,7 +582,8 @@ impl Profile {
         }
         match kind {
             "const" => Self::constant(v[0]),
-            "step" => Self::step(v[0]),
+            "step" if given == 1 => Self::step(v[0]),
+            "step" => Self::step_at(v[0], v[1]),
             "cycloidal" => Self::cycloidal(v[0], v[1]),
             "quintic" => Self::quintic(v[0], v[1]),
             _ => Self::spin_up(v[0], v[1]),
@@ -585,7 +599,7 @@ impl Profile {
         };
         match &self.0 {
             Kind::Constant(v) => rest(*v),
-            Kind::Step(v) => rest(if t < 0.0 { 0.0 } else { *v }),
+            Kind::Step { value, at } => rest(if t < *at { 0.0 } else { *value }),
             Kind::Cycloidal { angle, duration } => {
                 let (a, d) = (*angle, *duration);
                 if t <= 0.0 {
@@ -703,7 +717,8 @@ impl fmt::Display for Profile {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.0 {
             Kind::Constant(v) => write!(f, "const:{v}"),
-            Kind::Step(v) => write!(f, "step:{v}"),
+            Kind::Step { value, at } if *at == 0.0 => write!(f, "step:{value}"),
+            Kind::Step { value, at } => write!(f, "step:{value},{at}"),
             Kind::Cycloidal { angle, duration } => write!(f, "cycloidal:{angle},{duration}"),
             Kind::Quintic { angle, duration } => write!(f, "quintic:{angle},{duration}"),
             Kind::SpinUp { omega, duration } => write!(f, "spinup:{omega},{duration}"),

@@ -127,9 +127,10 @@ fn spline_interpolates_and_is_c2() {
     for (ti, yi) in t.iter().zip(y) {
         assert!((p.position(*ti) - yi).abs() < 1e-15);
     }
-    // Natural ends: θ̈ = 0 at the first and last knot; C² across every knot and across the ends.
+    // Natural ends: θ̈ = 0 at the first and last knot; C² across every interior knot.
     assert!(p.acceleration(0.0).abs() < 1e-14 && p.acceleration(2.0).abs() < 1e-14);
-    for ti in t {
+    for ti in &t[1..t.len() - 1] {
+        let ti = *ti;
         let (a, b) = (p.sample(ti - 1e-10), p.sample(ti + 1e-10));
         assert!((a.position - b.position).abs() < 1e-9);
         assert!((a.velocity - b.velocity).abs() < 1e-8);
@@ -139,7 +140,109 @@ fn spline_interpolates_and_is_c2() {
     let line = Profile::tabulated(&[0.0, 1.0, 3.0, 4.0], &[1.0, 3.0, 7.0, 9.0]).unwrap();
     let s = line.sample(2.2);
     assert!((s.position - 5.4).abs() < 1e-14 && (s.velocity - 2.0).abs() < 1e-14);
-    assert!((line.position(5.0) - 11.0).abs() < 1e-13);
+}
+
+/// A table holds its last row's value at rest beyond it (it does not extrapolate) and its first row's
+/// before it; from the first row to the last, both included, the rate is the spline's. Reference: a
+/// cubic spline through samples of a straight line is that line, so on θ = 1 + 2t the rate is exactly 2
+/// at t = 0 (the first row) and at t = 4 (the last), and the held values are 1 and 9.
+#[test]
+fn a_table_holds_its_end_values_and_its_rate_at_t0_follows_it() {
+    let line = Profile::tabulated(&[0.0, 1.0, 3.0, 4.0], &[1.0, 3.0, 7.0, 9.0]).unwrap();
+    let at = |t: f64| line.sample(t);
+    assert!((at(0.0).position - 1.0).abs() < 1e-15);
+    assert!((at(0.0).velocity - 2.0).abs() < 1e-14, "{:?}", at(0.0));
+    assert!((at(4.0).position - 9.0).abs() < 1e-14);
+    assert!((at(4.0).velocity - 2.0).abs() < 1e-14, "{:?}", at(4.0));
+    for t in [4.0 + 1e-12, 5.0, 1e6] {
+        assert_eq!(
+            at(t),
+            ProfileSample {
+                position: 9.0,
+                velocity: 0.0,
+                acceleration: 0.0
+            },
+            "t = {t}"
+        );
+    }
+    for t in [-1e-12, -3.0] {
+        assert_eq!(
+            at(t),
+            ProfileSample {
+                position: 1.0,
+                velocity: 0.0,
+                acceleration: 0.0
+            },
+            "t = {t}"
+        );
+    }
+    // A table that starts later holds its first value until then: at rest at t = 0.
+    let late = Profile::tabulated(&[0.5, 1.0, 2.0], &[0.2, 0.7, 0.4]).unwrap();
+    assert_eq!(
+        late.sample(0.0),
+        ProfileSample {
+            position: 0.2,
+            velocity: 0.0,
+            acceleration: 0.0
+        }
+    );
+    // Read from CSV text, the same.
+    let csv = Profile::from_csv_str("t,theta\n0,1\n1,3\n3,7\n4,9\n", "line.csv").unwrap();
+    assert_eq!(csv.sample(10.0).position, 9.0);
+    assert!((csv.sample(0.0).velocity - 2.0).abs() < 1e-14);
+}
+
+/// `step:V,T0` is 0 before T0 and V from T0 on, at rest (the closed form); `step:V` steps at 0 and is
+/// `const:V` from t = 0 on; a negative or non-finite T0 is refused naming the parameter; the CLI text
+/// round-trips.
+#[test]
+fn a_step_at_a_given_time() {
+    let p = Profile::parse("step:2.5,0.3").unwrap();
+    assert_eq!(p, Profile::step_at(2.5, 0.3).unwrap());
+    assert_eq!(p.to_string(), "step:2.5,0.3");
+    assert_eq!(p.position(0.0), 0.0);
+    assert_eq!(p.position(0.3 - 1e-12), 0.0);
+    assert_eq!(p.position(0.3), 2.5);
+    assert_eq!(
+        p.sample(7.0),
+        ProfileSample {
+            position: 2.5,
+            velocity: 0.0,
+            acceleration: 0.0
+        }
+    );
+    let at_zero = Profile::parse("step:2.5").unwrap();
+    assert_eq!(at_zero, Profile::step(2.5).unwrap());
+    assert_eq!(at_zero, Profile::step_at(2.5, 0.0).unwrap());
+    assert_eq!(at_zero.to_string(), "step:2.5");
+    let constant = Profile::constant(2.5).unwrap();
+    for t in [0.0, 0.1, 10.0] {
+        assert_eq!(at_zero.sample(t), constant.sample(t));
+    }
+    assert_eq!(at_zero.position(-1e-9), 0.0);
+    for bad in ["step:1,-0.5", "step:1,inf"] {
+        let e = Profile::parse(bad).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ProfileError::NonPhysical {
+                    kind: "step",
+                    parameter: "time",
+                    ..
+                }
+            ),
+            "{bad}: {e:?}"
+        );
+    }
+    assert!(matches!(
+        Profile::parse("step:1,2,3"),
+        Err(ProfileError::ArgumentCount {
+            kind: "step",
+            expected: 2,
+            given: 3,
+            ..
+        })
+    ));
 }
 
 #[test]

@@ -101,30 +101,80 @@ pub fn drive_profile(option: &str, spec: &str, profile: &str) -> Result<Profile,
     Profile::parse(profile).map_err(|e| bad(format!("--{option} {spec}: {e}")))
 }
 
-/// The options that take a list of numbers.
+/// The options that take a list of numbers (`num_args = 1..`).
 const VALUE_LISTS: [&str; 6] = ["--q", "--qd", "--qdd", "--tau", "--q0", "--qd0"];
 
-/// `--q -0.1,0` would look like a flag to clap (`allow_negative_numbers` only accepts a single number), so a
-/// value list that starts with a minus sign is attached to its option: `--q=-0.1,0`.
+/// A value that starts with a minus sign would look like a flag to clap when its form is not one clap's
+/// `allow_negative_numbers` recognises: a list (`--q -0.1,0`), a range (`--bounds -0.5:4`), an infinity or
+/// NaN (`--qd0 -inf,0,0`, `--t-end -inf`), a signed exponent (`--atol -1e-3`). Such a value, whose first
+/// field reads as a number, is attached to the long option before it (`--qd0=-inf,0,0`), so it
+/// reaches the option's own range check; a list option's further values join it. Nothing after `--` is
+/// touched.
 pub fn attach_negative_lists(args: impl Iterator<Item = OsString>) -> Vec<OsString> {
     let mut out: Vec<OsString> = Vec::new();
     let mut args = args.peekable();
     while let Some(a) = args.next() {
-        let is_list_option = a.to_str().is_some_and(|s| VALUE_LISTS.contains(&s));
-        let next_is_negative_list = args.peek().and_then(|n| n.to_str()).is_some_and(|n| {
-            let mut c = n.chars();
-            c.next() == Some('-')
-                && c.next().is_some_and(|d| d.is_ascii_digit() || d == '.')
-                && n.parse::<f64>().is_err()
-        });
-        if is_list_option && next_is_negative_list {
+        if a == "--" {
+            out.push(a);
+            out.extend(args);
+            break;
+        }
+        let is_long_option = a
+            .to_str()
+            .is_some_and(|s| s.starts_with("--") && s.len() > 2 && !s.contains('='));
+        let next_is_negative = args
+            .peek()
+            .and_then(|n| n.to_str())
+            .is_some_and(|n| starts_with_negative_number(n) && !plain_negative(n));
+        if is_long_option && next_is_negative {
+            let is_list = a.to_str().is_some_and(|s| VALUE_LISTS.contains(&s));
             let mut joined = a.clone();
             joined.push("=");
             joined.push(args.next().unwrap_or_default());
+            // An attached value is one value to clap: a list's further values (`--q0 -nan 0 0`), which
+            // clap would have taken too, join it, space-separated.
+            while is_list
+                && let Some(more) = args.next_if(|n| {
+                    n.to_str()
+                        .is_some_and(|n| !n.starts_with('-') || starts_with_negative_number(n))
+                })
+            {
+                joined.push(" ");
+                joined.push(more);
+            }
             out.push(joined);
         } else {
             out.push(a);
         }
     }
     out
+}
+
+/// `true` for a minus sign and digits with at most one point after the first and at most one exponent
+/// mark `e` inside (`-1`, `-2.5`, `-1e3`): the form clap takes as a negative number by itself, which is
+/// left as it is (a list option's further values, `--q0 -1 -2`, stay values).
+fn plain_negative(arg: &str) -> bool {
+    let Some(body) = arg.strip_prefix('-') else {
+        return false;
+    };
+    let (mantissa, exponent) = match body.split_once(['e', 'E']) {
+        Some((m, e)) => (m, Some(e)),
+        None => (body, None),
+    };
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    let mantissa_ok = match mantissa.split_once('.') {
+        Some((whole, fraction)) => digits(whole) && (fraction.is_empty() || digits(fraction)),
+        None => digits(mantissa),
+    };
+    mantissa_ok && exponent.is_none_or(digits)
+}
+
+/// `true` for `-1`, `-inf`, `-1e-3`, `-0.1,0`, `-0.5:4`, `-nan 2`: a minus sign, and a first field (up to
+/// a comma, a colon or a space) that reads as a number.
+fn starts_with_negative_number(arg: &str) -> bool {
+    arg.starts_with('-')
+        && arg
+            .split([',', ':', ' ', '\t'])
+            .next()
+            .is_some_and(|first| first.trim().parse::<f64>().is_ok())
 }

@@ -15,11 +15,13 @@ use std::path::PathBuf;
 pub const EXAMPLES: &str = "\
 Profiles (PROFILE):
   const:VALUE                 VALUE at all times
-  step:VALUE                  0 before t = 0, VALUE from t = 0
+  step:VALUE,T0               0 before t = T0, VALUE from T0 (T0 ≥ 0)
+  step:VALUE                  T0 = 0: the same as const:VALUE in a run, which starts at t = 0
   cycloidal:ANGLE,DURATION    rest-to-rest cycloid through ANGLE in DURATION s, then held
   quintic:ANGLE,DURATION      rest-to-rest quintic 10τ³ − 15τ⁴ + 6τ⁵, then held
   spinup:OMEGA,DURATION       rate rising smoothly from 0 to OMEGA rad/s in DURATION s (Kane, Ryan & Banerjee 1987)
-  csv:FILE                    natural cubic spline through the rows `t,value` of FILE
+  csv:FILE                    natural cubic spline through the rows `t,value` of FILE; before the
+                              first row and after the last it holds that row's value, at rest
 A prescribed joint follows its profile exactly (the driving torque is reported); a torque profile is the
 joint torque (N·m, or N for a prismatic joint); a voltage profile feeds the joint's DC motor (V). Joints
 without a drive are free.
