@@ -3,7 +3,7 @@
 //!
 //! The long loops of this crate poll [`requested`]: each simulation step (through
 //! [`chain::Simulation::stop_when`]), each sample of a sweep or a sizing scan, each experiment of the
-//! paper study, and every write of an output file ([`crate::output`]), which then removes its temporary
+//! paper study, each speed of a Campbell diagram ([`chain::campbell_diagram_until`]), and every write of an output file ([`crate::output`]), which then removes its temporary
 //! file and never renames it into place. They stop with a typed error ([`Interrupted`]); the command line
 //! turns it into the exit code 128 + the signal's number (130 for SIGINT, 143 for SIGTERM).
 //!

@@ -1,8 +1,8 @@
 //! The `flexrobot` command line: the library's jobs for people who don't write Rust.
 //!
 //! Exit codes: 0 success, 2 bad input (a robot file that does not load, bad arguments), 1 other failure,
-//! 130 (SIGINT, Ctrl-C) or 143 (SIGTERM) for `simulate`, `sweep`, `size` and `paper` stopped by the
-//! signal, with no partial output file left behind (the library's `interrupt` module).
+//! 130 (SIGINT, Ctrl-C) or 143 (SIGTERM) for `simulate`, `sweep`, `size`, `compare`, `paper` and `modes`
+//! (its spin sweep) stopped by the signal, with no partial output file left behind (the library's `interrupt` module).
 //! Each command lives in its own file in `cli/`; this file parses the command line and dispatches.
 
 use clap::{Parser, Subcommand};
@@ -62,15 +62,16 @@ fn run() -> ExitCode {
     cli::common::set_quiet(cli.quiet);
     // The long commands poll the stop flag of SIGINT/SIGTERM; the others keep the default action (the
     // signal ends them at once, and they write their outputs only at the end, atomically).
-    if matches!(
-        cli.command,
+    let polls = match &cli.command {
         Command::Simulate(_)
-            | Command::Sweep(_)
-            | Command::Size(_)
-            | Command::Compare(_)
-            | Command::Paper(_)
-    ) && let Err(f) = cli::common::stop_on_signals()
-    {
+        | Command::Sweep(_)
+        | Command::Size(_)
+        | Command::Compare(_)
+        | Command::Paper(_) => true,
+        Command::Modes(a) => a.sweeps_spin(),
+        _ => false,
+    };
+    if polls && let Err(f) = cli::common::stop_on_signals() {
         eprintln!("error: {}", f.message);
         return ExitCode::from(f.code);
     }

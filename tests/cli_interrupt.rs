@@ -27,23 +27,42 @@ fn handlers_installed(child: &Child, since: Instant) -> bool {
 }
 
 /// Runs `flexrobot ARGS`, sends `signal` once its handlers are in place and its run has gone on for a
-/// moment, and returns its exit code and standard error.
+/// moment, and returns its exit code and standard error. Its standard output must be empty: a loop that
+/// polls the stop flag stops before its results, which a command that ran to its end would print.
 fn interrupted(args: &[&str], signal: libc::c_int) -> (Option<i32>, String) {
     let since = Instant::now();
-    interrupted_when(args, signal, &|| {
+    let (code, stderr, stdout) = signalled(args, signal, &|| {
         since.elapsed() > Duration::from_millis(300)
-    })
+    });
+    assert!(
+        stdout.is_empty(),
+        "flexrobot {} printed results after the signal: {stdout}",
+        args.join(" ")
+    );
+    (code, stderr)
 }
 
-/// [`interrupted`] with the signal once `ready()` (polled after the handlers are in place).
+/// [`interrupted`] with the signal once `ready()` (polled after the handlers are in place), standard
+/// output unchecked.
 fn interrupted_when(
     args: &[&str],
     signal: libc::c_int,
     ready: &dyn Fn() -> bool,
 ) -> (Option<i32>, String) {
+    let (code, stderr, _) = signalled(args, signal, ready);
+    (code, stderr)
+}
+
+/// Runs `flexrobot ARGS`, sends `signal` once its handlers are in place and `ready()`, and returns its
+/// exit code, standard error and standard output.
+fn signalled(
+    args: &[&str],
+    signal: libc::c_int,
+    ready: &dyn Fn() -> bool,
+) -> (Option<i32>, String, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
         .args(args)
-        .stdout(Stdio::null())
+        .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("the binary runs");
@@ -81,7 +100,8 @@ fn interrupted_when(
         started.elapsed() < Duration::from_secs(120),
         "the run did not stop promptly: {stderr}"
     );
-    (out.status.code(), stderr)
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    (out.status.code(), stderr, stdout)
 }
 
 /// What is left in `dir` (nothing, for an interrupted run).
@@ -178,6 +198,71 @@ fn paper_stops_on_sigint_without_output() {
     assert_eq!(status, Some(130), "{stderr}");
     assert_eq!(stderr.trim(), "error: interrupted by SIGINT");
     assert_eq!(left_in(&out), Vec::<String>::new());
+}
+
+/// `compare` polls the stop flag in each design's run, as sweep and size do: SIGINT and SIGTERM end it
+/// with 130 and 143 and leave neither its CSV nor its plot.
+#[test]
+fn compare_stops_on_a_signal_without_output() {
+    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let (a, b) = (
+        robots.join("paper_rig_roll0.urdf"),
+        robots.join("paper_rig_roll15.urdf"),
+    );
+    for (signal, code, name) in [
+        (libc::SIGINT, 130, "SIGINT"),
+        (libc::SIGTERM, 143, "SIGTERM"),
+    ] {
+        let dir = TempDir::new(&format!("interrupt-compare-{name}"));
+        let (csv, png) = (dir.0.join("compare.csv"), dir.0.join("compare.png"));
+        let (status, stderr) = interrupted(
+            &[
+                "compare",
+                s(&a),
+                s(&b),
+                "--prescribe",
+                "motor=cycloidal:0.3,1",
+                "--t-end",
+                "100000",
+                "--out",
+                s(&csv),
+                "--plot",
+                s(&png),
+            ],
+            signal,
+        );
+        assert_eq!(status, Some(code), "{name}: {stderr}");
+        assert_eq!(stderr.trim(), format!("error: interrupted by {name}"));
+        assert_eq!(left_in(&dir.0), Vec::<String>::new(), "{name}");
+    }
+}
+
+/// `modes --sweep-spin` polls the stop flag before each speed's analysis: SIGINT ends a 10 000-speed
+/// Campbell diagram (about 5 s in a debug build) with 130 before its table is printed, leaving neither
+/// its CSV nor its plot.
+#[test]
+fn a_campbell_sweep_stops_on_sigint_without_output() {
+    let dir = TempDir::new("interrupt-campbell");
+    let (csv, png) = (dir.0.join("campbell.csv"), dir.0.join("campbell.png"));
+    let arm = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/elbow_roll_arm.urdf");
+    let (status, stderr) = interrupted(
+        &[
+            "modes",
+            s(&arm),
+            "--gravity",
+            "off",
+            "--sweep-spin",
+            "base_yaw=0:9999:1",
+            "--out",
+            s(&csv),
+            "--plot",
+            s(&png),
+        ],
+        libc::SIGINT,
+    );
+    assert_eq!(status, Some(130), "{stderr}");
+    assert_eq!(stderr.trim(), "error: interrupted by SIGINT");
+    assert_eq!(left_in(&dir.0), Vec::<String>::new());
 }
 
 /// A sweep with a journal keeps the samples finished before Ctrl-C, and the same command then finishes

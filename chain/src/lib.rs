@@ -82,7 +82,7 @@ pub use model::{
 };
 pub use modes::{
     CampbellDiagram, ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions, ModesError,
-    campbell_diagram, modal_analysis, modes, modes_with,
+    campbell_diagram, campbell_diagram_until, modal_analysis, modes, modes_with,
 };
 pub use parameter::{ParameterKind, ParameterNameError};
 pub use profile::{Profile, ProfileError, ProfileSample, Spline};

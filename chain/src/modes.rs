@@ -30,6 +30,14 @@ pub enum ModesError {
     /// Setting up or computing the linearization failed.
     #[error(transparent)]
     Linearize(#[from] LinearizeError),
+    /// The stop check of [`campbell_diagram_until`] asked the sweep to stop.
+    #[error("stopped on request before the speed {speed} rad/s ({done} of the speeds done)")]
+    Cancelled {
+        /// The next speed (rad/s).
+        speed: f64,
+        /// The speeds done.
+        done: usize,
+    },
     /// A joint asked both to spin and to be free.
     #[error("joint `{joint}` cannot both spin (prescribed) and be free")]
     SpinAndFree {
@@ -609,10 +617,28 @@ pub fn campbell_diagram(
     speeds: &[f64],
     options: &ModeOptions,
 ) -> Result<CampbellDiagram, ModesError> {
+    campbell_diagram_until(model, joint, speeds, options, || false)
+}
+
+/// [`campbell_diagram`], stopping when `stop()` (called before each speed's analysis, so it must be
+/// cheap: an atomic load) returns `true`.
+///
+/// # Errors
+/// As [`campbell_diagram`]; [`ModesError::Cancelled`] when `stop()` says so.
+pub fn campbell_diagram_until(
+    model: &ChainModel,
+    joint: &str,
+    speeds: &[f64],
+    options: &ModeOptions,
+    stop: impl Fn() -> bool,
+) -> Result<CampbellDiagram, ModesError> {
     let mut frequencies = Vec::with_capacity(speeds.len());
     let mut dominant = Vec::with_capacity(speeds.len());
     let mut dominant_groups = Vec::with_capacity(speeds.len());
-    for &omega in speeds {
+    for (done, &omega) in speeds.iter().enumerate() {
+        if stop() {
+            return Err(ModesError::Cancelled { speed: omega, done });
+        }
         let mut o = options.clone();
         o.spin.retain(|(j, _)| j != joint);
         o.spin.push((joint.to_string(), omega));

@@ -50,7 +50,7 @@ pub fn linearize_failure(e: LinearizeError) -> Failure {
 pub fn modes_failure(e: ModesError) -> Failure {
     match e {
         ModesError::Linearize(e) => linearize_failure(e),
-        ModesError::NoConvergence { .. } => failed(e.to_string()),
+        ModesError::NoConvergence { .. } | ModesError::Cancelled { .. } => failed(e.to_string()),
         other => bad(other.to_string()),
     }
 }
@@ -210,7 +210,8 @@ pub fn write_whole(out: &OutputPath, bytes: &[u8]) -> Result<(), Failure> {
 }
 
 /// Installs the SIGINT/SIGTERM handlers of [`flexrobot::interrupt`] for a command whose long loops poll
-/// them (`simulate`, `sweep`, `size`, `paper`); the other commands keep the default action.
+/// them (`simulate`, `sweep`, `size`, `compare`, `paper`, `modes --sweep-spin`); the other commands keep
+/// the default action.
 pub fn stop_on_signals() -> Result<(), Failure> {
     flexrobot::interrupt::install()
         .map_err(|e| failed(format!("cannot install the SIGINT/SIGTERM handlers: {e}")))

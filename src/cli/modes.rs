@@ -9,7 +9,7 @@ use super::pose::{Drift, PoseArgs};
 use chain::flexlink::Plane;
 use chain::{
     CampbellDiagram, ChainModel, ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions,
-    campbell_diagram, modal_analysis,
+    campbell_diagram_until, modal_analysis,
 };
 use flexrobot::output::{OutputKind, OutputPath};
 use std::path::PathBuf;
@@ -73,6 +73,13 @@ fn group_json(g: &ModeGroup, fraction: f64) -> serde_json::Value {
             "fraction": fraction,
         }),
         ModeGroup::Electrical => serde_json::json!({"group": g.to_string(), "fraction": fraction}),
+    }
+}
+
+impl ModesArgs {
+    /// `true` with `--sweep-spin`: one modal analysis per speed, a loop that polls the stop flag.
+    pub fn sweeps_spin(&self) -> bool {
+        self.sweep_spin.is_some()
     }
 }
 
@@ -291,7 +298,10 @@ fn campbell(
     }
     let n = count as usize;
     let speeds: Vec<f64> = (0..n).map(|k| from + k as f64 * step).collect();
-    let d = campbell_diagram(model, joint.trim(), &speeds, options).map_err(modes_failure)?;
+    let d = campbell_diagram_until(model, joint.trim(), &speeds, options, || {
+        flexrobot::interrupt::requested().is_some()
+    })
+    .map_err(modes_failure)?;
     let m = d.modes();
     if m == 0 {
         return Err(failed("the structure has no vibration modes to plot"));
