@@ -147,3 +147,52 @@ fn a_divergence_is_a_typed_error_with_time_and_coordinate_in_every_method() {
         run(&model, method, 1.0, 2.0 * t_c).unwrap();
     }
 }
+
+/// An exhausted step budget names the free coordinate with the largest acceleration at the last accepted
+/// state. The beam released with a rate of its fourth in-plane shape stops after 20 DOP853 steps with
+/// `SimulationError::MaxSteps`; the reference is a second run of the same set-up to that time, whose last
+/// row's q̈ has its largest |entry| at the named coordinate, with the same value (the second run's steps
+/// end on that time, so its state differs at the level of the tolerance: 1e-6 relative).
+#[test]
+fn an_exhausted_step_budget_names_the_fastest_coordinate() {
+    let model = beam();
+    let mut qd0 = vec![0.0; model.nq()];
+    qd0[W4] = 1e-3;
+    let method = |max_steps| Method::Adaptive {
+        rtol: 1e-10,
+        atol: 1e-12,
+        max_steps,
+    };
+    let mut options = SimulationOptions::new(10.0).method(method(20));
+    options.qd0 = Some(qd0.clone());
+    let e = Simulation::new(&model).run(&options).unwrap_err();
+    let SimulationError::MaxSteps {
+        time,
+        coordinate: Some(coordinate),
+        acceleration,
+        ..
+    } = &e
+    else {
+        panic!("{e:?}");
+    };
+    assert!(
+        e.to_string()
+            .contains(&format!("`{coordinate}` has the largest acceleration")),
+        "{e}"
+    );
+    let mut to_there = SimulationOptions::new(*time).method(method(10_000));
+    to_there.qd0 = Some(qd0);
+    let run = Simulation::new(&model).run(&to_there).unwrap();
+    let qdd = run.qdd.last().unwrap();
+    // No drive: every coordinate is free.
+    let (k, largest) = qdd
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        .unwrap();
+    assert_eq!(&model.coordinate_names()[k], coordinate, "{e}");
+    assert!(
+        (largest - acceleration).abs() <= 1e-6 * largest.abs(),
+        "{largest} against {acceleration}"
+    );
+}

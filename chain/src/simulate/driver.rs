@@ -55,7 +55,11 @@ fn integrator_error(e: OdeError<f64, Vec<f64>>) -> SimulationError {
         OdeError::StepSize { t, .. } => SimulationError::Integrator {
             message: format!("{COLLAPSED} at t = {t} s"),
         },
-        OdeError::MaxSteps { t, .. } => SimulationError::MaxSteps { time: t },
+        OdeError::MaxSteps { t, .. } => SimulationError::MaxSteps {
+            time: t,
+            coordinate: None,
+            acceleration: 0.0,
+        },
         OdeError::Stiffness { t, .. } => SimulationError::Integrator {
             message: format!(
                 "the problem is stiff for the explicit integrator near t = {t} s (try a fixed step, or a \
@@ -113,7 +117,8 @@ impl Driver<'_, '_, '_> {
         if let Some(f) = self.take_fault() {
             return Err(f.error());
         }
-        let init = init.map_err(integrator_error)?;
+        // A start-up failure (the initial step size), named by the start state.
+        let init = init.map_err(|e| self.named_failure(e, ta, &y0))?;
         self.stats.evaluations += init.function;
         self.stats.jacobians += init.jacobian;
         let tiny = 10.0 * f64::EPSILON * tb.abs().max(1.0);
@@ -134,17 +139,7 @@ impl Driver<'_, '_, '_> {
                     return Err(match fault {
                         Some(f) => f.error(),
                         // A step that failed from the accepted state (t, y), named by that state.
-                        None => match e {
-                            OdeError::StepSize { .. } => {
-                                self.collapse(COLLAPSED.into(), m.t(), m.y())
-                            }
-                            e => match integrator_error(e) {
-                                SimulationError::Integrator { message } => {
-                                    self.collapse(message, m.t(), m.y())
-                                }
-                                other => other,
-                            },
-                        },
+                        None => self.named_failure(e, m.t(), m.y()),
                     });
                 }
             };
@@ -195,6 +190,33 @@ impl Driver<'_, '_, '_> {
         let t_now = m.t();
         self.emit_until(t_now, t_now, tb, &y_end, None::<&mut M>)?;
         Ok(y_end)
+    }
+
+    /// The integrator's error `e` from the accepted state (t, y), named by that state: a collapsed step
+    /// size or a failed implicit step (which some methods report as a bad input) by [`Self::collapse`],
+    /// an exhausted step budget by the coordinate with the largest acceleration.
+    fn named_failure(&self, e: OdeError<f64, Vec<f64>>, t: f64, y: &[f64]) -> SimulationError {
+        match e {
+            OdeError::StepSize { .. } => self.collapse(COLLAPSED.into(), t, y),
+            e => match integrator_error(e) {
+                SimulationError::Integrator { message } => self.collapse(message, t, y),
+                SimulationError::MaxSteps { time, .. } => {
+                    let named = self.rhs.fastest_coordinate(t, y);
+                    // Naming evaluates the dynamics; it leaves no fault for the run.
+                    self.take_fault();
+                    let (coordinate, acceleration) = match named {
+                        Some((c, a)) => (Some(c), a),
+                        None => (None, 0.0),
+                    };
+                    SimulationError::MaxSteps {
+                        time,
+                        coordinate,
+                        acceleration,
+                    }
+                }
+                other => other,
+            },
+        }
     }
 
     /// A failed step from the accepted state (t, y) (`cause`: a collapsed step size, an implicit step that

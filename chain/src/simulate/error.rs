@@ -137,13 +137,23 @@ pub enum SimulationError {
         /// That pivot, d_j / M_jj.
         pivot: f64,
     },
-    /// The step budget was exhausted.
+    /// The step budget was exhausted. The free coordinate with the largest acceleration at the last
+    /// accepted state is named (the fastest motion, which sets the step), when there is one.
     #[error(
-        "the maximum number of steps was reached at t = {time} s; raise max_steps or loosen rtol"
+        "the maximum number of steps was reached at t = {time} s{}; raise max_steps or loosen rtol",
+        match coordinate {
+            Some(c) => format!(" (there `{c}` has the largest acceleration, {acceleration:.3e})"),
+            None => String::new(),
+        }
     )]
     MaxSteps {
         /// Time (s).
         time: f64,
+        /// The free coordinate with the largest |q̈| at that state (`None` without free coordinates, or
+        /// when the dynamics cannot be evaluated there).
+        coordinate: Option<String>,
+        /// Its acceleration (0 without a coordinate).
+        acceleration: f64,
     },
     /// The caller's stop check ([`Simulation::stop_when`](super::Simulation::stop_when)) asked the run to
     /// stop; the rows before it have gone to the sink ([`Simulation::run`](super::Simulation::run) drops

@@ -198,7 +198,7 @@ impl<'a, 'm> Rhs<'a, 'm> {
         let names = &self.model.coordinate_names;
         let largest =
             |v: &mut dyn Iterator<Item = (usize, f64)>| v.max_by(|a, b| a.1.total_cmp(&b.1));
-        let (c, _) = largest(&mut free.iter().map(|&c| (c, s.qdd[c].abs())))?;
+        let c = fastest(free, &s.qdd)?;
         // The evaluation's factor: l_jj² = d_j.
         let (a, neg_pivot) = largest(&mut (0..nf).map(|a| {
             (
@@ -214,6 +214,16 @@ impl<'a, 'm> Rhs<'a, 'm> {
             pivot_coordinate: names[free[a]].clone(),
             pivot: -neg_pivot,
         })
+    }
+
+    /// The free coordinate with the largest |q̈| at (t, y), by name, with its acceleration; `None` without
+    /// free coordinates or when the dynamics fails there.
+    pub(super) fn fastest_coordinate(&self, t: f64, y: &[f64]) -> Option<(String, f64)> {
+        let mut guard = self.scratch.borrow_mut();
+        let s = &mut *guard;
+        self.evaluate(t, y, s).ok()?;
+        let c = fastest(&self.plan.free, &s.qdd)?;
+        Some((self.model.coordinate_names[c].clone(), s.qdd[c]))
     }
 
     /// Evaluates the dynamics at (t, y): accelerations, drive and friction forces, currents, integrands.
@@ -443,4 +453,11 @@ impl ODE<f64, Vec<f64>> for Rhs<'_, '_> {
             j.fill(f64::NAN);
         }
     }
+}
+
+/// The coordinate among `free` with the largest |q̈|.
+fn fastest(free: &[usize], qdd: &[f64]) -> Option<usize> {
+    free.iter()
+        .copied()
+        .max_by(|&a, &b| qdd[a].abs().total_cmp(&qdd[b].abs()))
 }
