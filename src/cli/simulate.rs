@@ -332,11 +332,13 @@ fn stream_csv(
         }
     });
     match (outcome, written) {
-        (Some(Err(SimulationError::Output { kind, .. })), Ok(()))
-            if kind == std::io::ErrorKind::BrokenPipe =>
-        {
-            Ok(None)
-        }
+        (
+            Some(Err(SimulationError::Output {
+                kind: std::io::ErrorKind::BrokenPipe,
+                ..
+            })),
+            Ok(()),
+        ) => Ok(None),
         (Some(Err(SimulationError::Output { .. })), Err(e)) | (Some(Ok(_)), Err(e)) => {
             Err(failed(e.to_string()))
         }

@@ -360,12 +360,12 @@ pub(super) fn validate(o: &SimulationOptions) -> Result<OutputSchedule, Simulati
             let n = n as usize;
             // The last even time, and t_end after it unless it is t_end (within a billionth of dt).
             let t_end_after = o.t_end - n as f64 * dt > 1e-9 * dt;
-            return Ok(OutputSchedule::Even {
+            Ok(OutputSchedule::Even {
                 dt: *dt,
                 n,
                 t_end: o.t_end,
                 t_end_after,
-            });
+            })
         }
         OutputTimes::Times(t) => {
             if let Some(&bad) = t
