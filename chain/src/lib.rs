@@ -86,14 +86,15 @@ pub use model::{
 };
 pub use modes::{
     CampbellDiagram, ModalAnalysis, Mode, ModeGroup, ModeMethod, ModeOptions, ModesError,
-    campbell_diagram, modal_analysis, modes, modes_with,
+    campbell_diagram, campbell_diagram_until, modal_analysis, modes, modes_with,
 };
 pub use parameter::{ParameterKind, ParameterNameError};
 pub use profile::{Profile, ProfileError, ProfileSample, Spline};
 pub use simulate::{
-    Controller, DEFAULT_COULOMB_VELOCITY, DEFAULT_RHO_INFINITY, Drive, Integrand, IntegrandInput,
-    Method, OutputTimes, RunStats, Signal, Simulation, SimulationError, SimulationOption,
-    SimulationOptions, StateFunction, Trajectory,
+    Controller, CsvWriter, DEFAULT_COULOMB_VELOCITY, DEFAULT_RHO_INFINITY, Drive, Integrand,
+    IntegrandInput, Method, OutputTimes, Row, RowSink, RunStats, Signal, Simulation,
+    SimulationError, SimulationOption, SimulationOptions, StateFunction, Trajectory,
+    TrajectoryHeader,
 };
 pub use suggest::Suggestion;
 pub use urdf::{
