@@ -404,3 +404,97 @@ fn a_streamed_simulation_holds_no_rows_and_leaves_no_partial_file() {
     assert_eq!(stderr.trim(), "error: interrupted by SIGINT");
     assert_eq!(left_in(&dir.0), Vec::<String>::new());
 }
+
+/// `simulate --keep-partial`: an interrupted run leaves `--out`'s file absent and the rows so far in
+/// FILE.partial, between a `# partial` first line and a `# stopped` last line naming the signal and the
+/// time; every row between is whole. A run that finishes writes FILE byte for byte as without the option
+/// and removes FILE.partial. The option needs a regular file.
+#[test]
+fn simulate_keeps_the_rows_of_an_interrupted_run_when_asked() {
+    let dir = TempDir::new("interrupt-keep-partial");
+    let csv = dir.0.join("run.csv");
+    let partial = dir.0.join("run.csv.partial");
+    let rig = rig();
+    let long = [
+        "simulate",
+        s(&rig),
+        "--t-end",
+        "100000",
+        "--voltage",
+        "motor=step:2",
+        "--dt-out",
+        "0.001",
+        "--keep-partial",
+        "--out",
+        s(&csv),
+    ];
+    let (status, stderr) = interrupted_when(&long, libc::SIGINT, &|| {
+        std::fs::metadata(&partial).is_ok_and(|m| m.len() > 20_000)
+    });
+    assert_eq!(status, Some(130), "{stderr}");
+    assert!(stderr.contains("kept the rows computed so far"), "{stderr}");
+    assert_eq!(left_in(&dir.0), ["run.csv.partial"]);
+    let text = std::fs::read_to_string(&partial).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].starts_with("# partial: "), "{}", lines[0]);
+    let last = lines[lines.len() - 1];
+    assert!(
+        last.starts_with("# stopped: interrupted by SIGINT at t = "),
+        "{last}"
+    );
+    let columns = lines[1].split(',').count();
+    assert!(lines[1].starts_with("t,"), "{}", lines[1]);
+    assert!(lines.len() > 10, "{} lines", lines.len());
+    for row in &lines[2..lines.len() - 1] {
+        let cells: Vec<&str> = row.split(',').collect();
+        assert_eq!(cells.len(), columns, "{row}");
+        assert!(cells.iter().all(|c| c.parse::<f64>().is_ok()), "{row}");
+    }
+
+    // A finished run: FILE as without the option, no FILE.partial.
+    let plain = dir.0.join("plain.csv");
+    let short = |out: &Path, keep: bool| {
+        let mut args = vec![
+            "simulate",
+            s(&rig),
+            "--t-end",
+            "0.5",
+            "--voltage",
+            "motor=step:2",
+            "--out",
+            s(out),
+        ];
+        if keep {
+            args.push("--keep-partial");
+        }
+        let o = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    short(&plain, false);
+    short(&csv, true);
+    assert_eq!(std::fs::read(&csv).unwrap(), std::fs::read(&plain).unwrap());
+    assert!(!partial.exists());
+
+    for out in ["-", "/dev/null"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_flexrobot"))
+            .args([
+                "simulate",
+                s(&rig),
+                "--t-end",
+                "0.1",
+                "--keep-partial",
+                "--out",
+                out,
+            ])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "--out {out}");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains("--keep-partial needs --out FILE"),
+            "--out {out}"
+        );
+    }
+}

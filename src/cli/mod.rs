@@ -14,6 +14,7 @@ pub mod linearize;
 pub mod maneuver;
 pub mod modes;
 pub mod paper;
+pub mod partial;
 pub mod pose;
 pub mod simulate;
 pub mod size;

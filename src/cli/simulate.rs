@@ -186,6 +186,12 @@ pub struct SimulateArgs {
     /// so it is written whole or not at all (`-`: standard output, and the summary goes to stderr).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Keep the rows of a run that does not finish (interrupted, or failed): they stream to FILE.partial,
+    /// which starts with a `# partial` line and, if the run stops, ends with a `# stopped` line saying
+    /// where and why; FILE itself is still written only by a run that finishes (FILE.partial is then
+    /// removed). Needs --out naming a regular file.
+    #[arg(long)]
+    keep_partial: bool,
     /// Plot the tip deflections (or, without flexible links, the joint coordinates) to this .png or
     /// .svg file: w and v in one panel, or one panel each when their peaks differ by more than 10×;
     /// tip twists in a panel of their own. A plot holds the whole trajectory in memory, so a run whose
@@ -239,6 +245,11 @@ fn simulation_failure(e: SimulationError) -> Failure {
 pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     // Check what can be checked before the (possibly long) run.
     let out = output_path("--out", a.out.as_deref(), OutputKind::File)?;
+    let partial = if a.keep_partial {
+        Some(super::partial::partial_path(out.as_ref())?)
+    } else {
+        None
+    };
     let plot_out = plot_path(a.plot.as_deref())?;
     let robot = load(&a.robot, a.load)?;
     let model = ChainModel::new(&robot, a.gravity.vector())
@@ -269,9 +280,18 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
         .plot
         .is_some()
         .then(|| Trajectory::with_header(Default::default()));
-    let streamed = match &out {
-        Some(out) => stream_csv(out, &mut sim, &options, (&mut summary, &mut held)),
-        None => sim
+    let streamed = match (&out, &partial) {
+        (Some(out), Some(partial)) => super::partial::stream_csv_keeping(
+            out,
+            partial,
+            &mut sim,
+            &options,
+            (&mut summary, &mut held),
+            simulation_failure,
+        )
+        .map(Some),
+        (Some(out), None) => stream_csv(out, &mut sim, &options, (&mut summary, &mut held)),
+        (None, _) => sim
             .run_into(&options, &mut (&mut summary, &mut held))
             .map(Some)
             .map_err(simulation_failure),

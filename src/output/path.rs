@@ -111,6 +111,15 @@ impl OutputPath {
         self.kind
     }
 
+    /// `true` if writing replaces a regular file (or takes a free name), atomically; `false` for standard
+    /// output, a FIFO or a device, which are written in place ([`super::write_atomically`]).
+    pub fn replaces_a_file(&self) -> bool {
+        matches!(
+            super::destination(&self.path),
+            Ok(super::Destination::Replace(_))
+        )
+    }
+
     /// `true` if the output goes to standard output (`-`, `/dev/stdout`).
     pub fn is_stdout(&self) -> bool {
         self.stdout
