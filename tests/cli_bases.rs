@@ -122,13 +122,20 @@ fn bad_corrections_name_the_attribute_and_line() {
     let text = std::fs::read_to_string("robots/paper_rig_roll0.urdf")
         .unwrap()
         .replace(r#"corrections="none""#, r#"corrections="tips""#);
+    // The line of the <flex:beam> element that carries the attribute.
+    let line = 1 + text[..text.find(r#"corrections="tips""#).unwrap()]
+        .rfind("<flex:beam")
+        .map(|at| text[..at].matches('\n').count())
+        .unwrap();
     std::fs::write(&path, text).unwrap();
     let out = flexrobot(&["check", path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(
-        err.contains("corrections") && err.contains("tips") && err.contains("line 107"),
-        "{err}"
+        err.contains("corrections")
+            && err.contains("tips")
+            && err.contains(&format!("line {line}:")),
+        "line {line}: {err}"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
