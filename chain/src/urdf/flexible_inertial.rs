@@ -2,39 +2,14 @@
 //! (`crate::split_attachment`, `docs/urdf-extension.md`).
 
 use super::extension::{check_namespaces, link_extension};
+use super::inertial::{Written, written};
 use super::positions::{child_element, line};
 use super::standard::{check_standard_values, element_nodes};
 use super::{parse_document, read_urdf};
 use crate::model::attachment::{AttachmentProblem, split_attachment};
-use crate::model::description::{BeamDescription, Inertial, Origin};
+use crate::model::description::{BeamDescription, Inertial};
 use crate::model::error::LoadError;
 use roxmltree::{Document, Node};
-
-/// The `<inertial>` as written, without any check beyond the numbers' (`check_standard_values`), and the
-/// lines of its `<mass>` and `<inertia>`; `None` without an `<inertial>`.
-fn written(doc: &Document, node: Node, l: &urdf_rs::Link) -> Option<(Inertial, u32, u32)> {
-    let el = child_element(node, "inertial")?;
-    let ln = line(doc, el);
-    let i = &l.inertial;
-    let inertial = Inertial {
-        origin: Origin {
-            xyz: *i.origin.xyz,
-            rpy: *i.origin.rpy,
-        },
-        mass: i.mass.value,
-        inertia: [
-            i.inertia.ixx,
-            i.inertia.ixy,
-            i.inertia.ixz,
-            i.inertia.iyy,
-            i.inertia.iyz,
-            i.inertia.izz,
-        ],
-    };
-    let mass_line = child_element(el, "mass").map_or(ln, |n| line(doc, n));
-    let inertia_line = child_element(el, "inertia").map_or(ln, |n| line(doc, n));
-    Some((inertial, mass_line, inertia_line))
-}
 
 /// The line an attachment problem is reported at: the `<mass>` for a negative mass, else the `<inertia>`.
 fn problem_line(problem: &AttachmentProblem, mass_line: u32, inertia_line: u32) -> u32 {
@@ -52,7 +27,12 @@ pub(super) fn attachment_of(
     l: &urdf_rs::Link,
     beam: &BeamDescription,
 ) -> Result<Option<Inertial>, LoadError> {
-    let Some((total, mass_line, inertia_line)) = written(doc, node, l) else {
+    let Some(Written {
+        inertial: total,
+        mass_line,
+        inertia_line,
+    }) = written(doc, node, l)
+    else {
         return Ok(None);
     };
     split_attachment(beam, &total).map_err(|problem| LoadError::Attachment {
@@ -100,15 +80,15 @@ pub fn flexible_inertials(text: &str) -> Result<Vec<FlexibleInertial>, LoadError
         let Some(beam) = link_extension(&doc, node, &l.name, &mut sensors, &mut frames)? else {
             continue;
         };
-        let w = written(&doc, node, l);
+        let w = written(&doc, node, l).map(|w| w.inertial);
         let attachment = match &w {
-            Some((total, _, _)) => split_attachment(&beam, total),
+            Some(total) => split_attachment(&beam, total),
             None => Ok(None),
         };
         out.push(FlexibleInertial {
             link: l.name.clone(),
             beam,
-            written: w.map(|(i, _, _)| i),
+            written: w,
             attachment,
             line: child_element(node, "inertial").map_or(line(&doc, node), |n| line(&doc, n)),
         });

@@ -25,44 +25,37 @@ pub(super) fn inertial_of(
     l: &urdf_rs::Link,
     warnings: &mut Vec<LoadWarning>,
 ) -> Result<Option<Inertial>, LoadError> {
-    let Some(el) = child_element(node, "inertial") else {
+    let Some(Written {
+        mut inertial,
+        mass_line,
+        inertia_line,
+    }) = written(doc, node, l)
+    else {
         return Ok(None);
     };
-    let owner = Owner(Some(("link", l.name.clone())));
-    let ln = line(doc, el);
-    let i = &l.inertial;
-    let m = i.mass.value;
-    let mut t = [
-        i.inertia.ixx,
-        i.inertia.ixy,
-        i.inertia.ixz,
-        i.inertia.iyy,
-        i.inertia.iyz,
-        i.inertia.izz,
-    ];
-    let mass_line = child_element(el, "mass").map_or(ln, |n| line(doc, n));
-    let inertia_line = child_element(el, "inertia").map_or(ln, |n| line(doc, n));
+    let m = inertial.mass;
     if !(m.is_finite() && m >= 0.0) {
         return Err(non_physical(
             "mass",
-            &owner,
+            &Owner(Some(("link", l.name.clone()))),
             "value",
             m,
             "the mass must be non-negative and finite",
             mass_line,
         ));
     }
+    let t = &mut inertial.inertia;
     if m == 0.0 {
         if t.iter().any(|v| *v != 0.0) {
-            let repair = repair(&mut t, m);
+            let repair = repair(t, m);
             warnings.push(LoadWarning::MasslessRotaryInertia {
                 link: l.name.clone(),
                 repair,
                 line: inertia_line,
             });
         }
-    } else if let Some(reason) = non_physical_reason(&t) {
-        let repair = repair(&mut t, m);
+    } else if let Some(reason) = non_physical_reason(t) {
+        let repair = repair(t, m);
         warnings.push(LoadWarning::NonPhysicalInertia {
             link: l.name.clone(),
             reason,
@@ -70,14 +63,41 @@ pub(super) fn inertial_of(
             line: inertia_line,
         });
     }
-    Ok(Some(Inertial {
-        origin: Origin {
-            xyz: *i.origin.xyz,
-            rpy: *i.origin.rpy,
+    Ok(Some(inertial))
+}
+
+/// A link's `<inertial>` as written (checked only as numbers, `check_standard_values`), with the lines of
+/// its `<mass>` and `<inertia>` (the `<inertial>`'s own line where one is missing).
+pub(super) struct Written {
+    pub(super) inertial: Inertial,
+    pub(super) mass_line: u32,
+    pub(super) inertia_line: u32,
+}
+
+/// Link `l`'s `<inertial>` as written; `None` without one.
+pub(super) fn written(doc: &Document, node: Node, l: &urdf_rs::Link) -> Option<Written> {
+    let el = child_element(node, "inertial")?;
+    let ln = line(doc, el);
+    let i = &l.inertial;
+    Some(Written {
+        inertial: Inertial {
+            origin: Origin {
+                xyz: *i.origin.xyz,
+                rpy: *i.origin.rpy,
+            },
+            mass: i.mass.value,
+            inertia: [
+                i.inertia.ixx,
+                i.inertia.ixy,
+                i.inertia.ixz,
+                i.inertia.iyy,
+                i.inertia.iyz,
+                i.inertia.izz,
+            ],
         },
-        mass: m,
-        inertia: t,
-    }))
+        mass_line: child_element(el, "mass").map_or(ln, |n| line(doc, n)),
+        inertia_line: child_element(el, "inertia").map_or(ln, |n| line(doc, n)),
+    })
 }
 
 fn matrix(t: &[f64; 6]) -> Matrix3<f64> {
