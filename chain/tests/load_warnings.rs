@@ -204,6 +204,50 @@ fn non_physical_inertia_of_a_flexible_link_is_always_an_error() {
     assert_line(&e.to_string(), line_of(text, "<inertia "));
 }
 
+/// A flexible link without `<inertial>` is the beam alone (the same model as with its rigid limit written
+/// out: ρAL = 0.216 kg), with a warning on the `<link>` line, because a URDF tool that does not read the
+/// extension sees the link as massless; strictly loaded, it is an error.
+#[test]
+fn flexible_link_without_inertial_is_the_beam_alone_with_a_warning() {
+    let bare = r#"<robot name="beam" xmlns:flex="urn:flexrobot:urdf:1">
+  <link name="base"/>
+  <link name="beam">
+    <flex:beam length="1" modes="1">
+      <flex:material youngs_modulus="70e9" density="2700"/>
+      <flex:rectangle along_y="0.002" along_z="0.04"/>
+    </flex:beam>
+  </link>
+  <joint name="hub" type="continuous">
+    <parent link="base"/>
+    <child link="beam"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+</robot>
+"#;
+    let robot = from_str(bare).unwrap();
+    let line = line_of(bare, r#"<link name="beam">"#);
+    assert!(
+        matches!(robot.warnings(), [LoadWarning::FlexibleWithoutInertial { link, line: l }]
+            if link == "beam" && *l == line),
+        "{:?}",
+        robot.warnings()
+    );
+    assert!(robot.warnings()[0].to_string().contains("massless"));
+    assert!((robot.mass() - 2700.0 * 0.002 * 0.04).abs() < 1e-15);
+    // With the rigid limit written out (ρAL at L/2, ρAL·L²/12 about y and z): no warning, the same mass.
+    let written = bare.replace(
+        "    <flex:beam",
+        "    <inertial>\n      <origin xyz=\"0.5 0 0\"/>\n      <mass value=\"0.216\"/>\n      \
+         <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0.018\" iyz=\"0\" izz=\"0.018\"/>\n    </inertial>\n    <flex:beam",
+    );
+    let full = from_str(&written).unwrap();
+    assert!(full.warnings().is_empty(), "{:?}", full.warnings());
+    assert_eq!(full.link("beam").unwrap().inertial, None);
+    let e = from_str_with(bare, &strict()).unwrap_err();
+    assert!(matches!(&e, LoadError::Strict { .. }), "{e:?}");
+    assert_line(&e.to_string(), line);
+}
+
 #[test]
 fn elements_outside_urdf_are_ignored_with_one_warning_per_kind() {
     // A capsule geometry twice (outside the URDF specification's box, cylinder, sphere and mesh), and a

@@ -8,10 +8,10 @@ use std::path::{Path, PathBuf};
 /// Load and validate a robot file (URDF with the flexrobot extension).
 ///
 /// Lists the load warnings (stderr: non-physical rigid inertias with their repair, elements outside URDF,
-/// a <robot> without a name; errors under --strict). Warns (stderr) for each flexible link whose tip
-/// carries a joint and each plane whose shapes leave more than 5 % of the beam's static tip compliance out
-/// (the tip's force and moment then converge slowly), and for each flexible link without `<inertial>`
-/// (other URDF tools see it as massless). A flexible link's `<inertial>` is the whole link's rigid limit
+/// a flexible link without `<inertial>` (other URDF tools see it as massless), a <robot> without a name;
+/// errors under --strict). Warns (stderr) for each flexible link whose tip carries a joint and each plane
+/// whose shapes leave more than 5 % of the beam's static tip compliance out (the tip's force and moment
+/// then converge slowly). A flexible link's `<inertial>` is the whole link's rigid limit
 /// (docs/urdf-extension.md); one that disagrees with its beam is an error, and one lighter than its beam (a
 /// file written with the `<inertial>` as the body at the clamp alone) is what `--fix-inertials` repairs.
 /// Exits 0 when the file is valid, 2 with the error (naming the element, link or joint, attribute and line)
@@ -44,18 +44,6 @@ pub fn run(a: &CheckArgs) -> Result<(), Failure> {
         Some(hint) => bad(format!("{}\n{hint}", f.message)),
         None => f,
     })?;
-    if let Ok(links) = chain::flexible_inertials(&read_text(path)?) {
-        for l in links.iter().filter(|l| l.written.is_none()) {
-            eprintln!(
-                "{}: warning: line {}: flexible link `{}` has no <inertial>: flexrobot takes the beam \
-                 alone, other URDF tools see the link as massless; `flexrobot check --fix-inertials` \
-                 writes its rigid limit",
-                path.display(),
-                l.line,
-                l.link
-            );
-        }
-    }
     let info = flexrobot::info::RobotInfo::new(&r);
     for l in &info.links {
         let Some(b) = l.beam.as_ref().filter(|b| !b.tip_joints.is_empty()) else {

@@ -52,6 +52,19 @@ pub enum LoadWarning {
         /// Line of the first one.
         line: u32,
     },
+    /// A flexible link has no standard `<inertial>`: flexrobot takes the beam alone, but a URDF tool that
+    /// does not read the extension sees a massless link (`docs/urdf-extension.md`, "The standard
+    /// `<inertial>` of a flexible link"); `flexrobot check --fix-inertials` writes its rigid limit.
+    #[error(
+        "line {line}: flexible link `{link}` has no <inertial>: flexrobot takes the beam alone, other URDF \
+         tools see the link as massless; `flexrobot check --fix-inertials` writes its rigid limit"
+    )]
+    FlexibleWithoutInertial {
+        /// The link.
+        link: String,
+        /// Line of the `<link>` element.
+        line: u32,
+    },
     /// `<robot>` has no `name`; the robot takes `name`.
     #[error("line {line}: <robot> has no `name`; the robot is called `{name}`")]
     UnnamedRobot {
@@ -69,6 +82,7 @@ impl LoadWarning {
             LoadWarning::NonPhysicalInertia { line, .. }
             | LoadWarning::MasslessRotaryInertia { line, .. }
             | LoadWarning::NonStandardElement { line, .. }
+            | LoadWarning::FlexibleWithoutInertial { line, .. }
             | LoadWarning::UnnamedRobot { line, .. } => *line,
         }
     }

@@ -26,7 +26,7 @@ use extension::{check_namespaces, joint_extension, link_extension};
 use flexible_inertial::attachment_of;
 pub use flexible_inertial::{FlexibleInertial, flexible_inertials};
 use inertial::inertial_of;
-use positions::{line, xml_normalize};
+use positions::{child_element, line, xml_normalize};
 use standard::{check_standard_values, element_nodes, joint_description};
 
 /// The extension's XML namespace.
@@ -160,7 +160,15 @@ fn load(
         let beam = link_extension(&doc, node, &l.name, &mut sensors, &mut frames)?;
         // A flexible link's <inertial> is its rigid limit: the link's own body is what the beam leaves.
         let inertial = match &beam {
-            Some(b) => attachment_of(&doc, node, l, b)?,
+            Some(b) => {
+                if child_element(node, "inertial").is_none() {
+                    warnings.push(LoadWarning::FlexibleWithoutInertial {
+                        link: l.name.clone(),
+                        line: line(&doc, node),
+                    });
+                }
+                attachment_of(&doc, node, l, b)?
+            }
             None => inertial_of(&doc, node, l, &mut warnings)?,
         };
         beams.push(beam);
