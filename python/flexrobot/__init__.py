@@ -1,0 +1,9 @@
+"""flexrobot: modelling, simulation and linearization of robots with flexible links.
+
+The names mirror the command line's: ``flexrobot.load(path)`` reads a robot file as ``flexrobot check``
+does, and the methods of the returned :class:`Robot` correspond to its subcommands.
+"""
+
+from ._core import LoadError, Robot, SimulationError, __version__, load
+
+__all__ = ["LoadError", "Robot", "SimulationError", "__version__", "load"]
