@@ -68,7 +68,8 @@ impl Robot {
 #[pyo3(signature = (path, *, strict = false))]
 fn load(py: Python<'_>, path: PathBuf, strict: bool) -> PyResult<Robot> {
     let options = LoadOptions::default().strict(strict);
-    let loaded = py.detach(|| chain::from_file_with(&path, &options));
+    // The error is boxed across the closure: it is large, and the closure's result is moved out of it.
+    let loaded = py.detach(|| chain::from_file_with(&path, &options).map_err(Box::new));
     match loaded {
         Ok(description) => Ok(Robot { path, description }),
         Err(e) => Err(errors::load_error(py, &path, &e)),
