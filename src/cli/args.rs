@@ -113,24 +113,18 @@ pub fn values(
     Ok(Some(v))
 }
 
-/// Splits a drive `JOINT=PROFILE` given to `--option` into the trimmed joint name and the profile text;
-/// `example` completes the usage message.
+/// [`flexrobot::study::split_drive`], its error as bad input.
 pub fn drive_spec<'a>(
     option: &str,
     spec: &'a str,
     example: &str,
 ) -> Result<(&'a str, &'a str), Failure> {
-    let (joint, profile) = spec.split_once('=').ok_or_else(|| {
-        bad(format!(
-            "--{option} `{spec}`: expected JOINT=PROFILE, e.g. {example}"
-        ))
-    })?;
-    Ok((joint.trim(), profile))
+    flexrobot::study::split_drive(option, spec, example).map_err(|e| bad(e.to_string()))
 }
 
-/// Parses the profile of the drive `spec` given to `--option`.
+/// [`flexrobot::study::drive_profile`], its error as bad input.
 pub fn drive_profile(option: &str, spec: &str, profile: &str) -> Result<Profile, Failure> {
-    Profile::parse(profile).map_err(|e| bad(format!("--{option} {spec}: {e}")))
+    flexrobot::study::drive_profile(option, spec, profile).map_err(|e| bad(e.to_string()))
 }
 
 /// The options that take a list of numbers (`num_args = 1..`).

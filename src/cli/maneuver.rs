@@ -1,9 +1,9 @@
 //! The maneuver options the study commands share (`sweep`, `size`), and their study errors' exit
 //! codes.
 
-use super::args::{Gravity, drive_profile, drive_spec};
+use super::args::Gravity;
 use super::common::{Failure, bad, failed};
-use flexrobot::study::{EndPoint, Maneuver, ManeuverDrive, StudyError};
+use flexrobot::study::{EndPoint, Maneuver, ManeuverText, StudyError};
 
 /// The maneuver options shared by `sweep` and `size`.
 #[derive(clap::Args, Debug)]
@@ -40,43 +40,20 @@ pub struct ManeuverArgs {
 }
 
 impl ManeuverArgs {
-    /// The maneuver, or bad input naming the option.
+    /// The maneuver, or bad input naming the option ([`ManeuverText`]).
     pub fn maneuver(&self) -> Result<Maneuver, Failure> {
-        if !(self.t_end.is_finite() && self.t_end > 0.0) {
-            return Err(bad(format!(
-                "--t-end {}: must be positive and finite (s)",
-                self.t_end
-            )));
+        ManeuverText {
+            prescribe: self.prescribe.clone(),
+            torque: self.torque.clone(),
+            voltage: self.voltage.clone(),
+            t_end: self.t_end,
+            residual_from: self.residual_from,
+            gravity: self.gravity.vector(),
+            rtol: self.rtol,
+            from_equilibrium: self.from_equilibrium,
         }
-        let mut drives = Vec::new();
-        for (option, specs) in [
-            ("prescribe", &self.prescribe),
-            ("torque", &self.torque),
-            ("voltage", &self.voltage),
-        ] {
-            for spec in specs {
-                let (joint, profile) = drive_spec(option, spec, "motor=cycloidal:0.3,1")?;
-                let p = drive_profile(option, spec, profile)?;
-                let drive = match option {
-                    "prescribe" => ManeuverDrive::Prescribed(p),
-                    "torque" => ManeuverDrive::Torque(p),
-                    _ => ManeuverDrive::Voltage(p),
-                };
-                drives.push((joint.to_string(), drive));
-            }
-        }
-        if drives.is_empty() {
-            return Err(bad(
-                "no maneuver: give --prescribe JOINT=PROFILE (or --torque / --voltage)",
-            ));
-        }
-        let mut m = Maneuver::new(self.t_end, drives);
-        m.residual_from = self.residual_from;
-        m.gravity = self.gravity.vector();
-        m.rtol = self.rtol;
-        m.atol = self.rtol * 1e-2;
-        m.from_equilibrium = self.from_equilibrium;
-        Ok(m)
+        .maneuver()
+        .map_err(|e| bad(e.to_string()))
     }
 
     /// `--end-point`, or the default.

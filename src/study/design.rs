@@ -673,27 +673,7 @@ impl Design {
     ) -> Result<SweepResult, StudyError> {
         let points = self.sample_values(sampling)?;
         let total = points.len();
-        let mut known: Vec<Option<&Sample>> = vec![None; total];
-        for (index, sample) in finished {
-            let resume = |reason: String| StudyError::Resume {
-                index: *index,
-                reason,
-            };
-            let Some(slot) = known.get_mut(*index) else {
-                return Err(resume(format!("the sampling has {total} samples")));
-            };
-            if slot.is_some() {
-                return Err(resume("given twice".into()));
-            }
-            if sample.values != points[*index] {
-                return Err(resume(format!(
-                    "its values ({}) are not the sampling's ({}): another study or seed",
-                    self.label(&sample.values),
-                    self.label(&points[*index])
-                )));
-            }
-            *slot = Some(sample);
-        }
+        let known = self.check_finished(&points, finished)?;
         let done = AtomicUsize::new(finished.len());
         let samples = points
             .into_par_iter()
@@ -721,6 +701,42 @@ impl Design {
             metrics: self.metrics.clone(),
             samples,
         })
+    }
+
+    /// The samples `finished` earlier (each with its index) placed at their indices among the sampling's
+    /// `points`, checked against them ([`Design::sweep_resuming`]).
+    ///
+    /// # Errors
+    /// [`StudyError::Resume`] for a finished sample whose index is outside the sampling, given twice, or
+    /// whose values are not the sampling's at that index.
+    pub fn check_finished<'a>(
+        &self,
+        points: &[Vec<f64>],
+        finished: &'a [(usize, Sample)],
+    ) -> Result<Vec<Option<&'a Sample>>, StudyError> {
+        let total = points.len();
+        let mut known: Vec<Option<&Sample>> = vec![None; total];
+        for (index, sample) in finished {
+            let resume = |reason: String| StudyError::Resume {
+                index: *index,
+                reason,
+            };
+            let Some(slot) = known.get_mut(*index) else {
+                return Err(resume(format!("the sampling has {total} samples")));
+            };
+            if slot.is_some() {
+                return Err(resume("given twice".into()));
+            }
+            if sample.values != points[*index] {
+                return Err(resume(format!(
+                    "its values ({}) are not the sampling's ({}): another study or seed",
+                    self.label(&sample.values),
+                    self.label(&points[*index])
+                )));
+            }
+            *slot = Some(sample);
+        }
+        Ok(known)
     }
 
     /// The file's name as given.
