@@ -6,6 +6,7 @@ use pyo3::prelude::*;
 
 mod errors;
 mod robot;
+mod study;
 
 /// The module: its exception types first, so that every other part can raise them.
 #[pymodule]
@@ -13,5 +14,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     robot::register(m)?;
+    study::register(m)?;
     Ok(())
 }
