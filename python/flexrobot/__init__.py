@@ -5,5 +5,16 @@ does, and the methods of the returned :class:`Robot` correspond to its subcomman
 """
 
 from ._core import LoadError, Robot, SimulationError, __version__, load
+from .study import CompareResult, StudyResult, compare, sweep
 
-__all__ = ["LoadError", "Robot", "SimulationError", "__version__", "load"]
+__all__ = [
+    "CompareResult",
+    "LoadError",
+    "Robot",
+    "SimulationError",
+    "StudyResult",
+    "__version__",
+    "compare",
+    "load",
+    "sweep",
+]
