@@ -70,8 +70,9 @@ impl ManeuverSpec {
     fn end_point(&self) -> PyResult<EndPoint> {
         match self.end_point.as_deref() {
             None => Ok(EndPoint::Last),
-            Some(s) => EndPoint::parse(s)
-                .map_err(|e| PyValueError::new_err(format!("--end-point: {e}"))),
+            Some(s) => {
+                EndPoint::parse(s).map_err(|e| PyValueError::new_err(format!("--end-point: {e}")))
+            }
         }
     }
 }
@@ -210,7 +211,12 @@ impl StudyDesign {
 
     /// Evaluates the samples at `indices` on `threads` threads with the GIL released, and returns
     /// their journal lines in the order they finished. A failed sample keeps its error, as in the CLI.
-    fn evaluate(&self, py: Python<'_>, indices: Vec<usize>, threads: usize) -> PyResult<Vec<String>> {
+    fn evaluate(
+        &self,
+        py: Python<'_>,
+        indices: Vec<usize>,
+        threads: usize,
+    ) -> PyResult<Vec<String>> {
         if let Some(&bad) = indices.iter().find(|&&i| i >= self.points.len()) {
             return Err(PyValueError::new_err(format!(
                 "sample {bad}: the sampling has {} samples",

@@ -210,3 +210,14 @@ def test_compare_is_the_clis():
                           gravity="off")
     assert c.text == table.stdout
     assert c.json == json.loads(js.stdout)
+
+
+def test_parquet_holds_the_table(in_process, tmp_path):
+    """Peer: the result's own columns, read back from the Parquet file (pyarrow), exactly."""
+    import pyarrow.parquet
+
+    in_process.to_parquet(tmp_path / "t.parquet")
+    back = pyarrow.parquet.read_table(tmp_path / "t.parquet").to_pydict()
+    assert list(back) == list(in_process.columns)
+    for name, column in in_process.columns.items():
+        assert back[name] == list(column), name
