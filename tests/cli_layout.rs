@@ -106,8 +106,9 @@ fn the_command_files_share_nothing_through_main() {
         files += 1;
     }
     // The twelve commands (sweep, size and compare share `maneuver.rs`, linearize and modes `pose.rs`,
-    // simulate keeps a stopped run's rows with `partial.rs`), `common.rs`, `args.rs` and `mod.rs`.
-    assert_eq!(files, COMMANDS.len() + 6);
+    // simulate keeps a stopped run's rows with `partial.rs` and selects its CSV's columns with
+    // `columns.rs`), `common.rs`, `args.rs` and `mod.rs`.
+    assert_eq!(files, COMMANDS.len() + 7);
     for c in COMMANDS {
         assert!(dir.join(format!("{c}.rs")).is_file(), "src/cli/{c}.rs");
     }

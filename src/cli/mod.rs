@@ -6,6 +6,7 @@ pub mod common;
 
 pub mod check;
 pub mod codegen;
+pub mod columns;
 pub mod compare;
 pub mod dynamics;
 pub mod equations;

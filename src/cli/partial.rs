@@ -9,7 +9,7 @@
 //! lines (numpy's `genfromtxt`, pandas with `comment="#"`, flexrobot's `csv:` profiles) read it as is.
 
 use super::common::{Failure, bad, failed};
-use chain::{CsvWriter, RowSink, RunStats, Simulation, SimulationError, SimulationOptions};
+use chain::{ColumnSelection, RowSink, RunStats, Simulation, SimulationError, SimulationOptions};
 use flexrobot::output::{OutputKind, OutputPath};
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
@@ -45,7 +45,7 @@ pub fn stream_csv_keeping(
     partial: &Path,
     sim: &mut Simulation<'_>,
     options: &SimulationOptions,
-    mut rest: impl RowSink,
+    (columns, mut rest): (Option<&ColumnSelection>, impl RowSink),
     failure: fn(SimulationError) -> Failure,
 ) -> Result<RunStats, Failure> {
     let cannot = |e: std::io::Error| failed(format!("cannot write {}: {e}", partial.display()));
@@ -57,7 +57,7 @@ pub fn stream_csv_keeping(
         out.path().display()
     )
     .map_err(cannot)?;
-    let mut csv = CsvWriter::new(&mut w);
+    let mut csv = super::columns::writer(&mut w, columns);
     let run = sim.run_into(options, &mut (&mut csv, &mut rest));
     csv.finish().map_err(cannot)?;
     match run {

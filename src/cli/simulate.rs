@@ -4,8 +4,8 @@
 use super::args::{Gravity, drive_profile, drive_spec, values};
 use super::common::{Failure, bad, emit, failed, load, note, output_path, plot_path, progress_bar};
 use chain::{
-    ChainModel, CsvWriter, Drive, EndPoint, Method, OutputTimes, Row, RowSink, RunStats, Signal,
-    Simulation, SimulationError, SimulationOption, SimulationOptions, Trajectory,
+    ChainModel, Drive, EndPoint, Method, OutputTimes, Row, RowSink, RunStats, Signal, Simulation,
+    SimulationError, SimulationOption, SimulationOptions, Trajectory,
 };
 use flexrobot::bounds::{TRAJECTORY_MEMORY_LIMIT, TrajectoryShape, check_trajectory_memory};
 use flexrobot::output::{OutputKind, OutputPath};
@@ -186,6 +186,8 @@ pub struct SimulateArgs {
     /// so it is written whole or not at all (`-`: standard output, and the summary goes to stderr).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    #[arg(long, value_name = "LIST", help = super::columns::HELP)]
+    columns: Option<String>,
     /// Keep the rows of a run that does not finish (interrupted, or failed): they stream to FILE.partial,
     /// which starts with a `# partial` line and, if the run stops, ends with a `# stopped` line saying
     /// where and why; FILE itself is still written only by a run that finishes (FILE.partial is then
@@ -263,6 +265,13 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
             .map_err(|e| bad(format!("--end-point: {e}")))?;
     }
     let options = options(a, &model)?;
+    let columns = super::columns::selection(
+        a.columns.as_deref(),
+        out.is_some(),
+        &sim,
+        &options,
+        simulation_failure,
+    )?;
     // Only a plot needs the whole trajectory; the CSV streams.
     if a.plot.is_some() {
         check_memory(a, &model)?;
@@ -275,7 +284,10 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     }
     sim.stop_when(|| flexrobot::interrupt::requested().is_some());
     let started = std::time::Instant::now();
-    let mut summary = Summary::default();
+    let mut summary = Summary {
+        skip_torques: columns.as_ref().is_some_and(|c| !c.needs_dynamics()),
+        ..Summary::default()
+    };
     let mut held = a
         .plot
         .is_some()
@@ -286,11 +298,16 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
             partial,
             &mut sim,
             &options,
-            (&mut summary, &mut held),
+            (columns.as_ref(), (&mut summary, &mut held)),
             simulation_failure,
         )
         .map(Some),
-        (Some(out), None) => stream_csv(out, &mut sim, &options, (&mut summary, &mut held)),
+        (Some(out), None) => stream_csv(
+            out,
+            &mut sim,
+            &options,
+            (columns.as_ref(), (&mut summary, &mut held)),
+        ),
         (None, _) => sim
             .run_into(&options, &mut (&mut summary, &mut held))
             .map(Some)
@@ -315,7 +332,9 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
             "wrote {} ({} rows, {} columns)\n",
             out.path().display(),
             summary.rows,
-            summary.columns
+            columns
+                .as_ref()
+                .map_or(summary.columns, |c| c.names().len())
         ));
     }
     if let (Some(out), Some(run)) = (&plot_out, &held) {
@@ -333,11 +352,11 @@ fn stream_csv(
     out: &OutputPath,
     sim: &mut Simulation<'_>,
     options: &SimulationOptions,
-    mut rest: impl RowSink,
+    (columns, mut rest): (Option<&chain::ColumnSelection>, impl RowSink),
 ) -> Result<Option<RunStats>, Failure> {
     let mut outcome = None;
     let written = out.write(|w| {
-        let mut csv = CsvWriter::new(w);
+        let mut csv = super::columns::writer(w, columns);
         let run = sim.run_into(options, &mut (&mut csv, &mut rest));
         let abandon = match &run {
             Ok(_) => None,
@@ -639,6 +658,8 @@ struct Summary {
     tip_peaks: Vec<[(f64, f64); 2]>,
     /// Per joint, the largest |drive torque| and its time.
     torque_peaks: Vec<(f64, f64)>,
+    /// The rows' driving torques are not computed (`--columns` keeps no column that needs them).
+    skip_torques: bool,
 }
 
 /// Keeps `(value, time)` of the largest |value|; the first row's time starts it, at 0.
@@ -658,9 +679,14 @@ impl RowSink for Summary {
             columns: header.csv_header().len(),
             tip_peaks: vec![[(0.0, 0.0); 2]; header.flexible_links.len()],
             torque_peaks: vec![(0.0, 0.0); header.joints.len()],
+            skip_torques: self.skip_torques,
             ..Summary::default()
         };
         Ok(())
+    }
+
+    fn needs_dynamics(&self) -> bool {
+        !self.skip_torques
     }
 
     fn row(&mut self, row: &Row<'_>) -> std::io::Result<()> {
@@ -723,7 +749,12 @@ impl Summary {
         for ((joint, &prescribed), (v, t)) in
             h.joints.iter().zip(&h.prescribed).zip(&self.torque_peaks)
         {
-            if prescribed {
+            if prescribed && self.skip_torques {
+                let _ = writeln!(
+                    s,
+                    "driving torque of `{joint}` not computed (--columns keeps no tau:* or i:* column)"
+                );
+            } else if prescribed {
                 let _ = writeln!(
                     s,
                     "max |driving torque| of `{joint}`: {:.4e} N·m (N if prismatic) at t = {t:.6} s",

@@ -39,6 +39,9 @@ pub(super) struct Driver<'d, 'a, 'm> {
     /// The row's per-joint, per-motor and per-link values, reused from row to row.
     pub(super) row: RowBuffers,
     pub(super) end_point: EndPointProbe,
+    /// Whether the sink reads the rows' dynamics ([`RowSink::needs_dynamics`]): each row then evaluates
+    /// it at its state; otherwise the row takes q and q̇ alone.
+    pub(super) dynamics: bool,
 }
 
 /// The parts of an output row that are not slices of the workspace, kept across rows.
@@ -313,15 +316,19 @@ impl Driver<'_, '_, '_> {
         let plan = &rhs.plan;
         let mut guard = rhs.scratch.borrow_mut();
         let s = &mut *guard;
-        // The evaluation's Newton-Euler pass left the poses of q in the workspace (the end point's).
-        rhs.evaluate(t, y, s).map_err(Fault::error)?;
         let b = &mut self.row;
         b.joint_torques.clear();
-        b.joint_torques
-            .extend(rhs.joints.iter().map(|j| s.drive[j.coordinate]));
         b.motor_currents.clear();
-        b.motor_currents
-            .extend(plan.motors.iter().map(|&j| s.current[j]));
+        if self.dynamics {
+            rhs.evaluate(t, y, s).map_err(Fault::error)?;
+            self.stats.output_evaluations += 1;
+            b.joint_torques
+                .extend(rhs.joints.iter().map(|j| s.drive[j.coordinate]));
+            b.motor_currents
+                .extend(plan.motors.iter().map(|&j| s.current[j]));
+        } else {
+            rhs.fill_state(t, y, s).map_err(Fault::error)?;
+        }
         b.tip_deflections.clear();
         b.tip_deflections
             .extend(model.flexible_bodies().map(|(body, f)| {
@@ -338,12 +345,18 @@ impl Driver<'_, '_, '_> {
                     flexlink::tip_twist(f, &s.q[o..o + f.modal_coordinates()])
                 }),
         );
-        let e = self.end_point.sample_with(model, &s.ws, &s.q);
+        let e = if self.dynamics {
+            // The evaluation's Newton-Euler pass left the poses of q in the workspace.
+            self.end_point.sample_with(model, &s.ws, &s.q)
+        } else {
+            self.end_point.sample(model, &s.q)
+        };
+        let qdd: &[f64] = if self.dynamics { &s.qdd } else { &[] };
         let row = Row {
             t,
             q: &s.q,
             qd: &s.qd,
-            qdd: &s.qdd,
+            qdd,
             joint_torques: &b.joint_torques,
             motor_currents: &b.motor_currents,
             tip_deflections: &b.tip_deflections,

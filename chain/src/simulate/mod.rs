@@ -68,6 +68,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod columns;
 mod csv;
 mod decimal;
 mod driver;
@@ -81,6 +82,7 @@ mod sink;
 mod structured;
 mod trajectory;
 
+pub use columns::{ColumnError, ColumnSelection, NearestColumns};
 pub use csv::CsvWriter;
 pub use error::{SimulationError, SimulationOption};
 pub use inputs::{Controller, Drive, Integrand, IntegrandInput, Signal};

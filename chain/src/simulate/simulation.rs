@@ -218,8 +218,9 @@ impl<'m> Simulation<'m> {
             }
         }
         let plan = Plan::new(model, &self.joints, self.integrands.len(), options);
-        sink.begin(&self.header(&plan))
+        sink.begin(&self.header_of(&plan))
             .map_err(|e| SimulationError::output(0.0, &e))?;
+        let dynamics = sink.needs_dynamics();
         let rhs = Rhs::new(model, &self.joints, &self.integrands, plan);
         let plan = &rhs.plan;
         // Initial state y = [q_F, q̇_F, currents, integrals].
@@ -241,6 +242,7 @@ impl<'m> Simulation<'m> {
             sink,
             row: RowBuffers::default(),
             end_point: EndPointProbe::new(model, self.end_point.clone()),
+            dynamics,
         };
         // The segments: the controller's sample intervals, or the whole run.
         let bounds: Vec<f64> = match &self.controller {
@@ -397,8 +399,19 @@ impl<'m> Simulation<'m> {
         })
     }
 
+    /// The names of the columns a run with `options` hands its sink ([`RowSink::begin`]): what a
+    /// [`ColumnSelection`](super::ColumnSelection) is resolved against before the run.
+    ///
+    /// # Errors
+    /// [`SimulationError::InvalidOption`] as for [`Simulation::run`].
+    pub fn header(&self, options: &SimulationOptions) -> Result<TrajectoryHeader, SimulationError> {
+        validate(options)?;
+        let plan = Plan::new(self.model, &self.joints, self.integrands.len(), options);
+        Ok(self.header_of(&plan))
+    }
+
     /// The names of the run's columns.
-    fn header(&self, plan: &Plan) -> TrajectoryHeader {
+    fn header_of(&self, plan: &Plan) -> TrajectoryHeader {
         let model = self.model;
         TrajectoryHeader {
             robot: model.name.clone(),

@@ -105,10 +105,12 @@ pub struct Row<'a> {
     /// Rates.
     pub qd: &'a [f64],
     /// Accelerations (see [`Trajectory::qdd`](super::Trajectory::qdd) for a controller's sample instants).
+    /// Empty when no sink of the run needs the dynamics ([`RowSink::needs_dynamics`]).
     pub qdd: &'a [f64],
     /// Drive torque of each joint (N·m or N), as [`Trajectory::joint_torques`](super::Trajectory::joint_torques).
+    /// Empty when no sink of the run needs the dynamics.
     pub joint_torques: &'a [f64],
-    /// Current of each voltage-driven motor (A).
+    /// Current of each voltage-driven motor (A). Empty when no sink of the run needs the dynamics.
     pub motor_currents: &'a [f64],
     /// Tip deflection [w(L), v(L)] of each flexible link (m, link frame).
     pub tip_deflections: &'a [[f64; 2]],
@@ -167,6 +169,14 @@ pub trait RowSink {
     /// # Errors
     /// The sink's I/O error.
     fn row(&mut self, row: &Row<'_>) -> io::Result<()>;
+
+    /// Whether this sink reads the values of each row's evaluation of the dynamics: [`Row::qdd`],
+    /// [`Row::joint_torques`] and [`Row::motor_currents`]. Asked once, after [`RowSink::begin`]; when no
+    /// sink of a run needs them, the rows skip that evaluation (one per row, at the dense output's state)
+    /// and hand those fields empty. Every other field is the same either way, bit for bit.
+    fn needs_dynamics(&self) -> bool {
+        true
+    }
 }
 
 impl<S: RowSink + ?Sized> RowSink for &mut S {
@@ -175,6 +185,9 @@ impl<S: RowSink + ?Sized> RowSink for &mut S {
     }
     fn row(&mut self, row: &Row<'_>) -> io::Result<()> {
         (**self).row(row)
+    }
+    fn needs_dynamics(&self) -> bool {
+        (**self).needs_dynamics()
     }
 }
 
@@ -187,6 +200,9 @@ impl<A: RowSink, B: RowSink> RowSink for (A, B) {
         self.0.row(row)?;
         self.1.row(row)
     }
+    fn needs_dynamics(&self) -> bool {
+        self.0.needs_dynamics() || self.1.needs_dynamics()
+    }
 }
 
 impl<S: RowSink> RowSink for Option<S> {
@@ -195,5 +211,8 @@ impl<S: RowSink> RowSink for Option<S> {
     }
     fn row(&mut self, row: &Row<'_>) -> io::Result<()> {
         self.as_mut().map_or(Ok(()), |s| s.row(row))
+    }
+    fn needs_dynamics(&self) -> bool {
+        self.as_ref().is_some_and(|s| s.needs_dynamics())
     }
 }

@@ -21,6 +21,10 @@ pub struct RunStats {
     /// (8 states) and 4.9 with it free (10 states), against n = 8 and 10 for forward differences
     /// (`benches/simulate.rs`, group `rig_state_jacobian`).
     pub jacobians: usize,
+    /// Evaluations of the dynamics made for output rows, at the dense output's states (apart from
+    /// `evaluations`, the integrator's): one per row, none when no sink needs them
+    /// ([`RowSink::needs_dynamics`]).
+    pub output_evaluations: usize,
 }
 
 /// The result of a run, sampled at the output times. Per-time rows are indexed `[k][…]` with k the output
