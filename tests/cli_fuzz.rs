@@ -115,6 +115,29 @@ fn name(known: &'static [&'static str]) -> impl Strategy<Value = String> {
     ]
 }
 
+/// A `--columns` list: one to three names or globs of the CSV header, some matching nothing, or empty.
+fn columns() -> impl Strategy<Value = String> {
+    let pattern = proptest::sample::select(
+        &[
+            "t",
+            "tip_w:*",
+            "ee_*",
+            "ee_?",
+            "tau:*",
+            "i:*",
+            "q:*",
+            "qd:*",
+            "*",
+            "beam.*",
+            "tip_t:*",
+            "nope",
+            "",
+            "tip_x:beam",
+        ][..],
+    );
+    prop::collection::vec(pattern, 1..=3).prop_map(|v| v.join(","))
+}
+
 /// A motion profile with possibly hostile parameters.
 fn profile() -> impl Strategy<Value = String> {
     let kind = proptest::sample::select(
@@ -281,6 +304,16 @@ fn command_flags(
             boxed(flag("--end-point", one(name(links)))),
             boxed(flag("--deflection-limit", one(number()))),
             boxed(flag("--out", one(out_path("csv")))),
+            boxed(flag("--columns", one(columns()))),
+            boxed(Just(vec!["--keep-partial".to_string()])),
+            boxed(Just(vec!["--strict".to_string()])),
+            boxed(flag(
+                "--joint-dynamics",
+                one(
+                    proptest::sample::select(&["on", "off", "on", "off", "maybe"][..])
+                        .prop_map(str::to_string),
+                ),
+            )),
             boxed(flag(
                 "--plot",
                 one(prop_oneof![
@@ -796,7 +829,13 @@ fn run_case(
             }
         }
     } else {
-        let left: Vec<_> = after.keys().filter(|p| !before.contains_key(*p)).collect();
+        // `simulate --keep-partial` keeps a failed run's rows in FILE.partial, as documented.
+        let keeps_partial = case.args.iter().any(|a| a == "--keep-partial");
+        let left: Vec<_> = after
+            .keys()
+            .filter(|p| !before.contains_key(*p))
+            .filter(|p| !(keeps_partial && p.extension().is_some_and(|e| e == "partial")))
+            .collect();
         prop_assert!(
             left.is_empty(),
             "{args:?}: exit {code:?} left {left:?}\n{err}"

@@ -150,7 +150,11 @@ def parse_beam_attrs(items):
     return out
 
 
-def ours_run(exe, robot, modes, method, rtol, attrs, workdir, t_end=T_END, scale=1.0, tag=""):
+def ours_run(exe, robot, modes, method, rtol, attrs, workdir, t_end=T_END, scale=1.0, tag="", columns=True):
+    """One `flexrobot simulate` run, its CSV holding only the compared columns (`--columns`: t and the
+    robot's QUANTITIES, what Exudyn's sensors record), so that the rows skip what nothing reads;
+    `columns=False`: every column (for a binary without the option)."""
+    variant = next(v for v, r in ROBOTS.items() if Path(r).resolve() == Path(robot).resolve())
     text = models.set_beam_attributes(Path(robot).read_text(), [(None, "modes", str(modes))] + attrs)
     urdf = Path(workdir) / f"{Path(robot).stem}_{modes}{tag}.urdf"
     urdf.write_text(text)
@@ -159,6 +163,8 @@ def ours_run(exe, robot, modes, method, rtol, attrs, workdir, t_end=T_END, scale
     args = [exe, "simulate", str(urdf), "--t-end", str(t_end), "--prescribe", f"shoulder=cycloidal:{a1:.17g},{d1}",
             "--prescribe", f"elbow=cycloidal:{a2:.17g},{d2}", "--gravity", "off", "--method", method,
             "--rtol", f"{rtol:g}", "--atol", f"{rtol * 1e-2:g}", "--dt-out", str(DT_OUT), "--quiet", "--out", str(csv)]
+    if columns:
+        args += ["--columns", ",".join(["t"] + QUANTITIES[variant])]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     proc = subprocess.run(args, capture_output=True, text=True)

@@ -295,16 +295,19 @@ pub(super) fn parse_document(text: &str) -> Result<Document<'_>, LoadError> {
 
 /// urdf-rs's reading of the standard part, its names normalised as roxmltree normalises attribute values.
 /// A `<texture>` without `filename` (valid URDF: a material's texture is optional, and the multibody does
-/// not use materials) is blanked out of the text first, because urdf-rs requires the attribute. An error
-/// of urdf-rs gets the line of the element it names ([`urdf_error_line`]).
+/// not use materials) is blanked out of the text first, because urdf-rs requires the attribute; so are
+/// the comments and the elements of other namespaces (the `flex:` extension) that hold no standard
+/// element, which urdf-rs would only parse, write back and parse again to skip them (two passes of its
+/// own over the text). Blanking keeps every line break, so lines stay where they were. An error of
+/// urdf-rs gets the line of the element it names ([`urdf_error_line`]).
 pub(super) fn read_urdf(text: &str, doc: &Document) -> Result<urdf_rs::Robot, LoadError> {
+    let standard = |n: &roxmltree::Node| n.is_element() && n.tag_name().namespace().is_none();
     let bare: Vec<std::ops::Range<usize>> = doc
         .descendants()
         .filter(|n| {
-            n.is_element()
-                && n.tag_name().namespace().is_none()
-                && n.tag_name().name() == "texture"
-                && n.attribute("filename").is_none()
+            (standard(n) && n.tag_name().name() == "texture" && n.attribute("filename").is_none())
+                || n.is_comment()
+                || (n.is_element() && !standard(n) && !n.descendants().any(|d| standard(&d)))
         })
         .map(|n| n.range())
         .collect();

@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""The planar two-link arm's matched run at accuracy 1e-2, whole process, timed alone (BENCHMARKS.md, "The
+two-link matched run, whole process: where its time goes"): flexrobot's cheapest run within 1e-2 of its own
+finest (series `loaded` of two_link_exudyn.py: basis clamped-tip-mass, 2 modes, RODAS4 at rtol 1e-3) and
+Exudyn's cheapest within 1e-2 of its own (planar, 4 elements per link, h = 5 ms), with the comparison
+script's own functions and definitions (`total`: flexrobot's whole `simulate` process, Exudyn's model
+build + Assemble + SolveDynamic in this process; `cpu`: the CPU time of the same span), all configurations
+in turn for --repeat rounds.
+
+    python bench/compare/two_link_matched.py --flexrobot after=target/release/flexrobot \
+        --flexrobot before=OLD_BINARY --full before --repeat 30
+
+--flexrobot NAME=BINARY (repeatable): the binaries to time; --full NAME: run that one with every CSV column
+(a binary without --columns); the others keep only the compared columns (t, tip_w:link1, tip_w:link2, ee_x,
+ee_y), as two_link_exudyn.py does. Needs exudyn 1.13.6 and numpy 2.4.6 (requirements.txt), Python 3.11 or
+later. Prints median [min, max] of wall and CPU (ms) per configuration and the Exudyn / flexrobot ratios, of
+the medians and pair by pair (round by round).
+"""
+
+import argparse
+import json
+import platform
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import two_link_exudyn as study  # noqa: E402
+import two_link_models as models  # noqa: E402
+
+VARIANT = "planar"
+MODES, METHOD, RTOL = 2, "rodas", 1e-3
+ATTRS = [(None, "basis", "clamped-tip-mass")]
+EXUDYN = models.Settings(4, 5e-3)
+
+
+def stats(x):
+    x = np.asarray(x) * 1e3
+    return f"{np.median(x):.1f} [{x.min():.1f}, {x.max():.1f}]"
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--flexrobot", action="append", required=True, metavar="NAME=BINARY")
+    p.add_argument("--full", action="append", default=[], metavar="NAME")
+    p.add_argument("--repeat", type=int, default=30)
+    p.add_argument("--json", type=Path, help="write the samples here")
+    a = p.parse_args()
+    binaries = [tuple(f.split("=", 1)) for f in a.flexrobot]
+    arm = models.read_arm(study.ROBOTS[VARIANT])
+    exudyn = study.exudyn_fn(VARIANT, arm, EXUDYN)
+    samples = {name: {"wall": [], "cpu": []} for name, _ in binaries}
+    samples["exudyn"] = {"wall": [], "cpu": []}
+    with tempfile.TemporaryDirectory() as work:
+        for _ in range(a.repeat):
+            for name, exe in binaries:
+                _, _, total, cpu, _ = study.ours_run(exe, study.ROBOTS[VARIANT], MODES, METHOD, RTOL, ATTRS,
+                                                     work, tag=f"_{name}", columns=name not in a.full)
+                samples[name]["wall"].append(total)
+                samples[name]["cpu"].append(cpu)
+            _, _, total, cpu, _ = exudyn()
+            samples["exudyn"]["wall"].append(total)
+            samples["exudyn"]["cpu"].append(cpu)
+    import exudyn as exu
+    print(f"Python {platform.python_version()}, exudyn {exu.__version__}, numpy {np.__version__}, "
+          f"{a.repeat} rounds")
+    print("| run | wall (ms) | CPU (ms) |\n| --- | --- | --- |")
+    for name in samples:
+        label = models.label(EXUDYN, "planar") if name == "exudyn" else f"flexrobot, {name}"
+        print(f"| {label} | {stats(samples[name]['wall'])} | {stats(samples[name]['cpu'])} |")
+    e = samples["exudyn"]
+    for name, _ in binaries:
+        s = samples[name]
+        for k in ("wall", "cpu"):
+            pair = np.asarray(e[k]) / np.asarray(s[k])
+            print(f"Exudyn / flexrobot {name}, {k}: {np.median(e[k]) / np.median(s[k]):.1f}x of the medians, "
+                  f"pair by pair {np.median(pair):.1f}x [{pair.min():.1f}, {pair.max():.1f}]")
+    if a.json:
+        a.json.write_text(json.dumps(samples, indent=1))
+
+
+if __name__ == "__main__":
+    main()

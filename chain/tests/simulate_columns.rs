@@ -1,0 +1,130 @@
+//! A CSV writer with a column selection (`CsvWriter::select`): its rows are the full CSV's kept columns,
+//! byte for byte; a selection without `tau:*` or `i:*` columns lets the run skip each row's evaluation of
+//! the dynamics, counted in `RunStats::output_evaluations`, and the integration is the same run.
+
+use chain::{
+    ChainModel, ColumnError, ColumnSelection, CsvWriter, Drive, Method, OutputTimes, Profile,
+    Simulation, SimulationOptions, Trajectory, TrajectoryHeader, from_file,
+};
+
+fn two_link() -> ChainModel {
+    let robot = from_file(format!(
+        "{}/../robots/two_link_arm.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    ChainModel::new(&robot, [0.0, 0.0, 0.0]).unwrap()
+}
+
+fn set_up(model: &ChainModel) -> Simulation<'_> {
+    let mut sim = Simulation::new(model);
+    sim.drive(
+        "shoulder",
+        Drive::Prescribed(Profile::cycloidal(1.2, 0.3).unwrap()),
+    )
+    .unwrap();
+    sim.drive(
+        "elbow",
+        Drive::Prescribed(Profile::cycloidal(0.8, 0.2).unwrap()),
+    )
+    .unwrap();
+    sim
+}
+
+/// The CSV's lines split at commas.
+fn cells(bytes: &[u8]) -> Vec<Vec<String>> {
+    String::from_utf8(bytes.to_vec())
+        .unwrap()
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect()
+}
+
+#[test]
+fn a_selection_without_the_dynamics_skips_its_evaluations_and_keeps_the_bytes() {
+    let model = two_link();
+    let mut sim = set_up(&model);
+    let options = SimulationOptions::new(0.3)
+        .output(OutputTimes::Even(0.005))
+        .method(Method::Rodas {
+            rtol: 1e-4,
+            atol: 1e-6,
+            max_steps: 100_000,
+        });
+    let header = sim.header(&options).unwrap();
+
+    let mut full = CsvWriter::new(Vec::new());
+    let full_stats = sim.run_into(&options, &mut full).unwrap();
+    let rows = full.rows();
+    assert_eq!(rows, 61);
+    // One evaluation per row, at the dense output's state.
+    assert_eq!(full_stats.output_evaluations, rows);
+    let full = cells(&full.finish().unwrap());
+
+    for (list, dynamics) in [
+        (&["tip_w:*", "ee_x", "ee_y"][..], false),
+        (&["q:*", "link1.*", "ee_?"][..], false),
+        (&["tau:elbow", "tip_w:link2"][..], true),
+    ] {
+        let selection = ColumnSelection::resolve(&header, list).unwrap();
+        assert_eq!(selection.needs_dynamics(), dynamics, "{list:?}");
+        let mut kept = CsvWriter::new(Vec::new()).select(selection.clone());
+        let stats = sim.run_into(&options, &mut kept).unwrap();
+        assert_eq!(kept.columns(), selection.names().len());
+        let kept = cells(&kept.finish().unwrap());
+        // The integrator's run is the same; only the rows' own evaluations go.
+        assert_eq!(stats.evaluations, full_stats.evaluations);
+        assert_eq!(stats.accepted_steps, full_stats.accepted_steps);
+        assert_eq!(
+            stats.output_evaluations,
+            if dynamics { rows } else { 0 },
+            "{list:?}"
+        );
+        assert_eq!(kept[0], selection.names());
+        let index: Vec<usize> = kept[0]
+            .iter()
+            .map(|c| full[0].iter().position(|f| f == c).unwrap())
+            .collect();
+        assert_eq!(kept.len(), full.len());
+        for (k, (f, s)) in full.iter().zip(&kept).enumerate() {
+            let picked: Vec<&String> = index.iter().map(|&i| &f[i]).collect();
+            assert_eq!(picked, s.iter().collect::<Vec<_>>(), "{list:?}: row {k}");
+        }
+    }
+
+    // A held trajectory beside the selection needs every row's dynamics: the rows evaluate them.
+    let selection = ColumnSelection::resolve(&header, &["tip_w:*"]).unwrap();
+    let mut kept = CsvWriter::new(Vec::new()).select(selection);
+    let mut held = Trajectory::with_header(TrajectoryHeader::default());
+    let stats = sim.run_into(&options, &mut (&mut kept, &mut held)).unwrap();
+    assert_eq!(stats.output_evaluations, rows);
+    assert_eq!(held.joint_torques[rows - 1].len(), 2);
+}
+
+#[test]
+fn a_selection_names_what_it_cannot_match_and_fits_its_own_run_only() {
+    let model = two_link();
+    let sim = set_up(&model);
+    let options = SimulationOptions::new(0.1);
+    let header = sim.header(&options).unwrap();
+    match ColumnSelection::resolve(&header, &["tau:elbw"]) {
+        Err(ColumnError::NoMatch { pattern, nearest }) => {
+            assert_eq!(pattern, "tau:elbw");
+            assert_eq!(nearest.0[0], "tau:elbow");
+        }
+        other => panic!("{other:?}"),
+    }
+    // The rig's header has other columns: a writer given the two-link arm's selection refuses it.
+    let rig = from_file(format!(
+        "{}/../robots/paper_rig_roll15.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let rig = ChainModel::new(&rig, [0.0, 0.0, -9.81]).unwrap();
+    let selection = ColumnSelection::resolve(&header, &["tip_w:link2"]).unwrap();
+    let mut csv = CsvWriter::new(Vec::new()).select(selection);
+    let e = Simulation::new(&rig)
+        .run_into(&options, &mut csv)
+        .unwrap_err();
+    assert!(e.to_string().contains("another run's columns"), "{e}");
+}
