@@ -224,3 +224,38 @@ fn unknown_columns_and_a_selection_without_a_file_are_refused() {
     assert!(e.contains("--columns") && e.contains("needs --out"), "{e}");
     assert!(!csv.exists(), "a refused run writes no file");
 }
+
+#[test]
+fn a_plot_beside_a_selection_still_reports_the_driving_torque() {
+    // --plot holds the whole trajectory, torques included, so the rows evaluate the dynamics and the
+    // summary reports the prescribed joint's peak torque though the CSV keeps no tau:* column.
+    let dir = TempDir::new("columns_plot");
+    let csv = dir.0.join("run.csv");
+    let png = dir.0.join("run.png");
+    let rig = rig();
+    let out = run(&[
+        "simulate".as_ref(),
+        rig.as_os_str(),
+        "--t-end".as_ref(),
+        "0.05".as_ref(),
+        "--prescribe".as_ref(),
+        "motor=cycloidal:1,0.05".as_ref(),
+        "--dt-out".as_ref(),
+        "0.005".as_ref(),
+        "--columns".as_ref(),
+        "tip_w:beam".as_ref(),
+        "--out".as_ref(),
+        csv.as_os_str(),
+        "--plot".as_ref(),
+        png.as_os_str(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let summary = text(&out.stdout);
+    assert!(
+        summary.contains("max |driving torque| of `motor`"),
+        "{summary}"
+    );
+    assert!(png.is_file());
+    let header = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(header.lines().next(), Some("t,tip_w:beam"));
+}

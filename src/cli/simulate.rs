@@ -658,8 +658,10 @@ struct Summary {
     tip_peaks: Vec<[(f64, f64); 2]>,
     /// Per joint, the largest |drive torque| and its time.
     torque_peaks: Vec<(f64, f64)>,
-    /// The rows' driving torques are not computed (`--columns` keeps no column that needs them).
+    /// The rows' driving torques are not needed here (`--columns` keeps no column that needs them).
     skip_torques: bool,
+    /// A row came with driving torques (another sink, `--plot`'s trajectory, needed them).
+    torques_seen: bool,
 }
 
 /// Keeps `(value, time)` of the largest |value|; the first row's time starts it, at 0.
@@ -702,6 +704,7 @@ impl RowSink for Summary {
                 keep_peak(peak, first, v, row.t);
             }
         }
+        self.torques_seen |= !row.joint_torques.is_empty();
         for (peak, &v) in self.torque_peaks.iter_mut().zip(row.joint_torques) {
             keep_peak(peak, first, v, row.t);
         }
@@ -749,7 +752,7 @@ impl Summary {
         for ((joint, &prescribed), (v, t)) in
             h.joints.iter().zip(&h.prescribed).zip(&self.torque_peaks)
         {
-            if prescribed && self.skip_torques {
+            if prescribed && self.skip_torques && !self.torques_seen {
                 let _ = writeln!(
                     s,
                     "driving torque of `{joint}` not computed (--columns keeps no tau:* or i:* column)"
