@@ -62,6 +62,7 @@ takes over 5 s.
 """
 
 import argparse
+import io
 import json
 import os
 import platform
@@ -150,10 +151,12 @@ def parse_beam_attrs(items):
     return out
 
 
-def ours_run(exe, robot, modes, method, rtol, attrs, workdir, t_end=T_END, scale=1.0, tag="", columns=True):
+def ours_run(exe, robot, modes, method, rtol, attrs, workdir, t_end=T_END, scale=1.0, tag="", columns=True,
+             pipe=False):
     """One `flexrobot simulate` run, its CSV holding only the compared columns (`--columns`: t and the
     robot's QUANTITIES, what Exudyn's sensors record), so that the rows skip what nothing reads;
-    `columns=False`: every column (for a binary without the option)."""
+    `columns=False`: every column (for a binary without the option). `pipe=True`: the CSV comes back on a
+    pipe (`--out -`, the summary on stderr) instead of a file, as Exudyn's sensors come back in memory."""
     variant = next(v for v, r in ROBOTS.items() if Path(r).resolve() == Path(robot).resolve())
     text = models.set_beam_attributes(Path(robot).read_text(), [(None, "modes", str(modes))] + attrs)
     urdf = Path(workdir) / f"{Path(robot).stem}_{modes}{tag}.urdf"
@@ -162,7 +165,7 @@ def ours_run(exe, robot, modes, method, rtol, attrs, workdir, t_end=T_END, scale
     (a1, d1), (a2, d2) = motion(scale)
     args = [exe, "simulate", str(urdf), "--t-end", str(t_end), "--prescribe", f"shoulder=cycloidal:{a1:.17g},{d1}",
             "--prescribe", f"elbow=cycloidal:{a2:.17g},{d2}", "--gravity", "off", "--method", method,
-            "--rtol", f"{rtol:g}", "--atol", f"{rtol * 1e-2:g}", "--dt-out", str(DT_OUT), "--quiet", "--out", str(csv)]
+            "--rtol", f"{rtol:g}", "--atol", f"{rtol * 1e-2:g}", "--dt-out", str(DT_OUT), "--quiet", "--out", "-" if pipe else str(csv)]
     if columns:
         args += ["--columns", ",".join(["t"] + QUANTITIES[variant])]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -172,8 +175,9 @@ def ours_run(exe, robot, modes, method, rtol, attrs, workdir, t_end=T_END, scale
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(args)}: exit {proc.returncode}: {proc.stderr.strip()}")
-    m = re.search(r"in ([0-9.]+) s: \d+ samples, (\d+) steps \((\d+) rejected\), (\d+) evaluations", proc.stdout)
-    rows = np.genfromtxt(csv, delimiter=",", names=True, deletechars="")
+    summary = proc.stderr if pipe else proc.stdout
+    m = re.search(r"in ([0-9.]+) s: \d+ samples, (\d+) steps \((\d+) rejected\), (\d+) evaluations", summary)
+    rows = np.genfromtxt(io.StringIO(proc.stdout) if pipe else csv, delimiter=",", names=True, deletechars="")
     hist = {k: rows[k] for k in rows.dtype.names}
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     stats = {"steps": int(m.group(2)), "rejected": int(m.group(3)), "evaluations": int(m.group(4))}

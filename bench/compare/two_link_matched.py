@@ -12,7 +12,9 @@ in turn for --repeat rounds.
 
 --flexrobot NAME=BINARY (repeatable): the binaries to time; --full NAME: run that one with every CSV column
 (a binary without --columns); the others keep only the compared columns (t, tip_w:link1, tip_w:link2, ee_x,
-ee_y), as two_link_exudyn.py does. Needs exudyn 1.13.6 and numpy 2.4.6 (requirements.txt), Python 3.11 or
+ee_y), as two_link_exudyn.py does. --pipe NAME: that one writes its CSV to a pipe read by this script
+(`--out -`) instead of a file it syncs and renames into place, as Exudyn's histories stay in memory (the
+same binary may be given twice under two names, once with --pipe). Needs exudyn 1.13.6 and numpy 2.4.6 (requirements.txt), Python 3.11 or
 later. Prints median [min, max] of wall and CPU (ms) per configuration and the Exudyn / flexrobot ratios, of
 the medians and pair by pair (round by round).
 """
@@ -45,6 +47,8 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--flexrobot", action="append", required=True, metavar="NAME=BINARY")
     p.add_argument("--full", action="append", default=[], metavar="NAME")
+    p.add_argument("--pipe", action="append", default=[], metavar="NAME",
+                   help="that binary's CSV comes back on a pipe (--out -), not in a synced file")
     p.add_argument("--repeat", type=int, default=30)
     p.add_argument("--json", type=Path, help="write the samples here")
     a = p.parse_args()
@@ -57,7 +61,8 @@ def main():
         for _ in range(a.repeat):
             for name, exe in binaries:
                 _, _, total, cpu, _ = study.ours_run(exe, study.ROBOTS[VARIANT], MODES, METHOD, RTOL, ATTRS,
-                                                     work, tag=f"_{name}", columns=name not in a.full)
+                                                     work, tag=f"_{name}", columns=name not in a.full,
+                                                     pipe=name in a.pipe)
                 samples[name]["wall"].append(total)
                 samples[name]["cpu"].append(cpu)
             _, _, total, cpu, _ = exudyn()
