@@ -16,6 +16,7 @@ pub mod interrupt;
 pub mod output;
 pub mod paper;
 pub mod plot;
+pub mod run;
 pub mod study;
 mod urdf_edit;
 

@@ -91,8 +91,8 @@ pub use modes::{
 pub use parameter::{ParameterKind, ParameterNameError};
 pub use profile::{Profile, ProfileError, ProfileSample, Spline};
 pub use simulate::{
-    Controller, CsvWriter, DEFAULT_COULOMB_VELOCITY, DEFAULT_RHO_INFINITY, Drive, Integrand,
-    IntegrandInput, Method, OutputTimes, Row, RowSink, RunStats, Signal, Simulation,
+    Controller, CsvTable, CsvWriter, DEFAULT_COULOMB_VELOCITY, DEFAULT_RHO_INFINITY, Drive,
+    Integrand, IntegrandInput, Method, OutputTimes, Row, RowSink, RunStats, Signal, Simulation,
     SimulationError, SimulationOption, SimulationOptions, StateFunction, Trajectory,
     TrajectoryHeader,
 };

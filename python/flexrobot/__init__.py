@@ -1,9 +1,29 @@
 """flexrobot: modelling, simulation and linearization of robots with flexible links.
 
 The names mirror the command line's: ``flexrobot.load(path)`` reads a robot file as ``flexrobot check``
-does, and the methods of the returned :class:`Robot` correspond to its subcommands.
+does, and the methods of the returned :class:`Robot` correspond to its subcommands (``simulate``,
+``linearize``, ``modes``, ``dynamics``). Every call runs the same library code as the command line, so the
+numbers are the same. See docs/python.md.
 """
 
-from ._core import LoadError, Robot, SimulationError, __version__, load
+from ._core import __version__
+from ._core import LoadError, SimulationError
+from ._core import Robot, load
+from ._core import Trajectory
+from ._core import LinearModel, lqr
+from ._core import Modes
+from ._core import PaperServo, paper
 
-__all__ = ["LoadError", "Robot", "SimulationError", "__version__", "load"]
+__all__ = [
+    "LinearModel",
+    "LoadError",
+    "Modes",
+    "PaperServo",
+    "Robot",
+    "SimulationError",
+    "Trajectory",
+    "__version__",
+    "load",
+    "lqr",
+    "paper",
+]

@@ -9,13 +9,15 @@ create_exception!(
     _core,
     LoadError,
     PyValueError,
-    "A robot file that cannot be read or is not a valid robot (the message names the element and line)."
+    "A robot file that cannot be read or is not a valid robot. `.line` and `.element` name the place in \
+     the file (None where the error has none); the message is the command line's."
 );
 create_exception!(
     _core,
     SimulationError,
     PyRuntimeError,
-    "A run that could not be completed (the message names the time and coordinate)."
+    "A run that could not be completed. `.time` (s) and `.coordinate` name where it stopped (None where \
+     the error has none); the message is the command line's."
 );
 
 /// Adds the exception types to the module.
@@ -26,15 +28,101 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     Ok(())
 }
 
-/// A load error as a Python `LoadError` with the command line's message (`PATH: line N: ...`).
+/// A load error as a Python `LoadError` with the command line's message (`PATH: line N: ...`), its line
+/// and element as attributes.
 pub(crate) fn load_error(
-    _py: Python<'_>,
+    py: Python<'_>,
     path: &std::path::Path,
     e: &flexrobot::chain::LoadError,
 ) -> PyErr {
-    match e {
+    let message = match e {
         // The reading error names the path already.
-        flexrobot::chain::LoadError::Io { .. } => LoadError::new_err(e.to_string()),
-        e => LoadError::new_err(format!("{}: {e}", path.display())),
+        flexrobot::chain::LoadError::Io { .. } => e.to_string(),
+        e => format!("{}: {e}", path.display()),
+    };
+    let err = LoadError::new_err(message);
+    let value = err.value(py);
+    let set = value
+        .setattr("line", e.line())
+        .and_then(|()| value.setattr("element", e.element()))
+        .and_then(|()| value.setattr("path", path.display().to_string()));
+    match set {
+        Ok(()) => err,
+        Err(e) => e,
+    }
+}
+
+/// A simulation error: bad input (the command line's exit 2) as `ValueError`, a run that did not finish
+/// as `SimulationError` with `.time` and `.coordinate`; the message is the command line's, with the
+/// keyword argument's name for an option.
+pub(crate) fn simulation_error(py: Python<'_>, e: &flexrobot::chain::SimulationError) -> PyErr {
+    use flexrobot::chain::{SimulationError as E, SimulationOption as O};
+    let input = matches!(
+        e,
+        E::UnknownJoint { .. }
+            | E::EndPoint { .. }
+            | E::NoMotor { .. }
+            | E::InvalidOption { .. }
+            | E::InitialState { .. }
+            | E::NothingToSimulate { .. }
+            | E::Controller { .. }
+    );
+    if let E::InvalidOption {
+        option,
+        value,
+        reason,
+    } = e
+    {
+        let arg = match option {
+            O::TEnd => "t_end",
+            O::Dt => "dt_out",
+            O::Step => "fixed_step",
+            O::RhoInfinity => "rho_inf",
+            O::Method => "method",
+            O::Rtol => "rtol",
+            O::Atol => "atol",
+            O::DeflectionLimit => "deflection_limit",
+            O::SampleTime => "sample_time",
+            other => other.name(),
+        };
+        return PyValueError::new_err(format!("{arg} {value}: {reason}"));
+    }
+    if input {
+        return PyValueError::new_err(e.to_string());
+    }
+    let err = SimulationError::new_err(format!("simulation failed: {e}"));
+    let value = err.value(py);
+    let set = value
+        .setattr("time", e.time())
+        .and_then(|()| value.setattr("coordinate", e.coordinate()));
+    match set {
+        Ok(()) => err,
+        Err(e) => e,
+    }
+}
+
+/// Bad input: a `ValueError` with `message`.
+pub(crate) fn bad(message: impl Into<String>) -> PyErr {
+    PyValueError::new_err(message.into())
+}
+
+/// A computation that failed: a `RuntimeError` with `message`.
+pub(crate) fn failed(message: impl Into<String>) -> PyErr {
+    PyRuntimeError::new_err(message.into())
+}
+
+/// A linearization error as the command line sorts it: set-up and input errors `ValueError`, failures of
+/// the computation `RuntimeError`.
+pub(crate) fn linearize_error(e: &flexrobot::chain::LinearizeError) -> PyErr {
+    use flexrobot::chain::LinearizeError as E;
+    let computation = match e {
+        E::NotPositiveDefinite { .. } => true,
+        E::NonFinite { quantity, .. } => !quantity.is_given(),
+        _ => false,
+    };
+    if computation {
+        failed(e.to_string())
+    } else {
+        bad(e.to_string())
     }
 }

@@ -4,8 +4,15 @@
 
 use pyo3::prelude::*;
 
+mod convert;
+mod dynamics;
 mod errors;
+mod linearize;
+mod modes;
+mod operating_point;
+mod paper;
 mod robot;
+mod simulate;
 
 /// The module: its exception types first, so that every other part can raise them.
 #[pymodule]
@@ -13,5 +20,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     robot::register(m)?;
+    simulate::register(m)?;
+    linearize::register(m)?;
+    modes::register(m)?;
+    paper::register(m)?;
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `flexrobot.load(path) -> Robot`: a robot file read and validated once, as the command line reads it.
 
-use crate::errors;
-use flexrobot::chain::{self, LoadOptions, RobotDescription};
+use crate::{convert, errors};
+use flexrobot::chain::{self, ChainModel, LoadOptions, RobotDescription};
 use flexrobot::info::RobotInfo;
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -13,8 +13,29 @@ pub(crate) struct Robot {
     pub(crate) description: RobotDescription,
 }
 
+impl Robot {
+    /// The chain model of the file with gravity on or off (`--gravity on|off`), as every command builds it.
+    pub(crate) fn model(&self, gravity: bool) -> PyResult<ChainModel> {
+        ChainModel::new(&self.description, convert::gravity(gravity))
+            .map_err(|e| errors::bad(format!("{}: {e}", self.path.display())))
+    }
+}
+
 #[pymethods]
 impl Robot {
+    /// The generalised coordinates' names, in the order of every vector (`flexrobot info` order): the
+    /// joints' coordinates and the flexible links' modal coordinates.
+    #[getter]
+    fn coordinates(&self) -> PyResult<Vec<String>> {
+        Ok(self.model(false)?.coordinate_names().to_vec())
+    }
+
+    /// The path the robot was read from.
+    #[getter]
+    fn path(&self) -> String {
+        self.path.display().to_string()
+    }
+
     /// The robot's name (the `<robot name>` attribute).
     #[getter]
     fn name(&self) -> &str {
@@ -63,11 +84,15 @@ impl Robot {
     }
 }
 
-/// Reads and validates a robot file. `strict` makes every load warning an error (`--strict`).
+/// Reads and validates a robot file as every command of the command line does. `strict` makes every
+/// load warning an error (`--strict`); `joint_dynamics=False` ignores the joints' standard `<dynamics
+/// damping friction>` (`--joint-dynamics off`). Raises `LoadError` (with `.line` and `.element`).
 #[pyfunction]
-#[pyo3(signature = (path, *, strict = false))]
-fn load(py: Python<'_>, path: PathBuf, strict: bool) -> PyResult<Robot> {
-    let options = LoadOptions::default().strict(strict);
+#[pyo3(signature = (path, *, strict = false, joint_dynamics = true))]
+fn load(py: Python<'_>, path: PathBuf, strict: bool, joint_dynamics: bool) -> PyResult<Robot> {
+    let options = LoadOptions::default()
+        .strict(strict)
+        .joint_dynamics(joint_dynamics);
     // The error is boxed across the closure: it is large, and the closure's result is moved out of it.
     let loaded = py.detach(|| chain::from_file_with(&path, &options).map_err(Box::new));
     match loaded {

@@ -74,22 +74,9 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
         lin.drive(j, JointDrive::Prescribed)
             .map_err(linearize_failure)?;
     }
-    let joints: Vec<String> = lin.joint_names().iter().map(|s| s.to_string()).collect();
     // Inputs: given, or each joint's voltage (if it has a DC motor) or torque; prescribed joints none.
     let inputs: Vec<Input> = if a.inputs.is_empty() {
-        let mut v = Vec::new();
-        for j in &joints {
-            if a.prescribe.contains(j) {
-                continue;
-            }
-            let volt = lin.drive(j, JointDrive::Voltage).is_ok();
-            v.push(if volt {
-                Input::Voltage(j.clone())
-            } else {
-                Input::JointTorque(j.clone())
-            });
-        }
-        v
+        flexrobot::run::default_inputs(&mut lin, &a.prescribe)
     } else {
         split(&a.inputs)
             .iter()
@@ -119,21 +106,7 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
     }
     // Outputs: given, or every joint angle and every flexible link's tip deflections.
     let outputs: Vec<Output> = if a.outputs.is_empty() {
-        let mut v: Vec<Output> = joints
-            .iter()
-            .map(|j| Output::JointAngle(j.clone()))
-            .collect();
-        for b in model.bodies() {
-            if b.flexible.is_some() {
-                for plane in [chain::flexlink::Plane::W, chain::flexlink::Plane::V] {
-                    v.push(Output::TipDeflection {
-                        link: b.name.clone(),
-                        plane,
-                    });
-                }
-            }
-        }
-        v
+        flexrobot::run::default_outputs(&model, &lin)
     } else {
         split(&a.outputs)
             .iter()

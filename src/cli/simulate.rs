@@ -9,6 +9,7 @@ use chain::{
 };
 use flexrobot::bounds::{TRAJECTORY_MEMORY_LIMIT, TrajectoryShape, check_trajectory_memory};
 use flexrobot::output::{OutputKind, OutputPath};
+use flexrobot::run::{AutoChoice, Integrator, MethodError, MethodRequest};
 use std::path::PathBuf;
 
 /// Profiles, CSV columns and examples, for `--help`.
@@ -48,60 +49,6 @@ at --rtol 1e-7 or tighter (ω_max the highest basis frequency of the flexible li
 about 3.3/ω_max, and at tight tolerances ROS34PW2, of order 3, needs more steps than that), RODAS4 when a
 --voltage drive feeds a motor with inductance, ROS34PW2 otherwise (measured in BENCHMARKS.md, \"Stiff
 integration\"). The default stays DOP853.";
-
-/// The adaptive integrator of `simulate`.
-#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Integrator {
-    /// DOP853: explicit, order 8; the fastest for non-stiff runs at tight tolerances.
-    Dop853,
-    /// RODAS4: a Rosenbrock method, order 4, L-stable; for stiff runs (a motor current with inductance,
-    /// stiff modes not excited) at loose tolerances.
-    Rodas,
-    /// EXPRB43: an exponential Rosenbrock method, order 4; integrates each step's linearisation exactly,
-    /// so lightly damped modes ringing for the whole run do not limit its step (long runs of flexible
-    /// links, prescribed or slowly varying hub motion).
-    #[value(alias = "exprb43")]
-    Exponential,
-    /// ROS34PW2: a Rosenbrock-W method, order 3, L-stable, with the model's structured Jacobian (mass
-    /// matrix, constant modal stiffness and damping) reused across steps; for arms with many shapes at
-    /// loose to moderate tolerances.
-    #[value(alias = "ros34pw2")]
-    Rosw,
-    /// Generalized-α (Chung & Hulbert): implicit, second order, at the fixed step --fixed-step, damping
-    /// the modes the step does not resolve by --rho-inf; for sampled loops and many shapes.
-    #[value(alias = "generalized-alpha")]
-    Galpha,
-    /// Chosen from the run: with --fixed-step, generalized-α; else DOP853 if t_end·ω_max/3.3 < 1000, or
-    /// < 3000 at --rtol ≤ 1e-7 (ω_max the highest basis frequency of the flexible links, 3.3/ω_max about
-    /// DOP853's stable step);
-    /// else RODAS4 if a --voltage drive feeds a motor with inductance (its current is stiff, and
-    /// ROS34PW2 treats currents explicitly); else ROS34PW2.
-    Auto,
-}
-
-impl Integrator {
-    /// The name `--method` takes.
-    fn name(self) -> &'static str {
-        match self {
-            Integrator::Dop853 => "dop853",
-            Integrator::Rodas => "rodas",
-            Integrator::Exponential => "exponential",
-            Integrator::Rosw => "rosw",
-            Integrator::Galpha => "galpha",
-            Integrator::Auto => "auto",
-        }
-    }
-}
-
-/// The DOP853 step bound below which `--method auto` keeps the explicit method: t_end·ω_max/3.3 steps.
-const AUTO_EXPLICIT_STEPS: f64 = 1000.0;
-
-/// The bound of [`AUTO_EXPLICIT_STEPS`] at tight tolerances (rtol ≤ [`AUTO_TIGHT_RTOL`]), where ROS34PW2's
-/// order 3 costs it more steps than DOP853's stability bound (BENCHMARKS.md, "Stiff integration").
-const AUTO_EXPLICIT_STEPS_TIGHT: f64 = 3000.0;
-
-/// The relative tolerance at and below which [`AUTO_EXPLICIT_STEPS_TIGHT`] applies.
-const AUTO_TIGHT_RTOL: f64 = 1e-7;
 
 /// Simulate a robot from rest (or --q0/--qd0) to --t-end, with prescribed motions, torques or motor
 /// voltages on its joints.
@@ -428,78 +375,52 @@ fn drive(a: &SimulateArgs, sim: &mut Simulation<'_>) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The highest basis frequency of the model's flexible links (rad/s; 0 without any).
-fn highest_frequency(model: &ChainModel) -> f64 {
-    model
-        .bodies()
-        .iter()
-        .filter_map(|b| b.flexible.as_ref())
-        .flat_map(|f| {
-            [flexlink::Plane::W, flexlink::Plane::V]
-                .into_iter()
-                .flat_map(|p| f.basis_frequencies(p))
-        })
-        .fold(0.0, f64::max)
-}
-
 /// The integrator of `--method` and `--fixed-step` (the rule of `--method auto` in [`Integrator::Auto`]).
 fn method(a: &SimulateArgs, model: &ChainModel) -> Result<Method, Failure> {
-    let adaptive = |m: Integrator| match m {
-        Integrator::Rodas => Method::rodas(a.rtol, a.atol),
-        Integrator::Exponential => Method::exponential(a.rtol, a.atol),
-        Integrator::Rosw => Method::rosenbrock_w(a.rtol, a.atol),
-        _ => Method::dop853(a.rtol, a.atol),
+    let voltage_joints: Vec<&str> = a
+        .voltage
+        .iter()
+        .map(|v| v.split('=').next().unwrap_or_default())
+        .collect();
+    let request = MethodRequest {
+        method: a.method,
+        fixed_step: a.fixed_step,
+        rtol: a.rtol,
+        atol: a.atol,
+        rho_inf: a.rho_inf,
+        t_end: a.t_end,
+        voltage_joints: &voltage_joints,
     };
-    Ok(match (a.fixed_step, a.method) {
-        (Some(h), None) => Method::rk4(h),
-        (Some(h), Some(Integrator::Galpha | Integrator::Auto)) => {
-            Method::generalized_alpha(h, a.rho_inf)
-        }
-        (Some(_), Some(m)) => {
-            return Err(bad(format!(
+    let choice = request.choose(model).map_err(|e| {
+        bad(match e {
+            MethodError::FixedStepAdaptive(m) => format!(
                 "--fixed-step: --method {} is adaptive (a fixed step applies to RK4, without --method, and to \
                  --method galpha or auto)",
                 m.name()
-            )));
-        }
-        (None, Some(Integrator::Galpha)) => {
-            return Err(bad(
-                "--method galpha: generalized-α runs at a fixed step; give it with --fixed-step",
-            ));
-        }
-        (None, Some(Integrator::Auto)) => {
-            let bound = a.t_end * highest_frequency(model) / 3.3;
-            let inductive = model.moving_joints().iter().any(|j| {
-                j.motor().is_some_and(|m| m.has_inductance())
-                    && a.voltage
-                        .iter()
-                        .any(|v| v.split('=').next() == Some(j.name()))
-            });
-            let explicit_steps = if a.rtol <= AUTO_TIGHT_RTOL {
-                AUTO_EXPLICIT_STEPS_TIGHT
+            ),
+            MethodError::GalphaWithoutStep => {
+                "--method galpha: generalized-α runs at a fixed step; give it with --fixed-step".into()
+            }
+            other => other.to_string(),
+        })
+    })?;
+    if let Some(AutoChoice {
+        chosen,
+        bound,
+        inductive,
+    }) = choice.auto
+    {
+        note(&format!(
+            "--method auto: {} (t_end·ω_max/3.3 = {bound:.3e} steps{})\n",
+            chosen.name(),
+            if inductive {
+                ", a motor with inductance"
             } else {
-                AUTO_EXPLICIT_STEPS
-            };
-            let chosen = if bound < explicit_steps {
-                Integrator::Dop853
-            } else if inductive {
-                Integrator::Rodas
-            } else {
-                Integrator::Rosw
-            };
-            note(&format!(
-                "--method auto: {} (t_end·ω_max/3.3 = {bound:.3e} steps{})\n",
-                chosen.name(),
-                if inductive {
-                    ", a motor with inductance"
-                } else {
-                    ""
-                }
-            ));
-            adaptive(chosen)
-        }
-        (None, m) => adaptive(m.unwrap_or(Integrator::Dop853)),
-    })
+                ""
+            }
+        ));
+    }
+    Ok(choice.method)
 }
 
 /// The run's options: the integrator, the output times, the deflection limit and the initial state.

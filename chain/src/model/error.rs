@@ -279,6 +279,68 @@ pub enum LoadError {
     },
 }
 
+impl LoadError {
+    /// The line of the file the error names (`None` for a reading error, several roots or a gravity
+    /// vector, which have no single place in the file).
+    pub fn line(&self) -> Option<u32> {
+        use LoadError as E;
+        match self {
+            E::Xml { line, .. }
+            | E::Urdf { line, .. }
+            | E::MissingAttribute { line, .. }
+            | E::MissingForTwist { line, .. }
+            | E::MissingElement { line, .. }
+            | E::InvalidValue { line, .. }
+            | E::NonPhysical { line, .. }
+            | E::UnknownLink { line, .. }
+            | E::Cycle { line, .. }
+            | E::TwoParents { line, .. }
+            | E::UnsupportedJoint { line, .. }
+            | E::OffBeam { line, .. }
+            | E::UnknownElement { line, .. }
+            | E::ForeignElement { line, .. }
+            | E::UnknownAttribute { line, .. }
+            | E::ModeListLength { line, .. }
+            | E::Duplicate { line, .. }
+            | E::Model { line, .. }
+            | E::Attachment { line, .. } => Some(*line),
+            E::Strict { warning } => Some(warning.line()),
+            E::Io { .. } | E::MultipleRoots { .. } | E::NonFiniteGravity { .. } => None,
+        }
+    }
+
+    /// The element of the file the error names, as written there (`flex:beam`, `joint`, `inertial`, …;
+    /// `None` where the error has no single element).
+    pub fn element(&self) -> Option<String> {
+        use LoadError as E;
+        match self {
+            E::MissingAttribute { element, .. }
+            | E::MissingElement { element, .. }
+            | E::InvalidValue { element, .. }
+            | E::NonPhysical { element, .. }
+            | E::ForeignElement { element, .. }
+            | E::UnknownAttribute { element, .. } => Some(element.clone()),
+            E::MissingForTwist { element, .. } => Some((*element).to_string()),
+            E::UnknownElement { element, .. } => Some(format!("flex:{element}")),
+            E::UnknownLink { .. }
+            | E::Cycle { .. }
+            | E::UnsupportedJoint { .. }
+            | E::OffBeam { .. } => Some("joint".into()),
+            E::TwoParents { .. } => Some("link".into()),
+            E::Duplicate { what, .. } => Some((*what).to_string()),
+            E::Model { .. } => Some("flex:beam".into()),
+            E::ModeListLength { .. } => Some("flex:damping".into()),
+            E::Attachment { .. } => Some("inertial".into()),
+            E::Strict { warning } => warning.element(),
+            E::Io { .. }
+            | E::Xml { .. }
+            | E::Urdf { .. }
+            | E::MultipleRoots { .. }
+            | E::NonFiniteGravity { .. } => None,
+        }
+    }
+}
+
 /// Why a parameter of a [`crate::RobotDescription`] could not be set
 /// ([`crate::RobotDescription::set_parameter`]).
 #[derive(Debug, Error)]

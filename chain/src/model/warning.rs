@@ -72,6 +72,17 @@ impl LoadWarning {
             | LoadWarning::UnnamedRobot { line, .. } => *line,
         }
     }
+
+    /// The element the warning names, as written in the file (`inertia`, `robot`, …).
+    pub fn element(&self) -> Option<String> {
+        match self {
+            LoadWarning::NonPhysicalInertia { .. } | LoadWarning::MasslessRotaryInertia { .. } => {
+                Some("inertia".into())
+            }
+            LoadWarning::NonStandardElement { element, .. } => Some(element.clone()),
+            LoadWarning::UnnamedRobot { .. } => Some("robot".into()),
+        }
+    }
 }
 
 /// What the loader did with a rigid link's non-physical inertia tensor.

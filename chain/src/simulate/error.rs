@@ -268,6 +268,33 @@ pub(super) enum Fault {
 }
 
 impl SimulationError {
+    /// The simulated time the error names (s): where a run stopped (`None` for a set-up error).
+    pub fn time(&self) -> Option<f64> {
+        use SimulationError as E;
+        match self {
+            E::NonFinite { time, .. }
+            | E::NotPositiveDefinite { time, .. }
+            | E::DeflectionLimit { time, .. }
+            | E::StepSizeCollapse { time, .. }
+            | E::MaxSteps { time, .. }
+            | E::Cancelled { time }
+            | E::Output { time, .. } => Some(*time),
+            _ => None,
+        }
+    }
+
+    /// The coordinate (or, for inputs and currents, the joint) the error names, if any.
+    pub fn coordinate(&self) -> Option<&str> {
+        use SimulationError as E;
+        match self {
+            E::NonFinite { coordinate, .. }
+            | E::NotPositiveDefinite { coordinate, .. }
+            | E::StepSizeCollapse { coordinate, .. } => Some(coordinate),
+            E::MaxSteps { coordinate, .. } => coordinate.as_deref(),
+            _ => None,
+        }
+    }
+
     /// [`SimulationError::Output`] for the sink's error `e` at time `t`.
     pub(super) fn output(time: f64, e: &std::io::Error) -> Self {
         SimulationError::Output {

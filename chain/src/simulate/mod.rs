@@ -79,6 +79,7 @@ mod rhs;
 mod simulation;
 mod sink;
 mod structured;
+mod table;
 mod trajectory;
 
 pub use csv::CsvWriter;
@@ -90,4 +91,5 @@ pub use options::{
 };
 pub use simulation::Simulation;
 pub use sink::{Row, RowSink, TrajectoryHeader};
+pub use table::CsvTable;
 pub use trajectory::{RunStats, Trajectory};

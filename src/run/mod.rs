@@ -1,0 +1,12 @@
+//! What a run of the command line decides beyond the library's own options, shared by the `flexrobot`
+//! binary and the Python package so that both give the same numbers: the integrator a `simulate` run uses
+//! (`--method`, `--fixed-step` and the rule of `--method auto`), and the default inputs and outputs of a
+//! linearization.
+
+mod linearize;
+mod method;
+
+pub use linearize::{default_inputs, default_outputs};
+pub use method::{
+    AutoChoice, Integrator, MethodChoice, MethodError, MethodRequest, highest_frequency,
+};
