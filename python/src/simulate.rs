@@ -8,7 +8,7 @@ use flexrobot::chain::{
     Controller, CsvTable, Drive, EndPoint, OutputTimes, Profile, Signal, Simulation,
     SimulationError, SimulationOptions,
 };
-use flexrobot::run::{Integrator, MethodError, MethodRequest};
+use flexrobot::run::{Integrator, MethodError, MethodRequest, check_prescribed_start};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
@@ -292,6 +292,23 @@ impl Robot {
         options.deflection_limit = deflection_limit;
         options.q0 = optional_vector("q0", q0, names)?;
         options.qd0 = optional_vector("qd0", qd0, names)?;
+        for (joint, drive, _) in &driven {
+            if let Drive::Prescribed(profile) = drive {
+                check_prescribed_start(
+                    &model,
+                    joint,
+                    profile,
+                    options.q0.as_deref(),
+                    options.qd0.as_deref(),
+                )
+                .map_err(|e| {
+                    errors::bad(format!(
+                        "{}: {e} (give its entry as {} or leave {} out)",
+                        e.option, e.start, e.option
+                    ))
+                })?;
+            }
+        }
         options.from_static_equilibrium = from_equilibrium;
         let end_point = end_point
             .map(|s| EndPoint::parse(s).map_err(|e| errors::bad(format!("end_point: {e}"))))
@@ -333,25 +350,31 @@ impl Robot {
             failed: AtomicBool::new(false),
             polls: AtomicUsize::new(1),
         };
-        let run = py.detach(|| -> Result<_, Box<SimulationError>> {
+        // A drive's error names its argument, as the command line's names its option.
+        type Failed = (Box<SimulationError>, Option<String>);
+        let run = py.detach(|| -> Result<_, Failed> {
             let mut sim = Simulation::new(&model);
-            for (joint, drive, _) in driven {
-                sim.drive(&joint, drive)?;
+            for (joint, drive, kind) in driven {
+                sim.drive(&joint, drive)
+                    .map_err(|e| (Box::new(e), Some(format!("{kind}[{joint:?}]"))))?;
             }
+            let plain = |e: SimulationError| (Box::new(e), None);
             if let Some(p) = &end_point {
-                sim.end_point(p)?;
+                sim.end_point(p)
+                    .map_err(|e| (Box::new(e), Some("end_point".to_string())))?;
             }
             if let Some((law, joints, sample_time)) = &law {
                 let joints: Vec<&str> = joints.iter().map(String::as_str).collect();
                 sim.controller(Controller::new(*sample_time, &joints, |t, q, qd| {
                     law.call(t, q, qd)
-                }))?;
+                }))
+                .map_err(plain)?;
                 sim.stop_when(|| law.stop());
             } else {
                 sim.stop_when(|| interrupt.stop());
             }
             let mut table = CsvTable::new();
-            let stats = sim.run_into(&options, &mut table)?;
+            let stats = sim.run_into(&options, &mut table).map_err(plain)?;
             Ok((table, stats))
         });
         // The controller's own exception (or an interrupt) first: it is why the run stopped.
@@ -363,7 +386,10 @@ impl Robot {
                 return Err(e);
             }
         }
-        let (table, stats) = run.map_err(|e| errors::simulation_error(py, &e))?;
+        let (table, stats) = run.map_err(|(e, place)| match place {
+            Some(place) => errors::bad(format!("{place}: {e}")),
+            None => errors::simulation_error(py, &e),
+        })?;
         Ok(Trajectory {
             table,
             accepted_steps: stats.accepted_steps,

@@ -74,7 +74,8 @@ def test_simulate_input_errors_carry_the_command_lines_message():
     expected = cli_error("simulate", str(RIG), "--t-end", "1", "--prescribe", "elbow=step:1")
     with pytest.raises(ValueError) as caught:
         robot.simulate(1.0, prescribe={"elbow": "step:1"})
-    assert str(caught.value) == expected
+    # The command line names its option (`--prescribe elbow=step:1: ...`), the package its argument.
+    assert str(caught.value) == 'prescribe["elbow"]: ' + expected.split(": ", 1)[1]
     with pytest.raises(ValueError, match="cycloidal"):
         robot.simulate(1.0, prescribe={"motor": "cycloidal:1"})
     with pytest.raises(ValueError, match="fixed step"):
@@ -83,6 +84,8 @@ def test_simulate_input_errors_carry_the_command_lines_message():
         robot.simulate(1.0, q0=[0.0])
     with pytest.raises(ValueError, match="t_end"):
         robot.simulate(-1.0)
+    with pytest.raises(ValueError, match="q0: `motor` = 0.5 for the prescribed joint `motor`, whose profile starts at 0"):
+        robot.simulate(1.0, prescribe={"motor": "cycloidal:1,1"}, q0=[0.5] + [0.0] * (len(robot.coordinates) - 1))
 
 
 def test_a_run_that_stops_raises_simulation_error_with_its_time():

@@ -15,11 +15,13 @@ def compare(m, ref) -> None:
     assert_close(m.frequency_hz, [x["frequency_hz"] for x in modes], what="f")
     assert_close(m.damped_frequency_hz, [x["damped_frequency_hz"] for x in modes], what="f_d")
     assert_close(m.damping_ratio, [x["damping_ratio"] for x in modes], what="zeta")
-    ev = np.array([x["eigenvalue"] for x in modes])
+    ev = np.array([x["eigenvalue"] for x in modes], dtype=float).reshape(len(modes), 2)
+    n = len(ref["coordinates"])
     assert_close(m.eigenvalues.real, ev[:, 0], what="Re λ")
     assert_close(m.eigenvalues.imag, ev[:, 1], what="Im λ")
-    assert_close(m.shapes.real, [x["shape"]["re"] for x in modes], what="Re shape")
-    assert_close(m.shapes.imag, [x["shape"]["im"] for x in modes], what="Im shape")
+    shapes = [np.array([x["shape"][part] for x in modes], dtype=float).reshape(len(modes), n) for part in ["re", "im"]]
+    assert_close(m.shapes.real, shapes[0], what="Re shape")
+    assert_close(m.shapes.imag, shapes[1], what="Im shape")
     assert [g for g, _ in m.dominant] == [x["dominant"]["group"] for x in modes]
 
 

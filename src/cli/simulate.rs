@@ -9,7 +9,7 @@ use chain::{
 };
 use flexrobot::bounds::{TRAJECTORY_MEMORY_LIMIT, TrajectoryShape, check_trajectory_memory};
 use flexrobot::output::{OutputKind, OutputPath};
-use flexrobot::run::{AutoChoice, Integrator, MethodError, MethodRequest};
+use flexrobot::run::{AutoChoice, Integrator, MethodError, MethodRequest, check_prescribed_start};
 use std::path::PathBuf;
 
 /// Profiles, CSV columns and examples, for `--help`.
@@ -453,25 +453,22 @@ fn prescribed_start(
 ) -> Result<(), Failure> {
     for spec in &a.prescribe {
         let (joint, profile) = drive_spec("prescribe", spec, "motor=cycloidal:1.57,1")?;
-        let Some(j) = model.moving_joints().iter().find(|j| j.name() == joint) else {
-            continue; // reported by the drive itself
-        };
-        let start = drive_profile("prescribe", spec, profile)?.sample(0.0);
-        let c = j.coordinate();
-        for (option, given, value) in [
-            ("q0", &options.q0, start.position),
-            ("qd0", &options.qd0, start.velocity),
-        ] {
-            if let Some(v) = given.as_ref().map(|v| v[c])
-                && (v - value).abs() > 1e-12 * value.abs().max(1.0)
-            {
-                return Err(bad(format!(
-                    "--{option}: `{}` = {v} for the prescribed joint `{joint}`, whose profile starts at {value}; \
-                     a prescribed joint follows its profile (give its entry as {value} or leave --{option} out)",
-                    model.coordinate_names()[c]
-                )));
-            }
-        }
+        let profile = drive_profile("prescribe", spec, profile)?;
+        check_prescribed_start(
+            model,
+            joint,
+            &profile,
+            options.q0.as_deref(),
+            options.qd0.as_deref(),
+        )
+        .map_err(|e| {
+            let (option, value) = (e.option, e.start);
+            bad(format!(
+                "--{option}: `{}` = {} for the prescribed joint `{joint}`, whose profile starts at {value}; \
+                 a prescribed joint follows its profile (give its entry as {value} or leave --{option} out)",
+                e.coordinate, e.given
+            ))
+        })?;
     }
     Ok(())
 }

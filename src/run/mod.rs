@@ -1,12 +1,14 @@
 //! What a run of the command line decides beyond the library's own options, shared by the `flexrobot`
 //! binary and the Python package so that both give the same numbers: the integrator a `simulate` run uses
-//! (`--method`, `--fixed-step` and the rule of `--method auto`), and the default inputs and outputs of a
-//! linearization.
+//! (`--method`, `--fixed-step` and the rule of `--method auto`) and the check of a prescribed joint's
+//! initial state, and the default inputs and outputs of a linearization.
 
 mod linearize;
 mod method;
+mod start;
 
 pub use linearize::{default_inputs, default_outputs};
 pub use method::{
     AutoChoice, Integrator, MethodChoice, MethodError, MethodRequest, highest_frequency,
 };
+pub use start::{PrescribedStart, check_prescribed_start};
