@@ -102,7 +102,7 @@ impl Robot {
         let qdd = py.detach(|| {
             let mut ws = ChainWorkspace::<f64>::new(&model);
             chain::forward_dynamics(&model, &mut ws, &q, &qd, &tau)
-                .map(|a| a.clone())
+                .cloned()
                 .map_err(|e| e.to_string())
         });
         let qdd = qdd.map_err(errors::failed)?;

@@ -250,6 +250,13 @@ impl Robot {
     }
 }
 
+/// What `lqr` returns: the gain K, the Riccati solution X and the closed-loop eigenvalues.
+type Regulator<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyAny>,
+);
+
 /// The linear-quadratic regulator of the `control` crate: the gain K of u = −Kx for ẋ = Ax + Bu
 /// minimising ∫ xᵀQx + uᵀRu dt, or with `dt` given (A, B then Φ, Γ) for x⁺ = Ax + Bu minimising
 /// Σ xᵀQx + uᵀRu. Returns (K, X, closed-loop eigenvalues).
@@ -262,11 +269,7 @@ fn lqr<'py>(
     q: &Bound<'py, PyAny>,
     r: &Bound<'py, PyAny>,
     discrete: bool,
-) -> PyResult<(
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyArray2<f64>>,
-    Bound<'py, PyAny>,
-)> {
+) -> PyResult<Regulator<'py>> {
     let n = crate::convert::square_size("a", a)?;
     let a = matrix("a", a, n, n)?;
     let m = crate::convert::columns("b", b)?;

@@ -180,7 +180,10 @@ impl PythonLaw {
         if self.failed.load(Ordering::Relaxed) {
             return true;
         }
-        if self.polls.fetch_add(1, Ordering::Relaxed) % 256 == 0
+        if self
+            .polls
+            .fetch_add(1, Ordering::Relaxed)
+            .is_multiple_of(256)
             && let Err(e) = Python::attach(|py| py.check_signals())
         {
             self.fail(e);
