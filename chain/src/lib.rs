@@ -91,7 +91,7 @@ pub use modes::{
 pub use parameter::{ParameterKind, ParameterNameError};
 pub use profile::{Profile, ProfileError, ProfileSample, Spline};
 pub use simulate::{
-    ColumnError, ColumnSelection, Controller, CsvWriter, DEFAULT_COULOMB_VELOCITY,
+    ColumnError, ColumnSelection, Controller, CsvTable, CsvWriter, DEFAULT_COULOMB_VELOCITY,
     DEFAULT_RHO_INFINITY, Drive, Integrand, IntegrandInput, Method, NearestColumns, OutputTimes,
     Row, RowSink, RunStats, Signal, Simulation, SimulationError, SimulationOption,
     SimulationOptions, StateFunction, Trajectory, TrajectoryHeader,

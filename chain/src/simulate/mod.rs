@@ -80,6 +80,7 @@ mod rhs;
 mod simulation;
 mod sink;
 mod structured;
+mod table;
 mod trajectory;
 
 pub use columns::{ColumnError, ColumnSelection, NearestColumns};
@@ -92,4 +93,5 @@ pub use options::{
 };
 pub use simulation::Simulation;
 pub use sink::{Row, RowSink, TrajectoryHeader};
+pub use table::CsvTable;
 pub use trajectory::{RunStats, Trajectory};
