@@ -5,9 +5,7 @@ use crate::convert::{matrix, optional_vector, to_array1, to_array2};
 use crate::errors;
 use crate::operating_point::{operating_point, settle};
 use crate::robot::Robot;
-use flexrobot::chain::{
-    DiscreteSystem, EndPoint, Input, JointDrive, LinearSystem, Linearization, Output,
-};
+use flexrobot::chain::{DiscreteSystem, EndPoint, LinearSystem, Linearization};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -177,66 +175,25 @@ impl Robot {
         let model = self.model(gravity)?;
         let prescribe = prescribe.unwrap_or_default();
         let mut lin = Linearization::new(&model);
-        for j in &prescribe {
-            lin.drive(j, JointDrive::Prescribed).map_err(lin_err)?;
-        }
-        let given_inputs = names(inputs);
-        let inputs: Vec<Input> = if given_inputs.is_empty() {
-            flexrobot::run::default_inputs(&mut lin, &prescribe)
-        } else {
-            given_inputs
-                .iter()
-                .map(|n| Input::parse(n))
-                .collect::<Result<_, _>>()
-                .map_err(lin_err)?
-        };
-        for i in &inputs {
-            match i {
-                Input::Voltage(j) => {
-                    lin.drive(j, JointDrive::Voltage).map_err(lin_err)?;
-                }
-                Input::PrescribedAcceleration(j) => {
-                    lin.drive(j, JointDrive::Prescribed).map_err(lin_err)?;
-                }
-                _ => {}
-            }
-        }
-        lin.inputs(&inputs).map_err(lin_err)?;
+        flexrobot::run::set_up_inputs(&mut lin, &prescribe, &names(inputs)).map_err(lin_err)?;
         if let Some(spec) = end_point {
             EndPoint::parse(spec)
                 .map_err(flexrobot::chain::LinearizeError::from)
                 .and_then(|p| lin.end_point(p).map(|_| ()))
                 .map_err(|e| errors::bad(format!("end_point: {e}")))?;
         }
-        let given_outputs = names(outputs);
-        let outputs: Vec<Output> = if given_outputs.is_empty() {
-            flexrobot::run::default_outputs(&model, &lin)
-        } else {
-            given_outputs
-                .iter()
-                .map(|n| Output::parse(n))
-                .collect::<Result<_, _>>()
-                .map_err(lin_err)?
-        };
-        lin.outputs(&outputs).map_err(lin_err)?;
+        flexrobot::run::set_up_outputs(&model, &mut lin, &names(outputs)).map_err(lin_err)?;
         let mut op = operating_point(&model, at, q)?;
         let coordinates = model.coordinate_names();
         if let Some(qd) = optional_vector("qd", qd, coordinates)? {
             op.qd = qd;
         }
         if let Some(tau) = optional_vector("tau", tau, coordinates)? {
-            for (c, t) in tau.iter().enumerate() {
-                match model.bodies().iter().find(|b| b.coordinate == Some(c)) {
-                    Some(b) => op = op.with_input(Input::JointTorque(b.joint.clone()), *t),
-                    None if *t != 0.0 => {
-                        return Err(errors::bad(format!(
-                            "tau: `{}` is a modal coordinate; its generalised force must be 0",
-                            coordinates[c]
-                        )));
-                    }
-                    None => {}
-                }
-            }
+            op = flexrobot::run::with_joint_torques(&model, op, &tau).map_err(|c| {
+                errors::bad(format!(
+                    "tau: `{c}` is a modal coordinate; its generalised force must be 0"
+                ))
+            })?;
         }
         if from_equilibrium {
             settle(&model, &mut op)?;

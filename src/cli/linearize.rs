@@ -3,9 +3,7 @@
 use super::args::{Gravity, values};
 use super::common::{Failure, bad, emit, emit_json, linearize_failure, load, rows};
 use super::pose::{Drift, PoseArgs};
-use chain::{
-    ChainModel, EndPoint, Input, JointDrive, LinearSystem, Linearization, LinearizeError, Output,
-};
+use chain::{ChainModel, EndPoint, LinearSystem, Linearization, LinearizeError};
 use std::path::PathBuf;
 
 /// Linearize a robot about an operating point: A, B, C, D with named states, inputs and outputs.
@@ -70,34 +68,9 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
     let model = ChainModel::new(&robot, a.gravity.vector())
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
     let mut lin = Linearization::new(&model);
-    for j in &a.prescribe {
-        lin.drive(j, JointDrive::Prescribed)
-            .map_err(linearize_failure)?;
-    }
     // Inputs: given, or each joint's voltage (if it has a DC motor) or torque; prescribed joints none.
-    let inputs: Vec<Input> = if a.inputs.is_empty() {
-        flexrobot::run::default_inputs(&mut lin, &a.prescribe)
-    } else {
-        split(&a.inputs)
-            .iter()
-            .map(|n| Input::parse(n))
-            .collect::<Result<_, _>>()
-            .map_err(linearize_failure)?
-    };
-    for i in &inputs {
-        match i {
-            Input::Voltage(j) => {
-                lin.drive(j, JointDrive::Voltage)
-                    .map_err(linearize_failure)?;
-            }
-            Input::PrescribedAcceleration(j) => {
-                lin.drive(j, JointDrive::Prescribed)
-                    .map_err(linearize_failure)?;
-            }
-            _ => {}
-        }
-    }
-    lin.inputs(&inputs).map_err(linearize_failure)?;
+    flexrobot::run::set_up_inputs(&mut lin, &a.prescribe, &split(&a.inputs))
+        .map_err(linearize_failure)?;
     if let Some(spec) = &a.end_point {
         EndPoint::parse(spec)
             .map_err(LinearizeError::from)
@@ -105,34 +78,19 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
             .map_err(|e| bad(format!("--end-point: {e}")))?;
     }
     // Outputs: given, or every joint angle and every flexible link's tip deflections.
-    let outputs: Vec<Output> = if a.outputs.is_empty() {
-        flexrobot::run::default_outputs(&model, &lin)
-    } else {
-        split(&a.outputs)
-            .iter()
-            .map(|n| Output::parse(n))
-            .collect::<Result<_, _>>()
-            .map_err(linearize_failure)?
-    };
-    lin.outputs(&outputs).map_err(linearize_failure)?;
+    flexrobot::run::set_up_outputs(&model, &mut lin, &split(&a.outputs))
+        .map_err(linearize_failure)?;
     let mut op = a.pose.operating_point(&model)?;
     let names = &model.coordinate_names();
     if let Some(qd) = values("qd", &a.qd, names)? {
         op.qd = qd;
     }
     if let Some(tau) = values("tau", &a.tau, names)? {
-        for (c, t) in tau.iter().enumerate() {
-            match model.bodies().iter().find(|b| b.coordinate == Some(c)) {
-                Some(b) => op = op.with_input(Input::JointTorque(b.joint.clone()), *t),
-                None if *t != 0.0 => {
-                    return Err(bad(format!(
-                        "--tau: `{}` is a modal coordinate; its generalised force must be 0",
-                        names[c]
-                    )));
-                }
-                None => {}
-            }
-        }
+        op = flexrobot::run::with_joint_torques(&model, op, &tau).map_err(|c| {
+            bad(format!(
+                "--tau: `{c}` is a modal coordinate; its generalised force must be 0"
+            ))
+        })?;
     }
     a.pose.settle(&model, &mut op)?;
     let sys = lin.linearize(&op).map_err(linearize_failure)?;

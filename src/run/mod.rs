@@ -7,7 +7,9 @@ mod linearize;
 mod method;
 mod start;
 
-pub use linearize::{default_inputs, default_outputs};
+pub use linearize::{
+    default_inputs, default_outputs, set_up_inputs, set_up_outputs, with_joint_torques,
+};
 pub use method::{
     AutoChoice, Integrator, MethodChoice, MethodError, MethodRequest, highest_frequency,
 };
