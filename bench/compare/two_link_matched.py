@@ -10,7 +10,9 @@ in turn for --repeat rounds.
     python bench/compare/two_link_matched.py --flexrobot after=target/release/flexrobot \
         --flexrobot before=OLD_BINARY --full before --repeat 30
 
---flexrobot NAME=BINARY (repeatable): the binaries to time; --full NAME: run that one with every CSV column
+--flexrobot NAME=BINARY[@METHOD:RTOL] (repeatable): the binaries to time, each with its integrator and
+tolerance (default RODAS4 at 1e-3; the comparison's grid holds rodas and rosw at 1e-3, which both stay
+within 1e-2 of flexrobot's finest run); --full NAME: run that one with every CSV column
 (a binary without --columns); the others keep only the compared columns (t, tip_w:link1, tip_w:link2, ee_x,
 ee_y), as two_link_exudyn.py does. --pipe NAME: that one writes its CSV to a pipe read by this script
 (`--out -`) instead of a file it syncs and renames into place, as Exudyn's histories stay in memory (the
@@ -52,15 +54,20 @@ def main():
     p.add_argument("--repeat", type=int, default=30)
     p.add_argument("--json", type=Path, help="write the samples here")
     a = p.parse_args()
-    binaries = [tuple(f.split("=", 1)) for f in a.flexrobot]
+    binaries = []
+    for f in a.flexrobot:
+        name, spec = f.split("=", 1)
+        exe, _, run = spec.partition("@")
+        method, _, rtol = run.partition(":")
+        binaries.append((name, exe, method or METHOD, float(rtol) if rtol else RTOL))
     arm = models.read_arm(study.ROBOTS[VARIANT])
     exudyn = study.exudyn_fn(VARIANT, arm, EXUDYN)
-    samples = {name: {"wall": [], "cpu": []} for name, _ in binaries}
+    samples = {name: {"wall": [], "cpu": []} for name, *_ in binaries}
     samples["exudyn"] = {"wall": [], "cpu": []}
     with tempfile.TemporaryDirectory() as work:
         for _ in range(a.repeat):
-            for name, exe in binaries:
-                _, _, total, cpu, _ = study.ours_run(exe, study.ROBOTS[VARIANT], MODES, METHOD, RTOL, ATTRS,
+            for name, exe, method, rtol in binaries:
+                _, _, total, cpu, _ = study.ours_run(exe, study.ROBOTS[VARIANT], MODES, method, rtol, ATTRS,
                                                      work, tag=f"_{name}", columns=name not in a.full,
                                                      pipe=name in a.pipe)
                 samples[name]["wall"].append(total)
@@ -76,7 +83,7 @@ def main():
         label = models.label(EXUDYN, "planar") if name == "exudyn" else f"flexrobot, {name}"
         print(f"| {label} | {stats(samples[name]['wall'])} | {stats(samples[name]['cpu'])} |")
     e = samples["exudyn"]
-    for name, _ in binaries:
+    for name, *_ in binaries:
         s = samples[name]
         for k in ("wall", "cpu"):
             pair = np.asarray(e[k]) / np.asarray(s[k])
