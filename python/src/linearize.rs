@@ -134,14 +134,7 @@ impl LinearModel {
 
 /// Splits name lists: a list of names, each of which may hold several comma-separated ones.
 fn names(given: Option<Vec<String>>) -> Vec<String> {
-    given
-        .unwrap_or_default()
-        .iter()
-        .flat_map(|s| s.split(','))
-        .map(str::trim)
-        .filter(|s| !s.is_empty())
-        .map(String::from)
-        .collect()
+    flexrobot::run::split_names(&given.unwrap_or_default())
 }
 
 #[pymethods]

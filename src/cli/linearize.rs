@@ -52,16 +52,6 @@ pub struct LinearizeArgs {
     json: bool,
 }
 
-fn split(lists: &[String]) -> Vec<String> {
-    lists
-        .iter()
-        .flat_map(|s| s.split(','))
-        .map(str::trim)
-        .filter(|s| !s.is_empty())
-        .map(String::from)
-        .collect()
-}
-
 /// Runs the command.
 pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
     let robot = load(&a.robot, a.load)?;
@@ -69,8 +59,12 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
         .map_err(|e| bad(format!("{}: {e}", a.robot.display())))?;
     let mut lin = Linearization::new(&model);
     // Inputs: given, or each joint's voltage (if it has a DC motor) or torque; prescribed joints none.
-    flexrobot::run::set_up_inputs(&mut lin, &a.prescribe, &split(&a.inputs))
-        .map_err(linearize_failure)?;
+    flexrobot::run::set_up_inputs(
+        &mut lin,
+        &a.prescribe,
+        &flexrobot::run::split_names(&a.inputs),
+    )
+    .map_err(linearize_failure)?;
     if let Some(spec) = &a.end_point {
         EndPoint::parse(spec)
             .map_err(LinearizeError::from)
@@ -78,7 +72,7 @@ pub fn run(a: &LinearizeArgs) -> Result<(), Failure> {
             .map_err(|e| bad(format!("--end-point: {e}")))?;
     }
     // Outputs: given, or every joint angle and every flexible link's tip deflections.
-    flexrobot::run::set_up_outputs(&model, &mut lin, &split(&a.outputs))
+    flexrobot::run::set_up_outputs(&model, &mut lin, &flexrobot::run::split_names(&a.outputs))
         .map_err(linearize_failure)?;
     let mut op = a.pose.operating_point(&model)?;
     let names = &model.coordinate_names();

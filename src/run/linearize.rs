@@ -114,3 +114,15 @@ pub fn with_joint_torques(
     }
     Ok(op)
 }
+
+/// Name lists as the command line takes them: each entry may hold several comma-separated names; blanks
+/// around them and empty names are dropped (`--inputs tau:a,tau:b --inputs u:c`).
+pub fn split_names<S: AsRef<str>>(lists: &[S]) -> Vec<String> {
+    lists
+        .iter()
+        .flat_map(|s| s.as_ref().split(','))
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(String::from)
+        .collect()
+}

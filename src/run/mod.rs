@@ -8,7 +8,7 @@ mod method;
 mod start;
 
 pub use linearize::{
-    default_inputs, default_outputs, set_up_inputs, set_up_outputs, with_joint_torques,
+    default_inputs, default_outputs, set_up_inputs, set_up_outputs, split_names, with_joint_torques,
 };
 pub use method::{
     AutoChoice, Integrator, MethodChoice, MethodError, MethodRequest, highest_frequency,
