@@ -38,6 +38,28 @@ fn arm(mass: &str, inertia: &str) -> String {
     )
 }
 
+/// One flexible link `beam` (1 m of a 40 × 2 mm aluminium strip, ρAL = 0.216 kg) on a hub about z, with
+/// `inertial` (its `<inertial>` element with indentation and newline, or empty) before its `<flex:beam>`.
+fn beam(inertial: &str) -> String {
+    format!(
+        r#"<robot name="beam" xmlns:flex="urn:flexrobot:urdf:1">
+  <link name="base"/>
+  <link name="beam">
+{inertial}    <flex:beam length="1" modes="1">
+      <flex:material youngs_modulus="70e9" density="2700"/>
+      <flex:rectangle along_y="0.002" along_z="0.04"/>
+    </flex:beam>
+  </link>
+  <joint name="hub" type="continuous">
+    <parent link="base"/>
+    <child link="beam"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+</robot>
+"#
+    )
+}
+
 fn strict() -> LoadOptions {
     LoadOptions::default().strict(true)
 }
@@ -176,25 +198,13 @@ fn massless_body_with_rotary_inertia_is_kept_with_a_warning() {
 /// own L²/12 part cannot mend) is an error, never a warning, and strict or not.
 #[test]
 fn non_physical_inertia_of_a_flexible_link_is_always_an_error() {
-    let text = r#"<robot name="beam" xmlns:flex="urn:flexrobot:urdf:1">
-  <link name="base"/>
-  <link name="beam">
-    <inertial>
+    let text = &beam(
+        r#"    <inertial>
       <mass value="1"/>
       <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="3"/>
     </inertial>
-    <flex:beam length="1" modes="1">
-      <flex:material youngs_modulus="70e9" density="2700"/>
-      <flex:rectangle along_y="0.002" along_z="0.04"/>
-    </flex:beam>
-  </link>
-  <joint name="hub" type="continuous">
-    <parent link="base"/>
-    <child link="beam"/>
-    <axis xyz="0 0 1"/>
-  </joint>
-</robot>
-"#;
+"#,
+    );
     let e = from_str(text).unwrap_err();
     assert!(
         matches!(&e, LoadError::Attachment { link, problem: AttachmentProblem::Triangle { .. }, .. }
@@ -209,21 +219,7 @@ fn non_physical_inertia_of_a_flexible_link_is_always_an_error() {
 /// extension sees the link as massless; strictly loaded, it is an error.
 #[test]
 fn flexible_link_without_inertial_is_the_beam_alone_with_a_warning() {
-    let bare = r#"<robot name="beam" xmlns:flex="urn:flexrobot:urdf:1">
-  <link name="base"/>
-  <link name="beam">
-    <flex:beam length="1" modes="1">
-      <flex:material youngs_modulus="70e9" density="2700"/>
-      <flex:rectangle along_y="0.002" along_z="0.04"/>
-    </flex:beam>
-  </link>
-  <joint name="hub" type="continuous">
-    <parent link="base"/>
-    <child link="beam"/>
-    <axis xyz="0 0 1"/>
-  </joint>
-</robot>
-"#;
+    let bare = &beam("");
     let robot = from_str(bare).unwrap();
     let line = line_of(bare, r#"<link name="beam">"#);
     assert!(
@@ -235,10 +231,13 @@ fn flexible_link_without_inertial_is_the_beam_alone_with_a_warning() {
     assert!(robot.warnings()[0].to_string().contains("massless"));
     assert!((robot.mass() - 2700.0 * 0.002 * 0.04).abs() < 1e-15);
     // With the rigid limit written out (ρAL at L/2, ρAL·L²/12 about y and z): no warning, the same mass.
-    let written = bare.replace(
-        "    <flex:beam",
-        "    <inertial>\n      <origin xyz=\"0.5 0 0\"/>\n      <mass value=\"0.216\"/>\n      \
-         <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0.018\" iyz=\"0\" izz=\"0.018\"/>\n    </inertial>\n    <flex:beam",
+    let written = beam(
+        r#"    <inertial>
+      <origin xyz="0.5 0 0"/>
+      <mass value="0.216"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0.018" iyz="0" izz="0.018"/>
+    </inertial>
+"#,
     );
     let full = from_str(&written).unwrap();
     assert!(full.warnings().is_empty(), "{:?}", full.warnings());
