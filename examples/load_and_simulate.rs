@@ -38,6 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let options = SimulationOptions::new(1.5).output(OutputTimes::Even(0.005));
     let run = sim.run(&options)?;
     let forearm = run
+        .header
         .flexible_links
         .iter()
         .position(|l| l == "forearm")

@@ -539,3 +539,56 @@ fn simulate_end_point_option() {
         assert!(r[dx..dx + 6].iter().all(|v| *v == 0.0), "{row}");
     }
 }
+
+/// `simulate` on the rig without gravity with the motor's cycloidal move of `angle` rad in 1 s, for 2 s
+/// with rows every 0.01 s, and `out` for `--out`.
+fn rig_move(angle: &str, out: &std::ffi::OsStr) -> std::process::Output {
+    run(&[
+        "simulate".as_ref(),
+        rig().as_os_str(),
+        "--t-end".as_ref(),
+        "2".as_ref(),
+        "--prescribe".as_ref(),
+        format!("motor=cycloidal:{angle},1").as_ref(),
+        "--gravity".as_ref(),
+        "off".as_ref(),
+        "--dt-out".as_ref(),
+        "0.01".as_ref(),
+        "--out".as_ref(),
+        out,
+    ])
+}
+
+#[test]
+fn simulate_warns_on_standard_error_when_a_tip_leaves_the_measured_range() {
+    // Reference: the README's rig manoeuvre (0.3 rad in 1 s) deflects the tip about 14 % of the beam's
+    // length, beyond the 5 % the second-order model was measured to (docs/model.md §6.9); a tenth of the
+    // move stays far inside. The warning goes to standard error only: the CSV on standard output is the
+    // file's, byte for byte, and the run exits 0.
+    let dir = TempDir::new("simulate-warning");
+    let csv = dir.0.join("run.csv");
+    let to_file = rig_move("0.3", csv.as_os_str());
+    assert_eq!(to_file.status.code(), Some(0), "{}", text(&to_file.stderr));
+    let to_stdout = rig_move("0.3", "-".as_ref());
+    assert_eq!(to_stdout.status.code(), Some(0));
+    let stderr = text(&to_stdout.stderr);
+    let warning = format!(
+        "{}: warning: flexible link `beam`: the tip deflected ",
+        rig().display()
+    );
+    let lines: Vec<&str> = stderr.lines().filter(|l| l.contains("warning:")).collect();
+    assert_eq!(lines.len(), 1, "{stderr}");
+    assert!(lines[0].starts_with(&warning), "{stderr}");
+    assert!(lines[0].contains("§6.9"), "{stderr}");
+    assert!(text(&to_file.stderr).contains(&warning));
+    assert!(to_stdout.stdout == std::fs::read(&csv).unwrap());
+    assert!(!text(&to_stdout.stdout).contains("warning"));
+
+    let small = rig_move("0.03", dir.0.join("small.csv").as_os_str());
+    assert_eq!(small.status.code(), Some(0));
+    assert!(
+        !text(&small.stderr).contains("warning"),
+        "{}",
+        text(&small.stderr)
+    );
+}

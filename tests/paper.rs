@@ -47,7 +47,7 @@ fn out_of_plane_motion_is_exactly_zero_at_zero_roll() {
         assert!(
             p <= 1e-12 && pd <= 1e-12,
             "{}: |p| {p:e} m, |ṗ| {pd:e} m/s",
-            tr.coordinate_names[c]
+            tr.header.coordinate_names[c]
         );
     }
     assert_eq!(study().report.exp1.peak_p1, peak(&run.p[0]));

@@ -92,9 +92,10 @@ pub use parameter::{ParameterKind, ParameterNameError};
 pub use profile::{Profile, ProfileError, ProfileSample, Spline};
 pub use simulate::{
     ColumnError, ColumnSelection, Controller, CsvTable, CsvWriter, DEFAULT_COULOMB_VELOCITY,
-    DEFAULT_RHO_INFINITY, Drive, Integrand, IntegrandInput, Method, NearestColumns, OutputTimes,
-    Row, RowSink, RunStats, Signal, Simulation, SimulationError, SimulationOption,
-    SimulationOptions, StateFunction, Trajectory, TrajectoryHeader,
+    DEFAULT_RHO_INFINITY, Drive, Integrand, IntegrandInput, MEASURED_DEFLECTION_RANGE, Method,
+    NearestColumns, OutputTimes, Row, RowSink, RunReport, RunStats, Signal, Simulation,
+    SimulationError, SimulationOption, SimulationOptions, SimulationWarning, StateFunction,
+    Trajectory, TrajectoryHeader,
 };
 pub use suggest::Suggestion;
 pub use urdf::{

@@ -504,7 +504,7 @@ fn dc_motor_with_and_without_inductance() {
     sim.drive("motor", Drive::Voltage(Signal::function(u)))
         .unwrap();
     let without = sim.run(&opts).unwrap();
-    assert_eq!(with_l.motors, ["motor"]);
+    assert_eq!(with_l.header.motors, ["motor"]);
     let mut worst_q = 0.0f64;
     for k in 0..without.len() {
         let (t, qd) = (without.times[k], without.qd[k][0]);

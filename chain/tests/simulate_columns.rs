@@ -54,7 +54,7 @@ fn a_selection_without_the_dynamics_skips_its_evaluations_and_keeps_the_bytes() 
     let header = sim.header(&options).unwrap();
 
     let mut full = CsvWriter::new(Vec::new());
-    let full_stats = sim.run_into(&options, &mut full).unwrap();
+    let full_stats = sim.run_into(&options, &mut full).unwrap().stats;
     let rows = full.rows();
     assert_eq!(rows, 61);
     // One evaluation per row, at the dense output's state.
@@ -69,7 +69,7 @@ fn a_selection_without_the_dynamics_skips_its_evaluations_and_keeps_the_bytes() 
         let selection = ColumnSelection::resolve(&header, list).unwrap();
         assert_eq!(selection.needs_dynamics(), dynamics, "{list:?}");
         let mut kept = CsvWriter::new(Vec::new()).select(selection.clone());
-        let stats = sim.run_into(&options, &mut kept).unwrap();
+        let stats = sim.run_into(&options, &mut kept).unwrap().stats;
         assert_eq!(kept.columns(), selection.names().len());
         let kept = cells(&kept.finish().unwrap());
         // The integrator's run is the same; only the rows' own evaluations go.
@@ -96,7 +96,10 @@ fn a_selection_without_the_dynamics_skips_its_evaluations_and_keeps_the_bytes() 
     let selection = ColumnSelection::resolve(&header, &["tip_w:*"]).unwrap();
     let mut kept = CsvWriter::new(Vec::new()).select(selection);
     let mut held = Trajectory::with_header(TrajectoryHeader::default());
-    let stats = sim.run_into(&options, &mut (&mut kept, &mut held)).unwrap();
+    let stats = sim
+        .run_into(&options, &mut (&mut kept, &mut held))
+        .unwrap()
+        .stats;
     assert_eq!(stats.output_evaluations, rows);
     assert_eq!(held.joint_torques[rows - 1].len(), 2);
 }

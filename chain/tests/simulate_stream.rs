@@ -58,11 +58,12 @@ fn the_streamed_csv_is_the_held_trajectorys_byte_for_byte() {
         let mut held_csv = Vec::new();
         held.write_csv_to(&mut held_csv).unwrap();
         let mut csv = CsvWriter::new(Vec::new());
-        let stats = sim.run_into(&options, &mut csv).unwrap();
+        let report = sim.run_into(&options, &mut csv).unwrap();
         assert_eq!(csv.rows(), held.len());
         assert_eq!(csv.columns(), held.csv_header().len());
         let streamed = csv.finish().unwrap();
-        assert_eq!(stats, held.stats);
+        assert_eq!(report.stats, held.stats);
+        assert_eq!(report.warnings, held.warnings);
         assert_eq!(held.len(), 501);
         assert!(
             streamed == held_csv,

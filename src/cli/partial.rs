@@ -9,7 +9,7 @@
 //! lines (numpy's `genfromtxt`, pandas with `comment="#"`, flexrobot's `csv:` profiles) read it as is.
 
 use super::common::{Failure, bad, failed};
-use chain::{ColumnSelection, RowSink, RunStats, Simulation, SimulationError, SimulationOptions};
+use chain::{ColumnSelection, RowSink, RunReport, Simulation, SimulationError, SimulationOptions};
 use flexrobot::output::{OutputKind, OutputPath};
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
@@ -47,7 +47,7 @@ pub fn stream_csv_keeping(
     options: &SimulationOptions,
     (columns, mut rest): (Option<&ColumnSelection>, impl RowSink),
     failure: fn(SimulationError) -> Failure,
-) -> Result<RunStats, Failure> {
+) -> Result<RunReport, Failure> {
     let cannot = |e: std::io::Error| failed(format!("cannot write {}: {e}", partial.display()));
     let mut w = BufWriter::new(File::create(partial).map_err(cannot)?);
     writeln!(
@@ -61,7 +61,7 @@ pub fn stream_csv_keeping(
     let run = sim.run_into(options, &mut (&mut csv, &mut rest));
     csv.finish().map_err(cannot)?;
     match run {
-        Ok(stats) => {
+        Ok(report) => {
             w.flush().map_err(cannot)?;
             drop(w);
             out.write(|dst| {
@@ -72,7 +72,7 @@ pub fn stream_csv_keeping(
             })
             .map_err(|e| failed(e.to_string()))?;
             std::fs::remove_file(partial).map_err(cannot)?;
-            Ok(stats)
+            Ok(report)
         }
         Err(e) => {
             let why = match (flexrobot::interrupt::requested(), &e) {

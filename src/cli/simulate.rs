@@ -4,8 +4,8 @@
 use super::args::{Gravity, drive_profile, drive_spec, values};
 use super::common::{Failure, bad, emit, failed, load, note, output_path, plot_path, progress_bar};
 use chain::{
-    ChainModel, Drive, EndPoint, Method, OutputTimes, Row, RowSink, RunStats, Signal, Simulation,
-    SimulationError, SimulationOption, SimulationOptions, Trajectory,
+    ChainModel, Drive, EndPoint, Method, OutputTimes, Row, RowSink, RunReport, RunStats, Signal,
+    Simulation, SimulationError, SimulationOption, SimulationOptions, Trajectory,
 };
 use flexrobot::bounds::{TRAJECTORY_MEMORY_LIMIT, TrajectoryShape, check_trajectory_memory};
 use flexrobot::output::{OutputKind, OutputPath};
@@ -265,7 +265,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
     }
     let elapsed = started.elapsed().as_secs_f64();
     drop(sim);
-    let Some(stats) = streamed? else {
+    let Some(report) = streamed? else {
         // Standard output was closed by its reader (`| head`): the run stopped there, as a pipe's writer does.
         note(&format!(
             "standard output closed at t = {} s; the run stopped there\n",
@@ -273,7 +273,11 @@ pub fn run(a: &SimulateArgs) -> Result<(), Failure> {
         ));
         return Ok(());
     };
-    emit(&summary.text(&stats, elapsed));
+    // On standard error, as the robot file's load warnings, and under --quiet too.
+    for w in &report.warnings {
+        eprintln!("{}: warning: {w}", a.robot.display());
+    }
+    emit(&summary.text(&report.stats, elapsed));
     if let Some(out) = &out {
         note(&format!(
             "wrote {} ({} rows, {} columns)\n",
@@ -300,7 +304,7 @@ fn stream_csv(
     sim: &mut Simulation<'_>,
     options: &SimulationOptions,
     (columns, mut rest): (Option<&chain::ColumnSelection>, impl RowSink),
-) -> Result<Option<RunStats>, Failure> {
+) -> Result<Option<RunReport>, Failure> {
     let mut outcome = None;
     let written = out.write(|w| {
         let mut csv = super::columns::writer(w, columns);
@@ -331,7 +335,7 @@ fn stream_csv(
             Err(failed(e.to_string()))
         }
         (Some(Err(e)), _) => Err(simulation_failure(e)),
-        (Some(Ok(stats)), Ok(())) => Ok(Some(stats)),
+        (Some(Ok(report)), Ok(())) => Ok(Some(report)),
         // The file could not be opened: the run never started.
         (None, written) => Err(failed(match written {
             Err(e) => e.to_string(),
@@ -497,12 +501,13 @@ fn prescribed_start(
 /// (rad) have a panel of their own.
 fn plot(out: &OutputPath, run: &Trajectory) -> Result<(), Failure> {
     use flexrobot::plot::{Panel, panels_by_magnitude, plot_panels};
-    let title = |what: &str| format!("{}: {what}", run.robot);
-    if run.flexible_links.is_empty() {
+    let title = |what: &str| format!("{}: {what}", run.header.robot);
+    if run.header.flexible_links.is_empty() {
         let series: Vec<(String, Vec<f64>)> = run
+            .header
             .joints
             .iter()
-            .zip(&run.joint_coordinates)
+            .zip(&run.header.joint_coordinates)
             .map(|(j, &c)| (j.clone(), run.q.iter().map(|q| q[c]).collect()))
             .collect();
         let label = "joint coordinate (rad or m)";
@@ -518,6 +523,7 @@ fn plot(out: &OutputPath, run: &Trajectory) -> Result<(), Failure> {
     let field = |p: usize, label: &str| Panel {
         y_label: label.into(),
         series: run
+            .header
             .flexible_links
             .iter()
             .enumerate()
@@ -538,10 +544,11 @@ fn plot(out: &OutputPath, run: &Trajectory) -> Result<(), Failure> {
         "tip deflection (m)",
         PANEL_RATIO,
     );
-    if !run.twisting_links.is_empty() {
+    if !run.header.twisting_links.is_empty() {
         panels.push(Panel {
             y_label: "tip twist (rad)".into(),
             series: run
+                .header
                 .twisting_links
                 .iter()
                 .enumerate()

@@ -256,6 +256,7 @@ fn summarise(
         .filter(|(_, t)| **t >= residual_from)
         .map(|(d, _)| d);
     let peak_torques = run
+        .header
         .joints
         .iter()
         .enumerate()

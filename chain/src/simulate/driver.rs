@@ -6,6 +6,7 @@ use super::options::OutputSchedule;
 use super::rhs::Rhs;
 use super::sink::{Row, RowSink};
 use super::trajectory::RunStats;
+use super::warning::DeflectionPeaks;
 use crate::end_point::EndPointProbe;
 use differential_equations::error::Error as OdeError;
 use differential_equations::interpolate::Interpolation;
@@ -42,6 +43,8 @@ pub(super) struct Driver<'d, 'a, 'm> {
     /// Whether the sink reads the rows' dynamics ([`RowSink::needs_dynamics`]): each row then evaluates
     /// it at its state; otherwise the row takes q and q̇ alone.
     pub(super) dynamics: bool,
+    /// Each flexible link's peak tip deflection so far, at the accepted steps and the output rows.
+    pub(super) peaks: DeflectionPeaks,
 }
 
 /// The parts of an output row that are not slices of the workspace, kept across rows.
@@ -252,20 +255,24 @@ impl Driver<'_, '_, '_> {
         Err(non_finite(t, &self.rhs.state_owner(k), quantity))
     }
 
-    /// Checks the tip deflections against the limit.
-    fn check_deflection(&self, t: f64, y: &[f64]) -> Result<(), SimulationError> {
-        let plan = &self.rhs.plan;
-        let Some(ratio) = plan.deflection_limit else {
-            return Ok(());
-        };
-        let model = self.rhs.model;
-        let mut s = self.rhs.scratch.borrow_mut();
-        self.rhs.fill_state(t, y, &mut s).map_err(Fault::error)?;
-        for (body, f) in model.flexible_bodies() {
+    /// Notes the tip deflections of the accepted state (t, y) in the peaks, and checks them against the
+    /// limit.
+    fn check_deflection(&mut self, t: f64, y: &[f64]) -> Result<(), SimulationError> {
+        let rhs = self.rhs;
+        let plan = &rhs.plan;
+        let model = rhs.model;
+        let mut s = rhs.scratch.borrow_mut();
+        rhs.fill_state(t, y, &mut s).map_err(Fault::error)?;
+        for (k, (body, f)) in model.flexible_bodies().enumerate() {
             let o = body.modal_offset;
-            let [w, v] = flexlink::tip_deflection(f, &s.q[o..o + f.modal_coordinates()]);
-            let deflection = w.hypot(v);
-            let limit = ratio * f.params().length;
+            let tip = flexlink::tip_deflection(f, &s.q[o..o + f.modal_coordinates()]);
+            let length = f.params().length;
+            self.peaks.note(k, t, tip, length);
+            let Some(ratio) = plan.deflection_limit else {
+                continue;
+            };
+            let deflection = tip[0].hypot(tip[1]);
+            let limit = ratio * length;
             if deflection > limit {
                 return Err(SimulationError::DeflectionLimit {
                     time: t,
@@ -335,6 +342,9 @@ impl Driver<'_, '_, '_> {
                 let o = body.modal_offset;
                 flexlink::tip_deflection(f, &s.q[o..o + f.modal_coordinates()])
             }));
+        for (k, ((_, f), &tip)) in model.flexible_bodies().zip(&b.tip_deflections).enumerate() {
+            self.peaks.note(k, t, tip, f.params().length);
+        }
         b.tip_twists.clear();
         b.tip_twists.extend(
             model

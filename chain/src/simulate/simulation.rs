@@ -9,6 +9,7 @@ use super::rhs::{Plan, Rhs};
 use super::sink::{RowSink, TrajectoryHeader};
 use super::structured::{ModalTangent, StructuredOde, StructuredSource};
 use super::trajectory::{RunStats, Trajectory};
+use super::warning::{DeflectionPeaks, RunReport};
 use crate::algorithm::static_equilibrium::{
     EquilibriumOptions, modal_coordinates, static_equilibrium,
 };
@@ -154,19 +155,23 @@ impl<'m> Simulation<'m> {
     }
 
     /// Runs the simulation from t = 0 to `options.t_end` and holds the whole trajectory (a
-    /// [`Trajectory`] taking every row of [`Simulation::run_into`]).
+    /// [`Trajectory`] taking every row of [`Simulation::run_into`], with its statistics and warnings).
     ///
     /// # Errors
     /// As [`Simulation::run_into`] (a held trajectory never refuses a row).
     pub fn run(&mut self, options: &SimulationOptions) -> Result<Trajectory, SimulationError> {
         let mut trajectory = Trajectory::with_header(TrajectoryHeader::default());
-        trajectory.stats = self.run_into(options, &mut trajectory)?;
+        let report = self.run_into(options, &mut trajectory)?;
+        trajectory.stats = report.stats;
+        trajectory.warnings = report.warnings;
         Ok(trajectory)
     }
 
     /// Runs the simulation from t = 0 to `options.t_end`, handing `sink` the header and then each output
-    /// row as it is computed, in time order; returns the integrator statistics. A sink that writes its
-    /// rows away keeps the run's memory independent of the number of rows.
+    /// row as it is computed, in time order; returns the integrator statistics and the run's warnings
+    /// ([`SimulationWarning`](super::SimulationWarning): each flexible link whose tip deflection, at an
+    /// accepted step or an output row, went beyond [`MEASURED_DEFLECTION_RANGE`](super::MEASURED_DEFLECTION_RANGE)).
+    /// A sink that writes its rows away keeps the run's memory independent of the number of rows.
     ///
     /// # Errors
     /// [`SimulationError::InvalidOption`], [`SimulationError::InitialState`] or
@@ -179,7 +184,7 @@ impl<'m> Simulation<'m> {
         &mut self,
         options: &SimulationOptions,
         sink: &mut dyn RowSink,
-    ) -> Result<RunStats, SimulationError> {
+    ) -> Result<RunReport, SimulationError> {
         let outputs = validate(options)?;
         let model = self.model;
         let nq = model.nq();
@@ -243,6 +248,7 @@ impl<'m> Simulation<'m> {
             row: RowBuffers::default(),
             end_point: EndPointProbe::new(model, self.end_point.clone()),
             dynamics,
+            peaks: DeflectionPeaks::new(model.flexible_bodies().count()),
         };
         // The segments: the controller's sample intervals, or the whole run.
         let bounds: Vec<f64> = match &self.controller {
@@ -352,7 +358,12 @@ impl<'m> Simulation<'m> {
         if let Some(p) = driver.progress.as_mut() {
             p(1.0);
         }
-        Ok(driver.stats)
+        Ok(RunReport {
+            stats: driver.stats,
+            warnings: driver
+                .peaks
+                .warnings(model.flexible_bodies().map(|(b, _)| b.name.as_str())),
+        })
     }
 
     /// q0 with its modal coordinates at the static equilibrium for the joint coordinates at t = 0

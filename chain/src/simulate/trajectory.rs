@@ -3,6 +3,7 @@
 
 use super::csv::CsvWriter;
 use super::sink::{Row, RowSink, TrajectoryHeader};
+use super::warning::SimulationWarning;
 use std::io::Write;
 
 /// Integrator statistics of a run.
@@ -28,27 +29,13 @@ pub struct RunStats {
 }
 
 /// The result of a run, sampled at the output times. Per-time rows are indexed `[k][…]` with k the output
-/// index.
+/// index; the columns of each are named by `header`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
-    /// Robot name.
-    pub robot: String,
-    /// The generalised coordinates' names (the columns of `q`, `qd`, `qdd`).
-    pub coordinate_names: Vec<String>,
-    /// The moving joints, in coordinate order (the columns of `joint_torques`).
-    pub joints: Vec<String>,
-    /// Each joint's coordinate index.
-    pub joint_coordinates: Vec<usize>,
-    /// Whether each joint's motion is prescribed.
-    pub prescribed: Vec<bool>,
-    /// The voltage-driven joints (the columns of `motor_currents`).
-    pub motors: Vec<String>,
-    /// The flexible links (the columns of `tip_deflections`).
-    pub flexible_links: Vec<String>,
-    /// The twisting flexible links, a subset of `flexible_links` (the columns of `tip_twists`).
-    pub twisting_links: Vec<String>,
-    /// The end point reported in `end_point_positions` ([`EndFrame::label`](crate::EndFrame::label)).
-    pub end_point: String,
+    /// The names of the columns: the coordinates of `q`, `qd`, `qdd`; the joints of `joint_torques`;
+    /// the motors of `motor_currents`; the links of `tip_deflections` and `tip_twists`; the end point of
+    /// `end_point_positions`.
+    pub header: TrajectoryHeader,
     /// Output times (s).
     pub times: Vec<f64>,
     /// Coordinates.
@@ -79,6 +66,8 @@ pub struct Trajectory {
     pub integrals: Vec<Vec<f64>>,
     /// Integrator statistics.
     pub stats: RunStats,
+    /// What the run should tell its reader ([`SimulationWarning`]).
+    pub warnings: Vec<SimulationWarning>,
 }
 
 impl Trajectory {
@@ -94,39 +83,20 @@ impl Trajectory {
 
     /// The index of the coordinate called `name`.
     pub fn coordinate(&self, name: &str) -> Option<usize> {
-        self.coordinate_names.iter().position(|n| n == name)
+        self.header.coordinate_names.iter().position(|n| n == name)
     }
 
     /// The driving torque of the prescribed joint `joint` at every output time (`None` if it is not a
     /// prescribed joint).
     pub fn driving_torque(&self, joint: &str) -> Option<Vec<f64>> {
-        let j = self.joints.iter().position(|n| n == joint)?;
-        self.prescribed[j].then(|| self.joint_torques.iter().map(|r| r[j]).collect())
+        let j = self.header.joints.iter().position(|n| n == joint)?;
+        self.header.prescribed[j].then(|| self.joint_torques.iter().map(|r| r[j]).collect())
     }
 
     /// An empty trajectory with the columns of `header`.
     pub fn with_header(header: TrajectoryHeader) -> Self {
-        let TrajectoryHeader {
-            robot,
-            coordinate_names,
-            joints,
-            joint_coordinates,
-            prescribed,
-            motors,
-            flexible_links,
-            twisting_links,
-            end_point,
-        } = header;
         Self {
-            robot,
-            coordinate_names,
-            joints,
-            joint_coordinates,
-            prescribed,
-            motors,
-            flexible_links,
-            twisting_links,
-            end_point,
+            header,
             times: Vec::new(),
             q: Vec::new(),
             qd: Vec::new(),
@@ -140,21 +110,7 @@ impl Trajectory {
             end_point_rotation_errors: Vec::new(),
             integrals: Vec::new(),
             stats: RunStats::default(),
-        }
-    }
-
-    /// The names of the columns, as a sink receives them.
-    pub fn header(&self) -> TrajectoryHeader {
-        TrajectoryHeader {
-            robot: self.robot.clone(),
-            coordinate_names: self.coordinate_names.clone(),
-            joints: self.joints.clone(),
-            joint_coordinates: self.joint_coordinates.clone(),
-            prescribed: self.prescribed.clone(),
-            motors: self.motors.clone(),
-            flexible_links: self.flexible_links.clone(),
-            twisting_links: self.twisting_links.clone(),
-            end_point: self.end_point.clone(),
+            warnings: Vec::new(),
         }
     }
 
@@ -184,27 +140,26 @@ impl Trajectory {
     /// # Errors
     /// The sink's I/O error.
     pub fn replay(&self, sink: &mut impl RowSink) -> std::io::Result<()> {
-        sink.begin(&self.header())?;
+        sink.begin(&self.header)?;
         (0..self.len()).try_for_each(|k| sink.row(&self.row(k)))
     }
 
     /// The CSV header ([`TrajectoryHeader::csv_header`]).
     pub fn csv_header(&self) -> Vec<String> {
-        self.header().csv_header()
+        self.header.csv_header()
     }
 
     /// The CSV row of output `k`, in the order of [`Trajectory::csv_header`].
     pub fn csv_row(&self, k: usize) -> Vec<f64> {
-        let header = self.header();
+        let header = &self.header;
         let mut r = Vec::new();
-        self.row(k)
-            .extend_csv(&header, &header.csv_layout(), &mut r);
+        self.row(k).extend_csv(header, &header.csv_layout(), &mut r);
         r
     }
 
     /// The time series of the CSV column `name` (see [`Trajectory::csv_header`]).
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
-        let header = self.header();
+        let header = &self.header;
         let i = header.csv_header().iter().position(|h| h == name)?;
         let layout = header.csv_layout();
         let mut row = Vec::new();
@@ -212,7 +167,7 @@ impl Trajectory {
             (0..self.len())
                 .map(|k| {
                     row.clear();
-                    self.row(k).extend_csv(&header, &layout, &mut row);
+                    self.row(k).extend_csv(header, &layout, &mut row);
                     row[i]
                 })
                 .collect(),
@@ -231,13 +186,15 @@ impl Trajectory {
     }
 }
 
-/// The held trajectory as a sink: [`RowSink::begin`] empties it and takes the header's columns, and
-/// every row is appended.
+/// The held trajectory as a sink: [`RowSink::begin`] empties its rows and takes the header's columns
+/// (its statistics and warnings stay), and every row is appended.
 impl RowSink for Trajectory {
     fn begin(&mut self, header: &TrajectoryHeader) -> std::io::Result<()> {
         let stats = self.stats;
+        let warnings = std::mem::take(&mut self.warnings);
         *self = Trajectory::with_header(header.clone());
         self.stats = stats;
+        self.warnings = warnings;
         Ok(())
     }
 
