@@ -7,9 +7,9 @@ numbers are the same. See docs/python.md.
 """
 
 from ._core import __version__
-from ._core import LoadError, SimulationError
+from ._core import DeflectionRangeWarning, LoadError, SimulationError
 from ._core import Robot, load
-from ._core import Trajectory
+from ._core import RunWarning, Trajectory
 from ._core import LinearModel, lqr
 from ._core import Modes
 from ._core import PaperServo, paper
@@ -17,11 +17,13 @@ from .study import CompareResult, StudyResult, compare, sweep
 
 __all__ = [
     "CompareResult",
+    "DeflectionRangeWarning",
     "LinearModel",
     "LoadError",
     "Modes",
     "PaperServo",
     "Robot",
+    "RunWarning",
     "SimulationError",
     "StudyResult",
     "Trajectory",

@@ -30,6 +30,32 @@ class SimulationError(RuntimeError):
     coordinate: str | None
     """The coordinate (or joint) the error names."""
 
+class DeflectionRangeWarning(UserWarning):
+    """A flexible link's tip deflected beyond 5 % of its length, the range the second-order model was
+    measured over (docs/model.md §6.9); issued once per such link by ``Robot.simulate``."""
+
+class RunWarning:
+    """One of ``Trajectory.warnings``: what the run should tell its reader; ``str()`` is the message."""
+
+    @property
+    def kind(self) -> str:
+        """``"deflection_beyond_range"``."""
+    @property
+    def link(self) -> str:
+        """The flexible link."""
+    @property
+    def peak(self) -> float:
+        """The peak tip deflection |[w(L), v(L)]| / L, a fraction of the link's length."""
+    @property
+    def time(self) -> float:
+        """Time of the peak (s)."""
+    @property
+    def limit(self) -> float:
+        """The measured range it exceeded, a fraction of the length (0.05)."""
+    @property
+    def message(self) -> str:
+        """The command line's message."""
+
 class Trajectory:
     """A run's rows in the columns of ``flexrobot simulate --out``'s CSV."""
 
@@ -39,6 +65,9 @@ class Trajectory:
     @property
     def stats(self) -> dict[str, int]:
         """accepted_steps, rejected_steps, evaluations."""
+    @property
+    def warnings(self) -> list[RunWarning]:
+        """What the run should tell its reader (each also issued as a ``DeflectionRangeWarning``)."""
     def __getitem__(self, name: str) -> npt.NDArray[np.float64]:
         """The column ``name`` (``"t"``, ``"q:motor"``, ``"tip_w:beam"``) as a 1-D array."""
     def __contains__(self, name: str) -> bool: ...

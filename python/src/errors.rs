@@ -2,7 +2,7 @@
 //! library names a place, that place as attributes (`.line`, `.element`, `.time`, `.coordinate`).
 
 use pyo3::create_exception;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 
 create_exception!(
@@ -19,12 +19,24 @@ create_exception!(
     "A run that could not be completed. `.time` (s) and `.coordinate` name where it stopped (None where \
      the error has none); the message is the command line's."
 );
+create_exception!(
+    _core,
+    DeflectionRangeWarning,
+    PyUserWarning,
+    "A run whose flexible link's tip deflected beyond the range the second-order beam model was measured \
+     over (5 % of the link's length, docs/model.md §6.9): issued once per such link by `Robot.simulate`, \
+     whose `Trajectory.warnings` holds the same warnings with their link, peak, time and limit."
+);
 
-/// Adds the exception types to the module.
+/// Adds the exception and warning types to the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("LoadError", py.get_type::<LoadError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
+    m.add(
+        "DeflectionRangeWarning",
+        py.get_type::<DeflectionRangeWarning>(),
+    )?;
     Ok(())
 }
 

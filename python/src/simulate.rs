@@ -6,13 +6,14 @@ use crate::errors;
 use crate::robot::Robot;
 use flexrobot::chain::{
     Controller, CsvTable, Drive, EndPoint, OutputTimes, Profile, Signal, Simulation,
-    SimulationError, SimulationOptions,
+    SimulationError, SimulationOptions, SimulationWarning,
 };
 use flexrobot::run::{Integrator, MethodError, MethodRequest, check_prescribed_start};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::ffi::CString;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -23,6 +24,7 @@ pub(crate) struct Trajectory {
     accepted_steps: usize,
     rejected_steps: usize,
     evaluations: usize,
+    warnings: Vec<Py<RunWarning>>,
 }
 
 #[pymethods]
@@ -41,6 +43,13 @@ impl Trajectory {
         d.set_item("rejected_steps", self.rejected_steps)?;
         d.set_item("evaluations", self.evaluations)?;
         Ok(d)
+    }
+
+    /// What the run should tell its reader (`RunWarning`s; each was also issued as a
+    /// `DeflectionRangeWarning`).
+    #[getter]
+    fn warnings(&self, py: Python<'_>) -> Vec<Py<RunWarning>> {
+        self.warnings.iter().map(|w| w.clone_ref(py)).collect()
     }
 
     /// The column `name` as a 1-D array (one value per output time).
@@ -97,6 +106,75 @@ impl Trajectory {
             self.table.columns.len()
         )
     }
+}
+
+/// A run's warning (the library's `SimulationWarning`): a flexible link whose tip deflection |[w(L),
+/// v(L)]| / L peaked at `peak` (a fraction of its length) at `time` s, beyond `limit` (docs/model.md
+/// §6.9). `str()` is the command line's message.
+#[pyclass(module = "flexrobot", frozen, get_all)]
+pub(crate) struct RunWarning {
+    /// What it is about: `"deflection_beyond_range"`.
+    kind: &'static str,
+    /// The flexible link.
+    link: String,
+    /// The peak tip deflection as a fraction of the link's length.
+    peak: f64,
+    /// Time of the peak (s).
+    time: f64,
+    /// The measured range it exceeded, a fraction of the length.
+    limit: f64,
+    /// The message.
+    message: String,
+}
+
+#[pymethods]
+impl RunWarning {
+    fn __str__(&self) -> String {
+        self.message.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "RunWarning(kind={:?}, link={:?}, peak={:?}, time={:?}, limit={:?})",
+            self.kind, self.link, self.peak, self.time, self.limit
+        )
+    }
+}
+
+impl RunWarning {
+    /// The Python form of `w`; `None` for a kind this package does not know yet.
+    fn of(w: &SimulationWarning) -> Option<Self> {
+        match w {
+            SimulationWarning::DeflectionBeyondRange {
+                link,
+                peak,
+                time,
+                limit,
+                ..
+            } => Some(Self {
+                kind: "deflection_beyond_range",
+                link: link.clone(),
+                peak: *peak,
+                time: *time,
+                limit: *limit,
+                message: w.to_string(),
+            }),
+            _ => None,
+        }
+    }
+}
+
+/// The run's warnings as `RunWarning`s, each issued with `warnings.warn(message,
+/// DeflectionRangeWarning)` (an error when the warning filter turns it into one).
+fn issue_warnings(py: Python<'_>, warnings: &[SimulationWarning]) -> PyResult<Vec<Py<RunWarning>>> {
+    let category = py.get_type::<errors::DeflectionRangeWarning>();
+    let mut out = Vec::with_capacity(warnings.len());
+    for w in warnings.iter().filter_map(RunWarning::of) {
+        let message = CString::new(w.message.clone()).map_err(|e| errors::bad(e.to_string()))?;
+        PyErr::warn(py, category.as_any(), &message, 1)?;
+        out.push(Py::new(py, w)?);
+    }
+    Ok(out)
 }
 
 /// The drives of `prescribe`, `torque` and `voltage`: joint name → profile text (`cycloidal:1.57,1`) or
@@ -389,15 +467,17 @@ impl Robot {
                 return Err(e);
             }
         }
-        let (table, stats) = run.map_err(|(e, place)| match place {
+        let (table, report) = run.map_err(|(e, place)| match place {
             Some(place) => errors::bad(format!("{place}: {e}")),
             None => errors::simulation_error(py, &e),
         })?;
+        let warnings = issue_warnings(py, &report.warnings)?;
         Ok(Trajectory {
             table,
-            accepted_steps: stats.accepted_steps,
-            rejected_steps: stats.rejected_steps,
-            evaluations: stats.evaluations,
+            accepted_steps: report.stats.accepted_steps,
+            rejected_steps: report.stats.rejected_steps,
+            evaluations: report.stats.evaluations,
+            warnings,
         })
     }
 }
@@ -405,5 +485,6 @@ impl Robot {
 /// Adds `Trajectory`.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Trajectory>()?;
+    m.add_class::<RunWarning>()?;
     Ok(())
 }
