@@ -17,8 +17,8 @@ pub enum SimulationWarning {
     /// ([`MEASURED_DEFLECTION_RANGE`]) during the run: the model was not measured that far
     /// (docs/model.md §6.9). Named once per link, at its peak over the accepted steps and output rows.
     #[error(
-        "flexible link `{link}`: the tip deflected {:.2} % of the link's length at t = {time} s, beyond \
-         the {:.0} % up to which the second-order beam model was measured against an exact beam \
+        "flexible link `{link}`: the tip deflected {:.2} % of the link's length at t = {time:.6} s, \
+         beyond the {:.0} % up to which the second-order beam model was measured against an exact beam \
          (docs/model.md §6.9)",
         .peak * 100.0, .limit * 100.0
     )]
