@@ -4,7 +4,10 @@
 //! share of coordinates (the time ratio to the torsion-free model at most the ratio of the coordinate
 //! counts, for forward dynamics that of nq, for [A B] that of the states). Figures in `BENCHMARKS.md`.
 
-use chain::{ChainModel, ChainWorkspace, forward_dynamics, from_str};
+use chain::{
+    ChainModel, ChainWorkspace, SPLIT_TOLERANCE, flexible_inertials, forward_dynamics, from_str,
+    link_rigid_limit,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
@@ -12,20 +15,50 @@ use std::time::Duration;
 mod common;
 use common::{state, torque_linearization};
 
-/// The shipped robot `file` with `modes_t` twist modes on every beam.
+/// The shipped robot `file` with `modes_t` twist modes on every beam; each beam link's `<inertial>` (the
+/// beam's rigid limit in the shipped files) then takes the sections' polar inertia ρI_pL into its ixx, so
+/// that it stays the twisting beam's rigid limit (`docs/urdf-extension.md`).
 fn twisting(file: &str, modes_t: usize) -> ChainModel {
     let text = testkit::robots::robot_text(file);
     let text = if modes_t == 0 {
         text
     } else {
-        text.replace("<flex:beam ", &format!("<flex:beam modes_t=\"{modes_t}\" "))
+        let text = text
+            .replace("<flex:beam ", &format!("<flex:beam modes_t=\"{modes_t}\" "))
             .replace(
                 "<flex:material youngs_modulus=\"70e9\" density=\"2700\"/>",
                 "<flex:material youngs_modulus=\"70e9\" density=\"2700\" shear_modulus=\"26e9\"/>",
-            )
+            );
+        with_beam_inertials(&text)
     };
     let robot = from_str(&text).expect("the twisting variant loads");
     ChainModel::new(&robot, [0.0, 0.0, -9.81]).expect("model builds")
+}
+
+/// `text` with the `<inertia>` of every flexible link that is its beam alone rewritten to the beam's
+/// rigid limit.
+fn with_beam_inertials(text: &str) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    for l in flexible_inertials(text).expect("the twisting variant parses") {
+        let Some(w) = &l.written else { continue };
+        let limit = link_rigid_limit(&l.beam, None);
+        if (w.mass - limit.mass).abs() > SPLIT_TOLERANCE * w.mass {
+            continue; // an attachment: not in the benchmarked files
+        }
+        let inertia = lines[l.line as usize..]
+            .iter_mut()
+            .find(|s| s.trim_start().starts_with("<inertia "))
+            .expect("an <inertial> has its <inertia>");
+        let names = ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"];
+        let values: Vec<String> = names
+            .iter()
+            .zip(limit.inertia)
+            .map(|(n, v)| format!("{n}=\"{v:?}\""))
+            .collect();
+        let indent = &inertia[..inertia.len() - inertia.trim_start().len()];
+        *inertia = format!("{indent}<inertia {}/>", values.join(" "));
+    }
+    lines.join("\n")
 }
 
 fn bench(c: &mut Criterion) {
