@@ -60,19 +60,23 @@ pub(crate) struct CouplingForm {
     pub moment2: [DMatrix<f64>; 3],
     /// `false` when σ vanishes identically (no tip-body first moment): its products are skipped.
     pub has_moment: bool,
-    /// The nonzero entries of Bᵢ − Bᵢᵀ, Bᵢ, Kᵢⱼ and G₂,ᵢ, which [`Self::add_rows`] multiplies (built by
+    /// The nonzero entries of Bᵢ − Bᵢᵀ, Bᵢ, bᵢ, Kᵢⱼ, kᵢⱼ, G₁,ᵢ and G₂,ᵢ, which [`Self::add_rows`] multiplies (built by
     /// [`Self::finish`]).
     sparse: SparseForm,
 }
 
-/// The matrices of the rows' products by their nonzero entries: the sections' form fills a few blocks of
-/// each n × n matrix (a pair of planes, or the twist against one plane), so the dense products would
-/// spend most of their work on zeros.
+/// The products of [`CouplingForm::add_rows`] by the matrices' and vectors' nonzero entries: the
+/// sections' form fills a few blocks of each n × n matrix (a pair of planes, or the twist against one
+/// plane) and a few entries of each vector, so the dense products would spend most of their work on
+/// zeros. Each product is a list of rows over one flat list of entries.
 #[derive(Debug, Clone, PartialEq, Default)]
 struct SparseForm {
     skew: [SparseRows; 3],
     gyro: [SparseRows; 3],
+    rate: [SparseVector; 3],
     stiff: [SparseRows; 6],
+    force: [SparseVector; 6],
+    moment1: [SparseVector; 3],
     moment2: [SparseRows; 3],
 }
 
@@ -82,32 +86,68 @@ struct SparseForm {
 /// entry, as `kernels.rs` does for dense blocks).
 #[derive(Debug, Clone, PartialEq, Default)]
 struct SparseRows {
-    /// (row, [(column, value)]) for every row with a nonzero entry.
-    rows: Vec<(usize, Vec<(usize, f64)>)>,
+    /// (row, end of its entries in `entries`) for every row with a nonzero entry; a row's entries start
+    /// where the previous row's end.
+    rows: Vec<(usize, usize)>,
+    /// (column, value), row after row.
+    entries: Vec<(usize, f64)>,
 }
 
 impl SparseRows {
     fn new(m: &DMatrix<f64>) -> Self {
-        let rows = (0..m.nrows())
-            .filter_map(|i| {
-                let row: Vec<(usize, f64)> = (0..m.ncols())
+        let mut out = Self::default();
+        for i in 0..m.nrows() {
+            let before = out.entries.len();
+            out.entries.extend(
+                (0..m.ncols())
                     .filter(|&j| m[(i, j)] != 0.0)
-                    .map(|j| (j, m[(i, j)]))
-                    .collect();
-                (!row.is_empty()).then_some((i, row))
-            })
-            .collect();
-        Self { rows }
+                    .map(|j| (j, m[(i, j)])),
+            );
+            if out.entries.len() > before {
+                out.rows.push((i, out.entries.len()));
+            }
+        }
+        out
     }
 
     /// out += c·(M x). Performs no heap allocation.
+    #[inline]
     fn add_product<S: Scalar>(&self, x: &[S], c: &S, out: &mut [S]) {
-        for (i, row) in &self.rows {
+        let mut start = 0;
+        for &(i, end) in &self.rows {
             let mut acc = S::zero();
-            for &(j, v) in row {
-                acc.add_scaled(&x[j], v);
+            for (j, v) in &self.entries[start..end] {
+                acc.add_scaled(&x[*j], *v);
             }
-            out[*i] += acc * c;
+            out[i] += acc * c;
+            start = end;
+        }
+    }
+}
+
+/// A constant vector stored by its nonzero entries, for out += c·v.
+#[derive(Debug, Clone, PartialEq, Default)]
+struct SparseVector {
+    /// (index, value).
+    entries: Vec<(usize, f64)>,
+}
+
+impl SparseVector {
+    fn new(v: &DVector<f64>) -> Self {
+        let entries = v
+            .iter()
+            .enumerate()
+            .filter(|(_, x)| **x != 0.0)
+            .map(|(i, x)| (i, *x))
+            .collect();
+        Self { entries }
+    }
+
+    /// out += c·v. Performs no heap allocation.
+    #[inline]
+    fn add_scaled<S: Scalar>(&self, c: &S, out: &mut [S]) {
+        for (i, v) in &self.entries {
+            out[*i].add_scaled(c, *v);
         }
     }
 }
@@ -154,7 +194,10 @@ impl CouplingForm {
         self.sparse = SparseForm {
             skew: self.skew.each_ref().map(SparseRows::new),
             gyro: self.gyro.each_ref().map(SparseRows::new),
+            rate: self.rate.each_ref().map(SparseVector::new),
             stiff: self.stiff.each_ref().map(SparseRows::new),
+            force: self.force.each_ref().map(SparseVector::new),
+            moment1: self.moment1.each_ref().map(SparseVector::new),
             moment2: self.moment2.each_ref().map(SparseRows::new),
         };
         self
@@ -203,24 +246,21 @@ impl CouplingForm {
         for i in 0..3 {
             sp.skew[i].add_product(eta_dot, &omega[i], out);
             sp.gyro[i].add_product(eta, &omega_dot[i], out);
-            for (o, b) in out.iter_mut().zip(self.rate[i].iter()) {
-                o.add_scaled(&omega_dot[i], *b);
-            }
+            sp.rate[i].add_scaled(&omega_dot[i], out);
         }
         for (p, &(i, j)) in PAIRS.iter().enumerate() {
+            if sp.stiff[p].rows.is_empty() && sp.force[p].entries.is_empty() {
+                continue; // a pair the form does not hold (a structural zero, not a value)
+            }
             let w = omega[i].clone() * &omega[j] * if i == j { -1.0 } else { -2.0 };
             sp.stiff[p].add_product(eta, &w, out);
-            for (o, k) in out.iter_mut().zip(self.force[p].iter()) {
-                o.add_scaled(&w, *k);
-            }
+            sp.force[p].add_scaled(&w, out);
         }
         if self.has_moment {
             for i in 0..3 {
                 let minus_g = -gravity[i].clone();
                 sp.moment2[i].add_product(eta, &minus_g, out);
-                for (o, g) in out.iter_mut().zip(self.moment1[i].iter()) {
-                    o.add_scaled(&minus_g, *g);
-                }
+                sp.moment1[i].add_scaled(&minus_g, out);
             }
         }
     }

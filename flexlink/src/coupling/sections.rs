@@ -109,18 +109,25 @@ pub struct PolarMomentum<S> {
 fn bilinear<S: Scalar>(x: &[S], m: &DMatrix<f64>, y: &[S]) -> S {
     let mut acc = S::zero();
     for (i, xi) in x.iter().enumerate() {
-        let mut row = S::zero();
-        for (j, yj) in y.iter().enumerate() {
-            row.add_scaled(yj, m[(i, j)]);
-        }
-        acc += row * xi;
+        acc += row_product(m, i, y) * xi;
     }
     acc
 }
 
+/// (M y)ᵢ for a constant M (only the leading y.len() columns are used).
+#[inline]
+fn row_product<S: Scalar>(m: &DMatrix<f64>, i: usize, y: &[S]) -> S {
+    let mut row = S::zero();
+    for (j, yj) in y.iter().enumerate() {
+        row.add_scaled(yj, m[(i, j)]);
+    }
+    row
+}
+
 /// The sections' polar inertia, relative momentum and their rates ([`PolarMomentum`]) at the modal
 /// coordinates `qp` = [q; p; r], rates `qpd` and accelerations `qpdd` (each of length n_w + n_v + n_t).
-/// Performs no heap allocation.
+/// Each row product of S_w, S_v, S_wv, C_w and C_v by a vector is formed once and enters every
+/// bilinear form that shares it (module docs). Performs no heap allocation.
 pub fn polar_momentum<S: Scalar>(
     link: &FlexibleLink,
     qp: &[S],
@@ -153,32 +160,71 @@ pub fn polar_momentum<S: Scalar>(
         &link.integrals(crate::Plane::W).slope,
         &link.integrals(crate::Plane::V).slope,
     );
+    let z = S::zero;
+    // The bilinear forms xᵀMy, summed over the rows of M in order: qᵀS_w q, qᵀS_w q̇; qᵀS_wv p,
+    // q̇ᵀS_wv p, q̈ᵀS_wv p, qᵀS_wv ṗ, q̇ᵀS_wv ṗ; qᵀC_w ṙ, q̇ᵀC_w ṙ, qᵀC_w r̈.
+    let (mut sww, mut sww_d) = (z(), z());
+    let (mut swv, mut qd_swv_p, mut qdd_swv_p, mut q_swv_pd, mut qd_swv_pd) =
+        (z(), z(), z(), z(), z());
+    let (mut q_cw_rd, mut qd_cw_rd, mut q_cw_rdd) = (z(), z(), z());
+    for i in 0..nw {
+        let (w_q, w_qd) = (row_product(s_w, i, q), row_product(s_w, i, qd));
+        let (wv_p, wv_pd) = (
+            row_product(&t.slope_wv, i, p),
+            row_product(&t.slope_wv, i, pd),
+        );
+        let (cw_rd, cw_rdd) = (
+            row_product(&t.slope_w, i, rd),
+            row_product(&t.slope_w, i, rdd),
+        );
+        sww += w_q * &q[i];
+        sww_d += w_qd * &q[i];
+        swv += wv_p.clone() * &q[i];
+        qd_swv_p += wv_p.clone() * &qd[i];
+        qdd_swv_p += wv_p * &qdd[i];
+        q_swv_pd += wv_pd.clone() * &q[i];
+        qd_swv_pd += wv_pd * &qd[i];
+        q_cw_rd += cw_rd.clone() * &q[i];
+        qd_cw_rd += cw_rd * &qd[i];
+        q_cw_rdd += cw_rdd * &q[i];
+    }
+    // pᵀS_v p, pᵀS_v ṗ; pᵀC_v ṙ, ṗᵀC_v ṙ, pᵀC_v r̈.
+    let (mut svv, mut svv_d) = (z(), z());
+    let (mut p_cv_rd, mut pd_cv_rd, mut p_cv_rdd) = (z(), z(), z());
+    for i in 0..nv {
+        let (v_p, v_pd) = (row_product(s_v, i, p), row_product(s_v, i, pd));
+        let (cv_rd, cv_rdd) = (
+            row_product(&t.slope_v, i, rd),
+            row_product(&t.slope_v, i, rdd),
+        );
+        svv += v_p * &p[i];
+        svv_d += v_pd * &p[i];
+        p_cv_rd += cv_rd.clone() * &p[i];
+        pd_cv_rd += cv_rd * &pd[i];
+        p_cv_rdd += cv_rdd * &p[i];
+    }
+    let (sww_d, svv_d) = (sww_d * 2.0, svv_d * 2.0);
     let dot = |a: &[f64], x: &[S]| crate::kernels::dot_const(a, x);
     let (phi_w, phi_v) = (k.w.tip_value.as_slice(), k.v.tip_value.as_slice());
-    let (sww_d, svv_d) = (bilinear(q, s_w, qd) * 2.0, bilinear(p, s_v, pd) * 2.0);
-    let swv_d = bilinear(qd, &t.slope_wv, p) + bilinear(q, &t.slope_wv, pd);
-    let (w_ld, v_ld) = (dot(phi_w, qd), dot(phi_v, pd));
     let sym = |d: [S; 3], o: [S; 3]| {
         let [a, b, c] = d;
         let [xy, xz, yz] = o;
         Matrix3::new(a, xy.clone(), xz.clone(), xy, b, yz.clone(), xz, yz, c).map(|x| x * jp)
     };
-    let inertia = polar_inertia(link, qp);
+    let inertia = sym(
+        [-(sww.clone() + &svv) + link.params().length, sww, svv],
+        [dot(phi_w, q), dot(phi_v, p), swv],
+    );
     let inertia_rate = sym(
         [-(sww_d.clone() + &svv_d), sww_d, svv_d],
-        [w_ld, v_ld, swv_d],
+        [dot(phi_w, qd), dot(phi_v, pd), qd_swv_p.clone() + &q_swv_pd],
     );
     let m_chi = t.integral.as_slice();
-    let relative = Vector3::new(
-        dot(m_chi, rd) + bilinear(qd, &t.slope_wv, p),
-        bilinear(q, &t.slope_w, rd),
-        bilinear(p, &t.slope_v, rd),
-    )
-    .map(|x| x * jp);
+    let relative = Vector3::new(dot(m_chi, rd) + &qd_swv_p, q_cw_rd, p_cv_rd).map(|x| x * jp);
     let relative_rate = Vector3::new(
-        dot(m_chi, rdd) + bilinear(qdd, &t.slope_wv, p) + bilinear(qd, &t.slope_wv, pd),
-        bilinear(qd, &t.slope_w, rd) + bilinear(q, &t.slope_w, rdd),
-        bilinear(pd, &t.slope_v, rd) + bilinear(p, &t.slope_v, rdd),
+        dot(m_chi, rdd) + qdd_swv_p + qd_swv_pd,
+        qd_cw_rd + q_cw_rdd,
+        pd_cv_rd + p_cv_rdd,
     )
     .map(|x| x * jp);
     PolarMomentum {
