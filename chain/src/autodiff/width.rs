@@ -1,14 +1,14 @@
 //! The one dispatch from a number of derivative directions to [`Jet`](super::Jet) widths: passes of the
 //! narrowest width that holds the directions left, each width's scratch built on first use and reused.
 //!
-//! The widths step by 4 up to 24, then by 2 to 28, then by 4 to 40: a pass costs about its width plus a
+//! The widths step by 4 up to 24, then by 2 to 36, then by 4 to 40: a pass costs about its width plus a
 //! fixed part (the values, which every pass computes again), so the steps bound the wasted directions,
 //! the widest pass holds a multi-link arm's states and inputs with its twist modes in one pass, and the
 //! set is small enough to compile once per width. Each direction of a
 //! jet is computed by the same operations whatever the width, so the split changes no result.
 
 /// The widths a pass may take, ascending.
-const WIDTHS: [usize; 10] = [4, 8, 12, 16, 20, 24, 26, 28, 32, 36];
+const WIDTHS: [usize; 12] = [4, 8, 12, 16, 20, 24, 26, 28, 30, 32, 34, 36];
 /// The widest pass.
 const WIDEST: usize = 40;
 
@@ -42,7 +42,9 @@ pub(crate) struct ByWidth<F: Family> {
     w24: Option<F::At<24>>,
     w26: Option<F::At<26>>,
     w28: Option<F::At<28>>,
+    w30: Option<F::At<30>>,
     w32: Option<F::At<32>>,
+    w34: Option<F::At<34>>,
     w36: Option<F::At<36>>,
     w40: Option<F::At<40>>,
 }
@@ -58,7 +60,9 @@ impl<F: Family> Default for ByWidth<F> {
             w24: None,
             w26: None,
             w28: None,
+            w30: None,
             w32: None,
+            w34: None,
             w36: None,
             w40: None,
         }
@@ -86,7 +90,9 @@ impl<F: Family> ByWidth<F> {
                 24 => at!(w24),
                 26 => at!(w26),
                 28 => at!(w28),
+                30 => at!(w30),
                 32 => at!(w32),
+                34 => at!(w34),
                 36 => at!(w36),
                 _ => at!(w40),
             }
@@ -130,7 +136,7 @@ mod tests {
     }
 
     /// Passes of 40 while more than 40 directions are left, then the narrowest width that holds the rest:
-    /// 35 in one pass of 36, 39 in one of 40, 65 = 40 + 26 (25 left), 69 = 40 + 32 (29 left),
+    /// 35 in one pass of 36, 39 in one of 40, 65 = 40 + 26 (25 left), 69 = 40 + 30 (29 left),
     /// 90 = 40 + 40 + 12 (10 left).
     #[test]
     fn passes_cover_the_directions() {
@@ -138,7 +144,7 @@ mod tests {
             (35, vec![(36, 0)]),
             (39, vec![(40, 0)]),
             (65, vec![(40, 0), (26, 40)]),
-            (69, vec![(40, 0), (32, 40)]),
+            (69, vec![(40, 0), (30, 40)]),
             (90, vec![(40, 0), (40, 40), (12, 80)]),
         ] {
             let mut widths = ByWidth::<Sizes>::default();
@@ -148,7 +154,8 @@ mod tests {
         }
         assert_eq!(width(0), 4);
         assert_eq!(width(25), 26);
-        assert_eq!(width(33), 36);
+        assert_eq!(width(33), 34);
+        assert_eq!(width(35), 36);
         assert_eq!(width(41), 40);
     }
 }

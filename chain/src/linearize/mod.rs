@@ -33,9 +33,10 @@
 //! dynamics is linear in q̈). The operating accelerations q̈_F0 come from an `f64` forward-dynamics solve
 //! (M(q₀) by [`crate::mass_matrix`], Cholesky); then ∂R_F/∂(q_s, q̇_s) and the outputs' ∂y/∂(q_s, q̇_s) come
 //! from the inverse dynamics evaluated once on vectorized forward-mode duals ([`Jet`], all 2·n_s directions
-//! in one pass up to 32, in chunks of 32 beyond, the narrowest of 4, 8, …, 24, 26, 28, 32 that fits: 26 is the
-//! elbow-roll arm's 2·13), on dual
-//! workspaces built once per [`Linearization`]; no pass allocates. The terms that are linear in the
+//! in one pass up to 40, in chunks of 40 beyond, the narrowest of 4, 8, …, 24, 26, 28, …, 36, 40 that fits:
+//! 26 is the elbow-roll arm's 2·13, 30 and 34 its twisting variants'), on dual workspaces built once per
+//! [`Linearization`]; no pass allocates. The inputs take no directions: B comes from M_FF⁻¹∂R_F/∂u with
+//! ∂R_F/∂u in closed form. The terms that are linear in the
 //! inputs and currents (∂τ/∂u, ∂τ/∂i, the motor equation, J_Pᵀ, the gravity map) and the Coulomb law's
 //! slope are exact closed forms in `f64`. [`Jet`] replaces num-dual's `DualSVec64` here for speed (its
 //! module documentation gives the measurements); the two agree to round-off.
