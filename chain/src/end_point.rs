@@ -400,6 +400,19 @@ impl EndPointProbe {
         self.against_rigid(model, q, p, r)
     }
 
+    /// The position at `q` alone, with the poses of `q` already in `ws` (no rigid pose): the
+    /// [`EndPointSample::position`] of [`EndPointProbe::sample_with`], bit for bit.
+    pub fn position_with(&self, ws: &ChainWorkspace<f64>, q: &[f64]) -> Vector3<f64> {
+        end_point_pose(ws, &self.frame, q).0
+    }
+
+    /// The position at `q` alone (the probe computes the poses of `q` itself; no rigid pose): the
+    /// [`EndPointSample::position`] of [`EndPointProbe::sample`], bit for bit.
+    pub fn position(&mut self, model: &ChainModel, q: &[f64]) -> Vector3<f64> {
+        position_kinematics(model, &mut self.poses, q);
+        end_point_pose(&self.poses, &self.frame, q).0
+    }
+
     fn against_rigid(
         &mut self,
         model: &ChainModel,

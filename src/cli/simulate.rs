@@ -609,6 +609,15 @@ impl RowSink for Summary {
         !self.skip_torques
     }
 
+    // The summary reports no end point.
+    fn needs_end_point_position(&self) -> bool {
+        false
+    }
+
+    fn needs_end_point_deviation(&self) -> bool {
+        false
+    }
+
     fn row(&mut self, row: &Row<'_>) -> std::io::Result<()> {
         let first = self.rows == 0;
         self.rows += 1;

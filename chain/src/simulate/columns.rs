@@ -1,6 +1,6 @@
 //! [`ColumnSelection`]: the CSV columns a [`CsvWriter`](super::CsvWriter) keeps, chosen by name or glob
 //! from a run's [`TrajectoryHeader::csv_header`], and whether the kept ones need each row's evaluation of
-//! the dynamics.
+//! the dynamics, the end point's pose and its rigid pose.
 
 use super::sink::TrajectoryHeader;
 use crate::suggest::nearest;
@@ -52,6 +52,11 @@ pub struct ColumnSelection {
     /// row's evaluation of the dynamics (q̈, the prescribed joints' driving torques, the motors' drive
     /// pass), which a row without them skips.
     dynamics: bool,
+    /// Whether a kept column is one of the end point's position (`ee_x`, `ee_y`, `ee_z`).
+    end_point_position: bool,
+    /// Whether a kept column is one of its deviation or orientation error (`ee_dx` … `ee_rz`): values
+    /// against the end point's rigid pose, which a row without them skips.
+    end_point_deviation: bool,
 }
 
 impl ColumnSelection {
@@ -93,10 +98,16 @@ impl ColumnSelection {
         let dynamics = names
             .iter()
             .any(|c| c.starts_with("tau:") || c.starts_with("i:"));
+        let ee = header.end_point_column();
+        let any = |columns: std::ops::Range<usize>| kept.iter().any(|k| columns.contains(k));
+        let end_point_position = any(ee..ee + 3);
+        let end_point_deviation = any(ee + 3..ee + 9);
         Ok(Self {
             kept,
             names,
             dynamics,
+            end_point_position,
+            end_point_deviation,
         })
     }
 
@@ -108,6 +119,16 @@ impl ColumnSelection {
     /// Whether a kept column needs each row's evaluation of the dynamics (a `tau:*` or `i:*` column).
     pub fn needs_dynamics(&self) -> bool {
         self.dynamics
+    }
+
+    /// Whether a kept column is one of the end point's position (`ee_x`, `ee_y`, `ee_z`).
+    pub fn needs_end_point_position(&self) -> bool {
+        self.end_point_position
+    }
+
+    /// Whether a kept column needs the end point's rigid pose (`ee_dx` … `ee_rz`).
+    pub fn needs_end_point_deviation(&self) -> bool {
+        self.end_point_deviation
     }
 
     /// The kept columns' indices into the full header.
@@ -209,10 +230,20 @@ mod tests {
         let s = ColumnSelection::resolve(&h, &["ee_x", "tip_w:*", "ee_x"]).unwrap();
         assert_eq!(s.names(), ["t", "tip_w:beam", "ee_x"]);
         assert!(!s.needs_dynamics());
+        assert!(s.needs_end_point_position());
+        assert!(!s.needs_end_point_deviation());
         assert!(s.fits(&h.csv_header()));
         let s = ColumnSelection::resolve(&h, &["tau:*"]).unwrap();
         assert_eq!(s.names(), ["t", "tau:a"]);
         assert!(s.needs_dynamics());
+        assert!(!s.needs_end_point_position());
+        assert!(!s.needs_end_point_deviation());
+        let s = ColumnSelection::resolve(&h, &["ee_r?"]).unwrap();
+        assert!(!s.needs_end_point_position());
+        assert!(s.needs_end_point_deviation());
+        let s = ColumnSelection::resolve(&h, &["ee_z", "ee_dx"]).unwrap();
+        assert!(s.needs_end_point_position());
+        assert!(s.needs_end_point_deviation());
     }
 
     #[test]

@@ -47,7 +47,9 @@ impl<W: Write> CsvWriter<W> {
     /// Writes only the columns of `selection`, which must have been made from the run's header
     /// ([`ColumnSelection::resolve`] on [`Simulation::header`](super::Simulation::header)); a header it does
     /// not fit makes [`RowSink::begin`] fail. A selection without `tau:*` or `i:*` columns lets the run
-    /// skip each row's evaluation of the dynamics ([`RowSink::needs_dynamics`]).
+    /// skip each row's evaluation of the dynamics ([`RowSink::needs_dynamics`]), one without `ee_d*` or
+    /// `ee_r*` columns the end point's rigid pose, and one without any `ee_*` column the end point's pose
+    /// ([`RowSink::needs_end_point_deviation`], [`RowSink::needs_end_point_position`]).
     pub fn select(mut self, selection: ColumnSelection) -> Self {
         self.selection = Some(selection);
         self
@@ -98,6 +100,13 @@ impl<W: Write> RowSink for CsvWriter<W> {
         let Some((header, layout)) = &self.columns else {
             return Err(io::Error::other("a CSV row before its header"));
         };
+        if (self.needs_end_point_position() && row.end_point_position.is_none())
+            || (self.needs_end_point_deviation() && row.end_point_deviation.is_none())
+        {
+            return Err(io::Error::other(
+                "a CSV row without the end point's values its columns need",
+            ));
+        }
         self.row.clear();
         row.extend_csv(header, layout, &mut self.row);
         self.line.clear();
@@ -135,5 +144,17 @@ impl<W: Write> RowSink for CsvWriter<W> {
         self.selection
             .as_ref()
             .is_none_or(ColumnSelection::needs_dynamics)
+    }
+
+    fn needs_end_point_position(&self) -> bool {
+        self.selection
+            .as_ref()
+            .is_none_or(ColumnSelection::needs_end_point_position)
+    }
+
+    fn needs_end_point_deviation(&self) -> bool {
+        self.selection
+            .as_ref()
+            .is_none_or(ColumnSelection::needs_end_point_deviation)
     }
 }

@@ -42,6 +42,11 @@ pub(super) struct Driver<'d, 'a, 'm> {
     /// Whether the sink reads the rows' dynamics ([`RowSink::needs_dynamics`]): each row then evaluates
     /// it at its state; otherwise the row takes q and q̇ alone.
     pub(super) dynamics: bool,
+    /// Whether the sink reads the end point's position ([`RowSink::needs_end_point_position`]).
+    pub(super) end_point_position: bool,
+    /// Whether the sink reads the end point's deviation and orientation error against its rigid pose
+    /// ([`RowSink::needs_end_point_deviation`]); the position comes with them.
+    pub(super) end_point_deviation: bool,
 }
 
 /// The parts of an output row that are not slices of the workspace, kept across rows.
@@ -345,11 +350,27 @@ impl Driver<'_, '_, '_> {
                     flexlink::tip_twist(f, &s.q[o..o + f.modal_coordinates()])
                 }),
         );
-        let e = if self.dynamics {
-            // The evaluation's Newton-Euler pass left the poses of q in the workspace.
-            self.end_point.sample_with(model, &s.ws, &s.q)
+        // With the dynamics, the evaluation's Newton-Euler pass left the poses of q in the workspace.
+        let (position, deviation, rotation_error) = if self.end_point_deviation {
+            let e = if self.dynamics {
+                self.end_point.sample_with(model, &s.ws, &s.q)
+            } else {
+                self.end_point.sample(model, &s.q)
+            };
+            (
+                Some(e.position.into()),
+                Some(e.deviation.into()),
+                Some(e.rotation_error.into()),
+            )
+        } else if self.end_point_position {
+            let p = if self.dynamics {
+                self.end_point.position_with(&s.ws, &s.q)
+            } else {
+                self.end_point.position(model, &s.q)
+            };
+            (Some(p.into()), None, None)
         } else {
-            self.end_point.sample(model, &s.q)
+            (None, None, None)
         };
         let qdd: &[f64] = if self.dynamics { &s.qdd } else { &[] };
         let row = Row {
@@ -361,9 +382,9 @@ impl Driver<'_, '_, '_> {
             motor_currents: &b.motor_currents,
             tip_deflections: &b.tip_deflections,
             tip_twists: &b.tip_twists,
-            end_point_position: e.position.into(),
-            end_point_deviation: e.deviation.into(),
-            end_point_rotation_error: e.rotation_error.into(),
+            end_point_position: position,
+            end_point_deviation: deviation,
+            end_point_rotation_error: rotation_error,
             integrals: &y[plan.integrals..],
         };
         self.sink

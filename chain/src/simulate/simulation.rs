@@ -221,6 +221,8 @@ impl<'m> Simulation<'m> {
         sink.begin(&self.header_of(&plan))
             .map_err(|e| SimulationError::output(0.0, &e))?;
         let dynamics = sink.needs_dynamics();
+        let end_point_deviation = sink.needs_end_point_deviation();
+        let end_point_position = end_point_deviation || sink.needs_end_point_position();
         let rhs = Rhs::new(model, &self.joints, &self.integrands, plan);
         let plan = &rhs.plan;
         // Initial state y = [q_F, q̇_F, currents, integrals].
@@ -243,6 +245,8 @@ impl<'m> Simulation<'m> {
             row: RowBuffers::default(),
             end_point: EndPointProbe::new(model, self.end_point.clone()),
             dynamics,
+            end_point_position,
+            end_point_deviation,
         };
         // The segments: the controller's sample intervals, or the whole run.
         let bounds: Vec<f64> = match &self.controller {

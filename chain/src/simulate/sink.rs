@@ -64,6 +64,13 @@ impl TrajectoryHeader {
         h
     }
 
+    /// The index in [`TrajectoryHeader::csv_header`] of `ee_x`, the first of the end point's nine
+    /// columns (`ee_x`, `ee_y`, `ee_z`, then the six of its deviation and orientation error): they
+    /// come before the `tau:*` and `i:*` columns alone.
+    pub(super) fn end_point_column(&self) -> usize {
+        self.csv_header().len() - self.joints.len() - self.motors.len() - 9
+    }
+
     /// The modal coordinates' indices (those of no joint), in column order.
     pub(super) fn modal_coordinates(&self) -> Vec<usize> {
         (0..self.coordinate_names.len())
@@ -116,12 +123,15 @@ pub struct Row<'a> {
     pub tip_deflections: &'a [[f64; 2]],
     /// Tip twist of each twisting link (rad).
     pub tip_twists: &'a [f64],
-    /// Position of the end point in world axes (m).
-    pub end_point_position: [f64; 3],
-    /// The end point's deviation from its rigid pose, world axes (m).
-    pub end_point_deviation: [f64; 3],
-    /// The end point's orientation error (rotation vector of R R_rigidᵀ), world axes (rad).
-    pub end_point_rotation_error: [f64; 3],
+    /// Position of the end point in world axes (m). `None` when no sink of the run needs the end point
+    /// ([`RowSink::needs_end_point_position`], [`RowSink::needs_end_point_deviation`]).
+    pub end_point_position: Option<[f64; 3]>,
+    /// The end point's deviation from its rigid pose, world axes (m). `None` when no sink of the run
+    /// needs it ([`RowSink::needs_end_point_deviation`]).
+    pub end_point_deviation: Option<[f64; 3]>,
+    /// The end point's orientation error (rotation vector of R R_rigidᵀ), world axes (rad). `None`
+    /// exactly when [`Row::end_point_deviation`] is.
+    pub end_point_rotation_error: Option<[f64; 3]>,
     /// Values of the run's integrals, in the order added.
     pub integrals: &'a [f64],
 }
@@ -145,9 +155,15 @@ impl Row<'_> {
             }
         }
         r.extend(layout.modal.iter().map(|&c| self.q[c]));
-        r.extend(self.end_point_position);
-        r.extend(self.end_point_deviation);
-        r.extend(self.end_point_rotation_error);
+        // An end-point value the run skipped keeps its columns' places; a writer refuses to write it
+        // (`CsvWriter`'s check of its needs), so the placeholder never reaches a file.
+        for v in [
+            self.end_point_position,
+            self.end_point_deviation,
+            self.end_point_rotation_error,
+        ] {
+            r.extend(v.unwrap_or([f64::NAN; 3]));
+        }
         r.extend(self.joint_torques);
         r.extend(self.motor_currents);
     }
@@ -177,6 +193,21 @@ pub trait RowSink {
     fn needs_dynamics(&self) -> bool {
         true
     }
+
+    /// Whether this sink reads [`Row::end_point_position`]. Asked once, after [`RowSink::begin`]; when
+    /// no sink of a run needs the end point (this nor [`RowSink::needs_end_point_deviation`]), the rows
+    /// skip its pose and hand `None`. Every other field is the same either way, bit for bit.
+    fn needs_end_point_position(&self) -> bool {
+        true
+    }
+
+    /// Whether this sink reads [`Row::end_point_deviation`] and [`Row::end_point_rotation_error`]. Asked
+    /// once, after [`RowSink::begin`]; when no sink of a run needs them, the rows skip the end point's
+    /// rigid pose (the same joint coordinates with every modal coordinate zero) and hand both `None`.
+    /// Every other field is the same either way, bit for bit.
+    fn needs_end_point_deviation(&self) -> bool {
+        true
+    }
 }
 
 impl<S: RowSink + ?Sized> RowSink for &mut S {
@@ -188,6 +219,12 @@ impl<S: RowSink + ?Sized> RowSink for &mut S {
     }
     fn needs_dynamics(&self) -> bool {
         (**self).needs_dynamics()
+    }
+    fn needs_end_point_position(&self) -> bool {
+        (**self).needs_end_point_position()
+    }
+    fn needs_end_point_deviation(&self) -> bool {
+        (**self).needs_end_point_deviation()
     }
 }
 
@@ -203,6 +240,12 @@ impl<A: RowSink, B: RowSink> RowSink for (A, B) {
     fn needs_dynamics(&self) -> bool {
         self.0.needs_dynamics() || self.1.needs_dynamics()
     }
+    fn needs_end_point_position(&self) -> bool {
+        self.0.needs_end_point_position() || self.1.needs_end_point_position()
+    }
+    fn needs_end_point_deviation(&self) -> bool {
+        self.0.needs_end_point_deviation() || self.1.needs_end_point_deviation()
+    }
 }
 
 impl<S: RowSink> RowSink for Option<S> {
@@ -214,5 +257,11 @@ impl<S: RowSink> RowSink for Option<S> {
     }
     fn needs_dynamics(&self) -> bool {
         self.as_ref().is_some_and(|s| s.needs_dynamics())
+    }
+    fn needs_end_point_position(&self) -> bool {
+        self.as_ref().is_some_and(|s| s.needs_end_point_position())
+    }
+    fn needs_end_point_deviation(&self) -> bool {
+        self.as_ref().is_some_and(|s| s.needs_end_point_deviation())
     }
 }

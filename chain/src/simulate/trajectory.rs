@@ -172,9 +172,9 @@ impl Trajectory {
             motor_currents: &self.motor_currents[k],
             tip_deflections: &self.tip_deflections[k],
             tip_twists: &self.tip_twists[k],
-            end_point_position: self.end_point_positions[k],
-            end_point_deviation: self.end_point_deviations[k],
-            end_point_rotation_error: self.end_point_rotation_errors[k],
+            end_point_position: Some(self.end_point_positions[k]),
+            end_point_deviation: Some(self.end_point_deviations[k]),
+            end_point_rotation_error: Some(self.end_point_rotation_errors[k]),
             integrals: &self.integrals[k],
         }
     }
@@ -242,6 +242,16 @@ impl RowSink for Trajectory {
     }
 
     fn row(&mut self, row: &Row<'_>) -> std::io::Result<()> {
+        // It needs the whole row (the default needs), so a run never hands it one without the end point.
+        let (Some(position), Some(deviation), Some(rotation_error)) = (
+            row.end_point_position,
+            row.end_point_deviation,
+            row.end_point_rotation_error,
+        ) else {
+            return Err(std::io::Error::other(
+                "a trajectory row without the end point's values",
+            ));
+        };
         self.times.push(row.t);
         self.q.push(row.q.to_vec());
         self.qd.push(row.qd.to_vec());
@@ -250,10 +260,9 @@ impl RowSink for Trajectory {
         self.motor_currents.push(row.motor_currents.to_vec());
         self.tip_deflections.push(row.tip_deflections.to_vec());
         self.tip_twists.push(row.tip_twists.to_vec());
-        self.end_point_positions.push(row.end_point_position);
-        self.end_point_deviations.push(row.end_point_deviation);
-        self.end_point_rotation_errors
-            .push(row.end_point_rotation_error);
+        self.end_point_positions.push(position);
+        self.end_point_deviations.push(deviation);
+        self.end_point_rotation_errors.push(rotation_error);
         self.integrals.push(row.integrals.to_vec());
         Ok(())
     }
