@@ -216,3 +216,45 @@ fn sweep_from_equilibrium_starts_each_run_at_rest_in_the_sagged_shape() {
     let ratio = released / settled;
     assert!((1.9..=2.05).contains(&ratio), "released/settled = {ratio}");
 }
+
+#[test]
+fn a_bad_at_state_is_bad_input_naming_the_file_and_the_member() {
+    // The messages of `flexrobot::run::operating_point_from_state`, after the file's path; a name the
+    // model lacks is the linearization's own message.
+    let robot = TempRobot::new("pitched-beam-at", &pitched_beam());
+    let dir = TempDir::new("poses-bad-at");
+    let path = robot.0.to_str().unwrap();
+    for (state, message) in [
+        (
+            r#"{"q": {"pitch": 0.1}, "bogus": 1}"#,
+            "unknown member `bogus` (expected q, qd, inputs, currents)",
+        ),
+        (r#"{"qd": [1]}"#, "`qd` must map names to numbers"),
+        (
+            r#"{"q": {"pitch": "x"}}"#,
+            "`q.pitch` is not a finite number",
+        ),
+        (r#"[1]"#, "expected a JSON object"),
+    ] {
+        let at = dir.0.join("state.json");
+        std::fs::write(&at, state).unwrap();
+        for command in ["linearize", "modes"] {
+            let out = run_str(&[command, path, "--at", at.to_str().unwrap()]);
+            assert_eq!(out.status.code(), Some(2), "{command} {state}");
+            let err = text(&out.stderr);
+            assert!(
+                err.contains(&format!("{}: {message}", at.display())),
+                "{command} {state}: {err}"
+            );
+        }
+    }
+    let at = dir.0.join("names.json");
+    std::fs::write(&at, r#"{"q": {"pich": 0.1}}"#).unwrap();
+    let out = run_str(&["linearize", path, "--at", at.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("no coordinate `pich`"),
+        "{}",
+        text(&out.stderr)
+    );
+}

@@ -1,6 +1,7 @@
 //! The Python exceptions: one per error family of the library, each carrying the CLI's message and, where the
 //! library names a place, that place as attributes (`.line`, `.element`, `.time`, `.coordinate`).
 
+use flexrobot::run::FailureKind;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -57,16 +58,7 @@ pub(crate) fn load_error(
 /// keyword argument's name for an option.
 pub(crate) fn simulation_error(py: Python<'_>, e: &flexrobot::chain::SimulationError) -> PyErr {
     use flexrobot::chain::{SimulationError as E, SimulationOption as O};
-    let input = matches!(
-        e,
-        E::UnknownJoint { .. }
-            | E::EndPoint { .. }
-            | E::NoMotor { .. }
-            | E::InvalidOption { .. }
-            | E::InitialState { .. }
-            | E::NothingToSimulate { .. }
-            | E::Controller { .. }
-    );
+    let input = flexrobot::run::simulation_failure_kind(e) == FailureKind::BadInput;
     if let E::InvalidOption {
         option,
         value,
@@ -111,18 +103,21 @@ pub(crate) fn failed(message: impl Into<String>) -> PyErr {
     PyRuntimeError::new_err(message.into())
 }
 
-/// A linearization error as the command line sorts it: set-up and input errors `ValueError`, failures of
-/// the computation `RuntimeError`.
-pub(crate) fn linearize_error(e: &flexrobot::chain::LinearizeError) -> PyErr {
-    use flexrobot::chain::LinearizeError as E;
-    let computation = match e {
-        E::NotPositiveDefinite { .. } => true,
-        E::NonFinite { quantity, .. } => !quantity.is_given(),
-        _ => false,
-    };
-    if computation {
-        failed(e.to_string())
-    } else {
-        bad(e.to_string())
+/// An error of `kind` ([`FailureKind`]): bad input as `ValueError`, a failure of the computation as
+/// `RuntimeError`, with `message`.
+pub(crate) fn of_kind(kind: FailureKind, message: impl Into<String>) -> PyErr {
+    match kind {
+        FailureKind::BadInput => bad(message),
+        FailureKind::Computation => failed(message),
     }
+}
+
+/// A linearization error as the command line sorts it ([`flexrobot::run::linearize_failure_kind`]).
+pub(crate) fn linearize_error(e: &flexrobot::chain::LinearizeError) -> PyErr {
+    of_kind(flexrobot::run::linearize_failure_kind(e), e.to_string())
+}
+
+/// A modal analysis error as the command line sorts it ([`flexrobot::run::modes_failure_kind`]).
+pub(crate) fn modes_error(e: &flexrobot::chain::ModesError) -> PyErr {
+    of_kind(flexrobot::run::modes_failure_kind(e), e.to_string())
 }

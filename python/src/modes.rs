@@ -5,7 +5,7 @@ use crate::convert::to_array1;
 use crate::errors;
 use crate::operating_point::{operating_point, settle};
 use crate::robot::Robot;
-use flexrobot::chain::{ModalAnalysis, ModeMethod, ModeOptions, ModesError, modal_analysis};
+use flexrobot::chain::{ModalAnalysis, ModeMethod, ModeOptions, modal_analysis};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyComplex, PyDict, PyList};
@@ -143,17 +143,6 @@ impl Modes {
     }
 }
 
-/// A modal analysis error as the command line sorts it.
-fn modes_error(e: ModesError) -> PyErr {
-    match e {
-        ModesError::Linearize(e) => errors::linearize_error(&e),
-        ModesError::NoConvergence { .. } | ModesError::Cancelled { .. } => {
-            errors::failed(e.to_string())
-        }
-        other => errors::bad(other.to_string()),
-    }
-}
-
 #[pymethods]
 impl Robot {
     /// The modes about an operating point (rest by default; `at` and `q` as for `linearize`), as
@@ -204,7 +193,7 @@ impl Robot {
         };
         let analysis = py
             .detach(|| modal_analysis(&model, &options))
-            .map_err(modes_error)?;
+            .map_err(|e| errors::modes_error(&e))?;
         Ok(Modes { analysis })
     }
 }

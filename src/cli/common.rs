@@ -4,6 +4,7 @@
 use super::args::Loading;
 use chain::{LinearizeError, ModesError};
 use flexrobot::output::{OutputKind, OutputPath};
+use flexrobot::run::{FailureKind, linearize_failure_kind, modes_failure_kind};
 use std::io::{IsTerminal, Write as _};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -33,27 +34,22 @@ pub fn failed(message: impl Into<String>) -> Failure {
     }
 }
 
-/// Set-up and input errors are bad input (exit 2); failures of the computation are exit 1.
-pub fn linearize_failure(e: LinearizeError) -> Failure {
-    let computation = match &e {
-        LinearizeError::NotPositiveDefinite { .. } => true,
-        LinearizeError::NonFinite { quantity, .. } => !quantity.is_given(),
-        _ => false,
-    };
-    if computation {
-        failed(e.to_string())
-    } else {
-        bad(e.to_string())
+/// A failure of `kind` ([`flexrobot::run::FailureKind`]): bad input is exit 2, any other failure exit 1.
+pub fn failure_of(kind: FailureKind, message: impl Into<String>) -> Failure {
+    match kind {
+        FailureKind::BadInput => bad(message),
+        FailureKind::Computation => failed(message),
     }
 }
 
-/// As [`linearize_failure`] for a modal analysis.
+/// A linearization's error, sorted by [`flexrobot::run::linearize_failure_kind`].
+pub fn linearize_failure(e: LinearizeError) -> Failure {
+    failure_of(linearize_failure_kind(&e), e.to_string())
+}
+
+/// A modal analysis's error, sorted by [`flexrobot::run::modes_failure_kind`].
 pub fn modes_failure(e: ModesError) -> Failure {
-    match e {
-        ModesError::Linearize(e) => linearize_failure(e),
-        ModesError::NoConvergence { .. } | ModesError::Cancelled { .. } => failed(e.to_string()),
-        other => bad(other.to_string()),
-    }
+    failure_of(modes_failure_kind(&e), e.to_string())
 }
 
 /// `--quiet`, set once from the command line.

@@ -2,11 +2,12 @@
 //! `--from-equilibrium`, and the report of how far that point is from an equilibrium.
 
 use super::args::values;
-use super::common::{Failure, bad, failed, linearize_failure, read_text};
-use chain::{
-    ChainModel, EquilibriumOptions, Input, OperatingPoint, StaticEquilibriumError,
-    static_equilibrium,
+use super::common::{Failure, bad, failure_of, linearize_failure, read_text};
+use chain::{ChainModel, EquilibriumOptions, OperatingPoint, static_equilibrium};
+use flexrobot::run::{
+    StateError, StateMember, equilibrium_failure_kind, operating_point_from_state,
 };
+use std::convert::Infallible;
 use std::path::{Path, PathBuf};
 
 /// The pose options of `linearize` and `modes`.
@@ -53,23 +54,19 @@ impl PoseArgs {
             return Ok(());
         }
         let eq = static_equilibrium(model, &op.q, &EquilibriumOptions::default()).map_err(|e| {
-            let message = format!("--from-equilibrium: {e}");
-            match e {
-                StaticEquilibriumError::Dimension { .. }
-                | StaticEquilibriumError::NonFinite {
-                    quantity: "position",
-                    ..
-                } => bad(message),
-                _ => failed(message),
-            }
+            failure_of(
+                equilibrium_failure_kind(&e),
+                format!("--from-equilibrium: {e}"),
+            )
         })?;
         op.q = eq.q;
         Ok(())
     }
 }
 
-/// Reads STATE.json: `{"q": {COORD: value}, "qd": {COORD: value}, "inputs": {INPUT: value},
-/// "currents": {JOINT: amperes}}`, every member optional.
+/// Reads STATE.json ([`operating_point_from_state`]): a JSON object whose members are `{"q": {COORD:
+/// value}, "qd": {COORD: value}, "inputs": {INPUT: value}, "currents": {JOINT: amperes}}`, every member
+/// optional.
 fn read_operating_point(path: &Path, model: &ChainModel) -> Result<OperatingPoint, Failure> {
     let text = read_text(path)?;
     let v: serde_json::Value = serde_json::from_str(&text)
@@ -77,51 +74,21 @@ fn read_operating_point(path: &Path, model: &ChainModel) -> Result<OperatingPoin
     let obj = v
         .as_object()
         .ok_or_else(|| bad(format!("{}: expected a JSON object", path.display())))?;
-    for k in obj.keys() {
-        if !["q", "qd", "inputs", "currents"].contains(&k.as_str()) {
-            return Err(bad(format!(
-                "{}: unknown member `{k}` (expected q, qd, inputs, currents)",
-                path.display()
-            )));
-        }
-    }
-    let members = |key: &str| -> Result<Vec<(String, f64)>, Failure> {
-        let Some(m) = obj.get(key) else {
-            return Ok(Vec::new());
-        };
-        let m = m.as_object().ok_or_else(|| {
-            bad(format!(
-                "{}: `{key}` must map names to numbers",
-                path.display()
-            ))
-        })?;
-        m.iter()
-            .map(|(n, x)| {
-                x.as_f64()
-                    .filter(|x| x.is_finite())
-                    .map(|x| (n.clone(), x))
-                    .ok_or_else(|| {
-                        bad(format!(
-                            "{}: `{key}.{n}` is not a finite number",
-                            path.display()
-                        ))
-                    })
-            })
-            .collect()
+    let member = |key: &str| {
+        Ok(obj.get(key).map(|m| match m.as_object() {
+            Some(m) => {
+                StateMember::Map(m.iter().map(|(n, x)| Ok((n.clone(), x.as_f64()))).collect())
+            }
+            None => StateMember::Other,
+        }))
     };
-    let mut op = OperatingPoint::rest(model);
-    let at = |n: &str| OperatingPoint::coordinate(model, n).map_err(linearize_failure);
-    for (n, x) in members("q")? {
-        op.q[at(&n)?] = x;
-    }
-    for (n, x) in members("qd")? {
-        op.qd[at(&n)?] = x;
-    }
-    for (n, x) in members("inputs")? {
-        op = op.with_input(Input::parse(&n).map_err(linearize_failure)?, x);
-    }
-    op.currents = members("currents")?;
-    Ok(op)
+    operating_point_from_state::<Infallible>(model, obj.keys().cloned().map(Ok), member).map_err(
+        |e| match e {
+            StateError::Name(e) => linearize_failure(e),
+            StateError::Read(never) => match never {},
+            e => bad(format!("{}: {e}", path.display())),
+        },
+    )
 }
 
 /// The operating point is an equilibrium when every |ẋ₀| is below this: 10⁻⁶ g (g = 9.81 m/s²) in the

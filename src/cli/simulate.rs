@@ -149,18 +149,10 @@ pub struct SimulateArgs {
     plot: Option<PathBuf>,
 }
 
-/// Set-up errors are bad input (exit 2); failures of the run or of writing are exit 1.
+/// A simulation's error, sorted by [`flexrobot::run::simulation_failure_kind`], with the option's flag.
 fn simulation_failure(e: SimulationError) -> Failure {
-    let input = matches!(
-        e,
-        SimulationError::UnknownJoint { .. }
-            | SimulationError::EndPoint { .. }
-            | SimulationError::NoMotor { .. }
-            | SimulationError::InvalidOption { .. }
-            | SimulationError::InitialState { .. }
-            | SimulationError::NothingToSimulate { .. }
-            | SimulationError::Controller { .. }
-    );
+    let kind = flexrobot::run::simulation_failure_kind(&e);
+    let input = kind == flexrobot::run::FailureKind::BadInput;
     let message = if let SimulationError::InvalidOption {
         option,
         value,
@@ -184,10 +176,7 @@ fn simulation_failure(e: SimulationError) -> Failure {
     } else {
         format!("simulation failed: {e}")
     };
-    Failure {
-        code: if input { 2 } else { 1 },
-        message,
-    }
+    super::common::failure_of(kind, message)
 }
 
 /// Runs the command.
