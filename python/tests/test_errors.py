@@ -3,6 +3,7 @@ messages `flexrobot check` and `flexrobot simulate` print for the same input); w
 ValueError naming the argument and the expected length; a controller's own exception propagates as
 itself."""
 
+import json
 import re
 import subprocess
 
@@ -131,3 +132,28 @@ def test_a_controller_with_the_wrong_output_count_is_a_value_error():
         robot.simulate(0.1, controller=lambda t, q, qd: [0.0, 1.0], controlled=["motor"], sample_time=0.01)
     with pytest.raises(TypeError):
         robot.simulate(0.1, controller=lambda t, q, qd: object(), controlled=["motor"], sample_time=0.01)
+
+
+@pytest.mark.parametrize(
+    "at",
+    [
+        {"q": {"shoulder": 0.1}, "bogus": 1},  # an unknown member
+        {"qd": [1]},  # a member that is not a map
+        {"q": {"shoulder": "x"}},  # an entry that is not a number
+        {"q": {"shouldr": 0.1}},  # a coordinate the robot lacks
+    ],
+)
+def test_a_bad_at_state_is_a_value_error_with_the_command_line_s_message(tmp_path, at):
+    # Reference: the message `flexrobot linearize --at STATE.json` prints for the same state, with `at:`
+    # where it names the file.
+    robot = ROBOTS / "two_link_arm.urdf"
+    state_file = tmp_path / "at.json"
+    state_file.write_text(json.dumps(at))
+    expected = cli_error("linearize", str(robot), "--at", str(state_file))
+    expected = expected.replace(f"{state_file}: ", "at: ")
+    with pytest.raises(ValueError) as caught:
+        flexrobot.load(robot).linearize(at)
+    assert str(caught.value) == expected
+    with pytest.raises(ValueError) as caught:
+        flexrobot.load(robot).modes(at)
+    assert str(caught.value) == expected
