@@ -76,6 +76,8 @@ impl<S: Scalar> TipLoad<S> {
 pub struct ModalWorkspace<S> {
     tmp_w: Vec<S>,
     tmp_v: Vec<S>,
+    /// The pair products of the curvature's fourth-order energy (empty without it).
+    pairs: Vec<S>,
     /// The modal bias h of M[q̈; p̈; r̈] + h = 0, length n_w + n_v + n_t (N, N·m).
     pub bias: DVector<S>,
     /// The modal accelerations [q̈; p̈; r̈] of the last forward dynamics (m/s², rad/s²).
@@ -89,6 +91,7 @@ impl<S: Scalar> ModalWorkspace<S> {
         Self {
             tmp_w: vec![S::zero(); nw],
             tmp_v: vec![S::zero(); nv],
+            pairs: vec![S::zero(); link.curvature().map_or(0, |c| c.scratch_len())],
             bias: DVector::from_element(n, S::zero()),
             acceleration: DVector::from_element(n, S::zero()),
         }
@@ -173,7 +176,7 @@ pub fn modal_bias_forces<'w, S: Scalar>(
     let tip_v = g1 * &wsd_l * 2.0 + g1_dot * &ws_l - (spin_x * o3 - o1s.clone() * &vs_l) * dj;
 
     let (hw, rest) = ws.bias.as_mut_slice().split_at_mut(nw);
-    let (hv, ht) = rest.split_at_mut(nv);
+    let (hv, _) = rest.split_at_mut(nv);
     // w rows.
     block_mul_into(&kw.stiffness, 0, 0, q, hw);
     block_mul_into(mt_wv, 0, 0, pd, &mut ws.tmp_w); // M_t^wv ṗ
@@ -231,7 +234,16 @@ pub fn modal_bias_forces<'w, S: Scalar>(
             + m[1].clone() * dphi_v[i]
             + tip_v.clone() * dphi_v[i];
     }
+    if let Some(c) = link.curvature() {
+        // The curvature's fourth-order strain energy on the bending rows, ∂V₄/∂η (docs/model.md §2.8).
+        c.add_gradient(
+            &qp[..nw + nv],
+            &mut ws.pairs,
+            &mut ws.bias.as_mut_slice()[..nw + nv],
+        );
+    }
     if let Some(form) = link.coupling() {
+        let ht = &mut ws.bias.as_mut_slice()[nw + nv..];
         twist_rows(link, &qp[nw + nv..], &qpd[nw + nv..], &m[0], ht);
         form.add_rows(
             &base.angular_velocity,

@@ -203,6 +203,8 @@ pub struct HubWorkspace<S> {
     /// Scratch of length n_w + n_v + n_t, twice (coupling terms only).
     pub(crate) tmp_n: Vec<S>,
     pub(crate) tmp_n2: Vec<S>,
+    /// The pair products of the curvature's fourth-order energy (empty without it).
+    pub(crate) pairs: Vec<S>,
     /// Fictive gravity g⁽³⁾ (m/s²) at the last evaluation.
     pub(crate) gravity: Vector3<S>,
     /// J(q, p) (kg·m²) at the last evaluation.
@@ -269,6 +271,7 @@ impl<S: Scalar> HubWorkspace<S> {
             tmp: vec![S::zero(); nw.max(nv)],
             tmp_n: vec![S::zero(); nq - 1],
             tmp_n2: vec![S::zero(); nq - 1],
+            pairs: vec![S::zero(); model.link.curvature().map_or(0, |c| c.scratch_len())],
             gravity: Vector3::zeros(),
             j: S::zero(),
             axial_slope: S::zero(),
@@ -466,6 +469,14 @@ pub(crate) fn evaluate<S: Scalar>(
             + gx.clone() * &ws.km_p[i]
             - gz.clone() * e_v[i]
             - spin.clone() * (b * dphi_v[i]);
+    }
+    if let Some(c) = link.curvature() {
+        // The curvature's fourth-order strain energy, ∂V₄/∂η (docs/model.md §2.8).
+        c.add_gradient(
+            &x[1..1 + nw + nv],
+            &mut ws.pairs,
+            &mut ws.bias.as_mut_slice()[1..1 + nw + nv],
+        );
     }
 
     // Q: torque and tip loads by virtual work, δW = T δθ + F·δr_L + M_z δw'(L) − M_y δv'(L) (eq. 14 completed):

@@ -43,6 +43,7 @@ mod basis;
 mod bias_forces;
 mod constants;
 mod coupling;
+mod curvature;
 mod energy;
 mod error;
 mod forward_dynamics;

@@ -4,9 +4,11 @@
 use crate::basis::{BasisKind, ModeBasis, TwistBasis};
 use crate::constants::{ModalConstants, TwistConstants};
 use crate::coupling::{CouplingForm, add_sections, add_tip_body};
+use crate::curvature::CurvatureEnergy;
 use crate::error::ParamError;
 use crate::integrals::{ModalIntegrals, beam_rule, cross_phi_phi};
 use crate::params::LinkParams;
+use crate::scalar::Scalar;
 use crate::twist_integrals::TwistIntegrals;
 use nalgebra::{DMatrix, DVector};
 
@@ -36,6 +38,8 @@ pub struct FlexibleLink {
     basis_t: TwistBasis,
     twist: Option<Twist>,
     coupling: Option<Coupling>,
+    /// The curvature's fourth-order strain energy, when [`LinkParams::nonlinear_curvature`].
+    curvature: Option<CurvatureEnergy>,
 }
 
 /// The twist's integrals, constants and damping.
@@ -190,8 +194,12 @@ impl FlexibleLink {
                 inv_mass,
             }
         });
+        let curvature = params.nonlinear_curvature.then(|| {
+            CurvatureEnergy::new(&basis_w, &basis_v, ei_z, ei_y, &rule)
+        });
         Ok(Self {
             params,
+            curvature,
             basis_w,
             basis_v,
             integrals_w,
@@ -319,6 +327,18 @@ impl FlexibleLink {
     pub fn coupled_modal_mass(&self) -> Option<&DMatrix<f64>> {
         self.coupling.as_ref().map(|c| &c.mass)
     }
+    /// The curvature's fourth-order strain energy, if kept.
+    pub(crate) fn curvature(&self) -> Option<&CurvatureEnergy> {
+        self.curvature.as_ref()
+    }
+
+    /// The curvature's fourth-order strain energy V₄ (J) at the bending coordinates η = [q; p]
+    /// (`docs/model.md` §2.8); zero unless [`LinkParams::nonlinear_curvature`]. Performs no heap
+    /// allocation.
+    pub fn curvature_energy<S: Scalar>(&self, eta: &[S]) -> S {
+        self.curvature.as_ref().map_or_else(S::zero, |c| c.energy(eta))
+    }
+
     /// The coupling terms' canonical form, if any.
     pub(crate) fn coupling(&self) -> Option<&CouplingForm> {
         self.coupling.as_ref().map(|c| &c.form)

@@ -269,6 +269,10 @@ pub struct LinkParams {
     /// "conventional" linear-deformation model that Kane, Ryan & Banerjee (1987) showed to diverge in spin-up);
     /// for comparisons only.
     pub foreshortening: bool,
+    /// Keep the curvature to third order in the slopes, so that the bending strain energy gains its
+    /// fourth-order part V₄ (`docs/model.md` §2.8; default `false`, the second-order energy ½∫EI w''²).
+    /// The geometric hardening of a beam whose tip slopes reach a tenth of a radian and more.
+    pub nonlinear_curvature: bool,
 }
 
 impl LinkParams {
@@ -295,6 +299,7 @@ impl LinkParams {
             damping_t: ModalDamping::default(),
             tip_inertia_t: None,
             foreshortening: true,
+            nonlinear_curvature: false,
         }
     }
 
@@ -347,6 +352,12 @@ impl LinkParams {
         self.damping_v = damping_v;
         self
     }
+    /// Keeps the curvature's fourth-order strain energy (see [`LinkParams::nonlinear_curvature`]).
+    pub fn with_nonlinear_curvature(mut self) -> Self {
+        self.nonlinear_curvature = true;
+        self
+    }
+
     /// Drops the foreshortening terms (see [`LinkParams::foreshortening`]).
     pub fn without_foreshortening(mut self) -> Self {
         self.foreshortening = false;

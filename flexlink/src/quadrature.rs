@@ -60,6 +60,10 @@ pub struct CompositeRule {
     pub nodes: Vec<f64>,
     /// Weights (sum to b − a).
     pub weights: Vec<f64>,
+    /// The panels' left ends, ascending, then the right end b.
+    edges: Vec<f64>,
+    /// Nodes per panel.
+    points: usize,
 }
 
 impl CompositeRule {
@@ -69,6 +73,9 @@ impl CompositeRule {
         let h = (b - a) / panels as f64;
         let mut nodes = Vec::with_capacity(panels * points);
         let mut weights = Vec::with_capacity(panels * points);
+        let edges = (0..=panels)
+            .map(|k| if k == panels { b } else { a + h * k as f64 })
+            .collect();
         for k in 0..panels {
             let lo = a + h * k as f64;
             for (ti, wi) in t.iter().zip(&w) {
@@ -76,7 +83,12 @@ impl CompositeRule {
                 weights.push(0.5 * h * wi);
             }
         }
-        Self { nodes, weights }
+        Self {
+            nodes,
+            weights,
+            edges,
+            points,
+        }
     }
 
     /// The rule of [`Self::new`] with its panels also split at every point of `breaks` inside (a, b), so that
@@ -92,15 +104,31 @@ impl CompositeRule {
         cuts.dedup();
         let mut nodes = Vec::new();
         let mut weights = Vec::new();
+        let mut edges = Vec::new();
         let mut lo = a;
         for hi in cuts.into_iter().chain(std::iter::once(b)) {
             let k = ((panels as f64) * (hi - lo) / (b - a)).ceil().max(1.0) as usize;
             let piece = Self::new(lo, hi, k, points);
             nodes.extend(piece.nodes);
             weights.extend(piece.weights);
+            edges.extend_from_slice(&piece.edges[..k]);
             lo = hi;
         }
-        Self { nodes, weights }
+        edges.push(b);
+        Self {
+            nodes,
+            weights,
+            edges,
+            points,
+        }
+    }
+
+    /// The left end of the panel that holds `x` (the last panel for x at or beyond b) and the nodes per
+    /// panel.
+    pub fn panel_of(&self, x: f64) -> (f64, usize) {
+        let panels = self.edges.len() - 1;
+        let k = self.edges[1..panels].partition_point(|&e| e <= x);
+        (self.edges[k], self.points)
     }
 
     /// ∫ f over the interval.
@@ -132,6 +160,30 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn panel_of_finds_the_panel_and_its_start() {
+        // Reference: the panels of [0, 1] split at 0.3 are [0, 0.3], [0.3, 0.65], [0.65, 1] (ceil(2·0.7) = 2
+        // panels after the break).
+        let rule = CompositeRule::split(0.0, 1.0, 2, 5, &[0.3]);
+        assert_eq!(rule.panel_of(0.1), (0.0, 5));
+        assert_eq!(rule.panel_of(0.3), (0.3, 5));
+        assert_eq!(rule.panel_of(0.5), (0.3, 5));
+        assert_eq!(rule.panel_of(0.7), (0.65, 5));
+        assert_eq!(rule.panel_of(1.0), (0.65, 5));
+        // A prefix ∫₀ˣ by the panels before x plus a rule on [start, x] integrates x³ exactly.
+        let x = 0.8;
+        let (start, points) = rule.panel_of(x);
+        let before: f64 = rule
+            .nodes
+            .iter()
+            .zip(&rule.weights)
+            .filter(|(t, _)| **t < start)
+            .map(|(t, w)| w * t.powi(3))
+            .sum();
+        let part = CompositeRule::new(start, x, 1, points).integrate(|t| t.powi(3));
+        assert!((before + part - x.powi(4) / 4.0).abs() < 1e-15);
     }
 
     #[test]

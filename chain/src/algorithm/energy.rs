@@ -27,7 +27,8 @@ pub fn kinetic_energy<S: Scalar>(
     t * 0.5
 }
 
-/// Potential energy V (J): bending (and twist) strain energy ½ηᵀKη of every beam plus the potential −g·Σ m r of gravity,
+/// Potential energy V (J): bending (and twist) strain energy ½ηᵀKη of every beam (and the curvature's
+/// fourth-order part V₄, docs/model.md §2.8) plus the potential −g·Σ m r of gravity,
 /// with each beam's first moment R_m = [∫m x − ½(qᵀK_m q + pᵀK_m p), eᵀq, eᵀp] (the truncation of the
 /// equations of motion). No heap allocation for fixed-size scalars.
 pub fn potential_energy<S: Scalar>(model: &ChainModel, ws: &mut ChainWorkspace<S>, q: &[S]) -> S {
@@ -45,7 +46,8 @@ pub fn potential_energy<S: Scalar>(model: &ChainModel, ws: &mut ChainWorkspace<S
             let (nw, nv) = (f.modes_w(), f.modes_v());
             let o = body.modal_offset;
             let (qw, qv) = (&q[o..o + nw], &q[o + nw..o + nw + nv]);
-            v += (quad(&k.w.stiffness, qw, qw) + quad(&k.v.stiffness, qv, qv)) * 0.5;
+            v += (quad(&k.w.stiffness, qw, qw) + quad(&k.v.stiffness, qv, qv)) * 0.5
+                + f.curvature_energy(&q[o..o + nw + nv]);
             if let Some(t) = f.twist_constants() {
                 // St-Venant torsion energy ½rᵀK_t r (docs/model.md §9.3).
                 let qr = &q[o + nw + nv..o + nw + nv + t.len()];

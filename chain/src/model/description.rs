@@ -97,6 +97,9 @@ pub struct BeamDescription {
     /// Keep the axial foreshortening u = −½∫(w'² + v'²) (flexlink's `LinkParams::foreshortening`): `true`
     /// for every beam read from a file; [`crate::RobotDescription::without_foreshortening`] clears it.
     pub foreshortening: bool,
+    /// Keep the curvature's fourth-order strain energy (`curvature="nonlinear"`; flexlink's
+    /// `LinkParams::nonlinear_curvature`, docs/model.md §2.8).
+    pub nonlinear_curvature: bool,
     /// Line of the `<flex:beam>` element.
     pub line: u32,
 }
@@ -191,6 +194,11 @@ impl BeamDescription {
             params
         } else {
             params.without_foreshortening()
+        };
+        let params = if self.nonlinear_curvature {
+            params.with_nonlinear_curvature()
+        } else {
+            params
         };
         let params = match self.tip_body {
             Some(tb) if self.basis == BasisKind::ClampedTipMass => params.with_tip_body(tb),

@@ -118,6 +118,7 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
         "modes_t",
         "basis",
         "corrections",
+        "curvature",
     ];
     for a in node.attributes() {
         if a.namespace().is_some() || !BEAM_ATTRS.contains(&a.name()) {
@@ -183,6 +184,13 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
                 .collect();
             e.invalid("corrections", name, &format!("one of {}", valid.join(", ")))
         })?,
+    };
+    let nonlinear_curvature = match node.attribute("curvature") {
+        None | Some("linear") => false,
+        Some("nonlinear") => true,
+        Some(other) => {
+            return Err(e.invalid("curvature", other, "one of `linear`, `nonlinear`"));
+        }
     };
     let mut material = None;
     let mut section = None;
@@ -350,6 +358,7 @@ fn parse_beam(doc: &Document, node: Node, link: &str) -> Result<BeamDescription,
         damping_t,
         tip_inertia_t: None,
         foreshortening: true,
+        nonlinear_curvature,
         line: ln,
     })
 }
