@@ -53,9 +53,11 @@
   correction shapes, as a <flex:beam> without `basis` or `modes` has them. On the benchmark manoeuvre they are
   within 6.8e-4 (planar) and 1.9e-3 (rolled) of the converged histories (12 loaded modes); clamped-free modes
   are 2.1e-1 and 4.8e-1 off at 4 modes, 2.7e-2 and 7.0e-2 at 16. corrections="tip" captures the
-  tip loads exactly: 1 mode is then within 1e-4. The converged histories differ from the converged fully
-  nonlinear finite elements by 4.3 % (link 1) and 5.4 % (link 2) of the peaks, 2.5e-4 at a tenth of the motion:
-  the beam's geometric nonlinearity at tip slopes of ~0.17 rad (BENCHMARKS.md; bench/compare/two_link_exudyn.py
+  tip loads exactly: 1 mode is then within 1e-4. Curvature: nonlinear (the curvature and the sections' angles
+  to third order in the slopes, docs/model.md §2.8), because the tips reach slopes of ~0.17 rad: the converged
+  histories are then within 0.13 % (link 1) and 0.23 % (link 2) of the peaks of the converged fully nonlinear
+  finite elements on the planar arm, and within 0.14 % and 0.25 % as shipped (2 modes, --method auto); with
+  curvature="linear" the converged histories are 4.3 % and 5.4 % off (BENCHMARKS.md; bench/compare/two_link_exudyn.py
   rewrites `modes` and `basis` per run).
 -->
 <robot name="two_link_arm_roll30" xmlns:flex="urn:flexrobot:urdf:1">
@@ -117,7 +119,7 @@
         <box size="1.0 0.008 0.013392857"/>
       </geometry>
     </collision>
-    <flex:beam length="1.0" modes="2" basis="clamped-tip-mass" corrections="none">
+    <flex:beam length="1.0" modes="2" basis="clamped-tip-mass" corrections="none" curvature="nonlinear">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.008" along_z="0.013392857142857143"/>
     </flex:beam>
@@ -191,7 +193,7 @@
         <box size="0.8 0.007 0.009995835"/>
       </geometry>
     </collision>
-    <flex:beam length="0.8" modes="2" basis="clamped-tip-mass" corrections="none">
+    <flex:beam length="0.8" modes="2" basis="clamped-tip-mass" corrections="none" curvature="nonlinear">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.007" along_z="0.009995835068721365"/>
     </flex:beam>

@@ -35,6 +35,63 @@ pub(crate) struct BeamMount<S> {
     pub offset: Vector3<S>,
 }
 
+/// The section's angles (α, β) of R_z(α)R_y(β) from the slopes a = w'(s), b = v'(s): (a, −b), or with
+/// [`Station::nonlinear_angles`] the angles of the tangent t = r' to third order, α = a + a³/6 + ab²/2,
+/// β = −(b + b³/6) (R_z(α)R_y(β)e_x = t for the inextensible beam, docs/model.md §2.8).
+fn section_angles<S: Scalar>(sta: &Station, a: S, b: S) -> (S, S) {
+    if !sta.nonlinear_angles {
+        return (a, -b);
+    }
+    let (a2, b2) = (a.clone() * &a, b.clone() * &b);
+    let al = a.clone() * (S::one() + a2 / 6.0 + b2.clone() * 0.5);
+    let be = -(b * (S::one() + b2 / 6.0));
+    (al, be)
+}
+
+/// The partials of the section's angles (module docs of [`section_angles`]): (∂α/∂a, ∂α/∂b, ∂β/∂b) at the
+/// slopes (a, b); ∂β/∂a = 0.
+fn angle_partials<S: Scalar>(sta: &Station, a: &S, b: &S) -> (S, S, S) {
+    if !sta.nonlinear_angles {
+        return (S::one(), S::zero(), -S::one());
+    }
+    let (a2, b2) = (a.clone() * a, b.clone() * b);
+    (
+        S::one() + a2 * 0.5 + b2.clone() * 0.5,
+        a.clone() * b,
+        -(S::one() + b2 * 0.5),
+    )
+}
+
+/// The rates (α̇, β̇, α̈, β̈) of the section's angles ([`section_angles`]) from the modal coordinates, rates
+/// and accelerations (w plane, v plane).
+fn angle_rates<S: Scalar>(
+    sta: &Station,
+    dphi_w: &[f64],
+    dphi_v: &[f64],
+    q: (&[S], &[S]),
+    qd: (&[S], &[S]),
+    qdd: (&[S], &[S]),
+) -> (S, S, S, S) {
+    let (ad, bd) = (dot_c(dphi_w, qd.0), dot_c(dphi_v, qd.1));
+    let (add, bdd) = (dot_c(dphi_w, qdd.0), dot_c(dphi_v, qdd.1));
+    if !sta.nonlinear_angles {
+        return (ad, -bd, add, -bdd);
+    }
+    let (a, b) = (dot_c(dphi_w, q.0), dot_c(dphi_v, q.1));
+    let (al_a, al_b, be_b) = angle_partials(sta, &a, &b);
+    // α̈ = α_a ä + α_b b̈ + α_aa ȧ² + 2α_ab ȧḃ + α_bb ḃ² with α_aa = a, α_ab = b, α_bb = a;
+    // β̈ = β_b b̈ + β_bb ḃ² with β_bb = −b.
+    let ald = al_a.clone() * &ad + al_b.clone() * &bd;
+    let bed = be_b.clone() * &bd;
+    let aldd = al_a * &add
+        + al_b * &bdd
+        + a.clone() * &(ad.clone() * &ad)
+        + b.clone() * &(ad * &bd) * 2.0
+        + a * &(bd.clone() * &bd);
+    let bedd = be_b * &bdd - b * &(bd.clone() * &bd);
+    (ald, bed, aldd, bedd)
+}
+
 /// Pose of the deformed section frame at station `sta` for the parent's modal coordinates `eta` =
 /// [q; p; r] (`nw` w modes first, then the v modes and the twist modes), offset by `sta.offset` in that
 /// section's axes: the one mount map, shared by joints on a beam and by the end-point frames
@@ -48,7 +105,7 @@ pub(crate) fn section_frame<S: Scalar>(sta: &Station, nw: usize, eta: &[S]) -> B
     let (s_w, s_v) = (&sta.slope_integral_w, &sta.slope_integral_v);
     // Deflection and slopes at the station; foreshortening u(s) = −½(qᵀS_w(s)q + pᵀS_v(s)p).
     let (w, v) = (dot_c(phi_w, qw), dot_c(phi_v, qv));
-    let (al, be) = (dot_c(dphi_w, qw), -dot_c(dphi_v, qv));
+    let (al, be) = section_angles(sta, dot_c(dphi_w, qw), dot_c(dphi_v, qv));
     let u = -(quad(s_w, qw, qw) + quad(s_v, qv, qv)) * 0.5;
     let (sa, ca) = al.sin_cos();
     let (sb, cb) = be.sin_cos();
@@ -129,6 +186,38 @@ pub(crate) fn beam_mount<S: Scalar>(
     let (dphi_w, dphi_v) = (sta.dphi_w.as_slice(), sta.dphi_v.as_slice());
     let (s_w, s_v) = (&sta.slope_integral_w, &sta.slope_integral_v);
     let (e2, e3, offset) = (&g.e2, &g.e3, &g.offset);
+    if sta.nonlinear_angles {
+        // ∂ω/∂η̇_j = (∂α/∂η_j) e_z + (∂β/∂η_j) e2 with α(a, b), β(b) of the slopes.
+        let (a, b) = (dot_c(dphi_w, qw), dot_c(dphi_v, qv));
+        let (al_a, al_b, be_b) = angle_partials(sta, &a, &b);
+        for j in 0..nw {
+            let dwj = cscale(&Vector3::z(), &(al_a.clone() * dphi_w[j]));
+            let mut sq = S::zero();
+            for (k, qk) in qw.iter().enumerate() {
+                sq.add_scaled(qk, s_w[(j, k)]);
+            }
+            st.mount_velocity_partials[j] =
+                Vector3::new(-sq, S::from(phi_w[j]), S::zero()) + cross(&dwj, offset);
+            st.mount_angular_partials[j] = dwj;
+        }
+        for j in 0..nv {
+            let dwj = cscale(&Vector3::z(), &(al_b.clone() * dphi_v[j]))
+                + e2 * (be_b.clone() * dphi_v[j]);
+            let mut sp = S::zero();
+            for (k, pk) in qv.iter().enumerate() {
+                sp.add_scaled(pk, s_v[(j, k)]);
+            }
+            st.mount_velocity_partials[nw + j] =
+                Vector3::new(-sp, S::zero(), S::from(phi_v[j])) + cross(&dwj, offset);
+            st.mount_angular_partials[nw + j] = dwj;
+        }
+        for (k, chi) in sta.chi.iter().enumerate() {
+            let dwk = e3 * S::from(*chi);
+            st.mount_velocity_partials[nw + nv + k] = cross(&dwk, offset);
+            st.mount_angular_partials[nw + nv + k] = dwk;
+        }
+        return g;
+    }
     for j in 0..nw {
         let dwj = cscale(&Vector3::z(), &S::from(dphi_w[j]));
         let mut sq = S::zero();
@@ -308,8 +397,7 @@ pub fn forward_kinematics<S: Scalar>(
                 // Rates of the deflection, slopes and foreshortening u(s) = −½(qᵀS_w q + pᵀS_v p).
                 let (wd, vd) = (dot_c(phi_w, dw), dot_c(phi_v, dv));
                 let (wdd, vdd) = (dot_c(phi_w, aw), dot_c(phi_v, av));
-                let (ald, bed) = (dot_c(dphi_w, dw), -dot_c(dphi_v, dv));
-                let (aldd, bedd) = (dot_c(dphi_w, aw), -dot_c(dphi_v, av));
+                let (ald, bed, aldd, bedd) = angle_rates(sta, dphi_w, dphi_v, (qw, qv), (dw, dv), (aw, av));
                 let ud = -(quad(s_w, qw, dw) + quad(s_v, qv, dv));
                 let udd = -(quad(s_w, qw, aw)
                     + quad(s_w, dw, dw)

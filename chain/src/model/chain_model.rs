@@ -116,6 +116,10 @@ pub struct Station {
     pub slope_integral_v: DMatrix<f64>,
     /// χ_k(s) of the parent's twist shapes, k < n_t (empty for a torsion-free parent).
     pub chi: DVector<f64>,
+    /// The section's angles to third order in the slopes (the parent's `curvature="nonlinear"`,
+    /// docs/model.md §2.8): α = a + a³/6 + ab²/2, β = −(b + b³/6) of a = w'(s), b = v'(s), instead of
+    /// α = a, β = −b.
+    pub nonlinear_angles: bool,
 }
 
 impl Station {
@@ -465,5 +469,6 @@ pub(crate) fn station(
             let basis = f.basis_t();
             DVector::from_fn(basis.len(), |k, _| basis.eval(k, x, 0))
         },
+        nonlinear_angles: f.params().nonlinear_curvature,
     }
 }
