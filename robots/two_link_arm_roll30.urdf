@@ -56,7 +56,7 @@
   tip loads exactly: 1 mode is then within 1e-4. Curvature: nonlinear (the curvature and the sections' angles
   to third order in the slopes, docs/model.md §2.8), because the tips reach slopes of ~0.17 rad: the converged
   histories are then within 0.13 % (link 1) and 0.23 % (link 2) of the peaks of the converged fully nonlinear
-  finite elements on the planar arm, and within 0.14 % and 0.25 % as shipped (2 modes, --method auto); with
+  finite elements on the planar arm, and within 0.14 % and 0.25 % as shipped (2 modes, method auto); with
   curvature="linear" the converged histories are 4.3 % and 5.4 % off (BENCHMARKS.md; bench/compare/two_link_exudyn.py
   rewrites `modes` and `basis` per run).
 -->

@@ -8,7 +8,8 @@ the motion's size. This script measures it: both joint angles of the comparison'
 (the deflections scale with s), flexrobot converged in shapes and time (8 loaded shapes per plane, RODAS4 at
 rtol 1e-7) against Exudyn's ANCF cables converged to 1e-4 (16 elements per link, h = 1 ms; see
 two_link_exudyn.py), each tip deflection's largest error over its peak; then the local exponent
-log(e₂/e₁)/log(s₂/s₁).
+log(e₂/e₁)/log(s₂/s₁). Both bending models run: `curvature="linear"` (second order) and `"nonlinear"` (the
+curvature and the sections' angles to third order, docs/model.md §2.8), whose remainder is of higher order.
 
     python bench/compare/amplitude_scaling.py [--flexrobot PATH] [--out results/two_link_amplitude.json]
 
@@ -31,6 +32,8 @@ import two_link_exudyn as tl  # noqa: E402
 import two_link_models as models  # noqa: E402
 
 SCALES = (0.1, 0.2, 0.4, 0.7, 1.0)
+#: The two bending models of docs/model.md §2.8 (`<flex:beam curvature>`), each run on the same scales.
+CURVATURES = ("linear", "nonlinear")
 
 
 def main():
@@ -47,20 +50,24 @@ def main():
     with tempfile.TemporaryDirectory() as wd:
         for s in SCALES:
             exu = tl.exudyn_fn("planar", arm, tl.S(16, 1e-3), scale=s)()[0]
-            ours = tl.ours_run(args.flexrobot, robot, 8, "rodas", 1e-7, [(None, "basis", "clamped-tip-mass")], wd,
-                               scale=s, tag=f"_{s}")[0]
-            err = tl.history_error(ours, exu, quantities)
             peak = {q: float(np.abs(exu[q]).max()) for q in quantities}
-            rows.append({"scale": s, "error": err, "peak_m": peak})
-            print(f"s = {s:4.2f}: " + ", ".join(f"{q} {err[q]:.2e} (peak {peak[q] * 1e3:.1f} mm)"
-                                                for q in quantities), flush=True)
+            row = {"scale": s, "error": {}, "peak_m": peak}
+            for curvature in CURVATURES:
+                attrs = [(None, "basis", "clamped-tip-mass"), (None, "curvature", curvature)]
+                ours = tl.ours_run(args.flexrobot, robot, 8, "rodas", 1e-7, attrs, wd, scale=s,
+                                   tag=f"_{s}_{curvature}")[0]
+                row["error"][curvature] = tl.history_error(ours, exu, quantities)
+                print(f"s = {s:4.2f}, {curvature:9s}: " + ", ".join(
+                    f"{q} {row['error'][curvature][q]:.2e} (peak {peak[q] * 1e3:.1f} mm)" for q in quantities),
+                    flush=True)
+            rows.append(row)
     for a, b in zip(rows, rows[1:]):
-        b["exponent"] = {q: math.log(b["error"][q] / a["error"][q]) / math.log(b["scale"] / a["scale"])
-                         for q in quantities}
-        print(f"s {a['scale']:.1f} -> {b['scale']:.1f}: exponent " +
-              ", ".join(f"{q} {b['exponent'][q]:.2f}" for q in quantities))
+        b["exponent"] = {c: {q: math.log(b["error"][c][q] / a["error"][c][q]) / math.log(b["scale"] / a["scale"])
+                             for q in quantities} for c in CURVATURES}
+        print(f"s {a['scale']:.1f} -> {b['scale']:.1f}: exponent " + "; ".join(
+            f"{c}: " + ", ".join(f"{q} {b['exponent'][c][q]:.2f}" for q in quantities) for c in CURVATURES))
     out = {"robot": str(robot.relative_to(tl.REPO)), "motion": tl.MOTION, "t_end": tl.T_END,
-           "flexrobot": "8 clamped-tip-mass shapes per link, rodas rtol 1e-7",
+           "flexrobot": "8 clamped-tip-mass shapes per link, rodas rtol 1e-7, curvature linear and nonlinear",
            "exudyn": "planar ANCF cables, 16 elements per link, h = 1 ms", "rows": rows,
            "versions": {"exudyn": exudyn.__version__, "numpy": np.__version__, "python": platform.python_version()}}
     Path(args.out).write_text(json.dumps(out, indent=1) + "\n")
