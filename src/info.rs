@@ -51,6 +51,8 @@ pub struct BeamInfo {
     pub basis: &'static str,
     /// The correction shapes (`none`, `tip`, `joints`).
     pub corrections: &'static str,
+    /// The bending model's geometric order (`linear`, `nonlinear`: docs/model.md §2.8).
+    pub curvature: &'static str,
     /// The joints mounted at the beam's tip station (what the tip carries).
     pub tip_joints: Vec<String>,
     /// What the retained shapes of w capture.
@@ -170,6 +172,11 @@ impl RobotInfo {
                         _ => "clamped-free",
                     },
                     corrections: b.corrections.name(),
+                    curvature: if b.nonlinear_curvature {
+                        "nonlinear"
+                    } else {
+                        "linear"
+                    },
                     tip_joints: robot
                         .joints()
                         .iter()
@@ -270,8 +277,8 @@ impl RobotInfo {
                 }
                 let _ = writeln!(
                     s,
-                    "  basis {}, corrections {}; static tip compliance captured by the shapes:",
-                    b.basis, b.corrections
+                    "  basis {}, corrections {}, curvature {}; static tip compliance captured by the shapes:",
+                    b.basis, b.corrections, b.curvature
                 );
                 for (tag, t) in [("w", &b.truncation_w), ("v", &b.truncation_v)] {
                     let _ = writeln!(

@@ -18,7 +18,9 @@ ee_y), as two_link_exudyn.py does. --pipe NAME: that one writes its CSV to a pip
 (`--out -`) instead of a file it syncs and renames into place, as Exudyn's histories stay in memory (the
 same binary may be given twice under two names, once with --pipe). Needs exudyn 1.13.6 and numpy 2.4.6 (requirements.txt), Python 3.11 or
 later. Prints median [min, max] of wall and CPU (ms) per configuration and the Exudyn / flexrobot ratios, of
-the medians and pair by pair (round by round).
+the medians and pair by pair (round by round), and each run's largest error over the compared quantities
+against Exudyn's converged histories (results/two_link_exudyn_reference.csv), from its first round.
+--exudyn-defaults also times Exudyn at its defaults (8 elements per link, adaptive step).
 """
 
 import argparse
@@ -38,6 +40,8 @@ VARIANT = "planar"
 MODES, METHOD, RTOL = 2, "rodas", 1e-3
 ATTRS = [(None, "basis", "clamped-tip-mass")]
 EXUDYN = models.Settings(4, 5e-3)
+#: Exudyn at its defaults, as the comparison's `defaults` run (two_link_exudyn.py).
+EXUDYN_DEFAULTS = models.Settings(8, defaults=True)
 
 
 def stats(x):
@@ -51,6 +55,9 @@ def main():
     p.add_argument("--full", action="append", default=[], metavar="NAME")
     p.add_argument("--pipe", action="append", default=[], metavar="NAME",
                    help="that binary's CSV comes back on a pipe (--out -), not in a synced file")
+    p.add_argument("--exudyn-defaults", action="store_true",
+                   help="also time Exudyn at its defaults (8 elements per link, SimulationSettings() but the "
+                        "Newton tolerance), the comparison's `defaults` run")
     p.add_argument("--repeat", type=int, default=30)
     p.add_argument("--json", type=Path, help="write the samples here")
     a = p.parse_args()
@@ -61,34 +68,45 @@ def main():
         method, _, rtol = run.partition(":")
         binaries.append((name, exe, method or METHOD, float(rtol) if rtol else RTOL))
     arm = models.read_arm(study.ROBOTS[VARIANT])
-    exudyn = study.exudyn_fn(VARIANT, arm, EXUDYN)
+    exudyns = {"exudyn": EXUDYN}
+    if a.exudyn_defaults:
+        exudyns["exudyn_defaults"] = EXUDYN_DEFAULTS
+    runs = {k: study.exudyn_fn(VARIANT, arm, v) for k, v in exudyns.items()}
     samples = {name: {"wall": [], "cpu": []} for name, *_ in binaries}
-    samples["exudyn"] = {"wall": [], "cpu": []}
+    samples.update({k: {"wall": [], "cpu": []} for k in exudyns})
+    reference = study.read_reference(Path(__file__).resolve().parent / "results" / "two_link_exudyn_reference.csv",
+                                     VARIANT)
+    quantities = study.QUANTITIES[VARIANT]
+    errors = {}
     with tempfile.TemporaryDirectory() as work:
         for _ in range(a.repeat):
             for name, exe, method, rtol in binaries:
-                _, _, total, cpu, _ = study.ours_run(exe, study.ROBOTS[VARIANT], MODES, method, rtol, ATTRS,
-                                                     work, tag=f"_{name}", columns=name not in a.full,
-                                                     pipe=name in a.pipe)
+                hist, _, total, cpu, _ = study.ours_run(exe, study.ROBOTS[VARIANT], MODES, method, rtol, ATTRS,
+                                                        work, tag=f"_{name}", columns=name not in a.full,
+                                                        pipe=name in a.pipe)
                 samples[name]["wall"].append(total)
                 samples[name]["cpu"].append(cpu)
-            _, _, total, cpu, _ = exudyn()
-            samples["exudyn"]["wall"].append(total)
-            samples["exudyn"]["cpu"].append(cpu)
+                errors.setdefault(name, max(study.history_error(hist, reference, quantities).values()))
+            for k, fn in runs.items():
+                hist, _, total, cpu, _ = fn()
+                samples[k]["wall"].append(total)
+                samples[k]["cpu"].append(cpu)
+                errors.setdefault(k, max(study.history_error(hist, reference, quantities).values()))
     import exudyn as exu
     print(f"Python {platform.python_version()}, exudyn {exu.__version__}, numpy {np.__version__}, "
           f"{a.repeat} rounds")
-    print("| run | wall (ms) | CPU (ms) |\n| --- | --- | --- |")
+    print("| run | wall (ms) | CPU (ms) | error against Exudyn's finest |\n| --- | --- | --- | --- |")
     for name in samples:
-        label = models.label(EXUDYN, "planar") if name == "exudyn" else f"flexrobot, {name}"
-        print(f"| {label} | {stats(samples[name]['wall'])} | {stats(samples[name]['cpu'])} |")
-    e = samples["exudyn"]
-    for name, *_ in binaries:
-        s = samples[name]
-        for k in ("wall", "cpu"):
-            pair = np.asarray(e[k]) / np.asarray(s[k])
-            print(f"Exudyn / flexrobot {name}, {k}: {np.median(e[k]) / np.median(s[k]):.1f}x of the medians, "
-                  f"pair by pair {np.median(pair):.1f}x [{pair.min():.1f}, {pair.max():.1f}]")
+        label = models.label(exudyns[name], "planar") if name in exudyns else f"flexrobot, {name}"
+        print(f"| {label} | {stats(samples[name]['wall'])} | {stats(samples[name]['cpu'])} | {errors[name]:.1e} |")
+    for ek in exudyns:
+        e = samples[ek]
+        for name, *_ in binaries:
+            s = samples[name]
+            for k in ("wall", "cpu"):
+                pair = np.asarray(e[k]) / np.asarray(s[k])
+                print(f"{ek} / flexrobot {name}, {k}: {np.median(e[k]) / np.median(s[k]):.1f}x of the medians, "
+                      f"pair by pair {np.median(pair):.1f}x [{pair.min():.1f}, {pair.max():.1f}]")
     if a.json:
         a.json.write_text(json.dumps(samples, indent=1))
 
