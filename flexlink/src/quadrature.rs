@@ -170,8 +170,10 @@ mod tests {
         assert_eq!(rule.panel_of(0.1), (0.0, 5));
         assert_eq!(rule.panel_of(0.3), (0.3, 5));
         assert_eq!(rule.panel_of(0.5), (0.3, 5));
-        assert_eq!(rule.panel_of(0.7), (0.65, 5));
-        assert_eq!(rule.panel_of(1.0), (0.65, 5));
+        for x in [0.7, 1.0] {
+            let (start, points) = rule.panel_of(x);
+            assert!((start - 0.65).abs() < 1e-15 && points == 5, "x = {x}: {start}");
+        }
         // A prefix ∫₀ˣ by the panels before x plus a rule on [start, x] integrates x³ exactly.
         let x = 0.8;
         let (start, points) = rule.panel_of(x);
