@@ -70,11 +70,11 @@ fn arm(modes_t: usize) -> String {
     if modes_t == 0 {
         return shipped;
     }
-    let (beam, material) = (r#"corrections="none">"#, r#"density="2700"/>"#);
+    let (beam, material) = (r#"corrections="none""#, r#"density="2700"/>"#);
     assert_eq!(shipped.matches(beam).count(), 2);
     assert_eq!(shipped.matches(material).count(), 2);
     let twisting = shipped
-        .replace(beam, &format!(r#"corrections="none" modes_t="{modes_t}">"#))
+        .replace(beam, &format!(r#"corrections="none" modes_t="{modes_t}""#))
         .replace(material, r#"density="2700" poisson="0.33"/>"#);
     // A twisting beam's rigid limit carries its sections' polar inertia: the <inertial>s follow.
     flexrobot::inertials::carry_attachments(&shipped, &twisting)

@@ -437,8 +437,8 @@ fn hub_link_difference(basis: &str, corr: &str) -> f64 {
 fn two_link_frequencies(modes: usize, basis: &str, corrections: &str) -> Vec<f64> {
     let path = format!("{}/../robots/two_link_arm.urdf", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(path).unwrap().replace(
-        r#"modes="2" basis="clamped-tip-mass" corrections="none">"#,
-        &format!(r#"modes="{modes}" basis="{basis}" corrections="{corrections}">"#),
+        r#"modes="2" basis="clamped-tip-mass" corrections="none""#,
+        &format!(r#"modes="{modes}" basis="{basis}" corrections="{corrections}""#),
     );
     let r = load(&text);
     let model = ChainModel::new(&r, [0.0; 3]).unwrap();
@@ -510,8 +510,8 @@ fn mass_matrix_is_symmetric_positive_definite_and_energy_is_conserved() {
     for (basis, corr) in [("clamped-tip-mass", "joints"), ("clamped-free", "tip")] {
         let path = format!("{}/../robots/two_link_arm.urdf", env!("CARGO_MANIFEST_DIR"));
         let text = std::fs::read_to_string(path).unwrap().replace(
-            r#"modes="2" basis="clamped-tip-mass" corrections="none">"#,
-            &format!(r#"modes="2" basis="{basis}" corrections="{corr}">"#),
+            r#"modes="2" basis="clamped-tip-mass" corrections="none""#,
+            &format!(r#"modes="2" basis="{basis}" corrections="{corr}""#),
         );
         let r = load(&text);
         let model = ChainModel::new(&r, [0.0; 3]).unwrap();

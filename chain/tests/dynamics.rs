@@ -10,12 +10,14 @@ use chain::{
 use differential_equations::prelude::*;
 use std::cell::RefCell;
 
-const ROBOTS: [&str; 5] = [
+const ROBOTS: [&str; 7] = [
     "paper_rig_roll0.urdf",
     "paper_rig_roll15.urdf",
     "rotating_beam.urdf",
     "elbow_roll_arm.urdf",
     "ur5.urdf",
+    "two_link_arm.urdf",
+    "two_link_arm_roll30.urdf",
 ];
 
 fn model(file: &str) -> ChainModel {
@@ -102,29 +104,55 @@ impl ODE<f64, Vec<f64>> for Free<'_> {
 
 #[test]
 fn elbow_roll_arm_conserves_energy_in_free_motion_with_gravity() {
-    // Issue 4: relative drift ≤ 1e-6 over 5 s at a tight tolerance, no damping or torque, gravity on.
+    // Relative drift ≤ 1e-6 over 5 s at a tight tolerance, no damping or torque, gravity on.
     let m = conservative("elbow_roll_arm.urdf");
-    let n = m.nq();
     let mut seed = 7u64;
     let (q0, qd0) = state(&m, &mut seed);
+    let drift = energy_drift(&m, q0, qd0, 5.0);
+    eprintln!("elbow-roll arm: energy drift {drift:e} over 5 s");
+    assert!(drift <= 1e-6, "energy drift {drift:e}");
+}
+
+#[test]
+fn two_link_arm_with_the_nonlinear_curvature_conserves_energy_at_large_deflection() {
+    // The rolled two-link arm ships with curvature="nonlinear" (docs/model.md §2.8: V₄ in the potential,
+    // the sections' third-order angles in the mount map). Started with its modes at 4 cm (tip slopes of
+    // about 0.1 rad, where those terms matter) in free motion under gravity, E = T + V must be conserved.
+    let m = conservative("two_link_arm_roll30.urdf");
+    let mut seed = 11u64;
+    let (mut q0, qd0) = state(&m, &mut seed);
+    for (q, name) in q0.iter_mut().zip(m.coordinate_names()) {
+        if name.ends_with(".w1") || name.ends_with(".v1") {
+            *q = q.signum() * 0.04;
+        }
+    }
+    let drift = energy_drift(&m, q0, qd0, 2.0);
+    eprintln!("two-link arm, rolled: energy drift {drift:e} over 2 s");
+    assert!(drift <= 1e-6, "energy drift {drift:e}");
+}
+
+/// The largest |E(t) − E(0)| over max |E| of a free, undamped run from (q0, q̇0) to `t_end` (DOP853 at
+/// rtol 1e-11), after checking that the motion is not trivial.
+fn energy_drift(m: &ChainModel, q0: Vec<f64>, qd0: Vec<f64>, t_end: f64) -> f64 {
+    let n = m.nq();
     let y0: Vec<f64> = q0.iter().chain(&qd0).copied().collect();
     let ode = Free {
-        model: &m,
-        ws: RefCell::new(ChainWorkspace::new(&m)),
+        model: m,
+        ws: RefCell::new(ChainWorkspace::new(m)),
         tau: vec![0.0; n],
     };
     let method = ExplicitRungeKutta::dop853()
         .rtol(1e-11)
         .atol(1e-12)
         .max_steps(10_000_000);
-    let sol = IVP::ode(&ode, 0.0, 5.0, y0)
+    let sol = IVP::ode(&ode, 0.0, t_end, y0)
         .even(0.05)
         .method(method)
         .solve()
         .unwrap();
-    let mut ws = ChainWorkspace::<f64>::new(&m);
+    let mut ws = ChainWorkspace::<f64>::new(m);
     let mut energy = |y: &Vec<f64>| {
-        kinetic_energy(&m, &mut ws, &y[..n], &y[n..]) + potential_energy(&m, &mut ws, &y[..n])
+        kinetic_energy(m, &mut ws, &y[..n], &y[n..]) + potential_energy(m, &mut ws, &y[..n])
     };
     let e0 = energy(&sol.y[0]);
     let scale = sol
@@ -138,16 +166,12 @@ fn elbow_roll_arm_conserves_energy_in_free_motion_with_gravity() {
         .map(|y| (energy(y) - e0).abs())
         .fold(0.0, f64::max)
         / scale;
-    eprintln!(
-        "elbow-roll arm: energy drift {drift:e} over 5 s ({} samples)",
-        sol.y.len()
-    );
-    assert!(drift <= 1e-6, "energy drift {drift:e}");
     // The motion is not trivial: the arm falls under gravity and the beams vibrate.
     let last = sol.y.last().unwrap();
     assert!(
         (last[0] - y0_first(&sol)).abs() + last[n..].iter().map(|v| v.abs()).sum::<f64>() > 0.1
     );
+    drift
 }
 
 fn y0_first(sol: &Solution<f64, Vec<f64>>) -> f64 {

@@ -47,7 +47,9 @@ fn elastica_tip(alpha: f64) -> f64 {
             let k2 = f(std::array::from_fn(|i| y[i] + 0.5 * h * k1[i]));
             let k3 = f(std::array::from_fn(|i| y[i] + 0.5 * h * k2[i]));
             let k4 = f(std::array::from_fn(|i| y[i] + h * k3[i]));
-            y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            y = std::array::from_fn(|i| {
+                y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
         }
         y
     };
@@ -68,8 +70,12 @@ fn elastica_tip(alpha: f64) -> f64 {
 /// The model's static tip deflection over L (positive down) under the load α = PL²/EI.
 fn model_tip(alpha: f64, curvature: &str) -> f64 {
     let model = cantilever(alpha * EI / G, curvature);
-    let eq = static_equilibrium(&model, &vec![0.0; model.nq()], &EquilibriumOptions::default())
-        .unwrap();
+    let eq = static_equilibrium(
+        &model,
+        &vec![0.0; model.nq()],
+        &EquilibriumOptions::default(),
+    )
+    .unwrap();
     let b = model.bodies().iter().find(|b| b.name == "beam").unwrap();
     let f = b.flexible.as_ref().unwrap();
     let o = b.modal_offset;
@@ -97,9 +103,18 @@ fn the_fourth_order_energy_follows_the_elastica_to_fourth_order() {
     let (lin_big, lin_small) = (err(0.4, "linear"), err(0.2, "linear"));
     let (non_big, non_small) = (err(0.4, "nonlinear"), err(0.2, "nonlinear"));
     let (lin_ratio, non_ratio) = (lin_big / lin_small, non_big / non_small);
-    assert!((3.6..4.4).contains(&lin_ratio), "linear: {lin_big:e} / {lin_small:e} = {lin_ratio}");
-    assert!((13.0..19.0).contains(&non_ratio), "nonlinear: {non_big:e} / {non_small:e} = {non_ratio}");
-    assert!(non_big < 0.05 * lin_big, "at α = 0.4: {non_big:e} against {lin_big:e}");
+    assert!(
+        (3.6..4.4).contains(&lin_ratio),
+        "linear: {lin_big:e} / {lin_small:e} = {lin_ratio}"
+    );
+    assert!(
+        (13.0..19.0).contains(&non_ratio),
+        "nonlinear: {non_big:e} / {non_small:e} = {non_ratio}"
+    );
+    assert!(
+        non_big < 0.05 * lin_big,
+        "at α = 0.4: {non_big:e} against {lin_big:e}"
+    );
 }
 
 #[test]
@@ -121,18 +136,31 @@ fn the_potential_energy_holds_the_fourth_order_part() {
     let n = 2000;
     let h = 1.0 / n as f64;
     let integrand = |x: f64| {
-        let v1: f64 = (0..basis.len()).map(|j| basis.eval(j, x, 1) * q[b.modal_offset + f.modes_w() + j]).sum();
-        let v2: f64 = (0..basis.len()).map(|j| basis.eval(j, x, 2) * q[b.modal_offset + f.modes_w() + j]).sum();
+        let v1: f64 = (0..basis.len())
+            .map(|j| basis.eval(j, x, 1) * q[b.modal_offset + f.modes_w() + j])
+            .sum();
+        let v2: f64 = (0..basis.len())
+            .map(|j| basis.eval(j, x, 2) * q[b.modal_offset + f.modes_w() + j])
+            .sum();
         0.5 * EI * (v1 * v2).powi(2)
     };
     let simpson: f64 = (0..=n)
         .map(|i| {
-            let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             w * integrand(i as f64 * h)
         })
         .sum::<f64>()
         * h
         / 3.0;
     assert!(dv > 0.0);
-    assert!((dv / simpson - 1.0).abs() < 1e-8, "{dv:e} against {simpson:e}");
+    assert!(
+        (dv / simpson - 1.0).abs() < 1e-8,
+        "{dv:e} against {simpson:e}"
+    );
 }

@@ -91,8 +91,8 @@ impl CurvatureEnergy {
             }
             for (i, ai) in alpha_a.iter().enumerate() {
                 for (j, aj) in alpha_a.iter().enumerate() {
-                    c_same[(i, j)] += wt
-                        * (ei_z * ai * aj + (ei_y - ei_z) * alpha_c[i] * alpha_c[j]);
+                    c_same[(i, j)] +=
+                        wt * (ei_z * ai * aj + (ei_y - ei_z) * alpha_c[i] * alpha_c[j]);
                 }
             }
             if with_cross {
@@ -249,10 +249,26 @@ mod tests {
         // Reference: the integrand of docs/model.md §2.8 by an independent quadrature route.
         let mut rng = SplitMix(7);
         for (section, modes, basis) in [
-            (Section::rectangle(0.008, 0.0134), (2, 2), BasisKind::ClampedFree),
-            (Section::rectangle(0.02, 0.004), (3, 2), BasisKind::ClampedFree),
-            (Section::rectangle(0.01, 0.01), (2, 3), BasisKind::ClampedFree),
-            (Section::rectangle(0.008, 0.0134), (4, 0), BasisKind::ClampedFree),
+            (
+                Section::rectangle(0.008, 0.0134),
+                (2, 2),
+                BasisKind::ClampedFree,
+            ),
+            (
+                Section::rectangle(0.02, 0.004),
+                (3, 2),
+                BasisKind::ClampedFree,
+            ),
+            (
+                Section::rectangle(0.01, 0.01),
+                (2, 3),
+                BasisKind::ClampedFree,
+            ),
+            (
+                Section::rectangle(0.008, 0.0134),
+                (4, 0),
+                BasisKind::ClampedFree,
+            ),
         ] {
             let l = link(section, modes, basis);
             let n = modes.0 + modes.1;
@@ -300,8 +316,16 @@ mod tests {
         // Reference: for EI_z = EI_y, V₄ = ½EI∫(w'w'' + v'v'')² depends on the deflection's shape, not on
         // the plane it lies in; with the same shapes in both planes, turning (w, v) by α leaves it unchanged.
         // An unequal section is not invariant (the γ and (v'v'')² terms).
-        let sq = link(Section::rectangle(0.01, 0.01), (2, 2), BasisKind::ClampedFree);
-        let flat = link(Section::rectangle(0.02, 0.005), (2, 2), BasisKind::ClampedFree);
+        let sq = link(
+            Section::rectangle(0.01, 0.01),
+            (2, 2),
+            BasisKind::ClampedFree,
+        );
+        let flat = link(
+            Section::rectangle(0.02, 0.005),
+            (2, 2),
+            BasisKind::ClampedFree,
+        );
         let mut rng = SplitMix(3);
         let q = random_eta(&mut rng, 2, 0.05);
         for alpha in [0.3f64, 1.1, 2.5] {
@@ -309,20 +333,39 @@ mod tests {
             let turned = [c * q[0], c * q[1], s * q[0], s * q[1]];
             let plane = [q[0], q[1], 0.0, 0.0];
             let (a, b) = (sq.curvature_energy(&turned), sq.curvature_energy(&plane));
-            assert!((a - b).abs() <= 1e-12 * b, "square, α = {alpha}: {a:e} against {b:e}");
-            let (a, b) = (flat.curvature_energy(&turned), flat.curvature_energy(&plane));
-            assert!((a - b).abs() > 1e-3 * b, "flat, α = {alpha}: {a:e} against {b:e}");
+            assert!(
+                (a - b).abs() <= 1e-12 * b,
+                "square, α = {alpha}: {a:e} against {b:e}"
+            );
+            let (a, b) = (
+                flat.curvature_energy(&turned),
+                flat.curvature_energy(&plane),
+            );
+            assert!(
+                (a - b).abs() > 1e-3 * b,
+                "flat, α = {alpha}: {a:e} against {b:e}"
+            );
         }
     }
 
     #[test]
     fn the_modal_integrals_rule_is_converged_for_the_pair_form() {
         // Reference: the same C on a rule with twice the panels (quadrature convergence).
-        let l = link(Section::rectangle(0.008, 0.0134), (4, 3), BasisKind::ClampedTipMass);
+        let l = link(
+            Section::rectangle(0.008, 0.0134),
+            (4, 3),
+            BasisKind::ClampedTipMass,
+        );
         let (bw, bv) = (l.basis(crate::Plane::W), l.basis(crate::Plane::V));
         let coarse = l.curvature().unwrap();
         let fine_rule = CompositeRule::new(0.0, l.params().length, 24, 24);
-        let fine = CurvatureEnergy::new(bw, bv, l.bending_stiffness_w(), l.bending_stiffness_v(), &fine_rule);
+        let fine = CurvatureEnergy::new(
+            bw,
+            bv,
+            l.bending_stiffness_w(),
+            l.bending_stiffness_v(),
+            &fine_rule,
+        );
         let scale = fine.c_same.amax();
         assert!((&coarse.c_same - &fine.c_same).amax() <= 1e-11 * scale);
         assert!((&coarse.c_cross - &fine.c_cross).amax() <= 1e-11 * fine.c_cross.amax());

@@ -194,9 +194,9 @@ impl FlexibleLink {
                 inv_mass,
             }
         });
-        let curvature = params.nonlinear_curvature.then(|| {
-            CurvatureEnergy::new(&basis_w, &basis_v, ei_z, ei_y, &rule)
-        });
+        let curvature = params
+            .nonlinear_curvature
+            .then(|| CurvatureEnergy::new(&basis_w, &basis_v, ei_z, ei_y, &rule));
         Ok(Self {
             params,
             curvature,
@@ -336,7 +336,9 @@ impl FlexibleLink {
     /// (`docs/model.md` §2.8); zero unless [`LinkParams::nonlinear_curvature`]. Performs no heap
     /// allocation.
     pub fn curvature_energy<S: Scalar>(&self, eta: &[S]) -> S {
-        self.curvature.as_ref().map_or_else(S::zero, |c| c.energy(eta))
+        self.curvature
+            .as_ref()
+            .map_or_else(S::zero, |c| c.energy(eta))
     }
 
     /// The coupling terms' canonical form, if any.

@@ -172,7 +172,10 @@ mod tests {
         assert_eq!(rule.panel_of(0.5), (0.3, 5));
         for x in [0.7, 1.0] {
             let (start, points) = rule.panel_of(x);
-            assert!((start - 0.65).abs() < 1e-15 && points == 5, "x = {x}: {start}");
+            assert!(
+                (start - 0.65).abs() < 1e-15 && points == 5,
+                "x = {x}: {start}"
+            );
         }
         // A prefix ∫₀ˣ by the panels before x plus a rule on [start, x] integrates x³ exactly.
         let x = 0.8;

@@ -397,7 +397,8 @@ pub fn forward_kinematics<S: Scalar>(
                 // Rates of the deflection, slopes and foreshortening u(s) = −½(qᵀS_w q + pᵀS_v p).
                 let (wd, vd) = (dot_c(phi_w, dw), dot_c(phi_v, dv));
                 let (wdd, vdd) = (dot_c(phi_w, aw), dot_c(phi_v, av));
-                let (ald, bed, aldd, bedd) = angle_rates(sta, dphi_w, dphi_v, (qw, qv), (dw, dv), (aw, av));
+                let (ald, bed, aldd, bedd) =
+                    angle_rates(sta, dphi_w, dphi_v, (qw, qv), (dw, dv), (aw, av));
                 let ud = -(quad(s_w, qw, dw) + quad(s_v, qv, dv));
                 let udd = -(quad(s_w, qw, aw)
                     + quad(s_w, dw, dw)
