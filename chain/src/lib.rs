@@ -92,10 +92,10 @@ pub use parameter::{ParameterKind, ParameterNameError};
 pub use profile::{Profile, ProfileError, ProfileSample, Spline};
 pub use simulate::{
     ColumnError, ColumnSelection, Controller, CsvTable, CsvWriter, DEFAULT_COULOMB_VELOCITY,
-    DEFAULT_RHO_INFINITY, Drive, Integrand, IntegrandInput, MEASURED_DEFLECTION_RANGE, Method,
-    NearestColumns, OutputTimes, Row, RowSink, RunReport, RunStats, Signal, Simulation,
-    SimulationError, SimulationOption, SimulationOptions, SimulationWarning, StateFunction,
-    Trajectory, TrajectoryHeader,
+    DEFAULT_RHO_INFINITY, Drive, Integrand, IntegrandInput, MEASURED_DEFLECTION_RANGE,
+    MEASURED_DEFLECTION_RANGE_NONLINEAR, Method, NearestColumns, OutputTimes, Row, RowSink,
+    RunReport, RunStats, Signal, Simulation, SimulationError, SimulationOption, SimulationOptions,
+    SimulationWarning, StateFunction, Trajectory, TrajectoryHeader, measured_deflection_range,
 };
 pub use suggest::Suggestion;
 pub use urdf::{

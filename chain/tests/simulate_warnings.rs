@@ -3,8 +3,9 @@
 //! docs/model.md §6.9) is named once, at its peak; the rows are the same with or without it.
 
 use chain::{
-    ChainModel, CsvWriter, Drive, MEASURED_DEFLECTION_RANGE, OutputTimes, Profile, Simulation,
-    SimulationOptions, SimulationWarning, Trajectory, from_file,
+    ChainModel, CsvWriter, Drive, MEASURED_DEFLECTION_RANGE, MEASURED_DEFLECTION_RANGE_NONLINEAR,
+    OutputTimes, Profile, Simulation, SimulationOptions, SimulationWarning, Trajectory, from_file,
+    from_str,
 };
 
 /// The rig's beam length (m), `robots/paper_rig_roll15.urdf`.
@@ -104,4 +105,35 @@ fn the_readme_manoeuvre_warns_once_at_its_peak() {
     run.write_csv_to(&mut held).unwrap();
     assert!(csv == held, "the streamed CSV differs from the held one");
     assert!(!String::from_utf8(csv).unwrap().contains("warning"));
+}
+
+#[test]
+fn the_nonlinear_curvature_has_its_own_measured_range() {
+    // Reference: the ranges of docs/model.md §6.9: 5 % for the second-order beam, 11 % with
+    // curvature="nonlinear" (§2.8). A 0.2 rad move of the rig bends its tip by about 9 %: the linear beam
+    // warns, the nonlinear one does not.
+    let text = testkit::robots::robot_text("paper_rig_roll15.urdf");
+    let warnings = |text: &str| {
+        let model = ChainModel::new(&from_str(text).unwrap(), [0.0; 3]).unwrap();
+        let mut sim = Simulation::new(&model);
+        sim.drive(
+            "motor",
+            Drive::Prescribed(Profile::cycloidal(0.2, 1.0).unwrap()),
+        )
+        .unwrap();
+        sim.run(&SimulationOptions::new(2.0).output(OutputTimes::Even(0.01)))
+            .unwrap()
+            .warnings
+    };
+    let linear = warnings(&text);
+    let nonlinear = warnings(&text.replace("<flex:beam ", r#"<flex:beam curvature="nonlinear" "#));
+    let [SimulationWarning::DeflectionBeyondRange { peak, limit, .. }] = linear.as_slice() else {
+        panic!("the linear beam warns once: {linear:?}");
+    };
+    assert_eq!(*limit, MEASURED_DEFLECTION_RANGE);
+    assert!(
+        (MEASURED_DEFLECTION_RANGE..MEASURED_DEFLECTION_RANGE_NONLINEAR).contains(peak),
+        "peak {peak}"
+    );
+    assert_eq!(nonlinear, [], "the nonlinear beam is within its range");
 }

@@ -24,7 +24,7 @@ create_exception!(
     _core,
     DeflectionRangeWarning,
     PyUserWarning,
-    "A run whose flexible link's tip deflected beyond the range the second-order beam model was measured \
+    "A run whose flexible link's tip deflected beyond the range its beam model was measured \
      over (5 % of the link's length, docs/model.md §6.9): issued once per such link by `Robot.simulate`, \
      whose `Trajectory.warnings` holds the same warnings with their link, peak, time and limit."
 );

@@ -54,8 +54,9 @@
 //! coordinate and the time. A tip deflection beyond a fraction of the link's length
 //! ([`SimulationOptions::deflection_limit`], default 1) stops the run too: the model is a small-deflection
 //! one, and a diverging run would otherwise grind on with ever smaller steps. Well before that, a tip
-//! deflection beyond [`MEASURED_DEFLECTION_RANGE`] (5 % of the length, the range over which the
-//! second-order model was measured against an exact beam, docs/model.md §6.9) at an accepted step or an
+//! deflection beyond [`measured_deflection_range`] (5 % of the length, the range over which the
+//! second-order model was measured against an exact beam, docs/model.md §6.9; 11 % with the nonlinear
+//! curvature, §2.8) at an accepted step or an
 //! output row leaves the run going and ends it with a [`SimulationWarning`] for that link, at its peak
 //! ([`Trajectory::warnings`], [`RunReport::warnings`]). The simulator never panics on a run.
 //!
@@ -99,4 +100,7 @@ pub use simulation::Simulation;
 pub use sink::{Row, RowSink, TrajectoryHeader};
 pub use table::CsvTable;
 pub use trajectory::{RunStats, Trajectory};
-pub use warning::{MEASURED_DEFLECTION_RANGE, RunReport, SimulationWarning};
+pub use warning::{
+    MEASURED_DEFLECTION_RANGE, MEASURED_DEFLECTION_RANGE_NONLINEAR, RunReport, SimulationWarning,
+    measured_deflection_range,
+};

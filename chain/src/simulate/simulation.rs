@@ -364,9 +364,12 @@ impl<'m> Simulation<'m> {
         }
         Ok(RunReport {
             stats: driver.stats,
-            warnings: driver
-                .peaks
-                .warnings(model.flexible_bodies().map(|(b, _)| b.name.as_str())),
+            warnings: driver.peaks.warnings(model.flexible_bodies().map(|(b, f)| {
+                (
+                    b.name.as_str(),
+                    super::warning::measured_deflection_range(f),
+                )
+            })),
         })
     }
 

@@ -9,6 +9,21 @@ use super::trajectory::RunStats;
 /// reaches"). Beyond it the energies' third-order terms, which the model leaves out, matter.
 pub const MEASURED_DEFLECTION_RANGE: f64 = 0.05;
 
+/// The same for a beam with `curvature="nonlinear"` (docs/model.md §2.8): 0.11, the largest deflection
+/// measured against a geometrically exact beam, where the converged model is within 0.25 % of it (the
+/// two-link arm's full manoeuvre; BENCHMARKS.md).
+pub const MEASURED_DEFLECTION_RANGE_NONLINEAR: f64 = 0.11;
+
+/// The deflection range of a link's beam model: [`MEASURED_DEFLECTION_RANGE_NONLINEAR`] with the nonlinear
+/// curvature, else [`MEASURED_DEFLECTION_RANGE`].
+pub fn measured_deflection_range(link: &flexlink::FlexibleLink) -> f64 {
+    if link.params().nonlinear_curvature {
+        MEASURED_DEFLECTION_RANGE_NONLINEAR
+    } else {
+        MEASURED_DEFLECTION_RANGE
+    }
+}
+
 /// A property of a finished run that its reader should know.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -18,8 +33,8 @@ pub enum SimulationWarning {
     /// (docs/model.md §6.9). Named once per link, at its peak over the accepted steps and output rows.
     #[error(
         "flexible link `{link}`: the tip deflected {:.2} % of the link's length at t = {time:.6} s, \
-         beyond the {:.0} % up to which the second-order beam model was measured against an exact beam \
-         (docs/model.md §6.9)",
+         beyond the {:.0} % up to which its beam model was measured against an exact beam \
+         (docs/model.md §6.9; `curvature=\"nonlinear\"` extends the range, §2.8)",
         .peak * 100.0, .limit * 100.0
     )]
     DeflectionBeyondRange {
@@ -87,21 +102,22 @@ impl DeflectionPeaks {
         }
     }
 
-    /// A warning for each link whose peak exceeded [`MEASURED_DEFLECTION_RANGE`]; `links` names them.
+    /// A warning for each link whose peak exceeded its range; `links` names them, each with its range
+    /// ([`measured_deflection_range`]).
     pub(super) fn warnings<'a>(
         &self,
-        links: impl IntoIterator<Item = &'a str>,
+        links: impl IntoIterator<Item = (&'a str, f64)>,
     ) -> Vec<SimulationWarning> {
         links
             .into_iter()
             .zip(&self.peaks)
-            .filter(|(_, (peak, _))| *peak > MEASURED_DEFLECTION_RANGE)
+            .filter(|((_, limit), (peak, _))| peak > limit)
             .map(
-                |(link, &(peak, time))| SimulationWarning::DeflectionBeyondRange {
+                |((link, limit), &(peak, time))| SimulationWarning::DeflectionBeyondRange {
                     link: link.to_string(),
                     peak,
                     time,
-                    limit: MEASURED_DEFLECTION_RANGE,
+                    limit,
                 },
             )
             .collect()
