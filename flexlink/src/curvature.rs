@@ -44,8 +44,8 @@ fn pairs_of(n: usize, offset: usize) -> impl Iterator<Item = (usize, usize)> {
 
 impl CurvatureEnergy {
     /// C by the rule `rule` on [0, L] (the modal integrals' rule, split at the correction stations);
-    /// `ei_z`, `ei_y` the bending stiffnesses of w and v (N·m²). γ at each node is integrated on the
-    /// node's own panel prefix by a rule of the same order.
+    /// `ei_z`, `ei_y` the bending stiffnesses of w and v (N·m²). γ at each node is the running integral of
+    /// the rule's samples ([`CompositeRule::prefix_integrals`]).
     pub(crate) fn new(
         basis_w: &ModeBasis,
         basis_v: &ModeBasis,
@@ -65,8 +65,27 @@ impl CurvatureEnergy {
         };
         let mut c_same = DMatrix::zeros(same.len(), same.len());
         let mut c_cross = DMatrix::zeros(cross.len(), cross.len());
-        let derivs = |b: &ModeBasis, x: f64, order: usize| -> Vec<f64> {
-            (0..b.len()).map(|j| b.eval(j, x, order)).collect()
+        // φ' and φ'' of every shape at every node, one evaluation of the shape each.
+        let slopes = |b: &ModeBasis| -> (DMatrix<f64>, DMatrix<f64>) {
+            let mut d1 = DMatrix::zeros(rule.nodes.len(), b.len());
+            let mut d2 = DMatrix::zeros(rule.nodes.len(), b.len());
+            for (g, &x) in rule.nodes.iter().enumerate() {
+                for j in 0..b.len() {
+                    let d = b.derivatives(j, x);
+                    (d1[(g, j)], d2[(g, j)]) = (d[1], d[2]);
+                }
+            }
+            (d1, d2)
+        };
+        let ((w1, w2), (v1, v2)) = (slopes(basis_w), slopes(basis_v));
+        // Γ(x_g) = ∫₀^{x_g} φ_w''φ_v'ᵀ at every node, entry (i, j) in column i·n_v + j.
+        let gamma = if with_cross {
+            let f = DMatrix::from_fn(rule.nodes.len(), nw * nv, |g, c| {
+                w2[(g, c / nv)] * v1[(g, c % nv)]
+            });
+            rule.prefix_integrals(&f)
+        } else {
+            DMatrix::zeros(0, 0)
         };
         // The pair vector α of a symmetric form ηᵀAη = Σ_{a≤b} α_ab η_a η_b.
         let pair_weight = |a: usize, b: usize| if a == b { 1.0 } else { 2.0 };
@@ -74,16 +93,17 @@ impl CurvatureEnergy {
         let mut alpha_c = vec![0.0; same.len()];
         let mut alpha_b = vec![0.0; cross.len()];
         let mut alpha_g = vec![0.0; cross.len()];
-        for (&x, &wt) in rule.nodes.iter().zip(&rule.weights) {
-            let (w1, w2) = (derivs(basis_w, x, 1), derivs(basis_w, x, 2));
-            let (v1, v2) = (derivs(basis_v, x, 1), derivs(basis_v, x, 2));
+        for (g, &wt) in rule.weights.iter().enumerate() {
             // w'w'' + v'v'' and v'v'' on the same-plane pairs.
             for (k, &(a, b)) in same.iter().enumerate() {
                 let (sym, c_only) = if a < nw {
-                    (0.5 * (w1[a] * w2[b] + w1[b] * w2[a]), 0.0)
+                    (
+                        0.5 * (w1[(g, a)] * w2[(g, b)] + w1[(g, b)] * w2[(g, a)]),
+                        0.0,
+                    )
                 } else {
                     let (i, j) = (a - nw, b - nw);
-                    let s = 0.5 * (v1[i] * v2[j] + v1[j] * v2[i]);
+                    let s = 0.5 * (v1[(g, i)] * v2[(g, j)] + v1[(g, j)] * v2[(g, i)]);
                     (s, s)
                 };
                 alpha_a[k] = pair_weight(a, b) * sym;
@@ -96,12 +116,11 @@ impl CurvatureEnergy {
                 }
             }
             if with_cross {
-                // w''v'' = qᵀ(φ_w''φ_v''ᵀ)p and γ = −qᵀΓ(x)p, Γ(x) = ∫₀ˣ φ_w''φ_v'ᵀ: a cross pair (a, b)
-                // has weight 1 (a ≠ b always).
-                let gamma = prefix_integral(basis_w, basis_v, rule, x);
+                // w''v'' = qᵀ(φ_w''φ_v''ᵀ)p and γ = −qᵀΓ(x)p: a cross pair (a, b) has weight 1 (a ≠ b).
                 for (k, &(a, b)) in cross.iter().enumerate() {
-                    alpha_b[k] = w2[a] * v2[b - nw];
-                    alpha_g[k] = -gamma[(a, b - nw)];
+                    let j = b - nw;
+                    alpha_b[k] = w2[(g, a)] * v2[(g, j)];
+                    alpha_g[k] = -gamma[(g, a * nv + j)];
                 }
                 let d = 2.0 * (ei_z - ei_y);
                 for i in 0..cross.len() {
@@ -160,39 +179,6 @@ impl CurvatureEnergy {
             }
         }
     }
-}
-
-/// Γ(x) = ∫₀ˣ φ_w''φ_v'ᵀ dξ (n_w × n_v, 1/m) by `rule`'s panels that end before x and, on the panel that
-/// holds x, a Gauss rule of the same order on [its start, x].
-fn prefix_integral(
-    basis_w: &ModeBasis,
-    basis_v: &ModeBasis,
-    rule: &CompositeRule,
-    x: f64,
-) -> DMatrix<f64> {
-    let (nw, nv) = (basis_w.len(), basis_v.len());
-    let mut out = DMatrix::zeros(nw, nv);
-    let mut add = |t: f64, w: f64| {
-        for i in 0..nw {
-            let a = basis_w.eval(i, t, 2) * w;
-            for j in 0..nv {
-                out[(i, j)] += a * basis_v.eval(j, t, 1);
-            }
-        }
-    };
-    let (start, points) = rule.panel_of(x);
-    for (&t, &w) in rule.nodes.iter().zip(&rule.weights) {
-        if t < start {
-            add(t, w);
-        }
-    }
-    if x > start {
-        let part = CompositeRule::new(start, x, 1, points);
-        for (&t, &w) in part.nodes.iter().zip(&part.weights) {
-            add(t, w);
-        }
-    }
-    out
 }
 
 #[cfg(test)]

@@ -123,12 +123,60 @@ impl CompositeRule {
         }
     }
 
-    /// The left end of the panel that holds `x` (the last panel for x at or beyond b) and the nodes per
-    /// panel.
-    pub fn panel_of(&self, x: f64) -> (f64, usize) {
-        let panels = self.edges.len() - 1;
-        let k = self.edges[1..panels].partition_point(|&e| e <= x);
-        (self.edges[k], self.points)
+    /// The running integrals ∫ₐ^{x_g} f of the functions sampled at the nodes (`values`: a row per node,
+    /// a column per function), one row per node: the panels before x_g whole, and on x_g's own panel the
+    /// integral of the polynomial through the panel's samples (degree `points` − 1, the rule's own
+    /// accuracy), by the spectral integration matrix of the Gauss nodes. No new sample of f is needed.
+    pub fn prefix_integrals(&self, values: &nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
+        let n = self.points;
+        let (t, w) = gauss_legendre(n);
+        // S_gm = ∫_{−1}^{t_g} ℓ_m(τ) dτ, ℓ_m the Lagrange basis on the nodes t (degree n − 1, so the
+        // n-point rule mapped onto [−1, t_g] is exact); ℓ at a point in barycentric form, all m at once.
+        let bary: Vec<f64> = (0..n)
+            .map(|m| {
+                1.0 / (0..n)
+                    .filter(|&k| k != m)
+                    .fold(1.0, |p, k| p * (t[m] - t[k]))
+            })
+            .collect();
+        let mut s = nalgebra::DMatrix::<f64>::zeros(n, n);
+        let mut r = vec![0.0; n];
+        for g in 0..n {
+            let half = 0.5 * (t[g] + 1.0);
+            for (tau, wk) in t.iter().zip(&w) {
+                let x = -1.0 + half * (tau + 1.0);
+                match t.iter().position(|&tk| tk == x) {
+                    Some(k) => s[(g, k)] += half * wk,
+                    None => {
+                        for k in 0..n {
+                            r[k] = bary[k] / (x - t[k]);
+                        }
+                        let sum: f64 = r.iter().sum();
+                        for m in 0..n {
+                            s[(g, m)] += half * wk * r[m] / sum;
+                        }
+                    }
+                }
+            }
+        }
+        let mut out = nalgebra::DMatrix::zeros(values.nrows(), values.ncols());
+        for c in 0..values.ncols() {
+            let mut before = 0.0;
+            for k in 0..self.edges.len() - 1 {
+                let half = 0.5 * (self.edges[k + 1] - self.edges[k]);
+                let rows = k * n..(k + 1) * n;
+                for (g, row) in rows.clone().enumerate() {
+                    let part: f64 = rows
+                        .clone()
+                        .enumerate()
+                        .map(|(m, r)| s[(g, m)] * values[(r, c)])
+                        .sum::<f64>();
+                    out[(row, c)] = before + half * part;
+                }
+                before += rows.map(|r| self.weights[r] * values[(r, c)]).sum::<f64>();
+            }
+        }
+        out
     }
 
     /// ∫ f over the interval.
@@ -163,32 +211,27 @@ mod tests {
     }
 
     #[test]
-    fn panel_of_finds_the_panel_and_its_start() {
-        // Reference: the panels of [0, 1] split at 0.3 are [0, 0.3], [0.3, 0.65], [0.65, 1] (ceil(2·0.7) = 2
-        // panels after the break).
-        let rule = CompositeRule::split(0.0, 1.0, 2, 5, &[0.3]);
-        assert_eq!(rule.panel_of(0.1), (0.0, 5));
-        assert_eq!(rule.panel_of(0.3), (0.3, 5));
-        assert_eq!(rule.panel_of(0.5), (0.3, 5));
-        for x in [0.7, 1.0] {
-            let (start, points) = rule.panel_of(x);
+    fn prefix_integrals_are_the_running_integrals() {
+        // Reference: ∫₀ˣ t⁵ dt = x⁶/6 and ∫₀ˣ sin 7t dt = (1 − cos 7x)/7 at every node of a split rule
+        // (24 nodes a panel: the interpolant of sin 7t on a 0.4 m panel is then exact to round-off; the
+        // running integral is exact for degree `points` − 1 on a panel, the whole panel for 2·points − 1).
+        let rule = CompositeRule::split(0.0, 1.3, 3, 24, &[0.4]);
+        let values = nalgebra::DMatrix::from_fn(rule.nodes.len(), 2, |g, c| {
+            let x = rule.nodes[g];
+            if c == 0 { x.powi(5) } else { (7.0 * x).sin() }
+        });
+        let p = rule.prefix_integrals(&values);
+        for (g, &x) in rule.nodes.iter().enumerate() {
             assert!(
-                (start - 0.65).abs() < 1e-15 && points == 5,
-                "x = {x}: {start}"
+                (p[(g, 0)] - x.powi(6) / 6.0).abs() < 1e-14,
+                "x = {x}: {:e}",
+                p[(g, 0)] - x.powi(6) / 6.0
+            );
+            assert!(
+                (p[(g, 1)] - (1.0 - (7.0 * x).cos()) / 7.0).abs() < 1e-13,
+                "x = {x}"
             );
         }
-        // A prefix ∫₀ˣ by the panels before x plus a rule on [start, x] integrates x³ exactly.
-        let x = 0.8;
-        let (start, points) = rule.panel_of(x);
-        let before: f64 = rule
-            .nodes
-            .iter()
-            .zip(&rule.weights)
-            .filter(|(t, _)| **t < start)
-            .map(|(t, w)| w * t.powi(3))
-            .sum();
-        let part = CompositeRule::new(start, x, 1, points).integrate(|t| t.powi(3));
-        assert!((before + part - x.powi(4) / 4.0).abs() < 1e-15);
     }
 
     #[test]
