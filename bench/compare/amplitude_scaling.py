@@ -31,7 +31,7 @@ sys.path.insert(0, str(HERE))
 import two_link_exudyn as tl  # noqa: E402
 import two_link_models as models  # noqa: E402
 
-SCALES = (0.1, 0.2, 0.4, 0.7, 1.0)
+SCALES = (0.1, 0.2, 0.4, 0.7, 1.0, 1.3, 1.6)
 #: The two bending models of docs/model.md §2.8 (`<flex:beam curvature>`), each run on the same scales.
 CURVATURES = ("linear", "nonlinear")
 

@@ -109,7 +109,7 @@ fn the_readme_manoeuvre_warns_once_at_its_peak() {
 
 #[test]
 fn the_nonlinear_curvature_has_its_own_measured_range() {
-    // Reference: the ranges of docs/model.md §6.9: 5 % for the second-order beam, 11 % with
+    // Reference: the ranges of docs/model.md §6.9: 5 % for the second-order beam, 15 % with
     // curvature="nonlinear" (§2.8). A 0.2 rad move of the rig bends its tip by about 9 %: the linear beam
     // warns, the nonlinear one does not.
     let text = testkit::robots::robot_text("paper_rig_roll15.urdf");

@@ -55,7 +55,7 @@
 //! ([`SimulationOptions::deflection_limit`], default 1) stops the run too: the model is a small-deflection
 //! one, and a diverging run would otherwise grind on with ever smaller steps. Well before that, a tip
 //! deflection beyond [`measured_deflection_range`] (5 % of the length, the range over which the
-//! second-order model was measured against an exact beam, docs/model.md §6.9; 11 % with the nonlinear
+//! second-order model was measured against an exact beam, docs/model.md §6.9; 15 % with the nonlinear
 //! curvature, §2.8) at an accepted step or an
 //! output row leaves the run going and ends it with a [`SimulationWarning`] for that link, at its peak
 //! ([`Trajectory::warnings`], [`RunReport::warnings`]). The simulator never panics on a run.

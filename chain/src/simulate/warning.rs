@@ -9,10 +9,10 @@ use super::trajectory::RunStats;
 /// reaches"). Beyond it the energies' third-order terms, which the model leaves out, matter.
 pub const MEASURED_DEFLECTION_RANGE: f64 = 0.05;
 
-/// The same for a beam with `curvature="nonlinear"` (docs/model.md §2.8): 0.11, the largest deflection
-/// measured against a geometrically exact beam, where the converged model is within 0.25 % of it (the
-/// two-link arm's full manoeuvre; BENCHMARKS.md).
-pub const MEASURED_DEFLECTION_RANGE_NONLINEAR: f64 = 0.11;
+/// The same for a beam with `curvature="nonlinear"` (docs/model.md §2.8): 0.15, where the converged model
+/// is within 0.7 % of a geometrically exact beam (0.25 % at 0.11, 2.4 % at 0.21: the two-link arm's
+/// manoeuvre scaled, BENCHMARKS.md).
+pub const MEASURED_DEFLECTION_RANGE_NONLINEAR: f64 = 0.15;
 
 /// The deflection range of a link's beam model: [`MEASURED_DEFLECTION_RANGE_NONLINEAR`] with the nonlinear
 /// curvature, else [`MEASURED_DEFLECTION_RANGE`].
@@ -34,7 +34,7 @@ pub enum SimulationWarning {
     #[error(
         "flexible link `{link}`: the tip deflected {:.2} % of the link's length at t = {time:.6} s, \
          beyond the {:.0} % up to which its beam model was measured against an exact beam \
-         (docs/model.md §6.9; `curvature=\"nonlinear\"` extends the range, §2.8)",
+         (docs/model.md §6.9; with `curvature=\"nonlinear\"` the range is 15 %, §2.8)",
         .peak * 100.0, .limit * 100.0
     )]
     DeflectionBeyondRange {
