@@ -121,7 +121,7 @@ fn the_fourth_order_energy_follows_the_elastica_to_fourth_order() {
 fn the_potential_energy_holds_the_fourth_order_part() {
     // Reference: V₄ = ½∫EI(v'v'')² for a deflection in one plane of a square section (docs/model.md §2.8),
     // the difference between the two models' potential energies at the same state, integrated here by
-    // Simpson's rule on the modal shapes read back through the tip deflection's linearity.
+    // a composite Gauss rule on the modal shapes' own derivatives.
     let (lin, non) = (cantilever(1.0, "linear"), cantilever(1.0, "nonlinear"));
     let mut q = vec![0.0; lin.nq()];
     let b = lin.bodies().iter().find(|b| b.name == "beam").unwrap();
@@ -133,8 +133,6 @@ fn the_potential_energy_holds_the_fourth_order_part() {
     let mut wn = chain::ChainWorkspace::<f64>::new(&non);
     let dv = potential_energy(&non, &mut wn, &q) - potential_energy(&lin, &mut wl, &q);
     let basis = f.basis(flexlink::Plane::V);
-    let n = 2000;
-    let h = 1.0 / n as f64;
     let integrand = |x: f64| {
         let v1: f64 = (0..basis.len())
             .map(|j| basis.eval(j, x, 1) * q[b.modal_offset + f.modes_w() + j])
@@ -144,23 +142,10 @@ fn the_potential_energy_holds_the_fourth_order_part() {
             .sum();
         0.5 * EI * (v1 * v2).powi(2)
     };
-    let simpson: f64 = (0..=n)
-        .map(|i| {
-            let w = if i == 0 || i == n {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            w * integrand(i as f64 * h)
-        })
-        .sum::<f64>()
-        * h
-        / 3.0;
+    let reference = flexlink::quadrature::CompositeRule::new(0.0, 1.0, 16, 24).integrate(integrand);
     assert!(dv > 0.0);
     assert!(
-        (dv / simpson - 1.0).abs() < 1e-8,
-        "{dv:e} against {simpson:e}"
+        (dv / reference - 1.0).abs() < 1e-10,
+        "{dv:e} against {reference:e}"
     );
 }

@@ -182,44 +182,52 @@ pub(crate) fn beam_mount<S: Scalar>(
     let nv = sta.phi_v.len();
     let (qw, rest) = eta.split_at(nw);
     let qv = &rest[..nv];
-    let (phi_w, phi_v) = (sta.phi_w.as_slice(), sta.phi_v.as_slice());
     let (dphi_w, dphi_v) = (sta.dphi_w.as_slice(), sta.dphi_v.as_slice());
-    let (s_w, s_v) = (&sta.slope_integral_w, &sta.slope_integral_v);
     let (e2, e3, offset) = (&g.e2, &g.e3, &g.offset);
     if sta.nonlinear_angles {
         // ∂ω/∂η̇_j = (∂α/∂η_j) e_z + (∂β/∂η_j) e2 with α(a, b), β(b) of the slopes.
         let (a, b) = (dot_c(dphi_w, qw), dot_c(dphi_v, qv));
         let (al_a, al_b, be_b) = angle_partials(sta, &a, &b);
-        for j in 0..nw {
-            let dwj = cscale(&Vector3::z(), &(al_a.clone() * dphi_w[j]));
-            let mut sq = S::zero();
-            for (k, qk) in qw.iter().enumerate() {
-                sq.add_scaled(qk, s_w[(j, k)]);
-            }
-            st.mount_velocity_partials[j] =
-                Vector3::new(-sq, S::from(phi_w[j]), S::zero()) + cross(&dwj, offset);
-            st.mount_angular_partials[j] = dwj;
-        }
-        for j in 0..nv {
-            let dwj = cscale(&Vector3::z(), &(al_b.clone() * dphi_v[j]))
-                + e2 * (be_b.clone() * dphi_v[j]);
-            let mut sp = S::zero();
-            for (k, pk) in qv.iter().enumerate() {
-                sp.add_scaled(pk, s_v[(j, k)]);
-            }
-            st.mount_velocity_partials[nw + j] =
-                Vector3::new(-sp, S::zero(), S::from(phi_v[j])) + cross(&dwj, offset);
-            st.mount_angular_partials[nw + j] = dwj;
-        }
-        for (k, chi) in sta.chi.iter().enumerate() {
-            let dwk = e3 * S::from(*chi);
-            st.mount_velocity_partials[nw + nv + k] = cross(&dwk, offset);
-            st.mount_angular_partials[nw + nv + k] = dwk;
-        }
-        return g;
+        write_mount_partials(
+            sta,
+            (qw, qv),
+            (e3, offset),
+            st,
+            |j| cscale(&Vector3::z(), &(al_a.clone() * dphi_w[j])),
+            |j| {
+                cscale(&Vector3::z(), &(al_b.clone() * dphi_v[j])) + e2 * (be_b.clone() * dphi_v[j])
+            },
+        );
+    } else {
+        write_mount_partials(
+            sta,
+            (qw, qv),
+            (e3, offset),
+            st,
+            |j| cscale(&Vector3::z(), &S::from(dphi_w[j])),
+            |j| e2 * S::from(-dphi_v[j]),
+        );
     }
+    g
+}
+
+/// The partial velocities of a beam mount (`st.mount_velocity_partials`, `st.mount_angular_partials`): for
+/// each w shape j the angular partial `w_angular(j)`, for each v shape `v_angular(j)`, each twist shape
+/// turning about e3; the velocity partials add the foreshortening's −(S η)_j along the axis and the
+/// deflection φ_j(s), and carry the offset.
+fn write_mount_partials<S: Scalar>(
+    sta: &Station,
+    (qw, qv): (&[S], &[S]),
+    (e3, offset): (&Vector3<S>, &Vector3<S>),
+    st: &mut BodyState<S>,
+    w_angular: impl Fn(usize) -> Vector3<S>,
+    v_angular: impl Fn(usize) -> Vector3<S>,
+) {
+    let (nw, nv) = (qw.len(), qv.len());
+    let (phi_w, phi_v) = (sta.phi_w.as_slice(), sta.phi_v.as_slice());
+    let (s_w, s_v) = (&sta.slope_integral_w, &sta.slope_integral_v);
     for j in 0..nw {
-        let dwj = cscale(&Vector3::z(), &S::from(dphi_w[j]));
+        let dwj = w_angular(j);
         let mut sq = S::zero();
         for (k, qk) in qw.iter().enumerate() {
             sq.add_scaled(qk, s_w[(j, k)]);
@@ -229,7 +237,7 @@ pub(crate) fn beam_mount<S: Scalar>(
         st.mount_angular_partials[j] = dwj;
     }
     for j in 0..nv {
-        let dwj = e2 * S::from(-dphi_v[j]);
+        let dwj = v_angular(j);
         let mut sp = S::zero();
         for (k, pk) in qv.iter().enumerate() {
             sp.add_scaled(pk, s_v[(j, k)]);
@@ -243,7 +251,6 @@ pub(crate) fn beam_mount<S: Scalar>(
         st.mount_velocity_partials[nw + nv + k] = cross(&dwk, offset);
         st.mount_angular_partials[nw + nv + k] = dwk;
     }
-    g
 }
 
 /// Position kinematics only: every body's pose (`rotation_parent`, `position_parent`, `mount_parent`,
