@@ -19,6 +19,17 @@ fn two_link() -> ChainModel {
     ChainModel::new(&robot, [0.0, 0.0, 0.0]).unwrap()
 }
 
+/// The runs' options: 0.3 s, rows every 5 ms, RODAS4 at rtol 1e-4.
+fn options() -> SimulationOptions {
+    SimulationOptions::new(0.3)
+        .output(OutputTimes::Even(0.005))
+        .method(Method::Rodas {
+            rtol: 1e-4,
+            atol: 1e-6,
+            max_steps: 100_000,
+        })
+}
+
 fn set_up(model: &ChainModel) -> Simulation<'_> {
     let mut sim = Simulation::new(model);
     sim.drive(
@@ -47,13 +58,7 @@ fn cells(bytes: &[u8]) -> Vec<Vec<String>> {
 fn a_selection_without_the_dynamics_skips_its_evaluations_and_keeps_the_bytes() {
     let model = two_link();
     let mut sim = set_up(&model);
-    let options = SimulationOptions::new(0.3)
-        .output(OutputTimes::Even(0.005))
-        .method(Method::Rodas {
-            rtol: 1e-4,
-            atol: 1e-6,
-            max_steps: 100_000,
-        });
+    let options = options();
     let header = sim.header(&options).unwrap();
 
     let mut full = CsvWriter::new(Vec::new());
@@ -171,13 +176,7 @@ impl<W: io::Write> RowSink for Counted<W> {
 fn a_selection_without_the_end_point_deviation_skips_the_rigid_pose_and_keeps_the_bytes() {
     let model = two_link();
     let mut sim = set_up(&model);
-    let options = SimulationOptions::new(0.3)
-        .output(OutputTimes::Even(0.005))
-        .method(Method::Rodas {
-            rtol: 1e-4,
-            atol: 1e-6,
-            max_steps: 100_000,
-        });
+    let options = options();
     let header = sim.header(&options).unwrap();
     let mut run = |list: &[&str]| {
         let selection = ColumnSelection::resolve(&header, list).unwrap();
