@@ -13,7 +13,8 @@ in turn for --repeat rounds.
 --flexrobot NAME=BINARY[@METHOD:RTOL] (repeatable): the binaries to time, each with its integrator and
 tolerance (default RODAS4 at 1e-3; the comparison's grid holds rodas and rosw at 1e-3, which both stay
 within 1e-2 of flexrobot's finest run); --full NAME: run that one with every CSV column
-(a binary without --columns); the others keep only the compared columns (t, tip_w:link1, tip_w:link2, ee_x,
+(a binary without --columns); --planar NAME: that one keeps only the arm's in-plane shapes (`modes_v="0"` on
+both links: the motion is planar, and Exudyn's planar cables have no out-of-plane field); the others keep only the compared columns (t, tip_w:link1, tip_w:link2, ee_x,
 ee_y), as two_link_exudyn.py does. --pipe NAME: that one writes its CSV to a pipe read by this script
 (`--out -`) instead of a file it syncs and renames into place, as Exudyn's histories stay in memory (the
 same binary may be given twice under two names, once with --pipe). Needs exudyn 1.13.6 and numpy 2.4.6 (requirements.txt), Python 3.11 or
@@ -58,6 +59,9 @@ def main():
     p.add_argument("--exudyn-defaults", action="store_true",
                    help="also time Exudyn at its defaults (8 elements per link, SimulationSettings() but the "
                         "Newton tolerance), the comparison's `defaults` run")
+    p.add_argument("--planar", action="append", default=[], metavar="NAME",
+                   help="that binary's arm keeps only its in-plane shapes (modes_v=0 on both links), as Exudyn's "
+                        "planar cables have no out-of-plane field")
     p.add_argument("--repeat", type=int, default=30)
     p.add_argument("--json", type=Path, help="write the samples here")
     a = p.parse_args()
@@ -81,7 +85,8 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         for _ in range(a.repeat):
             for name, exe, method, rtol in binaries:
-                hist, _, total, cpu, _ = study.ours_run(exe, study.ROBOTS[VARIANT], MODES, method, rtol, ATTRS,
+                attrs = ATTRS + ([(None, "modes_v", "0")] if name in a.planar else [])
+                hist, _, total, cpu, _ = study.ours_run(exe, study.ROBOTS[VARIANT], MODES, method, rtol, attrs,
                                                         work, tag=f"_{name}", columns=name not in a.full,
                                                         pipe=name in a.pipe)
                 samples[name]["wall"].append(total)
