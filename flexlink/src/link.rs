@@ -394,6 +394,33 @@ impl FlexibleLink {
         })
     }
 
+    /// The frame-turn matrix Γ(s) = ∫₀ˢ φ_w''φ_v'ᵀ dx (1/m; n_w × n_v) at station `s` (m, clamped to
+    /// [0, L]). A section of a beam without twist strain has turned about its tangent by
+    /// γ(s) = −qᵀΓ(s)p beyond the angles' frame R_z(α)R_y(β) (docs/model.md §2.8): second order in the
+    /// slopes, and zero when a plane has no shapes. By the modal integrals' rule on [0, s]; zero at s = 0.
+    pub fn frame_turn_integral(&self, s: f64) -> DMatrix<f64> {
+        let (bw, bv) = (self.basis(Plane::W), self.basis(Plane::V));
+        let (nw, nv) = (bw.len(), bv.len());
+        let x = s.clamp(0.0, self.params.length);
+        if nw == 0 || nv == 0 || x == 0.0 {
+            return DMatrix::zeros(nw, nv);
+        }
+        let rule = beam_rule(x, self.lambda_max, &self.kinks);
+        let samples = |b: &ModeBasis, order: usize| -> Vec<Vec<f64>> {
+            (0..b.len())
+                .map(|j| rule.nodes.iter().map(|&t| b.eval(j, t, order)).collect())
+                .collect()
+        };
+        let (curv_w, slope_v) = (samples(bw, 2), samples(bv, 1));
+        DMatrix::from_fn(nw, nv, |i, j| {
+            rule.weights
+                .iter()
+                .zip(curv_w[i].iter().zip(&slope_v[j]))
+                .map(|(w, (a, b))| w * (a * b))
+                .sum()
+        })
+    }
+
     /// The exact static tip compliance of one plane and the fraction of it the shapes capture.
     pub fn tip_compliance(&self, plane: Plane) -> TipCompliance {
         let l = self.params.length;

@@ -92,6 +92,52 @@ fn angle_rates<S: Scalar>(
     (ald, bed, aldd, bedd)
 }
 
+/// The section's turn about the deformed axis e3 beyond R_z(α)R_y(β): a twisting beam's θ_t = χᵀr
+/// (docs/model.md §9.1, §9.6) plus, with the nonlinear angles, the turn γ = −qᵀΓ(s)p of the frame of a
+/// section without twist strain (§2.8); `None` when the section does not turn.
+fn section_turn<S: Scalar>(sta: &Station, qw: &[S], qv: &[S], qr: &[S]) -> Option<S> {
+    let twist = (!sta.chi.is_empty()).then(|| dot_c(sta.chi.as_slice(), qr));
+    if sta.frame_turn.is_empty() {
+        return twist;
+    }
+    let gamma = -quad(&sta.frame_turn, qw, qv);
+    Some(match twist {
+        Some(t) => t + gamma,
+        None => gamma,
+    })
+}
+
+/// The rates (θ̇, θ̈) of the section's turn [`section_turn`], or `None` when it does not turn.
+fn section_turn_rates<S: Scalar>(
+    sta: &Station,
+    (nw, nv): (usize, usize),
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+) -> Option<(S, S)> {
+    let (nb, chi) = (nw + nv, sta.chi.as_slice());
+    let twist = (!chi.is_empty()).then(|| {
+        (
+            dot_c(chi, &qd[nb..nb + chi.len()]),
+            dot_c(chi, &qdd[nb..nb + chi.len()]),
+        )
+    });
+    if sta.frame_turn.is_empty() {
+        return twist;
+    }
+    let g = &sta.frame_turn;
+    let (qw, qv) = (&q[..nw], &q[nw..nb]);
+    let (dw, dv) = (&qd[..nw], &qd[nw..nb]);
+    let (aw, av) = (&qdd[..nw], &qdd[nw..nb]);
+    // γ = −qᵀΓp: γ̇ = −(q̇ᵀΓp + qᵀΓṗ), γ̈ = −(q̈ᵀΓp + 2q̇ᵀΓṗ + qᵀΓp̈).
+    let gd = -(quad(g, dw, qv) + quad(g, qw, dv));
+    let gdd = -(quad(g, aw, qv) + quad(g, dw, dv) * 2.0 + quad(g, qw, av));
+    Some(match twist {
+        Some((td, tdd)) => (td + gd, tdd + gdd),
+        None => (gd, gdd),
+    })
+}
+
 /// Pose of the deformed section frame at station `sta` for the parent's modal coordinates `eta` =
 /// [q; p; r] (`nw` w modes first, then the v modes and the twist modes), offset by `sta.offset` in that
 /// section's axes: the one mount map, shared by joints on a beam and by the end-point frames
@@ -135,28 +181,28 @@ pub(crate) fn section_frame<S: Scalar>(sta: &Station, nw: usize, eta: &[S]) -> B
     );
     let bend = mul_mm(&rz, &ry);
     let e2 = Vector3::new(-sa, ca, z0.clone());
-    // A twisting beam turns the section about the deformed axis e3 by θ_t (docs/model.md §9.1, §9.6).
-    let (rotation, e3) = if sta.chi.is_empty() {
-        (bend, Vector3::zeros())
-    } else {
-        let (st_, ct) = dot_c(sta.chi.as_slice(), qr).sin_cos();
-        let rx = Matrix3::new(
-            S::one(),
-            z0.clone(),
-            z0.clone(),
-            z0.clone(),
-            ct.clone(),
-            -st_.clone(),
-            z0.clone(),
-            st_,
-            ct,
-        );
-        let e3 = Vector3::new(
-            bend[(0, 0)].clone(),
-            bend[(1, 0)].clone(),
-            bend[(2, 0)].clone(),
-        );
-        (mul_mm(&bend, &rx), e3)
+    let (rotation, e3) = match section_turn(sta, qw, qv, qr) {
+        None => (bend, Vector3::zeros()),
+        Some(turn) => {
+            let (st_, ct) = turn.sin_cos();
+            let rx = Matrix3::new(
+                S::one(),
+                z0.clone(),
+                z0.clone(),
+                z0.clone(),
+                ct.clone(),
+                -st_.clone(),
+                z0.clone(),
+                st_,
+                ct,
+            );
+            let e3 = Vector3::new(
+                bend[(0, 0)].clone(),
+                bend[(1, 0)].clone(),
+                bend[(2, 0)].clone(),
+            );
+            (mul_mm(&bend, &rx), e3)
+        }
     };
     let offset = mul_mv(&rotation, &sta.offset.map(S::from));
     let position = Vector3::new(u + sta.x, w, v) + &offset;
@@ -188,16 +234,37 @@ pub(crate) fn beam_mount<S: Scalar>(
         // ∂ω/∂η̇_j = (∂α/∂η_j) e_z + (∂β/∂η_j) e2 with α(a, b), β(b) of the slopes.
         let (a, b) = (dot_c(dphi_w, qw), dot_c(dphi_v, qv));
         let (al_a, al_b, be_b) = angle_partials(sta, &a, &b);
-        write_mount_partials(
-            sta,
-            (qw, qv),
-            (e3, offset),
-            st,
-            |j| cscale(&Vector3::z(), &(al_a.clone() * dphi_w[j])),
-            |j| {
-                cscale(&Vector3::z(), &(al_b.clone() * dphi_v[j])) + e2 * (be_b.clone() * dphi_v[j])
-            },
-        );
+        let gm = &sta.frame_turn;
+        if gm.is_empty() {
+            write_mount_partials(
+                sta,
+                (qw, qv),
+                (e3, offset),
+                st,
+                |j| cscale(&Vector3::z(), &(al_a.clone() * dphi_w[j])),
+                |j| {
+                    cscale(&Vector3::z(), &(al_b.clone() * dphi_v[j]))
+                        + e2 * (be_b.clone() * dphi_v[j])
+                },
+            );
+        } else {
+            // The frame's turn γ = −qᵀΓp about e3 (§2.8): ∂γ/∂q_j = −(Γp)_j, ∂γ/∂p_j = −(Γᵀq)_j.
+            write_mount_partials(
+                sta,
+                (qw, qv),
+                (e3, offset),
+                st,
+                |j| {
+                    cscale(&Vector3::z(), &(al_a.clone() * dphi_w[j]))
+                        + e3 * turn_partial(qv, |k| gm[(j, k)])
+                },
+                |j| {
+                    cscale(&Vector3::z(), &(al_b.clone() * dphi_v[j]))
+                        + e2 * (be_b.clone() * dphi_v[j])
+                        + e3 * turn_partial(qw, |k| gm[(k, j)])
+                },
+            );
+        }
     } else {
         write_mount_partials(
             sta,
@@ -209,6 +276,15 @@ pub(crate) fn beam_mount<S: Scalar>(
         );
     }
     g
+}
+
+/// −Σ_k c(k) x_k, a partial of the frame's turn γ = −qᵀΓp ([`section_turn`]).
+fn turn_partial<S: Scalar>(x: &[S], c: impl Fn(usize) -> f64) -> S {
+    let mut t = S::zero();
+    for (k, xk) in x.iter().enumerate() {
+        t.add_scaled(xk, -c(k));
+    }
+    t
 }
 
 /// The partial velocities of a beam mount (`st.mount_velocity_partials`, `st.mount_angular_partials`): for
@@ -415,11 +491,12 @@ pub fn forward_kinematics<S: Scalar>(
                 let e2d = Vector3::new(-g.e2[1].clone(), g.e2[0].clone(), S::zero());
                 let mut w_psi = cscale(&Vector3::z(), &ald) + &g.e2 * bed.clone();
                 let mut wd_psi = cscale(&Vector3::z(), &aldd) + &g.e2 * bedd + e2d * (bed * &ald);
-                if !sta.chi.is_empty() {
-                    // The twist turns about e3 at θ̇_t; e3 itself turns with the bending rate ω_ψ.
-                    let (nb, chi) = (o + nw + nv, sta.chi.as_slice());
-                    let thd = dot_c(chi, &qd[nb..nb + chi.len()]);
-                    let thdd = dot_c(chi, &qdd[nb..nb + chi.len()]);
+                let n = sta.modal_len();
+                if let Some((thd, thdd)) =
+                    section_turn_rates(sta, (nw, nv), &q[o..o + n], &qd[o..o + n], &qdd[o..o + n])
+                {
+                    // The section turns about e3 at θ̇ (the twist, the frame's turn); e3 itself turns
+                    // with the bending rate ω_ψ.
                     let e3d = cross(&w_psi, &g.e3);
                     w_psi += &g.e3 * thd.clone();
                     wd_psi += &g.e3 * thdd + e3d * thd;

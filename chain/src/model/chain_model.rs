@@ -120,6 +120,10 @@ pub struct Station {
     /// docs/model.md §2.8): α = a + a³/6 + ab²/2, β = −(b + b³/6) of a = w'(s), b = v'(s), instead of
     /// α = a, β = −b.
     pub nonlinear_angles: bool,
+    /// Γ(s) = ∫₀ˢ φ_w''φ_v'ᵀ dx (1/m, n_w × n_v) with the nonlinear angles, else 0 × 0: the section of a
+    /// beam without twist strain turns about its tangent by γ = −qᵀΓ(s)p beyond R_z(α)R_y(β)
+    /// (docs/model.md §2.8).
+    pub frame_turn: DMatrix<f64>,
 }
 
 impl Station {
@@ -470,5 +474,10 @@ pub(crate) fn station(
             DVector::from_fn(basis.len(), |k, _| basis.eval(k, x, 0))
         },
         nonlinear_angles: f.params().nonlinear_curvature,
+        frame_turn: if f.params().nonlinear_curvature {
+            f.frame_turn_integral(x)
+        } else {
+            DMatrix::zeros(0, 0)
+        },
     }
 }
