@@ -77,6 +77,10 @@ pub struct ChainWorkspace<S> {
     pub(crate) mount_twist_linear: Vec<Vec<Vector3<S>>>,
     /// Angular part of `mount_twist_linear`.
     pub(crate) mount_twist_angular: Vec<Vec<Vector3<S>>>,
+    /// Each twisting beam's sections' polar inertia I_pol at the last pose, its frame (kg·m²; zero for
+    /// other bodies): written by the Newton-Euler pass and read by the mass matrix of the same pose, so
+    /// that it is formed once per evaluation.
+    pub(crate) polar_inertia: Vec<Matrix3<S>>,
 }
 
 impl<S: Scalar> ChainWorkspace<S> {
@@ -135,6 +139,7 @@ impl<S: Scalar> ChainWorkspace<S> {
             subspace_angular: vec![Vector3::zeros(); nq],
             mount_twist_linear: mount_twists.clone(),
             mount_twist_angular: mount_twists,
+            polar_inertia: vec![Matrix3::zeros(); model.bodies.len()],
         }
     }
 }

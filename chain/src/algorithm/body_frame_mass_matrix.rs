@@ -19,7 +19,7 @@
 //! upstream column: the subtree's inertia is composed once.
 
 use crate::algorithm::kinematics::position_kinematics;
-use crate::algorithm::mass_matrix::{own_inertia, set_pair};
+use crate::algorithm::mass_matrix::{own_inertia, set_pair, store_polar_inertias};
 use crate::model::{Body, ChainModel, Motion, Mount};
 use crate::spatial::{SpatialInertia, wrench_to_outer};
 use crate::workspace::ChainWorkspace;
@@ -64,6 +64,7 @@ pub fn mass_matrix_body_frames<'w, S: Scalar>(
     q: &[S],
 ) -> &'w DMatrix<S> {
     position_kinematics(model, ws, q);
+    store_polar_inertias(model, ws, q);
     let ChainWorkspace {
         bodies,
         mass,
@@ -72,6 +73,7 @@ pub fn mass_matrix_body_frames<'w, S: Scalar>(
         column_moment,
         mount_twist_linear,
         mount_twist_angular,
+        polar_inertia,
         ..
     } = ws;
     mass.as_mut_slice().fill(S::zero());
@@ -90,7 +92,7 @@ pub fn mass_matrix_body_frames<'w, S: Scalar>(
                 mount_twist_angular[bi][j] = pw.clone();
             }
         }
-        composite[bi] = own_inertia(body, q, mass, |j, f, n| {
+        composite[bi] = own_inertia(body, q, &polar_inertia[bi], mass, |j, f, n| {
             (column_force[j], column_moment[j]) = (f, n);
         });
     }

@@ -124,7 +124,9 @@ pub(crate) fn rnea<S: Scalar>(
                 // The sections' polar inertia turning with the twisted, tilted sections (§9.2).
                 let (eta, eta_d, eta_dd) = (&q[o..o + n], &qd[o..o + n], &qdd[o..o + n]);
                 let pm = polar_momentum(f, eta, eta_d, eta_dd);
-                io += pm.inertia;
+                // Kept for the mass matrix of this pose.
+                ws.polar_inertia[bi] = pm.inertia;
+                io += &ws.polar_inertia[bi];
                 iod += pm.inertia_rate;
                 h_rel += pm.relative;
                 hd_rel += pm.relative_rate;

@@ -89,13 +89,15 @@ pub(crate) fn set_pair<S: Scalar>(mass: &mut DMatrix<S>, i: usize, j: usize, val
 /// A body's own spatial inertia about its origin, in its frame, at `q`: the rigid part plus, for a beam,
 /// its mass and the beam_inertia terms. A beam also writes its modal mass block M_ηη into `mass` and hands
 /// each modal coordinate j's unit-acceleration wrench [E_j; H_j] (its frame, at its origin) to
-/// `column(j, f, n)`, with j the coordinate index. Shared by both composite-inertia recursions, so the
+/// `column(j, f, n)`, with j the coordinate index; a twisting beam adds its sections' polar inertia
+/// `polar` (I_pol at `q`, [`store_polar_inertias`]). Shared by both composite-inertia recursions, so the
 /// root-frame and body-frame mass matrices start from the same body blocks. Always inlined: as a call it
 /// made the rig's mass matrix about 20 % slower (criterion, side by side).
 #[inline(always)]
 pub(crate) fn own_inertia<S: Scalar>(
     body: &Body,
     q: &[S],
+    polar: &Matrix3<S>,
     mass: &mut DMatrix<S>,
     mut column: impl FnMut(usize, Vector3<S>, Vector3<S>),
 ) -> SpatialInertia<S> {
@@ -120,7 +122,7 @@ pub(crate) fn own_inertia<S: Scalar>(
     // (docs/model.md §9.2), and its modal mass is the coupled one (§9.5).
     let twist = fl.modes_t() > 0;
     if twist {
-        own.inertia += polar_inertia(fl, eta);
+        own.inertia += polar;
     }
     for j in 0..n {
         let (e, h) = beam_column(k, qw, qv, j);
@@ -192,9 +194,25 @@ fn beam_column<S: Scalar>(
     }
 }
 
-/// M(q) from the poses and mount partials already in `ws.bodies` for these `q` (by
-/// [`position_kinematics`] or [`crate::forward_kinematics`]): the composite-inertia recursion of the
-/// module docs, in root coordinates. The result is left in `ws.mass`. No heap allocation.
+/// Every twisting beam's sections' polar inertia I_pol at `q` into `ws.polar_inertia`, for a mass matrix
+/// that follows no Newton-Euler pass at `q` (which leaves them there). No heap allocation.
+pub(crate) fn store_polar_inertias<S: Scalar>(
+    model: &ChainModel,
+    ws: &mut ChainWorkspace<S>,
+    q: &[S],
+) {
+    for (bi, body) in model.bodies.iter().enumerate() {
+        if let Some(fl) = body.flexible.as_ref().filter(|fl| fl.modes_t() > 0) {
+            let o = body.modal_offset;
+            ws.polar_inertia[bi] = polar_inertia(fl, &q[o..o + fl.modal_coordinates()]);
+        }
+    }
+}
+
+/// M(q) from the poses and mount partials already in `ws.bodies` and the polar inertias in
+/// `ws.polar_inertia` for these `q` (by a Newton-Euler pass, or by [`position_kinematics`] and
+/// [`store_polar_inertias`]): the composite-inertia recursion of the module docs, in root coordinates. The
+/// result is left in `ws.mass`. No heap allocation.
 pub(crate) fn composite_mass_matrix<S: Scalar>(
     model: &ChainModel,
     ws: &mut ChainWorkspace<S>,
@@ -210,6 +228,7 @@ pub(crate) fn composite_mass_matrix<S: Scalar>(
         subspace_angular,
         mount_twist_linear,
         mount_twist_angular,
+        polar_inertia,
         ..
     } = ws;
     mass.as_mut_slice().fill(S::zero());
@@ -236,7 +255,7 @@ pub(crate) fn composite_mass_matrix<S: Scalar>(
                 mount_twist_angular[bi][j] = w;
             }
         }
-        let own = own_inertia(body, q, mass, |j, f, n| {
+        let own = own_inertia(body, q, &polar_inertia[bi], mass, |j, f, n| {
             (column_force[j], column_moment[j]) = wrench_to_outer(rot, pos, &f, &n);
         });
         composite[bi] = own.to_outer_frame(rot, pos);
@@ -321,6 +340,7 @@ pub fn mass_matrix<'w, S: Scalar>(
     q: &[S],
 ) -> &'w DMatrix<S> {
     position_kinematics(model, ws, q);
+    store_polar_inertias(model, ws, q);
     composite_mass_matrix(model, ws, q);
     &ws.mass
 }
