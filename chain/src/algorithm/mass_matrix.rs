@@ -126,7 +126,8 @@ pub(crate) fn own_inertia<S: Scalar>(
     }
     for j in 0..n {
         let (e, h) = beam_column(k, qw, qv, j);
-        if twist {
+        // A v column's ∂h_pol/∂η̇_j is zero ([`polar_rate_column`]): a structural zero, skipped.
+        if twist && !(nw..nw + nv).contains(&j) {
             column(o + j, e, h + polar_rate_column(fl, eta, j));
         } else {
             column(o + j, e, h);

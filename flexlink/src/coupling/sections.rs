@@ -206,11 +206,7 @@ pub fn polar_momentum<S: Scalar>(
     let (sww_d, svv_d) = (sww_d * 2.0, svv_d * 2.0);
     let dot = |a: &[f64], x: &[S]| crate::kernels::dot_const(a, x);
     let (phi_w, phi_v) = (k.w.tip_value.as_slice(), k.v.tip_value.as_slice());
-    let sym = |d: [S; 3], o: [S; 3]| {
-        let [a, b, c] = d;
-        let [xy, xz, yz] = o;
-        Matrix3::new(a, xy.clone(), xz.clone(), xy, b, yz.clone(), xz, yz, c).map(|x| x * jp)
-    };
+    let sym = |d: [S; 3], o: [S; 3]| symmetric(jp, d, o);
     let inertia = sym(
         [-(sww.clone() + &svv) + link.params().length, sww, svv],
         [dot(phi_w, q), dot(phi_v, p), swv],
@@ -258,18 +254,26 @@ pub fn polar_inertia<S: Scalar>(link: &FlexibleLink, qp: &[S]) -> Matrix3<S> {
     let v_l = crate::kernels::dot_const(k.v.tip_value.as_slice(), p);
     let jp = t.polar_inertia;
     let xx = -(sww.clone() + &svv) + link.params().length;
+    symmetric(jp, [xx, sww, svv], [w_l, v_l, swv])
+}
+
+/// c times the symmetric 3 × 3 matrix of diagonal `d` and off-diagonal `o` = [xy, xz, yz]: each distinct
+/// entry scaled once.
+fn symmetric<S: Scalar>(c: f64, d: [S; 3], o: [S; 3]) -> Matrix3<S> {
+    let [a, b, cc] = d;
+    let [xy, xz, yz] = o;
+    let (xy, xz, yz) = (xy * c, xz * c, yz * c);
     Matrix3::new(
-        xx,
-        w_l.clone(),
-        v_l.clone(),
-        w_l,
-        sww,
-        swv.clone(),
-        v_l,
-        swv,
-        svv,
+        a * c,
+        xy.clone(),
+        xz.clone(),
+        xy,
+        b * c,
+        yz.clone(),
+        xz,
+        yz,
+        cc * c,
     )
-    .map(|x| x * jp)
 }
 
 /// Column `j` of ∂h_pol/∂η̇ (kg·m², kg·m per m of a bending coordinate) at the modal coordinates `qp` =
