@@ -75,6 +75,14 @@ pub trait Scalar:
     fn add_scaled(&mut self, x: &Self, c: f64) {
         *self += x.clone() * c;
     }
+    /// `self += a·b`, the kernel of the modal bilinear forms.
+    ///
+    /// The default forms the product and adds it; a type whose values are large (a jet) overrides it to
+    /// update in place by the same operations, so with the same bits and without the temporary.
+    #[inline]
+    fn add_product(&mut self, a: &Self, b: &Self) {
+        *self += a.clone() * b;
+    }
     /// The numeric value (the real part of a dual), if the scalar has one.
     ///
     /// For run-time guards only (a diverging simulation, a non-finite state); never for a branch in the

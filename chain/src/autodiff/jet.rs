@@ -287,6 +287,14 @@ impl<const N: usize> Scalar for Jet<N> {
             self.eps[k] += c * x.eps[k];
         }
     }
+    /// The operations of `a * b` (`Mul`) then `+=`, in place.
+    #[inline]
+    fn add_product(&mut self, a: &Self, b: &Self) {
+        self.re += a.re * b.re;
+        for k in 0..N {
+            self.eps[k] += a.eps[k] * b.re + b.eps[k] * a.re;
+        }
+    }
     #[inline]
     fn value(&self) -> Option<f64> {
         Some(self.re)

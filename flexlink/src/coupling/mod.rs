@@ -119,7 +119,7 @@ impl SparseRows {
             for (j, v) in &self.entries[start..end] {
                 acc.add_scaled(&x[*j], *v);
             }
-            out[i] += acc * c;
+            out[i].add_product(&acc, c);
             start = end;
         }
     }

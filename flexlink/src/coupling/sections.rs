@@ -177,16 +177,16 @@ pub fn polar_momentum<S: Scalar>(
             row_product(&t.slope_w, i, rd),
             row_product(&t.slope_w, i, rdd),
         );
-        sww += w_q * &q[i];
-        sww_d += w_qd * &q[i];
-        swv += wv_p.clone() * &q[i];
-        qd_swv_p += wv_p.clone() * &qd[i];
-        qdd_swv_p += wv_p * &qdd[i];
-        q_swv_pd += wv_pd.clone() * &q[i];
-        qd_swv_pd += wv_pd * &qd[i];
-        q_cw_rd += cw_rd.clone() * &q[i];
-        qd_cw_rd += cw_rd * &qd[i];
-        q_cw_rdd += cw_rdd * &q[i];
+        sww.add_product(&w_q, &q[i]);
+        sww_d.add_product(&w_qd, &q[i]);
+        swv.add_product(&wv_p, &q[i]);
+        qd_swv_p.add_product(&wv_p, &qd[i]);
+        qdd_swv_p.add_product(&wv_p, &qdd[i]);
+        q_swv_pd.add_product(&wv_pd, &q[i]);
+        qd_swv_pd.add_product(&wv_pd, &qd[i]);
+        q_cw_rd.add_product(&cw_rd, &q[i]);
+        qd_cw_rd.add_product(&cw_rd, &qd[i]);
+        q_cw_rdd.add_product(&cw_rdd, &q[i]);
     }
     // pᵀS_v p, pᵀS_v ṗ; pᵀC_v ṙ, ṗᵀC_v ṙ, pᵀC_v r̈.
     let (mut svv, mut svv_d) = (z(), z());
@@ -197,11 +197,11 @@ pub fn polar_momentum<S: Scalar>(
             row_product(&t.slope_v, i, rd),
             row_product(&t.slope_v, i, rdd),
         );
-        svv += v_p * &p[i];
-        svv_d += v_pd * &p[i];
-        p_cv_rd += cv_rd.clone() * &p[i];
-        pd_cv_rd += cv_rd * &pd[i];
-        p_cv_rdd += cv_rdd * &p[i];
+        svv.add_product(&v_p, &p[i]);
+        svv_d.add_product(&v_pd, &p[i]);
+        p_cv_rd.add_product(&cv_rd, &p[i]);
+        pd_cv_rd.add_product(&cv_rd, &pd[i]);
+        p_cv_rdd.add_product(&cv_rdd, &p[i]);
     }
     let (sww_d, svv_d) = (sww_d * 2.0, svv_d * 2.0);
     let dot = |a: &[f64], x: &[S]| crate::kernels::dot_const(a, x);
