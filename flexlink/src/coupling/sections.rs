@@ -177,16 +177,16 @@ pub fn polar_momentum<S: Scalar>(
             row_product(&t.slope_w, i, rd),
             row_product(&t.slope_w, i, rdd),
         );
-        sww += w_q * &q[i];
-        sww_d += w_qd * &q[i];
-        swv += wv_p.clone() * &q[i];
-        qd_swv_p += wv_p.clone() * &qd[i];
-        qdd_swv_p += wv_p * &qdd[i];
-        q_swv_pd += wv_pd.clone() * &q[i];
-        qd_swv_pd += wv_pd * &qd[i];
-        q_cw_rd += cw_rd.clone() * &q[i];
-        qd_cw_rd += cw_rd * &qd[i];
-        q_cw_rdd += cw_rdd * &q[i];
+        sww.add_product(&w_q, &q[i]);
+        sww_d.add_product(&w_qd, &q[i]);
+        swv.add_product(&wv_p, &q[i]);
+        qd_swv_p.add_product(&wv_p, &qd[i]);
+        qdd_swv_p.add_product(&wv_p, &qdd[i]);
+        q_swv_pd.add_product(&wv_pd, &q[i]);
+        qd_swv_pd.add_product(&wv_pd, &qd[i]);
+        q_cw_rd.add_product(&cw_rd, &q[i]);
+        qd_cw_rd.add_product(&cw_rd, &qd[i]);
+        q_cw_rdd.add_product(&cw_rdd, &q[i]);
     }
     // pᵀS_v p, pᵀS_v ṗ; pᵀC_v ṙ, ṗᵀC_v ṙ, pᵀC_v r̈.
     let (mut svv, mut svv_d) = (z(), z());
@@ -197,20 +197,16 @@ pub fn polar_momentum<S: Scalar>(
             row_product(&t.slope_v, i, rd),
             row_product(&t.slope_v, i, rdd),
         );
-        svv += v_p * &p[i];
-        svv_d += v_pd * &p[i];
-        p_cv_rd += cv_rd.clone() * &p[i];
-        pd_cv_rd += cv_rd * &pd[i];
-        p_cv_rdd += cv_rdd * &p[i];
+        svv.add_product(&v_p, &p[i]);
+        svv_d.add_product(&v_pd, &p[i]);
+        p_cv_rd.add_product(&cv_rd, &p[i]);
+        pd_cv_rd.add_product(&cv_rd, &pd[i]);
+        p_cv_rdd.add_product(&cv_rdd, &p[i]);
     }
     let (sww_d, svv_d) = (sww_d * 2.0, svv_d * 2.0);
     let dot = |a: &[f64], x: &[S]| crate::kernels::dot_const(a, x);
     let (phi_w, phi_v) = (k.w.tip_value.as_slice(), k.v.tip_value.as_slice());
-    let sym = |d: [S; 3], o: [S; 3]| {
-        let [a, b, c] = d;
-        let [xy, xz, yz] = o;
-        Matrix3::new(a, xy.clone(), xz.clone(), xy, b, yz.clone(), xz, yz, c).map(|x| x * jp)
-    };
+    let sym = |d: [S; 3], o: [S; 3]| symmetric(jp, d, o);
     let inertia = sym(
         [-(sww.clone() + &svv) + link.params().length, sww, svv],
         [dot(phi_w, q), dot(phi_v, p), swv],
@@ -258,18 +254,26 @@ pub fn polar_inertia<S: Scalar>(link: &FlexibleLink, qp: &[S]) -> Matrix3<S> {
     let v_l = crate::kernels::dot_const(k.v.tip_value.as_slice(), p);
     let jp = t.polar_inertia;
     let xx = -(sww.clone() + &svv) + link.params().length;
+    symmetric(jp, [xx, sww, svv], [w_l, v_l, swv])
+}
+
+/// c times the symmetric 3 × 3 matrix of diagonal `d` and off-diagonal `o` = [xy, xz, yz]: each distinct
+/// entry scaled once.
+fn symmetric<S: Scalar>(c: f64, d: [S; 3], o: [S; 3]) -> Matrix3<S> {
+    let [a, b, cc] = d;
+    let [xy, xz, yz] = o;
+    let (xy, xz, yz) = (xy * c, xz * c, yz * c);
     Matrix3::new(
-        xx,
-        w_l.clone(),
-        v_l.clone(),
-        w_l,
-        sww,
-        swv.clone(),
-        v_l,
-        swv,
-        svv,
+        a * c,
+        xy.clone(),
+        xz.clone(),
+        xy,
+        b * c,
+        yz.clone(),
+        xz,
+        yz,
+        cc * c,
     )
-    .map(|x| x * jp)
 }
 
 /// Column `j` of ∂h_pol/∂η̇ (kg·m², kg·m per m of a bending coordinate) at the modal coordinates `qp` =
