@@ -7,6 +7,7 @@
 
 use chain::{ChainModel, ChainWorkspace, bias_forces, from_file, inverse_dynamics, mass_matrix};
 use flexlink::{FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace, ModalDamping};
+use num_dual::Dual64;
 use testkit::SplitMix;
 
 fn rig(file: &str) -> (ChainModel, HubLink) {
@@ -87,14 +88,14 @@ fn one_link_chain_equals_the_hub_link_model() {
     }
 }
 
-/// The rig with a rigid payload fixed at the beam's tip (a locked child).
-fn rig_with_payload(roll: f64, mass: f64, jp: f64, jx: f64) -> String {
+/// The rig with a rigid payload fixed at the beam's tip (a locked child), with the beam's `curvature`.
+fn rig_with_payload(roll: f64, mass: f64, jp: f64, jx: f64, curvature: &str) -> String {
     format!(
         r#"<robot name="rig_payload" xmlns:flex="urn:flexrobot:urdf:1">
   <link name="base"/>
   <link name="hub"><inertial><mass value="0.8"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.04"/></inertial></link>
   <link name="beam">
-    <flex:beam length="1.2" modes="3" basis="clamped-free">
+    <flex:beam length="1.2" modes="3" basis="clamped-free" curvature="{curvature}">
       <flex:material youngs_modulus="70e9" density="2700"/>
       <flex:rectangle along_y="0.002" along_z="0.040"/>
     </flex:beam>
@@ -116,7 +117,7 @@ fn locked_rigid_child_equals_the_link_with_that_payload() {
     // ε¹) to O(ε²) — the orders of docs/model.md §8.13 for a locked point-mass child. Halving the
     // deflection ε must divide the hub-row difference by ≈ 8 and the modal-row difference by ≈ 4.
     let (mass, jp, jx, roll) = (0.3, 2e-3, 1e-3, 0.3);
-    let robot = chain::from_str(&rig_with_payload(roll, mass, jp, jx)).unwrap();
+    let robot = chain::from_str(&rig_with_payload(roll, mass, jp, jx, "linear")).unwrap();
     let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
     let link = FlexibleLink::new(
         flexlink::LinkParams::paper_rig()
@@ -216,5 +217,154 @@ fn one_twisting_link_in_a_chain_equals_flexlinks_twisting_hub_link() {
         let worst = worst_difference(&model, &hub, &mut SplitMix(0x5eed_0f7a), 0.02);
         eprintln!("twisting, roll {roll}: worst relative difference {worst:e}");
         assert!(worst < 1e-12, "roll {roll}: {worst:e}");
+    }
+}
+
+/// The beam's tip data the hub link's truncation needs: φ(L), φ'(L) and S(L) by plane (w, v).
+struct Tip {
+    value: nalgebra::DVector<f64>,
+    slope: [nalgebra::DVector<f64>; 2],
+    foreshortening: [nalgebra::DMatrix<f64>; 2],
+}
+
+/// What the hub link's second-order Lagrangian leaves out of a locked tip child of mass m and equal
+/// inertias J_p on an unrolled clamp (ζ_L = 0, n = e_z), as the mass matrix ΔM(x) of
+/// ΔT = ½m[θ̇²u² + 2θ̇(uẇ − wu̇) + u̇²] + ½J_p(α̇² + β̇² − Ẇ² − V̇²)
+/// (r_L = [ℓ + u, w, v], u = −½(qᵀS q + pᵀS p), W = w'(L), V = v'(L); α, β the mount's angles of the
+/// tip section, the first-order ones or the third-order ones of docs/model.md §2.8). The chain moves
+/// the child exactly: its kinetic energy is ½m|ω × r_L + ṙ_L|² + ½J_p[(θ̇ + α̇)² + β̇²]; the hub link's is
+/// its second-order part with the coupling J_pθ̇α̇ kept whole.
+fn dropped_mass(x: &[Dual64], tip: &Tip, m: f64, jp: f64, nonlinear: bool) -> [[Dual64; 7]; 7] {
+    let d = |a: f64| Dual64::from(a);
+    let dot = |c: &nalgebra::DVector<f64>, y: &[Dual64]| -> Dual64 {
+        y.iter().zip(c.iter()).fold(d(0.0), |s, (y, c)| s + *y * *c)
+    };
+    let (q, p) = (&x[1..4], &x[4..7]);
+    let sq: Vec<Dual64> = (0..3)
+        .map(|i| dot(&tip.foreshortening[0].row(i).transpose(), q))
+        .collect();
+    let sp: Vec<Dual64> = (0..3)
+        .map(|i| dot(&tip.foreshortening[1].row(i).transpose(), p))
+        .collect();
+    let u = -(q.iter().zip(&sq).fold(d(0.0), |s, (a, b)| s + *a * *b)
+        + p.iter().zip(&sp).fold(d(0.0), |s, (a, b)| s + *a * *b))
+        * 0.5;
+    let w_l = dot(&tip.value, q);
+    let (tw, tv) = (dot(&tip.slope[0], q), dot(&tip.slope[1], p));
+    let (al_w, al_v, be_v) = if nonlinear {
+        (
+            (tw * tw + tv * tv) * 0.5 + 1.0,
+            tw * tv,
+            -(tv * tv * 0.5 + 1.0),
+        )
+    } else {
+        (d(1.0), d(0.0), d(-1.0))
+    };
+    let mut grad_u = [d(0.0); 7];
+    let (mut grad_al, mut grad_be, mut grad_w, mut grad_v) =
+        ([d(0.0); 7], [d(0.0); 7], [d(0.0); 7], [d(0.0); 7]);
+    for i in 0..3 {
+        grad_u[1 + i] = -sq[i];
+        grad_u[4 + i] = -sp[i];
+        grad_al[1 + i] = al_w * tip.slope[0][i];
+        grad_al[4 + i] = al_v * tip.slope[1][i];
+        grad_be[4 + i] = be_v * tip.slope[1][i];
+        grad_w[1 + i] = d(tip.slope[0][i]);
+        grad_v[4 + i] = d(tip.slope[1][i]);
+    }
+    let mut dm = [[d(0.0); 7]; 7];
+    dm[0][0] = u * u * m;
+    for i in 0..3 {
+        let c = (u * tip.value[i] + w_l * sq[i]) * m;
+        (dm[0][1 + i], dm[1 + i][0]) = (c, c);
+        let c = w_l * sp[i] * m;
+        (dm[0][4 + i], dm[4 + i][0]) = (c, c);
+    }
+    for r in 1..7 {
+        for c in 1..7 {
+            dm[r][c] = grad_u[r] * grad_u[c] * m
+                + (grad_al[r] * grad_al[c] + grad_be[r] * grad_be[c]
+                    - grad_w[r] * grad_w[c]
+                    - grad_v[r] * grad_v[c])
+                    * jp;
+        }
+    }
+    dm
+}
+
+#[test]
+fn locked_spherical_payload_equals_the_link_with_either_curvature_but_its_dropped_terms() {
+    // Reference: flexlink's HubLink with a centred tip payload (m, J_x = J_p) on an unrolled clamp, plus
+    // the Lagrange terms of the closed-form ΔT it leaves out (`dropped_mass`): ΔM(x) in M and
+    // Δhᵢ = Σⱼₖ(∂ₖΔMᵢⱼ − ½∂ᵢΔMⱼₖ)ẋⱼẋₖ in the bias, the derivatives by dual numbers. Chain = hub link + (ΔM,
+    // Δh) to round-off at a general state, for the first-order angles and for the third-order ones: the
+    // hub link's payload turns with the same angle as the chain's child. With the first-order payload
+    // angle in the hub link under the nonlinear curvature, its hub row would miss J_p(W²/2 + V²/2, WV)φ'(L)
+    // and its h_θ the rates' terms (relative 1e-3 here).
+    let (mass, jp) = (0.3, 2e-3);
+    for curvature in ["linear", "nonlinear"] {
+        let nonlinear = curvature == "nonlinear";
+        let robot = chain::from_str(&rig_with_payload(0.0, mass, jp, jp, curvature)).unwrap();
+        let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
+        let params = flexlink::LinkParams::paper_rig()
+            .with_modes(3, 3)
+            .with_hub_offset(0.05)
+            .with_axisymmetric_payload(mass, jp, jp);
+        let params = if nonlinear {
+            params.with_nonlinear_curvature()
+        } else {
+            params
+        };
+        let hub_params = HubParams {
+            inertia: 0.04,
+            ..HubParams::default()
+        };
+        let hub = HubLink::new(FlexibleLink::new(params).unwrap(), hub_params).unwrap();
+        let k = hub.link().constants();
+        let tip = Tip {
+            value: k.w.tip_value.clone(),
+            slope: [k.w.tip_slope.clone(), k.v.tip_slope.clone()],
+            foreshortening: [k.w.slope.clone(), k.v.slope.clone()],
+        };
+        let mut cw = ChainWorkspace::<f64>::new(&model);
+        let mut hw = HubWorkspace::<f64>::new(&hub);
+        let mut rng = SplitMix(0x0dd_ba11);
+        let (mut worst, mut largest_drop): (f64, f64) = (0.0, 0.0);
+        for _ in 0..20 {
+            let q: Vec<f64> = (0..7)
+                .map(|i| rng.symmetric(if i == 0 { 3.0 } else { 0.03 }))
+                .collect();
+            let qd: Vec<f64> = (0..7)
+                .map(|i| rng.symmetric(if i == 0 { 2.0 } else { 0.3 }))
+                .collect();
+            let at = |k: Option<usize>| -> [[Dual64; 7]; 7] {
+                let x: Vec<Dual64> = (0..7)
+                    .map(|i| Dual64::new(q[i], if Some(i) == k { 1.0 } else { 0.0 }))
+                    .collect();
+                dropped_mass(&x, &tip, mass, jp, nonlinear)
+            };
+            let dm = nalgebra::DMatrix::from_fn(7, 7, |r, c| at(None)[r][c].re);
+            let partials: Vec<[[Dual64; 7]; 7]> = (0..7).map(|k| at(Some(k))).collect();
+            let dh = nalgebra::DVector::from_fn(7, |i, _| {
+                let mut h = 0.0;
+                for j in 0..7 {
+                    for k in 0..7 {
+                        h += (partials[k][i][j].eps - 0.5 * partials[i][j][k].eps) * qd[j] * qd[k];
+                    }
+                }
+                h
+            });
+            let mc = mass_matrix(&model, &mut cw, &q).clone();
+            let mh = flexlink::mass_matrix(&hub, &mut hw, &q).clone();
+            worst = worst.max((&mc - &mh - &dm).amax() / mh.amax());
+            let hc = bias_forces(&model, &mut cw, &q, &qd).clone();
+            let hh = flexlink::bias_forces(&hub, &mut hw, &q, &qd, &HubInput::zero()).clone();
+            worst = worst.max((&hc - &hh - &dh).amax() / hh.amax().max(1.0));
+            largest_drop = largest_drop.max(dm.amax() / mh.amax());
+        }
+        eprintln!(
+            "{curvature}: chain − hub − dropped terms: worst relative {worst:e} (|ΔM|/|M| up to {largest_drop:e})"
+        );
+        assert!(worst < 1e-12, "{curvature}: {worst:e}");
     }
 }

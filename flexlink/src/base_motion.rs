@@ -1,7 +1,9 @@
 //! The link as a component under arbitrary 3-D base motion (docs/model.md §6): the modal equations of one
 //! link whose base frame (3) moves with any angular velocity ω, angular acceleration ω̇ and translational
 //! acceleration a_O, the last passed in as the fictive gravity g − a_O. This is the component the chain's
-//! recursion calls; for ω = θ̇_b n, ω̇ = θ̈_b n it is exactly the modal rows of [`crate::HubLink`].
+//! recursion calls; for ω = θ̇_b n, ω̇ = θ̈_b n it is exactly the modal rows of [`crate::HubLink`] (but for
+//! the payload's third-order angles under the nonlinear curvature, J_p∇g θ̈ of docs/model.md §2.8: here a
+//! payload keeps the first-order angle; a chain carries its payloads as child bodies).
 //!
 //! Galerkin projection of the generalised PDEs (`docs/model.md` §6), with M_t = ∫mφφᵀ, c_t = ∫m(h+x)φ,
 //! e = ∫mφ, K_N = F_x S + (ω₂² + ω₃²)K_c + g_x K_m, each plane with its own shapes (M_t^wv = ∫mφ_wφ_vᵀ is

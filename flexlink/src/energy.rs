@@ -80,7 +80,7 @@ pub fn hub_angular_momentum<S: Scalar>(
     model.check_len("xd", xd.len());
     update_mass(model, ws, x);
     let mut h = ws.j.clone() * &xd[0];
-    if model.axis_form.is_some() {
+    if model.hub_row_varies() {
         // The hub row c̃(η) is state-dependent; update_mass put it in M.
         for (i, v) in xd[1..].iter().enumerate() {
             h += v.clone() * &ws.mass[(0, 1 + i)];

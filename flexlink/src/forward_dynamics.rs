@@ -27,8 +27,8 @@ pub fn forward_dynamics<'w, S: Scalar>(
     for i in 0..nq {
         ws.rhs[i] = ws.forces[i].clone() - &ws.bias[i];
     }
-    if let (Some(gyro), Some(inv)) = (&model.schur_gyro, model.link().inv_coupled_mass()) {
-        return coupled_forward(model, ws, x, gyro, inv);
+    if model.hub_row_varies() {
+        return varying_forward(model, ws, x);
     }
     let mut num = ws.rhs[0].clone();
     for i in 1..nq {
@@ -56,18 +56,12 @@ pub fn prescribed_hub_dynamics<'w, S: Scalar>(
 ) -> (&'w DVector<S>, S) {
     evaluate(model, ws, x, xd, input);
     let nq = model.nq();
-    if let Some(inv) = model.link().inv_coupled_mass() {
+    if model.hub_row_varies() {
         // c̃(η) is the hub column of M (update_mass filled it).
         for i in 1..nq {
             ws.rhs[i] = ws.forces[i].clone() - &ws.bias[i] - theta_dd.clone() * &ws.mass[(i, 0)];
         }
-        block_mul_into(
-            inv,
-            0,
-            0,
-            &ws.rhs.as_slice()[1..],
-            &mut ws.acceleration.as_mut_slice()[1..],
-        );
+        solve_modal_mass(model, ws);
         ws.acceleration[0] = theta_dd.clone();
         let mut torque = ws.j.clone() * theta_dd + &ws.bias[0] - &ws.forces[0] + &input.torque;
         for i in 1..nq {
@@ -89,17 +83,27 @@ pub fn prescribed_hub_dynamics<'w, S: Scalar>(
     (&ws.acceleration, torque)
 }
 
-/// The Schur solve with the state-dependent hub row c̃(η) = c̃₀ + B(n)η of a coupled link: z(η) = M_b⁻¹c̃(η)
-/// = z₀ + (M_b⁻¹B(n))η, θ̈ = (r_θ − zᵀr_m)/(J − c̃ᵀz), η̈ = M_b⁻¹r_m − zθ̈ (M_b the coupled modal mass).
-fn coupled_forward<'w, S: Scalar>(
+/// The Schur solve with a state-dependent hub row c̃(η) (a coupled link's c̃₀ + B(n)η, the payload's
+/// third-order angles' J_p(g_W, g_V)φ'(L), or both): z(η) = M_b⁻¹c̃(η) = z₀ + (M_b⁻¹B(n))η +
+/// J_p(g_W M_b⁻¹[φ'(L); 0] + g_V M_b⁻¹[0; φ'(L)]), θ̈ = (r_θ − zᵀr_m)/(J − c̃ᵀz), η̈ = M_b⁻¹r_m − zθ̈ (M_b the
+/// modal mass, coupled or by plane).
+fn varying_forward<'w, S: Scalar>(
     model: &HubLink,
     ws: &'w mut HubWorkspace<S>,
     x: &[S],
-    gyro: &nalgebra::DMatrix<f64>,
-    inv: &nalgebra::DMatrix<f64>,
 ) -> &'w DVector<S> {
     let nq = model.nq();
-    block_mul_into(gyro, 0, 0, &x[1..], &mut ws.tmp_n);
+    match &model.schur_gyro {
+        Some(gyro) => block_mul_into(gyro, 0, 0, &x[1..], &mut ws.tmp_n),
+        None => ws.tmp_n.iter_mut().for_each(|t| *t = S::zero()),
+    }
+    if let Some(angle) = &model.payload_angle {
+        let [gw, gv] = &ws.angle_gradient;
+        let (gw, gv) = (gw.clone() * angle.inertia, gv.clone() * angle.inertia);
+        for (i, t) in ws.tmp_n.iter_mut().enumerate() {
+            *t += gw.clone() * angle.inv_slope_w[i] + gv.clone() * angle.inv_slope_v[i];
+        }
+    }
     let mut num = ws.rhs[0].clone();
     let mut den = ws.j.clone();
     for i in 1..nq {
@@ -109,18 +113,33 @@ fn coupled_forward<'w, S: Scalar>(
         ws.tmp_n[i - 1] = z;
     }
     let theta_dd = num / den;
-    block_mul_into(
-        inv,
-        0,
-        0,
-        &ws.rhs.as_slice()[1..],
-        &mut ws.acceleration.as_mut_slice()[1..],
-    );
+    solve_modal_mass(model, ws);
     for i in 1..nq {
         ws.acceleration[i] -= ws.tmp_n[i - 1].clone() * &theta_dd;
     }
     ws.acceleration[0] = theta_dd;
     &ws.acceleration
+}
+
+/// η̈ = M_b⁻¹r_m: the modal rows of `ws.rhs` through the coupled modal mass or the planes' blocks, into the
+/// modal rows of `ws.acceleration`.
+fn solve_modal_mass<S: Scalar>(model: &HubLink, ws: &mut HubWorkspace<S>) {
+    let link = model.link();
+    if let Some(inv) = link.inv_coupled_mass() {
+        block_mul_into(
+            inv,
+            0,
+            0,
+            &ws.rhs.as_slice()[1..],
+            &mut ws.acceleration.as_mut_slice()[1..],
+        );
+        return;
+    }
+    let (nw, nv) = (link.modes_w(), link.modes_v());
+    let (rw, rv) = ws.rhs.as_slice()[1..].split_at(nw);
+    let (aw, av) = ws.acceleration.as_mut_slice()[1..].split_at_mut(nw);
+    block_mul_into(link.inv_mass_w(), 0, 0, rw, aw);
+    block_mul_into(link.inv_mass_v(), 0, 0, rv, &mut av[..nv]);
 }
 
 /// ẍ_m = M_b⁻¹ r_m − z θ̈ into `ws.acceleration[1..]`.

@@ -18,6 +18,9 @@
 //! form at ω = θ̇_b n: T ∋ θ̇_b c̃(η)ᵀη̇ with c̃(η) = b(n) + B(n)η, so the hub row of M depends (linearly) on the
 //! state, J gains nᵀT₀n + 2k(n)ᵀη + ηᵀK(n)η and the modal block becomes the full coupled (still constant)
 //! mass matrix.
+//!
+//! **Nonlinear curvature** (`docs/model.md` §2.8). The payload's coupling J_p θ̇ n·ψ̇ takes the sections'
+//! third-order angles, which adds J_p∇g(W, V) to the hub row of M and J_p η̇ᵀ∇²g η̇ to h_θ ([`PayloadAngle`]).
 
 use crate::coupling::AxisForm;
 use crate::error::ParamError;
@@ -26,6 +29,37 @@ use crate::link::FlexibleLink;
 use crate::params::HubParams;
 use crate::scalar::Scalar;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
+/// The payload's third-order angles of `link` ([`PayloadAngle`]), if it keeps the nonlinear curvature and
+/// its payload has a rotary inertia.
+fn payload_angle(link: &FlexibleLink) -> Option<PayloadAngle> {
+    let params = link.params();
+    let jp = params.payload.inertia;
+    if !params.nonlinear_curvature || jp == 0.0 {
+        return None;
+    }
+    let (nw, nv, n) = (link.modes_w(), link.modes_v(), link.modal_coordinates());
+    let k = link.constants();
+    let solve = |rhs: DVector<f64>| -> Vec<f64> {
+        match link.inv_coupled_mass() {
+            Some(inv) => (inv * rhs).iter().copied().collect(),
+            None => {
+                let zw = link.inv_mass_w() * rhs.rows(0, nw);
+                let zv = link.inv_mass_v() * rhs.rows(nw, nv);
+                zw.iter().chain(zv.iter()).copied().collect()
+            }
+        }
+    };
+    let mut rw = DVector::zeros(n);
+    rw.rows_mut(0, nw).copy_from(&k.w.tip_slope);
+    let mut rv = DVector::zeros(n);
+    rv.rows_mut(nw, nv).copy_from(&k.v.tip_slope);
+    Some(PayloadAngle {
+        inertia: jp,
+        inv_slope_w: solve(rw),
+        inv_slope_v: solve(rv),
+    })
+}
 
 /// A flexible link driven by a hub joint about the actuator axis n; validated and immutable.
 #[derive(Debug, Clone)]
@@ -48,6 +82,35 @@ pub struct HubLink {
     /// The coupling form at the axis, and M_b⁻¹B(n), when the link twists or its tip body is offset.
     pub(crate) axis_form: Option<AxisForm>,
     pub(crate) schur_gyro: Option<DMatrix<f64>>,
+    /// The payload's third-order angles, with the nonlinear curvature and a payload with rotary inertia.
+    pub(crate) payload_angle: Option<PayloadAngle>,
+}
+
+/// The payload's rotation with the sections' third-order angles (docs/model.md §2.8, §4.1): the hub-row
+/// coupling J_p θ̇ n·ψ̇ takes ψ = [0, β, α] with α = W + W³/6 + WV²/2, β = −(V + V³/6) (W = w'(L),
+/// V = v'(L)) in place of [0, −V, W], so T gains J_p θ̇ ġ with
+///
+/// g(W, V) = b(W³/6 + WV²/2) − aV³/6,
+///
+/// the third-order part of the exact payload energy that the angles change. The hub row of M gains
+/// J_p(g_W φ'(L), g_V φ'(L)) and h_θ gains J_p(g_WW Ẇ² + 2g_WV ẆV̇ + g_VV V̇²); the term is a total time
+/// derivative times θ̇, so the modal rows gain only the symmetric column, no bias.
+#[derive(Debug, Clone)]
+pub(crate) struct PayloadAngle {
+    /// J_p (kg·m²).
+    pub(crate) inertia: f64,
+    /// M_b⁻¹[φ'(L); 0; 0] and M_b⁻¹[0; φ'(L); 0] (length n_w + n_v + n_t), for the Schur solve.
+    pub(crate) inv_slope_w: Vec<f64>,
+    pub(crate) inv_slope_v: Vec<f64>,
+}
+
+/// The partials (g_W, g_V) of the payload angle's cubic g (see [`PayloadAngle`]) at the tip slopes (W, V).
+pub(crate) fn payload_angle_gradient<S: Scalar>(model: &HubLink, w: &S, v: &S) -> (S, S) {
+    let (a, b) = (model.a, model.b);
+    let (w2, v2) = (w.clone() * w, v.clone() * v);
+    let gw = (w2 + &v2) * (0.5 * b);
+    let gv = w.clone() * v * b - v2 * (0.5 * a);
+    (gw, gv)
 }
 
 impl HubLink {
@@ -86,6 +149,7 @@ impl HubLink {
             }
         };
         let schur_s0 = coupling.iter().zip(&schur_z).map(|(c, z)| c * z).sum();
+        let payload_angle = payload_angle(&link);
         Ok(Self {
             link,
             hub,
@@ -97,7 +161,14 @@ impl HubLink {
             schur_s0,
             axis_form,
             schur_gyro,
+            payload_angle,
         })
+    }
+
+    /// `true` if the hub row of M depends on the state (a coupling form or the payload's third-order
+    /// angles), so that solves take it from the workspace.
+    pub(crate) fn hub_row_varies(&self) -> bool {
+        self.axis_form.is_some() || self.payload_angle.is_some()
     }
 
     /// J_x − J_p of the payload (kg·m²): zero for a payload with equal inertia about every axis.
@@ -211,6 +282,9 @@ pub struct HubWorkspace<S> {
     pub(crate) j: S,
     /// s = a w'(L) + b v'(L) = Ω_x/θ̇, the payload's spin about the link axis per unit hub rate (rad).
     pub(crate) axial_slope: S,
+    /// (g_W, g_V) of the payload's third-order angles at the last evaluation ([`PayloadAngle`]; zero
+    /// without them).
+    pub(crate) angle_gradient: [S; 2],
     /// The mass matrix M, nq × nq (kg·m², kg·m, kg).
     pub mass: DMatrix<S>,
     /// The bias vector h, length nq (N·m, N).
@@ -275,6 +349,7 @@ impl<S: Scalar> HubWorkspace<S> {
             gravity: Vector3::zeros(),
             j: S::zero(),
             axial_slope: S::zero(),
+            angle_gradient: [S::zero(), S::zero()],
             mass,
             bias: DVector::from_element(nq, S::zero()),
             forces: DVector::from_element(nq, S::zero()),
@@ -359,6 +434,39 @@ pub(crate) fn update_mass<S: Scalar>(model: &HubLink, ws: &mut HubWorkspace<S>, 
     if let Some(axis) = &model.axis_form {
         update_coupled_mass(model, axis, ws, &x[1..]);
     }
+    if let Some(angle) = &model.payload_angle {
+        update_payload_angle_mass(model, angle, ws, q, p);
+    }
+}
+
+/// The payload's third-order angles' share of M ([`PayloadAngle`]): J_p(g_W φ'(L), g_V φ'(L)) added to the
+/// hub row and column; leaves (g_W, g_V) in the workspace.
+fn update_payload_angle_mass<S: Scalar>(
+    model: &HubLink,
+    angle: &PayloadAngle,
+    ws: &mut HubWorkspace<S>,
+    q: &[S],
+    p: &[S],
+) {
+    let k = model.link.constants();
+    let (dphi_w, dphi_v) = (k.w.tip_slope.as_slice(), k.v.tip_slope.as_slice());
+    let (gw, gv) = payload_angle_gradient(model, &dot_const(dphi_w, q), &dot_const(dphi_v, p));
+    let jp = angle.inertia;
+    let slopes = dphi_w
+        .iter()
+        .map(|d| (d, &gw))
+        .chain(dphi_v.iter().map(|d| (d, &gv)));
+    for (i, (d, g)) in slopes.enumerate() {
+        let base = if model.axis_form.is_some() {
+            ws.mass[(0, 1 + i)].clone()
+        } else {
+            S::from(model.coupling[i])
+        };
+        let c = base + g.clone() * (jp * d);
+        ws.mass[(0, 1 + i)] = c.clone();
+        ws.mass[(1 + i, 0)] = c;
+    }
+    ws.angle_gradient = [gw, gv];
 }
 
 /// The coupling form's share of M (module docs): c̃(η) = c̃₀ + B(n)η in the hub row and column, and
@@ -503,6 +611,16 @@ pub(crate) fn evaluate<S: Scalar>(
     }
     if let Some(axis) = &model.axis_form {
         evaluate_coupled(model, axis, ws, x, xd, &g3, &m[0]);
+    }
+    if let Some(angle) = &model.payload_angle {
+        // The payload's third-order angles: h_θ += J_p(g_WW Ẇ² + 2g_WV ẆV̇ + g_VV V̇²) with g_WW = bW,
+        // g_WV = bV, g_VV = bW − aV ([`PayloadAngle`]).
+        let (tw, tv) = (dot_const(dphi_w, q), dot_const(dphi_v, p));
+        let (twd, tvd) = (dot_const(dphi_w, qd), dot_const(dphi_v, pd));
+        let quad = tw.clone() * &(twd.clone() * &twd) * b
+            + tv.clone() * &(twd * &tvd) * (2.0 * b)
+            + (tw * b - tv * a) * &(tvd.clone() * &tvd);
+        ws.bias[0] += quad * angle.inertia;
     }
     ws.gravity = g3;
 }

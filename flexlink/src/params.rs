@@ -271,10 +271,10 @@ pub struct LinkParams {
     pub foreshortening: bool,
     /// Keep the curvature to third order in the slopes, so that the bending strain energy gains its
     /// fourth-order part V₄ (`docs/model.md` §2.8; default `false`, the second-order energy ½∫EI w''²).
-    /// The geometric hardening of a beam whose tip slopes reach a tenth of a radian and more. A chain's
-    /// mounts on such a beam also take the sections' angles to third order (§2.8); the hub link's own
-    /// payload ([`crate::HubLink`]) keeps the first-order angle w'(L), so there the two models differ at
-    /// third order.
+    /// The geometric hardening of a beam whose tip slopes reach a tenth of a radian and more. The sections'
+    /// angles are then taken to third order too (§2.8): a chain's mounts on such a beam turn with them, and
+    /// so does the hub link's own payload ([`crate::HubLink`]) in its coupling with the hub, J_p θ̇ n·ψ̇; the
+    /// terms of a payload's offset from the tip point (§9.4) keep the first-order angle.
     pub nonlinear_curvature: bool,
 }
 

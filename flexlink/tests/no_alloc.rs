@@ -48,6 +48,16 @@ fn rig() -> HubLink {
     HubLink::new(FlexibleLink::new(params).unwrap(), hub()).unwrap()
 }
 
+/// The rig with the nonlinear curvature: the curvature's energy and the payload's third-order angles.
+fn nonlinear_rig() -> HubLink {
+    let params = LinkParams::paper_rig()
+        .with_modes(2, 2)
+        .with_hub_offset(0.05)
+        .with_payload(0.1, 2e-5)
+        .with_nonlinear_curvature();
+    HubLink::new(FlexibleLink::new(params).unwrap(), hub()).unwrap()
+}
+
 /// A twisting link with every term: twist with damping, an offset payload, hub offset, roll, tilt.
 fn twisting_rig() -> HubLink {
     let params = LinkParams::new(0.9, 7e10, 2700.0, Section::rectangle(0.01, 0.02))
@@ -175,11 +185,19 @@ fn hot_path_performs_no_heap_allocation() {
 
     let twisting = twisting_rig();
     assert_eq!(twisting.nq(), 7);
+    let nonlinear = nonlinear_rig();
     let runs = [
         ("f64", counts(&model, |v, _| v)),
         (
             "DualSVec64<11>",
             counts(&model, |v, i| DualSVec64::<11>::from_re(v).derivative(i)),
+        ),
+        ("f64, nonlinear", counts(&nonlinear, |v, _| v)),
+        (
+            "DualSVec64<11>, nonlinear",
+            counts(&nonlinear, |v, i| {
+                DualSVec64::<11>::from_re(v).derivative(i)
+            }),
         ),
         ("f64, twisting", counts(&twisting, |v, _| v)),
         (
