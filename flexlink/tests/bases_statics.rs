@@ -150,3 +150,38 @@ fn shape_counts_are_modes_plus_corrections() {
     assert_eq!(link.modes_v(), 0);
     assert_eq!(link.basis_frequencies(Plane::W).len(), 7);
 }
+
+#[test]
+fn a_tip_body_a_billion_times_the_beam_leaves_the_first_mode_the_static_shape() {
+    // Reference: the cantilever's tip deflection PL³/3EI under a tip force. For a tip mass r times the
+    // beam's, the first clamped-tip-mass mode is the static shape of a mass on a nearly massless beam, and
+    // the compliance it misses falls like 1/r² (1.6e-9 at r = 1e3 with one mode), below 1e-14 from r = 1e6:
+    // the normal modes alone must give the closed form to round-off, the shapes' evaluation at
+    // λ₁ = (3/r)^¼ → 0 included (where the exponential form subtracts terms of size 1/λ₁).
+    for ratio in [1e6, 1e9, 1e12] {
+        for modes in [1, 2, 4] {
+            let p = LinkParams::new(0.9, 2.0e11, 7800.0, Section::rectangle(0.004, 0.012))
+                .with_modes(modes, modes);
+            let beam_mass = p.density * p.section.area * p.length;
+            let p = p.with_tip_body(TipBody::from_centre_of_mass(
+                ratio * beam_mass,
+                0.0,
+                0.0,
+                0.0,
+            ));
+            let link = FlexibleLink::new(p).unwrap();
+            let l = link.params().length;
+            for plane in [Plane::W, Plane::V] {
+                let ei = link.bending_stiffness(plane);
+                let (y, _) = solve(&link, plane, &load(&link, plane, l, 0), &[l])[0];
+                let err = rel(y, l.powi(3) / (3.0 * ei));
+                assert!(
+                    err < 1e-12,
+                    "r = {ratio:e}, {modes} modes, {plane:?}: tip deflection off by {err:e}"
+                );
+                let c = link.tip_compliance(plane);
+                assert!((c.force_captured - 1.0).abs() < 1e-12, "{ratio:e}, {modes}");
+            }
+        }
+    }
+}

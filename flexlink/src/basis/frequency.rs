@@ -19,6 +19,13 @@
 //!
 //! ρk − κ² = λ⁴(rj − c²) ≥ 0 is the body's inertia about its own centre of mass (scaled). Everything is
 //! evaluated multiplied by 2e^(−λ), so that no term overflows and 1 − σ is formed without cancellation.
+//!
+//! **Small λ.** A heavy tip body pushes λ₁ towards 0 (λ₁⁴ ≈ 3/r). There the shape is Φ ≈ y² − σy³/3 with
+//! σ ≈ 1/λ, and the exponential form subtracts terms of size σ to get it: at r = 1e9 (λ₁ = 7.4e-3) the shape
+//! lost five digits near the clamp, and the static tip compliance it captures was off by 4e-7 (1e-4 at
+//! r = 1e10). Below [`SERIES_LAMBDA`] the four combinations cosh ± cos, sinh ± sin are summed from their
+//! power series instead ([`combinations`]), which forms each without cancellation, and σ, the frequency
+//! function and the shape are built from them.
 
 use crate::error::BasisError;
 
@@ -28,6 +35,50 @@ pub(crate) struct TipRatios {
     pub mass: f64,
     pub moment: f64,
     pub inertia: f64,
+}
+
+/// Below this λ a mode is evaluated from the power series of [`combinations`] (module docs): where the
+/// exponential form's relative error, about 1e-16/λ³, passes 1e-14 (a tip body of more than about 800 times
+/// the beam's mass, λ₁⁴ ≈ 3/r).
+pub(crate) const SERIES_LAMBDA: f64 = 0.25;
+
+/// [A, B, C, D] = [cosh y + cos y, sinh y + sin y, cosh y − cos y, sinh y − sin y], each the power series
+/// 2Σₖ y^(4k+i)/(4k+i)! (i = 0, 1, 2, 3) of positive terms for y ≥ 0: no cancellation (C ≈ y², D ≈ y³/3),
+/// and for 0 ≤ y ≤ 1 the terms kept (to y²³/23!) leave a relative 1e-22.
+pub(crate) fn combinations(y: f64) -> [f64; 4] {
+    let mut out = [0.0; 4];
+    let mut term = 2.0;
+    for n in 0..24 {
+        out[n % 4] += term;
+        term *= y / (n + 1) as f64;
+    }
+    out
+}
+
+/// cos y cosh y − 1 = Σₖ₌₁ (−4)ᵏ y^(4k)/(4k)!, without cancellation for small y (≈ −y⁴/6).
+fn cos_cosh_minus_one(y: f64) -> f64 {
+    let y4 = y.powi(4);
+    let (mut sum, mut term) = (0.0, 1.0);
+    for k in 1..8 {
+        let n = 4 * k;
+        term *= -4.0 * y4 / (n * (n - 1) * (n - 2) * (n - 3)) as f64;
+        sum += term;
+    }
+    sum
+}
+
+/// σ and τ for λ < [`SERIES_LAMBDA`] ([`sigma_tau`]'s rows from [`combinations`]); 1 − σ is not small there.
+fn sigma_tau_series(lam: f64, tip: TipRatios) -> (f64, f64) {
+    let [a, b, cm, dm] = combinations(lam);
+    let rho = tip.mass * lam;
+    let kappa = tip.moment * lam * lam;
+    let k = tip.inertia * lam.powi(3);
+    let (m21, m22) = (dm + rho * cm + kappa * b, a + rho * dm + kappa * cm);
+    let (n1, n2) = (a - kappa * cm - k * b, b - kappa * dm - k * cm);
+    let shear = tip.moment >= 0.0
+        || m22.abs() / (1.0 + rho.abs() + kappa.abs()) >= n2.abs() / (1.0 + kappa.abs() + k.abs());
+    let sigma = if shear { m21 / m22 } else { n1 / n2 };
+    (sigma, (1.0 - sigma) * lam.exp())
 }
 
 /// e^(−λ), e^(−2λ), sin λ, cos λ: with them 2e^(−λ)cosh λ = 1 + e^(−2λ) and 2e^(−λ)sinh λ = 1 − e^(−2λ).
@@ -43,6 +94,9 @@ fn exp_sin_cos(lam: f64) -> (f64, f64, f64, f64) {
 /// whose centre of mass lies behind the tip (c < 0) it can vanish, and the moment row
 /// Φ'' − κΦ − kΦ' = 0, σ = (A − κCm − kB)/(B − κDm − kCm), is used when its denominator is the larger.
 pub(crate) fn sigma_tau(lam: f64, tip: TipRatios) -> (f64, f64) {
+    if lam < SERIES_LAMBDA {
+        return sigma_tau_series(lam, tip);
+    }
     let (e, e2, s, c) = exp_sin_cos(lam);
     let rho = tip.mass * lam;
     let kappa = tip.moment * lam * lam;
@@ -87,6 +141,16 @@ pub(crate) fn frequency_function(lam: f64, tip: TipRatios) -> f64 {
     let rho = tip.mass * lam;
     let k = tip.inertia * lam.powi(3);
     let kappa = tip.moment * lam * lam;
+    if lam < SERIES_LAMBDA {
+        // cos sinh − sin cosh = ½(A D − B C), sin cosh + cos sinh = ½(A B − C D), sin sinh = ¼(B² − D²).
+        let [a, b, cm, dm] = combinations(lam);
+        let ccm1 = cos_cosh_minus_one(lam);
+        let f = 2.0 + ccm1 + rho * 0.5 * (a * dm - b * cm)
+            - k * 0.5 * (a * b - cm * dm)
+            - (k * rho - kappa * kappa) * ccm1
+            - 2.0 * kappa * 0.25 * (b * b - dm * dm);
+        return 2.0 * e * f;
+    }
     2.0 * e + c * (1.0 + e2) + rho * (c * (1.0 - e2) - s * (1.0 + e2))
         - k * (c * (1.0 - e2) + s * (1.0 + e2))
         + (k * rho - kappa * kappa) * (2.0 * e - c * (1.0 + e2))
@@ -144,6 +208,12 @@ fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64) -> f64 {
 
 /// Derivatives 0..=4 with respect to y of Φ(y) = cosh y − cos y − σ(sinh y − sin y), with τ = (1 − σ)e^λ.
 pub(crate) fn raw_derivatives(lam: f64, sigma: f64, tau: f64, y: f64) -> [f64; 5] {
+    if lam < SERIES_LAMBDA {
+        // Φ = C − σD, Φ' = B − σC, Φ'' = A − σB, Φ''' = D − σA (module docs, small λ).
+        let [a, b, cm, dm] = combinations(y);
+        let phi = cm - sigma * dm;
+        return [phi, b - sigma * cm, a - sigma * b, dm - sigma * a, phi];
+    }
     let ep = 0.5 * tau * (y - lam).exp(); // ½(1 − σ)eʸ, O(1)
     let em = 0.5 * (1.0 + sigma) * (-y).exp(); // ½(1 + σ)e⁻ʸ
     let (s, c) = y.sin_cos();

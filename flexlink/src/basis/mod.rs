@@ -43,7 +43,21 @@ pub use torsion::TwistBasis;
 
 use crate::error::BasisError;
 use corrections::{Field, RitzShapes};
-use frequency::{frequency_roots, raw_derivatives, sigma_tau};
+use frequency::{SERIES_LAMBDA, frequency_roots, raw_derivatives, sigma_tau};
+
+/// ∫₀¹ Φ(λξ)² dξ of the unnormalised shape by a 16-point Gauss-Legendre rule, for λ < [`SERIES_LAMBDA`]:
+/// Φ² is a power series in λξ whose terms beyond degree 31 are below 1e-20 of it there.
+fn integral_of_square(lam: f64, sigma: f64, tau: f64) -> f64 {
+    let (nodes, weights) = crate::quadrature::gauss_legendre(16);
+    nodes
+        .iter()
+        .zip(&weights)
+        .map(|(x, w)| {
+            let phi = raw_derivatives(lam, sigma, tau, 0.5 * lam * (x + 1.0))[0];
+            0.5 * w * phi * phi
+        })
+        .sum()
+}
 
 /// Which tip boundary condition the normal modes satisfy.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -153,8 +167,13 @@ impl ModeBasis {
             // (derivatives with respect to ξ = x/L; the lower limit vanishes because Φ(0) = Φ'(0) = 0).
             let l4 = lam.powi(4);
             let (p0, p1, p2, p3) = (d[0], d[1] * lam, d[2] * lam * lam, d[3] * lam.powi(3));
-            let int_sq =
-                (p2 * p2 - 2.0 * p1 * p3 + l4 * p0 * p0 + 3.0 * p0 * p3 - p1 * p2) / (4.0 * l4);
+            // Its terms are O(λ⁴) and cancel to O(λ⁸) for small λ; there a Gauss rule of Φ² is exact to
+            // rounding (Φ is a power series in λξ).
+            let int_sq = if lam < SERIES_LAMBDA {
+                integral_of_square(lam, s, t)
+            } else {
+                (p2 * p2 - 2.0 * p1 * p3 + l4 * p0 * p0 + 3.0 * p0 * p3 - p1 * p2) / (4.0 * l4)
+            };
             // ∫ρAΦ² + mΦ(L)² + JΦ'(L)² + 2sΦ(L)Φ'(L), over ρAL.
             let gen_mass = int_sq + r * p0 * p0 + j * p1 * p1 + 2.0 * c * p0 * p1;
             let sign = if idx.is_multiple_of(2) { 1.0 } else { -1.0 };
@@ -504,5 +523,56 @@ mod tests {
             (3.0 / (r + 0.2357)).powf(0.25),
             max_relative = 1e-5
         );
+    }
+
+    #[test]
+    fn a_billion_times_the_beam_keeps_the_tip_conditions_and_the_mass_normalisation() {
+        // Reference: the tip BCs and the mass normalisation of the test above, at r = 1e9, j = 1e3 (λ₁ =
+        // 7.4e-3, evaluated from the series), and the series combinations against std's cosh ± cos,
+        // sinh ± sin where those do not cancel (y near 1, a few ulps).
+        for y in [0.6, 0.8, 0.999_999] {
+            let [a, b, c, d] = frequency::combinations(y);
+            let direct = [
+                y.cosh() + y.cos(),
+                y.sinh() + y.sin(),
+                y.cosh() - y.cos(),
+                y.sinh() - y.sin(),
+            ];
+            for (s, t) in [a, b, c, d].iter().zip(direct) {
+                assert_relative_eq!(*s, t, max_relative = 1e-14);
+            }
+        }
+        let (l, rho_a): (f64, f64) = (0.9, 0.4);
+        let (m, jp) = (1e9 * rho_a * l, 1e3 * rho_a * l.powi(3));
+        let b = ModeBasis::clamped_tip_mass(l, 4, 1e9, 1e3).unwrap();
+        assert!(b.lambda(0) < 1e-2);
+        let rule = CompositeRule::new(0.0, l, 8, 24);
+        let mu = rho_a * l / 4.0;
+        for i in 0..4 {
+            let gi4 = b.gamma(i).powi(4);
+            let d = b.derivatives(i, l);
+            // φ''(L) is small beside the curvature at the clamp for the heavy body's mode: scale by both.
+            let scale2 =
+                (d[2].abs().max(jp * gi4 / rho_a * d[1].abs())).max(b.eval(i, 0.0, 2).abs());
+            let scale3 = d[3].abs().max(m * gi4 / rho_a * d[0].abs());
+            // The generalised mass ∫ρAφ² + mφ(L)² + Jφ'(L)² = μ of every mode.
+            let mass = rho_a * rule.integrate(|x| b.eval(i, x, 0).powi(2))
+                + m * d[0] * d[0]
+                + jp * d[1] * d[1];
+            assert_relative_eq!(mass, mu, epsilon = 1e-12 * mu);
+            // The tip conditions of the series-evaluated first mode (the higher ones, λ > 0.25, keep the
+            // exponential form, whose φ(L) ≈ 0 beside a body this heavy is a difference of O(1) terms).
+            if i > 0 {
+                continue;
+            }
+            assert!(
+                (d[2] - jp * gi4 / rho_a * d[1]).abs() < 1e-12 * scale2,
+                "mode {i}"
+            );
+            assert!(
+                (d[3] + m * gi4 / rho_a * d[0]).abs() < 1e-12 * scale3,
+                "mode {i}"
+            );
+        }
     }
 }
