@@ -7,7 +7,7 @@
 
 use chain::{ChainModel, ChainWorkspace, bias_forces, from_file, inverse_dynamics, mass_matrix};
 use flexlink::{FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace, ModalDamping};
-use num_dual::Dual64;
+use num_dual::{Dual64, DualNum};
 use testkit::SplitMix;
 
 fn rig(file: &str) -> (ChainModel, HubLink) {
@@ -225,6 +225,9 @@ struct Tip {
     value: nalgebra::DVector<f64>,
     slope: [nalgebra::DVector<f64>; 2],
     foreshortening: [nalgebra::DMatrix<f64>; 2],
+    /// Γ(L) = ∫₀ᴸ φ_w''φ_v'ᵀ: the tip section's turn γ = −qᵀΓp about its tangent with the nonlinear
+    /// curvature (docs/model.md §2.8).
+    turn: nalgebra::DMatrix<f64>,
 }
 
 /// What the hub link's second-order Lagrangian leaves out of a locked tip child of mass m and equal
@@ -233,7 +236,9 @@ struct Tip {
 /// (r_L = [ℓ + u, w, v], u = −½(qᵀS q + pᵀS p), W = w'(L), V = v'(L); α, β the mount's angles of the
 /// tip section, the first-order ones or the third-order ones of docs/model.md §2.8). The chain moves
 /// the child exactly: its kinetic energy is ½m|ω × r_L + ṙ_L|² + ½J_p[(θ̇ + α̇)² + β̇²]; the hub link's is
-/// its second-order part with the coupling J_pθ̇α̇ kept whole.
+/// its second-order part with the coupling J_pθ̇α̇ kept whole. With the nonlinear curvature the chain's
+/// child also turns with the tip section about its tangent e3 by γ = −qᵀΓp, which the hub link leaves
+/// out: ω = (θ̇ + α̇)e_z + β̇e2 + γ̇e3 with e_z·e3 = −sin β and e2·e3 = 0 adds ½J_p(γ̇² − 2(θ̇ + α̇)γ̇ sin β).
 fn dropped_mass(x: &[Dual64], tip: &Tip, m: f64, jp: f64, nonlinear: bool) -> [[Dual64; 7]; 7] {
     let d = |a: f64| Dual64::from(a);
     let dot = |c: &nalgebra::DVector<f64>, y: &[Dual64]| -> Dual64 {
@@ -272,6 +277,19 @@ fn dropped_mass(x: &[Dual64], tip: &Tip, m: f64, jp: f64, nonlinear: bool) -> [[
         grad_w[1 + i] = d(tip.slope[0][i]);
         grad_v[4 + i] = d(tip.slope[1][i]);
     }
+    // The turn's gradient: ∂γ/∂q_i = −(Γp)_i, ∂γ/∂p_j = −(Γᵀq)_j; zero with the linear curvature.
+    let mut grad_ga = [d(0.0); 7];
+    let sin_be = if nonlinear {
+        for i in 0..3 {
+            for j in 0..3 {
+                grad_ga[1 + i] -= p[j] * tip.turn[(i, j)];
+                grad_ga[4 + j] -= q[i] * tip.turn[(i, j)];
+            }
+        }
+        (-(tv + tv * tv * tv / 6.0)).sin()
+    } else {
+        d(0.0)
+    };
     let mut dm = [[d(0.0); 7]; 7];
     dm[0][0] = u * u * m;
     for i in 0..3 {
@@ -280,12 +298,18 @@ fn dropped_mass(x: &[Dual64], tip: &Tip, m: f64, jp: f64, nonlinear: bool) -> [[
         let c = w_l * sp[i] * m;
         (dm[0][4 + i], dm[4 + i][0]) = (c, c);
     }
+    for c in 1..7 {
+        let t = -sin_be * grad_ga[c] * jp;
+        (dm[0][c], dm[c][0]) = (dm[0][c] + t, dm[c][0] + t);
+    }
     for r in 1..7 {
         for c in 1..7 {
             dm[r][c] = grad_u[r] * grad_u[c] * m
                 + (grad_al[r] * grad_al[c] + grad_be[r] * grad_be[c]
                     - grad_w[r] * grad_w[c]
-                    - grad_v[r] * grad_v[c])
+                    - grad_v[r] * grad_v[c]
+                    + grad_ga[r] * grad_ga[c]
+                    - sin_be * (grad_al[r] * grad_ga[c] + grad_ga[r] * grad_al[c]))
                     * jp;
         }
     }
@@ -325,6 +349,7 @@ fn locked_spherical_payload_equals_the_link_with_either_curvature_but_its_droppe
             value: k.w.tip_value.clone(),
             slope: [k.w.tip_slope.clone(), k.v.tip_slope.clone()],
             foreshortening: [k.w.slope.clone(), k.v.slope.clone()],
+            turn: hub.link().frame_turn_integral(hub.link().params().length),
         };
         let mut cw = ChainWorkspace::<f64>::new(&model);
         let mut hw = HubWorkspace::<f64>::new(&hub);
