@@ -58,7 +58,10 @@
   histories are then within 0.13 % (link 1) and 0.23 % (link 2) of the peaks of the converged fully nonlinear
   finite elements on the planar arm, and within 0.14 % and 0.25 % as shipped (2 modes, method auto); with
   curvature="linear" the converged histories are 4.3 % and 5.4 % off (BENCHMARKS.md; bench/compare/two_link_exudyn.py
-  rewrites `modes` and `basis` per run).
+  rewrites `modes` and `basis` per run). On this rolled arm, where both planes bend, the nonlinear model also
+  turns each section about its tangent as a torsion-rigid beam's sections turn (docs/model.md §2.8): the
+  converged histories are then within 0.14 % (w1), 0.51 % (v1), 0.24 % (w2) and 0.22 % (v2) of the 3-D
+  geometrically exact beams, where without the turn link 1's out-of-plane v1 was 13 % off.
 -->
 <robot name="two_link_arm_roll30" xmlns:flex="urn:flexrobot:urdf:1">
 
