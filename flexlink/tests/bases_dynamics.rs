@@ -7,9 +7,11 @@
 //! integrals (`docs/model.md` §4). None of this depends on the basis: the dynamics integrate the actual
 //! mass distribution for any admissible shapes.
 
-use std::cell::RefCell;
+mod validation_common;
 
-use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
+use validation_common::TorqueDriven;
+
+use differential_equations::prelude::{ExplicitRungeKutta, IVP};
 use flexlink::{
     BasisKind, Corrections, FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace, LinkParams,
     ModalDamping, Section, TipBody, forward_dynamics, hub_angular_momentum, inverse_dynamics,
@@ -125,21 +127,6 @@ proptest! {
     }
 }
 
-struct Free<'a> {
-    model: &'a HubLink,
-    ws: RefCell<HubWorkspace<f64>>,
-}
-
-impl ODE<f64, Vec<f64>> for Free<'_> {
-    fn diff(&self, _t: f64, y: &Vec<f64>, dydt: &mut Vec<f64>) {
-        let nq = self.model.nq();
-        let mut ws = self.ws.borrow_mut();
-        let xdd = forward_dynamics(self.model, &mut ws, &y[..nq], &y[nq..], &HubInput::zero());
-        dydt[..nq].copy_from_slice(&y[nq..]);
-        dydt[nq..].copy_from_slice(xdd.as_slice());
-    }
-}
-
 #[test]
 fn free_motion_conserves_energy_and_hub_momentum_with_every_basis() {
     // Reference: E and p_θ are first integrals without torque, damping and gravity (module docs); DOP853
@@ -189,10 +176,7 @@ fn free_motion_conserves_energy_and_hub_momentum_with_every_basis() {
         y0[2] = -0.003;
         y0[nq + 2] = 0.1;
         y0[1 + model.link().modes_w()] = 0.002;
-        let ode = Free {
-            model: &model,
-            ws: RefCell::new(HubWorkspace::new(&model)),
-        };
+        let ode = TorqueDriven::new(&model, |_| 0.0);
         let method = ExplicitRungeKutta::dop853()
             .rtol(1e-12)
             .atol(1e-12)

@@ -6,9 +6,11 @@
 //! heavy tip body, centred and off the axis; and M ẍ + h = Q between the forward, inverse and prescribed-hub
 //! dynamics. Integration: DOP853 of `differential-equations` 0.7 at rtol = atol = 1e-12.
 
-use std::cell::RefCell;
+mod validation_common;
 
-use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
+use validation_common::TorqueDriven;
+
+use differential_equations::prelude::{ExplicitRungeKutta, IVP};
 use flexlink::{
     FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace, LinkParams, forward_dynamics,
     hub_angular_momentum, inverse_dynamics, kinetic_energy, mass_matrix, potential_energy,
@@ -66,31 +68,13 @@ fn large_state(model: &HubLink) -> (Vec<f64>, Vec<f64>) {
     (x, xd)
 }
 
-struct FreeMotion<'a> {
-    model: &'a HubLink,
-    ws: RefCell<HubWorkspace<f64>>,
-}
-
-impl ODE<f64, Vec<f64>> for FreeMotion<'_> {
-    fn diff(&self, _t: f64, y: &Vec<f64>, dydt: &mut Vec<f64>) {
-        let nq = self.model.nq();
-        let mut ws = self.ws.borrow_mut();
-        let xdd = forward_dynamics(self.model, &mut ws, &y[..nq], &y[nq..], &HubInput::zero());
-        dydt[..nq].copy_from_slice(&y[nq..]);
-        dydt[nq..].copy_from_slice(xdd.as_slice());
-    }
-}
-
 /// Free motion over 2 s: the worst drift of E and of p_θ over the accepted steps, each relative to the
 /// energy exchanged between the hub and the deflection (max T − min T) and to p_θ(0), and the largest
 /// tip slope W.
 fn free_motion_drifts(model: &HubLink) -> (f64, f64, f64) {
     let nq = model.nq();
     let (x, xd) = large_state(model);
-    let ode = FreeMotion {
-        model,
-        ws: RefCell::new(HubWorkspace::new(model)),
-    };
+    let ode = TorqueDriven::new(model, |_| 0.0);
     let method = ExplicitRungeKutta::dop853()
         .rtol(1e-12)
         .atol(1e-12)
