@@ -369,6 +369,12 @@ impl FlexibleLink {
             .collect()
     }
 
+    /// The modal integrals' rule on [0, L], split at the correction stations.
+    #[cfg(test)]
+    pub(crate) fn modal_rule(&self) -> crate::quadrature::CompositeRule {
+        beam_rule(self.params.length, self.lambda_max, &self.kinks)
+    }
+
     /// The foreshortening matrix S(s) = ∫₀ˢ φ'φ'ᵀ dx (1/m) of one plane at station `s` (m, clamped to
     /// [0, L]): u(s) = −½(qᵀS_w(s)q + pᵀS_v(s)p). By the quadrature rule of the modal integrals on [0, s]
     /// (split at the correction stations); zero at s = 0.

@@ -1,7 +1,10 @@
 //! Composite Gauss-Legendre quadrature on an interval.
 //!
 //! Written by hand: the nodes are 20 lines of Newton iteration on the Legendre recurrence, and we need them
-//! only at model-build time (in `f64`), so a dependency would buy nothing.
+//! only at model-build time (in `f64`), so a dependency would buy nothing. The running-integral operator
+//! acts on model scalars too (the curvature energy's node form).
+
+use crate::scalar::Scalar;
 
 /// Nodes and weights of an `n`-point Gauss-Legendre rule on [-1, 1], accurate to about 1e-16.
 ///
@@ -124,10 +127,24 @@ impl CompositeRule {
     }
 
     /// The running integrals ∫ₐ^{x_g} f of the functions sampled at the nodes (`values`: a row per node,
-    /// a column per function), one row per node: the panels before x_g whole, and on x_g's own panel the
-    /// integral of the polynomial through the panel's samples (degree `points` − 1, the rule's own
-    /// accuracy), by the spectral integration matrix of the Gauss nodes. No new sample of f is needed.
+    /// a column per function), one row per node, by [`Self::prefix_operator`].
     pub fn prefix_integrals(&self, values: &nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
+        let op = self.prefix_operator();
+        let mut out = nalgebra::DMatrix::zeros(values.nrows(), values.ncols());
+        for c in 0..values.ncols() {
+            op.apply(
+                values.column(c).as_slice(),
+                out.column_mut(c).as_mut_slice(),
+            );
+        }
+        out
+    }
+
+    /// The operator that takes a function's samples at the nodes to its running integrals ∫ₐ^{x_g} f at
+    /// the nodes: the panels before x_g whole, and on x_g's own panel the integral of the polynomial through
+    /// the panel's samples (degree `points` − 1, the rule's own accuracy), by the spectral integration
+    /// matrix of the Gauss nodes. No new sample of f is needed.
+    pub fn prefix_operator(&self) -> PrefixOperator {
         let n = self.points;
         let (t, w) = gauss_legendre(n);
         // S_gm = ∫_{−1}^{t_g} ℓ_m(τ) dτ, ℓ_m the Lagrange basis on the nodes t (degree n − 1, so the
@@ -139,44 +156,32 @@ impl CompositeRule {
                     .fold(1.0, |p, k| p * (t[m] - t[k]))
             })
             .collect();
-        let mut s = nalgebra::DMatrix::<f64>::zeros(n, n);
+        let mut spectral = vec![0.0; n * n];
         let mut r = vec![0.0; n];
         for g in 0..n {
             let half = 0.5 * (t[g] + 1.0);
             for (tau, wk) in t.iter().zip(&w) {
                 let x = -1.0 + half * (tau + 1.0);
                 match t.iter().position(|&tk| tk == x) {
-                    Some(k) => s[(g, k)] += half * wk,
+                    Some(k) => spectral[g * n + k] += half * wk,
                     None => {
                         for k in 0..n {
                             r[k] = bary[k] / (x - t[k]);
                         }
                         let sum: f64 = r.iter().sum();
                         for m in 0..n {
-                            s[(g, m)] += half * wk * r[m] / sum;
+                            spectral[g * n + m] += half * wk * r[m] / sum;
                         }
                     }
                 }
             }
         }
-        let mut out = nalgebra::DMatrix::zeros(values.nrows(), values.ncols());
-        for c in 0..values.ncols() {
-            let mut before = 0.0;
-            for k in 0..self.edges.len() - 1 {
-                let half = 0.5 * (self.edges[k + 1] - self.edges[k]);
-                let rows = k * n..(k + 1) * n;
-                for (g, row) in rows.clone().enumerate() {
-                    let part: f64 = rows
-                        .clone()
-                        .enumerate()
-                        .map(|(m, r)| s[(g, m)] * values[(r, c)])
-                        .sum::<f64>();
-                    out[(row, c)] = before + half * part;
-                }
-                before += rows.map(|r| self.weights[r] * values[(r, c)]).sum::<f64>();
-            }
+        PrefixOperator {
+            spectral,
+            halves: self.edges.windows(2).map(|e| 0.5 * (e[1] - e[0])).collect(),
+            weights: self.weights.clone(),
+            points: n,
         }
-        out
     }
 
     /// ∫ f over the interval.
@@ -186,6 +191,80 @@ impl CompositeRule {
             .zip(&self.weights)
             .map(|(x, w)| w * f(*x))
             .sum()
+    }
+}
+
+/// The running-integral operator P of a [`CompositeRule`] ([`CompositeRule::prefix_operator`]): (Pf)_g =
+/// ∫ₐ^{x_g} f from the samples f at the nodes. P is block lower triangular by panels (the panels before
+/// whole, the node's own by the spectral matrix), so it and its transpose act in O(nodes × points).
+/// Generic over the scalar, for model code that integrates state-dependent samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrefixOperator {
+    /// S_gm = ∫_{−1}^{t_g} ℓ_m on the reference panel, row-major (points × points).
+    spectral: Vec<f64>,
+    /// The panels' half-widths, in order.
+    halves: Vec<f64>,
+    /// The rule's weights.
+    weights: Vec<f64>,
+    /// Nodes per panel.
+    points: usize,
+}
+
+impl PrefixOperator {
+    /// The number of nodes it acts on.
+    pub fn len(&self) -> usize {
+        self.weights.len()
+    }
+
+    /// Whether it acts on no node.
+    pub fn is_empty(&self) -> bool {
+        self.weights.is_empty()
+    }
+
+    /// Nodes per panel.
+    pub fn points(&self) -> usize {
+        self.points
+    }
+
+    /// `out` = P·`values` (both of [`Self::len`]). Performs no heap allocation.
+    pub fn apply<S: Scalar>(&self, values: &[S], out: &mut [S]) {
+        let n = self.points;
+        let mut before = S::zero();
+        for (k, &half) in self.halves.iter().enumerate() {
+            let rows = k * n..(k + 1) * n;
+            for (g, o) in out[rows.clone()].iter_mut().enumerate() {
+                let mut part = S::zero();
+                for (m, v) in values[rows.clone()].iter().enumerate() {
+                    part.add_scaled(v, self.spectral[g * n + m]);
+                }
+                *o = before.clone() + part * half;
+            }
+            let mut whole = S::zero();
+            for (v, &w) in values[rows.clone()].iter().zip(&self.weights[rows]) {
+                whole.add_scaled(v, w);
+            }
+            before += whole;
+        }
+    }
+
+    /// `out` = Pᵀ·`values` (both of [`Self::len`]): the adjoint, (Pᵀy)_m = w_m Σ_{g after m's panel} y_g +
+    /// h_k Σ_{g in m's panel k} S_gm y_g. Performs no heap allocation.
+    pub fn apply_transpose<S: Scalar>(&self, values: &[S], out: &mut [S]) {
+        let n = self.points;
+        let mut after = S::zero();
+        for (k, &half) in self.halves.iter().enumerate().rev() {
+            let rows = k * n..(k + 1) * n;
+            for (m, o) in out[rows.clone()].iter_mut().enumerate() {
+                let mut part = S::zero();
+                for (g, v) in values[rows.clone()].iter().enumerate() {
+                    part.add_scaled(v, self.spectral[g * n + m]);
+                }
+                *o = after.clone() * self.weights[k * n + m] + part * half;
+            }
+            for v in &values[rows] {
+                after += v.clone();
+            }
+        }
     }
 }
 
@@ -232,6 +311,29 @@ mod tests {
                 "x = {x}"
             );
         }
+    }
+
+    #[test]
+    fn the_prefix_operator_transpose_is_its_adjoint() {
+        // Reference: ⟨P f, y⟩ = ⟨f, Pᵀ y⟩ for any f, y (the definition of the transpose), on a split rule
+        // whose panels differ in width; and P f equals the running integrals column by column.
+        let rule = CompositeRule::split(0.0, 1.3, 3, 6, &[0.4]);
+        let op = rule.prefix_operator();
+        assert_eq!(op.len(), rule.nodes.len());
+        let n = op.len();
+        let f: Vec<f64> = (0..n).map(|g| (1.7 * g as f64).sin()).collect();
+        let y: Vec<f64> = (0..n).map(|g| (0.3 + 0.9 * g as f64).cos()).collect();
+        let (mut pf, mut pty) = (vec![0.0; n], vec![0.0; n]);
+        op.apply(&f, &mut pf);
+        op.apply_transpose(&y, &mut pty);
+        let lhs: f64 = pf.iter().zip(&y).map(|(a, b)| a * b).sum();
+        let rhs: f64 = f.iter().zip(&pty).map(|(a, b)| a * b).sum();
+        assert!(
+            (lhs - rhs).abs() <= 1e-13 * lhs.abs().max(1.0),
+            "{lhs} against {rhs}"
+        );
+        let m = rule.prefix_integrals(&nalgebra::DMatrix::from_column_slice(n, 1, &f));
+        assert_eq!(m.as_slice(), &pf[..]);
     }
 
     #[test]
