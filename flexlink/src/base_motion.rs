@@ -80,6 +80,8 @@ pub struct ModalWorkspace<S> {
     tmp_v: Vec<S>,
     /// The pair products of the curvature's fourth-order energy (empty without it).
     pairs: Vec<S>,
+    /// Scratch of the twist's turn of the principal axes (empty without it).
+    twist_bending: Vec<S>,
     /// The modal bias h of M[q̈; p̈; r̈] + h = 0, length n_w + n_v + n_t (N, N·m).
     pub bias: DVector<S>,
     /// The modal accelerations [q̈; p̈; r̈] of the last forward dynamics (m/s², rad/s²).
@@ -94,6 +96,7 @@ impl<S: Scalar> ModalWorkspace<S> {
             tmp_w: vec![S::zero(); nw],
             tmp_v: vec![S::zero(); nv],
             pairs: vec![S::zero(); link.curvature().map_or(0, |c| c.scratch_len())],
+            twist_bending: vec![S::zero(); link.twist_bending().map_or(0, |c| c.scratch_len())],
             bias: DVector::from_element(n, S::zero()),
             acceleration: DVector::from_element(n, S::zero()),
         }
@@ -255,6 +258,10 @@ pub fn modal_bias_forces<'w, S: Scalar>(
             qpd,
             ws.bias.as_mut_slice(),
         );
+    }
+    if let Some(c) = link.twist_bending() {
+        // The twist's turn of the principal axes in the bending energy, ∂V_tb/∂η (docs/model.md §2.8).
+        c.add_gradient(qp, &mut ws.twist_bending, ws.bias.as_mut_slice());
     }
     &ws.bias
 }

@@ -26,7 +26,7 @@ pub fn kinetic_energy<S: Scalar>(
     t * 0.5
 }
 
-/// Potential energy V = ½qᵀK_w q + ½pᵀK_v p (+ V₄, `docs/model.md` §2.8) − g⁽³⁾·∫m r dx (J): bending strain energy plus the potential
+/// Potential energy V = ½qᵀK_w q + ½pᵀK_v p (+ V₄ and V_tb, `docs/model.md` §2.8) − g⁽³⁾·∫m r dx (J): bending strain energy plus the potential
 /// of the fictive gravity g − a_b, with ∫m r = [∫m(h+x) − ½qᵀK_m q − ½pᵀK_m p, eᵀq, eᵀp] to second order;
 /// a twisting link adds ½rᵀK_t r, an offset tip body −g⁽³⁾·σ(η) (`docs/model.md` §9).
 /// With a time-varying base acceleration V depends on time, and T + V is not conserved.
@@ -53,6 +53,10 @@ pub fn potential_energy<S: Scalar>(
     let r_z = dot_const(k.v.gravity_coupling.as_slice(), p);
     let v = elastic + link.curvature_energy(&x[1..1 + nw + nv])
         - (r_x * &g[0] + r_y * &g[1] + r_z * &g[2]);
+    let v = match link.twist_bending_energy(&x[1..]) {
+        Some(tb) => v + tb,
+        None => v,
+    };
     let Some(form) = link.coupling() else {
         return v;
     };

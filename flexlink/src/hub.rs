@@ -276,6 +276,8 @@ pub struct HubWorkspace<S> {
     pub(crate) tmp_n2: Vec<S>,
     /// The pair products of the curvature's fourth-order energy (empty without it).
     pub(crate) pairs: Vec<S>,
+    /// Scratch of the twist's turn of the principal axes (empty without it).
+    pub(crate) twist_bending: Vec<S>,
     /// Fictive gravity g⁽³⁾ (m/s²) at the last evaluation.
     pub(crate) gravity: Vector3<S>,
     /// J(q, p) (kg·m²) at the last evaluation.
@@ -346,6 +348,10 @@ impl<S: Scalar> HubWorkspace<S> {
             tmp_n: vec![S::zero(); nq - 1],
             tmp_n2: vec![S::zero(); nq - 1],
             pairs: vec![S::zero(); model.link.curvature().map_or(0, |c| c.scratch_len())],
+            twist_bending: vec![
+                S::zero();
+                model.link.twist_bending().map_or(0, |c| c.scratch_len())
+            ],
             gravity: Vector3::zeros(),
             j: S::zero(),
             axial_slope: S::zero(),
@@ -611,6 +617,15 @@ pub(crate) fn evaluate<S: Scalar>(
     }
     if let Some(axis) = &model.axis_form {
         evaluate_coupled(model, axis, ws, x, xd, &g3, &m[0]);
+    }
+    if let Some(c) = link.twist_bending() {
+        // The twist's turn of the principal axes in the bending energy, ∂V_tb/∂η (docs/model.md §2.8);
+        // after the twist rows, which `evaluate_coupled` sets.
+        c.add_gradient(
+            &x[1..],
+            &mut ws.twist_bending,
+            &mut ws.bias.as_mut_slice()[1..],
+        );
     }
     if let Some(angle) = &model.payload_angle {
         // The payload's third-order angles: h_θ += J_p(g_WW Ẇ² + 2g_WV ẆV̇ + g_VV V̇²) with g_WW = bW,

@@ -58,6 +58,7 @@ mod paper_form;
 mod params;
 pub mod quadrature;
 mod scalar;
+mod twist_bending;
 mod twist_integrals;
 
 pub use base_motion::{

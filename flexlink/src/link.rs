@@ -9,6 +9,7 @@ use crate::error::ParamError;
 use crate::integrals::{ModalIntegrals, beam_rule, cross_phi_phi};
 use crate::params::LinkParams;
 use crate::scalar::Scalar;
+use crate::twist_bending::TwistBendingEnergy;
 use crate::twist_integrals::TwistIntegrals;
 use nalgebra::{DMatrix, DVector};
 
@@ -42,12 +43,14 @@ pub struct FlexibleLink {
     curvature: Option<CurvatureEnergy>,
 }
 
-/// The twist's integrals, constants and damping.
+/// The twist's integrals, constants and damping, and its turn of the principal axes in the bending
+/// energy (with the nonlinear curvature and unequal stiffnesses).
 #[derive(Debug, Clone)]
 struct Twist {
     integrals: TwistIntegrals,
     constants: TwistConstants,
     damping: DVector<f64>,
+    bending: Option<TwistBendingEnergy>,
 }
 
 /// The second-order coupling terms of the twist and of an offset tip body, and the full modal mass matrix
@@ -162,10 +165,16 @@ impl FlexibleLink {
             let damping = DVector::from_fn(zt.len(), |k, _| {
                 2.0 * zt[k] * basis_t.wavenumber(k) * speed * constants.mu
             });
+            let bending =
+                (params.nonlinear_curvature && ei_z != ei_y && basis_w.len() + basis_v.len() > 0)
+                    .then(|| {
+                        TwistBendingEnergy::new(&basis_w, &basis_v, &basis_t, ei_z, ei_y, &rule_t)
+                    });
             Some(Twist {
                 integrals,
                 constants,
                 damping,
+                bending,
             })
         };
         let coupling = (twist.is_some() || params.payload.has_offset()).then(|| {
@@ -339,6 +348,18 @@ impl FlexibleLink {
         self.curvature
             .as_ref()
             .map_or_else(S::zero, |c| c.energy(eta))
+    }
+
+    /// The twist's turn of the principal axes in the bending energy, if kept.
+    pub(crate) fn twist_bending(&self) -> Option<&TwistBendingEnergy> {
+        self.twist.as_ref().and_then(|t| t.bending.as_ref())
+    }
+
+    /// The twist's turn of the sections' principal axes in the bending energy, V_tb (J), at the modal
+    /// coordinates η = [q; p; r] (`docs/model.md` §2.8); `None` unless the link twists, keeps the
+    /// nonlinear curvature and has EI_z ≠ EI_y. Performs no heap allocation.
+    pub fn twist_bending_energy<S: Scalar>(&self, eta: &[S]) -> Option<S> {
+        self.twist_bending().map(|t| t.energy(eta))
     }
 
     /// The coupling terms' canonical form, if any.
