@@ -58,8 +58,9 @@ fn nonlinear_rig() -> HubLink {
     HubLink::new(FlexibleLink::new(params).unwrap(), hub()).unwrap()
 }
 
-/// A twisting link with every term: twist with damping, an offset payload, hub offset, roll, tilt.
-fn twisting_rig() -> HubLink {
+/// A twisting link with every term: twist with damping, an offset payload, hub offset, roll, tilt; with
+/// `nonlinear`, the curvature's energy and the twist's turn of the flat section's principal axes too.
+fn twisting_rig(nonlinear: bool) -> HubLink {
     let params = LinkParams::new(0.9, 7e10, 2700.0, Section::rectangle(0.01, 0.02))
         .with_modes(2, 2)
         .with_torsion(2, 2.6e10)
@@ -68,6 +69,11 @@ fn twisting_rig() -> HubLink {
         .with_payload_offset([0.02, -0.03, 0.04])
         .with_damping(ModalDamping::Uniform(0.01), ModalDamping::Uniform(0.01))
         .with_torsion_damping(ModalDamping::Uniform(0.02));
+    let params = if nonlinear {
+        params.with_nonlinear_curvature()
+    } else {
+        params
+    };
     HubLink::new(FlexibleLink::new(params).unwrap(), hub()).unwrap()
 }
 
@@ -183,8 +189,9 @@ fn hot_path_performs_no_heap_allocation() {
             .any(|(name, c)| *name == "forward_dynamics" && *c > 0)
     );
 
-    let twisting = twisting_rig();
+    let twisting = twisting_rig(false);
     assert_eq!(twisting.nq(), 7);
+    let twisting_nonlinear = twisting_rig(true);
     let nonlinear = nonlinear_rig();
     let runs = [
         ("f64", counts(&model, |v, _| v)),
@@ -203,6 +210,16 @@ fn hot_path_performs_no_heap_allocation() {
         (
             "DualSVec64<15>, twisting",
             counts(&twisting, |v, i| DualSVec64::<15>::from_re(v).derivative(i)),
+        ),
+        (
+            "f64, twisting, nonlinear",
+            counts(&twisting_nonlinear, |v, _| v),
+        ),
+        (
+            "DualSVec64<15>, twisting, nonlinear",
+            counts(&twisting_nonlinear, |v, i| {
+                DualSVec64::<15>::from_re(v).derivative(i)
+            }),
         ),
     ];
     let offenders: Vec<String> = runs

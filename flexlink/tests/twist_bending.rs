@@ -1,7 +1,7 @@
-//! The twist's turn of the sections' principal axes in the bending energy, V_tb = (EI_z − EI_y)∫[θ_t w''v''
-//! + ½θ_t²(v''² − w''²)] (`curvature="nonlinear"`, docs/model.md §2.8): the lateral-torsional coupling of a
-//! flat cantilever against its closed form, the base-motion rows against the hub link's with the term on,
-//! and energy conservation of a free twisting, bending link. Integration: DOP853 of
+//! The twist's turn of the sections' principal axes in the bending energy (`curvature="nonlinear"`,
+//! docs/model.md §2.8), V_tb = (EI_z − EI_y)∫[θ_t w''v'' + ½θ_t²(v''² − w''²)]: the lateral-torsional
+//! coupling of a flat cantilever against its closed form, the base-motion rows against the hub link's with
+//! the term on, and energy conservation of a free twisting, bending link. Integration: DOP853 of
 //! `differential-equations` 0.7.
 
 mod validation_common;
