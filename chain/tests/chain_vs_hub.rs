@@ -178,14 +178,14 @@ fn locked_rigid_child_equals_the_link_with_that_payload() {
 }
 
 /// A hub turning about z, and a 0.9 m aluminium strip clamped to it at 5 cm with roll `roll`, bending with
-/// 3 shapes per plane and twisting with 2.
-fn twisting_rig(roll: f64) -> String {
+/// 3 shapes per plane and twisting with 2, with the beam's `curvature`.
+fn twisting_rig(roll: f64, curvature: &str) -> String {
     format!(
         r#"<robot name="twist_rig" xmlns:flex="urn:flexrobot:urdf:1">
   <link name="base"/>
   <link name="hub"><inertial><mass value="0.8"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.04"/></inertial></link>
   <link name="beam">
-    <flex:beam length="0.9" modes="3" modes_t="2" basis="clamped-free">
+    <flex:beam length="0.9" modes="3" modes_t="2" basis="clamped-free" curvature="{curvature}">
       <flex:material youngs_modulus="70e9" density="2700" shear_modulus="26e9"/>
       <flex:rectangle along_y="0.004" along_z="0.030"/>
       <flex:damping w="0.01" v="0.02" t="0.03"/>
@@ -202,9 +202,11 @@ fn one_twisting_link_in_a_chain_equals_flexlinks_twisting_hub_link() {
     // Reference: flexlink's HubLink with the same twisting link (the Lagrangian of docs/model.md §4 with
     // the sections' canonical form of §9.5, checked there against a finite-element beam), hub inertia the
     // hub link's I_zz, offset and roll from the clamp. The chain computes the same equations by recursive
-    // Newton-Euler with the beam's momentum and the sections' I_pol, h_pol (§9.6): equal to round-off.
-    for roll in [0.0, 0.3] {
-        let robot = chain::from_str(&twisting_rig(roll)).unwrap();
+    // Newton-Euler with the beam's momentum and the sections' I_pol, h_pol (§9.6): equal to round-off. With
+    // the nonlinear curvature both take the strip's V₄ and the twist's turn of its principal axes V_tb
+    // (§2.8), the chain through flexlink's base-motion rows, and both potential energies hold them.
+    for (roll, curvature) in [(0.0, "linear"), (0.3, "linear"), (0.3, "nonlinear")] {
+        let robot = chain::from_str(&twisting_rig(roll, curvature)).unwrap();
         let model = ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
         let beam = robot.link("beam").unwrap().beam().unwrap();
         let link = FlexibleLink::new(beam.link_params().with_hub_offset(0.05)).unwrap();
@@ -215,8 +217,31 @@ fn one_twisting_link_in_a_chain_equals_flexlinks_twisting_hub_link() {
         };
         let hub = HubLink::new(link, hub_params).unwrap();
         let worst = worst_difference(&model, &hub, &mut SplitMix(0x5eed_0f7a), 0.02);
-        eprintln!("twisting, roll {roll}: worst relative difference {worst:e}");
-        assert!(worst < 1e-12, "roll {roll}: {worst:e}");
+        eprintln!("twisting, roll {roll}, {curvature}: worst relative difference {worst:e}");
+        assert!(worst < 1e-12, "roll {roll}, {curvature}: {worst:e}");
+        let mut rng = SplitMix(0x7b7b);
+        let (mut cw, mut hw) = (
+            ChainWorkspace::<f64>::new(&model),
+            HubWorkspace::<f64>::new(&hub),
+        );
+        for _ in 0..5 {
+            let q: Vec<f64> = (0..model.nq())
+                .map(|i| rng.symmetric(if i == 0 { 3.0 } else { 0.05 }))
+                .collect();
+            let vc = chain::potential_energy(&model, &mut cw, &q);
+            let vh = flexlink::potential_energy(&hub, &mut hw, &q, &nalgebra::Vector3::zeros());
+            let tb = hub.link().twist_bending_energy(&q[1..]);
+            // V_tb far above the comparison's rounding, so a chain without it would fail.
+            assert_eq!(tb.is_some(), curvature == "nonlinear");
+            assert!(
+                tb.is_none_or(|tb| tb.abs() > 1e-6 * vh.abs()),
+                "V_tb {tb:?} of V {vh:e}"
+            );
+            assert!(
+                (vc - vh).abs() <= 1e-12 * vh.abs(),
+                "roll {roll}, {curvature}: V {vc:e} against {vh:e} (V_tb {tb:?})"
+            );
+        }
     }
 }
 

@@ -174,3 +174,44 @@ fn lumping_fixed_rigid_bodies_keeps_the_dynamics() {
         }
     }
 }
+
+/// Reference: chain's f64 path, as above, on a hub with a flat twisting strip under
+/// `curvature="nonlinear"`, whose bending energy holds the twist's turn of the principal axes V_tb
+/// (docs/model.md §2.8): its cubic and quartic forms reach M's and h's expressions through the same generic
+/// code. At these states (twist ~5e-3 rad) V_tb's gradient is of the order θ_t|EI_z − EI_y|/EI of the
+/// bending rows' elastic part, 5e-3 and more, far above the tolerance.
+#[test]
+fn symbolic_equations_equal_the_f64_path_with_the_twists_turn_of_the_principal_axes() {
+    let text = r#"<robot name="flat_twist" xmlns:flex="urn:flexrobot:urdf:1">
+  <link name="base"/>
+  <link name="hub"><inertial><mass value="0.8"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.04"/></inertial></link>
+  <link name="beam">
+    <flex:beam length="0.9" modes="2" modes_t="2" basis="clamped-free" curvature="nonlinear">
+      <flex:material youngs_modulus="70e9" density="2700" shear_modulus="26e9"/>
+      <flex:rectangle along_y="0.004" along_z="0.030"/>
+    </flex:beam>
+  </link>
+  <joint name="motor" type="continuous"><parent link="base"/><child link="hub"/><axis xyz="0 0 1"/></joint>
+  <joint name="clamp" type="fixed"><parent link="hub"/><child link="beam"/><origin xyz="0.05 0 0" rpy="0.3 0 0"/></joint>
+</robot>"#;
+    let robot = chain::from_str(text).unwrap();
+    let model = chain::ChainModel::new(&robot, [0.0, 0.0, -9.81]).unwrap();
+    let sym = SymbolicRobot::new(&model);
+    let _scope = sym.context().enter();
+    let nq = sym.nq();
+    let mut inputs = sym.q.clone();
+    inputs.extend(&sym.qd);
+    let roots: Vec<_> = sym.mass.iter().chain(&sym.bias).copied().collect();
+    let tape = Tape::new(&roots, &inputs).unwrap();
+    let mut rng = SplitMix(17);
+    for _ in 0..3 {
+        let (q, qd) = random_state(&mut rng, &sym.is_joint);
+        let (m, h, _) = reference(&model, &q, &qd, &vec![0.0; nq]);
+        let mut x = q.clone();
+        x.extend(&qd);
+        let v = tape.eval(&x);
+        let (vm, vh) = v.split_at(nq * nq);
+        assert!(rel_err(vm, &m) < 1e-12, "M {:e}", rel_err(vm, &m));
+        assert!(rel_err(vh, &h) < 1e-12, "h {:e}", rel_err(vh, &h));
+    }
+}

@@ -28,7 +28,7 @@ pub fn kinetic_energy<S: Scalar>(
 }
 
 /// Potential energy V (J): bending (and twist) strain energy ½ηᵀKη of every beam (and the curvature's
-/// fourth-order part V₄, docs/model.md §2.8) plus the potential −g·Σ m r of gravity,
+/// fourth-order part V₄ with the twist's turn of the principal axes V_tb, docs/model.md §2.8) plus the potential −g·Σ m r of gravity,
 /// with each beam's first moment R_m = [∫m x − ½(qᵀK_m q + pᵀK_m p), eᵀq, eᵀp] (the truncation of the
 /// equations of motion). No heap allocation for fixed-size scalars.
 pub fn potential_energy<S: Scalar>(model: &ChainModel, ws: &mut ChainWorkspace<S>, q: &[S]) -> S {
@@ -52,6 +52,10 @@ pub fn potential_energy<S: Scalar>(model: &ChainModel, ws: &mut ChainWorkspace<S
                 // St-Venant torsion energy ½rᵀK_t r (docs/model.md §9.3).
                 let qr = &q[o + nw + nv..o + nw + nv + t.len()];
                 v += quad(&t.stiffness, qr, qr) * 0.5;
+            }
+            if let Some(tb) = f.twist_bending_energy(&q[o..o + f.modal_coordinates()]) {
+                // The twist's turn of the principal axes in the bending energy (docs/model.md §2.8).
+                v += tb;
             }
             let rm = Vector3::new(
                 -(quad(&k.w.axial_gravity_stiffness, qw, qw)
