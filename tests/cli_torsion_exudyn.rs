@@ -13,14 +13,15 @@
 //! What was measured (BENCHMARKS.md, the rolled arm's torsion): with the bars' GJ, Exudyn's link-1
 //! out-of-plane tip deflection moves by 86 % and link 2's tip height by 39 % from its torsion-rigid model;
 //! flexrobot without twist is 64 % and 31 % off the reference. With twist (1 mode per link, the files' 2
-//! loaded bending modes and `curvature="nonlinear"`, RODAS4 at rtol 1e-6) the arm is within 1.2e-3 (w₁),
-//! 0.11 (v₁), 5.4e-3 (w₂), 1.7e-2 (v₂) and 4.9e-2 (ee_z) at the full motion. The two torsion-rigid models
-//! agree within 5e-3 there (docs/model.md §2.8), so what is left at the full motion is in the twist's own
-//! coupling at large deflection. At a tenth of the motion, where the geometric terms drop out, the twisting
-//! arm is within 3.0e-3 (v₁) and 7.0e-4 (ee_z) (torsion-rigid: 2.4e-2 and 6.5e-3). The tolerances below are
-//! the measured figures (in each test) with a margin of 1.5 to 3, rounded: the integration's rtol and a
-//! change of build or platform move them far less, while part of the small-motion gap is the reference's
-//! own discretization (on link 1's v the 32-element run at h = 2.5 ms is 3.7e-3 off the reference, the
+//! loaded bending modes and `curvature="nonlinear"`, RODAS4 at rtol 1e-6) the arm is within 1.5e-3 (w₁),
+//! 7.8e-3 (v₁), 2.1e-3 (w₂), 2.0e-3 (v₂) and 2.9e-3 (ee_z) at the full motion, about the 5e-3 within which
+//! the two torsion-rigid models agree there (docs/model.md §2.8). The twist's turn of the flat bars'
+//! principal axes in the bending energy (V_tb, docs/model.md §2.8) closes most of the gap: without it the
+//! same arm is 0.11 (v₁), 5.4e-3 (w₂), 1.7e-2 (v₂) and 4.9e-2 (ee_z) off. At a tenth of the motion, where
+//! the geometric terms drop out, the twisting arm is within 1.8e-3 (v₁) and 2.5e-4 (ee_z) (torsion-rigid:
+//! 2.4e-2 and 6.5e-3). The tolerances below are the measured figures (in each test) with a margin of 1.5 to
+//! 3, rounded: the integration's rtol and a change of build or platform move them far less, while part of
+//! the small-motion gap is the reference's own discretization (on link 1's v the 32-element run at h = 2.5 ms is 3.7e-3 off the reference, the
 //! 64-element one at h = 1.25 ms 1.2e-3). Each test also checks that the torsion-rigid arm fails the same
 //! tolerance on the quantities the twist moves, so that it is the twist that closes the gap.
 
@@ -146,15 +147,15 @@ fn check(scale: &str, tolerance: &[(&str, f64)], rigid_fails: &[&str]) {
 
 #[test]
 fn the_twisting_arm_follows_exudyn_with_the_bars_gj_at_a_tenth_of_the_motion() {
-    // Linear regime: measured 1.1e-4, 3.0e-3, 5.4e-4, 5.6e-4, 2.4e-7, 7.0e-6, 7.0e-4.
+    // Linear regime: measured 1.1e-4, 1.8e-3, 5.1e-4, 6.3e-4, 2.4e-7, 7.0e-6, 2.5e-4.
     let tol = [
         ("tip_w:link1", 3e-4),
-        ("tip_v:link1", 5e-3),
+        ("tip_v:link1", 3.5e-3),
         ("tip_w:link2", 1e-3),
         ("tip_v:link2", 1e-3),
         ("ee_x", 6e-7),
         ("ee_y", 2e-5),
-        ("ee_z", 1.5e-3),
+        ("ee_z", 5e-4),
     ];
     // torsion-rigid: tip_v:link1 2.4e-2, tip_v:link2 4.7e-3, ee_z 6.5e-3
     check("0.1", &tol, &["tip_v:link1", "tip_v:link2", "ee_z"]);
@@ -162,15 +163,15 @@ fn the_twisting_arm_follows_exudyn_with_the_bars_gj_at_a_tenth_of_the_motion() {
 
 #[test]
 fn the_twisting_arm_follows_exudyn_with_the_bars_gj_at_the_full_motion() {
-    // Measured 1.2e-3, 0.11, 5.4e-3, 1.7e-2, 1.9e-4, 4.4e-5, 4.9e-2.
+    // Measured 1.5e-3, 7.8e-3, 2.1e-3, 2.0e-3, 2.0e-4, 4.8e-5, 2.9e-3.
     let tol = [
         ("tip_w:link1", 3e-3),
-        ("tip_v:link1", 0.17),
-        ("tip_w:link2", 1e-2),
-        ("tip_v:link2", 3e-2),
+        ("tip_v:link1", 1.5e-2),
+        ("tip_w:link2", 4e-3),
+        ("tip_v:link2", 4e-3),
         ("ee_x", 4e-4),
         ("ee_y", 1e-4),
-        ("ee_z", 7.5e-2),
+        ("ee_z", 6e-3),
     ];
     // torsion-rigid: tip_v:link1 0.64, tip_v:link2 8.4e-2, ee_z 0.31
     check("1", &tol, &["tip_v:link1", "tip_v:link2", "ee_z"]);
