@@ -162,10 +162,22 @@ fn energy_of_the_free_twisting_arm_is_conserved() {
     // Reference: the conservation law of the undamped Lagrangian system (docs/model.md §9.5): with gravity,
     // no damping, no friction and no input, T + V is constant. A free motion that spins the elbow roll and
     // swings the arm drives the twist through ρI_p ω̇₁∫χ and the offset bodies; DOP853 at rtol 1e-10
-    // keeps the total to 1e-10 of the energy exchanged.
-    let text = twisting_arm(2, "clamped-tip-mass", "none")
-        .replace(r#"<flex:damping w="0.01" v="0.01" t="0.02"/>"#, "");
-    let (_, model) = model_of(&text, [0.0, 0.0, -9.81]);
+    // keeps the total to 1e-10 of the energy exchanged. With `curvature="nonlinear"` the flat beams'
+    // strain energy also holds V₄ and the twist's turn of their principal axes (§2.8), and the mounts the
+    // third-order angles and the sections' turn.
+    for curvature in ["linear", "nonlinear"] {
+        let text = twisting_arm(2, "clamped-tip-mass", "none")
+            .replace(r#"<flex:damping w="0.01" v="0.01" t="0.02"/>"#, "")
+            .replace(
+                "<flex:beam ",
+                &format!(r#"<flex:beam curvature="{curvature}" "#),
+            );
+        free_arm_conserves_energy(&text, curvature);
+    }
+}
+
+fn free_arm_conserves_energy(text: &str, curvature: &str) {
+    let (_, model) = model_of(text, [0.0, 0.0, -9.81]);
     let mut ws = ChainWorkspace::<f64>::new(&model);
     let n = model.nq();
     let names = model.coordinate_names().to_vec();
@@ -197,10 +209,17 @@ fn energy_of_the_free_twisting_arm_is_conserved() {
         twist = twist.max(q[t1].abs());
     }
     eprintln!(
-        "energy {e0:e} J, drift {drift:e} J, potential swing {swing:e} J, |forearm.t1| ≤ {twist:e}"
+        "{curvature}: energy {e0:e} J, drift {drift:e} J, potential swing {swing:e} J, \
+         |forearm.t1| ≤ {twist:e}"
     );
-    assert!(twist > 1e-6, "the motion must excite the twist: {twist:e}");
-    assert!(drift < 1e-10 * swing.max(e0.abs()), "drift {drift:e}");
+    assert!(
+        twist > 1e-6,
+        "{curvature}: the motion must excite the twist: {twist:e}"
+    );
+    assert!(
+        drift < 1e-10 * swing.max(e0.abs()),
+        "{curvature}: drift {drift:e}"
+    );
 }
 
 /// A beam clamped to the ground along x, rigid in bending, twisting with `modes_t` shapes of `basis`, with
