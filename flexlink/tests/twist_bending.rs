@@ -78,11 +78,13 @@ fn a_flat_cantilever_under_a_tip_force_and_torque_bends_out_of_its_plane_by_the_
     // w'' = P(L − x)/EI_z to first order; the v plane's equilibrium EI_y v'' = −(EI_z − EI_y)θw'' (the
     // moment of the turned principal axes, zero at the free tip) integrates to
     // v(L) = ∫₀ᴸ (L − x)v'' dx = −(EI_z − EI_y)PTL⁴/(12 EI_y EI_z GJ). The tip correction shapes hold θ and
-    // w'' exactly; v'' ∝ x(L − x) is the modal series', converged with the modes below. The model's ratio
-    // differs from the closed form by the higher-order terms, O(s²) at amplitude s (θ_t² and V₄), which
-    // Richardson extrapolation of the ratio at s and s/2 removes; what remains is the v plane's modal
-    // truncation. At s = 1 the tip twists by 0.3 rad and slopes by 0.07 rad.
-    let link = FlexibleLink::new(flat_bar((2, 6, 1), true)).unwrap();
+    // w'' exactly, and they make the Galerkin tip deflection v(L) exact for any load on the v plane
+    // (reciprocity: the tip force's static shape is in the set), so the modal truncation does not enter.
+    // The model's ratio differs from the closed form by the higher-order terms (θ_t² and V₄), O(s²) at
+    // amplitude s: the error falls by 4 per halving, and Richardson extrapolation of the ratio at s and s/2
+    // leaves the O(s⁴) remainder, measured 3.5e-6 at s = 0.1 (and 16 times less at half of it). At s = 1
+    // the tip twists by 0.3 rad and slopes by 0.1 rad.
+    let link = FlexibleLink::new(flat_bar((2, 2, 1), true)).unwrap();
     let (r1, closed) = lateral_ratio(&link, 0.2);
     let (r2, _) = lateral_ratio(&link, 0.1);
     let (r3, _) = lateral_ratio(&link, 0.05);
@@ -107,7 +109,7 @@ fn a_flat_cantilever_under_a_tip_force_and_torque_bends_out_of_its_plane_by_the_
 fn without_the_term_the_cantilever_stays_in_its_plane() {
     // Reference: the closed form of the test above. With the linear curvature V_tb is not kept, the planes
     // do not couple through the twist, and the out-of-plane ratio misses the closed form entirely.
-    let link = FlexibleLink::new(flat_bar((2, 6, 1), false)).unwrap();
+    let link = FlexibleLink::new(flat_bar((2, 2, 1), false)).unwrap();
     let (r, closed) = lateral_ratio(&link, 0.05);
     println!("linear curvature: ratio {r:.3e}, closed form {closed:.3e}");
     assert!(
