@@ -36,11 +36,11 @@ pub(crate) struct TwistBendingEnergy {
     nw: usize,
     nv: usize,
     nt: usize,
-    /// T_kij at k·n_w·n_v + i·n_v + j (N·m², times the units of q p r⁻¹… per coordinate).
+    /// T_kij at k·n_w·n_v + i·n_v + j (J per unit r_k q_i p_j).
     cubic: Vec<f64>,
-    /// A_klij at (k·n_t + l)·n_v² + i·n_v + j.
+    /// A_klij at (k·n_t + l)·n_v² + i·n_v + j (J per unit r_k r_l p_i p_j).
     quartic_v: Vec<f64>,
-    /// B_klij at (k·n_t + l)·n_w² + i·n_w + j.
+    /// B_klij at (k·n_t + l)·n_w² + i·n_w + j (J per unit r_k r_l q_i q_j).
     quartic_w: Vec<f64>,
 }
 
