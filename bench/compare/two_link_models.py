@@ -297,6 +297,7 @@ def planar_frequencies(arm, elements, count):
     mbs, _ = _planar_system(exu, arm, elements, 1.0, ((0.0, 1.0), (0.0, 1.0)))
     ss = exu.SimulationSettings()
     ss.staticSolver.verboseMode = 0
+    ss.solution.file.write = False   # no solution/ directory in the working directory
     solver = exu.MainSolverStatic()
     solver.InitializeSolver(mbs, ss)
     n2 = solver.GetODE2size()
