@@ -425,7 +425,6 @@ mod tests {
     use super::*;
     use crate::params::{LinkParams, Section};
     use crate::{BasisKind, FlexibleLink};
-    use num_dual::Dual64;
     use testkit::SplitMix;
 
     fn link(section: Section, modes: (usize, usize), basis: BasisKind) -> FlexibleLink {
@@ -552,11 +551,8 @@ mod tests {
                 let mut scratch = vec![0.0; c.scratch_len()];
                 c.add_gradient(&eta, &mut scratch, &mut g);
                 let gmax = g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-                for m in 0..n {
-                    let d: Vec<Dual64> = (0..n)
-                        .map(|k| Dual64::new(eta[k], if k == m { 1.0 } else { 0.0 }))
-                        .collect();
-                    let dv = c.energy(&d).eps;
+                let dual = crate::test_support::dual_gradient(&eta, |d| c.energy(d));
+                for (m, &dv) in dual.iter().enumerate() {
                     assert!(
                         (g[m] - dv).abs() <= 1e-12 * gmax,
                         "{modes:?}, coordinate {m}: {} against {dv}",

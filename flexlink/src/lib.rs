@@ -83,3 +83,24 @@ pub use paper_form::PaperModalForm;
 pub use params::{HubParams, LinkParams, ModalDamping, Payload, Section, TipBody};
 pub use scalar::Scalar;
 pub use twist_integrals::TwistIntegrals;
+
+/// Checks shared by the unit tests.
+#[cfg(test)]
+mod test_support {
+    use num_dual::Dual64;
+
+    /// The gradient of `energy` at `eta` by forward-mode dual numbers, one direction at a time: the
+    /// reference of the hand-written gradients of the energy terms.
+    pub(crate) fn dual_gradient(eta: &[f64], energy: impl Fn(&[Dual64]) -> Dual64) -> Vec<f64> {
+        (0..eta.len())
+            .map(|m| {
+                let d: Vec<Dual64> = eta
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &e)| Dual64::new(e, if k == m { 1.0 } else { 0.0 }))
+                    .collect();
+                energy(&d).eps
+            })
+            .collect()
+    }
+}

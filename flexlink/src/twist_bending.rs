@@ -246,7 +246,6 @@ mod tests {
     use super::*;
     use crate::params::{LinkParams, Section};
     use crate::{BasisKind, Corrections, FlexibleLink, Plane};
-    use num_dual::Dual64;
     use testkit::SplitMix;
 
     fn link(section: Section, modes: (usize, usize, usize), basis: BasisKind) -> FlexibleLink {
@@ -330,11 +329,8 @@ mod tests {
             c.add_gradient(&eta, &mut scratch, &mut g);
             let gmax = g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
             assert!(gmax > 0.0, "{modes:?}: zero gradient");
-            for m in 0..n {
-                let d: Vec<Dual64> = (0..n)
-                    .map(|k| Dual64::new(eta[k], if k == m { 1.0 } else { 0.0 }))
-                    .collect();
-                let dv = c.energy(&d).eps;
+            let dual = crate::test_support::dual_gradient(&eta, |d| c.energy(d));
+            for (m, &dv) in dual.iter().enumerate() {
                 assert!(
                     (g[m] - dv).abs() <= 1e-12 * gmax,
                     "{modes:?}, coordinate {m}: {} against {dv}",

@@ -111,10 +111,7 @@ fn base_motion_rows_equal_the_hub_links_modal_rows_with_twist_and_offset_payload
         )
         .unwrap();
         let nq = model.nq();
-        let mut x = rng.vec(nq, 0.02);
-        x[0] = rng.uniform(-PI, PI);
-        let mut xd = rng.vec(nq, 0.3);
-        xd[0] = rng.uniform(-3.0, 3.0);
+        let (x, xd) = rng.hub_state(nq, 0.02);
         let theta_dd = rng.uniform(-5.0, 5.0);
         let input = HubInput {
             torque: 0.0,

@@ -140,10 +140,7 @@ fn base_motion_rows_equal_the_hub_links_modal_rows_with_the_term() {
         )
         .unwrap();
         let nq = model.nq();
-        let mut x = rng.vec(nq, 0.05);
-        x[0] = rng.uniform(-PI, PI);
-        let mut xd = rng.vec(nq, 0.3);
-        xd[0] = rng.uniform(-3.0, 3.0);
+        let (x, xd) = rng.hub_state(nq, 0.05);
         let input = HubInput {
             torque: 0.0,
             base_acceleration: rng.vec3(3.0),

@@ -411,10 +411,7 @@ fn base_motion_component_equals_hub_link_modal_rows() {
         )
         .unwrap();
         let nq = model.nq();
-        let mut x = rng.vec(nq, 0.05);
-        x[0] = rng.uniform(-PI, PI);
-        let mut xd = rng.vec(nq, 0.3);
-        xd[0] = rng.uniform(-3.0, 3.0);
+        let (x, xd) = rng.hub_state(nq, 0.05);
         let theta_dd = rng.uniform(-5.0, 5.0);
         let input = HubInput {
             torque: rng.uniform(-1.0, 1.0),
@@ -565,10 +562,7 @@ fn paper_vs_corrected(mp: f64, rng: &mut Rng) -> (Vec<f64>, Vec<f64>) {
     let (link, model) = paper_case(mp, roll);
     let paper = PaperModalForm::new(&link, roll).unwrap();
     let nq = model.nq();
-    let mut x = rng.vec(nq, 0.05);
-    x[0] = rng.uniform(-PI, PI);
-    let mut xd = rng.vec(nq, 0.3);
-    xd[0] = rng.uniform(-3.0, 3.0);
+    let (x, xd) = rng.hub_state(nq, 0.05);
     let theta_dd = rng.uniform(-5.0, 5.0);
     // ζ_A = 0 and a vertical base acceleration keep g⁽³⁾ = [0, g_y, g_z].
     let input = HubInput {

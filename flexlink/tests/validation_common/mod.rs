@@ -184,6 +184,15 @@ impl Rng {
     pub fn vec(&mut self, n: usize, amp: f64) -> Vec<f64> {
         (0..n).map(|_| self.uniform(-amp, amp)).collect()
     }
+    /// A hub link's state (x, ẋ) of `nq` coordinates: the hub angle in [−π, π) and modal coordinates within
+    /// ±`modal`; the hub rate in [−3, 3) rad/s and modal rates within ±0.3.
+    pub fn hub_state(&mut self, nq: usize, modal: f64) -> (Vec<f64>, Vec<f64>) {
+        let mut x = self.vec(nq, modal);
+        x[0] = self.uniform(-std::f64::consts::PI, std::f64::consts::PI);
+        let mut xd = self.vec(nq, 0.3);
+        xd[0] = self.uniform(-3.0, 3.0);
+        (x, xd)
+    }
     pub fn vec3(&mut self, amp: f64) -> Vector3<f64> {
         Vector3::new(
             self.uniform(-amp, amp),
