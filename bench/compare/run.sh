@@ -2,7 +2,7 @@
 # Side-by-side comparison of flexrobot with Pinocchio, Drake and Exudyn: one command, one run, one
 # machine. From the repository root (or anywhere):
 #
-#   bash bench/compare/run.sh                 # everything (~60-80 min on 2 cores): writes bench/compare/results/*
+#   bash bench/compare/run.sh                 # everything (~25 min on 2 idle cores): writes bench/compare/results/*
 #                                             # and prints the tables of BENCHMARKS.md
 #   bash bench/compare/run.sh --write         # ... and rewrites the generated section of BENCHMARKS.md
 #   SMOKE=1 bash bench/compare/run.sh         # a quick check that every side runs (~1 min after the installs;
@@ -20,7 +20,7 @@
 #   6. spinup_exudyn.py: the Kane-Ryan-Banerjee spin-up in flexrobot (2/4/8 modes) and Exudyn (ANCF cables);
 #   7. two_link_exudyn.py: the two-link arm (robots/two_link_arm*.urdf) in flexrobot (the loaded basis at 1-8
 #      modes, the clamped-free one at 1-16, four integrators) and Exudyn (ANCF cables, geometrically exact 3-D
-#      beams), ~40-60 min on 2 cores; writes
+#      beams), ~17 min on 2 idle cores; writes
 #      results/two_link.json and results/two_link_exudyn_reference.csv (TWO_LINK=0 skips it and keeps them);
 #   8. report.py: machine, versions, the tables (markdown on stdout), results/summary.json.
 # Environment: VENV, PYTHON (the interpreter that makes the venv, default python3.12, else python3), OMEGAS (spin-up rates,

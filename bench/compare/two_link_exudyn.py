@@ -18,8 +18,9 @@ sampled every 5 ms: each link's tip deflection in its clamp frame (`tip_w:LINK`,
 reference interpolated to the run's samples), against (i) the same library's finest run and (ii) Exudyn's
 finest run; a run's `error` is the largest over the quantities.
 
-flexrobot: `flexrobot simulate` on a copy of the robot file with `modes` set on every flex:beam (and any
-`--beam-attr [LINK:]NAME=VALUE`), in series (--series; DEFAULT_SERIES: the loaded basis `clamped-tip-mass`, the
+flexrobot: `flexrobot simulate` on a copy of the robot file with `modes` set on every flex:beam (and the
+variant's attributes, VARIANT_ATTRS: on the planar variant `modes_v="0"`, the planar model Exudyn's cables
+solve; and any `--beam-attr [LINK:]NAME=VALUE`), in series (--series; DEFAULT_SERIES: the loaded basis `clamped-tip-mass`, the
 robot files' default, and `clamped-free`, each named explicitly so that the tables do not depend on the files'
 pins): each series has its beam attributes, its modes x method x rtol grid (atol = rtol/100) and its own finest
 run (its ref-modes, RODAS4 at rtol 1e-8), against which its runs' errors are taken; the series' finest runs are
@@ -82,6 +83,11 @@ sys.path.insert(0, str(HERE))
 import two_link_models as models  # noqa: E402
 
 ROBOTS = {"planar": REPO / "robots" / "two_link_arm.urdf", "roll30": REPO / "robots" / "two_link_arm_roll30.urdf"}
+# flexrobot's beam attributes per variant, before --beam-attr and the series': the planar variant keeps only the
+# in-plane shapes (modes_v = 0), the model of Exudyn's planar cables, which have no out-of-plane field (the
+# robot file's out-of-plane shapes stay exactly zero on this motion but cost every evaluation; the shipped
+# file's cost is two_link_matched.py's); the rolled variant bends in both planes, in both codes.
+VARIANT_ATTRS = {"planar": ["modes_v=0"], "roll30": []}
 MOTION = ((1.2, 1.6), (0.8, 0.8))  # (angle rad, duration s) of the shoulder and the elbow
 T_END, DT_OUT, SMALL = 3.0, 0.005, 0.1
 TOLERANCES = (1e-2, 5e-2)
@@ -309,7 +315,7 @@ def study_variant(variant, args, attrs, workdir, ref_csv):
         rows = [timer.row(k, **st) for k, st in sr["rows"] if k not in timer.failed]
         for r in rows:
             add_errors(r, timer.hist[r["key"]], ours_ref, exu_ref, quantities)
-        se = {"beam_attrs": args.beam_attr + sr["spec"], "finest": {"flexrobot": fin, "exudyn": finest["exudyn"]},
+        se = {"beam_attrs": VARIANT_ATTRS[variant] + args.beam_attr + sr["spec"], "finest": {"flexrobot": fin, "exudyn": finest["exudyn"]},
               "runs": rows, "converged_gap_flexrobot_vs_exudyn": history_error(ours_ref, exu_ref, quantities)}
         se["matched"] = matched({"runs": {"exudyn": out["runs"]["exudyn"], "flexrobot": rows},
                                  "finest": se["finest"]})
@@ -659,7 +665,8 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for variant in variants:
             print(f"== {variant}", flush=True)
-            results[variant] = study_variant(variant, args, attrs, tmp, ref_csv)
+            results[variant] = study_variant(variant, args, parse_beam_attrs(VARIANT_ATTRS[variant]) + attrs, tmp,
+                                             ref_csv)
     arms = {v: models.read_arm(ROBOTS[v]) for v in variants}
     out = {
         "generator": "bench/compare/two_link_exudyn.py",
