@@ -329,8 +329,7 @@ impl NodeForm {
     }
 
     /// V₄(η), and with `grad` also g += ∂V₄/∂η by the adjoint of the same steps. `scratch` holds
-    /// [`NODE_SCRATCH`] values a node: w', w'', v', v'' there, then γ, then w''v' (its adjoint after),
-    /// then the adjoint of w''v'.
+    /// [`NODE_SCRATCH`] values a node: w', w'', v', v'' there; γ; −w''v' (then ∂V/∂γ); and Pᵀ∂V/∂γ.
     fn evaluate<S: Scalar>(
         &self,
         (nw, nv): (usize, usize),
