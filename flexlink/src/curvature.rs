@@ -549,15 +549,13 @@ mod tests {
                 let mut g = vec![0.0; n];
                 let mut scratch = vec![0.0; c.scratch_len()];
                 c.add_gradient(&eta, &mut scratch, &mut g);
-                let gmax = g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-                let dual = crate::test_support::dual_gradient(&eta, |d| c.energy(d));
-                for (m, &dv) in dual.iter().enumerate() {
-                    assert!(
-                        (g[m] - dv).abs() <= 1e-12 * gmax,
-                        "{modes:?}, coordinate {m}: {} against {dv}",
-                        g[m]
-                    );
-                }
+                crate::test_support::assert_gradient_is_the_derivative(
+                    &eta,
+                    &g,
+                    |d| c.energy(d),
+                    1e-12,
+                    &format!("{modes:?}"),
+                );
             }
         }
     }

@@ -103,4 +103,23 @@ mod test_support {
             })
             .collect()
     }
+
+    /// Asserts that the hand-written gradient `g` equals [`dual_gradient`] of `energy` at `eta`, to `tol`
+    /// of its largest entry; `what` names the case.
+    pub(crate) fn assert_gradient_is_the_derivative(
+        eta: &[f64],
+        g: &[f64],
+        energy: impl Fn(&[Dual64]) -> Dual64,
+        tol: f64,
+        what: &str,
+    ) {
+        let gmax = g.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for (m, dv) in dual_gradient(eta, energy).into_iter().enumerate() {
+            assert!(
+                (g[m] - dv).abs() <= tol * gmax,
+                "{what}, coordinate {m}: {} against {dv}",
+                g[m]
+            );
+        }
+    }
 }

@@ -17,7 +17,9 @@ use flexlink::{
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::cell::RefCell;
 use std::f64::consts::PI;
-use validation_common::{ModalOde, Rng, base_motion_against_hub, linearise_modal, linspace};
+use validation_common::{
+    ModalOde, Rng, base_motion_against_hub, dop853_states, linearise_modal, linspace,
+};
 
 /// The rig's aluminium strip (1.2 m × 40 × 2 mm, E = 70 GPa, G = 26 GPa, ρ = 2700 kg/m³; GJ = 2.7 N·m²,
 /// soft enough in twist for an explicit integrator) with a 0.1 kg payload whose centre of mass is off the
@@ -35,22 +37,6 @@ fn strip(modes: (usize, usize, usize), basis: BasisKind, corrections: Correction
         BasisKind::ClampedTipMass => p.with_basis(BasisKind::ClampedTipMass),
         _ => p,
     }
-}
-
-/// DOP853 (rtol 1e-12, atol 1e-14) with room for the twist's fast modes, states at `times`.
-fn simulate<O: ODE<f64, Vec<f64>>>(ode: &O, y0: Vec<f64>, times: &[f64]) -> Vec<Vec<f64>> {
-    use differential_equations::prelude::{ExplicitRungeKutta, IVP};
-    let sol = IVP::ode(ode, times[0], *times.last().unwrap(), y0)
-        .t_eval(times)
-        .method(
-            ExplicitRungeKutta::dop853()
-                .rtol(1e-12)
-                .atol(1e-14)
-                .max_steps(5_000_000),
-        )
-        .solve()
-        .expect("integration succeeds");
-    sol.y
 }
 
 /// An aluminium bar 0.9 m × 10 × 20 mm (E = 70 GPa, G = 26 GPa, ρ = 2700 kg/m³) that bends in both planes
@@ -244,7 +230,7 @@ fn free_hub_link_with_twist_conserves_energy_and_hub_momentum() {
             ws: RefCell::new(HubWorkspace::new(&model)),
         };
         let times = linspace(0.5, 100);
-        let ys = simulate(&ode, y0, &times);
+        let ys = dop853_states(&ode, y0, &times);
         let mut ws = HubWorkspace::<f64>::new(&model);
         let (mut e, mut p, mut t) = (vec![], vec![], vec![]);
         for y in &ys {
@@ -327,7 +313,7 @@ fn jacobi_integral_is_conserved_under_steady_rotation_with_spin_about_the_link_a
     y0[o] = 0.02;
     y0[n + 1] = 0.3;
     let ode = ModalOde::new(&link, base, tip);
-    let ys = simulate(&ode, y0, &linspace(0.5, 100));
+    let ys = dop853_states(&ode, y0, &linspace(0.5, 100));
     let hs: Vec<f64> = ys
         .iter()
         .map(|y| {
@@ -520,7 +506,7 @@ fn free_elbow_roll_conserves_energy_and_angular_momentum_about_the_link_axis() {
     y0[1 + 6] = 0.01;
     y0[1 + n] = 20.0;
     y0[2 + n + 1] = 0.3;
-    let ys = simulate(&sys, y0, &linspace(0.5, 100));
+    let ys = dop853_states(&sys, y0, &linspace(0.5, 100));
     let (mut e, mut p) = (vec![], vec![]);
     for y in &ys {
         let (eta, rate, etad) = (&y[1..1 + n], y[1 + n], &y[2 + n..]);

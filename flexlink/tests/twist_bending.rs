@@ -6,14 +6,15 @@
 
 mod validation_common;
 
-use differential_equations::prelude::{ExplicitRungeKutta, IVP};
 use flexlink::{
     BaseMotion, Corrections, FlexibleLink, HubInput, HubLink, HubParams, HubWorkspace, LinkParams,
     Section, TipLoad, kinetic_energy, potential_energy, tip_deflection,
 };
 use nalgebra::Vector3;
 use std::f64::consts::PI;
-use validation_common::{Rng, TorqueDriven, base_motion_against_hub, linearise_modal, linspace};
+use validation_common::{
+    Rng, TorqueDriven, base_motion_against_hub, dop853_states, linearise_modal, linspace,
+};
 
 /// A flat aluminium bar 0.9 m × 20 × 5 mm (E = 70 GPa, G = 26 GPa, ρ = 2700 kg/m³): EI_z = 233 N·m² in
 /// the w plane, EI_y = 14.6 N·m² in the v plane, GJ = 18 N·m².
@@ -187,21 +188,11 @@ fn a_free_twisting_bending_flat_link_conserves_energy_with_the_term() {
     y0[1 + nw] = 0.05;
     y0[1 + nw + nv] = 0.2;
     let ode = TorqueDriven::new(&model, |_| 0.0);
-    let times = linspace(0.3, 150);
-    let sol = IVP::ode(&ode, 0.0, 0.3, y0)
-        .t_eval(&times)
-        .method(
-            ExplicitRungeKutta::dop853()
-                .rtol(1e-12)
-                .atol(1e-14)
-                .max_steps(5_000_000),
-        )
-        .solve()
-        .expect("integration succeeds");
+    let states = dop853_states(&ode, y0, &linspace(0.3, 150));
     let mut ws = HubWorkspace::<f64>::new(&model);
     let zero = Vector3::zeros();
     let (mut e, mut tb, mut t) = (vec![], vec![], vec![]);
-    for y in &sol.y {
+    for y in &states {
         let (x, xd) = (&y[..nq], &y[nq..]);
         let k = kinetic_energy(&model, &mut ws, x, xd);
         e.push(k + potential_energy(&model, &mut ws, x, &zero));

@@ -170,6 +170,22 @@ pub fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, tol: f64) -> f64 {
     0.5 * (a + b)
 }
 
+/// DOP853 (rtol 1e-12, atol 1e-14) with room for a twist's fast modes: the states at `times`, from
+/// `y0` at `times[0]`.
+pub fn dop853_states<O: ODE<f64, Vec<f64>>>(ode: &O, y0: Vec<f64>, times: &[f64]) -> Vec<Vec<f64>> {
+    let sol = IVP::ode(ode, times[0], *times.last().unwrap(), y0)
+        .t_eval(times)
+        .method(
+            ExplicitRungeKutta::dop853()
+                .rtol(1e-12)
+                .atol(1e-14)
+                .max_steps(5_000_000),
+        )
+        .solve()
+        .expect("integration succeeds");
+    sol.y
+}
+
 /// Draws for the checks, from testkit's SplitMix64.
 pub struct Rng(testkit::SplitMix);
 
