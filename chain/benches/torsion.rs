@@ -1,8 +1,10 @@
 //! What the twist costs: forward dynamics and the continuous [A B] (joint-torque inputs) of the paper's rig
 //! and of the elbow-roll arm, each with 0, 1 and 2 twist modes per beam (the shipped files with `modes_t`
-//! and G = 26 GPa written into every beam), side by side in one run. The goal: the twist costs at most its
-//! share of coordinates (the time ratio to the torsion-free model at most the ratio of the coordinate
-//! counts, for forward dynamics that of nq, for [A B] that of the states). Figures in `BENCHMARKS.md`.
+//! and G = 26 GPa written into every beam), and, for the cost of a coordinate of another kind, with one
+//! more bending shape in w per beam (`w+1`: as many added coordinates as t1), side by side in one run. The
+//! goal: the twist costs at most its share of coordinates (the time ratio to the torsion-free model at
+//! most the ratio of the coordinate counts, for forward dynamics that of nq, for [A B] that of the
+//! states). Figures in `BENCHMARKS.md`.
 
 use chain::{
     ChainModel, ChainWorkspace, SPLIT_TOLERANCE, flexible_inertials, forward_dynamics, from_str,
@@ -19,7 +21,18 @@ use common::{state, torque_linearization};
 /// beam's rigid limit in the shipped files) then takes the sections' polar inertia ρI_pL into its ixx, so
 /// that it stays the twisting beam's rigid limit (`docs/urdf-extension.md`).
 fn twisting(file: &str, modes_t: usize) -> ChainModel {
+    variant(testkit::robots::robot_text(file), modes_t)
+}
+
+/// The shipped robot `file` with one more w shape on every beam (each ships with `modes="2"`).
+fn one_more_w_shape(file: &str) -> ChainModel {
     let text = testkit::robots::robot_text(file);
+    assert!(text.contains("modes=\"2\""), "{file}: its beams have two shapes");
+    variant(text.replace("modes=\"2\"", "modes=\"2\" modes_w=\"3\""), 0)
+}
+
+/// `text` with `modes_t` twist modes on every beam, loaded.
+fn variant(text: String, modes_t: usize) -> ChainModel {
     let text = if modes_t == 0 {
         text
     } else {
@@ -69,14 +82,18 @@ fn bench(c: &mut Criterion) {
         ("rig", "paper_rig_roll15.urdf"),
         ("elbow_roll_arm", "elbow_roll_arm.urdf"),
     ] {
-        for modes_t in [0, 1, 2] {
-            let m = twisting(file, modes_t);
+        for (label, m) in [
+            ("t0", twisting(file, 0)),
+            ("t1", twisting(file, 1)),
+            ("t2", twisting(file, 2)),
+            ("w+1", one_more_w_shape(file)),
+        ] {
             let n = m.nq();
             let op = state(&m);
             let qdd: Vec<f64> = (0..n).map(|i| 0.5 - 0.07 * i as f64).collect();
             let mut ws = ChainWorkspace::<f64>::new(&m);
             g.bench_function(
-                format!("{name}/t{modes_t}/forward_dynamics (nq {n})"),
+                format!("{name}/{label}/forward_dynamics (nq {n})"),
                 |b| {
                     b.iter(|| {
                         black_box(
@@ -87,7 +104,7 @@ fn bench(c: &mut Criterion) {
                 },
             );
             let mut lin = torque_linearization(&m);
-            g.bench_function(format!("{name}/t{modes_t}/AB (states {})", 2 * n), |b| {
+            g.bench_function(format!("{name}/{label}/AB (states {})", 2 * n), |b| {
                 b.iter(|| black_box(lin.linearize(black_box(&op)).expect("linearizes").a[(0, 0)]))
             });
         }

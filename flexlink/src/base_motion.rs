@@ -36,6 +36,7 @@
 //! its turning with the twist) to every row, and the modal mass matrix is then the full coupled one.
 
 use crate::constants::PlaneConstants;
+use crate::coupling::{SectionProducts, add_section_rows, form_section_products};
 use crate::kernels::{block_mul_into, block_mul_transpose_into};
 use crate::link::FlexibleLink;
 use crate::scalar::Scalar;
@@ -82,6 +83,9 @@ pub struct ModalWorkspace<S> {
     pairs: Vec<S>,
     /// Scratch of the twist's turn of the principal axes (empty without it).
     twist_bending: Vec<S>,
+    /// The sections' row products of the last state (empty without twist), which
+    /// [`crate::polar_momentum`] reads.
+    pub(crate) sections: SectionProducts<S>,
     /// The modal bias h of M[q̈; p̈; r̈] + h = 0, length n_w + n_v + n_t (N, N·m).
     pub bias: DVector<S>,
     /// The modal accelerations [q̈; p̈; r̈] of the last forward dynamics (m/s², rad/s²).
@@ -97,6 +101,7 @@ impl<S: Scalar> ModalWorkspace<S> {
             tmp_v: vec![S::zero(); nv],
             pairs: vec![S::zero(); link.curvature().map_or(0, |c| c.scratch_len())],
             twist_bending: vec![S::zero(); link.twist_bending().map_or(0, |c| c.scratch_len())],
+            sections: SectionProducts::new(link),
             bias: DVector::from_element(n, S::zero()),
             acceleration: DVector::from_element(n, S::zero()),
         }
@@ -248,8 +253,21 @@ pub fn modal_bias_forces<'w, S: Scalar>(
         );
     }
     if let Some(form) = link.coupling() {
-        let ht = &mut ws.bias.as_mut_slice()[nw + nv..];
-        twist_rows(link, &qp[nw + nv..], &qpd[nw + nv..], &m[0], ht);
+        if let Some((t, matrices)) = link.sections() {
+            let ht = &mut ws.bias.as_mut_slice()[nw + nv..];
+            twist_rows(link, &qp[nw + nv..], &qpd[nw + nv..], &m[0], ht);
+            // The sections' polar inertia (docs/model.md §9.2), each product formed once.
+            form_section_products(link, matrices, qp, qpd, &mut ws.sections);
+            add_section_rows(
+                link,
+                t,
+                &ws.sections,
+                &base.angular_velocity,
+                &base.angular_acceleration,
+                ws.bias.as_mut_slice(),
+            );
+        }
+        // The tip body's terms.
         form.add_rows(
             &base.angular_velocity,
             &base.angular_acceleration,

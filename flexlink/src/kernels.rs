@@ -55,3 +55,54 @@ pub(crate) fn dot<S: Scalar>(x: &[S], y: &[S]) -> S {
     }
     acc
 }
+
+/// Constant matrices of one column count stacked one below the other, column after column, for the
+/// products of the small blocks that one state multiplies many times (the sections' slope integrals):
+/// out = M x runs over the few columns (the shapes of one field), each a contiguous slice swept without an
+/// index check, which at the few shapes of a link is most of a product's cost.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ColumnStack {
+    rows: usize,
+    data: Vec<f64>,
+}
+
+impl ColumnStack {
+    /// The matrices `blocks` stacked one below the other.
+    pub(crate) fn new(blocks: &[&DMatrix<f64>]) -> Self {
+        let cols = blocks.first().map_or(0, |m| m.ncols());
+        assert!(
+            blocks.iter().all(|m| m.ncols() == cols),
+            "stacked blocks have one column count"
+        );
+        let rows = blocks.iter().map(|m| m.nrows()).sum();
+        let data = (0..cols)
+            .flat_map(|j| {
+                blocks
+                    .iter()
+                    .flat_map(move |m| m.column(j).iter().copied().collect::<Vec<_>>())
+            })
+            .collect();
+        Self { rows, data }
+    }
+
+    /// out = M x (out.len() = rows, x.len() = columns), the columns summed in order. Performs no heap
+    /// allocation.
+    #[inline]
+    pub(crate) fn mul_into<S: Scalar>(&self, x: &[S], out: &mut [S]) {
+        debug_assert_eq!(out.len(), self.rows);
+        debug_assert_eq!(x.len() * self.rows, self.data.len());
+        let mut columns = self.data.chunks_exact(self.rows.max(1));
+        let (Some(x0), Some(c0)) = (x.first(), columns.next()) else {
+            out.fill(S::zero()); // no columns (a field without shapes): structurally zero
+            return;
+        };
+        for (o, m) in out.iter_mut().zip(c0) {
+            *o = x0.clone() * *m;
+        }
+        for (xj, column) in x[1..].iter().zip(columns) {
+            for (o, m) in out.iter_mut().zip(column) {
+                o.add_scaled(xj, *m);
+            }
+        }
+    }
+}

@@ -3,7 +3,7 @@
 
 use crate::basis::{BasisKind, ModeBasis, TwistBasis};
 use crate::constants::{ModalConstants, TwistConstants};
-use crate::coupling::{CouplingForm, add_sections, add_tip_body};
+use crate::coupling::{CouplingForm, SectionMatrices, add_sections, add_tip_body};
 use crate::curvature::CurvatureEnergy;
 use crate::error::ParamError;
 use crate::integrals::{ModalIntegrals, beam_rule, cross_phi_phi};
@@ -51,6 +51,7 @@ struct Twist {
     constants: TwistConstants,
     damping: DVector<f64>,
     bending: Option<TwistBendingEnergy>,
+    sections: SectionMatrices,
 }
 
 /// The second-order coupling terms of the twist and of an offset tip body, and the full modal mass matrix
@@ -170,11 +171,13 @@ impl FlexibleLink {
                     .then(|| {
                         TwistBendingEnergy::new(&basis_w, &basis_v, &basis_t, ei_z, ei_y, &rule_t)
                     });
+            let sections = SectionMatrices::new(&integrals_w.slope, &integrals_v.slope, &constants);
             Some(Twist {
                 integrals,
                 constants,
                 damping,
                 bending,
+                sections,
             })
         };
         let coupling = (twist.is_some() || params.payload.has_offset()).then(|| {
@@ -362,6 +365,12 @@ impl FlexibleLink {
         self.twist_bending().map(|t| t.energy(eta))
     }
 
+    /// The twist constants and the sections' slope integrals as their products take them, if the link
+    /// twists.
+    pub(crate) fn sections(&self) -> Option<(&TwistConstants, &SectionMatrices)> {
+        self.twist.as_ref().map(|t| (&t.constants, &t.sections))
+    }
+
     /// The coupling terms' canonical form, if any.
     pub(crate) fn coupling(&self) -> Option<&CouplingForm> {
         self.coupling.as_ref().map(|c| &c.form)
@@ -506,11 +515,27 @@ fn coupling_form(
     ints_v: &ModalIntegrals,
     twist: Option<&Twist>,
 ) -> CouplingForm {
+    // The whole form, and the tip body's part alone, whose rows the link's form multiplies (the
+    // sections' rows are formed with their polar momentum, `coupling::add_section_rows`).
+    let whole = coupling_form_of(params, k, ints_w, ints_v, twist, true);
+    let tip = coupling_form_of(params, k, ints_w, ints_v, twist, false);
+    whole.with_rows_of(&tip)
+}
+
+/// The canonical form of the tip body, and of the sections' polar inertia with `sections`.
+fn coupling_form_of(
+    params: &LinkParams,
+    k: &ModalConstants,
+    ints_w: &ModalIntegrals,
+    ints_v: &ModalIntegrals,
+    twist: Option<&Twist>,
+    sections: bool,
+) -> CouplingForm {
     let (nw, nv) = (k.w.len(), k.v.len());
     let nt = twist.map_or(0, |t| t.constants.len());
     let n = nw + nv + nt;
     let mut form = CouplingForm::zeros(n);
-    if let Some(t) = twist {
+    if let Some(t) = twist.filter(|_| sections) {
         let c = &t.constants;
         add_sections(
             &mut form,

@@ -161,12 +161,12 @@ fn counts<S: Scalar>(
     check!("tip_twist", tip_twist(link, qp));
     check!("twist", twist(link, qp, 0.4));
     check!(
-        "polar_momentum",
-        polar_momentum(link, qp, qpd, qpdd).relative[0].clone()
-    );
-    check!(
         "modal_bias_forces",
         modal_bias_forces(link, &mut mws, &base, qp, qpd, &tip)[0].clone()
+    );
+    check!(
+        "polar_momentum",
+        polar_momentum(link, &mws, qp, qpd, qpdd).relative[0].clone()
     );
     check!(
         "modal_forward_dynamics",

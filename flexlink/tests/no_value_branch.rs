@@ -279,7 +279,6 @@ fn the_twisting_link_runs_on_a_scalar_without_value() {
     let _ = dissipated_power(&model, &xdo);
     let _ = tip_twist(&link, &xo[1..]);
     let _ = twist(&link, &xo[1..], 0.4);
-    let _ = polar_momentum(&link, &xo[1..], &xdo[1..], &xdo[1..]);
     let mut mw = ModalWorkspace::<Opaque>::new(&link);
     let base = BaseMotion {
         angular_velocity: Vector3::new(0.3, -0.2, 0.5).map(Opaque),
@@ -291,4 +290,5 @@ fn the_twisting_link_runs_on_a_scalar_without_value() {
         moment: input.tip_moment.clone(),
     };
     let _ = modal_forward_dynamics(&link, &mut mw, &base, &xo[1..], &xdo[1..], &tip);
+    let _ = polar_momentum(&link, &mw, &xo[1..], &xdo[1..], &xdo[1..]);
 }

@@ -380,13 +380,20 @@ impl ElbowRoll<'_> {
         let n = eta.len();
         let (ixx_b, ixx_b_dot, hx_b, d_b) = self.bending(eta, etad);
         let zero = vec![0.0; n];
-        let pol = polar_momentum(self.link, eta, etad, &zero);
+        // The sections' polar momentum at (η, η̇), from the products the modal rows form.
+        let polar = |etad: &[f64]| {
+            let mut ws = ModalWorkspace::new(self.link);
+            let base = self.base(0.0, 0.0);
+            modal_bias_forces(self.link, &mut ws, &base, eta, etad, &TipLoad::zero());
+            polar_momentum(self.link, &ws, eta, etad, &zero)
+        };
+        let pol = polar(etad);
         let mut row = DVector::zeros(n + 1);
         row[0] = self.rotor + ixx_b + pol.inertia[(0, 0)];
         for j in 0..n {
             let mut e = vec![0.0; n];
             e[j] = 1.0;
-            row[1 + j] = d_b[j] + polar_momentum(self.link, eta, &e, &zero).relative[0];
+            row[1 + j] = d_b[j] + polar(&e).relative[0];
         }
         let momentum = row[0] * rate + hx_b + pol.relative[0];
         let bias = (ixx_b_dot + pol.inertia_rate[(0, 0)]) * rate + pol.relative_rate[0];

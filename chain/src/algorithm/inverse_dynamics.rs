@@ -120,10 +120,21 @@ pub(crate) fn rnea<S: Scalar>(
                 -dot_c(c_v, av),
                 dot_c(c_w, aw),
             );
+            // Modal rows: M_qq η̈ + h(ω, ω̇, g − a), the body's own base motion.
+            let mws = ws.modal[bi]
+                .as_mut()
+                .expect("flexible bodies have a modal workspace");
+            let base = BaseMotion {
+                angular_velocity: w.clone(),
+                angular_acceleration: wd.clone(),
+                gravity: -a_g.clone(),
+            };
+            let (eta, eta_d) = (&q[o..o + n], &qd[o..o + n]);
+            modal_bias_forces(f, mws, &base, eta, eta_d, &TipLoad::zero());
             if f.modes_t() > 0 {
-                // The sections' polar inertia turning with the twisted, tilted sections (§9.2).
-                let (eta, eta_d, eta_dd) = (&q[o..o + n], &qd[o..o + n], &qdd[o..o + n]);
-                let pm = polar_momentum(f, eta, eta_d, eta_dd);
+                // The sections' polar inertia turning with the twisted, tilted sections (§9.2), from the
+                // products the modal rows formed.
+                let pm = polar_momentum(f, mws, eta, eta_d, &qdd[o..o + n]);
                 // Kept for the mass matrix of this pose.
                 ws.polar_inertia[bi] = pm.inertia;
                 io += &ws.polar_inertia[bi];
@@ -138,16 +149,7 @@ pub(crate) fn rnea<S: Scalar>(
                 + mul_mv(&iod, w)
                 + hd_rel
                 + cross(w, &h_rel);
-            // Modal rows: M_qq η̈ + h(ω, ω̇, g − a), the body's own base motion.
-            let mws = ws.modal[bi]
-                .as_mut()
-                .expect("flexible bodies have a modal workspace");
-            let base = BaseMotion {
-                angular_velocity: w.clone(),
-                angular_acceleration: wd.clone(),
-                gravity: -a_g,
-            };
-            let h = modal_bias_forces(f, mws, &base, &q[o..o + n], &qd[o..o + n], &TipLoad::zero());
+            let h = &mws.bias;
             if let Some(mc) = f.coupled_modal_mass() {
                 // The twist couples the fields' modal mass (§9.5): one full block.
                 // (Its blocks between fields the sections do not couple are zero: skipped.)

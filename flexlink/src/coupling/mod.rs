@@ -27,6 +27,9 @@ mod sections;
 mod tip_body;
 
 pub use sections::{PolarMomentum, polar_inertia, polar_momentum, polar_rate_column};
+pub(crate) use sections::{
+    SectionMatrices, SectionProducts, add_section_rows, form_section_products,
+};
 
 use crate::kernels::block_mul_into;
 use crate::scalar::Scalar;
@@ -61,7 +64,7 @@ pub(crate) struct CouplingForm {
     /// `false` when σ vanishes identically (no tip-body first moment): its products are skipped.
     pub has_moment: bool,
     /// The nonzero entries of Bᵢ − Bᵢᵀ, Bᵢ, bᵢ, Kᵢⱼ, kᵢⱼ, G₁,ᵢ and G₂,ᵢ, which [`Self::add_rows`] multiplies (built by
-    /// [`Self::finish`]).
+    /// [`Self::finish`], or taken from the tip body's own form by [`Self::with_rows_of`]).
     sparse: SparseForm,
 }
 
@@ -71,6 +74,9 @@ pub(crate) struct CouplingForm {
 /// zeros. Each product is a list of rows over one flat list of entries.
 #[derive(Debug, Clone, PartialEq, Default)]
 struct SparseForm {
+    /// `false` when every product below is empty (a form of the sections alone, whose rows are formed
+    /// apart): [`CouplingForm::add_rows`] then adds nothing.
+    any: bool,
     skew: [SparseRows; 3],
     gyro: [SparseRows; 3],
     rate: [SparseVector; 3],
@@ -191,7 +197,8 @@ impl CouplingForm {
         self.has_moment = self.moment0.amax() > 0.0
             || self.moment1.iter().any(|g| g.amax() > 0.0)
             || self.moment2.iter().any(|g| g.amax() > 0.0);
-        self.sparse = SparseForm {
+        let mut sparse = SparseForm {
+            any: false,
             skew: self.skew.each_ref().map(SparseRows::new),
             gyro: self.gyro.each_ref().map(SparseRows::new),
             rate: self.rate.each_ref().map(SparseVector::new),
@@ -200,6 +207,24 @@ impl CouplingForm {
             moment1: self.moment1.each_ref().map(SparseVector::new),
             moment2: self.moment2.each_ref().map(SparseRows::new),
         };
+        let rows = |m: &[SparseRows]| m.iter().any(|r| !r.rows.is_empty());
+        let entries = |v: &[SparseVector]| v.iter().any(|r| !r.entries.is_empty());
+        sparse.any = rows(&sparse.skew)
+            || rows(&sparse.gyro)
+            || rows(&sparse.stiff)
+            || rows(&sparse.moment2)
+            || entries(&sparse.rate)
+            || entries(&sparse.force)
+            || entries(&sparse.moment1);
+        self.sparse = sparse;
+        self
+    }
+
+    /// The form whose [`Self::add_rows`] multiplies the entries of `part` alone: a link's whole form
+    /// (the sections and the tip body) keeps its rows for the tip body's part, the sections' rows being
+    /// formed with their polar momentum from shared products (`sections::add_section_rows`).
+    pub(crate) fn with_rows_of(mut self, part: &CouplingForm) -> Self {
+        self.sparse = part.sparse.clone();
         self
     }
 
@@ -231,8 +256,8 @@ impl CouplingForm {
     }
 
     /// out += [B(ω) − B(ω)ᵀ]η̇ + [B(ω̇) − K(ω)]η + b(ω̇) − k(ω) − Σᵢgᵢ(G₁,ᵢ + G₂,ᵢη): the form's Lagrange
-    /// terms except M_c η̈ (module docs), each product over the matrix's nonzero entries. Performs no heap
-    /// allocation.
+    /// terms except M_c η̈ (module docs), each product over the matrix's nonzero entries; of a link's form,
+    /// the tip body's part ([`Self::with_rows_of`]). Performs no heap allocation.
     pub(crate) fn add_rows<S: Scalar>(
         &self,
         omega: &Vector3<S>,
@@ -243,6 +268,9 @@ impl CouplingForm {
         out: &mut [S],
     ) {
         let sp = &self.sparse;
+        if !sp.any {
+            return; // nothing but the sections, whose rows are formed apart (a structural zero)
+        }
         for i in 0..3 {
             sp.skew[i].add_product(eta_dot, &omega[i], out);
             sp.gyro[i].add_product(eta, &omega_dot[i], out);

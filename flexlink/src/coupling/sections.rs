@@ -18,6 +18,9 @@
 //! no inertia (Euler-Bernoulli).
 
 use super::{CouplingForm, PAIRS};
+use crate::base_motion::ModalWorkspace;
+use crate::constants::TwistConstants;
+use crate::kernels::{ColumnStack, dot_const};
 use crate::link::FlexibleLink;
 use crate::scalar::Scalar;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
@@ -109,27 +112,185 @@ pub struct PolarMomentum<S> {
 fn bilinear<S: Scalar>(x: &[S], m: &DMatrix<f64>, y: &[S]) -> S {
     let mut acc = S::zero();
     for (i, xi) in x.iter().enumerate() {
-        acc += row_product(m, i, y) * xi;
+        let mut row = S::zero();
+        for (j, yj) in y.iter().enumerate() {
+            row.add_scaled(yj, m[(i, j)]);
+        }
+        acc += row * xi;
     }
     acc
 }
 
-/// (M y)ᵢ for a constant M (only the leading y.len() columns are used).
-#[inline]
-fn row_product<S: Scalar>(m: &DMatrix<f64>, i: usize, y: &[S]) -> S {
-    let mut row = S::zero();
-    for (j, yj) in y.iter().enumerate() {
-        row.add_scaled(yj, m[(i, j)]);
+/// The products of the sections' slope integrals S_w, S_v, S_wv, C_w and C_v (module docs) by the modal
+/// coordinates and rates: every product that the sections' modal rows ([`add_section_rows`]) or their
+/// polar momentum ([`polar_momentum`]) take, each formed once per state, stacked by the vector they
+/// multiply (the rows of each stack follow the rows [q; p; r] they enter). Sized from the link (empty for
+/// a torsion-free one); filled by [`modal_bias_forces`](crate::modal_bias_forces).
+#[derive(Debug, Clone)]
+pub(crate) struct SectionProducts<S> {
+    /// [S_w q; S_wvᵀq; C_wᵀq] (n_w + n_v + n_t).
+    by_q: Vec<S>,
+    /// [S_wvᵀq̇; C_wᵀq̇] (n_v + n_t).
+    by_qd: Vec<S>,
+    /// [S_wv p; S_v p; C_vᵀp] (n_w + n_v + n_t).
+    by_p: Vec<S>,
+    /// [S_wv ṗ; C_vᵀṗ] (n_w + n_t).
+    by_pd: Vec<S>,
+    /// [C_w ṙ; C_v ṙ] (n_w + n_v).
+    by_rd: Vec<S>,
+}
+
+impl<S: Scalar> SectionProducts<S> {
+    /// The products' storage for `link`.
+    pub(crate) fn new(link: &FlexibleLink) -> Self {
+        let (nw, nv, nt) = match link.twist_constants() {
+            Some(_) => (link.modes_w(), link.modes_v(), link.modes_t()),
+            None => (0, 0, 0),
+        };
+        let z = |n: usize| vec![S::zero(); n];
+        Self {
+            by_q: z(nw + nv + nt),
+            by_qd: z(nv + nt),
+            by_p: z(nw + nv + nt),
+            by_pd: z(nw + nt),
+            by_rd: z(nw + nv),
+        }
     }
-    row
+}
+
+/// The stacks of [`SectionProducts`] as constant matrices ([`ColumnStack`]): built once per twisting
+/// link.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct SectionMatrices {
+    by_q: ColumnStack,
+    by_qd: ColumnStack,
+    by_p: ColumnStack,
+    by_pd: ColumnStack,
+    by_rd: ColumnStack,
+}
+
+impl SectionMatrices {
+    /// The stacks of the planes' slope integrals `s_w`, `s_v` and of the twist constants `t`.
+    pub(crate) fn new(s_w: &DMatrix<f64>, s_v: &DMatrix<f64>, t: &TwistConstants) -> Self {
+        let (vw, cw_t, cv_t) = (
+            t.slope_wv.transpose(),
+            t.slope_w.transpose(),
+            t.slope_v.transpose(),
+        );
+        Self {
+            by_q: ColumnStack::new(&[s_w, &vw, &cw_t]),
+            by_qd: ColumnStack::new(&[&vw, &cw_t]),
+            by_p: ColumnStack::new(&[&t.slope_wv, s_v, &cv_t]),
+            by_pd: ColumnStack::new(&[&t.slope_wv, &cv_t]),
+            by_rd: ColumnStack::new(&[&t.slope_w, &t.slope_v]),
+        }
+    }
+}
+
+/// Forms the [`SectionProducts`] at the modal coordinates `qp` = [q; p; r] and rates `qpd` of a twisting
+/// link from its [`SectionMatrices`] `m`. Performs no heap allocation.
+pub(crate) fn form_section_products<S: Scalar>(
+    link: &FlexibleLink,
+    m: &SectionMatrices,
+    qp: &[S],
+    qpd: &[S],
+    x: &mut SectionProducts<S>,
+) {
+    let (nw, nv) = (link.modes_w(), link.modes_v());
+    let (q, p, _) = split3(qp, nw, nv);
+    let (qd, pd, rd) = split3(qpd, nw, nv);
+    m.by_q.mul_into(q, &mut x.by_q);
+    m.by_qd.mul_into(qd, &mut x.by_qd);
+    m.by_p.mul_into(p, &mut x.by_p);
+    m.by_pd.mul_into(pd, &mut x.by_pd);
+    m.by_rd.mul_into(rd, &mut x.by_rd);
+}
+
+/// out += the sections' Lagrange terms on the modal rows [q; p; r] under the base's angular velocity ω
+/// and acceleration ω̇, from the [`SectionProducts`] of the state (J = ρI_p):
+///
+/// ```text
+/// h_w += J[(ω₁² − ω₂²)S_w q + (ω̇₁ − ω₂ω₃)S_wv p + ω₁S_wv ṗ − ω₂C_w ṙ − ω₁ω₂φ_w(L)]
+/// h_v += J[(ω₁² − ω₃²)S_v p − ω₂ω₃S_wvᵀq − ω₁S_wvᵀq̇ − ω₃C_v ṙ − ω₁ω₃φ_v(L)]
+/// h_t += J[ω̇₁∫χ + ω̇₂C_wᵀq + ω̇₃C_vᵀp + ω₂C_wᵀq̇ + ω₃C_vᵀṗ]
+/// ```
+///
+/// the canonical form's terms (parent module) of the sections' part [`add_sections`], written out by
+/// their ω-coefficients so that each product is formed once. Performs no heap allocation.
+pub(crate) fn add_section_rows<S: Scalar>(
+    link: &FlexibleLink,
+    t: &TwistConstants,
+    x: &SectionProducts<S>,
+    omega: &Vector3<S>,
+    omega_dot: &Vector3<S>,
+    out: &mut [S],
+) {
+    let (nw, nv) = (link.modes_w(), link.modes_v());
+    let jp = t.polar_inertia;
+    let k = link.constants();
+    let [o1, o2, o3] = [&omega[0], &omega[1], &omega[2]];
+    let [do1, do2, do3] = [&omega_dot[0], &omega_dot[1], &omega_dot[2]];
+    let (jo1, jo2, jo3) = (o1.clone() * jp, o2.clone() * jp, o3.clone() * jp);
+    let jo1_o1 = jo1.clone() * o1;
+    let jo2_o3 = jo2.clone() * o3;
+    let (ow, ov, ot) = {
+        let (w, rest) = out.split_at_mut(nw);
+        let (v, t) = rest.split_at_mut(nv);
+        (w, v, t)
+    };
+    let (q_w, q_v, q_t) = split3(&x.by_q, nw, nv);
+    let (p_w, p_v, p_t) = split3(&x.by_p, nw, nv);
+    let (qd_v, qd_t) = x.by_qd.split_at(nv);
+    let (pd_w, pd_t) = x.by_pd.split_at(nw);
+    let (rd_w, rd_v) = x.by_rd.split_at(nw);
+    // w rows.
+    let (a, b) = (
+        jo1_o1.clone() - jo2.clone() * o2,
+        do1.clone() * jp - &jo2_o3,
+    );
+    let (c, d, e) = (jo1.clone(), -jo2.clone(), jo1.clone() * o2);
+    let phi_w = k.w.tip_value.as_slice();
+    for i in 0..ow.len() {
+        let o = &mut ow[i];
+        o.add_product(&a, &q_w[i]);
+        o.add_product(&b, &p_w[i]);
+        o.add_product(&c, &pd_w[i]);
+        o.add_product(&d, &rd_w[i]);
+        o.add_scaled(&e, -phi_w[i]);
+    }
+    // v rows.
+    let (a, b) = (-jo2_o3, jo1_o1 - jo3.clone() * o3);
+    let (c, d, e) = (-jo1.clone(), -jo3.clone(), jo1 * o3);
+    let phi_v = k.v.tip_value.as_slice();
+    for i in 0..ov.len() {
+        let o = &mut ov[i];
+        o.add_product(&a, &q_v[i]);
+        o.add_product(&b, &p_v[i]);
+        o.add_product(&c, &qd_v[i]);
+        o.add_product(&d, &rd_v[i]);
+        o.add_scaled(&e, -phi_v[i]);
+    }
+    // Twist rows.
+    let (a, b, e) = (do2.clone() * jp, do3.clone() * jp, do1.clone() * jp);
+    let chi = t.integral.as_slice();
+    for i in 0..ot.len() {
+        let o = &mut ot[i];
+        o.add_product(&a, &q_t[i]);
+        o.add_product(&b, &p_t[i]);
+        o.add_product(&jo2, &qd_t[i]);
+        o.add_product(&jo3, &pd_t[i]);
+        o.add_scaled(&e, chi[i]);
+    }
 }
 
 /// The sections' polar inertia, relative momentum and their rates ([`PolarMomentum`]) at the modal
-/// coordinates `qp` = [q; p; r], rates `qpd` and accelerations `qpdd` (each of length n_w + n_v + n_t).
-/// Each row product of S_w, S_v, S_wv, C_w and C_v by a vector is formed once and enters every
-/// bilinear form that shares it (module docs). Performs no heap allocation.
+/// coordinates `qp` = [q; p; r], rates `qpd` and accelerations `qpdd` (each of length n_w + n_v + n_t),
+/// from the sections' row products that [`modal_bias_forces`](crate::modal_bias_forces) formed in `ws`
+/// at the same `qp` and `qpd`: the Newton-Euler pass of a chain evaluates both at every twisting beam.
+/// Zero for a torsion-free link. Performs no heap allocation.
 pub fn polar_momentum<S: Scalar>(
     link: &FlexibleLink,
+    ws: &ModalWorkspace<S>,
     qp: &[S],
     qpd: &[S],
     qpdd: &[S],
@@ -142,83 +303,79 @@ pub fn polar_momentum<S: Scalar>(
             "`{what}` has length {len}, the link has n_w + n_v + n_t = {n}"
         );
     }
-    let zero = PolarMomentum {
-        inertia: Matrix3::zeros(),
-        inertia_rate: Matrix3::zeros(),
-        relative: Vector3::zeros(),
-        relative_rate: Vector3::zeros(),
-    };
     let Some(t) = link.twist_constants() else {
-        return zero;
+        return PolarMomentum {
+            inertia: Matrix3::zeros(),
+            inertia_rate: Matrix3::zeros(),
+            relative: Vector3::zeros(),
+            relative_rate: Vector3::zeros(),
+        };
     };
     let jp = t.polar_inertia;
     let (q, p, _) = split3(qp, nw, nv);
     let (qd, pd, rd) = split3(qpd, nw, nv);
     let (qdd, _, rdd) = split3(qpdd, nw, nv);
+    let x = &ws.sections;
+    let (w_q, _, cw_q) = split3(&x.by_q, nw, nv);
+    let (wv_p, v_p, cv_p) = split3(&x.by_p, nw, nv);
+    let wv_pd = &x.by_pd[..nw];
+    let (cw_rd, cv_rd) = x.by_rd.split_at(nw);
     let k = link.constants();
-    let (s_w, s_v) = (
-        &link.integrals(crate::Plane::W).slope,
-        &link.integrals(crate::Plane::V).slope,
-    );
     let z = S::zero;
-    // The bilinear forms xᵀMy, summed over the rows of M in order: qᵀS_w q, qᵀS_w q̇; qᵀS_wv p,
-    // q̇ᵀS_wv p, q̈ᵀS_wv p, qᵀS_wv ṗ, q̇ᵀS_wv ṗ; qᵀC_w ṙ, q̇ᵀC_w ṙ, qᵀC_w r̈.
-    let (mut sww, mut sww_d) = (z(), z());
-    let (mut swv, mut qd_swv_p, mut qdd_swv_p, mut q_swv_pd, mut qd_swv_pd) =
-        (z(), z(), z(), z(), z());
-    let (mut q_cw_rd, mut qd_cw_rd, mut q_cw_rdd) = (z(), z(), z());
+    // The bilinear forms, one pass per field: qᵀS_w q, q̇ᵀS_w q, qᵀS_wv p, q̇ᵀS_wv p, q̈ᵀS_wv p, qᵀS_wv ṗ,
+    // q̇ᵀS_wv ṗ, qᵀC_w ṙ, q̇ᵀC_w ṙ, w_L and its rate; pᵀS_v p, ṗᵀS_v p, pᵀC_v ṙ, ṗᵀC_v ṙ, v_L and its
+    // rate; r̈ᵀC_wᵀq, r̈ᵀC_vᵀp, (∫χ)ᵀṙ, (∫χ)ᵀr̈.
+    let (mut sww, mut sww_d, mut swv, mut qd_swv_p, mut qdd_swv_p) = (z(), z(), z(), z(), z());
+    let (mut q_swv_pd, mut qd_swv_pd, mut q_cw_rd, mut qd_cw_rd) = (z(), z(), z(), z());
+    let (mut w_l, mut w_ld) = (z(), z());
+    let phi_w = k.w.tip_value.as_slice();
     for i in 0..nw {
-        let (w_q, w_qd) = (row_product(s_w, i, q), row_product(s_w, i, qd));
-        let (wv_p, wv_pd) = (
-            row_product(&t.slope_wv, i, p),
-            row_product(&t.slope_wv, i, pd),
-        );
-        let (cw_rd, cw_rdd) = (
-            row_product(&t.slope_w, i, rd),
-            row_product(&t.slope_w, i, rdd),
-        );
-        sww.add_product(&w_q, &q[i]);
-        sww_d.add_product(&w_qd, &q[i]);
-        swv.add_product(&wv_p, &q[i]);
-        qd_swv_p.add_product(&wv_p, &qd[i]);
-        qdd_swv_p.add_product(&wv_p, &qdd[i]);
-        q_swv_pd.add_product(&wv_pd, &q[i]);
-        qd_swv_pd.add_product(&wv_pd, &qd[i]);
-        q_cw_rd.add_product(&cw_rd, &q[i]);
-        qd_cw_rd.add_product(&cw_rd, &qd[i]);
-        q_cw_rdd.add_product(&cw_rdd, &q[i]);
+        let (qi, qdi) = (&q[i], &qd[i]);
+        sww.add_product(qi, &w_q[i]);
+        sww_d.add_product(qdi, &w_q[i]);
+        swv.add_product(qi, &wv_p[i]);
+        qd_swv_p.add_product(qdi, &wv_p[i]);
+        qdd_swv_p.add_product(&qdd[i], &wv_p[i]);
+        q_swv_pd.add_product(qi, &wv_pd[i]);
+        qd_swv_pd.add_product(qdi, &wv_pd[i]);
+        q_cw_rd.add_product(qi, &cw_rd[i]);
+        qd_cw_rd.add_product(qdi, &cw_rd[i]);
+        w_l.add_scaled(qi, phi_w[i]);
+        w_ld.add_scaled(qdi, phi_w[i]);
     }
-    // pᵀS_v p, pᵀS_v ṗ; pᵀC_v ṙ, ṗᵀC_v ṙ, pᵀC_v r̈.
-    let (mut svv, mut svv_d) = (z(), z());
-    let (mut p_cv_rd, mut pd_cv_rd, mut p_cv_rdd) = (z(), z(), z());
+    let (mut svv, mut svv_d, mut p_cv_rd, mut pd_cv_rd) = (z(), z(), z(), z());
+    let (mut v_l, mut v_ld) = (z(), z());
+    let phi_v = k.v.tip_value.as_slice();
     for i in 0..nv {
-        let (v_p, v_pd) = (row_product(s_v, i, p), row_product(s_v, i, pd));
-        let (cv_rd, cv_rdd) = (
-            row_product(&t.slope_v, i, rd),
-            row_product(&t.slope_v, i, rdd),
-        );
-        svv.add_product(&v_p, &p[i]);
-        svv_d.add_product(&v_pd, &p[i]);
-        p_cv_rd.add_product(&cv_rd, &p[i]);
-        pd_cv_rd.add_product(&cv_rd, &pd[i]);
-        p_cv_rdd.add_product(&cv_rdd, &p[i]);
+        let (pi, pdi) = (&p[i], &pd[i]);
+        svv.add_product(pi, &v_p[i]);
+        svv_d.add_product(pdi, &v_p[i]);
+        p_cv_rd.add_product(pi, &cv_rd[i]);
+        pd_cv_rd.add_product(pdi, &cv_rd[i]);
+        v_l.add_scaled(pi, phi_v[i]);
+        v_ld.add_scaled(pdi, phi_v[i]);
+    }
+    let (mut q_cw_rdd, mut p_cv_rdd, mut chi_rd, mut chi_rdd) = (z(), z(), z(), z());
+    let chi = t.integral.as_slice();
+    for i in 0..nt {
+        q_cw_rdd.add_product(&rdd[i], &cw_q[i]);
+        p_cv_rdd.add_product(&rdd[i], &cv_p[i]);
+        chi_rd.add_scaled(&rd[i], chi[i]);
+        chi_rdd.add_scaled(&rdd[i], chi[i]);
     }
     let (sww_d, svv_d) = (sww_d * 2.0, svv_d * 2.0);
-    let dot = |a: &[f64], x: &[S]| crate::kernels::dot_const(a, x);
-    let (phi_w, phi_v) = (k.w.tip_value.as_slice(), k.v.tip_value.as_slice());
     let sym = |d: [S; 3], o: [S; 3]| symmetric(jp, d, o);
     let inertia = sym(
         [-(sww.clone() + &svv) + link.params().length, sww, svv],
-        [dot(phi_w, q), dot(phi_v, p), swv],
+        [w_l, v_l, swv],
     );
     let inertia_rate = sym(
         [-(sww_d.clone() + &svv_d), sww_d, svv_d],
-        [dot(phi_w, qd), dot(phi_v, pd), qd_swv_p.clone() + &q_swv_pd],
+        [w_ld, v_ld, qd_swv_p.clone() + &q_swv_pd],
     );
-    let m_chi = t.integral.as_slice();
-    let relative = Vector3::new(dot(m_chi, rd) + &qd_swv_p, q_cw_rd, p_cv_rd).map(|x| x * jp);
+    let relative = Vector3::new(chi_rd + &qd_swv_p, q_cw_rd, p_cv_rd).map(|x| x * jp);
     let relative_rate = Vector3::new(
-        dot(m_chi, rdd) + qdd_swv_p + qd_swv_pd,
+        chi_rdd + qdd_swv_p + qd_swv_pd,
         qd_cw_rd + q_cw_rdd,
         pd_cv_rd + p_cv_rdd,
     )
@@ -250,8 +407,8 @@ pub fn polar_inertia<S: Scalar>(link: &FlexibleLink, qp: &[S]) -> Matrix3<S> {
         bilinear(p, s_v, p),
         bilinear(q, &t.slope_wv, p),
     );
-    let w_l = crate::kernels::dot_const(k.w.tip_value.as_slice(), q);
-    let v_l = crate::kernels::dot_const(k.v.tip_value.as_slice(), p);
+    let w_l = dot_const(k.w.tip_value.as_slice(), q);
+    let v_l = dot_const(k.v.tip_value.as_slice(), p);
     let jp = t.polar_inertia;
     let xx = -(sww.clone() + &svv) + link.params().length;
     symmetric(jp, [xx, sww, svv], [w_l, v_l, swv])
@@ -321,10 +478,164 @@ fn split3<S>(x: &[S], nw: usize, nv: usize) -> (&[S], &[S], &[S]) {
 
 #[cfg(test)]
 mod tests {
+    use super::{CouplingForm, add_section_rows, add_sections, form_section_products};
     use crate::params::{LinkParams, Section};
     use crate::quadrature::CompositeRule;
-    use crate::{FlexibleLink, Plane};
-    use nalgebra::{DVector, Vector3};
+    use crate::{BaseMotion, FlexibleLink, ModalWorkspace, Plane, TipLoad};
+    use nalgebra::{DVector, Matrix3, Vector3};
+
+    /// A flat twisting strip with (n_w, n_v, n_t) shapes and no payload.
+    fn strip(modes: (usize, usize, usize)) -> FlexibleLink {
+        FlexibleLink::new(
+            LinkParams::new(0.9, 7e10, 2700.0, Section::rectangle(0.01, 0.02))
+                .with_modes(modes.0, modes.1)
+                .with_torsion(modes.2, 2.6e10),
+        )
+        .unwrap()
+    }
+
+    /// A state of `n` entries of both signs, scaled by `s`.
+    fn draw(n: usize, seed: f64, s: f64) -> DVector<f64> {
+        DVector::from_fn(n, |i, _| s * ((seed + 1.7 * i as f64).sin() + 0.3))
+    }
+
+    #[test]
+    fn the_section_rows_are_the_canonical_forms_lagrange_terms() {
+        // Reference: the canonical form of the sections alone (`add_sections`), whose generic rows
+        // [B(ω) − B(ω)ᵀ]η̇ + [B(ω̇) − K(ω)]η + b(ω̇) − k(ω) run over every entry of its matrices; the
+        // written-out rows must equal them to round-off at general ω, ω̇, η, η̇.
+        for modes in [(2, 2, 1), (3, 2, 2), (1, 3, 3), (4, 4, 2)] {
+            let link = strip(modes);
+            let (nw, nv, nt) = modes;
+            let n = nw + nv + nt;
+            let (t, matrices) = link.sections().unwrap();
+            let k = link.constants();
+            let mut form = CouplingForm::zeros(n);
+            add_sections(
+                &mut form,
+                (nw, nv),
+                t.polar_inertia,
+                link.params().length,
+                [
+                    &link.integrals(Plane::W).slope,
+                    &link.integrals(Plane::V).slope,
+                    &t.slope_wv,
+                ],
+                [&t.slope_w, &t.slope_v],
+                &t.integral,
+                &link.twist_integrals().unwrap().chi_chi,
+                [&k.w.tip_value, &k.v.tip_value],
+            );
+            let form = form.finish();
+            let mut x = super::SectionProducts::new(&link);
+            for draw_no in 0..4 {
+                let seed = draw_no as f64;
+                let (eta, etad) = (draw(n, seed, 0.01), draw(n, seed + 0.5, 0.3));
+                let w = Vector3::new(1.3 - seed, -0.7, 0.9 + 0.2 * seed);
+                let wd = Vector3::new(-0.4, 2.1, 0.6 - seed);
+                let mut want = vec![0.0; n];
+                form.add_rows(
+                    &w,
+                    &wd,
+                    &Vector3::zeros(),
+                    eta.as_slice(),
+                    etad.as_slice(),
+                    &mut want,
+                );
+                let mut got = vec![0.0; n];
+                form_section_products(&link, matrices, eta.as_slice(), etad.as_slice(), &mut x);
+                add_section_rows(&link, t, &x, &w, &wd, &mut got);
+                let scale = want.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+                for i in 0..n {
+                    assert!(
+                        (got[i] - want[i]).abs() <= 1e-14 * scale,
+                        "{modes:?} row {i}: {} against {}",
+                        got[i],
+                        want[i]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_polar_momentum_is_its_bilinear_forms_and_their_rates() {
+        // Reference: I_pol and h_pol of the module docs by dense products, and their rates by the
+        // five-point difference along η(τ) = η + τη̇ + ½τ²η̈, η̇(τ) = η̇ + τη̈: I_pol(τ) and h_pol(τ) are
+        // polynomials of degree 4 and 3 in τ, for which that stencil is exact, so what is left is
+        // round-off.
+        let link = strip((3, 2, 2));
+        let (nw, nv) = (3, 2);
+        let n = 7;
+        let t = link.twist_constants().unwrap();
+        let jp = t.polar_inertia;
+        let (s_w, s_v) = (
+            &link.integrals(Plane::W).slope,
+            &link.integrals(Plane::V).slope,
+        );
+        let k = link.constants();
+        let dense = |eta: &DVector<f64>, etad: &DVector<f64>| {
+            let (q, p, r) = (eta.rows(0, nw), eta.rows(nw, nv), eta.rows(nw + nv, 2));
+            let (qd, rd) = (etad.rows(0, nw), etad.rows(nw + nv, 2));
+            let (sww, svv) = ((q.transpose() * s_w * q)[0], (p.transpose() * s_v * p)[0]);
+            let swv = (q.transpose() * &t.slope_wv * p)[0];
+            let (w_l, v_l) = (k.w.tip_value.dot(&q), k.v.tip_value.dot(&p));
+            let inertia = Matrix3::new(
+                link.params().length - sww - svv,
+                w_l,
+                v_l,
+                w_l,
+                sww,
+                swv,
+                v_l,
+                swv,
+                svv,
+            ) * jp;
+            let relative = Vector3::new(
+                t.integral.dot(&rd) + (qd.transpose() * &t.slope_wv * p)[0],
+                (q.transpose() * &t.slope_w * rd)[0],
+                (p.transpose() * &t.slope_v * rd)[0],
+            ) * jp;
+            let _ = r;
+            (inertia, relative)
+        };
+        let (eta, etad, etadd) = (draw(n, 0.3, 0.02), draw(n, 1.1, 0.4), draw(n, 2.3, 3.0));
+        let mut ws = ModalWorkspace::new(&link);
+        let base = BaseMotion {
+            angular_velocity: Vector3::new(0.4, -1.2, 0.8),
+            angular_acceleration: Vector3::new(1.0, 0.5, -2.0),
+            gravity: Vector3::new(0.0, 0.0, -9.81),
+        };
+        let (e, ed, edd) = (eta.as_slice(), etad.as_slice(), etadd.as_slice());
+        crate::modal_bias_forces(&link, &mut ws, &base, e, ed, &TipLoad::zero());
+        let pm = super::polar_momentum(&link, &ws, e, ed, edd);
+        let (i0, h0) = dense(&eta, &etad);
+        assert!((pm.inertia - i0).amax() <= 1e-15 * i0.amax(), "I_pol");
+        assert!((pm.relative - h0).amax() <= 1e-15 * h0.amax(), "h_pol");
+        let tau = 1e-2;
+        let at = |s: f64| {
+            dense(
+                &(&eta + &etad * s + &etadd * (0.5 * s * s)),
+                &(&etad + &etadd * s),
+            )
+        };
+        let [(i2m, h2m), (im, hm), (ip, hp), (i2p, h2p)] =
+            [-2.0, -1.0, 1.0, 2.0].map(|c| at(c * tau));
+        let id = (i2m - im * 8.0 + ip * 8.0 - i2p) / (12.0 * tau);
+        let hd = (h2m - hm * 8.0 + hp * 8.0 - h2p) / (12.0 * tau);
+        assert!(
+            (pm.inertia_rate - id).amax() <= 1e-9 * id.amax(),
+            "dI_pol/dt: {} against {}",
+            pm.inertia_rate,
+            id
+        );
+        assert!(
+            (pm.relative_rate - hd).amax() <= 1e-9 * hd.amax(),
+            "dh_pol/dt: {} against {}",
+            pm.relative_rate,
+            hd
+        );
+    }
 
     #[test]
     fn the_second_order_form_is_the_sections_exact_spin_energy_to_third_order() {
