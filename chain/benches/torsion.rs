@@ -27,7 +27,10 @@ fn twisting(file: &str, modes_t: usize) -> ChainModel {
 /// The shipped robot `file` with one more w shape on every beam (each ships with `modes="2"`).
 fn one_more_w_shape(file: &str) -> ChainModel {
     let text = testkit::robots::robot_text(file);
-    assert!(text.contains("modes=\"2\""), "{file}: its beams have two shapes");
+    assert!(
+        text.contains("modes=\"2\""),
+        "{file}: its beams have two shapes"
+    );
     variant(text.replace("modes=\"2\"", "modes=\"2\" modes_w=\"3\""), 0)
 }
 
@@ -92,17 +95,13 @@ fn bench(c: &mut Criterion) {
             let op = state(&m);
             let qdd: Vec<f64> = (0..n).map(|i| 0.5 - 0.07 * i as f64).collect();
             let mut ws = ChainWorkspace::<f64>::new(&m);
-            g.bench_function(
-                format!("{name}/{label}/forward_dynamics (nq {n})"),
-                |b| {
-                    b.iter(|| {
-                        black_box(
-                            forward_dynamics(&m, &mut ws, black_box(&op.q), &op.qd, &qdd).unwrap()
-                                [0],
-                        )
-                    })
-                },
-            );
+            g.bench_function(format!("{name}/{label}/forward_dynamics (nq {n})"), |b| {
+                b.iter(|| {
+                    black_box(
+                        forward_dynamics(&m, &mut ws, black_box(&op.q), &op.qd, &qdd).unwrap()[0],
+                    )
+                })
+            });
             let mut lin = torque_linearization(&m);
             g.bench_function(format!("{name}/{label}/AB (states {})", 2 * n), |b| {
                 b.iter(|| black_box(lin.linearize(black_box(&op)).expect("linearizes").a[(0, 0)]))

@@ -105,4 +105,27 @@ impl ColumnStack {
             }
         }
     }
+
+    /// (ox, oy) = (M x, M y) in one sweep of M, each as [`Self::mul_into`] forms it.
+    #[inline]
+    pub(crate) fn mul2_into<S: Scalar>(&self, x: &[S], y: &[S], ox: &mut [S], oy: &mut [S]) {
+        debug_assert_eq!((ox.len(), oy.len()), (self.rows, self.rows));
+        debug_assert_eq!((x.len() * self.rows, y.len()), (self.data.len(), x.len()));
+        let mut columns = self.data.chunks_exact(self.rows.max(1));
+        let (Some(x0), Some(y0), Some(c0)) = (x.first(), y.first(), columns.next()) else {
+            ox.fill(S::zero()); // no columns (a field without shapes): structurally zero
+            oy.fill(S::zero());
+            return;
+        };
+        for ((a, b), m) in ox.iter_mut().zip(oy.iter_mut()).zip(c0) {
+            *a = x0.clone() * *m;
+            *b = y0.clone() * *m;
+        }
+        for ((xj, yj), column) in x[1..].iter().zip(&y[1..]).zip(columns) {
+            for ((a, b), m) in ox.iter_mut().zip(oy.iter_mut()).zip(column) {
+                a.add_scaled(xj, *m);
+                b.add_scaled(yj, *m);
+            }
+        }
+    }
 }

@@ -60,6 +60,8 @@ struct Twist {
 struct Coupling {
     form: CouplingForm,
     mass: DMatrix<f64>,
+    /// The nonzero entries (i, j, M_ij) of `mass`, row after row.
+    mass_entries: Vec<(usize, usize, f64)>,
     inv_mass: DMatrix<f64>,
 }
 
@@ -200,9 +202,16 @@ impl FlexibleLink {
             }
             let mass = (&mass + mass.transpose()) * 0.5;
             let inv_mass = invert(&mass);
+            let n = mass.nrows();
+            let mass_entries = (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .filter(|&(i, j)| mass[(i, j)] != 0.0)
+                .map(|(i, j)| (i, j, mass[(i, j)]))
+                .collect();
             Coupling {
                 form,
                 mass,
+                mass_entries,
                 inv_mass,
             }
         });
@@ -338,6 +347,12 @@ impl FlexibleLink {
     /// couples the fields; `None` when it is blockdiag(M_qq^w, M_qq^v).
     pub fn coupled_modal_mass(&self) -> Option<&DMatrix<f64>> {
         self.coupling.as_ref().map(|c| &c.mass)
+    }
+    /// The nonzero entries (i, j, M_ij) of [`Self::coupled_modal_mass`], row after row (j ascending within
+    /// a row): the blocks between fields that neither the sections nor a tip body couple are zero, and a
+    /// product with the matrix need not visit them.
+    pub fn coupled_modal_mass_entries(&self) -> Option<&[(usize, usize, f64)]> {
+        self.coupling.as_ref().map(|c| c.mass_entries.as_slice())
     }
     /// The curvature's fourth-order strain energy, if kept.
     pub(crate) fn curvature(&self) -> Option<&CurvatureEnergy> {

@@ -150,16 +150,14 @@ pub(crate) fn rnea<S: Scalar>(
                 + hd_rel
                 + cross(w, &h_rel);
             let h = &mws.bias;
-            if let Some(mc) = f.coupled_modal_mass() {
-                // The twist couples the fields' modal mass (§9.5): one full block.
-                // (Its blocks between fields the sections do not couple are zero: skipped.)
+            if let Some(mc) = f.coupled_modal_mass_entries() {
+                // The twist couples the fields' modal mass (§9.5): one full block, of which the
+                // nonzero entries, row after row.
+                let mut entries = mc.iter().peekable();
                 for i in 0..n {
                     let mut r = h[i].clone();
-                    for (j, a) in qdd[o..o + n].iter().enumerate() {
-                        let m = mc[(i, j)];
-                        if m != 0.0 {
-                            r.add_scaled(a, m);
-                        }
+                    while let Some(&(_, j, m)) = entries.next_if(|e| e.0 == i) {
+                        r.add_scaled(&qdd[o + j], m);
                     }
                     ws.tau[o + i] = r;
                 }

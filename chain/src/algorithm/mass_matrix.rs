@@ -133,11 +133,10 @@ pub(crate) fn own_inertia<S: Scalar>(
             column(o + j, e, h);
         }
     }
-    if let Some(mc) = fl.coupled_modal_mass() {
-        for j in 0..n {
-            for i in 0..n {
-                mass[(o + i, o + j)] = S::from(mc[(i, j)]);
-            }
+    if let Some(mc) = fl.coupled_modal_mass_entries() {
+        // The nonzero entries of the coupled modal mass; `mass` starts at zero.
+        for &(i, j, m) in mc {
+            mass[(o + i, o + j)] = S::from(m);
         }
     } else {
         for (b, m) in [(0, &k.w.modal_mass), (nw, &k.v.modal_mass)] {

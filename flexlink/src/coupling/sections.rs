@@ -130,11 +130,11 @@ fn bilinear<S: Scalar>(x: &[S], m: &DMatrix<f64>, y: &[S]) -> S {
 pub(crate) struct SectionProducts<S> {
     /// [S_w q; S_wvᵀq; C_wᵀq] (n_w + n_v + n_t).
     by_q: Vec<S>,
-    /// [S_wvᵀq̇; C_wᵀq̇] (n_v + n_t).
+    /// [S_w q̇; S_wvᵀq̇; C_wᵀq̇], formed with `by_q` in one sweep (S_w q̇ unused).
     by_qd: Vec<S>,
     /// [S_wv p; S_v p; C_vᵀp] (n_w + n_v + n_t).
     by_p: Vec<S>,
-    /// [S_wv ṗ; C_vᵀṗ] (n_w + n_t).
+    /// [S_wv ṗ; S_v ṗ; C_vᵀṗ], formed with `by_p` in one sweep (S_v ṗ unused).
     by_pd: Vec<S>,
     /// [C_w ṙ; C_v ṙ] (n_w + n_v).
     by_rd: Vec<S>,
@@ -150,9 +150,9 @@ impl<S: Scalar> SectionProducts<S> {
         let z = |n: usize| vec![S::zero(); n];
         Self {
             by_q: z(nw + nv + nt),
-            by_qd: z(nv + nt),
+            by_qd: z(nw + nv + nt),
             by_p: z(nw + nv + nt),
-            by_pd: z(nw + nt),
+            by_pd: z(nw + nv + nt),
             by_rd: z(nw + nv),
         }
     }
@@ -162,10 +162,11 @@ impl<S: Scalar> SectionProducts<S> {
 /// link.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct SectionMatrices {
+    /// [S_w; S_wvᵀ; C_wᵀ], for q and q̇.
     by_q: ColumnStack,
-    by_qd: ColumnStack,
+    /// [S_wv; S_v; C_vᵀ], for p and ṗ.
     by_p: ColumnStack,
-    by_pd: ColumnStack,
+    /// [C_w; C_v], for ṙ.
     by_rd: ColumnStack,
 }
 
@@ -179,9 +180,7 @@ impl SectionMatrices {
         );
         Self {
             by_q: ColumnStack::new(&[s_w, &vw, &cw_t]),
-            by_qd: ColumnStack::new(&[&vw, &cw_t]),
             by_p: ColumnStack::new(&[&t.slope_wv, s_v, &cv_t]),
-            by_pd: ColumnStack::new(&[&t.slope_wv, &cv_t]),
             by_rd: ColumnStack::new(&[&t.slope_w, &t.slope_v]),
         }
     }
@@ -199,10 +198,8 @@ pub(crate) fn form_section_products<S: Scalar>(
     let (nw, nv) = (link.modes_w(), link.modes_v());
     let (q, p, _) = split3(qp, nw, nv);
     let (qd, pd, rd) = split3(qpd, nw, nv);
-    m.by_q.mul_into(q, &mut x.by_q);
-    m.by_qd.mul_into(qd, &mut x.by_qd);
-    m.by_p.mul_into(p, &mut x.by_p);
-    m.by_pd.mul_into(pd, &mut x.by_pd);
+    m.by_q.mul2_into(q, qd, &mut x.by_q, &mut x.by_qd);
+    m.by_p.mul2_into(p, pd, &mut x.by_p, &mut x.by_pd);
     m.by_rd.mul_into(rd, &mut x.by_rd);
 }
 
@@ -240,8 +237,8 @@ pub(crate) fn add_section_rows<S: Scalar>(
     };
     let (q_w, q_v, q_t) = split3(&x.by_q, nw, nv);
     let (p_w, p_v, p_t) = split3(&x.by_p, nw, nv);
-    let (qd_v, qd_t) = x.by_qd.split_at(nv);
-    let (pd_w, pd_t) = x.by_pd.split_at(nw);
+    let (_, qd_v, qd_t) = split3(&x.by_qd, nw, nv);
+    let (pd_w, _, pd_t) = split3(&x.by_pd, nw, nv);
     let (rd_w, rd_v) = x.by_rd.split_at(nw);
     // w rows.
     let (a, b) = (
@@ -439,6 +436,7 @@ fn symmetric<S: Scalar>(c: f64, d: [S; 3], o: [S; 3]) -> Matrix3<S> {
 /// block H of the body's inertia, `docs/model.md` §9.2). From h_pol = ρI_p[(∫χ)ᵀṙ + q̇ᵀS_wv p, qᵀC_w ṙ,
 /// pᵀC_v ṙ]: a w column is [ρI_p(S_wv p)_j, 0, 0], a v column zero, a twist column ρI_p[∫χ_k,
 /// (C_wᵀq)_k, (C_vᵀp)_k]. Zero for a torsion-free link. Performs no heap allocation.
+#[inline]
 pub fn polar_rate_column<S: Scalar>(link: &FlexibleLink, qp: &[S], j: usize) -> Vector3<S> {
     let Some(t) = link.twist_constants() else {
         return Vector3::zeros();
