@@ -502,7 +502,14 @@ mod tests {
         // Reference: the canonical form of the sections alone (`add_sections`), whose generic rows
         // [B(ω) − B(ω)ᵀ]η̇ + [B(ω̇) − K(ω)]η + b(ω̇) − k(ω) run over every entry of its matrices; the
         // written-out rows must equal them to round-off at general ω, ω̇, η, η̇.
-        for modes in [(2, 2, 1), (3, 2, 2), (1, 3, 3), (4, 4, 2)] {
+        for modes in [
+            (2, 2, 1),
+            (3, 2, 2),
+            (1, 3, 3),
+            (4, 4, 2),
+            (2, 0, 1),
+            (0, 3, 2),
+        ] {
             let link = strip(modes);
             let (nw, nv, nt) = modes;
             let n = nw + nv + nt;
