@@ -240,43 +240,46 @@ pub(crate) fn add_section_rows<S: Scalar>(
     let (_, qd_v, qd_t) = split3(&x.by_qd, nw, nv);
     let (pd_w, _, pd_t) = split3(&x.by_pd, nw, nv);
     let (rd_w, rd_v) = x.by_rd.split_at(nw);
-    // w rows.
-    let (a, b) = (
-        jo1_o1.clone() - jo2.clone() * o2,
-        do1.clone() * jp - &jo2_o3,
+    // w rows, v rows, twist rows.
+    add_terms(
+        ow,
+        [
+            &(jo1_o1.clone() - jo2.clone() * o2),
+            &(do1.clone() * jp - &jo2_o3),
+            &jo1,
+            &-jo2.clone(),
+        ],
+        [q_w, p_w, pd_w, rd_w],
+        (&-(jo1.clone() * o2), &k.w.tip_value),
     );
-    let (c, d, e) = (jo1.clone(), -jo2.clone(), jo1.clone() * o2);
-    let phi_w = k.w.tip_value.as_slice();
-    for i in 0..ow.len() {
-        let o = &mut ow[i];
-        o.add_product(&a, &q_w[i]);
-        o.add_product(&b, &p_w[i]);
-        o.add_product(&c, &pd_w[i]);
-        o.add_product(&d, &rd_w[i]);
-        o.add_scaled(&e, -phi_w[i]);
-    }
-    // v rows.
-    let (a, b) = (-jo2_o3, jo1_o1 - jo3.clone() * o3);
-    let (c, d, e) = (-jo1.clone(), -jo3.clone(), jo1 * o3);
-    let phi_v = k.v.tip_value.as_slice();
-    for i in 0..ov.len() {
-        let o = &mut ov[i];
-        o.add_product(&a, &q_v[i]);
-        o.add_product(&b, &p_v[i]);
-        o.add_product(&c, &qd_v[i]);
-        o.add_product(&d, &rd_v[i]);
-        o.add_scaled(&e, -phi_v[i]);
-    }
-    // Twist rows.
-    let (a, b, e) = (do2.clone() * jp, do3.clone() * jp, do1.clone() * jp);
-    let chi = t.integral.as_slice();
-    for i in 0..ot.len() {
-        let o = &mut ot[i];
-        o.add_product(&a, &q_t[i]);
-        o.add_product(&b, &p_t[i]);
-        o.add_product(&jo2, &qd_t[i]);
-        o.add_product(&jo3, &pd_t[i]);
-        o.add_scaled(&e, chi[i]);
+    add_terms(
+        ov,
+        [
+            &-jo2_o3,
+            &(jo1_o1 - jo3.clone() * o3),
+            &-jo1.clone(),
+            &-jo3.clone(),
+        ],
+        [q_v, p_v, qd_v, rd_v],
+        (&-(jo1 * o3), &k.v.tip_value),
+    );
+    add_terms(
+        ot,
+        [&(do2.clone() * jp), &(do3.clone() * jp), &jo2, &jo3],
+        [q_t, p_t, qd_t, pd_t],
+        (&(do1.clone() * jp), &t.integral),
+    );
+}
+
+/// out[i] += Σₖ cₖ xₖ[i] + c·v[i], in that order, for the coefficients `c` and the products `x` of one
+/// field's rows and its constant vector (c, v).
+#[inline]
+fn add_terms<S: Scalar>(out: &mut [S], c: [&S; 4], x: [&[S]; 4], (cv, v): (&S, &DVector<f64>)) {
+    for (i, o) in out.iter_mut().enumerate() {
+        for (ck, xk) in c.iter().zip(&x) {
+            o.add_product(ck, &xk[i]);
+        }
+        o.add_scaled(cv, v[i]);
     }
 }
 
