@@ -110,7 +110,8 @@ impl<S: Scalar> ModalWorkspace<S> {
 
 /// The modal bias h(η, η̇; base, tip) of M η̈ + h = 0 under the given base motion (module docs).
 /// `qp` = η = [q; p; r] and `qpd` = [q̇; ṗ; ṙ] (m, m/s; rad, rad/s), length n_w + n_v + n_t
-/// ([`FlexibleLink::modal_coordinates`]). The result is left in `ws.bias`. Performs no heap allocation.
+/// ([`FlexibleLink::modal_coordinates`]). The result is left in `ws.bias`, and for a twisting link the
+/// sections' products of this state, which [`crate::polar_momentum`] reads. Performs no heap allocation.
 pub fn modal_bias_forces<'w, S: Scalar>(
     link: &FlexibleLink,
     ws: &'w mut ModalWorkspace<S>,
