@@ -120,20 +120,22 @@ pub(crate) fn rnea<S: Scalar>(
                 -dot_c(c_v, av),
                 dot_c(c_w, aw),
             );
-            // Modal rows: M_qq η̈ + h(ω, ω̇, g − a), the body's own base motion.
-            let mws = ws.modal[bi]
-                .as_mut()
-                .expect("flexible bodies have a modal workspace");
-            let base = BaseMotion {
-                angular_velocity: w.clone(),
-                angular_acceleration: wd.clone(),
-                gravity: -a_g.clone(),
-            };
+            // Modal rows: M_qq η̈ + h(ω, ω̇, g − a), the body's own base motion. A twisting beam forms
+            // them first: the sections' polar momentum, which its wrench takes, is formed from the
+            // products its rows form.
             let (eta, eta_d) = (&q[o..o + n], &qd[o..o + n]);
-            modal_bias_forces(f, mws, &base, eta, eta_d, &TipLoad::zero());
-            if f.modes_t() > 0 {
-                // The sections' polar inertia turning with the twisted, tilted sections (§9.2), from the
-                // products the modal rows formed.
+            let twist = f.modes_t() > 0;
+            if twist {
+                let mws = ws.modal[bi]
+                    .as_mut()
+                    .expect("flexible bodies have a modal workspace");
+                let base = BaseMotion {
+                    angular_velocity: w.clone(),
+                    angular_acceleration: wd.clone(),
+                    gravity: -a_g.clone(),
+                };
+                modal_bias_forces(f, mws, &base, eta, eta_d, &TipLoad::zero());
+                // The sections' polar inertia turning with the twisted, tilted sections (§9.2).
                 let pm = polar_momentum(f, mws, eta, eta_d, &qdd[o..o + n]);
                 // Kept for the mass matrix of this pose.
                 ws.polar_inertia[bi] = pm.inertia;
@@ -149,6 +151,17 @@ pub(crate) fn rnea<S: Scalar>(
                 + mul_mv(&iod, w)
                 + hd_rel
                 + cross(w, &h_rel);
+            let mws = ws.modal[bi]
+                .as_mut()
+                .expect("flexible bodies have a modal workspace");
+            if !twist {
+                let base = BaseMotion {
+                    angular_velocity: w.clone(),
+                    angular_acceleration: wd.clone(),
+                    gravity: -a_g,
+                };
+                modal_bias_forces(f, mws, &base, eta, eta_d, &TipLoad::zero());
+            }
             let h = &mws.bias;
             if let Some(mc) = f.coupled_modal_mass_entries() {
                 // The twist couples the fields' modal mass (§9.5): one full block, of which the
