@@ -546,9 +546,9 @@ mod tests {
             let n = modes.0 + modes.1;
             let eta = random_eta(&mut rng, n, 0.08);
             for c in &both_forms(&l) {
-                let mut g = vec![0.0; n];
-                let mut scratch = vec![0.0; c.scratch_len()];
-                c.add_gradient(&eta, &mut scratch, &mut g);
+                let g = crate::test_support::added_gradient(&eta, c.scratch_len(), |e, s, g| {
+                    c.add_gradient(e, s, g)
+                });
                 crate::test_support::assert_gradient_is_the_derivative(
                     &eta,
                     &g,
@@ -586,10 +586,9 @@ mod tests {
                 "{modes:?}: {vp:e} against {vn:e}"
             );
             let grad = |c: &CurvatureEnergy| {
-                let mut g = vec![0.0; n];
-                let mut scratch = vec![0.0; c.scratch_len()];
-                c.add_gradient(&eta, &mut scratch, &mut g);
-                g
+                crate::test_support::added_gradient(&eta, c.scratch_len(), |e, s, g| {
+                    c.add_gradient(e, s, g)
+                })
             };
             let (gp, gn) = (grad(&pairs), grad(&nodes));
             let gmax = gp.iter().fold(0.0f64, |a, b| a.max(b.abs()));

@@ -104,6 +104,19 @@ mod test_support {
             .collect()
     }
 
+    /// The gradient an energy term adds from zero at `eta`, with its scratch of `scratch_len`:
+    /// `add_gradient(eta, scratch, g)` as the curvature and twist-bending terms take it.
+    pub(crate) fn added_gradient(
+        eta: &[f64],
+        scratch_len: usize,
+        add_gradient: impl FnOnce(&[f64], &mut [f64], &mut [f64]),
+    ) -> Vec<f64> {
+        let mut g = vec![0.0; eta.len()];
+        let mut scratch = vec![0.0; scratch_len];
+        add_gradient(eta, &mut scratch, &mut g);
+        g
+    }
+
     /// Asserts that the hand-written gradient `g` equals [`dual_gradient`] of `energy` at `eta`, to `tol`
     /// of its largest entry; `what` names the case.
     pub(crate) fn assert_gradient_is_the_derivative(

@@ -324,9 +324,9 @@ mod tests {
             let n = l.modal_coordinates();
             let mut rng = SplitMix(11);
             let eta: Vec<f64> = (0..n).map(|_| rng.symmetric(0.08)).collect();
-            let mut g = vec![0.0; n];
-            let mut scratch = vec![0.0; c.scratch_len()];
-            c.add_gradient(&eta, &mut scratch, &mut g);
+            let g = crate::test_support::added_gradient(&eta, c.scratch_len(), |e, s, g| {
+                c.add_gradient(e, s, g)
+            });
             assert!(g.iter().any(|x| *x != 0.0), "{modes:?}: zero gradient");
             crate::test_support::assert_gradient_is_the_derivative(
                 &eta,
